@@ -1,0 +1,53 @@
+# setae: viscoelastic adhesive contact of fibrillar surfaces (library, CLI, tests, validation).
+cmake_minimum_required(VERSION 3.18)
+project(setae VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(SETAE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SETAE_WERROR "Treat warnings as errors" OFF)
+
+find_package(SUNDIALS 6.4 REQUIRED CONFIG)
+find_package(GSL REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
+find_library(MATH_LIBRARY m)
+
+# Warning flags, set once.
+function(setae_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -pedantic -Wshadow
+                         -Wstrict-prototypes -Wmissing-prototypes -Wconversion
+                         -Wno-sign-conversion)
+  if(SETAE_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+if(SETAE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+file(GLOB SETAE_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/lib/*.c)
+add_library(setae ${SETAE_LIB_SOURCES})
+target_include_directories(setae PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/lib)
+target_link_libraries(setae PUBLIC SUNDIALS::ida_shared SUNDIALS::cvode_shared
+                      SUNDIALS::kinsol_shared SUNDIALS::nvecserial_shared
+                      SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
+                      GSL::gsl PkgConfig::INIH ${MATH_LIBRARY})
+setae_warnings(setae)
+
+add_executable(setae_cli src/cli/main.c)
+set_target_properties(setae_cli PROPERTIES OUTPUT_NAME setae)
+target_link_libraries(setae_cli PRIVATE setae)
+setae_warnings(setae_cli)
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,30 @@
+/* setae/io.h: scene files (INI, parsed with libinih), CSV output and the key = value summary. */
+#ifndef SETAE_IO_H
+#define SETAE_IO_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "setae/scene.h"
+#include "setae/solver.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Reads a scene file. On failure returns SETAE_ERR_IO / SETAE_ERR_PARSE / SETAE_ERR_INVALID and
+ * writes one line "FILE:LINE: [section] key: what was expected" into err. *out is owned by the
+ * caller (setae_scene_free). */
+int setae_scene_load(const char *path, setae_scene **out, char *err, size_t errlen);
+
+/* Writes t,delta,a,Q,phase with a header. Written to a temporary file and renamed, so a failed
+ * write leaves nothing behind. */
+int setae_write_csv(const char *path, const setae_solver *s, char *err, size_t errlen);
+
+/* key = value lines: the scene's derived parameters, the events and the solver statistics. */
+void setae_print_summary(FILE *f, const setae_scene *scene, const setae_solver *s);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

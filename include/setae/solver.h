@@ -1,0 +1,86 @@
+/* setae/solver.h: the time integrator (SUNDIALS IDA) for a scene, with phase-change events.
+ *
+ * Unknowns: one internal variable per Prony term for each hereditary integral, and the contact
+ * area s = a^2 as the algebraic variable. Per Prony term i (rate 1/tau_i, weight g_i):
+ *   X_i(t) = int_{0-}^t exp(-(t-u)/tau_i) d delta0(u)         X_i' = -X_i/tau_i + delta0'
+ *   M_i(t) = int_0^{s(t)} p_i(v,t) dv / k_inf                  (force moment, v = r^2)
+ *            M_i' = -M_i/tau_i + g_i s delta0' + p_i(s,t) s' / k_inf
+ * where p_i(v,t)/k_inf = g_i [X_i(t) - exp(-(t - t*(v))/tau_i) X_i(t*(v))] is term i of the
+ * pressure at the point that entered the contact at time t*(v) (exact history lookup). Then
+ *   Q(t) = pi k_inf [ s delta0 - s^2/(4R) + sum_i M_i ]   (eqs. 3, 25, 41),
+ * and the algebraic equation for s is the active phase's condition:
+ *   loading  : s = 2 R delta0(t)                      (non-adhesive advance, w(a,t) = 0, eq. 29)
+ *   pinned   : s = s_m                                (adhesive, t_m < t < t_inc)
+ *   receding : p(a,t) = 0 (law none) | delta0 - s/(2R) = -dl_max (law slp, eq. 5)
+ *   detached : a = 0, Q = 0.
+ * Events (IDA rootfinding): incubation end, local minima of Q (dQ/dt = 0, rising), full
+ * detachment (s = 0). The pull-off force is the global minimum of Q over smooth minima, phase
+ * switches (the kink at t_inc), breakpoints and the end of the run. */
+#ifndef SETAE_SOLVER_H
+#define SETAE_SOLVER_H
+
+#include <stddef.h>
+
+#include "setae/scene.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum {
+  SETAE_PHASE_LOADING = 0,
+  SETAE_PHASE_PINNED = 1,
+  SETAE_PHASE_RECEDING = 2,
+  SETAE_PHASE_DETACHED = 3
+} setae_phase;
+
+/* Static name of a phase: "loading", "pinned", "receding", "detached". */
+const char *setae_phase_name(setae_phase ph);
+
+typedef struct {
+  double t, delta, a, Q;
+  setae_phase phase;
+  int is_event; /* 1 for an event or breakpoint row, 0 for an equally spaced output time */
+} setae_row;
+
+/* Results of one run. Values that do not apply are NaN (e.g. t_inc without adhesion). */
+typedef struct {
+  double t_m, delta_m, a_m, Q_m;                         /* end of loading (start of unloading) */
+  double t_inc, delta_inc, a_inc, Q_inc;                 /* end of incubation (eq. 5 first holds) */
+  double t_pulloff, Q_pulloff, delta_pulloff, a_pulloff; /* global minimum of Q */
+  int pulloff_at_kink;                                   /* 1 if Q_off = Q(t_inc), 0 if smooth */
+  double t_end, delta_end;                               /* full detachment, a = 0 */
+  int detached;                                          /* 0 if the run stopped before a = 0 */
+  double t_last;                                         /* last time integrated */
+  long steps, residual_evals, jac_evals, nonlin_iters, err_test_fails, nonlin_conv_fails;
+  long root_evals, events, restarts;
+} setae_summary;
+
+typedef struct setae_solver setae_solver;
+
+/* The solver keeps its own copy of the scene. */
+int setae_solver_create(const setae_scene *scene, setae_solver **out);
+void setae_solver_free(setae_solver **s);
+
+/* Overrides the scene's rtol. */
+int setae_solver_set_rtol(setae_solver *s, double rtol);
+/* Explicit output times (sorted, >= 0), replacing the scene's n equally spaced times. Times past
+ * the end of the run are not reported. */
+int setae_solver_set_output_times(setae_solver *s, size_t n, const double t[]);
+/* 1 (default) to include event and breakpoint rows in the output, 0 to leave them out. */
+int setae_solver_set_event_rows(setae_solver *s, int on);
+
+/* Runs the scene. On failure returns SETAE_ERR_SOLVER (or another status) and leaves a one-line
+ * message, naming the SUNDIALS flag (e.g. "IDASolve returned IDA_CONV_FAIL at t = ..."), in
+ * setae_solver_message; the rows and summary must then not be used. */
+int setae_solver_run(setae_solver *s);
+
+const char *setae_solver_message(const setae_solver *s);
+const setae_summary *setae_solver_summary(const setae_solver *s);
+size_t setae_solver_nrows(const setae_solver *s);
+const setae_row *setae_solver_rows(const setae_solver *s);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

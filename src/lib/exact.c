@@ -1,0 +1,141 @@
+/* exact.c: closed-form Section 2 solution (Winkler + SLP, step-hold-retract), eqs. 4-10. */
+#include "setae/exact.h"
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_math.h>
+#include <gsl/gsl_roots.h>
+#include <math.h>
+
+#include "setae/error.h"
+
+/* Psi(t), Psi'(t) and int_0^t Psi, evaluated here independently of the material module. */
+static double ex_psi(const setae_exact_winkler_slp *p, double t) {
+  double v = 1.0;
+  for (size_t i = 0; i < p->n; i++) v += p->g[i] * exp(-t / p->tau[i]);
+  return v;
+}
+static double ex_dpsi(const setae_exact_winkler_slp *p, double t) {
+  double v = 0.0;
+  for (size_t i = 0; i < p->n; i++) v -= p->g[i] / p->tau[i] * exp(-t / p->tau[i]);
+  return v;
+}
+static double ex_ipsi(const setae_exact_winkler_slp *p, double t) {
+  double v = t;
+  for (size_t i = 0; i < p->n; i++) v -= p->g[i] * p->tau[i] * expm1(-t / p->tau[i]);
+  return v;
+}
+
+static double t_inc_of(const setae_exact_winkler_slp *p) { return p->t_m + p->dl_max / p->V; }
+static double t_end_of(const setae_exact_winkler_slp *p) {
+  return p->t_m + (p->dl_max + p->delta00) / p->V;
+}
+
+/* a^2 and its rate */
+static double ex_s(const setae_exact_winkler_slp *p, double t, double *ds) {
+  double sm = 2 * p->R * p->delta00;
+  double ti = t_inc_of(p);
+  if (t <= ti) {
+    if (ds) *ds = 0;
+    return sm;
+  }
+  if (t >= t_end_of(p)) {
+    if (ds) *ds = 0;
+    return 0;
+  }
+  if (ds) *ds = -sm * p->V / p->delta00;
+  return sm * (1 - p->V * (t - ti) / p->delta00);
+}
+
+double setae_exact_winkler_slp_delta(const setae_exact_winkler_slp *p, double t) {
+  if (t <= 0) return 0;
+  if (t <= p->t_m) return p->delta00;
+  return p->delta00 - p->V * (t - p->t_m);
+}
+
+double setae_exact_winkler_slp_radius(const setae_exact_winkler_slp *p, double t) {
+  if (t <= 0) return 0;
+  return sqrt(ex_s(p, t, NULL));
+}
+
+double setae_exact_winkler_slp_force(const setae_exact_winkler_slp *p, double t) {
+  if (t <= 0) return 0;
+  if (t <= p->t_m) return M_PI * p->k_inf * p->R * p->delta00 * p->delta00 * ex_psi(p, t);
+  double s = ex_s(p, t, NULL);
+  double psi = ex_psi(p, t);
+  return M_PI * p->k_inf *
+         (s * (p->delta00 * psi - p->V * ex_ipsi(p, t - p->t_m)) - s * s * psi / (4 * p->R));
+}
+
+/* dQ/dt on unloading, t > t_m */
+static double ex_dforce(double t, void *vp) {
+  const setae_exact_winkler_slp *p = vp;
+  double ds, s = ex_s(p, t, &ds);
+  double psi = ex_psi(p, t), dpsi = ex_dpsi(p, t);
+  double J = p->delta00 * psi - p->V * ex_ipsi(p, t - p->t_m);
+  double dJ = p->delta00 * dpsi - p->V * ex_psi(p, t - p->t_m);
+  return M_PI * p->k_inf * (ds * J + s * dJ - (2 * s * ds * psi + s * s * dpsi) / (4 * p->R));
+}
+
+/* Refines a sign change of dQ/dt on [lo, hi] with Brent; returns the root. */
+static double refine(const setae_exact_winkler_slp *p, double lo, double hi) {
+  gsl_function F = {ex_dforce, (void *)p};
+  gsl_root_fsolver *s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+  if (!s) return NAN;
+  gsl_root_fsolver_set(s, &F, lo, hi);
+  int status = GSL_CONTINUE;
+  for (int it = 0; it < 300 && status == GSL_CONTINUE; it++) {
+    gsl_root_fsolver_iterate(s);
+    status = gsl_root_test_interval(gsl_root_fsolver_x_lower(s), gsl_root_fsolver_x_upper(s),
+                                    0, 1e-15);
+  }
+  double r = gsl_root_fsolver_root(s);
+  gsl_root_fsolver_free(s);
+  return r;
+}
+
+/* Scans (a, b) for minima of Q (dQ/dt rising through 0) and updates the running minimum. */
+static void scan_minima(const setae_exact_winkler_slp *p, double a, double b,
+                        setae_exact_winkler_slp_events *ev) {
+  const int N = 4000;
+  double tprev = a + (b - a) * 1e-12, fprev = ex_dforce(tprev, (void *)p);
+  for (int k = 1; k <= N; k++) {
+    double t = a + (b - a) * (double)k / N;
+    if (k == N) t = b - (b - a) * 1e-12;
+    double f = ex_dforce(t, (void *)p);
+    if (fprev < 0 && f >= 0) {
+      double r = f > 0 ? refine(p, tprev, t) : t;
+      double Q = setae_exact_winkler_slp_force(p, r);
+      if (Q < ev->Q_pulloff) {
+        ev->Q_pulloff = Q;
+        ev->t_pulloff = r;
+        ev->pulloff_at_kink = 0;
+      }
+    }
+    tprev = t;
+    fprev = f;
+  }
+}
+
+int setae_exact_winkler_slp_solve(const setae_exact_winkler_slp *p,
+                                  setae_exact_winkler_slp_events *ev) {
+  if (!p || !ev || !(p->k_inf > 0 && p->R > 0 && p->delta00 > 0 && p->t_m > 0 && p->V > 0 &&
+                     p->dl_max >= 0))
+    return SETAE_ERR_INVALID;
+  ev->a_m = sqrt(2 * p->R * p->delta00);
+  ev->Q_m = setae_exact_winkler_slp_force(p, p->t_m);
+  ev->t_inc = t_inc_of(p);
+  ev->delta_inc = setae_exact_winkler_slp_delta(p, ev->t_inc);
+  ev->Q_inc = setae_exact_winkler_slp_force(p, ev->t_inc);
+  ev->t_end = t_end_of(p);
+  ev->delta_end = -p->dl_max;
+  /* global minimum: the kink at t_inc, smooth minima in the pinned and receding stages */
+  ev->Q_pulloff = ev->Q_inc;
+  ev->t_pulloff = ev->t_inc;
+  ev->pulloff_at_kink = 1;
+  if (ev->t_inc > p->t_m) scan_minima(p, p->t_m, ev->t_inc, ev);
+  scan_minima(p, ev->t_inc, ev->t_end, ev);
+  if (ev->pulloff_at_kink == 0 && ev->t_pulloff < ev->t_inc) ev->pulloff_at_kink = 0;
+  ev->delta_pulloff = setae_exact_winkler_slp_delta(p, ev->t_pulloff);
+  ev->a_pulloff = setae_exact_winkler_slp_radius(p, ev->t_pulloff);
+  return SETAE_OK;
+}

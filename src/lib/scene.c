@@ -1,0 +1,145 @@
+/* scene.c: the scene container: deep copies of its parts, validation of each setter. */
+#include "setae/scene.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "setae/error.h"
+#include "scene_impl.h"
+
+int setae_scene_create(setae_scene **out) {
+  if (!out) return SETAE_ERR_INVALID;
+  setae_scene *s = calloc(1, sizeof *s);
+  if (!s) return SETAE_ERR_NOMEM;
+  s->k_inf = NAN;
+  s->R = NAN;
+  s->dl_max = NAN;
+  s->t_stop = NAN;
+  s->n_out = 201;
+  s->rtol = 1e-8;
+  s->adhesion = SETAE_ADHESION_NONE;
+  s->foundation = SETAE_FOUNDATION_WINKLER;
+  *out = s;
+  return SETAE_OK;
+}
+
+void setae_scene_free(setae_scene **s) {
+  if (!s || !*s) return;
+  setae_material_free(&(*s)->material);
+  setae_protocol_free(&(*s)->protocol);
+  free(*s);
+  *s = NULL;
+}
+
+setae_scene *setae_scene_clone(const setae_scene *s) {
+  setae_scene *c = malloc(sizeof *c);
+  if (!c) return NULL;
+  *c = *s;
+  c->material = s->material ? setae_material_clone(s->material) : NULL;
+  c->protocol = s->protocol ? setae_protocol_clone(s->protocol) : NULL;
+  if ((s->material && !c->material) || (s->protocol && !c->protocol)) {
+    setae_scene_free(&c);
+    return NULL;
+  }
+  return c;
+}
+
+int setae_scene_set_material(setae_scene *s, const setae_material *m) {
+  if (!s || !m) return SETAE_ERR_INVALID;
+  setae_material *c = setae_material_clone(m);
+  if (!c) return SETAE_ERR_NOMEM;
+  setae_material_free(&s->material);
+  s->material = c;
+  return SETAE_OK;
+}
+
+int setae_scene_set_winkler(setae_scene *s, double k_inf) {
+  if (!s || !(isfinite(k_inf) && k_inf > 0)) return SETAE_ERR_INVALID;
+  s->foundation = SETAE_FOUNDATION_WINKLER;
+  s->k_inf = k_inf;
+  return SETAE_OK;
+}
+
+int setae_scene_set_sphere(setae_scene *s, double R) {
+  if (!s || !(isfinite(R) && R > 0)) return SETAE_ERR_INVALID;
+  s->R = R;
+  return SETAE_OK;
+}
+
+int setae_scene_set_protocol(setae_scene *s, const setae_protocol *p) {
+  if (!s || !p) return SETAE_ERR_INVALID;
+  setae_protocol *c = setae_protocol_clone(p);
+  if (!c) return SETAE_ERR_NOMEM;
+  setae_protocol_free(&s->protocol);
+  s->protocol = c;
+  return SETAE_OK;
+}
+
+int setae_scene_set_adhesion_none(setae_scene *s) {
+  if (!s) return SETAE_ERR_INVALID;
+  s->adhesion = SETAE_ADHESION_NONE;
+  s->dl_max = NAN;
+  return SETAE_OK;
+}
+
+int setae_scene_set_adhesion_slp(setae_scene *s, double dl_max) {
+  if (!s || !(isfinite(dl_max) && dl_max >= 0)) return SETAE_ERR_INVALID;
+  s->adhesion = SETAE_ADHESION_SLP;
+  s->dl_max = dl_max;
+  return SETAE_OK;
+}
+
+int setae_scene_set_output(setae_scene *s, size_t n, double t_stop) {
+  if (!s || n < 2) return SETAE_ERR_INVALID;
+  if (!isnan(t_stop) && !(isfinite(t_stop) && t_stop > 0)) return SETAE_ERR_INVALID;
+  s->n_out = n;
+  s->t_stop = t_stop;
+  return SETAE_OK;
+}
+
+int setae_scene_set_rtol(setae_scene *s, double rtol) {
+  if (!s || !(rtol >= 1e-14 && rtol <= 1e-2)) return SETAE_ERR_INVALID;
+  s->rtol = rtol;
+  return SETAE_OK;
+}
+
+const setae_material *setae_scene_material(const setae_scene *s) { return s->material; }
+const setae_protocol *setae_scene_protocol(const setae_scene *s) { return s->protocol; }
+setae_foundation_type setae_scene_foundation(const setae_scene *s) { return s->foundation; }
+double setae_scene_k_inf(const setae_scene *s) { return s->k_inf; }
+double setae_scene_R(const setae_scene *s) { return s->R; }
+setae_adhesion_law setae_scene_adhesion(const setae_scene *s) { return s->adhesion; }
+double setae_scene_dl_max(const setae_scene *s) { return s->dl_max; }
+size_t setae_scene_output_n(const setae_scene *s) { return s->n_out; }
+double setae_scene_t_stop(const setae_scene *s) { return s->t_stop; }
+double setae_scene_rtol(const setae_scene *s) { return s->rtol; }
+
+int setae_scene_check(const setae_scene *s, char *msg, size_t msglen) {
+  const char *why = NULL;
+  int st = SETAE_ERR_INVALID;
+  if (!s) why = "no scene";
+  else if (!s->material) why = "no material set";
+  else if (isnan(s->k_inf)) why = "no foundation set";
+  else if (isnan(s->R)) why = "no punch set";
+  else if (!s->protocol) why = "no protocol set";
+  else if (setae_protocol_control(s->protocol) != SETAE_CONTROL_DISPLACEMENT) {
+    why = "force control is not supported by this version";
+    st = SETAE_ERR_UNSUPPORTED;
+  } else if (!setae_protocol_is_load_unload(s->protocol)) {
+    why = "the protocol must load (non-decreasing delta0) and then unload (non-increasing); "
+          "re-loading after unloading is not supported";
+    st = SETAE_ERR_UNSUPPORTED;
+  } else if (setae_protocol_knot_values(s->protocol)[0] < 0) {
+    why = "delta0(0+) must be >= 0 (the punch starts in contact or above the surface)";
+  } else if (!isfinite(setae_protocol_t_final(s->protocol)) && isnan(s->t_stop) &&
+             !(setae_protocol_is_step_hold_retract(s->protocol))) {
+    why = "the protocol has no end and no t_stop is given";
+  }
+  if (why) {
+    if (msg && msglen) snprintf(msg, msglen, "%s", why);
+    return st;
+  }
+  if (msg && msglen) msg[0] = '\0';
+  return SETAE_OK;
+}

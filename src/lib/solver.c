@@ -1,0 +1,536 @@
+/* solver.c: drives SUNDIALS IDA through the protocol pieces and the contact phases (events). */
+#include "setae/solver.h"
+
+#include <ida/ida.h>
+#include <math.h>
+#include <nvector/nvector_serial.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include "model.h"
+#include "scene_impl.h"
+#include "setae/error.h"
+
+struct setae_solver {
+  setae_scene *scene;
+  double rtol;
+  size_t n_req;
+  double *t_req; /* explicit output times, or NULL */
+  int event_rows;
+  char msg[512];
+  setae_summary sum;
+  setae_row *rows;
+  size_t nrows, caprows;
+  int ok;
+};
+
+const char *setae_phase_name(setae_phase ph) {
+  switch (ph) {
+  case SETAE_PHASE_LOADING: return "loading";
+  case SETAE_PHASE_PINNED: return "pinned";
+  case SETAE_PHASE_RECEDING: return "receding";
+  case SETAE_PHASE_DETACHED: return "detached";
+  }
+  return "unknown";
+}
+
+int setae_solver_create(const setae_scene *scene, setae_solver **out) {
+  if (!out) return SETAE_ERR_INVALID;
+  *out = NULL;
+  if (!scene) return SETAE_ERR_INVALID;
+  int st = setae_scene_check(scene, NULL, 0);
+  if (st) return st;
+  setae_solver *s = calloc(1, sizeof *s);
+  if (!s) return SETAE_ERR_NOMEM;
+  s->scene = setae_scene_clone(scene);
+  if (!s->scene) {
+    free(s);
+    return SETAE_ERR_NOMEM;
+  }
+  s->rtol = scene->rtol;
+  s->event_rows = 1;
+  *out = s;
+  return SETAE_OK;
+}
+
+void setae_solver_free(setae_solver **s) {
+  if (!s || !*s) return;
+  setae_scene_free(&(*s)->scene);
+  free((*s)->t_req);
+  free((*s)->rows);
+  free(*s);
+  *s = NULL;
+}
+
+int setae_solver_set_rtol(setae_solver *s, double rtol) {
+  if (!s || !(rtol >= 1e-14 && rtol <= 1e-2)) return SETAE_ERR_INVALID;
+  s->rtol = rtol;
+  return SETAE_OK;
+}
+
+int setae_solver_set_output_times(setae_solver *s, size_t n, const double t[]) {
+  if (!s || (n && !t)) return SETAE_ERR_INVALID;
+  for (size_t k = 0; k < n; k++)
+    if (!(isfinite(t[k]) && t[k] >= 0 && (k == 0 || t[k] >= t[k - 1]))) return SETAE_ERR_INVALID;
+  double *c = NULL;
+  if (n) {
+    c = malloc(n * sizeof *c);
+    if (!c) return SETAE_ERR_NOMEM;
+    memcpy(c, t, n * sizeof *t);
+  }
+  free(s->t_req);
+  s->t_req = c;
+  s->n_req = n;
+  return SETAE_OK;
+}
+
+int setae_solver_set_event_rows(setae_solver *s, int on) {
+  if (!s) return SETAE_ERR_INVALID;
+  s->event_rows = on ? 1 : 0;
+  return SETAE_OK;
+}
+
+const char *setae_solver_message(const setae_solver *s) { return s->msg; }
+const setae_summary *setae_solver_summary(const setae_solver *s) { return s->ok ? &s->sum : NULL; }
+size_t setae_solver_nrows(const setae_solver *s) { return s->ok ? s->nrows : 0; }
+const setae_row *setae_solver_rows(const setae_solver *s) { return s->ok ? s->rows : NULL; }
+
+/* ---------------------------------------------------------------------------------------------
+ * One pass: integrate from 0+ to the end of the run, emitting rows at the requested times. */
+
+enum { ROOT_INC = 0, ROOT_DETACH = 1, ROOT_QMIN = 2 };
+
+typedef struct {
+  setae_solver *sv;
+  setae_model m;
+  void *ida;
+  SUNContext ctx;
+  N_Vector yy, yp, atol, id, ytmp;
+  SUNMatrix A;
+  SUNLinearSolver LS;
+  const double *tout;
+  size_t nout, iout;
+  int emit;
+  int roots[3]; /* root kinds active, in IDA's order */
+  int nroots;
+  double cand_t, cand_Q, cand_d, cand_a; /* running global minimum of Q on unloading */
+  int cand_kink;
+  char ida_msg[256];
+} pass_t;
+
+static void ida_err_handler(int code, const char *module, const char *function, char *msg,
+                            void *user) {
+  pass_t *P = user;
+  (void)code;
+  snprintf(P->ida_msg, sizeof P->ida_msg, "%s: %s: %s", module, function, msg);
+}
+
+static int res_fn(sunrealtype t, N_Vector y, N_Vector yp, N_Vector F, void *user) {
+  pass_t *P = user;
+  return setae_model_residual(&P->m, t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp),
+                              N_VGetArrayPointer(F));
+}
+
+static int root_fn(sunrealtype t, N_Vector y, N_Vector yp, sunrealtype *gout, void *user) {
+  pass_t *P = user;
+  setae_model *m = &P->m;
+  const double *Y = N_VGetArrayPointer(y), *YP = N_VGetArrayPointer(yp);
+  for (int k = 0; k < P->nroots; k++) {
+    switch (P->roots[k]) {
+    case ROOT_INC: /* SLP (eq. 5): delta0 - a_m^2/(2R) + dl_max, decreasing through 0 */
+      gout[k] = (setae_model_delta(m, t) - m->s_m / (2 * m->R) + m->dl_max) / m->delta_scale;
+      break;
+    case ROOT_DETACH: gout[k] = Y[2 * m->n] / m->s_scale; break;
+    default: /* dQ/dt, rising through 0 at a smooth minimum */
+      gout[k] = setae_model_force_rate(m, Y, YP, t) * m->t_scale /
+                (M_PI * m->k_inf * m->red_Q_scale);
+      break;
+    }
+  }
+  return 0;
+}
+
+static int fail(pass_t *P, const char *fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(P->sv->msg, sizeof P->sv->msg, fmt, ap);
+  va_end(ap);
+  return SETAE_ERR_SOLVER;
+}
+
+static int ida_fail(pass_t *P, const char *fn, int flag, double t) {
+  char *name = IDAGetReturnFlagName(flag);
+  int st = fail(P, "%s returned %s at t = %.10g%s%s", fn, name ? name : "?", t,
+                P->ida_msg[0] ? " (" : "", P->ida_msg[0] ? P->ida_msg : "");
+  if (P->ida_msg[0]) strncat(P->sv->msg, ")", sizeof P->sv->msg - strlen(P->sv->msg) - 1);
+  free(name);
+  return st;
+}
+
+static int add_row(setae_solver *sv, double t, double d, double a, double Q, setae_phase ph,
+                   int is_event) {
+  if (sv->nrows == sv->caprows) {
+    size_t cap = sv->caprows ? 2 * sv->caprows : 256;
+    setae_row *r = realloc(sv->rows, cap * sizeof *r);
+    if (!r) return SETAE_ERR_NOMEM;
+    sv->rows = r;
+    sv->caprows = cap;
+  }
+  setae_row *r = &sv->rows[sv->nrows++];
+  r->t = t;
+  r->delta = d;
+  r->a = a;
+  r->Q = Q;
+  r->phase = ph;
+  r->is_event = is_event;
+  return SETAE_OK;
+}
+
+static int row_from_state(pass_t *P, double t, const double *y, int is_event) {
+  setae_model *m = &P->m;
+  double s = y[2 * m->n];
+  return add_row(P->sv, t, setae_model_delta(m, t), sqrt(s > 0 ? s : 0), setae_model_force(m, y, t),
+                 m->phase, is_event);
+}
+
+/* Emits requested output times in (.., tret] from IDA's dense output. */
+static int emit_until(pass_t *P, double tret, int inclusive) {
+  if (!P->emit) return SETAE_OK;
+  while (P->iout < P->nout && (P->tout[P->iout] < tret || (inclusive && P->tout[P->iout] == tret))) {
+    double to = P->tout[P->iout];
+    int flag = IDAGetDky(P->ida, to, 0, P->ytmp);
+    if (flag < 0) return ida_fail(P, "IDAGetDky", flag, to);
+    int st = row_from_state(P, to, N_VGetArrayPointer(P->ytmp), 0);
+    if (st) return st;
+    P->iout++;
+  }
+  return SETAE_OK;
+}
+
+static int emit_event(pass_t *P, double t, const double *y) {
+  if (!P->emit || !P->sv->event_rows) return SETAE_OK;
+  return row_from_state(P, t, y, 1);
+}
+
+static void consider_min(pass_t *P, double t, const double *y, int kink) {
+  setae_model *m = &P->m;
+  if (m->law == SETAE_ADHESION_NONE || m->phase == SETAE_PHASE_LOADING) return;
+  double Q = setae_model_force(m, y, t);
+  if (isnan(P->cand_Q) || Q < P->cand_Q) {
+    double s = y[2 * m->n];
+    P->cand_Q = Q;
+    P->cand_t = t;
+    P->cand_d = setae_model_delta(m, t);
+    P->cand_a = sqrt(s > 0 ? s : 0);
+    P->cand_kink = kink;
+  }
+}
+
+static void accumulate_stats(pass_t *P) {
+  long v;
+  setae_summary *S = &P->sv->sum;
+  if (IDAGetNumSteps(P->ida, &v) == IDA_SUCCESS) S->steps += v;
+  if (IDAGetNumResEvals(P->ida, &v) == IDA_SUCCESS) S->residual_evals += v;
+  if (IDAGetNumLinResEvals(P->ida, &v) == IDA_SUCCESS) S->residual_evals += v;
+  if (IDAGetNumJacEvals(P->ida, &v) == IDA_SUCCESS) S->jac_evals += v;
+  if (IDAGetNumNonlinSolvIters(P->ida, &v) == IDA_SUCCESS) S->nonlin_iters += v;
+  if (IDAGetNumErrTestFails(P->ida, &v) == IDA_SUCCESS) S->err_test_fails += v;
+  if (IDAGetNumNonlinSolvConvFails(P->ida, &v) == IDA_SUCCESS) S->nonlin_conv_fails += v;
+  if (IDAGetNumGEvals(P->ida, &v) == IDA_SUCCESS) S->root_evals += v;
+}
+
+/* (Re)starts IDA at t with consistent values for the active phase and its root functions. */
+static int restart(pass_t *P, double t, int first) {
+  setae_model *m = &P->m;
+  double *y = N_VGetArrayPointer(P->yy), *yp = N_VGetArrayPointer(P->yp);
+  if (setae_model_consistent(m, t, y, yp))
+    return fail(P, "no consistent contact radius for phase %s at t = %.10g",
+                setae_phase_name(m->phase), t);
+  int flag;
+  if (first) {
+    flag = IDAInit(P->ida, res_fn, t, P->yy, P->yp);
+    if (flag < 0) return ida_fail(P, "IDAInit", flag, t);
+  } else {
+    accumulate_stats(P);
+    P->sv->sum.restarts++;
+    flag = IDAReInit(P->ida, t, P->yy, P->yp);
+    if (flag < 0) return ida_fail(P, "IDAReInit", flag, t);
+  }
+  int dirs[3];
+  P->nroots = 0;
+  if (m->phase == SETAE_PHASE_PINNED) {
+    P->roots[P->nroots] = ROOT_INC;
+    dirs[P->nroots++] = -1;
+  }
+  if (m->phase == SETAE_PHASE_RECEDING) {
+    P->roots[P->nroots] = ROOT_DETACH;
+    dirs[P->nroots++] = -1;
+  }
+  if (m->law != SETAE_ADHESION_NONE &&
+      (m->phase == SETAE_PHASE_PINNED || m->phase == SETAE_PHASE_RECEDING)) {
+    P->roots[P->nroots] = ROOT_QMIN;
+    dirs[P->nroots++] = +1;
+  }
+  flag = IDARootInit(P->ida, P->nroots, P->nroots ? root_fn : NULL);
+  if (flag < 0) return ida_fail(P, "IDARootInit", flag, t);
+  if (P->nroots) {
+    flag = IDASetRootDirection(P->ida, dirs);
+    if (flag < 0) return ida_fail(P, "IDASetRootDirection", flag, t);
+  }
+  return SETAE_OK;
+}
+
+static void record_event(double *dst_t, double *dst_d, double *dst_a, double *dst_Q, pass_t *P,
+                         double t, const double *y) {
+  setae_model *m = &P->m;
+  double s = y[2 * m->n];
+  *dst_t = t;
+  *dst_d = setae_model_delta(m, t);
+  *dst_a = sqrt(s > 0 ? s : 0);
+  *dst_Q = setae_model_force(m, y, t);
+}
+
+/* Switches from loading to the unloading phase at t_m (the state y is continuous). */
+static void begin_unloading(pass_t *P, double t, const double *y) {
+  setae_model *m = &P->m;
+  setae_summary *S = &P->sv->sum;
+  record_event(&S->t_m, &S->delta_m, &S->a_m, &S->Q_m, P, t, y);
+  if (m->law == SETAE_ADHESION_SLP) {
+    m->phase = SETAE_PHASE_PINNED;
+    if (m->dl_max <= 0) { /* eq. 5 holds at once: no incubation */
+      m->phase = SETAE_PHASE_RECEDING;
+      record_event(&S->t_inc, &S->delta_inc, &S->a_inc, &S->Q_inc, P, t, y);
+      consider_min(P, t, y, 1);
+    }
+  } else {
+    m->phase = SETAE_PHASE_RECEDING;
+  }
+}
+
+static void pass_free(pass_t *P) {
+  if (P->ida) IDAFree(&P->ida);
+  if (P->LS) SUNLinSolFree(P->LS);
+  if (P->A) SUNMatDestroy(P->A);
+  if (P->yy) N_VDestroy(P->yy);
+  if (P->yp) N_VDestroy(P->yp);
+  if (P->atol) N_VDestroy(P->atol);
+  if (P->id) N_VDestroy(P->id);
+  if (P->ytmp) N_VDestroy(P->ytmp);
+  if (P->ctx) SUNContext_Free(&P->ctx);
+  setae_model_free(&P->m);
+}
+
+/* Runs one pass to t_run_end. With emit, rows at tout[] and events are recorded. */
+static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size_t nout, int emit) {
+  pass_t P;
+  memset(&P, 0, sizeof P);
+  P.sv = sv;
+  P.tout = tout;
+  P.nout = nout;
+  P.emit = emit;
+  P.cand_Q = NAN;
+  setae_summary *S = &sv->sum;
+  memset(S, 0, sizeof *S);
+  S->t_m = S->delta_m = S->a_m = S->Q_m = NAN;
+  S->t_inc = S->delta_inc = S->a_inc = S->Q_inc = NAN;
+  S->t_pulloff = S->Q_pulloff = S->delta_pulloff = S->a_pulloff = NAN;
+  S->t_end = S->delta_end = NAN;
+  sv->nrows = 0;
+
+  int st = setae_model_init(&P.m, sv->scene);
+  if (st) return st;
+  setae_model *m = &P.m;
+  const size_t n = m->n, neq = setae_model_neq(m);
+  const setae_protocol *prot = sv->scene->protocol;
+  const size_t nk = setae_protocol_nknots(prot);
+  const double *tk = setae_protocol_knot_times(prot);
+
+  if (SUNContext_Create(NULL, &P.ctx)) {
+    pass_free(&P);
+    return fail(&P, "SUNContext_Create failed");
+  }
+  P.yy = N_VNew_Serial((sunindextype)neq, P.ctx);
+  P.yp = N_VNew_Serial((sunindextype)neq, P.ctx);
+  P.atol = N_VNew_Serial((sunindextype)neq, P.ctx);
+  P.id = N_VNew_Serial((sunindextype)neq, P.ctx);
+  P.ytmp = N_VNew_Serial((sunindextype)neq, P.ctx);
+  P.ida = IDACreate(P.ctx);
+  if (!P.yy || !P.yp || !P.atol || !P.id || !P.ytmp || !P.ida) {
+    pass_free(&P);
+    return SETAE_ERR_NOMEM;
+  }
+  IDASetErrHandlerFn(P.ida, ida_err_handler, &P);
+  double *y = N_VGetArrayPointer(P.yy);
+  double *at = N_VGetArrayPointer(P.atol), *idv = N_VGetArrayPointer(P.id);
+  /* state at 0+: the jump v_0 enters every internal variable exactly */
+  const double v0 = setae_protocol_knot_values(prot)[0];
+  for (size_t i = 0; i < n; i++) {
+    y[i] = v0;
+    y[n + i] = m->g[i] * m->R * v0 * v0;
+    at[i] = sv->rtol * m->delta_scale;
+    at[n + i] = sv->rtol * m->red_Q_scale;
+    idv[i] = idv[n + i] = 1.0;
+  }
+  y[2 * n] = 2 * m->R * v0;
+  at[2 * n] = sv->rtol * m->s_scale;
+  idv[2 * n] = 0.0;
+  m->seg = 0;
+  m->phase = SETAE_PHASE_LOADING;
+  int unloading_started = 0;
+  if (m->t_m <= 0) {
+    unloading_started = 1;
+    begin_unloading(&P, 0.0, y);
+  }
+  if ((st = restart(&P, 0.0, 1))) goto done;
+  P.A = SUNDenseMatrix((sunindextype)neq, (sunindextype)neq, P.ctx);
+  P.LS = SUNLinSol_Dense(P.yy, P.A, P.ctx);
+  if (!P.A || !P.LS) {
+    st = SETAE_ERR_NOMEM;
+    goto done;
+  }
+  int flag;
+  if ((flag = IDASetLinearSolver(P.ida, P.LS, P.A)) < 0) {
+    st = ida_fail(&P, "IDASetLinearSolver", flag, 0);
+    goto done;
+  }
+  if ((flag = IDASVtolerances(P.ida, sv->rtol, P.atol)) < 0 ||
+      (flag = IDASetUserData(P.ida, &P)) < 0 || (flag = IDASetId(P.ida, P.id)) < 0 ||
+      (flag = IDASetMaxNumSteps(P.ida, 1000000)) < 0) {
+    st = ida_fail(&P, "IDA setup", flag, 0);
+    goto done;
+  }
+  IDASetNoInactiveRootWarn(P.ida);
+  /* the row at t = 0 is the state at 0+ */
+  if ((st = emit_until(&P, 0.0, 1)) != SETAE_OK) goto done;
+
+  double t = 0.0;
+  int finished = 0;
+  for (size_t k = 0; k < nk && !finished; k++) {
+    double t_seg_end = (k + 1 < nk) ? tk[k + 1] : t_run_end;
+    if (t_seg_end > t_run_end) t_seg_end = t_run_end;
+    if (!(t_seg_end > t)) {
+      if (t >= t_run_end) break;
+      continue;
+    }
+    if (k > 0) {
+      m->seg = k;
+      if (!unloading_started && tk[k] >= m->t_m) {
+        unloading_started = 1;
+        begin_unloading(&P, t, y);
+      }
+      if ((st = restart(&P, t, 0))) goto done;
+      consider_min(&P, t, y, 0);
+      if ((st = emit_event(&P, t, y))) goto done;
+    }
+    if ((flag = IDASetStopTime(P.ida, t_seg_end)) < 0) {
+      st = ida_fail(&P, "IDASetStopTime", flag, t);
+      goto done;
+    }
+    for (;;) {
+      double tret;
+      flag = IDASolve(P.ida, t_seg_end, &tret, P.yy, P.yp, IDA_ONE_STEP);
+      if (flag < 0) {
+        st = ida_fail(&P, "IDASolve", flag, t);
+        goto done;
+      }
+      t = tret;
+      if (flag == IDA_ROOT_RETURN) {
+        if ((st = emit_until(&P, tret, 1))) goto done;
+        int info[3] = {0, 0, 0};
+        IDAGetRootInfo(P.ida, info);
+        S->events++;
+        int detach = 0, inc = 0;
+        for (int r = 0; r < P.nroots; r++) {
+          if (!info[r]) continue;
+          if (P.roots[r] == ROOT_DETACH) detach = 1;
+          if (P.roots[r] == ROOT_INC) inc = 1;
+          if (P.roots[r] == ROOT_QMIN) consider_min(&P, t, y, 0);
+        }
+        if ((st = emit_event(&P, t, y))) goto done;
+        if (detach) {
+          S->t_end = t;
+          S->delta_end = setae_model_delta(m, t);
+          S->detached = 1;
+          m->phase = SETAE_PHASE_DETACHED;
+          finished = 1;
+          break;
+        }
+        if (inc) {
+          record_event(&S->t_inc, &S->delta_inc, &S->a_inc, &S->Q_inc, &P, t, y);
+          consider_min(&P, t, y, 1);
+          m->phase = SETAE_PHASE_RECEDING;
+          if ((st = restart(&P, t, 0))) goto done;
+        }
+        continue;
+      }
+      if ((st = emit_until(&P, tret, flag == IDA_TSTOP_RETURN))) goto done;
+      if (flag == IDA_TSTOP_RETURN || tret >= t_seg_end) break;
+    }
+  }
+  if (!finished) consider_min(&P, t, y, 0);
+  S->t_last = t;
+  /* rows past the end of contact: a = 0 and Q = 0 exactly */
+  if (emit) {
+    while (P.iout < P.nout && P.tout[P.iout] <= t_run_end) {
+      double to = P.tout[P.iout++];
+      if (!S->detached) break;
+      if ((st = add_row(sv, to, setae_protocol_value(prot, to), 0.0, 0.0, SETAE_PHASE_DETACHED, 0)))
+        goto done;
+    }
+  }
+  if (!isnan(P.cand_Q)) {
+    S->t_pulloff = P.cand_t;
+    S->Q_pulloff = P.cand_Q;
+    S->delta_pulloff = P.cand_d;
+    S->a_pulloff = P.cand_a;
+    S->pulloff_at_kink = P.cand_kink;
+  }
+  accumulate_stats(&P);
+  st = SETAE_OK;
+done:
+  pass_free(&P);
+  return st;
+}
+
+int setae_solver_run(setae_solver *sv) {
+  if (!sv) return SETAE_ERR_INVALID;
+  sv->ok = 0;
+  sv->msg[0] = '\0';
+  const setae_scene *sc = sv->scene;
+  const setae_protocol *prot = sc->protocol;
+  double t_run_end = setae_protocol_t_final(prot);
+  if (!isnan(sc->t_stop) && sc->t_stop < t_run_end) t_run_end = sc->t_stop;
+  if (!isfinite(t_run_end)) {
+    /* step-hold-retract without t_stop: run to detachment, with a generous cap */
+    const double *vk = setae_protocol_knot_values(prot);
+    double L = vk[0] + (sc->adhesion == SETAE_ADHESION_SLP ? sc->dl_max : 0.0);
+    t_run_end = setae_protocol_t_unload(prot) + 100.0 * L / setae_protocol_retract_speed(prot);
+  }
+  int st;
+  double *tout = NULL;
+  size_t nout = sv->n_req;
+  if (sv->t_req) {
+    tout = sv->t_req;
+  } else {
+    double t_last = t_run_end;
+    if (isnan(sc->t_stop) && !isfinite(setae_protocol_t_final(prot))) {
+      /* first pass: find the end of contact, so the output spans [0, t_end] */
+      st = run_pass(sv, t_run_end, NULL, 0, 0);
+      if (st) return st;
+      t_last = sv->sum.t_last;
+    }
+    nout = sc->n_out;
+    tout = malloc(nout * sizeof *tout);
+    if (!tout) return SETAE_ERR_NOMEM;
+    for (size_t k = 0; k < nout; k++) tout[k] = t_last * (double)k / (double)(nout - 1);
+    tout[nout - 1] = t_last;
+  }
+  st = run_pass(sv, t_run_end, tout, nout, 1);
+  if (tout != sv->t_req) free(tout);
+  if (st == SETAE_OK) sv->ok = 1;
+  return st;
+}

@@ -1,0 +1,441 @@
+/* test_scene_file.c: setae_scene_load on valid scene files and on every kind of bad one. */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "check.h"
+#include "setae/error.h"
+#include "setae/io.h"
+#include "setae/material.h"
+#include "setae/protocol.h"
+#include "setae/scene.h"
+
+/* Writes the path of tests/inputs/<name>, found next to this source file, into buf. */
+static void input_path(char *buf, size_t n, const char *name) {
+  const char *file = __FILE__;
+  const char *slash = strrchr(file, '/');
+  if (slash)
+    snprintf(buf, n, "%.*s/inputs/%s", (int)(slash - file), file, name);
+  else
+    snprintf(buf, n, "inputs/%s", name);
+}
+
+/* Writes text to a new temporary file whose path is stored in buf; returns 0 on success. */
+static int write_temp(char *buf, size_t n, const char *text) {
+  const char *dir = getenv("TMPDIR");
+  if (!dir || !*dir) dir = "/tmp";
+  snprintf(buf, n, "%s/setae_scene_XXXXXX", dir);
+  int fd = mkstemp(buf);
+  if (fd < 0) return -1;
+  FILE *f = fdopen(fd, "w");
+  if (!f) {
+    close(fd);
+    return -1;
+  }
+  int bad = fputs(text, f) < 0;
+  bad |= fclose(f) != 0;
+  return bad ? -1 : 0;
+}
+
+/* The valid base scene; bad cases replace some of its lines. Line numbers matter. */
+static const char *const base_lines[] = {
+    /*  1 */ "# base scene for the error cases",
+    /*  2 */ "[material]",
+    /*  3 */ "model = standard-solid",
+    /*  4 */ "rho = 0.5",
+    /*  5 */ "tau = 1.0",
+    /*  6 */ "[foundation]",
+    /*  7 */ "type = winkler",
+    /*  8 */ "k_inf = 2.0",
+    /*  9 */ "[punch]",
+    /* 10 */ "shape = sphere",
+    /* 11 */ "R = 10",
+    /* 12 */ "[protocol]",
+    /* 13 */ "type = step-hold-retract",
+    /* 14 */ "delta_max = 0.1",
+    /* 15 */ "t_hold = 1",
+    /* 16 */ "V = 0.01",
+    /* 17 */ "[adhesion]",
+    /* 18 */ "law = slp",
+    /* 19 */ "dl_max = 0.05",
+    /* 20 */ "[output]",
+    /* 21 */ "n = 50",
+    /* 22 */ "t_stop = 100",
+    /* 23 */ "[solver]",
+    /* 24 */ "rtol = 1e-8",
+};
+#define BASE_N ((int)(sizeof base_lines / sizeof base_lines[0]))
+
+/* The base scene with lines from..to (1-based, inclusive) replaced by repl (NULL: deleted;
+ * from = BASE_N + 1, to = BASE_N: appended). Returns a malloc'ed string. */
+static char *patched(int from, int to, const char *repl) {
+  size_t len = repl ? strlen(repl) + 2 : 1;
+  for (int i = 0; i < BASE_N; i++) len += strlen(base_lines[i]) + 1;
+  char *s = malloc(len);
+  if (!s) return NULL;
+  s[0] = '\0';
+  for (int i = 1; i <= BASE_N + 1; i++) {
+    if (i == from && repl) {
+      strcat(s, repl);
+      strcat(s, "\n");
+    }
+    if (i <= BASE_N && (i < from || i > to)) {
+      strcat(s, base_lines[i - 1]);
+      strcat(s, "\n");
+    }
+  }
+  return s;
+}
+
+typedef struct {
+  int from, to;     /* base lines replaced */
+  const char *repl; /* replacement (may hold several lines), NULL to delete */
+  int status;       /* expected status */
+  int line;         /* expected line in the message */
+  const char *key;  /* expected in the message: the key or [section] */
+  const char *what; /* expected in the message: the complaint */
+} bad_case;
+
+static const bad_case bad_cases[] = {
+    /* syntax, unknown, missing */
+    {23, 24, "[solvr]\nrtol = 1e-8", SETAE_ERR_PARSE, 23, "[solvr]", "unknown section"},
+    {25, 24, "[extra]", SETAE_ERR_PARSE, 25, "[extra]", "unknown section"},
+    {8, 8, "k_infinity = 2", SETAE_ERR_PARSE, 8, "k_infinity", "unknown key"},
+    {8, 8, "k_inf = 1.2.3", SETAE_ERR_PARSE, 8, "k_inf", "expected a number > 0, got '1.2.3'"},
+    {8, 8, "k_inf =", SETAE_ERR_PARSE, 8, "k_inf", "expected a number > 0, got ''"},
+    {8, 8, "k_inf = abc", SETAE_ERR_PARSE, 8, "k_inf", "got 'abc'"},
+    {8, 8, "k_inf = 1e", SETAE_ERR_PARSE, 8, "k_inf", "got '1e'"},
+    {8, 8, "k_inf = 0x10", SETAE_ERR_PARSE, 8, "k_inf", "got '0x10'"},
+    {8, 8, "k_inf = 2.0 mm", SETAE_ERR_PARSE, 8, "k_inf", "got '2.0 mm'"},
+    {8, 8, "k_inf = 2.0;x", SETAE_ERR_PARSE, 8, "k_inf", "got '2.0;x'"},
+    {8, 8, "k_inf = 2.0, 3.0", SETAE_ERR_PARSE, 8, "k_inf", "got '2.0, 3.0'"},
+    {8, 8, "k_inf = nan", SETAE_ERR_PARSE, 8, "k_inf", "expected a finite number"},
+    {8, 8, "k_inf = inf", SETAE_ERR_PARSE, 8, "k_inf", "expected a finite number"},
+    {8, 8, "k_inf = -inf", SETAE_ERR_PARSE, 8, "k_inf", "expected a finite number"},
+    {8, 8, "k_inf = Infinity", SETAE_ERR_PARSE, 8, "k_inf", "expected a finite number"},
+    {8, 8, "k_inf = 1e999", SETAE_ERR_PARSE, 8, "k_inf", "expected a finite number"},
+    {11, 11, NULL, SETAE_ERR_PARSE, 9, "[punch] R", "missing required key"},
+    {3, 3, NULL, SETAE_ERR_PARSE, 2, "[material] model", "missing required key"},
+    {14, 14, NULL, SETAE_ERR_PARSE, 12, "delta_max", "missing required key"},
+    {9, 11, NULL, SETAE_ERR_PARSE, 0, "[punch]", "missing required section"},
+    {20, 22, NULL, SETAE_ERR_PARSE, 0, "[output]", "missing required section"},
+    {5, 5, "rho = 0.6", SETAE_ERR_PARSE, 5, "rho", "duplicate key"},
+    {7, 7, "type = winkler\ntype = winkler", SETAE_ERR_PARSE, 8, "type", "duplicate key"},
+    {20, 20, "[output]\nn = 3\n[output]", SETAE_ERR_PARSE, 22, "[output]", "duplicate section"},
+    {1, 1, "rho = 0.5", SETAE_ERR_PARSE, 1, "rho", "[section] header"},
+    {8, 8, "k_inf 2.0", SETAE_ERR_PARSE, 8, "k_inf 2.0", "expected 'key = value'"},
+    {9, 9, "[punch", SETAE_ERR_PARSE, 9, "[punch", "expected ']'"},
+    {9, 9, "[punch] x", SETAE_ERR_PARSE, 9, "[punch] x", "after ']'"},
+    {4, 4, "rho = 0.5\n  0.6", SETAE_ERR_PARSE, 5, "rho", "single line"},
+    {5, 5, "tau = 1.0,\n  2.0", SETAE_ERR_PARSE, 6, "tau", "single value"},
+    /* out of range */
+    {4, 4, "rho = 1.5", SETAE_ERR_INVALID, 4, "[material] rho",
+     "expected a number in (0,1), got '1.5'"},
+    {4, 4, "rho = 0", SETAE_ERR_INVALID, 4, "rho", "(0,1)"},
+    {4, 4, "rho = 1", SETAE_ERR_INVALID, 4, "rho", "(0,1)"},
+    {5, 5, "tau = 0", SETAE_ERR_INVALID, 5, "tau", "> 0"},
+    {5, 5, "tau = -2", SETAE_ERR_INVALID, 5, "tau", "> 0"},
+    {3, 5, "model = prony\ng = 0.5, -0.1\ntau = 1, 2", SETAE_ERR_INVALID, 4, "[material] g",
+     "expected a number >= 0, got '-0.1'"},
+    {3, 5, "model = prony\ng = 0.5,\n  0.2,\n  -1\ntau = 1, 2, 3", SETAE_ERR_INVALID, 6, "g",
+     "got '-1'"},
+    {3, 5, "model = prony\ng = 0.5, 0.1\ntau = 1, 0", SETAE_ERR_INVALID, 5, "tau", "> 0"},
+    {3, 5, "model = prony\ng = 0.5, 0.1\ntau = 1, 2, 3", SETAE_ERR_INVALID, 5, "tau",
+     "as many as g"},
+    {3, 5, "model = prony\ng = 0.5, 0.1\ntau = 1", SETAE_ERR_INVALID, 5, "tau", "as many as g"},
+    {3, 5, "model = prony\ng = 0.5,, 0.1\ntau = 1, 2", SETAE_ERR_PARSE, 4, "g", "got ''"},
+    {3, 5, "model = prony\ng = 0.5, 0.1,\ntau = 1, 2", SETAE_ERR_PARSE, 4, "g", "got ''"},
+    {8, 8, "k_inf = 0", SETAE_ERR_INVALID, 8, "k_inf", "> 0"},
+    {8, 8, "k_inf = -1e3", SETAE_ERR_INVALID, 8, "k_inf", "> 0"},
+    {11, 11, "R = -1", SETAE_ERR_INVALID, 11, "[punch] R", "> 0"},
+    {11, 11, "R = 0", SETAE_ERR_INVALID, 11, "R", "> 0"},
+    {16, 16, "V = 0", SETAE_ERR_INVALID, 16, "[protocol] V", "> 0"},
+    {14, 14, "delta_max = 0", SETAE_ERR_INVALID, 14, "delta_max", "> 0"},
+    {15, 15, "t_hold = -1", SETAE_ERR_INVALID, 15, "t_hold", "> 0"},
+    {19, 19, "dl_max = -0.1", SETAE_ERR_INVALID, 19, "dl_max", ">= 0"},
+    {21, 21, "n = 1", SETAE_ERR_INVALID, 21, "[output] n", "integer >= 2"},
+    {21, 21, "n = 2.5", SETAE_ERR_INVALID, 21, "n", "integer >= 2"},
+    {21, 21, "n = -3", SETAE_ERR_INVALID, 21, "n", "integer >= 2"},
+    {21, 21, "n = ten", SETAE_ERR_PARSE, 21, "n", "integer >= 2"},
+    {22, 22, "t_stop = 0", SETAE_ERR_INVALID, 22, "t_stop", "> 0"},
+    {24, 24, "rtol = 0.1", SETAE_ERR_INVALID, 24, "rtol", "[1e-14, 1e-2]"},
+    {24, 24, "rtol = 1e-15", SETAE_ERR_INVALID, 24, "rtol", "[1e-14, 1e-2]"},
+    /* tables */
+    {13, 16, "type = table\npoints = 0:0, 2:0.1, 1:0", SETAE_ERR_INVALID, 14, "points",
+     "strictly increasing"},
+    {13, 16, "type = table\npoints = 0:0, 1:0.1,\n   1:0", SETAE_ERR_INVALID, 15, "points",
+     "strictly increasing"},
+    {13, 16, "type = table\npoints = 0.5:0, 1:0.1", SETAE_ERR_INVALID, 14, "points",
+     "first time to be 0"},
+    {13, 16, "type = table\npoints = 0:0.1", SETAE_ERR_INVALID, 14, "points", "at least 2"},
+    {13, 16, "type = table\npoints = 0:0, 1", SETAE_ERR_PARSE, 14, "points", "t:delta"},
+    {13, 16, "type = table\npoints = 0:0, 1:x", SETAE_ERR_PARSE, 14, "points", "got '1:x'"},
+    {13, 16, "type = table\npoints = 0:0, 1:2:3", SETAE_ERR_PARSE, 14, "points", "t:delta"},
+    {13, 16, "type = table\npoints = 0:0, :1", SETAE_ERR_PARSE, 14, "points", "t:delta"},
+    {13, 16, "type = table\npoints = 0:0, 1:nan", SETAE_ERR_PARSE, 14, "points", "finite"},
+    {13, 16, "type = table", SETAE_ERR_PARSE, 12, "points", "missing required key"},
+    /* unknown choices */
+    {3, 3, "model = maxwell", SETAE_ERR_PARSE, 3, "[material] model", "got 'maxwell'"},
+    {7, 7, "type = pasternak", SETAE_ERR_PARSE, 7, "[foundation] type", "got 'pasternak'"},
+    {10, 10, "shape = cone", SETAE_ERR_PARSE, 10, "shape", "got 'cone'"},
+    {13, 13, "type = ramp", SETAE_ERR_PARSE, 13, "[protocol] type", "got 'ramp'"},
+    {18, 18, "law = jkr", SETAE_ERR_PARSE, 18, "law", "got 'jkr'"},
+    {13, 13, "type = step-hold-retract\ncontrol = velocity", SETAE_ERR_PARSE, 14, "control",
+     "got 'velocity'"},
+    /* keys of the other variant */
+    {3, 3, "model = prony\ng = 1\n", SETAE_ERR_PARSE, 5, "rho", "key not used by model = prony"},
+    {3, 3, "g = 1\nmodel = standard-solid", SETAE_ERR_PARSE, 3, "g",
+     "key not used by model = standard-solid"},
+    {13, 13, "type = table\npoints = 0:0, 1:0", SETAE_ERR_PARSE, 15, "delta_max",
+     "key not used by type = table"},
+    {16, 16, "V = 0.01\npoints = 0:0, 1:0", SETAE_ERR_PARSE, 17, "points",
+     "key not used by type = step-hold-retract"},
+    {18, 18, "law = none", SETAE_ERR_PARSE, 19, "dl_max", "key not used by law = none"},
+    {18, 19, "law = slp", SETAE_ERR_PARSE, 17, "dl_max", "missing required key"},
+    /* force control */
+    {13, 13, "type = step-hold-retract\ncontrol = force", SETAE_ERR_UNSUPPORTED, 14, "control",
+     "not supported yet"},
+};
+
+/* Loads text from a temporary file and checks status, *out == NULL and the message. */
+static void run_bad(const bad_case *c, int index) {
+  char *text = patched(c->from, c->to, c->repl);
+  char path[512], err[512], want_line[600];
+  CHECK(text != NULL);
+  if (!text || write_temp(path, sizeof path, text) != 0) {
+    fprintf(stderr, "case %d: cannot write the temporary file\n", index);
+    check_failures++;
+    free(text);
+    return;
+  }
+  setae_scene *s = (setae_scene *)&index; /* must be reset to NULL */
+  memset(err, 'x', sizeof err);
+  int rc = setae_scene_load(path, &s, err, sizeof err);
+  snprintf(want_line, sizeof want_line, "%s:%d: ", path, c->line);
+  int ok = rc == c->status && s == NULL && strstr(err, want_line) == err &&
+           strstr(err, c->key) != NULL && strstr(err, c->what) != NULL &&
+           strchr(err, '\n') == NULL;
+  if (!ok) {
+    fprintf(stderr, "case %d (line %d: %s): rc = %d (want %d), err = \"%s\"\n", index, c->from,
+            c->repl ? c->repl : "<deleted>", rc, c->status, err);
+    check_failures++;
+  }
+  if (rc == SETAE_OK) setae_scene_free(&s);
+  unlink(path);
+  free(text);
+}
+
+/* Loads text from a temporary file; returns the status, the scene in *out. */
+static int load_text(const char *text, setae_scene **out, char *err, size_t errlen) {
+  char path[512];
+  if (write_temp(path, sizeof path, text) != 0) return -100;
+  int rc = setae_scene_load(path, out, err, errlen);
+  unlink(path);
+  return rc;
+}
+
+static void test_standard_solid_file(void) {
+  char path[1024], err[512];
+  setae_scene *s = NULL;
+  input_path(path, sizeof path, "scene_standard_solid.ini");
+  int rc = setae_scene_load(path, &s, err, sizeof err);
+  if (rc != SETAE_OK) fprintf(stderr, "%s\n", err);
+  CHECK(rc == SETAE_OK);
+  CHECK(s != NULL);
+  if (!s) return;
+  const setae_material *m = setae_scene_material(s);
+  CHECK(m != NULL);
+  CHECK(setae_material_nterms(m) == 1);
+  CHECK_CLOSE(setae_material_rho(m), 0.25, 1e-14);
+  CHECK_CLOSE(setae_material_tau(m)[0], 2.0, 1e-14);
+  CHECK_CLOSE(setae_material_g(m)[0], 3.0, 1e-14);
+  CHECK(setae_scene_foundation(s) == SETAE_FOUNDATION_WINKLER);
+  CHECK_CLOSE(setae_scene_k_inf(s), 3.5, 0);
+  CHECK_CLOSE(setae_scene_R(s), 10, 0);
+  const setae_protocol *p = setae_scene_protocol(s);
+  CHECK(p != NULL);
+  CHECK(setae_protocol_is_step_hold_retract(p) == 1);
+  CHECK(setae_protocol_control(p) == SETAE_CONTROL_DISPLACEMENT);
+  CHECK_CLOSE(setae_protocol_retract_speed(p), 0.02, 0);
+  CHECK_CLOSE(setae_protocol_t_unload(p), 5, 0);
+  CHECK_CLOSE(setae_protocol_value(p, 1.0), 0.1, 1e-15);
+  CHECK(setae_scene_adhesion(s) == SETAE_ADHESION_SLP);
+  CHECK_CLOSE(setae_scene_dl_max(s), 0.05, 0);
+  CHECK(setae_scene_output_n(s) == 101);
+  CHECK_CLOSE(setae_scene_t_stop(s), 40, 0);
+  CHECK_CLOSE(setae_scene_rtol(s), 1e-9, 0);
+  setae_scene_free(&s);
+  CHECK(s == NULL);
+}
+
+static void test_prony_file(void) {
+  char path[1024], err[512];
+  setae_scene *s = NULL;
+  input_path(path, sizeof path, "scene_prony.ini");
+  int rc = setae_scene_load(path, &s, err, sizeof err);
+  if (rc != SETAE_OK) fprintf(stderr, "%s\n", err);
+  CHECK(rc == SETAE_OK);
+  if (!s) return;
+  const setae_material *m = setae_scene_material(s);
+  CHECK(setae_material_nterms(m) == 3);
+  if (setae_material_nterms(m) == 3) { /* stored sorted by tau descending */
+    CHECK_CLOSE(setae_material_tau(m)[0], 100, 0);
+    CHECK_CLOSE(setae_material_tau(m)[1], 10, 0);
+    CHECK_CLOSE(setae_material_tau(m)[2], 1, 0);
+    CHECK_CLOSE(setae_material_g(m)[0], 0.5, 0);
+    CHECK_CLOSE(setae_material_g(m)[1], 1.5, 0);
+    CHECK_CLOSE(setae_material_g(m)[2], 2.0, 0);
+  }
+  CHECK_CLOSE(setae_material_rho(m), 1.0 / 5.0, 1e-14);
+  CHECK_CLOSE(setae_scene_k_inf(s), 1e3, 0);
+  CHECK_CLOSE(setae_scene_R(s), 2.5, 0);
+  CHECK_CLOSE(setae_protocol_retract_speed(setae_scene_protocol(s)), 1e-3, 0);
+  CHECK_CLOSE(setae_protocol_t_unload(setae_scene_protocol(s)), 20, 0);
+  CHECK(setae_scene_adhesion(s) == SETAE_ADHESION_NONE);
+  CHECK(setae_scene_output_n(s) == 2);
+  CHECK(isnan(setae_scene_t_stop(s)));
+  CHECK_CLOSE(setae_scene_rtol(s), 1e-8, 0); /* the documented default */
+  setae_scene_free(&s);
+}
+
+static void test_table_file(void) {
+  char path[1024], err[512];
+  setae_scene *s = NULL;
+  input_path(path, sizeof path, "scene_table.ini");
+  int rc = setae_scene_load(path, &s, err, sizeof err);
+  if (rc != SETAE_OK) fprintf(stderr, "%s\n", err);
+  CHECK(rc == SETAE_OK);
+  if (!s) return;
+  const setae_protocol *p = setae_scene_protocol(s);
+  CHECK(setae_protocol_is_step_hold_retract(p) == 0);
+  CHECK(setae_protocol_nknots(p) == 4);
+  if (setae_protocol_nknots(p) == 4) {
+    const double t[] = {0, 1, 3, 4.5}, d[] = {0, 0.1, 0.1, 0};
+    for (size_t i = 0; i < 4; i++) {
+      CHECK_CLOSE(setae_protocol_knot_times(p)[i], t[i], 0);
+      CHECK_CLOSE(setae_protocol_knot_values(p)[i], d[i], 0);
+    }
+  }
+  CHECK_CLOSE(setae_protocol_t_final(p), 4.5, 0);
+  CHECK(setae_scene_adhesion(s) == SETAE_ADHESION_SLP);
+  CHECK_CLOSE(setae_scene_dl_max(s), 0, 0);
+  CHECK(setae_scene_output_n(s) == 11);
+  setae_scene_free(&s);
+}
+
+/* The base scene itself loads; so do CRLF line ends, a BOM, tabs and '#' inline comments. */
+static void test_variants_of_base(void) {
+  char err[512];
+  setae_scene *s = NULL;
+  char *text = patched(BASE_N + 1, BASE_N, NULL);
+  CHECK(text && load_text(text, &s, err, sizeof err) == SETAE_OK && s);
+  setae_scene_free(&s);
+  free(text);
+
+  /* CRLF and a UTF-8 byte-order mark */
+  size_t len = 4;
+  for (int i = 0; i < BASE_N; i++) len += strlen(base_lines[i]) + 2;
+  char *crlf = malloc(len);
+  CHECK(crlf != NULL);
+  if (crlf) {
+    strcpy(crlf, "\xEF\xBB\xBF");
+    for (int i = 0; i < BASE_N; i++) {
+      strcat(crlf, base_lines[i]);
+      strcat(crlf, "\r\n");
+    }
+    int rc = load_text(crlf, &s, err, sizeof err);
+    if (rc) fprintf(stderr, "CRLF: %s\n", err);
+    CHECK(rc == SETAE_OK);
+    setae_scene_free(&s);
+    free(crlf);
+  }
+
+  text = patched(4, 4, "\trho\t=\t0.75   # a comment");
+  CHECK(text && load_text(text, &s, err, sizeof err) == SETAE_OK && s);
+  if (s) CHECK_CLOSE(setae_material_rho(setae_scene_material(s)), 0.75, 1e-15);
+  setae_scene_free(&s);
+  free(text);
+
+  /* force control is reported as unsupported even when the rest is fine */
+  text = patched(13, 13, "type = step-hold-retract\ncontrol = force");
+  CHECK(text && load_text(text, &s, err, sizeof err) == SETAE_ERR_UNSUPPORTED && !s);
+  free(text);
+}
+
+static void test_io_errors(void) {
+  char path[1024], err[512];
+  setae_scene *s = NULL;
+  input_path(path, sizeof path, "no_such_scene_file.ini");
+  int rc = setae_scene_load(path, &s, err, sizeof err);
+  CHECK(rc == SETAE_ERR_IO);
+  CHECK(s == NULL);
+  CHECK(strstr(err, path) == err);
+  CHECK(strstr(err, ": cannot open: ") != NULL);
+  CHECK(strstr(err, "No such file") != NULL);
+  CHECK(strchr(err, '\n') == NULL);
+
+  input_path(path, sizeof path, ""); /* a directory: opens, but cannot be read */
+  rc = setae_scene_load(path, &s, err, sizeof err);
+  CHECK(rc == SETAE_ERR_IO);
+  CHECK(s == NULL);
+  CHECK(strstr(err, path) != NULL);
+
+  /* an empty file: every required section is missing */
+  rc = load_text("", &s, err, sizeof err);
+  CHECK(rc == SETAE_ERR_PARSE);
+  CHECK(strstr(err, ":0: [material]: missing required section") != NULL);
+
+  /* NULL arguments and tiny or absent message buffers */
+  CHECK(setae_scene_load(NULL, &s, err, sizeof err) == SETAE_ERR_INVALID);
+  CHECK(setae_scene_load(path, NULL, err, sizeof err) == SETAE_ERR_INVALID);
+  rc = load_text("[material]\nmodel = x\n", &s, NULL, 0);
+  CHECK(rc == SETAE_ERR_PARSE && s == NULL);
+  char tiny[8];
+  rc = load_text("[material]\nmodel = x\n", &s, tiny, sizeof tiny);
+  CHECK(rc == SETAE_ERR_PARSE && strlen(tiny) == sizeof tiny - 1);
+}
+
+/* A line longer than inih's buffer is an error at that line, not a silent split. */
+static void test_long_line(void) {
+  char err[512];
+  setae_scene *s = NULL;
+  char comment[260], longkey[300];
+  memset(comment, 'c', sizeof comment - 1);
+  comment[0] = '#';
+  comment[sizeof comment - 1] = '\0';
+  char *text = patched(3, 3, comment); /* even a comment may not be too long */
+  CHECK(text != NULL);
+  int rc = text ? load_text(text, &s, err, sizeof err) : -100;
+  CHECK(rc == SETAE_ERR_PARSE && s == NULL);
+  CHECK(strstr(err, ":3: line too long") != NULL);
+  free(text);
+
+  /* 199 characters is the longest line that fits (inih's buffer is 200 bytes) */
+  snprintf(longkey, sizeof longkey, "rho = %0193.2f", 0.5);
+  CHECK(strlen(longkey) == 199);
+  text = patched(4, 4, longkey);
+  rc = text ? load_text(text, &s, err, sizeof err) : -100;
+  if (rc) fprintf(stderr, "199 chars: %s\n", err);
+  CHECK(rc == SETAE_OK);
+  setae_scene_free(&s);
+  free(text);
+  snprintf(longkey, sizeof longkey, "rho = %0194.2f", 0.5);
+  text = patched(4, 4, longkey);
+  rc = text ? load_text(text, &s, err, sizeof err) : -100;
+  CHECK(rc == SETAE_ERR_PARSE && strstr(err, ":4: line too long") != NULL);
+  free(text);
+}
+
+int main(void) {
+  test_standard_solid_file();
+  test_prony_file();
+  test_table_file();
+  test_variants_of_base();
+  test_io_errors();
+  test_long_line();
+  for (size_t i = 0; i < sizeof bad_cases / sizeof bad_cases[0]; i++) run_bad(&bad_cases[i], (int)i);
+  CHECK_DONE();
+}
