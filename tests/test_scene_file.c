@@ -130,6 +130,8 @@ static const bad_case bad_cases[] = {
     {9, 9, "[punch", SETAE_ERR_PARSE, 9, "[punch", "expected ']'"},
     {9, 9, "[punch] x", SETAE_ERR_PARSE, 9, "[punch] x", "after ']'"},
     {4, 4, "rho = 0.5\n  0.6", SETAE_ERR_PARSE, 5, "rho", "single line"},
+    /* an indented line continues the previous key, even if it looks like a key */
+    {4, 4, "  rho = 0.5", SETAE_ERR_PARSE, 4, "[material] model", "got 'rho = 0.5'"},
     {5, 5, "tau = 1.0,\n  2.0", SETAE_ERR_PARSE, 6, "tau", "single value"},
     /* out of range */
     {4, 4, "rho = 1.5", SETAE_ERR_INVALID, 4, "[material] rho",
@@ -186,7 +188,7 @@ static const bad_case bad_cases[] = {
     {13, 13, "type = step-hold-retract\ncontrol = velocity", SETAE_ERR_PARSE, 14, "control",
      "got 'velocity'"},
     /* keys of the other variant */
-    {3, 3, "model = prony\ng = 1\n", SETAE_ERR_PARSE, 5, "rho", "key not used by model = prony"},
+    {3, 3, "model = prony\ng = 1", SETAE_ERR_PARSE, 5, "rho", "key not used by model = prony"},
     {3, 3, "g = 1\nmodel = standard-solid", SETAE_ERR_PARSE, 3, "g",
      "key not used by model = standard-solid"},
     {13, 13, "type = table\npoints = 0:0, 1:0", SETAE_ERR_PARSE, 15, "delta_max",
@@ -211,19 +213,22 @@ static void run_bad(const bad_case *c, int index) {
     free(text);
     return;
   }
-  setae_scene *s = (setae_scene *)&index; /* must be reset to NULL */
+  void *sentinel = malloc(1);
+  setae_scene *s = sentinel; /* must be reset to NULL */
   memset(err, 'x', sizeof err);
   int rc = setae_scene_load(path, &s, err, sizeof err);
   snprintf(want_line, sizeof want_line, "%s:%d: ", path, c->line);
-  int ok = rc == c->status && s == NULL && strstr(err, want_line) == err &&
+  int ok = rc == c->status && s == NULL && sentinel && strstr(err, want_line) == err &&
            strstr(err, c->key) != NULL && strstr(err, c->what) != NULL &&
            strchr(err, '\n') == NULL;
+  if (getenv("SETAE_TEST_VERBOSE")) printf("case %2d: %s\n", index, err);
   if (!ok) {
     fprintf(stderr, "case %d (line %d: %s): rc = %d (want %d), err = \"%s\"\n", index, c->from,
             c->repl ? c->repl : "<deleted>", rc, c->status, err);
     check_failures++;
   }
   if (rc == SETAE_OK) setae_scene_free(&s);
+  free(sentinel);
   unlink(path);
   free(text);
 }
@@ -353,7 +358,7 @@ static void test_variants_of_base(void) {
     free(crlf);
   }
 
-  text = patched(4, 4, "\trho\t=\t0.75   # a comment");
+  text = patched(4, 4, "rho\t=\t0.75   # a comment");
   CHECK(text && load_text(text, &s, err, sizeof err) == SETAE_OK && s);
   if (s) CHECK_CLOSE(setae_material_rho(setae_scene_material(s)), 0.75, 1e-15);
   setae_scene_free(&s);

@@ -1,1 +1,141 @@
-int main(void) { return 0; }
+/* main.c: the setae command line, a thin client of libsetae (parse arguments, call, print). */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "setae/error.h"
+#include "setae/io.h"
+#include "setae/scene.h"
+#include "setae/solver.h"
+
+#define EXIT_INPUT 2  /* bad command line or scene file */
+#define EXIT_SOLVER 3 /* the integrator failed */
+
+static const char *usage_main =
+    "usage: setae COMMAND [ARGS]\n"
+    "\n"
+    "Viscoelastic adhesive contact of a rigid punch with a fibrillar (Winkler-type) surface.\n"
+    "\n"
+    "commands:\n"
+    "  run FILE [--out CSV] [--rtol X]   solve the scene in FILE, print the summary\n"
+    "\n"
+    "options:\n"
+    "  -h, --help      this help; 'setae run --help' for the run command\n"
+    "  --version       print the version\n";
+
+static const char *usage_run =
+    "usage: setae run FILE [--out CSV] [--rtol X]\n"
+    "\n"
+    "Solves the scene file FILE (INI format, see README.md) and prints the summary as\n"
+    "'key = value' lines on stdout. The time history goes to CSV (default: the scene file's\n"
+    "name with .csv, in the current directory), with the columns t,delta,a,Q,phase.\n"
+    "\n"
+    "  --out CSV   where to write the time history\n"
+    "  --rtol X    relative tolerance of the integrator (overrides [solver] rtol)\n"
+    "\n"
+    "Exit status: 0 on success, 2 for bad input, 3 if the integrator failed. On failure no\n"
+    "CSV file is written.\n";
+
+static char *default_csv(const char *scene) {
+  const char *base = strrchr(scene, '/');
+  base = base ? base + 1 : scene;
+  size_t n = strlen(base);
+  const char *dot = strrchr(base, '.');
+  if (dot && dot != base) n = (size_t)(dot - base);
+  char *out = malloc(n + 5);
+  if (!out) return NULL;
+  memcpy(out, base, n);
+  memcpy(out + n, ".csv", 5);
+  return out;
+}
+
+static int cmd_run(int argc, char **argv) {
+  const char *file = NULL, *out = NULL;
+  double rtol = NAN;
+  for (int i = 0; i < argc; i++) {
+    if (!strcmp(argv[i], "-h") || !strcmp(argv[i], "--help")) {
+      fputs(usage_run, stdout);
+      return 0;
+    } else if (!strcmp(argv[i], "--out")) {
+      if (++i >= argc) {
+        fprintf(stderr, "setae run: --out needs a file name\n");
+        return EXIT_INPUT;
+      }
+      out = argv[i];
+    } else if (!strcmp(argv[i], "--rtol")) {
+      char *end;
+      if (++i >= argc) {
+        fprintf(stderr, "setae run: --rtol needs a number\n");
+        return EXIT_INPUT;
+      }
+      errno = 0;
+      rtol = strtod(argv[i], &end);
+      if (errno || end == argv[i] || *end || !(rtol >= 1e-14 && rtol <= 1e-2)) {
+        fprintf(stderr, "setae run: --rtol: expected a number in [1e-14, 1e-2], got '%s'\n",
+                argv[i]);
+        return EXIT_INPUT;
+      }
+    } else if (argv[i][0] == '-') {
+      fprintf(stderr, "setae run: unknown option '%s' (see 'setae run --help')\n", argv[i]);
+      return EXIT_INPUT;
+    } else if (!file) {
+      file = argv[i];
+    } else {
+      fprintf(stderr, "setae run: one scene file only, got '%s' too\n", argv[i]);
+      return EXIT_INPUT;
+    }
+  }
+  if (!file) {
+    fputs(usage_run, stderr);
+    return EXIT_INPUT;
+  }
+  char err[1024];
+  setae_scene *scene = NULL;
+  int st = setae_scene_load(file, &scene, err, sizeof err);
+  if (st) {
+    fprintf(stderr, "setae: %s\n", err);
+    return EXIT_INPUT;
+  }
+  if (!isnan(rtol)) setae_scene_set_rtol(scene, rtol);
+  char *csv = out ? NULL : default_csv(file);
+  setae_solver *sv = NULL;
+  int code = 0;
+  st = setae_solver_create(scene, &sv);
+  if (st) {
+    fprintf(stderr, "setae: %s: %s\n", file, setae_strerror(st));
+    code = EXIT_INPUT;
+  } else if ((st = setae_solver_run(sv)) != SETAE_OK) {
+    fprintf(stderr, "setae: %s: %s: %s\n", file, setae_strerror(st), setae_solver_message(sv));
+    code = EXIT_SOLVER;
+  } else if ((st = setae_write_csv(out ? out : csv, sv, err, sizeof err)) != SETAE_OK) {
+    fprintf(stderr, "setae: %s\n", err);
+    code = EXIT_INPUT;
+  } else {
+    fprintf(stdout, "scene = %s\ncsv = %s\n", file, out ? out : csv);
+    setae_print_summary(stdout, scene, sv);
+  }
+  free(csv);
+  setae_solver_free(&sv);
+  setae_scene_free(&scene);
+  return code;
+}
+
+int main(int argc, char **argv) {
+  if (argc < 2) {
+    fputs(usage_main, stderr);
+    return EXIT_INPUT;
+  }
+  if (!strcmp(argv[1], "-h") || !strcmp(argv[1], "--help")) {
+    fputs(usage_main, stdout);
+    return 0;
+  }
+  if (!strcmp(argv[1], "--version")) {
+    printf("setae 0.1.0\n");
+    return 0;
+  }
+  if (!strcmp(argv[1], "run")) return cmd_run(argc - 2, argv + 2);
+  fprintf(stderr, "setae: unknown command '%s' (see 'setae --help')\n", argv[1]);
+  return EXIT_INPUT;
+}

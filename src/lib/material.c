@@ -42,57 +42,63 @@ typedef struct {
   chart_kind kind;
 } chart;
 
-/* Evaluates the pole-free function G(off) of chart c (RIGHT: off f - sign fixed so that
- * G(0+) = -g_b < 0; LEFT: off f with G(0+) = g_a > 0; ORIGIN: f with G(0) = 1) and, if h is
- * non-NULL, the residue h = 1/(lambda f'(lambda)) at this point. off must lie in the chart. */
+/* Working precision of chart_eval. Where a small weight sits at a point where the rest of f
+ * nearly vanishes, 1 - S cancels and the residues are ill-conditioned in the rounding of the
+ * sum (seen: relative h errors ~1e-13 in double); extended precision, where the platform has
+ * it, brings them back to ~1e-16. With long double == double everything still works. */
+typedef long double acc_t;
+
+/* Evaluates the pole-free function G(off) of chart c (RIGHT: off f, with G(0+) = -g_b < 0;
+ * LEFT: off f, with G(0+) = g_a > 0; ORIGIN: f, with G(0) = 1) and, if h is non-NULL, the
+ * residue h = 1/(lambda f'(lambda)) at this point. off must lie inside the chart. */
 static double chart_eval(const chart *c, double off, double *h) {
-  const double tp = c->tau[c->p];
-  double lam_tp, sgn; /* lambda tau_p, and sign of the off*tau_i part of the denominators */
+  const acc_t tp = c->tau[c->p], o = off;
+  acc_t lam_tp, sgn; /* lambda tau_p, and sign of the off*tau_i part of the denominators */
   switch (c->kind) {
   case CHART_RIGHT:
-    lam_tp = 1.0 - off;
-    sgn = 1.0;
+    lam_tp = 1.0L - o;
+    sgn = 1.0L;
     break;
   case CHART_LEFT:
-    lam_tp = 1.0 + off;
-    sgn = -1.0;
+    lam_tp = 1.0L + o;
+    sgn = -1.0L;
     break;
   default:
-    lam_tp = off;
-    sgn = -1.0;
+    lam_tp = o;
+    sgn = -1.0L;
     break;
   }
-  double S = 0.0, L = 0.0;
+  acc_t S = 0.0L, L = 0.0L;
   for (size_t i = 0; i < c->n; i++) {
     if (i == c->p && c->kind != CHART_ORIGIN)
       continue;
-    const double ti = c->tau[i];
-    const double base = (c->kind == CHART_ORIGIN) ? tp : tp - ti;
-    const double den = base + sgn * off * ti; /* = tau_p (1 - lambda tau_i) */
-    const double r = lam_tp * ti / den;       /* = lambda tau_i / (1 - lambda tau_i) */
+    const acc_t ti = c->tau[i];
+    const acc_t base = (c->kind == CHART_ORIGIN) ? tp : tp - ti; /* difference of the data */
+    const acc_t den = base + sgn * o * ti; /* = tau_p (1 - lambda tau_i) */
+    const acc_t r = lam_tp * ti / den;     /* = lambda tau_i / (1 - lambda tau_i) */
     S += c->g[i] * r;
     L += c->g[i] * r * (tp / den); /* lambda tau_i / (1 - lambda tau_i)^2 */
   }
-  const double gp = c->g[c->p];
-  double G;
+  const acc_t gp = c->g[c->p];
+  acc_t G;
   switch (c->kind) {
   case CHART_RIGHT: /* anchor term of f: -g_p (1-off)/off; of lambda f': g_p (1-off)/off^2 */
-    G = off * (1.0 - S) - gp * (1.0 - off);
+    G = o * (1.0L - S) - gp * (1.0L - o);
     if (h)
-      *h = off / (gp * (1.0 - off) / off + off * L);
+      *h = (double)(o / (gp * (1.0L - o) / o + o * L));
     break;
   case CHART_LEFT: /* anchor term of f: +g_p (1+off)/off; of lambda f': g_p (1+off)/off^2 */
-    G = off * (1.0 - S) + gp * (1.0 + off);
+    G = o * (1.0L - S) + gp * (1.0L + o);
     if (h)
-      *h = off / (gp * (1.0 + off) / off + off * L);
+      *h = (double)(o / (gp * (1.0L + o) / o + o * L));
     break;
   default:
-    G = 1.0 - S;
+    G = 1.0L - S;
     if (h)
-      *h = 1.0 / L;
+      *h = (double)(1.0L / L);
     break;
   }
-  return G;
+  return (double)G;
 }
 
 /* Largest offset of chart c: the midpoint of its interval. */
@@ -177,8 +183,12 @@ static int chart_solve(const chart *c, double off_hi, double *off) {
   const double x_floor = log(DBL_MIN);
   double x_lo, step = 1.0, G_lo;
   for (;;) {
-    if (x_hi <= x_floor)
-      return SETAE_ERR_ROOT; /* root offset below DBL_MIN: indistinguishable from the pole */
+    if (x_hi <= x_floor) {
+      /* Offset below DBL_MIN (a weight like 1e-300 next to large ones): the zero coincides
+       * with the pole in double. Take the floor; theta = tau_p and h underflows (< 1e-300). */
+      *off = exp(x_floor);
+      return SETAE_OK;
+    }
     x_lo = x_hi - step > x_floor ? x_hi - step : x_floor;
     G_lo = chart_eval(c, exp(x_lo), NULL);
     if (!isfinite(G_lo))

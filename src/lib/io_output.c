@@ -1,0 +1,121 @@
+/* io_output.c: the CSV writer (atomic: temp file + rename) and the key = value summary. */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <gsl/gsl_math.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "scene_impl.h"
+#include "setae/error.h"
+#include "setae/io.h"
+
+int setae_write_csv(const char *path, const setae_solver *s, char *err, size_t errlen) {
+  size_t n = setae_solver_nrows(s);
+  const setae_row *r = setae_solver_rows(s);
+  if (!r) {
+    if (err) snprintf(err, errlen, "%s: no results to write", path);
+    return SETAE_ERR_STATE;
+  }
+  size_t len = strlen(path) + 16;
+  char *tmp = malloc(len);
+  if (!tmp) return SETAE_ERR_NOMEM;
+  snprintf(tmp, len, "%s.tmp", path);
+  FILE *f = fopen(tmp, "w");
+  if (!f) {
+    if (err) snprintf(err, errlen, "%s: cannot write: %s", tmp, strerror(errno));
+    free(tmp);
+    return SETAE_ERR_IO;
+  }
+  int bad = fprintf(f, "t,delta,a,Q,phase\n") < 0;
+  for (size_t k = 0; k < n && !bad; k++)
+    bad = fprintf(f, "%.12g,%.12g,%.12g,%.12g,%s\n", r[k].t, r[k].delta, r[k].a, r[k].Q,
+                  setae_phase_name(r[k].phase)) < 0;
+  if (fclose(f) != 0) bad = 1;
+  if (bad || rename(tmp, path) != 0) {
+    if (err) snprintf(err, errlen, "%s: cannot write: %s", path, strerror(errno));
+    unlink(tmp);
+    free(tmp);
+    return SETAE_ERR_IO;
+  }
+  free(tmp);
+  return SETAE_OK;
+}
+
+static void kv(FILE *f, const char *key, double v) {
+  if (isnan(v))
+    fprintf(f, "%s = nan\n", key);
+  else
+    fprintf(f, "%s = %.10g\n", key, v);
+}
+
+static void kl(FILE *f, const char *key, long v) { fprintf(f, "%s = %ld\n", key, v); }
+
+/* tau_R for the dimensionless groups: the g-weighted mean relaxation time sum g tau / sum g
+ * (equal to tau for the standard solid). */
+static double tau_R_of(const setae_material *m) {
+  size_t n = setae_material_nterms(m);
+  const double *g = setae_material_g(m), *tau = setae_material_tau(m);
+  double a = 0, b = 0;
+  for (size_t i = 0; i < n; i++) {
+    a += g[i] * tau[i];
+    b += g[i];
+  }
+  return b > 0 ? a / b : NAN;
+}
+
+void setae_print_summary(FILE *f, const setae_scene *sc, const setae_solver *s) {
+  const setae_summary *S = setae_solver_summary(s);
+  const setae_protocol *p = sc->protocol;
+  const double *vk = setae_protocol_knot_values(p);
+  size_t nk = setae_protocol_nknots(p);
+  double dmax = 0;
+  for (size_t k = 0; k < nk; k++)
+    if (vk[k] > dmax) dmax = vk[k];
+  double V = setae_protocol_retract_speed(p);
+  double tauR = tau_R_of(sc->material);
+  fprintf(f, "foundation = winkler\n");
+  kv(f, "k_inf", sc->k_inf);
+  kv(f, "R", sc->R);
+  kl(f, "prony_terms", (long)setae_material_nterms(sc->material));
+  kv(f, "rho", setae_material_rho(sc->material));
+  kv(f, "tau_R", tauR);
+  fprintf(f, "protocol = %s\n", setae_protocol_is_step_hold_retract(p) ? "step-hold-retract" : "table");
+  kv(f, "delta_max", dmax);
+  kv(f, "V", V);
+  fprintf(f, "law = %s\n", sc->adhesion == SETAE_ADHESION_SLP ? "slp" : "none");
+  kv(f, "dl_max", sc->dl_max);
+  kv(f, "eps0", sc->adhesion == SETAE_ADHESION_SLP ? dmax / sc->dl_max : NAN);
+  kv(f, "eps1", setae_protocol_is_step_hold_retract(p) ? dmax / (V * tauR) : NAN);
+  kv(f, "t_m", S->t_m);
+  kv(f, "delta_m", S->delta_m);
+  kv(f, "a_m", S->a_m);
+  kv(f, "Q_m", S->Q_m);
+  kv(f, "t_inc", S->t_inc);
+  kv(f, "delta_inc", S->delta_inc);
+  kv(f, "a_inc", S->a_inc);
+  kv(f, "Q_inc", S->Q_inc);
+  kv(f, "t_pulloff", S->t_pulloff);
+  kv(f, "Q_pulloff", S->Q_pulloff);
+  kv(f, "delta_pulloff", S->delta_pulloff);
+  kv(f, "a_pulloff", S->a_pulloff);
+  fprintf(f, "pulloff_kind = %s\n",
+          isnan(S->Q_pulloff) ? "nan" : (S->pulloff_at_kink ? "kink" : "smooth"));
+  kv(f, "Qbar_pulloff", S->Q_pulloff / (2 * M_PI * sc->R * dmax * dmax * sc->k_inf));
+  kv(f, "t_end", S->t_end);
+  kv(f, "delta_end", S->delta_end);
+  fprintf(f, "detached = %s\n", S->detached ? "yes" : "no");
+  kv(f, "t_last", S->t_last);
+  kv(f, "rtol", setae_scene_rtol(sc));
+  kl(f, "steps", S->steps);
+  kl(f, "residual_evals", S->residual_evals);
+  kl(f, "jac_evals", S->jac_evals);
+  kl(f, "nonlin_iters", S->nonlin_iters);
+  kl(f, "err_test_fails", S->err_test_fails);
+  kl(f, "nonlin_conv_fails", S->nonlin_conv_fails);
+  kl(f, "root_evals", S->root_evals);
+  kl(f, "events", S->events);
+  kl(f, "restarts", S->restarts);
+}
