@@ -185,7 +185,7 @@ static void check_structure(const setae_material *m, double rho0, int strict) {
   const spectrum s = spectrum_of(m);
   double hsum = 0.0;
   for (size_t k = 0; k < s.n; k++) {
-    CHECK(s.h[k] > 0.0);
+    CHECK(strict ? s.h[k] > 0.0 : s.h[k] >= 0.0); /* h may underflow for g ~ 1e-300 */
     CHECK(strict ? s.theta[k] > s.tau[k] : s.theta[k] >= s.tau[k]);
     if (k + 1 < s.n)
       CHECK(strict ? s.tau[k] > s.theta[k + 1] : s.tau[k] >= s.theta[k + 1]);
@@ -288,6 +288,11 @@ static void test_spectra(void) {
     test_spectrum("tau 1 +- 1e-12", NELEM(g), g, tau, 0, 0);
   }
   {
+    /* zero within less than DBL_MIN (relative) of the pole at 1: theta == tau, h underflows */
+    const double g[] = {1e-300, 1.0, 0.5}, tau[] = {1.0, 1.0 + 1e-10, 10.0};
+    test_spectrum("g=1e-300 at 1+-1e-10", NELEM(g), g, tau, 0, 0);
+  }
+  {
     const double g[] = {999.0, 1e3, 5e2}, tau[] = {1.0, 1e-2, 1e-5};
     test_spectrum("rho ~ 4e-4", NELEM(g), g, tau, 1, 1);
   }
@@ -317,11 +322,24 @@ static void test_reference_values(void) {
       {0.999999999999000022122, 4.00000065596820689227e-36},
       {0.00111759288376070719648, 0.0618624894194162609688},
   };
+  /* f without the tiny pole vanishes exactly at 1/tau = 0.1, so the two zeros straddling it
+   * are ill-conditioned in the rounding of the other terms: double-only evaluation gives h
+   * errors ~1e-13 here; the library evaluates in long double where that is wider. */
+  static const double g3[] = {0.5, 1e-6, 14.0};
+  static const double t3[] = {100.0, 10.0, 1.0};
+  static const double r3[][2] = {
+      {155.000004028537632019, 0.376863215031018227792},
+      {10.0074770794105601802, 0.279436305381338206876},
+      {9.99252889205180780079, 0.279184354717716137585},
+  };
+  const double tol3 = (LDBL_MANT_DIG > DBL_MANT_DIG) ? 1e-14 : 3e-13;
   const struct {
     size_t n;
     const double *g, *tau;
     const double (*ref)[2];
-  } cases[] = {{NELEM(g1), g1, t1, r1}, {NELEM(g2), g2, t2, r2}};
+    double htol;
+  } cases[] = {{NELEM(g1), g1, t1, r1, 1e-14}, {NELEM(g2), g2, t2, r2, 1e-14},
+               {NELEM(g3), g3, t3, r3, tol3}};
   for (size_t c = 0; c < NELEM(cases); c++) {
     setae_material *m = NULL;
     CHECK(setae_material_create_prony(cases[c].n, cases[c].g, cases[c].tau, &m) == SETAE_OK);
@@ -332,7 +350,7 @@ static void test_reference_values(void) {
     for (size_t k = 0; k < cases[c].n && k < setae_material_nterms(m); k++) {
       const double th = setae_material_theta(m)[k], h = setae_material_h(m)[k];
       CHECK_CLOSE(th, cases[c].ref[k][0], 1e-15);
-      CHECK_CLOSE(h, cases[c].ref[k][1], 1e-14);
+      CHECK_CLOSE(h, cases[c].ref[k][1], cases[c].htol);
       worst_t = fmax(worst_t, fabs(th - cases[c].ref[k][0]) / cases[c].ref[k][0]);
       worst_h = fmax(worst_h, fabs(h - cases[c].ref[k][1]) / cases[c].ref[k][1]);
     }

@@ -364,6 +364,12 @@ static void test_variants_of_base(void) {
   setae_scene_free(&s);
   free(text);
 
+  /* what only setae_scene_check can tell is reported at line 0 with its reason */
+  text = patched(13, 16, "type = table\npoints = 0:0, 1:0.1, 2:0, 3:0.1");
+  CHECK(text && load_text(text, &s, err, sizeof err) == SETAE_ERR_UNSUPPORTED && !s);
+  CHECK(strstr(err, ":0: scene: ") != NULL);
+  free(text);
+
   /* force control is reported as unsupported even when the rest is fine */
   text = patched(13, 13, "type = step-hold-retract\ncontrol = force");
   CHECK(text && load_text(text, &s, err, sizeof err) == SETAE_ERR_UNSUPPORTED && !s);
@@ -441,6 +447,7 @@ int main(void) {
   test_variants_of_base();
   test_io_errors();
   test_long_line();
-  for (size_t i = 0; i < sizeof bad_cases / sizeof bad_cases[0]; i++) run_bad(&bad_cases[i], (int)i);
+  for (size_t i = 0; i < sizeof bad_cases / sizeof bad_cases[0]; i++)
+    run_bad(&bad_cases[i], (int)i);
   CHECK_DONE();
 }

@@ -1,4 +1,4 @@
-/* io_scene.c: setae_scene_load, the INI scene-file reader (libinih) with one-line FILE:LINE errors. */
+/* io_scene.c: setae_scene_load, the INI scene-file reader (libinih), with FILE:LINE errors. */
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
@@ -21,7 +21,7 @@
 #define SETAE_PRINTF(f, a)
 #endif
 
-/* ---- sections and keys ------------------------------------------------------------------- */
+/* ---- sections and keys -------------------------------------------------------------------- */
 
 enum {
   SEC_MATERIAL,
@@ -85,7 +85,7 @@ static const struct {
     [K_RTOL] = {SEC_SOLVER, "rtol", 0},
 };
 
-/* ---- loader state -------------------------------------------------------------------------- */
+/* ---- loader state ------------------------------------------------------------------------- */
 
 /* One physical line's share of a value: the key line itself or one continuation line. */
 typedef struct {
@@ -173,7 +173,7 @@ static void copy_trimmed(char *buf, size_t buflen, const char *b, const char *e)
   buf[len] = '\0';
 }
 
-/* ---- reader: fgets with line counting, over-long line detection and line classification --- */
+/* ---- reader: fgets with line counting, over-long line detection and line classification ---- */
 
 /* Classifies the line the way inih r55 will treat it (comment, continuation, section header or
  * key = value), records section headers and reports lines inih would reject, with their text. */
@@ -277,7 +277,7 @@ static char *reader(char *buf, int num, void *stream) {
   return st->status == SETAE_OK ? buf : NULL;
 }
 
-/* ---- handler: collects raw values with their lines ------------------------------------------ */
+/* ---- handler: collects raw values with their lines ---------------------------------------- */
 
 /* Appends one segment (a copy of value with inline '#'/';' comments removed) to raw value rv. */
 static int append_segment(load_state *st, raw_value *rv, const char *value, int line) {
@@ -333,8 +333,8 @@ static int handler(void *user, const char *section, const char *name, const char
   if (st->status != SETAE_OK) return 0;
   int line = st->lineno;
   if (st->section < 0) {
-    fail(st, SETAE_ERR_PARSE, line, "%s: expected a [section] header before the first key, got '%s'",
-         name, value);
+    fail(st, SETAE_ERR_PARSE, line,
+         "%s: expected a [section] header before the first key, got '%s'", name, value);
     return 0;
   }
   const char *sec = section_desc[st->section].name;
@@ -372,7 +372,7 @@ static int handler(void *user, const char *section, const char *name, const char
   return append_segment(st, &st->raw[k], value, line);
 }
 
-/* ---- numbers --------------------------------------------------------------------------------- */
+/* ---- numbers ------------------------------------------------------------------------------ */
 
 typedef enum { NUM_OK, NUM_MALFORMED, NUM_NONFINITE } num_status;
 
@@ -387,11 +387,9 @@ static num_status parse_number(const char *s, double *out) {
   const char *p = b;
   if (*p == '+' || *p == '-') p++;
   size_t digits = 0;
-  while (isdigit((unsigned char)*p)) p++, digits++;
-  if (*p == '.') {
-    p++;
-    while (isdigit((unsigned char)*p)) p++, digits++;
-  }
+  for (; isdigit((unsigned char)*p); p++) digits++;
+  if (*p == '.')
+    for (p++; isdigit((unsigned char)*p); p++) digits++;
   int grammar = digits > 0;
   if (grammar && (*p == 'e' || *p == 'E')) {
     p++;
@@ -463,7 +461,7 @@ static int number_in(load_state *st, int k, const char *text, int line, range r,
   return 1;
 }
 
-/* ---- raw value access ------------------------------------------------------------------------ */
+/* ---- raw value access --------------------------------------------------------------------- */
 
 /* The single-line text of key k (present); 0 and a failure if it continues on further lines. */
 static const char *scalar_text(load_state *st, int k) {
@@ -572,7 +570,7 @@ static int number_list(load_state *st, int k, range r, dvec *out) {
   return 1;
 }
 
-/* ---- sections ---------------------------------------------------------------------------------- */
+/* ---- sections ----------------------------------------------------------------------------- */
 
 /* Fails with "missing required section" (line 0) if the header of section sec was not seen. */
 static int section_present(load_state *st, int sec) {
@@ -642,7 +640,8 @@ static int read_points(load_state *st, scene_values *v) {
     if (a != NUM_OK || b != NUM_OK) {
       int nonfinite = (a == NUM_NONFINITE && b != NUM_MALFORMED) ||
                       (b == NUM_NONFINITE && a != NUM_MALFORMED);
-      fail(st, SETAE_ERR_PARSE, line, "[protocol] points: expected a pair t:delta of %snumbers, got '%s'",
+      fail(st, SETAE_ERR_PARSE, line,
+           "[protocol] points: expected a pair t:delta of %snumbers, got '%s'",
            nonfinite ? "finite " : "", item);
       return 0;
     }
@@ -736,7 +735,7 @@ static int read_solver(load_state *st, scene_values *v) {
   return scalar_number(st, K_RTOL, RANGE_RTOL, &v->rtol);
 }
 
-/* ---- building the scene ---------------------------------------------------------------------- */
+/* ---- building the scene ------------------------------------------------------------------- */
 
 /* Reports a setter's failure status rc at the line of key k. Returns 0 if rc failed. */
 static int setter_ok(load_state *st, int rc, int k, const char *what) {
@@ -772,7 +771,8 @@ static void build(load_state *st, const scene_values *v, setae_scene **out) {
   }
   ok = ok && setter_ok(st, setae_scene_set_protocol(scene, p), K_PTYPE, "cannot set the protocol");
   if (ok)
-    ok = v->slp ? setter_ok(st, setae_scene_set_adhesion_slp(scene, v->dl_max), K_DL_MAX, "rejected")
+    ok = v->slp ? setter_ok(st, setae_scene_set_adhesion_slp(scene, v->dl_max), K_DL_MAX,
+                            "rejected")
                 : setter_ok(st, setae_scene_set_adhesion_none(scene), K_LAW, "rejected");
   ok = ok && setter_ok(st, setae_scene_set_output(scene, v->n, v->t_stop), K_N, "rejected");
   if (ok && v->has_rtol)
@@ -793,7 +793,7 @@ static void build(load_state *st, const scene_values *v, setae_scene **out) {
     setae_scene_free(&scene);
 }
 
-/* ---- entry point ------------------------------------------------------------------------------- */
+/* ---- entry point -------------------------------------------------------------------------- */
 
 int setae_scene_load(const char *path, setae_scene **out, char *err, size_t errlen) {
   if (err && errlen) err[0] = '\0';

@@ -165,7 +165,8 @@ static int sign_of(double v) { return (v > 0.0) - (v < 0.0); }
 
 /* Root of G on (0, off_hi] for chart c, where G(off_hi) has the sign opposite to G(0+) (or
  * is zero). Brackets downward in log(off), solves in log(off), then polishes in off to near
- * machine precision. Returns SETAE_OK or SETAE_ERR_ROOT / SETAE_ERR_NOMEM. */
+ * machine precision. A zero closer to the anchor than DBL_MIN (relative) is returned as
+ * off = DBL_MIN. Returns SETAE_OK or SETAE_ERR_ROOT / SETAE_ERR_NOMEM. */
 static int chart_solve(const chart *c, double off_hi, double *off) {
   const int s0 = (c->kind == CHART_RIGHT) ? -1 : 1; /* sign of G(0+) */
   /* Work with exactly the points the solver will see: exp(log(off_hi)) may differ by an ulp. */

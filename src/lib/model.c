@@ -88,8 +88,12 @@ double setae_model_edge_history(setae_model *m, double s, double t) {
   /* the loading piece k with v_k < v <= v_{k+1} (values non-decreasing): binary search */
   size_t last = m->nk_load - 1;
   if (v >= vk[last]) {
-    for (size_t i = 0; i < n; i++) m->E[i] = exp(-(t - tk[last]) / m->tau[i]) * m->X_knot[last * n + i];
-    return tk[last];
+    /* at (or, by roundoff, above) the maximum depth: the point entered when the maximum was
+     * first reached, which is the start of any hold at the maximum */
+    size_t j = last;
+    while (j > 0 && vk[j - 1] >= vk[last]) j--;
+    for (size_t i = 0; i < n; i++) m->E[i] = exp(-(t - tk[j]) / m->tau[i]) * m->X_knot[j * n + i];
+    return tk[j];
   }
   size_t lo = 0, hi = last;
   while (hi - lo > 1) {
@@ -180,15 +184,18 @@ static double edge_fn(double s, void *params) {
   return setae_model_edge_pressure(q->m, q->y, q->t);
 }
 
-/* Solves p(s,t) = 0 for s in [0, s_m] with GSL's Brent solver (p decreases in s). */
+/* Solves p(s,t) = 0 for s in [0, s_m] with GSL's Brent solver (p decreases in s, dp/ds =
+ * -Psi(t - t*(s))/(2R) < 0, so the root is unique). */
 static int solve_edge(setae_model *m, double t, double y[]) {
   struct edge_fn_params q = {m, y, t};
   double lo = 0.0, hi = m->s_m;
   double flo = edge_fn(lo, &q), fhi = edge_fn(hi, &q);
-  if (fhi >= 0) {
-    y[2 * m->n] = hi;
-    return 0;
+  /* right after t_m the root may lie a rounding error above s_m: widen the bracket there */
+  for (double ex = 1e-12; fhi > 0 && ex < 1e-3; ex *= 10) {
+    hi = m->s_m * (1 + ex);
+    fhi = edge_fn(hi, &q);
   }
+  if (fhi > 0) return 1;
   if (flo <= 0) {
     y[2 * m->n] = 0.0;
     return flo < 0 ? 1 : 0;

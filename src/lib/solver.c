@@ -468,7 +468,13 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
         continue;
       }
       if ((st = emit_until(&P, tret, flag == IDA_TSTOP_RETURN))) goto done;
-      if (flag == IDA_TSTOP_RETURN || tret >= t_seg_end) break;
+      if (flag == IDA_TSTOP_RETURN || tret >= t_seg_end) {
+        /* loading knots: keep the integrator's own X_i for the edge-history lookup, so that the
+         * history and the state agree exactly at t_m */
+        if (k + 1 < m->nk_load)
+          for (size_t i = 0; i < n; i++) m->X_knot[(k + 1) * n + i] = y[i];
+        break;
+      }
     }
   }
   if (!finished) consider_min(&P, t, y, 0);

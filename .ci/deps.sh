@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# deps.sh: installs the Debian packages setae needs, if any is missing (run as root).
+set -euo pipefail
+pkgs=(cmake make gcc pkg-config libsundials-dev libgsl-dev libinih-dev gnuplot-nox)
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "installing: ${missing[*]}" >&2
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
