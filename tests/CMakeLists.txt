@@ -2,7 +2,7 @@
 function(setae_test name label)
   add_executable(${name} ${name}.c)
   target_link_libraries(${name} PRIVATE setae)
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src/lib)
   setae_warnings(${name})
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES LABELS ${label})
@@ -17,3 +17,9 @@ foreach(src ${SETAE_UNIT_TESTS})
     setae_test(${name} unit)
   endif()
 endforeach()
+
+# The command line: help, a good run, bad input (one-line errors, exit 2, no CSV left behind).
+add_test(NAME cli_behaviour
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:setae_cli>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_behaviour PROPERTIES LABELS unit)

@@ -67,6 +67,9 @@ int setae_solver_set_rtol(setae_solver *s, double rtol);
 /* Explicit output times (sorted, >= 0), replacing the scene's n equally spaced times. Times past
  * the end of the run are not reported. */
 int setae_solver_set_output_times(setae_solver *s, size_t n, const double t[]);
+/* Cap on the total number of integrator steps of one run (default 2e6). Exceeding it fails the
+ * run with IDA_TOO_MUCH_WORK. */
+int setae_solver_set_max_steps(setae_solver *s, long max_steps);
 /* 1 (default) to include event and breakpoint rows in the output, 0 to leave them out. */
 int setae_solver_set_event_rows(setae_solver *s, int on);
 

@@ -12,6 +12,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include "model.h"
+#include "solver_hooks.h"
 #include "scene_impl.h"
 #include "setae/error.h"
 
@@ -26,6 +27,9 @@ struct setae_solver {
   setae_row *rows;
   size_t nrows, caprows;
   int ok;
+  long max_steps;
+  double t_fault; /* test hook (solver_hooks.h) */
+  int fault_mode, fault_hit;
 };
 
 const char *setae_phase_name(setae_phase ph) {
@@ -53,6 +57,8 @@ int setae_solver_create(const setae_scene *scene, setae_solver **out) {
   }
   s->rtol = scene->rtol;
   s->event_rows = 1;
+  s->t_fault = INFINITY;
+  s->max_steps = 2000000;
   *out = s;
   return SETAE_OK;
 }
@@ -85,6 +91,20 @@ int setae_solver_set_output_times(setae_solver *s, size_t n, const double t[]) {
   free(s->t_req);
   s->t_req = c;
   s->n_req = n;
+  return SETAE_OK;
+}
+
+int setae_solver_set_max_steps(setae_solver *s, long max_steps) {
+  if (!s || max_steps < 1) return SETAE_ERR_INVALID;
+  s->max_steps = max_steps;
+  return SETAE_OK;
+}
+
+int setae_solver_set_fault(setae_solver *s, double t_fault, int mode) {
+  if (!s || isnan(t_fault)) return SETAE_ERR_INVALID;
+  s->t_fault = t_fault;
+  s->fault_hit = 0;
+  s->fault_mode = mode;
   return SETAE_OK;
 }
 
@@ -129,10 +149,21 @@ static void ida_err_handler(int code, const char *module, const char *function, 
   snprintf(P->ida_msg, sizeof P->ida_msg, "%s: %s: %s", module, function, msg);
 }
 
+/* IDA residual. A non-finite residual is a recoverable error (IDA retries with a smaller step and
+ * reports IDA_REP_RES_ERR or IDA_CONV_FAIL if it persists); it is never integrated over. */
 static int res_fn(sunrealtype t, N_Vector y, N_Vector yp, N_Vector F, void *user) {
   pass_t *P = user;
-  return setae_model_residual(&P->m, t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp),
-                              N_VGetArrayPointer(F));
+  double *f = N_VGetArrayPointer(F);
+  setae_model_residual(&P->m, t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp), f);
+  const size_t neq = setae_model_neq(&P->m);
+  if (t >= P->sv->t_fault) P->sv->fault_hit = 1; /* once hit, the model stays broken */
+  if (P->sv->fault_hit) {
+    if (P->sv->fault_mode == 1) return -1;
+    f[0] = NAN;
+  }
+  for (size_t i = 0; i < neq; i++)
+    if (!isfinite(f[i])) return 1;
+  return 0;
 }
 
 static int root_fn(sunrealtype t, N_Vector y, N_Vector yp, sunrealtype *gout, void *user) {
@@ -408,6 +439,7 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
   if ((st = emit_until(&P, 0.0, 1)) != SETAE_OK) goto done;
 
   double t = 0.0;
+  long nsteps = 0;
   int finished = 0;
   for (size_t k = 0; k < nk && !finished; k++) {
     double t_seg_end = (k + 1 < nk) ? tk[k + 1] : t_run_end;
@@ -432,6 +464,12 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
     }
     for (;;) {
       double tret;
+      if (++nsteps > sv->max_steps) {
+        /* the same meaning as IDA's own mxstep limit, which IDA_ONE_STEP calls never reach */
+        st = fail(&P, "IDASolve returned IDA_TOO_MUCH_WORK at t = %.10g (more than %ld steps)",
+                  t, sv->max_steps);
+        goto done;
+      }
       flag = IDASolve(P.ida, t_seg_end, &tret, P.yy, P.yp, IDA_ONE_STEP);
       if (flag < 0) {
         st = ida_fail(&P, "IDASolve", flag, t);
@@ -506,6 +544,7 @@ int setae_solver_run(setae_solver *sv) {
   if (!sv) return SETAE_ERR_INVALID;
   sv->ok = 0;
   sv->msg[0] = '\0';
+  sv->fault_hit = 0;
   const setae_scene *sc = sv->scene;
   const setae_protocol *prot = sc->protocol;
   double t_run_end = setae_protocol_t_final(prot);
