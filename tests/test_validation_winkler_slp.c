@@ -124,6 +124,42 @@ int main(void) {
     setae_material_free(&m);
   }
 
+  /* a table with a jump at 0+ is the same protocol as step-hold-retract */
+  {
+    setae_material *m = NULL;
+    setae_scene *sc = NULL;
+    setae_protocol *p = NULL;
+    setae_solver *sv = NULL;
+    CHECK(setae_material_create_standard_solid(0.2, 2.0, &m) == SETAE_OK);
+    const double d = 0.3, tm = 20, V = 0.1, dl = 0.2, R = 4, k = 1.5;
+    const double tt[3] = {0, tm, tm + 2 * (d + dl) / V}, vv[3] = {d, d, d - 2 * (d + dl)};
+    int st = setae_scene_create(&sc);
+    st = st ? st : setae_scene_set_material(sc, m);
+    st = st ? st : setae_scene_set_winkler(sc, k);
+    st = st ? st : setae_scene_set_sphere(sc, R);
+    st = st ? st : setae_protocol_create_table(SETAE_CONTROL_DISPLACEMENT, 3, tt, vv, &p);
+    st = st ? st : setae_scene_set_protocol(sc, p);
+    st = st ? st : setae_scene_set_adhesion_slp(sc, dl);
+    st = st ? st : setae_solver_create(sc, &sv);
+    st = st ? st : setae_solver_set_rtol(sv, 1e-10);
+    st = st ? st : setae_solver_run(sv);
+    CHECK(st == SETAE_OK);
+    if (!st) {
+      setae_exact_winkler_slp ex = {1, setae_material_g(m), setae_material_tau(m), k, R, d, tm, V, dl};
+      setae_exact_winkler_slp_events ev;
+      CHECK(setae_exact_winkler_slp_solve(&ex, &ev) == SETAE_OK);
+      const setae_summary *S = setae_solver_summary(sv);
+      printf("table with jump: t_inc %.2e t_end %.2e Q_off %.2e\n", rel(S->t_inc, ev.t_inc),
+             rel(S->t_end, ev.t_end), rel(S->Q_pulloff, ev.Q_pulloff));
+      CHECK(rel(S->t_inc, ev.t_inc) < 1e-8 && rel(S->t_end, ev.t_end) < 1e-8 &&
+            rel(S->Q_pulloff, ev.Q_pulloff) < 1e-8 && rel(S->delta_end, -dl) < 1e-8);
+    }
+    setae_solver_free(&sv);
+    setae_protocol_free(&p);
+    setae_scene_free(&sc);
+    setae_material_free(&m);
+  }
+
   /* the error falls as rtol falls */
   {
     setae_material *m = NULL;
