@@ -99,6 +99,13 @@ typedef struct {
   const char *what; /* expected in the message: the complaint */
 } bad_case;
 
+/* A fibrillar [foundation] body replacing base lines 7-8: type on line 7, E_inf 8, nu 9, b 10,
+ * l 11, spacing 12, lattice 13; later base lines move down by 5. */
+#define FIB(nu, b, l, spacing, lattice)                                                     \
+  "type = fibrillar\nE_inf = 1\nnu = " nu "\nb = " b "\nl = " l "\nspacing = " spacing \
+  "\nlattice = " lattice
+#define FIB_OK FIB("0.3", "0.5", "4", "2", "square")
+
 static const bad_case bad_cases[] = {
     /* syntax, unknown, missing */
     {23, 24, "[solvr]\nrtol = 1e-8", SETAE_ERR_PARSE, 23, "[solvr]", "unknown section"},
@@ -197,9 +204,95 @@ static const bad_case bad_cases[] = {
      "key not used by type = step-hold-retract"},
     {18, 18, "law = none", SETAE_ERR_PARSE, 19, "dl_max", "key not used by law = none"},
     {18, 19, "law = slp", SETAE_ERR_PARSE, 17, "dl_max", "missing required key"},
+    /* fibrillar foundation: ranges */
+    {7, 8, FIB("0.3", "0", "4", "2", "square"), SETAE_ERR_INVALID, 10, "[foundation] b",
+     "expected a number > 0, got '0'"},
+    {7, 8, FIB("0.3", "-0.5", "4", "2", "square"), SETAE_ERR_INVALID, 10, "[foundation] b",
+     "> 0"},
+    {7, 8, FIB("0.3", "0.5", "0", "2", "square"), SETAE_ERR_INVALID, 11, "[foundation] l",
+     "expected a number > 0, got '0'"},
+    {7, 8, FIB("0.3", "0.5", "-4", "2", "square"), SETAE_ERR_INVALID, 11, "[foundation] l",
+     "> 0"},
+    {7, 8, FIB("0.3", "0.5", "4", "0", "square"), SETAE_ERR_INVALID, 12, "[foundation] spacing",
+     "expected a number > 0, got '0'"},
+    {7, 8, FIB("0.3", "0.5", "4", "-2", "square"), SETAE_ERR_INVALID, 12, "[foundation] spacing",
+     "> 0"},
+    {7, 8, FIB("0.3", "0.5", "4", "1", "square"), SETAE_ERR_INVALID, 12, "[foundation] spacing",
+     "expected a number > 2b = 1 (pillars of radius b = 0.5 must not overlap), got '1'"},
+    {7, 8, FIB("0.3", "0.5", "4", "0.8", "hexagonal"), SETAE_ERR_INVALID, 12,
+     "[foundation] spacing", "> 2b = 1"},
+    {7, 8, FIB("-0.1", "0.5", "4", "2", "square"), SETAE_ERR_INVALID, 9, "[foundation] nu",
+     "expected a number in [0, 0.5], got '-0.1'"},
+    {7, 8, FIB("0.51", "0.5", "4", "2", "square"), SETAE_ERR_INVALID, 9, "[foundation] nu",
+     "in [0, 0.5]"},
+    {7, 8, FIB("half", "0.5", "4", "2", "square"), SETAE_ERR_PARSE, 9, "[foundation] nu",
+     "got 'half'"},
+    {7, 8, FIB_OK "\nlambda_s = 0", SETAE_ERR_INVALID, 14, "[foundation] lambda_s", "> 0"},
+    {7, 8, "type = fibrillar\nE_inf = 0\nc0bar = 3", SETAE_ERR_INVALID, 8, "[foundation] E_inf",
+     "> 0"},
+    {7, 8, "type = fibrillar\nE_inf = 1\nc0bar = -3", SETAE_ERR_INVALID, 9,
+     "[foundation] c0bar", "> 0"},
+    /* valid numbers whose k_inf = E_inf / c0bar overflows */
+    {7, 8, "type = fibrillar\nE_inf = 1e300\nc0bar = 1e-300", SETAE_ERR_INVALID, 8,
+     "[foundation] E_inf", "finite stiffness k_inf"},
+    /* fibrillar foundation: choices, conflicts, missing keys */
+    {7, 8, FIB("0.3", "0.5", "4", "2", "triangular"), SETAE_ERR_PARSE, 13,
+     "[foundation] lattice", "expected 'square' or 'hexagonal', got 'triangular'"},
+    {7, 8, FIB_OK "\nc0bar = 3", SETAE_ERR_PARSE, 14, "[foundation] c0bar",
+     "key not used when the pillar geometry is given (nu on line 9)"},
+    {7, 8, "type = fibrillar\nE_inf = 1\nc0bar = 3\nb = 0.5", SETAE_ERR_PARSE, 10,
+     "[foundation] b", "key not used when c0bar is given (line 9)"},
+    {7, 8, "type = fibrillar\nE_inf = 1\nc0bar = 3\nlambda_s = 1", SETAE_ERR_PARSE, 10,
+     "[foundation] lambda_s", "key not used when c0bar is given"},
+    {7, 8, FIB_OK "\nk_inf = 2", SETAE_ERR_PARSE, 14, "[foundation] k_inf",
+     "key not used by type = fibrillar"},
+    {7, 8, "k_inf = 2\n" FIB_OK, SETAE_ERR_PARSE, 7, "[foundation] k_inf",
+     "key not used by type = fibrillar"},
+    {8, 8, "k_inf = 2.0\nspacing = 3\nb = 1", SETAE_ERR_PARSE, 9, "[foundation] spacing",
+     "key not used by type = winkler"},
+    {8, 8, "k_inf = 2.0\nc0bar = 3", SETAE_ERR_PARSE, 9, "[foundation] c0bar",
+     "key not used by type = winkler"},
+    {7, 8, "type = fibrillar\nc0bar = 3", SETAE_ERR_PARSE, 6, "[foundation] E_inf",
+     "missing required key for type = fibrillar"},
+    {7, 8, "type = fibrillar\nE_inf = 1", SETAE_ERR_PARSE, 6, "[foundation] nu",
+     "missing required key for type = fibrillar (unless c0bar is given)"},
+    {7, 8, "type = fibrillar\nE_inf = 1\nnu = 0.3\nb = 0.5\nl = 4\nlattice = square",
+     SETAE_ERR_PARSE, 6, "[foundation] spacing", "missing required key"},
+    {7, 8, "type = fibrillar\nE_inf = 1\nnu = 0.3\nb = 0.5\nl = 4\nspacing = 2",
+     SETAE_ERR_PARSE, 6, "[foundation] lattice", "missing required key"},
+    {7, 8, "type = fibrillar", SETAE_ERR_PARSE, 6, "[foundation] E_inf", "missing required key"},
+    {7, 8, "type = fibrillar\nE_inf = 1\nmodulus = 3", SETAE_ERR_PARSE, 9, "modulus",
+     "unknown key, expected type, k_inf, E_inf, nu, b, l, spacing, lattice, lambda_s or c0bar"},
     /* force control */
-    {13, 13, "type = step-hold-retract\ncontrol = force", SETAE_ERR_UNSUPPORTED, 14, "control",
-     "not supported yet"},
+    {14, 14, "Q_max = 0.1", SETAE_ERR_PARSE, 14, "[protocol] Q_max",
+     "key not used by control = displacement (the default"},
+    {13, 13, "type = step-hold-retract\ncontrol = displacement\nQ_max = 0.1", SETAE_ERR_PARSE,
+     15, "[protocol] Q_max", "key not used by control = displacement"},
+    {13, 13, "type = step-hold-retract\ncontrol = force", SETAE_ERR_PARSE, 15,
+     "[protocol] delta_max", "key not used by control = force"},
+    {13, 14, "type = step-hold-retract\ncontrol = force", SETAE_ERR_PARSE, 12,
+     "[protocol] Q_max", "missing required key for type = step-hold-retract with control = force"},
+    {13, 14, "type = step-hold-retract\ncontrol = force\nQ_max = 0", SETAE_ERR_INVALID, 15,
+     "[protocol] Q_max", "expected a number > 0, got '0'"},
+    {13, 16, "type = table\ncontrol = force\npoints = 0:-0.1, 1:0.5", SETAE_ERR_INVALID, 15,
+     "[protocol] points", "expected a force table that starts at Q >= 0, got '0:-0.1'"},
+    {13, 16, "type = table\ncontrol = force\npoints =\n  0:-1, 1:0.5", SETAE_ERR_INVALID, 16,
+     "[protocol] points", "expected a force table that starts at Q >= 0, got '0:-1'"},
+    {13, 16, "type = table\ncontrol = force\npoints = 0:0, 1", SETAE_ERR_PARSE, 15,
+     "[protocol] points", "expected a pair t:Q of numbers, got '1'"},
+    {13, 16, "type = table\ncontrol = force\npoints = 0:0", SETAE_ERR_INVALID, 15,
+     "[protocol] points", "at least 2 pairs t:Q"},
+    {13, 16, "type = table\ncontrol = force\nQ_max = 1\npoints = 0:0, 1:1", SETAE_ERR_PARSE, 15,
+     "[protocol] Q_max", "key not used by type = table"},
+    {13, 13, "type = step-hold-retract\ncontrol = torque", SETAE_ERR_PARSE, 14,
+     "[protocol] control", "expected 'displacement' or 'force', got 'torque'"},
+    /* rejected by setae_scene_check, but about the law: reported at the law key */
+    {13, 16, "type = table\ncontrol = force\npoints = 0:0, 1:0.5, 2:0", SETAE_ERR_UNSUPPORTED,
+     17, "[adhesion] law",
+     "expected law = none with a force table that unloads (a force table that unloads can only "
+     "be combined with law = none"},
+    {13, 16, "type = table\ncontrol = force\npoints = 0:0.2, 1:0.5, 2:0.5, 3:0.4",
+     SETAE_ERR_UNSUPPORTED, 17, "[adhesion] law", "), got 'slp'"},
 };
 
 /* Loads text from a temporary file and checks status, *out == NULL and the message. */
@@ -331,6 +424,106 @@ static void test_table_file(void) {
   setae_scene_free(&s);
 }
 
+/* Geometry file: hexagonal lattice, lambda_s = 2b by default; force step-hold-retract. */
+static void test_fibrillar_file(void) {
+  char path[1024], err[512];
+  setae_scene *s = NULL;
+  input_path(path, sizeof path, "scene_fibrillar.ini");
+  int rc = setae_scene_load(path, &s, err, sizeof err);
+  if (rc != SETAE_OK) fprintf(stderr, "%s\n", err);
+  CHECK(rc == SETAE_OK);
+  if (!s) return;
+  /* E_inf = 2.5, nu = 0.5, b = 1.5, l = 6, spacing = 4, hexagonal, by hand: */
+  const double pi = 3.14159265358979323846;
+  const double lambda_f = pi * 1.5 * 1.5 * (1 - 0.25) / 6; /* = 0.28125 pi */
+  const double lambda_s = 3.0;                             /* 2b */
+  const double c0 = 1 / lambda_f + 1 / lambda_s;
+  const double A_e = sqrt(3.0) / 2 * 16; /* = 8 sqrt(3) */
+  const double c0bar = c0 * A_e;
+  const double k_inf = 2.5 / c0bar;
+  CHECK(setae_scene_foundation(s) == SETAE_FOUNDATION_FIBRILLAR);
+  setae_fibrillar_derived d;
+  CHECK(setae_scene_fibrillar(s, &d) == SETAE_OK);
+  CHECK_CLOSE(d.lambda_f, 0.28125 * pi, 1e-14);
+  CHECK_CLOSE(d.lambda_f, lambda_f, 1e-14);
+  CHECK_CLOSE(d.lambda_s, lambda_s, 1e-15);
+  CHECK_CLOSE(d.c0, c0, 1e-14);
+  CHECK_CLOSE(d.A_e, 8 * sqrt(3.0), 1e-14);
+  CHECK_CLOSE(d.c0bar, c0bar, 1e-14);
+  CHECK_CLOSE(d.k_inf, k_inf, 1e-14);
+  CHECK_CLOSE(d.E_inf, 2.5, 0);
+  CHECK(d.from_geometry == 1);
+  CHECK_CLOSE(setae_scene_k_inf(s), k_inf, 1e-14);
+  const setae_protocol *p = setae_scene_protocol(s);
+  CHECK(setae_protocol_control(p) == SETAE_CONTROL_FORCE);
+  CHECK(setae_protocol_is_step_hold_retract(p) == 1);
+  CHECK(setae_protocol_nknots(p) == 2);
+  CHECK_CLOSE(setae_protocol_knot_values(p)[0], 0.3, 0);
+  CHECK_CLOSE(setae_protocol_knot_values(p)[1], 0.3, 0);
+  CHECK_CLOSE(setae_protocol_t_unload(p), 2, 0);
+  CHECK_CLOSE(setae_protocol_retract_speed(p), 0.05, 0);
+  CHECK(setae_scene_adhesion(s) == SETAE_ADHESION_SLP);
+  CHECK_CLOSE(setae_scene_dl_max(s), 0.01, 0);
+  CHECK_CLOSE(setae_scene_R(s), 20, 0);
+  setae_scene_free(&s);
+
+  /* the base scene with a square-lattice geometry and an explicit lambda_s */
+  char *text = patched(7, 8, "type = fibrillar\nE_inf = 3\nnu = 0\nb = 0.5\nl = 2\n"
+                             "spacing = 1.25\nlattice = square\nlambda_s = 0.75");
+  rc = text ? load_text(text, &s, err, sizeof err) : -100;
+  if (rc) fprintf(stderr, "square lattice: %s\n", err);
+  CHECK(rc == SETAE_OK && s);
+  if (s && setae_scene_fibrillar(s, &d) == SETAE_OK) {
+    const double lf = pi * 0.25 / 2, c = 1 / lf + 1 / 0.75, ae = 1.25 * 1.25;
+    CHECK_CLOSE(d.lambda_f, lf, 1e-14);
+    CHECK_CLOSE(d.lambda_s, 0.75, 0);
+    CHECK_CLOSE(d.c0, c, 1e-14);
+    CHECK_CLOSE(d.A_e, 1.5625, 1e-15);
+    CHECK_CLOSE(d.c0bar, c * ae, 1e-14);
+    CHECK_CLOSE(d.k_inf, 3 / (c * ae), 1e-14);
+    CHECK_CLOSE(setae_scene_k_inf(s), 3 / (c * ae), 1e-14);
+    CHECK(setae_protocol_control(setae_scene_protocol(s)) == SETAE_CONTROL_DISPLACEMENT);
+  } else {
+    CHECK(!"square lattice scene has no fibrillar foundation");
+  }
+  setae_scene_free(&s);
+  free(text);
+}
+
+/* c0bar file: E_inf and c0bar only; a force table that loads and unloads with law = none. */
+static void test_fibrillar_c0bar_file(void) {
+  char path[1024], err[512];
+  setae_scene *s = NULL;
+  input_path(path, sizeof path, "scene_fibrillar_c0bar.ini");
+  int rc = setae_scene_load(path, &s, err, sizeof err);
+  if (rc != SETAE_OK) fprintf(stderr, "%s\n", err);
+  CHECK(rc == SETAE_OK);
+  if (!s) return;
+  CHECK(setae_scene_foundation(s) == SETAE_FOUNDATION_FIBRILLAR);
+  setae_fibrillar_derived d;
+  CHECK(setae_scene_fibrillar(s, &d) == SETAE_OK);
+  CHECK_CLOSE(d.c0bar, 8, 0);
+  CHECK_CLOSE(d.E_inf, 12, 0);
+  CHECK_CLOSE(d.k_inf, 1.5, 1e-15);
+  CHECK(d.from_geometry == 0);
+  CHECK_CLOSE(setae_scene_k_inf(s), 1.5, 1e-15);
+  const setae_protocol *p = setae_scene_protocol(s);
+  CHECK(setae_protocol_control(p) == SETAE_CONTROL_FORCE);
+  CHECK(setae_protocol_is_step_hold_retract(p) == 0);
+  CHECK(setae_protocol_nknots(p) == 4);
+  if (setae_protocol_nknots(p) == 4) {
+    const double t[] = {0, 1, 2, 3}, q[] = {0, 0.5, 0.5, 0};
+    for (size_t i = 0; i < 4; i++) {
+      CHECK_CLOSE(setae_protocol_knot_times(p)[i], t[i], 0);
+      CHECK_CLOSE(setae_protocol_knot_values(p)[i], q[i], 0);
+    }
+  }
+  CHECK_CLOSE(setae_protocol_t_final(p), 3, 0);
+  CHECK(setae_scene_adhesion(s) == SETAE_ADHESION_NONE);
+  CHECK(setae_scene_output_n(s) == 31);
+  setae_scene_free(&s);
+}
+
 /* The base scene itself loads; so do CRLF line ends, a BOM, tabs and '#' inline comments. */
 static void test_variants_of_base(void) {
   char err[512];
@@ -370,9 +563,31 @@ static void test_variants_of_base(void) {
   CHECK(strstr(err, ":0: scene: ") != NULL);
   free(text);
 
-  /* force control is reported as unsupported even when the rest is fine */
-  text = patched(13, 13, "type = step-hold-retract\ncontrol = force");
-  CHECK(text && load_text(text, &s, err, sizeof err) == SETAE_ERR_UNSUPPORTED && !s);
+  /* a displacement table that starts below the surface is still reported by the check */
+  text = patched(13, 16, "type = table\npoints = 0:-0.1, 1:0.1, 2:0");
+  CHECK(text && load_text(text, &s, err, sizeof err) == SETAE_ERR_INVALID && !s);
+  CHECK(strstr(err, ":0: scene: ") != NULL);
+  free(text);
+
+  /* a force table that only loads may be combined with law = slp */
+  text = patched(13, 16, "type = table\ncontrol = force\npoints = 0:0, 1:0.5, 2:0.5");
+  int rc = text ? load_text(text, &s, err, sizeof err) : -100;
+  if (rc) fprintf(stderr, "loading force table: %s\n", err);
+  CHECK(rc == SETAE_OK && s);
+  if (s) {
+    CHECK(setae_protocol_control(setae_scene_protocol(s)) == SETAE_CONTROL_FORCE);
+    CHECK(setae_scene_adhesion(s) == SETAE_ADHESION_SLP);
+  }
+  setae_scene_free(&s);
+  free(text);
+
+  /* an unloading force table with law = none; the law rejected by the check with slp */
+  text = patched(13, 19, "type = table\ncontrol = force\npoints = 0:0, 1:0.5, 2:0\n"
+                         "[adhesion]\nlaw = none");
+  rc = text ? load_text(text, &s, err, sizeof err) : -100;
+  if (rc) fprintf(stderr, "unloading force table, law = none: %s\n", err);
+  CHECK(rc == SETAE_OK && s);
+  setae_scene_free(&s);
   free(text);
 }
 
@@ -444,6 +659,8 @@ int main(void) {
   test_standard_solid_file();
   test_prony_file();
   test_table_file();
+  test_fibrillar_file();
+  test_fibrillar_c0bar_file();
   test_variants_of_base();
   test_io_errors();
   test_long_line();

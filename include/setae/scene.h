@@ -3,6 +3,10 @@
  * Foundation (eq. 1): p(x,t) = k_inf * integral_0^t Psi(t - tau) dw(x,tau)/dtau dtau, a viscoelastic
  * Winkler foundation with relaxed stiffness k_inf [pressure/length]. The homogenized fibrillar
  * surface of Section 4 is the same foundation with k_inf = E_inf* / c0bar (eq. 23).
+ * Control: under displacement control delta0(t) is given; under force control Q(t) is given and
+ * delta0(t) is an unknown (step-hold-retract under force control retracts at speed V under
+ * displacement control after t_hold, Section 4.2.2). Force-controlled unloading (a force table
+ * that decreases) is supported with law none only, and stops at Q = 0 (full detachment).
  * Punch (eq. 2, 24): paraboloid of radius R, w(r,t) = delta0(t) - r^2/(2R) H(t).
  * Adhesion laws used on unloading (loading is always non-adhesive, p(a,t) = 0 / w(a,t) = 0):
  *   none : non-adhesive unloading, p(a,t) = 0 at the receding edge;
@@ -22,7 +26,35 @@ extern "C" {
 
 typedef enum { SETAE_ADHESION_NONE = 0, SETAE_ADHESION_SLP = 1 } setae_adhesion_law;
 
-typedef enum { SETAE_FOUNDATION_WINKLER = 0 } setae_foundation_type;
+typedef enum { SETAE_FOUNDATION_WINKLER = 0, SETAE_FOUNDATION_FIBRILLAR = 1 } setae_foundation_type;
+
+typedef enum { SETAE_LATTICE_SQUARE = 0, SETAE_LATTICE_HEXAGONAL = 1 } setae_lattice;
+
+/* A micropillar array on a substrate of the same material (Sections 3-4):
+ *   lambda_f = pi b^2 (1 - nu^2) / l         pillar stiffness coefficient [length] (eq. 11)
+ *   lambda_s = 2 b                           substrate coefficient [length] (eq. 12), from the
+ *                                            flat-ended cylindrical punch of radius b on an
+ *                                            elastic half-space, P = 2 E* b delta (Sneddon),
+ *                                            unless given explicitly
+ *   c0 = 1/lambda_f + 1/lambda_s             [1/length] (eq. 19)
+ *   A_e = spacing^2 (square), (sqrt(3)/2) spacing^2 (hexagonal)   cell area [length^2]
+ *   c0bar = c0 A_e                           [length] (eq. 23)
+ *   k_inf = E_inf / c0bar                    [pressure/length], the Winkler-equivalent stiffness.
+ * E_inf is the relaxed reduced modulus E_inf* = E_inf/(1 - nu^2) [pressure]. */
+typedef struct {
+  double E_inf;    /* > 0 */
+  double nu;       /* in [0, 0.5] */
+  double b;        /* pillar radius > 0 */
+  double l;        /* pillar height > 0 */
+  double spacing;  /* centre distance > 2b */
+  setae_lattice lattice;
+  double lambda_s; /* NaN: 2b */
+} setae_fibril_array;
+
+typedef struct {
+  double lambda_f, lambda_s, c0, A_e, c0bar, k_inf, E_inf;
+  int from_geometry; /* 0 when c0bar was given directly */
+} setae_fibrillar_derived;
 
 typedef struct setae_scene setae_scene;
 
@@ -32,6 +64,9 @@ void setae_scene_free(setae_scene **s);
 /* Each setter validates its arguments (SETAE_ERR_INVALID) and copies what it is given. */
 int setae_scene_set_material(setae_scene *s, const setae_material *m);
 int setae_scene_set_winkler(setae_scene *s, double k_inf);            /* k_inf > 0 */
+/* Homogenized fibrillar surface from the pillar geometry, or from c0bar [length] directly. */
+int setae_scene_set_fibrillar(setae_scene *s, const setae_fibril_array *f);
+int setae_scene_set_fibrillar_c0bar(setae_scene *s, double E_inf, double c0bar);
 int setae_scene_set_sphere(setae_scene *s, double R);                 /* R > 0 */
 int setae_scene_set_protocol(setae_scene *s, const setae_protocol *p);
 int setae_scene_set_adhesion_none(setae_scene *s);
@@ -46,6 +81,8 @@ const setae_material *setae_scene_material(const setae_scene *s);
 const setae_protocol *setae_scene_protocol(const setae_scene *s);
 setae_foundation_type setae_scene_foundation(const setae_scene *s);
 double setae_scene_k_inf(const setae_scene *s);
+/* SETAE_ERR_STATE unless the foundation is fibrillar. */
+int setae_scene_fibrillar(const setae_scene *s, setae_fibrillar_derived *out);
 double setae_scene_R(const setae_scene *s);
 setae_adhesion_law setae_scene_adhesion(const setae_scene *s);
 double setae_scene_dl_max(const setae_scene *s);

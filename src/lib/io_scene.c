@@ -51,11 +51,20 @@ enum {
   K_G,
   K_FTYPE,
   K_K_INF,
+  K_E_INF,
+  K_NU,
+  K_B,
+  K_L,
+  K_SPACING,
+  K_LATTICE,
+  K_LAMBDA_S,
+  K_C0BAR,
   K_SHAPE,
   K_R,
   K_PTYPE,
   K_CONTROL,
   K_DELTA_MAX,
+  K_Q_MAX,
   K_T_HOLD,
   K_V,
   K_POINTS,
@@ -76,9 +85,14 @@ static const struct {
     [K_MODEL] = {SEC_MATERIAL, "model", 0},        [K_RHO] = {SEC_MATERIAL, "rho", 0},
     [K_TAU] = {SEC_MATERIAL, "tau", 1},            [K_G] = {SEC_MATERIAL, "g", 1},
     [K_FTYPE] = {SEC_FOUNDATION, "type", 0},       [K_K_INF] = {SEC_FOUNDATION, "k_inf", 0},
+    [K_E_INF] = {SEC_FOUNDATION, "E_inf", 0},      [K_NU] = {SEC_FOUNDATION, "nu", 0},
+    [K_B] = {SEC_FOUNDATION, "b", 0},              [K_L] = {SEC_FOUNDATION, "l", 0},
+    [K_SPACING] = {SEC_FOUNDATION, "spacing", 0},  [K_LATTICE] = {SEC_FOUNDATION, "lattice", 0},
+    [K_LAMBDA_S] = {SEC_FOUNDATION, "lambda_s", 0}, [K_C0BAR] = {SEC_FOUNDATION, "c0bar", 0},
     [K_SHAPE] = {SEC_PUNCH, "shape", 0},           [K_R] = {SEC_PUNCH, "R", 0},
     [K_PTYPE] = {SEC_PROTOCOL, "type", 0},         [K_CONTROL] = {SEC_PROTOCOL, "control", 0},
-    [K_DELTA_MAX] = {SEC_PROTOCOL, "delta_max", 0}, [K_T_HOLD] = {SEC_PROTOCOL, "t_hold", 0},
+    [K_DELTA_MAX] = {SEC_PROTOCOL, "delta_max", 0}, [K_Q_MAX] = {SEC_PROTOCOL, "Q_max", 0},
+    [K_T_HOLD] = {SEC_PROTOCOL, "t_hold", 0},
     [K_V] = {SEC_PROTOCOL, "V", 0},                [K_POINTS] = {SEC_PROTOCOL, "points", 1},
     [K_LAW] = {SEC_ADHESION, "law", 0},            [K_DL_MAX] = {SEC_ADHESION, "dl_max", 0},
     [K_N] = {SEC_OUTPUT, "n", 0},                  [K_T_STOP] = {SEC_OUTPUT, "t_stop", 0},
@@ -129,8 +143,13 @@ typedef struct {
   double rho, tau;
   dvec g, taus;
   double k_inf, R;
+  int fibrillar;               /* type = fibrillar */
+  int from_c0bar;              /* fibrillar given by E_inf and c0bar instead of the geometry */
+  setae_fibril_array fib;      /* E_inf and the pillar geometry (lambda_s NaN: 2b) */
+  double c0bar;
   int table;
-  double delta_max, t_hold, V;
+  int force;                   /* control = force: v_max is Q_max, the points hold t:Q */
+  double v_max, t_hold, V;     /* delta_max or Q_max */
   dvec pt, pd;
   int slp;
   double dl_max;
@@ -409,7 +428,14 @@ static num_status parse_number(const char *s, double *out) {
   return NUM_OK;
 }
 
-typedef enum { RANGE_ANY, RANGE_POSITIVE, RANGE_NONNEGATIVE, RANGE_UNIT_OPEN, RANGE_RTOL } range;
+typedef enum {
+  RANGE_ANY,
+  RANGE_POSITIVE,
+  RANGE_NONNEGATIVE,
+  RANGE_UNIT_OPEN,
+  RANGE_POISSON,
+  RANGE_RTOL
+} range;
 
 /* Text that follows "a number" in messages about a value restricted to r. */
 static const char *range_text(range r) {
@@ -417,6 +443,7 @@ static const char *range_text(range r) {
   case RANGE_POSITIVE: return " > 0";
   case RANGE_NONNEGATIVE: return " >= 0";
   case RANGE_UNIT_OPEN: return " in (0,1)";
+  case RANGE_POISSON: return " in [0, 0.5]";
   case RANGE_RTOL: return " in [1e-14, 1e-2]";
   case RANGE_ANY: break;
   }
@@ -429,6 +456,7 @@ static int in_range(double v, range r) {
   case RANGE_POSITIVE: return v > 0;
   case RANGE_NONNEGATIVE: return v >= 0;
   case RANGE_UNIT_OPEN: return v > 0 && v < 1;
+  case RANGE_POISSON: return v >= 0 && v <= 0.5;
   case RANGE_RTOL: return v >= 1e-14 && v <= 1e-2;
   case RANGE_ANY: break;
   }
@@ -498,6 +526,21 @@ static int forbid(load_state *st, int k, int disc) {
        section_desc[key_desc[k].section].name, key_desc[k].name, key_desc[disc].name,
        st->raw[disc].seg[0].text);
   return 0;
+}
+
+/* The key of keys[0..n-1] that is present on the earliest line, or -1 if none is present. */
+static int first_present(const load_state *st, const int keys[], size_t n) {
+  int best = -1;
+  for (size_t i = 0; i < n; i++)
+    if (st->raw[keys[i]].line && (best < 0 || st->raw[keys[i]].line < st->raw[best].line))
+      best = keys[i];
+  return best;
+}
+
+/* forbid() for the earliest present key of keys[0..n-1]. Returns 1 if none is present. */
+static int forbid_any(load_state *st, const int keys[], size_t n, int disc) {
+  int k = first_present(st, keys, n);
+  return k < 0 || forbid(st, k, disc);
 }
 
 /* Matches the (present) key k against names[0..count-1]; returns the index, or -1 after a
@@ -606,12 +649,67 @@ static int read_material(load_state *st, scene_values *v) {
   return 1;
 }
 
-/* [foundation]: type = winkler, k_inf > 0. */
+/* [foundation]: type = winkler (k_inf > 0) | fibrillar (E_inf > 0 and either the pillar
+ * geometry nu in [0, 0.5], b > 0, l > 0, spacing > 2b, lattice = square | hexagonal and the
+ * optional lambda_s > 0, or c0bar > 0 instead of the geometry). */
 static int read_foundation(load_state *st, scene_values *v) {
-  static const char *const types[] = {"winkler"};
-  return section_present(st, SEC_FOUNDATION) && require(st, K_FTYPE, "") &&
-         choice(st, K_FTYPE, types, 1, "'winkler'") >= 0 && require(st, K_K_INF, "") &&
-         scalar_number(st, K_K_INF, RANGE_POSITIVE, &v->k_inf);
+  static const char *const types[] = {"winkler", "fibrillar"};
+  static const char *const lattices[] = {"square", "hexagonal"};
+  static const int fib_keys[] = {K_E_INF, K_NU,      K_B,        K_L,
+                                 K_SPACING, K_LATTICE, K_LAMBDA_S, K_C0BAR};
+  static const int geom_keys[] = {K_NU, K_B, K_L, K_SPACING, K_LATTICE, K_LAMBDA_S};
+  const size_t n_geom = sizeof geom_keys / sizeof geom_keys[0];
+  if (!section_present(st, SEC_FOUNDATION) || !require(st, K_FTYPE, "")) return 0;
+  int t = choice(st, K_FTYPE, types, 2, "'winkler' or 'fibrillar'");
+  if (t < 0) return 0;
+  if (t == 0)
+    return forbid_any(st, fib_keys, sizeof fib_keys / sizeof fib_keys[0], K_FTYPE) &&
+           require(st, K_K_INF, "") && scalar_number(st, K_K_INF, RANGE_POSITIVE, &v->k_inf);
+
+  v->fibrillar = 1;
+  if (!forbid(st, K_K_INF, K_FTYPE)) return 0;
+  /* c0bar and the geometry exclude each other: whichever comes second is the one in error */
+  int g = first_present(st, geom_keys, n_geom);
+  int c0line = st->raw[K_C0BAR].line;
+  if (c0line && g >= 0) {
+    if (st->raw[g].line < c0line)
+      fail(st, SETAE_ERR_PARSE, c0line,
+           "[foundation] c0bar: key not used when the pillar geometry is given (%s on line %d)",
+           key_desc[g].name, st->raw[g].line);
+    else
+      fail(st, SETAE_ERR_PARSE, st->raw[g].line,
+           "[foundation] %s: key not used when c0bar is given (line %d)", key_desc[g].name,
+           c0line);
+    return 0;
+  }
+  if (!require(st, K_E_INF, " for type = fibrillar")) return 0;
+  if (c0line) {
+    v->from_c0bar = 1;
+    return scalar_number(st, K_E_INF, RANGE_POSITIVE, &v->fib.E_inf) &&
+           scalar_number(st, K_C0BAR, RANGE_POSITIVE, &v->c0bar);
+  }
+  const char *when = " for type = fibrillar (unless c0bar is given)";
+  if (!require(st, K_NU, when) || !require(st, K_B, when) || !require(st, K_L, when) ||
+      !require(st, K_SPACING, when) || !require(st, K_LATTICE, when) ||
+      !scalar_number(st, K_E_INF, RANGE_POSITIVE, &v->fib.E_inf) ||
+      !scalar_number(st, K_NU, RANGE_POISSON, &v->fib.nu) ||
+      !scalar_number(st, K_B, RANGE_POSITIVE, &v->fib.b) ||
+      !scalar_number(st, K_L, RANGE_POSITIVE, &v->fib.l) ||
+      !scalar_number(st, K_SPACING, RANGE_POSITIVE, &v->fib.spacing))
+    return 0;
+  if (!(v->fib.spacing > 2 * v->fib.b)) {
+    fail(st, SETAE_ERR_INVALID, st->raw[K_SPACING].line,
+         "[foundation] spacing: expected a number > 2b = %.15g (pillars of radius b = %s must "
+         "not overlap), got '%s'",
+         2 * v->fib.b, st->raw[K_B].seg[0].text, st->raw[K_SPACING].seg[0].text);
+    return 0;
+  }
+  int lat = choice(st, K_LATTICE, lattices, 2, "'square' or 'hexagonal'");
+  if (lat < 0) return 0;
+  v->fib.lattice = lat == 0 ? SETAE_LATTICE_SQUARE : SETAE_LATTICE_HEXAGONAL;
+  v->fib.lambda_s = NAN;
+  return !st->raw[K_LAMBDA_S].line ||
+         scalar_number(st, K_LAMBDA_S, RANGE_POSITIVE, &v->fib.lambda_s);
 }
 
 /* [punch]: shape = sphere, R > 0. */
@@ -622,8 +720,10 @@ static int read_punch(load_state *st, scene_values *v) {
          scalar_number(st, K_R, RANGE_POSITIVE, &v->R);
 }
 
-/* points = t:delta, ...: at least 2 pairs, t_0 = 0, t strictly increasing. */
+/* points = t:delta, ... (t:Q under force control): at least 2 pairs, t_0 = 0, t strictly
+ * increasing; a force table starts at Q >= 0. */
 static int read_points(load_state *st, scene_values *v) {
+  const char *pair = v->force ? "t:Q" : "t:delta";
   list_iter it = {&st->raw[K_POINTS], 0, NULL};
   char item[256];
   int line = 0;
@@ -640,14 +740,18 @@ static int read_points(load_state *st, scene_values *v) {
     if (a != NUM_OK || b != NUM_OK) {
       int nonfinite = (a == NUM_NONFINITE && b != NUM_MALFORMED) ||
                       (b == NUM_NONFINITE && a != NUM_MALFORMED);
-      fail(st, SETAE_ERR_PARSE, line,
-           "[protocol] points: expected a pair t:delta of %snumbers, got '%s'",
-           nonfinite ? "finite " : "", item);
+      fail(st, SETAE_ERR_PARSE, line, "[protocol] points: expected a pair %s of %snumbers, got '%s'",
+           pair, nonfinite ? "finite " : "", item);
       return 0;
     }
     if (v->pt.n == 0 && t != 0) {
       fail(st, SETAE_ERR_INVALID, line,
            "[protocol] points: expected the first time to be 0, got '%s'", item);
+      return 0;
+    }
+    if (v->pt.n == 0 && v->force && d < 0) {
+      fail(st, SETAE_ERR_INVALID, line,
+           "[protocol] points: expected a force table that starts at Q >= 0, got '%s'", item);
       return 0;
     }
     if (v->pt.n > 0 && !(t > v->pt.v[v->pt.n - 1])) {
@@ -660,17 +764,18 @@ static int read_points(load_state *st, scene_values *v) {
   }
   if (v->pt.n < 2) {
     fail(st, SETAE_ERR_INVALID, st->raw[K_POINTS].line,
-         "[protocol] points: expected at least 2 pairs t:delta, got %zu", v->pt.n);
+         "[protocol] points: expected at least 2 pairs %s, got %zu", pair, v->pt.n);
     return 0;
   }
   return 1;
 }
 
-/* [protocol]: type = step-hold-retract (delta_max, t_hold, V > 0) | table (points);
- * control = displacement (default; force is reported as SETAE_ERR_UNSUPPORTED). */
+/* [protocol]: type = step-hold-retract (delta_max, or Q_max under force control, t_hold, V > 0)
+ * | table (points); control = displacement (default) | force. */
 static int read_protocol(load_state *st, scene_values *v) {
   static const char *const types[] = {"step-hold-retract", "table"};
   static const char *const controls[] = {"displacement", "force"};
+  static const int shr_keys[] = {K_DELTA_MAX, K_Q_MAX, K_T_HOLD, K_V};
   if (!section_present(st, SEC_PROTOCOL) || !require(st, K_PTYPE, "")) return 0;
   int t = choice(st, K_PTYPE, types, 2, "'step-hold-retract' or 'table'");
   if (t < 0) return 0;
@@ -678,22 +783,26 @@ static int read_protocol(load_state *st, scene_values *v) {
   if (st->raw[K_CONTROL].line) {
     int c = choice(st, K_CONTROL, controls, 2, "'displacement' or 'force'");
     if (c < 0) return 0;
-    if (c == 1) {
-      fail(st, SETAE_ERR_UNSUPPORTED, st->raw[K_CONTROL].line,
-           "[protocol] control: expected 'displacement', got 'force' (force control is not "
-           "supported yet)");
-      return 0;
-    }
+    v->force = c == 1;
   }
   if (v->table)
-    return forbid(st, K_DELTA_MAX, K_PTYPE) && forbid(st, K_T_HOLD, K_PTYPE) &&
-           forbid(st, K_V, K_PTYPE) && require(st, K_POINTS, " for type = table") &&
-           read_points(st, v);
-  return forbid(st, K_POINTS, K_PTYPE) &&
-         require(st, K_DELTA_MAX, " for type = step-hold-retract") &&
-         require(st, K_T_HOLD, " for type = step-hold-retract") &&
-         require(st, K_V, " for type = step-hold-retract") &&
-         scalar_number(st, K_DELTA_MAX, RANGE_POSITIVE, &v->delta_max) &&
+    return forbid_any(st, shr_keys, sizeof shr_keys / sizeof shr_keys[0], K_PTYPE) &&
+           require(st, K_POINTS, " for type = table") && read_points(st, v);
+  if (!forbid(st, K_POINTS, K_PTYPE)) return 0;
+  int k_max = v->force ? K_Q_MAX : K_DELTA_MAX;
+  int k_other = v->force ? K_DELTA_MAX : K_Q_MAX;
+  if (st->raw[k_other].line) {
+    if (st->raw[K_CONTROL].line) return forbid(st, k_other, K_CONTROL);
+    fail(st, SETAE_ERR_PARSE, st->raw[k_other].line,
+         "[protocol] %s: key not used by control = displacement (the default; Q_max needs "
+         "control = force)",
+         key_desc[k_other].name);
+    return 0;
+  }
+  const char *when = v->force ? " for type = step-hold-retract with control = force"
+                              : " for type = step-hold-retract";
+  return require(st, k_max, when) && require(st, K_T_HOLD, when) && require(st, K_V, when) &&
+         scalar_number(st, k_max, RANGE_POSITIVE, &v->v_max) &&
          scalar_number(st, K_T_HOLD, RANGE_POSITIVE, &v->t_hold) &&
          scalar_number(st, K_V, RANGE_POSITIVE, &v->V);
 }
@@ -760,13 +869,30 @@ static void build(load_state *st, const scene_values *v, setae_scene **out) {
                 : setae_material_create_standard_solid(v->rho, v->tau, &m);
   int ok = setter_ok(st, rc, K_MODEL, "cannot create the material");
   ok = ok && setter_ok(st, setae_scene_set_material(scene, m), K_MODEL, "cannot set the material");
-  ok = ok && setter_ok(st, setae_scene_set_winkler(scene, v->k_inf), K_K_INF, "rejected");
+  if (ok && !v->fibrillar)
+    ok = setter_ok(st, setae_scene_set_winkler(scene, v->k_inf), K_K_INF, "rejected");
+  else if (ok && v->from_c0bar)
+    ok = setter_ok(st, setae_scene_set_fibrillar_c0bar(scene, v->fib.E_inf, v->c0bar), K_C0BAR,
+                   "rejected");
+  else if (ok)
+    ok = setter_ok(st, setae_scene_set_fibrillar(scene, &v->fib), K_E_INF, "rejected");
+  if (ok && v->fibrillar) {
+    /* valid inputs can still over- or underflow: 1e300 / 1e-300, b^2 = 0, ... */
+    double k = setae_scene_k_inf(scene);
+    if (!(isfinite(k) && k > 0)) {
+      fail(st, SETAE_ERR_INVALID, st->raw[K_E_INF].line,
+           "[foundation] E_inf: expected values that give a finite stiffness k_inf = E_inf/c0bar "
+           "> 0, got k_inf = %g",
+           k);
+      ok = 0;
+    }
+  }
   ok = ok && setter_ok(st, setae_scene_set_sphere(scene, v->R), K_R, "rejected");
   if (ok) {
-    rc = v->table ? setae_protocol_create_table(SETAE_CONTROL_DISPLACEMENT, v->pt.n, v->pt.v,
-                                                v->pd.v, &p)
-                  : setae_protocol_create_step_hold_retract(SETAE_CONTROL_DISPLACEMENT,
-                                                            v->delta_max, v->t_hold, v->V, &p);
+    setae_control control = v->force ? SETAE_CONTROL_FORCE : SETAE_CONTROL_DISPLACEMENT;
+    rc = v->table ? setae_protocol_create_table(control, v->pt.n, v->pt.v, v->pd.v, &p)
+                  : setae_protocol_create_step_hold_retract(control, v->v_max, v->t_hold, v->V,
+                                                            &p);
     ok = setter_ok(st, rc, K_PTYPE, "cannot create the protocol");
   }
   ok = ok && setter_ok(st, setae_scene_set_protocol(scene, p), K_PTYPE, "cannot set the protocol");
@@ -778,12 +904,17 @@ static void build(load_state *st, const scene_values *v, setae_scene **out) {
   if (ok && v->has_rtol)
     ok = setter_ok(st, setae_scene_set_rtol(scene, v->rtol), K_RTOL, "rejected");
   if (ok) {
-    char msg[256] = "";
+    char msg[512] = "";
     rc = setae_scene_check(scene, msg, sizeof msg);
-    if (rc != SETAE_OK) {
-      fail(st, rc, 0, "scene: %s", msg[0] ? msg : setae_strerror(rc));
-      ok = 0;
-    }
+    const char *why = msg[0] ? msg : setae_strerror(rc);
+    if (rc == SETAE_ERR_UNSUPPORTED && v->force && v->table && v->slp)
+      /* the only combination check rejects for the law: adhesive force-controlled unloading */
+      fail(st, rc, st->raw[K_LAW].line,
+           "[adhesion] law: expected law = none with a force table that unloads (%s), got '%s'",
+           why, st->raw[K_LAW].seg[0].text);
+    else if (rc != SETAE_OK)
+      fail(st, rc, 0, "scene: %s", why);
+    ok = rc == SETAE_OK;
   }
   setae_material_free(&m);
   setae_protocol_free(&p);

@@ -5,25 +5,41 @@
 #include <gsl/gsl_roots.h>
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "scene_impl.h"
 #include "setae/error.h"
 
-size_t setae_model_neq(const setae_model *m) { return 2 * m->n + 1; }
+#define IX(i) (i)
+#define IM(m, i) ((m)->n + (i))
+#define IS(m) (2 * (m)->n)
+#define ID(m) (2 * (m)->n + 1)
+#define IY(m, k) (2 * (m)->n + 2 + (k))
+
+size_t setae_model_neq(const setae_model *m) { return m->force ? 3 * m->n + 2 : 2 * m->n + 1; }
+size_t setae_model_id(const setae_model *m) { return ID(m); }
 
 int setae_model_init(setae_model *m, const setae_scene *scene) {
+  memset(m, 0, sizeof *m);
   const setae_material *mat = scene->material;
   const setae_protocol *p = scene->protocol;
   m->n = setae_material_nterms(mat);
   m->g = setae_material_g(mat);
   m->tau = setae_material_tau(mat);
+  m->h = setae_material_h(mat);
+  m->theta = setae_material_theta(mat);
   m->rho = setae_material_rho(mat);
   m->k_inf = scene->k_inf;
   m->R = scene->R;
   m->law = scene->adhesion;
   m->dl_max = scene->dl_max;
   m->prot = p;
+  m->force = setae_protocol_control(p) == SETAE_CONTROL_FORCE;
+  m->shr = setae_protocol_is_step_hold_retract(p);
+  m->V = setae_protocol_retract_speed(p);
+  m->d_hold = NAN;
   m->seg = 0;
+  m->seg_force = m->force;
   m->phase = SETAE_PHASE_LOADING;
   m->t_m = setae_protocol_t_unload(p);
 
@@ -38,54 +54,111 @@ int setae_model_init(setae_model *m, const setae_scene *scene) {
     setae_model_free(m);
     return SETAE_ERR_NOMEM;
   }
-  /* Exact X_i at the loading knots: X_i(0+) = v_0 (the jump), and on a linear piece of rate r,
-   * X_i(t_k + h) = exp(-h/tau) X_i(t_k) + tau r (1 - exp(-h/tau)). */
-  for (size_t i = 0; i < m->n; i++) m->X_knot[i] = vk[0];
-  for (size_t k = 1; k < nl; k++) {
-    double h = tk[k] - tk[k - 1], r = setae_protocol_rate_on(p, k - 1);
-    for (size_t i = 0; i < m->n; i++) {
-      double e = exp(-h / m->tau[i]);
-      m->X_knot[k * m->n + i] = e * m->X_knot[(k - 1) * m->n + i] - m->tau[i] * r * expm1(-h / m->tau[i]);
-    }
-  }
   double vmax = 0, rmax = 0;
   for (size_t k = 0; k < nk; k++) {
     if (fabs(vk[k]) > vmax) vmax = fabs(vk[k]);
     double r = fabs(setae_protocol_rate_on(p, k));
-    if (isfinite(r) && r > rmax) rmax = r;
+    if (isfinite(r) && r > rmax && !(m->force && m->shr && k + 1 >= nk)) rmax = r;
   }
   if (!(vmax > 0)) vmax = 1.0;
-  m->delta_scale = vmax;
-  m->s_scale = 2 * m->R * vmax;
-  m->red_Q_scale = m->R * vmax * vmax;
-  m->t_scale = rmax > 0 ? vmax / rmax : (isfinite(tk[nk - 1]) && tk[nk - 1] > 0 ? tk[nk - 1] : 1.0);
-  m->s_m = 2 * m->R * setae_protocol_value_on(p, nl ? nl - 1 : 0, m->t_m);
+  double T = isfinite(tk[nk - 1]) && tk[nk - 1] > 0 ? tk[nk - 1] : 1.0;
+  if (m->force) {
+    /* force control: the relaxed depth under the largest force sets the length scale */
+    m->Q_scale = vmax;
+    m->delta_scale = sqrt(vmax / (M_PI * m->k_inf * m->R));
+    m->t_scale = m->shr ? m->delta_scale / m->V : (rmax > 0 ? vmax / rmax : T);
+    double q0 = vk[0] > 0 ? vk[0] : 0;
+    m->s0 = 2 * m->R * sqrt(q0 * m->rho / (M_PI * m->k_inf * m->R)); /* eq. 32 at 0+ */
+    m->s_m = NAN;                                                    /* known at t_m */
+  } else {
+    m->delta_scale = vmax;
+    m->t_scale = rmax > 0 ? vmax / rmax : T;
+    m->s0 = 2 * m->R * (vk[0] > 0 ? vk[0] : 0);
+    m->s_m = 2 * m->R * setae_protocol_value_on(p, nl ? nl - 1 : 0, m->t_m);
+    /* exact X_i at the loading knots (replaced by the integrator's values as they are reached):
+     * X_i(0+) = v_0, and on a piece of rate r, X_i(t_k + h) = e^{-h/tau} X_i(t_k) + tau r (1 - e^{-h/tau}) */
+    for (size_t i = 0; i < m->n; i++) m->X_knot[i] = vk[0];
+    for (size_t k = 1; k < nl; k++) {
+      double hh = tk[k] - tk[k - 1], r = setae_protocol_rate_on(p, k - 1);
+      for (size_t i = 0; i < m->n; i++)
+        m->X_knot[k * m->n + i] = exp(-hh / m->tau[i]) * m->X_knot[(k - 1) * m->n + i] -
+                                  m->tau[i] * r * expm1(-hh / m->tau[i]);
+    }
+  }
+  m->s_scale = 2 * m->R * m->delta_scale;
+  m->red_Q_scale = m->R * m->delta_scale * m->delta_scale;
+  if (!m->force) m->Q_scale = M_PI * m->k_inf * m->red_Q_scale;
   return SETAE_OK;
 }
 
 void setae_model_free(setae_model *m) {
   free(m->X_knot);
   free(m->E);
+  for (size_t j = 0; j < m->nhist; j++) free(m->hist[j].c);
+  free(m->hist);
   m->X_knot = NULL;
   m->E = NULL;
+  m->hist = NULL;
+  m->nhist = m->caphist = 0;
 }
 
-double setae_model_delta(const setae_model *m, double t) {
+int setae_model_hist_push(setae_model *m, double t0, double t1, int q, const double *coef) {
+  if (m->nhist == m->caphist) {
+    size_t cap = m->caphist ? 2 * m->caphist : 256;
+    setae_hist_step *nh = realloc(m->hist, cap * sizeof *nh);
+    if (!nh) return SETAE_ERR_NOMEM;
+    m->hist = nh;
+    m->caphist = cap;
+  }
+  size_t nc = (size_t)(q + 1) * (m->n + 1);
+  double *c = malloc(nc * sizeof *c);
+  if (!c) return SETAE_ERR_NOMEM;
+  memcpy(c, coef, nc * sizeof *c);
+  setae_hist_step *st = &m->hist[m->nhist++];
+  st->t0 = t0;
+  st->t1 = t1;
+  st->q = q;
+  st->c = c;
+  return SETAE_OK;
+}
+
+/* value of history variable v (0: s, 1+i: X_i) of step j at time t (Horner in t - t1) */
+static double hist_eval(const setae_model *m, const setae_hist_step *st, size_t v, double t) {
+  const double x = t - st->t1;
+  double r = 0;
+  for (int k = st->q; k >= 0; k--) r = r * x + st->c[(size_t)k * (m->n + 1) + v];
+  return r;
+}
+
+struct hist_root {
+  const setae_model *m;
+  const setae_hist_step *st;
+  double u;
+};
+
+static double hist_root_fn(double t, void *vp) {
+  const struct hist_root *q = vp;
+  return hist_eval(q->m, q->st, 0, t) - q->u;
+}
+
+double setae_model_delta(const setae_model *m, const double y[], double t) {
+  if (m->force) return y[ID(m)];
   return setae_protocol_value_on(m->prot, m->seg, t);
 }
 
-double setae_model_rate(const setae_model *m) { return setae_protocol_rate_on(m->prot, m->seg); }
+double setae_model_rate(const setae_model *m, const double yp[]) {
+  if (m->force) return yp[ID(m)];
+  return setae_protocol_rate_on(m->prot, m->seg);
+}
 
-double setae_model_edge_history(setae_model *m, double s, double t) {
+double setae_model_Qprescribed(const setae_model *m, double t) {
+  return setae_protocol_value_on(m->prot, m->seg, t);
+}
+
+/* Displacement control: the entry time of the point at depth v = u/(2R) from the knots. */
+static double edge_history_knots(setae_model *m, double v, double t) {
   const double *tk = setae_protocol_knot_times(m->prot), *vk = setae_protocol_knot_values(m->prot);
-  const double v = s / (2 * m->R);
   const size_t n = m->n;
-  if (m->nk_load == 0 || v <= vk[0]) {
-    /* inside the instantaneous contact zone: entered at 0+ with w = v_0 - v (eq. 30, 42) */
-    for (size_t i = 0; i < n; i++) m->E[i] = exp(-t / m->tau[i]) * v;
-    return 0.0;
-  }
-  /* the loading piece k with v_k < v <= v_{k+1} (values non-decreasing): binary search */
   size_t last = m->nk_load - 1;
   if (v >= vk[last]) {
     /* at (or, by roundoff, above) the maximum depth: the point entered when the maximum was
@@ -95,6 +168,7 @@ double setae_model_edge_history(setae_model *m, double s, double t) {
     for (size_t i = 0; i < n; i++) m->E[i] = exp(-(t - tk[j]) / m->tau[i]) * m->X_knot[j * n + i];
     return tk[j];
   }
+  /* the loading piece lo with v_lo < v <= v_{lo+1} (values non-decreasing): binary search */
   size_t lo = 0, hi = last;
   while (hi - lo > 1) {
     size_t mid = lo + (hi - lo) / 2;
@@ -112,48 +186,115 @@ double setae_model_edge_history(setae_model *m, double s, double t) {
   return ts;
 }
 
-double setae_model_edge_pressure(const setae_model *m, const double y[], double t) {
+/* Force control: the entry time from the stored step polynomials (s is non-decreasing). */
+static double edge_history_steps(setae_model *m, double u, double t) {
   const size_t n = m->n;
-  double p = setae_model_delta(m, t) - y[2 * n] / (2 * m->R);
-  for (size_t i = 0; i < n; i++) p += m->g[i] * (y[i] - m->E[i]);
+  if (m->nhist == 0) {
+    for (size_t i = 0; i < n; i++) m->E[i] = exp(-t / m->tau[i]) * u / (2 * m->R);
+    return 0.0;
+  }
+  size_t last = m->nhist - 1;
+  const setae_hist_step *st;
+  double ts;
+  if (u >= hist_eval(m, &m->hist[last], 0, m->hist[last].t1)) {
+    st = &m->hist[last];
+    ts = st->t1;
+  } else {
+    /* first step whose end value reaches u: binary search on s(t1_j) */
+    size_t lo = 0, hi = last;
+    while (lo < hi) {
+      size_t mid = lo + (hi - lo) / 2;
+      if (hist_eval(m, &m->hist[mid], 0, m->hist[mid].t1) < u)
+        lo = mid + 1;
+      else
+        hi = mid;
+    }
+    st = &m->hist[lo];
+    double a = st->t0, b = st->t1;
+    double fa = hist_eval(m, st, 0, a) - u, fb = hist_eval(m, st, 0, b) - u;
+    if (fa >= 0)
+      ts = a;
+    else if (fb <= 0)
+      ts = b;
+    else {
+      struct hist_root q = {m, st, u};
+      gsl_function F = {hist_root_fn, &q};
+      gsl_root_fsolver *sv = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+      ts = 0.5 * (a + b);
+      if (sv) {
+        gsl_root_fsolver_set(sv, &F, a, b);
+        int status = GSL_CONTINUE;
+        for (int it = 0; it < 100 && status == GSL_CONTINUE; it++) {
+          gsl_root_fsolver_iterate(sv);
+          status = gsl_root_test_interval(gsl_root_fsolver_x_lower(sv), gsl_root_fsolver_x_upper(sv),
+                                          0, 4e-16);
+        }
+        ts = gsl_root_fsolver_root(sv);
+        gsl_root_fsolver_free(sv);
+      }
+    }
+  }
+  for (size_t i = 0; i < n; i++)
+    m->E[i] = exp(-(t - ts) / m->tau[i]) * hist_eval(m, st, 1 + i, ts);
+  return ts;
+}
+
+double setae_model_edge_history(setae_model *m, double u, double t) {
+  const double v = u / (2 * m->R);
+  if (u <= m->s0 || (!m->force && m->nk_load == 0)) {
+    /* inside the instantaneous contact zone: entered at 0+ with w = delta0(0+) - v (eq. 30) */
+    for (size_t i = 0; i < m->n; i++) m->E[i] = exp(-t / m->tau[i]) * v;
+    return 0.0;
+  }
+  return m->force ? edge_history_steps(m, u, t) : edge_history_knots(m, v, t);
+}
+
+double setae_model_pressure_at(const setae_model *m, const double y[], double t, double v) {
+  double p = setae_model_delta(m, y, t) - v / (2 * m->R);
+  for (size_t i = 0; i < m->n; i++) p += m->g[i] * (y[IX(i)] - m->E[i]);
   return p;
 }
 
 double setae_model_force(const setae_model *m, const double y[], double t) {
   const size_t n = m->n;
-  const double s = y[2 * n];
-  double q = s * setae_model_delta(m, t) - s * s / (4 * m->R);
-  for (size_t i = 0; i < n; i++) q += y[n + i];
+  const double s = y[IS(m)];
+  double q = s * setae_model_delta(m, y, t) - s * s / (4 * m->R);
+  for (size_t i = 0; i < n; i++) q += y[IM(m, i)];
   return M_PI * m->k_inf * q;
 }
 
 double setae_model_force_rate(const setae_model *m, const double y[], const double yp[],
                               double t) {
   const size_t n = m->n;
-  const double s = y[2 * n], sp = yp[2 * n];
-  double q = sp * setae_model_delta(m, t) + s * setae_model_rate(m) - s * sp / (2 * m->R);
-  for (size_t i = 0; i < n; i++) q += yp[n + i];
+  const double s = y[IS(m)], sp = yp[IS(m)];
+  double q = sp * setae_model_delta(m, y, t) + s * setae_model_rate(m, yp) - s * sp / (2 * m->R);
+  for (size_t i = 0; i < n; i++) q += yp[IM(m, i)];
   return M_PI * m->k_inf * q;
 }
 
-/* Psi(t - t*) from the terms. */
+/* Psi(dt) from the terms. */
 static double relax(const setae_model *m, double dt) {
   double psi = 1.0;
   for (size_t i = 0; i < m->n; i++) psi += m->g[i] * exp(-dt / m->tau[i]);
   return psi;
 }
 
+/* delta0 of the displacement-controlled retraction after a force hold (Section 4.2.2) */
+static double retract_delta(const setae_model *m, double t) { return m->d_hold - m->V * (t - m->t_m); }
+
 int setae_model_residual(setae_model *m, double t, const double y[], const double yp[],
                          double F[]) {
   const size_t n = m->n;
-  const double r = setae_model_rate(m), s = y[2 * n], sp = yp[2 * n];
-  const double d = setae_model_delta(m, t);
-  int edge = (m->phase == SETAE_PHASE_RECEDING);
+  const double s = y[IS(m)], sp = yp[IS(m)];
+  const double d = setae_model_delta(m, y, t), dp = setae_model_rate(m, yp);
+  const int edge = (m->phase == SETAE_PHASE_RECEDING);
   if (edge) setae_model_edge_history(m, s, t);
+  double sumM = 0;
   for (size_t i = 0; i < n; i++) {
-    F[i] = yp[i] + y[i] / m->tau[i] - r;
-    F[n + i] = yp[n + i] + y[n + i] / m->tau[i] - m->g[i] * s * r;
-    if (edge) F[n + i] -= m->g[i] * (y[i] - m->E[i]) * sp;
+    F[IX(i)] = yp[IX(i)] + y[IX(i)] / m->tau[i] - dp;
+    F[IM(m, i)] = yp[IM(m, i)] + y[IM(m, i)] / m->tau[i] - m->g[i] * s * dp;
+    if (edge) F[IM(m, i)] -= m->g[i] * (y[IX(i)] - m->E[i]) * sp;
+    sumM += y[IM(m, i)];
   }
   double res;
   switch (m->phase) {
@@ -163,11 +304,28 @@ int setae_model_residual(setae_model *m, double t, const double y[], const doubl
     if (m->law == SETAE_ADHESION_SLP)
       res = 2 * m->R * (d + m->dl_max) - s;
     else
-      res = 2 * m->R * setae_model_edge_pressure(m, y, t);
+      res = 2 * m->R * setae_model_pressure_at(m, y, t, s);
     break;
   default: res = s; break;
   }
-  F[2 * n] = res / m->s_scale;
+  F[IS(m)] = res / m->s_scale;
+  if (m->force) {
+    const double Qr = m->seg_force ? setae_protocol_rate_on(m->prot, m->seg) : 0.0;
+    double sumhY = 0;
+    for (size_t k = 0; k < n; k++) {
+      F[IY(m, k)] = yp[IY(m, k)] + y[IY(m, k)] / m->theta[k] - Qr;
+      sumhY += m->h[k] * y[IY(m, k)];
+    }
+    double rd;
+    if (!m->seg_force)
+      rd = (d - retract_delta(m, t)) / m->delta_scale;
+    else if (m->phase == SETAE_PHASE_LOADING) /* eq. 28: pi k R delta0^2 = int Phi dQ */
+      rd = (M_PI * m->k_inf * m->R * d * d - (setae_model_Qprescribed(m, t) - sumhY)) / m->Q_scale;
+    else /* receding under force control: the force balance (eq. 41) */
+      rd = (M_PI * m->k_inf * (s * d - s * s / (4 * m->R) + sumM) - setae_model_Qprescribed(m, t)) /
+           m->Q_scale;
+    F[ID(m)] = rd;
+  }
   return 0;
 }
 
@@ -179,9 +337,9 @@ struct edge_fn_params {
 
 static double edge_fn(double s, void *params) {
   struct edge_fn_params *q = params;
-  q->y[2 * q->m->n] = s;
+  q->y[IS(q->m)] = s;
   setae_model_edge_history(q->m, s, q->t);
-  return setae_model_edge_pressure(q->m, q->y, q->t);
+  return setae_model_pressure_at(q->m, q->y, q->t, s);
 }
 
 /* Solves p(s,t) = 0 for s in [0, s_m] with GSL's Brent solver (p decreases in s, dp/ds =
@@ -197,7 +355,7 @@ static int solve_edge(setae_model *m, double t, double y[]) {
   }
   if (fhi > 0) return 1;
   if (flo <= 0) {
-    y[2 * m->n] = 0.0;
+    y[IS(m)] = 0.0;
     return flo < 0 ? 1 : 0;
   }
   gsl_function fn = {edge_fn, &q};
@@ -211,19 +369,72 @@ static int solve_edge(setae_model *m, double t, double y[]) {
     hi = gsl_root_fsolver_x_upper(sv);
     status = gsl_root_test_interval(lo, hi, 1e-16 * m->s_scale, 4e-16);
   }
-  y[2 * m->n] = gsl_root_fsolver_root(sv);
+  y[IS(m)] = gsl_root_fsolver_root(sv);
   gsl_root_fsolver_free(sv);
   return status == GSL_SUCCESS ? 0 : 1;
 }
 
+/* Receding under force control: Newton on the two constraints p(s,t) = 0 and the force balance
+ * for (s, delta0), with the analytic 2x2 Jacobian [[-Psi(t-t*) / (2R), 1], [pi k (d - s/(2R)), pi k s]]. */
+static int solve_force_edge(setae_model *m, double t, double y[]) {
+  const size_t n = m->n;
+  double sumM = 0;
+  for (size_t i = 0; i < n; i++) sumM += y[IM(m, i)];
+  const double Q = setae_model_Qprescribed(m, t), pk = M_PI * m->k_inf;
+  for (int it = 0; it < 30; it++) {
+    double s = y[IS(m)], d = y[ID(m)];
+    double ts = setae_model_edge_history(m, s, t);
+    double r1 = setae_model_pressure_at(m, y, t, s);
+    double r2 = pk * (s * d - s * s / (4 * m->R) + sumM) - Q;
+    double a11 = -relax(m, t - ts) / (2 * m->R), a12 = 1, a21 = pk * (d - s / (2 * m->R)), a22 = pk * s;
+    double det = a11 * a22 - a12 * a21;
+    if (!(fabs(det) > 0)) return 1;
+    double ds = (r1 * a22 - a12 * r2) / det, dd = (a11 * r2 - a21 * r1) / det;
+    y[IS(m)] = s - ds;
+    y[ID(m)] = d - dd;
+    if (fabs(ds) <= 1e-15 * m->s_scale && fabs(dd) <= 1e-15 * m->delta_scale) return 0;
+  }
+  return 1;
+}
+
 int setae_model_consistent(setae_model *m, double t, double y[], double yp[]) {
   const size_t n = m->n;
-  const double r = setae_model_rate(m), d = setae_model_delta(m, t);
+  double d, dp;
+  int force_recede = m->force && m->seg_force && m->phase == SETAE_PHASE_RECEDING;
+  if (m->force) {
+    const double Qr = m->seg_force ? setae_protocol_rate_on(m->prot, m->seg) : 0.0;
+    double sumhY = 0, sumhYp = 0;
+    for (size_t k = 0; k < n; k++) {
+      yp[IY(m, k)] = -y[IY(m, k)] / m->theta[k] + Qr;
+      sumhY += m->h[k] * y[IY(m, k)];
+      sumhYp += m->h[k] * yp[IY(m, k)];
+    }
+    if (!m->seg_force) {
+      d = retract_delta(m, t);
+      dp = -m->V;
+    } else if (m->phase == SETAE_PHASE_LOADING) {
+      double z = (setae_model_Qprescribed(m, t) - sumhY) / (M_PI * m->k_inf * m->R);
+      d = sqrt(z > 0 ? z : 0);
+      dp = d > 0 ? (Qr - sumhYp) / (2 * M_PI * m->k_inf * m->R * d) : 0;
+    } else {
+      if (solve_force_edge(m, t, y)) return 1;
+      d = y[ID(m)];
+      double sumMt = 0;
+      for (size_t i = 0; i < n; i++) sumMt += y[IM(m, i)] / m->tau[i];
+      double s = y[IS(m)];
+      dp = s > 0 ? m->rho * (Qr / (M_PI * m->k_inf) + sumMt) / s : 0; /* from the force balance */
+    }
+    y[ID(m)] = d;
+    yp[ID(m)] = dp;
+  } else {
+    d = setae_protocol_value_on(m->prot, m->seg, t);
+    dp = setae_protocol_rate_on(m->prot, m->seg);
+  }
   double s, sp;
   switch (m->phase) {
   case SETAE_PHASE_LOADING:
     s = 2 * m->R * d;
-    sp = 2 * m->R * r;
+    sp = 2 * m->R * dp;
     break;
   case SETAE_PHASE_PINNED:
     s = m->s_m;
@@ -232,13 +443,13 @@ int setae_model_consistent(setae_model *m, double t, double y[], double yp[]) {
   case SETAE_PHASE_RECEDING:
     if (m->law == SETAE_ADHESION_SLP) {
       s = 2 * m->R * (d + m->dl_max);
-      sp = 2 * m->R * r;
+      sp = 2 * m->R * dp;
     } else {
-      if (solve_edge(m, t, y)) return 1;
-      s = y[2 * n];
+      if (!force_recede && solve_edge(m, t, y)) return 1;
+      s = y[IS(m)];
       double ts = setae_model_edge_history(m, s, t);
-      double pt = r / m->rho; /* dp/dt at fixed s = r/rho - sum p_i / tau_i */
-      for (size_t i = 0; i < n; i++) pt -= m->g[i] * (y[i] - m->E[i]) / m->tau[i];
+      double pt = dp / m->rho; /* dp/dt at fixed s = delta0'/rho - sum p_i / tau_i */
+      for (size_t i = 0; i < n; i++) pt -= m->g[i] * (y[IX(i)] - m->E[i]) / m->tau[i];
       sp = 2 * m->R * pt / relax(m, t - ts);
     }
     break;
@@ -247,14 +458,14 @@ int setae_model_consistent(setae_model *m, double t, double y[], double yp[]) {
     sp = 0;
     break;
   }
-  y[2 * n] = s;
-  yp[2 * n] = sp;
+  y[IS(m)] = s;
+  yp[IS(m)] = sp;
   int edge = (m->phase == SETAE_PHASE_RECEDING);
   if (edge) setae_model_edge_history(m, s, t);
   for (size_t i = 0; i < n; i++) {
-    yp[i] = -y[i] / m->tau[i] + r;
-    yp[n + i] = -y[n + i] / m->tau[i] + m->g[i] * s * r;
-    if (edge) yp[n + i] += m->g[i] * (y[i] - m->E[i]) * sp;
+    yp[IX(i)] = -y[IX(i)] / m->tau[i] + dp;
+    yp[IM(m, i)] = -y[IM(m, i)] / m->tau[i] + m->g[i] * s * dp;
+    if (edge) yp[IM(m, i)] += m->g[i] * (y[IX(i)] - m->E[i]) * sp;
   }
   return 0;
 }

@@ -8,57 +8,84 @@
 #include "setae/scene.h"
 #include "setae/solver.h"
 
-/* State layout: y[0..n-1] = X_i, y[n..2n-1] = M_i, y[2n] = s = a^2. */
+/* State layout (n Prony terms):
+ *   y[0..n-1]   X_i  = int exp(-(t-u)/tau_i) d delta0(u)                    (relaxation kernel)
+ *   y[n..2n-1]  M_i  = int_0^s p_i(v,t) dv / k_inf                          (force moments)
+ *   y[2n]       s    = a^2                                                  (algebraic)
+ * and under force control also
+ *   y[2n+1]     d    = delta0, the punch displacement (an unknown)
+ *   y[2n+2..]   Y_k  = int exp(-(t-u)/theta_k) dQ(u), k < n                 (creep kernel, eq. 28) */
+
+/* One IDA step of the loading history: the integrator's own interpolating polynomial of s and
+ * X_i on [t0, t1], as Taylor coefficients at t1 (c[k][v] = y_v^(k)(t1)/k!, k <= q). */
+typedef struct {
+  double t0, t1;
+  int q;
+  double *c; /* (q+1) * (n+1): v = 0 is s, v = 1..n are X_i */
+} setae_hist_step;
+
 typedef struct {
   size_t n;                 /* Prony terms */
-  const double *g, *tau;    /* material terms (owned by the scene copy) */
+  const double *g, *tau;    /* relaxation terms (owned by the scene copy) */
+  const double *h, *theta;  /* creep terms */
   double rho;               /* 1/(1 + sum g) */
   double k_inf, R;          /* foundation stiffness, punch radius */
   setae_adhesion_law law;
   double dl_max;            /* SLP */
   const setae_protocol *prot;
+  int force;                /* force-controlled protocol */
+  int shr;                  /* step-hold-retract */
+  double V;                 /* retraction speed after t_hold (force shr) */
+  double d_hold;            /* delta0 at t_hold (force shr), known at run time */
   size_t seg;               /* protocol piece the integrator is on */
+  int seg_force;            /* 1 while the active piece is force-controlled */
   setae_phase phase;
   double t_m, s_m;          /* start of unloading, contact area then */
-  /* loading history for the exact lookup t*(s), X_i(t*) (displacement control) */
-  size_t nk_load;           /* knots 0..nk_load-1 lie in the loading stage */
-  double *X_knot;           /* X_i at those knots, [k*n + i] */
+  double s0;                /* contact area at 0+ (the instantaneous zone) */
+  /* displacement control: exact loading history at the knots */
+  size_t nk_load;
+  double *X_knot;           /* X_i at knots, [k*n + i] */
+  /* force control: the integrator's step polynomials during loading */
+  setae_hist_step *hist;
+  size_t nhist, caphist;
   /* scales */
-  double delta_scale, s_scale, red_Q_scale, t_scale;
+  double delta_scale, s_scale, red_Q_scale, Q_scale, t_scale;
   /* work */
   double *E;                /* n: exp(-(t - t*)/tau_i) X_i(t*) */
 } setae_model;
 
-/* Allocates the work arrays and the loading history for the scene. */
 int setae_model_init(setae_model *m, const setae_scene *scene);
 void setae_model_free(setae_model *m);
 
 size_t setae_model_neq(const setae_model *m);
+/* index of d (force control) */
+size_t setae_model_id(const setae_model *m);
 
-/* delta0 and its rate on the current piece. */
-double setae_model_delta(const setae_model *m, double t);
-double setae_model_rate(const setae_model *m);
+/* delta0 and its rate at t (state-dependent under force control). */
+double setae_model_delta(const setae_model *m, const double y[], double t);
+double setae_model_rate(const setae_model *m, const double yp[]);
+/* the prescribed force on the current piece (force control) */
+double setae_model_Qprescribed(const setae_model *m, double t);
 
-/* Edge history of the point v = s: fills m->E and returns t*(s); the pressure terms at that point
- * are p_i(s,t)/k_inf = g_i (X_i(t) - E_i). */
-double setae_model_edge_history(setae_model *m, double s, double t);
+/* Edge history of the point v (= r^2): fills m->E, returns t*(v). */
+double setae_model_edge_history(setae_model *m, double v, double t);
 
-/* Reduced edge pressure p(a,t)/k_inf = delta0 - s/(2R) + sum g_i (X_i - E_i), after
- * setae_model_edge_history. Also d/ds at fixed t: -Psi(t - t*)/(2R). */
-double setae_model_edge_pressure(const setae_model *m, const double y[], double t);
+/* Reduced pressure p(r,t)/k_inf at v = r^2 <= s, after setae_model_edge_history(m, v, t). */
+double setae_model_pressure_at(const setae_model *m, const double y[], double t, double v);
 
-/* Q(t) = pi k_inf (s delta0 - s^2/(4R) + sum M_i). */
+/* Q(t) = pi k_inf (s delta0 - s^2/(4R) + sum M_i) and dQ/dt from y, y'. */
 double setae_model_force(const setae_model *m, const double y[], double t);
-/* dQ/dt from y and y'. */
 double setae_model_force_rate(const setae_model *m, const double y[], const double yp[],
                               double t);
 
-/* Residual F(t, y, y') of the active phase; returns 0. */
+/* Residual F(t, y, y') of the active phase. */
 int setae_model_residual(setae_model *m, double t, const double y[], const double yp[],
                          double F[]);
 
-/* Consistent y (algebraic s) and y' for the active phase at time t, keeping X, M. Returns 0 on
- * success, nonzero if the algebraic equation has no solution in [0, s_m]. */
+/* Consistent y (algebraic parts) and y' for the active phase at t. 0 on success. */
 int setae_model_consistent(setae_model *m, double t, double y[], double yp[]);
+
+/* Appends the last IDA step's polynomial (force-controlled loading). 0 on success. */
+int setae_model_hist_push(setae_model *m, double t0, double t1, int q, const double *coef);
 
 #endif

@@ -1,6 +1,7 @@
 /* scene.c: the scene container: deep copies of its parts, validation of each setter. */
 #include "setae/scene.h"
 
+#include <gsl/gsl_math.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -58,6 +59,47 @@ int setae_scene_set_winkler(setae_scene *s, double k_inf) {
   if (!s || !(isfinite(k_inf) && k_inf > 0)) return SETAE_ERR_INVALID;
   s->foundation = SETAE_FOUNDATION_WINKLER;
   s->k_inf = k_inf;
+  return SETAE_OK;
+}
+
+int setae_scene_set_fibrillar(setae_scene *s, const setae_fibril_array *f) {
+  if (!s || !f) return SETAE_ERR_INVALID;
+  if (!(isfinite(f->E_inf) && f->E_inf > 0 && isfinite(f->nu) && f->nu >= 0 && f->nu <= 0.5 &&
+        isfinite(f->b) && f->b > 0 && isfinite(f->l) && f->l > 0 && isfinite(f->spacing) &&
+        f->spacing > 2 * f->b))
+    return SETAE_ERR_INVALID;
+  if (f->lattice != SETAE_LATTICE_SQUARE && f->lattice != SETAE_LATTICE_HEXAGONAL)
+    return SETAE_ERR_INVALID;
+  if (!isnan(f->lambda_s) && !(isfinite(f->lambda_s) && f->lambda_s > 0)) return SETAE_ERR_INVALID;
+  setae_fibrillar_derived d;
+  d.E_inf = f->E_inf;
+  d.lambda_f = M_PI * f->b * f->b * (1 - f->nu * f->nu) / f->l;
+  d.lambda_s = isnan(f->lambda_s) ? 2 * f->b : f->lambda_s;
+  d.c0 = 1 / d.lambda_f + 1 / d.lambda_s;
+  d.A_e = f->lattice == SETAE_LATTICE_SQUARE ? f->spacing * f->spacing
+                                              : 0.5 * sqrt(3.0) * f->spacing * f->spacing;
+  d.c0bar = d.c0 * d.A_e;
+  d.k_inf = f->E_inf / d.c0bar;
+  d.from_geometry = 1;
+  s->foundation = SETAE_FOUNDATION_FIBRILLAR;
+  s->fib = d;
+  s->k_inf = d.k_inf;
+  return SETAE_OK;
+}
+
+int setae_scene_set_fibrillar_c0bar(setae_scene *s, double E_inf, double c0bar) {
+  if (!s || !(isfinite(E_inf) && E_inf > 0 && isfinite(c0bar) && c0bar > 0))
+    return SETAE_ERR_INVALID;
+  setae_fibrillar_derived d = {NAN, NAN, NAN, NAN, c0bar, E_inf / c0bar, E_inf, 0};
+  s->foundation = SETAE_FOUNDATION_FIBRILLAR;
+  s->fib = d;
+  s->k_inf = d.k_inf;
+  return SETAE_OK;
+}
+
+int setae_scene_fibrillar(const setae_scene *s, setae_fibrillar_derived *out) {
+  if (!s || !out || s->foundation != SETAE_FOUNDATION_FIBRILLAR) return SETAE_ERR_STATE;
+  *out = s->fib;
   return SETAE_OK;
 }
 
@@ -123,9 +165,17 @@ int setae_scene_check(const setae_scene *s, char *msg, size_t msglen) {
   else if (isnan(s->k_inf)) why = "no foundation set";
   else if (isnan(s->R)) why = "no punch set";
   else if (!s->protocol) why = "no protocol set";
-  else if (setae_protocol_control(s->protocol) != SETAE_CONTROL_DISPLACEMENT) {
-    why = "force control is not supported by this version";
+  else if (setae_protocol_control(s->protocol) == SETAE_CONTROL_FORCE &&
+           !setae_protocol_is_step_hold_retract(s->protocol) &&
+           s->adhesion != SETAE_ADHESION_NONE &&
+           setae_protocol_t_unload(s->protocol) < setae_protocol_t_final(s->protocol)) {
+    why = "a force table that unloads can only be combined with law = none (adhesive unloading "
+          "under force control is not supported; use type = step-hold-retract, which retracts "
+          "under displacement control)";
     st = SETAE_ERR_UNSUPPORTED;
+  } else if (setae_protocol_control(s->protocol) == SETAE_CONTROL_FORCE &&
+             setae_protocol_knot_values(s->protocol)[0] < 0) {
+    why = "a force table must start at Q >= 0 (loading is non-adhesive)";
   } else if (!setae_protocol_is_load_unload(s->protocol)) {
     why = "the protocol must load (non-decreasing delta0) and then unload (non-increasing); "
           "re-loading after unloading is not supported";

@@ -9,6 +9,7 @@ struct setae_scene {
   setae_protocol *protocol;
   setae_foundation_type foundation;
   double k_inf; /* relaxed foundation stiffness [pressure/length] */
+  setae_fibrillar_derived fib;
   double R;     /* punch radius [length] */
   setae_adhesion_law adhesion;
   double dl_max; /* SLP critical elongation [length] */

@@ -173,7 +173,7 @@ static int root_fn(sunrealtype t, N_Vector y, N_Vector yp, sunrealtype *gout, vo
   for (int k = 0; k < P->nroots; k++) {
     switch (P->roots[k]) {
     case ROOT_INC: /* SLP (eq. 5): delta0 - a_m^2/(2R) + dl_max, decreasing through 0 */
-      gout[k] = (setae_model_delta(m, t) - m->s_m / (2 * m->R) + m->dl_max) / m->delta_scale;
+      gout[k] = (setae_model_delta(m, Y, t) - m->s_m / (2 * m->R) + m->dl_max) / m->delta_scale;
       break;
     case ROOT_DETACH: gout[k] = Y[2 * m->n] / m->s_scale; break;
     default: /* dQ/dt, rising through 0 at a smooth minimum */
@@ -224,7 +224,7 @@ static int add_row(setae_solver *sv, double t, double d, double a, double Q, set
 static int row_from_state(pass_t *P, double t, const double *y, int is_event) {
   setae_model *m = &P->m;
   double s = y[2 * m->n];
-  return add_row(P->sv, t, setae_model_delta(m, t), sqrt(s > 0 ? s : 0), setae_model_force(m, y, t),
+  return add_row(P->sv, t, setae_model_delta(m, y, t), sqrt(s > 0 ? s : 0), setae_model_force(m, y, t),
                  m->phase, is_event);
 }
 
@@ -255,7 +255,7 @@ static void consider_min(pass_t *P, double t, const double *y, int kink) {
     double s = y[2 * m->n];
     P->cand_Q = Q;
     P->cand_t = t;
-    P->cand_d = setae_model_delta(m, t);
+    P->cand_d = setae_model_delta(m, y, t);
     P->cand_a = sqrt(s > 0 ? s : 0);
     P->cand_kink = kink;
   }
@@ -320,9 +320,43 @@ static void record_event(double *dst_t, double *dst_d, double *dst_a, double *ds
   setae_model *m = &P->m;
   double s = y[2 * m->n];
   *dst_t = t;
-  *dst_d = setae_model_delta(m, t);
+  *dst_d = setae_model_delta(m, y, t);
   *dst_a = sqrt(s > 0 ? s : 0);
   *dst_Q = setae_model_force(m, y, t);
+}
+
+/* Force-controlled loading: stores the step just taken as IDA's own interpolating polynomial
+ * (Taylor coefficients from IDAGetDky), for the exact edge-history lookup on unloading. */
+static int push_history(pass_t *P) {
+  setae_model *m = &P->m;
+  double tn, hu;
+  int q;
+  if (IDAGetCurrentTime(P->ida, &tn) < 0 || IDAGetLastStep(P->ida, &hu) < 0 ||
+      IDAGetLastOrder(P->ida, &q) < 0)
+    return fail(P, "IDAGetCurrentTime/IDAGetLastStep failed");
+  if (m->nhist && tn <= m->hist[m->nhist - 1].t1) return SETAE_OK;
+  double coef[6 * 64];
+  double *c = coef;
+  size_t nv = m->n + 1, need = (size_t)(q + 1) * nv;
+  if (need > sizeof coef / sizeof *coef) {
+    c = malloc(need * sizeof *c);
+    if (!c) return SETAE_ERR_NOMEM;
+  }
+  double fact = 1;
+  for (int k = 0; k <= q; k++) {
+    if (k > 0) fact *= k;
+    int flag = IDAGetDky(P->ida, tn, k, P->ytmp);
+    if (flag < 0) {
+      if (c != coef) free(c);
+      return ida_fail(P, "IDAGetDky", flag, tn);
+    }
+    const double *d = N_VGetArrayPointer(P->ytmp);
+    c[(size_t)k * nv] = d[2 * m->n] / fact;
+    for (size_t i = 0; i < m->n; i++) c[(size_t)k * nv + 1 + i] = d[i] / fact;
+  }
+  int st = setae_model_hist_push(m, tn - hu, tn, q, c);
+  if (c != coef) free(c);
+  return st;
 }
 
 /* Switches from loading to the unloading phase at t_m (the state y is continuous). */
@@ -330,6 +364,11 @@ static void begin_unloading(pass_t *P, double t, const double *y) {
   setae_model *m = &P->m;
   setae_summary *S = &P->sv->sum;
   record_event(&S->t_m, &S->delta_m, &S->a_m, &S->Q_m, P, t, y);
+  m->s_m = y[2 * m->n];
+  if (m->force) {
+    m->d_hold = y[setae_model_id(m)];
+    m->s0 = fmin(m->s0, m->s_m);
+  }
   if (m->law == SETAE_ADHESION_SLP) {
     m->phase = SETAE_PHASE_PINNED;
     if (m->dl_max <= 0) { /* eq. 5 holds at once: no incubation */
@@ -397,18 +436,42 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
   IDASetErrHandlerFn(P.ida, ida_err_handler, &P);
   double *y = N_VGetArrayPointer(P.yy);
   double *at = N_VGetArrayPointer(P.atol), *idv = N_VGetArrayPointer(P.id);
-  /* state at 0+: the jump v_0 enters every internal variable exactly */
+  /* state at 0+: the jump enters every internal variable exactly */
   const double v0 = setae_protocol_knot_values(prot)[0];
+  double d0 = v0, t0 = 0.0;
+  if (m->force) {
+    d0 = sqrt(v0 * m->rho / (M_PI * m->k_inf * m->R)); /* eq. 32 at 0+: Phi(0) = rho */
+    if (!(v0 > 0)) {
+      /* a force table from Q = 0: delta0 ~ sqrt(t) is singular at 0; start at a tiny t0 with
+       * the glassy small-time solution (relative error O(t0/tau_min)) */
+      double c = setae_protocol_rate_on(prot, 0), tmin = INFINITY;
+      for (size_t i = 0; i < n; i++) tmin = fmin(tmin, m->tau[i]);
+      if (!isfinite(tmin)) tmin = setae_protocol_knot_times(prot)[1];
+      t0 = 1e-14 * fmin(tmin, setae_protocol_knot_times(prot)[1]);
+      d0 = sqrt(c * t0 * m->rho / (M_PI * m->k_inf * m->R));
+    }
+  }
   for (size_t i = 0; i < n; i++) {
-    y[i] = v0;
-    y[n + i] = m->g[i] * m->R * v0 * v0;
+    y[i] = d0;
+    y[n + i] = m->g[i] * m->R * d0 * d0;
     at[i] = sv->rtol * m->delta_scale;
     at[n + i] = sv->rtol * m->red_Q_scale;
     idv[i] = idv[n + i] = 1.0;
   }
-  y[2 * n] = 2 * m->R * v0;
+  y[2 * n] = 2 * m->R * d0;
   at[2 * n] = sv->rtol * m->s_scale;
   idv[2 * n] = 0.0;
+  if (m->force) {
+    size_t id = setae_model_id(m);
+    y[id] = d0;
+    at[id] = sv->rtol * m->delta_scale;
+    idv[id] = 1.0;
+    for (size_t k = 0; k < n; k++) {
+      y[id + 1 + k] = t0 > 0 ? setae_protocol_rate_on(prot, 0) * t0 : v0;
+      at[id + 1 + k] = sv->rtol * m->Q_scale;
+      idv[id + 1 + k] = 1.0;
+    }
+  }
   m->seg = 0;
   m->phase = SETAE_PHASE_LOADING;
   int unloading_started = 0;
@@ -416,7 +479,7 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
     unloading_started = 1;
     begin_unloading(&P, 0.0, y);
   }
-  if ((st = restart(&P, 0.0, 1))) goto done;
+  if ((st = restart(&P, t0, 1))) goto done;
   P.A = SUNDenseMatrix((sunindextype)neq, (sunindextype)neq, P.ctx);
   P.LS = SUNLinSol_Dense(P.yy, P.A, P.ctx);
   if (!P.A || !P.LS) {
@@ -436,9 +499,9 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
   }
   IDASetNoInactiveRootWarn(P.ida);
   /* the row at t = 0 is the state at 0+ */
-  if ((st = emit_until(&P, 0.0, 1)) != SETAE_OK) goto done;
+  if ((st = emit_until(&P, t0, 1)) != SETAE_OK) goto done;
 
-  double t = 0.0;
+  double t = t0;
   long nsteps = 0;
   int finished = 0;
   for (size_t k = 0; k < nk && !finished; k++) {
@@ -450,6 +513,7 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
     }
     if (k > 0) {
       m->seg = k;
+      m->seg_force = m->force && !(m->shr && k >= 1);
       if (!unloading_started && tk[k] >= m->t_m) {
         unloading_started = 1;
         begin_unloading(&P, t, y);
@@ -476,6 +540,8 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
         goto done;
       }
       t = tret;
+      if (m->force && m->phase == SETAE_PHASE_LOADING && (st = push_history(&P)) != SETAE_OK)
+        goto done;
       if (flag == IDA_ROOT_RETURN) {
         if ((st = emit_until(&P, tret, 1))) goto done;
         int info[3] = {0, 0, 0};
@@ -491,7 +557,7 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
         if ((st = emit_event(&P, t, y))) goto done;
         if (detach) {
           S->t_end = t;
-          S->delta_end = setae_model_delta(m, t);
+          S->delta_end = setae_model_delta(m, y, t);
           S->detached = 1;
           m->phase = SETAE_PHASE_DETACHED;
           finished = 1;
@@ -522,7 +588,9 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
     while (P.iout < P.nout && P.tout[P.iout] <= t_run_end) {
       double to = P.tout[P.iout++];
       if (!S->detached) break;
-      if ((st = add_row(sv, to, setae_protocol_value(prot, to), 0.0, 0.0, SETAE_PHASE_DETACHED, 0)))
+      double dd = !m->force ? setae_protocol_value(prot, to)
+                            : (m->shr ? m->d_hold - m->V * (to - m->t_m) : NAN);
+      if ((st = add_row(sv, to, dd, 0.0, 0.0, SETAE_PHASE_DETACHED, 0)))
         goto done;
     }
   }
