@@ -12,7 +12,8 @@
 extern "C" {
 #endif
 
-/* Reads a scene file. On failure returns SETAE_ERR_IO / SETAE_ERR_PARSE / SETAE_ERR_INVALID and
+/* Reads a scene file. On failure returns SETAE_ERR_IO / SETAE_ERR_PARSE / SETAE_ERR_INVALID /
+ * SETAE_ERR_UNSUPPORTED (a combination the solver cannot do), or a setter's status, and
  * writes one line "FILE:LINE: [section] key: what was expected" into err. *out is owned by the
  * caller (setae_scene_free). */
 int setae_scene_load(const char *path, setae_scene **out, char *err, size_t errlen);
@@ -20,6 +21,10 @@ int setae_scene_load(const char *path, setae_scene **out, char *err, size_t errl
 /* Writes t,delta,a,Q,phase with a header. Written to a temporary file and renamed, so a failed
  * write leaves nothing behind. */
 int setae_write_csv(const char *path, const setae_solver *s, char *err, size_t errlen);
+
+/* Writes t,r,p (the pressure profiles asked for with setae_solver_set_pressure_times), with the
+ * same temporary-file-and-rename rule. */
+int setae_write_pressure_csv(const char *path, const setae_solver *s, char *err, size_t errlen);
 
 /* key = value lines: the scene's derived parameters, the events and the solver statistics. */
 void setae_print_summary(FILE *f, const setae_scene *scene, const setae_solver *s);

@@ -43,6 +43,11 @@ typedef struct {
   int is_event; /* 1 for an event or breakpoint row, 0 for an equally spaced output time */
 } setae_row;
 
+/* One point of a pressure profile p(r,t) (eqs. 30, 40): r from 0 to a(t). */
+typedef struct {
+  double t, r, p;
+} setae_pressure_row;
+
 /* Results of one run. Values that do not apply are NaN (e.g. t_inc without adhesion). */
 typedef struct {
   double t_m, delta_m, a_m, Q_m;                         /* end of loading (start of unloading) */
@@ -67,6 +72,12 @@ int setae_solver_set_rtol(setae_solver *s, double rtol);
 /* Explicit output times (sorted, >= 0), replacing the scene's n equally spaced times. Times past
  * the end of the run are not reported. */
 int setae_solver_set_output_times(setae_solver *s, size_t n, const double t[]);
+/* Pressure profiles p(r,t) at the times t[] (sorted, >= 0), nr >= 2 points each on [0, a(t)]
+ * (a single point r = 0, p = 0 once the contact is lost). Times past the end are not reported. */
+int setae_solver_set_pressure_times(setae_solver *s, size_t n, const double t[], size_t nr);
+size_t setae_solver_npressure(const setae_solver *s);
+const setae_pressure_row *setae_solver_pressure(const setae_solver *s);
+
 /* Cap on the total number of integrator steps of one run (default 2e6). Exceeding it fails the
  * run with IDA_TOO_MUCH_WORK. */
 int setae_solver_set_max_steps(setae_solver *s, long max_steps);

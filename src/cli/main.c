@@ -19,14 +19,16 @@ static const char *usage_main =
     "Viscoelastic adhesive contact of a rigid punch with a fibrillar (Winkler-type) surface.\n"
     "\n"
     "commands:\n"
-    "  run FILE [--out CSV] [--rtol X]   solve the scene in FILE, print the summary\n"
+    "  run FILE [--out CSV] [--rtol X] [--pressure-at T1,T2,... --pressure-out CSV]\n"
+    "                                    solve the scene in FILE, print the summary\n"
     "\n"
     "options:\n"
     "  -h, --help      this help; 'setae run --help' for the run command\n"
     "  --version       print the version\n";
 
 static const char *usage_run =
-    "usage: setae run FILE [--out CSV] [--rtol X]\n"
+    "usage: setae run FILE [--out CSV] [--rtol X] [--pressure-at T1,T2,... --pressure-out CSV\n"
+    "                 [--pressure-points N]]\n"
     "\n"
     "Solves the scene file FILE (INI format, see README.md) and prints the summary as\n"
     "'key = value' lines on stdout. The time history goes to CSV (default: the scene file's\n"
@@ -34,6 +36,9 @@ static const char *usage_run =
     "\n"
     "  --out CSV   where to write the time history\n"
     "  --rtol X    relative tolerance of the integrator (overrides [solver] rtol)\n"
+    "  --pressure-at T1,T2,...   times at which to write the pressure profile p(r,t)\n"
+    "  --pressure-out CSV        where to write them (columns t,r,p; r from 0 to a(t))\n"
+    "  --pressure-points N       points per profile (default 101)\n"
     "\n"
     "Exit status: 0 on success, 2 for bad input, 3 if the integrator failed. On failure no\n"
     "CSV file is written.\n";
@@ -51,9 +56,50 @@ static char *default_csv(const char *scene) {
   return out;
 }
 
+/* Parses "T1,T2,..." into a sorted list of finite times >= 0. Returns the count, 0 on error. */
+static size_t parse_times(const char *arg, double **out) {
+  size_t cap = 8, n = 0;
+  double *t = malloc(cap * sizeof *t);
+  const char *p = arg;
+  while (t && *p) {
+    char *end;
+    errno = 0;
+    double v = strtod(p, &end);
+    if (errno || end == p || !isfinite(v) || v < 0 || (n && v < t[n - 1])) {
+      free(t);
+      return 0;
+    }
+    if (n == cap) {
+      double *nt = realloc(t, 2 * cap * sizeof *t);
+      if (!nt) {
+        free(t);
+        return 0;
+      }
+      t = nt;
+      cap *= 2;
+    }
+    t[n++] = v;
+    p = end;
+    if (*p == ',') {
+      p++;
+      if (!*p) {
+        free(t);
+        return 0;
+      }
+    } else if (*p) {
+      free(t);
+      return 0;
+    }
+  }
+  *out = t;
+  return t ? n : 0;
+}
+
 static int cmd_run(int argc, char **argv) {
-  const char *file = NULL, *out = NULL;
-  double rtol = NAN;
+  const char *file = NULL, *out = NULL, *pout = NULL;
+  double rtol = NAN, *pt = NULL;
+  size_t npt = 0;
+  long npr = 101;
   for (int i = 0; i < argc; i++) {
     if (!strcmp(argv[i], "-h") || !strcmp(argv[i], "--help")) {
       fputs(usage_run, stdout);
@@ -77,7 +123,30 @@ static int cmd_run(int argc, char **argv) {
                 argv[i]);
         return EXIT_INPUT;
       }
+    } else if (!strcmp(argv[i], "--pressure-at")) {
+      if (++i >= argc || !(npt = parse_times(argv[i], &pt))) {
+        fprintf(stderr, "setae run: --pressure-at: expected increasing times >= 0 separated by "
+                        "commas, got '%s'\n", i < argc ? argv[i] : "");
+        free(pt);
+        return EXIT_INPUT;
+      }
+    } else if (!strcmp(argv[i], "--pressure-out")) {
+      if (++i >= argc) {
+        fprintf(stderr, "setae run: --pressure-out needs a file name\n");
+        free(pt);
+        return EXIT_INPUT;
+      }
+      pout = argv[i];
+    } else if (!strcmp(argv[i], "--pressure-points")) {
+      char *end;
+      if (++i >= argc || (npr = strtol(argv[i], &end, 10)) < 2 || *end || npr > 1000000) {
+        fprintf(stderr, "setae run: --pressure-points: expected an integer >= 2, got '%s'\n",
+                i < argc ? argv[i] : "");
+        free(pt);
+        return EXIT_INPUT;
+      }
     } else if (argv[i][0] == '-') {
+      free(pt);
       fprintf(stderr, "setae run: unknown option '%s' (see 'setae run --help')\n", argv[i]);
       return EXIT_INPUT;
     } else if (!file) {
@@ -87,8 +156,10 @@ static int cmd_run(int argc, char **argv) {
       return EXIT_INPUT;
     }
   }
-  if (!file) {
-    fputs(usage_run, stderr);
+  if (!file || (npt && !pout) || (pout && !npt)) {
+    if (file) fprintf(stderr, "setae run: --pressure-at and --pressure-out go together\n");
+    else fputs(usage_run, stderr);
+    free(pt);
     return EXIT_INPUT;
   }
   char err[1024];
@@ -96,6 +167,7 @@ static int cmd_run(int argc, char **argv) {
   int st = setae_scene_load(file, &scene, err, sizeof err);
   if (st) {
     fprintf(stderr, "setae: %s\n", err);
+    free(pt);
     return EXIT_INPUT;
   }
   if (!isnan(rtol)) setae_scene_set_rtol(scene, rtol);
@@ -103,6 +175,7 @@ static int cmd_run(int argc, char **argv) {
   setae_solver *sv = NULL;
   int code = 0;
   st = setae_solver_create(scene, &sv);
+  if (!st && npt) st = setae_solver_set_pressure_times(sv, npt, pt, (size_t)npr);
   if (st) {
     fprintf(stderr, "setae: %s: %s\n", file, setae_strerror(st));
     code = EXIT_INPUT;
@@ -112,11 +185,17 @@ static int cmd_run(int argc, char **argv) {
   } else if ((st = setae_write_csv(out ? out : csv, sv, err, sizeof err)) != SETAE_OK) {
     fprintf(stderr, "setae: %s\n", err);
     code = EXIT_INPUT;
+  } else if (pout && (st = setae_write_pressure_csv(pout, sv, err, sizeof err)) != SETAE_OK) {
+    fprintf(stderr, "setae: %s\n", err);
+    remove(out ? out : csv); /* no partial output */
+    code = EXIT_INPUT;
   } else {
     fprintf(stdout, "scene = %s\ncsv = %s\n", file, out ? out : csv);
+    if (pout) fprintf(stdout, "pressure_csv = %s\n", pout);
     setae_print_summary(stdout, scene, sv);
   }
   free(csv);
+  free(pt);
   setae_solver_free(&sv);
   setae_scene_free(&scene);
   return code;

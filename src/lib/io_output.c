@@ -12,27 +12,23 @@
 #include "setae/error.h"
 #include "setae/io.h"
 
-int setae_write_csv(const char *path, const setae_solver *s, char *err, size_t errlen) {
-  size_t n = setae_solver_nrows(s);
-  const setae_row *r = setae_solver_rows(s);
-  if (!r) {
-    if (err) snprintf(err, errlen, "%s: no results to write", path);
-    return SETAE_ERR_STATE;
-  }
+/* Opens PATH.tmp for writing; the caller renames it on success. */
+static FILE *open_tmp(const char *path, char **tmp, char *err, size_t errlen) {
   size_t len = strlen(path) + 16;
-  char *tmp = malloc(len);
-  if (!tmp) return SETAE_ERR_NOMEM;
-  snprintf(tmp, len, "%s.tmp", path);
-  FILE *f = fopen(tmp, "w");
+  *tmp = malloc(len);
+  if (!*tmp) return NULL;
+  snprintf(*tmp, len, "%s.tmp", path);
+  FILE *f = fopen(*tmp, "w");
   if (!f) {
-    if (err) snprintf(err, errlen, "%s: cannot write: %s", tmp, strerror(errno));
-    free(tmp);
-    return SETAE_ERR_IO;
+    if (err) snprintf(err, errlen, "%s: cannot write: %s", *tmp, strerror(errno));
+    free(*tmp);
+    *tmp = NULL;
   }
-  int bad = fprintf(f, "t,delta,a,Q,phase\n") < 0;
-  for (size_t k = 0; k < n && !bad; k++)
-    bad = fprintf(f, "%.12g,%.12g,%.12g,%.12g,%s\n", r[k].t, r[k].delta, r[k].a, r[k].Q,
-                  setae_phase_name(r[k].phase)) < 0;
+  return f;
+}
+
+/* Closes f and renames tmp to path, or removes tmp if anything failed. */
+static int finish_tmp(FILE *f, char *tmp, const char *path, int bad, char *err, size_t errlen) {
   if (fclose(f) != 0) bad = 1;
   if (bad || rename(tmp, path) != 0) {
     if (err) snprintf(err, errlen, "%s: cannot write: %s", path, strerror(errno));
@@ -42,6 +38,39 @@ int setae_write_csv(const char *path, const setae_solver *s, char *err, size_t e
   }
   free(tmp);
   return SETAE_OK;
+}
+
+int setae_write_csv(const char *path, const setae_solver *s, char *err, size_t errlen) {
+  size_t n = setae_solver_nrows(s);
+  const setae_row *r = setae_solver_rows(s);
+  if (!r) {
+    if (err) snprintf(err, errlen, "%s: no results to write", path);
+    return SETAE_ERR_STATE;
+  }
+  char *tmp;
+  FILE *f = open_tmp(path, &tmp, err, errlen);
+  if (!f) return SETAE_ERR_IO;
+  int bad = fprintf(f, "t,delta,a,Q,phase\n") < 0;
+  for (size_t k = 0; k < n && !bad; k++)
+    bad = fprintf(f, "%.12g,%.12g,%.12g,%.12g,%s\n", r[k].t, r[k].delta, r[k].a, r[k].Q,
+                  setae_phase_name(r[k].phase)) < 0;
+  return finish_tmp(f, tmp, path, bad, err, errlen);
+}
+
+int setae_write_pressure_csv(const char *path, const setae_solver *s, char *err, size_t errlen) {
+  const setae_pressure_row *r = setae_solver_pressure(s);
+  size_t n = setae_solver_npressure(s);
+  if (!setae_solver_summary(s)) {
+    if (err) snprintf(err, errlen, "%s: no results to write", path);
+    return SETAE_ERR_STATE;
+  }
+  char *tmp;
+  FILE *f = open_tmp(path, &tmp, err, errlen);
+  if (!f) return SETAE_ERR_IO;
+  int bad = fprintf(f, "t,r,p\n") < 0;
+  for (size_t k = 0; k < n && !bad; k++)
+    bad = fprintf(f, "%.12g,%.12g,%.12g\n", r[k].t, r[k].r, r[k].p) < 0;
+  return finish_tmp(f, tmp, path, bad, err, errlen);
 }
 
 static void kv(FILE *f, const char *key, double v) {
@@ -71,18 +100,34 @@ void setae_print_summary(FILE *f, const setae_scene *sc, const setae_solver *s) 
   const setae_protocol *p = sc->protocol;
   const double *vk = setae_protocol_knot_values(p);
   size_t nk = setae_protocol_nknots(p);
-  double dmax = 0;
+  int force = setae_protocol_control(p) == SETAE_CONTROL_FORCE;
+  double vmax = 0;
   for (size_t k = 0; k < nk; k++)
-    if (vk[k] > dmax) dmax = vk[k];
+    if (vk[k] > vmax) vmax = vk[k];
+  /* delta00: the maximum depth, which is the depth at t_m (also under force control) */
+  double dmax = force ? S->delta_m : vmax;
   double V = setae_protocol_retract_speed(p);
   double tauR = tau_R_of(sc->material);
-  fprintf(f, "foundation = winkler\n");
+  setae_fibrillar_derived fd;
+  if (setae_scene_fibrillar(sc, &fd) == SETAE_OK) {
+    fprintf(f, "foundation = fibrillar\n");
+    kv(f, "E_inf", fd.E_inf);
+    kv(f, "lambda_f", fd.lambda_f);
+    kv(f, "lambda_s", fd.lambda_s);
+    kv(f, "c0", fd.c0);
+    kv(f, "A_e", fd.A_e);
+    kv(f, "c0bar", fd.c0bar);
+  } else {
+    fprintf(f, "foundation = winkler\n");
+  }
   kv(f, "k_inf", sc->k_inf);
   kv(f, "R", sc->R);
   kl(f, "prony_terms", (long)setae_material_nterms(sc->material));
   kv(f, "rho", setae_material_rho(sc->material));
   kv(f, "tau_R", tauR);
+  fprintf(f, "control = %s\n", force ? "force" : "displacement");
   fprintf(f, "protocol = %s\n", setae_protocol_is_step_hold_retract(p) ? "step-hold-retract" : "table");
+  kv(f, "Q_max", force ? vmax : NAN);
   kv(f, "delta_max", dmax);
   kv(f, "V", V);
   fprintf(f, "law = %s\n", sc->adhesion == SETAE_ADHESION_SLP ? "slp" : "none");
@@ -107,6 +152,12 @@ void setae_print_summary(FILE *f, const setae_scene *sc, const setae_solver *s) 
   kv(f, "t_end", S->t_end);
   kv(f, "delta_end", S->delta_end);
   fprintf(f, "detached = %s\n", S->detached ? "yes" : "no");
+  /* under force control the run ends where Q can no longer be followed: with law none, at
+   * Q -> 0, which is full detachment; nothing is continued past that point */
+  fprintf(f, "end = %s\n", S->detached ? (force && !setae_protocol_is_step_hold_retract(p)
+                                               ? "detached at Q = 0 (force control cannot follow further)"
+                                               : "full detachment")
+                                        : "end of protocol or t_stop");
   kv(f, "t_last", S->t_last);
   kv(f, "rtol", setae_scene_rtol(sc));
   kl(f, "steps", S->steps);

@@ -165,6 +165,17 @@ static double edge_history_knots(setae_model *m, double v, double t) {
      * first reached, which is the start of any hold at the maximum */
     size_t j = last;
     while (j > 0 && vk[j - 1] >= vk[last]) j--;
+    if (j == last && j > 0 && v > vk[last]) {
+      /* the maximum is reached by a ramp that ends at t_m: continue that ramp, so that
+       * dp/ds = -Psi(t - t*)/(2R) stays continuous across s_m */
+      const double r = setae_protocol_rate_on(m->prot, j - 1);
+      const double ts = tk[j] + (v - vk[j]) / r;
+      for (size_t i = 0; i < n; i++) {
+        double ek = exp(-(t - tk[j - 1]) / m->tau[i]), es = exp(-(t - ts) / m->tau[i]);
+        m->E[i] = ek * m->X_knot[(j - 1) * n + i] + m->tau[i] * r * (es - ek);
+      }
+      return ts;
+    }
     for (size_t i = 0; i < n; i++) m->E[i] = exp(-(t - tk[j]) / m->tau[i]) * m->X_knot[j * n + i];
     return tk[j];
   }
@@ -197,8 +208,28 @@ static double edge_history_steps(setae_model *m, double u, double t) {
   const setae_hist_step *st;
   double ts;
   if (u >= hist_eval(m, &m->hist[last], 0, m->hist[last].t1)) {
+    /* beyond the deepest point reached (only by a rounding error, or a Newton trial): continue
+     * the last step's polynomial forward, so that dp/ds = -Psi(t - t*)/(2R) stays continuous */
     st = &m->hist[last];
     ts = st->t1;
+    double hh = st->t1 - st->t0, fa = hist_eval(m, st, 0, st->t1) - u;
+    double fb = hist_eval(m, st, 0, st->t1 + hh) - u;
+    if (fa < 0 && fb > 0) {
+      struct hist_root q = {m, st, u};
+      gsl_function F = {hist_root_fn, &q};
+      gsl_root_fsolver *sv = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+      if (sv) {
+        gsl_root_fsolver_set(sv, &F, st->t1, st->t1 + hh);
+        int status = GSL_CONTINUE;
+        for (int it = 0; it < 100 && status == GSL_CONTINUE; it++) {
+          gsl_root_fsolver_iterate(sv);
+          status = gsl_root_test_interval(gsl_root_fsolver_x_lower(sv), gsl_root_fsolver_x_upper(sv),
+                                          0, 4e-16);
+        }
+        ts = gsl_root_fsolver_root(sv);
+        gsl_root_fsolver_free(sv);
+      }
+    }
   } else {
     /* first step whose end value reaches u: binary search on s(t1_j) */
     size_t lo = 0, hi = last;
@@ -241,6 +272,10 @@ static double edge_history_steps(setae_model *m, double u, double t) {
 
 double setae_model_edge_history(setae_model *m, double u, double t) {
   const double v = u / (2 * m->R);
+  if (!isfinite(u) || !isfinite(t)) { /* a trial value gone bad: poison, never call GSL */
+    for (size_t i = 0; i < m->n; i++) m->E[i] = NAN;
+    return NAN;
+  }
   if (u <= m->s0 || (!m->force && m->nk_load == 0)) {
     /* inside the instantaneous contact zone: entered at 0+ with w = delta0(0+) - v (eq. 30) */
     for (size_t i = 0; i < m->n; i++) m->E[i] = exp(-t / m->tau[i]) * v;
@@ -375,7 +410,7 @@ static int solve_edge(setae_model *m, double t, double y[]) {
 }
 
 /* Receding under force control: Newton on the two constraints p(s,t) = 0 and the force balance
- * for (s, delta0), with the analytic 2x2 Jacobian [[-Psi(t-t*) / (2R), 1], [pi k (d - s/(2R)), pi k s]]. */
+ * for (s, delta0); Jacobian [[dp/ds, 1], [pi k (d - s/(2R)), pi k s]]. */
 static int solve_force_edge(setae_model *m, double t, double y[]) {
   const size_t n = m->n;
   double sumM = 0;
@@ -383,10 +418,16 @@ static int solve_force_edge(setae_model *m, double t, double y[]) {
   const double Q = setae_model_Qprescribed(m, t), pk = M_PI * m->k_inf;
   for (int it = 0; it < 30; it++) {
     double s = y[IS(m)], d = y[ID(m)];
-    double ts = setae_model_edge_history(m, s, t);
+    setae_model_edge_history(m, s, t);
     double r1 = setae_model_pressure_at(m, y, t, s);
     double r2 = pk * (s * d - s * s / (4 * m->R) + sumM) - Q;
-    double a11 = -relax(m, t - ts) / (2 * m->R), a12 = 1, a21 = pk * (d - s / (2 * m->R)), a22 = pk * s;
+    /* dp/ds by a difference quotient: -Psi(t - t*)/(2R) inside the history, -1/(2R) past it */
+    double hs = 1e-7 * m->s_scale;
+    y[IS(m)] = s + hs;
+    setae_model_edge_history(m, s + hs, t);
+    double a11 = (setae_model_pressure_at(m, y, t, s + hs) - r1) / hs;
+    y[IS(m)] = s;
+    double a12 = 1, a21 = pk * (d - s / (2 * m->R)), a22 = pk * s;
     double det = a11 * a22 - a12 * a21;
     if (!(fabs(det) > 0)) return 1;
     double ds = (r1 * a22 - a12 * r2) / det, dd = (a11 * r2 - a21 * r1) / det;

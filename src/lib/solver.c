@@ -28,6 +28,10 @@ struct setae_solver {
   size_t nrows, caprows;
   int ok;
   long max_steps;
+  size_t n_pt, n_pr;
+  double *t_pt; /* pressure times */
+  setae_pressure_row *prows;
+  size_t nprows, capprows;
   double t_fault; /* test hook (solver_hooks.h) */
   int fault_mode, fault_hit;
 };
@@ -68,6 +72,8 @@ void setae_solver_free(setae_solver **s) {
   setae_scene_free(&(*s)->scene);
   free((*s)->t_req);
   free((*s)->rows);
+  free((*s)->t_pt);
+  free((*s)->prows);
   free(*s);
   *s = NULL;
 }
@@ -91,6 +97,43 @@ int setae_solver_set_output_times(setae_solver *s, size_t n, const double t[]) {
   free(s->t_req);
   s->t_req = c;
   s->n_req = n;
+  return SETAE_OK;
+}
+
+int setae_solver_set_pressure_times(setae_solver *s, size_t n, const double t[], size_t nr) {
+  if (!s || (n && !t) || nr < 2) return SETAE_ERR_INVALID;
+  for (size_t k = 0; k < n; k++)
+    if (!(isfinite(t[k]) && t[k] >= 0 && (k == 0 || t[k] >= t[k - 1]))) return SETAE_ERR_INVALID;
+  double *c = NULL;
+  if (n) {
+    c = malloc(n * sizeof *c);
+    if (!c) return SETAE_ERR_NOMEM;
+    memcpy(c, t, n * sizeof *t);
+  }
+  free(s->t_pt);
+  s->t_pt = c;
+  s->n_pt = n;
+  s->n_pr = nr;
+  return SETAE_OK;
+}
+
+size_t setae_solver_npressure(const setae_solver *s) { return s->ok ? s->nprows : 0; }
+const setae_pressure_row *setae_solver_pressure(const setae_solver *s) {
+  return s->ok ? s->prows : NULL;
+}
+
+static int add_prow(setae_solver *sv, double t, double r, double p) {
+  if (sv->nprows == sv->capprows) {
+    size_t cap = sv->capprows ? 2 * sv->capprows : 256;
+    setae_pressure_row *nr = realloc(sv->prows, cap * sizeof *nr);
+    if (!nr) return SETAE_ERR_NOMEM;
+    sv->prows = nr;
+    sv->capprows = cap;
+  }
+  setae_pressure_row *q = &sv->prows[sv->nprows++];
+  q->t = t;
+  q->r = r;
+  q->p = p;
   return SETAE_OK;
 }
 
@@ -133,7 +176,7 @@ typedef struct {
   SUNMatrix A;
   SUNLinearSolver LS;
   const double *tout;
-  size_t nout, iout;
+  size_t nout, iout, ipt;
   int emit;
   int roots[3]; /* root kinds active, in IDA's order */
   int nroots;
@@ -228,9 +271,34 @@ static int row_from_state(pass_t *P, double t, const double *y, int is_event) {
                  m->phase, is_event);
 }
 
+/* Pressure profile at t from the state y (edge-history lookup for every r). */
+static int pressure_profile(pass_t *P, double t, const double *y) {
+  setae_model *m = &P->m;
+  double s = y[2 * m->n];
+  if (m->phase == SETAE_PHASE_DETACHED || !(s > 0)) return add_prow(P->sv, t, 0.0, 0.0);
+  size_t nr = P->sv->n_pr;
+  double a = sqrt(s);
+  for (size_t j = 0; j < nr; j++) {
+    double r = a * (double)j / (double)(nr - 1), u = r * r;
+    setae_model_edge_history(m, u, t);
+    int st = add_prow(P->sv, t, r, m->k_inf * setae_model_pressure_at(m, y, t, u));
+    if (st) return st;
+  }
+  return SETAE_OK;
+}
+
 /* Emits requested output times in (.., tret] from IDA's dense output. */
 static int emit_until(pass_t *P, double tret, int inclusive) {
   if (!P->emit) return SETAE_OK;
+  while (P->ipt < P->sv->n_pt &&
+         (P->sv->t_pt[P->ipt] < tret || (inclusive && P->sv->t_pt[P->ipt] == tret))) {
+    double to = P->sv->t_pt[P->ipt];
+    int flag = IDAGetDky(P->ida, to, 0, P->ytmp);
+    if (flag < 0) return ida_fail(P, "IDAGetDky", flag, to);
+    int st = pressure_profile(P, to, N_VGetArrayPointer(P->ytmp));
+    if (st) return st;
+    P->ipt++;
+  }
   while (P->iout < P->nout && (P->tout[P->iout] < tret || (inclusive && P->tout[P->iout] == tret))) {
     double to = P->tout[P->iout];
     int flag = IDAGetDky(P->ida, to, 0, P->ytmp);
@@ -410,6 +478,7 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
   S->t_pulloff = S->Q_pulloff = S->delta_pulloff = S->a_pulloff = NAN;
   S->t_end = S->delta_end = NAN;
   sv->nrows = 0;
+  sv->nprows = 0;
 
   int st = setae_model_init(&P.m, sv->scene);
   if (st) return st;
@@ -584,6 +653,10 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
   if (!finished) consider_min(&P, t, y, 0);
   S->t_last = t;
   /* rows past the end of contact: a = 0 and Q = 0 exactly */
+  if (emit && S->detached) {
+    while (P.ipt < sv->n_pt && sv->t_pt[P.ipt] <= t_run_end)
+      if ((st = add_prow(sv, sv->t_pt[P.ipt++], 0.0, 0.0))) goto done;
+  }
   if (emit) {
     while (P.iout < P.nout && P.tout[P.iout] <= t_run_end) {
       double to = P.tout[P.iout++];
