@@ -6,6 +6,7 @@
 #include <gsl/gsl_roots.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 
 #include "check.h"
 #include "setae/error.h"
@@ -96,6 +97,15 @@ static double creep_part(double t1, double t) {
   if (t1 < TH) gsl_integration_qag(&F, t1, TH, 1e-15, 1e-13, 1000, GSL_INTEG_GAUSS61, W, &res, &err);
   return res;
 }
+/* int_{t1}^{t2} Psi(t - tau) delta0'(tau) dtau during the creep stage */
+static double creep_part_to(double t1, double t2, double t) {
+  ref_t = t;
+  gsl_function F = {inner_fn, NULL};
+  double res = 0, err;
+  if (t1 < t2) gsl_integration_qag(&F, t1, t2, 1e-15, 1e-13, 1000, GSL_INTEG_GAUSS61, W, &res, &err);
+  return res;
+}
+
 /* p(u,t)/k for t > TH, u = r^2 (eq. 45 with the retraction at speed V after TH) */
 static double p_ref(double u, double t) {
   double d0 = d_load(0), ret = -VV * ipsi_ss(t - TH);
@@ -149,6 +159,94 @@ static void test_unload_none(const setae_material *m) {
   setae_solver_free(&sv);
 }
 
+/* Pressure during creep (eq. 30 with the creep history) and after the retraction starts. */
+static void test_pressure_force(const setae_material *m) {
+  setae_scene *sc = NULL;
+  setae_protocol *p = NULL;
+  setae_solver *sv = NULL;
+  const double tp[] = {0.5, 3.0, TH, TH + 0.1, TH + 0.25};
+  int st = setae_scene_create(&sc);
+  st = st ? st : setae_scene_set_material(sc, m);
+  st = st ? st : setae_scene_set_winkler(sc, KK);
+  st = st ? st : setae_scene_set_sphere(sc, RR);
+  st = st ? st : setae_protocol_create_step_hold_retract(SETAE_CONTROL_FORCE, Q0, TH, VV, &p);
+  st = st ? st : setae_scene_set_protocol(sc, p);
+  st = st ? st : setae_solver_create(sc, &sv);
+  st = st ? st : setae_solver_set_rtol(sv, 1e-10);
+  st = st ? st : setae_solver_set_pressure_times(sv, 5, tp, 31);
+  st = st ? st : setae_solver_run(sv);
+  CHECK(st == SETAE_OK);
+  if (!st) {
+    const setae_pressure_row *pr = setae_solver_pressure(sv);
+    size_t np = setae_solver_npressure(sv);
+    CHECK(np == 5 * 31);
+    double ep = 0, pmax = KK * d_load(0) / RHO, edge = 0;
+    for (size_t k = 0; k < np; k++) {
+      double u = pr[k].r * pr[k].r, t = pr[k].t, pref;
+      if (t <= TH) { /* loading: p/k = int_{t*}^t Psi(t - tau) d delta0, with the jump at 0+ */
+        double d0 = d_load(0);
+        if (u <= 2 * RR * d0)
+          pref = psi_ss(t) * (d0 - u / (2 * RR)) + creep_part_to(0, t, t);
+        else {
+          double ph = pow(u / (2 * RR), 2) * M_PI * KK * RR / Q0;
+          pref = creep_part_to(-TAU / RHO * log((1 - ph) / (1 - RHO)), t, t);
+        }
+      } else {
+        pref = p_ref(u, t);
+      }
+      ep = fmax(ep, fabs(pr[k].p - KK * pref) / pmax);
+      if (k % 31 == 30) edge = fmax(edge, fabs(pr[k].p) / pmax);
+    }
+    printf("pressure under force control: max |p - ref|/p_max %.2e, edge |p|/p_max %.2e\n", ep, edge);
+    CHECK(ep < 1e-8 && edge < 1e-8);
+  }
+  setae_solver_free(&sv);
+  setae_protocol_free(&p);
+  setae_scene_free(&sc);
+}
+
+/* Displacement control fed the force-controlled delta0(t) as a table returns Q(t) = Q0 up to the
+ * table's interpolation error, which must fall as O(N^-2). */
+static void test_force_vs_displacement(const setae_material *m) {
+  double prev = INFINITY;
+  for (int N = 50; N <= 800; N *= 4) {
+    double *tt = malloc((size_t)(N + 1) * sizeof *tt), *vv = malloc((size_t)(N + 1) * sizeof *vv);
+    for (int k = 0; k <= N; k++) {
+      tt[k] = TH * k / N;
+      vv[k] = d_load(tt[k] > 0 ? tt[k] : 0); /* the jump at 0+ is the first value */
+    }
+    setae_scene *sc = NULL;
+    setae_protocol *p = NULL;
+    setae_solver *sv = NULL;
+    int st = setae_scene_create(&sc);
+    st = st ? st : setae_scene_set_material(sc, m);
+    st = st ? st : setae_scene_set_winkler(sc, KK);
+    st = st ? st : setae_scene_set_sphere(sc, RR);
+    st = st ? st : setae_protocol_create_table(SETAE_CONTROL_DISPLACEMENT, (size_t)N + 1, tt, vv, &p);
+    st = st ? st : setae_scene_set_protocol(sc, p);
+    st = st ? st : setae_scene_set_output(sc, 301, NAN);
+    st = st ? st : setae_solver_create(sc, &sv);
+    st = st ? st : setae_solver_set_rtol(sv, 1e-11);
+    st = st ? st : setae_solver_run(sv);
+    CHECK(st == SETAE_OK);
+    double e = 0;
+    if (!st) {
+      const setae_row *r = setae_solver_rows(sv);
+      for (size_t k = 0; k < setae_solver_nrows(sv); k++)
+        if (r[k].t > 0) e = fmax(e, fabs(r[k].Q - Q0) / Q0);
+    }
+    printf("displacement table of the force run's delta0, N = %d: max |Q - Q0|/Q0 = %.3e\n", N, e);
+    CHECK(e < prev / 8); /* O(N^-2): a factor 16 per refinement by 4, with margin */
+    prev = e;
+    setae_solver_free(&sv);
+    setae_protocol_free(&p);
+    setae_scene_free(&sc);
+    free(tt);
+    free(vv);
+  }
+  CHECK(prev < 1e-4);
+}
+
 static void test_slp_after_force(const setae_material *m) {
   const double dl = 0.01;
   setae_solver *sv = solve(m, 1, dl, 1e-10, 0, NULL);
@@ -179,6 +277,8 @@ int main(void) {
   test_slp_after_force(ss);
   test_slp_after_force(pr);
   test_unload_none(ss);
+  test_pressure_force(ss);
+  test_force_vs_displacement(ss);
   setae_material_free(&ss);
   setae_material_free(&pr);
   gsl_integration_workspace_free(W);

@@ -20,8 +20,17 @@ static double RHO = 0.1, TAU = 1.3;
 static double psi(double t) { return 1 + (1 - RHO) / RHO * exp(-t / TAU); }
 static double ipsi(double x) { return x - (1 - RHO) / RHO * TAU * expm1(-x / TAU); } /* int_0^x */
 
+static setae_solver *solve_p(setae_protocol *p, int slp, double dl, double k_inf, double R,
+                             double rtol, size_t nout, const double *tout, size_t npt,
+                             const double *tp);
 static setae_solver *solve(setae_protocol *p, int slp, double dl, double k_inf, double R,
                            double rtol, size_t nout, const double *tout) {
+  return solve_p(p, slp, dl, k_inf, R, rtol, nout, tout, 0, NULL);
+}
+
+static setae_solver *solve_p(setae_protocol *p, int slp, double dl, double k_inf, double R,
+                             double rtol, size_t nout, const double *tout, size_t npt,
+                             const double *tp) {
   setae_scene *sc = NULL;
   setae_material *m = NULL;
   setae_solver *sv = NULL;
@@ -35,6 +44,7 @@ static setae_solver *solve(setae_protocol *p, int slp, double dl, double k_inf, 
   st = st ? st : setae_solver_create(sc, &sv);
   st = st ? st : setae_solver_set_rtol(sv, rtol);
   st = st ? st : (tout ? setae_solver_set_output_times(sv, nout, tout) : 0);
+  st = st ? st : (npt ? setae_solver_set_pressure_times(sv, npt, tp, 41) : 0);
   st = st ? st : setae_solver_run(sv);
   if (st) {
     fprintf(stderr, "solve failed: %s %s\n", setae_strerror(st), sv ? setae_solver_message(sv) : "");
@@ -151,10 +161,32 @@ static void test_table(int slp) {
   CHECK(setae_protocol_create_table(SETAE_CONTROL_DISPLACEMENT, 4, tab_t, tab_v, &p) == 0);
   double tout[120];
   for (int k = 0; k < 120; k++) tout[k] = T3 * (k + 0.5) / 120.0;
-  setae_solver *sv = solve(p, slp, DL, KK, RR, 1e-10, 120, tout);
+  /* pressure profiles during the ramp, the hold and the unloading (eqs. 30, 40) */
+  const double tp[] = {0.7, 1.5, 4.0, 6.0, 7.0, 9.5};
+  setae_solver *sv = solve_p(p, slp, DL, KK, RR, 1e-10, 120, tout, 6, tp);
   CHECK(sv != NULL);
   gsl_integration_workspace *w = gsl_integration_workspace_alloc(1000);
   if (sv) {
+    const setae_pressure_row *pr = setae_solver_pressure(sv);
+    size_t np = setae_solver_npressure(sv);
+    double ep = 0, pmax = KK * D1 / RHO, edge_max = 0, t_det = setae_solver_summary(sv)->t_end;
+    size_t want = 0;
+    for (int k = 0; k < 6; k++) want += !(tp[k] > t_det) ? 41 : 1; /* one (0, 0) row once detached */
+    CHECK(np == want);
+    for (size_t k = 0; k < np; k++) {
+      if (pr[k].t > t_det) {
+        CHECK(pr[k].r == 0 && pr[k].p == 0);
+        continue;
+      }
+      double pref = KK * tab_pressure(pr[k].r * pr[k].r, pr[k].t);
+      ep = fmax(ep, fabs(pr[k].p - pref) / pmax);
+      /* the last point of each profile is the edge: p = 0 in non-adhesive contact (eq. 26) */
+      if (!slp && (k + 1 == np || pr[k + 1].t != pr[k].t)) edge_max = fmax(edge_max, fabs(pr[k].p) / pmax);
+    }
+    printf("pressure profiles (%s): %zu points, max |p - eq. 30| / p_max %.2e, edge |p|/p_max %.2e\n",
+           slp ? "slp" : "none", np, ep, edge_max);
+    CHECK(ep < 1e-8);
+    CHECK(edge_max < 1e-8);
     const setae_summary *S = setae_solver_summary(sv);
     const double sm = 2 * RR * D1;
     double t_inc = T2 + DL / ((D1 - D3) / (T3 - T2));            /* delta0(t_inc) = D1 - DL */
