@@ -10,7 +10,12 @@
  * Punch (eq. 2, 24): paraboloid of radius R, w(r,t) = delta0(t) - r^2/(2R) H(t).
  * Adhesion laws used on unloading (loading is always non-adhesive, p(a,t) = 0 / w(a,t) = 0):
  *   none : non-adhesive unloading, p(a,t) = 0 at the receding edge;
- *   slp  : Shrimali-Lopez-Pamies maximum elongation, delta0(t) - a^2/(2R) = -dl_max (eq. 5).
+ *   slp  : Shrimali-Lopez-Pamies maximum elongation, delta0(t) - a^2/(2R) = -dl_max (eq. 5);
+ *   pc   : the quasi-static critical pressure, p(a,t) = -p_c (eq. 63);
+ *   schapery : Phi(0) p(a,t)^2 + int_{t0}^t Phi'(t - tau) p(a,tau)^2 dtau = p_c^2 (eq. 59, with
+ *          Phi normalized so that Phi(inf) = 1), p_c^2 = b E_inf Gc / chi (eq. 63). chi has the
+ *          dimension of an AREA (eqs. 50-52 give chi = A_e^2 / (8 pi b^2) for flat-ended
+ *          cylindrical pillars); the paper calls it dimensionless, see validation/ERRATA.md.
  * A scene owns deep copies of everything set into it. */
 #ifndef SETAE_SCENE_H
 #define SETAE_SCENE_H
@@ -24,7 +29,12 @@
 extern "C" {
 #endif
 
-typedef enum { SETAE_ADHESION_NONE = 0, SETAE_ADHESION_SLP = 1 } setae_adhesion_law;
+typedef enum {
+  SETAE_ADHESION_NONE = 0,
+  SETAE_ADHESION_SLP = 1,
+  SETAE_ADHESION_PC = 2,      /* quasi-static critical pressure, p(a,t) = -p_c (eq. 63) */
+  SETAE_ADHESION_SCHAPERY = 3 /* Schapery's viscoelastic criterion at the edge (eqs. 53, 58-59) */
+} setae_adhesion_law;
 
 typedef enum { SETAE_FOUNDATION_WINKLER = 0, SETAE_FOUNDATION_FIBRILLAR = 1 } setae_foundation_type;
 
@@ -71,6 +81,12 @@ int setae_scene_set_sphere(setae_scene *s, double R);                 /* R > 0 *
 int setae_scene_set_protocol(setae_scene *s, const setae_protocol *p);
 int setae_scene_set_adhesion_none(setae_scene *s);
 int setae_scene_set_adhesion_slp(setae_scene *s, double dl_max);      /* dl_max >= 0 [length] */
+int setae_scene_set_adhesion_pc(setae_scene *s, double p_c);          /* p_c > 0 [pressure] */
+/* Schapery with the critical pressure p_c > 0 [pressure] of eq. 63 ... */
+int setae_scene_set_adhesion_schapery(setae_scene *s, double p_c);
+/* ... or with Gc > 0 [energy/area], b > 0 [length], chi > 0 [length^2]: p_c = sqrt(b E_inf Gc/chi).
+ * Needs the fibrillar foundation (for E_inf), set before this call. */
+int setae_scene_set_adhesion_schapery_gc(setae_scene *s, double Gc, double b, double chi);
 /* n >= 2 equally spaced output times on [0, t_last]; t_stop > 0 caps the run (NaN: no cap). */
 int setae_scene_set_output(setae_scene *s, size_t n, double t_stop);
 /* Relative tolerance of the time integrator, 1e-14 <= rtol <= 1e-2 (default 1e-8). */
@@ -86,6 +102,7 @@ int setae_scene_fibrillar(const setae_scene *s, setae_fibrillar_derived *out);
 double setae_scene_R(const setae_scene *s);
 setae_adhesion_law setae_scene_adhesion(const setae_scene *s);
 double setae_scene_dl_max(const setae_scene *s);
+double setae_scene_p_c(const setae_scene *s); /* pc and schapery laws, NaN otherwise */
 size_t setae_scene_output_n(const setae_scene *s);
 double setae_scene_t_stop(const setae_scene *s);
 double setae_scene_rtol(const setae_scene *s);

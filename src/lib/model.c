@@ -16,7 +16,7 @@
 #define ID(m) (2 * (m)->n + 1)
 #define IY(m, k) (2 * (m)->n + 2 + (k))
 
-size_t setae_model_neq(const setae_model *m) { return m->force ? 3 * m->n + 2 : 2 * m->n + 1; }
+size_t setae_model_neq(const setae_model *m) { return m->iz + m->nmom; }
 size_t setae_model_id(const setae_model *m) { return ID(m); }
 
 int setae_model_init(setae_model *m, const setae_scene *scene) {
@@ -42,6 +42,10 @@ int setae_model_init(setae_model *m, const setae_scene *scene) {
   m->seg_force = m->force;
   m->phase = SETAE_PHASE_LOADING;
   m->t_m = setae_protocol_t_unload(p);
+  m->pc = scene->p_c / scene->k_inf;
+  m->iz = m->force ? 3 * m->n + 2 : 2 * m->n + 1;
+  m->nmom = m->law == SETAE_ADHESION_SCHAPERY ? m->n * (m->n + 2) : 0;
+  m->A_m = NAN;
 
   const size_t nk = setae_protocol_nknots(p);
   const double *tk = setae_protocol_knot_times(p), *vk = setae_protocol_knot_values(p);
@@ -50,7 +54,8 @@ int setae_model_init(setae_model *m, const setae_scene *scene) {
   m->nk_load = nl;
   m->X_knot = malloc((nl * m->n + 1) * sizeof *m->X_knot);
   m->E = malloc((m->n + 1) * sizeof *m->E);
-  if (!m->X_knot || !m->E) {
+  m->cwork = malloc((m->n + 3 * m->nmom + 4) * sizeof *m->cwork);
+  if (!m->X_knot || !m->E || !m->cwork) {
     setae_model_free(m);
     return SETAE_ERR_NOMEM;
   }
@@ -96,30 +101,54 @@ void setae_model_free(setae_model *m) {
   free(m->E);
   for (size_t j = 0; j < m->nhist; j++) free(m->hist[j].c);
   free(m->hist);
+  for (size_t j = 0; j < m->nuh; j++) free(m->uh[j].c);
+  free(m->uh);
+  free(m->cwork);
+  m->uh = NULL;
+  m->cwork = NULL;
+  m->nuh = m->capuh = 0;
   m->X_knot = NULL;
   m->E = NULL;
   m->hist = NULL;
   m->nhist = m->caphist = 0;
 }
 
-int setae_model_hist_push(setae_model *m, double t0, double t1, int q, const double *coef) {
-  if (m->nhist == m->caphist) {
-    size_t cap = m->caphist ? 2 * m->caphist : 256;
-    setae_hist_step *nh = realloc(m->hist, cap * sizeof *nh);
-    if (!nh) return SETAE_ERR_NOMEM;
-    m->hist = nh;
-    m->caphist = cap;
+static int push_step(setae_hist_step **h, size_t *nh, size_t *cap, size_t nv, double t0, double t1,
+                     int q, const double *coef) {
+  if (*nh == *cap) {
+    size_t nc = *cap ? 2 * *cap : 256;
+    setae_hist_step *n2 = realloc(*h, nc * sizeof *n2);
+    if (!n2) return SETAE_ERR_NOMEM;
+    *h = n2;
+    *cap = nc;
   }
-  size_t nc = (size_t)(q + 1) * (m->n + 1);
-  double *c = malloc(nc * sizeof *c);
+  size_t ncoef = (size_t)(q + 1) * nv;
+  double *c = malloc(ncoef * sizeof *c);
   if (!c) return SETAE_ERR_NOMEM;
-  memcpy(c, coef, nc * sizeof *c);
-  setae_hist_step *st = &m->hist[m->nhist++];
+  memcpy(c, coef, ncoef * sizeof *c);
+  setae_hist_step *st = &(*h)[(*nh)++];
   st->t0 = t0;
   st->t1 = t1;
   st->q = q;
   st->c = c;
   return SETAE_OK;
+}
+
+int setae_model_hist_push(setae_model *m, double t0, double t1, int q, const double *coef) {
+  return push_step(&m->hist, &m->nhist, &m->caphist, m->n + 1, t0, t1, q, coef);
+}
+
+int setae_model_uhist_push(setae_model *m, double t0, double t1, int q, const double *coef) {
+  return push_step(&m->uh, &m->nuh, &m->capuh, 1 + m->nmom, t0, t1, q, coef);
+}
+
+/* variable v of an unloading-history step at t */
+static double uh_eval(const setae_model *m, const setae_hist_step *st, size_t v, double t) {
+  const double x = t - st->t1;
+  const size_t nv = 1 + m->nmom;
+  double r = 0;
+  for (int k = st->q; k >= 0; k--) r = r * x + st->c[(size_t)k * nv + v];
+  return r;
 }
 
 /* value of history variable v (0: s, 1+i: X_i) of step j at time t (Horner in t - t1) */
@@ -307,6 +336,154 @@ double setae_model_force_rate(const setae_model *m, const double y[], const doub
   return M_PI * m->k_inf * q;
 }
 
+
+double setae_model_A(const setae_model *m, const double y[], double t) {
+  double A = setae_model_delta(m, y, t);
+  for (size_t i = 0; i < m->n; i++) A += m->g[i] * y[IX(i)];
+  return A;
+}
+
+/* int_0^x exp(-alpha (x - z) - beta z) dz, stably for any alpha, beta >= 0 */
+static double expint2(double x, double alpha, double beta) {
+  double lo = alpha < beta ? alpha : beta, d = fabs(alpha - beta);
+  if (d * x < 1e-300) return x * exp(-lo * x);
+  return exp(-lo * x) * (-expm1(-d * x)) / d;
+}
+
+#define PIDX(m, k) ((k) * ((m)->n + 2))        /* P_k within the moments */
+#define LIDX(m, k) ((k) * ((m)->n + 2) + 1)    /* L_k */
+#define NIDX(m, k, i) ((k) * ((m)->n + 2) + 2 + (i)) /* N_ki */
+
+/* the point v's pressure at time u from the unloading history: Ah(u) + beta - sum c_i e_i(u) */
+static double uh_pressure(const setae_model *m, const setae_hist_step *st, double u, double beta,
+                          const double *c) {
+  double p = uh_eval(m, st, 0, u) + beta;
+  for (size_t i = 0; i < m->n; i++) p -= c[i] * exp(-(u - m->t_m) / m->tau[i]);
+  return p;
+}
+
+struct t0_params {
+  const setae_model *m;
+  const setae_hist_step *st;
+  double beta;
+  const double *c;
+};
+static double t0_fn(double u, void *vp) {
+  const struct t0_params *q = vp;
+  return uh_pressure(q->m, q->st, u, q->beta, q->c);
+}
+
+/* t0(v): when the point's pressure turned tensile (p = 0), by binary search over the stored
+ * unloading steps (the pressure of a point decreases on unloading) and Brent inside the step.
+ * Returns the step in *stp (NULL: t0 = t_m, before any stored step). */
+static double find_t0(const setae_model *m, double beta, const double *c, const setae_hist_step **stp) {
+  *stp = NULL;
+  if (m->nuh == 0) return m->t_m;
+  size_t lo = 0, hi = m->nuh - 1;
+  const setae_hist_step *last = &m->uh[hi];
+  if (uh_pressure(m, last, last->t1, beta, c) > 0) {
+    /* not yet tensile at the last stored time: continue the last polynomial forward */
+    *stp = last;
+    double a = last->t1, b = last->t1 + 4 * (last->t1 - last->t0);
+    if (uh_pressure(m, last, b, beta, c) > 0) return b;
+    lo = hi; /* bracket [a, b] below */
+    struct t0_params q = {m, last, beta, c};
+    gsl_function F = {t0_fn, &q};
+    gsl_root_fsolver *sv = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+    double r = 0.5 * (a + b);
+    if (sv) {
+      gsl_root_fsolver_set(sv, &F, a, b);
+      int status = GSL_CONTINUE;
+      for (int it = 0; it < 100 && status == GSL_CONTINUE; it++) {
+        gsl_root_fsolver_iterate(sv);
+        status = gsl_root_test_interval(gsl_root_fsolver_x_lower(sv), gsl_root_fsolver_x_upper(sv), 0, 4e-16);
+      }
+      r = gsl_root_fsolver_root(sv);
+      gsl_root_fsolver_free(sv);
+    }
+    return r;
+  }
+  while (lo < hi) { /* first step whose end pressure is <= 0 */
+    size_t mid = lo + (hi - lo) / 2;
+    if (uh_pressure(m, &m->uh[mid], m->uh[mid].t1, beta, c) > 0)
+      lo = mid + 1;
+    else
+      hi = mid;
+  }
+  const setae_hist_step *st = &m->uh[lo];
+  *stp = st;
+  double fa = uh_pressure(m, st, st->t0, beta, c);
+  if (fa <= 0) return st->t0;
+  struct t0_params q = {m, st, beta, c};
+  gsl_function F = {t0_fn, &q};
+  gsl_root_fsolver *sv = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+  double r = 0.5 * (st->t0 + st->t1);
+  if (sv) {
+    gsl_root_fsolver_set(sv, &F, st->t0, st->t1);
+    int status = GSL_CONTINUE;
+    for (int it = 0; it < 100 && status == GSL_CONTINUE; it++) {
+      gsl_root_fsolver_iterate(sv);
+      status = gsl_root_test_interval(gsl_root_fsolver_x_lower(sv), gsl_root_fsolver_x_upper(sv), 0, 4e-16);
+    }
+    r = gsl_root_fsolver_root(sv);
+    gsl_root_fsolver_free(sv);
+  }
+  return r;
+}
+
+double setae_model_schapery_G(setae_model *m, const double y[], double t, double v, int incubation) {
+  const size_t n = m->n;
+  double *c = m->cwork;
+  if (!isfinite(v) || !isfinite(t)) return NAN;
+  setae_model_edge_history(m, v, m->t_m);
+  for (size_t i = 0; i < n; i++) c[i] = m->g[i] * m->E[i];
+  const double beta = m->A_m - v / (2 * m->R);
+  const double Ah = setae_model_A(m, y, t) - m->A_m;
+  double p = Ah + beta;
+  for (size_t i = 0; i < n; i++) p -= c[i] * exp(-(t - m->t_m) / m->tau[i]);
+  double t0 = m->t_m;
+  const setae_hist_step *st = NULL;
+  if (!incubation) t0 = find_t0(m, beta, c, &st);
+  if (t0 > t) t0 = t;
+  const double x = t - t0;
+  const double *Z = y + m->iz;
+  double G = m->rho * p * p;
+  for (size_t k = 0; k < n; k++) {
+    const double th = m->theta[k], D = exp(-x / th);
+    double dP = Z[PIDX(m, k)], dL = Z[LIDX(m, k)];
+    if (st) {
+      dP -= D * uh_eval(m, st, 1 + PIDX(m, k), t0);
+      dL -= D * uh_eval(m, st, 1 + LIDX(m, k), t0);
+    }
+    double M2 = dP + 2 * beta * dL + beta * beta * expint2(x, 1 / th, 0);
+    for (size_t i = 0; i < n; i++) {
+      double dN = Z[NIDX(m, k, i)];
+      if (st) dN -= D * uh_eval(m, st, 1 + NIDX(m, k, i), t0);
+      const double ei0 = exp(-(t0 - m->t_m) / m->tau[i]);
+      M2 += -2 * c[i] * dN - 2 * beta * c[i] * ei0 * expint2(x, 1 / th, 1 / m->tau[i]);
+      for (size_t j = 0; j < n; j++) {
+        const double ej0 = exp(-(t0 - m->t_m) / m->tau[j]);
+        M2 += c[i] * c[j] * ei0 * ej0 * expint2(x, 1 / th, 1 / m->tau[i] + 1 / m->tau[j]);
+      }
+    }
+    G += m->h[k] / th * M2;
+  }
+  return G;
+}
+
+double setae_model_incubation_fn(setae_model *m, const double y[], double t) {
+  switch (m->law) {
+  case SETAE_ADHESION_SLP: /* eq. 5: delta0 - a_m^2/(2R) + dl_max, decreasing through 0 */
+    return (setae_model_delta(m, y, t) - m->s_m / (2 * m->R) + m->dl_max) / m->delta_scale;
+  case SETAE_ADHESION_PC: /* eq. 63: p(a_m,t) + p_c, decreasing through 0 */
+    setae_model_edge_history(m, m->s_m, t);
+    return (setae_model_pressure_at(m, y, t, m->s_m) + m->pc) / m->pc;
+  case SETAE_ADHESION_SCHAPERY: /* eq. 61: G(a_m, t) - p_c^2, decreasing through 0 as written */
+    return (m->pc * m->pc - setae_model_schapery_G(m, y, t, m->s_m, 1)) / (m->pc * m->pc);
+  default: return 1.0;
+  }
+}
+
 /* Psi(dt) from the terms. */
 static double relax(const setae_model *m, double dt) {
   double psi = 1.0;
@@ -338,12 +515,31 @@ int setae_model_residual(setae_model *m, double t, const double y[], const doubl
   case SETAE_PHASE_RECEDING:
     if (m->law == SETAE_ADHESION_SLP)
       res = 2 * m->R * (d + m->dl_max) - s;
+    else if (m->law == SETAE_ADHESION_PC)
+      res = 2 * m->R * (setae_model_pressure_at(m, y, t, s) + m->pc);
+    else if (m->law == SETAE_ADHESION_SCHAPERY)
+      res = m->s_scale * (setae_model_schapery_G(m, y, t, s, 0) / (m->pc * m->pc) - 1);
     else
       res = 2 * m->R * setae_model_pressure_at(m, y, t, s);
     break;
   default: res = s; break;
   }
   F[IS(m)] = res / m->s_scale;
+  if (m->nmom) {
+    /* Schapery moments, running from t_m (zero before) */
+    const int on = m->phase != SETAE_PHASE_LOADING;
+    const double Ah = on ? setae_model_A(m, y, t) - m->A_m : 0.0;
+    const double *Z = y + m->iz, *Zp = yp + m->iz;
+    double *FZ = F + m->iz;
+    for (size_t k = 0; k < n; k++) {
+      const double th = m->theta[k];
+      FZ[PIDX(m, k)] = Zp[PIDX(m, k)] + Z[PIDX(m, k)] / th - Ah * Ah;
+      FZ[LIDX(m, k)] = Zp[LIDX(m, k)] + Z[LIDX(m, k)] / th - Ah;
+      for (size_t i = 0; i < n; i++)
+        FZ[NIDX(m, k, i)] = Zp[NIDX(m, k, i)] + Z[NIDX(m, k, i)] / th -
+                            Ah * exp(-(t - m->t_m) / m->tau[i]);
+    }
+  }
   if (m->force) {
     const double Qr = m->seg_force ? setae_protocol_rate_on(m->prot, m->seg) : 0.0;
     double sumhY = 0;
@@ -370,15 +566,21 @@ struct edge_fn_params {
   double t;
 };
 
+/* the receding-edge condition of the active law as a function of s, increasing... decreasing in s:
+ * none: p(s,t); pc: p(s,t) + p_c; schapery: 1 - G(s,t)/p_c^2 */
 static double edge_fn(double s, void *params) {
   struct edge_fn_params *q = params;
-  q->y[IS(q->m)] = s;
-  setae_model_edge_history(q->m, s, q->t);
-  return setae_model_pressure_at(q->m, q->y, q->t, s);
+  setae_model *m = q->m;
+  q->y[IS(m)] = s;
+  if (m->law == SETAE_ADHESION_SCHAPERY)
+    return 1 - setae_model_schapery_G(m, q->y, q->t, s, 0) / (m->pc * m->pc);
+  setae_model_edge_history(m, s, q->t);
+  double p = setae_model_pressure_at(m, q->y, q->t, s);
+  return m->law == SETAE_ADHESION_PC ? p + m->pc : p;
 }
 
-/* Solves p(s,t) = 0 for s in [0, s_m] with GSL's Brent solver (p decreases in s, dp/ds =
- * -Psi(t - t*(s))/(2R) < 0, so the root is unique). */
+/* Solves the receding-edge condition for s in [0, s_m] with GSL's Brent solver (p decreases in
+ * s, dp/ds = -Psi(t - t*(s))/(2R) < 0; the Schapery functional increases in s). */
 static int solve_edge(setae_model *m, double t, double y[]) {
   struct edge_fn_params q = {m, y, t};
   double lo = 0.0, hi = m->s_m;
@@ -438,6 +640,22 @@ static int solve_force_edge(setae_model *m, double t, double y[]) {
   return 1;
 }
 
+/* y' of the Schapery moments (zero on loading). */
+static void schapery_moment_rates(setae_model *m, double t, const double y[], double yp[]) {
+  if (!m->nmom) return;
+  const int on = m->phase != SETAE_PHASE_LOADING;
+  const double Ah = on ? setae_model_A(m, y, t) - m->A_m : 0.0;
+  const double *Z = y + m->iz;
+  double *Zp = yp + m->iz;
+  for (size_t k = 0; k < m->n; k++) {
+    const double th = m->theta[k];
+    Zp[PIDX(m, k)] = -Z[PIDX(m, k)] / th + Ah * Ah;
+    Zp[LIDX(m, k)] = -Z[LIDX(m, k)] / th + Ah;
+    for (size_t i = 0; i < m->n; i++)
+      Zp[NIDX(m, k, i)] = -Z[NIDX(m, k, i)] / th + Ah * exp(-(t - m->t_m) / m->tau[i]);
+  }
+}
+
 int setae_model_consistent(setae_model *m, double t, double y[], double yp[]) {
   const size_t n = m->n;
   double d, dp;
@@ -485,6 +703,28 @@ int setae_model_consistent(setae_model *m, double t, double y[], double yp[]) {
     if (m->law == SETAE_ADHESION_SLP) {
       s = 2 * m->R * (d + m->dl_max);
       sp = 2 * m->R * dp;
+    } else if (m->law == SETAE_ADHESION_SCHAPERY) {
+      if (solve_edge(m, t, y)) return 1;
+      s = y[IS(m)];
+      /* s' = -G_t / G_s by central differences; G depends on t through X, delta0 and the
+       * moments, whose rates do not involve s' */
+      for (size_t i = 0; i < n; i++) yp[IX(i)] = -y[IX(i)] / m->tau[i] + dp;
+      schapery_moment_rates(m, t, y, yp);
+      const size_t neq = setae_model_neq(m);
+      double *yy = calloc(neq, sizeof *yy);
+      if (!yy) return 1;
+      const double ht = 1e-6 * m->t_scale, hs = 1e-6 * s;
+      double Gp, Gm;
+      for (size_t v = 0; v < neq; v++) yy[v] = y[v] + ht * yp[v];
+      Gp = setae_model_schapery_G(m, yy, t + ht, s, 0);
+      for (size_t v = 0; v < neq; v++) yy[v] = y[v] - ht * yp[v];
+      Gm = setae_model_schapery_G(m, yy, t - ht, s, 0);
+      const double Gt = (Gp - Gm) / (2 * ht);
+      Gp = setae_model_schapery_G(m, y, t, s + hs, 0);
+      Gm = setae_model_schapery_G(m, y, t, s - hs, 0);
+      const double Gs = (Gp - Gm) / (2 * hs);
+      free(yy);
+      sp = Gs != 0 ? -Gt / Gs : 0;
     } else {
       if (!force_recede && solve_edge(m, t, y)) return 1;
       s = y[IS(m)];
@@ -508,5 +748,6 @@ int setae_model_consistent(setae_model *m, double t, double y[], double yp[]) {
     yp[IM(m, i)] = -y[IM(m, i)] / m->tau[i] + m->g[i] * s * dp;
     if (edge) yp[IM(m, i)] += m->g[i] * (y[IX(i)] - m->E[i]) * sp;
   }
+  schapery_moment_rates(m, t, y, yp);
   return 0;
 }

@@ -14,7 +14,15 @@
  *   y[2n]       s    = a^2                                                  (algebraic)
  * and under force control also
  *   y[2n+1]     d    = delta0, the punch displacement (an unknown)
- *   y[2n+2..]   Y_k  = int exp(-(t-u)/theta_k) dQ(u), k < n                 (creep kernel, eq. 28) */
+ *   y[2n+2..]   Y_k  = int exp(-(t-u)/theta_k) dQ(u), k < n                 (creep kernel, eq. 28)
+ * and under law = schapery, from index iz on, per creep term k the moments (k*(n+2) + ...)
+ *   P_k = int_{t_m}^t e^{-(t-u)/theta_k} Ah(u)^2 du,   L_k = int e^{..} Ah du,
+ *   N_ki = int e^{..} Ah e_i du,   e_i(u) = exp(-(u - t_m)/tau_i),   Ah = A - A(t_m),
+ * where A(t) = delta0 + sum g_i X_i, so that the pressure at a point v in contact is
+ *   p(v,u)/k_inf = Ah(u) + beta(v) - sum_i c_i(v) e_i(u),  beta = A(t_m) - v/(2R),
+ *   c_i = g_i X_i(t*) e^{-(t_m - t*)/tau_i}: separable, and the Schapery memory integral over
+ * [t0(v), t] is a combination of the moments (minus their values at t0, looked up in the
+ * unloading history) and closed-form exponential integrals. */
 
 /* One IDA step of the loading history: the integrator's own interpolating polynomial of s and
  * X_i on [t0, t1], as Taylor coefficients at t1 (c[k][v] = y_v^(k)(t1)/k!, k <= q). */
@@ -48,6 +56,13 @@ typedef struct {
   /* force control: the integrator's step polynomials during loading */
   setae_hist_step *hist;
   size_t nhist, caphist;
+  /* pc and schapery laws */
+  double pc;                /* p_c / k_inf [length] */
+  size_t iz, nmom;          /* first moment index, number of moments */
+  double A_m;               /* A(t_m) */
+  setae_hist_step *uh;      /* unloading history: [Ah, moments...] per step */
+  size_t nuh, capuh;
+  double *cwork;            /* n + 3 nmom work */
   /* scales */
   double delta_scale, s_scale, red_Q_scale, Q_scale, t_scale;
   /* work */
@@ -87,5 +102,17 @@ int setae_model_consistent(setae_model *m, double t, double y[], double yp[]);
 
 /* Appends the last IDA step's polynomial (force-controlled loading). 0 on success. */
 int setae_model_hist_push(setae_model *m, double t0, double t1, int q, const double *coef);
+/* The same for the unloading history of the Schapery law: coef has (q+1)*(1+nmom) entries. */
+int setae_model_uhist_push(setae_model *m, double t0, double t1, int q, const double *coef);
+/* A(t) = delta0 + sum g_i X_i and its k-th derivative from the k-th derivative of y. */
+double setae_model_A(const setae_model *m, const double y[], double t);
+
+/* Schapery functional at the edge point v (eq. 59, reduced: divided by k_inf^2):
+ *   G = rho p^2 + sum_k (h_k/theta_k) int_{t0}^t e^{-(t-u)/theta_k} p(v,u)^2 du.
+ * incubation = 1 uses t0 = t_m without a lookup (the edge at t_m has p = 0). */
+double setae_model_schapery_G(setae_model *m, const double y[], double t, double v, int incubation);
+/* Incubation-end root function of the active law at t (decreasing/increasing through 0 at the
+ * end of incubation; see the solver for the directions). */
+double setae_model_incubation_fn(setae_model *m, const double y[], double t);
 
 #endif

@@ -16,6 +16,7 @@ int setae_scene_create(setae_scene **out) {
   s->k_inf = NAN;
   s->R = NAN;
   s->dl_max = NAN;
+  s->p_c = s->Gc = s->b_adh = s->chi = NAN;
   s->t_stop = NAN;
   s->n_out = 201;
   s->rtol = 1e-8;
@@ -118,15 +119,52 @@ int setae_scene_set_protocol(setae_scene *s, const setae_protocol *p) {
   return SETAE_OK;
 }
 
+static void clear_law(setae_scene *s) {
+  s->dl_max = NAN;
+  s->p_c = s->Gc = s->b_adh = s->chi = NAN;
+}
+
 int setae_scene_set_adhesion_none(setae_scene *s) {
   if (!s) return SETAE_ERR_INVALID;
+  clear_law(s);
   s->adhesion = SETAE_ADHESION_NONE;
-  s->dl_max = NAN;
+  return SETAE_OK;
+}
+
+int setae_scene_set_adhesion_pc(setae_scene *s, double p_c) {
+  if (!s || !(isfinite(p_c) && p_c > 0)) return SETAE_ERR_INVALID;
+  clear_law(s);
+  s->adhesion = SETAE_ADHESION_PC;
+  s->p_c = p_c;
+  return SETAE_OK;
+}
+
+int setae_scene_set_adhesion_schapery(setae_scene *s, double p_c) {
+  if (!s || !(isfinite(p_c) && p_c > 0)) return SETAE_ERR_INVALID;
+  clear_law(s);
+  s->adhesion = SETAE_ADHESION_SCHAPERY;
+  s->p_c = p_c;
+  return SETAE_OK;
+}
+
+int setae_scene_set_adhesion_schapery_gc(setae_scene *s, double Gc, double b, double chi) {
+  if (!s || !(isfinite(Gc) && Gc > 0 && isfinite(b) && b > 0 && isfinite(chi) && chi > 0))
+    return SETAE_ERR_INVALID;
+  if (s->foundation != SETAE_FOUNDATION_FIBRILLAR) return SETAE_ERR_STATE;
+  double pc = sqrt(b * s->fib.E_inf * Gc / chi); /* eq. 63 */
+  if (!(isfinite(pc) && pc > 0)) return SETAE_ERR_INVALID;
+  clear_law(s);
+  s->adhesion = SETAE_ADHESION_SCHAPERY;
+  s->p_c = pc;
+  s->Gc = Gc;
+  s->b_adh = b;
+  s->chi = chi;
   return SETAE_OK;
 }
 
 int setae_scene_set_adhesion_slp(setae_scene *s, double dl_max) {
   if (!s || !(isfinite(dl_max) && dl_max >= 0)) return SETAE_ERR_INVALID;
+  clear_law(s);
   s->adhesion = SETAE_ADHESION_SLP;
   s->dl_max = dl_max;
   return SETAE_OK;
@@ -153,6 +191,7 @@ double setae_scene_k_inf(const setae_scene *s) { return s->k_inf; }
 double setae_scene_R(const setae_scene *s) { return s->R; }
 setae_adhesion_law setae_scene_adhesion(const setae_scene *s) { return s->adhesion; }
 double setae_scene_dl_max(const setae_scene *s) { return s->dl_max; }
+double setae_scene_p_c(const setae_scene *s) { return s->p_c; }
 size_t setae_scene_output_n(const setae_scene *s) { return s->n_out; }
 double setae_scene_t_stop(const setae_scene *s) { return s->t_stop; }
 double setae_scene_rtol(const setae_scene *s) { return s->rtol; }

@@ -13,6 +13,8 @@ struct setae_scene {
   double R;     /* punch radius [length] */
   setae_adhesion_law adhesion;
   double dl_max; /* SLP critical elongation [length] */
+  double p_c;    /* critical pressure of the pc and schapery laws [pressure] */
+  double Gc, b_adh, chi; /* Schapery in the Gc form (NaN otherwise) */
   size_t n_out;
   double t_stop;
   double rtol;

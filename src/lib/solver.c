@@ -215,8 +215,8 @@ static int root_fn(sunrealtype t, N_Vector y, N_Vector yp, sunrealtype *gout, vo
   const double *Y = N_VGetArrayPointer(y), *YP = N_VGetArrayPointer(yp);
   for (int k = 0; k < P->nroots; k++) {
     switch (P->roots[k]) {
-    case ROOT_INC: /* SLP (eq. 5): delta0 - a_m^2/(2R) + dl_max, decreasing through 0 */
-      gout[k] = (setae_model_delta(m, Y, t) - m->s_m / (2 * m->R) + m->dl_max) / m->delta_scale;
+    case ROOT_INC: /* the active law's incubation condition, decreasing through 0 */
+      gout[k] = setae_model_incubation_fn(m, Y, t);
       break;
     case ROOT_DETACH: gout[k] = Y[2 * m->n] / m->s_scale; break;
     default: /* dQ/dt, rising through 0 at a smooth minimum */
@@ -427,6 +427,41 @@ static int push_history(pass_t *P) {
   return st;
 }
 
+/* Schapery law on unloading: stores the step just taken as IDA's polynomial of
+ * Ah = A - A(t_m) and of the moments, for the lookup of the memory integral's lower limit. */
+static int push_unloading_history(pass_t *P) {
+  setae_model *m = &P->m;
+  double tn, hu;
+  int q;
+  if (IDAGetCurrentTime(P->ida, &tn) < 0 || IDAGetLastStep(P->ida, &hu) < 0 ||
+      IDAGetLastOrder(P->ida, &q) < 0)
+    return fail(P, "IDAGetCurrentTime/IDAGetLastStep failed");
+  if (m->nuh && tn <= m->uh[m->nuh - 1].t1) return SETAE_OK;
+  const size_t nv = 1 + m->nmom;
+  double *c = malloc((size_t)(q + 1) * nv * sizeof *c);
+  if (!c) return SETAE_ERR_NOMEM;
+  double fact = 1;
+  for (int k = 0; k <= q; k++) {
+    if (k > 0) fact *= k;
+    int flag = IDAGetDky(P->ida, tn, k, P->ytmp);
+    if (flag < 0) {
+      free(c);
+      return ida_fail(P, "IDAGetDky", flag, tn);
+    }
+    const double *d = N_VGetArrayPointer(P->ytmp);
+    /* A^(k) = delta0^(k) + sum g_i X_i^(k); delta0 is linear on the piece (displacement control) */
+    double A = m->force ? d[setae_model_id(m)] : 0.0;
+    if (!m->force) A = k == 0 ? setae_model_delta(m, d, tn) : (k == 1 ? setae_model_rate(m, NULL) : 0.0);
+    for (size_t i = 0; i < m->n; i++) A += m->g[i] * d[i];
+    if (k == 0) A -= m->A_m;
+    c[(size_t)k * nv] = A / fact;
+    for (size_t v = 0; v < m->nmom; v++) c[(size_t)k * nv + 1 + v] = d[m->iz + v] / fact;
+  }
+  int st = setae_model_uhist_push(m, tn - hu, tn, q, c);
+  free(c);
+  return st;
+}
+
 /* Switches from loading to the unloading phase at t_m (the state y is continuous). */
 static void begin_unloading(pass_t *P, double t, const double *y) {
   setae_model *m = &P->m;
@@ -437,9 +472,10 @@ static void begin_unloading(pass_t *P, double t, const double *y) {
     m->d_hold = y[setae_model_id(m)];
     m->s0 = fmin(m->s0, m->s_m);
   }
-  if (m->law == SETAE_ADHESION_SLP) {
+  m->A_m = setae_model_A(m, y, t);
+  if (m->law != SETAE_ADHESION_NONE) {
     m->phase = SETAE_PHASE_PINNED;
-    if (m->dl_max <= 0) { /* eq. 5 holds at once: no incubation */
+    if (m->law == SETAE_ADHESION_SLP && m->dl_max <= 0) { /* eq. 5 holds at once */
       m->phase = SETAE_PHASE_RECEDING;
       record_event(&S->t_inc, &S->delta_inc, &S->a_inc, &S->Q_inc, P, t, y);
       consider_min(P, t, y, 1);
@@ -530,6 +566,12 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
   y[2 * n] = 2 * m->R * d0;
   at[2 * n] = sv->rtol * m->s_scale;
   idv[2 * n] = 0.0;
+  for (size_t v = 0; v < m->nmom; v++) {
+    size_t k = v / (n + 2), j = v % (n + 2);
+    y[m->iz + v] = 0.0;
+    at[m->iz + v] = sv->rtol * m->theta[k] * m->delta_scale * (j == 0 ? m->delta_scale : 1.0);
+    idv[m->iz + v] = 1.0;
+  }
   if (m->force) {
     size_t id = setae_model_id(m);
     y[id] = d0;
@@ -610,6 +652,9 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
       }
       t = tret;
       if (m->force && m->phase == SETAE_PHASE_LOADING && (st = push_history(&P)) != SETAE_OK)
+        goto done;
+      if (m->nmom && (m->phase == SETAE_PHASE_PINNED || m->phase == SETAE_PHASE_RECEDING) &&
+          (st = push_unloading_history(&P)) != SETAE_OK)
         goto done;
       if (flag == IDA_ROOT_RETURN) {
         if ((st = emit_until(&P, tret, 1))) goto done;
@@ -693,7 +738,10 @@ int setae_solver_run(setae_solver *sv) {
   if (!isfinite(t_run_end)) {
     /* step-hold-retract without t_stop: run to detachment, with a generous cap */
     const double *vk = setae_protocol_knot_values(prot);
-    double L = vk[0] + (sc->adhesion == SETAE_ADHESION_SLP ? sc->dl_max : 0.0);
+    double L = vk[0] + (sc->adhesion == SETAE_ADHESION_SLP ? sc->dl_max : 0.0) +
+               (isnan(sc->p_c) ? 0.0 : sc->p_c / sc->k_inf / setae_material_rho(sc->material));
+    if (setae_protocol_control(prot) == SETAE_CONTROL_FORCE)
+      L = sqrt(vk[0] / (M_PI * sc->k_inf * sc->R)) + L - vk[0];
     t_run_end = setae_protocol_t_unload(prot) + 100.0 * L / setae_protocol_retract_speed(prot);
   }
   int st;

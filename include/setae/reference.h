@@ -1,0 +1,48 @@
+/* setae/reference.h: an independent reference for adhesive unloading under the Schapery and
+ * critical-pressure laws, by a different method than the solver (kept apart from it).
+ *
+ * Scene: Winkler-type foundation (k_inf, Prony material), paraboloid R, displacement step
+ * delta00 held to t_m and retracted at speed V (eq. 54). Every material point v = r^2 < a_m^2
+ * has the closed-form pressure history (eq. 55)
+ *     p(v,t)/k_inf = Psi(t) (delta00 - v/(2R)) - V int_0^{t - t_m} Psi,      t > t_m,
+ * and detaches at its own time t_d(v):
+ *   pc:       p(v, t_d) = -p_c                              (Brent on the closed form);
+ *   schapery: rho p^2 + sum_k W_k = (p_c/k_inf)^2 with W_k' = -W_k/theta_k + (h_k/theta_k) p^2
+ *             from t0(v) (p(v,t0) = 0), integrated by CVODE with rootfinding (eqs. 58-59).
+ * The contact radius is the inverse map, a(t)^2 = v with t_d(v) = t (Brent), and
+ * Q(t) = pi k_inf int_0^{a^2} p(v,t) dv by GSL adaptive quadrature. */
+#ifndef SETAE_REFERENCE_H
+#define SETAE_REFERENCE_H
+
+#include "setae/material.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct {
+  const setae_material *mat;
+  double k_inf, R, delta00, t_m, V;
+  int schapery; /* 1: Schapery, 0: critical pressure */
+  double p_c;   /* [pressure] */
+  double rtol;  /* CVODE relative tolerance (e.g. 1e-12) */
+} setae_reference;
+
+typedef struct {
+  double t_inc, Q_inc, t_pulloff, Q_pulloff, t_end;
+  int pulloff_at_kink;
+} setae_reference_events;
+
+/* t_d(v) for 0 <= v <= a_m^2. 0 on success, a negative setae status otherwise. */
+int setae_reference_detach_time(const setae_reference *r, double v, double *t_d);
+/* a(t)^2 for t >= t_m (a_m^2 before t_inc, 0 after t_end). */
+int setae_reference_area(const setae_reference *r, double t, double *s);
+/* Q(t) for t >= t_m. */
+int setae_reference_force(const setae_reference *r, double t, double *Q);
+/* t_inc = t_d(a_m^2), t_end = t_d(0), and the global minimum of Q on [t_m, t_end]. */
+int setae_reference_solve(const setae_reference *r, setae_reference_events *ev);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,261 @@
+/* reference.c: point-by-point detachment reference (CVODE + rootfinding, Brent, quadrature). */
+#include "setae/reference.h"
+
+#include <cvode/cvode.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_integration.h>
+#include <gsl/gsl_math.h>
+#include <gsl/gsl_min.h>
+#include <gsl/gsl_roots.h>
+#include <math.h>
+#include <nvector/nvector_serial.h>
+#include <stdlib.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include "setae/error.h"
+
+typedef struct {
+  const setae_reference *r;
+  double v; /* the material point */
+} point_t;
+
+/* p(v,t)/k_inf on unloading (eq. 55) */
+static double ref_p(const setae_reference *r, double v, double t) {
+  return setae_material_relaxation(r->mat, t) * (r->delta00 - v / (2 * r->R)) -
+         r->V * setae_material_relaxation_integral(r->mat, t - r->t_m);
+}
+
+static double brent(double (*f)(double, void *), void *par, double a, double b, double tol) {
+  gsl_function F = {f, par};
+  gsl_root_fsolver *s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+  if (!s) return NAN;
+  gsl_root_fsolver_set(s, &F, a, b);
+  int status = GSL_CONTINUE;
+  for (int it = 0; it < 300 && status == GSL_CONTINUE; it++) {
+    gsl_root_fsolver_iterate(s);
+    status = gsl_root_test_interval(gsl_root_fsolver_x_lower(s), gsl_root_fsolver_x_upper(s), 0, tol);
+  }
+  double x = gsl_root_fsolver_root(s);
+  gsl_root_fsolver_free(s);
+  return x;
+}
+
+struct pfn {
+  const setae_reference *r;
+  double v, off;
+};
+static double p_fn(double t, void *vp) {
+  struct pfn *q = vp;
+  return ref_p(q->r, q->v, t) + q->off;
+}
+
+/* first time after t_m at which p(v,t) + off = 0 (p decreases with t on unloading) */
+static double p_crossing(const setae_reference *r, double v, double off) {
+  struct pfn q = {r, v, off};
+  double a = r->t_m, b = r->t_m + r->delta00 / r->V;
+  if (p_fn(a, &q) <= 0) return a;
+  while (p_fn(b, &q) > 0) b = r->t_m + 2 * (b - r->t_m);
+  return brent(p_fn, &q, a, b, 1e-15);
+}
+
+static int rhs(sunrealtype t, N_Vector y, N_Vector yd, void *ud) {
+  point_t *P = ud;
+  const size_t n = setae_material_nterms(P->r->mat);
+  const double *h = setae_material_h(P->r->mat), *th = setae_material_theta(P->r->mat);
+  const double p = ref_p(P->r, P->v, t);
+  const double *Y = N_VGetArrayPointer(y);
+  double *D = N_VGetArrayPointer(yd);
+  for (size_t k = 0; k < n; k++) D[k] = -Y[k] / th[k] + h[k] / th[k] * p * p;
+  return 0;
+}
+
+static int root(sunrealtype t, N_Vector y, sunrealtype *g, void *ud) {
+  point_t *P = ud;
+  const setae_reference *r = P->r;
+  const size_t n = setae_material_nterms(r->mat);
+  const double p = ref_p(r, P->v, t), pc = r->p_c / r->k_inf;
+  double G = setae_material_rho(r->mat) * p * p;
+  const double *Y = N_VGetArrayPointer(y);
+  for (size_t k = 0; k < n; k++) G += Y[k];
+  g[0] = G / (pc * pc) - 1;
+  return 0;
+}
+
+int setae_reference_detach_time(const setae_reference *r, double v, double *t_d) {
+  const double pc = r->p_c / r->k_inf;
+  if (!r->schapery) {
+    *t_d = p_crossing(r, v, pc);
+    return SETAE_OK;
+  }
+  const double t0 = p_crossing(r, v, 0.0);
+  const size_t n = setae_material_nterms(r->mat);
+  const size_t neq = n ? n : 1;
+  point_t P = {r, v};
+  SUNContext ctx;
+  if (SUNContext_Create(NULL, &ctx)) return SETAE_ERR_SOLVER;
+  N_Vector y = N_VNew_Serial((sunindextype)neq, ctx);
+  void *cv = CVodeCreate(CV_BDF, ctx);
+  SUNMatrix A = SUNDenseMatrix((sunindextype)neq, (sunindextype)neq, ctx);
+  SUNLinearSolver LS = SUNLinSol_Dense(y, A, ctx);
+  int st = SETAE_OK;
+  if (!y || !cv || !A || !LS) {
+    st = SETAE_ERR_NOMEM;
+    goto out;
+  }
+  N_VConst(0.0, y);
+  /* time scale: the retraction time and the retardation times */
+  double T = r->delta00 / r->V;
+  if (CVodeInit(cv, rhs, t0, y) < 0 || CVodeSStolerances(cv, r->rtol, r->rtol * pc * pc * 1e-3) < 0 ||
+      CVodeSetUserData(cv, &P) < 0 || CVodeSetLinearSolver(cv, LS, A) < 0 ||
+      CVodeRootInit(cv, 1, root) < 0 || CVodeSetMaxNumSteps(cv, 1000000) < 0) {
+    st = SETAE_ERR_SOLVER;
+    goto out;
+  }
+  int dir = 1;
+  CVodeSetRootDirection(cv, &dir);
+  CVodeSetNoInactiveRootWarn(cv);
+  double tout = t0 + T, tret = t0;
+  for (int it = 0; it < 10000; it++) {
+    int flag = CVode(cv, tout, y, &tret, CV_NORMAL);
+    if (flag == CV_ROOT_RETURN) {
+      *t_d = tret;
+      goto out;
+    }
+    if (flag < 0) {
+      st = SETAE_ERR_SOLVER;
+      goto out;
+    }
+    tout += T;
+  }
+  st = SETAE_ERR_SOLVER;
+out:
+  if (LS) SUNLinSolFree(LS);
+  if (A) SUNMatDestroy(A);
+  if (cv) CVodeFree(&cv);
+  if (y) N_VDestroy(y);
+  SUNContext_Free(&ctx);
+  return st;
+}
+
+struct afn {
+  const setae_reference *r;
+  double t;
+  int err;
+};
+static double area_fn(double v, void *vp) {
+  struct afn *q = vp;
+  double td;
+  if (setae_reference_detach_time(q->r, v, &td)) q->err = 1;
+  return td - q->t;
+}
+
+int setae_reference_area(const setae_reference *r, double t, double *s) {
+  const double sm = 2 * r->R * r->delta00;
+  double t_inc, t_end;
+  int st = setae_reference_detach_time(r, sm, &t_inc);
+  if (!st) st = setae_reference_detach_time(r, 0, &t_end);
+  if (st) return st;
+  if (t <= t_inc) {
+    *s = sm;
+    return SETAE_OK;
+  }
+  if (t >= t_end) {
+    *s = 0;
+    return SETAE_OK;
+  }
+  struct afn q = {r, t, 0};
+  *s = brent(area_fn, &q, 0, sm, 1e-14);
+  return q.err ? SETAE_ERR_SOLVER : SETAE_OK;
+}
+
+struct qfn {
+  const setae_reference *r;
+  double t;
+};
+static double q_integrand(double v, void *vp) {
+  struct qfn *q = vp;
+  return ref_p(q->r, v, q->t);
+}
+
+int setae_reference_force(const setae_reference *r, double t, double *Q) {
+  double s;
+  int st = setae_reference_area(r, t, &s);
+  if (st) return st;
+  /* p is linear in v at fixed t: the quadrature is exact, and kept as the independent check */
+  gsl_integration_workspace *w = gsl_integration_workspace_alloc(100);
+  if (!w) return SETAE_ERR_NOMEM;
+  struct qfn q = {r, t};
+  gsl_function F = {q_integrand, &q};
+  double res = 0, err;
+  if (s > 0) gsl_integration_qag(&F, 0, s, 0, 1e-12, 100, GSL_INTEG_GAUSS15, w, &res, &err);
+  gsl_integration_workspace_free(w);
+  *Q = M_PI * r->k_inf * res;
+  return SETAE_OK;
+}
+
+struct mfn {
+  const setae_reference *r;
+  int err;
+};
+static double force_fn(double t, void *vp) {
+  struct mfn *q = vp;
+  double Q = NAN;
+  if (setae_reference_force(q->r, t, &Q)) q->err = 1;
+  return Q;
+}
+
+int setae_reference_solve(const setae_reference *r, setae_reference_events *ev) {
+  const double sm = 2 * r->R * r->delta00;
+  int st = setae_reference_detach_time(r, sm, &ev->t_inc);
+  if (!st) st = setae_reference_detach_time(r, 0, &ev->t_end);
+  if (!st) st = setae_reference_force(r, ev->t_inc, &ev->Q_inc);
+  if (st) return st;
+  /* global minimum: scan Q on (t_inc, t_end), then Brent's minimizer around the lowest sample */
+  struct mfn q = {r, 0};
+  const int N = 64;
+  double best_t = ev->t_inc, best_Q = ev->Q_inc;
+  double prevQ = ev->Q_inc;
+  int kbest = 0;
+  for (int k = 1; k < N; k++) {
+    double t = ev->t_inc + (ev->t_end - ev->t_inc) * k / N;
+    double Q = force_fn(t, &q);
+    if (Q < best_Q) {
+      best_Q = Q;
+      best_t = t;
+      kbest = k;
+    }
+    prevQ = Q;
+  }
+  (void)prevQ;
+  ev->pulloff_at_kink = 1;
+  ev->t_pulloff = ev->t_inc;
+  ev->Q_pulloff = ev->Q_inc;
+  if (kbest > 0) {
+    double a = ev->t_inc + (ev->t_end - ev->t_inc) * (kbest - 1) / N;
+    double b = ev->t_inc + (ev->t_end - ev->t_inc) * (kbest + 1) / N;
+    gsl_function F = {force_fn, &q};
+    double fa = force_fn(a, &q), fb = force_fn(b, &q);
+    gsl_min_fminimizer *m = gsl_min_fminimizer_alloc(gsl_min_fminimizer_brent);
+    if (!m) return SETAE_ERR_NOMEM;
+    /* the bracket must hold strictly, or GSL would call its error handler */
+    if (best_Q < fa && best_Q < fb &&
+        gsl_min_fminimizer_set_with_values(m, &F, best_t, best_Q, a, fa, b, fb) == GSL_SUCCESS) {
+      int status = GSL_CONTINUE;
+      for (int it = 0; it < 200 && status == GSL_CONTINUE; it++) {
+        gsl_min_fminimizer_iterate(m);
+        status = gsl_min_test_interval(gsl_min_fminimizer_x_lower(m), gsl_min_fminimizer_x_upper(m),
+                                       0, 1e-10);
+      }
+      best_t = gsl_min_fminimizer_x_minimum(m);
+      best_Q = gsl_min_fminimizer_f_minimum(m);
+    }
+    gsl_min_fminimizer_free(m);
+    if (best_Q < ev->Q_inc) {
+      ev->pulloff_at_kink = 0;
+      ev->t_pulloff = best_t;
+      ev->Q_pulloff = best_Q;
+    }
+  }
+  return q.err ? SETAE_ERR_SOLVER : SETAE_OK;
+}
