@@ -105,6 +105,12 @@ typedef struct {
   "type = fibrillar\nE_inf = 1\nnu = " nu "\nb = " b "\nl = " l "\nspacing = " spacing \
   "\nlattice = " lattice
 #define FIB_OK FIB("0.3", "0.5", "4", "2", "square")
+/* Base lines 9-17 ([punch] to the [adhesion] header). FIB_OK "\n" MID "\n" ... replacing base
+ * lines 7-19 puts [adhesion] on line 22, FIB_ADH's law on 23 and its keys on 24, 25, ... */
+#define MID                                                                                \
+  "[punch]\nshape = sphere\nR = 10\n[protocol]\ntype = step-hold-retract\ndelta_max = 0.1\n" \
+  "t_hold = 1\nV = 0.01\n[adhesion]"
+#define FIB_ADH(keys) FIB_OK "\n" MID "\nlaw = schapery\n" keys
 
 static const bad_case bad_cases[] = {
     /* syntax, unknown, missing */
@@ -293,6 +299,80 @@ static const bad_case bad_cases[] = {
      "be combined with law = none"},
     {13, 16, "type = table\ncontrol = force\npoints = 0:0.2, 1:0.5, 2:0.5, 3:0.4",
      SETAE_ERR_UNSUPPORTED, 17, "[adhesion] law", "), got 'slp'"},
+    {13, 19, "type = table\ncontrol = force\npoints = 0:0, 1:0.5, 2:0\n[adhesion]\nlaw = pc\n"
+             "p_c = 0.1",
+     SETAE_ERR_UNSUPPORTED, 17, "[adhesion] law",
+     "expected law = none with a force table that unloads (a force table that unloads can only "
+     "be combined with law = none"},
+    {13, 19, "type = table\ncontrol = force\npoints = 0:0, 1:0.5, 2:0\n[adhesion]\nlaw = pc\n"
+             "p_c = 0.1",
+     SETAE_ERR_UNSUPPORTED, 17, "[adhesion] law", "), got 'pc'"},
+    {13, 19, "type = table\ncontrol = force\npoints = 0:0, 1:0.5, 2:0\n[adhesion]\n"
+             "law = schapery\np_c = 0.1",
+     SETAE_ERR_UNSUPPORTED, 17, "[adhesion] law", "), got 'schapery'"},
+    /* adhesion laws pc and schapery: ranges */
+    {18, 19, "law = pc\np_c = 0", SETAE_ERR_INVALID, 19, "[adhesion] p_c",
+     "expected a number > 0, got '0'"},
+    {18, 19, "law = pc\np_c = -0.1", SETAE_ERR_INVALID, 19, "[adhesion] p_c", "> 0"},
+    {18, 19, "law = pc\np_c = nan", SETAE_ERR_PARSE, 19, "[adhesion] p_c",
+     "expected a finite number > 0, got 'nan'"},
+    {18, 19, "law = schapery\np_c = 0", SETAE_ERR_INVALID, 19, "[adhesion] p_c",
+     "expected a number > 0, got '0'"},
+    {18, 19, "law = schapery\np_c = nan", SETAE_ERR_PARSE, 19, "[adhesion] p_c",
+     "expected a finite number > 0, got 'nan'"},
+    {7, 19, FIB_ADH("Gc = 0\nb = 0.5\nchi = 2"), SETAE_ERR_INVALID, 24, "[adhesion] Gc",
+     "expected a number > 0, got '0'"},
+    {7, 19, FIB_ADH("Gc = -0.04\nb = 0.5\nchi = 2"), SETAE_ERR_INVALID, 24, "[adhesion] Gc",
+     "> 0"},
+    {7, 19, FIB_ADH("Gc = 0.04\nb = 0\nchi = 2"), SETAE_ERR_INVALID, 25, "[adhesion] b",
+     "expected a number > 0, got '0'"},
+    {7, 19, FIB_ADH("Gc = 0.04\nb = -0.5\nchi = 2"), SETAE_ERR_INVALID, 25, "[adhesion] b",
+     "> 0"},
+    {7, 19, FIB_ADH("Gc = 0.04\nb = 0.5\nchi = 0"), SETAE_ERR_INVALID, 26, "[adhesion] chi",
+     "expected a number > 0, got '0'"},
+    {7, 19, FIB_ADH("Gc = 0.04\nb = 0.5\nchi = -2"), SETAE_ERR_INVALID, 26, "[adhesion] chi",
+     "> 0"},
+    {7, 19, FIB_ADH("Gc = 0.04\nb = 0.5\nchi = inf"), SETAE_ERR_PARSE, 26, "[adhesion] chi",
+     "expected a finite number > 0"},
+    /* valid numbers whose p_c = sqrt(b E_inf Gc / chi) overflows */
+    {7, 19, FIB_ADH("Gc = 1e300\nb = 1e300\nchi = 1e-300"), SETAE_ERR_INVALID, 24,
+     "[adhesion] Gc", "finite critical pressure p_c = sqrt(b E_inf Gc / chi)"},
+    /* adhesion laws pc and schapery: choices, conflicts, missing keys */
+    {18, 18, "law = griffith", SETAE_ERR_PARSE, 18, "[adhesion] law",
+     "expected 'none', 'slp', 'pc' or 'schapery', got 'griffith'"},
+    {18, 19, "law = schapery\np_c = 0.1\nGc = 0.04", SETAE_ERR_PARSE, 20, "[adhesion] Gc",
+     "key not used when p_c is given (line 19)"},
+    {18, 19, "law = schapery\nGc = 0.04\np_c = 0.1", SETAE_ERR_PARSE, 20, "[adhesion] p_c",
+     "key not used when Gc, b or chi is given (Gc on line 19)"},
+    {7, 19, FIB_ADH("chi = 2\np_c = 0.1\nGc = 0.04\nb = 0.5"), SETAE_ERR_PARSE, 25,
+     "[adhesion] p_c", "key not used when Gc, b or chi is given (chi on line 24)"},
+    {7, 19, FIB_ADH("p_c = 0.1\nb = 0.5\nGc = 0.04\nchi = 2"), SETAE_ERR_PARSE, 25,
+     "[adhesion] b", "key not used when p_c is given (line 24)"},
+    {7, 19, FIB_ADH("Gc = 0.04\nb = 0.5"), SETAE_ERR_PARSE, 22, "[adhesion] chi",
+     "missing required key for law = schapery (unless p_c is given)"},
+    {7, 19, FIB_ADH("chi = 2"), SETAE_ERR_PARSE, 22, "[adhesion] Gc",
+     "missing required key for law = schapery (unless p_c is given)"},
+    {18, 19, "law = schapery", SETAE_ERR_PARSE, 17, "[adhesion] p_c",
+     "missing required key for law = schapery (or Gc, b and chi)"},
+    {18, 19, "law = pc", SETAE_ERR_PARSE, 17, "[adhesion] p_c", "missing required key for law = pc"},
+    {18, 19, "law = schapery\nb = 0.5\nGc = 0.04\nchi = 2", SETAE_ERR_PARSE, 20, "[adhesion] Gc",
+     "expected p_c with a Winkler foundation (Gc, b and chi need E_inf: use type = fibrillar), "
+     "got '0.04'"},
+    /* keys of the other laws */
+    {18, 18, "law = schapery\np_c = 0.1", SETAE_ERR_PARSE, 20, "[adhesion] dl_max",
+     "key not used by law = schapery"},
+    {18, 18, "law = pc\np_c = 0.1", SETAE_ERR_PARSE, 20, "[adhesion] dl_max",
+     "key not used by law = pc"},
+    {18, 18, "law = slp\np_c = 0.1", SETAE_ERR_PARSE, 19, "[adhesion] p_c",
+     "key not used by law = slp"},
+    {18, 18, "law = slp\nchi = 2", SETAE_ERR_PARSE, 19, "[adhesion] chi",
+     "key not used by law = slp"},
+    {18, 19, "law = pc\np_c = 0.1\nGc = 0.04", SETAE_ERR_PARSE, 20, "[adhesion] Gc",
+     "key not used by law = pc"},
+    {18, 19, "law = none\nb = 0.5", SETAE_ERR_PARSE, 19, "[adhesion] b",
+     "key not used by law = none"},
+    {18, 19, "law = pc\np_c = 0.1\nG_c = 0.04", SETAE_ERR_PARSE, 20, "G_c",
+     "unknown key, expected law, dl_max, p_c, Gc, b or chi"},
 };
 
 /* Loads text from a temporary file and checks status, *out == NULL and the message. */
@@ -524,6 +604,87 @@ static void test_fibrillar_c0bar_file(void) {
   setae_scene_free(&s);
 }
 
+/* The critical-pressure law (law = pc) on a Winkler foundation. */
+static void test_pc_file(void) {
+  char path[1024], err[512];
+  setae_scene *s = NULL;
+  input_path(path, sizeof path, "scene_pc.ini");
+  int rc = setae_scene_load(path, &s, err, sizeof err);
+  if (rc != SETAE_OK) fprintf(stderr, "%s\n", err);
+  CHECK(rc == SETAE_OK);
+  if (!s) return;
+  CHECK(setae_scene_foundation(s) == SETAE_FOUNDATION_WINKLER);
+  CHECK_CLOSE(setae_scene_k_inf(s), 3.5, 0);
+  CHECK(setae_scene_adhesion(s) == SETAE_ADHESION_PC);
+  CHECK_CLOSE(setae_scene_p_c(s), 0.2, 0);
+  CHECK(isnan(setae_scene_dl_max(s)));
+  CHECK(setae_scene_output_n(s) == 51);
+  setae_scene_free(&s);
+}
+
+/* Schapery given by p_c, on a Winkler foundation. */
+static void test_schapery_pc_file(void) {
+  char path[1024], err[512];
+  setae_scene *s = NULL;
+  input_path(path, sizeof path, "scene_schapery_pc.ini");
+  int rc = setae_scene_load(path, &s, err, sizeof err);
+  if (rc != SETAE_OK) fprintf(stderr, "%s\n", err);
+  CHECK(rc == SETAE_OK);
+  if (!s) return;
+  CHECK(setae_scene_foundation(s) == SETAE_FOUNDATION_WINKLER);
+  CHECK(setae_material_nterms(setae_scene_material(s)) == 2);
+  CHECK(setae_scene_adhesion(s) == SETAE_ADHESION_SCHAPERY);
+  CHECK_CLOSE(setae_scene_p_c(s), 0.15, 0);
+  CHECK(isnan(setae_scene_dl_max(s)));
+  CHECK_CLOSE(setae_scene_t_stop(s), 50, 0);
+  setae_scene_free(&s);
+}
+
+/* Schapery given by Gc, b and chi on a fibrillar surface: p_c = sqrt(b E_inf Gc / chi). */
+static void test_schapery_gc_file(void) {
+  char path[1024], err[512];
+  setae_scene *s = NULL;
+  input_path(path, sizeof path, "scene_schapery_gc.ini");
+  int rc = setae_scene_load(path, &s, err, sizeof err);
+  if (rc != SETAE_OK) fprintf(stderr, "%s\n", err);
+  CHECK(rc == SETAE_OK);
+  if (!s) return;
+  CHECK(setae_scene_foundation(s) == SETAE_FOUNDATION_FIBRILLAR);
+  setae_fibrillar_derived d;
+  CHECK(setae_scene_fibrillar(s, &d) == SETAE_OK);
+  CHECK_CLOSE(d.E_inf, 2.5, 0);
+  CHECK(setae_scene_adhesion(s) == SETAE_ADHESION_SCHAPERY);
+  /* E_inf = 2.5, Gc = 0.04, b = 0.5, chi = 2.5 [length^2], by hand: */
+  const double p_c = sqrt(0.5 * 2.5 * 0.04 / 2.5); /* = sqrt(0.02) */
+  CHECK_CLOSE(setae_scene_p_c(s), p_c, 1e-15);
+  CHECK_CLOSE(setae_scene_p_c(s), sqrt(0.02), 1e-15);
+  CHECK(isnan(setae_scene_dl_max(s)));
+  setae_scene_free(&s);
+
+  /* E_inf and c0bar instead of the geometry; the adhesion keys in any order */
+  char *text = patched(7, 19, "type = fibrillar\nE_inf = 12\nc0bar = 8\n" MID
+                              "\nlaw = schapery\nchi = 3\nGc = 0.5\nb = 2");
+  rc = text ? load_text(text, &s, err, sizeof err) : -100;
+  if (rc) fprintf(stderr, "schapery Gc with c0bar: %s\n", err);
+  CHECK(rc == SETAE_OK && s);
+  if (s) {
+    CHECK(setae_scene_adhesion(s) == SETAE_ADHESION_SCHAPERY);
+    CHECK_CLOSE(setae_scene_p_c(s), 2, 1e-15); /* sqrt(2 * 12 * 0.5 / 3) */
+  }
+  setae_scene_free(&s);
+  free(text);
+
+  /* a force table that only loads may be combined with law = pc and schapery */
+  text = patched(13, 19, "type = table\ncontrol = force\npoints = 0:0, 1:0.5\n[adhesion]\n"
+                         "law = schapery\np_c = 0.3");
+  rc = text ? load_text(text, &s, err, sizeof err) : -100;
+  if (rc) fprintf(stderr, "loading force table, schapery: %s\n", err);
+  CHECK(rc == SETAE_OK && s);
+  if (s) CHECK_CLOSE(setae_scene_p_c(s), 0.3, 0);
+  setae_scene_free(&s);
+  free(text);
+}
+
 /* The base scene itself loads; so do CRLF line ends, a BOM, tabs and '#' inline comments. */
 static void test_variants_of_base(void) {
   char err[512];
@@ -661,6 +822,9 @@ int main(void) {
   test_table_file();
   test_fibrillar_file();
   test_fibrillar_c0bar_file();
+  test_pc_file();
+  test_schapery_pc_file();
+  test_schapery_gc_file();
   test_variants_of_base();
   test_io_errors();
   test_long_line();

@@ -134,7 +134,7 @@ ptimes_unload="20.5 21 22 24 26 27"
 scene fibrillar_force_creep
 scene fibrillar_force_slp
 scene fibrillar_step
-scene fibrillar_ramp --pressure-at "$(echo $ptimes_load $ptimes_unload | tr ' ' ',')" \
+scene fibrillar_ramp --pressure-at "${ptimes_load// /,},${ptimes_unload// /,}" \
   --pressure-out "$out/fibrillar_ramp.p.csv"
 scene fibrillar_force_table
 
@@ -152,6 +152,7 @@ awk -F, $(consts "$s") -v Q0="$q0" -v dt=0.5 -v checks="$checks" "$sls_awk"'
   END { report("force_creep_eq32", "delta0", "mm")
     for (i = 1; i <= k; i++) stat(a[i], ae[i], sw[i])
     report("force_creep_eq33", "a", "mm") }' "$out/fibrillar_force_creep.csv" >"$out/creep_eq.dat"
+# shellcheck disable=SC2046
 awk $(consts "$s") -v Q0="$q0" -v a0="$(awk -F, 'NR == 2 { print $3 }' "$out/fibrillar_force_creep.csv")" \
   -v d0="$(awk -F, 'NR == 2 { print $2 }' "$out/fibrillar_force_creep.csv")" "$sls_awk"'
   BEGIN { pi = 3.14159265358979

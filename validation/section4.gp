@@ -18,10 +18,10 @@ if (!exists("fig")) fig = 'validation/fig'
 
 if (term eq 'pngcairo') {
   set terminal pngcairo size 960,680 enhanced font 'Sans,13' linewidth 1.5
-  DEL = 'δ'; PI = 'π'; INF = '∞'; RHO = 'ρ'; TAU = 'τ'; MU = 'µ'; PSI = 'Ψ'; PHI = 'Φ'; CB = 'c̄_0'
+  DEL = 'δ'; PI = 'π'; INF = '∞'; RHO = 'ρ'; TAU = 'τ'; MU = 'µ'; PSI = 'Ψ'; PHI = 'Φ'; CB = 'c̄_0'; LE = '≤'
 } else {
   set terminal png size 960,680 enhanced font 'Sans,12' linewidth 1.5
-  DEL = 'delta'; PI = 'pi'; INF = 'inf'; RHO = 'rho'; TAU = 'tau'; MU = 'u'; PSI = 'Psi'; PHI = 'Phi'; CB = 'c0bar'
+  DEL = 'delta'; PI = 'pi'; INF = 'inf'; RHO = 'rho'; TAU = 'tau'; MU = 'u'; PSI = 'Psi'; PHI = 'Phi'; CB = 'c0bar'; LE = '<='
 }
 # big(W, H): switch to a W x H canvas of the same terminal
 big(w, h) = sprintf("set terminal %s size %d,%d enhanced font 'Sans,%d' linewidth 1.5", \
@@ -156,8 +156,7 @@ eval big(960, 1100)
 set output fig.'/sec4_force_table.png'
 set multiplot layout 3,1 title 'Force table on the fibrillar surface (fibrillar\_force\_table: '.CB.' = '.f3(cbt).\
   ' mm, '.SLS.', R = 5 mm)'."\n".\
-  '{/*0.85 Q: 0 to 10 mN in 5 s, hold to 20 s, force unloading to 0 at 30 s;  open circles: eqs. (28)-(29) for t '.\
-  '{/Symbol \243} t_m}'
+  '{/*0.85 Q: 0 to 10 mN in 5 s, hold to 20 s, force unloading to 0 at 30 s;  open circles: eqs. (28)-(29) for t '.LE.' t_m}'
 set xrange [-0.5:31]
 set xlabel Xt
 set key right top

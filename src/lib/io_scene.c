@@ -70,6 +70,10 @@ enum {
   K_POINTS,
   K_LAW,
   K_DL_MAX,
+  K_P_C,
+  K_GC,
+  K_B_ADH,
+  K_CHI,
   K_N,
   K_T_STOP,
   K_RTOL,
@@ -95,6 +99,8 @@ static const struct {
     [K_T_HOLD] = {SEC_PROTOCOL, "t_hold", 0},
     [K_V] = {SEC_PROTOCOL, "V", 0},                [K_POINTS] = {SEC_PROTOCOL, "points", 1},
     [K_LAW] = {SEC_ADHESION, "law", 0},            [K_DL_MAX] = {SEC_ADHESION, "dl_max", 0},
+    [K_P_C] = {SEC_ADHESION, "p_c", 0},            [K_GC] = {SEC_ADHESION, "Gc", 0},
+    [K_B_ADH] = {SEC_ADHESION, "b", 0},            [K_CHI] = {SEC_ADHESION, "chi", 0},
     [K_N] = {SEC_OUTPUT, "n", 0},                  [K_T_STOP] = {SEC_OUTPUT, "t_stop", 0},
     [K_RTOL] = {SEC_SOLVER, "rtol", 0},
 };
@@ -151,8 +157,10 @@ typedef struct {
   int force;                   /* control = force: v_max is Q_max, the points hold t:Q */
   double v_max, t_hold, V;     /* delta_max or Q_max */
   dvec pt, pd;
-  int slp;
+  setae_adhesion_law law;
   double dl_max;
+  int gc_form;                 /* law = schapery given by Gc, b and chi instead of p_c */
+  double p_c, Gc, b_adh, chi;
   size_t n;
   double t_stop;
   int has_rtol;
@@ -807,16 +815,69 @@ static int read_protocol(load_state *st, scene_values *v) {
          scalar_number(st, K_V, RANGE_POSITIVE, &v->V);
 }
 
-/* [adhesion]: law = none | slp (dl_max >= 0). */
+/* [adhesion]: law = none | slp (dl_max >= 0) | pc (p_c > 0) | schapery (p_c > 0, or Gc > 0,
+ * b > 0 and chi > 0 [length^2] instead of p_c; the Gc form needs the fibrillar foundation). */
 static int read_adhesion(load_state *st, scene_values *v) {
-  static const char *const laws[] = {"none", "slp"};
+  static const char *const laws[] = {"none", "slp", "pc", "schapery"};
+  static const setae_adhesion_law law_ids[] = {SETAE_ADHESION_NONE, SETAE_ADHESION_SLP,
+                                               SETAE_ADHESION_PC, SETAE_ADHESION_SCHAPERY};
+  static const int all_keys[] = {K_DL_MAX, K_P_C, K_GC, K_B_ADH, K_CHI};
+  static const int pc_keys[] = {K_DL_MAX, K_GC, K_B_ADH, K_CHI}; /* not used by law = pc */
+  static const int gc_keys[] = {K_GC, K_B_ADH, K_CHI};
+  const size_t n_gc = sizeof gc_keys / sizeof gc_keys[0];
   if (!section_present(st, SEC_ADHESION) || !require(st, K_LAW, "")) return 0;
-  int l = choice(st, K_LAW, laws, 2, "'none' or 'slp'");
+  int l = choice(st, K_LAW, laws, 4, "'none', 'slp', 'pc' or 'schapery'");
   if (l < 0) return 0;
-  v->slp = l == 1;
-  if (!v->slp) return forbid(st, K_DL_MAX, K_LAW);
-  return require(st, K_DL_MAX, " for law = slp") &&
-         scalar_number(st, K_DL_MAX, RANGE_NONNEGATIVE, &v->dl_max);
+  v->law = law_ids[l];
+  switch (v->law) {
+  case SETAE_ADHESION_NONE:
+    return forbid_any(st, all_keys, sizeof all_keys / sizeof all_keys[0], K_LAW);
+  case SETAE_ADHESION_SLP:
+    return forbid_any(st, all_keys + 1, sizeof all_keys / sizeof all_keys[0] - 1, K_LAW) &&
+           require(st, K_DL_MAX, " for law = slp") &&
+           scalar_number(st, K_DL_MAX, RANGE_NONNEGATIVE, &v->dl_max);
+  case SETAE_ADHESION_PC:
+    return forbid_any(st, pc_keys, sizeof pc_keys / sizeof pc_keys[0], K_LAW) &&
+           require(st, K_P_C, " for law = pc") &&
+           scalar_number(st, K_P_C, RANGE_POSITIVE, &v->p_c);
+  case SETAE_ADHESION_SCHAPERY: break;
+  }
+  if (!forbid(st, K_DL_MAX, K_LAW)) return 0;
+  /* p_c and Gc, b, chi exclude each other: whichever comes second is the one in error */
+  int g = first_present(st, gc_keys, n_gc);
+  int pcline = st->raw[K_P_C].line;
+  if (pcline && g >= 0) {
+    if (st->raw[g].line < pcline)
+      fail(st, SETAE_ERR_PARSE, pcline,
+           "[adhesion] p_c: key not used when Gc, b or chi is given (%s on line %d)",
+           key_desc[g].name, st->raw[g].line);
+    else /* g is the earliest of Gc, b, chi, and all of them come after p_c */
+      fail(st, SETAE_ERR_PARSE, st->raw[g].line,
+           "[adhesion] %s: key not used when p_c is given (line %d)", key_desc[g].name, pcline);
+    return 0;
+  }
+  if (pcline) return scalar_number(st, K_P_C, RANGE_POSITIVE, &v->p_c);
+  if (g < 0) {
+    fail(st, SETAE_ERR_PARSE, st->section_line[SEC_ADHESION],
+         "[adhesion] p_c: missing required key for law = schapery (or Gc, b and chi)");
+    return 0;
+  }
+  const char *when = " for law = schapery (unless p_c is given)";
+  if (!require(st, K_GC, when) || !require(st, K_B_ADH, when) || !require(st, K_CHI, when))
+    return 0;
+  if (!v->fibrillar) {
+    const char *text = scalar_text(st, K_GC);
+    if (!text) return 0;
+    fail(st, SETAE_ERR_PARSE, st->raw[K_GC].line,
+         "[adhesion] Gc: expected p_c with a Winkler foundation (Gc, b and chi need E_inf: use "
+         "type = fibrillar), got '%s'",
+         text);
+    return 0;
+  }
+  v->gc_form = 1;
+  return scalar_number(st, K_GC, RANGE_POSITIVE, &v->Gc) &&
+         scalar_number(st, K_B_ADH, RANGE_POSITIVE, &v->b_adh) &&
+         scalar_number(st, K_CHI, RANGE_POSITIVE, &v->chi);
 }
 
 /* [output]: n integer >= 2; t_stop > 0 optional (NaN when absent). */
@@ -896,10 +957,37 @@ static void build(load_state *st, const scene_values *v, setae_scene **out) {
     ok = setter_ok(st, rc, K_PTYPE, "cannot create the protocol");
   }
   ok = ok && setter_ok(st, setae_scene_set_protocol(scene, p), K_PTYPE, "cannot set the protocol");
-  if (ok)
-    ok = v->slp ? setter_ok(st, setae_scene_set_adhesion_slp(scene, v->dl_max), K_DL_MAX,
-                            "rejected")
-                : setter_ok(st, setae_scene_set_adhesion_none(scene), K_LAW, "rejected");
+  if (ok) {
+    switch (v->law) {
+    case SETAE_ADHESION_NONE:
+      ok = setter_ok(st, setae_scene_set_adhesion_none(scene), K_LAW, "rejected");
+      break;
+    case SETAE_ADHESION_SLP:
+      ok = setter_ok(st, setae_scene_set_adhesion_slp(scene, v->dl_max), K_DL_MAX, "rejected");
+      break;
+    case SETAE_ADHESION_PC:
+      ok = setter_ok(st, setae_scene_set_adhesion_pc(scene, v->p_c), K_P_C, "rejected");
+      break;
+    case SETAE_ADHESION_SCHAPERY:
+      if (!v->gc_form) {
+        ok = setter_ok(st, setae_scene_set_adhesion_schapery(scene, v->p_c), K_P_C, "rejected");
+        break;
+      }
+      rc = setae_scene_set_adhesion_schapery_gc(scene, v->Gc, v->b_adh, v->chi);
+      if (rc == SETAE_ERR_INVALID) {
+        /* valid inputs can still over- or underflow: 1e300 * 1e300, 1e-300 / 1e300, ... */
+        fail(st, rc, st->raw[K_GC].line,
+             "[adhesion] Gc: expected values that give a finite critical pressure "
+             "p_c = sqrt(b E_inf Gc / chi) > 0, got Gc = %s, b = %s, chi = %s",
+             st->raw[K_GC].seg[0].text, st->raw[K_B_ADH].seg[0].text,
+             st->raw[K_CHI].seg[0].text);
+        ok = 0;
+      } else {
+        ok = setter_ok(st, rc, K_GC, "rejected");
+      }
+      break;
+    }
+  }
   ok = ok && setter_ok(st, setae_scene_set_output(scene, v->n, v->t_stop), K_N, "rejected");
   if (ok && v->has_rtol)
     ok = setter_ok(st, setae_scene_set_rtol(scene, v->rtol), K_RTOL, "rejected");
@@ -907,7 +995,7 @@ static void build(load_state *st, const scene_values *v, setae_scene **out) {
     char msg[512] = "";
     rc = setae_scene_check(scene, msg, sizeof msg);
     const char *why = msg[0] ? msg : setae_strerror(rc);
-    if (rc == SETAE_ERR_UNSUPPORTED && v->force && v->table && v->slp)
+    if (rc == SETAE_ERR_UNSUPPORTED && v->force && v->table && v->law != SETAE_ADHESION_NONE)
       /* the only combination check rejects for the law: adhesive force-controlled unloading */
       fail(st, rc, st->raw[K_LAW].line,
            "[adhesion] law: expected law = none with a force table that unloads (%s), got '%s'",

@@ -441,6 +441,7 @@ double setae_model_schapery_G(setae_model *m, const double y[], double t, double
   const double Ah = setae_model_A(m, y, t) - m->A_m;
   double p = Ah + beta;
   for (size_t i = 0; i < n; i++) p -= c[i] * exp(-(t - m->t_m) / m->tau[i]);
+  if (p >= 0) return 0.0; /* still in compression: the criterion does not apply yet */
   double t0 = m->t_m;
   const setae_hist_step *st = NULL;
   if (!incubation) t0 = find_t0(m, beta, c, &st);
@@ -537,7 +538,7 @@ int setae_model_residual(setae_model *m, double t, const double y[], const doubl
       FZ[LIDX(m, k)] = Zp[LIDX(m, k)] + Z[LIDX(m, k)] / th - Ah;
       for (size_t i = 0; i < n; i++)
         FZ[NIDX(m, k, i)] = Zp[NIDX(m, k, i)] + Z[NIDX(m, k, i)] / th -
-                            Ah * exp(-(t - m->t_m) / m->tau[i]);
+                            (on ? Ah * exp(-(t - m->t_m) / m->tau[i]) : 0.0);
     }
   }
   if (m->force) {
@@ -652,7 +653,7 @@ static void schapery_moment_rates(setae_model *m, double t, const double y[], do
     Zp[PIDX(m, k)] = -Z[PIDX(m, k)] / th + Ah * Ah;
     Zp[LIDX(m, k)] = -Z[LIDX(m, k)] / th + Ah;
     for (size_t i = 0; i < m->n; i++)
-      Zp[NIDX(m, k, i)] = -Z[NIDX(m, k, i)] / th + Ah * exp(-(t - m->t_m) / m->tau[i]);
+      Zp[NIDX(m, k, i)] = -Z[NIDX(m, k, i)] / th + (on ? Ah * exp(-(t - m->t_m) / m->tau[i]) : 0.0);
   }
 }
 

@@ -182,14 +182,14 @@ int setae_reference_force(const setae_reference *r, double t, double *Q) {
   double s;
   int st = setae_reference_area(r, t, &s);
   if (st) return st;
-  /* p is linear in v at fixed t: the quadrature is exact, and kept as the independent check */
-  gsl_integration_workspace *w = gsl_integration_workspace_alloc(100);
-  if (!w) return SETAE_ERR_NOMEM;
+  /* p is linear in v at fixed t: 4-point Gauss-Legendre is exact (an independent check of the
+   * solver's moment formulation) */
+  gsl_integration_glfixed_table *gl = gsl_integration_glfixed_table_alloc(4);
+  if (!gl) return SETAE_ERR_NOMEM;
   struct qfn q = {r, t};
   gsl_function F = {q_integrand, &q};
-  double res = 0, err;
-  if (s > 0) gsl_integration_qag(&F, 0, s, 0, 1e-12, 100, GSL_INTEG_GAUSS15, w, &res, &err);
-  gsl_integration_workspace_free(w);
+  double res = s > 0 ? gsl_integration_glfixed(&F, 0, s, gl) : 0;
+  gsl_integration_glfixed_table_free(gl);
   *Q = M_PI * r->k_inf * res;
   return SETAE_OK;
 }
