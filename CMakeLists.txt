@@ -51,3 +51,8 @@ setae_warnings(setae_cli)
 
 enable_testing()
 add_subdirectory(tests)
+
+# Validation programs (not tests): asymptotic formulas, benchmarks.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/validation/CMakeLists.txt)
+  add_subdirectory(validation)
+endif()

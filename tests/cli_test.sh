@@ -45,5 +45,16 @@ bad missing "$T/missing.ini:.*R" "$(echo "$good" | sed '/^R = 5/d')"
 "$SETAE" run "$T/does_not_exist.ini" --out "$T/x.csv" 2>"$T/nofile.err"
 [ $? -eq 2 ] && grep -q "does_not_exist.ini" "$T/nofile.err" && [ ! -e "$T/x.csv" ] || fail "missing file"
 
+# compare: one row per material, one CSV each; a bad material file stops it before any output
+out=$("$SETAE" compare "$SRC/models/schapery_winkler.ini" "$SRC/models/materials/standard_solid.ini" \
+  "$SRC/models/materials/pdms_8term.ini" --out-dir "$T/cmp" 2>/dev/null) || fail "compare exit code"
+echo "$out" | grep -q "^standard_solid " || fail "compare: standard_solid row"
+echo "$out" | grep -q "^pdms_8term " || fail "compare: pdms_8term row"
+[ -s "$T/cmp/standard_solid.csv" ] && [ -s "$T/cmp/pdms_8term.csv" ] || fail "compare CSVs"
+printf '[material]\nmodel = prony\ng = 1, -2\ntau = 1, 2\n' >"$T/badmat.ini"
+"$SETAE" compare "$SRC/models/schapery_winkler.ini" "$T/badmat.ini" --out-dir "$T/cmp2" 2>"$T/badmat.err" >/dev/null
+[ $? -eq 2 ] && grep -q "badmat.ini:3: \[material\] g" "$T/badmat.err" && [ ! -e "$T/cmp2" ] ||
+  fail "compare with a bad material: $(cat "$T/badmat.err")"
+
 [ $fails -eq 0 ] && echo "cli: all checks passed"
 exit $fails

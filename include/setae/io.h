@@ -18,6 +18,10 @@ extern "C" {
  * caller (setae_scene_free). */
 int setae_scene_load(const char *path, setae_scene **out, char *err, size_t errlen);
 
+/* Reads the [material] section of FILE (a material file, or a whole scene file whose other
+ * sections are checked for syntax only), with the same one-line errors. *out is the caller's. */
+int setae_material_load(const char *path, setae_material **out, char *err, size_t errlen);
+
 /* Writes t,delta,a,Q,phase with a header. Written to a temporary file and renamed, so a failed
  * write leaves nothing behind. */
 int setae_write_csv(const char *path, const setae_solver *s, char *err, size_t errlen);

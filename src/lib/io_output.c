@@ -130,8 +130,15 @@ void setae_print_summary(FILE *f, const setae_scene *sc, const setae_solver *s) 
   kv(f, "Q_max", force ? vmax : NAN);
   kv(f, "delta_max", dmax);
   kv(f, "V", V);
-  fprintf(f, "law = %s\n", sc->adhesion == SETAE_ADHESION_SLP ? "slp" : "none");
+  static const char *law_names[] = {"none", "slp", "pc", "schapery"};
+  fprintf(f, "law = %s\n", law_names[sc->adhesion]);
   kv(f, "dl_max", sc->dl_max);
+  kv(f, "p_c", sc->p_c);
+  kv(f, "Gc", sc->Gc);
+  kv(f, "b", sc->b_adh);
+  kv(f, "chi", sc->chi);
+  /* the dimensionless critical pressure p_c c0bar/(E_inf delta00) = p_c/(k_inf delta00) */
+  kv(f, "pc_bar", sc->p_c / (sc->k_inf * dmax));
   kv(f, "eps0", sc->adhesion == SETAE_ADHESION_SLP ? dmax / sc->dl_max : NAN);
   kv(f, "eps1", setae_protocol_is_step_hold_retract(p) ? dmax / (V * tauR) : NAN);
   kv(f, "t_m", S->t_m);

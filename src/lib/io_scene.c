@@ -1014,6 +1014,43 @@ static void build(load_state *st, const scene_values *v, setae_scene **out) {
 
 /* ---- entry point -------------------------------------------------------------------------- */
 
+/* Reads the file into st (raw values with their lines). 0 on success. */
+static int parse_file(load_state *st, const char *path, char *err, size_t errlen) {
+  memset(st, 0, sizeof *st);
+  st->path = path;
+  st->err = err;
+  st->errlen = errlen;
+  st->status = SETAE_OK;
+  st->section = -1;
+  st->last_key = -1;
+  st->f = fopen(path, "r");
+  if (!st->f) {
+    fail(st, SETAE_ERR_IO, -1, "cannot open: %s", strerror(errno));
+    return st->status;
+  }
+  int rc = ini_parse_stream(reader, st, handler, st);
+  fclose(st->f);
+  if (st->status == SETAE_OK && rc == -2) fail(st, SETAE_ERR_NOMEM, -1, "out of memory");
+  if (st->status == SETAE_OK && rc != 0)
+    fail(st, SETAE_ERR_PARSE, rc, "malformed line (rejected by the INI parser)");
+  return st->status;
+}
+
+/* Frees what parse_file and the readers allocated; makes err one line. */
+static void finish(load_state *st, scene_values *v, char *err) {
+  for (int k = 0; k < K_COUNT; k++) {
+    for (size_t i = 0; i < st->raw[k].nseg; i++) free(st->raw[k].seg[i].text);
+    free(st->raw[k].seg);
+  }
+  free(v->g.v);
+  free(v->taus.v);
+  free(v->pt.v);
+  free(v->pd.v);
+  if (st->status != SETAE_OK && err) /* exactly one line, whatever the path or values held */
+    for (char *c = err; *c; c++)
+      if (*c == '\n' || *c == '\r') *c = '?';
+}
+
 int setae_scene_load(const char *path, setae_scene **out, char *err, size_t errlen) {
   if (err && errlen) err[0] = '\0';
   if (out) *out = NULL;
@@ -1022,41 +1059,32 @@ int setae_scene_load(const char *path, setae_scene **out, char *err, size_t errl
     return SETAE_ERR_INVALID;
   }
   load_state st;
-  memset(&st, 0, sizeof st);
-  st.path = path;
-  st.err = err;
-  st.errlen = errlen;
-  st.status = SETAE_OK;
-  st.section = -1;
-  st.last_key = -1;
-  st.f = fopen(path, "r");
-  if (!st.f) {
-    fail(&st, SETAE_ERR_IO, -1, "cannot open: %s", strerror(errno));
-    return st.status;
-  }
-  int rc = ini_parse_stream(reader, &st, handler, &st);
-  fclose(st.f);
-  if (st.status == SETAE_OK && rc == -2) fail(&st, SETAE_ERR_NOMEM, -1, "out of memory");
-  if (st.status == SETAE_OK && rc != 0)
-    fail(&st, SETAE_ERR_PARSE, rc, "malformed line (rejected by the INI parser)");
-
   scene_values v;
   memset(&v, 0, sizeof v);
-  if (st.status == SETAE_OK && read_material(&st, &v) && read_foundation(&st, &v) &&
-      read_punch(&st, &v) && read_protocol(&st, &v) && read_adhesion(&st, &v) &&
-      read_output(&st, &v) && read_solver(&st, &v))
+  if (parse_file(&st, path, err, errlen) == SETAE_OK && read_material(&st, &v) &&
+      read_foundation(&st, &v) && read_punch(&st, &v) && read_protocol(&st, &v) &&
+      read_adhesion(&st, &v) && read_output(&st, &v) && read_solver(&st, &v))
     build(&st, &v, out);
+  finish(&st, &v, err);
+  return st.status;
+}
 
-  for (int k = 0; k < K_COUNT; k++) {
-    for (size_t i = 0; i < st.raw[k].nseg; i++) free(st.raw[k].seg[i].text);
-    free(st.raw[k].seg);
+int setae_material_load(const char *path, setae_material **out, char *err, size_t errlen) {
+  if (err && errlen) err[0] = '\0';
+  if (out) *out = NULL;
+  if (!path || !out) {
+    if (err && errlen) snprintf(err, errlen, "setae_material_load: path and out must not be NULL");
+    return SETAE_ERR_INVALID;
   }
-  free(v.g.v);
-  free(v.taus.v);
-  free(v.pt.v);
-  free(v.pd.v);
-  if (st.status != SETAE_OK && err) /* exactly one line, whatever the path or values held */
-    for (char *c = err; *c; c++)
-      if (*c == '\n' || *c == '\r') *c = '?';
+  load_state st;
+  scene_values v;
+  memset(&v, 0, sizeof v);
+  if (parse_file(&st, path, err, errlen) == SETAE_OK && read_material(&st, &v)) {
+    int rc = v.prony ? setae_material_create_prony(v.g.n, v.g.v, v.taus.v, out)
+                     : setae_material_create_standard_solid(v.rho, v.tau, out);
+    setter_ok(&st, rc, K_MODEL, "cannot create the material");
+  }
+  finish(&st, &v, err);
+  if (st.status != SETAE_OK) setae_material_free(out);
   return st.status;
 }
