@@ -145,6 +145,9 @@ void setae_print_summary(FILE *f, const setae_scene *sc, const setae_solver *s) 
   kv(f, "delta_m", S->delta_m);
   kv(f, "a_m", S->a_m);
   kv(f, "Q_m", S->Q_m);
+  fprintf(f, "incubation = %s\n",
+          sc->adhesion == SETAE_ADHESION_NONE ? "nan"
+          : (isnan(S->t_inc) ? "not ended by the end of the run" : "ended"));
   kv(f, "t_inc", S->t_inc);
   kv(f, "delta_inc", S->delta_inc);
   kv(f, "a_inc", S->a_inc);
