@@ -59,6 +59,7 @@ typedef struct {
   double t_last;                                         /* last time integrated */
   long steps, residual_evals, jac_evals, nonlin_iters, err_test_fails, nonlin_conv_fails;
   long root_evals, events, restarts;
+  int closed_form_loading; /* 1 if the loading stage came from its closed form (no steps) */
 } setae_summary;
 
 typedef struct setae_solver setae_solver;
@@ -77,6 +78,10 @@ int setae_solver_set_output_times(setae_solver *s, size_t n, const double t[]);
 int setae_solver_set_pressure_times(setae_solver *s, size_t n, const double t[], size_t nr);
 size_t setae_solver_npressure(const setae_solver *s);
 const setae_pressure_row *setae_solver_pressure(const setae_solver *s);
+
+/* 1 (default): the loading stage of a displacement protocol (non-adhesive advance, a^2 = 2 R
+ * delta0) is evaluated in closed form and IDA starts at t_m; 0: IDA integrates it too. */
+int setae_solver_set_closed_form_loading(setae_solver *s, int on);
 
 /* Cap on the total number of integrator steps of one run (default 2e6). Exceeding it fails the
  * run with IDA_TOO_MUCH_WORK. */

@@ -28,6 +28,7 @@ struct setae_solver {
   size_t nrows, caprows;
   int ok;
   long max_steps;
+  int closed_form; /* loading stage of a displacement protocol from its closed form (default) */
   size_t n_pt, n_pr;
   double *t_pt; /* pressure times */
   setae_pressure_row *prows;
@@ -63,6 +64,7 @@ int setae_solver_create(const setae_scene *scene, setae_solver **out) {
   s->event_rows = 1;
   s->t_fault = INFINITY;
   s->max_steps = 2000000;
+  s->closed_form = 1;
   *out = s;
   return SETAE_OK;
 }
@@ -134,6 +136,12 @@ static int add_prow(setae_solver *sv, double t, double r, double p) {
   q->t = t;
   q->r = r;
   q->p = p;
+  return SETAE_OK;
+}
+
+int setae_solver_set_closed_form_loading(setae_solver *s, int on) {
+  if (!s) return SETAE_ERR_INVALID;
+  s->closed_form = on ? 1 : 0;
   return SETAE_OK;
 }
 
@@ -393,6 +401,28 @@ static void record_event(double *dst_t, double *dst_d, double *dst_a, double *ds
   *dst_Q = setae_model_force(m, y, t);
 }
 
+/* The loading stage of a displacement protocol in closed form. On a linear piece of rate r from
+ * t_k, with s = 2 R delta0 (eq. 29):
+ *   X_i(t_k + h) = e^{-h/tau} X_i(t_k) + tau r (1 - e^{-h/tau}),
+ *   M_i(t_k + h) = e^{-h/tau} M_i(t_k) + 2 R g_i r [v_k tau (1 - e^{-h/tau}) + r tau (h - tau (1 - e^{-h/tau}))],
+ * from X_i(0+) = v_0 and M_i(0+) = g_i R v_0^2. Mk holds M_i at the loading knots. */
+static void loading_state(const setae_model *m, const double *Mk, double t, double *y) {
+  const setae_protocol *p = m->prot;
+  const double *tk = setae_protocol_knot_times(p), *vk = setae_protocol_knot_values(p);
+  const size_t n = m->n;
+  size_t k = setae_protocol_segment(p, t);
+  if (k > m->nk_load - 1) k = m->nk_load - 1;
+  if (k + 1 < m->nk_load && t >= tk[k + 1]) k++;
+  const double h = t - tk[k], r = k + 1 < m->nk_load ? setae_protocol_rate_on(p, k) : 0.0;
+  for (size_t i = 0; i < n; i++) {
+    const double ta = m->tau[i], em = -expm1(-h / ta), e = exp(-h / ta);
+    y[i] = e * m->X_knot[k * n + i] + ta * r * em;
+    y[n + i] = e * Mk[k * n + i] + 2 * m->R * m->g[i] * r * (vk[k] * ta * em + r * ta * (h - ta * em));
+  }
+  y[2 * n] = 2 * m->R * (vk[k] + r * h);
+  for (size_t v = m->iz; v < setae_model_neq(m); v++) y[v] = 0.0;
+}
+
 /* Force-controlled loading: stores the step just taken as IDA's own interpolating polynomial
  * (Taylor coefficients from IDAGetDky), for the exact edge-history lookup on unloading. */
 static int push_history(pass_t *P) {
@@ -590,6 +620,63 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
     unloading_started = 1;
     begin_unloading(&P, 0.0, y);
   }
+  /* the loading stage of a displacement protocol has a closed form: no integration there */
+  size_t k_start = 0;
+  double *Mk = NULL;
+  const int skip = !m->force && sv->closed_form && !unloading_started && m->nk_load >= 2 &&
+                   tk[m->nk_load - 1] <= t_run_end && m->n > 0;
+  if (skip) {
+    const size_t nl = m->nk_load;
+    const double *vk = setae_protocol_knot_values(prot);
+    Mk = malloc(nl * n * sizeof *Mk);
+    if (!Mk) {
+      st = SETAE_ERR_NOMEM;
+      goto done;
+    }
+    for (size_t i = 0; i < n; i++) Mk[i] = m->g[i] * m->R * vk[0] * vk[0];
+    for (size_t k = 1; k < nl; k++) {
+      m->seg = k - 1;
+      const double h = tk[k] - tk[k - 1], r = setae_protocol_rate_on(prot, k - 1);
+      for (size_t i = 0; i < n; i++) {
+        const double ta = m->tau[i], em = -expm1(-h / ta), e = exp(-h / ta);
+        Mk[k * n + i] = e * Mk[(k - 1) * n + i] +
+                        2 * m->R * m->g[i] * r * (vk[k - 1] * ta * em + r * ta * (h - ta * em));
+      }
+    }
+    const double t_skip = tk[nl - 1];
+    double *yt = N_VGetArrayPointer(P.ytmp);
+    size_t next_knot = 1;
+    while (emit && P.iout < P.nout && P.tout[P.iout] <= t_skip) {
+      double to = P.tout[P.iout];
+      while (next_knot + 1 < nl && tk[next_knot] < to) { /* breakpoint rows, in time order */
+        loading_state(m, Mk, tk[next_knot], yt);
+        m->seg = next_knot;
+        if ((st = emit_event(&P, tk[next_knot], yt))) goto done;
+        next_knot++;
+      }
+      loading_state(m, Mk, to, yt);
+      m->seg = setae_protocol_segment(prot, to);
+      if ((st = row_from_state(&P, to, yt, 0))) goto done;
+      P.iout++;
+    }
+    while (emit && P.ipt < sv->n_pt && sv->t_pt[P.ipt] <= t_skip) {
+      loading_state(m, Mk, sv->t_pt[P.ipt], yt);
+      m->seg = setae_protocol_segment(prot, sv->t_pt[P.ipt]);
+      if ((st = pressure_profile(&P, sv->t_pt[P.ipt], yt))) goto done;
+      P.ipt++;
+    }
+    while (next_knot + 1 < nl) {
+      loading_state(m, Mk, tk[next_knot], yt);
+      m->seg = next_knot;
+      if ((st = emit_event(&P, tk[next_knot], yt))) goto done;
+      next_knot++;
+    }
+    loading_state(m, Mk, t_skip, y);
+    m->seg = nl - 2; /* the last loading piece, which ends at t_skip */
+    t0 = t_skip;
+    k_start = nl - 1;
+    S->closed_form_loading = 1;
+  }
   if ((st = restart(&P, t0, 1))) goto done;
   P.A = SUNDenseMatrix((sunindextype)neq, (sunindextype)neq, P.ctx);
   P.LS = SUNLinSol_Dense(P.yy, P.A, P.ctx);
@@ -610,12 +697,12 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
   }
   IDASetNoInactiveRootWarn(P.ida);
   /* the row at t = 0 is the state at 0+ */
-  if ((st = emit_until(&P, t0, 1)) != SETAE_OK) goto done;
+  if (!skip && (st = emit_until(&P, t0, 1)) != SETAE_OK) goto done;
 
   double t = t0;
   long nsteps = 0;
   int finished = 0;
-  for (size_t k = 0; k < nk && !finished; k++) {
+  for (size_t k = k_start; k < nk && !finished; k++) {
     double t_seg_end = (k + 1 < nk) ? tk[k + 1] : t_run_end;
     if (t_seg_end > t_run_end) t_seg_end = t_run_end;
     if (!(t_seg_end > t)) {
@@ -722,6 +809,7 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
   accumulate_stats(&P);
   st = SETAE_OK;
 done:
+  free(Mk);
   pass_free(&P);
   return st;
 }
