@@ -448,6 +448,8 @@ double setae_model_schapery_G(setae_model *m, const double y[], double t, double
   if (t0 > t) t0 = t;
   const double x = t - t0;
   const double *Z = y + m->iz;
+  double *ei0 = c + n; /* e_i(t0), once per call */
+  for (size_t i = 0; i < n; i++) ei0[i] = exp(-(t0 - m->t_m) / m->tau[i]);
   double G = m->rho * p * p;
   for (size_t k = 0; k < n; k++) {
     const double th = m->theta[k], D = exp(-x / th);
@@ -460,12 +462,11 @@ double setae_model_schapery_G(setae_model *m, const double y[], double t, double
     for (size_t i = 0; i < n; i++) {
       double dN = Z[NIDX(m, k, i)];
       if (st) dN -= D * uh_eval(m, st, 1 + NIDX(m, k, i), t0);
-      const double ei0 = exp(-(t0 - m->t_m) / m->tau[i]);
-      M2 += -2 * c[i] * dN - 2 * beta * c[i] * ei0 * expint2(x, 1 / th, 1 / m->tau[i]);
-      for (size_t j = 0; j < n; j++) {
-        const double ej0 = exp(-(t0 - m->t_m) / m->tau[j]);
-        M2 += c[i] * c[j] * ei0 * ej0 * expint2(x, 1 / th, 1 / m->tau[i] + 1 / m->tau[j]);
-      }
+      M2 += -2 * c[i] * dN - 2 * beta * c[i] * ei0[i] * expint2(x, 1 / th, 1 / m->tau[i]);
+      /* the (i,j) and (j,i) products are equal: sum j >= i once */
+      M2 += c[i] * c[i] * ei0[i] * ei0[i] * expint2(x, 1 / th, 2 / m->tau[i]);
+      for (size_t j = i + 1; j < n; j++)
+        M2 += 2 * c[i] * c[j] * ei0[i] * ei0[j] * expint2(x, 1 / th, 1 / m->tau[i] + 1 / m->tau[j]);
     }
     G += m->h[k] / th * M2;
   }

@@ -43,4 +43,7 @@ void bl_volterra(const bl_scene *sc, size_t N, double t_final, bl_result *res);
  * on re-integrations from the last accepted output. */
 void bl_explicit(const bl_scene *sc, double rtol, double t_final, bl_result *res);
 
+/* The explicit method's step budget (default 1e7 steps); exceeding it is a reported failure. */
+void bl_set_max_steps(long n);
+
 #endif

@@ -90,16 +90,18 @@ static double relerr(double x, double ref) {
   return fabs(x - ref) / fabs(ref);
 }
 
-/* max-norm curve error: Q relative to max |Q_ref|, a relative to max a_ref */
+/* max-norm curve error over the output times: Q relative to max |Q_ref|, and the contact area
+ * a^2 relative to max a_ref^2 (a itself has a square-root end at t_end, where a time error of
+ * 1e-12 is a radius error of 1e-6) */
 static double curve_err(const run_out *o, const run_out *ref) {
   double qm = 0, am = 0, e = 0;
   for (int k = 0; k < NOUT; k++) {
     qm = fmax(qm, fabs(ref->Q[k]));
-    am = fmax(am, ref->a[k]);
+    am = fmax(am, ref->a[k] * ref->a[k]);
   }
   for (int k = 0; k < NOUT; k++) {
     e = fmax(e, fabs(o->Q[k] - ref->Q[k]) / qm);
-    e = fmax(e, fabs(o->a[k] - ref->a[k]) / am);
+    e = fmax(e, fabs(o->a[k] * o->a[k] - ref->a[k] * ref->a[k]) / am);
   }
   return e;
 }
@@ -154,6 +156,7 @@ int main(int argc, char **argv) {
   }
   const char *src = argv[1];
   const int reps = argc > 3 ? atoi(argv[3]) : 5;
+  bl_set_max_steps(2000000); /* an explicit run past 2e6 steps is reported as failed */
   FILE *f = fopen(argv[2], "w");
   if (!f) {
     perror(argv[2]);
@@ -195,7 +198,8 @@ int main(int argc, char **argv) {
       }
       double tend = setae_solver_summary(sv)->t_end;
       setae_solver_free(&sv);
-      for (int k = 0; k < NOUT; k++) tout[k] = tend * k / (NOUT - 1);
+      /* NOUT equally spaced times inside (0, t_end), off both ends */
+      for (int k = 0; k < NOUT; k++) tout[k] = tend * (k + 0.5) / NOUT;
     }
     fprintf(stderr, "%s: reference (IDA rtol 1e-13)\n", B->name);
     run_ida(sc, 1e-13, tout, &ref);
@@ -222,14 +226,16 @@ int main(int argc, char **argv) {
     /* IDA */
     for (int ir = 0; ir < nrt; ir++) {
       double *cpu = malloc((size_t)reps * sizeof *cpu);
+      int nr = 0;
       for (int r = 0; r < reps; r++) {
         double c0 = cpu_now();
         run_ida(sc, rtols[ir], tout, &o);
-        cpu[r] = cpu_now() - c0;
+        cpu[nr++] = cpu_now() - c0;
+        if (cpu[nr - 1] > 1.0) break; /* slow runs: fewer repeats */
       }
-      qsort(cpu, (size_t)reps, sizeof *cpu, cmp_double);
-      write_row(f, B->name, "ida", rtols[ir], &o, &ref, cpu[reps / 2]);
-      fprintf(stderr, "%s: ida rtol %.0e: %.3g ms\n", B->name, rtols[ir], 1e3 * cpu[reps / 2]);
+      qsort(cpu, (size_t)nr, sizeof *cpu, cmp_double);
+      write_row(f, B->name, "ida", rtols[ir], &o, &ref, cpu[nr / 2]);
+      fprintf(stderr, "%s: ida rtol %.0e: %.3g ms\n", B->name, rtols[ir], 1e3 * cpu[nr / 2]);
       free(cpu);
     }
     /* baselines */
