@@ -211,31 +211,33 @@ int setae_reference_solve(const setae_reference *r, setae_reference_events *ev) 
   if (!st) st = setae_reference_detach_time(r, 0, &ev->t_end);
   if (!st) st = setae_reference_force(r, ev->t_inc, &ev->Q_inc);
   if (st) return st;
-  /* global minimum: scan Q on (t_inc, t_end), then Brent's minimizer around the lowest sample */
+  /* global minimum: scan Q on (t_inc, t_end) uniformly and geometrically towards t_end (weak
+   * adhesion puts the minimum just before detachment), then Brent's minimizer bracketed by the
+   * nearest samples on both sides of the lowest one */
   struct mfn q = {r, 0};
-  const int N = 64;
-  double best_t = ev->t_inc, best_Q = ev->Q_inc;
-  double prevQ = ev->Q_inc;
+  enum { NU = 64, NG = 40, NS = NU + NG + 1 };
+  double ts[NS], Qs[NS];
+  int ns = 0;
+  const double L = ev->t_end - ev->t_inc;
+  for (int k = 0; k < NU; k++) ts[ns++] = ev->t_inc + L * k / NU;
+  for (int j = 1; j <= NG; j++) ts[ns++] = ev->t_end - L * ldexp(1.0, -j) / NU;
+  ts[ns++] = ev->t_end;
+  for (int k = 0; k < ns; k++) Qs[k] = k == 0 ? ev->Q_inc : (k == ns - 1 ? 0.0 : force_fn(ts[k], &q));
   int kbest = 0;
-  for (int k = 1; k < N; k++) {
-    double t = ev->t_inc + (ev->t_end - ev->t_inc) * k / N;
-    double Q = force_fn(t, &q);
-    if (Q < best_Q) {
-      best_Q = Q;
-      best_t = t;
-      kbest = k;
-    }
-    prevQ = Q;
-  }
-  (void)prevQ;
+  for (int k = 1; k < ns; k++)
+    if (Qs[k] < Qs[kbest]) kbest = k;
+  double best_t = ts[kbest], best_Q = Qs[kbest];
   ev->pulloff_at_kink = 1;
   ev->t_pulloff = ev->t_inc;
   ev->Q_pulloff = ev->Q_inc;
-  if (kbest > 0) {
-    double a = ev->t_inc + (ev->t_end - ev->t_inc) * (kbest - 1) / N;
-    double b = ev->t_inc + (ev->t_end - ev->t_inc) * (kbest + 1) / N;
+  if (kbest > 0 && kbest < ns - 1) {
+    double a = ev->t_inc, b = ev->t_end;
+    for (int k = 0; k < ns; k++) {
+      if (ts[k] < best_t && ts[k] > a) a = ts[k];
+      if (ts[k] > best_t && ts[k] < b) b = ts[k];
+    }
     gsl_function F = {force_fn, &q};
-    double fa = force_fn(a, &q), fb = force_fn(b, &q);
+    double fa = force_fn(a, &q), fb = b < ev->t_end ? force_fn(b, &q) : 0.0;
     gsl_min_fminimizer *m = gsl_min_fminimizer_alloc(gsl_min_fminimizer_brent);
     if (!m) return SETAE_ERR_NOMEM;
     /* the bracket must hold strictly, or GSL would call its error handler */

@@ -1,8 +1,10 @@
 /* stability.c: where methods fail. A grid over rho, eps1 and pbar_c (Schapery, standard solid)
  * plus a 20-term Prony spectrum over 12 decades; for each point and method: whether it met its
- * tolerance against the reference (IDA at rtol 1e-12), at what cost, or how it failed.
+ * tolerance (1e-6 in t_inc, t_end on the unloading clock and Q_off) against the independent
+ * CVODE point-by-point reference (setae/reference.h, rtol 1e-12), at what cost, or how it failed.
  * Usage: setae_stability SRC_DIR OUT_CSV. Progress on stderr. Writes one row per (point, method). */
 #define _POSIX_C_SOURCE 200809L
+#include <gsl/gsl_math.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -14,6 +16,7 @@
 #include "setae/io.h"
 #include "setae/material.h"
 #include "setae/protocol.h"
+#include "setae/reference.h"
 #include "setae/scene.h"
 #include "setae/solver.h"
 
@@ -55,7 +58,9 @@ static double err3(const res_t *r, const res_t *ref, double t_m) {
   /* times on the unloading clock t - t_m; Q_off relative to itself */
   double e = fabs((r->t_inc - t_m) - (ref->t_inc - t_m)) / fabs(ref->t_end - t_m);
   e = fmax(e, fabs(r->t_end - ref->t_end) / fabs(ref->t_end - t_m));
-  e = fmax(e, fabs(r->Q_off - ref->Q_off) / fabs(ref->Q_off));
+  /* Q_off relative to max(|Q_off|, pi k R delta00^2): Q is a small difference of terms of that
+   * size, so its error is absolute on that scale (as in test_validation_schapery) */
+  e = fmax(e, fabs(r->Q_off - ref->Q_off) / fmax(fabs(ref->Q_off), M_PI * K * R * D * D));
   return e;
 }
 
@@ -82,7 +87,15 @@ static void point(FILE *f, const char *mname, const setae_material *m, double ep
   setae_scene_set_adhesion_schapery(sc, pcbar * K * D);
   res_t ref, r;
   memset(&ref, 0, sizeof ref);
-  ida(sc, 1e-12, &ref);
+  {
+    setae_reference rf = {m, K, R, D, t_m, V, 1, pcbar * K * D, 1e-12};
+    setae_reference_events ev;
+    ref.ok = setae_reference_solve(&rf, &ev) == 0;
+    ref.t_inc = ev.t_inc;
+    ref.Q_off = ev.Q_pulloff;
+    ref.t_end = ev.t_end;
+    snprintf(ref.msg, sizeof ref.msg, "%s", ref.ok ? "" : "reference (CVODE) failed");
+  }
   const double rho = setae_material_rho(m);
   if (!ref.ok) {
     fprintf(f, "%s,%.3g,%.3g,%.3g,reference,nan,nan,0,failed,\"%s\"\n", mname, rho, eps1, pcbar, ref.msg);
