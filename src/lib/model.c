@@ -151,6 +151,29 @@ static double uh_eval(const setae_model *m, const setae_hist_step *st, size_t v,
   return r;
 }
 
+/* Brent's method (GSL) on [a, b], where f changes sign; tolerances abs and rel as in
+ * gsl_root_test_interval. *ok (may be NULL) tells whether it converged. */
+static double brent_root(double (*f)(double, void *), void *par, double a, double b, double abs,
+                         double rel, int *ok) {
+  gsl_function F = {f, par};
+  gsl_root_fsolver *sv = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+  if (!sv) {
+    if (ok) *ok = 0;
+    return 0.5 * (a + b);
+  }
+  gsl_root_fsolver_set(sv, &F, a, b);
+  int status = GSL_CONTINUE;
+  for (int it = 0; it < 200 && status == GSL_CONTINUE; it++) {
+    gsl_root_fsolver_iterate(sv);
+    status = gsl_root_test_interval(gsl_root_fsolver_x_lower(sv), gsl_root_fsolver_x_upper(sv),
+                                    abs, rel);
+  }
+  double r = gsl_root_fsolver_root(sv);
+  gsl_root_fsolver_free(sv);
+  if (ok) *ok = status == GSL_SUCCESS;
+  return r;
+}
+
 /* value of history variable v (0: s, 1+i: X_i) of step j at time t (Horner in t - t1) */
 static double hist_eval(const setae_model *m, const setae_hist_step *st, size_t v, double t) {
   const double x = t - st->t1;
@@ -245,19 +268,7 @@ static double edge_history_steps(setae_model *m, double u, double t) {
     double fb = hist_eval(m, st, 0, st->t1 + hh) - u;
     if (fa < 0 && fb > 0) {
       struct hist_root q = {m, st, u};
-      gsl_function F = {hist_root_fn, &q};
-      gsl_root_fsolver *sv = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
-      if (sv) {
-        gsl_root_fsolver_set(sv, &F, st->t1, st->t1 + hh);
-        int status = GSL_CONTINUE;
-        for (int it = 0; it < 100 && status == GSL_CONTINUE; it++) {
-          gsl_root_fsolver_iterate(sv);
-          status = gsl_root_test_interval(gsl_root_fsolver_x_lower(sv), gsl_root_fsolver_x_upper(sv),
-                                          0, 4e-16);
-        }
-        ts = gsl_root_fsolver_root(sv);
-        gsl_root_fsolver_free(sv);
-      }
+      ts = brent_root(hist_root_fn, &q, st->t1, st->t1 + hh, 0, 4e-16, NULL);
     }
   } else {
     /* first step whose end value reaches u: binary search on s(t1_j) */
@@ -278,20 +289,7 @@ static double edge_history_steps(setae_model *m, double u, double t) {
       ts = b;
     else {
       struct hist_root q = {m, st, u};
-      gsl_function F = {hist_root_fn, &q};
-      gsl_root_fsolver *sv = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
-      ts = 0.5 * (a + b);
-      if (sv) {
-        gsl_root_fsolver_set(sv, &F, a, b);
-        int status = GSL_CONTINUE;
-        for (int it = 0; it < 100 && status == GSL_CONTINUE; it++) {
-          gsl_root_fsolver_iterate(sv);
-          status = gsl_root_test_interval(gsl_root_fsolver_x_lower(sv), gsl_root_fsolver_x_upper(sv),
-                                          0, 4e-16);
-        }
-        ts = gsl_root_fsolver_root(sv);
-        gsl_root_fsolver_free(sv);
-      }
+      ts = brent_root(hist_root_fn, &q, a, b, 0, 4e-16, NULL);
     }
   }
   for (size_t i = 0; i < n; i++)
@@ -388,20 +386,7 @@ static double find_t0(const setae_model *m, double beta, const double *c, const 
     if (uh_pressure(m, last, b, beta, c) > 0) return b;
     lo = hi; /* bracket [a, b] below */
     struct t0_params q = {m, last, beta, c};
-    gsl_function F = {t0_fn, &q};
-    gsl_root_fsolver *sv = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
-    double r = 0.5 * (a + b);
-    if (sv) {
-      gsl_root_fsolver_set(sv, &F, a, b);
-      int status = GSL_CONTINUE;
-      for (int it = 0; it < 100 && status == GSL_CONTINUE; it++) {
-        gsl_root_fsolver_iterate(sv);
-        status = gsl_root_test_interval(gsl_root_fsolver_x_lower(sv), gsl_root_fsolver_x_upper(sv), 0, 4e-16);
-      }
-      r = gsl_root_fsolver_root(sv);
-      gsl_root_fsolver_free(sv);
-    }
-    return r;
+    return brent_root(t0_fn, &q, a, b, 0, 4e-16, NULL);
   }
   while (lo < hi) { /* first step whose end pressure is <= 0 */
     size_t mid = lo + (hi - lo) / 2;
@@ -415,20 +400,7 @@ static double find_t0(const setae_model *m, double beta, const double *c, const 
   double fa = uh_pressure(m, st, st->t0, beta, c);
   if (fa <= 0) return st->t0;
   struct t0_params q = {m, st, beta, c};
-  gsl_function F = {t0_fn, &q};
-  gsl_root_fsolver *sv = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
-  double r = 0.5 * (st->t0 + st->t1);
-  if (sv) {
-    gsl_root_fsolver_set(sv, &F, st->t0, st->t1);
-    int status = GSL_CONTINUE;
-    for (int it = 0; it < 100 && status == GSL_CONTINUE; it++) {
-      gsl_root_fsolver_iterate(sv);
-      status = gsl_root_test_interval(gsl_root_fsolver_x_lower(sv), gsl_root_fsolver_x_upper(sv), 0, 4e-16);
-    }
-    r = gsl_root_fsolver_root(sv);
-    gsl_root_fsolver_free(sv);
-  }
-  return r;
+  return brent_root(t0_fn, &q, st->t0, st->t1, 0, 4e-16, NULL);
 }
 
 double setae_model_schapery_G(setae_model *m, const double y[], double t, double v, int incubation) {
@@ -597,20 +569,10 @@ static int solve_edge(setae_model *m, double t, double y[]) {
     y[IS(m)] = 0.0;
     return flo < 0 ? 1 : 0;
   }
-  gsl_function fn = {edge_fn, &q};
-  gsl_root_fsolver *sv = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
-  if (!sv) return 1;
-  gsl_root_fsolver_set(sv, &fn, lo, hi);
-  int status = GSL_CONTINUE;
-  for (int it = 0; it < 200 && status == GSL_CONTINUE; it++) {
-    gsl_root_fsolver_iterate(sv);
-    lo = gsl_root_fsolver_x_lower(sv);
-    hi = gsl_root_fsolver_x_upper(sv);
-    status = gsl_root_test_interval(lo, hi, 1e-16 * m->s_scale, 4e-16);
-  }
-  y[IS(m)] = gsl_root_fsolver_root(sv);
-  gsl_root_fsolver_free(sv);
-  return status == GSL_SUCCESS ? 0 : 1;
+  int ok;
+  const double root = brent_root(edge_fn, &q, lo, hi, 1e-16 * m->s_scale, 4e-16, &ok);
+  y[IS(m)] = root;
+  return ok ? 0 : 1;
 }
 
 /* Receding under force control: Newton on the two constraints p(s,t) = 0 and the force balance

@@ -86,8 +86,9 @@ int setae_solver_set_rtol(setae_solver *s, double rtol) {
   return SETAE_OK;
 }
 
-int setae_solver_set_output_times(setae_solver *s, size_t n, const double t[]) {
-  if (!s || (n && !t)) return SETAE_ERR_INVALID;
+/* Validates sorted finite times >= 0 and replaces *dst with a copy (NULL for n = 0). */
+static int copy_times(size_t n, const double t[], double **dst) {
+  if (n && !t) return SETAE_ERR_INVALID;
   for (size_t k = 0; k < n; k++)
     if (!(isfinite(t[k]) && t[k] >= 0 && (k == 0 || t[k] >= t[k - 1]))) return SETAE_ERR_INVALID;
   double *c = NULL;
@@ -96,27 +97,26 @@ int setae_solver_set_output_times(setae_solver *s, size_t n, const double t[]) {
     if (!c) return SETAE_ERR_NOMEM;
     memcpy(c, t, n * sizeof *t);
   }
-  free(s->t_req);
-  s->t_req = c;
-  s->n_req = n;
+  free(*dst);
+  *dst = c;
   return SETAE_OK;
 }
 
+int setae_solver_set_output_times(setae_solver *s, size_t n, const double t[]) {
+  if (!s) return SETAE_ERR_INVALID;
+  int st = copy_times(n, t, &s->t_req);
+  if (!st) s->n_req = n;
+  return st;
+}
+
 int setae_solver_set_pressure_times(setae_solver *s, size_t n, const double t[], size_t nr) {
-  if (!s || (n && !t) || nr < 2) return SETAE_ERR_INVALID;
-  for (size_t k = 0; k < n; k++)
-    if (!(isfinite(t[k]) && t[k] >= 0 && (k == 0 || t[k] >= t[k - 1]))) return SETAE_ERR_INVALID;
-  double *c = NULL;
-  if (n) {
-    c = malloc(n * sizeof *c);
-    if (!c) return SETAE_ERR_NOMEM;
-    memcpy(c, t, n * sizeof *t);
+  if (!s || nr < 2) return SETAE_ERR_INVALID;
+  int st = copy_times(n, t, &s->t_pt);
+  if (!st) {
+    s->n_pt = n;
+    s->n_pr = nr;
   }
-  free(s->t_pt);
-  s->t_pt = c;
-  s->n_pt = n;
-  s->n_pr = nr;
-  return SETAE_OK;
+  return st;
 }
 
 size_t setae_solver_npressure(const setae_solver *s) { return s->ok ? s->nprows : 0; }
