@@ -1,6 +1,8 @@
 /* model.c: residual, exact edge-history lookup and force of the Winkler-type contact DAE. */
 #include "model.h"
 
+#include "grow.h"
+
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_roots.h>
 #include <math.h>
@@ -115,13 +117,9 @@ void setae_model_free(setae_model *m) {
 
 static int push_step(setae_hist_step **h, size_t *nh, size_t *cap, size_t nv, double t0, double t1,
                      int q, const double *coef) {
-  if (*nh == *cap) {
-    size_t nc = *cap ? 2 * *cap : 256;
-    setae_hist_step *n2 = realloc(*h, nc * sizeof *n2);
-    if (!n2) return SETAE_ERR_NOMEM;
-    *h = n2;
-    *cap = nc;
-  }
+  setae_hist_step *grown = setae_grow(*h, cap, *nh, sizeof *grown);
+  if (!grown) return SETAE_ERR_NOMEM;
+  *h = grown;
   size_t ncoef = (size_t)(q + 1) * nv;
   double *c = malloc(ncoef * sizeof *c);
   if (!c) return SETAE_ERR_NOMEM;

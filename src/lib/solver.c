@@ -11,6 +11,7 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+#include "grow.h"
 #include "model.h"
 #include "solver_hooks.h"
 #include "scene_impl.h"
@@ -125,13 +126,9 @@ const setae_pressure_row *setae_solver_pressure(const setae_solver *s) {
 }
 
 static int add_prow(setae_solver *sv, double t, double r, double p) {
-  if (sv->nprows == sv->capprows) {
-    size_t cap = sv->capprows ? 2 * sv->capprows : 256;
-    setae_pressure_row *nr = realloc(sv->prows, cap * sizeof *nr);
-    if (!nr) return SETAE_ERR_NOMEM;
-    sv->prows = nr;
-    sv->capprows = cap;
-  }
+  setae_pressure_row *grown = setae_grow(sv->prows, &sv->capprows, sv->nprows, sizeof *grown);
+  if (!grown) return SETAE_ERR_NOMEM;
+  sv->prows = grown;
   setae_pressure_row *q = &sv->prows[sv->nprows++];
   q->t = t;
   q->r = r;
@@ -255,13 +252,9 @@ static int ida_fail(pass_t *P, const char *fn, int flag, double t) {
 
 static int add_row(setae_solver *sv, double t, double d, double a, double Q, setae_phase ph,
                    int is_event) {
-  if (sv->nrows == sv->caprows) {
-    size_t cap = sv->caprows ? 2 * sv->caprows : 256;
-    setae_row *r = realloc(sv->rows, cap * sizeof *r);
-    if (!r) return SETAE_ERR_NOMEM;
-    sv->rows = r;
-    sv->caprows = cap;
-  }
+  setae_row *grown = setae_grow(sv->rows, &sv->caprows, sv->nrows, sizeof *grown);
+  if (!grown) return SETAE_ERR_NOMEM;
+  sv->rows = grown;
   setae_row *r = &sv->rows[sv->nrows++];
   r->t = t;
   r->delta = d;
