@@ -70,6 +70,7 @@ static void row(FILE *f, const char *mat, double rho, double eps1, double pc, co
   const char *status = !r->ok ? "failed" : (e <= TOL ? "met" : "tolerance not met");
   fprintf(f, "%s,%.3g,%.3g,%.3g,%s,%.3g,%.6g,%ld,%s,\"%s\"\n", mat, rho, eps1, pc, method, e, cpu,
           r->steps, status, r->msg);
+  fflush(f);
   fprintf(stderr, "%s rho %.3g eps1 %.3g pbar_c %.3g %-8s %-18s err %.2e cpu %.3g s %s\n", mat, rho,
           eps1, pc, method, status, e, cpu, r->msg);
 }
@@ -171,6 +172,9 @@ int main(int argc, char **argv) {
     fprintf(stderr, "%s\n", err);
     return 2;
   }
+  /* the explicit method cannot step past the 1e-8 s relaxation time: a smaller budget shows the
+   * same failure sooner */
+  bl_set_max_steps(200000);
   for (int b = 1; b < 4; b++)
     for (int c = 0; c < 3; c++) point(f, "broad_20term", m, eps1s[b], pcs[c]);
   setae_material_free(&m);
