@@ -60,6 +60,24 @@ static char *default_csv(const char *scene) {
   return out;
 }
 
+/* Parses the value of --rtol (arg may be NULL when it is missing) into *out, a number in
+ * [1e-14, 1e-2]. On error prints one line naming cmd and returns nonzero. */
+static int parse_rtol(const char *cmd, const char *arg, double *out) {
+  if (!arg) {
+    fprintf(stderr, "%s: --rtol needs a number\n", cmd);
+    return 1;
+  }
+  char *end;
+  errno = 0;
+  double v = strtod(arg, &end);
+  if (errno || end == arg || *end || !(v >= 1e-14 && v <= 1e-2)) {
+    fprintf(stderr, "%s: --rtol: expected a number in [1e-14, 1e-2], got '%s'\n", cmd, arg);
+    return 1;
+  }
+  *out = v;
+  return 0;
+}
+
 /* Parses "T1,T2,..." into a sorted list of finite times >= 0. Returns the count, 0 on error. */
 static size_t parse_times(const char *arg, double **out) {
   size_t cap = 8, n = 0;
@@ -115,16 +133,8 @@ static int cmd_run(int argc, char **argv) {
       }
       out = argv[i];
     } else if (!strcmp(argv[i], "--rtol")) {
-      char *end;
-      if (++i >= argc) {
-        fprintf(stderr, "setae run: --rtol needs a number\n");
-        return EXIT_INPUT;
-      }
-      errno = 0;
-      rtol = strtod(argv[i], &end);
-      if (errno || end == argv[i] || *end || !(rtol >= 1e-14 && rtol <= 1e-2)) {
-        fprintf(stderr, "setae run: --rtol: expected a number in [1e-14, 1e-2], got '%s'\n",
-                argv[i]);
+      if (parse_rtol("setae run", ++i < argc ? argv[i] : NULL, &rtol)) {
+        free(pt);
         return EXIT_INPUT;
       }
     } else if (!strcmp(argv[i], "--pressure-at")) {
@@ -247,11 +257,7 @@ static int cmd_compare(int argc, char **argv) {
       }
       dir = argv[i];
     } else if (!strcmp(argv[i], "--rtol")) {
-      char *end;
-      if (++i >= argc || !((rtol = strtod(argv[i], &end)) >= 1e-14 && rtol <= 1e-2) || *end) {
-        fprintf(stderr, "setae compare: --rtol: expected a number in [1e-14, 1e-2]\n");
-        return EXIT_INPUT;
-      }
+      if (parse_rtol("setae compare", ++i < argc ? argv[i] : NULL, &rtol)) return EXIT_INPUT;
     } else if (argv[i][0] == '-') {
       fprintf(stderr, "setae compare: unknown option '%s' (see 'setae compare --help')\n", argv[i]);
       return EXIT_INPUT;
