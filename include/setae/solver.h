@@ -60,6 +60,8 @@ typedef struct {
   long steps, residual_evals, jac_evals, nonlin_iters, err_test_fails, nonlin_conv_fails;
   long root_evals, events, restarts;
   int closed_form_loading; /* 1 if the loading stage came from its closed form (no steps) */
+  int closed_form_memory;  /* 1 if Schapery's memory integral came from its closed form */
+  size_t unknowns;         /* size of the DAE that IDA integrated */
 } setae_summary;
 
 typedef struct setae_solver setae_solver;
@@ -82,6 +84,11 @@ const setae_pressure_row *setae_solver_pressure(const setae_solver *s);
 /* 1 (default): the loading stage of a displacement protocol (non-adhesive advance, a^2 = 2 R
  * delta0) is evaluated in closed form and IDA starts at t_m; 0: IDA integrates it too. */
 int setae_solver_set_closed_form_loading(setae_solver *s, int on);
+
+/* 1 (default): where the unloading of a displacement protocol is one linear ramp, Schapery's
+ * memory integral is evaluated in closed form (no states); 0: always by its n(n+2) moment states
+ * (see model.h), as for every other protocol. */
+int setae_solver_set_closed_form_memory(setae_solver *s, int on);
 
 /* Cap on the total number of integrator steps of one run (default 2e6). Exceeding it fails the
  * run with IDA_TOO_MUCH_WORK. */

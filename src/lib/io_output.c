@@ -170,6 +170,12 @@ void setae_print_summary(FILE *f, const setae_scene *sc, const setae_solver *s) 
                                         : "end of protocol or t_stop");
   kv(f, "t_last", S->t_last);
   kv(f, "rtol", setae_scene_rtol(sc));
+  /* what the scene needed: the stages taken in closed form and the size of the DAE */
+  fprintf(f, "loading_stage = %s\n", S->closed_form_loading ? "closed form" : "integrated");
+  if (sc->adhesion == SETAE_ADHESION_SCHAPERY)
+    fprintf(f, "schapery_memory = %s\n",
+            S->closed_form_memory ? "closed form (one unloading ramp)" : "moment states n(n+2)");
+  kl(f, "unknowns", (long)S->unknowns);
   kl(f, "steps", S->steps);
   kl(f, "residual_evals", S->residual_evals);
   kl(f, "jac_evals", S->jac_evals);

@@ -21,7 +21,7 @@
 size_t setae_model_neq(const setae_model *m) { return m->iz + m->nmom; }
 size_t setae_model_id(const setae_model *m) { return ID(m); }
 
-int setae_model_init(setae_model *m, const setae_scene *scene) {
+int setae_model_init(setae_model *m, const setae_scene *scene, int flags) {
   memset(m, 0, sizeof *m);
   const setae_material *mat = scene->material;
   const setae_protocol *p = scene->protocol;
@@ -92,6 +92,15 @@ int setae_model_init(setae_model *m, const setae_scene *scene) {
                                   m->tau[i] * r * expm1(-hh / m->tau[i]);
     }
   }
+  m->cf = !(flags & SETAE_MODEL_MOMENTS) && setae_model_cf_eligible(m);
+  if (m->cf) {
+    m->nmom = 0;
+    m->cf_a = malloc(6 * m->n * sizeof *m->cf_a);
+    if (!m->cf_a) {
+      setae_model_free(m);
+      return SETAE_ERR_NOMEM;
+    }
+  }
   m->s_scale = 2 * m->R * m->delta_scale;
   m->red_Q_scale = m->R * m->delta_scale * m->delta_scale;
   if (!m->force) m->Q_scale = M_PI * m->k_inf * m->red_Q_scale;
@@ -106,6 +115,8 @@ void setae_model_free(setae_model *m) {
   for (size_t j = 0; j < m->nuh; j++) free(m->uh[j].c);
   free(m->uh);
   free(m->cwork);
+  free(m->cf_a);
+  m->cf_a = NULL;
   m->uh = NULL;
   m->cwork = NULL;
   m->nuh = m->capuh = 0;
@@ -339,6 +350,33 @@ double setae_model_A(const setae_model *m, const double y[], double t) {
   return A;
 }
 
+/* closed-form memory: the force moments are algebraic on unloading (schapery_cf.c) */
+static int cf_moments(const setae_model *m) { return m->cf && m->phase != SETAE_PHASE_LOADING; }
+static double *cf_Fwork(setae_model *m) { return m->cf_a + 5 * m->n; }
+/* X_i on the unloading ramp: e^{-x/tau} X_i(t_m) + tau r (1 - e^{-x/tau}), x = t - t_m */
+static double cf_X(const setae_model *m, size_t i, double t) {
+  const double ta = m->tau[i], x = t - m->t_m;
+  return exp(-x / ta) * m->X_knot[(m->nk_load - 1) * m->n + i] - ta * m->cf_r * expm1(-x / ta);
+}
+
+void setae_model_cf_fill(setae_model *m, double t, double y[], double yp[]) {
+  if (!cf_moments(m)) return;
+  const size_t n = m->n;
+  const double s = y[IS(m)], sp = yp ? yp[IS(m)] : 0.0, dp = m->cf_r;
+  double *Fs = cf_Fwork(m);
+  setae_model_cf_F(m, s, Fs);
+  setae_model_edge_history(m, s, t);
+  for (size_t i = 0; i < n; i++) {
+    const double e = exp(-(t - m->t_m) / m->tau[i]), X = cf_X(m, i, t), Xp = -X / m->tau[i] + dp;
+    y[IX(i)] = X;
+    y[IM(m, i)] = m->g[i] * (s * X - e * Fs[i]);
+    if (yp) {
+      yp[IX(i)] = Xp;
+      yp[IM(m, i)] = m->g[i] * (sp * (X - m->E[i]) + s * Xp + e * Fs[i] / m->tau[i]);
+    }
+  }
+}
+
 /* int_0^x exp(-alpha (x - z) - beta z) dz, stably for any alpha, beta >= 0 */
 static double expint2(double x, double alpha, double beta) {
   double lo = alpha < beta ? alpha : beta, d = fabs(alpha - beta);
@@ -404,6 +442,7 @@ static double find_t0(const setae_model *m, double beta, const double *c, const 
 double setae_model_schapery_G(setae_model *m, const double y[], double t, double v, int incubation) {
   const size_t n = m->n;
   double *c = m->cwork;
+  if (m->cf) return setae_model_schapery_G_cf(m, t, v);
   if (!isfinite(v) || !isfinite(t)) return NAN;
   setae_model_edge_history(m, v, m->t_m);
   for (size_t i = 0; i < n; i++) c[i] = m->g[i] * m->E[i];
@@ -471,12 +510,20 @@ int setae_model_residual(setae_model *m, double t, const double y[], const doubl
   const size_t n = m->n;
   const double s = y[IS(m)], sp = yp[IS(m)];
   const double d = setae_model_delta(m, y, t), dp = setae_model_rate(m, yp);
-  const int edge = (m->phase == SETAE_PHASE_RECEDING);
+  const int cfm = cf_moments(m);
+  const int edge = (m->phase == SETAE_PHASE_RECEDING) && !cfm;
   if (edge) setae_model_edge_history(m, s, t);
-  double sumM = 0;
+  double sumM = 0, *Fs = cfm ? cf_Fwork(m) : NULL;
+  if (cfm) setae_model_cf_F(m, s, Fs);
   for (size_t i = 0; i < n; i++) {
-    F[IX(i)] = yp[IX(i)] + y[IX(i)] / m->tau[i] - dp;
-    F[IM(m, i)] = yp[IM(m, i)] + y[IM(m, i)] / m->tau[i] - m->g[i] * s * dp;
+    if (cfm) /* algebraic: the closed forms on the unloading ramp */
+      F[IX(i)] = y[IX(i)] - cf_X(m, i, t);
+    else
+      F[IX(i)] = yp[IX(i)] + y[IX(i)] / m->tau[i] - dp;
+    if (cfm)
+      F[IM(m, i)] = y[IM(m, i)] - m->g[i] * (s * y[IX(i)] - exp(-(t - m->t_m) / m->tau[i]) * Fs[i]);
+    else
+      F[IM(m, i)] = yp[IM(m, i)] + y[IM(m, i)] / m->tau[i] - m->g[i] * s * dp;
     if (edge) F[IM(m, i)] -= m->g[i] * (y[IX(i)] - m->E[i]) * sp;
     sumM += y[IM(m, i)];
   }
@@ -529,6 +576,51 @@ int setae_model_residual(setae_model *m, double t, const double y[], const doubl
            m->Q_scale;
     F[ID(m)] = rd;
   }
+  return 0;
+}
+
+int setae_model_jacobian_cf(setae_model *m, double t, double cj, const double y[], const double yp[],
+                            const double rr[], double *J, size_t ld) {
+  const size_t n = m->n, is = IS(m);
+  const double s = y[is], sp = yp[is], dp = setae_model_rate(m, yp);
+  for (size_t c = 0; c < setae_model_neq(m); c++)
+    for (size_t r = 0; r < setae_model_neq(m); r++) J[c * ld + r] = 0.0;
+  const int edge = m->phase == SETAE_PHASE_RECEDING && !cf_moments(m);
+  double *dE = m->cwork; /* dE_i/ds at the edge, by a difference */
+  if (edge) {
+    const double hs = 1e-7 * m->s_scale;
+    setae_model_edge_history(m, s + hs, t);
+    for (size_t i = 0; i < n; i++) dE[i] = m->E[i];
+    setae_model_edge_history(m, s, t);
+    for (size_t i = 0; i < n; i++) dE[i] = (dE[i] - m->E[i]) / hs;
+  }
+  const int cfm = cf_moments(m);
+  if (cfm) setae_model_edge_history(m, s, t);
+  for (size_t i = 0; i < n; i++) {
+    J[IX(i) * ld + IX(i)] = cfm ? 1.0 : cj + 1 / m->tau[i];
+    if (cfm) { /* M_i - g_i (s X_i - e^{-(t-t_m)/tau_i} F_i(s)), dF_i/ds = E_i(s, t_m) */
+      J[IM(m, i) * ld + IM(m, i)] = 1.0;
+      J[IX(i) * ld + IM(m, i)] = -m->g[i] * s;
+      J[is * ld + IM(m, i)] = -m->g[i] * (y[IX(i)] - m->E[i]);
+      continue;
+    }
+    J[IM(m, i) * ld + IM(m, i)] = cj + 1 / m->tau[i];
+    double js = -m->g[i] * dp;
+    if (edge) {
+      J[IX(i) * ld + IM(m, i)] = -m->g[i] * sp;
+      js += m->g[i] * dE[i] * sp - m->g[i] * (y[IX(i)] - m->E[i]) * cj;
+    }
+    J[is * ld + IM(m, i)] = js;
+  }
+  double jss = 1 / m->s_scale;
+  if (m->phase == SETAE_PHASE_RECEDING) {
+    /* the s row, G(s,t)/p_c^2 - 1, depends on s alone: one difference (rr holds G(s)) */
+    const double hs = 1e-7 * (s > 0 ? s : m->s_scale);
+    const double G1 = setae_model_schapery_G_cf(m, t, s + hs), G0 = (rr[is] + 1) * m->pc * m->pc;
+    jss = (G1 - G0) / (hs * m->pc * m->pc);
+    if (!isfinite(jss)) return 1;
+  }
+  J[is * ld + is] = jss;
   return 0;
 }
 
@@ -704,6 +796,10 @@ int setae_model_consistent(setae_model *m, double t, double y[], double yp[]) {
   y[IS(m)] = s;
   yp[IS(m)] = sp;
   int edge = (m->phase == SETAE_PHASE_RECEDING);
+  if (cf_moments(m)) {
+    setae_model_cf_fill(m, t, y, yp);
+    return 0;
+  }
   if (edge) setae_model_edge_history(m, s, t);
   for (size_t i = 0; i < n; i++) {
     yp[IX(i)] = -y[IX(i)] / m->tau[i] + dp;

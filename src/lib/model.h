@@ -63,13 +63,20 @@ typedef struct {
   setae_hist_step *uh;      /* unloading history: [Ah, moments...] per step */
   size_t nuh, capuh;
   double *cwork;            /* n + 3 nmom work */
+  /* closed-form Schapery memory (schapery_cf.c): no moment states */
+  int cf;
+  double cf_r, cf_Sa;       /* unloading rate, sum of a_i */
+  double *cf_a;             /* a_i, then work (6 n) */
   /* scales */
   double delta_scale, s_scale, red_Q_scale, Q_scale, t_scale;
   /* work */
   double *E;                /* n: exp(-(t - t*)/tau_i) X_i(t*) */
 } setae_model;
 
-int setae_model_init(setae_model *m, const setae_scene *scene);
+/* flags: SETAE_MODEL_MOMENTS forces the moment states for the Schapery memory even where the
+ * closed form applies. */
+enum { SETAE_MODEL_MOMENTS = 1 };
+int setae_model_init(setae_model *m, const setae_scene *scene, int flags);
 void setae_model_free(setae_model *m);
 
 size_t setae_model_neq(const setae_model *m);
@@ -114,5 +121,20 @@ double setae_model_schapery_G(setae_model *m, const double y[], double t, double
 /* Incubation-end root function of the active law at t (decreasing/increasing through 0 at the
  * end of incubation; see the solver for the directions). */
 double setae_model_incubation_fn(setae_model *m, const double y[], double t);
+
+/* Closed-form Schapery memory (schapery_cf.c). eligible: displacement control, law schapery and
+ * one linear unloading piece from t_m. begin: coefficients from the state y at t_m (A_m set). */
+int setae_model_cf_eligible(const setae_model *m);
+int setae_model_cf_begin(setae_model *m, const double y[]);
+double setae_model_schapery_G_cf(setae_model *m, double t, double v);
+void setae_model_cf_F(const setae_model *m, double u, double *F);
+/* On unloading in the closed-form formulation: X_i and M_i (and their rates, if yp) from the
+ * closed forms at t, given s = y[2n] (and s' = yp[2n]); no-op otherwise. */
+void setae_model_cf_fill(setae_model *m, double t, double y[], double yp[]);
+
+/* Dense IDA Jacobian dF/dy + cj dF/dy' of the closed-form formulation (column-major, ld = neq),
+ * rr the residual at (t, y, yp). 0 on success. */
+int setae_model_jacobian_cf(setae_model *m, double t, double cj, const double y[], const double yp[],
+                            const double rr[], double *J, size_t ld);
 
 #endif

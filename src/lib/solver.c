@@ -30,6 +30,7 @@ struct setae_solver {
   int ok;
   long max_steps;
   int closed_form; /* loading stage of a displacement protocol from its closed form (default) */
+  int cf_memory;   /* Schapery memory in closed form where it applies (default) */
   size_t n_pt, n_pr;
   double *t_pt; /* pressure times */
   setae_pressure_row *prows;
@@ -66,6 +67,7 @@ int setae_solver_create(const setae_scene *scene, setae_solver **out) {
   s->t_fault = INFINITY;
   s->max_steps = 2000000;
   s->closed_form = 1;
+  s->cf_memory = 1;
   *out = s;
   return SETAE_OK;
 }
@@ -142,6 +144,12 @@ int setae_solver_set_closed_form_loading(setae_solver *s, int on) {
   return SETAE_OK;
 }
 
+int setae_solver_set_closed_form_memory(setae_solver *s, int on) {
+  if (!s) return SETAE_ERR_INVALID;
+  s->cf_memory = on ? 1 : 0;
+  return SETAE_OK;
+}
+
 int setae_solver_set_max_steps(setae_solver *s, long max_steps) {
   if (!s || max_steps < 1) return SETAE_ERR_INVALID;
   s->max_steps = max_steps;
@@ -187,6 +195,7 @@ typedef struct {
   int nroots;
   double cand_t, cand_Q, cand_d, cand_a; /* running global minimum of Q on unloading */
   int cand_kink;
+  double *scratch; /* 2 neq: y, y' filled from the closed forms (root functions) */
   char ida_msg[256];
 } pass_t;
 
@@ -195,6 +204,18 @@ static void ida_err_handler(int code, const char *module, const char *function, 
   pass_t *P = user;
   (void)code;
   snprintf(P->ida_msg, sizeof P->ida_msg, "%s: %s: %s", module, function, msg);
+}
+
+/* Dense Jacobian of the closed-form formulation (the DQ Jacobian elsewhere). */
+static int jac_fn(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp, N_Vector rr, SUNMatrix J,
+                  void *user, N_Vector t1, N_Vector t2, N_Vector t3) {
+  pass_t *P = user;
+  (void)t1;
+  (void)t2;
+  (void)t3;
+  return setae_model_jacobian_cf(&P->m, t, cj, N_VGetArrayPointer(y), N_VGetArrayPointer(yp),
+                                 N_VGetArrayPointer(rr), SM_DATA_D(J),
+                                 (size_t)SM_ROWS_D(J));
 }
 
 /* IDA residual. A non-finite residual is a recoverable error (IDA retries with a smaller step and
@@ -218,6 +239,14 @@ static int root_fn(sunrealtype t, N_Vector y, N_Vector yp, sunrealtype *gout, vo
   pass_t *P = user;
   setae_model *m = &P->m;
   const double *Y = N_VGetArrayPointer(y), *YP = N_VGetArrayPointer(yp);
+  if (m->cf) { /* IDA's interpolated y, y' of the closed-form parts replaced by the closed forms */
+    const size_t neq = setae_model_neq(m);
+    memcpy(P->scratch, Y, neq * sizeof *Y);
+    memcpy(P->scratch + neq, YP, neq * sizeof *YP);
+    setae_model_cf_fill(m, t, P->scratch, P->scratch + neq);
+    Y = P->scratch;
+    YP = P->scratch + neq;
+  }
   for (int k = 0; k < P->nroots; k++) {
     switch (P->roots[k]) {
     case ROOT_INC: /* the active law's incubation condition, decreasing through 0 */
@@ -296,6 +325,7 @@ static int emit_until(pass_t *P, double tret, int inclusive) {
     double to = P->sv->t_pt[P->ipt];
     int flag = IDAGetDky(P->ida, to, 0, P->ytmp);
     if (flag < 0) return ida_fail(P, "IDAGetDky", flag, to);
+    setae_model_cf_fill(&P->m, to, N_VGetArrayPointer(P->ytmp), NULL);
     int st = pressure_profile(P, to, N_VGetArrayPointer(P->ytmp));
     if (st) return st;
     P->ipt++;
@@ -304,6 +334,7 @@ static int emit_until(pass_t *P, double tret, int inclusive) {
     double to = P->tout[P->iout];
     int flag = IDAGetDky(P->ida, to, 0, P->ytmp);
     if (flag < 0) return ida_fail(P, "IDAGetDky", flag, to);
+    setae_model_cf_fill(&P->m, to, N_VGetArrayPointer(P->ytmp), NULL);
     int st = row_from_state(P, to, N_VGetArrayPointer(P->ytmp), 0);
     if (st) return st;
     P->iout++;
@@ -496,6 +527,7 @@ static void begin_unloading(pass_t *P, double t, const double *y) {
     m->s0 = fmin(m->s0, m->s_m);
   }
   m->A_m = setae_model_A(m, y, t);
+  if (m->cf) setae_model_cf_begin(m, y);
   if (m->law != SETAE_ADHESION_NONE) {
     m->phase = SETAE_PHASE_PINNED;
     if (m->law == SETAE_ADHESION_SLP && m->dl_max <= 0) { /* eq. 5 holds at once */
@@ -518,6 +550,7 @@ static void pass_free(pass_t *P) {
   if (P->id) N_VDestroy(P->id);
   if (P->ytmp) N_VDestroy(P->ytmp);
   if (P->ctx) SUNContext_Free(&P->ctx);
+  free(P->scratch);
   setae_model_free(&P->m);
 }
 
@@ -539,10 +572,12 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
   sv->nrows = 0;
   sv->nprows = 0;
 
-  int st = setae_model_init(&P.m, sv->scene);
+  int st = setae_model_init(&P.m, sv->scene, sv->cf_memory ? 0 : SETAE_MODEL_MOMENTS);
   if (st) return st;
+  S->closed_form_memory = P.m.cf;
   setae_model *m = &P.m;
   const size_t n = m->n, neq = setae_model_neq(m);
+  S->unknowns = neq;
   const setae_protocol *prot = sv->scene->protocol;
   const size_t nk = setae_protocol_nknots(prot);
   const double *tk = setae_protocol_knot_times(prot);
@@ -557,7 +592,8 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
   P.id = N_VNew_Serial((sunindextype)neq, P.ctx);
   P.ytmp = N_VNew_Serial((sunindextype)neq, P.ctx);
   P.ida = IDACreate(P.ctx);
-  if (!P.yy || !P.yp || !P.atol || !P.id || !P.ytmp || !P.ida) {
+  P.scratch = malloc(2 * neq * sizeof *P.scratch);
+  if (!P.yy || !P.yp || !P.atol || !P.id || !P.ytmp || !P.ida || !P.scratch) {
     pass_free(&P);
     return SETAE_ERR_NOMEM;
   }
@@ -682,6 +718,21 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
     st = ida_fail(&P, "IDASetLinearSolver", flag, 0);
     goto done;
   }
+  if (m->cf && (flag = IDASetJacFn(P.ida, jac_fn)) < 0) {
+    st = ida_fail(&P, "IDASetJacFn", flag, 0);
+    goto done;
+  }
+  if (m->cf && skip) {
+    /* from t_m on X_i and M_i are closed forms of t and s: only s is an approximation, so only
+     * s enters the local error test (IDA's suppressalg leaves out the components with id 0;
+     * the id vector serves nothing else here, IDACalcIC is not used) */
+    for (size_t v = 0; v < neq; v++) idv[v] = 0.0;
+    idv[2 * n] = 1.0;
+    if ((flag = IDASetSuppressAlg(P.ida, SUNTRUE)) < 0) {
+      st = ida_fail(&P, "IDASetSuppressAlg", flag, 0);
+      goto done;
+    }
+  }
   if ((flag = IDASVtolerances(P.ida, sv->rtol, P.atol)) < 0 ||
       (flag = IDASetUserData(P.ida, &P)) < 0 || (flag = IDASetId(P.ida, P.id)) < 0 ||
       (flag = IDASetMaxNumSteps(P.ida, 1000000)) < 0) {
@@ -731,6 +782,7 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
         goto done;
       }
       t = tret;
+      setae_model_cf_fill(m, t, y, N_VGetArrayPointer(P.yp));
       if (m->force && m->phase == SETAE_PHASE_LOADING && (st = push_history(&P)) != SETAE_OK)
         goto done;
       if (m->nmom && (m->phase == SETAE_PHASE_PINNED || m->phase == SETAE_PHASE_RECEDING) &&

@@ -54,11 +54,14 @@ typedef struct {
   char msg[200];
 } run_out;
 
-/* One IDA run at rtol with outputs at tout[]. */
-static void run_ida(const setae_scene *sc, double rtol, const double *tout, run_out *o) {
+/* One IDA run at rtol with outputs at tout[]; moments = 1 forces the moment states for the
+ * Schapery memory (the formulation setae used before the closed form). */
+static void run_ida_form(const setae_scene *sc, double rtol, const double *tout, int moments,
+                         run_out *o) {
   setae_solver *sv = NULL;
   int st = setae_solver_create(sc, &sv);
   st = st ? st : setae_solver_set_rtol(sv, rtol);
+  st = st ? st : setae_solver_set_closed_form_memory(sv, !moments);
   st = st ? st : setae_solver_set_output_times(sv, NOUT, tout);
   st = st ? st : setae_solver_set_event_rows(sv, 0);
   st = st ? st : setae_solver_run(sv);
@@ -83,6 +86,10 @@ static void run_ida(const setae_scene *sc, double rtol, const double *tout, run_
     o->a[k] = k < nr ? r[k].a : NAN;
   }
   setae_solver_free(&sv);
+}
+
+static void run_ida(const setae_scene *sc, double rtol, const double *tout, run_out *o) {
+  run_ida_form(sc, rtol, tout, 0, o);
 }
 
 static double relerr(double x, double ref) {
@@ -151,7 +158,7 @@ static void from_bl(const bl_result *r, run_out *o) {
 
 int main(int argc, char **argv) {
   if (argc < 3) {
-    fprintf(stderr, "usage: setae_bench SRC_DIR OUT_CSV [REPEATS]\n");
+    fprintf(stderr, "usage: setae_bench SRC_DIR OUT_CSV [REPEATS [SCENE [ida]]]\n");
     return 2;
   }
   const char *src = argv[1];
@@ -168,6 +175,8 @@ int main(int argc, char **argv) {
   const int nrt = (int)(sizeof rtols / sizeof *rtols);
   for (size_t si = 0; si < sizeof SCENES / sizeof *SCENES; si++) {
     const bench_scene *B = &SCENES[si];
+    if (argc > 4 && strcmp(argv[4], B->name)) continue; /* one scene only */
+    const int ida_only = argc > 5 && !strcmp(argv[5], "ida");
     char path[1024], err[1024];
     setae_scene *sc = NULL;
     snprintf(path, sizeof path, "%s/%s", src, B->scene);
@@ -223,23 +232,29 @@ int main(int argc, char **argv) {
       fprintf(stderr, "%s: reference replaced by the exact solution\n", B->name);
     }
     write_row(f, B->name, "reference_selfconv", 1e-12, &ref12, &ref, NAN);
-    /* IDA */
-    for (int ir = 0; ir < nrt; ir++) {
-      double *cpu = malloc((size_t)reps * sizeof *cpu);
-      int nr = 0;
-      for (int r = 0; r < reps; r++) {
-        double c0 = cpu_now();
-        run_ida(sc, rtols[ir], tout, &o);
-        cpu[nr++] = cpu_now() - c0;
-        if (cpu[nr - 1] > 1.0) break; /* slow runs: fewer repeats */
+    /* IDA, and for the Schapery scenes also IDA with the moment states (what the closed form
+     * gains) */
+    const int nform = setae_scene_adhesion(sc) == SETAE_ADHESION_SCHAPERY ? 2 : 1;
+    for (int form = 0; form < nform; form++) {
+      const char *mname = form ? "ida_moments" : "ida";
+      for (int ir = 0; ir < nrt; ir++) {
+        double *cpu = malloc((size_t)reps * sizeof *cpu);
+        int nr = 0;
+        for (int r = 0; r < reps; r++) {
+          double c0 = cpu_now();
+          run_ida_form(sc, rtols[ir], tout, form, &o);
+          cpu[nr++] = cpu_now() - c0;
+          if (cpu[nr - 1] > 1.0) break; /* slow runs: fewer repeats */
+        }
+        qsort(cpu, (size_t)nr, sizeof *cpu, cmp_double);
+        write_row(f, B->name, mname, rtols[ir], &o, &ref, cpu[nr / 2]);
+        fprintf(stderr, "%s: %s rtol %.0e: %.3g ms\n", B->name, mname, rtols[ir],
+                1e3 * cpu[nr / 2]);
+        free(cpu);
       }
-      qsort(cpu, (size_t)nr, sizeof *cpu, cmp_double);
-      write_row(f, B->name, "ida", rtols[ir], &o, &ref, cpu[nr / 2]);
-      fprintf(stderr, "%s: ida rtol %.0e: %.3g ms\n", B->name, rtols[ir], 1e3 * cpu[nr / 2]);
-      free(cpu);
     }
     /* baselines */
-    if (B->baselines) {
+    if (B->baselines && !ida_only) {
       bl_scene bs;
       to_bl(sc, &bs);
       const double t_final = ref.t_end * 1.02;
