@@ -62,6 +62,9 @@ typedef struct {
   int closed_form_loading; /* 1 if the loading stage came from its closed form (no steps) */
   int closed_form_memory;  /* 1 if Schapery's memory integral came from its closed form */
   size_t unknowns;         /* size of the DAE that IDA integrated */
+  size_t terms;            /* Prony terms of the material */
+  size_t terms_merged;     /* fast terms merged into the relaxed modulus on unloading */
+  double merge_bound;      /* their bound on |dp| after t_m, relative to k_inf delta_scale */
 } setae_summary;
 
 typedef struct setae_solver setae_solver;
@@ -89,6 +92,12 @@ int setae_solver_set_closed_form_loading(setae_solver *s, int on);
  * memory integral is evaluated in closed form (no states); 0: always by its n(n+2) moment states
  * (see model.h), as for every other protocol. */
 int setae_solver_set_closed_form_memory(setae_solver *s, int on);
+
+/* Budget for merging fast Prony terms into the relaxed modulus on unloading, where the memory is
+ * in closed form: the fastest terms are merged while their summed bound on the pressure they
+ * add after t_m stays <= tol k_inf delta_scale (delta_scale = the largest |delta0| of the
+ * protocol; the bound is in schapery_cf.c). Default: rtol/10. 0 turns merging off. */
+int setae_solver_set_merge_tol(setae_solver *s, double tol);
 
 /* Cap on the total number of integrator steps of one run (default 2e6). Exceeding it fails the
  * run with IDA_TOO_MUCH_WORK. */

@@ -176,6 +176,10 @@ void setae_print_summary(FILE *f, const setae_scene *sc, const setae_solver *s) 
     fprintf(f, "schapery_memory = %s\n",
             S->closed_form_memory ? "closed form (one unloading ramp)" : "moment states n(n+2)");
   kl(f, "unknowns", (long)S->unknowns);
+  if (S->closed_form_memory) {
+    kl(f, "terms_merged", (long)S->terms_merged);
+    kv(f, "merge_bound", S->merge_bound);
+  }
   kl(f, "steps", S->steps);
   kl(f, "residual_evals", S->residual_evals);
   kl(f, "jac_evals", S->jac_evals);

@@ -117,6 +117,8 @@ void setae_model_free(setae_model *m) {
   free(m->cwork);
   free(m->cf_a);
   m->cf_a = NULL;
+  free(m->red);
+  m->red = NULL;
   m->uh = NULL;
   m->cwork = NULL;
   m->nuh = m->capuh = 0;

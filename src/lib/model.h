@@ -67,6 +67,12 @@ typedef struct {
   int cf;
   double cf_r, cf_Sa;       /* unloading rate, sum of a_i */
   double *cf_a;             /* a_i, then work (6 n) */
+  /* fast Prony terms merged into the relaxed modulus on unloading (closed form only) */
+  double merge_tol;         /* budget for the pressure bound, relative to k_inf delta_scale */
+  size_t n_merged;
+  double merge_bound;       /* the bound of the merged terms (same units) */
+  double *red;              /* 3n + 0: g, h, theta of the reduced material, padded to n */
+  double rho_full;
   /* scales */
   double delta_scale, s_scale, red_Q_scale, Q_scale, t_scale;
   /* work */

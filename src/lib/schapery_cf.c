@@ -31,10 +31,73 @@ int setae_model_cf_eligible(const setae_model *m) {
   return m->nk_load + 1 == nk;
 }
 
+/* Fast terms whose whole contribution to the pressure on unloading is below the budget are
+ * merged into the relaxed modulus (dropped: their weight is already relaxed). For t >= t_m term i
+ * adds g_i (X_i(t) - E_i(v,t)) to p/k_inf, with X_i(t) = e^{-x/tau} X_i(t_m) + tau r (1 - e^{-x/tau})
+ * and E_i(v,t) = e^{-x/tau} E_i(v,t_m), so at every point and every time after t_m
+ *   |dp_i| / k_inf <= g_i [ |X_i(t_m)| + tau_i |r| + max_k e^{-(t_m - t_k)/tau_i} |X_i(t_k)|
+ *                          + tau_i max |r_load| ]  =: g_i b_i,
+ * the last two bounding E_i(v, t_m) over the loading pieces (knots t_k). Terms are taken from the
+ * fastest while sum g_i b_i <= merge_tol * delta_scale; the creep spectrum of the remaining terms
+ * (exact interconversion) then serves Schapery's functional. */
+static int cf_merge(setae_model *m, const double y[]) {
+  const size_t n = m->n;
+  m->n_merged = 0;
+  m->merge_bound = 0;
+  if (!(m->merge_tol > 0) || n < 2) return SETAE_OK;
+  const double *tk = setae_protocol_knot_times(m->prot);
+  double rl = 0;
+  for (size_t k = 0; k + 1 < m->nk_load; k++) rl = fmax(rl, fabs(setae_protocol_rate_on(m->prot, k)));
+  double sum = 0;
+  size_t keep = n; /* terms are sorted by tau descending: merge from the end */
+  while (keep > 1) {
+    const size_t i = keep - 1;
+    const double ta = m->tau[i];
+    double em = 0;
+    for (size_t k = 0; k < m->nk_load; k++)
+      em = fmax(em, exp(-(m->t_m - tk[k]) / ta) * fabs(m->X_knot[k * n + i]));
+    const double b = m->g[i] * (fabs(y[i]) + ta * fabs(m->cf_r) + em + ta * rl) / m->delta_scale;
+    if (sum + b > m->merge_tol) break;
+    sum += b;
+    keep--;
+  }
+  if (keep == n) return SETAE_OK;
+  setae_material *red = NULL;
+  int st = setae_material_create_prony(keep, m->g, m->tau, &red);
+  if (st) return st;
+  if (setae_material_nterms(red) != keep) {
+    setae_material_free(&red);
+    return SETAE_OK; /* a term was dropped or merged by the material itself: keep them all */
+  }
+  m->red = malloc(3 * n * sizeof *m->red);
+  if (!m->red) {
+    setae_material_free(&red);
+    return SETAE_ERR_NOMEM;
+  }
+  double *g = m->red, *h = m->red + n, *th = m->red + 2 * n;
+  for (size_t i = 0; i < n; i++) {
+    g[i] = i < keep ? setae_material_g(red)[i] : 0.0;
+    h[i] = i < keep ? setae_material_h(red)[i] : 0.0; /* no creep term: skipped */
+    th[i] = i < keep ? setae_material_theta(red)[i] : 1.0;
+  }
+  m->rho_full = m->rho;
+  m->rho = setae_material_rho(red);
+  m->g = g;
+  m->h = h;
+  m->theta = th;
+  setae_material_free(&red);
+  m->n_merged = n - keep;
+  m->merge_bound = sum;
+  return SETAE_OK;
+}
+
 int setae_model_cf_begin(setae_model *m, const double y[]) {
   const size_t n = m->n;
   if (!m->cf_a) return SETAE_ERR_INVALID;
   m->cf_r = setae_protocol_rate_on(m->prot, m->nk_load - 1);
+  int st = cf_merge(m, y);
+  if (st) return st;
+  m->A_m = setae_model_A(m, y, m->t_m); /* with the terms that remain */
   m->cf_Sa = 0;
   for (size_t i = 0; i < n; i++) {
     m->cf_a[i] = m->g[i] * (y[i] - m->tau[i] * m->cf_r);
@@ -139,16 +202,19 @@ double setae_model_schapery_G_cf(setae_model *m, double t, double v) {
   double G = m->rho * p1 * p1;
   double J[3];
   for (size_t k = 0; k < n; k++) {
+    if (m->h[k] == 0) continue; /* a merged term */
     const double al = 1 / m->theta[k], ea = eK[k];
     Jm(2, al, 0.0, X, 1.0, ea, J);
     double S = B * B * J[0] + 2 * B * r * J[1] + r * r * J[2];
     for (size_t i = 0; i < n; i++) {
+      if (D[i] == 0) continue;
       const double li = 1 / m->tau[i];
       Jm(1, al, li, X, eX[i], ea, J);
       S += 2 * D[i] * (B * J[0] + r * J[1]);
       Jm(0, al, 2 * li, X, eX[i] * eX[i], ea, J);
       S += D[i] * D[i] * J[0];
       for (size_t j = i + 1; j < n; j++) {
+        if (D[j] == 0) continue;
         const double lam = li + 1 / m->tau[j], el = eX[i] * eX[j], dd = al - lam;
         double J0;
         if (fabs(dd * X) < 2)

@@ -31,6 +31,7 @@ struct setae_solver {
   long max_steps;
   int closed_form; /* loading stage of a displacement protocol from its closed form (default) */
   int cf_memory;   /* Schapery memory in closed form where it applies (default) */
+  double merge_tol; /* < 0: rtol / 10 */
   size_t n_pt, n_pr;
   double *t_pt; /* pressure times */
   setae_pressure_row *prows;
@@ -68,6 +69,7 @@ int setae_solver_create(const setae_scene *scene, setae_solver **out) {
   s->max_steps = 2000000;
   s->closed_form = 1;
   s->cf_memory = 1;
+  s->merge_tol = -1;
   *out = s;
   return SETAE_OK;
 }
@@ -147,6 +149,12 @@ int setae_solver_set_closed_form_loading(setae_solver *s, int on) {
 int setae_solver_set_closed_form_memory(setae_solver *s, int on) {
   if (!s) return SETAE_ERR_INVALID;
   s->cf_memory = on ? 1 : 0;
+  return SETAE_OK;
+}
+
+int setae_solver_set_merge_tol(setae_solver *s, double tol) {
+  if (!s || !(tol >= 0 && tol <= 1e-2)) return SETAE_ERR_INVALID;
+  s->merge_tol = tol;
   return SETAE_OK;
 }
 
@@ -517,7 +525,7 @@ static int push_unloading_history(pass_t *P) {
 }
 
 /* Switches from loading to the unloading phase at t_m (the state y is continuous). */
-static void begin_unloading(pass_t *P, double t, const double *y) {
+static int begin_unloading(pass_t *P, double t, const double *y) {
   setae_model *m = &P->m;
   setae_summary *S = &P->sv->sum;
   record_event(&S->t_m, &S->delta_m, &S->a_m, &S->Q_m, P, t, y);
@@ -527,7 +535,12 @@ static void begin_unloading(pass_t *P, double t, const double *y) {
     m->s0 = fmin(m->s0, m->s_m);
   }
   m->A_m = setae_model_A(m, y, t);
-  if (m->cf) setae_model_cf_begin(m, y);
+  if (m->cf) {
+    int st = setae_model_cf_begin(m, y);
+    if (st) return st;
+    S->terms_merged = m->n_merged;
+    S->merge_bound = m->merge_bound;
+  }
   if (m->law != SETAE_ADHESION_NONE) {
     m->phase = SETAE_PHASE_PINNED;
     if (m->law == SETAE_ADHESION_SLP && m->dl_max <= 0) { /* eq. 5 holds at once */
@@ -538,6 +551,7 @@ static void begin_unloading(pass_t *P, double t, const double *y) {
   } else {
     m->phase = SETAE_PHASE_RECEDING;
   }
+  return SETAE_OK;
 }
 
 static void pass_free(pass_t *P) {
@@ -575,6 +589,8 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
   int st = setae_model_init(&P.m, sv->scene, sv->cf_memory ? 0 : SETAE_MODEL_MOMENTS);
   if (st) return st;
   S->closed_form_memory = P.m.cf;
+  S->terms = P.m.n;
+  P.m.merge_tol = sv->merge_tol < 0 ? 0.1 * sv->rtol : sv->merge_tol;
   setae_model *m = &P.m;
   const size_t n = m->n, neq = setae_model_neq(m);
   S->unknowns = neq;
@@ -645,13 +661,13 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
   m->seg = 0;
   m->phase = SETAE_PHASE_LOADING;
   int unloading_started = 0;
+  double *Mk = NULL;
   if (m->t_m <= 0) {
     unloading_started = 1;
-    begin_unloading(&P, 0.0, y);
+    if ((st = begin_unloading(&P, 0.0, y))) goto done;
   }
   /* the loading stage of a displacement protocol has a closed form: no integration there */
   size_t k_start = 0;
-  double *Mk = NULL;
   const int skip = !m->force && sv->closed_form && !unloading_started && m->nk_load >= 2 &&
                    tk[m->nk_load - 1] <= t_run_end && m->n > 0;
   if (skip) {
@@ -758,7 +774,7 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
       m->seg_force = m->force && !(m->shr && k >= 1);
       if (!unloading_started && tk[k] >= m->t_m) {
         unloading_started = 1;
-        begin_unloading(&P, t, y);
+        if ((st = begin_unloading(&P, t, y))) goto done;
       }
       if ((st = restart(&P, t, 0))) goto done;
       consider_min(&P, t, y, 0);
