@@ -54,14 +54,16 @@ typedef struct {
   char msg[200];
 } run_out;
 
-/* One IDA run at rtol with outputs at tout[]; moments = 1 forces the moment states for the
- * Schapery memory (the formulation setae used before the closed form). */
-static void run_ida_form(const setae_scene *sc, double rtol, const double *tout, int moments,
+/* One IDA run at rtol with outputs at tout[]; form 0: setae's choice; 1: the moment states for
+ * the Schapery memory (the formulation setae used before the closed form); 2: the closed form
+ * without merging fast Prony terms. */
+static void run_ida_form(const setae_scene *sc, double rtol, const double *tout, int form,
                          run_out *o) {
   setae_solver *sv = NULL;
   int st = setae_solver_create(sc, &sv);
   st = st ? st : setae_solver_set_rtol(sv, rtol);
-  st = st ? st : setae_solver_set_closed_form_memory(sv, !moments);
+  st = st ? st : setae_solver_set_closed_form_memory(sv, form != 1);
+  st = st ? st : (form == 2 ? setae_solver_set_merge_tol(sv, 0.0) : 0);
   st = st ? st : setae_solver_set_output_times(sv, NOUT, tout);
   st = st ? st : setae_solver_set_event_rows(sv, 0);
   st = st ? st : setae_solver_run(sv);
@@ -86,10 +88,6 @@ static void run_ida_form(const setae_scene *sc, double rtol, const double *tout,
     o->a[k] = k < nr ? r[k].a : NAN;
   }
   setae_solver_free(&sv);
-}
-
-static void run_ida(const setae_scene *sc, double rtol, const double *tout, run_out *o) {
-  run_ida_form(sc, rtol, tout, 0, o);
 }
 
 static double relerr(double x, double ref) {
@@ -210,9 +208,9 @@ int main(int argc, char **argv) {
       /* NOUT equally spaced times inside (0, t_end), off both ends */
       for (int k = 0; k < NOUT; k++) tout[k] = tend * (k + 0.5) / NOUT;
     }
-    fprintf(stderr, "%s: reference (IDA rtol 1e-13)\n", B->name);
-    run_ida(sc, 1e-13, tout, &ref);
-    run_ida(sc, 1e-12, tout, &ref12);
+    fprintf(stderr, "%s: reference (IDA rtol 1e-13, no merging)\n", B->name);
+    run_ida_form(sc, 1e-13, tout, 2, &ref);
+    run_ida_form(sc, 1e-12, tout, 2, &ref12);
     if (!strcmp(B->name, "winkler_slp")) {
       const setae_material *m = setae_scene_material(sc);
       const setae_protocol *p = setae_scene_protocol(sc);
@@ -234,9 +232,9 @@ int main(int argc, char **argv) {
     write_row(f, B->name, "reference_selfconv", 1e-12, &ref12, &ref, NAN);
     /* IDA, and for the Schapery scenes also IDA with the moment states (what the closed form
      * gains) */
-    const int nform = setae_scene_adhesion(sc) == SETAE_ADHESION_SCHAPERY ? 2 : 1;
+    const int nform = setae_scene_adhesion(sc) == SETAE_ADHESION_SCHAPERY ? 3 : 1;
     for (int form = 0; form < nform; form++) {
-      const char *mname = form ? "ida_moments" : "ida";
+      const char *mname = form == 0 ? "ida" : (form == 1 ? "ida_moments" : "ida_nomerge");
       for (int ir = 0; ir < nrt; ir++) {
         double *cpu = malloc((size_t)reps * sizeof *cpu);
         int nr = 0;
