@@ -31,7 +31,7 @@ static setae_solver *run(const setae_material *m, size_t nk, const double *tk, c
   st = st ? st : setae_scene_set_adhesion_schapery(sc, pc);
   st = st ? st : setae_solver_create(sc, &sv);
   st = st ? st : setae_solver_set_rtol(sv, rtol);
-  st = st ? st : setae_solver_set_closed_form_memory(sv, cf);
+  st = st ? st : setae_solver_set_closed_form_unloading(sv, cf);
   st = st ? st : (tout ? setae_solver_set_output_times(sv, NOUT, tout) : 0);
   st = st ? st : setae_solver_set_event_rows(sv, 0);
   st = st ? st : setae_solver_run(sv);
@@ -52,7 +52,7 @@ static double compare(const char *name, const setae_material *m, size_t nk, cons
   CHECK(probe != NULL);
   if (!probe) return INFINITY;
   const setae_summary *P = setae_solver_summary(probe);
-  CHECK(P->closed_form_memory == 1);
+  CHECK(P->closed_form_unloading == 1);
   CHECK(P->detached == 1);
   double tout[NOUT];
   for (int k = 0; k < NOUT; k++) tout[k] = P->t_end * (k + 0.5) / NOUT;
@@ -63,7 +63,7 @@ static double compare(const char *name, const setae_material *m, size_t nk, cons
   CHECK(a && b);
   if (!a || !b) return INFINITY;
   const setae_summary *A = setae_solver_summary(a), *B = setae_solver_summary(b);
-  CHECK(A->closed_form_memory == 1 && B->closed_form_memory == 0);
+  CHECK(A->closed_form_unloading == 1 && B->closed_form_unloading == 0);
   CHECK(A->unknowns < B->unknowns);
   CHECK(A->pulloff_at_kink == B->pulloff_at_kink);
   const double qs = fmax(fabs(B->Q_m), fabs(B->Q_pulloff));
@@ -111,7 +111,7 @@ int main(void) {
   setae_solver *sv = run(ss, 4, t3, v3, 0.2 * 0.02 * 0.05, 1, 1e-8, NULL);
   CHECK(sv != NULL);
   if (sv) {
-    CHECK(setae_solver_summary(sv)->closed_form_memory == 0);
+    CHECK(setae_solver_summary(sv)->closed_form_unloading == 0);
     setae_solver_free(&sv);
   }
   setae_material_free(&ss);

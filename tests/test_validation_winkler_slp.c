@@ -21,6 +21,9 @@ static double rel(double a, double b) { return fabs(a - b) / fabs(b); }
 
 /* Runs one scene with the material m at rtol and compares with the exact solution.
  * Dimensional parameters are chosen from the dimensionless eps0 and eps1 (eq. 10). */
+/* 1: integrate the internal variables on unloading instead of their closed forms */
+static int g_integrate_unloading = 0;
+
 static int run_case(const setae_material *m, double tau_R, double eps0, double eps1, double rtol,
                     errs_t *e) {
   const double k_inf = 3.0, R = 2.5, delta00 = 0.04;
@@ -38,6 +41,7 @@ static int run_case(const setae_material *m, double tau_R, double eps0, double e
   st = st ? st : setae_scene_set_output(sc, 201, NAN);
   st = st ? st : setae_solver_create(sc, &sv);
   st = st ? st : setae_solver_set_rtol(sv, rtol);
+  st = st ? st : setae_solver_set_closed_form_unloading(sv, !g_integrate_unloading);
   st = st ? st : setae_solver_run(sv);
   if (st) {
     fprintf(stderr, "run failed: %s: %s\n", setae_strerror(st), sv ? setae_solver_message(sv) : "");
@@ -160,20 +164,29 @@ int main(void) {
     setae_material_free(&m);
   }
 
-  /* the error falls as rtol falls */
+  /* on one unloading ramp setae uses the closed forms, exact at every rtol; with the internal
+   * variables integrated instead, the error falls as rtol falls */
   {
     setae_material *m = NULL;
     CHECK(setae_material_create_standard_solid(0.1, tau_R, &m) == SETAE_OK);
     const double rtols[] = {1e-4, 1e-6, 1e-8, 1e-10};
-    double prev = INFINITY;
-    for (size_t i = 0; i < 4; i++) {
-      errs_t e = {0};
-      CHECK(run_case(m, tau_R, 1.0, 1.0, rtols[i], &e) == 0);
-      double w = fmax(e.err_Q, e.err_qoff);
-      printf("rtol %.0e: err_Q %.3e err_qoff %.3e steps %ld\n", rtols[i], e.err_Q, e.err_qoff, e.steps);
-      CHECK(w < prev);
-      prev = w;
+    for (int integ = 0; integ < 2; integ++) {
+      g_integrate_unloading = integ;
+      double prev = INFINITY;
+      for (size_t i = 0; i < 4; i++) {
+        errs_t e = {0};
+        CHECK(run_case(m, tau_R, 1.0, 1.0, rtols[i], &e) == 0);
+        double w = fmax(e.err_Q, e.err_qoff);
+        printf("%s rtol %.0e: err_Q %.3e err_qoff %.3e steps %ld\n",
+               integ ? "integrated " : "closed form", rtols[i], e.err_Q, e.err_qoff, e.steps);
+        if (integ)
+          CHECK(w < prev);
+        else
+          CHECK(w < 1e-12);
+        prev = w;
+      }
     }
+    g_integrate_unloading = 0;
     setae_material_free(&m);
   }
   CHECK_DONE();

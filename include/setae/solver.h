@@ -13,6 +13,9 @@
  *   pinned   : s = s_m                                (adhesive, t_m < t < t_inc)
  *   receding : p(a,t) = 0 (law none) | delta0 - s/(2R) = -dl_max (law slp, eq. 5)
  *   detached : a = 0, Q = 0.
+ * On a single unloading ramp under displacement control X_i and M_i are known in closed form and
+ * their equations become algebraic (setae_solver_set_closed_form_unloading); the summary says
+ * which formulation a run used and how many unknowns it had.
  * Events (IDA rootfinding): incubation end, local minima of Q (dQ/dt = 0, rising), full
  * detachment (s = 0). The pull-off force is the global minimum of Q over smooth minima, phase
  * switches (the kink at t_inc), breakpoints and the end of the run. */
@@ -60,7 +63,8 @@ typedef struct {
   long steps, residual_evals, jac_evals, nonlin_iters, err_test_fails, nonlin_conv_fails;
   long root_evals, events, restarts;
   int closed_form_loading; /* 1 if the loading stage came from its closed form (no steps) */
-  int closed_form_memory;  /* 1 if Schapery's memory integral came from its closed form */
+  int closed_form_unloading; /* 1 if X_i, M_i (and Schapery's memory) came from closed forms
+                              * on the unloading ramp, with only a^2 integrated */
   size_t unknowns;         /* size of the DAE that IDA integrated */
   size_t terms;            /* Prony terms of the material */
   size_t terms_merged;     /* fast terms merged into the relaxed modulus on unloading */
@@ -88,10 +92,13 @@ const setae_pressure_row *setae_solver_pressure(const setae_solver *s);
  * delta0) is evaluated in closed form and IDA starts at t_m; 0: IDA integrates it too. */
 int setae_solver_set_closed_form_loading(setae_solver *s, int on);
 
-/* 1 (default): where the unloading of a displacement protocol is one linear ramp, Schapery's
- * memory integral is evaluated in closed form (no states); 0: always by its n(n+2) moment states
- * (see model.h), as for every other protocol. */
-int setae_solver_set_closed_form_memory(setae_solver *s, int on);
+/* 1 (default): where a displacement protocol unloads in one linear ramp, every internal variable
+ * is a closed form of t on it (X_i), or of t and a^2 (M_i, and Schapery's memory integral: see
+ * src/lib/schapery_cf.c), so the DAE keeps them as algebraic equations, gets an analytic
+ * Jacobian, and only a^2 enters IDA's error test; fast Prony terms may then be merged (below).
+ * 0: the internal variables (and the n(n+2) Schapery moments) are integrated, as for every other
+ * protocol. */
+int setae_solver_set_closed_form_unloading(setae_solver *s, int on);
 
 /* Budget for merging fast Prony terms into the relaxed modulus on unloading, where the memory is
  * in closed form: the fastest terms are merged while their summed bound on the pressure they

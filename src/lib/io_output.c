@@ -172,11 +172,14 @@ void setae_print_summary(FILE *f, const setae_scene *sc, const setae_solver *s) 
   kv(f, "rtol", setae_scene_rtol(sc));
   /* what the scene needed: the stages taken in closed form and the size of the DAE */
   fprintf(f, "loading_stage = %s\n", S->closed_form_loading ? "closed form" : "integrated");
+  fprintf(f, "unloading_stage = %s\n", S->closed_form_unloading
+                                              ? "closed forms of X_i, M_i on one ramp; a^2 integrated"
+                                              : "internal variables integrated");
   if (sc->adhesion == SETAE_ADHESION_SCHAPERY)
     fprintf(f, "schapery_memory = %s\n",
-            S->closed_form_memory ? "closed form (one unloading ramp)" : "moment states n(n+2)");
+            S->closed_form_unloading ? "closed form" : "moment states n(n+2)");
   kl(f, "unknowns", (long)S->unknowns);
-  if (S->closed_form_memory) {
+  if (S->closed_form_unloading) {
     kl(f, "terms_merged", (long)S->terms_merged);
     kv(f, "merge_bound", S->merge_bound);
   }

@@ -507,28 +507,10 @@ static double relax(const setae_model *m, double dt) {
 /* delta0 of the displacement-controlled retraction after a force hold (Section 4.2.2) */
 static double retract_delta(const setae_model *m, double t) { return m->d_hold - m->V * (t - m->t_m); }
 
-int setae_model_residual(setae_model *m, double t, const double y[], const double yp[],
-                         double F[]) {
-  const size_t n = m->n;
-  const double s = y[IS(m)], sp = yp[IS(m)];
-  const double d = setae_model_delta(m, y, t), dp = setae_model_rate(m, yp);
-  const int cfm = cf_moments(m);
-  const int edge = (m->phase == SETAE_PHASE_RECEDING) && !cfm;
-  if (edge) setae_model_edge_history(m, s, t);
-  double sumM = 0, *Fs = cfm ? cf_Fwork(m) : NULL;
-  if (cfm) setae_model_cf_F(m, s, Fs);
-  for (size_t i = 0; i < n; i++) {
-    if (cfm) /* algebraic: the closed forms on the unloading ramp */
-      F[IX(i)] = y[IX(i)] - cf_X(m, i, t);
-    else
-      F[IX(i)] = yp[IX(i)] + y[IX(i)] / m->tau[i] - dp;
-    if (cfm)
-      F[IM(m, i)] = y[IM(m, i)] - m->g[i] * (s * y[IX(i)] - exp(-(t - m->t_m) / m->tau[i]) * Fs[i]);
-    else
-      F[IM(m, i)] = yp[IM(m, i)] + y[IM(m, i)] / m->tau[i] - m->g[i] * s * dp;
-    if (edge) F[IM(m, i)] -= m->g[i] * (y[IX(i)] - m->E[i]) * sp;
-    sumM += y[IM(m, i)];
-  }
+/* The algebraic equation for s of the active phase (scaled by s_scale), with delta0 = d; the
+ * edge history of s at t must be in m->E for the pc and none laws while receding. */
+static double s_row(setae_model *m, double t, const double y[], double d) {
+  const double s = y[IS(m)];
   double res;
   switch (m->phase) {
   case SETAE_PHASE_LOADING: res = s - 2 * m->R * d; break;
@@ -545,7 +527,32 @@ int setae_model_residual(setae_model *m, double t, const double y[], const doubl
     break;
   default: res = s; break;
   }
-  F[IS(m)] = res / m->s_scale;
+  return res / m->s_scale;
+}
+
+int setae_model_residual(setae_model *m, double t, const double y[], const double yp[],
+                         double F[]) {
+  const size_t n = m->n;
+  const double s = y[IS(m)], sp = yp[IS(m)];
+  const double d = setae_model_delta(m, y, t), dp = setae_model_rate(m, yp);
+  const int cfm = cf_moments(m);
+  const int edge = (m->phase == SETAE_PHASE_RECEDING) && !cfm;
+  if (m->phase == SETAE_PHASE_RECEDING) setae_model_edge_history(m, s, t);
+  double sumM = 0, *Fs = cfm ? cf_Fwork(m) : NULL;
+  if (cfm) setae_model_cf_F(m, s, Fs);
+  for (size_t i = 0; i < n; i++) {
+    if (cfm) /* algebraic: the closed forms on the unloading ramp */
+      F[IX(i)] = y[IX(i)] - cf_X(m, i, t);
+    else
+      F[IX(i)] = yp[IX(i)] + y[IX(i)] / m->tau[i] - dp;
+    if (cfm)
+      F[IM(m, i)] = y[IM(m, i)] - m->g[i] * (s * y[IX(i)] - exp(-(t - m->t_m) / m->tau[i]) * Fs[i]);
+    else
+      F[IM(m, i)] = yp[IM(m, i)] + y[IM(m, i)] / m->tau[i] - m->g[i] * s * dp;
+    if (edge) F[IM(m, i)] -= m->g[i] * (y[IX(i)] - m->E[i]) * sp;
+    sumM += y[IM(m, i)];
+  }
+  F[IS(m)] = s_row(m, t, y, d);
   if (m->nmom) {
     /* Schapery moments, running from t_m (zero before) */
     const int on = m->phase != SETAE_PHASE_LOADING;
@@ -615,13 +622,25 @@ int setae_model_jacobian_cf(setae_model *m, double t, double cj, const double y[
     J[is * ld + IM(m, i)] = js;
   }
   double jss = 1 / m->s_scale;
-  if (m->phase == SETAE_PHASE_RECEDING) {
+  if (m->phase == SETAE_PHASE_RECEDING && m->law == SETAE_ADHESION_SCHAPERY) {
     /* the s row, G(s,t)/p_c^2 - 1, depends on s alone: one difference (rr holds G(s)) */
     const double hs = 1e-7 * (s > 0 ? s : m->s_scale);
     const double G1 = setae_model_schapery_G_cf(m, t, s + hs), G0 = (rr[is] + 1) * m->pc * m->pc;
     jss = (G1 - G0) / (hs * m->pc * m->pc);
-    if (!isfinite(jss)) return 1;
+  } else if (m->phase == SETAE_PHASE_RECEDING && m->law == SETAE_ADHESION_SLP) {
+    jss = -1 / m->s_scale;
+  } else if (m->phase == SETAE_PHASE_RECEDING) {
+    /* pc, none: 2 R p(s,t)/s_scale (+ const), p = delta0 - s/(2R) + sum g_i (X_i - E_i(s,t)) */
+    const double hs = 1e-7 * (s > 0 ? s : m->s_scale);
+    double *E1 = m->cwork, sum = 0;
+    setae_model_edge_history(m, s + hs, t);
+    for (size_t i = 0; i < n; i++) E1[i] = m->E[i];
+    setae_model_edge_history(m, s, t);
+    for (size_t i = 0; i < n; i++) sum += m->g[i] * (E1[i] - m->E[i]) / hs;
+    jss = 2 * m->R * (-1 / (2 * m->R) - sum) / m->s_scale;
+    for (size_t i = 0; i < n; i++) J[IX(i) * ld + is] = 2 * m->R * m->g[i] / m->s_scale;
   }
+  if (!isfinite(jss)) return 1;
   J[is * ld + is] = jss;
   return 0;
 }

@@ -23,7 +23,7 @@
 #define CF(m, j) ((m)->cf_a + (size_t)(j) * (m)->n)
 
 int setae_model_cf_eligible(const setae_model *m) {
-  if (m->law != SETAE_ADHESION_SCHAPERY || m->force || m->n == 0) return 0;
+  if (m->force || m->n == 0) return 0;
   const size_t nk = setae_protocol_nknots(m->prot);
   if (m->nk_load < 1 || !(m->t_m > 0)) return 0;
   /* one unloading piece: the tail of step-hold-retract, or the last piece of a table */

@@ -146,7 +146,7 @@ int setae_solver_set_closed_form_loading(setae_solver *s, int on) {
   return SETAE_OK;
 }
 
-int setae_solver_set_closed_form_memory(setae_solver *s, int on) {
+int setae_solver_set_closed_form_unloading(setae_solver *s, int on) {
   if (!s) return SETAE_ERR_INVALID;
   s->cf_memory = on ? 1 : 0;
   return SETAE_OK;
@@ -588,7 +588,7 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
 
   int st = setae_model_init(&P.m, sv->scene, sv->cf_memory ? 0 : SETAE_MODEL_MOMENTS);
   if (st) return st;
-  S->closed_form_memory = P.m.cf;
+  S->closed_form_unloading = P.m.cf;
   S->terms = P.m.n;
   P.m.merge_tol = sv->merge_tol < 0 ? 0.1 * sv->rtol : sv->merge_tol;
   setae_model *m = &P.m;
@@ -744,6 +744,12 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
      * the id vector serves nothing else here, IDACalcIC is not used) */
     for (size_t v = 0; v < neq; v++) idv[v] = 0.0;
     idv[2 * n] = 1.0;
+    /* a^2 may be exactly linear (SLP) or constant (pinned), where the error test would let the
+     * step grow without bound: cap it, so that no two roots of a root function share a step */
+    if ((flag = IDASetMaxStep(P.ida, 0.05 * m->t_scale)) < 0) {
+      st = ida_fail(&P, "IDASetMaxStep", flag, 0);
+      goto done;
+    }
     if ((flag = IDASetSuppressAlg(P.ida, SUNTRUE)) < 0) {
       st = ida_fail(&P, "IDASetSuppressAlg", flag, 0);
       goto done;

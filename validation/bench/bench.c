@@ -62,7 +62,7 @@ static void run_ida_form(const setae_scene *sc, double rtol, const double *tout,
   setae_solver *sv = NULL;
   int st = setae_solver_create(sc, &sv);
   st = st ? st : setae_solver_set_rtol(sv, rtol);
-  st = st ? st : setae_solver_set_closed_form_memory(sv, form != 1);
+  st = st ? st : setae_solver_set_closed_form_unloading(sv, form != 1);
   st = st ? st : (form == 2 ? setae_solver_set_merge_tol(sv, 0.0) : 0);
   st = st ? st : setae_solver_set_output_times(sv, NOUT, tout);
   st = st ? st : setae_solver_set_event_rows(sv, 0);
