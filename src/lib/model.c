@@ -19,6 +19,9 @@
 #define IY(m, k) (2 * (m)->n + 2 + (k))
 
 size_t setae_model_neq(const setae_model *m) { return m->iz + m->nmom; }
+
+/* closed-form unloading: X_i, M_i are algebraic after t_m (schapery_cf.c) */
+static int cf_moments(const setae_model *m) { return m->cf && m->phase != SETAE_PHASE_LOADING; }
 size_t setae_model_id(const setae_model *m) { return ID(m); }
 
 int setae_model_init(setae_model *m, const setae_scene *scene, int flags) {
@@ -206,7 +209,8 @@ static double hist_root_fn(double t, void *vp) {
 
 double setae_model_delta(const setae_model *m, const double y[], double t) {
   if (m->force) return y[ID(m)];
-  return setae_protocol_value_on(m->prot, m->seg, t);
+  if (cf_moments(m)) return m->cf_dm + m->cf_r * setae_model_cf_x(m, t);
+  return setae_protocol_value_on(m->prot, m->seg, setae_model_abs_t(m, t));
 }
 
 double setae_model_rate(const setae_model *m, const double yp[]) {
@@ -308,7 +312,17 @@ static double edge_history_steps(setae_model *m, double u, double t) {
   return ts;
 }
 
-double setae_model_edge_history(setae_model *m, double u, double t) {
+double setae_model_edge_history(setae_model *m, double u, double T) {
+  if (m->t_off != 0 && cf_moments(m)) {
+    /* on the closed-form unloading: E_i(u, t) = e^{-(t - t_m)/tau_i} E_i(u, t_m) */
+    const double ts = setae_model_edge_history_abs(m, u, m->t_m), x = setae_model_cf_x(m, T);
+    for (size_t i = 0; i < m->n; i++) m->E[i] *= exp(-x / m->tau[i]);
+    return ts;
+  }
+  return setae_model_edge_history_abs(m, u, setae_model_abs_t(m, T));
+}
+
+double setae_model_edge_history_abs(setae_model *m, double u, double t) {
   const double v = u / (2 * m->R);
   if (!isfinite(u) || !isfinite(t)) { /* a trial value gone bad: poison, never call GSL */
     for (size_t i = 0; i < m->n; i++) m->E[i] = NAN;
@@ -352,12 +366,10 @@ double setae_model_A(const setae_model *m, const double y[], double t) {
   return A;
 }
 
-/* closed-form memory: the force moments are algebraic on unloading (schapery_cf.c) */
-static int cf_moments(const setae_model *m) { return m->cf && m->phase != SETAE_PHASE_LOADING; }
 static double *cf_Fwork(setae_model *m) { return m->cf_a + 5 * m->n; }
 /* X_i on the unloading ramp: e^{-x/tau} X_i(t_m) + tau r (1 - e^{-x/tau}), x = t - t_m */
 static double cf_X(const setae_model *m, size_t i, double t) {
-  const double ta = m->tau[i], x = t - m->t_m;
+  const double ta = m->tau[i], x = setae_model_cf_x(m, t);
   return exp(-x / ta) * m->X_knot[(m->nk_load - 1) * m->n + i] - ta * m->cf_r * expm1(-x / ta);
 }
 
@@ -369,7 +381,8 @@ void setae_model_cf_fill(setae_model *m, double t, double y[], double yp[]) {
   setae_model_cf_F(m, s, Fs);
   setae_model_edge_history(m, s, t);
   for (size_t i = 0; i < n; i++) {
-    const double e = exp(-(t - m->t_m) / m->tau[i]), X = cf_X(m, i, t), Xp = -X / m->tau[i] + dp;
+    const double e = exp(-setae_model_cf_x(m, t) / m->tau[i]), X = cf_X(m, i, t);
+    const double Xp = -X / m->tau[i] + dp;
     y[IX(i)] = X;
     y[IM(m, i)] = m->g[i] * (s * X - e * Fs[i]);
     if (yp) {
@@ -546,7 +559,8 @@ int setae_model_residual(setae_model *m, double t, const double y[], const doubl
     else
       F[IX(i)] = yp[IX(i)] + y[IX(i)] / m->tau[i] - dp;
     if (cfm)
-      F[IM(m, i)] = y[IM(m, i)] - m->g[i] * (s * y[IX(i)] - exp(-(t - m->t_m) / m->tau[i]) * Fs[i]);
+      F[IM(m, i)] = y[IM(m, i)] -
+                    m->g[i] * (s * y[IX(i)] - exp(-setae_model_cf_x(m, t) / m->tau[i]) * Fs[i]);
     else
       F[IM(m, i)] = yp[IM(m, i)] + y[IM(m, i)] / m->tau[i] - m->g[i] * s * dp;
     if (edge) F[IM(m, i)] -= m->g[i] * (y[IX(i)] - m->E[i]) * sp;
@@ -761,7 +775,7 @@ int setae_model_consistent(setae_model *m, double t, double y[], double yp[]) {
     y[ID(m)] = d;
     yp[ID(m)] = dp;
   } else {
-    d = setae_protocol_value_on(m->prot, m->seg, t);
+    d = setae_model_delta(m, y, t);
     dp = setae_protocol_rate_on(m->prot, m->seg);
   }
   double s, sp;
@@ -806,7 +820,7 @@ int setae_model_consistent(setae_model *m, double t, double y[], double yp[]) {
       double ts = setae_model_edge_history(m, s, t);
       double pt = dp / m->rho; /* dp/dt at fixed s = delta0'/rho - sum p_i / tau_i */
       for (size_t i = 0; i < n; i++) pt -= m->g[i] * (y[IX(i)] - m->E[i]) / m->tau[i];
-      sp = 2 * m->R * pt / relax(m, t - ts);
+      sp = 2 * m->R * pt / relax(m, setae_model_abs_t(m, t) - ts);
     }
     break;
   default:

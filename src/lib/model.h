@@ -65,7 +65,7 @@ typedef struct {
   double *cwork;            /* n + 3 nmom work */
   /* closed-form Schapery memory (schapery_cf.c): no moment states */
   int cf;
-  double cf_r, cf_Sa;       /* unloading rate, sum of a_i */
+  double cf_r, cf_dm;       /* unloading rate, delta0(t_m) */
   double *cf_a;             /* a_i, then work (6 n) */
   /* fast Prony terms merged into the relaxed modulus on unloading (closed form only) */
   double merge_tol;         /* budget for the pressure bound, relative to k_inf delta_scale */
@@ -73,6 +73,9 @@ typedef struct {
   double merge_bound;       /* the bound of the merged terms (same units) */
   double *red;              /* 3n + 0: g, h, theta of the reduced material, padded to n */
   double rho_full;
+  /* the integrator's clock: model functions take T = t - t_off (t_off = t_m on the closed-form
+   * unloading, so that t - t_m is exact however short the unloading is next to t_m) */
+  double t_off;
   /* scales */
   double delta_scale, s_scale, red_Q_scale, Q_scale, t_scale;
   /* work */
@@ -95,8 +98,10 @@ double setae_model_rate(const setae_model *m, const double yp[]);
 /* the prescribed force on the current piece (force control) */
 double setae_model_Qprescribed(const setae_model *m, double t);
 
-/* Edge history of the point v (= r^2): fills m->E, returns t*(v). */
-double setae_model_edge_history(setae_model *m, double v, double t);
+/* Edge history of the point v (= r^2) at integrator time T: fills m->E, returns t*(v)
+ * (absolute). The _abs form takes an absolute time. */
+double setae_model_edge_history(setae_model *m, double v, double T);
+double setae_model_edge_history_abs(setae_model *m, double v, double t);
 
 /* Reduced pressure p(r,t)/k_inf at v = r^2 <= s, after setae_model_edge_history(m, v, t). */
 double setae_model_pressure_at(const setae_model *m, const double y[], double t, double v);
@@ -127,6 +132,10 @@ double setae_model_schapery_G(setae_model *m, const double y[], double t, double
 /* Incubation-end root function of the active law at t (decreasing/increasing through 0 at the
  * end of incubation; see the solver for the directions). */
 double setae_model_incubation_fn(setae_model *m, const double y[], double t);
+
+/* absolute time of the integrator time T, and x = t - t_m (exact when t_off = t_m) */
+static inline double setae_model_abs_t(const setae_model *m, double T) { return T + m->t_off; }
+static inline double setae_model_cf_x(const setae_model *m, double T) { return T + (m->t_off - m->t_m); }
 
 /* Closed-form Schapery memory (schapery_cf.c). eligible: displacement control, law schapery and
  * one linear unloading piece from t_m. begin: coefficients from the state y at t_m (A_m set). */

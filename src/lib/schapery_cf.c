@@ -1,18 +1,23 @@
-/* schapery_cf.c: Schapery's memory integral in closed form, for a displacement-controlled scene
- * whose unloading is one linear piece (step-hold-retract, or a table that unloads in one ramp).
+/* schapery_cf.c: the unloading stage in closed form, for a displacement-controlled scene whose
+ * unloading is one linear piece (step-hold-retract, or a table that unloads in one ramp).
  *
  * On that piece (x = u - t_m, rate r = delta0' < 0) every internal variable is known exactly,
  *   X_i(u) = e^{-x/tau_i} X_i(t_m) + tau_i r (1 - e^{-x/tau_i}),
  * so the pressure of the point v = r^2 that entered the contact during loading is
- *   p(v,u)/k_inf = b0(v) + r x + sum_i d_i(v) e^{-x/tau_i},
- *   b0 = A(t_m) - v/(2R) - sum_i a_i,   d_i = a_i - g_i E_i(v, t_m),   a_i = g_i (X_i(t_m) - tau_i r),
- * a line plus n exponentials. Its square against the creep-rate kernel
- * sum_k (h_k/theta_k) e^{-(t-u)/theta_k} integrates in closed form over [t0(v), t]:
- *   J_m(alpha, lambda; X) = int_0^X e^{-alpha (X - z)} e^{-lambda z} z^m dz,   m = 0, 1, 2,
- * for the line (lambda = 0), the line times one exponential (lambda_i) and the products of two
- * exponentials (lambda_i + lambda_j): n (n + 1)/2 + 2n + 1 terms per creep term, O(n^3) in all
- * but without any state, history lookup or stored step. t0(v), where the point turns tensile,
- * is the root of the closed-form p (safeguarded Newton); G depends on it only at third order. */
+ *   p(v,u)/k_inf = p0(v) + r x - sum_i d_i(v) (1 - e^{-x/tau_i}),
+ *   p0 = p(v, t_m),   d_i = a_i - g_i E_i(v, t_m),   a_i = g_i (X_i(t_m) - tau_i r),
+ * and the force moments are M_i = g_i [s X_i(t) - e^{-x/tau_i} F_i(s)] (F_i below).
+ * Schapery's functional integrates p^2 against the creep-rate kernel
+ * sum_k (h_k/theta_k) e^{-(t-u)/theta_k} over [t0(v), t] in closed form: with s = (u - t0)/X on
+ * the window X = t - t0, the terms slow on the window (X/tau_i <= 1) enter a polynomial in s by
+ * their Taylor series and the fast ones stay exponentials, so that p^2 is a polynomial, the
+ * polynomial times one exponential, and products of two exponentials, each integrated by
+ *   W_m(alpha, mu) = int_0^X e^{-alpha (X - z)} e^{-mu z} (z/X)^m dz
+ * from the recurrences that are stable for it (IK below). The split keeps the large weights
+ * d_i of slow terms under fast unloading (tau_i |r| >> delta) from cancelling: summed as plain
+ * exponentials they lose (d_i / p)^2 of the 16 digits. t0(v), where the point turns tensile, is
+ * the root of the closed-form p (safeguarded Newton). Cost: O(n (M + n_f M + n_f^2)) per
+ * evaluation, M <= 24 the degree and n_f the fast terms, with no state or stored step. */
 #include <math.h>
 #include <stdlib.h>
 
@@ -98,130 +103,171 @@ int setae_model_cf_begin(setae_model *m, const double y[]) {
   int st = cf_merge(m, y);
   if (st) return st;
   m->A_m = setae_model_A(m, y, m->t_m); /* with the terms that remain */
-  m->cf_Sa = 0;
-  for (size_t i = 0; i < n; i++) {
-    m->cf_a[i] = m->g[i] * (y[i] - m->tau[i] * m->cf_r);
-    m->cf_Sa += m->cf_a[i];
-  }
+  m->cf_dm = setae_model_delta(m, y, m->t_m);
+  for (size_t i = 0; i < n; i++) m->cf_a[i] = m->g[i] * (y[i] - m->tau[i] * m->cf_r);
   return SETAE_OK;
 }
 
-/* I_m(c) = int_0^1 e^{-c (1 - s)} s^m ds = m! sum_j (-c)^j / (j + m + 1)!, for |c| < 2 */
-static double I_series(int mm, double c) {
+/* The integrals int_0^1 e^{-c (1 - s)} s^m ds = I_m(c) (for c >= -2) or, for c < -2,
+ * int_0^1 e^{c s} s^m ds = K_m(-c), for m = 0..mmax, each by the recurrence that is stable for it:
+ *   I_m = (1 - m I_{m-1}) / c  upward while m < c,   I_{m-1} = (1 - c I_m) / m  downward,
+ *   K_m = (m K_{m-1} - e^{-c'}) / c'  upward while m < c',  K_{m-1} = (c' K_m + e^{-c'}) / m down,
+ * started from I_0 = -expm1(-c)/c, K_0 = -expm1(-c')/c', and from the top by the series
+ *   I_m(c) = m! sum_j (-c)^j / (j + m + 1)!   (|c| < m + 2: its terms shrink from the first),
+ *   K_m(c') = e^{-c'} I_m(-c')                (positive terms). */
+static double I_top(int mm, double c) {
   double term = 1.0 / (mm + 1), sum = term;
-  for (int j = 0; j < 40; j++) {
+  for (int j = 0; j < 200; j++) {
     term *= -c / (j + mm + 2);
     sum += term;
-    if (fabs(term) < 1e-17 * fabs(sum)) break;
+    if (fabs(term) <= 1e-17 * fabs(sum)) break;
   }
   return sum;
 }
 
-/* J_0..J_{mmax}(alpha, lambda; X) into J[], given el = e^{-lambda X} and ea = e^{-alpha X} */
-static void Jm(int mmax, double alpha, double lambda, double X, double el, double ea, double *J) {
-  const double d = alpha - lambda, c = d * X;
-  if (fabs(c) < 2) {
-    double Xp = X * el;
-    for (int mm = 0; mm <= mmax; mm++) {
-      J[mm] = Xp * I_series(mm, c);
-      Xp *= X;
+static void IK(int mmax, double c, double *I) {
+  if (c >= -2) {
+    int up = 0; /* I_0 .. I_{up-1} by the upward recurrence */
+    if (c > 2) {
+      I[0] = -expm1(-c) / c;
+      up = 1;
+      while (up <= mmax && up < c) {
+        I[up] = (1 - up * I[up - 1]) / c;
+        up++;
+      }
+    }
+    if (up <= mmax) {
+      I[mmax] = I_top(mmax, c);
+      for (int mm = mmax; mm > up; mm--) I[mm - 1] = (1 - c * I[mm]) / mm;
     }
     return;
   }
-  J[0] = (el - ea) / d;
-  if (mmax >= 1) J[1] = (X * el - J[0]) / d;
-  if (mmax >= 2) J[2] = (X * X * el - 2 * J[1]) / d;
+  const double cp = -c, e = exp(-cp);
+  I[0] = -expm1(-cp) / cp;
+  int up = 1;
+  while (up <= mmax && up < cp) {
+    I[up] = (up * I[up - 1] - e) / cp;
+    up++;
+  }
+  if (up <= mmax) {
+    I[mmax] = e * I_top(mmax, -cp);
+    for (int mm = mmax; mm > up; mm--) I[mm - 1] = (cp * I[mm] + e) / mm;
+  }
 }
 
-/* b0 and d_i of the point v; returns the pressure at t_m */
-static double cf_coeffs(setae_model *m, double v, double *b0, double *d) {
-  setae_model_edge_history(m, v, m->t_m);
-  double p0 = 0;
-  *b0 = m->A_m - v / (2 * m->R) - m->cf_Sa;
-  p0 = *b0;
+/* W_m = int_0^X e^{-alpha (X - z)} e^{-mu z} (z/X)^m dz, m = 0..mmax, given emu = e^{-mu X} and
+ * ea = e^{-alpha X} */
+static void Wm(int mmax, double alpha, double mu, double X, double emu, double ea, double *W) {
+  const double c = (alpha - mu) * X;
+  IK(mmax, c, W);
+  const double f = X * (c >= -2 ? emu : ea);
+  for (int mm = 0; mm <= mmax; mm++) W[mm] *= f;
+}
+
+/* d_i of the point v and its pressure at t_m, p0 = delta_m - v/(2R) + sum g_i (X_i(t_m) - E_i) */
+static double cf_coeffs(setae_model *m, double v, double *d) {
+  setae_model_edge_history_abs(m, v, m->t_m);
+  const double *Xm = m->X_knot + (m->nk_load - 1) * m->n;
+  double p0 = m->cf_dm - v / (2 * m->R);
   for (size_t i = 0; i < m->n; i++) {
     d[i] = m->cf_a[i] - m->g[i] * m->E[i];
-    p0 += d[i];
+    p0 += m->g[i] * (Xm[i] - m->E[i]);
   }
   return p0;
 }
 
-static double cf_p(const setae_model *m, double b0, const double *d, double x, double *dpdx) {
-  double p = b0 + m->cf_r * x, dp = m->cf_r;
+/* p(x) = p0 + r x - sum_i d_i (1 - e^{-x/tau_i}) (and dp/dx): no large constant cancels here */
+static double cf_p(const setae_model *m, double p0, const double *d, double x, double *dpdx) {
+  double p = p0 + m->cf_r * x, dp = m->cf_r;
   for (size_t i = 0; i < m->n; i++) {
-    double e = d[i] * exp(-x / m->tau[i]);
-    p += e;
-    dp -= e / m->tau[i];
+    if (d[i] == 0) continue;
+    p += d[i] * expm1(-x / m->tau[i]);
+    dp -= d[i] * exp(-x / m->tau[i]) / m->tau[i];
   }
   if (dpdx) *dpdx = dp;
   return p;
 }
 
+#define CF_MMAX 24
+
 double setae_model_schapery_G_cf(setae_model *m, double t, double v) {
   const size_t n = m->n;
   if (!isfinite(v) || !isfinite(t)) return NAN;
-  double *d = CF(m, 1), *D = CF(m, 2), *eX = CF(m, 3);
-  double *eK = CF(m, 4);
-  double b0;
-  const double p0 = cf_coeffs(m, v, &b0, d);
-  const double x1 = t - m->t_m;
+  double *d = CF(m, 1), *D = CF(m, 2), *eX = CF(m, 3), *eK = CF(m, 4);
+  const double p0 = cf_coeffs(m, v, d);
+  const double x1 = setae_model_cf_x(m, t);
   if (!(x1 > 0)) return 0.0;
-  const double p1 = cf_p(m, b0, d, x1, NULL);
+  const double p1 = cf_p(m, p0, d, x1, NULL);
   if (p1 >= 0) return 0.0; /* still in compression */
-  /* x0: p(x0) = 0 on [0, x1], p decreasing; safeguarded Newton */
+  /* x0: p(x0) = 0 on [0, x1], p decreasing; safeguarded Newton. G depends on x0 only at third
+   * order (p^2 has a double zero there). */
   double x0 = 0;
   if (p0 > 0) {
-    double lo = 0, hi = x1, flo = p0, fhi = p1;
-    double x = lo + (hi - lo) * flo / (flo - fhi);
+    double lo = 0, hi = x1;
+    double x = lo + (hi - lo) * p0 / (p0 - p1);
     for (int it = 0; it < 100; it++) {
-      double dp, f = cf_p(m, b0, d, x, &dp);
-      if (f > 0) {
+      double dp, f = cf_p(m, p0, d, x, &dp);
+      if (f > 0)
         lo = x;
-        flo = f;
-      } else {
+      else
         hi = x;
-        fhi = f;
-      }
       double xn = dp < 0 ? x - f / dp : 0.5 * (lo + hi);
       if (!(xn > lo && xn < hi)) xn = 0.5 * (lo + hi);
       double step = fabs(xn - x);
       x = xn;
       if (step <= 1e-13 * x1 || hi - lo <= 1e-13 * x1) break;
     }
-    (void)flo;
-    (void)fhi;
     x0 = x;
   }
   const double X = x1 - x0, r = m->cf_r;
-  const double B = b0 + r * x0;
+  /* on [t0, t], s = (u - t0)/X: p = P0 + r X s - sum_i D_i (1 - e^{-lambda_i X s}). Terms slow
+   * on the window (lambda X <= 1) go into a polynomial in s by their Taylor series (so that the
+   * large D_i of a slow term never cancel against a constant); fast terms stay exponentials. */
+  const double P0 = x0 > 0 ? cf_p(m, p0, d, x0, NULL) : p0;
+  double c[CF_MMAX + 1] = {0}, c2[2 * CF_MMAX + 1] = {0}, W[2 * CF_MMAX + 1];
+  int M = 1;
+  c[0] = P0;
+  c[1] = r * X;
   for (size_t i = 0; i < n; i++) {
-    D[i] = d[i] * exp(-x0 / m->tau[i]);
-    eX[i] = exp(-X / m->tau[i]);
+    D[i] = d[i] == 0 ? 0.0 : d[i] * exp(-x0 / m->tau[i]);
+    const double lx = X / m->tau[i];
+    eX[i] = exp(-lx);
+    if (D[i] == 0) continue;
+    if (lx > 1) {
+      c[0] -= D[i];
+      continue;
+    }
+    double term = D[i];
+    for (int mm = 1; mm <= CF_MMAX; mm++) {
+      term *= -lx / mm;
+      c[mm] += term;
+      if (mm > M) M = mm;
+      if (fabs(term) <= 1e-18 * fabs(D[i])) break;
+    }
   }
+  for (int a = 0; a <= M; a++)
+    for (int b = 0; b <= M; b++) c2[a + b] += c[a] * c[b];
   for (size_t k = 0; k < n; k++) eK[k] = exp(-X / m->theta[k]);
   double G = m->rho * p1 * p1;
-  double J[3];
   for (size_t k = 0; k < n; k++) {
     if (m->h[k] == 0) continue; /* a merged term */
     const double al = 1 / m->theta[k], ea = eK[k];
-    Jm(2, al, 0.0, X, 1.0, ea, J);
-    double S = B * B * J[0] + 2 * B * r * J[1] + r * r * J[2];
+    Wm(2 * M, al, 0.0, X, 1.0, ea, W);
+    double S = 0;
+    for (int mm = 0; mm <= 2 * M; mm++) S += c2[mm] * W[mm];
     for (size_t i = 0; i < n; i++) {
-      if (D[i] == 0) continue;
+      if (D[i] == 0 || X / m->tau[i] <= 1) continue;
       const double li = 1 / m->tau[i];
-      Jm(1, al, li, X, eX[i], ea, J);
-      S += 2 * D[i] * (B * J[0] + r * J[1]);
-      Jm(0, al, 2 * li, X, eX[i] * eX[i], ea, J);
-      S += D[i] * D[i] * J[0];
+      Wm(M, al, li, X, eX[i], ea, W);
+      double sp = 0;
+      for (int mm = 0; mm <= M; mm++) sp += c[mm] * W[mm];
+      S += 2 * D[i] * sp;
+      Wm(0, al, 2 * li, X, eX[i] * eX[i], ea, W);
+      S += D[i] * D[i] * W[0];
       for (size_t j = i + 1; j < n; j++) {
-        if (D[j] == 0) continue;
-        const double lam = li + 1 / m->tau[j], el = eX[i] * eX[j], dd = al - lam;
-        double J0;
-        if (fabs(dd * X) < 2)
-          J0 = X * el * I_series(0, dd * X);
-        else
-          J0 = (el - ea) / dd;
-        S += 2 * D[i] * D[j] * J0;
+        if (D[j] == 0 || X / m->tau[j] <= 1) continue;
+        Wm(0, al, li + 1 / m->tau[j], X, eX[i] * eX[j], ea, W);
+        S += 2 * D[i] * D[j] * W[0];
       }
     }
     G += m->h[k] / m->theta[k] * S;

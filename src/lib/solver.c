@@ -233,7 +233,7 @@ static int res_fn(sunrealtype t, N_Vector y, N_Vector yp, N_Vector F, void *user
   double *f = N_VGetArrayPointer(F);
   setae_model_residual(&P->m, t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp), f);
   const size_t neq = setae_model_neq(&P->m);
-  if (t >= P->sv->t_fault) P->sv->fault_hit = 1; /* once hit, the model stays broken */
+  if (setae_model_abs_t(&P->m, t) >= P->sv->t_fault) P->sv->fault_hit = 1; /* once hit, the model stays broken */
   if (P->sv->fault_hit) {
     if (P->sv->fault_mode == 1) return -1;
     f[0] = NAN;
@@ -278,10 +278,14 @@ static int fail(pass_t *P, const char *fmt, ...) {
   return SETAE_ERR_SOLVER;
 }
 
+/* t is absolute; IDA's own message counts time on its clock, from t_off (t_m, where the
+ * unloading is in closed form), which the message then says */
 static int ida_fail(pass_t *P, const char *fn, int flag, double t) {
-  char *name = IDAGetReturnFlagName(flag);
-  int st = fail(P, "%s returned %s at t = %.10g%s%s", fn, name ? name : "?", t,
-                P->ida_msg[0] ? " (" : "", P->ida_msg[0] ? P->ida_msg : "");
+  char *name = IDAGetReturnFlagName(flag), clock[64] = "";
+  if (P->m.t_off != 0 && P->ida_msg[0])
+    snprintf(clock, sizeof clock, "; IDA's clock starts at t = %.10g", P->m.t_off);
+  int st = fail(P, "%s returned %s at t = %.10g%s%s%s", fn, name ? name : "?", t,
+                P->ida_msg[0] ? " (" : "", P->ida_msg[0] ? P->ida_msg : "", clock);
   if (P->ida_msg[0]) strncat(P->sv->msg, ")", sizeof P->sv->msg - strlen(P->sv->msg) - 1);
   free(name);
   return st;
@@ -302,48 +306,53 @@ static int add_row(setae_solver *sv, double t, double d, double a, double Q, set
   return SETAE_OK;
 }
 
-static int row_from_state(pass_t *P, double t, const double *y, int is_event) {
+/* Times: T is the integrator's clock (model functions take it), t_abs the time reported
+ * (T + t_off, or the requested output time itself). */
+static double tabs(const pass_t *P, double T) { return setae_model_abs_t(&P->m, T); }
+
+static int row_from_state(pass_t *P, double T, double t_abs, const double *y, int is_event) {
   setae_model *m = &P->m;
   double s = y[2 * m->n];
-  return add_row(P->sv, t, setae_model_delta(m, y, t), sqrt(s > 0 ? s : 0), setae_model_force(m, y, t),
-                 m->phase, is_event);
+  return add_row(P->sv, t_abs, setae_model_delta(m, y, T), sqrt(s > 0 ? s : 0),
+                 setae_model_force(m, y, T), m->phase, is_event);
 }
 
 /* Pressure profile at t from the state y (edge-history lookup for every r). */
-static int pressure_profile(pass_t *P, double t, const double *y) {
+static int pressure_profile(pass_t *P, double t, double t_abs, const double *y) {
   setae_model *m = &P->m;
   double s = y[2 * m->n];
-  if (m->phase == SETAE_PHASE_DETACHED || !(s > 0)) return add_prow(P->sv, t, 0.0, 0.0);
+  if (m->phase == SETAE_PHASE_DETACHED || !(s > 0)) return add_prow(P->sv, t_abs, 0.0, 0.0);
   size_t nr = P->sv->n_pr;
   double a = sqrt(s);
   for (size_t j = 0; j < nr; j++) {
     double r = a * (double)j / (double)(nr - 1), u = r * r;
     setae_model_edge_history(m, u, t);
-    int st = add_prow(P->sv, t, r, m->k_inf * setae_model_pressure_at(m, y, t, u));
+    int st = add_prow(P->sv, t_abs, r, m->k_inf * setae_model_pressure_at(m, y, t, u));
     if (st) return st;
   }
   return SETAE_OK;
 }
 
 /* Emits requested output times in (.., tret] from IDA's dense output. */
-static int emit_until(pass_t *P, double tret, int inclusive) {
+static int emit_until(pass_t *P, double Tret, int inclusive) {
   if (!P->emit) return SETAE_OK;
+  const double tret = tabs(P, Tret), off = P->m.t_off;
   while (P->ipt < P->sv->n_pt &&
          (P->sv->t_pt[P->ipt] < tret || (inclusive && P->sv->t_pt[P->ipt] == tret))) {
-    double to = P->sv->t_pt[P->ipt];
-    int flag = IDAGetDky(P->ida, to, 0, P->ytmp);
+    double to = P->sv->t_pt[P->ipt], To = to - off;
+    int flag = IDAGetDky(P->ida, To, 0, P->ytmp);
     if (flag < 0) return ida_fail(P, "IDAGetDky", flag, to);
-    setae_model_cf_fill(&P->m, to, N_VGetArrayPointer(P->ytmp), NULL);
-    int st = pressure_profile(P, to, N_VGetArrayPointer(P->ytmp));
+    setae_model_cf_fill(&P->m, To, N_VGetArrayPointer(P->ytmp), NULL);
+    int st = pressure_profile(P, To, to, N_VGetArrayPointer(P->ytmp));
     if (st) return st;
     P->ipt++;
   }
   while (P->iout < P->nout && (P->tout[P->iout] < tret || (inclusive && P->tout[P->iout] == tret))) {
-    double to = P->tout[P->iout];
-    int flag = IDAGetDky(P->ida, to, 0, P->ytmp);
+    double to = P->tout[P->iout], To = to - off;
+    int flag = IDAGetDky(P->ida, To, 0, P->ytmp);
     if (flag < 0) return ida_fail(P, "IDAGetDky", flag, to);
-    setae_model_cf_fill(&P->m, to, N_VGetArrayPointer(P->ytmp), NULL);
-    int st = row_from_state(P, to, N_VGetArrayPointer(P->ytmp), 0);
+    setae_model_cf_fill(&P->m, To, N_VGetArrayPointer(P->ytmp), NULL);
+    int st = row_from_state(P, To, to, N_VGetArrayPointer(P->ytmp), 0);
     if (st) return st;
     P->iout++;
   }
@@ -352,7 +361,7 @@ static int emit_until(pass_t *P, double tret, int inclusive) {
 
 static int emit_event(pass_t *P, double t, const double *y) {
   if (!P->emit || !P->sv->event_rows) return SETAE_OK;
-  return row_from_state(P, t, y, 1);
+  return row_from_state(P, t, tabs(P, t), y, 1);
 }
 
 static void consider_min(pass_t *P, double t, const double *y, int kink) {
@@ -362,7 +371,7 @@ static void consider_min(pass_t *P, double t, const double *y, int kink) {
   if (isnan(P->cand_Q) || Q < P->cand_Q) {
     double s = y[2 * m->n];
     P->cand_Q = Q;
-    P->cand_t = t;
+    P->cand_t = tabs(P, t);
     P->cand_d = setae_model_delta(m, y, t);
     P->cand_a = sqrt(s > 0 ? s : 0);
     P->cand_kink = kink;
@@ -388,16 +397,16 @@ static int restart(pass_t *P, double t, int first) {
   double *y = N_VGetArrayPointer(P->yy), *yp = N_VGetArrayPointer(P->yp);
   if (setae_model_consistent(m, t, y, yp))
     return fail(P, "no consistent contact radius for phase %s at t = %.10g",
-                setae_phase_name(m->phase), t);
+                setae_phase_name(m->phase), tabs(P, t));
   int flag;
   if (first) {
     flag = IDAInit(P->ida, res_fn, t, P->yy, P->yp);
-    if (flag < 0) return ida_fail(P, "IDAInit", flag, t);
+    if (flag < 0) return ida_fail(P, "IDAInit", flag, tabs(P, t));
   } else {
     accumulate_stats(P);
     P->sv->sum.restarts++;
     flag = IDAReInit(P->ida, t, P->yy, P->yp);
-    if (flag < 0) return ida_fail(P, "IDAReInit", flag, t);
+    if (flag < 0) return ida_fail(P, "IDAReInit", flag, tabs(P, t));
   }
   int dirs[3];
   P->nroots = 0;
@@ -415,10 +424,10 @@ static int restart(pass_t *P, double t, int first) {
     dirs[P->nroots++] = +1;
   }
   flag = IDARootInit(P->ida, P->nroots, P->nroots ? root_fn : NULL);
-  if (flag < 0) return ida_fail(P, "IDARootInit", flag, t);
+  if (flag < 0) return ida_fail(P, "IDARootInit", flag, tabs(P, t));
   if (P->nroots) {
     flag = IDASetRootDirection(P->ida, dirs);
-    if (flag < 0) return ida_fail(P, "IDASetRootDirection", flag, t);
+    if (flag < 0) return ida_fail(P, "IDASetRootDirection", flag, tabs(P, t));
   }
   return SETAE_OK;
 }
@@ -427,7 +436,7 @@ static void record_event(double *dst_t, double *dst_d, double *dst_a, double *ds
                          double t, const double *y) {
   setae_model *m = &P->m;
   double s = y[2 * m->n];
-  *dst_t = t;
+  *dst_t = tabs(P, t);
   *dst_d = setae_model_delta(m, y, t);
   *dst_a = sqrt(s > 0 ? s : 0);
   *dst_Q = setae_model_force(m, y, t);
@@ -701,13 +710,13 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
       }
       loading_state(m, Mk, to, yt);
       m->seg = setae_protocol_segment(prot, to);
-      if ((st = row_from_state(&P, to, yt, 0))) goto done;
+      if ((st = row_from_state(&P, to, to, yt, 0))) goto done;
       P.iout++;
     }
     while (emit && P.ipt < sv->n_pt && sv->t_pt[P.ipt] <= t_skip) {
       loading_state(m, Mk, sv->t_pt[P.ipt], yt);
       m->seg = setae_protocol_segment(prot, sv->t_pt[P.ipt]);
-      if ((st = pressure_profile(&P, sv->t_pt[P.ipt], yt))) goto done;
+      if ((st = pressure_profile(&P, sv->t_pt[P.ipt], sv->t_pt[P.ipt], yt))) goto done;
       P.ipt++;
     }
     while (next_knot + 1 < nl) {
@@ -744,12 +753,6 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
      * the id vector serves nothing else here, IDACalcIC is not used) */
     for (size_t v = 0; v < neq; v++) idv[v] = 0.0;
     idv[2 * n] = 1.0;
-    /* a^2 may be exactly linear (SLP) or constant (pinned), where the error test would let the
-     * step grow without bound: cap it, so that no two roots of a root function share a step */
-    if ((flag = IDASetMaxStep(P.ida, 0.05 * m->t_scale)) < 0) {
-      st = ida_fail(&P, "IDASetMaxStep", flag, 0);
-      goto done;
-    }
     if ((flag = IDASetSuppressAlg(P.ida, SUNTRUE)) < 0) {
       st = ida_fail(&P, "IDASetSuppressAlg", flag, 0);
       goto done;
@@ -771,8 +774,8 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
   for (size_t k = k_start; k < nk && !finished; k++) {
     double t_seg_end = (k + 1 < nk) ? tk[k + 1] : t_run_end;
     if (t_seg_end > t_run_end) t_seg_end = t_run_end;
-    if (!(t_seg_end > t)) {
-      if (t >= t_run_end) break;
+    if (!(t_seg_end > tabs(&P, t))) {
+      if (tabs(&P, t) >= t_run_end) break;
       continue;
     }
     if (k > 0) {
@@ -781,13 +784,17 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
       if (!unloading_started && tk[k] >= m->t_m) {
         unloading_started = 1;
         if ((st = begin_unloading(&P, t, y))) goto done;
+        if (m->cf && skip) { /* from here on the integrator's clock starts at t_m */
+          m->t_off = t;
+          t = 0.0;
+        }
       }
       if ((st = restart(&P, t, 0))) goto done;
       consider_min(&P, t, y, 0);
       if ((st = emit_event(&P, t, y))) goto done;
     }
-    if ((flag = IDASetStopTime(P.ida, t_seg_end)) < 0) {
-      st = ida_fail(&P, "IDASetStopTime", flag, t);
+    if ((flag = IDASetStopTime(P.ida, t_seg_end - m->t_off)) < 0) {
+      st = ida_fail(&P, "IDASetStopTime", flag, tabs(&P, t));
       goto done;
     }
     for (;;) {
@@ -795,16 +802,26 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
       if (++nsteps > sv->max_steps) {
         /* the same meaning as IDA's own mxstep limit, which IDA_ONE_STEP calls never reach */
         st = fail(&P, "IDASolve returned IDA_TOO_MUCH_WORK at t = %.10g (more than %ld steps)",
-                  t, sv->max_steps);
+                  tabs(&P, t), sv->max_steps);
         goto done;
       }
-      flag = IDASolve(P.ida, t_seg_end, &tret, P.yy, P.yp, IDA_ONE_STEP);
+      flag = IDASolve(P.ida, t_seg_end - m->t_off, &tret, P.yy, P.yp, IDA_ONE_STEP);
       if (flag < 0) {
-        st = ida_fail(&P, "IDASolve", flag, t);
+        st = ida_fail(&P, "IDASolve", flag, tabs(&P, t));
         goto done;
       }
       t = tret;
       setae_model_cf_fill(m, t, y, N_VGetArrayPointer(P.yp));
+      if (m->t_off > 0) {
+        /* a^2 may be exactly linear (SLP) or constant (pinned), where the error test lets the
+         * step grow without bound: keep it below a quarter of the time since t_m, so that no
+         * two roots of a root function share a step */
+        int fl = IDASetMaxStep(P.ida, fmax(0.05 * m->t_scale, 0.25 * t));
+        if (fl < 0) {
+          st = ida_fail(&P, "IDASetMaxStep", fl, tabs(&P, t));
+          goto done;
+        }
+      }
       if (m->force && m->phase == SETAE_PHASE_LOADING && (st = push_history(&P)) != SETAE_OK)
         goto done;
       if (m->nmom && (m->phase == SETAE_PHASE_PINNED || m->phase == SETAE_PHASE_RECEDING) &&
@@ -824,7 +841,7 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
         }
         if ((st = emit_event(&P, t, y))) goto done;
         if (detach) {
-          S->t_end = t;
+          S->t_end = tabs(&P, t);
           S->delta_end = setae_model_delta(m, y, t);
           S->detached = 1;
           m->phase = SETAE_PHASE_DETACHED;
@@ -840,7 +857,7 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
         continue;
       }
       if ((st = emit_until(&P, tret, flag == IDA_TSTOP_RETURN))) goto done;
-      if (flag == IDA_TSTOP_RETURN || tret >= t_seg_end) {
+      if (flag == IDA_TSTOP_RETURN || tret >= t_seg_end - m->t_off) {
         /* loading knots: keep the integrator's own X_i for the edge-history lookup, so that the
          * history and the state agree exactly at t_m */
         if (k + 1 < m->nk_load)
@@ -850,7 +867,7 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
     }
   }
   if (!finished) consider_min(&P, t, y, 0);
-  S->t_last = t;
+  S->t_last = tabs(&P, t);
   /* rows past the end of contact: a = 0 and Q = 0 exactly */
   if (emit && S->detached) {
     while (P.ipt < sv->n_pt && sv->t_pt[P.ipt] <= t_run_end)

@@ -199,6 +199,7 @@ int main(int argc, char **argv) {
       setae_solver *sv = NULL;
       setae_solver_create(sc, &sv);
       setae_solver_set_rtol(sv, 1e-13);
+      setae_solver_set_closed_form_unloading(sv, 0);
       if (setae_solver_run(sv)) {
         fprintf(stderr, "%s: reference failed: %s\n", B->name, setae_solver_message(sv));
         return 2;
@@ -208,9 +209,11 @@ int main(int argc, char **argv) {
       /* NOUT equally spaced times inside (0, t_end), off both ends */
       for (int k = 0; k < NOUT; k++) tout[k] = tend * (k + 0.5) / NOUT;
     }
-    fprintf(stderr, "%s: reference (IDA rtol 1e-13, no merging)\n", B->name);
-    run_ida_form(sc, 1e-13, tout, 2, &ref);
-    run_ida_form(sc, 1e-12, tout, 2, &ref12);
+    /* the reference: the internal-variable formulation (moment states for the Schapery memory,
+     * no closed forms on unloading, no merging), a different method from setae's default */
+    fprintf(stderr, "%s: reference (IDA, internal variables, rtol 1e-13)\n", B->name);
+    run_ida_form(sc, 1e-13, tout, 1, &ref);
+    run_ida_form(sc, 1e-12, tout, 1, &ref12);
     if (!strcmp(B->name, "winkler_slp")) {
       const setae_material *m = setae_scene_material(sc);
       const setae_protocol *p = setae_scene_protocol(sc);
