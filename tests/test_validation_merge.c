@@ -9,6 +9,7 @@
 #include <stdlib.h>
 
 #include "check.h"
+#include "run.h"
 #include "setae/error.h"
 #include "setae/material.h"
 #include "setae/protocol.h"
@@ -41,14 +42,7 @@ static setae_solver *run(const setae_material *m, double merge_tol, const double
   st = st ? st : setae_solver_set_rtol(sv, 1e-11);
   st = st ? st : setae_solver_set_merge_tol(sv, merge_tol);
   st = st ? st : (tp ? setae_solver_set_pressure_times(sv, NP, tp, 3) : 0);
-  st = st ? st : setae_solver_run(sv);
-  if (st) {
-    fprintf(stderr, "run failed: %s %s\n", setae_strerror(st), sv ? setae_solver_message(sv) : "");
-    setae_solver_free(&sv);
-  }
-  setae_protocol_free(&p);
-  setae_scene_free(&sc);
-  return sv;
+  return finish_run(st, sv, &p, &sc);
 }
 
 /* the pressure at r = 0 at each of the NP times (the first point of each profile) */

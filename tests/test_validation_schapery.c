@@ -8,6 +8,7 @@
 #include <stdlib.h>
 
 #include "check.h"
+#include "run.h"
 #include "setae/error.h"
 #include "setae/material.h"
 #include "setae/protocol.h"
@@ -32,14 +33,7 @@ static setae_solver *run(const setae_material *m, double tm, double V, int law, 
   st = st ? st : setae_solver_create(sc, &sv);
   st = st ? st : setae_solver_set_rtol(sv, rtol);
   st = st ? st : (tout ? setae_solver_set_output_times(sv, nout, tout) : 0);
-  st = st ? st : setae_solver_run(sv);
-  if (st) {
-    fprintf(stderr, "run failed: %s %s\n", setae_strerror(st), sv ? setae_solver_message(sv) : "");
-    setae_solver_free(&sv);
-  }
-  setae_protocol_free(&p);
-  setae_scene_free(&sc);
-  return sv;
+  return finish_run(st, sv, &p, &sc);
 }
 
 static double rel(double a, double b) { return fabs(a - b) / fabs(b); }

@@ -9,6 +9,7 @@
 #include <stdlib.h>
 
 #include "check.h"
+#include "run.h"
 #include "setae/error.h"
 #include "setae/material.h"
 #include "setae/protocol.h"
@@ -34,14 +35,7 @@ static setae_solver *run(const setae_material *m, size_t nk, const double *tk, c
   st = st ? st : setae_solver_set_closed_form_unloading(sv, cf);
   st = st ? st : (tout ? setae_solver_set_output_times(sv, NOUT, tout) : 0);
   st = st ? st : setae_solver_set_event_rows(sv, 0);
-  st = st ? st : setae_solver_run(sv);
-  if (st) {
-    fprintf(stderr, "run failed: %s %s\n", setae_strerror(st), sv ? setae_solver_message(sv) : "");
-    setae_solver_free(&sv);
-  }
-  setae_protocol_free(&p);
-  setae_scene_free(&sc);
-  return sv;
+  return finish_run(st, sv, &p, &sc);
 }
 
 /* cf against moments on one table; returns the worst difference (times relative, Q relative to
