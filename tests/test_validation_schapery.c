@@ -91,8 +91,38 @@ static double compare(const setae_material *m, double tau_R, double eps1, double
   return worst;
 }
 
+/* The limit of instantaneous unloading with a soft material (rho = 1e-3, eps1 = 1e-6): the
+ * whole debonding lasts ~1e-9 s at t = 10 s, and the glassy weights 1/rho make the pressure a
+ * small difference of large terms. Errors on the unloading clock t - t_m. */
+static double corner(const setae_material *m, double eps1, double pcbar) {
+  const double tm = 10, V = D00 / eps1, pc = pcbar * KK * D00;
+  setae_reference ref = {m, KK, RR, D00, tm, V, 1, pc, 1e-12};
+  setae_reference_events ev;
+  CHECK(setae_reference_solve(&ref, &ev) == SETAE_OK);
+  setae_solver *sv = run(m, tm, V, 3, pc, 1e-10, 0, NULL);
+  CHECK(sv != NULL);
+  if (!sv) return INFINITY;
+  const setae_summary *S = setae_solver_summary(sv);
+  const double T = ev.x_end, qs = M_PI * KK * RR * D00 * D00;
+  const double e_inc = fabs(S->dt_inc - ev.x_inc) / T, e_end = fabs(S->dt_end - ev.x_end) / T;
+  const double e_off = fabs(S->Q_pulloff - ev.Q_pulloff) / fmax(fabs(ev.Q_pulloff), qs);
+  printf("corner    rho %.3g eps1 %-5g pbar_c %-4g: unloading lasts %.2e; t_inc %.1e t_end %.1e "
+         "Q_off %.1e (unloading clock)\n",
+         setae_material_rho(m), eps1, pcbar, T, e_inc, e_end, e_off);
+  setae_solver_free(&sv);
+  return fmax(e_inc, fmax(e_end, e_off));
+}
+
 int main(void) {
   double worst = 0;
+  {
+    setae_material *m = NULL;
+    CHECK(setae_material_create_standard_solid(1e-3, 1.0, &m) == SETAE_OK);
+    double wc = fmax(corner(m, 1e-6, 1e-3), corner(m, 1e-6, 1.0));
+    printf("worst error at the corners: %.3e\n", wc);
+    CHECK(wc < 1e-8);
+    setae_material_free(&m);
+  }
   const double rhos[] = {0.1, 0.5}, eps1s[] = {0.1, 1, 10}, pcs[] = {0.2, 1.0};
   for (size_t i = 0; i < 2; i++) {
     setae_material *m = NULL;

@@ -10,7 +10,8 @@
  *   schapery: rho p^2 + sum_k W_k = (p_c/k_inf)^2 with W_k' = -W_k/theta_k + (h_k/theta_k) p^2
  *             from t0(v) (p(v,t0) = 0), integrated by CVODE with rootfinding (eqs. 58-59).
  * The contact radius is the inverse map, a(t)^2 = v with t_d(v) = t (Brent), and
- * Q(t) = pi k_inf int_0^{a^2} p(v,t) dv by GSL adaptive quadrature. */
+ * Q(t) = pi k_inf int_0^{a^2} p(v,t) dv by Gauss-Legendre (p is linear in v). Internally time is
+ * counted from t_m, so that short debonding after a long dwell keeps full precision. */
 #ifndef SETAE_REFERENCE_H
 #define SETAE_REFERENCE_H
 
@@ -30,6 +31,7 @@ typedef struct {
 
 typedef struct {
   double t_inc, Q_inc, t_pulloff, Q_pulloff, t_end;
+  double x_inc, x_pulloff, x_end; /* the same times on the unloading clock, t - t_m, exactly */
   int pulloff_at_kink;
 } setae_reference_events;
 

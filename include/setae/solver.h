@@ -58,6 +58,8 @@ typedef struct {
   double t_pulloff, Q_pulloff, delta_pulloff, a_pulloff; /* global minimum of Q */
   int pulloff_at_kink;                                   /* 1 if Q_off = Q(t_inc), 0 if smooth */
   double t_end, delta_end;                               /* full detachment, a = 0 */
+  double dt_inc, dt_pulloff, dt_end; /* t_inc, t_pulloff, t_end - t_m, exact on the closed-form
+                                      * unloading (the absolute times round to ulp(t_m)) */
   int detached;                                          /* 0 if the run stopped before a = 0 */
   double t_last;                                         /* last time integrated */
   long steps, residual_evals, jac_evals, nonlin_iters, err_test_fails, nonlin_conv_fails;

@@ -161,6 +161,9 @@ void setae_print_summary(FILE *f, const setae_scene *sc, const setae_solver *s) 
   kv(f, "Qbar_pulloff", S->Q_pulloff / (2 * M_PI * sc->R * dmax * dmax * sc->k_inf));
   kv(f, "t_end", S->t_end);
   kv(f, "delta_end", S->delta_end);
+  kv(f, "dt_inc", S->dt_inc);
+  kv(f, "dt_pulloff", S->dt_pulloff);
+  kv(f, "dt_end", S->dt_end);
   fprintf(f, "detached = %s\n", S->detached ? "yes" : "no");
   /* under force control the run ends where Q can no longer be followed: with law none, at
    * Q -> 0, which is full detachment; nothing is continued past that point */

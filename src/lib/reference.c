@@ -20,10 +20,22 @@ typedef struct {
   double v; /* the material point */
 } point_t;
 
-/* p(v,t)/k_inf on unloading (eq. 55) */
-static double ref_p(const setae_reference *r, double v, double t) {
-  return setae_material_relaxation(r->mat, t) * (r->delta00 - v / (2 * r->R)) -
-         r->V * setae_material_relaxation_integral(r->mat, t - r->t_m);
+/* Time inside: x = t - t_m, the unloading clock, so that a debonding that lasts 1e-9 s after a
+ * 10 s dwell is resolved to full precision (t itself carries ulp(t_m) ~ 2e-15 s). */
+
+/* Psi(t_m + x) */
+static double ref_psi(const setae_reference *r, double x) {
+  const size_t n = setae_material_nterms(r->mat);
+  const double *g = setae_material_g(r->mat), *tau = setae_material_tau(r->mat);
+  double psi = 1;
+  for (size_t i = 0; i < n; i++) psi += g[i] * exp(-r->t_m / tau[i]) * exp(-x / tau[i]);
+  return psi;
+}
+
+/* p(v, t_m + x)/k_inf on unloading (eq. 55) */
+static double ref_p(const setae_reference *r, double v, double x) {
+  return ref_psi(r, x) * (r->delta00 - v / (2 * r->R)) -
+         r->V * setae_material_relaxation_integral(r->mat, x);
 }
 
 static double brent(double (*f)(double, void *), void *par, double a, double b, double tol) {
@@ -50,12 +62,12 @@ static double p_fn(double t, void *vp) {
   return ref_p(q->r, q->v, t) + q->off;
 }
 
-/* first time after t_m at which p(v,t) + off = 0 (p decreases with t on unloading) */
+/* first x > 0 at which p(v, t_m + x) + off = 0 (p decreases on unloading) */
 static double p_crossing(const setae_reference *r, double v, double off) {
   struct pfn q = {r, v, off};
-  double a = r->t_m, b = r->t_m + r->delta00 / r->V;
+  double a = 0, b = r->delta00 / r->V;
   if (p_fn(a, &q) <= 0) return a;
-  while (p_fn(b, &q) > 0) b = r->t_m + 2 * (b - r->t_m);
+  while (p_fn(b, &q) > 0) b *= 2;
   return brent(p_fn, &q, a, b, 1e-15);
 }
 
@@ -82,7 +94,8 @@ static int root(sunrealtype t, N_Vector y, sunrealtype *g, void *ud) {
   return 0;
 }
 
-int setae_reference_detach_time(const setae_reference *r, double v, double *t_d) {
+/* x_d(v): the point's detachment on the unloading clock */
+static int detach_x(const setae_reference *r, double v, double *t_d) {
   const double pc = r->p_c / r->k_inf;
   if (!r->schapery) {
     *t_d = p_crossing(r, v, pc);
@@ -138,6 +151,13 @@ out:
   return st;
 }
 
+int setae_reference_detach_time(const setae_reference *r, double v, double *t_d) {
+  double x;
+  int st = detach_x(r, v, &x);
+  *t_d = r->t_m + x;
+  return st;
+}
+
 struct afn {
   const setae_reference *r;
   double t;
@@ -146,15 +166,16 @@ struct afn {
 static double area_fn(double v, void *vp) {
   struct afn *q = vp;
   double td;
-  if (setae_reference_detach_time(q->r, v, &td)) q->err = 1;
+  if (detach_x(q->r, v, &td)) q->err = 1;
   return td - q->t;
 }
 
-int setae_reference_area(const setae_reference *r, double t, double *s) {
+/* a^2 at x on the unloading clock */
+static int area_x(const setae_reference *r, double t, double *s) {
   const double sm = 2 * r->R * r->delta00;
   double t_inc, t_end;
-  int st = setae_reference_detach_time(r, sm, &t_inc);
-  if (!st) st = setae_reference_detach_time(r, 0, &t_end);
+  int st = detach_x(r, sm, &t_inc);
+  if (!st) st = detach_x(r, 0, &t_end);
   if (st) return st;
   if (t <= t_inc) {
     *s = sm;
@@ -169,6 +190,10 @@ int setae_reference_area(const setae_reference *r, double t, double *s) {
   return q.err ? SETAE_ERR_SOLVER : SETAE_OK;
 }
 
+int setae_reference_area(const setae_reference *r, double t, double *s) {
+  return area_x(r, t - r->t_m, s);
+}
+
 struct qfn {
   const setae_reference *r;
   double t;
@@ -178,9 +203,10 @@ static double q_integrand(double v, void *vp) {
   return ref_p(q->r, v, q->t);
 }
 
-int setae_reference_force(const setae_reference *r, double t, double *Q) {
+/* Q at x on the unloading clock */
+static int force_x(const setae_reference *r, double t, double *Q) {
   double s;
-  int st = setae_reference_area(r, t, &s);
+  int st = area_x(r, t, &s);
   if (st) return st;
   /* p is linear in v at fixed t: 4-point Gauss-Legendre is exact (an independent check of the
    * solver's moment formulation) */
@@ -194,6 +220,10 @@ int setae_reference_force(const setae_reference *r, double t, double *Q) {
   return SETAE_OK;
 }
 
+int setae_reference_force(const setae_reference *r, double t, double *Q) {
+  return force_x(r, t - r->t_m, Q);
+}
+
 struct mfn {
   const setae_reference *r;
   int err;
@@ -201,15 +231,16 @@ struct mfn {
 static double force_fn(double t, void *vp) {
   struct mfn *q = vp;
   double Q = NAN;
-  if (setae_reference_force(q->r, t, &Q)) q->err = 1;
+  if (force_x(q->r, t, &Q)) q->err = 1;
   return Q;
 }
 
 int setae_reference_solve(const setae_reference *r, setae_reference_events *ev) {
+  /* on the unloading clock throughout (ev->x_*), absolute times at the end */
   const double sm = 2 * r->R * r->delta00;
-  int st = setae_reference_detach_time(r, sm, &ev->t_inc);
-  if (!st) st = setae_reference_detach_time(r, 0, &ev->t_end);
-  if (!st) st = setae_reference_force(r, ev->t_inc, &ev->Q_inc);
+  int st = detach_x(r, sm, &ev->t_inc);
+  if (!st) st = detach_x(r, 0, &ev->t_end);
+  if (!st) st = force_x(r, ev->t_inc, &ev->Q_inc);
   if (st) return st;
   /* global minimum: scan Q on (t_inc, t_end) uniformly and geometrically towards t_end (weak
    * adhesion puts the minimum just before detachment), then Brent's minimizer bracketed by the
@@ -259,5 +290,11 @@ int setae_reference_solve(const setae_reference *r, setae_reference_events *ev) 
       ev->Q_pulloff = best_Q;
     }
   }
+  ev->x_inc = ev->t_inc;
+  ev->x_end = ev->t_end;
+  ev->x_pulloff = ev->t_pulloff;
+  ev->t_inc += r->t_m;
+  ev->t_end += r->t_m;
+  ev->t_pulloff += r->t_m;
   return q.err ? SETAE_ERR_SOLVER : SETAE_OK;
 }

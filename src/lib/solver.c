@@ -202,6 +202,7 @@ typedef struct {
   int roots[3]; /* root kinds active, in IDA's order */
   int nroots;
   double cand_t, cand_Q, cand_d, cand_a; /* running global minimum of Q on unloading */
+  double cand_dt;                        /* its time since t_m */
   int cand_kink;
   double *scratch; /* 2 neq: y, y' filled from the closed forms (root functions) */
   char ida_msg[256];
@@ -372,6 +373,7 @@ static void consider_min(pass_t *P, double t, const double *y, int kink) {
     double s = y[2 * m->n];
     P->cand_Q = Q;
     P->cand_t = tabs(P, t);
+    P->cand_dt = setae_model_cf_x(m, t);
     P->cand_d = setae_model_delta(m, y, t);
     P->cand_a = sqrt(s > 0 ? s : 0);
     P->cand_kink = kink;
@@ -555,6 +557,7 @@ static int begin_unloading(pass_t *P, double t, const double *y) {
     if (m->law == SETAE_ADHESION_SLP && m->dl_max <= 0) { /* eq. 5 holds at once */
       m->phase = SETAE_PHASE_RECEDING;
       record_event(&S->t_inc, &S->delta_inc, &S->a_inc, &S->Q_inc, P, t, y);
+      S->dt_inc = 0.0;
       consider_min(P, t, y, 1);
     }
   } else {
@@ -592,6 +595,7 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
   S->t_inc = S->delta_inc = S->a_inc = S->Q_inc = NAN;
   S->t_pulloff = S->Q_pulloff = S->delta_pulloff = S->a_pulloff = NAN;
   S->t_end = S->delta_end = NAN;
+  S->dt_inc = S->dt_pulloff = S->dt_end = NAN;
   sv->nrows = 0;
   sv->nprows = 0;
 
@@ -842,6 +846,7 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
         if ((st = emit_event(&P, t, y))) goto done;
         if (detach) {
           S->t_end = tabs(&P, t);
+          S->dt_end = setae_model_cf_x(m, t);
           S->delta_end = setae_model_delta(m, y, t);
           S->detached = 1;
           m->phase = SETAE_PHASE_DETACHED;
@@ -850,6 +855,7 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
         }
         if (inc) {
           record_event(&S->t_inc, &S->delta_inc, &S->a_inc, &S->Q_inc, &P, t, y);
+          S->dt_inc = setae_model_cf_x(m, t);
           consider_min(&P, t, y, 1);
           m->phase = SETAE_PHASE_RECEDING;
           if ((st = restart(&P, t, 0))) goto done;
@@ -885,6 +891,7 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
   }
   if (!isnan(P.cand_Q)) {
     S->t_pulloff = P.cand_t;
+    S->dt_pulloff = P.cand_dt;
     S->Q_pulloff = P.cand_Q;
     S->delta_pulloff = P.cand_d;
     S->a_pulloff = P.cand_a;

@@ -31,6 +31,7 @@ static const double K = 0.02, R = 3.0, D = 0.05, TOL = 1e-6;
 typedef struct {
   int ok;
   double t_inc, Q_off, t_end;
+  double x_inc, x_end; /* t_inc, t_end on the unloading clock t - t_m */
   long steps;
   char msg[200];
 } res_t;
@@ -49,15 +50,17 @@ static void ida(const setae_scene *sc, double rtol, res_t *r) {
     r->t_inc = S->t_inc;
     r->Q_off = S->Q_pulloff;
     r->t_end = S->t_end;
+    r->x_inc = S->dt_inc;
+    r->x_end = S->dt_end;
     r->steps = S->steps;
   }
   setae_solver_free(&sv);
 }
 
-static double err3(const res_t *r, const res_t *ref, double t_m) {
-  /* times on the unloading clock t - t_m; Q_off relative to itself */
-  double e = fabs((r->t_inc - t_m) - (ref->t_inc - t_m)) / fabs(ref->t_end - t_m);
-  e = fmax(e, fabs(r->t_end - ref->t_end) / fabs(ref->t_end - t_m));
+static double err3(const res_t *r, const res_t *ref) {
+  /* times on the unloading clock t - t_m (setae and the reference report it exactly) */
+  double e = fabs(r->x_inc - ref->x_inc) / fabs(ref->x_end);
+  e = fmax(e, fabs(r->x_end - ref->x_end) / fabs(ref->x_end));
   /* Q_off relative to max(|Q_off|, pi k R delta00^2): Q is a small difference of terms of that
    * size, so its error is absolute on that scale (as in test_validation_schapery) */
   e = fmax(e, fabs(r->Q_off - ref->Q_off) / fmax(fabs(ref->Q_off), M_PI * K * R * D * D));
@@ -65,8 +68,8 @@ static double err3(const res_t *r, const res_t *ref, double t_m) {
 }
 
 static void row(FILE *f, const char *mat, double rho, double eps1, double pc, const char *method,
-                const res_t *r, const res_t *ref, double t_m, double cpu) {
-  double e = r->ok ? err3(r, ref, t_m) : NAN;
+                const res_t *r, const res_t *ref, double cpu) {
+  double e = r->ok ? err3(r, ref) : NAN;
   const char *status = !r->ok ? "failed" : (e <= TOL ? "met" : "tolerance not met");
   fprintf(f, "%s,%.3g,%.3g,%.3g,%s,%.3g,%.6g,%ld,%s,\"%s\"\n", mat, rho, eps1, pc, method, e, cpu,
           r->steps, status, r->msg);
@@ -95,6 +98,8 @@ static void point(FILE *f, const char *mname, const setae_material *m, double ep
     ref.t_inc = ev.t_inc;
     ref.Q_off = ev.Q_pulloff;
     ref.t_end = ev.t_end;
+    ref.x_inc = ev.x_inc;
+    ref.x_end = ev.x_end;
     snprintf(ref.msg, sizeof ref.msg, "%s", ref.ok ? "" : "reference (CVODE) failed");
   }
   const double rho = setae_material_rho(m);
@@ -106,7 +111,7 @@ static void point(FILE *f, const char *mname, const setae_material *m, double ep
   }
   double c0 = cpu_now();
   ida(sc, 1e-8, &r);
-  row(f, mname, rho, eps1, pcbar, "ida", &r, &ref, t_m, cpu_now() - c0);
+  row(f, mname, rho, eps1, pcbar, "ida", &r, &ref, cpu_now() - c0);
   bl_scene bs = {setae_material_nterms(m), setae_material_g(m), setae_material_tau(m),
                  setae_material_h(m), setae_material_theta(m), rho, K, R, D, t_m, V, 1, NAN,
                  pcbar * K * D};
@@ -124,9 +129,11 @@ static void point(FILE *f, const char *mname, const setae_material *m, double ep
   r.t_inc = br.t_inc;
   r.Q_off = br.Q_off;
   r.t_end = br.t_end;
+  r.x_inc = br.t_inc - t_m;
+  r.x_end = br.t_end - t_m;
   r.steps = br.steps;
   snprintf(r.msg, sizeof r.msg, "%s", br.msg);
-  row(f, mname, rho, eps1, pcbar, "explicit", &r, &ref, t_m, cpu_now() - c0);
+  row(f, mname, rho, eps1, pcbar, "explicit", &r, &ref, cpu_now() - c0);
   memset(&br, 0, sizeof br);
   br.nout = 1;
   br.tout = tout;
@@ -138,9 +145,11 @@ static void point(FILE *f, const char *mname, const setae_material *m, double ep
   r.t_inc = br.t_inc;
   r.Q_off = br.Q_off;
   r.t_end = br.t_end;
+  r.x_inc = br.t_inc - t_m;
+  r.x_end = br.t_end - t_m;
   r.steps = br.steps;
   snprintf(r.msg, sizeof r.msg, "%s", br.msg);
-  row(f, mname, rho, eps1, pcbar, "volterra", &r, &ref, t_m, cpu_now() - c0);
+  row(f, mname, rho, eps1, pcbar, "volterra", &r, &ref, cpu_now() - c0);
   setae_protocol_free(&p);
   setae_scene_free(&sc);
 }
