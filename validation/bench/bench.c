@@ -64,6 +64,7 @@ static void run_ida_form(const setae_scene *sc, double rtol, const double *tout,
   st = st ? st : setae_solver_set_rtol(sv, rtol);
   st = st ? st : setae_solver_set_closed_form_unloading(sv, form != 1);
   st = st ? st : (form == 2 ? setae_solver_set_merge_tol(sv, 0.0) : 0);
+  o->steps = o->res = o->jac = o->events = 0;
   st = st ? st : setae_solver_set_output_times(sv, NOUT, tout);
   st = st ? st : setae_solver_set_event_rows(sv, 0);
   st = st ? st : setae_solver_run(sv);
@@ -114,13 +115,13 @@ static double curve_err(const run_out *o, const run_out *ref) {
 static void write_row(FILE *f, const char *scene, const char *method, double rtol, const run_out *o,
                       const run_out *ref, double cpu) {
   if (!o->ok) {
-    fprintf(f, "%s,%s,%.3g,nan,nan,nan,nan,%.6g,%ld,%ld,%ld,\"failed: %s\"\n", scene, method, rtol,
-            cpu, o->steps, o->res, o->jac, o->msg);
+    fprintf(f, "%s,%s,%.3g,nan,nan,nan,nan,%.6g,%ld,%ld,%ld,\"failed: %s\",%ld\n", scene, method,
+            rtol, cpu, o->steps, o->res, o->jac, o->msg, o->events);
     return;
   }
-  fprintf(f, "%s,%s,%.3g,%.4g,%.4g,%.4g,%.4g,%.6g,%ld,%ld,%ld,ok\n", scene, method, rtol,
+  fprintf(f, "%s,%s,%.3g,%.4g,%.4g,%.4g,%.4g,%.6g,%ld,%ld,%ld,ok,%ld\n", scene, method, rtol,
           relerr(o->t_inc, ref->t_inc), relerr(o->Q_off, ref->Q_off), relerr(o->t_end, ref->t_end),
-          curve_err(o, ref), cpu, o->steps, o->res, o->jac);
+          curve_err(o, ref), cpu, o->steps, o->res, o->jac, o->events);
 }
 
 /* the baseline scene description of a setae scene (Winkler-type, displacement step) */
@@ -152,6 +153,7 @@ static void from_bl(const bl_result *r, run_out *o) {
   o->steps = r->steps;
   o->res = r->rhs_evals;
   o->jac = 0;
+  o->events = !isnan(r->t_inc) + !isnan(r->t_end); /* incubation end and detachment located */
 }
 
 int main(int argc, char **argv) {
@@ -168,7 +170,7 @@ int main(int argc, char **argv) {
     return 2;
   }
   fprintf(f, "scene,method,rtol,err_tinc,err_qoff,err_tend,err_curve,cpu_s,steps,residual_evals,"
-             "jac_evals,status\n");
+             "jac_evals,status,events\n");
   const double rtols[] = {1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12};
   const int nrt = (int)(sizeof rtols / sizeof *rtols);
   for (size_t si = 0; si < sizeof SCENES / sizeof *SCENES; si++) {
