@@ -793,7 +793,10 @@ int setae_model_consistent(setae_model *m, double t, double y[], double yp[]) {
       s = 2 * m->R * (d + m->dl_max);
       sp = 2 * m->R * dp;
     } else if (m->law == SETAE_ADHESION_SCHAPERY) {
-      if (solve_edge(m, t, y)) return 1;
+      /* at the end of incubation s = s_m already satisfies G = p_c^2 (that is the event):
+       * solve only when it does not */
+      const double g0 = setae_model_schapery_G(m, y, t, y[IS(m)], 0) / (m->pc * m->pc) - 1;
+      if (!(fabs(g0) <= 1e-13) && solve_edge(m, t, y)) return 1;
       s = y[IS(m)];
       /* s' = -G_t / G_s by central differences; G depends on t through X, delta0 and the
        * moments, whose rates do not involve s' */

@@ -219,8 +219,9 @@ static double cf_p(const setae_model *m, double p0, const double *d, double x, d
   double p = p0 + m->cf_r * x, dp = m->cf_r;
   for (size_t i = 0; i < m->n; i++) {
     if (d[i] == 0) continue;
-    p += d[i] * expm1(-x / m->tau[i]);
-    dp -= d[i] * exp(-x / m->tau[i]) / m->tau[i];
+    const double z = x / m->tau[i], e = exp(-z);
+    p += d[i] * (z < 0.5 ? expm1(-z) : e - 1); /* e - 1 loses < 2 bits for z >= 1/2 */
+    dp -= d[i] * e / m->tau[i];
   }
   if (dpdx) *dpdx = dp;
   return p;
