@@ -242,15 +242,18 @@ int setae_reference_solve(const setae_reference *r, setae_reference_events *ev) 
   if (!st) st = detach_x(r, 0, &ev->t_end);
   if (!st) st = force_x(r, ev->t_inc, &ev->Q_inc);
   if (st) return st;
-  /* global minimum: scan Q on (t_inc, t_end) uniformly and geometrically towards t_end (weak
-   * adhesion puts the minimum just before detachment), then Brent's minimizer bracketed by the
-   * nearest samples on both sides of the lowest one */
+  /* global minimum: scan Q on (t_inc, t_end) uniformly and geometrically towards both ends (weak
+   * adhesion puts the minimum just before detachment, a shallow smooth minimum may sit just after
+   * t_inc), then Brent's minimizer bracketed by the nearest samples on both sides of the lowest
+   * one. The samples are in time order. */
   struct mfn q = {r, 0};
-  enum { NU = 64, NG = 40, NS = NU + NG + 1 };
+  enum { NU = 64, NG = 40, NS = NU + 2 * NG + 1 };
   double ts[NS], Qs[NS];
   int ns = 0;
   const double L = ev->t_end - ev->t_inc;
-  for (int k = 0; k < NU; k++) ts[ns++] = ev->t_inc + L * k / NU;
+  ts[ns++] = ev->t_inc;
+  for (int j = NG; j >= 1; j--) ts[ns++] = ev->t_inc + L * ldexp(1.0, -j) / NU;
+  for (int k = 1; k < NU; k++) ts[ns++] = ev->t_inc + L * k / NU;
   for (int j = 1; j <= NG; j++) ts[ns++] = ev->t_end - L * ldexp(1.0, -j) / NU;
   ts[ns++] = ev->t_end;
   for (int k = 0; k < ns; k++) Qs[k] = k == 0 ? ev->Q_inc : (k == ns - 1 ? 0.0 : force_fn(ts[k], &q));

@@ -19,15 +19,21 @@ mkdir -p validation/fig
 term="pngcairo size 900,650 noenhanced"
 gnuplot -e "set terminal pngcairo" >/dev/null 2>&1 || term="png size 900,650"
 for scene in $(awk -F, 'NR > 1 && $2 != "reference_selfconv" {print $1}' validation/work-precision.csv | sort -u); do
-  for m in ida explicit volterra; do
+  plot=""
+  for spec in "ida|7|ida (setae default)" "ida_nomerge|6|ida, no Prony merging" \
+              "ida_moments|4|ida, internal variables (moment states)" "explicit|5|explicit (GSL rk8pd)" \
+              "volterra|9|volterra (product trapezoidal, O(N^2))"; do
+    IFS='|' read -r m pt title <<< "$spec"
     awk -F, -v s="$scene" -v m="$m" 'NR > 1 && $1 == s && $2 == m && $12 == "ok" && $4 != "nan" {
-      e = $5; if ($7 > e) e = $7; if (e <= 0) e = 1e-17; print $8, e, $4, $7 }' \
+      e = $5; if ($7 > e) e = $7; if (e <= 1e-16) e = 1e-16; print $8, e, $4, $7 }' \
       validation/work-precision.csv > "/tmp/wp_${scene}_${m}.dat"
+    [ -s "/tmp/wp_${scene}_${m}.dat" ] || continue
+    plot="${plot:+$plot, }'/tmp/wp_${scene}_${m}.dat' using 1:2 with linespoints lw 2 pt $pt title '$title'"
   done
   gnuplot <<GP
 set terminal $term
 set output 'validation/fig/wp_${scene}.png'
-set title 'work-precision: ${scene} (error = max of Q_off and curve errors)'
+set title 'work-precision: ${scene} (error = max of Q_off and curve errors; exact results drawn at 1e-16)'
 set logscale xy
 set format x '%.0e'
 set format y '%.0e'
@@ -35,9 +41,7 @@ set xlabel 'CPU time per run [s] (median)'
 set ylabel 'relative error'
 set grid
 set key top right
-plot '/tmp/wp_${scene}_ida.dat' using 1:2 with linespoints lw 2 pt 7 title 'ida (setae)', \
-     '/tmp/wp_${scene}_explicit.dat' using 1:2 with linespoints lw 2 pt 5 title 'explicit (GSL rk8pd)', \
-     '/tmp/wp_${scene}_volterra.dat' using 1:2 with linespoints lw 2 pt 9 title 'volterra (product trapezoidal, O(N^2))'
+plot $plot
 GP
   echo "validation/fig/wp_${scene}.png" >&2
 done
