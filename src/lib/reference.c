@@ -247,12 +247,12 @@ int setae_reference_solve(const setae_reference *r, setae_reference_events *ev) 
    * t_inc), then Brent's minimizer bracketed by the nearest samples on both sides of the lowest
    * one. The samples are in time order. */
   struct mfn q = {r, 0};
-  enum { NU = 64, NG = 40, NS = NU + 2 * NG + 1 };
+  enum { NU = 64, NG = 40, NI = 30, NS = NU + NG + NI + 1 };
   double ts[NS], Qs[NS];
   int ns = 0;
   const double L = ev->t_end - ev->t_inc;
   ts[ns++] = ev->t_inc;
-  for (int j = NG; j >= 1; j--) ts[ns++] = ev->t_inc + L * ldexp(1.0, -j) / NU;
+  for (int j = NI; j >= 1; j--) ts[ns++] = ev->t_inc + L * ldexp(1.0, -j) / NU;
   for (int k = 1; k < NU; k++) ts[ns++] = ev->t_inc + L * k / NU;
   for (int j = 1; j <= NG; j++) ts[ns++] = ev->t_end - L * ldexp(1.0, -j) / NU;
   ts[ns++] = ev->t_end;
@@ -287,7 +287,9 @@ int setae_reference_solve(const setae_reference *r, setae_reference_events *ev) 
       best_Q = gsl_min_fminimizer_f_minimum(m);
     }
     gsl_min_fminimizer_free(m);
-    if (best_Q < ev->Q_inc) {
+    /* smooth only if clearly below the kink: a difference at the level of Q's own noise
+     * (1e-12 of |Q_inc|) is no minimum */
+    if (best_Q < ev->Q_inc - 1e-12 * fabs(ev->Q_inc)) {
       ev->pulloff_at_kink = 0;
       ev->t_pulloff = best_t;
       ev->Q_pulloff = best_Q;
