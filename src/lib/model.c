@@ -98,7 +98,7 @@ int setae_model_init(setae_model *m, const setae_scene *scene, int flags) {
   m->cf = !(flags & SETAE_MODEL_MOMENTS) && setae_model_cf_eligible(m);
   if (m->cf) {
     m->nmom = 0;
-    m->cf_a = malloc(6 * m->n * sizeof *m->cf_a);
+    m->cf_a = malloc(7 * m->n * sizeof *m->cf_a);
     if (!m->cf_a) {
       setae_model_free(m);
       return SETAE_ERR_NOMEM;
@@ -368,26 +368,30 @@ double setae_model_A(const setae_model *m, const double y[], double t) {
 
 static double *cf_Fwork(setae_model *m) { return m->cf_a + 5 * m->n; }
 /* X_i on the unloading ramp: e^{-x/tau} X_i(t_m) + tau r (1 - e^{-x/tau}), x = t - t_m */
-static double cf_X(const setae_model *m, size_t i, double t) {
-  const double ta = m->tau[i], x = setae_model_cf_x(m, t);
-  return exp(-x / ta) * m->X_knot[(m->nk_load - 1) * m->n + i] - ta * m->cf_r * expm1(-x / ta);
+/* the same from e = e^{-x/tau_i} (one exp shared with the other closed forms at t) */
+static double cf_X_e(const setae_model *m, size_t i, double x, double e) {
+  const double z = x / m->tau[i];
+  return e * m->X_knot[(m->nk_load - 1) * m->n + i] -
+         m->tau[i] * m->cf_r * (z < 0.5 ? expm1(-z) : e - 1);
 }
+
 
 void setae_model_cf_fill(setae_model *m, double t, double y[], double yp[]) {
   if (!cf_moments(m)) return;
   const size_t n = m->n;
   const double s = y[IS(m)], sp = yp ? yp[IS(m)] : 0.0, dp = m->cf_r;
   double *Fs = cf_Fwork(m);
+  const double x = setae_model_cf_x(m, t);
   setae_model_cf_F(m, s, Fs);
-  setae_model_edge_history(m, s, t);
+  if (yp) setae_model_edge_history_abs(m, s, m->t_m); /* E_i(s, t_m); times e below */
   for (size_t i = 0; i < n; i++) {
-    const double e = exp(-setae_model_cf_x(m, t) / m->tau[i]), X = cf_X(m, i, t);
+    const double e = exp(-x / m->tau[i]), X = cf_X_e(m, i, x, e);
     const double Xp = -X / m->tau[i] + dp;
     y[IX(i)] = X;
     y[IM(m, i)] = m->g[i] * (s * X - e * Fs[i]);
     if (yp) {
       yp[IX(i)] = Xp;
-      yp[IM(m, i)] = m->g[i] * (sp * (X - m->E[i]) + s * Xp + e * Fs[i] / m->tau[i]);
+      yp[IM(m, i)] = m->g[i] * (sp * (X - e * m->E[i]) + s * Xp + e * Fs[i] / m->tau[i]);
     }
   }
 }
@@ -550,19 +554,19 @@ int setae_model_residual(setae_model *m, double t, const double y[], const doubl
   const double d = setae_model_delta(m, y, t), dp = setae_model_rate(m, yp);
   const int cfm = cf_moments(m);
   const int edge = (m->phase == SETAE_PHASE_RECEDING) && !cfm;
-  if (m->phase == SETAE_PHASE_RECEDING) setae_model_edge_history(m, s, t);
+  if (m->phase == SETAE_PHASE_RECEDING && !(cfm && m->law == SETAE_ADHESION_SCHAPERY))
+    setae_model_edge_history(m, s, t); /* the M_i rows, or p at the edge (pc, none) */
   double sumM = 0, *Fs = cfm ? cf_Fwork(m) : NULL;
   if (cfm) setae_model_cf_F(m, s, Fs);
   for (size_t i = 0; i < n; i++) {
-    if (cfm) /* algebraic: the closed forms on the unloading ramp */
-      F[IX(i)] = y[IX(i)] - cf_X(m, i, t);
-    else
+    if (cfm) { /* algebraic: the closed forms on the unloading ramp */
+      const double x = setae_model_cf_x(m, t), e = exp(-x / m->tau[i]);
+      F[IX(i)] = y[IX(i)] - cf_X_e(m, i, x, e);
+      F[IM(m, i)] = y[IM(m, i)] - m->g[i] * (s * y[IX(i)] - e * Fs[i]);
+    } else {
       F[IX(i)] = yp[IX(i)] + y[IX(i)] / m->tau[i] - dp;
-    if (cfm)
-      F[IM(m, i)] = y[IM(m, i)] -
-                    m->g[i] * (s * y[IX(i)] - exp(-setae_model_cf_x(m, t) / m->tau[i]) * Fs[i]);
-    else
       F[IM(m, i)] = yp[IM(m, i)] + y[IM(m, i)] / m->tau[i] - m->g[i] * s * dp;
+    }
     if (edge) F[IM(m, i)] -= m->g[i] * (y[IX(i)] - m->E[i]) * sp;
     sumM += y[IM(m, i)];
   }

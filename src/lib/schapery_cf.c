@@ -24,7 +24,7 @@
 #include "model.h"
 #include "setae/error.h"
 
-/* work arrays after a_i: d, D, e^{-X/tau}, e^{-X/theta} */
+/* work arrays after a_i: d, D, e^{-X/tau}, e^{-X/theta}, F_i (model.c), e^{-t_m/tau} */
 #define CF(m, j) ((m)->cf_a + (size_t)(j) * (m)->n)
 
 int setae_model_cf_eligible(const setae_model *m) {
@@ -104,7 +104,10 @@ int setae_model_cf_begin(setae_model *m, const double y[]) {
   if (st) return st;
   m->A_m = setae_model_A(m, y, m->t_m); /* with the terms that remain */
   m->cf_dm = setae_model_delta(m, y, m->t_m);
-  for (size_t i = 0; i < n; i++) m->cf_a[i] = m->g[i] * (y[i] - m->tau[i] * m->cf_r);
+  for (size_t i = 0; i < n; i++) {
+    m->cf_a[i] = m->g[i] * (y[i] - m->tau[i] * m->cf_r);
+    CF(m, 6)[i] = exp(-m->t_m / m->tau[i]); /* for F_i */
+  }
   return SETAE_OK;
 }
 
@@ -323,7 +326,8 @@ void setae_model_cf_F(const setae_model *m, double u, double *F) {
   const size_t n = m->n, last = m->nk_load - 1;
   const double R2 = 2 * m->R, v = u / R2, v0 = vk[0] > 0 ? vk[0] : 0;
   const double vz = v < v0 ? v : v0; /* the instantaneous zone, entered at 0+ with w = v0 - depth */
-  for (size_t i = 0; i < n; i++) F[i] = R2 * exp(-m->t_m / m->tau[i]) * 0.5 * vz * vz;
+  const double *etm = CF(m, 6); /* e^{-t_m/tau_i} */
+  for (size_t i = 0; i < n; i++) F[i] = R2 * etm[i] * 0.5 * vz * vz;
   for (size_t k = 0; k < last && vk[k] < v; k++) {
     const double r = setae_protocol_rate_on(m->prot, k);
     if (!(r > 0)) continue;
