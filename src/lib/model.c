@@ -99,7 +99,8 @@ int setae_model_init(setae_model *m, const setae_scene *scene, int flags) {
   if (m->cf) {
     m->nmom = 0;
     m->cf_a = malloc(7 * m->n * sizeof *m->cf_a);
-    if (!m->cf_a) {
+    m->cf_slow = calloc(m->n, 1);
+    if (!m->cf_a || !m->cf_slow) {
       setae_model_free(m);
       return SETAE_ERR_NOMEM;
     }
@@ -120,6 +121,8 @@ void setae_model_free(setae_model *m) {
   free(m->cwork);
   free(m->cf_a);
   m->cf_a = NULL;
+  free(m->cf_slow);
+  m->cf_slow = NULL;
   free(m->red);
   m->red = NULL;
   m->uh = NULL;

@@ -67,6 +67,7 @@ typedef struct {
   int cf;
   double cf_r, cf_dm;       /* unloading rate, delta0(t_m) */
   double *cf_a;             /* a_i, then work (7 n) */
+  unsigned char *cf_slow;   /* n: term i Taylor-expanded in the current evaluation */
   /* fast Prony terms merged into the relaxed modulus on unloading (closed form only) */
   double merge_tol;         /* budget for the pressure bound, relative to k_inf delta_scale */
   size_t n_merged;

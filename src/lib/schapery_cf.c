@@ -9,8 +9,8 @@
  * and the force moments are M_i = g_i [s X_i(t) - e^{-x/tau_i} F_i(s)] (F_i below).
  * Schapery's functional integrates p^2 against the creep-rate kernel
  * sum_k (h_k/theta_k) e^{-(t-u)/theta_k} over [t0(v), t] in closed form: with s = (u - t0)/X on
- * the window X = t - t0, the terms slow on the window (X/tau_i <= 1) enter a polynomial in s by
- * their Taylor series and the fast ones stay exponentials, so that p^2 is a polynomial, the
+ * the window X = t - t0, the terms slow on the window (X/tau_i <= 1) whose weight is large next
+ * to p enter a polynomial in s by their Taylor series and the others stay exponentials, so that p^2 is a polynomial, the
  * polynomial times one exponential, and products of two exponentials, each integrated by
  *   W_m(alpha, mu) = int_0^X e^{-alpha (X - z)} e^{-mu z} (z/X)^m dz
  * from the recurrences that are stable for it (IK below). The split keeps the large weights
@@ -236,6 +236,7 @@ double setae_model_schapery_G_cf(setae_model *m, double t, double v) {
   const size_t n = m->n;
   if (!isfinite(v) || !isfinite(t)) return NAN;
   double *d = CF(m, 1), *D = CF(m, 2), *eX = CF(m, 3), *eK = CF(m, 4);
+  unsigned char *slow = m->cf_slow;
   const double p0 = cf_coeffs(m, v, d);
   const double x1 = setae_model_cf_x(m, t);
   if (!(x1 > 0)) return 0.0;
@@ -263,8 +264,9 @@ double setae_model_schapery_G_cf(setae_model *m, double t, double v) {
   }
   const double X = x1 - x0, r = m->cf_r;
   /* on [t0, t], s = (u - t0)/X: p = P0 + r X s - sum_i D_i (1 - e^{-lambda_i X s}). Terms slow
-   * on the window (lambda X <= 1) go into a polynomial in s by their Taylor series (so that the
-   * large D_i of a slow term never cancel against a constant); fast terms stay exponentials. */
+   * on the window (lambda X <= 1) whose weight is large next to p go into a polynomial in s by
+   * their Taylor series (so that their D_i never cancel against a constant); the others stay
+   * exponentials. */
   const double P0 = x0 > 0 ? cf_p(m, p0, d, x0, NULL) : p0;
   double c[CF_MMAX + 1] = {0}, c2[2 * CF_MMAX + 1] = {0}, W[2 * CF_MMAX + 1];
   int M = 1;
@@ -275,10 +277,13 @@ double setae_model_schapery_G_cf(setae_model *m, double t, double v) {
     const double lx = X / m->tau[i];
     eX[i] = exp(-lx);
     if (D[i] == 0) continue;
-    if (lx > 1) {
+    if (lx > 1 || fabs(D[i]) <= 8 * fabs(p1)) {
+      /* fast on the window, or small enough that its square cannot cancel: an exponential */
       c[0] -= D[i];
+      slow[i] = 0;
       continue;
     }
+    slow[i] = 1;
     double term = D[i];
     for (int mm = 1; mm <= CF_MMAX; mm++) {
       term *= -lx / mm;
@@ -298,7 +303,7 @@ double setae_model_schapery_G_cf(setae_model *m, double t, double v) {
     double S = 0;
     for (int mm = 0; mm <= 2 * M; mm++) S += c2[mm] * W[mm];
     for (size_t i = 0; i < n; i++) {
-      if (D[i] == 0 || X / m->tau[i] <= 1) continue;
+      if (D[i] == 0 || slow[i]) continue;
       const double li = 1 / m->tau[i];
       Wm(M, al, li, X, eX[i], ea, W);
       double sp = 0;
@@ -307,7 +312,7 @@ double setae_model_schapery_G_cf(setae_model *m, double t, double v) {
       Wm(0, al, 2 * li, X, eX[i] * eX[i], ea, W);
       S += D[i] * D[i] * W[0];
       for (size_t j = i + 1; j < n; j++) {
-        if (D[j] == 0 || X / m->tau[j] <= 1) continue;
+        if (D[j] == 0 || slow[j]) continue;
         Wm(0, al, li + 1 / m->tau[j], X, eX[i] * eX[j], ea, W);
         S += 2 * D[i] * D[j] * W[0];
       }
