@@ -98,7 +98,7 @@ int setae_model_init(setae_model *m, const setae_scene *scene, int flags) {
   m->cf = !(flags & SETAE_MODEL_MOMENTS) && setae_model_cf_eligible(m);
   if (m->cf) {
     m->nmom = 0;
-    m->cf_a = malloc(7 * m->n * sizeof *m->cf_a);
+    m->cf_a = malloc(8 * m->n * sizeof *m->cf_a);
     m->cf_slow = calloc(m->n, 1);
     if (!m->cf_a || !m->cf_slow) {
       setae_model_free(m);

@@ -66,7 +66,7 @@ typedef struct {
   /* closed-form Schapery memory (schapery_cf.c): no moment states */
   int cf;
   double cf_r, cf_dm;       /* unloading rate, delta0(t_m) */
-  double *cf_a;             /* a_i, then work (7 n) */
+  double *cf_a;             /* a_i, then work (8 n) */
   unsigned char *cf_slow;   /* n: term i Taylor-expanded in the current evaluation */
   /* fast Prony terms merged into the relaxed modulus on unloading (closed form only) */
   double merge_tol;         /* budget for the pressure bound, relative to k_inf delta_scale */

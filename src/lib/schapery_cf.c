@@ -24,7 +24,7 @@
 #include "model.h"
 #include "setae/error.h"
 
-/* work arrays after a_i: d, D, e^{-X/tau}, e^{-X/theta}, F_i (model.c), e^{-t_m/tau} */
+/* work arrays after a_i: d, D, e^{-X/tau}, e^{-X/theta}, F_i (model.c), e^{-t_m/tau}, 1/tau */
 #define CF(m, j) ((m)->cf_a + (size_t)(j) * (m)->n)
 
 int setae_model_cf_eligible(const setae_model *m) {
@@ -107,6 +107,7 @@ int setae_model_cf_begin(setae_model *m, const double y[]) {
   for (size_t i = 0; i < n; i++) {
     m->cf_a[i] = m->g[i] * (y[i] - m->tau[i] * m->cf_r);
     CF(m, 6)[i] = exp(-m->t_m / m->tau[i]); /* for F_i */
+    CF(m, 7)[i] = 1 / m->tau[i];
   }
   return SETAE_OK;
 }
@@ -205,6 +206,14 @@ static void Wm(int mmax, double alpha, double mu, double X, double emu, double e
   for (int mm = 0; mm <= mmax; mm++) W[mm] *= f;
 }
 
+/* W_0 alone (the products of two exponentials, n^2 of them per creep term): the same formulas
+ * as Wm, inline */
+static inline double W0(double alpha, double mu, double X, double emu, double ea) {
+  const double d = alpha - mu, c = d * X;
+  if (c > 2 || c < -2) return (emu - ea) / d; /* both kept: no ratio can overflow */
+  return c != 0 ? X * emu * (-expm1(-c) / c) : X * emu;
+}
+
 /* d_i of the point v and its pressure at t_m, p0 = delta_m - v/(2R) + sum g_i (X_i(t_m) - E_i) */
 static double cf_coeffs(setae_model *m, double v, double *d) {
   setae_model_edge_history_abs(m, v, m->t_m);
@@ -237,6 +246,7 @@ double setae_model_schapery_G_cf(setae_model *m, double t, double v) {
   if (!isfinite(v) || !isfinite(t)) return NAN;
   double *d = CF(m, 1), *D = CF(m, 2), *eX = CF(m, 3), *eK = CF(m, 4);
   unsigned char *slow = m->cf_slow;
+  const double *rtau = CF(m, 7); /* 1/tau_i */
   const double p0 = cf_coeffs(m, v, d);
   const double x1 = setae_model_cf_x(m, t);
   if (!(x1 > 0)) return 0.0;
@@ -309,13 +319,10 @@ double setae_model_schapery_G_cf(setae_model *m, double t, double v) {
       double sp = 0;
       for (int mm = 0; mm <= M; mm++) sp += c[mm] * W[mm];
       S += 2 * D[i] * sp;
-      Wm(0, al, 2 * li, X, eX[i] * eX[i], ea, W);
-      S += D[i] * D[i] * W[0];
-      for (size_t j = i + 1; j < n; j++) {
-        if (D[j] == 0 || slow[j]) continue;
-        Wm(0, al, li + 1 / m->tau[j], X, eX[i] * eX[j], ea, W);
-        S += 2 * D[i] * D[j] * W[0];
-      }
+      double pairs = D[i] * W0(al, 2 * li, X, eX[i] * eX[i], ea);
+      for (size_t j = i + 1; j < n; j++)
+        if (D[j] != 0 && !slow[j]) pairs += 2 * D[j] * W0(al, li + rtau[j], X, eX[i] * eX[j], ea);
+      S += D[i] * pairs;
     }
     G += m->h[k] / m->theta[k] * S;
   }
