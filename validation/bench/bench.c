@@ -238,24 +238,34 @@ int main(int argc, char **argv) {
     /* IDA, and for the Schapery scenes also IDA with the moment states (what the closed form
      * gains) */
     const int nform = setae_scene_adhesion(sc) == SETAE_ADHESION_SCHAPERY ? 3 : 1;
-    for (int form = 0; form < nform; form++) {
-      const char *mname = form == 0 ? "ida" : (form == 1 ? "ida_moments" : "ida_nomerge");
-      for (int ir = 0; ir < nrt; ir++) {
-        double *cpu = malloc((size_t)reps * sizeof *cpu);
-        int nr = 0;
-        for (int r = 0; r < reps; r++) {
+    /* the variants are interleaved within each repetition, so that a change of the machine's
+     * load over the run does not favour one of them */
+    const int forms[3] = {0, 2, 1};
+    const char *fname[3] = {"ida", "ida_nomerge", "ida_moments"};
+    const int nf = nform == 3 ? 3 : 1;
+    run_out *oo = malloc(3 * sizeof *oo);
+    double *cpu = malloc(3 * (size_t)reps * sizeof *cpu);
+    if (!oo || !cpu) return 2;
+    for (int ir = 0; ir < nrt; ir++) {
+      int nr[3] = {0, 0, 0};
+      for (int r = 0; r < reps; r++)
+        for (int fi = 0; fi < nf; fi++) {
+          if (nr[fi] && cpu[fi * reps + nr[fi] - 1] > 1.0) continue; /* slow runs: fewer repeats */
           double c0 = cpu_now();
-          run_ida_form(sc, rtols[ir], tout, form, &o);
-          cpu[nr++] = cpu_now() - c0;
-          if (cpu[nr - 1] > 1.0) break; /* slow runs: fewer repeats */
+          run_ida_form(sc, rtols[ir], tout, forms[fi], &oo[fi]);
+          cpu[fi * reps + nr[fi]++] = cpu_now() - c0;
         }
-        qsort(cpu, (size_t)nr, sizeof *cpu, cmp_double);
-        write_row(f, B->name, mname, rtols[ir], &o, &ref, cpu[nr / 2]);
-        fprintf(stderr, "%s: %s rtol %.0e: %.3g ms\n", B->name, mname, rtols[ir],
-                1e3 * cpu[nr / 2]);
-        free(cpu);
+      for (int fi = 0; fi < nf; fi++) {
+        double *c = cpu + fi * reps;
+        qsort(c, (size_t)nr[fi], sizeof *c, cmp_double);
+        write_row(f, B->name, fname[fi], rtols[ir], &oo[fi], &ref, c[nr[fi] / 2]);
+        fprintf(stderr, "%s: %s rtol %.0e: %.3g ms\n", B->name, fname[fi], rtols[ir],
+                1e3 * c[nr[fi] / 2]);
       }
     }
+    o = oo[0];
+    free(oo);
+    free(cpu);
     /* baselines */
     if (B->baselines && !ida_only) {
       bl_scene bs;
