@@ -30,7 +30,7 @@ struct setae_solver {
   int ok;
   long max_steps;
   int closed_form; /* loading stage of a displacement protocol from its closed form (default) */
-  int cf_memory;   /* Schapery memory in closed form where it applies (default) */
+  int cf_unloading; /* closed-form unloading stage where it applies (default) */
   double merge_tol; /* < 0: rtol / 10 */
   size_t n_pt, n_pr;
   double *t_pt; /* pressure times */
@@ -68,7 +68,7 @@ int setae_solver_create(const setae_scene *scene, setae_solver **out) {
   s->t_fault = INFINITY;
   s->max_steps = 2000000;
   s->closed_form = 1;
-  s->cf_memory = 1;
+  s->cf_unloading = 1;
   s->merge_tol = -1;
   *out = s;
   return SETAE_OK;
@@ -148,7 +148,7 @@ int setae_solver_set_closed_form_loading(setae_solver *s, int on) {
 
 int setae_solver_set_closed_form_unloading(setae_solver *s, int on) {
   if (!s) return SETAE_ERR_INVALID;
-  s->cf_memory = on ? 1 : 0;
+  s->cf_unloading = on ? 1 : 0;
   return SETAE_OK;
 }
 
@@ -599,7 +599,7 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
   sv->nrows = 0;
   sv->nprows = 0;
 
-  int st = setae_model_init(&P.m, sv->scene, sv->cf_memory ? 0 : SETAE_MODEL_MOMENTS);
+  int st = setae_model_init(&P.m, sv->scene, sv->cf_unloading ? 0 : SETAE_MODEL_MOMENTS);
   if (st) return st;
   S->closed_form_unloading = P.m.cf;
   S->terms = P.m.n;
