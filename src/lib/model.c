@@ -95,7 +95,7 @@ int setae_model_init(setae_model *m, const setae_scene *scene, int flags) {
                                   m->tau[i] * r * expm1(-hh / m->tau[i]);
     }
   }
-  m->cf = !(flags & SETAE_MODEL_MOMENTS) && setae_model_cf_eligible(m);
+  m->cf = !(flags & SETAE_MODEL_INTEGRATED) && setae_model_cf_eligible(m);
   if (m->cf) {
     m->nmom = 0;
     m->cf_a = malloc(8 * m->n * sizeof *m->cf_a);

@@ -83,9 +83,9 @@ typedef struct {
   double *E;                /* n: exp(-(t - t*)/tau_i) X_i(t*) */
 } setae_model;
 
-/* flags: SETAE_MODEL_MOMENTS forces the moment states for the Schapery memory even where the
- * closed form applies. */
-enum { SETAE_MODEL_MOMENTS = 1 };
+/* flags: SETAE_MODEL_INTEGRATED integrates the internal variables on unloading (and the Schapery
+ * memory by its moment states) even where the closed-form unloading applies. */
+enum { SETAE_MODEL_INTEGRATED = 1 };
 int setae_model_init(setae_model *m, const setae_scene *scene, int flags);
 void setae_model_free(setae_model *m);
 

@@ -599,7 +599,7 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
   sv->nrows = 0;
   sv->nprows = 0;
 
-  int st = setae_model_init(&P.m, sv->scene, sv->cf_unloading ? 0 : SETAE_MODEL_MOMENTS);
+  int st = setae_model_init(&P.m, sv->scene, sv->cf_unloading ? 0 : SETAE_MODEL_INTEGRATED);
   if (st) return st;
   S->closed_form_unloading = P.m.cf;
   S->terms = P.m.n;
