@@ -410,6 +410,19 @@ static int restart(pass_t *P, double t, int first) {
     flag = IDAReInit(P->ida, t, P->yy, P->yp);
     if (flag < 0) return ida_fail(P, "IDAReInit", flag, tabs(P, t));
   }
+  if (m->cf && m->t_off != 0 && m->phase == SETAE_PHASE_RECEDING) {
+    /* only a^2 is in the error test: IDA's own first step, 0.5/||y'||, is of order rtol times
+     * the receding time and takes ~log2(1/rtol)/2 doublings to grow; a first-order step with a
+     * local error of about rtol s (s'' ~ s'/T, T = s/|s'|) is h ~ sqrt(rtol) T */
+    const double s = y[2 * m->n], sp = fabs(yp[2 * m->n]);
+    if (s > 0 && sp > 0) {
+      double h0 = 0.5 * sqrt(P->sv->rtol) * s / sp;
+      if (h0 > 0.05 * m->t_scale) h0 = 0.05 * m->t_scale;
+      if ((flag = IDASetInitStep(P->ida, h0)) < 0) return ida_fail(P, "IDASetInitStep", flag, tabs(P, t));
+    }
+  } else if ((flag = IDASetInitStep(P->ida, 0.0)) < 0) { /* 0: IDA's own estimate */
+    return ida_fail(P, "IDASetInitStep", flag, tabs(P, t));
+  }
   int dirs[3];
   P->nroots = 0;
   if (m->phase == SETAE_PHASE_PINNED) {
