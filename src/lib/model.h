@@ -22,7 +22,11 @@
  *   p(v,u)/k_inf = Ah(u) + beta(v) - sum_i c_i(v) e_i(u),  beta = A(t_m) - v/(2R),
  *   c_i = g_i X_i(t*) e^{-(t_m - t*)/tau_i}: separable, and the Schapery memory integral over
  * [t0(v), t] is a combination of the moments (minus their values at t0, looked up in the
- * unloading history) and closed-form exponential integrals. */
+ * unloading history) and closed-form exponential integrals.
+ * Closed-form unloading (m->cf, schapery_cf.c): on a single unloading ramp of a displacement
+ * protocol the rows of X_i and M_i become algebraic closed forms after t_m, there are no moment
+ * states (nmom = 0), Schapery's functional is a closed form of (v, t), and model functions take
+ * the integrator's time T = t - t_off with t_off = t_m. */
 
 /* One IDA step of the loading history: the integrator's own interpolating polynomial of s and
  * X_i on [t0, t1], as Taylor coefficients at t1 (c[k][v] = y_v^(k)(t1)/k!, k <= q). */
