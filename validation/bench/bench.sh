@@ -33,7 +33,7 @@ for scene in $(awk -F, 'NR > 1 && $2 != "reference_selfconv" {print $1}' validat
   gnuplot <<GP
 set terminal $term
 set output 'validation/fig/wp_${scene}.png'
-set title 'work-precision: ${scene} (error = max of Q_off and curve errors; exact results drawn at 1e-16)'
+set title 'work-precision: ${scene} (error: max of Q_off, curves; exact at 1e-16)'
 set logscale xy
 set format x '%.0e'
 set format y '%.0e'
