@@ -612,18 +612,11 @@ int setae_model_residual(setae_model *m, double t, const double y[], const doubl
 int setae_model_jacobian_cf(setae_model *m, double t, double cj, const double y[], const double yp[],
                             const double rr[], double *J, size_t ld) {
   const size_t n = m->n, is = IS(m);
-  const double s = y[is], sp = yp[is], dp = setae_model_rate(m, yp);
+  const double s = y[is], dp = setae_model_rate(m, yp);
   for (size_t c = 0; c < setae_model_neq(m); c++)
     for (size_t r = 0; r < setae_model_neq(m); r++) J[c * ld + r] = 0.0;
-  const int edge = m->phase == SETAE_PHASE_RECEDING && !cf_moments(m);
-  double *dE = m->cwork; /* dE_i/ds at the edge, by a difference */
-  if (edge) {
-    const double hs = 1e-7 * m->s_scale;
-    setae_model_edge_history(m, s + hs, t);
-    for (size_t i = 0; i < n; i++) dE[i] = m->E[i];
-    setae_model_edge_history(m, s, t);
-    for (size_t i = 0; i < n; i++) dE[i] = (dE[i] - m->E[i]) / hs;
-  }
+  /* only the closed-form formulation calls this: M_i are ODEs on loading (no edge term there)
+   * and algebraic from t_m on */
   const int cfm = cf_moments(m);
   if (cfm) setae_model_edge_history(m, s, t);
   for (size_t i = 0; i < n; i++) {
@@ -635,12 +628,7 @@ int setae_model_jacobian_cf(setae_model *m, double t, double cj, const double y[
       continue;
     }
     J[IM(m, i) * ld + IM(m, i)] = cj + 1 / m->tau[i];
-    double js = -m->g[i] * dp;
-    if (edge) {
-      J[IX(i) * ld + IM(m, i)] = -m->g[i] * sp;
-      js += m->g[i] * dE[i] * sp - m->g[i] * (y[IX(i)] - m->E[i]) * cj;
-    }
-    J[is * ld + IM(m, i)] = js;
+    J[is * ld + IM(m, i)] = -m->g[i] * dp;
   }
   double jss = 1 / m->s_scale;
   if (m->phase == SETAE_PHASE_RECEDING && m->law == SETAE_ADHESION_SCHAPERY) {

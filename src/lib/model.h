@@ -77,7 +77,6 @@ typedef struct {
   size_t n_merged;
   double merge_bound;       /* the bound of the merged terms (same units) */
   double *red;              /* 3n + 0: g, h, theta of the reduced material, padded to n */
-  double rho_full;
   /* the integrator's clock: model functions take T = t - t_off (t_off = t_m on the closed-form
    * unloading, so that t - t_m is exact however short the unloading is next to t_m) */
   double t_off;

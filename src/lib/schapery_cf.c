@@ -85,7 +85,6 @@ static int cf_merge(setae_model *m, const double y[]) {
     h[i] = i < keep ? setae_material_h(red)[i] : 0.0; /* no creep term: skipped */
     th[i] = i < keep ? setae_material_theta(red)[i] : 1.0;
   }
-  m->rho_full = m->rho;
   m->rho = setae_material_rho(red);
   m->g = g;
   m->h = h;
@@ -156,10 +155,6 @@ static double I_top(int mm, double c) {
 
 /* ec = e^{-|c|} (used for |c| > 2 only; the caller has it from exponentials it already holds) */
 static void IK(int mmax, double c, double ec, double *I) {
-  if (mmax == 0 && c >= -2) { /* the common case (products of exponentials): one expm1 */
-    I[0] = c > 2 ? (1 - ec) / c : (c != 0 ? -expm1(-c) / c : 1.0);
-    return;
-  }
   if (c >= -2) {
     int up = 0; /* I_0 .. I_{up-1} by the upward recurrence */
     if (c > 2) {

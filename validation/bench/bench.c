@@ -237,12 +237,11 @@ int main(int argc, char **argv) {
     write_row(f, B->name, "reference_selfconv", 1e-12, &ref12, &ref, NAN);
     /* IDA, and for the Schapery scenes also IDA with the moment states (what the closed form
      * gains) */
-    const int nform = setae_scene_adhesion(sc) == SETAE_ADHESION_SCHAPERY ? 3 : 1;
+    const int nf = setae_scene_adhesion(sc) == SETAE_ADHESION_SCHAPERY ? 3 : 1;
     /* the variants are interleaved within each repetition, so that a change of the machine's
      * load over the run does not favour one of them */
     const int forms[3] = {0, 2, 1};
     const char *fname[3] = {"ida", "ida_nomerge", "ida_moments"};
-    const int nf = nform == 3 ? 3 : 1;
     run_out *oo = malloc(3 * sizeof *oo);
     double *cpu = malloc(3 * (size_t)reps * sizeof *cpu);
     if (!oo || !cpu) return 2;
