@@ -78,6 +78,27 @@ static void row(FILE *f, const char *mat, double rho, double eps1, double pc, co
           eps1, pc, method, status, e, cpu, r->msg);
 }
 
+/* a baseline run of one output time */
+static void bl_outputs(bl_result *br, const double *tout, double *Q, double *a) {
+  memset(br, 0, sizeof *br);
+  br->nout = 1;
+  br->tout = tout;
+  br->Q = Q;
+  br->a = a;
+}
+
+/* a baseline's result as a row (times also on the unloading clock, from its absolute times) */
+static void from_bl(const bl_result *br, double t_m, res_t *r) {
+  r->ok = br->status == 0;
+  r->t_inc = br->t_inc;
+  r->Q_off = br->Q_off;
+  r->t_end = br->t_end;
+  r->x_inc = br->t_inc - t_m;
+  r->x_end = br->t_end - t_m;
+  r->steps = br->steps;
+  snprintf(r->msg, sizeof r->msg, "%s", br->msg);
+}
+
 static void point(FILE *f, const char *mname, const setae_material *m, double eps1, double pcbar) {
   const double tau = 1.0, t_m = 10 * tau, V = D / (eps1 * tau);
   setae_scene *sc = NULL;
@@ -118,37 +139,15 @@ static void point(FILE *f, const char *mname, const setae_material *m, double ep
   double tout[1] = {t_m};
   double Qo[1], ao[1];
   bl_result br;
-  memset(&br, 0, sizeof br);
-  br.nout = 1;
-  br.tout = tout;
-  br.Q = Qo;
-  br.a = ao;
+  bl_outputs(&br, tout, Qo, ao);
   c0 = cpu_now();
   bl_explicit(&bs, 1e-8, ref.t_end + 0.02 * (ref.t_end - t_m), &br);
-  r.ok = br.status == 0;
-  r.t_inc = br.t_inc;
-  r.Q_off = br.Q_off;
-  r.t_end = br.t_end;
-  r.x_inc = br.t_inc - t_m;
-  r.x_end = br.t_end - t_m;
-  r.steps = br.steps;
-  snprintf(r.msg, sizeof r.msg, "%s", br.msg);
+  from_bl(&br, t_m, &r);
   row(f, mname, rho, eps1, pcbar, "explicit", &r, &ref, cpu_now() - c0);
-  memset(&br, 0, sizeof br);
-  br.nout = 1;
-  br.tout = tout;
-  br.Q = Qo;
-  br.a = ao;
+  bl_outputs(&br, tout, Qo, ao);
   c0 = cpu_now();
   bl_volterra(&bs, 4096, ref.t_end + 0.02 * (ref.t_end - t_m), &br);
-  r.ok = br.status == 0;
-  r.t_inc = br.t_inc;
-  r.Q_off = br.Q_off;
-  r.t_end = br.t_end;
-  r.x_inc = br.t_inc - t_m;
-  r.x_end = br.t_end - t_m;
-  r.steps = br.steps;
-  snprintf(r.msg, sizeof r.msg, "%s", br.msg);
+  from_bl(&br, t_m, &r);
   row(f, mname, rho, eps1, pcbar, "volterra", &r, &ref, cpu_now() - c0);
   setae_protocol_free(&p);
   setae_scene_free(&sc);
