@@ -255,17 +255,25 @@ static int v_parabola(double ta, double h, double qa, double qb, double qc, doub
   return 1;
 }
 
-void bl_volterra(const bl_scene *sc, size_t N, double t_final, bl_result *res) {
-  gsl_error_handler_t *old = gsl_set_error_handler_off();
+/* The start of a baseline run: GSL's error handler off (restored by the caller on every return,
+ * or here when the run cannot start), the result cleared and the scene checked. 1: do not run. */
+static int bl_begin(const bl_scene *sc, double t_final, bl_result *res, gsl_error_handler_t **old) {
+  *old = gsl_set_error_handler_off();
   if (!res) {
-    gsl_set_error_handler(old);
-    return;
+    gsl_set_error_handler(*old);
+    return 1;
   }
   bl_res_init(res);
   if (bl_check_scene(sc, t_final, res)) {
-    gsl_set_error_handler(old);
-    return;
+    gsl_set_error_handler(*old);
+    return 1;
   }
+  return 0;
+}
+
+void bl_volterra(const bl_scene *sc, size_t N, double t_final, bl_result *res) {
+  gsl_error_handler_t *old;
+  if (bl_begin(sc, t_final, res, &old)) return;
   if (N < 2) {
     bl_fail(res, -1, "bl_volterra: N < 2");
     gsl_set_error_handler(old);
@@ -932,16 +940,8 @@ static void ex_free(ectx *c) {
 }
 
 void bl_explicit(const bl_scene *sc, double rtol, double t_final, bl_result *res) {
-  gsl_error_handler_t *old = gsl_set_error_handler_off();
-  if (!res) {
-    gsl_set_error_handler(old);
-    return;
-  }
-  bl_res_init(res);
-  if (bl_check_scene(sc, t_final, res)) {
-    gsl_set_error_handler(old);
-    return;
-  }
+  gsl_error_handler_t *old;
+  if (bl_begin(sc, t_final, res, &old)) return;
   if (!(rtol > 0 && rtol < 1)) {
     bl_fail(res, -1, "bl_explicit: rtol out of (0, 1)");
     gsl_set_error_handler(old);
