@@ -6,7 +6,7 @@
 #include "check.h"
 #include "setae/error.h"
 #include "setae/solver.h"
-#include "solver_hooks.h"
+#include "homogenized/solver_hooks.h"
 
 static setae_scene *make_scene(void) {
   setae_scene *sc = NULL;

@@ -8,7 +8,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "scene_impl.h"
+#include "scene/scene_impl.h"
 #include "setae/error.h"
 #include "setae/io.h"
 

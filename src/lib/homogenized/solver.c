@@ -11,10 +11,10 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
-#include "grow.h"
-#include "model.h"
-#include "solver_hooks.h"
-#include "scene_impl.h"
+#include "util/grow.h"
+#include "homogenized/model.h"
+#include "homogenized/solver_hooks.h"
+#include "scene/scene_impl.h"
 #include "setae/error.h"
 
 struct setae_solver {

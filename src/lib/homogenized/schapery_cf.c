@@ -21,7 +21,7 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "model.h"
+#include "homogenized/model.h"
 #include "setae/error.h"
 
 /* work arrays after a_i: d, D, e^{-X/tau}, e^{-X/theta}, F_i (model.c), e^{-t_m/tau}, 1/tau */

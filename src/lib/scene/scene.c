@@ -7,7 +7,7 @@
 #include <stdlib.h>
 
 #include "setae/error.h"
-#include "scene_impl.h"
+#include "scene/scene_impl.h"
 
 int setae_scene_create(setae_scene **out) {
   if (!out) return SETAE_ERR_INVALID;

@@ -1,7 +1,7 @@
 /* model.c: residual, exact edge-history lookup and force of the Winkler-type contact DAE. */
-#include "model.h"
+#include "homogenized/model.h"
 
-#include "grow.h"
+#include "util/grow.h"
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_roots.h>
@@ -9,7 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "scene_impl.h"
+#include "scene/scene_impl.h"
 #include "setae/error.h"
 
 #define IX(i) (i)
