@@ -12,6 +12,19 @@
 extern "C" {
 #endif
 
+/* The number grammar of every setae input (scene files and command-line values): one decimal
+ * floating-point number [+-]digits[.digits][(e|E)[+-]digits], surrounding whitespace allowed.
+ * NaN, infinities and values outside the range of double (overflow, or underflow to a
+ * subnormal or zero) give SETAE_NUMBER_NONFINITE; anything else that is not exactly one number
+ * (empty, '1.2.3', '1e', hex, trailing text) gives SETAE_NUMBER_MALFORMED. *out is written only
+ * on SETAE_NUMBER_OK. */
+typedef enum {
+  SETAE_NUMBER_OK = 0,
+  SETAE_NUMBER_MALFORMED = 1,
+  SETAE_NUMBER_NONFINITE = 2
+} setae_number_status;
+setae_number_status setae_parse_number(const char *text, double *out);
+
 /* Reads a scene file. On failure returns SETAE_ERR_IO / SETAE_ERR_PARSE / SETAE_ERR_INVALID /
  * SETAE_ERR_UNSUPPORTED (a combination the solver cannot do), or a setter's status, and
  * writes one line "FILE:LINE: [section] key: what was expected" into err. *out is owned by the

@@ -29,6 +29,15 @@
 extern "C" {
 #endif
 
+/* The scale range of every dimensional input (lengths, times, stiffnesses, moduli, speeds,
+ * forces, pressures, energies): a value is 0 where zero is allowed, or has a magnitude in
+ * [SETAE_SCALE_MIN, SETAE_SCALE_MAX]. Products of up to five such values stay inside the range of
+ * double, so no derived scale (a^2 = 2 R delta0, Q ~ k_inf R delta0^2, p_c^2, ...) overflows or
+ * underflows. Physical data in any consistent unit system lie far inside it; rescale the units
+ * of a scene that does not. */
+#define SETAE_SCALE_MIN 1e-60
+#define SETAE_SCALE_MAX 1e60
+
 typedef enum {
   SETAE_ADHESION_NONE = 0,
   SETAE_ADHESION_SLP = 1,

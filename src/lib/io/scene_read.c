@@ -401,40 +401,12 @@ static int handler(void *user, const char *section, const char *name, const char
 
 /* ---- numbers ------------------------------------------------------------------------------ */
 
-typedef enum { NUM_OK, NUM_MALFORMED, NUM_NONFINITE } num_status;
-
-/* Parses s (surrounding whitespace allowed) as one decimal floating-point number
- * [+-]digits[.digits][(e|E)[+-]digits] with strtod. NaN, infinities and values outside the
- * range of double give NUM_NONFINITE; anything else that is not exactly one number (empty,
- * '1.2.3', '1e', hex, trailing text) gives NUM_MALFORMED. */
-static num_status parse_number(const char *s, double *out) {
-  const char *b = skip_space(s);
-  const char *e = b + strlen(b);
-  while (e > b && isspace((unsigned char)e[-1])) e--;
-  const char *p = b;
-  if (*p == '+' || *p == '-') p++;
-  size_t digits = 0;
-  for (; isdigit((unsigned char)*p); p++) digits++;
-  if (*p == '.')
-    for (p++; isdigit((unsigned char)*p); p++) digits++;
-  int grammar = digits > 0;
-  if (grammar && (*p == 'e' || *p == 'E')) {
-    p++;
-    if (*p == '+' || *p == '-') p++;
-    if (!isdigit((unsigned char)*p)) grammar = 0;
-    while (isdigit((unsigned char)*p)) p++;
-  }
-  if (p != e) grammar = 0;
-  char *end = NULL;
-  errno = 0;
-  double v = strtod(b, &end);
-  int range_error = errno == ERANGE;
-  if (b == e || end != e) return NUM_MALFORMED;
-  if (!grammar) return isfinite(v) ? NUM_MALFORMED : NUM_NONFINITE; /* nan, inf, hex, ... */
-  if (range_error || !isfinite(v)) return NUM_NONFINITE;
-  *out = v;
-  return NUM_OK;
-}
+/* the one number grammar: setae_parse_number (number.c) */
+typedef setae_number_status num_status;
+#define NUM_OK SETAE_NUMBER_OK
+#define NUM_MALFORMED SETAE_NUMBER_MALFORMED
+#define NUM_NONFINITE SETAE_NUMBER_NONFINITE
+static num_status parse_number(const char *s, double *out) { return setae_parse_number(s, out); }
 
 typedef enum {
   RANGE_ANY,
