@@ -57,9 +57,9 @@ int setae_model_init(setae_model *m, const setae_scene *scene, int flags) {
   size_t nl = 0;
   while (nl < nk && tk[nl] <= m->t_m) nl++;
   m->nk_load = nl;
-  m->X_knot = malloc((nl * m->n + 1) * sizeof *m->X_knot);
-  m->E = malloc((m->n + 1) * sizeof *m->E);
-  m->cwork = malloc((m->n + 3 * m->nmom + 4) * sizeof *m->cwork);
+  m->X_knot = setae_malloc((nl * m->n + 1) * sizeof *m->X_knot);
+  m->E = setae_malloc((m->n + 1) * sizeof *m->E);
+  m->cwork = setae_malloc((m->n + 3 * m->nmom + 4) * sizeof *m->cwork);
   if (!m->X_knot || !m->E || !m->cwork) {
     setae_model_free(m);
     return SETAE_ERR_NOMEM;
@@ -98,8 +98,8 @@ int setae_model_init(setae_model *m, const setae_scene *scene, int flags) {
   m->cf = !(flags & SETAE_MODEL_INTEGRATED) && setae_model_cf_eligible(m);
   if (m->cf) {
     m->nmom = 0;
-    m->cf_a = malloc(8 * m->n * sizeof *m->cf_a);
-    m->cf_slow = calloc(m->n, 1);
+    m->cf_a = setae_malloc(8 * m->n * sizeof *m->cf_a);
+    m->cf_slow = setae_calloc(m->n, 1);
     if (!m->cf_a || !m->cf_slow) {
       setae_model_free(m);
       return SETAE_ERR_NOMEM;
@@ -140,7 +140,7 @@ static int push_step(setae_hist_step **h, size_t *nh, size_t *cap, size_t nv, do
   if (!grown) return SETAE_ERR_NOMEM;
   *h = grown;
   size_t ncoef = (size_t)(q + 1) * nv;
-  double *c = malloc(ncoef * sizeof *c);
+  double *c = setae_malloc(ncoef * sizeof *c);
   if (!c) return SETAE_ERR_NOMEM;
   memcpy(c, coef, ncoef * sizeof *c);
   setae_hist_step *st = &(*h)[(*nh)++];
@@ -169,25 +169,30 @@ static double uh_eval(const setae_model *m, const setae_hist_step *st, size_t v,
 }
 
 /* Brent's method (GSL) on [a, b], where f changes sign; tolerances abs and rel as in
- * gsl_root_test_interval. *ok (may be NULL) tells whether it converged. */
+ * gsl_root_test_interval. Every GSL status is checked: when f is not finite at an end, the ends
+ * do not bracket a root, an iteration fails or 200 iterations do not converge, the result is
+ * NaN (and *ok, which may be NULL, is 0), so that the caller's residual reports a recoverable
+ * error instead of using a wrong value. */
 static double brent_root(double (*f)(double, void *), void *par, double a, double b, double abs,
                          double rel, int *ok) {
+  if (ok) *ok = 0;
+  if (setae_fault_fire(SETAE_FAULT_GSL) || !(isfinite(a) && isfinite(b) && a < b)) return NAN;
+  const double fa = f(a, par), fb = f(b, par);
+  if (!(isfinite(fa) && isfinite(fb)) || (fa > 0) == (fb > 0)) return NAN;
   gsl_function F = {f, par};
   gsl_root_fsolver *sv = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
-  if (!sv) {
-    if (ok) *ok = 0;
-    return 0.5 * (a + b);
-  }
-  gsl_root_fsolver_set(sv, &F, a, b);
-  int status = GSL_CONTINUE;
+  if (!sv) return NAN;
+  int status = gsl_root_fsolver_set(sv, &F, a, b);
+  if (status == GSL_SUCCESS) status = GSL_CONTINUE;
   for (int it = 0; it < 200 && status == GSL_CONTINUE; it++) {
-    gsl_root_fsolver_iterate(sv);
+    if ((status = gsl_root_fsolver_iterate(sv)) != GSL_SUCCESS) break;
     status = gsl_root_test_interval(gsl_root_fsolver_x_lower(sv), gsl_root_fsolver_x_upper(sv),
                                     abs, rel);
   }
-  double r = gsl_root_fsolver_root(sv);
+  const double r = gsl_root_fsolver_root(sv);
   gsl_root_fsolver_free(sv);
-  if (ok) *ok = status == GSL_SUCCESS;
+  if (status != GSL_SUCCESS || !isfinite(r)) return NAN;
+  if (ok) *ok = 1;
   return r;
 }
 
@@ -284,7 +289,9 @@ static double edge_history_steps(setae_model *m, double u, double t) {
     ts = st->t1;
     double hh = st->t1 - st->t0, fa = hist_eval(m, st, 0, st->t1) - u;
     double fb = hist_eval(m, st, 0, st->t1 + hh) - u;
-    if (fa < 0 && fb > 0) {
+    if (!(isfinite(fa) && isfinite(fb))) {
+      ts = NAN;
+    } else if (fa < 0 && fb > 0) {
       struct hist_root q = {m, st, u};
       ts = brent_root(hist_root_fn, &q, st->t1, st->t1 + hh, 0, 4e-16, NULL);
     }
@@ -301,7 +308,9 @@ static double edge_history_steps(setae_model *m, double u, double t) {
     st = &m->hist[lo];
     double a = st->t0, b = st->t1;
     double fa = hist_eval(m, st, 0, a) - u, fb = hist_eval(m, st, 0, b) - u;
-    if (fa >= 0)
+    if (!(isfinite(fa) && isfinite(fb)))
+      ts = NAN;
+    else if (fa >= 0)
       ts = a;
     else if (fb <= 0)
       ts = b;
@@ -327,7 +336,8 @@ double setae_model_edge_history(setae_model *m, double u, double T) {
 
 double setae_model_edge_history_abs(setae_model *m, double u, double t) {
   const double v = u / (2 * m->R);
-  if (!isfinite(u) || !isfinite(t)) { /* a trial value gone bad: poison, never call GSL */
+  if (!isfinite(u) || !isfinite(t) || setae_fault_fire(SETAE_FAULT_HISTORY)) {
+    /* a trial value gone bad (or an injected fault): poison, never call GSL */
     for (size_t i = 0; i < m->n; i++) m->E[i] = NAN;
     return NAN;
   }
@@ -437,11 +447,15 @@ static double find_t0(const setae_model *m, double beta, const double *c, const 
   if (m->nuh == 0) return m->t_m;
   size_t lo = 0, hi = m->nuh - 1;
   const setae_hist_step *last = &m->uh[hi];
-  if (uh_pressure(m, last, last->t1, beta, c) > 0) {
+  const double p_last = uh_pressure(m, last, last->t1, beta, c);
+  if (!isfinite(p_last) || setae_fault_fire(SETAE_FAULT_HISTORY)) return NAN;
+  if (p_last > 0) {
     /* not yet tensile at the last stored time: continue the last polynomial forward */
     *stp = last;
     double a = last->t1, b = last->t1 + 4 * (last->t1 - last->t0);
-    if (uh_pressure(m, last, b, beta, c) > 0) return b;
+    const double fb = uh_pressure(m, last, b, beta, c);
+    if (!isfinite(fb)) return NAN;
+    if (fb > 0) return b;
     lo = hi; /* bracket [a, b] below */
     struct t0_params q = {m, last, beta, c};
     return brent_root(t0_fn, &q, a, b, 0, 4e-16, NULL);
@@ -456,6 +470,7 @@ static double find_t0(const setae_model *m, double beta, const double *c, const 
   const setae_hist_step *st = &m->uh[lo];
   *stp = st;
   double fa = uh_pressure(m, st, st->t0, beta, c);
+  if (!isfinite(fa)) return NAN;
   if (fa <= 0) return st->t0;
   struct t0_params q = {m, st, beta, c};
   return brent_root(t0_fn, &q, st->t0, st->t1, 0, 4e-16, NULL);
@@ -798,7 +813,7 @@ int setae_model_consistent(setae_model *m, double t, double y[], double yp[]) {
       for (size_t i = 0; i < n; i++) yp[IX(i)] = -y[IX(i)] / m->tau[i] + dp;
       schapery_moment_rates(m, t, y, yp);
       const size_t neq = setae_model_neq(m);
-      double *yy = calloc(neq, sizeof *yy);
+      double *yy = setae_calloc(neq, sizeof *yy);
       if (!yy) return 1;
       const double ht = 1e-6 * m->t_scale, hs = 1e-6 * s;
       double Gp, Gm;

@@ -23,6 +23,7 @@
 
 #include "homogenized/model.h"
 #include "setae/error.h"
+#include "util/fault.h"
 
 /* work arrays after a_i: d, D, e^{-X/tau}, e^{-X/theta}, F_i (model.c), e^{-t_m/tau}, 1/tau */
 #define CF(m, j) ((m)->cf_a + (size_t)(j) * (m)->n)
@@ -74,7 +75,7 @@ static int cf_merge(setae_model *m, const double y[]) {
     setae_material_free(&red);
     return SETAE_OK; /* a term was dropped or merged by the material itself: keep them all */
   }
-  m->red = malloc(3 * n * sizeof *m->red);
+  m->red = setae_malloc(3 * n * sizeof *m->red);
   if (!m->red) {
     setae_material_free(&red);
     return SETAE_ERR_NOMEM;

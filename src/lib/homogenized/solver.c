@@ -16,6 +16,8 @@
 #include "homogenized/solver_hooks.h"
 #include "scene/scene_impl.h"
 #include "setae/error.h"
+#include "util/fault.h"
+#include "util/numerics.h"
 
 struct setae_solver {
   setae_scene *scene;
@@ -51,12 +53,13 @@ const char *setae_phase_name(setae_phase ph) {
 }
 
 int setae_solver_create(const setae_scene *scene, setae_solver **out) {
+  setae_numerics_init();
   if (!out) return SETAE_ERR_INVALID;
   *out = NULL;
   if (!scene) return SETAE_ERR_INVALID;
   int st = setae_scene_check(scene, NULL, 0);
   if (st) return st;
-  setae_solver *s = calloc(1, sizeof *s);
+  setae_solver *s = setae_calloc(1, sizeof *s);
   if (!s) return SETAE_ERR_NOMEM;
   s->scene = setae_scene_clone(scene);
   if (!s->scene) {
@@ -98,7 +101,7 @@ static int copy_times(size_t n, const double t[], double **dst) {
     if (!(isfinite(t[k]) && t[k] >= 0 && (k == 0 || t[k] >= t[k - 1]))) return SETAE_ERR_INVALID;
   double *c = NULL;
   if (n) {
-    c = malloc(n * sizeof *c);
+    c = setae_malloc(n * sizeof *c);
     if (!c) return SETAE_ERR_NOMEM;
     memcpy(c, t, n * sizeof *t);
   }
@@ -206,6 +209,15 @@ typedef struct {
   int cand_kink;
   double *scratch; /* 2 neq: y, y' filled from the closed forms (root functions) */
   char ida_msg[256];
+  /* the walk through the protocol pieces */
+  double t_run_end; /* absolute */
+  double t;         /* the integrator's time (clock T, see tabs) */
+  double *Mk;       /* M_i at the loading knots (closed-form loading), or NULL */
+  size_t k_start;   /* first protocol piece the integrator walks */
+  int skip;         /* the loading stage came from its closed form */
+  int unloading_started, finished;
+  int fresh;        /* IDA was just (re)started: the next IDASolve takes a near tout */
+  long nsteps;
 } pass_t;
 
 static void ida_err_handler(int code, const char *module, const char *function, char *msg,
@@ -222,9 +234,15 @@ static int jac_fn(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp, N_Vect
   (void)t1;
   (void)t2;
   (void)t3;
-  return setae_model_jacobian_cf(&P->m, t, cj, N_VGetArrayPointer(y), N_VGetArrayPointer(yp),
-                                 N_VGetArrayPointer(rr), SM_DATA_D(J),
-                                 (size_t)SM_ROWS_D(J));
+  if (!(isfinite(t) && isfinite(cj)) || setae_fault_fire(SETAE_FAULT_JACOBIAN)) return 1;
+  const size_t neq = (size_t)SM_ROWS_D(J);
+  double *Jd = SM_DATA_D(J);
+  if (setae_model_jacobian_cf(&P->m, t, cj, N_VGetArrayPointer(y), N_VGetArrayPointer(yp),
+                              N_VGetArrayPointer(rr), Jd, neq))
+    return 1;
+  for (size_t k = 0; k < neq * neq; k++) /* a non-finite entry: recoverable, never used */
+    if (!isfinite(Jd[k])) return 1;
+  return 0;
 }
 
 /* IDA residual. A non-finite residual is a recoverable error (IDA retries with a smaller step and
@@ -232,21 +250,27 @@ static int jac_fn(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp, N_Vect
 static int res_fn(sunrealtype t, N_Vector y, N_Vector yp, N_Vector F, void *user) {
   pass_t *P = user;
   double *f = N_VGetArrayPointer(F);
-  setae_model_residual(&P->m, t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp), f);
+  if (!isfinite(t)) return 1;
+  if (setae_model_residual(&P->m, t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp), f)) return 1;
   const size_t neq = setae_model_neq(&P->m);
   if (setae_model_abs_t(&P->m, t) >= P->sv->t_fault) P->sv->fault_hit = 1; /* once hit, the model stays broken */
   if (P->sv->fault_hit) {
     if (P->sv->fault_mode == 1) return -1;
     f[0] = NAN;
   }
+  if (setae_fault_fire(SETAE_FAULT_RESIDUAL)) return 1;
   for (size_t i = 0; i < neq; i++)
     if (!isfinite(f[i])) return 1;
   return 0;
 }
 
+/* Root functions, each scaled to order 1 (SUNDIALS 6.4 multiplies the bracket values). A
+ * non-finite t, state or value is an error (IDA_RTFUNC_FAIL), never a value: SUNDIALS' root loop
+ * does not end on a NaN. */
 static int root_fn(sunrealtype t, N_Vector y, N_Vector yp, sunrealtype *gout, void *user) {
   pass_t *P = user;
   setae_model *m = &P->m;
+  if (!isfinite(t) || setae_fault_fire(SETAE_FAULT_ROOT)) return 1;
   const double *Y = N_VGetArrayPointer(y), *YP = N_VGetArrayPointer(yp);
   if (m->cf) { /* IDA's interpolated y, y' of the closed-form parts replaced by the closed forms */
     const size_t neq = setae_model_neq(m);
@@ -267,6 +291,7 @@ static int root_fn(sunrealtype t, N_Vector y, N_Vector yp, sunrealtype *gout, vo
                 (M_PI * m->k_inf * m->red_Q_scale);
       break;
     }
+    if (!isfinite(gout[k])) return 1;
   }
   return 0;
 }
@@ -440,6 +465,7 @@ static int restart(pass_t *P, double t, int first) {
   }
   flag = IDARootInit(P->ida, P->nroots, P->nroots ? root_fn : NULL);
   if (flag < 0) return ida_fail(P, "IDARootInit", flag, tabs(P, t));
+  P->fresh = 1;
   if (P->nroots) {
     flag = IDASetRootDirection(P->ida, dirs);
     if (flag < 0) return ida_fail(P, "IDASetRootDirection", flag, tabs(P, t));
@@ -493,7 +519,7 @@ static int push_history(pass_t *P) {
   double *c = coef;
   size_t nv = m->n + 1, need = (size_t)(q + 1) * nv;
   if (need > sizeof coef / sizeof *coef) {
-    c = malloc(need * sizeof *c);
+    c = setae_malloc(need * sizeof *c);
     if (!c) return SETAE_ERR_NOMEM;
   }
   double fact = 1;
@@ -524,7 +550,7 @@ static int push_unloading_history(pass_t *P) {
     return fail(P, "IDAGetCurrentTime/IDAGetLastStep failed");
   if (m->nuh && tn <= m->uh[m->nuh - 1].t1) return SETAE_OK;
   const size_t nv = 1 + m->nmom;
-  double *c = malloc((size_t)(q + 1) * nv * sizeof *c);
+  double *c = setae_malloc((size_t)(q + 1) * nv * sizeof *c);
   if (!c) return SETAE_ERR_NOMEM;
   double fact = 1;
   for (int k = 0; k <= q; k++) {
@@ -593,56 +619,61 @@ static void pass_free(pass_t *P) {
   setae_model_free(&P->m);
 }
 
-/* Runs one pass to t_run_end. With emit, rows at tout[] and events are recorded. */
-static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size_t nout, int emit) {
-  pass_t P;
-  memset(&P, 0, sizeof P);
-  P.sv = sv;
-  P.tout = tout;
-  P.nout = nout;
-  P.emit = emit;
-  P.cand_Q = NAN;
+/* The largest DAE the dense direct solver is given: neq^2 doubles of Jacobian and O(neq^3) work
+ * per factorization (1500 unknowns: 18 MB and ~1 s per factorization on one core). */
+#define SETAE_DENSE_MAX 1500
+
+/* Step 1: the model, the SUNDIALS context, the vectors and the IDA memory. Every constructor is
+ * checked for NULL before its result is passed on; the ALLOC fault site reaches them all. */
+static int pass_open(pass_t *P) {
+  setae_solver *sv = P->sv;
   setae_summary *S = &sv->sum;
-  memset(S, 0, sizeof *S);
-  S->t_m = S->delta_m = S->a_m = S->Q_m = NAN;
-  S->t_inc = S->delta_inc = S->a_inc = S->Q_inc = NAN;
-  S->t_pulloff = S->Q_pulloff = S->delta_pulloff = S->a_pulloff = NAN;
-  S->t_end = S->delta_end = NAN;
-  S->dt_inc = S->dt_pulloff = S->dt_end = NAN;
-  sv->nrows = 0;
-  sv->nprows = 0;
-
-  int st = setae_model_init(&P.m, sv->scene, sv->cf_unloading ? 0 : SETAE_MODEL_INTEGRATED);
+  int st = setae_model_init(&P->m, sv->scene, sv->cf_unloading ? 0 : SETAE_MODEL_INTEGRATED);
   if (st) return st;
-  S->closed_form_unloading = P.m.cf;
-  S->terms = P.m.n;
-  P.m.merge_tol = sv->merge_tol < 0 ? 0.1 * sv->rtol : sv->merge_tol;
-  setae_model *m = &P.m;
-  const size_t n = m->n, neq = setae_model_neq(m);
+  S->closed_form_unloading = P->m.cf;
+  S->terms = P->m.n;
+  P->m.merge_tol = sv->merge_tol < 0 ? 0.1 * sv->rtol : sv->merge_tol;
+  const size_t neq = setae_model_neq(&P->m);
   S->unknowns = neq;
-  const setae_protocol *prot = sv->scene->protocol;
-  const size_t nk = setae_protocol_nknots(prot);
-  const double *tk = setae_protocol_knot_times(prot);
-
-  if (SUNContext_Create(NULL, &P.ctx)) {
-    pass_free(&P);
-    return fail(&P, "SUNContext_Create failed");
+  if (neq > SETAE_DENSE_MAX) {
+    /* the most terms that fit: neq = iz + nmom with iz = 2n + 1 (+ n + 1 under force control)
+     * and nmom = n (n + 2) */
+    size_t nfit = 0;
+    while ((nfit + 1) * (nfit + 3) + (P->m.force ? 3 : 2) * (nfit + 1) + 1 <= SETAE_DENSE_MAX)
+      nfit++;
+    return fail(P, "the DAE of this scene has %zu unknowns, above the dense solver's limit of %d "
+                   "(%zu Prony terms; Schapery's memory needs n(n+2) = %zu moment states "
+                   "because the unloading is not one displacement ramp): fit at most %zu Prony "
+                   "terms, or unload in one displacement ramp (closed form, no moment states)",
+                neq, SETAE_DENSE_MAX, P->m.n, P->m.nmom, nfit);
   }
-  P.yy = N_VNew_Serial((sunindextype)neq, P.ctx);
-  P.yp = N_VNew_Serial((sunindextype)neq, P.ctx);
-  P.atol = N_VNew_Serial((sunindextype)neq, P.ctx);
-  P.id = N_VNew_Serial((sunindextype)neq, P.ctx);
-  P.ytmp = N_VNew_Serial((sunindextype)neq, P.ctx);
-  P.ida = IDACreate(P.ctx);
-  P.scratch = malloc(2 * neq * sizeof *P.scratch);
-  if (!P.yy || !P.yp || !P.atol || !P.id || !P.ytmp || !P.ida || !P.scratch) {
-    pass_free(&P);
+  if (setae_fault_fire(SETAE_FAULT_ALLOC) || SUNContext_Create(NULL, &P->ctx)) {
+    P->ctx = NULL;
     return SETAE_ERR_NOMEM;
   }
-  IDASetErrHandlerFn(P.ida, ida_err_handler, &P);
-  double *y = N_VGetArrayPointer(P.yy);
-  double *at = N_VGetArrayPointer(P.atol), *idv = N_VGetArrayPointer(P.id);
-  /* state at 0+: the jump enters every internal variable exactly */
+  N_Vector *v[5] = {&P->yy, &P->yp, &P->atol, &P->id, &P->ytmp};
+  for (int k = 0; k < 5; k++) {
+    *v[k] = setae_fault_fire(SETAE_FAULT_ALLOC) ? NULL : N_VNew_Serial((sunindextype)neq, P->ctx);
+    if (!*v[k]) return SETAE_ERR_NOMEM;
+  }
+  P->ida = setae_fault_fire(SETAE_FAULT_ALLOC) ? NULL : IDACreate(P->ctx);
+  P->scratch = setae_malloc(2 * neq * sizeof *P->scratch);
+  if (!P->ida || !P->scratch) return SETAE_ERR_NOMEM;
+  int flag = IDASetErrHandlerFn(P->ida, ida_err_handler, P);
+  if (flag < 0) return ida_fail(P, "IDASetErrHandlerFn", flag, 0);
+  return SETAE_OK;
+}
+
+/* Step 2: the state at 0+ (the jump enters every internal variable exactly), the absolute
+ * tolerances on each variable's own scale and the differential/algebraic split. Returns the
+ * start time t0 in *t0 (0, or a tiny t0 for a force table from Q = 0). */
+static void initial_state(pass_t *P, double *t0_out) {
+  setae_solver *sv = P->sv;
+  setae_model *m = &P->m;
+  const size_t n = m->n;
+  const setae_protocol *prot = sv->scene->protocol;
+  double *y = N_VGetArrayPointer(P->yy);
+  double *at = N_VGetArrayPointer(P->atol), *idv = N_VGetArrayPointer(P->id);
   const double v0 = setae_protocol_knot_values(prot)[0];
   double d0 = v0, t0 = 0.0;
   if (m->force) {
@@ -686,234 +717,304 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
   }
   m->seg = 0;
   m->phase = SETAE_PHASE_LOADING;
-  int unloading_started = 0;
-  double *Mk = NULL;
-  if (m->t_m <= 0) {
-    unloading_started = 1;
-    if ((st = begin_unloading(&P, 0.0, y))) goto done;
+  *t0_out = t0;
+}
+
+/* Step 3: the loading stage of a displacement protocol from its closed form (no integration
+ * there): the rows and pressure profiles it covers, and the state at its end, where the
+ * integrator starts (P->t, P->k_start). */
+static int closed_form_loading(pass_t *P) {
+  setae_solver *sv = P->sv;
+  setae_model *m = &P->m;
+  const size_t n = m->n, nl = m->nk_load;
+  const setae_protocol *prot = sv->scene->protocol;
+  const double *tk = setae_protocol_knot_times(prot), *vk = setae_protocol_knot_values(prot);
+  double *y = N_VGetArrayPointer(P->yy);
+  int st;
+  double *Mk = P->Mk = setae_malloc(nl * n * sizeof *Mk);
+  if (!Mk) return SETAE_ERR_NOMEM;
+  for (size_t i = 0; i < n; i++) Mk[i] = m->g[i] * m->R * vk[0] * vk[0];
+  for (size_t k = 1; k < nl; k++) {
+    m->seg = k - 1;
+    const double h = tk[k] - tk[k - 1], r = setae_protocol_rate_on(prot, k - 1);
+    for (size_t i = 0; i < n; i++) {
+      const double ta = m->tau[i], em = -expm1(-h / ta), e = exp(-h / ta);
+      Mk[k * n + i] = e * Mk[(k - 1) * n + i] +
+                      2 * m->R * m->g[i] * r * (vk[k - 1] * ta * em + r * ta * (h - ta * em));
+    }
   }
-  /* the loading stage of a displacement protocol has a closed form: no integration there */
-  size_t k_start = 0;
-  const int skip = !m->force && sv->closed_form && !unloading_started && m->nk_load >= 2 &&
-                   tk[m->nk_load - 1] <= t_run_end && m->n > 0;
-  if (skip) {
-    const size_t nl = m->nk_load;
-    const double *vk = setae_protocol_knot_values(prot);
-    Mk = malloc(nl * n * sizeof *Mk);
-    if (!Mk) {
-      st = SETAE_ERR_NOMEM;
-      goto done;
-    }
-    for (size_t i = 0; i < n; i++) Mk[i] = m->g[i] * m->R * vk[0] * vk[0];
-    for (size_t k = 1; k < nl; k++) {
-      m->seg = k - 1;
-      const double h = tk[k] - tk[k - 1], r = setae_protocol_rate_on(prot, k - 1);
-      for (size_t i = 0; i < n; i++) {
-        const double ta = m->tau[i], em = -expm1(-h / ta), e = exp(-h / ta);
-        Mk[k * n + i] = e * Mk[(k - 1) * n + i] +
-                        2 * m->R * m->g[i] * r * (vk[k - 1] * ta * em + r * ta * (h - ta * em));
-      }
-    }
-    const double t_skip = tk[nl - 1];
-    double *yt = N_VGetArrayPointer(P.ytmp);
-    size_t next_knot = 1;
-    while (emit && P.iout < P.nout && P.tout[P.iout] <= t_skip) {
-      double to = P.tout[P.iout];
-      while (next_knot + 1 < nl && tk[next_knot] < to) { /* breakpoint rows, in time order */
-        loading_state(m, Mk, tk[next_knot], yt);
-        m->seg = next_knot;
-        if ((st = emit_event(&P, tk[next_knot], yt))) goto done;
-        next_knot++;
-      }
-      loading_state(m, Mk, to, yt);
-      m->seg = setae_protocol_segment(prot, to);
-      if ((st = row_from_state(&P, to, to, yt, 0))) goto done;
-      P.iout++;
-    }
-    while (emit && P.ipt < sv->n_pt && sv->t_pt[P.ipt] <= t_skip) {
-      loading_state(m, Mk, sv->t_pt[P.ipt], yt);
-      m->seg = setae_protocol_segment(prot, sv->t_pt[P.ipt]);
-      if ((st = pressure_profile(&P, sv->t_pt[P.ipt], sv->t_pt[P.ipt], yt))) goto done;
-      P.ipt++;
-    }
-    while (next_knot + 1 < nl) {
+  const double t_skip = tk[nl - 1];
+  double *yt = N_VGetArrayPointer(P->ytmp);
+  size_t next_knot = 1;
+  while (P->emit && P->iout < P->nout && P->tout[P->iout] <= t_skip) {
+    double to = P->tout[P->iout];
+    while (next_knot + 1 < nl && tk[next_knot] < to) { /* breakpoint rows, in time order */
       loading_state(m, Mk, tk[next_knot], yt);
       m->seg = next_knot;
-      if ((st = emit_event(&P, tk[next_knot], yt))) goto done;
+      if ((st = emit_event(P, tk[next_knot], yt))) return st;
       next_knot++;
     }
-    loading_state(m, Mk, t_skip, y);
-    m->seg = nl - 2; /* the last loading piece, which ends at t_skip */
-    t0 = t_skip;
-    k_start = nl - 1;
-    S->closed_form_loading = 1;
+    loading_state(m, Mk, to, yt);
+    m->seg = setae_protocol_segment(prot, to);
+    if ((st = row_from_state(P, to, to, yt, 0))) return st;
+    P->iout++;
   }
-  if ((st = restart(&P, t0, 1))) goto done;
-  P.A = SUNDenseMatrix((sunindextype)neq, (sunindextype)neq, P.ctx);
-  P.LS = SUNLinSol_Dense(P.yy, P.A, P.ctx);
-  if (!P.A || !P.LS) {
-    st = SETAE_ERR_NOMEM;
-    goto done;
+  while (P->emit && P->ipt < sv->n_pt && sv->t_pt[P->ipt] <= t_skip) {
+    loading_state(m, Mk, sv->t_pt[P->ipt], yt);
+    m->seg = setae_protocol_segment(prot, sv->t_pt[P->ipt]);
+    if ((st = pressure_profile(P, sv->t_pt[P->ipt], sv->t_pt[P->ipt], yt))) return st;
+    P->ipt++;
   }
-  int flag;
-  if ((flag = IDASetLinearSolver(P.ida, P.LS, P.A)) < 0) {
-    st = ida_fail(&P, "IDASetLinearSolver", flag, 0);
-    goto done;
+  while (next_knot + 1 < nl) {
+    loading_state(m, Mk, tk[next_knot], yt);
+    m->seg = next_knot;
+    if ((st = emit_event(P, tk[next_knot], yt))) return st;
+    next_knot++;
   }
-  if (m->cf && (flag = IDASetJacFn(P.ida, jac_fn)) < 0) {
-    st = ida_fail(&P, "IDASetJacFn", flag, 0);
-    goto done;
-  }
-  if (m->cf && skip) {
+  loading_state(m, Mk, t_skip, y);
+  m->seg = nl - 2; /* the last loading piece, which ends at t_skip */
+  P->t = t_skip;
+  P->k_start = nl - 1;
+  sv->sum.closed_form_loading = 1;
+  return SETAE_OK;
+}
+
+/* Step 4: IDA's first start, the dense linear solver (analytic Jacobian in the closed-form
+ * formulation), the error-test split and the tolerances. */
+static int ida_setup(pass_t *P) {
+  setae_solver *sv = P->sv;
+  setae_model *m = &P->m;
+  const size_t n = m->n, neq = setae_model_neq(m);
+  double *idv = N_VGetArrayPointer(P->id);
+  int st, flag;
+  if ((st = restart(P, P->t, 1))) return st;
+  P->A = setae_fault_fire(SETAE_FAULT_ALLOC)
+             ? NULL
+             : SUNDenseMatrix((sunindextype)neq, (sunindextype)neq, P->ctx);
+  if (!P->A) return SETAE_ERR_NOMEM; /* checked before SUNLinSol_Dense may see it */
+  P->LS = setae_fault_fire(SETAE_FAULT_ALLOC) ? NULL : SUNLinSol_Dense(P->yy, P->A, P->ctx);
+  if (!P->LS) return SETAE_ERR_NOMEM;
+  if ((flag = IDASetLinearSolver(P->ida, P->LS, P->A)) < 0)
+    return ida_fail(P, "IDASetLinearSolver", flag, 0);
+  if (m->cf && (flag = IDASetJacFn(P->ida, jac_fn)) < 0) return ida_fail(P, "IDASetJacFn", flag, 0);
+  if (m->cf && P->skip) {
     /* from t_m on X_i and M_i are closed forms of t and s: only s is an approximation, so only
      * s enters the local error test (IDA's suppressalg leaves out the components with id 0;
      * the id vector serves nothing else here, IDACalcIC is not used) */
     for (size_t v = 0; v < neq; v++) idv[v] = 0.0;
     idv[2 * n] = 1.0;
-    if ((flag = IDASetSuppressAlg(P.ida, SUNTRUE)) < 0) {
-      st = ida_fail(&P, "IDASetSuppressAlg", flag, 0);
-      goto done;
-    }
+    if ((flag = IDASetSuppressAlg(P->ida, SUNTRUE)) < 0)
+      return ida_fail(P, "IDASetSuppressAlg", flag, 0);
   }
-  if ((flag = IDASVtolerances(P.ida, sv->rtol, P.atol)) < 0 ||
-      (flag = IDASetUserData(P.ida, &P)) < 0 || (flag = IDASetId(P.ida, P.id)) < 0 ||
-      (flag = IDASetMaxNumSteps(P.ida, 1000000)) < 0) {
-    st = ida_fail(&P, "IDA setup", flag, 0);
-    goto done;
-  }
-  IDASetNoInactiveRootWarn(P.ida);
-  /* the row at t = 0 is the state at 0+ */
-  if (!skip && (st = emit_until(&P, t0, 1)) != SETAE_OK) goto done;
+  if ((flag = IDASVtolerances(P->ida, sv->rtol, P->atol)) < 0 ||
+      (flag = IDASetUserData(P->ida, P)) < 0 || (flag = IDASetId(P->ida, P->id)) < 0 ||
+      (flag = IDASetMaxNumSteps(P->ida, 1000000)) < 0)
+    return ida_fail(P, "IDA setup", flag, 0);
+  if ((flag = IDASetNoInactiveRootWarn(P->ida)) < 0)
+    return ida_fail(P, "IDASetNoInactiveRootWarn", flag, 0);
+  return SETAE_OK;
+}
 
-  double t = t0;
-  long nsteps = 0;
-  int finished = 0;
-  for (size_t k = k_start; k < nk && !finished; k++) {
-    double t_seg_end = (k + 1 < nk) ? tk[k + 1] : t_run_end;
-    if (t_seg_end > t_run_end) t_seg_end = t_run_end;
-    if (!(t_seg_end > tabs(&P, t))) {
-      if (tabs(&P, t) >= t_run_end) break;
+/* The roots IDA reported at t: detachment ends the run, the end of incubation switches the edge
+ * to receding (and restarts IDA), a smooth minimum of Q is a pull-off candidate. */
+static int handle_roots(pass_t *P) {
+  setae_model *m = &P->m;
+  setae_summary *S = &P->sv->sum;
+  const double t = P->t, *y = N_VGetArrayPointer(P->yy);
+  int st, info[3] = {0, 0, 0};
+  int flag = IDAGetRootInfo(P->ida, info);
+  if (flag < 0) return ida_fail(P, "IDAGetRootInfo", flag, tabs(P, t));
+  S->events++;
+  int detach = 0, inc = 0;
+  for (int r = 0; r < P->nroots; r++) {
+    if (!info[r]) continue;
+    if (P->roots[r] == ROOT_DETACH) detach = 1;
+    if (P->roots[r] == ROOT_INC) inc = 1;
+    if (P->roots[r] == ROOT_QMIN) consider_min(P, t, y, 0);
+  }
+  if ((st = emit_event(P, t, y))) return st;
+  if (detach) {
+    S->t_end = tabs(P, t);
+    S->dt_end = setae_model_cf_x(m, t);
+    S->delta_end = setae_model_delta(m, y, t);
+    S->detached = 1;
+    m->phase = SETAE_PHASE_DETACHED;
+    P->finished = 1;
+    return SETAE_OK;
+  }
+  if (inc) {
+    record_event(&S->t_inc, &S->delta_inc, &S->a_inc, &S->Q_inc, P, t, y);
+    S->dt_inc = setae_model_cf_x(m, t);
+    consider_min(P, t, y, 1);
+    m->phase = SETAE_PHASE_RECEDING;
+    if ((st = restart(P, t, 0))) return st;
+  }
+  return SETAE_OK;
+}
+
+/* Step 5, per protocol piece k: switch to the piece (and to unloading at t_m), restart IDA there
+ * and step to the piece's end (an IDA stop time), handling roots and emitting output on the
+ * way. */
+static int integrate_piece(pass_t *P, size_t k) {
+  setae_solver *sv = P->sv;
+  setae_model *m = &P->m;
+  const size_t n = m->n;
+  const setae_protocol *prot = sv->scene->protocol;
+  const size_t nk = setae_protocol_nknots(prot);
+  const double *tk = setae_protocol_knot_times(prot);
+  double *y = N_VGetArrayPointer(P->yy);
+  int st, flag;
+  double t_seg_end = (k + 1 < nk) ? tk[k + 1] : P->t_run_end;
+  if (t_seg_end > P->t_run_end) t_seg_end = P->t_run_end;
+  if (!(t_seg_end > tabs(P, P->t))) {
+    if (tabs(P, P->t) >= P->t_run_end) P->finished = 1;
+    return SETAE_OK;
+  }
+  if (k > 0) {
+    m->seg = k;
+    m->seg_force = m->force && !(m->shr && k >= 1);
+    if (!P->unloading_started && tk[k] >= m->t_m) {
+      P->unloading_started = 1;
+      if ((st = begin_unloading(P, P->t, y))) return st;
+      if (m->cf && P->skip) { /* from here on the integrator's clock starts at t_m */
+        m->t_off = P->t;
+        P->t = 0.0;
+      }
+    }
+    if ((st = restart(P, P->t, 0))) return st;
+    consider_min(P, P->t, y, 0);
+    if ((st = emit_event(P, P->t, y))) return st;
+  }
+  const double T_end = t_seg_end - m->t_off; /* the piece's end on the integrator's clock */
+  if ((flag = IDASetStopTime(P->ida, T_end)) < 0)
+    return ida_fail(P, "IDASetStopTime", flag, tabs(P, P->t));
+  for (;;) {
+    double tret;
+    if (++P->nsteps > sv->max_steps) /* IDA's mxstep, which IDA_ONE_STEP calls never reach */
+      return fail(P, "IDASolve returned IDA_TOO_MUCH_WORK at t = %.10g (more than %ld steps)",
+                  tabs(P, P->t), sv->max_steps);
+    /* IDA sizes its first step (and so the first root search) from tout - t: right after a
+     * (re)start tout is one time scale ahead, not the end of the piece, which may be 1e18 s
+     * away; in IDA_ONE_STEP mode tout has no other effect (the stop time bounds the piece) */
+    double tout = T_end;
+    if (P->fresh) {
+      const double near = P->t + m->t_scale;
+      if (near > P->t && near < T_end) tout = near;
+      P->fresh = 0;
+    }
+    flag = IDASolve(P->ida, tout, &tret, P->yy, P->yp, IDA_ONE_STEP);
+    if (flag < 0) return ida_fail(P, "IDASolve", flag, tabs(P, P->t));
+    P->t = tret;
+    setae_model_cf_fill(m, P->t, y, N_VGetArrayPointer(P->yp));
+    if (m->t_off > 0) {
+      /* a^2 may be exactly linear (SLP) or constant (pinned), where the error test lets the
+       * step grow without bound: keep it below a quarter of the time since t_m, so that no
+       * two roots of a root function share a step */
+      int fl = IDASetMaxStep(P->ida, fmax(0.05 * m->t_scale, 0.25 * P->t));
+      if (fl < 0) return ida_fail(P, "IDASetMaxStep", fl, tabs(P, P->t));
+    }
+    if (m->force && m->phase == SETAE_PHASE_LOADING && (st = push_history(P)) != SETAE_OK)
+      return st;
+    if (m->nmom && (m->phase == SETAE_PHASE_PINNED || m->phase == SETAE_PHASE_RECEDING) &&
+        (st = push_unloading_history(P)) != SETAE_OK)
+      return st;
+    if (flag == IDA_ROOT_RETURN) {
+      if ((st = emit_until(P, tret, 1))) return st;
+      if ((st = handle_roots(P))) return st;
+      if (P->finished) return SETAE_OK;
       continue;
     }
-    if (k > 0) {
-      m->seg = k;
-      m->seg_force = m->force && !(m->shr && k >= 1);
-      if (!unloading_started && tk[k] >= m->t_m) {
-        unloading_started = 1;
-        if ((st = begin_unloading(&P, t, y))) goto done;
-        if (m->cf && skip) { /* from here on the integrator's clock starts at t_m */
-          m->t_off = t;
-          t = 0.0;
-        }
-      }
-      if ((st = restart(&P, t, 0))) goto done;
-      consider_min(&P, t, y, 0);
-      if ((st = emit_event(&P, t, y))) goto done;
-    }
-    if ((flag = IDASetStopTime(P.ida, t_seg_end - m->t_off)) < 0) {
-      st = ida_fail(&P, "IDASetStopTime", flag, tabs(&P, t));
-      goto done;
-    }
-    for (;;) {
-      double tret;
-      if (++nsteps > sv->max_steps) {
-        /* the same meaning as IDA's own mxstep limit, which IDA_ONE_STEP calls never reach */
-        st = fail(&P, "IDASolve returned IDA_TOO_MUCH_WORK at t = %.10g (more than %ld steps)",
-                  tabs(&P, t), sv->max_steps);
-        goto done;
-      }
-      flag = IDASolve(P.ida, t_seg_end - m->t_off, &tret, P.yy, P.yp, IDA_ONE_STEP);
-      if (flag < 0) {
-        st = ida_fail(&P, "IDASolve", flag, tabs(&P, t));
-        goto done;
-      }
-      t = tret;
-      setae_model_cf_fill(m, t, y, N_VGetArrayPointer(P.yp));
-      if (m->t_off > 0) {
-        /* a^2 may be exactly linear (SLP) or constant (pinned), where the error test lets the
-         * step grow without bound: keep it below a quarter of the time since t_m, so that no
-         * two roots of a root function share a step */
-        int fl = IDASetMaxStep(P.ida, fmax(0.05 * m->t_scale, 0.25 * t));
-        if (fl < 0) {
-          st = ida_fail(&P, "IDASetMaxStep", fl, tabs(&P, t));
-          goto done;
-        }
-      }
-      if (m->force && m->phase == SETAE_PHASE_LOADING && (st = push_history(&P)) != SETAE_OK)
-        goto done;
-      if (m->nmom && (m->phase == SETAE_PHASE_PINNED || m->phase == SETAE_PHASE_RECEDING) &&
-          (st = push_unloading_history(&P)) != SETAE_OK)
-        goto done;
-      if (flag == IDA_ROOT_RETURN) {
-        if ((st = emit_until(&P, tret, 1))) goto done;
-        int info[3] = {0, 0, 0};
-        IDAGetRootInfo(P.ida, info);
-        S->events++;
-        int detach = 0, inc = 0;
-        for (int r = 0; r < P.nroots; r++) {
-          if (!info[r]) continue;
-          if (P.roots[r] == ROOT_DETACH) detach = 1;
-          if (P.roots[r] == ROOT_INC) inc = 1;
-          if (P.roots[r] == ROOT_QMIN) consider_min(&P, t, y, 0);
-        }
-        if ((st = emit_event(&P, t, y))) goto done;
-        if (detach) {
-          S->t_end = tabs(&P, t);
-          S->dt_end = setae_model_cf_x(m, t);
-          S->delta_end = setae_model_delta(m, y, t);
-          S->detached = 1;
-          m->phase = SETAE_PHASE_DETACHED;
-          finished = 1;
-          break;
-        }
-        if (inc) {
-          record_event(&S->t_inc, &S->delta_inc, &S->a_inc, &S->Q_inc, &P, t, y);
-          S->dt_inc = setae_model_cf_x(m, t);
-          consider_min(&P, t, y, 1);
-          m->phase = SETAE_PHASE_RECEDING;
-          if ((st = restart(&P, t, 0))) goto done;
-        }
-        continue;
-      }
-      if ((st = emit_until(&P, tret, flag == IDA_TSTOP_RETURN))) goto done;
-      if (flag == IDA_TSTOP_RETURN || tret >= t_seg_end - m->t_off) {
-        /* loading knots: keep the integrator's own X_i for the edge-history lookup, so that the
-         * history and the state agree exactly at t_m */
-        if (k + 1 < m->nk_load)
-          for (size_t i = 0; i < n; i++) m->X_knot[(k + 1) * n + i] = y[i];
-        break;
-      }
+    if ((st = emit_until(P, tret, flag == IDA_TSTOP_RETURN))) return st;
+    if (flag == IDA_TSTOP_RETURN || tret >= T_end) {
+      /* loading knots: keep the integrator's own X_i for the edge-history lookup, so that the
+       * history and the state agree exactly at t_m */
+      if (k + 1 < m->nk_load)
+        for (size_t i = 0; i < n; i++) m->X_knot[(k + 1) * n + i] = y[i];
+      return SETAE_OK;
     }
   }
-  if (!finished) consider_min(&P, t, y, 0);
-  S->t_last = tabs(&P, t);
-  /* rows past the end of contact: a = 0 and Q = 0 exactly */
-  if (emit && S->detached) {
-    while (P.ipt < sv->n_pt && sv->t_pt[P.ipt] <= t_run_end)
-      if ((st = add_prow(sv, sv->t_pt[P.ipt++], 0.0, 0.0))) goto done;
-  }
-  if (emit) {
-    while (P.iout < P.nout && P.tout[P.iout] <= t_run_end) {
-      double to = P.tout[P.iout++];
-      if (!S->detached) break;
+}
+
+/* Step 6: rows past the end of contact (a = 0, Q = 0 exactly), the pull-off force (the global
+ * minimum of Q over the candidates) and the solver statistics. */
+static int finish_pass(pass_t *P) {
+  setae_solver *sv = P->sv;
+  setae_model *m = &P->m;
+  setae_summary *S = &sv->sum;
+  const setae_protocol *prot = sv->scene->protocol;
+  int st;
+  if (!S->detached) consider_min(P, P->t, N_VGetArrayPointer(P->yy), 0);
+  S->t_last = tabs(P, P->t);
+  if (P->emit && S->detached) {
+    while (P->ipt < sv->n_pt && sv->t_pt[P->ipt] <= P->t_run_end)
+      if ((st = add_prow(sv, sv->t_pt[P->ipt++], 0.0, 0.0))) return st;
+    /* after detachment delta0 is the protocol's under displacement control and the retraction
+     * under force-then-displacement control; under force-controlled unloading (a force table)
+     * the punch position is not determined once contact is lost: delta = nan there */
+    while (P->iout < P->nout && P->tout[P->iout] <= P->t_run_end) {
+      double to = P->tout[P->iout++];
       double dd = !m->force ? setae_protocol_value(prot, to)
                             : (m->shr ? m->d_hold - m->V * (to - m->t_m) : NAN);
-      if ((st = add_row(sv, to, dd, 0.0, 0.0, SETAE_PHASE_DETACHED, 0)))
-        goto done;
+      if ((st = add_row(sv, to, dd, 0.0, 0.0, SETAE_PHASE_DETACHED, 0))) return st;
     }
   }
-  if (!isnan(P.cand_Q)) {
-    S->t_pulloff = P.cand_t;
-    S->dt_pulloff = P.cand_dt;
-    S->Q_pulloff = P.cand_Q;
-    S->delta_pulloff = P.cand_d;
-    S->a_pulloff = P.cand_a;
-    S->pulloff_at_kink = P.cand_kink;
+  if (!isnan(P->cand_Q)) {
+    S->t_pulloff = P->cand_t;
+    S->dt_pulloff = P->cand_dt;
+    S->Q_pulloff = P->cand_Q;
+    S->delta_pulloff = P->cand_d;
+    S->a_pulloff = P->cand_a;
+    S->pulloff_at_kink = P->cand_kink;
   }
-  accumulate_stats(&P);
-  st = SETAE_OK;
+  accumulate_stats(P);
+  return SETAE_OK;
+}
+
+static void summary_clear(setae_summary *S) {
+  memset(S, 0, sizeof *S);
+  S->t_m = S->delta_m = S->a_m = S->Q_m = NAN;
+  S->t_inc = S->delta_inc = S->a_inc = S->Q_inc = NAN;
+  S->t_pulloff = S->Q_pulloff = S->delta_pulloff = S->a_pulloff = NAN;
+  S->t_end = S->delta_end = NAN;
+  S->dt_inc = S->dt_pulloff = S->dt_end = NAN;
+}
+
+/* Runs one pass to t_run_end: open, state at 0+, closed-form loading where it applies, IDA
+ * set-up, then the protocol pieces one by one, and the finish. With emit, rows at tout[] and
+ * events are recorded. */
+static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size_t nout, int emit) {
+  pass_t P;
+  memset(&P, 0, sizeof P);
+  P.sv = sv;
+  P.tout = tout;
+  P.nout = nout;
+  P.emit = emit;
+  P.cand_Q = NAN;
+  P.t_run_end = t_run_end;
+  summary_clear(&sv->sum);
+  sv->nrows = 0;
+  sv->nprows = 0;
+  setae_model *m = &P.m;
+  const setae_protocol *prot = sv->scene->protocol;
+  const double *tk = setae_protocol_knot_times(prot);
+  int st = pass_open(&P);
+  if (st) goto done;
+  initial_state(&P, &P.t);
+  if (m->t_m <= 0) {
+    P.unloading_started = 1;
+    if ((st = begin_unloading(&P, 0.0, N_VGetArrayPointer(P.yy)))) goto done;
+  }
+  P.skip = !m->force && sv->closed_form && !P.unloading_started && m->nk_load >= 2 &&
+           tk[m->nk_load - 1] <= t_run_end && m->n > 0;
+  if (P.skip && (st = closed_form_loading(&P))) goto done;
+  if ((st = ida_setup(&P))) goto done;
+  /* the row at t = 0 is the state at 0+ */
+  if (!P.skip && (st = emit_until(&P, P.t, 1)) != SETAE_OK) goto done;
+  for (size_t k = P.k_start; k < setae_protocol_nknots(prot) && !P.finished; k++)
+    if ((st = integrate_piece(&P, k))) goto done;
+  st = finish_pass(&P);
 done:
-  free(Mk);
+  free(P.Mk);
   pass_free(&P);
   return st;
 }
@@ -950,7 +1051,7 @@ int setae_solver_run(setae_solver *sv) {
       t_last = sv->sum.t_last;
     }
     nout = sc->n_out;
-    tout = malloc(nout * sizeof *tout);
+    tout = setae_malloc(nout * sizeof *tout);
     if (!tout) return SETAE_ERR_NOMEM;
     for (size_t k = 0; k < nout; k++) tout[k] = t_last * (double)k / (double)(nout - 1);
     tout[nout - 1] = t_last;

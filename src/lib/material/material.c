@@ -1,6 +1,7 @@
 /* material.c: Prony-series materials and their exact relaxation-to-creep interconversion. */
 #include "setae/material.h"
 #include "setae/error.h"
+#include "util/numerics.h"
 
 #include <float.h>
 #include <math.h>
@@ -306,6 +307,7 @@ static setae_material *material_alloc(size_t n) {
  * terms; see material.h. *out is set to NULL on failure. */
 int setae_material_create_prony(size_t n, const double g[], const double tau[],
                                 setae_material **out) {
+  setae_numerics_init();
   if (!out)
     return SETAE_ERR_INVALID;
   *out = NULL;

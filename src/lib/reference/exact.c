@@ -7,6 +7,7 @@
 #include <math.h>
 
 #include "setae/error.h"
+#include "util/numerics.h"
 
 /* Psi(t), Psi'(t) and int_0^t Psi, evaluated here independently of the material module. */
 static double ex_psi(const setae_exact_winkler_slp *p, double t) {
@@ -81,16 +82,19 @@ static double refine(const setae_exact_winkler_slp *p, double lo, double hi) {
   gsl_function F = {ex_dforce, (void *)p};
   gsl_root_fsolver *s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
   if (!s) return NAN;
-  gsl_root_fsolver_set(s, &F, lo, hi);
+  if (gsl_root_fsolver_set(s, &F, lo, hi) != GSL_SUCCESS) {
+    gsl_root_fsolver_free(s);
+    return NAN;
+  }
   int status = GSL_CONTINUE;
   for (int it = 0; it < 300 && status == GSL_CONTINUE; it++) {
-    gsl_root_fsolver_iterate(s);
+    if ((status = gsl_root_fsolver_iterate(s)) != GSL_SUCCESS) break;
     status = gsl_root_test_interval(gsl_root_fsolver_x_lower(s), gsl_root_fsolver_x_upper(s),
                                     0, 1e-15);
   }
   double r = gsl_root_fsolver_root(s);
   gsl_root_fsolver_free(s);
-  return r;
+  return status == GSL_SUCCESS ? r : NAN;
 }
 
 /* Scans (a, b) for minima of Q (dQ/dt rising through 0) and updates the running minimum. */
@@ -118,6 +122,7 @@ static void scan_minima(const setae_exact_winkler_slp *p, double a, double b,
 
 int setae_exact_winkler_slp_solve(const setae_exact_winkler_slp *p,
                                   setae_exact_winkler_slp_events *ev) {
+  setae_numerics_init();
   if (!p || !ev || !(p->k_inf > 0 && p->R > 0 && p->delta00 > 0 && p->t_m > 0 && p->V > 0 &&
                      p->dl_max >= 0))
     return SETAE_ERR_INVALID;
