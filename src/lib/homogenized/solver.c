@@ -647,6 +647,17 @@ static int pass_open(pass_t *P) {
                    "terms, or unload in one displacement ramp (closed form, no moment states)",
                 neq, SETAE_DENSE_MAX, P->m.n, P->m.nmom, nfit);
   }
+  if (P->m.law == SETAE_ADHESION_SCHAPERY && !(P->m.pc >= 1e-6 * P->m.delta_scale)) {
+    /* G = p_c^2 is then below the rounding noise of Schapery's functional (~1e-16 of
+     * (k_inf delta)^2, cancellation in the memory integral) and the receding edge condition is
+     * degenerate; to this order the law is law = none */
+    snprintf(P->sv->msg, sizeof P->sv->msg,
+             "p_c = %.3g is below 1e-6 of the pressure scale k_inf delta = %.3g, where Schapery's "
+             "criterion cannot be resolved in double precision and equals law = none to that "
+             "order: use law = none, or a larger p_c",
+             P->m.pc * P->m.k_inf, P->m.k_inf * P->m.delta_scale);
+    return SETAE_ERR_UNSUPPORTED;
+  }
   if (setae_fault_fire(SETAE_FAULT_ALLOC) || SUNContext_Create(NULL, &P->ctx)) {
     P->ctx = NULL;
     return SETAE_ERR_NOMEM;
@@ -1019,25 +1030,108 @@ done:
   return st;
 }
 
-int setae_solver_run(setae_solver *sv) {
-  if (!sv) return SETAE_ERR_INVALID;
-  sv->ok = 0;
-  sv->msg[0] = '\0';
-  sv->fault_hit = 0;
+/* The end of the run on the absolute clock. A step-hold-retract protocol without t_stop runs to
+ * detachment, with a generous cap: 100 L/V after t_unload, L the largest retraction that can
+ * matter. A retraction that the absolute clock cannot resolve (L/V below 1e-12 of t_unload:
+ * t_unload + L/V rounds to within a few thousand ulps of t_unload, or to t_unload itself) is
+ * refused with a message rather than run with events that collapse onto t_unload. */
+static int run_end(setae_solver *sv, double *t_run_end) {
   const setae_scene *sc = sv->scene;
   const setae_protocol *prot = sc->protocol;
-  double t_run_end = setae_protocol_t_final(prot);
-  if (!isnan(sc->t_stop) && sc->t_stop < t_run_end) t_run_end = sc->t_stop;
-  if (!isfinite(t_run_end)) {
-    /* step-hold-retract without t_stop: run to detachment, with a generous cap */
+  double te = setae_protocol_t_final(prot);
+  if (!isnan(sc->t_stop) && sc->t_stop < te) te = sc->t_stop;
+  if (!isfinite(te)) {
     const double *vk = setae_protocol_knot_values(prot);
     double L = vk[0] + (sc->adhesion == SETAE_ADHESION_SLP ? sc->dl_max : 0.0) +
                (isnan(sc->p_c) ? 0.0 : sc->p_c / sc->k_inf / setae_material_rho(sc->material));
     if (setae_protocol_control(prot) == SETAE_CONTROL_FORCE)
       L = sqrt(vk[0] / (M_PI * sc->k_inf * sc->R)) + L - vk[0];
-    t_run_end = setae_protocol_t_unload(prot) + 100.0 * L / setae_protocol_retract_speed(prot);
+    const double tu = setae_protocol_t_unload(prot), V = setae_protocol_retract_speed(prot);
+    const double T = L / V;
+    te = tu + 100.0 * T;
+    if (!(isfinite(T) && T > 0 && isfinite(te)) || !(T >= 1e-12 * tu)) {
+      snprintf(sv->msg, sizeof sv->msg,
+               "the retraction time scale L/V = %.3g (L = %.3g, V = %.3g) is below 1e-12 of "
+               "t_unload = %.3g, which the absolute time cannot resolve: shorten t_hold or "
+               "slow the retraction (or rescale the time unit)", T, L, V, tu);
+      return SETAE_ERR_UNSUPPORTED;
+    }
   }
-  int st;
+  *t_run_end = te;
+  return SETAE_OK;
+}
+
+/* After a run: every number that will be printed is finite, or NaN where the summary documents
+ * "does not apply" (an event that did not happen, delta after detachment under force-controlled
+ * unloading). Anything else (an inf, a NaN where a value must exist) fails the run. */
+static int check_finite(setae_solver *sv) {
+  const setae_summary *S = &sv->sum;
+  const int force_unloading = setae_protocol_control(sv->scene->protocol) == SETAE_CONTROL_FORCE &&
+                              !setae_protocol_is_step_hold_retract(sv->scene->protocol);
+  for (size_t k = 0; k < sv->nrows; k++) {
+    const setae_row *r = &sv->rows[k];
+    const int delta_ok = isfinite(r->delta) ||
+                         (isnan(r->delta) && force_unloading && r->phase == SETAE_PHASE_DETACHED);
+    if (!(isfinite(r->t) && isfinite(r->a) && isfinite(r->Q) && delta_ok)) {
+      snprintf(sv->msg, sizeof sv->msg,
+               "non-finite result in output row %zu: t = %g, delta = %g, a = %g, Q = %g", k, r->t,
+               r->delta, r->a, r->Q);
+      return SETAE_ERR_SOLVER;
+    }
+  }
+  for (size_t k = 0; k < sv->nprows; k++) {
+    const setae_pressure_row *r = &sv->prows[k];
+    if (!(isfinite(r->t) && isfinite(r->r) && isfinite(r->p))) {
+      snprintf(sv->msg, sizeof sv->msg,
+               "non-finite result in the pressure profile at t = %g: r = %g, p = %g", r->t, r->r,
+               r->p);
+      return SETAE_ERR_SOLVER;
+    }
+  }
+  /* events: each group is all finite or all NaN (did not happen); nothing is infinite */
+  const struct {
+    const char *name;
+    double v[4];
+    int nv, required;
+  } groups[] = {
+      {"t_m", {S->t_m, S->delta_m, S->a_m, S->Q_m}, 4, 0},
+      {"t_inc", {S->t_inc, S->delta_inc, S->a_inc, S->Q_inc}, 4, 0},
+      {"t_pulloff", {S->t_pulloff, S->Q_pulloff, S->delta_pulloff, S->a_pulloff}, 4, 0},
+      {"t_end", {S->t_end, S->delta_end, S->dt_end, 0}, 3, S->detached},
+      {"dt_inc", {S->dt_inc, S->t_inc, 0, 0}, 2, 0},
+      {"dt_pulloff", {S->dt_pulloff, S->t_pulloff, 0, 0}, 2, 0},
+      {"t_last", {S->t_last, S->merge_bound, 0, 0}, 2, 1},
+  };
+  for (size_t g = 0; g < sizeof groups / sizeof *groups; g++) {
+    int nfin = 0, nnan = 0;
+    for (int j = 0; j < groups[g].nv; j++) {
+      if (isfinite(groups[g].v[j])) nfin++;
+      else if (isnan(groups[g].v[j])) nnan++;
+    }
+    if (nfin + nnan != groups[g].nv || (nfin && nnan) || (groups[g].required && nnan)) {
+      snprintf(sv->msg, sizeof sv->msg, "non-finite result: %s and its values (%g, %g, %g, %g)",
+               groups[g].name, groups[g].v[0], groups[g].v[1], groups[g].v[2], groups[g].v[3]);
+      return SETAE_ERR_SOLVER;
+    }
+  }
+  if (sv->sum.t_m == sv->sum.t_m && !(S->a_m > 0)) { /* unloading started from a contact */
+    snprintf(sv->msg, sizeof sv->msg, "no contact at the start of unloading (a_m = %g)", S->a_m);
+    return SETAE_ERR_SOLVER;
+  }
+  return SETAE_OK;
+}
+
+int setae_solver_run(setae_solver *sv) {
+  if (!sv) return SETAE_ERR_INVALID;
+  sv->ok = 0;
+  sv->msg[0] = '\0';
+  sv->fault_hit = 0;
+  setae_numerics_init();
+  const setae_scene *sc = sv->scene;
+  const setae_protocol *prot = sc->protocol;
+  double t_run_end;
+  int st = run_end(sv, &t_run_end);
+  if (st) return st;
   double *tout = NULL;
   size_t nout = sv->n_req;
   if (sv->t_req) {
@@ -1058,6 +1152,8 @@ int setae_solver_run(setae_solver *sv) {
   }
   st = run_pass(sv, t_run_end, tout, nout, 1);
   if (tout != sv->t_req) free(tout);
+  if (st == SETAE_OK) st = check_finite(sv);
   if (st == SETAE_OK) sv->ok = 1;
+  else if (!sv->msg[0]) snprintf(sv->msg, sizeof sv->msg, "%s", setae_strerror(st));
   return st;
 }
