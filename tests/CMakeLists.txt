@@ -4,7 +4,8 @@ function(setae_test name label)
   target_link_libraries(${name} PRIVATE setae)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src/lib)
   setae_warnings(${name})
-  add_test(NAME ${name} COMMAND ${name})
+  # every test gets the shipped scenes' folder (those that sweep them use it)
+  add_test(NAME ${name} COMMAND ${name} ${PROJECT_SOURCE_DIR}/models)
   set_tests_properties(${name} PROPERTIES LABELS ${label})
 endfunction()
 
@@ -17,6 +18,9 @@ foreach(src ${SETAE_UNIT_TESTS})
     setae_test(${name} unit)
   endif()
 endforeach()
+
+# a hang (a NaN that reaches SUNDIALS' root loop) must fail, not stall CI
+set_tests_properties(test_fault_injection PROPERTIES TIMEOUT 120)
 
 # The command line: help, a good run, bad input (one-line errors, exit 2, no CSV left behind).
 add_test(NAME cli_behaviour

@@ -270,7 +270,8 @@ static int res_fn(sunrealtype t, N_Vector y, N_Vector yp, N_Vector F, void *user
 static int root_fn(sunrealtype t, N_Vector y, N_Vector yp, sunrealtype *gout, void *user) {
   pass_t *P = user;
   setae_model *m = &P->m;
-  if (!isfinite(t) || setae_fault_fire(SETAE_FAULT_ROOT)) return 1;
+  if (!isfinite(t)) return 1;
+  const int poison = setae_fault_fire(SETAE_FAULT_ROOT); /* injected: a NaN value */
   const double *Y = N_VGetArrayPointer(y), *YP = N_VGetArrayPointer(yp);
   if (m->cf) { /* IDA's interpolated y, y' of the closed-form parts replaced by the closed forms */
     const size_t neq = setae_model_neq(m);
@@ -291,6 +292,7 @@ static int root_fn(sunrealtype t, N_Vector y, N_Vector yp, sunrealtype *gout, vo
                 (M_PI * m->k_inf * m->red_Q_scale);
       break;
     }
+    if (poison) gout[k] = NAN;
     if (!isfinite(gout[k])) return 1;
   }
   return 0;
@@ -1121,12 +1123,7 @@ static int check_finite(setae_solver *sv) {
   return SETAE_OK;
 }
 
-int setae_solver_run(setae_solver *sv) {
-  if (!sv) return SETAE_ERR_INVALID;
-  sv->ok = 0;
-  sv->msg[0] = '\0';
-  sv->fault_hit = 0;
-  setae_numerics_init();
+static int run_all(setae_solver *sv) {
   const setae_scene *sc = sv->scene;
   const setae_protocol *prot = sc->protocol;
   double t_run_end;
@@ -1153,6 +1150,16 @@ int setae_solver_run(setae_solver *sv) {
   st = run_pass(sv, t_run_end, tout, nout, 1);
   if (tout != sv->t_req) free(tout);
   if (st == SETAE_OK) st = check_finite(sv);
+  return st;
+}
+
+int setae_solver_run(setae_solver *sv) {
+  if (!sv) return SETAE_ERR_INVALID;
+  sv->ok = 0;
+  sv->msg[0] = '\0';
+  sv->fault_hit = 0;
+  setae_numerics_init();
+  int st = run_all(sv);
   if (st == SETAE_OK) sv->ok = 1;
   else if (!sv->msg[0]) snprintf(sv->msg, sizeof sv->msg, "%s", setae_strerror(st));
   return st;

@@ -14,7 +14,7 @@
 
 typedef enum {
   SETAE_FAULT_RESIDUAL = 0, /* IDA residual: recoverable error */
-  SETAE_FAULT_ROOT,         /* IDA root functions: error (IDA_RTFUNC_FAIL) */
+  SETAE_FAULT_ROOT,         /* IDA root functions: a NaN value (must become IDA_RTFUNC_FAIL) */
   SETAE_FAULT_JACOBIAN,     /* analytic Jacobian: recoverable error */
   SETAE_FAULT_GSL,          /* GSL root solves: not converged */
   SETAE_FAULT_HISTORY,      /* edge-history lookups: NaN */
