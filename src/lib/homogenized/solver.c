@@ -622,8 +622,10 @@ static void pass_free(pass_t *P) {
 }
 
 /* The largest DAE the dense direct solver is given: neq^2 doubles of Jacobian and O(neq^3) work
- * per factorization (1500 unknowns: 18 MB and ~1 s per factorization on one core). */
-#define SETAE_DENSE_MAX 1500
+ * per factorization. 500 unknowns (20 Prony terms with Schapery's n(n+2) moment states, the
+ * broadest spectrum the benchmarks run in that formulation) cost 2 MB and ~40 ms per
+ * factorization; the audit's 60-term scene (3841 unknowns) took more than 20 s. */
+#define SETAE_DENSE_MAX 500
 
 /* Step 1: the model, the SUNDIALS context, the vectors and the IDA memory. Every constructor is
  * checked for NULL before its result is passed on; the ALLOC fault site reaches them all. */
@@ -643,11 +645,12 @@ static int pass_open(pass_t *P) {
     size_t nfit = 0;
     while ((nfit + 1) * (nfit + 3) + (P->m.force ? 3 : 2) * (nfit + 1) + 1 <= SETAE_DENSE_MAX)
       nfit++;
-    return fail(P, "the DAE of this scene has %zu unknowns, above the dense solver's limit of %d "
+    fail(P, "the DAE of this scene has %zu unknowns, above the dense solver's limit of %d "
                    "(%zu Prony terms; Schapery's memory needs n(n+2) = %zu moment states "
                    "because the unloading is not one displacement ramp): fit at most %zu Prony "
                    "terms, or unload in one displacement ramp (closed form, no moment states)",
                 neq, SETAE_DENSE_MAX, P->m.n, P->m.nmom, nfit);
+    return SETAE_ERR_UNSUPPORTED; /* refused before anything is allocated */
   }
   if (P->m.law == SETAE_ADHESION_SCHAPERY && !(P->m.pc >= 1e-6 * P->m.delta_scale)) {
     /* G = p_c^2 is then below the rounding noise of Schapery's functional (~1e-16 of
