@@ -217,6 +217,7 @@ typedef struct {
   int skip;         /* the loading stage came from its closed form */
   int unloading_started, finished;
   int fresh;        /* IDA was just (re)started: the next IDASolve takes a near tout */
+  double atol_start; /* < 1: absolute tolerances scaled down on the first piece (force table) */
   long nsteps;
 } pass_t;
 
@@ -731,6 +732,14 @@ static void initial_state(pass_t *P, double *t0_out) {
       idv[id + 1 + k] = 1.0;
     }
   }
+  if (t0 > 0) {
+    /* delta0 ~ sqrt(t) from ~1e-7 of its scale at t0: with the absolute tolerances of the
+     * variables' full scales the first decades would be below them, uncontrolled, and the
+     * Newton matrix (d/d delta0 of pi k R delta0^2, proportional to delta0) would collapse with
+     * them; keep the error test relative on the first piece (the atol is restored at t_1) */
+    P->atol_start = fmax(1e-3 * d0 / m->delta_scale, 1e-300);
+    for (size_t v = 0; v < setae_model_neq(m); v++) at[v] *= P->atol_start;
+  }
   m->seg = 0;
   m->phase = SETAE_PHASE_LOADING;
   *t0_out = t0;
@@ -898,6 +907,13 @@ static int integrate_piece(pass_t *P, size_t k) {
       }
     }
     if ((st = restart(P, P->t, 0))) return st;
+    if (P->atol_start > 0) { /* the first piece is over: back to the variables' own scales */
+      double *at = N_VGetArrayPointer(P->atol);
+      for (size_t v = 0; v < setae_model_neq(m); v++) at[v] /= P->atol_start;
+      P->atol_start = 0;
+      if ((flag = IDASVtolerances(P->ida, sv->rtol, P->atol)) < 0)
+        return ida_fail(P, "IDASVtolerances", flag, tabs(P, P->t));
+    }
     consider_min(P, P->t, y, 0);
     if ((st = emit_event(P, P->t, y))) return st;
   }

@@ -1,0 +1,90 @@
+/* fuzz_solver.c: libFuzzer target for the scene loader and the solver together. Every input is
+ * a scene file; one that loads is solved with a small step cap and 33 output times. A run may
+ * fail (status < 0, a one-line message, no results), but a run that succeeds must give only
+ * finite numbers (NaN only where the summary documents "does not apply"), and nothing may
+ * crash, hang or trip a sanitizer. */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "setae/error.h"
+#include "setae/io.h"
+#include "setae/solver.h"
+
+static char path[64];
+
+static void must(int ok, const char *what) {
+  if (!ok) {
+    fprintf(stderr, "fuzz_solver: %s\n", what);
+    abort();
+  }
+}
+
+/* all four values finite, or all four NaN (the event did not happen) */
+static void group(const double *v, int n, const char *what) {
+  int nf = 0, nn = 0;
+  for (int k = 0; k < n; k++) {
+    nf += isfinite(v[k]) != 0;
+    nn += isnan(v[k]) != 0;
+  }
+  must(nf == n || nn == n, what);
+}
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
+  if (!path[0]) {
+    snprintf(path, sizeof path, "/tmp/setae_fuzz_solver_XXXXXX");
+    int fd = mkstemp(path);
+    must(fd >= 0, "mkstemp");
+    close(fd);
+  }
+  FILE *f = fopen(path, "wb");
+  must(f != NULL, "fopen");
+  must(fwrite(data, 1, size, f) == size, "fwrite");
+  must(fclose(f) == 0, "fclose");
+  char err[512];
+  setae_scene *sc = NULL;
+  if (setae_scene_load(path, &sc, err, sizeof err) != SETAE_OK) {
+    must(sc == NULL, "a failed load returned a scene");
+    must(err[0] != '\0' && strchr(err, '\n') == NULL, "load error is not one line");
+    return 0;
+  }
+  setae_solver *sv = NULL;
+  int st = setae_solver_create(sc, &sv);
+  if (st == SETAE_OK) {
+    double t[33];
+    const double tf = setae_protocol_t_final(setae_scene_protocol(sc));
+    const double T = isfinite(tf) ? tf : 100.0;
+    for (int k = 0; k < 33; k++) t[k] = T * k / 32.0;
+    must(setae_solver_set_output_times(sv, 33, t) == SETAE_OK, "output times");
+    must(setae_solver_set_max_steps(sv, 5000) == SETAE_OK, "max steps");
+    st = setae_solver_run(sv);
+    if (st != SETAE_OK) {
+      const char *msg = setae_solver_message(sv);
+      must(st < 0 && msg[0] && strchr(msg, '\n') == NULL, "failure without a one-line message");
+      must(setae_solver_summary(sv) == NULL && setae_solver_nrows(sv) == 0, "failed run has results");
+    } else {
+      const setae_summary *S = setae_solver_summary(sv);
+      const setae_row *r = setae_solver_rows(sv);
+      for (size_t k = 0; k < setae_solver_nrows(sv); k++)
+        must(isfinite(r[k].t) && isfinite(r[k].a) && isfinite(r[k].Q) &&
+                 (isfinite(r[k].delta) || (isnan(r[k].delta) && r[k].phase == SETAE_PHASE_DETACHED)),
+             "non-finite row");
+      const double gm[4] = {S->t_m, S->delta_m, S->a_m, S->Q_m};
+      const double gi[4] = {S->t_inc, S->delta_inc, S->a_inc, S->Q_inc};
+      const double gp[4] = {S->t_pulloff, S->Q_pulloff, S->delta_pulloff, S->a_pulloff};
+      group(gm, 4, "t_m group");
+      group(gi, 4, "t_inc group");
+      group(gp, 4, "pull-off group");
+      must(isfinite(S->t_last), "t_last");
+      must(!S->detached || (isfinite(S->t_end) && isfinite(S->delta_end)), "t_end");
+    }
+  }
+  setae_solver_free(&sv);
+  setae_scene_free(&sc);
+  return 0;
+}
