@@ -1,4 +1,5 @@
-/* setae/io.h: scene files (INI, parsed with libinih), CSV output and the key = value summary. */
+/* setae/io.h: scene files (INI, parsed with libinih), CSV output (all-or-nothing output
+ * transactions) and the key = value summary. */
 #ifndef SETAE_IO_H
 #define SETAE_IO_H
 
@@ -35,16 +36,104 @@ int setae_scene_load(const char *path, setae_scene **out, char *err, size_t errl
  * sections are checked for syntax only), with the same one-line errors. *out is the caller's. */
 int setae_material_load(const char *path, setae_material **out, char *err, size_t errlen);
 
-/* Writes t,delta,a,Q,phase with a header. Written to a temporary file and renamed, so a failed
- * write leaves nothing behind. */
-int setae_write_csv(const char *path, const setae_solver *s, char *err, size_t errlen);
+/* ---- Output ------------------------------------------------------------------------------
+ * Every file setae writes goes through an output transaction: each target is first written to
+ * its own temporary file beside it (mkstemp, same directory, so the final rename cannot cross
+ * file systems), and only when every file of the transaction has been written completely are
+ * they renamed into place. On any failure the temporary files are removed and every target that
+ * existed before is left untouched. A target is refused (one-line message naming it) when it
+ * exists and is not a regular file (symbolic link, FIFO, directory, device, socket), when it is
+ * the same file as one of the protected inputs (same st_dev and st_ino), or when the same
+ * target is named twice in one transaction. The renames of a commit are not one atomic step:
+ * just before them each target is checked again, and a rename fails only if a target's
+ * directory is changed during the commit (the message then says which files were replaced).
+ * Error messages escape the names they echo (setae_escape). A transaction is not thread-safe;
+ * creating a temporary file reads the umask (umask(2) is called twice), so the files get the
+ * mode 0666 & ~umask that fopen would give them. */
+typedef struct setae_output setae_output;
 
-/* Writes t,r,p (the pressure profiles asked for with setae_solver_set_pressure_times), with the
- * same temporary-file-and-rename rule. */
+/* Starts an empty transaction, owned by the caller (setae_output_abort frees it). */
+int setae_output_begin(setae_output **out);
+
+/* Marks the existing file PATH (followed if it is a symbolic link) as an input: no target of
+ * this transaction may be the same file. SETAE_ERR_IO if it cannot be stat'ed. */
+int setae_output_protect(setae_output *o, const char *path, char *err, size_t errlen);
+
+/* Writes the contents of one target: returns SETAE_OK or a status with a message in err (the
+ * message need not name the file; the transaction prefixes "PATH: "). Stream errors are
+ * checked by the transaction too. */
+typedef int (*setae_output_writer)(FILE *f, const void *ctx, char *err, size_t errlen);
+
+/* Checks the target PATH, creates its temporary file and calls write(f, ctx) on it; the
+ * temporary file is complete and closed on return. On failure the transaction is unchanged
+ * (the caller then usually aborts it). */
+int setae_output_add(setae_output *o, const char *path, setae_output_writer write,
+                     const void *ctx, char *err, size_t errlen);
+
+/* Like setae_output_add for a target that another program writes: creates the (empty)
+ * temporary file and gives its name in *tmp (owned by o, valid until commit or abort). */
+int setae_output_reserve(setae_output *o, const char *path, const char **tmp, char *err,
+                         size_t errlen);
+
+/* The temporary file of the target PATH added before (for a program that reads it before the
+ * commit), or NULL if PATH is not a target of o. */
+const char *setae_output_temp_path(const setae_output *o, const char *path);
+
+/* Drops the target PATH from the transaction and removes its temporary file. SETAE_ERR_INVALID
+ * if PATH is not a target of o. */
+int setae_output_discard(setae_output *o, const char *path);
+
+/* Renames every temporary file onto its target (see above). After the commit, successful or
+ * not, only setae_output_abort may be called. */
+int setae_output_commit(setae_output *o, char *err, size_t errlen);
+
+/* Removes the temporary files not committed, frees *o and sets it to NULL (NULL accepted). */
+void setae_output_abort(setae_output **o);
+
+/* Writers for a transaction. The time history t,delta,a,Q,phase with a header; every value must
+ * be finite, except delta on a detached row, which may be NaN (after detachment under a force
+ * table delta does not apply). Anything else non-finite gives SETAE_ERR_INVALID before a byte
+ * is written ("row K: Q = inf is not finite"). */
+int setae_output_add_rows(setae_output *o, const char *path, size_t n, const setae_row rows[],
+                          char *err, size_t errlen);
+int setae_output_add_csv(setae_output *o, const char *path, const setae_solver *s, char *err,
+                         size_t errlen);
+/* t,r,p of the pressure profiles (setae_solver_set_pressure_times), every value finite. */
+int setae_output_add_pressure_rows(setae_output *o, const char *path, size_t n,
+                                   const setae_pressure_row rows[], char *err, size_t errlen);
+int setae_output_add_pressure_csv(setae_output *o, const char *path, const setae_solver *s,
+                                  char *err, size_t errlen);
+
+/* One-file transactions: write the CSV to PATH, all or nothing, with the rules above. */
+int setae_write_csv(const char *path, const setae_solver *s, char *err, size_t errlen);
 int setae_write_pressure_csv(const char *path, const setae_solver *s, char *err, size_t errlen);
+
+/* SETAE_OK if every event value of S is finite or NaN (NaN: does not apply), and every row and
+ * pressure row of s obeys the writers' rules above; else SETAE_ERR_INVALID and one line naming
+ * the first bad value ("Q_pulloff = -inf is not finite"). */
+int setae_summary_check_finite(const setae_summary *S, char *err, size_t errlen);
+int setae_output_check_finite(const setae_solver *s, char *err, size_t errlen);
 
 /* key = value lines: the scene's derived parameters, the events and the solver statistics. */
 void setae_print_summary(FILE *f, const setae_scene *scene, const setae_solver *s);
+
+/* Copies TEXT into buf (buflen >= 4) for a message or a key = value line: every control
+ * character (bytes 0x00-0x1f and 0x7f, and the C1 controls U+0080-U+009F) and every byte that
+ * is not part of valid UTF-8 is written as an escape (\n, \t, \r, else \xHH), so an echoed
+ * name stays on one line and cannot drive the terminal. Backslashes are kept as they are, so
+ * text that was escaped before comes through unchanged. Cut with "..." when it does not fit.
+ * Returns buf; NULL text gives "(null)". */
+const char *setae_escape(char *buf, size_t buflen, const char *text);
+
+/* Writes TEXT to f as a gnuplot string literal that gnuplot reads back as exactly TEXT: single
+ * quotes with ' doubled when TEXT has no control byte (gnuplot does no substitution inside
+ * single quotes), else double quotes with every byte other than [A-Za-z0-9 ._,/+-] as an octal
+ * escape \ooo (so no backquote, @ or $ ever reaches gnuplot's scanner). Returns 0 or EOF. */
+int setae_gnuplot_string(FILE *f, const char *text);
+
+/* The same for a file name: a relative name gets a leading "./", so that gnuplot never takes it
+ * for one of its special files ('<command', '|command', '-', '+', '~/...'). */
+int setae_gnuplot_path(FILE *f, const char *path);
 
 #ifdef __cplusplus
 }

@@ -1,19 +1,40 @@
 /* main.c: the setae command line, a thin client of libsetae (parse arguments, call, print). */
 #define _POSIX_C_SOURCE 200809L
+#include <ctype.h>
 #include <errno.h>
-#include <sys/stat.h>
+#include <fcntl.h>
 #include <math.h>
+#include <signal.h>
+#include <spawn.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "setae/error.h"
 #include "setae/io.h"
 #include "setae/scene.h"
 #include "setae/solver.h"
 
-#define EXIT_INPUT 2  /* bad command line or scene file */
-#define EXIT_SOLVER 3 /* the integrator failed */
+extern char **environ;
+
+#define EXIT_INPUT 2  /* bad command line, scene file or output path */
+#define EXIT_SOLVER 3 /* the integrator failed, or gave no finite answer */
+
+/* Every message and every line of stdout that echoes input goes through ESC (setae_escape):
+ * control bytes are shown as \n, \x1b, ..., so one message stays one line. */
+#define ESC(buf, text) setae_escape(buf, sizeof buf, text)
+
+/* One line on stderr: "PREFIX: MESSAGE" with the whole message escaped (library messages
+ * already escape what they echo; escaping again changes nothing there). */
+static void report(const char *prefix, const char *msg) {
+  char b[2048];
+  fprintf(stderr, "%s: %s\n", prefix, ESC(b, msg));
+}
 
 static const char *usage_main =
     "usage: setae COMMAND [ARGS]\n"
@@ -39,134 +60,205 @@ static const char *usage_run =
     "name with .csv, in the current directory), with the columns t,delta,a,Q,phase.\n"
     "\n"
     "  --out CSV   where to write the time history\n"
-    "  --rtol X    relative tolerance of the integrator (overrides [solver] rtol)\n"
-    "  --pressure-at T1,T2,...   times at which to write the pressure profile p(r,t)\n"
+    "  --rtol X    relative tolerance of the integrator (overrides [solver] rtol), one number\n"
+    "              in [1e-14, 1e-2] written as in scene files (no hex, no blanks)\n"
+    "  --pressure-at T1,T2,...   times >= 0, non-decreasing, at which to write the pressure\n"
+    "                            profile p(r,t)\n"
     "  --pressure-out CSV        where to write them (columns t,r,p; r from 0 to a(t))\n"
-    "  --pressure-points N       points per profile (default 101)\n"
+    "  --pressure-points N       points per profile, 2 to 1000000 (default 101)\n"
     "\n"
-    "Exit status: 0 on success, 2 for bad input, 3 if the integrator failed. On failure no\n"
-    "CSV file is written.\n";
+    "Output files are written to temporary files beside them and renamed into place only when\n"
+    "all of them are complete. An existing output that is not a regular file (a symbolic link,\n"
+    "FIFO, device or directory), or that is the scene file itself, is refused.\n"
+    "\n"
+    "Exit status: 0 on success, 2 for bad input (command line, scene file, output path), 3 if\n"
+    "the integrator failed or gave a value that is not finite. On failure no output file is\n"
+    "written or changed.\n";
 
-static char *default_csv(const char *scene) {
-  const char *base = strrchr(scene, '/');
-  base = base ? base + 1 : scene;
-  size_t n = strlen(base);
-  const char *dot = strrchr(base, '.');
-  if (dot && dot != base) n = (size_t)(dot - base);
-  char *out = malloc(n + 5);
-  if (!out) return NULL;
-  memcpy(out, base, n);
-  memcpy(out + n, ".csv", 5);
-  return out;
+static const char *usage_compare =
+    "usage: setae compare SCENE MATERIAL... [--out-dir DIR] [--rtol X]\n"
+    "\n"
+    "Runs the scene file SCENE once for each MATERIAL file (a file with a [material] section, or\n"
+    "a scene file whose material is taken). Writes DIR/<material>.csv (t,delta,a,Q,phase) for\n"
+    "each, prints one table row per material (t_inc, Q_pulloff, t_end, ...) and, where gnuplot\n"
+    "is installed, charts a(t), Q(t) and Q against delta0 together in DIR/compare.png (the\n"
+    "script is kept as DIR/compare.gp). Materials whose base names are the same (compared\n"
+    "without regard to case) get <name>-2.csv, <name>-3.csv, ... in the order given, and the\n"
+    "table shows those names. DIR defaults to compare_<scene name>. Progress goes to stderr.\n"
+    "All files are written together at the end, or none (see 'setae run --help'); the exit\n"
+    "status is that of 'setae run'.\n";
+
+/* ---- command-line values ---------------------------------------------------------------- */
+
+/* Status of ARG as exactly one number in the scene files' grammar (setae_parse_number), with no
+ * blanks around it: SETAE_NUMBER_OK, _MALFORMED, _NONFINITE, or 3 for surrounding blanks. */
+static int cli_number(const char *arg, double *out) {
+  size_t n = strlen(arg);
+  if (n && (isspace((unsigned char)arg[0]) || isspace((unsigned char)arg[n - 1]))) return 3;
+  return (int)setae_parse_number(arg, out);
 }
 
-/* Parses the value of --rtol (arg may be NULL when it is missing) into *out, a number in
- * [1e-14, 1e-2]. On error prints one line naming cmd and returns nonzero. */
+static const char *number_why(int st) {
+  return st == 3                        ? " (blanks around it)"
+         : st == SETAE_NUMBER_NONFINITE ? " (not a finite number)"
+         : st == SETAE_NUMBER_MALFORMED ? " (not a number)"
+                                        : " (out of range)";
+}
+
+/* --rtol: one number in [1e-14, 1e-2]. On error prints one line naming cmd and returns 1. */
 static int parse_rtol(const char *cmd, const char *arg, double *out) {
+  char b[1024];
   if (!arg) {
-    fprintf(stderr, "%s: --rtol needs a number\n", cmd);
+    fprintf(stderr, "%s: --rtol needs a value: a number in [1e-14, 1e-2]\n", cmd);
     return 1;
   }
-  char *end;
-  errno = 0;
-  double v = strtod(arg, &end);
-  if (errno || end == arg || *end || !(v >= 1e-14 && v <= 1e-2)) {
-    fprintf(stderr, "%s: --rtol: expected a number in [1e-14, 1e-2], got '%s'\n", cmd, arg);
+  double v = 0;
+  int st = cli_number(arg, &v);
+  if (st != SETAE_NUMBER_OK || !(v >= 1e-14 && v <= 1e-2)) {
+    fprintf(stderr, "%s: --rtol: expected one number in [1e-14, 1e-2], got '%s'%s\n", cmd,
+            ESC(b, arg), number_why(st));
     return 1;
   }
   *out = v;
   return 0;
 }
 
-/* Parses "T1,T2,..." into a sorted list of finite times >= 0. Returns the count, 0 on error. */
+/* --pressure-at "T1,T2,...": finite times >= 0 in non-decreasing order. Returns the count and
+ * the list in *out (the caller's), or 0 after printing one line. */
 static size_t parse_times(const char *arg, double **out) {
-  size_t cap = 8, n = 0;
+  static const char *want = "expected times >= 0 separated by commas, in non-decreasing order";
+  char b[1024], b2[512];
+  *out = NULL;
+  if (!arg) {
+    fprintf(stderr, "setae run: --pressure-at needs a value: %s\n", want);
+    return 0;
+  }
+  size_t len = strlen(arg), cap = 1;
+  for (const char *p = arg; *p; p++) cap += *p == ',';
   double *t = malloc(cap * sizeof *t);
-  const char *p = arg;
-  while (t && *p) {
-    char *end;
-    errno = 0;
-    double v = strtod(p, &end);
-    if (errno || end == p || !isfinite(v) || v < 0 || (n && v < t[n - 1])) {
+  char *copy = malloc(len + 1);
+  if (!t || !copy) {
+    fprintf(stderr, "setae run: --pressure-at: out of memory\n");
+    free(t);
+    free(copy);
+    return 0;
+  }
+  memcpy(copy, arg, len + 1);
+  size_t n = 0;
+  char *p = copy;
+  for (;;) {
+    char *comma = strchr(p, ',');
+    if (comma) *comma = '\0';
+    double v = 0;
+    int st = cli_number(p, &v);
+    const char *why = st ? number_why(st)
+                      : v < 0 ? " (negative)"
+                      : n && v < t[n - 1] ? " (smaller than the time before it)"
+                                          : NULL;
+    if (why) {
+      fprintf(stderr, "setae run: --pressure-at: %s, got '%s': time %zu is '%s'%s\n", want,
+              ESC(b, arg), n + 1, ESC(b2, p), why);
       free(t);
+      free(copy);
       return 0;
-    }
-    if (n == cap) {
-      double *nt = realloc(t, 2 * cap * sizeof *t);
-      if (!nt) {
-        free(t);
-        return 0;
-      }
-      t = nt;
-      cap *= 2;
     }
     t[n++] = v;
-    p = end;
-    if (*p == ',') {
-      p++;
-      if (!*p) {
-        free(t);
-        return 0;
-      }
-    } else if (*p) {
-      free(t);
-      return 0;
-    }
+    if (!comma) break;
+    p = comma + 1;
   }
+  free(copy);
   *out = t;
-  return t ? n : 0;
+  return n;
 }
+
+/* --pressure-points: digits only, 2 to 1000000. Returns 0 after printing one line. */
+static long parse_points(const char *arg) {
+  char b[1024];
+  long v = 0;
+  const char *p = arg;
+  for (; p && *p >= '0' && *p <= '9' && v <= 1000000; p++) v = 10 * v + (*p - '0');
+  if (!arg || p == arg || *p || v < 2 || v > 1000000) {
+    if (!arg)
+      fprintf(stderr, "setae run: --pressure-points needs a value: an integer from 2 to 1000000\n");
+    else
+      fprintf(stderr, "setae run: --pressure-points: expected an integer from 2 to 1000000 "
+                      "(digits only), got '%s'\n", ESC(b, arg));
+    return 0;
+  }
+  return v;
+}
+
+/* The last component of path without its extension (a leading dot is kept); the caller's. */
+static char *base_name(const char *path) {
+  const char *b = strrchr(path, '/');
+  b = b ? b + 1 : path;
+  size_t n = strlen(b);
+  const char *dot = strrchr(b, '.');
+  if (dot && dot != b) n = (size_t)(dot - b);
+  char *out = malloc(n + 1);
+  if (!out) return NULL;
+  memcpy(out, b, n);
+  out[n] = '\0';
+  return out;
+}
+
+/* a + b as a new string (the caller's), NULL when out of memory */
+static char *concat3(const char *a, const char *b, const char *c) {
+  size_t na = strlen(a), nb = strlen(b), nc = strlen(c);
+  char *s = malloc(na + nb + nc + 1);
+  if (!s) return NULL;
+  memcpy(s, a, na);
+  memcpy(s + na, b, nb);
+  memcpy(s + na + nb, c, nc + 1);
+  return s;
+}
+
+/* ---- setae run ------------------------------------------------------------------------ */
 
 static int cmd_run(int argc, char **argv) {
   const char *file = NULL, *out = NULL, *pout = NULL;
   double rtol = NAN, *pt = NULL;
   size_t npt = 0;
   long npr = 101;
+  char b[1024];
   for (int i = 0; i < argc; i++) {
-    if (!strcmp(argv[i], "-h") || !strcmp(argv[i], "--help")) {
+    const char *a = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
+    int bad = 0;
+    if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
       fputs(usage_run, stdout);
-      return 0;
-    } else if (!strcmp(argv[i], "--out")) {
-      if (++i >= argc) {
-        fprintf(stderr, "setae run: --out needs a file name\n");
-        return EXIT_INPUT;
-      }
-      out = argv[i];
-    } else if (!strcmp(argv[i], "--rtol")) {
-      if (parse_rtol("setae run", ++i < argc ? argv[i] : NULL, &rtol)) {
-        free(pt);
-        return EXIT_INPUT;
-      }
-    } else if (!strcmp(argv[i], "--pressure-at")) {
-      if (++i >= argc || !(npt = parse_times(argv[i], &pt))) {
-        fprintf(stderr, "setae run: --pressure-at: expected increasing times >= 0 separated by "
-                        "commas, got '%s'\n", i < argc ? argv[i] : "");
-        free(pt);
-        return EXIT_INPUT;
-      }
-    } else if (!strcmp(argv[i], "--pressure-out")) {
-      if (++i >= argc) {
-        fprintf(stderr, "setae run: --pressure-out needs a file name\n");
-        free(pt);
-        return EXIT_INPUT;
-      }
-      pout = argv[i];
-    } else if (!strcmp(argv[i], "--pressure-points")) {
-      char *end;
-      if (++i >= argc || (npr = strtol(argv[i], &end, 10)) < 2 || *end || npr > 1000000) {
-        fprintf(stderr, "setae run: --pressure-points: expected an integer >= 2, got '%s'\n",
-                i < argc ? argv[i] : "");
-        free(pt);
-        return EXIT_INPUT;
-      }
-    } else if (argv[i][0] == '-') {
       free(pt);
-      fprintf(stderr, "setae run: unknown option '%s' (see 'setae run --help')\n", argv[i]);
-      return EXIT_INPUT;
+      return 0;
+    } else if (!strcmp(a, "--out") || !strcmp(a, "--pressure-out")) {
+      if (!val) {
+        fprintf(stderr, "setae run: %s needs a file name\n", a);
+        bad = 1;
+      } else if (a[2] == 'o') {
+        out = val;
+      } else {
+        pout = val;
+      }
+      i++;
+    } else if (!strcmp(a, "--rtol")) {
+      bad = parse_rtol("setae run", val, &rtol);
+      i++;
+    } else if (!strcmp(a, "--pressure-at")) {
+      free(pt);
+      bad = !(npt = parse_times(val, &pt));
+      i++;
+    } else if (!strcmp(a, "--pressure-points")) {
+      bad = !(npr = parse_points(val));
+      i++;
+    } else if (a[0] == '-') {
+      fprintf(stderr, "setae run: unknown option '%s' (see 'setae run --help')\n", ESC(b, a));
+      bad = 1;
     } else if (!file) {
-      file = argv[i];
+      file = a;
     } else {
-      fprintf(stderr, "setae run: one scene file only, got '%s' too\n", argv[i]);
+      fprintf(stderr, "setae run: one scene file only, got '%s' too\n", ESC(b, a));
+      bad = 1;
+    }
+    if (bad) {
+      free(pt);
       return EXIT_INPUT;
     }
   }
@@ -178,36 +270,53 @@ static int cmd_run(int argc, char **argv) {
   }
   char err[1024];
   setae_scene *scene = NULL;
-  int st = setae_scene_load(file, &scene, err, sizeof err);
-  if (st) {
-    fprintf(stderr, "setae: %s\n", err);
+  if (setae_scene_load(file, &scene, err, sizeof err)) {
+    report("setae", err);
     free(pt);
     return EXIT_INPUT;
   }
   if (!isnan(rtol)) setae_scene_set_rtol(scene, rtol);
-  char *csv = out ? NULL : default_csv(file);
+  char *csv = out ? NULL : base_name(file);
+  if (csv) {
+    char *c = concat3(csv, ".csv", "");
+    free(csv);
+    csv = c;
+  }
+  const char *csv_path = out ? out : csv;
   setae_solver *sv = NULL;
-  int code = 0;
-  st = setae_solver_create(scene, &sv);
-  if (!st && npt) st = setae_solver_set_pressure_times(sv, npt, pt, (size_t)npr);
-  if (st) {
-    fprintf(stderr, "setae: %s: %s\n", file, setae_strerror(st));
-    code = EXIT_INPUT;
-  } else if ((st = setae_solver_run(sv)) != SETAE_OK) {
-    fprintf(stderr, "setae: %s: %s: %s\n", file, setae_strerror(st), setae_solver_message(sv));
+  setae_output *o = NULL;
+  int code = 0, st;
+  char fb[1024], ob[1024];
+  ESC(fb, file);
+  if (!csv_path) {
+    fprintf(stderr, "setae: %s: out of memory\n", fb);
     code = EXIT_SOLVER;
-  } else if ((st = setae_write_csv(out ? out : csv, sv, err, sizeof err)) != SETAE_OK) {
-    fprintf(stderr, "setae: %s\n", err);
-    code = EXIT_INPUT;
-  } else if (pout && (st = setae_write_pressure_csv(pout, sv, err, sizeof err)) != SETAE_OK) {
-    fprintf(stderr, "setae: %s\n", err);
-    remove(out ? out : csv); /* no partial output */
-    code = EXIT_INPUT;
+  } else if ((st = setae_solver_create(scene, &sv)) != SETAE_OK ||
+             (npt && (st = setae_solver_set_pressure_times(sv, npt, pt, (size_t)npr)))) {
+    fprintf(stderr, "setae: %s: %s\n", fb, setae_strerror(st));
+    code = st == SETAE_ERR_NOMEM ? EXIT_SOLVER : EXIT_INPUT;
+  } else if ((st = setae_solver_run(sv)) != SETAE_OK) {
+    fprintf(stderr, "setae: %s: %s: %s\n", fb, setae_strerror(st),
+            ESC(ob, setae_solver_message(sv)));
+    code = EXIT_SOLVER;
+  } else if (setae_output_check_finite(sv, err, sizeof err) != SETAE_OK) {
+    fprintf(stderr, "setae: %s: no finite answer: %s\n", fb, ESC(ob, err));
+    code = EXIT_SOLVER;
+  } else if ((st = setae_output_begin(&o)) || (st = setae_output_protect(o, file, err, sizeof err)) ||
+             (st = setae_output_add_csv(o, csv_path, sv, err, sizeof err)) ||
+             (pout && (st = setae_output_add_pressure_csv(o, pout, sv, err, sizeof err))) ||
+             (st = setae_output_commit(o, err, sizeof err))) {
+    if (st == SETAE_ERR_NOMEM)
+      fprintf(stderr, "setae: %s: out of memory\n", fb);
+    else
+      report("setae", err);
+    code = st == SETAE_ERR_NOMEM ? EXIT_SOLVER : EXIT_INPUT;
   } else {
-    fprintf(stdout, "scene = %s\ncsv = %s\n", file, out ? out : csv);
-    if (pout) fprintf(stdout, "pressure_csv = %s\n", pout);
+    fprintf(stdout, "scene = %s\ncsv = %s\n", fb, ESC(ob, csv_path));
+    if (pout) fprintf(stdout, "pressure_csv = %s\n", ESC(ob, pout));
     setae_print_summary(stdout, scene, sv);
   }
+  setae_output_abort(&o);
   free(csv);
   free(pt);
   setae_solver_free(&sv);
@@ -215,23 +324,7 @@ static int cmd_run(int argc, char **argv) {
   return code;
 }
 
-static const char *usage_compare =
-    "usage: setae compare SCENE MATERIAL... [--out-dir DIR] [--rtol X]\n"
-    "\n"
-    "Runs the scene file SCENE once for each MATERIAL file (a file with a [material] section, or\n"
-    "a scene file whose material is taken). Writes DIR/<material>.csv (t,delta,a,Q,phase) for\n"
-    "each, prints one table row per material (t_inc, Q_pulloff, t_end, ...) and, where gnuplot\n"
-    "is installed, charts a(t), Q(t) and Q against delta0 together in DIR/compare.png.\n"
-    "DIR defaults to compare_<scene name>. Progress goes to stderr.\n";
-
-static const char *base_name(const char *path, char *buf, size_t n) {
-  const char *b = strrchr(path, '/');
-  b = b ? b + 1 : path;
-  snprintf(buf, n, "%s", b);
-  char *dot = strrchr(buf, '.');
-  if (dot && dot != buf) *dot = '\0';
-  return buf;
-}
+/* ---- setae compare -------------------------------------------------------------------- */
 
 /* the summary's value, printed as the run command prints it */
 static void cell(double v) {
@@ -241,90 +334,334 @@ static void cell(double v) {
     printf(" %16.9g", v);
 }
 
+/* The CSV stems of the materials: each path's base name, and where it equals (ignoring case,
+ * for case-insensitive file systems) an earlier stem, the first free one of NAME-2, NAME-3, ...
+ * Says so on stderr. Returns 0, or 1 when out of memory. */
+static int material_stems(int nm, const char *const paths[], char *stems[]) {
+  char b1[512], b2[512], b3[512];
+  for (int k = 0; k < nm; k++) {
+    char *base = base_name(paths[k]);
+    if (!base) return 1;
+    if (!*base) {
+      free(base);
+      if (!(base = concat3("material", "", ""))) return 1;
+    }
+    char *stem = concat3(base, "", "");
+    for (unsigned long v = 2; stem; v++) {
+      int taken = 0;
+      for (int j = 0; j < k && !taken; j++) taken = !strcasecmp(stems[j], stem);
+      if (!taken) break;
+      char num[32];
+      snprintf(num, sizeof num, "-%lu", v);
+      free(stem);
+      stem = concat3(base, num, "");
+    }
+    if (stem && strcmp(stem, base)) {
+      int j = 0;
+      while (j < k && strcasecmp(stems[j], base)) j++;
+      fprintf(stderr, "setae compare: %s has the base name of %s; its CSV is %s.csv\n",
+              ESC(b1, paths[k]), ESC(b2, paths[j]), ESC(b3, stem));
+    }
+    free(base);
+    if (!stem) return 1;
+    stems[k] = stem;
+  }
+  return 0;
+}
+
+typedef struct {
+  const char *title;       /* the scene file */
+  const char *png;         /* where gnuplot writes the chart */
+  int nm;
+  const char *const *csv;  /* the data files */
+  const char *const *names;
+  double t0;               /* the unloading stage starts a little before this time */
+} chart;
+
+/* The gnuplot script of the chart. Every name goes in as a gnuplot string literal
+ * (setae_gnuplot_string / _path): nothing of a file name is ever read as gnuplot code. */
+static int write_chart(FILE *f, const void *ctx, char *err, size_t errlen) {
+  const chart *c = ctx;
+  char b[1024];
+  int bad = 0;
+  bad |= fputs("set terminal pngcairo size 1500,500 noenhanced\nset output ", f) == EOF;
+  bad |= setae_gnuplot_path(f, c->png) == EOF;
+  bad |= fputs("\nset datafile separator ','\nset multiplot layout 1,3 title ", f) == EOF;
+  bad |= setae_gnuplot_string(f, ESC(b, c->title)) == EOF;
+  bad |= fputs("\nset key top right\nset grid\n", f) == EOF;
+  /* the unloading stage, where the materials differ (the glassy spike at 0+ would flatten it) */
+  bad |= fprintf(f, "T0 = %.17g\n", c->t0 - 0.05 * fabs(c->t0)) < 0;
+  static const char *panels[3][3] = {{"t", "a", "1:($1 >= T0 ? $3 : 1/0)"},
+                                     {"t", "Q", "1:($1 >= T0 ? $4 : 1/0)"},
+                                     {"delta0", "Q", "2:($1 >= T0 ? $4 : 1/0)"}};
+  for (int q = 0; q < 3 && !bad; q++) {
+    bad |= fprintf(f, "set xlabel '%s'\nset ylabel '%s'\nplot", panels[q][0], panels[q][1]) < 0;
+    for (int k = 0; k < c->nm && !bad; k++) {
+      bad |= fputs(k ? ", \\\n  " : " ", f) == EOF;
+      bad |= setae_gnuplot_path(f, c->csv[k]) == EOF;
+      bad |= fprintf(f, " every ::1 using %s with lines lw 2 title ", panels[q][2]) < 0;
+      bad |= setae_gnuplot_string(f, ESC(b, c->names[k])) == EOF;
+    }
+    bad |= fputs("\n", f) == EOF;
+  }
+  bad |= fputs("unset multiplot\n", f) == EOF;
+  if (bad && err) snprintf(err, errlen, "cannot write the gnuplot script");
+  return bad ? SETAE_ERR_IO : SETAE_OK;
+}
+
+/* Runs gnuplot (looked up on PATH, no shell) with the script on its standard input, its
+ * output to /dev/null. Returns 0 if it exited with status 0, else 1 with the reason in why. */
+static int run_gnuplot(const char *script, size_t len, char *why, size_t whylen) {
+  int fd[2];
+  if (pipe(fd) != 0) {
+    snprintf(why, whylen, "cannot create a pipe: %s", strerror(errno));
+    return 1;
+  }
+  if (fcntl(fd[1], F_SETFD, FD_CLOEXEC) != 0) {
+    snprintf(why, whylen, "cannot set up the pipe: %s", strerror(errno));
+    close(fd[0]);
+    close(fd[1]);
+    return 1;
+  }
+  posix_spawn_file_actions_t fa;
+  int rc = posix_spawn_file_actions_init(&fa);
+  if (rc) {
+    snprintf(why, whylen, "cannot start gnuplot: %s", strerror(rc));
+    close(fd[0]);
+    close(fd[1]);
+    return 1;
+  }
+  if (fd[0] != 0) {
+    if (!rc) rc = posix_spawn_file_actions_adddup2(&fa, fd[0], 0);
+    if (!rc) rc = posix_spawn_file_actions_addclose(&fa, fd[0]);
+  }
+  if (!rc) rc = posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  if (!rc) rc = posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+  char arg0[] = "gnuplot";
+  char *args[] = {arg0, NULL};
+  pid_t pid = -1;
+  if (!rc) rc = posix_spawnp(&pid, "gnuplot", &fa, NULL, args, environ);
+  posix_spawn_file_actions_destroy(&fa);
+  close(fd[0]);
+  if (rc) {
+    snprintf(why, whylen, rc == ENOENT ? "gnuplot not found on PATH" : "cannot start gnuplot: %s",
+             strerror(rc));
+    close(fd[1]);
+    return 1;
+  }
+  /* a gnuplot that exits early must not kill us with SIGPIPE */
+  struct sigaction ign, old;
+  memset(&ign, 0, sizeof ign);
+  ign.sa_handler = SIG_IGN;
+  sigemptyset(&ign.sa_mask);
+  int restore = sigaction(SIGPIPE, &ign, &old) == 0;
+  size_t done = 0;
+  while (done < len) {
+    ssize_t w = write(fd[1], script + done, len - done);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) break;
+    done += (size_t)w;
+  }
+  close(fd[1]);
+  if (restore) sigaction(SIGPIPE, &old, NULL);
+  int status = 0;
+  pid_t r;
+  while ((r = waitpid(pid, &status, 0)) < 0 && errno == EINTR) continue;
+  if (r < 0) {
+    snprintf(why, whylen, "cannot wait for gnuplot: %s", strerror(errno));
+    return 1;
+  }
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && done == len) return 0;
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
+    snprintf(why, whylen, "gnuplot not found on PATH");
+  else if (WIFEXITED(status))
+    snprintf(why, whylen, "gnuplot failed (exit status %d)", WEXITSTATUS(status));
+  else
+    snprintf(why, whylen, "gnuplot was killed by signal %d", WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  return 1;
+}
+
+/* Adds DIR/compare.gp (the chart's script, naming the final files) and, where gnuplot can draw
+ * it from the temporary CSVs, DIR/compare.png, to the transaction o. Returns SETAE_OK (figure
+ * or not: *figure says) or the status of a failed add. */
+static int add_chart(setae_output *o, const char *dir, const char *scene_path, int nm,
+                     char *const csv[], char *const stems[], double t0, int *figure, char *err,
+                     size_t errlen) {
+  *figure = 0;
+  char *gp = concat3(dir, "/", "compare.gp"), *png = concat3(dir, "/", "compare.png");
+  const char **tmp_csv = malloc((size_t)nm * sizeof *tmp_csv);
+  int st = gp && png && tmp_csv ? SETAE_OK : SETAE_ERR_NOMEM;
+  chart c = {scene_path, png, nm, (const char *const *)csv, (const char *const *)stems, t0};
+  if (!st) st = setae_output_add(o, gp, write_chart, &c, err, errlen);
+  const char *tmp_png = NULL;
+  if (!st) st = setae_output_reserve(o, png, &tmp_png, err, errlen);
+  if (!st) {
+    /* the same script, run on the temporary files before anything is renamed */
+    for (int k = 0; k < nm; k++) tmp_csv[k] = setae_output_temp_path(o, csv[k]);
+    chart run = {scene_path, tmp_png, nm, tmp_csv, (const char *const *)stems, t0};
+    char *text = NULL, why[256] = "";
+    size_t len = 0;
+    FILE *m = open_memstream(&text, &len);
+    int ok = m && write_chart(m, &run, NULL, 0) == SETAE_OK;
+    if (m && fclose(m) != 0) ok = 0;
+    struct stat sb;
+    if (!ok)
+      snprintf(why, sizeof why, "out of memory");
+    else if (run_gnuplot(text, len, why, sizeof why) == 0 &&
+             !(stat(tmp_png, &sb) == 0 && sb.st_size > 0))
+      snprintf(why, sizeof why, "gnuplot wrote no figure");
+    free(text);
+    if (why[0]) {
+      char b[1024];
+      fprintf(stderr, "setae compare: no figure: %s\n", ESC(b, why));
+      st = setae_output_discard(o, png);
+    } else {
+      *figure = 1;
+    }
+  }
+  free(gp);
+  free(png);
+  free(tmp_csv);
+  return st;
+}
+
 static int cmd_compare(int argc, char **argv) {
   const char *scene_path = NULL, *dir = NULL;
-  const char *mats[256];
+  const char **mats = malloc((size_t)(argc > 0 ? argc : 1) * sizeof *mats);
   int nm = 0;
   double rtol = NAN;
+  char b[1024], b2[1024];
+  if (!mats) {
+    fprintf(stderr, "setae compare: out of memory\n");
+    return EXIT_SOLVER;
+  }
   for (int i = 0; i < argc; i++) {
-    if (!strcmp(argv[i], "-h") || !strcmp(argv[i], "--help")) {
+    const char *a = argv[i];
+    if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
       fputs(usage_compare, stdout);
+      free(mats);
       return 0;
-    } else if (!strcmp(argv[i], "--out-dir")) {
+    } else if (!strcmp(a, "--out-dir")) {
       if (++i >= argc) {
         fprintf(stderr, "setae compare: --out-dir needs a directory\n");
+        free(mats);
         return EXIT_INPUT;
       }
       dir = argv[i];
-    } else if (!strcmp(argv[i], "--rtol")) {
-      if (parse_rtol("setae compare", ++i < argc ? argv[i] : NULL, &rtol)) return EXIT_INPUT;
-    } else if (argv[i][0] == '-') {
-      fprintf(stderr, "setae compare: unknown option '%s' (see 'setae compare --help')\n", argv[i]);
+    } else if (!strcmp(a, "--rtol")) {
+      if (parse_rtol("setae compare", ++i < argc ? argv[i] : NULL, &rtol)) {
+        free(mats);
+        return EXIT_INPUT;
+      }
+    } else if (a[0] == '-') {
+      fprintf(stderr, "setae compare: unknown option '%s' (see 'setae compare --help')\n",
+              ESC(b, a));
+      free(mats);
       return EXIT_INPUT;
     } else if (!scene_path) {
-      scene_path = argv[i];
-    } else if (nm < 256) {
-      mats[nm++] = argv[i];
+      scene_path = a;
+    } else {
+      mats[nm++] = a;
     }
   }
   if (!scene_path || nm == 0) {
     fputs(usage_compare, stderr);
+    free(mats);
     return EXIT_INPUT;
   }
-  char err[1024], name[256], dirbuf[512], path[1024];
+  char err[1024];
   setae_scene *scene = NULL;
   if (setae_scene_load(scene_path, &scene, err, sizeof err)) {
-    fprintf(stderr, "setae: %s\n", err);
+    report("setae", err);
+    free(mats);
     return EXIT_INPUT;
   }
   if (!isnan(rtol)) setae_scene_set_rtol(scene, rtol);
-  /* every material must load before anything runs or is written */
-  setae_material *mat[256];
-  for (int k = 0; k < nm; k++) {
-    if (setae_material_load(mats[k], &mat[k], err, sizeof err)) {
-      fprintf(stderr, "setae: %s\n", err);
-      for (int j = 0; j < k; j++) setae_material_free(&mat[j]);
-      setae_scene_free(&scene);
-      return EXIT_INPUT;
-    }
-  }
-  if (!dir) {
-    snprintf(dirbuf, sizeof dirbuf, "compare_%s", base_name(scene_path, name, sizeof name));
-    dir = dirbuf;
-  }
-  if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
-    fprintf(stderr, "setae compare: %s: cannot create: %s\n", dir, strerror(errno));
-    for (int j = 0; j < nm; j++) setae_material_free(&mat[j]);
-    setae_scene_free(&scene);
-    return EXIT_INPUT;
-  }
+  int code = 0, created = 0, figure = 0;
+  setae_material **mat = calloc((size_t)nm, sizeof *mat);
   setae_solver **sv = calloc((size_t)nm, sizeof *sv);
-  int code = 0;
+  char **stems = calloc((size_t)nm, sizeof *stems), **csv = calloc((size_t)nm, sizeof *csv);
+  char *dirbuf = NULL;
+  setae_output *o = NULL;
+  if (!mat || !sv || !stems || !csv) {
+    fprintf(stderr, "setae compare: out of memory\n");
+    code = EXIT_SOLVER;
+  }
+  /* every material must load before anything runs or is written */
+  for (int k = 0; k < nm && !code; k++)
+    if (setae_material_load(mats[k], &mat[k], err, sizeof err)) {
+      report("setae", err);
+      code = EXIT_INPUT;
+    }
+  if (!code && material_stems(nm, mats, stems)) {
+    fprintf(stderr, "setae compare: out of memory\n");
+    code = EXIT_SOLVER;
+  }
   for (int k = 0; k < nm && !code; k++) {
-    fprintf(stderr, "[%d/%d] %s\n", k + 1, nm, mats[k]);
+    fprintf(stderr, "[%d/%d] %s\n", k + 1, nm, ESC(b, mats[k]));
     int st = setae_scene_set_material(scene, mat[k]);
     if (!st) st = setae_solver_create(scene, &sv[k]);
     if (!st) st = setae_solver_run(sv[k]);
     if (st) {
-      fprintf(stderr, "setae: %s with %s: %s: %s\n", scene_path, mats[k], setae_strerror(st),
-              sv[k] ? setae_solver_message(sv[k]) : "");
-      code = st == SETAE_ERR_SOLVER ? EXIT_SOLVER : EXIT_INPUT;
+      fprintf(stderr, "setae: %s with %s: %s: %s\n", ESC(b, scene_path), ESC(b2, mats[k]),
+              setae_strerror(st), sv[k] ? ESC(err, setae_solver_message(sv[k])) : "");
+      code = st == SETAE_ERR_SOLVER || st == SETAE_ERR_NOMEM ? EXIT_SOLVER : EXIT_INPUT;
+    } else if (setae_output_check_finite(sv[k], err, sizeof err) != SETAE_OK) {
+      fprintf(stderr, "setae: %s with %s: no finite answer: %s\n", ESC(b, scene_path),
+              ESC(b2, mats[k]), err);
+      code = EXIT_SOLVER;
     }
   }
-  for (int k = 0; k < nm && !code; k++) {
-    snprintf(path, sizeof path, "%s/%s.csv", dir, base_name(mats[k], name, sizeof name));
-    if (setae_write_csv(path, sv[k], err, sizeof err)) {
-      fprintf(stderr, "setae: %s\n", err);
-      code = EXIT_INPUT;
+  if (!code && !dir) {
+    char *sb = base_name(scene_path);
+    dir = dirbuf = sb ? concat3("compare_", sb, "") : NULL;
+    free(sb);
+    if (!dir) {
+      fprintf(stderr, "setae compare: out of memory\n");
+      code = EXIT_SOLVER;
     }
   }
   if (!code) {
-    printf("scene = %s\nout_dir = %s\n", scene_path, dir);
+    struct stat st;
+    if (mkdir(dir, 0777) == 0) {
+      created = 1;
+    } else if (errno != EEXIST || stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
+      fprintf(stderr, "setae compare: %s: cannot create the directory: %s\n", ESC(b, dir),
+              strerror(errno == EEXIST ? ENOTDIR : errno));
+      code = EXIT_INPUT;
+    }
+  }
+  int st = SETAE_OK;
+  if (!code) {
+    st = setae_output_begin(&o);
+    if (!st) st = setae_output_protect(o, scene_path, err, sizeof err);
+    for (int k = 0; k < nm && !st; k++) st = setae_output_protect(o, mats[k], err, sizeof err);
+    for (int k = 0; k < nm && !st; k++) {
+      if (!(csv[k] = concat3(dir, "/", stems[k]))) st = SETAE_ERR_NOMEM;
+      char *c = st ? NULL : concat3(csv[k], ".csv", "");
+      free(csv[k]);
+      if (!(csv[k] = c)) st = SETAE_ERR_NOMEM;
+      if (!st) st = setae_output_add_csv(o, csv[k], sv[k], err, sizeof err);
+    }
+    if (!st)
+      st = add_chart(o, dir, scene_path, nm, csv, stems, setae_solver_summary(sv[0])->t_m, &figure,
+                     err, sizeof err);
+    if (!st) st = setae_output_commit(o, err, sizeof err);
+    if (st) {
+      if (st == SETAE_ERR_NOMEM) snprintf(err, sizeof err, "out of memory");
+      report("setae compare", err);
+      code = st == SETAE_ERR_NOMEM ? EXIT_SOLVER : EXIT_INPUT;
+    }
+  }
+  setae_output_abort(&o); /* removes the temporary files of a failed commit */
+  if (code && created) rmdir(dir);
+  if (!code) {
+    printf("scene = %s\nout_dir = %s\n", ESC(b, scene_path), ESC(b2, dir));
     printf("%-28s %16s %16s %16s %16s %16s %8s %8s\n", "material", "rho", "t_inc", "Q_pulloff",
            "t_pulloff", "t_end", "kind", "steps");
     for (int k = 0; k < nm; k++) {
       const setae_summary *S = setae_solver_summary(sv[k]);
-      printf("%-28s", base_name(mats[k], name, sizeof name));
+      printf("%-28s", ESC(b, stems[k]));
       cell(setae_material_rho(mat[k]));
       cell(S->t_inc);
       cell(S->Q_pulloff);
@@ -333,44 +670,26 @@ static int cmd_compare(int argc, char **argv) {
       printf(" %8s %8ld\n", isnan(S->Q_pulloff) ? "nan" : (S->pulloff_at_kink ? "kink" : "smooth"),
              S->steps);
     }
-    /* the chart, where gnuplot is installed */
-    snprintf(path, sizeof path, "%s/compare.gp", dir);
-    FILE *gp = fopen(path, "w");
-    if (gp) {
-      fprintf(gp, "set terminal pngcairo size 1500,500 noenhanced\nset output '%s/compare.png'\n"
-                  "set datafile separator ','\nset multiplot layout 1,3 title '%s'\n"
-                  "set key top right\nset grid\n",
-              dir, scene_path);
-      /* the unloading stage, where the materials differ (the glassy spike at 0+ would flatten it) */
-      double t0 = setae_solver_summary(sv[0])->t_m;
-      fprintf(gp, "T0 = %.17g\n", t0 - 0.05 * fabs(t0));
-      const char *panels[3][3] = {{"t", "a", "1:($1 >= T0 ? $3 : 1/0)"},
-                                  {"t", "Q", "1:($1 >= T0 ? $4 : 1/0)"},
-                                  {"delta0", "Q", "2:($1 >= T0 ? $4 : 1/0)"}};
-      for (int q = 0; q < 3; q++) {
-        fprintf(gp, "set xlabel '%s'\nset ylabel '%s'\nplot", panels[q][0], panels[q][1]);
-        for (int k = 0; k < nm; k++)
-          fprintf(gp, "%s '%s/%s.csv' every ::1 using %s with lines lw 2 title '%s'",
-                  k ? ", \\\n  " : " ", dir, base_name(mats[k], name, sizeof name), panels[q][2], name);
-        fprintf(gp, "\n");
-      }
-      fprintf(gp, "unset multiplot\n");
-      fclose(gp);
-      char cmd[1200];
-      snprintf(cmd, sizeof cmd, "command -v gnuplot >/dev/null 2>&1 && gnuplot '%s' 2>/dev/null", path);
-      if (system(cmd) == 0) printf("figure = %s/compare.png\n", dir);
-    }
+    if (figure) printf("figure = %s/compare.png\n", ESC(b, dir));
   }
   for (int k = 0; k < nm; k++) {
-    setae_solver_free(&sv[k]);
-    setae_material_free(&mat[k]);
+    if (sv) setae_solver_free(&sv[k]);
+    if (mat) setae_material_free(&mat[k]);
+    if (stems) free(stems[k]);
+    if (csv) free(csv[k]);
   }
   free(sv);
+  free(mat);
+  free(stems);
+  free(csv);
+  free(dirbuf);
+  free(mats);
   setae_scene_free(&scene);
   return code;
 }
 
 int main(int argc, char **argv) {
+  char b[1024];
   if (argc < 2) {
     fputs(usage_main, stderr);
     return EXIT_INPUT;
@@ -385,6 +704,6 @@ int main(int argc, char **argv) {
   }
   if (!strcmp(argv[1], "run")) return cmd_run(argc - 2, argv + 2);
   if (!strcmp(argv[1], "compare")) return cmd_compare(argc - 2, argv + 2);
-  fprintf(stderr, "setae: unknown command '%s' (see 'setae --help')\n", argv[1]);
+  fprintf(stderr, "setae: unknown command '%s' (see 'setae --help')\n", ESC(b, argv[1]));
   return EXIT_INPUT;
 }

@@ -1,4 +1,5 @@
-/* io_output.c: the CSV writer (atomic: temp file + rename) and the key = value summary. */
+/* output.c: the CSV writers (through output transactions, output_txn.c), the finiteness checks
+ * of results and the key = value summary. */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
 #include <gsl/gsl_math.h>
@@ -12,65 +13,162 @@
 #include "setae/error.h"
 #include "setae/io.h"
 
-/* Opens PATH.tmp for writing; the caller renames it on success. */
-static FILE *open_tmp(const char *path, char **tmp, char *err, size_t errlen) {
-  size_t len = strlen(path) + 16;
-  *tmp = malloc(len);
-  if (!*tmp) return NULL;
-  snprintf(*tmp, len, "%s.tmp", path);
-  FILE *f = fopen(*tmp, "w");
-  if (!f) {
-    if (err) snprintf(err, errlen, "%s: cannot write: %s", *tmp, strerror(errno));
-    free(*tmp);
-    *tmp = NULL;
-  }
-  return f;
+/* The first value of a row that the CSV may not hold, as "row K: NAME = VALUE is not finite". */
+static int row_finite(size_t k, const setae_row *r, char *err, size_t errlen) {
+  const char *bad = NULL;
+  double v = 0;
+  if (!isfinite(r->t)) bad = "t", v = r->t;
+  else if (!isfinite(r->delta) && !(isnan(r->delta) && r->phase == SETAE_PHASE_DETACHED))
+    bad = "delta", v = r->delta;
+  else if (!isfinite(r->a)) bad = "a", v = r->a;
+  else if (!isfinite(r->Q)) bad = "Q", v = r->Q;
+  if (!bad) return SETAE_OK;
+  if (err) snprintf(err, errlen, "row %zu: %s = %g is not finite", k + 1, bad, v);
+  return SETAE_ERR_INVALID;
 }
 
-/* Closes f and renames tmp to path, or removes tmp if anything failed. */
-static int finish_tmp(FILE *f, char *tmp, const char *path, int bad, char *err, size_t errlen) {
-  if (fclose(f) != 0) bad = 1;
-  if (bad || rename(tmp, path) != 0) {
-    if (err) snprintf(err, errlen, "%s: cannot write: %s", path, strerror(errno));
-    unlink(tmp);
-    free(tmp);
-    return SETAE_ERR_IO;
-  }
-  free(tmp);
+static int pressure_finite(size_t k, const setae_pressure_row *r, char *err, size_t errlen) {
+  const char *bad = !isfinite(r->t) ? "t" : !isfinite(r->r) ? "r" : !isfinite(r->p) ? "p" : NULL;
+  if (!bad) return SETAE_OK;
+  if (err)
+    snprintf(err, errlen, "pressure row %zu: %s = %g is not finite", k + 1, bad,
+             bad[0] == 't' ? r->t : bad[0] == 'r' ? r->r : r->p);
+  return SETAE_ERR_INVALID;
+}
+
+typedef struct {
+  size_t n;
+  const void *rows;
+} table;
+
+static int write_rows(FILE *f, const void *ctx, char *err, size_t errlen) {
+  const table *tb = ctx;
+  const setae_row *r = tb->rows;
+  for (size_t k = 0; k < tb->n; k++) /* all checked before a byte is written */
+    if (row_finite(k, &r[k], err, errlen)) return SETAE_ERR_INVALID;
+  if (fputs("t,delta,a,Q,phase\n", f) == EOF) return SETAE_ERR_IO;
+  for (size_t k = 0; k < tb->n; k++)
+    if (fprintf(f, "%.12g,%.12g,%.12g,%.12g,%s\n", r[k].t, r[k].delta, r[k].a, r[k].Q,
+                setae_phase_name(r[k].phase)) < 0)
+      return SETAE_ERR_IO;
   return SETAE_OK;
 }
 
-int setae_write_csv(const char *path, const setae_solver *s, char *err, size_t errlen) {
-  size_t n = setae_solver_nrows(s);
-  const setae_row *r = setae_solver_rows(s);
-  if (!r) {
-    if (err) snprintf(err, errlen, "%s: no results to write", path);
-    return SETAE_ERR_STATE;
+static int write_pressure_rows(FILE *f, const void *ctx, char *err, size_t errlen) {
+  const table *tb = ctx;
+  const setae_pressure_row *r = tb->rows;
+  for (size_t k = 0; k < tb->n; k++)
+    if (pressure_finite(k, &r[k], err, errlen)) return SETAE_ERR_INVALID;
+  if (fputs("t,r,p\n", f) == EOF) return SETAE_ERR_IO;
+  for (size_t k = 0; k < tb->n; k++)
+    if (fprintf(f, "%.12g,%.12g,%.12g\n", r[k].t, r[k].r, r[k].p) < 0) return SETAE_ERR_IO;
+  return SETAE_OK;
+}
+
+int setae_output_add_rows(setae_output *o, const char *path, size_t n, const setae_row rows[],
+                          char *err, size_t errlen) {
+  if (n && !rows) return SETAE_ERR_INVALID;
+  table tb = {n, rows};
+  return setae_output_add(o, path, write_rows, &tb, err, errlen);
+}
+
+int setae_output_add_pressure_rows(setae_output *o, const char *path, size_t n,
+                                   const setae_pressure_row rows[], char *err, size_t errlen) {
+  if (n && !rows) return SETAE_ERR_INVALID;
+  table tb = {n, rows};
+  return setae_output_add(o, path, write_pressure_rows, &tb, err, errlen);
+}
+
+/* "PATH: no results to write" unless s has run successfully */
+static int have_results(const setae_solver *s, const char *path, char *err, size_t errlen) {
+  if (s && setae_solver_summary(s) && setae_solver_rows(s)) return SETAE_OK;
+  if (err) {
+    setae_escape(err, errlen, path ? path : "");
+    size_t k = strlen(err);
+    snprintf(err + k, errlen - k, ": no results to write");
   }
-  char *tmp;
-  FILE *f = open_tmp(path, &tmp, err, errlen);
-  if (!f) return SETAE_ERR_IO;
-  int bad = fprintf(f, "t,delta,a,Q,phase\n") < 0;
-  for (size_t k = 0; k < n && !bad; k++)
-    bad = fprintf(f, "%.12g,%.12g,%.12g,%.12g,%s\n", r[k].t, r[k].delta, r[k].a, r[k].Q,
-                  setae_phase_name(r[k].phase)) < 0;
-  return finish_tmp(f, tmp, path, bad, err, errlen);
+  return SETAE_ERR_STATE;
+}
+
+int setae_output_add_csv(setae_output *o, const char *path, const setae_solver *s, char *err,
+                         size_t errlen) {
+  int st = have_results(s, path, err, errlen);
+  if (st) return st;
+  return setae_output_add_rows(o, path, setae_solver_nrows(s), setae_solver_rows(s), err, errlen);
+}
+
+int setae_output_add_pressure_csv(setae_output *o, const char *path, const setae_solver *s,
+                                  char *err, size_t errlen) {
+  int st = have_results(s, path, err, errlen);
+  if (st) return st;
+  return setae_output_add_pressure_rows(o, path, setae_solver_npressure(s),
+                                        setae_solver_pressure(s), err, errlen);
+}
+
+typedef int (*add_fn)(setae_output *, const char *, const setae_solver *, char *, size_t);
+
+static int write_one(add_fn add, const char *path, const setae_solver *s, char *err,
+                     size_t errlen) {
+  setae_output *o = NULL;
+  int st = setae_output_begin(&o);
+  if (!st) st = add(o, path, s, err, errlen);
+  if (!st) st = setae_output_commit(o, err, errlen);
+  setae_output_abort(&o);
+  return st;
+}
+
+int setae_write_csv(const char *path, const setae_solver *s, char *err, size_t errlen) {
+  return write_one(setae_output_add_csv, path, s, err, errlen);
 }
 
 int setae_write_pressure_csv(const char *path, const setae_solver *s, char *err, size_t errlen) {
-  const setae_pressure_row *r = setae_solver_pressure(s);
-  size_t n = setae_solver_npressure(s);
-  if (!setae_solver_summary(s)) {
-    if (err) snprintf(err, errlen, "%s: no results to write", path);
-    return SETAE_ERR_STATE;
-  }
-  char *tmp;
-  FILE *f = open_tmp(path, &tmp, err, errlen);
-  if (!f) return SETAE_ERR_IO;
-  int bad = fprintf(f, "t,r,p\n") < 0;
-  for (size_t k = 0; k < n && !bad; k++)
-    bad = fprintf(f, "%.12g,%.12g,%.12g\n", r[k].t, r[k].r, r[k].p) < 0;
-  return finish_tmp(f, tmp, path, bad, err, errlen);
+  return write_one(setae_output_add_pressure_csv, path, s, err, errlen);
+}
+
+int setae_summary_check_finite(const setae_summary *S, char *err, size_t errlen) {
+  if (!S) return SETAE_ERR_STATE;
+  const struct {
+    const char *key;
+    double v;
+  } ev[] = {{"t_m", S->t_m},
+            {"delta_m", S->delta_m},
+            {"a_m", S->a_m},
+            {"Q_m", S->Q_m},
+            {"t_inc", S->t_inc},
+            {"delta_inc", S->delta_inc},
+            {"a_inc", S->a_inc},
+            {"Q_inc", S->Q_inc},
+            {"t_pulloff", S->t_pulloff},
+            {"Q_pulloff", S->Q_pulloff},
+            {"delta_pulloff", S->delta_pulloff},
+            {"a_pulloff", S->a_pulloff},
+            {"t_end", S->t_end},
+            {"delta_end", S->delta_end},
+            {"dt_inc", S->dt_inc},
+            {"dt_pulloff", S->dt_pulloff},
+            {"dt_end", S->dt_end},
+            {"t_last", S->t_last},
+            {"merge_bound", S->merge_bound}};
+  for (size_t k = 0; k < sizeof ev / sizeof ev[0]; k++)
+    if (isinf(ev[k].v)) {
+      if (err) snprintf(err, errlen, "%s = %g is not finite", ev[k].key, ev[k].v);
+      return SETAE_ERR_INVALID;
+    }
+  return SETAE_OK;
+}
+
+int setae_output_check_finite(const setae_solver *s, char *err, size_t errlen) {
+  int st = have_results(s, "results", err, errlen);
+  if (st) return st;
+  st = setae_summary_check_finite(setae_solver_summary(s), err, errlen);
+  if (st) return st;
+  const setae_row *r = setae_solver_rows(s);
+  for (size_t k = 0, n = setae_solver_nrows(s); k < n; k++)
+    if ((st = row_finite(k, &r[k], err, errlen))) return st;
+  const setae_pressure_row *p = setae_solver_pressure(s);
+  for (size_t k = 0, n = setae_solver_npressure(s); k < n; k++)
+    if ((st = pressure_finite(k, &p[k], err, errlen))) return st;
+  return SETAE_OK;
 }
 
 static void kv(FILE *f, const char *key, double v) {

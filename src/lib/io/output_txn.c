@@ -1,0 +1,355 @@
+/* output_txn.c: output transactions (every file of a run commits together, or none; see io.h). */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <fcntl.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "setae/error.h"
+#include "setae/io.h"
+
+typedef struct {
+  char *path;          /* the target, as given */
+  const char *base;    /* its last component (inside path) */
+  char *tmp;           /* its temporary file; NULL once renamed */
+  dev_t dir_dev;       /* the directory it is in */
+  ino_t dir_ino;
+  int existed;         /* 1 if the target existed (a regular file) when it was added */
+  dev_t dev;
+  ino_t ino;
+} target;
+
+typedef struct {
+  char *path;
+  dev_t dev;
+  ino_t ino;
+} input;
+
+struct setae_output {
+  target *t;
+  size_t n, cap;
+  input *in;
+  size_t nin, capin;
+  int done; /* committed (or the commit failed): nothing more may be added */
+};
+
+/* err = "ESCAPED_PATH: " followed by the formatted text (err may be NULL). */
+static void failf(char *err, size_t errlen, const char *path, const char *fmt, ...) {
+  if (!err || errlen == 0) return;
+  setae_escape(err, errlen, path);
+  size_t n = strlen(err);
+  if (n + 2 >= errlen) return;
+  memcpy(err + n, ": ", 3);
+  n += 2;
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(err + n, errlen - n, fmt, ap);
+  va_end(ap);
+}
+
+static const char *kind_of(mode_t m) {
+  if (S_ISLNK(m)) return "a symbolic link";
+  if (S_ISFIFO(m)) return "a FIFO";
+  if (S_ISDIR(m)) return "a directory";
+  if (S_ISCHR(m)) return "a character device";
+  if (S_ISBLK(m)) return "a block device";
+  if (S_ISSOCK(m)) return "a socket";
+  return "a special file";
+}
+
+int setae_output_begin(setae_output **out) {
+  if (!out) return SETAE_ERR_INVALID;
+  *out = calloc(1, sizeof **out);
+  return *out ? SETAE_OK : SETAE_ERR_NOMEM;
+}
+
+int setae_output_protect(setae_output *o, const char *path, char *err, size_t errlen) {
+  if (!o || !path) return SETAE_ERR_INVALID;
+  struct stat st;
+  if (stat(path, &st) != 0) {
+    failf(err, errlen, path, "cannot stat: %s", strerror(errno));
+    return SETAE_ERR_IO;
+  }
+  if (o->nin == o->capin) {
+    size_t nc = o->capin ? 2 * o->capin : 8;
+    input *ni = realloc(o->in, nc * sizeof *ni);
+    if (!ni) return SETAE_ERR_NOMEM;
+    o->in = ni;
+    o->capin = nc;
+  }
+  char *p = strdup(path);
+  if (!p) return SETAE_ERR_NOMEM;
+  o->in[o->nin++] = (input){p, st.st_dev, st.st_ino};
+  return SETAE_OK;
+}
+
+/* Checks the target path (see io.h) and fills *t (path copied) without creating anything. */
+static int check_target(const setae_output *o, const char *path, target *t, char *err,
+                        size_t errlen) {
+  memset(t, 0, sizeof *t);
+  if (!path || !*path) {
+    if (err) snprintf(err, errlen, "an output file name is empty");
+    return SETAE_ERR_INVALID;
+  }
+  const char *slash = strrchr(path, '/');
+  const char *base = slash ? slash + 1 : path;
+  if (!*base || !strcmp(base, ".") || !strcmp(base, "..")) {
+    failf(err, errlen, path, "is not a file name");
+    return SETAE_ERR_INVALID;
+  }
+  struct stat st;
+  if (lstat(path, &st) == 0) {
+    if (!S_ISREG(st.st_mode)) {
+      failf(err, errlen, path, "is %s, not a regular file; refusing to replace it",
+            kind_of(st.st_mode));
+      return SETAE_ERR_IO;
+    }
+    for (size_t k = 0; k < o->nin; k++)
+      if (o->in[k].dev == st.st_dev && o->in[k].ino == st.st_ino) {
+        char in[512];
+        failf(err, errlen, path, "is the input file %s; refusing to overwrite it",
+              setae_escape(in, sizeof in, o->in[k].path));
+        return SETAE_ERR_IO;
+      }
+    t->existed = 1;
+    t->dev = st.st_dev;
+    t->ino = st.st_ino;
+  } else if (errno != ENOENT) {
+    failf(err, errlen, path, "cannot write: %s", strerror(errno));
+    return SETAE_ERR_IO;
+  }
+  /* the directory: "." when path has no slash, "/" for "/name" */
+  size_t dl = slash ? (size_t)(slash - path) : 0;
+  char *dir = malloc(dl + 2);
+  if (!dir) return SETAE_ERR_NOMEM;
+  if (!slash)
+    memcpy(dir, ".", 2);
+  else if (dl == 0)
+    memcpy(dir, "/", 2);
+  else {
+    memcpy(dir, path, dl);
+    dir[dl] = '\0';
+  }
+  int rc = stat(dir, &st);
+  int e = errno;
+  free(dir);
+  if (rc != 0 || !S_ISDIR(st.st_mode)) {
+    failf(err, errlen, path, "cannot write: %s", strerror(rc ? e : ENOTDIR));
+    return SETAE_ERR_IO;
+  }
+  t->dir_dev = st.st_dev;
+  t->dir_ino = st.st_ino;
+  for (size_t k = 0; k < o->n; k++) {
+    const target *u = &o->t[k];
+    if ((u->dir_dev == t->dir_dev && u->dir_ino == t->dir_ino && !strcmp(u->base, base)) ||
+        (t->existed && u->existed && u->dev == t->dev && u->ino == t->ino)) {
+      char other[512];
+      failf(err, errlen, path, "is named twice as an output (also as %s)",
+            setae_escape(other, sizeof other, u->path));
+      return SETAE_ERR_INVALID;
+    }
+  }
+  t->path = strdup(path);
+  if (!t->path) return SETAE_ERR_NOMEM;
+  t->base = t->path + (base - path);
+  return SETAE_OK;
+}
+
+/* Creates the temporary file of t beside it, with mode 0666 & ~umask; returns its descriptor
+ * (t->tmp set) or -1 with err filled. */
+static int make_temp(target *t, char *err, size_t errlen) {
+  size_t dl = (size_t)(t->base - t->path); /* the directory part, with its slash */
+  size_t bl = strlen(t->base);
+  if (bl > 200) bl = 200; /* leave room for the suffix within NAME_MAX */
+  static const char suffix[] = ".tmp-XXXXXX";
+  char *tmp = malloc(dl + bl + sizeof suffix);
+  if (!tmp) {
+    if (err) snprintf(err, errlen, "out of memory");
+    return -1;
+  }
+  memcpy(tmp, t->path, dl + bl);
+  memcpy(tmp + dl + bl, suffix, sizeof suffix);
+  int fd = mkstemp(tmp);
+  if (fd < 0) {
+    failf(err, errlen, t->path, "cannot create a temporary file beside it: %s", strerror(errno));
+    free(tmp);
+    return -1;
+  }
+  mode_t mask = umask(0);
+  umask(mask);
+  if (fchmod(fd, (mode_t)(0666 & ~mask)) != 0) {
+    failf(err, errlen, t->path, "cannot set the mode of its temporary file: %s", strerror(errno));
+    close(fd);
+    unlink(tmp);
+    free(tmp);
+    return -1;
+  }
+  t->tmp = tmp;
+  return fd;
+}
+
+static void target_drop(target *t) {
+  if (t->tmp) unlink(t->tmp);
+  free(t->tmp);
+  free(t->path);
+  memset(t, 0, sizeof *t);
+}
+
+static int push(setae_output *o, target *t) {
+  if (o->n == o->cap) {
+    size_t nc = o->cap ? 2 * o->cap : 8;
+    target *nt = realloc(o->t, nc * sizeof *nt);
+    if (!nt) return SETAE_ERR_NOMEM;
+    o->t = nt;
+    o->cap = nc;
+  }
+  o->t[o->n++] = *t;
+  return SETAE_OK;
+}
+
+int setae_output_add(setae_output *o, const char *path, setae_output_writer write,
+                     const void *ctx, char *err, size_t errlen) {
+  if (!o || !write) return SETAE_ERR_INVALID;
+  if (o->done) return SETAE_ERR_STATE;
+  target t;
+  int st = check_target(o, path, &t, err, errlen);
+  if (st) return st;
+  int fd = make_temp(&t, err, errlen);
+  if (fd < 0) {
+    target_drop(&t);
+    return SETAE_ERR_IO;
+  }
+  FILE *f = fdopen(fd, "w");
+  if (!f) {
+    failf(err, errlen, path, "cannot write: %s", strerror(errno));
+    close(fd);
+    target_drop(&t);
+    return SETAE_ERR_IO;
+  }
+  char inner[512] = "";
+  st = write(f, ctx, inner, sizeof inner);
+  int e = 0;
+  if (fflush(f) != 0 || ferror(f)) e = errno ? errno : EIO;
+  if (fclose(f) != 0 && !e) e = errno ? errno : EIO;
+  if (st == SETAE_OK && e) st = SETAE_ERR_IO;
+  if (st != SETAE_OK) {
+    if (e)
+      failf(err, errlen, path, "cannot write: %s", strerror(e));
+    else
+      failf(err, errlen, path, "%s", inner[0] ? inner : setae_strerror(st));
+    target_drop(&t);
+    return st;
+  }
+  st = push(o, &t);
+  if (st) target_drop(&t);
+  return st;
+}
+
+int setae_output_reserve(setae_output *o, const char *path, const char **tmp, char *err,
+                         size_t errlen) {
+  if (!o || !tmp) return SETAE_ERR_INVALID;
+  if (o->done) return SETAE_ERR_STATE;
+  target t;
+  int st = check_target(o, path, &t, err, errlen);
+  if (st) return st;
+  int fd = make_temp(&t, err, errlen);
+  if (fd < 0) {
+    target_drop(&t);
+    return SETAE_ERR_IO;
+  }
+  if (close(fd) != 0) {
+    failf(err, errlen, path, "cannot write: %s", strerror(errno));
+    target_drop(&t);
+    return SETAE_ERR_IO;
+  }
+  st = push(o, &t);
+  if (st) {
+    target_drop(&t);
+    return st;
+  }
+  *tmp = o->t[o->n - 1].tmp;
+  return SETAE_OK;
+}
+
+static target *find(const setae_output *o, const char *path) {
+  if (!o || !path) return NULL;
+  for (size_t k = 0; k < o->n; k++)
+    if (!strcmp(o->t[k].path, path)) return &o->t[k];
+  return NULL;
+}
+
+const char *setae_output_temp_path(const setae_output *o, const char *path) {
+  const target *t = find(o, path);
+  return t ? t->tmp : NULL;
+}
+
+int setae_output_discard(setae_output *o, const char *path) {
+  target *t = find(o, path);
+  if (!t || o->done) return t ? SETAE_ERR_STATE : SETAE_ERR_INVALID;
+  target_drop(t);
+  size_t k = (size_t)(t - o->t);
+  memmove(t, t + 1, (o->n - k - 1) * sizeof *t);
+  o->n--;
+  return SETAE_OK;
+}
+
+static void unlink_temps(setae_output *o) {
+  for (size_t k = 0; k < o->n; k++)
+    if (o->t[k].tmp) {
+      unlink(o->t[k].tmp);
+      free(o->t[k].tmp);
+      o->t[k].tmp = NULL;
+    }
+}
+
+int setae_output_commit(setae_output *o, char *err, size_t errlen) {
+  if (!o) return SETAE_ERR_INVALID;
+  if (o->done) return SETAE_ERR_STATE;
+  o->done = 1;
+  /* every target once more, just before the renames: still absent, or the same regular file */
+  for (size_t k = 0; k < o->n; k++) {
+    const target *t = &o->t[k];
+    struct stat st;
+    int rc = lstat(t->path, &st);
+    int same = t->existed ? rc == 0 && S_ISREG(st.st_mode) && st.st_dev == t->dev &&
+                                st.st_ino == t->ino
+                          : rc != 0 && errno == ENOENT;
+    if (!same) {
+      failf(err, errlen, t->path, "changed while the outputs were written; nothing written");
+      unlink_temps(o);
+      return SETAE_ERR_IO;
+    }
+  }
+  for (size_t k = 0; k < o->n; k++) {
+    target *t = &o->t[k];
+    if (rename(t->tmp, t->path) != 0) {
+      int e = errno;
+      if (k == 0)
+        failf(err, errlen, t->path, "cannot rename its temporary file into place: %s; nothing "
+                                    "written", strerror(e));
+      else
+        failf(err, errlen, t->path, "cannot rename its temporary file into place: %s; %zu "
+                                    "output(s) before it were written", strerror(e), k);
+      unlink_temps(o);
+      return SETAE_ERR_IO;
+    }
+    free(t->tmp);
+    t->tmp = NULL;
+  }
+  return SETAE_OK;
+}
+
+void setae_output_abort(setae_output **o) {
+  if (!o || !*o) return;
+  setae_output *p = *o;
+  for (size_t k = 0; k < p->n; k++) target_drop(&p->t[k]);
+  for (size_t k = 0; k < p->nin; k++) free(p->in[k].path);
+  free(p->t);
+  free(p->in);
+  free(p);
+  *o = NULL;
+}
