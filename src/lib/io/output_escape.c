@@ -32,48 +32,59 @@ static size_t utf8_len(const unsigned char *s, unsigned long *cp) {
   return n;
 }
 
+/* The text that stands for the character at s, in piece (at most 8 bytes), with its length in
+ * *len; returns the number of bytes of s it stands for. */
+static size_t piece_at(const unsigned char *s, char piece[8], size_t *len) {
+  unsigned long cp;
+  size_t n = utf8_len(s, &cp);
+  if (n && cp >= 0x20 && cp != 0x7f && !(cp >= 0x80 && cp <= 0x9f)) {
+    memcpy(piece, s, n);
+    *len = n;
+    return n;
+  }
+  /* one escape per byte: a C1 control (2 bytes) shows both, so nothing is hidden */
+  size_t nb = n ? n : 1, o = 0;
+  for (size_t k = 0; k < nb; k++) {
+    unsigned char c = s[k];
+    const char *e = c == '\n' ? "\\n" : c == '\t' ? "\\t" : c == '\r' ? "\\r" : NULL;
+    if (e) {
+      memcpy(piece + o, e, 2);
+      o += 2;
+    } else {
+      static const char hex[] = "0123456789abcdef";
+      piece[o++] = '\\';
+      piece[o++] = 'x';
+      piece[o++] = hex[c >> 4];
+      piece[o++] = hex[c & 15];
+    }
+  }
+  *len = o;
+  return nb;
+}
+
 /* See setae/io.h. */
 const char *setae_escape(char *buf, size_t buflen, const char *text) {
   if (!buf || buflen == 0) return buf;
   if (!text) text = "(null)";
-  const unsigned char *s = (const unsigned char *)text;
+  char piece[8];
+  size_t len, total = 0;
+  for (const unsigned char *s = (const unsigned char *)text; *s;) {
+    s += piece_at(s, piece, &len);
+    total += len;
+  }
+  /* all of it, or as many whole pieces as leave room for "..." and the NUL */
+  const size_t room = total < buflen ? total : buflen > 4 ? buflen - 4 : 0;
   size_t o = 0;
-  const size_t room = buflen > 4 ? buflen - 4 : 0; /* keep space for "..." and the NUL */
-  while (*s) {
-    char piece[8];
-    size_t len;
-    unsigned long cp;
-    size_t n = utf8_len(s, &cp);
-    if (n == 0 || cp < 0x20 || cp == 0x7f || (cp >= 0x80 && cp <= 0x9f)) {
-      /* one escape per byte: a C1 control (2 bytes) shows both, so nothing is hidden */
-      size_t nb = n ? n : 1;
-      len = 0;
-      for (size_t k = 0; k < nb; k++) {
-        unsigned char c = s[k];
-        if (c == '\n')
-          memcpy(piece + len, "\\n", 2), len += 2;
-        else if (c == '\t')
-          memcpy(piece + len, "\\t", 2), len += 2;
-        else if (c == '\r')
-          memcpy(piece + len, "\\r", 2), len += 2;
-        else
-          len += (size_t)snprintf(piece + len, sizeof piece - len, "\\x%02x", c);
-      }
-      n = nb;
-    } else {
-      memcpy(piece, s, n);
-      len = n;
-    }
-    /* the rest fits as it is, or this piece still fits with room for "..." */
-    if (o + len >= buflen || (o + len > room && s[n] != '\0')) {
-      size_t cut = o < room ? o : room;
-      memcpy(buf + cut, buflen > 4 ? "..." : "", buflen > 4 ? 3 : 0);
-      buf[cut + (buflen > 4 ? 3 : 0)] = '\0';
-      return buf;
-    }
+  for (const unsigned char *s = (const unsigned char *)text; *s;) {
+    size_t n = piece_at(s, piece, &len);
+    if (o + len > room) break;
     memcpy(buf + o, piece, len);
     o += len;
     s += n;
+  }
+  if (total >= buflen && buflen > 4) {
+    memcpy(buf + o, "...", 3);
+    o += 3;
   }
   buf[o] = '\0';
   return buf;
