@@ -23,3 +23,10 @@ add_test(NAME cli_behaviour
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:setae_cli>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_behaviour PROPERTIES LABELS unit)
+
+# The command line's data safety: no shell, all outputs or none, no special file or input replaced,
+# every material of compare kept under its own name.
+add_test(NAME cli_safety
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_safety.sh $<TARGET_FILE:setae_cli>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_safety PROPERTIES LABELS unit)

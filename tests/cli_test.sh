@@ -45,6 +45,68 @@ bad missing "$T/missing.ini:.*R" "$(echo "$good" | sed '/^R = 5/d')"
 "$SETAE" run "$T/does_not_exist.ini" --out "$T/x.csv" 2>"$T/nofile.err"
 [ $? -eq 2 ] && grep -q "does_not_exist.ini" "$T/nofile.err" && [ ! -e "$T/x.csv" ] || fail "missing file"
 
+# command-line numbers: the scene files' grammar (no hex, no inf/nan), and exactly one number
+# (no blanks around it); one line naming the option, what was expected and what was got
+badarg() { # what, expected substring, arguments...
+  local what=$1 want=$2
+  shift 2
+  "$SETAE" run "$SRC/models/winkler_slp.ini" --out "$T/arg.csv" "$@" >/dev/null 2>"$T/arg.err"
+  local rc=$?
+  [ $rc -eq 2 ] || fail "$what: exit code $rc, want 2"
+  [ "$(wc -l <"$T/arg.err")" -eq 1 ] || fail "$what: error is not one line: $(cat "$T/arg.err")"
+  grep -q -- "$want" "$T/arg.err" || fail "$what: error '$(cat "$T/arg.err")' lacks '$want'"
+  [ ! -e "$T/arg.csv" ] || fail "$what: output written"
+}
+badarg "rtol leading blank" "--rtol: expected one number in \[1e-14, 1e-2\], got ' 1e-8'" --rtol " 1e-8"
+badarg "rtol trailing blank" "--rtol: expected .*got '1e-8 '" --rtol "1e-8 "
+badarg "rtol hex" "--rtol: expected .*got '0x1p-20'" --rtol 0x1p-20
+badarg "rtol inf" "--rtol: expected .*got 'inf'" --rtol inf
+badarg "rtol range" "--rtol: expected .*got '0.5'" --rtol 0.5
+badarg "rtol missing" "--rtol needs a value" --rtol
+badarg "pressure-at blank" "--pressure-at: expected times >= 0 .*time 2 is ' 2'" \
+  --pressure-at "1, 2" --pressure-out "$T/p.csv"
+badarg "pressure-at leading blank" "--pressure-at: .*time 1 is ' 1'" --pressure-at " 1" --pressure-out "$T/p.csv"
+badarg "pressure-at hex" "--pressure-at: .*time 1 is '0x1'" --pressure-at 0x1,2 --pressure-out "$T/p.csv"
+badarg "pressure-at empty" "--pressure-at: .*time 2 is ''" --pressure-at 1,,2 --pressure-out "$T/p.csv"
+badarg "pressure-at order" "--pressure-at: .*smaller than the time before it" --pressure-at 2,1 \
+  --pressure-out "$T/p.csv"
+badarg "pressure-points blank" "--pressure-points: expected an integer from 2 to 1000000 (digits only), got ' 5'" \
+  --pressure-at 1 --pressure-out "$T/p.csv" --pressure-points " 5"
+badarg "pressure-points sign" "--pressure-points: expected .*got '+5'" --pressure-at 1 \
+  --pressure-out "$T/p.csv" --pressure-points +5
+badarg "pressure-points huge" "--pressure-points: expected .*got '99999999999999999999'" \
+  --pressure-at 1 --pressure-out "$T/p.csv" --pressure-points 99999999999999999999
+[ ! -e "$T/p.csv" ] || fail "pressure CSV written after a bad argument"
+"$SETAE" run "$SRC/models/winkler_slp.ini" --out "$T/arg.csv" --rtol 1e-8 --pressure-at 0,1.5e1 \
+  --pressure-out "$T/p.csv" --pressure-points 3 >/dev/null || fail "good numbers refused"
+[ "$(wc -l <"$T/p.csv")" -eq 7 ] || fail "pressure CSV rows"
+rm -f "$T/arg.csv" "$T/p.csv"
+
+# messages and stdout lines that echo input escape control bytes: one message, one line
+nl=$'\n'
+esc=$'\x1b'
+badarg "escaped value" '--rtol: expected .*got .\\x1b\[31m1.' --rtol "${esc}[31m1"
+badarg "escaped option" "unknown option '--x\\\\ny'" "--x${nl}y"
+badarg "escaped output" "no\\\\ndir/x.csv: cannot write" --out "$T/no${nl}dir/x.csv"
+grep -q "$esc" "$T/arg.err" && fail "a raw escape byte in a message"
+"$SETAE" run "$T/no${esc}such${nl}file.ini" 2>"$T/esc.err"
+[ $? -eq 2 ] && [ "$(wc -l <"$T/esc.err")" -eq 1 ] && ! grep -q "$esc" "$T/esc.err" ||
+  fail "scene name with control bytes: $(cat -v "$T/esc.err")"
+cp "$SRC/models/winkler_slp.ini" "$T/odd${nl}name.ini"
+out=$("$SETAE" run "$T/odd${nl}name.ini" --out "$T/odd${nl}name.csv") || fail "odd name run"
+echo "$out" | grep -qF "scene = $T/odd\\nname.ini" || fail "scene = line not escaped"
+echo "$out" | grep -q "^name" && fail "a name split a key = value line"
+rm -f "$T/odd${nl}name.ini" "$T/odd${nl}name.csv"
+
+# a run that gives no finite answer (R = 1e300: Q overflows) fails with exit 3 and writes nothing
+printf '%s\n' "$good" | sed 's/^R = 5/R = 1e300/' >"$T/huge.ini"
+"$SETAE" run "$T/huge.ini" --out "$T/huge.csv" >"$T/huge.out" 2>"$T/huge.err"
+rc=$?
+[ $rc -eq 3 ] || fail "R = 1e300: exit $rc, want 3"
+[ "$(wc -l <"$T/huge.err")" -eq 1 ] || fail "R = 1e300: $(cat "$T/huge.err")"
+[ ! -e "$T/huge.csv" ] && [ ! -s "$T/huge.out" ] || fail "R = 1e300: output written"
+grep -q "inf" "$T/huge.out" && fail "R = 1e300: inf printed"
+
 # compare: one row per material, one CSV each; a bad material file stops it before any output
 out=$("$SETAE" compare "$SRC/models/schapery_winkler.ini" "$SRC/models/materials/standard_solid.ini" \
   "$SRC/models/materials/pdms_8term.ini" --out-dir "$T/cmp" 2>/dev/null) || fail "compare exit code"
