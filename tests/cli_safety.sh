@@ -147,9 +147,11 @@ cp "$M" scene.csv
 ln scene.csv hard.csv
 "$SETAE" run scene.csv --out ./hard.csv >/dev/null 2>&1
 [ $? -eq 2 ] && cmp -s scene.csv "$M" || fail "--out a hard link of the scene"
+cp "$M" scene.csv # each case on its own, whatever the one before did
 "$SETAE" run scene.csv --out a.csv --pressure-at 1 --pressure-out ./a.csv >/dev/null 2>"$T/e11"
 [ $? -eq 2 ] && grep -q "named twice" "$T/e11" && [ ! -e a.csv ] || fail "one file named twice: $(cat "$T/e11")"
 # compare: a material's CSV must not replace a material or the scene
+cp "$M" scene.csv
 cp "$SS" mat.csv
 "$SETAE" compare scene.csv mat.csv "$PD" --out-dir . >/dev/null 2>"$T/e11"
 [ $? -eq 2 ] && cmp -s mat.csv "$SS" && grep -q "mat.csv: is the input file" "$T/e11" ||

@@ -50,6 +50,7 @@ bad missing "$T/missing.ini:.*R" "$(echo "$good" | sed '/^R = 5/d')"
 badarg() { # what, expected substring, arguments...
   local what=$1 want=$2
   shift 2
+  rm -f "$T/arg.csv"
   "$SETAE" run "$SRC/models/winkler_slp.ini" --out "$T/arg.csv" "$@" >/dev/null 2>"$T/arg.err"
   local rc=$?
   [ $rc -eq 2 ] || fail "$what: exit code $rc, want 2"
