@@ -334,39 +334,60 @@ static void cell(double v) {
     printf(" %16.9g", v);
 }
 
-/* The CSV stems of the materials: each path's base name, and where it equals (ignoring case,
- * for case-insensitive file systems) an earlier stem, the first free one of NAME-2, NAME-3, ...
- * Says so on stderr. Returns 0, or 1 when out of memory. */
+static int stem_taken(int k, char *const stems[], const char *stem) {
+  for (int j = 0; j < k; j++)
+    if (!strcasecmp(stems[j], stem)) return 1;
+  return 0;
+}
+
+/* The CSV stems of the materials: each path's base name; the n-th material (n >= 2) whose base
+ * name equals an earlier one (ignoring case, for case-insensitive file systems) gets NAME-n, or
+ * the next free number when that stem is taken too. Says so on stderr. Returns 0, or 1 when out
+ * of memory. */
 static int material_stems(int nm, const char *const paths[], char *stems[]) {
   char b1[512], b2[512], b3[512];
-  for (int k = 0; k < nm; k++) {
-    char *base = base_name(paths[k]);
-    if (!base) return 1;
-    if (!*base) {
-      free(base);
-      if (!(base = concat3("material", "", ""))) return 1;
+  char **base = calloc((size_t)nm, sizeof *base);
+  int fail = !base;
+  for (int k = 0; k < nm && !fail; k++) {
+    base[k] = base_name(paths[k]);
+    if (base[k] && !*base[k]) {
+      free(base[k]);
+      base[k] = concat3("material", "", "");
     }
-    char *stem = concat3(base, "", "");
-    for (unsigned long v = 2; stem; v++) {
-      int taken = 0;
-      for (int j = 0; j < k && !taken; j++) taken = !strcasecmp(stems[j], stem);
-      if (!taken) break;
+    if (!base[k]) {
+      fail = 1;
+      break;
+    }
+    unsigned long v = 1; /* this is the v-th material of its base name */
+    int first = -1;
+    for (int j = 0; j < k; j++)
+      if (!strcasecmp(base[j], base[k])) {
+        if (first < 0) first = j;
+        v++;
+      }
+    char *stem = concat3(base[k], "", "");
+    while (stem && stem_taken(k, stems, stem)) {
       char num[32];
-      snprintf(num, sizeof num, "-%lu", v);
+      if (v < 2) v = 2;
+      snprintf(num, sizeof num, "-%lu", v++);
       free(stem);
-      stem = concat3(base, num, "");
+      stem = concat3(base[k], num, "");
     }
-    if (stem && strcmp(stem, base)) {
-      int j = 0;
-      while (j < k && strcasecmp(stems[j], base)) j++;
-      fprintf(stderr, "setae compare: %s has the base name of %s; its CSV is %s.csv\n",
-              ESC(b1, paths[k]), ESC(b2, paths[j]), ESC(b3, stem));
+    if (!stem) {
+      fail = 1;
+      break;
     }
-    free(base);
-    if (!stem) return 1;
     stems[k] = stem;
+    if (strcmp(stem, base[k]) && first >= 0)
+      fprintf(stderr, "setae compare: %s has the base name of %s; its CSV is %s.csv\n",
+              ESC(b1, paths[k]), ESC(b2, paths[first]), ESC(b3, stem));
+    else if (strcmp(stem, base[k]))
+      fprintf(stderr, "setae compare: the CSV name of %s is taken by an earlier material; its CSV "
+                      "is %s.csv\n", ESC(b1, paths[k]), ESC(b3, stem));
   }
-  return 0;
+  for (int k = 0; base && k < nm; k++) free(base[k]);
+  free(base);
+  return fail;
 }
 
 typedef struct {

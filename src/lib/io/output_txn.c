@@ -233,6 +233,7 @@ int setae_output_add(setae_output *o, const char *path, setae_output_writer writ
   char inner[512] = "";
   st = write(f, ctx, inner, sizeof inner);
   int e = 0;
+  errno = 0;
   if (fflush(f) != 0 || ferror(f)) e = errno ? errno : EIO;
   if (fclose(f) != 0 && !e) e = errno ? errno : EIO;
   if (st == SETAE_OK && e) st = SETAE_ERR_IO;
