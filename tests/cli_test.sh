@@ -99,6 +99,13 @@ echo "$out" | grep -qF "scene = $T/odd\\nname.ini" || fail "scene = line not esc
 echo "$out" | grep -q "^name" && fail "a name split a key = value line"
 rm -f "$T/odd${nl}name.ini" "$T/odd${nl}name.csv"
 
+# a summary that cannot be written (stdout full) is a failure
+if [ -w /dev/full ]; then
+  "$SETAE" run "$SRC/models/winkler_slp.ini" --out "$T/full.csv" >/dev/full 2>"$T/full.err"
+  [ $? -eq 2 ] && grep -q "standard output" "$T/full.err" || fail "stdout full: $(cat "$T/full.err")"
+  rm -f "$T/full.csv"
+fi
+
 # a run that gives no finite answer (R = 1e300: Q overflows) fails with exit 3 and writes nothing
 printf '%s\n' "$good" | sed 's/^R = 5/R = 1e300/' >"$T/huge.ini"
 "$SETAE" run "$T/huge.ini" --out "$T/huge.csv" >"$T/huge.out" 2>"$T/huge.err"

@@ -723,8 +723,19 @@ int main(int argc, char **argv) {
     printf("setae 0.1.0\n");
     return 0;
   }
-  if (!strcmp(argv[1], "run")) return cmd_run(argc - 2, argv + 2);
-  if (!strcmp(argv[1], "compare")) return cmd_compare(argc - 2, argv + 2);
-  fprintf(stderr, "setae: unknown command '%s' (see 'setae --help')\n", ESC(b, argv[1]));
-  return EXIT_INPUT;
+  int code;
+  if (!strcmp(argv[1], "run")) {
+    code = cmd_run(argc - 2, argv + 2);
+  } else if (!strcmp(argv[1], "compare")) {
+    code = cmd_compare(argc - 2, argv + 2);
+  } else {
+    fprintf(stderr, "setae: unknown command '%s' (see 'setae --help')\n", ESC(b, argv[1]));
+    return EXIT_INPUT;
+  }
+  /* a summary lost on a full or closed stdout is a failure, not a success */
+  if (fflush(stdout) != 0 || ferror(stdout)) {
+    fprintf(stderr, "setae: cannot write the summary to standard output: %s\n", strerror(errno));
+    return code ? code : EXIT_INPUT;
+  }
+  return code;
 }
