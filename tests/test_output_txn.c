@@ -12,6 +12,7 @@
 #include "check.h"
 #include "setae/error.h"
 #include "setae/io.h"
+#include "io/output_hooks.h"
 
 static char dir[64];
 
@@ -114,6 +115,20 @@ int main(void) {
   setae_output_abort(&o);
   CHECK(holds(at("one"), "1\n") && holds(at("late"), "theirs") && entries() == 3);
   unlink(at("late"));
+
+  /* a rename that fails half way through the commit: the renames before it are undone */
+  for (size_t k = 0; k < 3; k++) {
+    CHECK(setae_output_begin(&o) == SETAE_OK);
+    CHECK(setae_output_add(o, at("one"), write_text, "new 1\n", err, sizeof err) == SETAE_OK);
+    CHECK(setae_output_add(o, at("fresh"), write_text, "new\n", err, sizeof err) == SETAE_OK);
+    CHECK(setae_output_add(o, at("two"), write_text, "new 2\n", err, sizeof err) == SETAE_OK);
+    setae_output_fail_rename(o, k);
+    CHECK(setae_output_commit(o, err, sizeof err) == SETAE_ERR_IO);
+    CHECK(strstr(err, "cannot rename its temporary file into place") && strstr(err, "nothing written"));
+    setae_output_abort(&o);
+    CHECK(holds(at("one"), "1\n") && holds(at("two"), "2\n") && access(at("fresh"), F_OK) != 0);
+    CHECK(entries() == 2); /* no temporary file, no backup left */
+  }
 
   /* an output may not be an input: by inode, so also through another name or a hard link */
   put(at("scene.csv"), "[material]\n");

@@ -44,9 +44,12 @@ int setae_material_load(const char *path, setae_material **out, char *err, size_
  * existed before is left untouched. A target is refused (one-line message naming it) when it
  * exists and is not a regular file (symbolic link, FIFO, directory, device, socket), when it is
  * the same file as one of the protected inputs (same st_dev and st_ino), or when the same
- * target is named twice in one transaction. The renames of a commit are not one atomic step:
- * just before them each target is checked again, and a rename fails only if a target's
- * directory is changed during the commit (the message then says which files were replaced).
+ * target is named twice in one transaction. Just before the renames each target is checked
+ * again (still absent, or still the same regular file). The renames are not one atomic step, so
+ * each existing target first gets a hard link beside it (NAME.old-XXXXXX), and if a rename fails
+ * the ones before it are undone (the original files renamed back, new files removed); only on a
+ * file system without hard links can an existing target then not be put back, and the message
+ * says so.
  * Error messages escape the names they echo (setae_escape). A transaction is not thread-safe;
  * creating a temporary file reads the umask (umask(2) is called twice), so the files get the
  * mode 0666 & ~umask that fopen would give them. */

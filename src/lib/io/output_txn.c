@@ -11,6 +11,7 @@
 
 #include "setae/error.h"
 #include "setae/io.h"
+#include "io/output_hooks.h"
 
 typedef struct {
   char *path;          /* the target, as given */
@@ -21,6 +22,7 @@ typedef struct {
   int existed;         /* 1 if the target existed (a regular file) when it was added */
   dev_t dev;
   ino_t ino;
+  char *backup;        /* during a commit: a hard link to the existing target, to restore it */
 } target;
 
 typedef struct {
@@ -35,6 +37,7 @@ struct setae_output {
   input *in;
   size_t nin, capin;
   int done; /* committed (or the commit failed): nothing more may be added */
+  size_t fail_rename; /* test hook (output_hooks.h): the rename of target fail_rename - 1 fails */
 };
 
 /* err = "ESCAPED_PATH: " followed by the formatted text (err may be NULL). */
@@ -159,24 +162,38 @@ static int check_target(const setae_output *o, const char *path, target *t, char
   return SETAE_OK;
 }
 
-/* Creates the temporary file of t beside it, with mode 0666 & ~umask; returns its descriptor
- * (t->tmp set) or -1 with err filled. */
-static int make_temp(target *t, char *err, size_t errlen) {
+/* A new file beside t's target, named after it with suffix (ending in XXXXXX), made by mkstemp;
+ * its descriptor, with the name in *name (the caller's), or -1. */
+static int unique_beside(const target *t, const char *suffix, char **name) {
   size_t dl = (size_t)(t->base - t->path); /* the directory part, with its slash */
-  size_t bl = strlen(t->base);
+  size_t bl = strlen(t->base), sl = strlen(suffix);
   if (bl > 200) bl = 200; /* leave room for the suffix within NAME_MAX */
-  static const char suffix[] = ".tmp-XXXXXX";
-  char *tmp = malloc(dl + bl + sizeof suffix);
+  char *tmp = malloc(dl + bl + sl + 1);
+  *name = NULL;
   if (!tmp) {
-    if (err) snprintf(err, errlen, "out of memory");
+    errno = ENOMEM;
     return -1;
   }
   memcpy(tmp, t->path, dl + bl);
-  memcpy(tmp + dl + bl, suffix, sizeof suffix);
+  memcpy(tmp + dl + bl, suffix, sl + 1);
   int fd = mkstemp(tmp);
   if (fd < 0) {
-    failf(err, errlen, t->path, "cannot create a temporary file beside it: %s", strerror(errno));
+    int e = errno;
     free(tmp);
+    errno = e;
+    return -1;
+  }
+  *name = tmp;
+  return fd;
+}
+
+/* Creates the temporary file of t beside it, with mode 0666 & ~umask; returns its descriptor
+ * (t->tmp set) or -1 with err filled. */
+static int make_temp(target *t, char *err, size_t errlen) {
+  char *tmp;
+  int fd = unique_beside(t, ".tmp-XXXXXX", &tmp);
+  if (fd < 0) {
+    failf(err, errlen, t->path, "cannot create a temporary file beside it: %s", strerror(errno));
     return -1;
   }
   mode_t mask = umask(0);
@@ -194,7 +211,9 @@ static int make_temp(target *t, char *err, size_t errlen) {
 
 static void target_drop(target *t) {
   if (t->tmp) unlink(t->tmp);
+  if (t->backup) unlink(t->backup);
   free(t->tmp);
+  free(t->backup);
   free(t->path);
   memset(t, 0, sizeof *t);
 }
@@ -307,6 +326,43 @@ static void unlink_temps(setae_output *o) {
     }
 }
 
+/* A hard link to t's existing target under a fresh name beside it (t->backup), so that a failed
+ * commit can put the original back with one rename. 0, or -1 where the file system has no hard
+ * links (the commit goes on without a way back for this target). */
+static int make_backup(target *t) {
+  for (int tries = 0; tries < 8; tries++) {
+    char *name;
+    int fd = unique_beside(t, ".old-XXXXXX", &name);
+    if (fd < 0) return -1;
+    close(fd);
+    unlink(name); /* the name is ours to take; link() wants it free */
+    if (link(t->path, name) == 0) {
+      t->backup = name;
+      return 0;
+    }
+    int e = errno;
+    free(name);
+    if (e != EEXIST) return -1;
+  }
+  return -1;
+}
+
+/* Undoes the renames of targets 0..k-1 of a failed commit: each existing target gets its
+ * original file back, each new one is removed. Returns the number that could not be undone. */
+static size_t roll_back(setae_output *o, size_t k) {
+  size_t lost = 0;
+  for (size_t j = 0; j < k; j++) {
+    target *t = &o->t[j];
+    if (t->existed ? !t->backup || rename(t->backup, t->path) != 0 : unlink(t->path) != 0)
+      lost++;
+    else if (t->backup) {
+      free(t->backup);
+      t->backup = NULL;
+    }
+  }
+  return lost;
+}
+
 int setae_output_commit(setae_output *o, char *err, size_t errlen) {
   if (!o) return SETAE_ERR_INVALID;
   if (o->done) return SETAE_ERR_STATE;
@@ -325,23 +381,38 @@ int setae_output_commit(setae_output *o, char *err, size_t errlen) {
       return SETAE_ERR_IO;
     }
   }
+  /* a way back for every existing target (needed only when there is more than one file) */
+  for (size_t k = 0; k < o->n && o->n > 1; k++)
+    if (o->t[k].existed) make_backup(&o->t[k]);
   for (size_t k = 0; k < o->n; k++) {
     target *t = &o->t[k];
-    if (rename(t->tmp, t->path) != 0) {
+    int rc = o->fail_rename == k + 1 ? (errno = EIO, -1) : rename(t->tmp, t->path);
+    if (rc != 0) {
       int e = errno;
-      if (k == 0)
+      size_t lost = roll_back(o, k);
+      if (!lost)
         failf(err, errlen, t->path, "cannot rename its temporary file into place: %s; nothing "
                                     "written", strerror(e));
       else
         failf(err, errlen, t->path, "cannot rename its temporary file into place: %s; %zu "
-                                    "output(s) before it were written", strerror(e), k);
+                                    "output(s) before it could not be put back", strerror(e), lost);
       unlink_temps(o);
       return SETAE_ERR_IO;
     }
     free(t->tmp);
     t->tmp = NULL;
   }
+  for (size_t k = 0; k < o->n; k++)
+    if (o->t[k].backup) {
+      unlink(o->t[k].backup);
+      free(o->t[k].backup);
+      o->t[k].backup = NULL;
+    }
   return SETAE_OK;
+}
+
+void setae_output_fail_rename(setae_output *o, size_t k) {
+  if (o) o->fail_rename = k + 1;
 }
 
 void setae_output_abort(setae_output **o) {
