@@ -129,6 +129,11 @@ for t in fifo link dangling dir; do
 done
 [ -p fifo ] && [ -L link ] && [ -L dangling ] && [ -d dir ] && [ "$(cat pointee)" = kept ] ||
   fail "a special file was replaced"
+# bad outputs are refused before the run (a scene that would fail to solve shows it: exit 2, not 3)
+sed 's/^R = 5/R = 1e300/' "$M" >huge.ini
+"$SETAE" run huge.ini --out fifo >/dev/null 2>"$T/e11"
+[ $? -eq 2 ] && grep -q "fifo: is a FIFO" "$T/e11" || fail "bad --out not refused before the run: $(cat "$T/e11")"
+rm -f huge.ini
 # a device: never /dev/null itself (the old code, run as root, replaced it); one of our own
 if mknod null c 1 3 2>/dev/null; then
   "$SETAE" run "$M" --out null >/dev/null 2>"$T/e11"

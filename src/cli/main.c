@@ -215,6 +215,20 @@ static char *concat3(const char *a, const char *b, const char *c) {
 
 /* ---- setae run ------------------------------------------------------------------------ */
 
+/* Refuses bad output paths before a long run: a transaction that reserves them and is then
+ * abandoned (the same checks as the real one after the run, which makes them again). */
+static int preflight(const char *scene, const char *csv, const char *pout, char *err,
+                     size_t errlen) {
+  setae_output *o = NULL;
+  const char *tmp;
+  int st = setae_output_begin(&o);
+  if (!st) st = setae_output_protect(o, scene, err, errlen);
+  if (!st) st = setae_output_reserve(o, csv, &tmp, err, errlen);
+  if (!st && pout) st = setae_output_reserve(o, pout, &tmp, err, errlen);
+  setae_output_abort(&o);
+  return st;
+}
+
 static int cmd_run(int argc, char **argv) {
   const char *file = NULL, *out = NULL, *pout = NULL;
   double rtol = NAN, *pt = NULL;
@@ -291,6 +305,12 @@ static int cmd_run(int argc, char **argv) {
   if (!csv_path) {
     fprintf(stderr, "setae: %s: out of memory\n", fb);
     code = EXIT_SOLVER;
+  } else if ((st = preflight(file, csv_path, pout, err, sizeof err)) != SETAE_OK) {
+    if (st == SETAE_ERR_NOMEM)
+      fprintf(stderr, "setae: %s: out of memory\n", fb);
+    else
+      report("setae", err);
+    code = st == SETAE_ERR_NOMEM ? EXIT_SOLVER : EXIT_INPUT;
   } else if ((st = setae_solver_create(scene, &sv)) != SETAE_OK ||
              (npt && (st = setae_solver_set_pressure_times(sv, npt, pt, (size_t)npr)))) {
     fprintf(stderr, "setae: %s: %s\n", fb, setae_strerror(st));
