@@ -354,12 +354,16 @@ static size_t roll_back(setae_output *o, size_t k) {
   for (size_t j = 0; j < k; j++) {
     target *t = &o->t[j];
     if (t->existed ? !t->backup || rename(t->backup, t->path) != 0 : unlink(t->path) != 0)
-      lost++;
-    else if (t->backup) {
-      free(t->backup);
-      t->backup = NULL;
-    }
+      lost++; /* a backup that could not be renamed back stays on disk: it is the original */
+    free(t->backup);
+    t->backup = NULL;
   }
+  for (size_t j = k; j < o->n; j++) /* not renamed: the originals are still in place */
+    if (o->t[j].backup) {
+      unlink(o->t[j].backup);
+      free(o->t[j].backup);
+      o->t[j].backup = NULL;
+    }
   return lost;
 }
 
@@ -395,7 +399,8 @@ int setae_output_commit(setae_output *o, char *err, size_t errlen) {
                                     "written", strerror(e));
       else
         failf(err, errlen, t->path, "cannot rename its temporary file into place: %s; %zu "
-                                    "output(s) before it could not be put back", strerror(e), lost);
+                                    "output(s) before it could not be put back (an original is "
+                                    "kept beside it as NAME.old-XXXXXX)", strerror(e), lost);
       unlink_temps(o);
       return SETAE_ERR_IO;
     }
