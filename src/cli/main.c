@@ -431,7 +431,8 @@ static int write_chart(FILE *f, const void *ctx, char *err, size_t errlen) {
   bad |= setae_gnuplot_string(f, ESC(b, c->title)) == EOF;
   bad |= fputs("\nset key top right\nset grid\n", f) == EOF;
   /* the unloading stage, where the materials differ (the glassy spike at 0+ would flatten it) */
-  bad |= fprintf(f, "T0 = %.17g\n", c->t0 - 0.05 * fabs(c->t0)) < 0;
+  double t0 = isfinite(c->t0) ? c->t0 - 0.05 * fabs(c->t0) : 0; /* no t_m: the whole run */
+  bad |= fprintf(f, "T0 = %.17g\n", t0) < 0;
   static const char *panels[3][3] = {{"t", "a", "1:($1 >= T0 ? $3 : 1/0)"},
                                      {"t", "Q", "1:($1 >= T0 ? $4 : 1/0)"},
                                      {"delta0", "Q", "2:($1 >= T0 ? $4 : 1/0)"}};
