@@ -201,15 +201,17 @@ do for [e in '100 0.1'] {
   set xrange [0:2.1]
   set yrange [0:1.08]
   if (e eq '100') { set key inside left center } else { set key inside center center }
+  # where the curves coincide: SLP wide and light underneath, Schapery dashed over it, eq. 6
+  # dotted and black on top, so that each one named in the key stays visible
   if (e eq '100') {
-    plot cv using "xi":"a_slp_over_am" w l lt 1 title 'SLP (IDA)', \
-         cv using "xi":"a_eq6_over_am" w l lt 6 dt 2 title 'eq. (6), exact for SLP', \
-         cv using "xi":"a_sch_over_am" w l lt 2 title 'Schapery (IDA)'
+    plot cv using "xi":"a_slp_over_am" w l lt 1 lw 5 title 'SLP (IDA)', \
+         cv using "xi":"a_sch_over_am" w l lt 2 dt 2 lw 2 title 'Schapery (IDA)', \
+         cv using "xi":"a_eq6_over_am" w l lc rgb 'black' dt 3 lw 1.5 title 'eq. (6), exact for SLP'
   } else {
-    plot cv using "xi":"a_slp_over_am" w l lt 1 title 'SLP (IDA)', \
-         cv using "xi":"a_eq6_over_am" w l lt 6 dt 2 title 'eq. (6), exact for SLP', \
-         cv using "xi":"a_sch_over_am" w l lt 2 title 'Schapery (IDA)', \
-         cv using "xi":"a_eq79_over_am" w l lt 3 dt 4 title 'eqs. (79) + (69), fast'
+    plot cv using "xi":"a_slp_over_am" w l lt 1 lw 5 title 'SLP (IDA)', \
+         cv using "xi":"a_sch_over_am" w l lt 2 lw 4 title 'Schapery (IDA)', \
+         cv using "xi":"a_eq6_over_am" w l lc rgb 'black' dt 3 lw 1.5 title 'eq. (6), exact for SLP', \
+         cv using "xi":"a_eq79_over_am" w l lt 3 dt 2 lw 1.5 title 'eqs. (79) + (69), fast'
   }
 }
 do for [e in '100 0.1'] {
@@ -219,8 +221,8 @@ do for [e in '100 0.1'] {
   set xrange [0:2.1]
   set yrange [*:*]
   if (e eq '100') { set key inside bottom right } else { set key inside center center }
-  plot cv using "xi":"Q_slp_over_Qs" w l lt 1 title 'SLP (IDA)', \
-       cv using "xi":"Q_sch_over_Qs" w l lt 2 title 'Schapery (IDA)'
+  plot cv using "xi":"Q_slp_over_Qs" w l lt 1 lw 5 title 'SLP (IDA)', \
+       cv using "xi":"Q_sch_over_Qs" w l lt 2 dt 2 lw 2 title 'Schapery (IDA)'
 }
 unset multiplot
 
@@ -240,8 +242,9 @@ set key inside top left
 do for [e in '100 0.1'] {
   cv = out.'/curves_eps1_'.e.'.csv'
   set title E.'_1 = '.e.(e eq '100' ? ' (slow)' : ' (fast)')
-  plot cv using "x_slp":(C("debond_slp") < 0.9999 ? pos(C("debond_slp")) : NaN) w l lt 1 title 'SLP (IDA)', \
-       cv using "x_sch":(C("debond_sch") < 0.9999 ? pos(C("debond_sch")) : NaN) w l lt 2 title 'Schapery (IDA)', \
-       x w l lt 6 dt 2 title (GAM.' = 1 (SLP)'), 10 * x w l lt 6 dt 4 title (GAM.' = 1/'.RHO.' = 10 (Schapery, fast)')
+  plot cv using "x_slp":(C("debond_slp") < 0.9999 ? pos(C("debond_slp")) : NaN) w l lt 1 lw 6 title 'SLP (IDA)', \
+       cv using "x_sch":(C("debond_sch") < 0.9999 ? pos(C("debond_sch")) : NaN) w l lt 2 lw 3 title 'Schapery (IDA)', \
+       x w l lc rgb 'black' lw 1 dt 3 title (GAM.' = 1 (SLP)'), \
+       10 * x w l lc rgb 'black' lw 1 dt 4 title (GAM.' = 1/'.RHO.' = 10 (Schapery, fast)')
 }
 unset multiplot

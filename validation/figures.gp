@@ -25,7 +25,7 @@ set linetype 4 lc rgb '#CC79A7' lw 2
 set linetype 5 lc rgb '#E69F00' lw 2
 set linetype 6 lc rgb '#000000' lw 2
 set grid lc rgb '#dddddd' lw 1
-set key box opaque samplen 2.5 spacing 1.2
+set key box opaque samplen 5 spacing 1.2
 
 fig2 = 'fig2_eps1_0.1 fig2_eps1_1 fig2_eps1_5 fig2_eps1_20 fig2_eps1_100'
 fig2lab = '0.1 1 5 20 100'
@@ -59,7 +59,7 @@ set xlabel Xs
 set ylabel Ya
 set yrange [0:1.08]
 set key left bottom
-plot for [i=1:5] dat(word(fig2,i)) u (P($2)):4 w l lt i t E.'_1 = '.word(fig2lab,i), \
+plot for [i=1:5] dat(word(fig2,i)) u (P($2)):4 w l lt i dt i lw 2 t E.'_1 = '.word(fig2lab,i), \
      for [i=1:5] m2 every ::(i-1)::(i-1) u ($3-$11):5 w p pt 4 ps 2 lc i notitle, \
      for [i=1:5] m2 every ::(i-1)::(i-1) u ($7-$11):9 w p pt 7 ps 1.6 lc i notitle
 
@@ -69,7 +69,7 @@ set title 'Fig. 2b: contact force, unloading stage, '.E.'_0 = 1.5, '.RHO.' = 0.1
 set ylabel Yq
 set yrange [*:*]
 set key right bottom
-plot for [i=1:5] dat(word(fig2,i)) u (P($2)):5 w l lt i t E.'_1 = '.word(fig2lab,i), \
+plot for [i=1:5] dat(word(fig2,i)) u (P($2)):5 w l lt i dt i lw 2 t E.'_1 = '.word(fig2lab,i), \
      for [i=1:5] m2 every ::(i-1)::(i-1) u ($3-$11):4 w p pt 4 ps 2 lc i notitle, \
      for [i=1:5] m2 every ::(i-1)::(i-1) u ($7-$11):8 w p pt 7 ps 1.6 lc i notitle
 unset logscale x
@@ -85,7 +85,7 @@ set ylabel Ya
 set xrange [10:25.5]
 set yrange [0:1.08]
 set key right top
-plot for [i=1:5] dat(word(fig3,i)) u (U($1)):4 w l lt i t E.'_0 = '.word(fig3lab,i), \
+plot for [i=1:5] dat(word(fig3,i)) u (U($1)):4 w l lt i dt i lw 2 t E.'_0 = '.word(fig3lab,i), \
      for [i=1:5] m3 every ::(i-1)::(i-1) u 3:5 w p pt 4 ps 2 lc i notitle, \
      for [i=1:5] m3 every ::(i-1)::(i-1) u 7:9 w p pt 7 ps 1.6 lc i notitle
 
@@ -95,7 +95,7 @@ set title 'Fig. 3b: contact force, unloading stage, '.E.'_1 = 5, '.RHO.' = 0.1, 
 set ylabel Yq
 set yrange [*:*]
 set key right bottom
-plot for [i=1:5] dat(word(fig3,i)) u (U($1)):5 w l lt i t E.'_0 = '.word(fig3lab,i), \
+plot for [i=1:5] dat(word(fig3,i)) u (U($1)):5 w l lt i dt i lw 2 t E.'_0 = '.word(fig3lab,i), \
      for [i=1:5] m3 every ::(i-1)::(i-1) u 3:4 w p pt 4 ps 2 lc i notitle, \
      for [i=1:5] m3 every ::(i-1)::(i-1) u 7:8 w p pt 7 ps 1.6 lc i notitle
 
@@ -107,7 +107,7 @@ set xlabel Xd
 set ylabel Yq
 set xrange [-0.75:1.05]
 set key right bottom
-plot for [i=1:5] dat(word(fig2,i)) u (U($3)):5 w l lt i t E.'_1 = '.word(fig2lab,i), \
+plot for [i=1:5] dat(word(fig2,i)) u (U($3)):5 w l lt i dt i lw 2 t E.'_1 = '.word(fig2lab,i), \
      for [i=1:5] m2 every ::(i-1)::(i-1) u 6:4 w p pt 4 ps 2 lc i notitle, \
      for [i=1:5] m2 every ::(i-1)::(i-1) u 10:8 w p pt 7 ps 1.6 lc i notitle
 
@@ -116,7 +116,7 @@ set title 'Fig. 4b: force vs displacement (unloading from '.DEL.'_0 = '.DEL.'_{0
   "\n{/*0.8 ".marks.'}'
 set xrange [-2.1:1.05]
 set key right bottom
-plot for [i=1:5] dat(word(fig3,i)) u (U($3)):5 w l lt i t E.'_0 = '.word(fig3lab,i), \
+plot for [i=1:5] dat(word(fig3,i)) u (U($3)):5 w l lt i dt i lw 2 t E.'_0 = '.word(fig3lab,i), \
      for [i=1:5] m3 every ::(i-1)::(i-1) u 6:4 w p pt 4 ps 2 lc i notitle, \
      for [i=1:5] m3 every ::(i-1)::(i-1) u 10:8 w p pt 7 ps 1.6 lc i notitle
 
