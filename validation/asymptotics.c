@@ -235,15 +235,17 @@ static double clip01(double x) { return x < 0 ? 0 : (x > 1 ? 1 : x); }
 static void metrics(const case_t *c, const run_t *r, double t_mid, double tinc69, metrics_t *o) {
   const double V = case_V(c), sm = 2 * RR * D00, tm = c->tm;
   const setae_summary *S = &r->S;
-  o->dinc = S->t_inc - tm;
+  /* event times on the unloading clock (exact; t_inc - t_m would carry ulp(t_m) = 3.6e-15 s,
+   * 1.1e-9 of the shortest incubation here) */
+  o->dinc = S->dt_inc;
   o->delta_inc = S->delta_inc;
   o->Q_m = S->Q_m;
   o->Q_inc = S->Q_inc;
   o->Q_off = S->Q_pulloff;
   o->t_off = S->t_pulloff;
   o->kink = S->pulloff_at_kink;
-  o->dur = S->t_end - S->t_inc;
-  o->tend = S->t_end - tm;
+  o->dur = S->dt_end - S->dt_inc;
+  o->tend = S->dt_end;
   double sxy = 0, sxx = 0;
   o->a2_mid = NAN;
   o->e79 = o->e90 = o->e6 = 0;
@@ -426,7 +428,8 @@ static void result_row(FILE *f, const result_t *R) {
 
 /* numerical uncertainty of a formula error: the self-convergence (rtol 1e-9 against the converged
  * run) or the converged run's own error in t_inc - t_m against the exact eq. 61, whichever is
- * larger (the latter is the event-time resolution of IDA's rootfinding, ~1e-12 s at t ~ 30 s) */
+ * larger (the latter is the resolution of the event on the unloading clock, t - t_m, which the summary
+ * gives exactly as dt_inc) */
 static double uncertainty(const result_t *R, int fi) { return fmax(R->sc[fi], R->err[F61]); }
 
 /* least-squares slope of log10(err) against log10(eps1) over the points i0..i0+2 (one decade of
@@ -673,9 +676,8 @@ int main(int argc, char **argv) {
         if (setae_reference_force(&ref, t, &q)) die("reference force failed");
         qscan = fmin(qscan, q);
       }
-      const double d61 = eq61_dinc(m, c->P * D00, V), di = r.S.t_inc - c->tm,
-                   dr = ev.t_inc - c->tm;
-      const double ui = r.S.t_end - r.S.t_inc, ur = ev.t_end - ev.t_inc;
+      const double d61 = eq61_dinc(m, c->P * D00, V), di = r.S.dt_inc, dr = ev.x_inc;
+      const double ui = r.S.dt_end - r.S.dt_inc, ur = ev.x_end - ev.x_inc;
       fprintf(f,
               "%g,%g,%g,%g,%.15g,%.15g,%.15g,%.3e,%.3e,%.3e,%.15g,%.15g,%.3e,%.15g,%.15g,%.3e,"
               "%.15g,%.15g,%.3e,%.15g,%.3e,%.15g,%.15g,%.3e\n",
