@@ -61,17 +61,21 @@ set key outside below center horizontal maxrows 3 box opaque width 1 samplen 5
 set output fig.'/asym_eq61.png'
 set multiplot layout 1,2 title 'Eq. (61) by quadrature against the converged IDA run (rtol 10^{-11}), t_m = 30'.TAU.'_R' font ',14'
 set ylabel 'relative error of t_{inc} - t_m'
-set yrange [1e-13:1e-6]
+# event times on the unloading clock (exact): the errors are at rounding level; an error of
+# exactly 0 is drawn at the bottom of the frame
+fl(x, lo) = (x > lo ? x : 1.2 * lo)
+set yrange [1e-17:1e-10]
 set title 'relative: |D_{61} - D_{IDA}|/D_{IDA},   D = t_{inc} - t_m'
-plot for [r=1:2] for [j=1:3] sw using (selt(RH[r], word(Pv,j)+0, 30, C("eps1"))):(pos(C("err_eq61"))) \
-       w lp lt j dt r title (RHO.' = '.sprintf('%g', RH[r]).(r == 1 ? ' (solid)' : ' (dashed)').', '.PB.' = '.word(Pv,j))
+uround = 2.220446e-16
+plot for [r=1:2] for [j=1:3] sw using (selt(RH[r], word(Pv,j)+0, 30, C("eps1"))):(fl(C("err_eq61"), 1e-17)) \
+       w lp lt j dt r title (RHO.' = '.sprintf('%g', RH[r]).(r == 1 ? ' (solid)' : ' (dashed)').', '.PB.' = '.word(Pv,j)), \
+     uround w l lc rgb 'black' dt 3 title 'unit roundoff u (errors of exactly 0 at the bottom)'
 set title 'absolute: |D_{61} - D_{IDA}|  [s]'
 set ylabel 'absolute error of t_{inc} - t_m  [s]'
-set yrange [1e-16:1e-9]
-uround = 2.220446e-16
-plot for [r=1:2] for [j=1:3] sw using (selt(RH[r], word(Pv,j)+0, 30, C("eps1"))):(pos(C("abs_tinc_err_vs_eq61_s"))) \
+set yrange [1e-22:1e-11]
+plot for [r=1:2] for [j=1:3] sw using (selt(RH[r], word(Pv,j)+0, 30, C("eps1"))):(fl(C("abs_tinc_err_vs_eq61_s"), 1e-22)) \
        w lp lt j dt r notitle, \
-     100 * uround * 30 w l lt 6 dt 3 title 'IDA root tolerance 100·u·t_m'
+     uround * 16 w l lc rgb 'black' dt 2 title 'ulp(t_m) = 3.6·10^{-15} s (absolute time)'
 unset multiplot
 
 # ===================== panels for the other formulas =====================
