@@ -1,6 +1,6 @@
 /* test_validation_scene_comments.c: every formula or derived value that a shipped scene's comment
- * states (models/ and models/materials/, every .ini) is recomputed here from the file's own keys and
- * compared with the number the comment gives (issue 9, item 18).
+ * states (every .ini of models/, models/materials/ and validation/scenes/) is recomputed here from
+ * the file's own keys and compared with the number the comment gives (issue 9, item 18).
  *
  * The files are read with a tiny INI reader of this test (sections, key = value, indented
  * continuation lines of lists, '#'/';' comments), independent of the library's loader. Each
@@ -353,7 +353,34 @@ static double c_a_loading(const ini_t *ini, double want, double *tol) {
   return used > 10 ? worst : 1;
 }
 
+/* eq. 6 under SLP: a(t) = a_m sqrt(1 - V (t - t_inc)/delta00) on (t_inc, t_end), with the closed
+ * forms a_m = sqrt(2 R delta00) and t_inc = t_hold + dl_max/V; max |a - eq. 6|/a_m */
+static double c_eq6(const ini_t *ini, double want, double *tol) {
+  (void)want;
+  *tol = 1e-10; /* 1e-15 measured (closed-form unloading); margin for the solver's tolerance */
+  const double R = num(ini, "punch", "R"), d = num(ini, "protocol", "delta_max");
+  const double V = num(ini, "protocol", "V");
+  const double am = sqrt(2 * R * d), tinc = num(ini, "protocol", "t_hold") + num(ini, "adhesion", "dl_max") / V;
+  if (!is(ini, "adhesion", "law", "slp")) return 1;
+  setae_scene *sc;
+  setae_solver *sv = run_scene(ini, &sc);
+  if (!ini->path) return 0;
+  double worst = sv ? 0 : 1;
+  int used = 0;
+  for (size_t k = 0; sv && k < setae_solver_nrows(sv); k++) {
+    const setae_row *r = &setae_solver_rows(sv)[k];
+    const double x = 1 - V * (r->t - tinc) / d;
+    if (!(r->t > tinc && x > 0)) continue;
+    worst = fmax(worst, fabs(r->a - am * sqrt(x)) / am);
+    used++;
+  }
+  setae_solver_free(&sv);
+  setae_scene_free(&sc);
+  return used > 10 ? worst : 1;
+}
+
 static const claim_t claims[] = {
+    {"a(t) = a_m sqrt(1 - V (t - t_inc)/delta00)", 0, c_eq6},
     {"eps0 = delta00/dl_max =", 1, c_eps0},
     {"eps1 = delta00/(V tau_R) =", 1, c_eps1},
     {"eps1 =", 1, c_eps1},
@@ -521,7 +548,9 @@ int main(void) {
   int nfiles = 0, nclaims = check_dir(dir, &nfiles);
   strcat(dir, "/materials");
   nclaims += check_dir(dir, &nfiles);
+  strcpy(slash, "/../validation/scenes");
+  nclaims += check_dir(dir, &nfiles);
   printf("%d files, %d claims\n", nfiles, nclaims);
-  CHECK(nfiles >= 25); /* 21 scenes and 4 materials today: the directory was found and read */
+  CHECK(nfiles >= 26); /* 21 scenes, 4 materials, 1 validation scene today: all were found */
   CHECK_DONE();
 }
