@@ -17,6 +17,9 @@
  * function Phi(t) = 1 - sum h e^(-t/theta), whose error is at most sum |dh| + sum h |dtheta|/theta
  * (t/theta e^(-t/theta) <= 1/e), by 2 (1 - rho) TOL_THETA. Weights far above the rounding of the
  * others (h_k > 1e-8 (1 - rho)) must also agree in relative terms, to 1e4 TOL_THETA.
+ * A third check depends on neither conversion: s Psi^(s) s Phi^(s) = 1 for s > 0. For large s,
+ * s Phi^ -> Phi(0+) = 1 - sum h = rho is a difference of O(1) weights whose absolute errors are
+ * of order TOL_THETA, so the product is accurate to TOL_THETA/rho, the tolerance used.
  *
  * The checks can fail: the test perturbs one g of the 20-term spectrum by 1e-9 relative and
  * requires the comparison to see the change (theta or Phi beyond tolerance). */
@@ -37,6 +40,7 @@ enum { NMAX = 64 };
 
 typedef struct {
   double theta, h, phi, h_rel; /* worst: relative theta, |dh|/(1-rho), |dPhi|/(1-rho), relative h */
+  double lap, lap_lib;         /* max |s Psi^ s Phi^ - 1| over s > 0: reference, library */
 } diff_t;
 
 /* Phi(t) = rho + sum h (1 - e^(-t/theta)) */
@@ -48,12 +52,12 @@ static double phi_of(size_t n, const double *th, const double *h, double rho, do
 
 /* library against reference for the spectrum (g, tau); prints and returns the worst differences */
 static diff_t compare(const char *name, size_t n, const double *g, const double *tau, int verbose) {
-  diff_t d = {0, 0, 0, 0};
+  diff_t d = {0, 0, 0, 0, 0, 0};
   setae_material *m = NULL;
   double th[NMAX], h[NMAX], rho = NAN;
   CHECK(setae_material_create_prony(n, g, tau, &m) == SETAE_OK);
   CHECK(setae_reference_creep_spectrum(n, g, tau, th, h, &rho) == SETAE_OK);
-  if (!m) return (diff_t){1, 1, 1, 1};
+  if (!m) return (diff_t){1, 1, 1, 1, 1, 1};
   CHECK(setae_material_nterms(m) == n); /* distinct taus here: nothing merged */
   const double *lt = setae_material_theta(m), *lh = setae_material_h(m);
   CHECK_CLOSE(setae_material_rho(m), rho, 4 * DBL_EPSILON);
@@ -68,13 +72,27 @@ static diff_t compare(const char *name, size_t n, const double *g, const double 
     hs += h[k];
   }
   CHECK_CLOSE(hs, c, 8 * (double)n * DBL_EPSILON / rho); /* sum h = 1 - rho */
+  /* a third check, independent of both: s Psi^(s) * s Phi^(s) = 1 on the real axis s > 0 */
+  double lap = 0, lap_lib = 0;
+  for (double sv = 1e-3 / tmax; sv <= 1e3 / tmin; sv *= 1.25) {
+    double a = 1, b = 1, bl = 1;
+    for (size_t i = 0; i < n; i++) a += g[i] * sv * tau[i] / (1 + sv * tau[i]);
+    for (size_t k = 0; k < n; k++) b -= h[k] * sv * th[k] / (1 + sv * th[k]);
+    for (size_t k = 0; k < n; k++) bl -= lh[k] * sv * lt[k] / (1 + sv * lt[k]);
+    lap = fmax(lap, fabs(a * b - 1));
+    lap_lib = fmax(lap_lib, fabs(a * bl - 1));
+  }
+  d.lap = lap;
+  d.lap_lib = lap_lib;
   for (double t = tmin * 1e-3; t <= tmax * 1e3; t *= 1.25) {
     const double a = setae_material_creep(m, t), b = phi_of(n, th, h, rho, t);
     d.phi = fmax(d.phi, fabs(a - b) / c);
   }
   if (verbose)
-    printf("%-34s n = %2zu rho = %-9.3g theta %.2e  h %.2e (rel. %.2e)  Phi %.2e  [tol %.1e]\n", name, n,
-           rho, d.theta, d.h, d.h_rel, d.phi, 8 * (double)n * DBL_EPSILON / rho);
+    printf("%-34s n = %2zu rho = %-9.3g theta %.2e  h %.2e (rel. %.2e)  Phi %.2e  [tol %.1e]  "
+           "Laplace: ref %.1e lib %.1e [tol %.1e]\n",
+           name, n, rho, d.theta, d.h, d.h_rel, d.phi, 8 * (double)n * DBL_EPSILON / rho, d.lap, d.lap_lib,
+           8 * (double)n * DBL_EPSILON / (rho * rho));
   setae_material_free(&m);
   return d;
 }
@@ -88,6 +106,8 @@ static void check_pair(const char *name, size_t n, const double *g, const double
   CHECK(d.h <= tol);
   CHECK(d.phi <= 2 * tol);
   CHECK(d.h_rel <= 1e4 * tol);
+  CHECK(d.lap <= tol / rho);
+  CHECK(d.lap_lib <= tol / rho);
 }
 
 /* ---- closed forms ---------------------------------------------------------------------------- */

@@ -30,7 +30,9 @@
  * cyclic Jacobi with the stopping test |a_pq| <= eps sqrt(a_pp a_qq), which for such matrices
  * gives every eigenvalue to a relative error of order n eps/rho (Demmel & Veselic 1992), also the
  * small ones 12 decades below the largest, where a QR-based solver (absolute error eps |A|) would
- * lose them. */
+ * lose them. It is the less accurate of the two conversions for very soft solids (for rho = 3.6e-5
+ * its slowest theta differs from a 60-digit evaluation by 3e-12, the library's by 4e-17), within
+ * that bound; tests/test_validation_interconversion.c compares them. */
 #ifndef SETAE_REFERENCE_H
 #define SETAE_REFERENCE_H
 
