@@ -61,17 +61,21 @@ set key outside below center horizontal maxrows 3 box opaque width 1 samplen 5
 set output fig.'/asym_eq61.png'
 set multiplot layout 1,2 title 'Eq. (61) by quadrature against the converged IDA run (rtol 10^{-11}), t_m = 30'.TAU.'_R' font ',14'
 set ylabel 'relative error of t_{inc} - t_m'
-set yrange [1e-13:1e-6]
+# event times on the unloading clock (exact): the errors are at rounding level; an error of
+# exactly 0 is drawn at the bottom of the frame
+fl(x, lo) = (x > lo ? x : 1.2 * lo)
+set yrange [1e-17:1e-10]
 set title 'relative: |D_{61} - D_{IDA}|/D_{IDA},   D = t_{inc} - t_m'
-plot for [r=1:2] for [j=1:3] sw using (selt(RH[r], word(Pv,j)+0, 30, C("eps1"))):(pos(C("err_eq61"))) \
-       w lp lt j dt r title (RHO.' = '.sprintf('%g', RH[r]).(r == 1 ? ' (solid)' : ' (dashed)').', '.PB.' = '.word(Pv,j))
+uround = 2.220446e-16
+plot for [r=1:2] for [j=1:3] sw using (selt(RH[r], word(Pv,j)+0, 30, C("eps1"))):(fl(C("err_eq61"), 1e-17)) \
+       w lp lt j dt r title (RHO.' = '.sprintf('%g', RH[r]).(r == 1 ? ' (solid)' : ' (dashed)').', '.PB.' = '.word(Pv,j)), \
+     uround w l lc rgb 'black' dt 3 title 'unit roundoff u (errors of exactly 0 at the bottom)'
 set title 'absolute: |D_{61} - D_{IDA}|  [s]'
 set ylabel 'absolute error of t_{inc} - t_m  [s]'
-set yrange [1e-16:1e-9]
-uround = 2.220446e-16
-plot for [r=1:2] for [j=1:3] sw using (selt(RH[r], word(Pv,j)+0, 30, C("eps1"))):(pos(C("abs_tinc_err_vs_eq61_s"))) \
+set yrange [1e-22:1e-11]
+plot for [r=1:2] for [j=1:3] sw using (selt(RH[r], word(Pv,j)+0, 30, C("eps1"))):(fl(C("abs_tinc_err_vs_eq61_s"), 1e-22)) \
        w lp lt j dt r notitle, \
-     100 * uround * 30 w l lt 6 dt 3 title 'IDA root tolerance 100·u·t_m'
+     uround * 16 w l lc rgb 'black' dt 2 title 'ulp(t_m) = 3.6·10^{-15} s (absolute time)'
 unset multiplot
 
 # ===================== panels for the other formulas =====================
@@ -201,15 +205,17 @@ do for [e in '100 0.1'] {
   set xrange [0:2.1]
   set yrange [0:1.08]
   if (e eq '100') { set key inside left center } else { set key inside center center }
+  # where the curves coincide: SLP wide and light underneath, Schapery dashed over it, eq. 6
+  # dotted and black on top, so that each one named in the key stays visible
   if (e eq '100') {
-    plot cv using "xi":"a_slp_over_am" w l lt 1 title 'SLP (IDA)', \
-         cv using "xi":"a_eq6_over_am" w l lt 6 dt 2 title 'eq. (6), exact for SLP', \
-         cv using "xi":"a_sch_over_am" w l lt 2 title 'Schapery (IDA)'
+    plot cv using "xi":"a_slp_over_am" w l lt 1 lw 5 title 'SLP (IDA)', \
+         cv using "xi":"a_sch_over_am" w l lt 2 dt 2 lw 2 title 'Schapery (IDA)', \
+         cv using "xi":"a_eq6_over_am" w l lc rgb 'black' dt 3 lw 1.5 title 'eq. (6), exact for SLP'
   } else {
-    plot cv using "xi":"a_slp_over_am" w l lt 1 title 'SLP (IDA)', \
-         cv using "xi":"a_eq6_over_am" w l lt 6 dt 2 title 'eq. (6), exact for SLP', \
-         cv using "xi":"a_sch_over_am" w l lt 2 title 'Schapery (IDA)', \
-         cv using "xi":"a_eq79_over_am" w l lt 3 dt 4 title 'eqs. (79) + (69), fast'
+    plot cv using "xi":"a_slp_over_am" w l lt 1 lw 5 title 'SLP (IDA)', \
+         cv using "xi":"a_sch_over_am" w l lt 2 lw 4 title 'Schapery (IDA)', \
+         cv using "xi":"a_eq6_over_am" w l lc rgb 'black' dt 3 lw 1.5 title 'eq. (6), exact for SLP', \
+         cv using "xi":"a_eq79_over_am" w l lt 3 dt 2 lw 1.5 title 'eqs. (79) + (69), fast'
   }
 }
 do for [e in '100 0.1'] {
@@ -219,8 +225,8 @@ do for [e in '100 0.1'] {
   set xrange [0:2.1]
   set yrange [*:*]
   if (e eq '100') { set key inside bottom right } else { set key inside center center }
-  plot cv using "xi":"Q_slp_over_Qs" w l lt 1 title 'SLP (IDA)', \
-       cv using "xi":"Q_sch_over_Qs" w l lt 2 title 'Schapery (IDA)'
+  plot cv using "xi":"Q_slp_over_Qs" w l lt 1 lw 5 title 'SLP (IDA)', \
+       cv using "xi":"Q_sch_over_Qs" w l lt 2 dt 2 lw 2 title 'Schapery (IDA)'
 }
 unset multiplot
 
@@ -240,8 +246,9 @@ set key inside top left
 do for [e in '100 0.1'] {
   cv = out.'/curves_eps1_'.e.'.csv'
   set title E.'_1 = '.e.(e eq '100' ? ' (slow)' : ' (fast)')
-  plot cv using "x_slp":(C("debond_slp") < 0.9999 ? pos(C("debond_slp")) : NaN) w l lt 1 title 'SLP (IDA)', \
-       cv using "x_sch":(C("debond_sch") < 0.9999 ? pos(C("debond_sch")) : NaN) w l lt 2 title 'Schapery (IDA)', \
-       x w l lt 6 dt 2 title (GAM.' = 1 (SLP)'), 10 * x w l lt 6 dt 4 title (GAM.' = 1/'.RHO.' = 10 (Schapery, fast)')
+  plot cv using "x_slp":(C("debond_slp") < 0.9999 ? pos(C("debond_slp")) : NaN) w l lt 1 lw 6 title 'SLP (IDA)', \
+       cv using "x_sch":(C("debond_sch") < 0.9999 ? pos(C("debond_sch")) : NaN) w l lt 2 lw 3 title 'Schapery (IDA)', \
+       x w l lc rgb 'black' lw 1 dt 3 title (GAM.' = 1 (SLP)'), \
+       10 * x w l lc rgb 'black' lw 1 dt 4 title (GAM.' = 1/'.RHO.' = 10 (Schapery, fast)')
 }
 unset multiplot
