@@ -32,9 +32,9 @@ static size_t utf8_len(const unsigned char *s, unsigned long *cp) {
   return n;
 }
 
-/* The text that stands for the character at s, in piece (at most 8 bytes), with its length in
+/* The text that stands for the character at s, in piece (at most 16 bytes: 4 per escaped byte), with its length in
  * *len; returns the number of bytes of s it stands for. */
-static size_t piece_at(const unsigned char *s, char piece[8], size_t *len) {
+static size_t piece_at(const unsigned char *s, char piece[16], size_t *len) {
   unsigned long cp;
   size_t n = utf8_len(s, &cp);
   if (n && cp >= 0x20 && cp != 0x7f && !(cp >= 0x80 && cp <= 0x9f)) {
@@ -66,7 +66,7 @@ static size_t piece_at(const unsigned char *s, char piece[8], size_t *len) {
 const char *setae_escape(char *buf, size_t buflen, const char *text) {
   if (!buf || buflen == 0) return buf;
   if (!text) text = "(null)";
-  char piece[8];
+  char piece[16];
   size_t len, total = 0;
   for (const unsigned char *s = (const unsigned char *)text; *s;) {
     s += piece_at(s, piece, &len);
