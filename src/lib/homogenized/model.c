@@ -227,7 +227,7 @@ double setae_model_rate(const setae_model *m, const double yp[]) {
 }
 
 double setae_model_Qprescribed(const setae_model *m, double t) {
-  return setae_protocol_value_on(m->prot, m->seg, t);
+  return setae_protocol_value_on(m->prot, m->seg, setae_model_abs_t(m, t));
 }
 
 /* Displacement control: the entry time of the point at depth v = u/(2R) from the knots. */
@@ -616,9 +616,16 @@ int setae_model_residual(setae_model *m, double t, const double y[], const doubl
       rd = (d - retract_delta(m, t)) / m->delta_scale;
     else if (m->phase == SETAE_PHASE_LOADING) /* eq. 28: pi k R delta0^2 = int Phi dQ */
       rd = (M_PI * m->k_inf * m->R * d * d - (setae_model_Qprescribed(m, t) - sumhY)) / m->Q_scale;
-    else /* receding under force control: the force balance (eq. 41) */
+    else if (!m->clock_sq) /* receding under force control: the force balance (eq. 41) */
       rd = (M_PI * m->k_inf * (s * d - s * s / (4 * m->R) + sumM) - setae_model_Qprescribed(m, t)) /
            m->Q_scale;
+    else {
+      /* the same balance as sqrt(F) = sqrt(Q) on the way to Q = 0: F ~ c s^2 there, so that
+       * d/ds of F - Q vanishes with s (a singular Newton matrix) but that of sqrt(F) does not */
+      const double Fq = M_PI * m->k_inf * (s * d - s * (s / (4 * m->R)) + sumM);
+      const double Qp = setae_model_Qprescribed(m, t);
+      rd = (copysign(sqrt(fabs(Fq)), Fq) - sqrt(Qp > 0 ? Qp : 0)) / sqrt(m->Q_scale);
+    }
     F[ID(m)] = rd;
   }
   return 0;
@@ -755,6 +762,21 @@ static void schapery_moment_rates(setae_model *m, double t, const double y[], do
   }
 }
 
+int setae_model_residual_clock(setae_model *m, double T, const double y[], const double yp[],
+                               double F[], double *work) {
+  if (!m->clock_sq) return setae_model_residual(m, T, y, yp, F);
+  /* dy/dt = (dy/dT) / (dt/dT); dt/dT = 2 (u0 - T) > 0 on the integrated part (the tail stops
+   * the integration before u0) */
+  const size_t neq = setae_model_neq(m);
+  const double w2 = setae_model_clock_rate(m, T);
+  if (!(w2 > 0)) return 1;
+  for (size_t v = 0; v < neq; v++) work[v] = yp[v] / w2;
+  if (setae_model_residual(m, T, y, work, F)) return 1;
+  for (size_t r = 0; r < neq; r++)
+    if (r != IS(m) && r != ID(m)) F[r] *= w2; /* algebraic rows (no y') stay as they are */
+  return 0;
+}
+
 int setae_model_consistent(setae_model *m, double t, double y[], double yp[]) {
   const size_t n = m->n;
   double d, dp;
@@ -855,5 +877,9 @@ int setae_model_consistent(setae_model *m, double t, double y[], double yp[]) {
     if (edge) yp[IM(m, i)] += m->g[i] * (y[IX(i)] - m->E[i]) * sp;
   }
   schapery_moment_rates(m, t, y, yp);
+  if (m->clock_sq) { /* rates on the integrator's clock: dy/dT = (dt/dT) dy/dt */
+    const double w2 = setae_model_clock_rate(m, t);
+    for (size_t v = 0; v < setae_model_neq(m); v++) yp[v] *= w2;
+  }
   return 0;
 }

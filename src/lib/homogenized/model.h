@@ -80,6 +80,11 @@ typedef struct {
   /* the integrator's clock: model functions take T = t - t_off (t_off = t_m on the closed-form
    * unloading, so that t - t_m is exact however short the unloading is next to t_m) */
   double t_off;
+  /* the square-root clock of a force-controlled piece that unloads to Q = 0 at t_e (eq. 41 near
+   * detachment: a^2 and delta0 go as sqrt(t_e - t), singular in t, linear in T): t = t_e -
+   * (u0 - T)^2, u0 = sqrt(t_e - t_k), so T runs from 0 at t_k to u0 at t_e */
+  int clock_sq;
+  double clk_te, clk_u0;
   /* scales */
   double delta_scale, s_scale, red_Q_scale, Q_scale, t_scale;
   /* work */
@@ -118,6 +123,11 @@ double setae_model_force_rate(const setae_model *m, const double y[], const doub
 /* Residual F(t, y, y') of the active phase. */
 int setae_model_residual(setae_model *m, double t, const double y[], const double yp[],
                          double F[]);
+/* The residual on the integrator's clock: on the square-root clock the differential rows, affine
+ * in y' (F = A y' + b), become (dt/dT) F(y, dy/dT / (dt/dT)) = A dy/dT + (dt/dT) b, regular
+ * in T; work holds neq. Otherwise the residual itself. */
+int setae_model_residual_clock(setae_model *m, double T, const double y[], const double yp[],
+                               double F[], double *work);
 
 /* Consistent y (algebraic parts) and y' for the active phase at t. 0 on success. */
 int setae_model_consistent(setae_model *m, double t, double y[], double yp[]);
@@ -138,7 +148,24 @@ double setae_model_schapery_G(setae_model *m, const double y[], double t, double
 double setae_model_incubation_fn(setae_model *m, const double y[], double t);
 
 /* absolute time of the integrator time T, and x = t - t_m (exact when t_off = t_m) */
-static inline double setae_model_abs_t(const setae_model *m, double T) { return T + m->t_off; }
+static inline double setae_model_abs_t(const setae_model *m, double T) {
+  if (m->clock_sq) {
+    const double w = m->clk_u0 - T;
+    return m->clk_te - w * w;
+  }
+  return T + m->t_off;
+}
+/* the integrator time of the absolute time t, and dt/dT at T */
+static inline double setae_model_clock_T(const setae_model *m, double t) {
+  if (m->clock_sq) {
+    const double r = m->clk_te - t;
+    return m->clk_u0 - sqrt(r > 0 ? r : 0);
+  }
+  return t - m->t_off;
+}
+static inline double setae_model_clock_rate(const setae_model *m, double T) {
+  return m->clock_sq ? 2 * (m->clk_u0 - T) : 1.0;
+}
 static inline double setae_model_cf_x(const setae_model *m, double T) { return T + (m->t_off - m->t_m); }
 
 /* Closed-form Schapery memory (schapery_cf.c). eligible: displacement control, law schapery and

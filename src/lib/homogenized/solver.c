@@ -208,6 +208,7 @@ typedef struct {
   double cand_dt;                        /* its time since t_m */
   int cand_kink;
   double *scratch; /* 2 neq: y, y' filled from the closed forms (root functions) */
+  double *rwork;   /* 2 neq: the residual on the square-root clock */
   char ida_msg[256];
   /* the walk through the protocol pieces */
   double t_run_end; /* absolute */
@@ -218,6 +219,7 @@ typedef struct {
   int unloading_started, finished;
   int fresh;        /* IDA was just (re)started: the next IDASolve takes a near tout */
   double atol_start; /* < 1: absolute tolerances scaled down on the first piece (force table) */
+  double T_tail;     /* > 0: on the square-root clock, where the integration stops (tail) */
   long nsteps;
 } pass_t;
 
@@ -252,7 +254,9 @@ static int res_fn(sunrealtype t, N_Vector y, N_Vector yp, N_Vector F, void *user
   pass_t *P = user;
   double *f = N_VGetArrayPointer(F);
   if (!isfinite(t)) return 1;
-  if (setae_model_residual(&P->m, t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp), f)) return 1;
+  if (setae_model_residual_clock(&P->m, t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp), f,
+                                 P->rwork))
+    return 1;
   const size_t neq = setae_model_neq(&P->m);
   if (setae_model_abs_t(&P->m, t) >= P->sv->t_fault) P->sv->fault_hit = 1; /* once hit, the model stays broken */
   if (P->sv->fault_hit) {
@@ -365,10 +369,10 @@ static int pressure_profile(pass_t *P, double t, double t_abs, const double *y) 
 /* Emits requested output times in (.., tret] from IDA's dense output. */
 static int emit_until(pass_t *P, double Tret, int inclusive) {
   if (!P->emit) return SETAE_OK;
-  const double tret = tabs(P, Tret), off = P->m.t_off;
+  const double tret = tabs(P, Tret);
   while (P->ipt < P->sv->n_pt &&
          (P->sv->t_pt[P->ipt] < tret || (inclusive && P->sv->t_pt[P->ipt] == tret))) {
-    double to = P->sv->t_pt[P->ipt], To = to - off;
+    double to = P->sv->t_pt[P->ipt], To = setae_model_clock_T(&P->m, to);
     int flag = IDAGetDky(P->ida, To, 0, P->ytmp);
     if (flag < 0) return ida_fail(P, "IDAGetDky", flag, to);
     setae_model_cf_fill(&P->m, To, N_VGetArrayPointer(P->ytmp), NULL);
@@ -377,7 +381,7 @@ static int emit_until(pass_t *P, double Tret, int inclusive) {
     P->ipt++;
   }
   while (P->iout < P->nout && (P->tout[P->iout] < tret || (inclusive && P->tout[P->iout] == tret))) {
-    double to = P->tout[P->iout], To = to - off;
+    double to = P->tout[P->iout], To = setae_model_clock_T(&P->m, to);
     int flag = IDAGetDky(P->ida, To, 0, P->ytmp);
     if (flag < 0) return ida_fail(P, "IDAGetDky", flag, to);
     setae_model_cf_fill(&P->m, To, N_VGetArrayPointer(P->ytmp), NULL);
@@ -619,6 +623,7 @@ static void pass_free(pass_t *P) {
   if (P->ytmp) N_VDestroy(P->ytmp);
   if (P->ctx) SUNContext_Free(&P->ctx);
   free(P->scratch);
+  free(P->rwork);
   setae_model_free(&P->m);
 }
 
@@ -675,7 +680,8 @@ static int pass_open(pass_t *P) {
   }
   P->ida = setae_fault_fire(SETAE_FAULT_ALLOC) ? NULL : IDACreate(P->ctx);
   P->scratch = setae_malloc(2 * neq * sizeof *P->scratch);
-  if (!P->ida || !P->scratch) return SETAE_ERR_NOMEM;
+  P->rwork = setae_malloc(2 * neq * sizeof *P->rwork);
+  if (!P->ida || !P->scratch || !P->rwork) return SETAE_ERR_NOMEM;
   int flag = IDASetErrHandlerFn(P->ida, ida_err_handler, P);
   if (flag < 0) return ida_fail(P, "IDASetErrHandlerFn", flag, 0);
   return SETAE_OK;
@@ -877,6 +883,39 @@ static int handle_roots(pass_t *P) {
   return SETAE_OK;
 }
 
+/* The tail of a force-controlled unloading to Q = 0 (see integrate_piece): from the stop at
+ * T_s to t_e, s = s_s (u0 - T)/(u0 - T_s) and delta0 = delta0_s + delta0'(T_s) (T - T_s), the
+ * leading order of a^2 ~ sqrt(Q), with Q itself the prescribed force; the contact is lost at
+ * t_e exactly, where Q = 0 (a contact that carries no force has no area, law none). */
+static int finish_tail(pass_t *P) {
+  setae_solver *sv = P->sv;
+  setae_model *m = &P->m;
+  setae_summary *S = &sv->sum;
+  const double *y = N_VGetArrayPointer(P->yy), *yp = N_VGetArrayPointer(P->yp);
+  const double Ts = P->t, ss = y[2 * m->n], ds = setae_model_delta(m, y, Ts), dps = yp[setae_model_id(m)];
+  const double u0 = m->clk_u0, te = m->clk_te;
+  int st;
+  while (P->emit && P->iout < P->nout && P->tout[P->iout] <= te) {
+    const double to = P->tout[P->iout++], To = setae_model_clock_T(m, to);
+    const double sT = ss * (u0 - To) / (u0 - Ts);
+    if ((st = add_row(sv, to, ds + dps * (To - Ts), sqrt(sT > 0 ? sT : 0),
+                      setae_model_Qprescribed(m, To), to < te ? m->phase : SETAE_PHASE_DETACHED, 0)))
+      return st;
+  }
+  while (P->emit && P->ipt < sv->n_pt && sv->t_pt[P->ipt] <= te) /* p ~ 0 on a vanishing disc */
+    if ((st = add_prow(sv, sv->t_pt[P->ipt++], 0.0, 0.0))) return st;
+  S->t_end = te;
+  S->dt_end = te - m->t_m;
+  S->delta_end = ds + dps * (u0 - Ts);
+  S->detached = 1;
+  m->phase = SETAE_PHASE_DETACHED;
+  P->t = u0;
+  P->finished = 1;
+  if (P->emit && sv->event_rows)
+    return add_row(sv, te, S->delta_end, 0.0, 0.0, SETAE_PHASE_DETACHED, 1);
+  return SETAE_OK;
+}
+
 /* Step 5, per protocol piece k: switch to the piece (and to unloading at t_m), restart IDA there
  * and step to the piece's end (an IDA stop time), handling roots and emitting output on the
  * way. */
@@ -906,6 +945,26 @@ static int integrate_piece(pass_t *P, size_t k) {
         P->t = 0.0;
       }
     }
+    const double *qk = setae_protocol_knot_values(prot);
+    if (m->force && m->seg_force && k + 1 < nk && qk[k + 1] == 0 && qk[k] > 0) {
+      /* unloading to Q = 0 under force control: the square-root clock (model.h) */
+      m->clock_sq = 1;
+      m->clk_te = tk[k + 1];
+      m->clk_u0 = sqrt(tk[k + 1] - tk[k]);
+      P->t = 0.0;
+      /* Q is the small difference of O(a^2) terms there (s delta0 + sum M_i ~ s^2), so the
+       * integrated M_i carry an absolute error ~ rtol Q_scale into it, and the numerical contact
+       * would vanish at Q ~ (3 - 20) rtol Q_k, before t_e, where the DAE turns singular
+       * (measured on models/fibrillar_force_table.ini, rtol 1e-2 to 1e-12; near rtol 1e-13
+       * roundoff makes the steps explode below Q ~ 1e-3 Q_k). The integration stops at
+       * Q = q_stop = Q_k min(0.1, max(1e5 rtol, 1e-3)) (the noise ~ 20 rtol Q_k then costs
+       * below ~2e-4 of Q there), and the tail to t_e follows from the
+       * leading order a^2 ~ sqrt(Q) ~ (u0 - T): s and delta0 linear in T from the stop
+       * (finish_tail; validation/README.md measures its error). sqrt(Q) is linear in T, so the
+       * stop is a known time. */
+      const double q_stop = qk[k] * fmin(0.1, fmax(1e5 * sv->rtol, 1e-3));
+      P->T_tail = m->clk_u0 * (1 - sqrt(q_stop / qk[k]));
+    }
     if ((st = restart(P, P->t, 0))) return st;
     if (P->atol_start > 0) { /* the first piece is over: back to the variables' own scales */
       double *at = N_VGetArrayPointer(P->atol);
@@ -917,7 +976,9 @@ static int integrate_piece(pass_t *P, size_t k) {
     consider_min(P, P->t, y, 0);
     if ((st = emit_event(P, P->t, y))) return st;
   }
-  const double T_end = t_seg_end - m->t_off; /* the piece's end on the integrator's clock */
+  /* the piece's end on the integrator's clock */
+  const double T_end = m->clock_sq && t_seg_end == m->clk_te ? P->T_tail
+                                                             : setae_model_clock_T(m, t_seg_end);
   if ((flag = IDASetStopTime(P->ida, T_end)) < 0)
     return ida_fail(P, "IDASetStopTime", flag, tabs(P, P->t));
   for (;;) {
@@ -929,7 +990,7 @@ static int integrate_piece(pass_t *P, size_t k) {
      * (re)start tout is one time scale ahead, not the end of the piece, which may be 1e18 s
      * away; in IDA_ONE_STEP mode tout has no other effect (the stop time bounds the piece) */
     double tout = T_end;
-    if (P->fresh) {
+    if (P->fresh && !m->clock_sq) {
       const double near = P->t + m->t_scale;
       if (near > P->t && near < T_end) tout = near;
       P->fresh = 0;
@@ -958,6 +1019,7 @@ static int integrate_piece(pass_t *P, size_t k) {
     }
     if ((st = emit_until(P, tret, flag == IDA_TSTOP_RETURN))) return st;
     if (flag == IDA_TSTOP_RETURN || tret >= T_end) {
+      if (m->clock_sq && T_end == P->T_tail) return finish_tail(P);
       /* loading knots: keep the integrator's own X_i for the edge-history lookup, so that the
        * history and the state agree exactly at t_m */
       if (k + 1 < m->nk_load)
