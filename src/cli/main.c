@@ -318,7 +318,9 @@ static int cmd_run(int argc, char **argv) {
   } else if ((st = setae_solver_run(sv)) != SETAE_OK) {
     fprintf(stderr, "setae: %s: %s: %s\n", fb, setae_strerror(st),
             ESC(ob, setae_solver_message(sv)));
-    code = EXIT_SOLVER;
+    /* a scene the solver refuses before integrating (a scale it cannot resolve, a DAE too
+     * large) is bad input; a failed integration is the solver's */
+    code = st == SETAE_ERR_SOLVER || st == SETAE_ERR_NOMEM ? EXIT_SOLVER : EXIT_INPUT;
   } else if (setae_output_check_finite(sv, err, sizeof err) != SETAE_OK) {
     fprintf(stderr, "setae: %s: no finite answer: %s\n", fb, ESC(ob, err));
     code = EXIT_SOLVER;
