@@ -23,7 +23,7 @@
  *   c_i = g_i X_i(t*) e^{-(t_m - t*)/tau_i}: separable, and the Schapery memory integral over
  * [t0(v), t] is a combination of the moments (minus their values at t0, looked up in the
  * unloading history) and closed-form exponential integrals.
- * Closed-form unloading (m->cf, schapery_cf.c): on a single unloading ramp of a displacement
+ * Closed-form unloading (m->cf, model_cf.c, with the mathematics in schapery_cf.c): on a single unloading ramp of a displacement
  * protocol the rows of X_i and M_i become algebraic closed forms after t_m, there are no moment
  * states (nmom = 0), Schapery's functional is a closed form of (v, t), and model functions take
  * the integrator's time T = t - t_off with t_off = t_m. */
@@ -67,7 +67,7 @@ typedef struct {
   setae_hist_step *uh;      /* unloading history: [Ah, moments...] per step */
   size_t nuh, capuh;
   double *cwork;            /* n + 3 nmom work */
-  /* closed-form Schapery memory (schapery_cf.c): no moment states */
+  /* closed-form Schapery memory (model_cf.c, schapery_cf.c): no moment states */
   int cf;
   double cf_r, cf_dm;       /* unloading rate, delta0(t_m) */
   double *cf_a;             /* a_i, then work (8 n) */
@@ -168,7 +168,7 @@ static inline double setae_model_clock_rate(const setae_model *m, double T) {
 }
 static inline double setae_model_cf_x(const setae_model *m, double T) { return T + (m->t_off - m->t_m); }
 
-/* Closed-form Schapery memory (schapery_cf.c). eligible: displacement control, law schapery and
+/* Closed-form unloading (model_cf.c). eligible: displacement control, law schapery and
  * one linear unloading piece from t_m. begin: coefficients from the state y at t_m (A_m set). */
 int setae_model_cf_eligible(const setae_model *m);
 int setae_model_cf_begin(setae_model *m, const double y[]);

@@ -1,5 +1,6 @@
-/* schapery_cf.c: the unloading stage in closed form, for a displacement-controlled scene whose
- * unloading is one linear piece (step-hold-retract, or a table that unloads in one ramp).
+/* schapery_cf.c: Schapery's memory integral in closed form on one linear unloading ramp (the
+ * mathematics only; the model's side, which builds p0 and d_i from the loading history, is in
+ * model_cf.c).
  *
  * On that piece (x = u - t_m, rate r = delta0' < 0) every internal variable is known exactly,
  *   X_i(u) = e^{-x/tau_i} X_i(t_m) + tau_i r (1 - e^{-x/tau_i}),
@@ -18,99 +19,9 @@
  * exponentials they lose (d_i / p)^2 of the 16 digits. t0(v), where the point turns tensile, is
  * the root of the closed-form p (safeguarded Newton). Cost: O(n (M + n_f M + n_f^2)) per
  * evaluation, M <= 24 the degree and n_f the fast terms, with no state or stored step. */
+#include "homogenized/schapery_cf.h"
+
 #include <math.h>
-#include <stdlib.h>
-
-#include "homogenized/model.h"
-#include "setae/error.h"
-#include "util/fault.h"
-
-/* work arrays after a_i: d, D, e^{-X/tau}, e^{-X/theta}, F_i (model.c), e^{-t_m/tau}, 1/tau */
-#define CF(m, j) ((m)->cf_a + (size_t)(j) * (m)->n)
-
-int setae_model_cf_eligible(const setae_model *m) {
-  if (m->force || m->n == 0) return 0;
-  const size_t nk = setae_protocol_nknots(m->prot);
-  if (m->nk_load < 1 || !(m->t_m > 0)) return 0;
-  /* one unloading piece: the tail of step-hold-retract, or the last piece of a table */
-  if (m->shr) return m->nk_load == nk;
-  return m->nk_load + 1 == nk;
-}
-
-/* Fast terms whose whole contribution to the pressure on unloading is below the budget are
- * merged into the relaxed modulus (dropped: their weight is already relaxed). For t >= t_m term i
- * adds g_i (X_i(t) - E_i(v,t)) to p/k_inf, with X_i(t) = e^{-x/tau} X_i(t_m) + tau r (1 - e^{-x/tau})
- * and E_i(v,t) = e^{-x/tau} E_i(v,t_m), so at every point and every time after t_m
- *   |dp_i| / k_inf <= g_i [ |X_i(t_m)| + tau_i |r| + max_k e^{-(t_m - t_k)/tau_i} |X_i(t_k)|
- *                          + tau_i max |r_load| ]  =: g_i b_i,
- * the last two bounding E_i(v, t_m) over the loading pieces (knots t_k). Terms are taken from the
- * fastest while sum g_i b_i <= merge_tol * delta_scale; the creep spectrum of the remaining terms
- * (exact interconversion) then serves Schapery's functional. */
-static int cf_merge(setae_model *m, const double y[]) {
-  const size_t n = m->n;
-  m->n_merged = 0;
-  m->merge_bound = 0;
-  if (!(m->merge_tol > 0) || n < 2) return SETAE_OK;
-  const double *tk = setae_protocol_knot_times(m->prot);
-  double rl = 0;
-  for (size_t k = 0; k + 1 < m->nk_load; k++) rl = fmax(rl, fabs(setae_protocol_rate_on(m->prot, k)));
-  double sum = 0;
-  size_t keep = n; /* terms are sorted by tau descending: merge from the end */
-  while (keep > 1) {
-    const size_t i = keep - 1;
-    const double ta = m->tau[i];
-    double em = 0;
-    for (size_t k = 0; k < m->nk_load; k++)
-      em = fmax(em, exp(-(m->t_m - tk[k]) / ta) * fabs(m->X_knot[k * n + i]));
-    const double b = m->g[i] * (fabs(y[i]) + ta * fabs(m->cf_r) + em + ta * rl) / m->delta_scale;
-    if (sum + b > m->merge_tol) break;
-    sum += b;
-    keep--;
-  }
-  if (keep == n) return SETAE_OK;
-  setae_material *red = NULL;
-  int st = setae_material_create_prony(keep, m->g, m->tau, &red);
-  if (st) return st;
-  if (setae_material_nterms(red) != keep) {
-    setae_material_free(&red);
-    return SETAE_OK; /* a term was dropped or merged by the material itself: keep them all */
-  }
-  m->red = setae_malloc(3 * n * sizeof *m->red);
-  if (!m->red) {
-    setae_material_free(&red);
-    return SETAE_ERR_NOMEM;
-  }
-  double *g = m->red, *h = m->red + n, *th = m->red + 2 * n;
-  for (size_t i = 0; i < n; i++) {
-    g[i] = i < keep ? setae_material_g(red)[i] : 0.0;
-    h[i] = i < keep ? setae_material_h(red)[i] : 0.0; /* no creep term: skipped */
-    th[i] = i < keep ? setae_material_theta(red)[i] : 1.0;
-  }
-  m->rho = setae_material_rho(red);
-  m->g = g;
-  m->h = h;
-  m->theta = th;
-  setae_material_free(&red);
-  m->n_merged = n - keep;
-  m->merge_bound = sum;
-  return SETAE_OK;
-}
-
-int setae_model_cf_begin(setae_model *m, const double y[]) {
-  const size_t n = m->n;
-  if (!m->cf_a) return SETAE_ERR_INVALID;
-  m->cf_r = setae_protocol_rate_on(m->prot, m->nk_load - 1);
-  int st = cf_merge(m, y);
-  if (st) return st;
-  m->A_m = setae_model_A(m, y, m->t_m); /* with the terms that remain */
-  m->cf_dm = setae_model_delta(m, y, m->t_m);
-  for (size_t i = 0; i < n; i++) {
-    m->cf_a[i] = m->g[i] * (y[i] - m->tau[i] * m->cf_r);
-    CF(m, 6)[i] = exp(-m->t_m / m->tau[i]); /* for F_i */
-    CF(m, 7)[i] = 1 / m->tau[i];
-  }
-  return SETAE_OK;
-}
 
 /* The integrals int_0^1 e^{-c (1 - s)} s^m ds = I_m(c) (for c >= -2) or, for c < -2,
  * int_0^1 e^{c s} s^m ds = K_m(-c), for m = 0..mmax, each by the recurrence that is stable for it:
@@ -210,21 +121,9 @@ static inline double W0(double alpha, double mu, double X, double emu, double ea
   return c != 0 ? X * emu * (-expm1(-c) / c) : X * emu;
 }
 
-/* d_i of the point v and its pressure at t_m, p0 = delta_m - v/(2R) + sum g_i (X_i(t_m) - E_i) */
-static double cf_coeffs(setae_model *m, double v, double *d) {
-  setae_model_edge_history_abs(m, v, m->t_m);
-  const double *Xm = m->X_knot + (m->nk_load - 1) * m->n;
-  double p0 = m->cf_dm - v / (2 * m->R);
-  for (size_t i = 0; i < m->n; i++) {
-    d[i] = m->cf_a[i] - m->g[i] * m->E[i];
-    p0 += m->g[i] * (Xm[i] - m->E[i]);
-  }
-  return p0;
-}
-
 /* p(x) = p0 + r x - sum_i d_i (1 - e^{-x/tau_i}) (and dp/dx): no large constant cancels here */
-static double cf_p(const setae_model *m, double p0, const double *d, double x, double *dpdx) {
-  double p = p0 + m->cf_r * x, dp = m->cf_r;
+double setae_cf_pressure(const setae_cf_memory *m, double p0, const double *d, double x, double *dpdx) {
+  double p = p0 + m->r * x, dp = m->r;
   for (size_t i = 0; i < m->n; i++) {
     if (d[i] == 0) continue;
     const double z = x / m->tau[i], e = exp(-z);
@@ -237,16 +136,14 @@ static double cf_p(const setae_model *m, double p0, const double *d, double x, d
 
 #define CF_MMAX 24
 
-double setae_model_schapery_G_cf(setae_model *m, double t, double v) {
+double setae_cf_schapery_G(const setae_cf_memory *m, double p0, const double *d, double x1) {
   const size_t n = m->n;
-  if (!isfinite(v) || !isfinite(t)) return NAN;
-  double *d = CF(m, 1), *D = CF(m, 2), *eX = CF(m, 3), *eK = CF(m, 4);
-  unsigned char *slow = m->cf_slow;
-  const double *rtau = CF(m, 7); /* 1/tau_i */
-  const double p0 = cf_coeffs(m, v, d);
-  const double x1 = setae_model_cf_x(m, t);
+  if (!(isfinite(p0) && isfinite(x1))) return NAN;
+  double *D = m->D, *eX = m->eX, *eK = m->eK;
+  unsigned char *slow = m->slow;
+  const double *rtau = m->rtau; /* 1/tau_i */
   if (!(x1 > 0)) return 0.0;
-  const double p1 = cf_p(m, p0, d, x1, NULL);
+  const double p1 = setae_cf_pressure(m, p0, d, x1, NULL);
   if (p1 >= 0) return 0.0; /* still in compression */
   /* x0: p(x0) = 0 on [0, x1], p decreasing; safeguarded Newton. G depends on x0 only at third
    * order (p^2 has a double zero there). */
@@ -255,7 +152,7 @@ double setae_model_schapery_G_cf(setae_model *m, double t, double v) {
     double lo = 0, hi = x1;
     double x = lo + (hi - lo) * p0 / (p0 - p1);
     for (int it = 0; it < 100; it++) {
-      double dp, f = cf_p(m, p0, d, x, &dp);
+      double dp, f = setae_cf_pressure(m, p0, d, x, &dp);
       if (f > 0)
         lo = x;
       else
@@ -268,12 +165,12 @@ double setae_model_schapery_G_cf(setae_model *m, double t, double v) {
     }
     x0 = x;
   }
-  const double X = x1 - x0, r = m->cf_r;
+  const double X = x1 - x0, r = m->r;
   /* on [t0, t], s = (u - t0)/X: p = P0 + r X s - sum_i D_i (1 - e^{-lambda_i X s}). Terms slow
    * on the window (lambda X <= 1) whose weight is large next to p go into a polynomial in s by
    * their Taylor series (so that their D_i never cancel against a constant); the others stay
    * exponentials. */
-  const double P0 = x0 > 0 ? cf_p(m, p0, d, x0, NULL) : p0;
+  const double P0 = x0 > 0 ? setae_cf_pressure(m, p0, d, x0, NULL) : p0;
   double c[CF_MMAX + 1] = {0}, c2[2 * CF_MMAX + 1] = {0}, W[2 * CF_MMAX + 1];
   int M = 1;
   c[0] = P0;
@@ -323,31 +220,4 @@ double setae_model_schapery_G_cf(setae_model *m, double t, double v) {
     G += m->h[k] / m->theta[k] * S;
   }
   return G;
-}
-
-/* F_i(u) = int_0^u E_i(w, t_m) dw (w = r^2): the memory part of the force moment of term i over
- * the disc of area pi u, in closed form over the loading pieces (each point's entry time is
- * linear in its depth v = w/(2R) on a ramp). Then, on unloading (no point re-enters),
- *   M_i(t) = g_i [ s X_i(t) - e^{-(t - t_m)/tau_i} F_i(s) ]. */
-void setae_model_cf_F(const setae_model *m, double u, double *F) {
-  const double *tk = setae_protocol_knot_times(m->prot), *vk = setae_protocol_knot_values(m->prot);
-  const size_t n = m->n, last = m->nk_load - 1;
-  const double R2 = 2 * m->R, v = u / R2, v0 = vk[0] > 0 ? vk[0] : 0;
-  const double vz = v < v0 ? v : v0; /* the instantaneous zone, entered at 0+ with w = v0 - depth */
-  const double *etm = CF(m, 6); /* e^{-t_m/tau_i} */
-  for (size_t i = 0; i < n; i++) F[i] = R2 * etm[i] * 0.5 * vz * vz;
-  for (size_t k = 0; k < last && vk[k] < v; k++) {
-    const double r = setae_protocol_rate_on(m->prot, k);
-    if (!(r > 0)) continue;
-    const double ve = v < vk[k + 1] ? v : vk[k + 1], w = ve - vk[k];
-    const double ts = tk[k] + w / r;
-    for (size_t i = 0; i < n; i++) {
-      const double ta = m->tau[i], ek = exp(-(m->t_m - tk[k]) / ta), es = exp(-(m->t_m - ts) / ta);
-      F[i] += R2 * (ek * m->X_knot[k * n + i] * w + ta * r * (r * ta * (es - ek) - ek * w));
-    }
-  }
-  /* past the deepest loading point (a rounding error, or a Newton trial above s_m): the points
-   * there entered at t_m itself with E = X_i(t_m) */
-  if (v > vk[last])
-    for (size_t i = 0; i < n; i++) F[i] += R2 * m->X_knot[last * n + i] * (v - vk[last]);
 }
