@@ -61,6 +61,8 @@ typedef struct {
   double dt_inc, dt_pulloff, dt_end; /* t_inc, t_pulloff, t_end - t_m, exact on the closed-form
                                       * unloading (the absolute times round to ulp(t_m)) */
   int detached;                                          /* 0 if the run stopped before a = 0 */
+  double t_tail; /* force-controlled unloading to Q = 0: from t_tail on, a and delta0 follow the
+                  * leading order a^2 ~ sqrt(Q) to t_end (README, "Force control"); NaN otherwise */
   double t_last;                                         /* last time integrated */
   long steps, residual_evals, jac_evals, nonlin_iters, err_test_fails, nonlin_conv_fails;
   long root_evals, events, restarts;

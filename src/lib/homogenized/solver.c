@@ -906,6 +906,7 @@ static int finish_tail(pass_t *P) {
     if ((st = add_prow(sv, sv->t_pt[P->ipt++], 0.0, 0.0))) return st;
   S->t_end = te;
   S->dt_end = te - m->t_m;
+  S->t_tail = setae_model_abs_t(m, Ts);
   S->delta_end = ds + dps * (u0 - Ts);
   S->detached = 1;
   m->phase = SETAE_PHASE_DETACHED;
@@ -957,12 +958,18 @@ static int integrate_piece(pass_t *P, size_t k) {
        * would vanish at Q ~ (3 - 20) rtol Q_k, before t_e, where the DAE turns singular
        * (measured on models/fibrillar_force_table.ini, rtol 1e-2 to 1e-12; near rtol 1e-13
        * roundoff makes the steps explode below Q ~ 1e-3 Q_k). The integration stops at
-       * Q = q_stop = Q_k min(0.1, max(1e5 rtol, 1e-3)) (the noise ~ 20 rtol Q_k then costs
-       * below ~2e-4 of Q there), and the tail to t_e follows from the
+       * Q = q_stop = Q_k min(0.1, max(1e-3, 100 rtol, min(1e6 rtol, 0.1 tau_min/(t_e - t_k)))):
+       * above where the integration fails (~20 rtol), where the noise would cost ~1e-4 of Q if
+       * the tail may last that long, but at most 10 % of the fastest relaxation time (the
+       * leading order holds for t_e - t << tau_min); the tail to t_e follows from the
        * leading order a^2 ~ sqrt(Q) ~ (u0 - T): s and delta0 linear in T from the stop
        * (finish_tail; validation/README.md measures its error). sqrt(Q) is linear in T, so the
        * stop is a known time. */
-      const double q_stop = qk[k] * fmin(0.1, fmax(1e5 * sv->rtol, 1e-3));
+      double tmin = INFINITY;
+      for (size_t i = 0; i < n; i++) tmin = fmin(tmin, m->tau[i]);
+      const double q_mem = 0.1 * tmin / (tk[k + 1] - tk[k]); /* tail within 10 % of tau_min */
+      const double q_safe = 100 * sv->rtol, q_acc = fmin(1e6 * sv->rtol, q_mem);
+      const double q_stop = qk[k] * fmin(0.1, fmax(1e-3, fmax(q_safe, q_acc)));
       P->T_tail = m->clk_u0 * (1 - sqrt(q_stop / qk[k]));
     }
     if ((st = restart(P, P->t, 0))) return st;
@@ -1071,6 +1078,7 @@ static void summary_clear(setae_summary *S) {
   S->t_pulloff = S->Q_pulloff = S->delta_pulloff = S->a_pulloff = NAN;
   S->t_end = S->delta_end = NAN;
   S->dt_inc = S->dt_pulloff = S->dt_end = NAN;
+  S->t_tail = NAN;
 }
 
 /* Runs one pass to t_run_end: open, state at 0+, closed-form loading where it applies, IDA

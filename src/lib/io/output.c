@@ -147,6 +147,7 @@ int setae_summary_check_finite(const setae_summary *S, char *err, size_t errlen)
             {"dt_inc", S->dt_inc},
             {"dt_pulloff", S->dt_pulloff},
             {"dt_end", S->dt_end},
+            {"t_tail", S->t_tail},
             {"t_last", S->t_last},
             {"merge_bound", S->merge_bound}};
   for (size_t k = 0; k < sizeof ev / sizeof ev[0]; k++)
@@ -262,6 +263,7 @@ void setae_print_summary(FILE *f, const setae_scene *sc, const setae_solver *s) 
   kv(f, "dt_inc", S->dt_inc);
   kv(f, "dt_pulloff", S->dt_pulloff);
   kv(f, "dt_end", S->dt_end);
+  kv(f, "t_tail", S->t_tail);
   fprintf(f, "detached = %s\n", S->detached ? "yes" : "no");
   /* under force control the run ends where Q can no longer be followed: with law none, at
    * Q -> 0, which is full detachment; nothing is continued past that point */
