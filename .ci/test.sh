@@ -1,8 +1,32 @@
 #!/usr/bin/env bash
-# test.sh: install what is missing, build with warnings as errors, run every test.
+# test.sh: install what is missing, then
+#   1. a Release build with warnings as errors and every test;
+#   2. the same suite built with AddressSanitizer + UndefinedBehaviorSanitizer (gcc);
+#   3. each libFuzzer target (clang) for SETAE_FUZZ_SECONDS (default 60) from the shipped scenes.
+# Progress goes to stderr; any failure stops the run with a nonzero exit.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash .ci/deps.sh
+bash .ci/deps.sh --dev
+jobs=$(nproc)
+stage() { echo "== $* ($(date -u +%T))" >&2; }
+
+stage "release build and tests"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DSETAE_WERROR=ON >/dev/null
-cmake --build build -j"$(nproc)"
-ctest --test-dir build --output-on-failure -j"$(nproc)"
+cmake --build build -j"$jobs"
+ctest --test-dir build --output-on-failure -j"$jobs"
+
+stage "sanitizer build (ASan + UBSan) and tests"
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSETAE_SANITIZE=ON -DSETAE_WERROR=ON >/dev/null
+cmake --build build-asan -j"$jobs"
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1 \
+  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+  ctest --test-dir build-asan --output-on-failure -j"$jobs"
+
+if [ -f tests/fuzz/run.sh ]; then
+  stage "fuzz targets, ${SETAE_FUZZ_SECONDS:-60} s each"
+  CC=clang-14 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSETAE_FUZZ=ON >/dev/null
+  cmake --build build-fuzz -j"$jobs"
+  ctest --test-dir build-fuzz --output-on-failure -j"$jobs" -L fuzz
+  bash tests/fuzz/run.sh build-fuzz "${SETAE_FUZZ_SECONDS:-60}"
+fi
+stage "done"
