@@ -1,0 +1,70 @@
+/* scene_foundation.c: the [foundation] section: Winkler or fibrillar (geometry or c0bar). */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "setae/error.h"
+#include "io/scene_reader.h"
+
+/* [foundation]: type = winkler (k_inf > 0) | fibrillar (E_inf > 0 and either the pillar
+ * geometry nu in [0, 0.5], b > 0, l > 0, spacing > 2b, lattice = square | hexagonal and the
+ * optional lambda_s > 0, or c0bar > 0 instead of the geometry). */
+int sr_read_foundation(load_state *st, scene_values *v) {
+  static const char *const types[] = {"winkler", "fibrillar"};
+  static const char *const lattices[] = {"square", "hexagonal"};
+  static const int fib_keys[] = {K_E_INF, K_NU,      K_B,        K_L,
+                                 K_SPACING, K_LATTICE, K_LAMBDA_S, K_C0BAR};
+  static const int geom_keys[] = {K_NU, K_B, K_L, K_SPACING, K_LATTICE, K_LAMBDA_S};
+  const size_t n_geom = sizeof geom_keys / sizeof geom_keys[0];
+  if (!sr_section_present(st, SEC_FOUNDATION) || !sr_require(st, K_FTYPE, "")) return 0;
+  int t = sr_choice(st, K_FTYPE, types, 2, "'winkler' or 'fibrillar'");
+  if (t < 0) return 0;
+  if (t == 0)
+    return sr_forbid_any(st, fib_keys, sizeof fib_keys / sizeof fib_keys[0], K_FTYPE) &&
+           sr_require(st, K_K_INF, "") && sr_scalar_number(st, K_K_INF, RANGE_POSITIVE, &v->k_inf);
+
+  v->fibrillar = 1;
+  if (!sr_forbid(st, K_K_INF, K_FTYPE)) return 0;
+  /* c0bar and the geometry exclude each other: whichever comes second is the one in error */
+  int g = sr_first_present(st, geom_keys, n_geom);
+  int c0line = st->raw[K_C0BAR].line;
+  if (c0line && g >= 0) {
+    if (st->raw[g].line < c0line)
+      sr_fail(st, SETAE_ERR_PARSE, c0line,
+           "[foundation] c0bar: key not used when the pillar geometry is given (%s on line %d)",
+           sr_key_desc[g].name, st->raw[g].line);
+    else
+      sr_fail(st, SETAE_ERR_PARSE, st->raw[g].line,
+           "[foundation] %s: key not used when c0bar is given (line %d)", sr_key_desc[g].name,
+           c0line);
+    return 0;
+  }
+  if (!sr_require(st, K_E_INF, " for type = fibrillar")) return 0;
+  if (c0line) {
+    v->from_c0bar = 1;
+    return sr_scalar_number(st, K_E_INF, RANGE_POSITIVE, &v->fib.E_inf) &&
+           sr_scalar_number(st, K_C0BAR, RANGE_POSITIVE, &v->c0bar);
+  }
+  const char *when = " for type = fibrillar (unless c0bar is given)";
+  if (!sr_require(st, K_NU, when) || !sr_require(st, K_B, when) || !sr_require(st, K_L, when) ||
+      !sr_require(st, K_SPACING, when) || !sr_require(st, K_LATTICE, when) ||
+      !sr_scalar_number(st, K_E_INF, RANGE_POSITIVE, &v->fib.E_inf) ||
+      !sr_scalar_number(st, K_NU, RANGE_POISSON, &v->fib.nu) ||
+      !sr_scalar_number(st, K_B, RANGE_POSITIVE, &v->fib.b) ||
+      !sr_scalar_number(st, K_L, RANGE_POSITIVE, &v->fib.l) ||
+      !sr_scalar_number(st, K_SPACING, RANGE_POSITIVE, &v->fib.spacing))
+    return 0;
+  if (!(v->fib.spacing > 2 * v->fib.b)) {
+    sr_fail(st, SETAE_ERR_INVALID, st->raw[K_SPACING].line,
+         "[foundation] spacing: expected a number > 2b = %.15g (pillars of radius b = %s must "
+         "not overlap), got '%s'",
+         2 * v->fib.b, st->raw[K_B].seg[0].text, st->raw[K_SPACING].seg[0].text);
+    return 0;
+  }
+  int lat = sr_choice(st, K_LATTICE, lattices, 2, "'square' or 'hexagonal'");
+  if (lat < 0) return 0;
+  v->fib.lattice = lat == 0 ? SETAE_LATTICE_SQUARE : SETAE_LATTICE_HEXAGONAL;
+  v->fib.lambda_s = NAN;
+  return !st->raw[K_LAMBDA_S].line ||
+         sr_scalar_number(st, K_LAMBDA_S, RANGE_POSITIVE, &v->fib.lambda_s);
+}

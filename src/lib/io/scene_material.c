@@ -1,0 +1,33 @@
+/* scene_material.c: the [material] section of a scene or material file. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "setae/error.h"
+#include "io/scene_reader.h"
+
+/* [material]: model = standard-solid (rho, tau) | prony (g, tau lists of equal length). */
+int sr_read_material(load_state *st, scene_values *v) {
+  static const char *const models[] = {"standard-solid", "prony"};
+  if (!sr_section_present(st, SEC_MATERIAL) || !sr_require(st, K_MODEL, "")) return 0;
+  int m = sr_choice(st, K_MODEL, models, 2, "'standard-solid' or 'prony'");
+  if (m < 0) return 0;
+  v->prony = m == 1;
+  if (!v->prony) {
+    return sr_forbid(st, K_G, K_MODEL) && sr_require(st, K_RHO, " for model = standard-solid") &&
+           sr_require(st, K_TAU, " for model = standard-solid") &&
+           sr_scalar_number(st, K_RHO, RANGE_UNIT_OPEN, &v->rho) &&
+           sr_scalar_number(st, K_TAU, RANGE_POSITIVE, &v->tau);
+  }
+  if (!sr_forbid(st, K_RHO, K_MODEL) || !sr_require(st, K_G, " for model = prony") ||
+      !sr_require(st, K_TAU, " for model = prony") ||
+      !sr_number_list(st, K_G, RANGE_NONNEGATIVE, &v->g) ||
+      !sr_number_list(st, K_TAU, RANGE_POSITIVE, &v->taus))
+    return 0;
+  if (v->g.n != v->taus.n) {
+    sr_fail(st, SETAE_ERR_INVALID, st->raw[K_TAU].line,
+         "[material] tau: expected %zu values (as many as g), got %zu", v->g.n, v->taus.n);
+    return 0;
+  }
+  return 1;
+}

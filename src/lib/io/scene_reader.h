@@ -1,0 +1,223 @@
+/* scene_reader.h: private to the scene-file reader (io/scene_*.c): the sections and keys, the
+ * loader state with each raw value's lines, the validated values, and the helpers every section
+ * reader shares (error reporting, numbers in a range, lists, choices, required and forbidden
+ * keys). The file walk is scene_read.c; each section has its own scene_<section>.c. */
+#ifndef SETAE_SCENE_READER_H
+#define SETAE_SCENE_READER_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "setae/io.h"
+#include "setae/scene.h"
+
+#if defined(__GNUC__)
+#define SETAE_PRINTF(f, a) __attribute__((format(printf, f, a)))
+#else
+#define SETAE_PRINTF(f, a)
+#endif
+
+/* ---- sections and keys -------------------------------------------------------------------- */
+
+enum {
+  SEC_MATERIAL,
+  SEC_FOUNDATION,
+  SEC_PUNCH,
+  SEC_PROTOCOL,
+  SEC_ADHESION,
+  SEC_OUTPUT,
+  SEC_SOLVER,
+  SEC_COUNT
+};
+
+typedef struct {
+  const char *name;
+  int required;
+} sr_section_info;
+extern const sr_section_info sr_section_desc[SEC_COUNT];
+
+enum {
+  K_MODEL,
+  K_RHO,
+  K_TAU,
+  K_G,
+  K_FTYPE,
+  K_K_INF,
+  K_E_INF,
+  K_NU,
+  K_B,
+  K_L,
+  K_SPACING,
+  K_LATTICE,
+  K_LAMBDA_S,
+  K_C0BAR,
+  K_SHAPE,
+  K_R,
+  K_PTYPE,
+  K_CONTROL,
+  K_DELTA_MAX,
+  K_Q_MAX,
+  K_T_HOLD,
+  K_V,
+  K_POINTS,
+  K_LAW,
+  K_DL_MAX,
+  K_P_C,
+  K_GC,
+  K_B_ADH,
+  K_CHI,
+  K_N,
+  K_T_STOP,
+  K_RTOL,
+  K_COUNT
+};
+
+/* list: the key may continue on indented lines (its value is a comma-separated list). */
+typedef struct {
+  int section;
+  const char *name;
+  int list;
+} sr_key_info;
+extern const sr_key_info sr_key_desc[K_COUNT];
+
+/* ---- loader state ------------------------------------------------------------------------- */
+
+/* One physical line's share of a value: the key line itself or one continuation line. */
+typedef struct {
+  char *text;
+  int line;
+} segment;
+
+/* Raw text of one key as collected by the handler; line == 0 means the key is absent. */
+typedef struct {
+  int line;
+  size_t nseg, cap;
+  segment *seg;
+} raw_value;
+
+typedef enum { LINE_BLANK, LINE_COMMENT, LINE_CONT, LINE_SECTION, LINE_KEY } line_kind;
+
+typedef struct {
+  FILE *f;
+  const char *path;
+  char *err;
+  size_t errlen;
+  int status;              /* first failure; SETAE_OK until then */
+  int lineno;              /* physical line last handed to inih */
+  line_kind kind;          /* how inih will treat that line */
+  int section;             /* current section id, -1 before the first header */
+  int key_open;            /* a key line was seen since the last header (inih's prev_name) */
+  int last_key;            /* id of the key the continuation lines belong to, -1 if none */
+  int section_line[SEC_COUNT]; /* line of each section header, 0 if absent */
+  raw_value raw[K_COUNT];
+} load_state;
+
+/* Growable array of doubles. */
+typedef struct {
+  double *v;
+  size_t n, cap;
+} dvec;
+
+/* Everything the file says, validated, before any setae object is built. */
+typedef struct {
+  int prony;
+  double rho, tau;
+  dvec g, taus;
+  double k_inf, R;
+  int fibrillar;               /* type = fibrillar */
+  int from_c0bar;              /* fibrillar given by E_inf and c0bar instead of the geometry */
+  setae_fibril_array fib;      /* E_inf and the pillar geometry (lambda_s NaN: 2b) */
+  double c0bar;
+  int table;
+  int force;                   /* control = force: v_max is Q_max, the points hold t:Q */
+  double v_max, t_hold, V;     /* delta_max or Q_max */
+  dvec pt, pd;
+  setae_adhesion_law law;
+  double dl_max;
+  int gc_form;                 /* law = schapery given by Gc, b and chi instead of p_c */
+  double p_c, Gc, b_adh, chi;
+  size_t n;
+  double t_stop;
+  int has_rtol;
+  double rtol;
+} scene_values;
+
+/* ---- shared helpers (scene_read.c) -------------------------------------------------------- */
+
+/* the one number grammar: setae_parse_number (number.c) */
+typedef setae_number_status num_status;
+#define NUM_OK SETAE_NUMBER_OK
+#define NUM_MALFORMED SETAE_NUMBER_MALFORMED
+#define NUM_NONFINITE SETAE_NUMBER_NONFINITE
+static inline num_status sr_parse_number(const char *s, double *out) {
+  return setae_parse_number(s, out);
+}
+
+typedef enum {
+  RANGE_ANY,
+  RANGE_POSITIVE,
+  RANGE_NONNEGATIVE,
+  RANGE_UNIT_OPEN,
+  RANGE_POISSON,
+  RANGE_RTOL
+} range;
+
+/* Iterator over the comma-separated items of a list value, across its continuation lines. */
+typedef struct {
+  const raw_value *rv;
+  size_t seg;
+  const char *p; /* NULL: at the start of segment seg */
+} list_iter;
+
+/* Records the first failure: status and the message "FILE:LINE: ..." (line < 0: "FILE: ...").
+ * Later failures are ignored so the message always describes the first problem found. */
+void sr_fail(load_state *st, int status, int line, const char *fmt, ...) SETAE_PRINTF(4, 5);
+/* Copies [b, e) trimmed of whitespace into buf (truncated to buflen - 1 characters). */
+void sr_copy_trimmed(char *buf, size_t buflen, const char *b, const char *e);
+/* Parses text (of key k, on line) as a finite number in r. Returns 1, or 0 after recording
+ * SETAE_ERR_PARSE (not a finite number) or SETAE_ERR_INVALID (out of range). */
+int sr_number_in(load_state *st, int k, const char *text, int line, range r, double *out);
+/* The single-line text of key k (present); NULL and a failure if it continues on further lines. */
+const char *sr_scalar_text(load_state *st, int k);
+/* Key k as a number in r; the key must be present. */
+int sr_scalar_number(load_state *st, int k, range r, double *out);
+/* Fails with "missing required key" (at the section header) if key k is absent; `when` names
+ * the variant that needs it ("" if always required). Returns 1 if present. */
+int sr_require(load_state *st, int k, const char *when);
+/* Fails with "key not used by DISC = VALUE" if key k is present. Returns 1 if absent. */
+int sr_forbid(load_state *st, int k, int disc);
+/* The key of keys[0..n-1] that is present on the earliest line, or -1 if none is present. */
+int sr_first_present(const load_state *st, const int keys[], size_t n);
+/* sr_forbid() for the earliest present key of keys[0..n-1]. Returns 1 if none is present. */
+int sr_forbid_any(load_state *st, const int keys[], size_t n, int disc);
+/* Matches the (present) key k against names[0..count-1]; returns the index, or -1 after a
+ * SETAE_ERR_PARSE failure that lists `expected`. */
+int sr_choice(load_state *st, int k, const char *const names[], int count, const char *expected);
+/* Stores the next item (trimmed) in buf with its line and returns 1; returns 0 at the end.
+ * A line may end with ',' (or be empty, as in "g =") when the list continues on the next line. */
+int sr_list_next(list_iter *it, char *buf, size_t buflen, int *line);
+/* Appends x to v; 0 and a failure on allocation failure. */
+int sr_dvec_push(load_state *st, dvec *v, double x);
+/* List key k (present) as numbers in r, appended to out. */
+int sr_number_list(load_state *st, int k, range r, dvec *out);
+/* Fails with "missing required section" if the header of section sec was not seen (and sec is
+ * required). Returns 1 if the section is present. */
+int sr_section_present(load_state *st, int sec);
+
+/* ---- the section readers: validate one section into v; 1 on success ----------------------- */
+
+int sr_read_material(load_state *st, scene_values *v);   /* scene_material.c */
+int sr_read_foundation(load_state *st, scene_values *v); /* scene_foundation.c */
+int sr_read_punch(load_state *st, scene_values *v);      /* scene_punch.c */
+int sr_read_protocol(load_state *st, scene_values *v);   /* scene_protocol.c */
+int sr_read_adhesion(load_state *st, scene_values *v);   /* scene_adhesion.c */
+int sr_read_output(load_state *st, scene_values *v);     /* scene_output.c */
+int sr_read_solver(load_state *st, scene_values *v);     /* scene_output.c */
+
+/* Reports a setter's failure status rc at the line of key k. Returns 0 if rc failed. */
+int sr_setter_ok(load_state *st, int rc, int k, const char *what);
+/* Builds the scene from validated values through the public setters and checks it. On failure
+ * records the status and frees everything; on success *out owns the scene (scene_build.c). */
+void sr_build(load_state *st, const scene_values *v, setae_scene **out);
+
+#endif
