@@ -38,6 +38,10 @@ extern "C" {
 #define SETAE_SCALE_MIN 1e-60
 #define SETAE_SCALE_MAX 1e60
 
+/* The longest line of a scene file, in bytes, not counting its line end (LF or CR LF). A longer
+ * line is an error at that line, as is a NUL byte or a control character other than tab. */
+#define SETAE_SCENE_LINE_MAX 199
+
 typedef enum {
   SETAE_ADHESION_NONE = 0,
   SETAE_ADHESION_SLP = 1,

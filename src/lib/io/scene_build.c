@@ -32,7 +32,7 @@ void sr_build(load_state *st, const scene_values *v, setae_scene **out) {
   }
   rc = v->prony ? setae_material_create_prony(v->g.n, v->g.v, v->taus.v, &m)
                 : setae_material_create_standard_solid(v->rho, v->tau, &m);
-  int ok = sr_setter_ok(st, rc, K_MODEL, "cannot create the material");
+  int ok = sr_material_ok(st, v, rc);
   ok = ok && sr_setter_ok(st, setae_scene_set_material(scene, m), K_MODEL, "cannot set the material");
   if (ok && !v->fibrillar)
     ok = sr_setter_ok(st, setae_scene_set_winkler(scene, v->k_inf), K_K_INF, "rejected");

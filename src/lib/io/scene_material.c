@@ -31,3 +31,18 @@ int sr_read_material(load_state *st, scene_values *v) {
   }
   return 1;
 }
+
+/* See scene_reader.h. The interconversion (SETAE_ERR_ROOT) is a property of the whole spectrum;
+ * it is reported at the g key (rho for the standard solid), the tau key's line named too. */
+int sr_material_ok(load_state *st, const scene_values *v, int rc) {
+  if (rc == SETAE_OK) return 1;
+  int k = v->prony ? K_G : K_RHO;
+  if (rc == SETAE_ERR_ROOT) {
+    sr_fail(st, rc, st->raw[k].line,
+            "[material] %s: expected a spectrum whose creep function can be computed (with tau "
+            "on line %d): the relaxation-to-creep interconversion failed (%s)",
+            sr_key_desc[k].name, st->raw[K_TAU].line, setae_strerror(rc));
+    return 0;
+  }
+  return sr_setter_ok(st, rc, k, "cannot create the material");
+}

@@ -1,10 +1,27 @@
 /* scene_protocol.c: the [protocol] section: step-hold-retract or a table of points. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "setae/error.h"
 #include "io/scene_reader.h"
+
+/* Records the line of the point about to be appended to v->pt (v->pline[v->pt.n] = line). */
+static int push_line(load_state *st, scene_values *v, int line) {
+  if (v->pt.n == v->pline_cap) {
+    size_t cap = v->pline_cap ? 2 * v->pline_cap : 8;
+    int *p = realloc(v->pline, cap * sizeof *p);
+    if (!p) {
+      sr_fail(st, SETAE_ERR_NOMEM, line, "out of memory");
+      return 0;
+    }
+    v->pline = p;
+    v->pline_cap = cap;
+  }
+  v->pline[v->pt.n] = line;
+  return 1;
+}
 
 /* points = t:delta, ... (t:Q under force control): at least 2 pairs, t_0 = 0, t strictly
  * increasing; a force table starts at Q >= 0. */
@@ -46,7 +63,8 @@ static int read_points(load_state *st, scene_values *v) {
            v->pt.v[v->pt.n - 1], item);
       return 0;
     }
-    if (!sr_dvec_push(st, &v->pt, t) || !sr_dvec_push(st, &v->pd, d)) return 0;
+    if (!push_line(st, v, line) || !sr_dvec_push(st, &v->pt, t) || !sr_dvec_push(st, &v->pd, d))
+      return 0;
   }
   if (v->pt.n < 2) {
     sr_fail(st, SETAE_ERR_INVALID, st->raw[K_POINTS].line,

@@ -16,6 +16,7 @@
 #include "setae/material.h"
 #include "setae/protocol.h"
 #include "setae/scene.h"
+#include "io/scene_load.h"
 #include "io/scene_reader.h"
 
 /* ---- sections and keys -------------------------------------------------------------------- */
@@ -47,21 +48,46 @@ const sr_key_info sr_key_desc[K_COUNT] = {
     [K_N] = {SEC_OUTPUT, "n", 0},                  [K_T_STOP] = {SEC_OUTPUT, "t_stop", 0},
     [K_RTOL] = {SEC_SOLVER, "rtol", 0},
 };
-/* Records the first failure: status and the message "FILE:LINE: ..." (line < 0: "FILE: ...").
- * Later failures are ignored so the message always describes the first problem found. */
-void sr_fail(load_state *st, int status, int line, const char *fmt, ...) SETAE_PRINTF(4, 5);
+/* See scene_reader.h. Every byte below 0x20 and 0x7F becomes \xNN; the copy stops before a
+ * character (or escape) that would not fit. Returns the number of characters written. */
+size_t sr_escape(char *dst, size_t n, const char *src) {
+  static const char hex[] = "0123456789abcdef";
+  if (!dst || n == 0) return 0;
+  size_t k = 0;
+  for (const unsigned char *s = (const unsigned char *)src; s && *s; s++) {
+    if (*s < 0x20 || *s == 0x7F) {
+      if (k + 4 >= n) break;
+      dst[k++] = '\\';
+      dst[k++] = 'x';
+      dst[k++] = hex[*s >> 4];
+      dst[k++] = hex[*s & 15];
+    } else {
+      if (k + 1 >= n) break;
+      dst[k++] = (char)*s;
+    }
+  }
+  dst[k] = '\0';
+  return k;
+}
+
+/* See scene_reader.h. The path, the line and the formatted message are each escaped, so the
+ * message is one line whatever the input held. */
 void sr_fail(load_state *st, int status, int line, const char *fmt, ...) {
   if (st->status != SETAE_OK) return;
   st->status = status;
   if (!st->err || st->errlen == 0) return;
-  int n = line >= 0 ? snprintf(st->err, st->errlen, "%s:%d: ", st->path, line)
-                    : snprintf(st->err, st->errlen, "%s: ", st->path);
-  if (n >= 0 && (size_t)n < st->errlen) {
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(st->err + n, st->errlen - (size_t)n, fmt, ap);
-    va_end(ap);
-  }
+  char where[32], msg[1024];
+  if (line >= 0)
+    snprintf(where, sizeof where, ":%d: ", line);
+  else
+    snprintf(where, sizeof where, ": ");
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(msg, sizeof msg, fmt, ap);
+  va_end(ap);
+  size_t n = sr_escape(st->err, st->errlen, st->path);
+  n += sr_escape(st->err + n, st->errlen - n, where);
+  sr_escape(st->err + n, st->errlen - n, msg);
 }
 
 /* Returns p advanced over ASCII whitespace. */
@@ -157,29 +183,74 @@ static void classify(load_state *st, const char *line) {
   }
 }
 
-/* ini_reader: fgets that counts lines, rejects lines longer than the buffer inih gives it
- * (instead of letting inih split them silently) and stops the parse after the first failure. */
+_Static_assert(INI_MAX_LINE > SETAE_SCENE_LINE_MAX, "inih's line buffer holds a longest line");
+
+/* Next byte of the source (the file or the memory buffer), or EOF. */
+static int src_getc(load_state *st) {
+  if (st->f) return getc(st->f);
+  return st->mem_pos < st->mem_len ? st->mem[st->mem_pos++] : EOF;
+}
+
+/* Consumes the next byte if it is c; returns 1 if it was. */
+static int src_accept(load_state *st, int c) {
+  if (st->f) {
+    int d = getc(st->f);
+    if (d == c) return 1;
+    if (d != EOF) ungetc(d, st->f);
+    return 0;
+  }
+  if (st->mem_pos < st->mem_len && st->mem[st->mem_pos] == c) {
+    st->mem_pos++;
+    return 1;
+  }
+  return 0;
+}
+
+/* ini_reader: reads one physical line byte by byte (so a NUL byte cannot hide the rest of a
+ * line from strlen), counts lines, strips the line end (LF or CR LF) and rejects a NUL byte, a
+ * control character other than tab (a CR only before LF) and a line longer than the buffer inih
+ * gives it (num - 1 = SETAE_SCENE_LINE_MAX characters, the line end not counted) instead of
+ * letting inih split it silently. Stops the parse after the first failure. */
 static char *reader(char *buf, int num, void *stream) {
   load_state *st = stream;
-  if (st->status != SETAE_OK) return NULL;
+  if (st->status != SETAE_OK || num < 2) return NULL;
+  size_t len = 0, max = (size_t)num - 1;
+  if (max > SETAE_SCENE_LINE_MAX) max = SETAE_SCENE_LINE_MAX;
+  int started = 0;
   errno = 0;
-  if (!fgets(buf, num, st->f)) {
-    if (ferror(st->f))
-      sr_fail(st, SETAE_ERR_IO, -1, "cannot read: %s", strerror(errno ? errno : EIO));
-    return NULL;
-  }
-  st->lineno++;
-  size_t len = strlen(buf);
-  if (num > 1 && len + 1 == (size_t)num && buf[len - 1] != '\n') {
-    int c = getc(st->f);
-    if (c != '\n' && c != EOF) {
-      char head[48];
-      sr_copy_trimmed(head, sizeof head, buf, buf + len);
+  for (;;) {
+    int c = src_getc(st);
+    if (c == EOF) {
+      if (st->f && ferror(st->f)) {
+        sr_fail(st, SETAE_ERR_IO, -1, "cannot read: %s", strerror(errno ? errno : EIO));
+        return NULL;
+      }
+      if (!started) return NULL;
+      break;
+    }
+    if (!started) {
+      started = 1;
+      st->lineno++;
+    }
+    if (c == '\n' || (c == '\r' && src_accept(st, '\n'))) break;
+    if (c == 0 || (c < 0x20 && c != '\t') || c == 0x7F) {
       sr_fail(st, SETAE_ERR_PARSE, st->lineno,
-           "line too long: expected at most %d characters, got '%s...'", num - 1, head);
+              "expected text, tabs and a line end (LF or CR LF), got %s byte 0x%02x at column "
+              "%zu",
+              c == 0 ? "NUL" : "control", (unsigned)c, len + 1);
       return NULL;
     }
+    if (len == max) {
+      char head[48];
+      buf[len] = '\0';
+      sr_copy_trimmed(head, sizeof head, buf, buf + len);
+      sr_fail(st, SETAE_ERR_PARSE, st->lineno,
+              "line too long: expected at most %zu characters, got '%s...'", max, head);
+      return NULL;
+    }
+    buf[len++] = (char)c;
   }
+  buf[len] = '\0';
   classify(st, buf);
   return st->status == SETAE_OK ? buf : NULL;
 }
@@ -461,10 +532,10 @@ int sr_section_present(load_state *st, int sec) {
     sr_fail(st, SETAE_ERR_PARSE, 0, "[%s]: missing required section", sr_section_desc[sec].name);
   return 0;
 }
-/* ---- entry point -------------------------------------------------------------------------- */
+/* ---- entry points ------------------------------------------------------------------------- */
 
-/* Reads the file into st (raw values with their lines). 0 on success. */
-static int parse_file(load_state *st, const char *path, char *err, size_t errlen) {
+/* Prepares st to report under the name path (the file name in messages). */
+static void begin(load_state *st, const char *path, char *err, size_t errlen) {
   memset(st, 0, sizeof *st);
   st->path = path;
   st->err = err;
@@ -472,21 +543,34 @@ static int parse_file(load_state *st, const char *path, char *err, size_t errlen
   st->status = SETAE_OK;
   st->section = -1;
   st->last_key = -1;
+}
+
+/* Reads the source of st (st->f, or st->mem) into st: raw values with their lines. */
+static int parse(load_state *st) {
+  int rc = ini_parse_stream(reader, st, handler, st);
+  if (st->status == SETAE_OK && rc == -2) sr_fail(st, SETAE_ERR_NOMEM, -1, "out of memory");
+  if (st->status == SETAE_OK && rc != 0)
+    sr_fail(st, SETAE_ERR_PARSE, rc, "malformed line (rejected by the INI parser)");
+  st->nlines = st->lineno;
+  return st->status;
+}
+
+/* Opens path and parses it into st. 0 on success. */
+static int parse_file(load_state *st, const char *path, char *err, size_t errlen) {
+  begin(st, path, err, errlen);
   st->f = fopen(path, "r");
   if (!st->f) {
     sr_fail(st, SETAE_ERR_IO, -1, "cannot open: %s", strerror(errno));
     return st->status;
   }
-  int rc = ini_parse_stream(reader, st, handler, st);
+  parse(st);
   fclose(st->f);
-  if (st->status == SETAE_OK && rc == -2) sr_fail(st, SETAE_ERR_NOMEM, -1, "out of memory");
-  if (st->status == SETAE_OK && rc != 0)
-    sr_fail(st, SETAE_ERR_PARSE, rc, "malformed line (rejected by the INI parser)");
+  st->f = NULL;
   return st->status;
 }
 
-/* Frees what parse_file and the readers allocated; makes err one line. */
-static void finish(load_state *st, scene_values *v, char *err) {
+/* Frees what parse and the readers allocated. */
+static void finish(load_state *st, scene_values *v) {
   for (int k = 0; k < K_COUNT; k++) {
     for (size_t i = 0; i < st->raw[k].nseg; i++) free(st->raw[k].seg[i].text);
     free(st->raw[k].seg);
@@ -495,9 +579,18 @@ static void finish(load_state *st, scene_values *v, char *err) {
   free(v->taus.v);
   free(v->pt.v);
   free(v->pd.v);
-  if (st->status != SETAE_OK && err) /* exactly one line, whatever the path or values held */
-    for (char *c = err; *c; c++)
-      if (*c == '\n' || *c == '\r') *c = '?';
+  free(v->pline);
+}
+
+/* The section readers and the build, on a parsed st. */
+static void read_scene(load_state *st, setae_scene **out) {
+  scene_values v;
+  memset(&v, 0, sizeof v);
+  if (st->status == SETAE_OK && sr_read_material(st, &v) && sr_read_foundation(st, &v) &&
+      sr_read_punch(st, &v) && sr_read_protocol(st, &v) && sr_read_adhesion(st, &v) &&
+      sr_read_output(st, &v) && sr_read_solver(st, &v))
+    sr_build(st, &v, out);
+  finish(st, &v);
 }
 
 int setae_scene_load(const char *path, setae_scene **out, char *err, size_t errlen) {
@@ -508,13 +601,26 @@ int setae_scene_load(const char *path, setae_scene **out, char *err, size_t errl
     return SETAE_ERR_INVALID;
   }
   load_state st;
-  scene_values v;
-  memset(&v, 0, sizeof v);
-  if (parse_file(&st, path, err, errlen) == SETAE_OK && sr_read_material(&st, &v) &&
-      sr_read_foundation(&st, &v) && sr_read_punch(&st, &v) && sr_read_protocol(&st, &v) &&
-      sr_read_adhesion(&st, &v) && sr_read_output(&st, &v) && sr_read_solver(&st, &v))
-    sr_build(&st, &v, out);
-  finish(&st, &v, err);
+  if (parse_file(&st, path, err, errlen) == SETAE_OK) read_scene(&st, out);
+  else finish(&st, &(scene_values){0});
+  return st.status;
+}
+
+int setae_scene_load_mem(const char *name, const void *data, size_t len, setae_scene **out,
+                         char *err, size_t errlen) {
+  if (err && errlen) err[0] = '\0';
+  if (out) *out = NULL;
+  if (!name || !out || (!data && len > 0)) {
+    if (err && errlen)
+      snprintf(err, errlen, "setae_scene_load_mem: name, data and out must not be NULL");
+    return SETAE_ERR_INVALID;
+  }
+  load_state st;
+  begin(&st, name, err, errlen);
+  st.mem = data;
+  st.mem_len = len;
+  parse(&st);
+  read_scene(&st, out);
   return st.status;
 }
 
@@ -531,9 +637,9 @@ int setae_material_load(const char *path, setae_material **out, char *err, size_
   if (parse_file(&st, path, err, errlen) == SETAE_OK && sr_read_material(&st, &v)) {
     int rc = v.prony ? setae_material_create_prony(v.g.n, v.g.v, v.taus.v, out)
                      : setae_material_create_standard_solid(v.rho, v.tau, out);
-    sr_setter_ok(&st, rc, K_MODEL, "cannot create the material");
+    sr_material_ok(&st, &v, rc);
   }
-  finish(&st, &v, err);
+  finish(&st, &v);
   if (st.status != SETAE_OK) setae_material_free(out);
   return st.status;
 }

@@ -98,12 +98,15 @@ typedef struct {
 typedef enum { LINE_BLANK, LINE_COMMENT, LINE_CONT, LINE_SECTION, LINE_KEY } line_kind;
 
 typedef struct {
-  FILE *f;
-  const char *path;
+  FILE *f;                 /* the source: a file, or (f NULL) the bytes mem[0..mem_len) */
+  const unsigned char *mem;
+  size_t mem_len, mem_pos;
+  const char *path;        /* the name in messages */
   char *err;
   size_t errlen;
   int status;              /* first failure; SETAE_OK until then */
   int lineno;              /* physical line last handed to inih */
+  int nlines;              /* lines in the source, once parsed */
   line_kind kind;          /* how inih will treat that line */
   int section;             /* current section id, -1 before the first header */
   int key_open;            /* a key line was seen since the last header (inih's prev_name) */
@@ -132,6 +135,8 @@ typedef struct {
   int force;                   /* control = force: v_max is Q_max, the points hold t:Q */
   double v_max, t_hold, V;     /* delta_max or Q_max */
   dvec pt, pd;
+  int *pline;                  /* the line of each point, pt.n of pline_cap */
+  size_t pline_cap;
   setae_adhesion_law law;
   double dl_max;
   int gc_form;                 /* law = schapery given by Gc, b and chi instead of p_c */
@@ -172,6 +177,10 @@ typedef struct {
 /* Records the first failure: status and the message "FILE:LINE: ..." (line < 0: "FILE: ...").
  * Later failures are ignored so the message always describes the first problem found. */
 void sr_fail(load_state *st, int status, int line, const char *fmt, ...) SETAE_PRINTF(4, 5);
+/* Copies src into dst (n bytes, always terminated if n > 0) with every control byte (below 0x20,
+ * and 0x7F) written as \xNN, so that echoed input never breaks a message's single line. Returns
+ * the number of characters written. The one escape of every message that echoes input. */
+size_t sr_escape(char *dst, size_t n, const char *src);
 /* Copies [b, e) trimmed of whitespace into buf (truncated to buflen - 1 characters). */
 void sr_copy_trimmed(char *buf, size_t buflen, const char *b, const char *e);
 /* Parses text (of key k, on line) as a finite number in r. Returns 1, or 0 after recording
@@ -216,6 +225,9 @@ int sr_read_solver(load_state *st, scene_values *v);     /* scene_output.c */
 
 /* Reports a setter's failure status rc at the line of key k. Returns 0 if rc failed. */
 int sr_setter_ok(load_state *st, int rc, int k, const char *what);
+/* Reports the status rc of a material create at the key that holds the spectrum: g (prony) or
+ * rho (standard-solid), naming the interconversion when it failed. Returns 0 if rc failed. */
+int sr_material_ok(load_state *st, const scene_values *v, int rc);
 /* Builds the scene from validated values through the public setters and checks it. On failure
  * records the status and frees everything; on success *out owns the scene (scene_build.c). */
 void sr_build(load_state *st, const scene_values *v, setae_scene **out);
