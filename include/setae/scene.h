@@ -100,7 +100,12 @@ int setae_scene_set_adhesion_schapery(setae_scene *s, double p_c);
 /* ... or with Gc > 0 [energy/area], b > 0 [length], chi > 0 [length^2]: p_c = sqrt(b E_inf Gc/chi).
  * Needs the fibrillar foundation (for E_inf), set before this call. */
 int setae_scene_set_adhesion_schapery_gc(setae_scene *s, double Gc, double b, double chi);
-/* n >= 2 equally spaced output times on [0, t_last]; t_stop > 0 caps the run (NaN: no cap). */
+/* The most output times a scene may ask for: a run keeps every row in memory (about 40 bytes
+ * each) and writes them all, so a larger n is refused up front rather than failing late. */
+#define SETAE_OUTPUT_N_MAX 1000000
+
+/* 2 <= n <= SETAE_OUTPUT_N_MAX equally spaced output times on [0, t_last]; t_stop caps the run
+ * (NaN: no cap), t_stop in [SETAE_SCALE_MIN, SETAE_SCALE_MAX] [time]. */
 int setae_scene_set_output(setae_scene *s, size_t n, double t_stop);
 /* Relative tolerance of the time integrator, 1e-14 <= rtol <= 1e-2 (default 1e-8). */
 int setae_scene_set_rtol(setae_scene *s, double rtol);

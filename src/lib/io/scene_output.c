@@ -6,9 +6,9 @@
 #include "setae/error.h"
 #include "io/scene_reader.h"
 
-/* [output]: n integer >= 2; t_stop > 0 optional (NaN when absent). */
+/* [output]: n integer in [2, SETAE_OUTPUT_N_MAX]; t_stop > 0 optional (NaN when absent). */
 int sr_read_output(load_state *st, scene_values *v) {
-  const double n_max = 9007199254740992.0; /* 2^53: every integer up to here is exact */
+  const double n_max = SETAE_OUTPUT_N_MAX;
   if (!sr_section_present(st, SEC_OUTPUT) || !sr_require(st, K_N, "")) return 0;
   const char *text = sr_scalar_text(st, K_N);
   if (!text) return 0;
@@ -16,7 +16,8 @@ int sr_read_output(load_state *st, scene_values *v) {
   num_status ns = sr_parse_number(text, &n);
   if (ns != NUM_OK || !(n >= 2 && n <= n_max && n == floor(n))) {
     sr_fail(st, ns == NUM_OK ? SETAE_ERR_INVALID : SETAE_ERR_PARSE, st->raw[K_N].line,
-         "[output] n: expected an integer >= 2, got '%s'", text);
+            "[output] n: expected an integer >= 2 and <= %d (the cap on output rows), got '%s'",
+            SETAE_OUTPUT_N_MAX, text);
     return 0;
   }
   v->n = (size_t)n;

@@ -171,7 +171,7 @@ int setae_scene_set_adhesion_slp(setae_scene *s, double dl_max) {
 }
 
 int setae_scene_set_output(setae_scene *s, size_t n, double t_stop) {
-  if (!s || n < 2) return SETAE_ERR_INVALID;
+  if (!s || n < 2 || n > SETAE_OUTPUT_N_MAX) return SETAE_ERR_INVALID;
   if (!isnan(t_stop) && !(isfinite(t_stop) && t_stop > 0)) return SETAE_ERR_INVALID;
   s->n_out = n;
   s->t_stop = t_stop;
