@@ -117,8 +117,8 @@ static const bad_case bad_cases[] = {
     {23, 24, "[solvr]\nrtol = 1e-8", SETAE_ERR_PARSE, 23, "[solvr]", "unknown section"},
     {25, 24, "[extra]", SETAE_ERR_PARSE, 25, "[extra]", "unknown section"},
     {8, 8, "k_infinity = 2", SETAE_ERR_PARSE, 8, "k_infinity", "unknown key"},
-    {8, 8, "k_inf = 1.2.3", SETAE_ERR_PARSE, 8, "k_inf", "expected a number > 0, got '1.2.3'"},
-    {8, 8, "k_inf =", SETAE_ERR_PARSE, 8, "k_inf", "expected a number > 0, got ''"},
+    {8, 8, "k_inf = 1.2.3", SETAE_ERR_PARSE, 8, "k_inf", "expected a number in [1e-60, 1e60], got '1.2.3'"},
+    {8, 8, "k_inf =", SETAE_ERR_PARSE, 8, "k_inf", "expected a number in [1e-60, 1e60], got ''"},
     {8, 8, "k_inf = abc", SETAE_ERR_PARSE, 8, "k_inf", "got 'abc'"},
     {8, 8, "k_inf = 1e", SETAE_ERR_PARSE, 8, "k_inf", "got '1e'"},
     {8, 8, "k_inf = 0x10", SETAE_ERR_PARSE, 8, "k_inf", "got '0x10'"},
@@ -133,8 +133,9 @@ static const bad_case bad_cases[] = {
     {11, 11, NULL, SETAE_ERR_PARSE, 9, "[punch] R", "missing required key"},
     {3, 3, NULL, SETAE_ERR_PARSE, 2, "[material] model", "missing required key"},
     {14, 14, NULL, SETAE_ERR_PARSE, 12, "delta_max", "missing required key"},
-    {9, 11, NULL, SETAE_ERR_PARSE, 0, "[punch]", "missing required section"},
-    {20, 22, NULL, SETAE_ERR_PARSE, 0, "[output]", "missing required section"},
+    /* a missing section is reported at the last line of the file, where it could go */
+    {9, 11, NULL, SETAE_ERR_PARSE, 21, "[punch]", "missing required section"},
+    {20, 22, NULL, SETAE_ERR_PARSE, 21, "[output]", "missing required section"},
     {5, 5, "rho = 0.6", SETAE_ERR_PARSE, 5, "rho", "duplicate key"},
     {7, 7, "type = winkler\ntype = winkler", SETAE_ERR_PARSE, 8, "type", "duplicate key"},
     {20, 20, "[output]\nn = 3\n[output]", SETAE_ERR_PARSE, 22, "[output]", "duplicate section"},
@@ -148,34 +149,34 @@ static const bad_case bad_cases[] = {
     {5, 5, "tau = 1.0,\n  2.0", SETAE_ERR_PARSE, 6, "tau", "single value"},
     /* out of range */
     {4, 4, "rho = 1.5", SETAE_ERR_INVALID, 4, "[material] rho",
-     "expected a number in (0,1), got '1.5'"},
-    {4, 4, "rho = 0", SETAE_ERR_INVALID, 4, "rho", "(0,1)"},
-    {4, 4, "rho = 1", SETAE_ERR_INVALID, 4, "rho", "(0,1)"},
-    {5, 5, "tau = 0", SETAE_ERR_INVALID, 5, "tau", "> 0"},
-    {5, 5, "tau = -2", SETAE_ERR_INVALID, 5, "tau", "> 0"},
+     "expected a number in [1e-60, 1), got '1.5'"},
+    {4, 4, "rho = 0", SETAE_ERR_INVALID, 4, "rho", "[1e-60, 1)"},
+    {4, 4, "rho = 1", SETAE_ERR_INVALID, 4, "rho", "[1e-60, 1)"},
+    {5, 5, "tau = 0", SETAE_ERR_INVALID, 5, "tau", "in [1e-60, 1e60]"},
+    {5, 5, "tau = -2", SETAE_ERR_INVALID, 5, "tau", "in [1e-60, 1e60]"},
     {3, 5, "model = prony\ng = 0.5, -0.1\ntau = 1, 2", SETAE_ERR_INVALID, 4, "[material] g",
-     "expected a number >= 0, got '-0.1'"},
+     "expected a number in [0, 1e60], got '-0.1'"},
     {3, 5, "model = prony\ng = 0.5,\n  0.2,\n  -1\ntau = 1, 2, 3", SETAE_ERR_INVALID, 6, "g",
      "got '-1'"},
-    {3, 5, "model = prony\ng = 0.5, 0.1\ntau = 1, 0", SETAE_ERR_INVALID, 5, "tau", "> 0"},
+    {3, 5, "model = prony\ng = 0.5, 0.1\ntau = 1, 0", SETAE_ERR_INVALID, 5, "tau", "in [1e-60, 1e60]"},
     {3, 5, "model = prony\ng = 0.5, 0.1\ntau = 1, 2, 3", SETAE_ERR_INVALID, 5, "tau",
      "as many as g"},
     {3, 5, "model = prony\ng = 0.5, 0.1\ntau = 1", SETAE_ERR_INVALID, 5, "tau", "as many as g"},
     {3, 5, "model = prony\ng = 0.5,, 0.1\ntau = 1, 2", SETAE_ERR_PARSE, 4, "g", "got ''"},
     {3, 5, "model = prony\ng = 0.5, 0.1,\ntau = 1, 2", SETAE_ERR_PARSE, 4, "g", "got ''"},
-    {8, 8, "k_inf = 0", SETAE_ERR_INVALID, 8, "k_inf", "> 0"},
-    {8, 8, "k_inf = -1e3", SETAE_ERR_INVALID, 8, "k_inf", "> 0"},
-    {11, 11, "R = -1", SETAE_ERR_INVALID, 11, "[punch] R", "> 0"},
-    {11, 11, "R = 0", SETAE_ERR_INVALID, 11, "R", "> 0"},
-    {16, 16, "V = 0", SETAE_ERR_INVALID, 16, "[protocol] V", "> 0"},
-    {14, 14, "delta_max = 0", SETAE_ERR_INVALID, 14, "delta_max", "> 0"},
-    {15, 15, "t_hold = -1", SETAE_ERR_INVALID, 15, "t_hold", "> 0"},
+    {8, 8, "k_inf = 0", SETAE_ERR_INVALID, 8, "k_inf", "in [1e-60, 1e60]"},
+    {8, 8, "k_inf = -1e3", SETAE_ERR_INVALID, 8, "k_inf", "in [1e-60, 1e60]"},
+    {11, 11, "R = -1", SETAE_ERR_INVALID, 11, "[punch] R", "in [1e-60, 1e60]"},
+    {11, 11, "R = 0", SETAE_ERR_INVALID, 11, "R", "in [1e-60, 1e60]"},
+    {16, 16, "V = 0", SETAE_ERR_INVALID, 16, "[protocol] V", "in [1e-60, 1e60]"},
+    {14, 14, "delta_max = 0", SETAE_ERR_INVALID, 14, "delta_max", "in [1e-60, 1e60]"},
+    {15, 15, "t_hold = -1", SETAE_ERR_INVALID, 15, "t_hold", "in [1e-60, 1e60]"},
     {19, 19, "dl_max = -0.1", SETAE_ERR_INVALID, 19, "dl_max", ">= 0"},
     {21, 21, "n = 1", SETAE_ERR_INVALID, 21, "[output] n", "integer >= 2"},
     {21, 21, "n = 2.5", SETAE_ERR_INVALID, 21, "n", "integer >= 2"},
     {21, 21, "n = -3", SETAE_ERR_INVALID, 21, "n", "integer >= 2"},
     {21, 21, "n = ten", SETAE_ERR_PARSE, 21, "n", "integer >= 2"},
-    {22, 22, "t_stop = 0", SETAE_ERR_INVALID, 22, "t_stop", "> 0"},
+    {22, 22, "t_stop = 0", SETAE_ERR_INVALID, 22, "t_stop", "in [1e-60, 1e60]"},
     {24, 24, "rtol = 0.1", SETAE_ERR_INVALID, 24, "rtol", "[1e-14, 1e-2]"},
     {24, 24, "rtol = 1e-15", SETAE_ERR_INVALID, 24, "rtol", "[1e-14, 1e-2]"},
     /* tables */
@@ -212,17 +213,17 @@ static const bad_case bad_cases[] = {
     {18, 19, "law = slp", SETAE_ERR_PARSE, 17, "dl_max", "missing required key"},
     /* fibrillar foundation: ranges */
     {7, 8, FIB("0.3", "0", "4", "2", "square"), SETAE_ERR_INVALID, 10, "[foundation] b",
-     "expected a number > 0, got '0'"},
+     "expected a number in [1e-60, 1e60], got '0'"},
     {7, 8, FIB("0.3", "-0.5", "4", "2", "square"), SETAE_ERR_INVALID, 10, "[foundation] b",
-     "> 0"},
+     "in [1e-60, 1e60]"},
     {7, 8, FIB("0.3", "0.5", "0", "2", "square"), SETAE_ERR_INVALID, 11, "[foundation] l",
-     "expected a number > 0, got '0'"},
+     "expected a number in [1e-60, 1e60], got '0'"},
     {7, 8, FIB("0.3", "0.5", "-4", "2", "square"), SETAE_ERR_INVALID, 11, "[foundation] l",
-     "> 0"},
+     "in [1e-60, 1e60]"},
     {7, 8, FIB("0.3", "0.5", "4", "0", "square"), SETAE_ERR_INVALID, 12, "[foundation] spacing",
-     "expected a number > 0, got '0'"},
+     "expected a number in [1e-60, 1e60], got '0'"},
     {7, 8, FIB("0.3", "0.5", "4", "-2", "square"), SETAE_ERR_INVALID, 12, "[foundation] spacing",
-     "> 0"},
+     "in [1e-60, 1e60]"},
     {7, 8, FIB("0.3", "0.5", "4", "1", "square"), SETAE_ERR_INVALID, 12, "[foundation] spacing",
      "expected a number > 2b = 1 (pillars of radius b = 0.5 must not overlap), got '1'"},
     {7, 8, FIB("0.3", "0.5", "4", "0.8", "hexagonal"), SETAE_ERR_INVALID, 12,
@@ -233,14 +234,14 @@ static const bad_case bad_cases[] = {
      "in [0, 0.5]"},
     {7, 8, FIB("half", "0.5", "4", "2", "square"), SETAE_ERR_PARSE, 9, "[foundation] nu",
      "got 'half'"},
-    {7, 8, FIB_OK "\nlambda_s = 0", SETAE_ERR_INVALID, 14, "[foundation] lambda_s", "> 0"},
+    {7, 8, FIB_OK "\nlambda_s = 0", SETAE_ERR_INVALID, 14, "[foundation] lambda_s", "in [1e-60, 1e60]"},
     {7, 8, "type = fibrillar\nE_inf = 0\nc0bar = 3", SETAE_ERR_INVALID, 8, "[foundation] E_inf",
-     "> 0"},
+     "in [1e-60, 1e60]"},
     {7, 8, "type = fibrillar\nE_inf = 1\nc0bar = -3", SETAE_ERR_INVALID, 9,
-     "[foundation] c0bar", "> 0"},
-    /* valid numbers whose k_inf = E_inf / c0bar overflows */
-    {7, 8, "type = fibrillar\nE_inf = 1e300\nc0bar = 1e-300", SETAE_ERR_INVALID, 8,
-     "[foundation] E_inf", "finite stiffness k_inf"},
+     "[foundation] c0bar", "in [1e-60, 1e60]"},
+    /* numbers in the scale range whose k_inf = E_inf / c0bar is not */
+    {7, 8, "type = fibrillar\nE_inf = 1e60\nc0bar = 1e-60", SETAE_ERR_INVALID, 8,
+     "[foundation] E_inf", "stiffness k_inf = E_inf/c0bar in [1e-60, 1e60]"},
     /* fibrillar foundation: choices, conflicts, missing keys */
     {7, 8, FIB("0.3", "0.5", "4", "2", "triangular"), SETAE_ERR_PARSE, 13,
      "[foundation] lattice", "expected 'square' or 'hexagonal', got 'triangular'"},
@@ -279,7 +280,7 @@ static const bad_case bad_cases[] = {
     {13, 14, "type = step-hold-retract\ncontrol = force", SETAE_ERR_PARSE, 12,
      "[protocol] Q_max", "missing required key for type = step-hold-retract with control = force"},
     {13, 14, "type = step-hold-retract\ncontrol = force\nQ_max = 0", SETAE_ERR_INVALID, 15,
-     "[protocol] Q_max", "expected a number > 0, got '0'"},
+     "[protocol] Q_max", "expected a number in [1e-60, 1e60], got '0'"},
     {13, 16, "type = table\ncontrol = force\npoints = 0:-0.1, 1:0.5", SETAE_ERR_INVALID, 15,
      "[protocol] points", "expected a force table that starts at Q >= 0, got '0:-0.1'"},
     {13, 16, "type = table\ncontrol = force\npoints =\n  0:-1, 1:0.5", SETAE_ERR_INVALID, 16,
@@ -312,31 +313,31 @@ static const bad_case bad_cases[] = {
      SETAE_ERR_UNSUPPORTED, 17, "[adhesion] law", "), got 'schapery'"},
     /* adhesion laws pc and schapery: ranges */
     {18, 19, "law = pc\np_c = 0", SETAE_ERR_INVALID, 19, "[adhesion] p_c",
-     "expected a number > 0, got '0'"},
-    {18, 19, "law = pc\np_c = -0.1", SETAE_ERR_INVALID, 19, "[adhesion] p_c", "> 0"},
+     "expected a number in [1e-60, 1e60], got '0'"},
+    {18, 19, "law = pc\np_c = -0.1", SETAE_ERR_INVALID, 19, "[adhesion] p_c", "in [1e-60, 1e60]"},
     {18, 19, "law = pc\np_c = nan", SETAE_ERR_PARSE, 19, "[adhesion] p_c",
-     "expected a finite number > 0, got 'nan'"},
+     "expected a finite number in [1e-60, 1e60], got 'nan'"},
     {18, 19, "law = schapery\np_c = 0", SETAE_ERR_INVALID, 19, "[adhesion] p_c",
-     "expected a number > 0, got '0'"},
+     "expected a number in [1e-60, 1e60], got '0'"},
     {18, 19, "law = schapery\np_c = nan", SETAE_ERR_PARSE, 19, "[adhesion] p_c",
-     "expected a finite number > 0, got 'nan'"},
+     "expected a finite number in [1e-60, 1e60], got 'nan'"},
     {7, 19, FIB_ADH("Gc = 0\nb = 0.5\nchi = 2"), SETAE_ERR_INVALID, 24, "[adhesion] Gc",
-     "expected a number > 0, got '0'"},
+     "expected a number in [1e-60, 1e60], got '0'"},
     {7, 19, FIB_ADH("Gc = -0.04\nb = 0.5\nchi = 2"), SETAE_ERR_INVALID, 24, "[adhesion] Gc",
-     "> 0"},
+     "in [1e-60, 1e60]"},
     {7, 19, FIB_ADH("Gc = 0.04\nb = 0\nchi = 2"), SETAE_ERR_INVALID, 25, "[adhesion] b",
-     "expected a number > 0, got '0'"},
+     "expected a number in [1e-60, 1e60], got '0'"},
     {7, 19, FIB_ADH("Gc = 0.04\nb = -0.5\nchi = 2"), SETAE_ERR_INVALID, 25, "[adhesion] b",
-     "> 0"},
+     "in [1e-60, 1e60]"},
     {7, 19, FIB_ADH("Gc = 0.04\nb = 0.5\nchi = 0"), SETAE_ERR_INVALID, 26, "[adhesion] chi",
-     "expected a number > 0, got '0'"},
+     "expected a number in [1e-60, 1e60], got '0'"},
     {7, 19, FIB_ADH("Gc = 0.04\nb = 0.5\nchi = -2"), SETAE_ERR_INVALID, 26, "[adhesion] chi",
-     "> 0"},
+     "in [1e-60, 1e60]"},
     {7, 19, FIB_ADH("Gc = 0.04\nb = 0.5\nchi = inf"), SETAE_ERR_PARSE, 26, "[adhesion] chi",
-     "expected a finite number > 0"},
-    /* valid numbers whose p_c = sqrt(b E_inf Gc / chi) overflows */
-    {7, 19, FIB_ADH("Gc = 1e300\nb = 1e300\nchi = 1e-300"), SETAE_ERR_INVALID, 24,
-     "[adhesion] Gc", "finite critical pressure p_c = sqrt(b E_inf Gc / chi)"},
+     "expected a finite number in [1e-60, 1e60]"},
+    /* numbers in the scale range whose p_c = sqrt(b E_inf Gc / chi) is not */
+    {7, 19, FIB_ADH("Gc = 1e60\nb = 1e60\nchi = 1e-60"), SETAE_ERR_INVALID, 24,
+     "[adhesion] Gc", "critical pressure p_c = sqrt(b E_inf Gc / chi) in [1e-60, 1e60]"},
     /* adhesion laws pc and schapery: choices, conflicts, missing keys */
     {18, 18, "law = griffith", SETAE_ERR_PARSE, 18, "[adhesion] law",
      "expected 'none', 'slp', 'pc' or 'schapery', got 'griffith'"},
@@ -718,16 +719,16 @@ static void test_variants_of_base(void) {
   setae_scene_free(&s);
   free(text);
 
-  /* what only setae_scene_check can tell is reported at line 0 with its reason */
+  /* what only setae_scene_check can tell is reported at the point it blames (test_scene_lines) */
   text = patched(13, 16, "type = table\npoints = 0:0, 1:0.1, 2:0, 3:0.1");
   CHECK(text && load_text(text, &s, err, sizeof err) == SETAE_ERR_UNSUPPORTED && !s);
-  CHECK(strstr(err, ":0: scene: ") != NULL);
+  CHECK(strstr(err, ":14: [protocol] points: ") != NULL);
   free(text);
 
   /* a displacement table that starts below the surface is still reported by the check */
   text = patched(13, 16, "type = table\npoints = 0:-0.1, 1:0.1, 2:0");
   CHECK(text && load_text(text, &s, err, sizeof err) == SETAE_ERR_INVALID && !s);
-  CHECK(strstr(err, ":0: scene: ") != NULL);
+  CHECK(strstr(err, ":14: [protocol] points: ") != NULL);
   free(text);
 
   /* a force table that only loads may be combined with law = slp */
@@ -773,7 +774,7 @@ static void test_io_errors(void) {
   /* an empty file: every required section is missing */
   rc = load_text("", &s, err, sizeof err);
   CHECK(rc == SETAE_ERR_PARSE);
-  CHECK(strstr(err, ":0: [material]: missing required section") != NULL);
+  CHECK(strstr(err, ":1: [material]: missing required section") != NULL);
 
   /* NULL arguments and tiny or absent message buffers */
   CHECK(setae_scene_load(NULL, &s, err, sizeof err) == SETAE_ERR_INVALID);

@@ -25,13 +25,25 @@ typedef enum {
 
 typedef struct setae_protocol setae_protocol;
 
-/* delta_max > 0 (or Q_max > 0 under force control), t_hold > 0, V > 0, all finite.
+/* The smallest step between consecutive knot times of a table that ends at time t:
+ * max(SETAE_SCALE_MIN, SETAE_TABLE_STEP_REL t). Times equal in double (1 and 1.00000000000000001)
+ * are not increasing, and a step of a few ulps could not be resolved by the integrator (IDA
+ * refuses an output time within 2 ulps of the current one) nor give a finite rate. */
+#define SETAE_TABLE_STEP_REL 1e-12
+double setae_protocol_min_step(double t);
+
+/* All values below are dimensional and must lie in the scale range of setae/scene.h:
+ * 0 where zero is allowed, or a magnitude in [SETAE_SCALE_MIN, SETAE_SCALE_MAX] = [1e-60, 1e60].
+ * Anything else (NaN, infinities, 1e-100, 1e100) gives SETAE_ERR_INVALID.
+ *
+ * delta_max (or Q_max under force control), t_hold and V in [SETAE_SCALE_MIN, SETAE_SCALE_MAX].
  * Under force control the force steps to Q_max at 0+, is held to t_hold, and then the punch
  * retracts at speed V under displacement control (Section 4.2.2). */
 int setae_protocol_create_step_hold_retract(setae_control control, double v_max, double t_hold,
                                             double V, setae_protocol **out);
 
-/* n >= 2 knots with t[0] == 0 and t strictly increasing; all values finite. */
+/* n >= 2 knots with t[0] == 0, t[k] <= SETAE_SCALE_MAX and
+ * t[k] - t[k-1] >= setae_protocol_min_step(t[k]); each v[k] 0 or of magnitude in the scale range. */
 int setae_protocol_create_table(setae_control control, size_t n, const double t[],
                                 const double v[], setae_protocol **out);
 

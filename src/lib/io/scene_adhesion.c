@@ -26,11 +26,11 @@ int sr_read_adhesion(load_state *st, scene_values *v) {
   case SETAE_ADHESION_SLP:
     return sr_forbid_any(st, all_keys + 1, sizeof all_keys / sizeof all_keys[0] - 1, K_LAW) &&
            sr_require(st, K_DL_MAX, " for law = slp") &&
-           sr_scalar_number(st, K_DL_MAX, RANGE_NONNEGATIVE, &v->dl_max);
+           sr_scalar_number(st, K_DL_MAX, RANGE_SCALE0, &v->dl_max);
   case SETAE_ADHESION_PC:
     return sr_forbid_any(st, pc_keys, sizeof pc_keys / sizeof pc_keys[0], K_LAW) &&
            sr_require(st, K_P_C, " for law = pc") &&
-           sr_scalar_number(st, K_P_C, RANGE_POSITIVE, &v->p_c);
+           sr_scalar_number(st, K_P_C, RANGE_SCALE, &v->p_c);
   case SETAE_ADHESION_SCHAPERY: break;
   }
   if (!sr_forbid(st, K_DL_MAX, K_LAW)) return 0;
@@ -47,7 +47,7 @@ int sr_read_adhesion(load_state *st, scene_values *v) {
            "[adhesion] %s: key not used when p_c is given (line %d)", sr_key_desc[g].name, pcline);
     return 0;
   }
-  if (pcline) return sr_scalar_number(st, K_P_C, RANGE_POSITIVE, &v->p_c);
+  if (pcline) return sr_scalar_number(st, K_P_C, RANGE_SCALE, &v->p_c);
   if (g < 0) {
     sr_fail(st, SETAE_ERR_PARSE, st->section_line[SEC_ADHESION],
          "[adhesion] p_c: missing required key for law = schapery (or Gc, b and chi)");
@@ -66,7 +66,7 @@ int sr_read_adhesion(load_state *st, scene_values *v) {
     return 0;
   }
   v->gc_form = 1;
-  return sr_scalar_number(st, K_GC, RANGE_POSITIVE, &v->Gc) &&
-         sr_scalar_number(st, K_B_ADH, RANGE_POSITIVE, &v->b_adh) &&
-         sr_scalar_number(st, K_CHI, RANGE_POSITIVE, &v->chi);
+  return sr_scalar_number(st, K_GC, RANGE_SCALE, &v->Gc) &&
+         sr_scalar_number(st, K_B_ADH, RANGE_SCALE, &v->b_adh) &&
+         sr_scalar_number(st, K_CHI, RANGE_SCALE, &v->chi);
 }

@@ -7,6 +7,7 @@
 #include "setae/material.h"
 #include "setae/protocol.h"
 #include "setae/scene.h"
+#include "scene/scene_impl.h"
 #include "io/scene_reader.h"
 
 /* ---- building the scene ------------------------------------------------------------------- */
@@ -19,6 +20,41 @@ int sr_setter_ok(load_state *st, int rc, int k, const char *what) {
   return 0;
 }
 
+/* Reports a failure of setae_scene_check at the key (and for a table the point) it blames. */
+static void check_failed(load_state *st, const scene_values *v, int rc, setae_scene_fault fault,
+                         size_t knot, const char *why) {
+  int k = K_PTYPE;
+  switch (fault) {
+  case SETAE_SCENE_FAULT_LAW:
+    sr_fail(st, rc, st->raw[K_LAW].line,
+            "[adhesion] law: expected law = none with a force table that unloads (%s), got '%s'",
+            why, st->raw[K_LAW].seg[0].text);
+    return;
+  case SETAE_SCENE_FAULT_KNOT:
+    if (v->table && knot < v->pt.n) {
+      sr_fail(st, rc, v->pline[knot], "[protocol] points: %s; got point %zu, %.15g:%.15g", why,
+              knot + 1, v->pt.v[knot], v->pd.v[knot]);
+      return;
+    }
+    k = K_PTYPE;
+    break;
+  case SETAE_SCENE_FAULT_MATERIAL: k = K_MODEL; break;
+  case SETAE_SCENE_FAULT_FOUNDATION: k = K_FTYPE; break;
+  case SETAE_SCENE_FAULT_PUNCH: k = K_R; break;
+  case SETAE_SCENE_FAULT_T_STOP:
+    if (!st->raw[K_T_STOP].line) {
+      sr_fail(st, rc, st->section_line[SEC_OUTPUT], "[output] t_stop: %s", why);
+      return;
+    }
+    k = K_T_STOP;
+    break;
+  case SETAE_SCENE_FAULT_PROTOCOL:
+  case SETAE_SCENE_FAULT_NONE: k = K_PTYPE; break;
+  }
+  sr_fail(st, rc, st->raw[k].line, "[%s] %s: %s", sr_section_desc[sr_key_desc[k].section].name,
+          sr_key_desc[k].name, why);
+}
+
 /* Builds the scene from validated values through the public setters and checks it. On failure
  * records the status and frees everything; on success *out owns the scene. */
 void sr_build(load_state *st, const scene_values *v, setae_scene **out) {
@@ -27,29 +63,27 @@ void sr_build(load_state *st, const scene_values *v, setae_scene **out) {
   setae_protocol *p = NULL;
   int rc = setae_scene_create(&scene);
   if (rc != SETAE_OK) {
-    sr_fail(st, rc, 0, "cannot create the scene: %s", setae_strerror(rc));
+    sr_fail(st, rc, -1, "cannot create the scene: %s", setae_strerror(rc));
     return;
   }
   rc = v->prony ? setae_material_create_prony(v->g.n, v->g.v, v->taus.v, &m)
                 : setae_material_create_standard_solid(v->rho, v->tau, &m);
   int ok = sr_material_ok(st, v, rc);
   ok = ok && sr_setter_ok(st, setae_scene_set_material(scene, m), K_MODEL, "cannot set the material");
-  if (ok && !v->fibrillar)
+  if (ok && !v->fibrillar) {
     ok = sr_setter_ok(st, setae_scene_set_winkler(scene, v->k_inf), K_K_INF, "rejected");
-  else if (ok && v->from_c0bar)
-    ok = sr_setter_ok(st, setae_scene_set_fibrillar_c0bar(scene, v->fib.E_inf, v->c0bar), K_C0BAR,
-                   "rejected");
-  else if (ok)
-    ok = sr_setter_ok(st, setae_scene_set_fibrillar(scene, &v->fib), K_E_INF, "rejected");
-  if (ok && v->fibrillar) {
-    /* valid inputs can still over- or underflow: 1e300 / 1e-300, b^2 = 0, ... */
-    double k = setae_scene_k_inf(scene);
-    if (!(isfinite(k) && k > 0)) {
-      sr_fail(st, SETAE_ERR_INVALID, st->raw[K_E_INF].line,
-           "[foundation] E_inf: expected values that give a finite stiffness k_inf = E_inf/c0bar "
-           "> 0, got k_inf = %g",
-           k);
+  } else if (ok) {
+    rc = v->from_c0bar ? setae_scene_set_fibrillar_c0bar(scene, v->fib.E_inf, v->c0bar)
+                       : setae_scene_set_fibrillar(scene, &v->fib);
+    if (rc == SETAE_ERR_INVALID) {
+      /* each input is in range, but k_inf = E_inf / c0bar is not (1e60 / 1e-60, ...) */
+      sr_fail(st, rc, st->raw[K_E_INF].line,
+              "[foundation] E_inf: expected values that give a stiffness k_inf = E_inf/c0bar in "
+              "[" SR_MIN ", " SR_MAX "], got E_inf = %s with %s", st->raw[K_E_INF].seg[0].text,
+              v->from_c0bar ? "that c0bar" : "that pillar geometry");
       ok = 0;
+    } else {
+      ok = sr_setter_ok(st, rc, v->from_c0bar ? K_C0BAR : K_E_INF, "rejected");
     }
   }
   ok = ok && sr_setter_ok(st, setae_scene_set_sphere(scene, v->R), K_R, "rejected");
@@ -58,7 +92,7 @@ void sr_build(load_state *st, const scene_values *v, setae_scene **out) {
     rc = v->table ? setae_protocol_create_table(control, v->pt.n, v->pt.v, v->pd.v, &p)
                   : setae_protocol_create_step_hold_retract(control, v->v_max, v->t_hold, v->V,
                                                             &p);
-    ok = sr_setter_ok(st, rc, K_PTYPE, "cannot create the protocol");
+    ok = sr_setter_ok(st, rc, v->table ? K_POINTS : K_PTYPE, "cannot create the protocol");
   }
   ok = ok && sr_setter_ok(st, setae_scene_set_protocol(scene, p), K_PTYPE, "cannot set the protocol");
   if (ok) {
@@ -79,10 +113,10 @@ void sr_build(load_state *st, const scene_values *v, setae_scene **out) {
       }
       rc = setae_scene_set_adhesion_schapery_gc(scene, v->Gc, v->b_adh, v->chi);
       if (rc == SETAE_ERR_INVALID) {
-        /* valid inputs can still over- or underflow: 1e300 * 1e300, 1e-300 / 1e300, ... */
+        /* each input is in range, but p_c is not: 1e60 * 1e60 / 1e-60, ... */
         sr_fail(st, rc, st->raw[K_GC].line,
-             "[adhesion] Gc: expected values that give a finite critical pressure "
-             "p_c = sqrt(b E_inf Gc / chi) > 0, got Gc = %s, b = %s, chi = %s",
+             "[adhesion] Gc: expected values that give a critical pressure "
+             "p_c = sqrt(b E_inf Gc / chi) in [" SR_MIN ", " SR_MAX "], got Gc = %s, b = %s, chi = %s",
              st->raw[K_GC].seg[0].text, st->raw[K_B_ADH].seg[0].text,
              st->raw[K_CHI].seg[0].text);
         ok = 0;
@@ -97,15 +131,10 @@ void sr_build(load_state *st, const scene_values *v, setae_scene **out) {
     ok = sr_setter_ok(st, setae_scene_set_rtol(scene, v->rtol), K_RTOL, "rejected");
   if (ok) {
     char msg[512] = "";
-    rc = setae_scene_check(scene, msg, sizeof msg);
-    const char *why = msg[0] ? msg : setae_strerror(rc);
-    if (rc == SETAE_ERR_UNSUPPORTED && v->force && v->table && v->law != SETAE_ADHESION_NONE)
-      /* the only combination check rejects for the law: adhesive force-controlled unloading */
-      sr_fail(st, rc, st->raw[K_LAW].line,
-           "[adhesion] law: expected law = none with a force table that unloads (%s), got '%s'",
-           why, st->raw[K_LAW].seg[0].text);
-    else if (rc != SETAE_OK)
-      sr_fail(st, rc, 0, "scene: %s", why);
+    setae_scene_fault fault = SETAE_SCENE_FAULT_NONE;
+    size_t knot = 0;
+    rc = setae_scene_check_fault(scene, &fault, &knot, msg, sizeof msg);
+    if (rc != SETAE_OK) check_failed(st, v, rc, fault, knot, msg[0] ? msg : setae_strerror(rc));
     ok = rc == SETAE_OK;
   }
   setae_material_free(&m);

@@ -21,7 +21,7 @@ int sr_read_foundation(load_state *st, scene_values *v) {
   if (t < 0) return 0;
   if (t == 0)
     return sr_forbid_any(st, fib_keys, sizeof fib_keys / sizeof fib_keys[0], K_FTYPE) &&
-           sr_require(st, K_K_INF, "") && sr_scalar_number(st, K_K_INF, RANGE_POSITIVE, &v->k_inf);
+           sr_require(st, K_K_INF, "") && sr_scalar_number(st, K_K_INF, RANGE_SCALE, &v->k_inf);
 
   v->fibrillar = 1;
   if (!sr_forbid(st, K_K_INF, K_FTYPE)) return 0;
@@ -42,17 +42,17 @@ int sr_read_foundation(load_state *st, scene_values *v) {
   if (!sr_require(st, K_E_INF, " for type = fibrillar")) return 0;
   if (c0line) {
     v->from_c0bar = 1;
-    return sr_scalar_number(st, K_E_INF, RANGE_POSITIVE, &v->fib.E_inf) &&
-           sr_scalar_number(st, K_C0BAR, RANGE_POSITIVE, &v->c0bar);
+    return sr_scalar_number(st, K_E_INF, RANGE_SCALE, &v->fib.E_inf) &&
+           sr_scalar_number(st, K_C0BAR, RANGE_SCALE, &v->c0bar);
   }
   const char *when = " for type = fibrillar (unless c0bar is given)";
   if (!sr_require(st, K_NU, when) || !sr_require(st, K_B, when) || !sr_require(st, K_L, when) ||
       !sr_require(st, K_SPACING, when) || !sr_require(st, K_LATTICE, when) ||
-      !sr_scalar_number(st, K_E_INF, RANGE_POSITIVE, &v->fib.E_inf) ||
+      !sr_scalar_number(st, K_E_INF, RANGE_SCALE, &v->fib.E_inf) ||
       !sr_scalar_number(st, K_NU, RANGE_POISSON, &v->fib.nu) ||
-      !sr_scalar_number(st, K_B, RANGE_POSITIVE, &v->fib.b) ||
-      !sr_scalar_number(st, K_L, RANGE_POSITIVE, &v->fib.l) ||
-      !sr_scalar_number(st, K_SPACING, RANGE_POSITIVE, &v->fib.spacing))
+      !sr_scalar_number(st, K_B, RANGE_SCALE, &v->fib.b) ||
+      !sr_scalar_number(st, K_L, RANGE_SCALE, &v->fib.l) ||
+      !sr_scalar_number(st, K_SPACING, RANGE_SCALE, &v->fib.spacing))
     return 0;
   if (!(v->fib.spacing > 2 * v->fib.b)) {
     sr_fail(st, SETAE_ERR_INVALID, st->raw[K_SPACING].line,
@@ -66,5 +66,5 @@ int sr_read_foundation(load_state *st, scene_values *v) {
   v->fib.lattice = lat == 0 ? SETAE_LATTICE_SQUARE : SETAE_LATTICE_HEXAGONAL;
   v->fib.lambda_s = NAN;
   return !st->raw[K_LAMBDA_S].line ||
-         sr_scalar_number(st, K_LAMBDA_S, RANGE_POSITIVE, &v->fib.lambda_s);
+         sr_scalar_number(st, K_LAMBDA_S, RANGE_SCALE, &v->fib.lambda_s);
 }

@@ -16,17 +16,26 @@ int sr_read_material(load_state *st, scene_values *v) {
   if (!v->prony) {
     return sr_forbid(st, K_G, K_MODEL) && sr_require(st, K_RHO, " for model = standard-solid") &&
            sr_require(st, K_TAU, " for model = standard-solid") &&
-           sr_scalar_number(st, K_RHO, RANGE_UNIT_OPEN, &v->rho) &&
-           sr_scalar_number(st, K_TAU, RANGE_POSITIVE, &v->tau);
+           sr_scalar_number(st, K_RHO, RANGE_RHO, &v->rho) &&
+           sr_scalar_number(st, K_TAU, RANGE_SCALE, &v->tau);
   }
   if (!sr_forbid(st, K_RHO, K_MODEL) || !sr_require(st, K_G, " for model = prony") ||
       !sr_require(st, K_TAU, " for model = prony") ||
-      !sr_number_list(st, K_G, RANGE_NONNEGATIVE, &v->g) ||
-      !sr_number_list(st, K_TAU, RANGE_POSITIVE, &v->taus))
+      !sr_number_list(st, K_G, RANGE_WEIGHT, &v->g) ||
+      !sr_number_list(st, K_TAU, RANGE_SCALE, &v->taus))
     return 0;
   if (v->g.n != v->taus.n) {
     sr_fail(st, SETAE_ERR_INVALID, st->raw[K_TAU].line,
          "[material] tau: expected %zu values (as many as g), got %zu", v->g.n, v->taus.n);
+    return 0;
+  }
+  double gsum = 0;
+  for (size_t i = 0; i < v->g.n; i++) gsum += v->g.v[i];
+  if (!(gsum <= SETAE_SCALE_MAX)) {
+    sr_fail(st, SETAE_ERR_INVALID, st->raw[K_G].line,
+            "[material] g: expected weights with sum g <= " SR_MAX " (so that rho = 1/(1 + sum g) >= "
+            SR_MIN "), got sum g = %g",
+            gsum);
     return 0;
   }
   return 1;

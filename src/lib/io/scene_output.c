@@ -22,7 +22,7 @@ int sr_read_output(load_state *st, scene_values *v) {
   }
   v->n = (size_t)n;
   v->t_stop = NAN;
-  return !st->raw[K_T_STOP].line || sr_scalar_number(st, K_T_STOP, RANGE_POSITIVE, &v->t_stop);
+  return !st->raw[K_T_STOP].line || sr_scalar_number(st, K_T_STOP, RANGE_SCALE, &v->t_stop);
 }
 
 /* [solver] (optional): rtol in [1e-14, 1e-2]. */

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "setae/error.h"
+#include "setae/protocol.h"
 #include "io/scene_reader.h"
 
 /* Records the line of the point about to be appended to v->pt (v->pline[v->pt.n] = line). */
@@ -23,8 +24,9 @@ static int push_line(load_state *st, scene_values *v, int line) {
   return 1;
 }
 
-/* points = t:delta, ... (t:Q under force control): at least 2 pairs, t_0 = 0, t strictly
- * increasing; a force table starts at Q >= 0. */
+/* points = t:delta, ... (t:Q under force control): at least 2 pairs, t_0 = 0, t increasing by
+ * resolvable steps (setae_protocol_min_step) up to SETAE_SCALE_MAX, values 0 or of magnitude in
+ * the scale range; a force table starts at Q >= 0. */
 static int read_points(load_state *st, scene_values *v) {
   const char *pair = v->force ? "t:Q" : "t:delta";
   list_iter it = {&st->raw[K_POINTS], 0, NULL};
@@ -57,10 +59,18 @@ static int read_points(load_state *st, scene_values *v) {
            "[protocol] points: expected a force table that starts at Q >= 0, got '%s'", item);
       return 0;
     }
-    if (v->pt.n > 0 && !(t > v->pt.v[v->pt.n - 1])) {
+    if (v->pt.n > 0 && !(t - v->pt.v[v->pt.n - 1] >= setae_protocol_min_step(t))) {
       sr_fail(st, SETAE_ERR_INVALID, line,
-           "[protocol] points: expected times strictly increasing (after t = %.17g), got '%s'",
-           v->pt.v[v->pt.n - 1], item);
+              "[protocol] points: expected times strictly increasing, by steps the integrator "
+              "can resolve, t - t_prev >= max(" SR_MIN ", " SR_XSTR(SETAE_TABLE_STEP_REL) " t) (after t = %.17g), got '%s'",
+              v->pt.v[v->pt.n - 1], item);
+      return 0;
+    }
+    if (!(t <= SETAE_SCALE_MAX) || !sr_in_scale0(d)) {
+      sr_fail(st, SETAE_ERR_INVALID, line,
+              "[protocol] points: expected times <= " SR_MAX " and values 0 or of magnitude in [" SR_MIN
+              ", " SR_MAX "], got '%s'",
+              item);
       return 0;
     }
     if (!push_line(st, v, line) || !sr_dvec_push(st, &v->pt, t) || !sr_dvec_push(st, &v->pd, d))
@@ -106,7 +116,7 @@ int sr_read_protocol(load_state *st, scene_values *v) {
   const char *when = v->force ? " for type = step-hold-retract with control = force"
                               : " for type = step-hold-retract";
   return sr_require(st, k_max, when) && sr_require(st, K_T_HOLD, when) && sr_require(st, K_V, when) &&
-         sr_scalar_number(st, k_max, RANGE_POSITIVE, &v->v_max) &&
-         sr_scalar_number(st, K_T_HOLD, RANGE_POSITIVE, &v->t_hold) &&
-         sr_scalar_number(st, K_V, RANGE_POSITIVE, &v->V);
+         sr_scalar_number(st, k_max, RANGE_SCALE, &v->v_max) &&
+         sr_scalar_number(st, K_T_HOLD, RANGE_SCALE, &v->t_hold) &&
+         sr_scalar_number(st, K_V, RANGE_SCALE, &v->V);
 }

@@ -11,5 +11,5 @@ int sr_read_punch(load_state *st, scene_values *v) {
   static const char *const shapes[] = {"sphere"};
   return sr_section_present(st, SEC_PUNCH) && sr_require(st, K_SHAPE, "") &&
          sr_choice(st, K_SHAPE, shapes, 1, "'sphere'") >= 0 && sr_require(st, K_R, "") &&
-         sr_scalar_number(st, K_R, RANGE_POSITIVE, &v->R);
+         sr_scalar_number(st, K_R, RANGE_SCALE, &v->R);
 }

@@ -356,9 +356,11 @@ static int handler(void *user, const char *section, const char *name, const char
 /* Text that follows "a number" in messages about a value restricted to r. */
 static const char *range_text(range r) {
   switch (r) {
-  case RANGE_POSITIVE: return " > 0";
-  case RANGE_NONNEGATIVE: return " >= 0";
-  case RANGE_UNIT_OPEN: return " in (0,1)";
+  case RANGE_SCALE: return " in [" SR_XSTR(SETAE_SCALE_MIN) ", " SR_XSTR(SETAE_SCALE_MAX) "]";
+  case RANGE_SCALE0:
+    return " >= 0: 0 or in [" SR_XSTR(SETAE_SCALE_MIN) ", " SR_XSTR(SETAE_SCALE_MAX) "]";
+  case RANGE_WEIGHT: return " in [0, " SR_XSTR(SETAE_SCALE_MAX) "]";
+  case RANGE_RHO: return " in [" SR_XSTR(SETAE_SCALE_MIN) ", 1)";
   case RANGE_POISSON: return " in [0, 0.5]";
   case RANGE_RTOL: return " in [1e-14, 1e-2]";
   case RANGE_ANY: break;
@@ -369,9 +371,10 @@ static const char *range_text(range r) {
 /* 1 if v lies in r. */
 static int in_range(double v, range r) {
   switch (r) {
-  case RANGE_POSITIVE: return v > 0;
-  case RANGE_NONNEGATIVE: return v >= 0;
-  case RANGE_UNIT_OPEN: return v > 0 && v < 1;
+  case RANGE_SCALE: return sr_in_scale(v);
+  case RANGE_SCALE0: return v == 0 || sr_in_scale(v);
+  case RANGE_WEIGHT: return v >= 0 && v <= SETAE_SCALE_MAX;
+  case RANGE_RHO: return v >= SETAE_SCALE_MIN && v < 1;
   case RANGE_POISSON: return v >= 0 && v <= 0.5;
   case RANGE_RTOL: return v >= 1e-14 && v <= 1e-2;
   case RANGE_ANY: break;
@@ -501,7 +504,7 @@ int sr_dvec_push(load_state *st, dvec *v, double x) {
     size_t cap = v->cap ? 2 * v->cap : 8;
     double *p = realloc(v->v, cap * sizeof *p);
     if (!p) {
-      sr_fail(st, SETAE_ERR_NOMEM, 0, "out of memory");
+      sr_fail(st, SETAE_ERR_NOMEM, -1, "out of memory");
       return 0;
     }
     v->v = p;
@@ -525,11 +528,14 @@ int sr_number_list(load_state *st, int k, range r, dvec *out) {
 
 /* ---- sections ----------------------------------------------------------------------------- */
 
-/* Fails with "missing required section" (line 0) if the header of section sec was not seen. */
+/* Fails with "missing required section" at the last line of the file (line 1 if it is empty),
+ * where the section could be added, if the header of section sec was not seen. */
 int sr_section_present(load_state *st, int sec) {
   if (st->section_line[sec]) return 1;
   if (sr_section_desc[sec].required)
-    sr_fail(st, SETAE_ERR_PARSE, 0, "[%s]: missing required section", sr_section_desc[sec].name);
+    sr_fail(st, SETAE_ERR_PARSE, st->nlines > 0 ? st->nlines : 1,
+            "[%s]: missing required section (expected its header [%s]; the file ends at line %d)",
+            sr_section_desc[sec].name, sr_section_desc[sec].name, st->nlines);
   return 0;
 }
 /* ---- entry points ------------------------------------------------------------------------- */

@@ -158,14 +158,26 @@ static inline num_status sr_parse_number(const char *s, double *out) {
   return setae_parse_number(s, out);
 }
 
+/* The ranges of numbers; the scale range is that of scene.h (SETAE_SCALE_MIN, SETAE_SCALE_MAX). */
 typedef enum {
   RANGE_ANY,
-  RANGE_POSITIVE,
-  RANGE_NONNEGATIVE,
-  RANGE_UNIT_OPEN,
+  RANGE_SCALE,  /* a dimensional value > 0: in [SETAE_SCALE_MIN, SETAE_SCALE_MAX] */
+  RANGE_SCALE0, /* a dimensional value >= 0: 0 or in the scale range */
+  RANGE_WEIGHT, /* a Prony weight g: in [0, SETAE_SCALE_MAX] */
+  RANGE_RHO,    /* the standard solid's rho: in [SETAE_SCALE_MIN, 1) */
   RANGE_POISSON,
   RANGE_RTOL
 } range;
+
+#define SR_STR(x) #x
+#define SR_XSTR(x) SR_STR(x) /* "1e-60" from SETAE_SCALE_MIN */
+#define SR_MIN SR_XSTR(SETAE_SCALE_MIN)
+#define SR_MAX SR_XSTR(SETAE_SCALE_MAX)
+
+/* 1 if v (> 0) lies in the scale range [SETAE_SCALE_MIN, SETAE_SCALE_MAX]; 0 for NaN. */
+static inline int sr_in_scale(double v) { return v >= SETAE_SCALE_MIN && v <= SETAE_SCALE_MAX; }
+/* 1 if v is 0 or its magnitude lies in the scale range. */
+static inline int sr_in_scale0(double v) { return v == 0 || sr_in_scale(v < 0 ? -v : v); }
 
 /* Iterator over the comma-separated items of a list value, across its continuation lines. */
 typedef struct {

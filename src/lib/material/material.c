@@ -1,6 +1,7 @@
 /* material.c: Prony-series materials and their exact relaxation-to-creep interconversion. */
 #include "setae/material.h"
 #include "setae/error.h"
+#include "setae/scene.h" /* the scale range SETAE_SCALE_MIN, SETAE_SCALE_MAX */
 
 #include <float.h>
 #include <math.h>
@@ -313,7 +314,8 @@ int setae_material_create_prony(size_t n, const double g[], const double tau[],
     return SETAE_ERR_INVALID;
   size_t kept = 0;
   for (size_t i = 0; i < n; i++) {
-    if (!isfinite(g[i]) || !isfinite(tau[i]) || g[i] < 0.0 || tau[i] <= 0.0)
+    if (!(g[i] >= 0.0 && g[i] <= SETAE_SCALE_MAX) ||
+        !(tau[i] >= SETAE_SCALE_MIN && tau[i] <= SETAE_SCALE_MAX))
       return SETAE_ERR_INVALID;
     if (g[i] > 0.0)
       kept++;
@@ -341,7 +343,7 @@ int setae_material_create_prony(size_t n, const double g[], const double tau[],
   double gsum = 0.0;
   for (size_t i = 0; i < m_n; i++)
     gsum += terms[i].g;
-  if (!isfinite(1.0 + gsum)) {
+  if (!(gsum <= SETAE_SCALE_MAX)) { /* rho = 1/(1 + sum g) >= SETAE_SCALE_MIN */
     free(terms);
     return SETAE_ERR_INVALID;
   }
@@ -371,7 +373,8 @@ int setae_material_create_prony(size_t n, const double g[], const double tau[],
 int setae_material_create_standard_solid(double rho, double tau, setae_material **out) {
   if (out)
     *out = NULL;
-  if (!out || !(rho > 0.0 && rho < 1.0) || !(tau > 0.0) || !isfinite(tau))
+  if (!out || !(rho >= SETAE_SCALE_MIN && rho < 1.0) ||
+      !(tau >= SETAE_SCALE_MIN && tau <= SETAE_SCALE_MAX))
     return SETAE_ERR_INVALID;
   const double g = (1.0 - rho) / rho;
   return setae_material_create_prony(1, &g, &tau, out);

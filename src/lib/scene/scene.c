@@ -9,6 +9,9 @@
 #include "setae/error.h"
 #include "scene/scene_impl.h"
 
+/* 1 if v > 0 lies in the scale range [SETAE_SCALE_MIN, SETAE_SCALE_MAX] (scene.h); 0 for NaN. */
+static int in_scale(double v) { return v >= SETAE_SCALE_MIN && v <= SETAE_SCALE_MAX; }
+
 int setae_scene_create(setae_scene **out) {
   if (!out) return SETAE_ERR_INVALID;
   setae_scene *s = calloc(1, sizeof *s);
@@ -57,7 +60,7 @@ int setae_scene_set_material(setae_scene *s, const setae_material *m) {
 }
 
 int setae_scene_set_winkler(setae_scene *s, double k_inf) {
-  if (!s || !(isfinite(k_inf) && k_inf > 0)) return SETAE_ERR_INVALID;
+  if (!s || !in_scale(k_inf)) return SETAE_ERR_INVALID;
   s->foundation = SETAE_FOUNDATION_WINKLER;
   s->k_inf = k_inf;
   return SETAE_OK;
@@ -65,13 +68,12 @@ int setae_scene_set_winkler(setae_scene *s, double k_inf) {
 
 int setae_scene_set_fibrillar(setae_scene *s, const setae_fibril_array *f) {
   if (!s || !f) return SETAE_ERR_INVALID;
-  if (!(isfinite(f->E_inf) && f->E_inf > 0 && isfinite(f->nu) && f->nu >= 0 && f->nu <= 0.5 &&
-        isfinite(f->b) && f->b > 0 && isfinite(f->l) && f->l > 0 && isfinite(f->spacing) &&
-        f->spacing > 2 * f->b))
+  if (!(in_scale(f->E_inf) && f->nu >= 0 && f->nu <= 0.5 && in_scale(f->b) && in_scale(f->l) &&
+        in_scale(f->spacing) && f->spacing > 2 * f->b))
     return SETAE_ERR_INVALID;
   if (f->lattice != SETAE_LATTICE_SQUARE && f->lattice != SETAE_LATTICE_HEXAGONAL)
     return SETAE_ERR_INVALID;
-  if (!isnan(f->lambda_s) && !(isfinite(f->lambda_s) && f->lambda_s > 0)) return SETAE_ERR_INVALID;
+  if (!isnan(f->lambda_s) && !in_scale(f->lambda_s)) return SETAE_ERR_INVALID;
   setae_fibrillar_derived d;
   d.E_inf = f->E_inf;
   d.lambda_f = M_PI * f->b * f->b * (1 - f->nu * f->nu) / f->l;
@@ -82,6 +84,7 @@ int setae_scene_set_fibrillar(setae_scene *s, const setae_fibril_array *f) {
   d.c0bar = d.c0 * d.A_e;
   d.k_inf = f->E_inf / d.c0bar;
   d.from_geometry = 1;
+  if (!in_scale(d.k_inf)) return SETAE_ERR_INVALID; /* each input in range, the ratio not */
   s->foundation = SETAE_FOUNDATION_FIBRILLAR;
   s->fib = d;
   s->k_inf = d.k_inf;
@@ -89,7 +92,7 @@ int setae_scene_set_fibrillar(setae_scene *s, const setae_fibril_array *f) {
 }
 
 int setae_scene_set_fibrillar_c0bar(setae_scene *s, double E_inf, double c0bar) {
-  if (!s || !(isfinite(E_inf) && E_inf > 0 && isfinite(c0bar) && c0bar > 0))
+  if (!s || !in_scale(E_inf) || !in_scale(c0bar) || !in_scale(E_inf / c0bar))
     return SETAE_ERR_INVALID;
   setae_fibrillar_derived d = {NAN, NAN, NAN, NAN, c0bar, E_inf / c0bar, E_inf, 0};
   s->foundation = SETAE_FOUNDATION_FIBRILLAR;
@@ -105,7 +108,7 @@ int setae_scene_fibrillar(const setae_scene *s, setae_fibrillar_derived *out) {
 }
 
 int setae_scene_set_sphere(setae_scene *s, double R) {
-  if (!s || !(isfinite(R) && R > 0)) return SETAE_ERR_INVALID;
+  if (!s || !in_scale(R)) return SETAE_ERR_INVALID;
   s->R = R;
   return SETAE_OK;
 }
@@ -132,7 +135,7 @@ int setae_scene_set_adhesion_none(setae_scene *s) {
 }
 
 int setae_scene_set_adhesion_pc(setae_scene *s, double p_c) {
-  if (!s || !(isfinite(p_c) && p_c > 0)) return SETAE_ERR_INVALID;
+  if (!s || !in_scale(p_c)) return SETAE_ERR_INVALID;
   clear_law(s);
   s->adhesion = SETAE_ADHESION_PC;
   s->p_c = p_c;
@@ -140,7 +143,7 @@ int setae_scene_set_adhesion_pc(setae_scene *s, double p_c) {
 }
 
 int setae_scene_set_adhesion_schapery(setae_scene *s, double p_c) {
-  if (!s || !(isfinite(p_c) && p_c > 0)) return SETAE_ERR_INVALID;
+  if (!s || !in_scale(p_c)) return SETAE_ERR_INVALID;
   clear_law(s);
   s->adhesion = SETAE_ADHESION_SCHAPERY;
   s->p_c = p_c;
@@ -148,11 +151,10 @@ int setae_scene_set_adhesion_schapery(setae_scene *s, double p_c) {
 }
 
 int setae_scene_set_adhesion_schapery_gc(setae_scene *s, double Gc, double b, double chi) {
-  if (!s || !(isfinite(Gc) && Gc > 0 && isfinite(b) && b > 0 && isfinite(chi) && chi > 0))
-    return SETAE_ERR_INVALID;
+  if (!s || !in_scale(Gc) || !in_scale(b) || !in_scale(chi)) return SETAE_ERR_INVALID;
   if (s->foundation != SETAE_FOUNDATION_FIBRILLAR) return SETAE_ERR_STATE;
   double pc = sqrt(b * s->fib.E_inf * Gc / chi); /* eq. 63 */
-  if (!(isfinite(pc) && pc > 0)) return SETAE_ERR_INVALID;
+  if (!in_scale(pc)) return SETAE_ERR_INVALID;
   clear_law(s);
   s->adhesion = SETAE_ADHESION_SCHAPERY;
   s->p_c = pc;
@@ -163,7 +165,7 @@ int setae_scene_set_adhesion_schapery_gc(setae_scene *s, double Gc, double b, do
 }
 
 int setae_scene_set_adhesion_slp(setae_scene *s, double dl_max) {
-  if (!s || !(isfinite(dl_max) && dl_max >= 0)) return SETAE_ERR_INVALID;
+  if (!s || !(dl_max == 0 || in_scale(dl_max))) return SETAE_ERR_INVALID;
   clear_law(s);
   s->adhesion = SETAE_ADHESION_SLP;
   s->dl_max = dl_max;
@@ -172,7 +174,7 @@ int setae_scene_set_adhesion_slp(setae_scene *s, double dl_max) {
 
 int setae_scene_set_output(setae_scene *s, size_t n, double t_stop) {
   if (!s || n < 2 || n > SETAE_OUTPUT_N_MAX) return SETAE_ERR_INVALID;
-  if (!isnan(t_stop) && !(isfinite(t_stop) && t_stop > 0)) return SETAE_ERR_INVALID;
+  if (!isnan(t_stop) && !in_scale(t_stop)) return SETAE_ERR_INVALID;
   s->n_out = n;
   s->t_stop = t_stop;
   return SETAE_OK;
@@ -196,39 +198,78 @@ size_t setae_scene_output_n(const setae_scene *s) { return s->n_out; }
 double setae_scene_t_stop(const setae_scene *s) { return s->t_stop; }
 double setae_scene_rtol(const setae_scene *s) { return s->rtol; }
 
-int setae_scene_check(const setae_scene *s, char *msg, size_t msglen) {
+/* The first knot at which a protocol that has unloaded loads again (the end of the first piece
+ * that rises after one that fell), or 0 if it loads and then unloads. The tail of a protocol
+ * without end counts as a piece (see setae_protocol_is_load_unload). */
+static size_t reloading_knot(const setae_protocol *p) {
+  size_t n = setae_protocol_nknots(p);
+  int down = 0;
+  for (size_t k = 0; k < n; k++) {
+    if (k + 1 >= n && isfinite(setae_protocol_t_final(p))) break;
+    double r = setae_protocol_rate_on(p, k);
+    if (r < 0) down = 1;
+    if (down && r > 0) return k + 1 < n ? k + 1 : k;
+  }
+  return 0;
+}
+
+int setae_scene_check_fault(const setae_scene *s, setae_scene_fault *fault, size_t *knot,
+                            char *msg, size_t msglen) {
   const char *why = NULL;
   int st = SETAE_ERR_INVALID;
-  if (!s) why = "no scene";
-  else if (!s->material) why = "no material set";
-  else if (isnan(s->k_inf)) why = "no foundation set";
-  else if (isnan(s->R)) why = "no punch set";
-  else if (!s->protocol) why = "no protocol set";
-  else if (setae_protocol_control(s->protocol) == SETAE_CONTROL_FORCE &&
-           !setae_protocol_is_step_hold_retract(s->protocol) &&
-           s->adhesion != SETAE_ADHESION_NONE &&
-           setae_protocol_t_unload(s->protocol) < setae_protocol_t_final(s->protocol)) {
+  setae_scene_fault f = SETAE_SCENE_FAULT_NONE;
+  size_t at = 0;
+  if (!s) {
+    why = "no scene";
+  } else if (!s->material) {
+    why = "no material set";
+    f = SETAE_SCENE_FAULT_MATERIAL;
+  } else if (isnan(s->k_inf)) {
+    why = "no foundation set";
+    f = SETAE_SCENE_FAULT_FOUNDATION;
+  } else if (isnan(s->R)) {
+    why = "no punch set";
+    f = SETAE_SCENE_FAULT_PUNCH;
+  } else if (!s->protocol) {
+    why = "no protocol set";
+    f = SETAE_SCENE_FAULT_PROTOCOL;
+  } else if (setae_protocol_control(s->protocol) == SETAE_CONTROL_FORCE &&
+             !setae_protocol_is_step_hold_retract(s->protocol) &&
+             s->adhesion != SETAE_ADHESION_NONE &&
+             setae_protocol_t_unload(s->protocol) < setae_protocol_t_final(s->protocol)) {
     why = "a force table that unloads can only be combined with law = none (adhesive unloading "
           "under force control is not supported; use type = step-hold-retract, which retracts "
           "under displacement control)";
     st = SETAE_ERR_UNSUPPORTED;
+    f = SETAE_SCENE_FAULT_LAW;
   } else if (setae_protocol_control(s->protocol) == SETAE_CONTROL_FORCE &&
              setae_protocol_knot_values(s->protocol)[0] < 0) {
     why = "a force table must start at Q >= 0 (loading is non-adhesive)";
+    f = SETAE_SCENE_FAULT_KNOT;
   } else if (!setae_protocol_is_load_unload(s->protocol)) {
     why = "the protocol must load (non-decreasing delta0) and then unload (non-increasing); "
           "re-loading after unloading is not supported";
     st = SETAE_ERR_UNSUPPORTED;
+    f = SETAE_SCENE_FAULT_KNOT;
+    at = reloading_knot(s->protocol);
   } else if (setae_protocol_knot_values(s->protocol)[0] < 0) {
     why = "delta0(0+) must be >= 0 (the punch starts in contact or above the surface)";
+    f = SETAE_SCENE_FAULT_KNOT;
   } else if (!isfinite(setae_protocol_t_final(s->protocol)) && isnan(s->t_stop) &&
              !(setae_protocol_is_step_hold_retract(s->protocol))) {
     why = "the protocol has no end and no t_stop is given";
+    f = SETAE_SCENE_FAULT_T_STOP;
   }
+  if (fault) *fault = f;
+  if (knot) *knot = at;
   if (why) {
     if (msg && msglen) snprintf(msg, msglen, "%s", why);
     return st;
   }
   if (msg && msglen) msg[0] = '\0';
   return SETAE_OK;
+}
+
+int setae_scene_check(const setae_scene *s, char *msg, size_t msglen) {
+  return setae_scene_check_fault(s, NULL, NULL, msg, msglen);
 }

@@ -20,6 +20,24 @@ struct setae_scene {
   double rtol;
 };
 
+/* The part of a scene that setae_scene_check_fault blames, so that a reader can point at the key
+ * (and, for a table, the point) that holds it. */
+typedef enum {
+  SETAE_SCENE_FAULT_NONE = 0,
+  SETAE_SCENE_FAULT_MATERIAL,   /* not set */
+  SETAE_SCENE_FAULT_FOUNDATION, /* not set */
+  SETAE_SCENE_FAULT_PUNCH,      /* not set */
+  SETAE_SCENE_FAULT_PROTOCOL,   /* not set, or the protocol as a whole */
+  SETAE_SCENE_FAULT_KNOT,       /* the protocol knot *knot (for a table: its point) */
+  SETAE_SCENE_FAULT_LAW,        /* the adhesion law, in combination with the protocol */
+  SETAE_SCENE_FAULT_T_STOP      /* t_stop (missing where the protocol has no end) */
+} setae_scene_fault;
+
+/* setae_scene_check, also telling which part is at fault (*fault) and, for
+ * SETAE_SCENE_FAULT_KNOT, the index of the knot (*knot). fault and knot may be NULL. */
+int setae_scene_check_fault(const setae_scene *s, setae_scene_fault *fault, size_t *knot,
+                            char *msg, size_t msglen);
+
 /* Deep copy; NULL on allocation failure. */
 setae_scene *setae_scene_clone(const setae_scene *s);
 
