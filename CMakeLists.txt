@@ -11,6 +11,7 @@ endif()
 
 option(SETAE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SETAE_WERROR "Treat warnings as errors" OFF)
+option(SETAE_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; instruments the library)" OFF)
 
 find_package(SUNDIALS 6.4 REQUIRED CONFIG)
 find_package(GSL REQUIRED)
@@ -51,6 +52,9 @@ setae_warnings(setae_cli)
 
 enable_testing()
 add_subdirectory(tests)
+if(SETAE_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 
 # Validation programs (not tests): asymptotic formulas, benchmarks.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/validation/CMakeLists.txt)

@@ -565,7 +565,7 @@ static void test_fibrillar_file(void) {
     CHECK_CLOSE(setae_scene_k_inf(s), 3 / (c * ae), 1e-14);
     CHECK(setae_protocol_control(setae_scene_protocol(s)) == SETAE_CONTROL_DISPLACEMENT);
   } else {
-    CHECK(!"square lattice scene has no fibrillar foundation");
+    CHECK(s != NULL && setae_scene_foundation(s) == SETAE_FOUNDATION_FIBRILLAR);
   }
   setae_scene_free(&s);
   free(text);

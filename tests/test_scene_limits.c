@@ -183,7 +183,7 @@ static void check_setter(const char *name, scalar_setter f, int flags) {
   const int zero_ok = (flags & ZERO_OK) != 0;
   setae_scene *s = NULL;
   if (setae_scene_create(&s) != SETAE_OK) {
-    CHECK(!"setae_scene_create");
+    check_failures++;
     return;
   }
   for (size_t i = 0; i < sizeof accepted / sizeof accepted[0]; i++)
