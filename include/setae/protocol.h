@@ -43,7 +43,8 @@ int setae_protocol_create_step_hold_retract(setae_control control, double v_max,
                                             double V, setae_protocol **out);
 
 /* n >= 2 knots with t[0] == 0, t[k] <= SETAE_SCALE_MAX and
- * t[k] - t[k-1] >= setae_protocol_min_step(t[k]); each v[k] 0 or of magnitude in the scale range. */
+ * t[k] - t[k-1] >= setae_protocol_min_step(t[k]); each v[k] is 0 or of magnitude in the scale
+ * range. */
 int setae_protocol_create_table(setae_control control, size_t n, const double t[],
                                 const double v[], setae_protocol **out);
 

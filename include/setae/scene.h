@@ -84,13 +84,15 @@ typedef struct setae_scene setae_scene;
 int setae_scene_create(setae_scene **out);
 void setae_scene_free(setae_scene **s);
 
-/* Each setter validates its arguments (SETAE_ERR_INVALID) and copies what it is given. */
+/* Each setter validates its arguments (SETAE_ERR_INVALID) and copies what it is given; a refused
+ * call changes nothing. Every dimensional argument must be in the scale range above (0 only where
+ * stated), and so must the derived k_inf and p_c. */
 int setae_scene_set_material(setae_scene *s, const setae_material *m);
-int setae_scene_set_winkler(setae_scene *s, double k_inf);            /* k_inf > 0 */
+int setae_scene_set_winkler(setae_scene *s, double k_inf);            /* k_inf > 0 [p/length] */
 /* Homogenized fibrillar surface from the pillar geometry, or from c0bar [length] directly. */
 int setae_scene_set_fibrillar(setae_scene *s, const setae_fibril_array *f);
 int setae_scene_set_fibrillar_c0bar(setae_scene *s, double E_inf, double c0bar);
-int setae_scene_set_sphere(setae_scene *s, double R);                 /* R > 0 */
+int setae_scene_set_sphere(setae_scene *s, double R);                 /* R > 0 [length] */
 int setae_scene_set_protocol(setae_scene *s, const setae_protocol *p);
 int setae_scene_set_adhesion_none(setae_scene *s);
 int setae_scene_set_adhesion_slp(setae_scene *s, double dl_max);      /* dl_max >= 0 [length] */

@@ -3,8 +3,8 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "setae/error.h"
 #include "io/scene_reader.h"
+#include "setae/error.h"
 
 /* [adhesion]: law = none | slp (dl_max >= 0) | pc (p_c > 0) | schapery (p_c > 0, or Gc > 0,
  * b > 0 and chi > 0 [length^2] instead of p_c; the Gc form needs the fibrillar foundation). */
@@ -40,17 +40,18 @@ int sr_read_adhesion(load_state *st, scene_values *v) {
   if (pcline && g >= 0) {
     if (st->raw[g].line < pcline)
       sr_fail(st, SETAE_ERR_PARSE, pcline,
-           "[adhesion] p_c: key not used when Gc, b or chi is given (%s on line %d)",
-           sr_key_desc[g].name, st->raw[g].line);
+              "[adhesion] p_c: key not used when Gc, b or chi is given (%s on line %d)",
+              sr_key_desc[g].name, st->raw[g].line);
     else /* g is the earliest of Gc, b, chi, and all of them come after p_c */
       sr_fail(st, SETAE_ERR_PARSE, st->raw[g].line,
-           "[adhesion] %s: key not used when p_c is given (line %d)", sr_key_desc[g].name, pcline);
+              "[adhesion] %s: key not used when p_c is given (line %d)", sr_key_desc[g].name,
+              pcline);
     return 0;
   }
   if (pcline) return sr_scalar_number(st, K_P_C, RANGE_SCALE, &v->p_c);
   if (g < 0) {
     sr_fail(st, SETAE_ERR_PARSE, st->section_line[SEC_ADHESION],
-         "[adhesion] p_c: missing required key for law = schapery (or Gc, b and chi)");
+            "[adhesion] p_c: missing required key for law = schapery (or Gc, b and chi)");
     return 0;
   }
   const char *when = " for law = schapery (unless p_c is given)";
@@ -60,9 +61,9 @@ int sr_read_adhesion(load_state *st, scene_values *v) {
     const char *text = sr_scalar_text(st, K_GC);
     if (!text) return 0;
     sr_fail(st, SETAE_ERR_PARSE, st->raw[K_GC].line,
-         "[adhesion] Gc: expected p_c with a Winkler foundation (Gc, b and chi need E_inf: use "
-         "type = fibrillar), got '%s'",
-         text);
+            "[adhesion] Gc: expected p_c with a Winkler foundation (Gc, b and chi need E_inf: use "
+            "type = fibrillar), got '%s'",
+            text);
     return 0;
   }
   v->gc_form = 1;

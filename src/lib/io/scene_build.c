@@ -1,14 +1,15 @@
-/* scene_build.c: the scene built from validated values through the public setters, with setter and check failures reported at their keys. */
+/* scene_build.c: the scene built from validated values through the public setters, with setter and
+ * check failures reported at their keys. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
+#include "io/scene_reader.h"
+#include "scene/scene_impl.h"
 #include "setae/error.h"
 #include "setae/material.h"
 #include "setae/protocol.h"
 #include "setae/scene.h"
-#include "scene/scene_impl.h"
-#include "io/scene_reader.h"
 
 /* ---- building the scene ------------------------------------------------------------------- */
 
@@ -16,7 +17,7 @@
 int sr_setter_ok(load_state *st, int rc, int k, const char *what) {
   if (rc == SETAE_OK) return 1;
   sr_fail(st, rc, st->raw[k].line, "[%s] %s: %s: %s", sr_section_desc[sr_key_desc[k].section].name,
-       sr_key_desc[k].name, what, setae_strerror(rc));
+          sr_key_desc[k].name, what, setae_strerror(rc));
   return 0;
 }
 
@@ -69,7 +70,8 @@ void sr_build(load_state *st, const scene_values *v, setae_scene **out) {
   rc = v->prony ? setae_material_create_prony(v->g.n, v->g.v, v->taus.v, &m)
                 : setae_material_create_standard_solid(v->rho, v->tau, &m);
   int ok = sr_material_ok(st, v, rc);
-  ok = ok && sr_setter_ok(st, setae_scene_set_material(scene, m), K_MODEL, "cannot set the material");
+  ok = ok &&
+       sr_setter_ok(st, setae_scene_set_material(scene, m), K_MODEL, "cannot set the material");
   if (ok && !v->fibrillar) {
     ok = sr_setter_ok(st, setae_scene_set_winkler(scene, v->k_inf), K_K_INF, "rejected");
   } else if (ok) {
@@ -79,8 +81,8 @@ void sr_build(load_state *st, const scene_values *v, setae_scene **out) {
       /* each input is in range, but k_inf = E_inf / c0bar is not (1e60 / 1e-60, ...) */
       sr_fail(st, rc, st->raw[K_E_INF].line,
               "[foundation] E_inf: expected values that give a stiffness k_inf = E_inf/c0bar in "
-              "[" SR_MIN ", " SR_MAX "], got E_inf = %s with %s", st->raw[K_E_INF].seg[0].text,
-              v->from_c0bar ? "that c0bar" : "that pillar geometry");
+              "[" SR_MIN ", " SR_MAX "], got E_inf = %s with %s",
+              st->raw[K_E_INF].seg[0].text, v->from_c0bar ? "that c0bar" : "that pillar geometry");
       ok = 0;
     } else {
       ok = sr_setter_ok(st, rc, v->from_c0bar ? K_C0BAR : K_E_INF, "rejected");
@@ -90,11 +92,11 @@ void sr_build(load_state *st, const scene_values *v, setae_scene **out) {
   if (ok) {
     setae_control control = v->force ? SETAE_CONTROL_FORCE : SETAE_CONTROL_DISPLACEMENT;
     rc = v->table ? setae_protocol_create_table(control, v->pt.n, v->pt.v, v->pd.v, &p)
-                  : setae_protocol_create_step_hold_retract(control, v->v_max, v->t_hold, v->V,
-                                                            &p);
+                  : setae_protocol_create_step_hold_retract(control, v->v_max, v->t_hold, v->V, &p);
     ok = sr_setter_ok(st, rc, v->table ? K_POINTS : K_PTYPE, "cannot create the protocol");
   }
-  ok = ok && sr_setter_ok(st, setae_scene_set_protocol(scene, p), K_PTYPE, "cannot set the protocol");
+  ok = ok &&
+       sr_setter_ok(st, setae_scene_set_protocol(scene, p), K_PTYPE, "cannot set the protocol");
   if (ok) {
     switch (v->law) {
     case SETAE_ADHESION_NONE:
@@ -115,10 +117,11 @@ void sr_build(load_state *st, const scene_values *v, setae_scene **out) {
       if (rc == SETAE_ERR_INVALID) {
         /* each input is in range, but p_c is not: 1e60 * 1e60 / 1e-60, ... */
         sr_fail(st, rc, st->raw[K_GC].line,
-             "[adhesion] Gc: expected values that give a critical pressure "
-             "p_c = sqrt(b E_inf Gc / chi) in [" SR_MIN ", " SR_MAX "], got Gc = %s, b = %s, chi = %s",
-             st->raw[K_GC].seg[0].text, st->raw[K_B_ADH].seg[0].text,
-             st->raw[K_CHI].seg[0].text);
+                "[adhesion] Gc: expected values that give a critical pressure "
+                "p_c = sqrt(b E_inf Gc / chi) in [" SR_MIN ", " SR_MAX
+                "], got Gc = %s, b = %s, chi = %s",
+                st->raw[K_GC].seg[0].text, st->raw[K_B_ADH].seg[0].text,
+                st->raw[K_CHI].seg[0].text);
         ok = 0;
       } else {
         ok = sr_setter_ok(st, rc, K_GC, "rejected");

@@ -3,8 +3,8 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "setae/error.h"
 #include "io/scene_reader.h"
+#include "setae/error.h"
 
 /* [foundation]: type = winkler (k_inf > 0) | fibrillar (E_inf > 0 and either the pillar
  * geometry nu in [0, 0.5], b > 0, l > 0, spacing > 2b, lattice = square | hexagonal and the
@@ -12,7 +12,7 @@
 int sr_read_foundation(load_state *st, scene_values *v) {
   static const char *const types[] = {"winkler", "fibrillar"};
   static const char *const lattices[] = {"square", "hexagonal"};
-  static const int fib_keys[] = {K_E_INF, K_NU,      K_B,        K_L,
+  static const int fib_keys[] = {K_E_INF,   K_NU,      K_B,        K_L,
                                  K_SPACING, K_LATTICE, K_LAMBDA_S, K_C0BAR};
   static const int geom_keys[] = {K_NU, K_B, K_L, K_SPACING, K_LATTICE, K_LAMBDA_S};
   const size_t n_geom = sizeof geom_keys / sizeof geom_keys[0];
@@ -31,12 +31,12 @@ int sr_read_foundation(load_state *st, scene_values *v) {
   if (c0line && g >= 0) {
     if (st->raw[g].line < c0line)
       sr_fail(st, SETAE_ERR_PARSE, c0line,
-           "[foundation] c0bar: key not used when the pillar geometry is given (%s on line %d)",
-           sr_key_desc[g].name, st->raw[g].line);
+              "[foundation] c0bar: key not used when the pillar geometry is given (%s on line %d)",
+              sr_key_desc[g].name, st->raw[g].line);
     else
       sr_fail(st, SETAE_ERR_PARSE, st->raw[g].line,
-           "[foundation] %s: key not used when c0bar is given (line %d)", sr_key_desc[g].name,
-           c0line);
+              "[foundation] %s: key not used when c0bar is given (line %d)", sr_key_desc[g].name,
+              c0line);
     return 0;
   }
   if (!sr_require(st, K_E_INF, " for type = fibrillar")) return 0;
@@ -56,9 +56,9 @@ int sr_read_foundation(load_state *st, scene_values *v) {
     return 0;
   if (!(v->fib.spacing > 2 * v->fib.b)) {
     sr_fail(st, SETAE_ERR_INVALID, st->raw[K_SPACING].line,
-         "[foundation] spacing: expected a number > 2b = %.15g (pillars of radius b = %s must "
-         "not overlap), got '%s'",
-         2 * v->fib.b, st->raw[K_B].seg[0].text, st->raw[K_SPACING].seg[0].text);
+            "[foundation] spacing: expected a number > 2b = %.15g (pillars of radius b = %s must "
+            "not overlap), got '%s'",
+            2 * v->fib.b, st->raw[K_B].seg[0].text, st->raw[K_SPACING].seg[0].text);
     return 0;
   }
   int lat = sr_choice(st, K_LATTICE, lattices, 2, "'square' or 'hexagonal'");

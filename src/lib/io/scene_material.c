@@ -3,8 +3,8 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "setae/error.h"
 #include "io/scene_reader.h"
+#include "setae/error.h"
 
 /* [material]: model = standard-solid (rho, tau) | prony (g, tau lists of equal length). */
 int sr_read_material(load_state *st, scene_values *v) {
@@ -26,15 +26,15 @@ int sr_read_material(load_state *st, scene_values *v) {
     return 0;
   if (v->g.n != v->taus.n) {
     sr_fail(st, SETAE_ERR_INVALID, st->raw[K_TAU].line,
-         "[material] tau: expected %zu values (as many as g), got %zu", v->g.n, v->taus.n);
+            "[material] tau: expected %zu values (as many as g), got %zu", v->g.n, v->taus.n);
     return 0;
   }
   double gsum = 0;
   for (size_t i = 0; i < v->g.n; i++) gsum += v->g.v[i];
   if (!(gsum <= SETAE_SCALE_MAX)) {
     sr_fail(st, SETAE_ERR_INVALID, st->raw[K_G].line,
-            "[material] g: expected weights with sum g <= " SR_MAX " (so that rho = 1/(1 + sum g) >= "
-            SR_MIN "), got sum g = %g",
+            "[material] g: expected weights with sum g <= " SR_MAX
+            " (so that rho = 1/(1 + sum g) >= " SR_MIN "), got sum g = %g",
             gsum);
     return 0;
   }

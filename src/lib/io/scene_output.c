@@ -3,8 +3,8 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "setae/error.h"
 #include "io/scene_reader.h"
+#include "setae/error.h"
 
 /* [output]: n integer in [2, SETAE_OUTPUT_N_MAX]; t_stop > 0 optional (NaN when absent). */
 int sr_read_output(load_state *st, scene_values *v) {

@@ -4,9 +4,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "io/scene_reader.h"
 #include "setae/error.h"
 #include "setae/protocol.h"
-#include "io/scene_reader.h"
 
 /* Records the line of the point about to be appended to v->pt (v->pline[v->pt.n] = line). */
 static int push_line(load_state *st, scene_values *v, int line) {
@@ -43,33 +43,35 @@ static int read_points(load_state *st, scene_values *v) {
       *colon = ':';
     }
     if (a != NUM_OK || b != NUM_OK) {
-      int nonfinite = (a == NUM_NONFINITE && b != NUM_MALFORMED) ||
-                      (b == NUM_NONFINITE && a != NUM_MALFORMED);
-      sr_fail(st, SETAE_ERR_PARSE, line, "[protocol] points: expected a pair %s of %snumbers, got '%s'",
-           pair, nonfinite ? "finite " : "", item);
+      int nonfinite =
+          (a == NUM_NONFINITE && b != NUM_MALFORMED) || (b == NUM_NONFINITE && a != NUM_MALFORMED);
+      sr_fail(st, SETAE_ERR_PARSE, line,
+              "[protocol] points: expected a pair %s of %snumbers, got '%s'", pair,
+              nonfinite ? "finite " : "", item);
       return 0;
     }
     if (v->pt.n == 0 && t != 0) {
       sr_fail(st, SETAE_ERR_INVALID, line,
-           "[protocol] points: expected the first time to be 0, got '%s'", item);
+              "[protocol] points: expected the first time to be 0, got '%s'", item);
       return 0;
     }
     if (v->pt.n == 0 && v->force && d < 0) {
       sr_fail(st, SETAE_ERR_INVALID, line,
-           "[protocol] points: expected a force table that starts at Q >= 0, got '%s'", item);
+              "[protocol] points: expected a force table that starts at Q >= 0, got '%s'", item);
       return 0;
     }
     if (v->pt.n > 0 && !(t - v->pt.v[v->pt.n - 1] >= setae_protocol_min_step(t))) {
       sr_fail(st, SETAE_ERR_INVALID, line,
               "[protocol] points: expected times strictly increasing, by steps the integrator "
-              "can resolve, t - t_prev >= max(" SR_MIN ", " SR_XSTR(SETAE_TABLE_STEP_REL) " t) (after t = %.17g), got '%s'",
+              "can resolve, t - t_prev >= max(" SR_MIN
+              ", " SR_XSTR(SETAE_TABLE_STEP_REL) " t) (after t = %.17g), got '%s'",
               v->pt.v[v->pt.n - 1], item);
       return 0;
     }
     if (!(t <= SETAE_SCALE_MAX) || !sr_in_scale0(d)) {
       sr_fail(st, SETAE_ERR_INVALID, line,
-              "[protocol] points: expected times <= " SR_MAX " and values 0 or of magnitude in [" SR_MIN
-              ", " SR_MAX "], got '%s'",
+              "[protocol] points: expected times <= " SR_MAX
+              " and values 0 or of magnitude in [" SR_MIN ", " SR_MAX "], got '%s'",
               item);
       return 0;
     }
@@ -78,7 +80,7 @@ static int read_points(load_state *st, scene_values *v) {
   }
   if (v->pt.n < 2) {
     sr_fail(st, SETAE_ERR_INVALID, st->raw[K_POINTS].line,
-         "[protocol] points: expected at least 2 pairs %s, got %zu", pair, v->pt.n);
+            "[protocol] points: expected at least 2 pairs %s, got %zu", pair, v->pt.n);
     return 0;
   }
   return 1;
@@ -108,15 +110,15 @@ int sr_read_protocol(load_state *st, scene_values *v) {
   if (st->raw[k_other].line) {
     if (st->raw[K_CONTROL].line) return sr_forbid(st, k_other, K_CONTROL);
     sr_fail(st, SETAE_ERR_PARSE, st->raw[k_other].line,
-         "[protocol] %s: key not used by control = displacement (the default; Q_max needs "
-         "control = force)",
-         sr_key_desc[k_other].name);
+            "[protocol] %s: key not used by control = displacement (the default; Q_max needs "
+            "control = force)",
+            sr_key_desc[k_other].name);
     return 0;
   }
   const char *when = v->force ? " for type = step-hold-retract with control = force"
                               : " for type = step-hold-retract";
-  return sr_require(st, k_max, when) && sr_require(st, K_T_HOLD, when) && sr_require(st, K_V, when) &&
-         sr_scalar_number(st, k_max, RANGE_SCALE, &v->v_max) &&
+  return sr_require(st, k_max, when) && sr_require(st, K_T_HOLD, when) &&
+         sr_require(st, K_V, when) && sr_scalar_number(st, k_max, RANGE_SCALE, &v->v_max) &&
          sr_scalar_number(st, K_T_HOLD, RANGE_SCALE, &v->t_hold) &&
          sr_scalar_number(st, K_V, RANGE_SCALE, &v->V);
 }

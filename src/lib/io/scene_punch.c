@@ -3,8 +3,8 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "setae/error.h"
 #include "io/scene_reader.h"
+#include "setae/error.h"
 
 /* [punch]: shape = sphere, R > 0. */
 int sr_read_punch(load_state *st, scene_values *v) {

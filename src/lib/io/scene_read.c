@@ -11,13 +11,13 @@
 
 #include <ini.h>
 
+#include "io/scene_load.h"
+#include "io/scene_reader.h"
 #include "setae/error.h"
 #include "setae/io.h"
 #include "setae/material.h"
 #include "setae/protocol.h"
 #include "setae/scene.h"
-#include "io/scene_load.h"
-#include "io/scene_reader.h"
 
 /* ---- sections and keys -------------------------------------------------------------------- */
 
@@ -30,22 +30,37 @@ const sr_section_info sr_section_desc[SEC_COUNT] = {
 
 /* list: the key may continue on indented lines (its value is a comma-separated list). */
 const sr_key_info sr_key_desc[K_COUNT] = {
-    [K_MODEL] = {SEC_MATERIAL, "model", 0},        [K_RHO] = {SEC_MATERIAL, "rho", 0},
-    [K_TAU] = {SEC_MATERIAL, "tau", 1},            [K_G] = {SEC_MATERIAL, "g", 1},
-    [K_FTYPE] = {SEC_FOUNDATION, "type", 0},       [K_K_INF] = {SEC_FOUNDATION, "k_inf", 0},
-    [K_E_INF] = {SEC_FOUNDATION, "E_inf", 0},      [K_NU] = {SEC_FOUNDATION, "nu", 0},
-    [K_B] = {SEC_FOUNDATION, "b", 0},              [K_L] = {SEC_FOUNDATION, "l", 0},
-    [K_SPACING] = {SEC_FOUNDATION, "spacing", 0},  [K_LATTICE] = {SEC_FOUNDATION, "lattice", 0},
-    [K_LAMBDA_S] = {SEC_FOUNDATION, "lambda_s", 0}, [K_C0BAR] = {SEC_FOUNDATION, "c0bar", 0},
-    [K_SHAPE] = {SEC_PUNCH, "shape", 0},           [K_R] = {SEC_PUNCH, "R", 0},
-    [K_PTYPE] = {SEC_PROTOCOL, "type", 0},         [K_CONTROL] = {SEC_PROTOCOL, "control", 0},
-    [K_DELTA_MAX] = {SEC_PROTOCOL, "delta_max", 0}, [K_Q_MAX] = {SEC_PROTOCOL, "Q_max", 0},
+    [K_MODEL] = {SEC_MATERIAL, "model", 0},
+    [K_RHO] = {SEC_MATERIAL, "rho", 0},
+    [K_TAU] = {SEC_MATERIAL, "tau", 1},
+    [K_G] = {SEC_MATERIAL, "g", 1},
+    [K_FTYPE] = {SEC_FOUNDATION, "type", 0},
+    [K_K_INF] = {SEC_FOUNDATION, "k_inf", 0},
+    [K_E_INF] = {SEC_FOUNDATION, "E_inf", 0},
+    [K_NU] = {SEC_FOUNDATION, "nu", 0},
+    [K_B] = {SEC_FOUNDATION, "b", 0},
+    [K_L] = {SEC_FOUNDATION, "l", 0},
+    [K_SPACING] = {SEC_FOUNDATION, "spacing", 0},
+    [K_LATTICE] = {SEC_FOUNDATION, "lattice", 0},
+    [K_LAMBDA_S] = {SEC_FOUNDATION, "lambda_s", 0},
+    [K_C0BAR] = {SEC_FOUNDATION, "c0bar", 0},
+    [K_SHAPE] = {SEC_PUNCH, "shape", 0},
+    [K_R] = {SEC_PUNCH, "R", 0},
+    [K_PTYPE] = {SEC_PROTOCOL, "type", 0},
+    [K_CONTROL] = {SEC_PROTOCOL, "control", 0},
+    [K_DELTA_MAX] = {SEC_PROTOCOL, "delta_max", 0},
+    [K_Q_MAX] = {SEC_PROTOCOL, "Q_max", 0},
     [K_T_HOLD] = {SEC_PROTOCOL, "t_hold", 0},
-    [K_V] = {SEC_PROTOCOL, "V", 0},                [K_POINTS] = {SEC_PROTOCOL, "points", 1},
-    [K_LAW] = {SEC_ADHESION, "law", 0},            [K_DL_MAX] = {SEC_ADHESION, "dl_max", 0},
-    [K_P_C] = {SEC_ADHESION, "p_c", 0},            [K_GC] = {SEC_ADHESION, "Gc", 0},
-    [K_B_ADH] = {SEC_ADHESION, "b", 0},            [K_CHI] = {SEC_ADHESION, "chi", 0},
-    [K_N] = {SEC_OUTPUT, "n", 0},                  [K_T_STOP] = {SEC_OUTPUT, "t_stop", 0},
+    [K_V] = {SEC_PROTOCOL, "V", 0},
+    [K_POINTS] = {SEC_PROTOCOL, "points", 1},
+    [K_LAW] = {SEC_ADHESION, "law", 0},
+    [K_DL_MAX] = {SEC_ADHESION, "dl_max", 0},
+    [K_P_C] = {SEC_ADHESION, "p_c", 0},
+    [K_GC] = {SEC_ADHESION, "Gc", 0},
+    [K_B_ADH] = {SEC_ADHESION, "b", 0},
+    [K_CHI] = {SEC_ADHESION, "chi", 0},
+    [K_N] = {SEC_OUTPUT, "n", 0},
+    [K_T_STOP] = {SEC_OUTPUT, "t_stop", 0},
     [K_RTOL] = {SEC_SOLVER, "rtol", 0},
 };
 /* See scene_reader.h. Every byte below 0x20 and 0x7F becomes \xNN; the copy stops before a
@@ -135,31 +150,32 @@ static void classify(load_state *st, const char *line) {
     }
     if (*p != ']') {
       sr_fail(st, SETAE_ERR_PARSE, st->lineno, "expected ']' closing the section header, got '%s'",
-           text);
+              text);
       return;
     }
     const char *rest = skip_space(p + 1);
     if (*rest && *rest != ';' && *rest != '#') {
-      sr_fail(st, SETAE_ERR_PARSE, st->lineno,
-           "expected nothing but a comment after ']', got '%s'", text);
+      sr_fail(st, SETAE_ERR_PARSE, st->lineno, "expected nothing but a comment after ']', got '%s'",
+              text);
       return;
     }
     size_t len = (size_t)(p - (s + 1));
     int id = -1;
     for (int i = 0; i < SEC_COUNT; i++)
-      if (strlen(sr_section_desc[i].name) == len && strncmp(sr_section_desc[i].name, s + 1, len) == 0)
+      if (strlen(sr_section_desc[i].name) == len &&
+          strncmp(sr_section_desc[i].name, s + 1, len) == 0)
         id = i;
     int shown = len > 64 ? 64 : (int)len;
     if (id < 0) {
       sr_fail(st, SETAE_ERR_PARSE, st->lineno,
-           "[%.*s]: unknown section, expected material, foundation, punch, protocol, adhesion, "
-           "output or solver",
-           shown, s + 1);
+              "[%.*s]: unknown section, expected material, foundation, punch, protocol, adhesion, "
+              "output or solver",
+              shown, s + 1);
       return;
     }
     if (st->section_line[id]) {
       sr_fail(st, SETAE_ERR_PARSE, st->lineno, "[%s]: duplicate section (first on line %d)",
-           sr_section_desc[id].name, st->section_line[id]);
+              sr_section_desc[id].name, st->section_line[id]);
       return;
     }
     st->section = id;
@@ -176,7 +192,7 @@ static void classify(load_state *st, const char *line) {
     }
     if (*p != '=' && *p != ':') {
       sr_fail(st, SETAE_ERR_PARSE, st->lineno,
-           "expected 'key = value', '[section]' or a comment, got '%s'", text);
+              "expected 'key = value', '[section]' or a comment, got '%s'", text);
       return;
     }
     st->key_open = 1;
@@ -312,21 +328,21 @@ static int handler(void *user, const char *section, const char *name, const char
   int line = st->lineno;
   if (st->section < 0) {
     sr_fail(st, SETAE_ERR_PARSE, line,
-         "%s: expected a [section] header before the first key, got '%s'", name, value);
+            "%s: expected a [section] header before the first key, got '%s'", name, value);
     return 0;
   }
   const char *sec = sr_section_desc[st->section].name;
   if (st->kind == LINE_CONT) {
     int k = st->last_key;
     if (k < 0 || strcmp(sr_key_desc[k].name, name) != 0) {
-      sr_fail(st, SETAE_ERR_PARSE, line, "[%s] %s: unexpected continuation line, got '%s'", sec, name,
-           value);
+      sr_fail(st, SETAE_ERR_PARSE, line, "[%s] %s: unexpected continuation line, got '%s'", sec,
+              name, value);
       return 0;
     }
     if (!sr_key_desc[k].list) {
       sr_fail(st, SETAE_ERR_PARSE, line,
-           "[%s] %s: expected a single line (only lists continue on indented lines), got '%s'",
-           sec, name, value);
+              "[%s] %s: expected a single line (only lists continue on indented lines), got '%s'",
+              sec, name, value);
       return 0;
     }
     return append_segment(st, &st->raw[k], value, line);
@@ -342,7 +358,7 @@ static int handler(void *user, const char *section, const char *name, const char
   }
   if (st->raw[k].line) {
     sr_fail(st, SETAE_ERR_PARSE, line, "[%s] %s: duplicate key (first set on line %d), got '%s'",
-         sec, name, st->raw[k].line, value);
+            sec, name, st->raw[k].line, value);
     return 0;
   }
   st->raw[k].line = line;
@@ -351,7 +367,6 @@ static int handler(void *user, const char *section, const char *name, const char
 }
 
 /* ---- numbers ------------------------------------------------------------------------------ */
-
 
 /* Text that follows "a number" in messages about a value restricted to r. */
 static const char *range_text(range r) {
@@ -391,17 +406,17 @@ int sr_number_in(load_state *st, int k, const char *text, int line, range r, dou
   switch (sr_parse_number(text, &v)) {
   case NUM_MALFORMED:
     sr_fail(st, SETAE_ERR_PARSE, line, "[%s] %s: expected a number%s, got '%s'", sec,
-         sr_key_desc[k].name, what, text);
+            sr_key_desc[k].name, what, text);
     return 0;
   case NUM_NONFINITE:
     sr_fail(st, SETAE_ERR_PARSE, line, "[%s] %s: expected a finite number%s, got '%s'", sec,
-         sr_key_desc[k].name, what, text);
+            sr_key_desc[k].name, what, text);
     return 0;
   case NUM_OK: break;
   }
   if (!in_range(v, r)) {
-    sr_fail(st, SETAE_ERR_INVALID, line,
-         "[%s] %s: expected a number%s, got '%s'", sec, sr_key_desc[k].name, what, text);
+    sr_fail(st, SETAE_ERR_INVALID, line, "[%s] %s: expected a number%s, got '%s'", sec,
+            sr_key_desc[k].name, what, text);
     return 0;
   }
   *out = v;
@@ -415,8 +430,8 @@ const char *sr_scalar_text(load_state *st, int k) {
   const raw_value *rv = &st->raw[k];
   if (rv->nseg > 1) {
     sr_fail(st, SETAE_ERR_PARSE, rv->seg[1].line,
-         "[%s] %s: expected a single value on one line, got continuation '%s'",
-         sr_section_desc[sr_key_desc[k].section].name, sr_key_desc[k].name, rv->seg[1].text);
+            "[%s] %s: expected a single value on one line, got continuation '%s'",
+            sr_section_desc[sr_key_desc[k].section].name, sr_key_desc[k].name, rv->seg[1].text);
     return NULL;
   }
   return rv->seg[0].text;
@@ -434,7 +449,7 @@ int sr_require(load_state *st, int k, const char *when) {
   if (st->raw[k].line) return 1;
   int sec = sr_key_desc[k].section;
   sr_fail(st, SETAE_ERR_PARSE, st->section_line[sec], "[%s] %s: missing required key%s",
-       sr_section_desc[sec].name, sr_key_desc[k].name, when);
+          sr_section_desc[sec].name, sr_key_desc[k].name, when);
   return 0;
 }
 
@@ -442,8 +457,8 @@ int sr_require(load_state *st, int k, const char *when) {
 int sr_forbid(load_state *st, int k, int disc) {
   if (!st->raw[k].line) return 1;
   sr_fail(st, SETAE_ERR_PARSE, st->raw[k].line, "[%s] %s: key not used by %s = %s",
-       sr_section_desc[sr_key_desc[k].section].name, sr_key_desc[k].name, sr_key_desc[disc].name,
-       st->raw[disc].seg[0].text);
+          sr_section_desc[sr_key_desc[k].section].name, sr_key_desc[k].name, sr_key_desc[disc].name,
+          st->raw[disc].seg[0].text);
   return 0;
 }
 
@@ -464,17 +479,15 @@ int sr_forbid_any(load_state *st, const int keys[], size_t n, int disc) {
 
 /* Matches the (present) key k against names[0..count-1]; returns the index, or -1 after a
  * SETAE_ERR_PARSE failure that lists `expected`. */
-int sr_choice(load_state *st, int k, const char *const names[], int count,
-                  const char *expected) {
+int sr_choice(load_state *st, int k, const char *const names[], int count, const char *expected) {
   const char *text = sr_scalar_text(st, k);
   if (!text) return -1;
   for (int i = 0; i < count; i++)
     if (strcmp(text, names[i]) == 0) return i;
   sr_fail(st, SETAE_ERR_PARSE, st->raw[k].line, "[%s] %s: expected %s, got '%s'",
-       sr_section_desc[sr_key_desc[k].section].name, sr_key_desc[k].name, expected, text);
+          sr_section_desc[sr_key_desc[k].section].name, sr_key_desc[k].name, expected, text);
   return -1;
 }
-
 
 /* Stores the next item (trimmed) in buf with its line and returns 1; returns 0 at the end.
  * A line may end with ',' (or be empty, as in "g =") when the list continues on the next line. */
@@ -607,8 +620,10 @@ int setae_scene_load(const char *path, setae_scene **out, char *err, size_t errl
     return SETAE_ERR_INVALID;
   }
   load_state st;
-  if (parse_file(&st, path, err, errlen) == SETAE_OK) read_scene(&st, out);
-  else finish(&st, &(scene_values){0});
+  if (parse_file(&st, path, err, errlen) == SETAE_OK)
+    read_scene(&st, out);
+  else
+    finish(&st, &(scene_values){0});
   return st.status;
 }
 

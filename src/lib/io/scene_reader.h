@@ -98,19 +98,19 @@ typedef struct {
 typedef enum { LINE_BLANK, LINE_COMMENT, LINE_CONT, LINE_SECTION, LINE_KEY } line_kind;
 
 typedef struct {
-  FILE *f;                 /* the source: a file, or (f NULL) the bytes mem[0..mem_len) */
+  FILE *f; /* the source: a file, or (f NULL) the bytes mem[0..mem_len) */
   const unsigned char *mem;
   size_t mem_len, mem_pos;
-  const char *path;        /* the name in messages */
+  const char *path; /* the name in messages */
   char *err;
   size_t errlen;
-  int status;              /* first failure; SETAE_OK until then */
-  int lineno;              /* physical line last handed to inih */
-  int nlines;              /* lines in the source, once parsed */
-  line_kind kind;          /* how inih will treat that line */
-  int section;             /* current section id, -1 before the first header */
-  int key_open;            /* a key line was seen since the last header (inih's prev_name) */
-  int last_key;            /* id of the key the continuation lines belong to, -1 if none */
+  int status;                  /* first failure; SETAE_OK until then */
+  int lineno;                  /* physical line last handed to inih */
+  int nlines;                  /* lines in the source, once parsed */
+  line_kind kind;              /* how inih will treat that line */
+  int section;                 /* current section id, -1 before the first header */
+  int key_open;                /* a key line was seen since the last header (inih's prev_name) */
+  int last_key;                /* id of the key the continuation lines belong to, -1 if none */
   int section_line[SEC_COUNT]; /* line of each section header, 0 if absent */
   raw_value raw[K_COUNT];
 } load_state;
@@ -127,19 +127,19 @@ typedef struct {
   double rho, tau;
   dvec g, taus;
   double k_inf, R;
-  int fibrillar;               /* type = fibrillar */
-  int from_c0bar;              /* fibrillar given by E_inf and c0bar instead of the geometry */
-  setae_fibril_array fib;      /* E_inf and the pillar geometry (lambda_s NaN: 2b) */
+  int fibrillar;          /* type = fibrillar */
+  int from_c0bar;         /* fibrillar given by E_inf and c0bar instead of the geometry */
+  setae_fibril_array fib; /* E_inf and the pillar geometry (lambda_s NaN: 2b) */
   double c0bar;
   int table;
-  int force;                   /* control = force: v_max is Q_max, the points hold t:Q */
-  double v_max, t_hold, V;     /* delta_max or Q_max */
+  int force;               /* control = force: v_max is Q_max, the points hold t:Q */
+  double v_max, t_hold, V; /* delta_max or Q_max */
   dvec pt, pd;
-  int *pline;                  /* the line of each point, pt.n of pline_cap */
+  int *pline; /* the line of each point, pt.n of pline_cap */
   size_t pline_cap;
   setae_adhesion_law law;
   double dl_max;
-  int gc_form;                 /* law = schapery given by Gc, b and chi instead of p_c */
+  int gc_form; /* law = schapery given by Gc, b and chi instead of p_c */
   double p_c, Gc, b_adh, chi;
   size_t n;
   double t_stop;
