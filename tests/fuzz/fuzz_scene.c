@@ -3,7 +3,9 @@
  * hang or leak (ASan, UBSan), and it aborts on a broken contract: a success without a scene or
  * with a scene that setae_scene_check refuses, a failure that leaves a scene behind, or a message
  * that is not one printable line "fuzz.ini:LINE: ..." (LINE >= 1; no line only for I/O and
- * memory failures). */
+ * memory failures), or a loaded scene with a value outside the documented limits (the scale range
+ * of setae/scene.h, SETAE_OUTPUT_N_MAX). */
+#include <math.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -12,6 +14,8 @@
 
 #include "io/scene_load.h"
 #include "setae/error.h"
+#include "setae/material.h"
+#include "setae/protocol.h"
 #include "setae/scene.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
@@ -20,6 +24,33 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 static void broken(const char *why, const char *err) {
   fprintf(stderr, "fuzz_scene: %s: \"%s\"\n", why, err ? err : "");
   abort();
+}
+
+static int in_scale(double v) { return v >= SETAE_SCALE_MIN && v <= SETAE_SCALE_MAX; }
+static int in_scale0(double v) { return v == 0 || in_scale(v < 0 ? -v : v); }
+
+/* 1 if every value of the loaded scene s is inside the limits the loader promises. */
+static int within_limits(const setae_scene *s) {
+  const setae_material *m = setae_scene_material(s);
+  const setae_protocol *p = setae_scene_protocol(s);
+  int ok = in_scale(setae_scene_k_inf(s)) && in_scale(setae_scene_R(s)) &&
+           setae_scene_output_n(s) >= 2 && setae_scene_output_n(s) <= SETAE_OUTPUT_N_MAX &&
+           (isnan(setae_scene_t_stop(s)) || in_scale(setae_scene_t_stop(s))) &&
+           setae_material_rho(m) >= SETAE_SCALE_MIN && setae_material_rho(m) <= 1;
+  for (size_t i = 0; i < setae_material_nterms(m); i++)
+    ok = ok && in_scale(setae_material_tau(m)[i]) && setae_material_g(m)[i] <= SETAE_SCALE_MAX;
+  switch (setae_scene_adhesion(s)) {
+  case SETAE_ADHESION_SLP: ok = ok && in_scale0(setae_scene_dl_max(s)); break;
+  case SETAE_ADHESION_PC:
+  case SETAE_ADHESION_SCHAPERY: ok = ok && in_scale(setae_scene_p_c(s)); break;
+  case SETAE_ADHESION_NONE: break;
+  }
+  const double *t = setae_protocol_knot_times(p), *v = setae_protocol_knot_values(p);
+  for (size_t k = 0; k < setae_protocol_nknots(p); k++) {
+    ok = ok && t[k] <= SETAE_SCALE_MAX && in_scale0(v[k]) && isfinite(setae_protocol_rate_on(p, k));
+    if (k > 0) ok = ok && t[k] - t[k - 1] >= setae_protocol_min_step(t[k]);
+  }
+  return ok;
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
@@ -32,6 +63,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   if (rc == SETAE_OK) {
     if (!s) broken("success without a scene", err);
     if (setae_scene_check(s, NULL, 0) != SETAE_OK) broken("loaded scene fails the check", err);
+    if (!within_limits(s)) broken("loaded scene outside the documented limits", err);
     setae_scene_free(&s);
     return 0;
   }
