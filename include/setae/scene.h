@@ -34,7 +34,10 @@ extern "C" {
  * [SETAE_SCALE_MIN, SETAE_SCALE_MAX]. Products of up to five such values stay inside the range of
  * double, so no derived scale (a^2 = 2 R delta0, Q ~ k_inf R delta0^2, p_c^2, ...) overflows or
  * underflows. Physical data in any consistent unit system lie far inside it; rescale the units
- * of a scene that does not. */
+ * of a scene that does not. The dimensionless inputs have matching limits: Prony weights g in
+ * [0, SETAE_SCALE_MAX] with sum g <= SETAE_SCALE_MAX (so rho = 1/(1 + sum g) >= SETAE_SCALE_MIN),
+ * the standard solid's rho in [SETAE_SCALE_MIN, 1), relaxation times tau in the scale range
+ * (setae_material_create_prony / _standard_solid refuse anything else with SETAE_ERR_INVALID). */
 #define SETAE_SCALE_MIN 1e-60
 #define SETAE_SCALE_MAX 1e60
 
