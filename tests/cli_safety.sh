@@ -130,7 +130,7 @@ done
 [ -p fifo ] && [ -L link ] && [ -L dangling ] && [ -d dir ] && [ "$(cat pointee)" = kept ] ||
   fail "a special file was replaced"
 # bad outputs are refused before the run (a scene that would fail to solve shows it: exit 2, not 3)
-sed 's/^R = 5/R = 1e300/' "$M" >huge.ini
+sed 's/^p_c = .*/p_c = 1e20/' "$SRC/models/schapery_winkler.ini" >huge.ini
 "$SETAE" run huge.ini --out fifo >/dev/null 2>"$T/e11"
 [ $? -eq 2 ] && grep -q "fifo: is a FIFO" "$T/e11" || fail "bad --out not refused before the run: $(cat "$T/e11")"
 rm -f huge.ini

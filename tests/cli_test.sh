@@ -106,14 +106,26 @@ if [ -w /dev/full ]; then
   rm -f "$T/full.csv"
 fi
 
-# a run that gives no finite answer (R = 1e300: Q overflows) fails with exit 3 and writes nothing
+# a scale outside [1e-60, 1e60] (R = 1e300 made Q overflow to -inf, printed with exit 0) is bad
+# input: exit 2, one line naming the key, nothing written
 printf '%s\n' "$good" | sed 's/^R = 5/R = 1e300/' >"$T/huge.ini"
 "$SETAE" run "$T/huge.ini" --out "$T/huge.csv" >"$T/huge.out" 2>"$T/huge.err"
 rc=$?
-[ $rc -eq 3 ] || fail "R = 1e300: exit $rc, want 3"
-[ "$(wc -l <"$T/huge.err")" -eq 1 ] || fail "R = 1e300: $(cat "$T/huge.err")"
+[ $rc -eq 2 ] || fail "R = 1e300: exit $rc, want 2"
+[ "$(wc -l <"$T/huge.err")" -eq 1 ] && grep -q "huge.ini:.*\[punch\] R" "$T/huge.err" || fail "R = 1e300: $(cat "$T/huge.err")"
 [ ! -e "$T/huge.csv" ] && [ ! -s "$T/huge.out" ] || fail "R = 1e300: output written"
-grep -q "inf" "$T/huge.out" && fail "R = 1e300: inf printed"
+# a scene the solver refuses before integrating (p_c below 1e-6 of k_inf delta) is bad input too
+sed 's/^p_c = .*/p_c = 1e-20/' "$SRC/models/schapery_winkler.ini" >"$T/tiny_pc.ini"
+"$SETAE" run "$T/tiny_pc.ini" --out "$T/tiny_pc.csv" >/dev/null 2>"$T/tiny_pc.err"
+[ $? -eq 2 ] && grep -q "law = none" "$T/tiny_pc.err" && [ ! -e "$T/tiny_pc.csv" ] ||
+  fail "tiny p_c: $(cat "$T/tiny_pc.err")"
+# an integration that fails (p_c = 1e20: incubation beyond what IDA can follow) is exit 3, with
+# IDA's flag name, one line, nothing written
+sed 's/^p_c = .*/p_c = 1e20/' "$SRC/models/schapery_winkler.ini" >"$T/huge_pc.ini"
+"$SETAE" run "$T/huge_pc.ini" --out "$T/huge_pc.csv" >"$T/huge_pc.out" 2>"$T/huge_pc.err"
+rc=$?
+[ $rc -eq 3 ] && [ "$(wc -l <"$T/huge_pc.err")" -eq 1 ] && grep -q "IDA_" "$T/huge_pc.err" &&
+  [ ! -e "$T/huge_pc.csv" ] && [ ! -s "$T/huge_pc.out" ] || fail "p_c = 1e20: exit $rc: $(cat "$T/huge_pc.err")"
 
 # compare: one row per material, one CSV each; a bad material file stops it before any output
 out=$("$SETAE" compare "$SRC/models/schapery_winkler.ini" "$SRC/models/materials/standard_solid.ini" \

@@ -34,9 +34,16 @@ extern "C" {
  * [SETAE_SCALE_MIN, SETAE_SCALE_MAX]. Products of up to five such values stay inside the range of
  * double, so no derived scale (a^2 = 2 R delta0, Q ~ k_inf R delta0^2, p_c^2, ...) overflows or
  * underflows. Physical data in any consistent unit system lie far inside it; rescale the units
- * of a scene that does not. */
+ * of a scene that does not. The dimensionless inputs have matching limits: Prony weights g in
+ * [0, SETAE_SCALE_MAX] with sum g <= SETAE_SCALE_MAX (so rho = 1/(1 + sum g) >= SETAE_SCALE_MIN),
+ * the standard solid's rho in [SETAE_SCALE_MIN, 1), relaxation times tau in the scale range
+ * (setae_material_create_prony / _standard_solid refuse anything else with SETAE_ERR_INVALID). */
 #define SETAE_SCALE_MIN 1e-60
 #define SETAE_SCALE_MAX 1e60
+
+/* The longest line of a scene file, in bytes, not counting its line end (LF or CR LF). A longer
+ * line is an error at that line, as is a NUL byte or a control character other than tab. */
+#define SETAE_SCENE_LINE_MAX 199
 
 typedef enum {
   SETAE_ADHESION_NONE = 0,
@@ -80,13 +87,15 @@ typedef struct setae_scene setae_scene;
 int setae_scene_create(setae_scene **out);
 void setae_scene_free(setae_scene **s);
 
-/* Each setter validates its arguments (SETAE_ERR_INVALID) and copies what it is given. */
+/* Each setter validates its arguments (SETAE_ERR_INVALID) and copies what it is given; a refused
+ * call changes nothing. Every dimensional argument must be in the scale range above (0 only where
+ * stated), and so must the derived k_inf and p_c. */
 int setae_scene_set_material(setae_scene *s, const setae_material *m);
-int setae_scene_set_winkler(setae_scene *s, double k_inf);            /* k_inf > 0 */
+int setae_scene_set_winkler(setae_scene *s, double k_inf);            /* k_inf > 0 [p/length] */
 /* Homogenized fibrillar surface from the pillar geometry, or from c0bar [length] directly. */
 int setae_scene_set_fibrillar(setae_scene *s, const setae_fibril_array *f);
 int setae_scene_set_fibrillar_c0bar(setae_scene *s, double E_inf, double c0bar);
-int setae_scene_set_sphere(setae_scene *s, double R);                 /* R > 0 */
+int setae_scene_set_sphere(setae_scene *s, double R);                 /* R > 0 [length] */
 int setae_scene_set_protocol(setae_scene *s, const setae_protocol *p);
 int setae_scene_set_adhesion_none(setae_scene *s);
 int setae_scene_set_adhesion_slp(setae_scene *s, double dl_max);      /* dl_max >= 0 [length] */
@@ -96,7 +105,12 @@ int setae_scene_set_adhesion_schapery(setae_scene *s, double p_c);
 /* ... or with Gc > 0 [energy/area], b > 0 [length], chi > 0 [length^2]: p_c = sqrt(b E_inf Gc/chi).
  * Needs the fibrillar foundation (for E_inf), set before this call. */
 int setae_scene_set_adhesion_schapery_gc(setae_scene *s, double Gc, double b, double chi);
-/* n >= 2 equally spaced output times on [0, t_last]; t_stop > 0 caps the run (NaN: no cap). */
+/* The most output times a scene may ask for: a run keeps every row in memory (about 40 bytes
+ * each) and writes them all, so a larger n is refused up front rather than failing late. */
+#define SETAE_OUTPUT_N_MAX 1000000
+
+/* 2 <= n <= SETAE_OUTPUT_N_MAX equally spaced output times on [0, t_last]; t_stop caps the run
+ * (NaN: no cap), t_stop in [SETAE_SCALE_MIN, SETAE_SCALE_MAX] [time]. */
 int setae_scene_set_output(setae_scene *s, size_t n, double t_stop);
 /* Relative tolerance of the time integrator, 1e-14 <= rtol <= 1e-2 (default 1e-8). */
 int setae_scene_set_rtol(setae_scene *s, double rtol);

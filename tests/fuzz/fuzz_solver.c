@@ -3,19 +3,16 @@
  * fail (status < 0, a one-line message, no results), but a run that succeeds must give only
  * finite numbers (NaN only where the summary documents "does not apply"), and nothing may
  * crash, hang or trip a sanitizer. */
-#define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
+#include "io/scene_load.h"
 #include "setae/error.h"
 #include "setae/io.h"
 #include "setae/solver.h"
-
-static char path[64];
 
 static void must(int ok, const char *what) {
   if (!ok) {
@@ -36,19 +33,9 @@ static void group(const double *v, int n, const char *what) {
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
-  if (!path[0]) {
-    snprintf(path, sizeof path, "/tmp/setae_fuzz_solver_XXXXXX");
-    int fd = mkstemp(path);
-    must(fd >= 0, "mkstemp");
-    close(fd);
-  }
-  FILE *f = fopen(path, "wb");
-  must(f != NULL, "fopen");
-  must(fwrite(data, 1, size, f) == size, "fwrite");
-  must(fclose(f) == 0, "fclose");
   char err[512];
   setae_scene *sc = NULL;
-  if (setae_scene_load(path, &sc, err, sizeof err) != SETAE_OK) {
+  if (setae_scene_load_mem("fuzz.ini", data, size, &sc, err, sizeof err) != SETAE_OK) {
     must(sc == NULL, "a failed load returned a scene");
     must(err[0] != '\0' && strchr(err, '\n') == NULL, "load error is not one line");
     return 0;
