@@ -181,7 +181,7 @@ static void test_escaped_path(void) {
                 : -100;
   CHECK(rc == SETAE_ERR_INVALID);
   CHECK(printable_line(err));
-  CHECK(strstr(err, "setae_\\x1b[31m\\x0a\\x09_") != NULL);
+  CHECK(strstr(err, "setae_\\x1b[31m\\n\\t_") != NULL); /* setae_escape's forms */
   CHECK(strstr(err, ":8: [foundation] k_inf: ") != NULL);
   free(text);
 }

@@ -81,9 +81,9 @@ static void test_material_ok(void) {
 
 static void test_escape(void) {
   char buf[16];
-  CHECK(sr_escape(buf, sizeof buf, "a\tb\nc\x7f") == 15);
-  CHECK(strcmp(buf, "a\\x09b\\x0ac\\x7f") == 0);
-  CHECK(sr_escape(buf, 5, "ab\x01") == 2 && strcmp(buf, "ab") == 0); /* never half an escape */
+  CHECK(sr_escape(buf, sizeof buf, "a\tb\nc\x7f") == 11); /* setae_escape's forms */
+  CHECK(strcmp(buf, "a\\tb\\nc\\x7f") == 0);
+  CHECK(sr_escape(buf, 5, "ab\x01") == 4 && strcmp(buf, "a...") == 0); /* never half an escape */
   CHECK(sr_escape(buf, sizeof buf, "\xc3\xa9 ok") == 5);             /* UTF-8 passes */
   CHECK(sr_escape(buf, 0, "x") == 0);
 }

@@ -66,23 +66,9 @@ const sr_key_info sr_key_desc[K_COUNT] = {
 /* See scene_reader.h. Every byte below 0x20 and 0x7F becomes \xNN; the copy stops before a
  * character (or escape) that would not fit. Returns the number of characters written. */
 size_t sr_escape(char *dst, size_t n, const char *src) {
-  static const char hex[] = "0123456789abcdef";
   if (!dst || n == 0) return 0;
-  size_t k = 0;
-  for (const unsigned char *s = (const unsigned char *)src; s && *s; s++) {
-    if (*s < 0x20 || *s == 0x7F) {
-      if (k + 4 >= n) break;
-      dst[k++] = '\\';
-      dst[k++] = 'x';
-      dst[k++] = hex[*s >> 4];
-      dst[k++] = hex[*s & 15];
-    } else {
-      if (k + 1 >= n) break;
-      dst[k++] = (char)*s;
-    }
-  }
-  dst[k] = '\0';
-  return k;
+  setae_escape(dst, n, src ? src : ""); /* the one escape of every echoed text (io.h) */
+  return strlen(dst);
 }
 
 /* See scene_reader.h. The path, the line and the formatted message are each escaped, so the
