@@ -27,7 +27,8 @@ typedef struct setae_material setae_material;
 /* Creates a Prony material from n terms. Terms with g_i == 0 are dropped, terms with equal
  * tau_i are merged (their g_i summed); terms are stored sorted by tau descending.
  * Errors: SETAE_ERR_INVALID for n == 0 after dropping is allowed (purely elastic: Psi = Phi = 1),
- * but g_i < 0, tau_i <= 0, or any non-finite value give SETAE_ERR_INVALID.
+ * but g_i outside [0, 1e60], tau_i outside [SETAE_SCALE_MIN, SETAE_SCALE_MAX] = [1e-60, 1e60]
+ * (setae/scene.h), sum g_i > 1e60 (rho < 1e-60) or any non-finite value give SETAE_ERR_INVALID.
  * SETAE_ERR_ROOT if a retardation time could not be found. On success *out is owned by the
  * caller and must be released with setae_material_free. */
 int setae_material_create_prony(size_t n, const double g[], const double tau[],

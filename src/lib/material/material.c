@@ -3,6 +3,7 @@
 #include "setae/error.h"
 #include "setae/scene.h" /* the scale range SETAE_SCALE_MIN, SETAE_SCALE_MAX */
 #include "util/numerics.h"
+#include "util/scale.h"
 
 #include <float.h>
 #include <math.h>
@@ -316,8 +317,7 @@ int setae_material_create_prony(size_t n, const double g[], const double tau[],
     return SETAE_ERR_INVALID;
   size_t kept = 0;
   for (size_t i = 0; i < n; i++) {
-    if (!(g[i] >= 0.0 && g[i] <= SETAE_SCALE_MAX) ||
-        !(tau[i] >= SETAE_SCALE_MIN && tau[i] <= SETAE_SCALE_MAX))
+    if (!(g[i] >= 0.0 && g[i] <= SETAE_SCALE_MAX) || !setae_in_scale(tau[i]))
       return SETAE_ERR_INVALID;
     if (g[i] > 0.0)
       kept++;
@@ -376,7 +376,7 @@ int setae_material_create_standard_solid(double rho, double tau, setae_material 
   if (out)
     *out = NULL;
   if (!out || !(rho >= SETAE_SCALE_MIN && rho < 1.0) ||
-      !(tau >= SETAE_SCALE_MIN && tau <= SETAE_SCALE_MAX))
+      !setae_in_scale(tau))
     return SETAE_ERR_INVALID;
   const double g = (1.0 - rho) / rho;
   return setae_material_create_prony(1, &g, &tau, out);

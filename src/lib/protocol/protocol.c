@@ -6,12 +6,11 @@
 #include <string.h>
 
 #include "setae/error.h"
+#include "util/scale.h"
 #include "setae/scene.h" /* the scale range SETAE_SCALE_MIN, SETAE_SCALE_MAX */
 
 /* 1 if v > 0 lies in the scale range (see setae/scene.h); 0 for NaN. */
-static int in_scale(double v) { return v >= SETAE_SCALE_MIN && v <= SETAE_SCALE_MAX; }
 /* 1 if v is 0 or its magnitude lies in the scale range. */
-static int in_scale0(double v) { return v == 0 || in_scale(fabs(v)); }
 
 double setae_protocol_min_step(double t) {
   double rel = SETAE_TABLE_STEP_REL * fabs(t);
@@ -49,7 +48,7 @@ int setae_protocol_create_step_hold_retract(setae_control control, double v_max,
                                             double V, setae_protocol **out) {
   if (!out) return SETAE_ERR_INVALID;
   *out = NULL;
-  if (!(in_scale(v_max) && in_scale(t_hold) && in_scale(V))) return SETAE_ERR_INVALID;
+  if (!(setae_in_scale(v_max) && setae_in_scale(t_hold) && setae_in_scale(V))) return SETAE_ERR_INVALID;
   if (control != SETAE_CONTROL_DISPLACEMENT && control != SETAE_CONTROL_FORCE)
     return SETAE_ERR_INVALID;
   setae_protocol *p;
@@ -76,7 +75,7 @@ int setae_protocol_create_table(setae_control control, size_t n, const double t[
     return SETAE_ERR_INVALID;
   if (t[0] != 0.0) return SETAE_ERR_INVALID;
   for (size_t k = 0; k < n; k++) {
-    if (!(t[k] <= SETAE_SCALE_MAX) || !in_scale0(v[k])) return SETAE_ERR_INVALID;
+    if (!(t[k] <= SETAE_SCALE_MAX) || !setae_in_scale0(v[k])) return SETAE_ERR_INVALID;
     if (k > 0 && !(t[k] - t[k - 1] >= setae_protocol_min_step(t[k]))) return SETAE_ERR_INVALID;
   }
   setae_protocol *p;

@@ -7,10 +7,10 @@
 #include <stdlib.h>
 
 #include "setae/error.h"
+#include "util/scale.h"
 #include "scene/scene_impl.h"
 
 /* 1 if v > 0 lies in the scale range [SETAE_SCALE_MIN, SETAE_SCALE_MAX] (scene.h); 0 for NaN. */
-static int in_scale(double v) { return v >= SETAE_SCALE_MIN && v <= SETAE_SCALE_MAX; }
 
 int setae_scene_create(setae_scene **out) {
   if (!out) return SETAE_ERR_INVALID;
@@ -60,7 +60,7 @@ int setae_scene_set_material(setae_scene *s, const setae_material *m) {
 }
 
 int setae_scene_set_winkler(setae_scene *s, double k_inf) {
-  if (!s || !in_scale(k_inf)) return SETAE_ERR_INVALID;
+  if (!s || !setae_in_scale(k_inf)) return SETAE_ERR_INVALID;
   s->foundation = SETAE_FOUNDATION_WINKLER;
   s->k_inf = k_inf;
   return SETAE_OK;
@@ -68,12 +68,12 @@ int setae_scene_set_winkler(setae_scene *s, double k_inf) {
 
 int setae_scene_set_fibrillar(setae_scene *s, const setae_fibril_array *f) {
   if (!s || !f) return SETAE_ERR_INVALID;
-  if (!(in_scale(f->E_inf) && f->nu >= 0 && f->nu <= 0.5 && in_scale(f->b) && in_scale(f->l) &&
-        in_scale(f->spacing) && f->spacing > 2 * f->b))
+  if (!(setae_in_scale(f->E_inf) && f->nu >= 0 && f->nu <= 0.5 && setae_in_scale(f->b) && setae_in_scale(f->l) &&
+        setae_in_scale(f->spacing) && f->spacing > 2 * f->b))
     return SETAE_ERR_INVALID;
   if (f->lattice != SETAE_LATTICE_SQUARE && f->lattice != SETAE_LATTICE_HEXAGONAL)
     return SETAE_ERR_INVALID;
-  if (!isnan(f->lambda_s) && !in_scale(f->lambda_s)) return SETAE_ERR_INVALID;
+  if (!isnan(f->lambda_s) && !setae_in_scale(f->lambda_s)) return SETAE_ERR_INVALID;
   setae_fibrillar_derived d;
   d.E_inf = f->E_inf;
   d.lambda_f = M_PI * f->b * f->b * (1 - f->nu * f->nu) / f->l;
@@ -84,7 +84,7 @@ int setae_scene_set_fibrillar(setae_scene *s, const setae_fibril_array *f) {
   d.c0bar = d.c0 * d.A_e;
   d.k_inf = f->E_inf / d.c0bar;
   d.from_geometry = 1;
-  if (!in_scale(d.k_inf)) return SETAE_ERR_INVALID; /* each input in range, the ratio not */
+  if (!setae_in_scale(d.k_inf)) return SETAE_ERR_INVALID; /* each input in range, the ratio not */
   s->foundation = SETAE_FOUNDATION_FIBRILLAR;
   s->fib = d;
   s->k_inf = d.k_inf;
@@ -92,7 +92,7 @@ int setae_scene_set_fibrillar(setae_scene *s, const setae_fibril_array *f) {
 }
 
 int setae_scene_set_fibrillar_c0bar(setae_scene *s, double E_inf, double c0bar) {
-  if (!s || !in_scale(E_inf) || !in_scale(c0bar) || !in_scale(E_inf / c0bar))
+  if (!s || !setae_in_scale(E_inf) || !setae_in_scale(c0bar) || !setae_in_scale(E_inf / c0bar))
     return SETAE_ERR_INVALID;
   setae_fibrillar_derived d = {NAN, NAN, NAN, NAN, c0bar, E_inf / c0bar, E_inf, 0};
   s->foundation = SETAE_FOUNDATION_FIBRILLAR;
@@ -108,7 +108,7 @@ int setae_scene_fibrillar(const setae_scene *s, setae_fibrillar_derived *out) {
 }
 
 int setae_scene_set_sphere(setae_scene *s, double R) {
-  if (!s || !in_scale(R)) return SETAE_ERR_INVALID;
+  if (!s || !setae_in_scale(R)) return SETAE_ERR_INVALID;
   s->R = R;
   return SETAE_OK;
 }
@@ -135,7 +135,7 @@ int setae_scene_set_adhesion_none(setae_scene *s) {
 }
 
 int setae_scene_set_adhesion_pc(setae_scene *s, double p_c) {
-  if (!s || !in_scale(p_c)) return SETAE_ERR_INVALID;
+  if (!s || !setae_in_scale(p_c)) return SETAE_ERR_INVALID;
   clear_law(s);
   s->adhesion = SETAE_ADHESION_PC;
   s->p_c = p_c;
@@ -143,7 +143,7 @@ int setae_scene_set_adhesion_pc(setae_scene *s, double p_c) {
 }
 
 int setae_scene_set_adhesion_schapery(setae_scene *s, double p_c) {
-  if (!s || !in_scale(p_c)) return SETAE_ERR_INVALID;
+  if (!s || !setae_in_scale(p_c)) return SETAE_ERR_INVALID;
   clear_law(s);
   s->adhesion = SETAE_ADHESION_SCHAPERY;
   s->p_c = p_c;
@@ -151,10 +151,10 @@ int setae_scene_set_adhesion_schapery(setae_scene *s, double p_c) {
 }
 
 int setae_scene_set_adhesion_schapery_gc(setae_scene *s, double Gc, double b, double chi) {
-  if (!s || !in_scale(Gc) || !in_scale(b) || !in_scale(chi)) return SETAE_ERR_INVALID;
+  if (!s || !setae_in_scale(Gc) || !setae_in_scale(b) || !setae_in_scale(chi)) return SETAE_ERR_INVALID;
   if (s->foundation != SETAE_FOUNDATION_FIBRILLAR) return SETAE_ERR_STATE;
   double pc = sqrt(b * s->fib.E_inf * Gc / chi); /* eq. 63 */
-  if (!in_scale(pc)) return SETAE_ERR_INVALID;
+  if (!setae_in_scale(pc)) return SETAE_ERR_INVALID;
   clear_law(s);
   s->adhesion = SETAE_ADHESION_SCHAPERY;
   s->p_c = pc;
@@ -165,7 +165,7 @@ int setae_scene_set_adhesion_schapery_gc(setae_scene *s, double Gc, double b, do
 }
 
 int setae_scene_set_adhesion_slp(setae_scene *s, double dl_max) {
-  if (!s || !(dl_max == 0 || in_scale(dl_max))) return SETAE_ERR_INVALID;
+  if (!s || !(dl_max == 0 || setae_in_scale(dl_max))) return SETAE_ERR_INVALID;
   clear_law(s);
   s->adhesion = SETAE_ADHESION_SLP;
   s->dl_max = dl_max;
@@ -174,7 +174,7 @@ int setae_scene_set_adhesion_slp(setae_scene *s, double dl_max) {
 
 int setae_scene_set_output(setae_scene *s, size_t n, double t_stop) {
   if (!s || n < 2 || n > SETAE_OUTPUT_N_MAX) return SETAE_ERR_INVALID;
-  if (!isnan(t_stop) && !in_scale(t_stop)) return SETAE_ERR_INVALID;
+  if (!isnan(t_stop) && !setae_in_scale(t_stop)) return SETAE_ERR_INVALID;
   s->n_out = n;
   s->t_stop = t_stop;
   return SETAE_OK;
