@@ -27,13 +27,21 @@ static double rel(double a, double b) {
 
 static int runs, failures_clean, successes_same;
 
-static void one_scene(const char *path) {
+/* path: a scene; mat: NULL, or a material file that replaces the scene's material (Prony
+ * spectra reach the fast-term merge and its interconversion inside the run) */
+static void one_scene(const char *path, const char *mat) {
   char err[512];
   setae_scene *sc = NULL;
   if (setae_scene_load(path, &sc, err, sizeof err)) {
     fprintf(stderr, "cannot load %s: %s\n", path, err);
     CHECK(0);
     return;
+  }
+  if (mat) {
+    setae_material *m = NULL;
+    CHECK(setae_material_load(mat, &m, err, sizeof err) == SETAE_OK);
+    CHECK(m && setae_scene_set_material(sc, m) == SETAE_OK);
+    setae_material_free(&m);
   }
   const double pt[2] = {1.0, 1e300};
   setae_solver *sv = NULL;
@@ -109,8 +117,16 @@ int main(int argc, char **argv) {
   for (size_t k = 0; k < nn; k++) {
     char path[1024];
     snprintf(path, sizeof path, "%s/%s", argv[1], names[k]);
-    one_scene(path);
+    one_scene(path, NULL);
     free(names[k]);
+  }
+  const char *mats[] = {"pdms_8term.ini", "acrylic_psa_10term.ini", "broad_20term.ini"};
+  for (int k = 0; k < 3; k++) {
+    char sp[1024], mp[1024];
+    snprintf(sp, sizeof sp, "%s/schapery_winkler.ini", argv[1]);
+    snprintf(mp, sizeof mp, "%s/materials/%s", argv[1], mats[k]);
+    one_scene(sp, mp);
+    nn++;
   }
   printf("fault injection: %zu scenes, %d faulty runs: %d failed cleanly, %d unaffected\n", nn,
          runs, failures_clean, successes_same);

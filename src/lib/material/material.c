@@ -2,6 +2,7 @@
 #include "setae/material.h"
 #include "setae/error.h"
 #include "setae/scene.h" /* the scale range SETAE_SCALE_MIN, SETAE_SCALE_MAX */
+#include "util/fault.h"
 #include "util/numerics.h"
 #include "util/scale.h"
 
@@ -151,7 +152,7 @@ static double chart_fn(double x, void *params) {
 static int brent(gsl_root_fsolver *s, gsl_function *F, double lo, double hi, double epsabs,
                  double epsrel, double *root) {
   *root = 0.5 * (lo + hi);
-  if (gsl_root_fsolver_set(s, F, lo, hi) != GSL_SUCCESS)
+  if (setae_fault_fire(SETAE_FAULT_GSL) || gsl_root_fsolver_set(s, F, lo, hi) != GSL_SUCCESS)
     return -1;
   for (int iter = 0; iter < 200; iter++) {
     if (gsl_root_fsolver_iterate(s) != GSL_SUCCESS)
@@ -282,7 +283,7 @@ static int term_cmp(const void *a, const void *b) {
 
 /* Allocates a material with room for n terms (arrays uninitialized); NULL on failure. */
 static setae_material *material_alloc(size_t n) {
-  setae_material *m = calloc(1, sizeof *m);
+  setae_material *m = setae_calloc(1, sizeof *m);
   if (!m)
     return NULL;
   m->n = n;
@@ -292,7 +293,7 @@ static setae_material *material_alloc(size_t n) {
       free(m);
       return NULL;
     }
-    m->block = malloc(4 * n * sizeof(double));
+    m->block = setae_malloc(4 * n * sizeof(double));
     if (!m->block) {
       free(m);
       return NULL;
@@ -326,7 +327,7 @@ int setae_material_create_prony(size_t n, const double g[], const double tau[],
   if (kept > 0) {
     if (kept > SIZE_MAX / sizeof *terms)
       return SETAE_ERR_NOMEM;
-    terms = malloc(kept * sizeof *terms);
+    terms = setae_malloc(kept * sizeof *terms);
     if (!terms)
       return SETAE_ERR_NOMEM;
     size_t k = 0;
