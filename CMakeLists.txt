@@ -40,7 +40,7 @@ add_library(setae ${SETAE_LIB_SOURCES})
 target_include_directories(setae PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/lib)
 target_link_libraries(setae PUBLIC SUNDIALS::ida_shared SUNDIALS::cvode_shared
-                      SUNDIALS::kinsol_shared SUNDIALS::nvecserial_shared
+                      SUNDIALS::nvecserial_shared
                       SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
                       GSL::gsl PkgConfig::INIH ${MATH_LIBRARY})
 setae_warnings(setae)
