@@ -17,6 +17,7 @@ find_package(SUNDIALS 6.4 REQUIRED CONFIG)
 find_package(GSL REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 find_library(MATH_LIBRARY m)
 
 # Warning flags, set once.
@@ -42,7 +43,7 @@ target_include_directories(setae PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 target_link_libraries(setae PUBLIC SUNDIALS::ida_shared SUNDIALS::cvode_shared
                       SUNDIALS::kinsol_shared SUNDIALS::nvecserial_shared
                       SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
-                      GSL::gsl PkgConfig::INIH ${MATH_LIBRARY})
+                      GSL::gsl PkgConfig::INIH PkgConfig::FFTW3 ${MATH_LIBRARY})
 setae_warnings(setae)
 
 add_executable(setae_cli src/cli/main.c)
