@@ -14,7 +14,7 @@
  * of c times those of x.
  *
  * FFT path (Hockney's zero padding). The box is embedded in a P x Q grid, P >= 2 ni - 1 and
- * Q >= 2 nj - 1 (the smallest 2^a 3^b 5^c 7^d sizes), on which the kernel laid out circularly,
+ * Q >= 2 nj - 1 (the smallest even 2^a 3^b 5^c sizes, or 1), on which the kernel laid out circularly,
  *     g(a, b) = c(a', b'),  a' = a (a < ni), a - P (a > P - ni), b' likewise, 0 elsewhere,
  * turns the aperiodic sum over the box into a circular convolution with no wrap-around. Its DFT
  * g^ is computed once at plan time (FFTW r2c); since g is real and even, g^ is real and only its

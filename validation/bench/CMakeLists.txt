@@ -15,3 +15,9 @@ setae_warnings(setae_refconv)
 add_executable(setae_scaling scaling.c)
 target_link_libraries(setae_scaling PRIVATE setae)
 setae_warnings(setae_scaling)
+# The lattice product y = C x (setae/toeplitz.h), FFT against dense (a program, not a test):
+#   build/validation/bench/setae_toeplitz_bench validation/toeplitz.csv, then
+#   gnuplot -e "csv='validation/toeplitz.csv'; out='validation/fig/toeplitz.png'" validation/bench/toeplitz.gp
+add_executable(setae_toeplitz_bench toeplitz_bench.c)
+target_link_libraries(setae_toeplitz_bench PRIVATE setae)
+setae_warnings(setae_toeplitz_bench)
