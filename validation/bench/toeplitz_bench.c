@@ -1,7 +1,8 @@
 /* toeplitz_bench.c: cost of the lattice product y = C x (setae/toeplitz.h) against the number of
  * pillars N, FFT (FFTW_ESTIMATE and FFTW_MEASURE plans) and dense, one thread.
  *
- * Times are this thread's CPU time (CLOCK_THREAD_CPUTIME_ID).
+ * Times are this thread's CPU time (CLOCK_THREAD_CPUTIME_ID). FFTW's wisdom is forgotten before
+ * every plan, so that no plan inherits a faster algorithm that an earlier MEASURE plan found.
  * Patch: the square lattice, spacing 1, the circular patch of radius R = sqrt(N_target / pi);
  * kernel: the half-space 1/(pi d), self term 1 at (0, 0). Per N: plan time (one create), time per
  * product (the median of repeats after one warm-up product; repeats fill >= 0.3 s, 5 to 1001),
@@ -19,6 +20,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+
+#include <fftw3.h>
 
 #include "setae/error.h"
 #include "setae/toeplitz.h"
@@ -74,6 +77,7 @@ typedef struct {
 static timing run(const setae_toeplitz_patch *pa, unsigned flags, const double *x, double *y) {
   timing tm = {NAN, NAN, 0, 0};
   setae_toeplitz *p = NULL;
+  fftw_forget_wisdom(); /* each plan from scratch: no wisdom of an earlier plan of the same size */
   double t0 = now();
   int st = setae_toeplitz_create_fn(pa, halfspace, NULL, flags, &p);
   tm.plan = now() - t0;
