@@ -28,6 +28,10 @@
  * Dense path. The N x N matrix is built from the same kernel (N <= SETAE_TOEPLITZ_DENSE_MAX) and
  * y = C x is a plain O(N^2) matrix-vector product: for small N and as the reference.
  *
+ * Reproducibility. One plan gives the same bits for the same x every time. Two plans of the same
+ * patch may differ in the last bits: FFTW keeps wisdom per process, so an ESTIMATE plan made after
+ * a MEASURE plan of the same size may use the measured algorithm (fftw_forget_wisdom resets it).
+ *
  * Threads. setae_toeplitz_apply keeps its work arrays in the plan: it may be called any number of
  * times, from one thread at a time per plan; different plans may be applied concurrently.
  * setae_toeplitz_create and setae_toeplitz_free call FFTW's planner, which is not thread-safe:
