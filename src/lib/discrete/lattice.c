@@ -1,0 +1,185 @@
+/* lattice.c: the pillar sites of a patch on a square or hexagonal lattice (setae/lattice.h). */
+#include "setae/lattice.h"
+
+#include <float.h>
+#include <gsl/gsl_math.h>
+#include <math.h>
+#include <stdlib.h>
+
+#include "setae/error.h"
+#include "util/fault.h"
+
+struct setae_lattice_sites {
+  setae_lattice type;
+  double spacing, radius;
+  size_t n;
+  long *i, *j;
+  double *x, *y;
+  long imin, imax, jmin, jmax;
+};
+
+static const double SQRT3_2 = 0.86602540378443864676; /* sqrt(3)/2 */
+
+static int type_known(setae_lattice type) {
+  return type == SETAE_LATTICE_SQUARE || type == SETAE_LATTICE_HEXAGONAL;
+}
+
+static double cell_area(setae_lattice type, double s) {
+  return type == SETAE_LATTICE_SQUARE ? s * s : SQRT3_2 * s * s;
+}
+
+double setae_lattice_count_estimate(setae_lattice type, double spacing, double radius) {
+  if (!type_known(type)) return NAN;
+  double r = radius / spacing; /* in lattice units first: no overflow of radius^2 for sane ratios */
+  return M_PI * r * r / (type == SETAE_LATTICE_SQUARE ? 1.0 : SQRT3_2);
+}
+
+/* The patch in lattice units: the integer form q(i, j) <= T, where q = i^2 + j^2 (square) or
+ * (2i + j)^2 + 3j^2 (hexagonal, = 4 |x|^2/s^2) and T the matching bound with the rounding slack. */
+typedef struct {
+  setae_lattice type;
+  double T;
+  long jmax;
+} patch;
+
+static double q_of(const patch *p, long i, long j) {
+  if (p->type == SETAE_LATTICE_SQUARE) return (double)i * (double)i + (double)j * (double)j;
+  double m = 2.0 * (double)i + (double)j;
+  return m * m + 3.0 * (double)j * (double)j;
+}
+
+/* Range ilo..ihi of row j inside the patch; ilo > ihi when the row is empty. The exact integer test
+ * decides; sqrt only gives the start. */
+static void row_range(const patch *p, long j, long *ilo, long *ihi) {
+  double jj = (double)j, rem;
+  long hi;
+  if (p->type == SETAE_LATTICE_SQUARE) {
+    rem = p->T - jj * jj;
+    hi = rem >= 0 ? (long)floor(sqrt(rem)) : -1;
+  } else {
+    /* (2i + j)^2 <= T - 3 j^2: 2i + j <= m, i <= (m - j)/2 */
+    rem = p->T - 3.0 * jj * jj;
+    hi = rem >= 0 ? (long)floor((floor(sqrt(rem)) - jj) / 2.0) : -(labs(j) + 2);
+  }
+  if (rem < 0) {
+    *ilo = 1;
+    *ihi = 0;
+    return;
+  }
+  while (q_of(p, hi + 1, j) <= p->T) hi++;
+  while (hi >= -labs(j) - 1 && q_of(p, hi, j) > p->T) hi--;
+  /* symmetry (i, j) -> (-i, -j) maps row j to row -j; within a row the set is an interval around
+   * the centre i = -j/2 (hexagonal) or 0 (square): the lower end mirrors the upper one */
+  long lo = p->type == SETAE_LATTICE_SQUARE ? -hi : -hi - j;
+  if (q_of(p, hi, j) > p->T) { /* nothing in this row */
+    *ilo = 1;
+    *ihi = 0;
+    return;
+  }
+  *ilo = lo;
+  *ihi = hi;
+}
+
+int setae_lattice_create(setae_lattice type, double spacing, double radius,
+                         setae_lattice_sites **out) {
+  if (!out || !type_known(type) || !isfinite(spacing) || !(spacing > 0) || !isfinite(radius) ||
+      !(radius > 0))
+    return SETAE_ERR_INVALID;
+  double est = setae_lattice_count_estimate(type, spacing, radius);
+  if (!(est <= (double)SETAE_LATTICE_N_MAX)) return SETAE_ERR_INVALID; /* before any loop */
+  patch p;
+  p.type = type;
+  double r = radius / spacing;
+  p.T = (type == SETAE_LATTICE_SQUARE ? r * r : 4.0 * r * r) * (1.0 + 8.0 * DBL_EPSILON);
+  p.jmax = type == SETAE_LATTICE_SQUARE ? (long)floor(sqrt(p.T)) : (long)floor(sqrt(p.T / 3.0));
+  /* exact count first */
+  size_t n = 0;
+  for (long j = -p.jmax; j <= p.jmax; j++) {
+    long lo, hi;
+    row_range(&p, j, &lo, &hi);
+    if (hi >= lo) n += (size_t)(hi - lo + 1);
+  }
+  if (n > SETAE_LATTICE_N_MAX || n == 0) return SETAE_ERR_INVALID;
+  setae_lattice_sites *L = setae_calloc(1, sizeof *L);
+  if (!L) return SETAE_ERR_NOMEM;
+  L->i = setae_malloc(n * sizeof *L->i);
+  L->j = setae_malloc(n * sizeof *L->j);
+  L->x = setae_malloc(n * sizeof *L->x);
+  L->y = setae_malloc(n * sizeof *L->y);
+  if (!L->i || !L->j || !L->x || !L->y) {
+    setae_lattice_free(&L);
+    return SETAE_ERR_NOMEM;
+  }
+  L->type = type;
+  L->spacing = spacing;
+  L->radius = radius;
+  L->n = n;
+  L->imin = L->jmin = 0;
+  L->imax = L->jmax = 0;
+  size_t k = 0;
+  double dy = type == SETAE_LATTICE_SQUARE ? spacing : SQRT3_2 * spacing;
+  for (long j = -p.jmax; j <= p.jmax; j++) {
+    long lo, hi;
+    row_range(&p, j, &lo, &hi);
+    for (long i = lo; i <= hi; i++, k++) {
+      L->i[k] = i;
+      L->j[k] = j;
+      L->x[k] = type == SETAE_LATTICE_SQUARE ? (double)i * spacing
+                                              : ((double)i + 0.5 * (double)j) * spacing;
+      L->y[k] = (double)j * dy;
+      if (i < L->imin) L->imin = i;
+      if (i > L->imax) L->imax = i;
+      if (j < L->jmin) L->jmin = j;
+      if (j > L->jmax) L->jmax = j;
+    }
+  }
+  *out = L;
+  return SETAE_OK;
+}
+
+void setae_lattice_free(setae_lattice_sites **L) {
+  if (!L || !*L) return;
+  free((*L)->i);
+  free((*L)->j);
+  free((*L)->x);
+  free((*L)->y);
+  free(*L);
+  *L = NULL;
+}
+
+setae_lattice setae_lattice_type(const setae_lattice_sites *L) { return L->type; }
+double setae_lattice_spacing(const setae_lattice_sites *L) { return L->spacing; }
+double setae_lattice_radius(const setae_lattice_sites *L) { return L->radius; }
+double setae_lattice_cell_area(const setae_lattice_sites *L) {
+  return cell_area(L->type, L->spacing);
+}
+size_t setae_lattice_n(const setae_lattice_sites *L) { return L->n; }
+const long *setae_lattice_i(const setae_lattice_sites *L) { return L->i; }
+const long *setae_lattice_j(const setae_lattice_sites *L) { return L->j; }
+const double *setae_lattice_x(const setae_lattice_sites *L) { return L->x; }
+const double *setae_lattice_y(const setae_lattice_sites *L) { return L->y; }
+
+int setae_lattice_site(const setae_lattice_sites *L, size_t k, long *i, long *j, double *x,
+                       double *y) {
+  if (!L || k >= L->n) return SETAE_ERR_INVALID;
+  if (i) *i = L->i[k];
+  if (j) *j = L->j[k];
+  if (x) *x = L->x[k];
+  if (y) *y = L->y[k];
+  return SETAE_OK;
+}
+
+void setae_lattice_bounds(const setae_lattice_sites *L, long *imin, long *imax, long *jmin,
+                          long *jmax) {
+  if (imin) *imin = L->imin;
+  if (imax) *imax = L->imax;
+  if (jmin) *jmin = L->jmin;
+  if (jmax) *jmax = L->jmax;
+}
+
+double setae_lattice_distance(setae_lattice type, double spacing, long di, long dj) {
+  double a = (double)di, b = (double)dj;
+  if (type == SETAE_LATTICE_SQUARE) return spacing * sqrt(a * a + b * b);
+  if (type == SETAE_LATTICE_HEXAGONAL) return spacing * sqrt(a * a + a * b + b * b);
+  return NAN;
+}
