@@ -95,7 +95,7 @@ static double rem_integrand(double x, void *vp) {
 }
 
 /* R(rho) on [0, XMAX], in pieces of width <= min(PIECE_MAX, pi/rho) (each at most half a period of
- * J0), each by adaptive Gauss-Kronrod 21 with an absolute tolerance proportional to its width.
+ * J0), each by adaptive Gauss-Kronrod 21; the absolute error is below ~2e-14 of int |1 - K| dx.
  * rho = 0 gives A0. The GSL_FAULT site makes it fail on purpose in tests. */
 static int layer_remainder(double rho, double nu, gsl_integration_workspace *w, double *out) {
   double h = PIECE_MAX;
@@ -107,8 +107,11 @@ static int layer_remainder(double rho, double nu, gsl_integration_workspace *w, 
   for (size_t k = 0; k < npieces; k++) {
     double a = (double)k * h, b = (double)(k + 1) * h, r, err;
     if (b > XMAX) b = XMAX;
-    int st = gsl_integration_qag(&F, a, b, 1e-17 * (b - a), EPSREL, QAG_LIMIT, GSL_INTEG_GAUSS21,
-                                 w, &r, &err);
+    /* |integrand| <= 1 - K(a) on the piece (1 - K decreases, |J0| <= 1): an absolute tolerance of
+     * 2e-14 of that bound on int |f| stays above GSL's round-off floor (50 eps int |f|), so a piece
+     * whose integral cancels to ~0 converges instead of reporting GSL_EROUND */
+    double tol = 2e-14 * (b - a) * setae_compliance_layer_one_minus_K(a, nu) + 1e-300;
+    int st = gsl_integration_qag(&F, a, b, tol, EPSREL, QAG_LIMIT, GSL_INTEG_GAUSS21, w, &r, &err);
     if (st != GSL_SUCCESS || !isfinite(r) || setae_fault_fire(SETAE_FAULT_GSL))
       return SETAE_ERR_SOLVER;
     sum += r;
@@ -244,8 +247,9 @@ int setae_lattice_compliance_table(const setae_lattice_sites *L, double c0,
       } else if (bk->type == SETAE_BACKING_HALFSPACE) {
         v = 1 / (M_PI * setae_lattice_distance(type, s, di, dj));
       } else {
+        /* the same d (exact integer q under the root) and rho = d/H as the pointwise kernel */
         uint64_t q = q_index(type, di, dj);
-        double rho = sqrt((double)q) / Hs;
+        double rho = setae_lattice_distance(type, s, di, dj) / bk->H;
         if (rho > SETAE_LAYER_RHO_CUT) {
           v = 0;
         } else {
