@@ -38,12 +38,17 @@
  *       int c r^2 dA = -8 a3 H^3   (a3 = 2/3 at nu = 1/2, the incompressible non-local layer);
  *     the first is the thin compressible limit: a smooth load p acts locally, E_inf* w = p int c dA,
  *     a Winkler foundation with k = E_inf*(1 - nu)^2/((1 - 2nu) H) = E(1-nu)/((1+nu)(1-2nu)H);
- *   - c(d) decays exponentially for d >> H (c^ is an even analytic function of |q|); for nu near
- *     1/2 it turns NEGATIVE (surface heave): c(H)/(1/(pi H)) = -0.1257 at nu = 1/2. Do not rely
- *     on C_jk > 0; C stays symmetric positive definite but is not an M-matrix.
- *   - beyond rho = SETAE_LAYER_RHO_CUT the kernel is returned as exactly 0: there
- *     |c| (pi d) < 2e-16 for every nu in [0, 1/2] (the slowest decay is nu = 1/2, like
- *     e^{-0.739 rho}, from the pole of K at x = i y, y = cos y).
+ *   - c(d) decays exponentially for d >> H (c^ is an even analytic function of |q|) and turns
+ *     NEGATIVE at d of order H (surface heave): c pi d = -0.1257 at d = H, nu = 1/2 (DISCRETE.md's
+ *     "-0.12 at d = H = 10b" is the disc-averaged form, -0.1204); it is negative at d = 3H even for
+ *     nu = 0 (-0.0053). Do not rely on C_jk >= 0: C is not an M-matrix on a layer. The continuous
+ *     kernel is positive definite (c^ > 0); that the lattice matrix with diagonal c0 is positive
+ *     definite is not checked here.
+ *   - beyond rho = SETAE_LAYER_RHO_CUT the kernel is returned as exactly 0. The slowest decay of the
+ *     nu sampled (0 ... 1/2) is nu = 1/2, like e^{-0.739 rho} (the pole of K at x = i y, y = cos y):
+ *     c pi d = -3.6e-10 at rho = 30 and 3.5e-16 at rho = 50, the level of the quadrature noise.
+ * Cost: one layer value takes ~0.1 ms (rho << 1) to ~2 ms (rho near the cut), as the integral is
+ * taken in pieces of half a J0 period; the table computes each distinct d once.
  *
  * Status codes are those of setae/error.h. A GSL quadrature that does not converge gives
  * SETAE_ERR_SOLVER (the list has no quadrature code; "numerical solve failed"). */
