@@ -374,6 +374,47 @@ static void check_table(setae_lattice t) {
   setae_lattice_free(&L);
 }
 
+/* A layer table large enough to be interpolated (more than a thousand distinct distances inside
+ * the cut) against the direct pointwise kernel, on a sample of entries: the error relative to the
+ * half-space value 1/(pi d), and exact zeros beyond the cut. */
+static void check_table_interpolated(setae_lattice t, double H, double nu) {
+  double s = 1.0;
+  setae_lattice_sites *L = NULL;
+  CHECK(setae_lattice_create(t, s, 40 * s, &L) == SETAE_OK);
+  if (!L) return;
+  long i0, i1, j0, j1;
+  setae_lattice_bounds(L, &i0, &i1, &j0, &j1);
+  long dim = i1 - i0, djm = j1 - j0;
+  size_t nx = (size_t)(2 * dim + 1), ny = (size_t)(2 * djm + 1);
+  double *C = malloc(nx * ny * sizeof *C);
+  CHECK(C != NULL);
+  setae_backing_spec bk = {SETAE_BACKING_LAYER, H, nu};
+  CHECK(C && setae_lattice_compliance_table(L, 1.0, &bk, dim, djm, C) == SETAE_OK);
+  double worst = 0;
+  int bad_cut = 0, bad = 0;
+  size_t sampled = 0;
+  for (size_t k = 0; C && k < nx * ny; k += 37) {
+    long di = (long)(k % nx) - dim, dj = (long)(k / nx) - djm;
+    if (di == 0 && dj == 0) continue;
+    double d = setae_lattice_distance(t, s, di, dj), w = NAN;
+    if (d / H > SETAE_LAYER_RHO_CUT) {
+      if (C[k] != 0) bad_cut++;
+      continue;
+    }
+    if (setae_compliance_offdiag(&bk, d, &w) != SETAE_OK) bad++;
+    double e = fabs(C[k] - w) * PI * d;
+    if (e > worst) worst = e;
+    sampled++;
+  }
+  printf("interpolated layer table, type %d, H = %g s, nu = %g: %zu entries sampled, max |C - c| pi d"
+         " = %.2e\n",
+         (int)t, H, nu, sampled, worst);
+  CHECK(bad == 0 && bad_cut == 0);
+  CHECK(worst <= 1e-13);
+  free(C);
+  setae_lattice_free(&L);
+}
+
 int main(void) {
   double radii[] = {0.3, 1.0, 2.5, 5.0, 7.3, 12.05, 20.2, 57.9};
   for (size_t k = 0; k < NELEM(radii); k++) {
@@ -389,5 +430,7 @@ int main(void) {
   check_c0();
   check_table(SETAE_LATTICE_SQUARE);
   check_table(SETAE_LATTICE_HEXAGONAL);
+  check_table_interpolated(SETAE_LATTICE_SQUARE, 4.0, 0.5);
+  check_table_interpolated(SETAE_LATTICE_HEXAGONAL, 0.9, 0.3);
   CHECK_DONE();
 }

@@ -7,6 +7,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 
+#include <gsl/gsl_chebyshev.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_math.h>
 #include <gsl/gsl_integration.h>
@@ -199,6 +200,61 @@ static uint64_t q_index(setae_lattice type, long di, long dj) {
   return (uint64_t)q;
 }
 
+/* For a table that needs many distinct distances, R(rho) (smooth: analytic for |Im rho| < 2, since
+ * 1 - K decays like e^{-2x}) is interpolated instead: Chebyshev series of order CHEB_ORDER on the
+ * panels [k, k+1], k = 0 .. 49 of [0, SETAE_LAYER_RHO_CUT], each built from CHEB_ORDER + 1 direct
+ * values on first use (Bernstein ellipse parameter ~8 for a strip of half-width 2: the
+ * interpolation error is ~8^-30, below the values' own quadrature noise). Worth it once more than
+ * CHEB_MIN distinct distances are needed. tests/test_lattice.c compares both paths. */
+#define CHEB_ORDER 30
+#define CHEB_PANELS 50
+#define CHEB_MIN 1000
+
+typedef struct {
+  double nu;
+  gsl_integration_workspace *w;
+  int status;
+} cheb_par;
+
+static double cheb_R(double rho, void *vp) {
+  cheb_par *p = vp;
+  double R = 0;
+  if (p->status == SETAE_OK) p->status = layer_remainder(rho, p->nu, p->w, &R);
+  return R;
+}
+
+typedef struct {
+  gsl_cheb_series *panel[CHEB_PANELS];
+  cheb_par par;
+} cheb_table;
+
+static void cheb_free(cheb_table *t) {
+  for (int k = 0; k < CHEB_PANELS; k++)
+    if (t->panel[k]) gsl_cheb_free(t->panel[k]);
+}
+
+/* g(rho) for 0 < rho <= SETAE_LAYER_RHO_CUT from the panel that holds rho, built on first use. */
+static int cheb_g(cheb_table *t, double rho, double *g) {
+  int k = (int)floor(rho);
+  if (k >= CHEB_PANELS) k = CHEB_PANELS - 1;
+  if (!t->panel[k]) {
+    gsl_cheb_series *cs = gsl_cheb_alloc(CHEB_ORDER);
+    if (!cs || setae_fault_fire(SETAE_FAULT_ALLOC)) {
+      if (cs) gsl_cheb_free(cs);
+      return SETAE_ERR_NOMEM;
+    }
+    gsl_function F = {cheb_R, &t->par};
+    int st = gsl_cheb_init(cs, &F, (double)k, (double)(k + 1));
+    if (st != GSL_SUCCESS || t->par.status != SETAE_OK) {
+      gsl_cheb_free(cs);
+      return t->par.status != SETAE_OK ? t->par.status : SETAE_ERR_SOLVER;
+    }
+    t->panel[k] = cs;
+  }
+  *g = (1 / rho - gsl_cheb_eval(t->panel[k], rho)) / M_PI;
+  return SETAE_OK;
+}
+
 int setae_lattice_compliance_table(const setae_lattice_sites *L, double c0,
                                    const setae_backing_spec *bk, long di_max, long dj_max,
                                    double *C) {
@@ -235,6 +291,19 @@ int setae_lattice_compliance_table(const setae_lattice_sites *L, double c0,
     for (size_t q = 0; q < qcap; q++) cache[q] = NAN;
   }
 
+  /* interpolate when many distinct distances lie inside the cut (the number of q <= qc bounds
+   * it); the pointwise kernel is direct */
+  cheb_table ct;
+  int use_cheb = 0;
+  if (bk->type == SETAE_BACKING_LAYER) {
+    for (int k = 0; k < CHEB_PANELS; k++) ct.panel[k] = NULL;
+    ct.par.nu = bk->nu;
+    ct.par.w = w;
+    ct.par.status = SETAE_OK;
+    double qc = floor(SETAE_LAYER_RHO_CUT * Hs * SETAE_LAYER_RHO_CUT * Hs) + 1;
+    double inside = qc < (double)nx * (double)ny ? qc : (double)nx * (double)ny;
+    use_cheb = inside > CHEB_MIN;
+  }
   int st = SETAE_OK;
   for (long dj = -dj_max; dj <= dj_max && st == SETAE_OK; dj++) {
     for (long di = -di_max; di <= di_max; di++) {
@@ -255,7 +324,7 @@ int setae_lattice_compliance_table(const setae_lattice_sites *L, double c0,
         } else {
           double g = q < qcap ? cache[q] : NAN;
           if (isnan(g)) {
-            st = layer_scaled(rho, bk->nu, w, &g);
+            st = use_cheb ? cheb_g(&ct, rho, &g) : layer_scaled(rho, bk->nu, w, &g);
             if (st != SETAE_OK) break;
             if (q < qcap) cache[q] = g;
           }
@@ -265,6 +334,7 @@ int setae_lattice_compliance_table(const setae_lattice_sites *L, double c0,
       C[k] = v;
     }
   }
+  if (use_cheb) cheb_free(&ct);
   free(cache);
   if (w) gsl_integration_workspace_free(w);
   return st;
