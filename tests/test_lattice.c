@@ -411,6 +411,14 @@ static void check_table_interpolated(setae_lattice t, double H, double nu) {
          (int)t, H, nu, sampled, worst);
   CHECK(bad == 0 && bad_cut == 0);
   CHECK(worst <= 1e-13);
+  /* the interpolated path's failures: a quadrature inside a panel, the panel's allocation */
+  setae_fault_reset();
+  setae_fault_arm(SETAE_FAULT_GSL, 100);
+  CHECK(C && setae_lattice_compliance_table(L, 1.0, &bk, dim, djm, C) == SETAE_ERR_SOLVER);
+  setae_fault_reset();
+  setae_fault_arm(SETAE_FAULT_ALLOC, 1); /* 0: the cache, 1: the first panel */
+  CHECK(C && setae_lattice_compliance_table(L, 1.0, &bk, dim, djm, C) == SETAE_ERR_NOMEM);
+  setae_fault_reset();
   free(C);
   setae_lattice_free(&L);
 }

@@ -48,7 +48,7 @@
  *     nu sampled (0 ... 1/2) is nu = 1/2, like e^{-0.739 rho} (the pole of K at x = i y, y = cos y):
  *     c pi d = -3.6e-10 at rho = 30 and 3.5e-16 at rho = 50, the level of the quadrature noise.
  * Cost: one layer value takes ~0.1 ms (rho << 1) to ~2 ms (rho near the cut), as the integral is
- * taken in pieces of half a J0 period; the table computes each distinct d once.
+ * taken in pieces of half a J0 period; the table below interpolates when that would add up.
  *
  * Status codes are those of setae/error.h. A GSL quadrature that does not converge gives
  * SETAE_ERR_SOLVER (the list has no quadrature code; "numerical solve failed"). */
@@ -174,7 +174,10 @@ int setae_compliance_offdiag(const setae_backing_spec *bk, double d, double *c);
  * with C(0, 0) = c0 and C(di, dj) = offdiag(d(di, dj)) otherwise, d from setae_lattice_distance
  * on L's lattice type and spacing. C(di, dj) = C(-di, -dj) exactly. The full difference range of
  * L is di_max = imax - imin, dj_max = jmax - jmin. The caller owns C, which must hold
- * (2 di_max + 1)(2 dj_max + 1) doubles. A layer kernel is computed once per distinct distance.
+ * (2 di_max + 1)(2 dj_max + 1) doubles. A layer kernel is computed once per distinct distance;
+ * when more than 1000 distinct distances lie inside the cut, from Chebyshev series (order 30) of
+ * the remainder R(rho) = int (1 - K) J0(rho x) dx on the panels [k, k+1] of rho, built from direct
+ * values on first use (error ~1e-14 of 1/(pi d), tests/test_lattice.c).
  * Errors: SETAE_ERR_INVALID for NULL pointers, c0 not finite and > 0, negative di_max or dj_max,
  * a size that overflows, or an invalid backing; SETAE_ERR_NOMEM, SETAE_ERR_SOLVER (C then holds
  * no meaningful values). */
