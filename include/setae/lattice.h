@@ -65,7 +65,7 @@ extern "C" {
 
 /* The most sites a patch may hold. setae_lattice_create refuses a larger patch up front, from the
  * estimate pi radius^2 / A_e (and then from the exact count), before allocating anything: about
- * 48 bytes per site here, and far more per pillar in an engine, so 2e7 sites is ~1 GB already. */
+ * 32 bytes per site here (i, j, x, y), far more per pillar in an engine: 2e7 sites is 640 MB here. */
 #define SETAE_LATTICE_N_MAX 20000000
 
 /* Layer kernel: H c(d) is returned as 0 for d/H > SETAE_LAYER_RHO_CUT (see above). */
