@@ -157,6 +157,7 @@ int setae_contact_solve(setae_toeplitz *C, size_t n, double beta, const double h
     return SETAE_ERR_NOMEM;
   }
   double *r = w, *t = w + n, *q = w + 2 * n;
+  memset(t, 0, n * sizeof *t); /* 0 * t must be 0 in the first (unconjugated) direction */
 
   /* the warm start, projected; an all-zero P starts from the uncoupled solution */
   int any = 0;
