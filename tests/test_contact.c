@@ -318,6 +318,51 @@ static void test_three(void) {
   patch_free(&q);
 }
 
+/* ---- a pillar pulled into contact by a negative coupling (a layer's heave), and a warm start that
+ * misses a contact ----------------------------------------------------------------------------
+ * C = [[1, -0.2], [-0.2, 1]], beta = 1, h = (1, -0.1): pillar 2's unloaded tip is clear of the
+ * punch, but pillar 1's load lifts it (C_21 < 0): r2 = -0.2 P1 + 0.1 < 0 at P2 = 0. Both in contact:
+ * P = C^-1 h = (0.98, 0.1)/0.96. The iterative solve from the warm start (1, 0) and the dense one
+ * from its initial set {h > 0} must both let pillar 2 enter. */
+static void test_enter(void) {
+  long ii[2] = {0, 1}, jj[2] = {0, 0};
+  double tab[3] = {-0.2, 1, -0.2};
+  setae_toeplitz_patch tp = {0, 1, 0, 0, 2, ii, jj};
+  for (unsigned fl = 0; fl < 2; fl++) {
+    setae_toeplitz *C = NULL;
+    CHECK(setae_toeplitz_create_table(&tp, tab, fl ? SETAE_TOEPLITZ_DENSE : 0u, &C) == SETAE_OK);
+    double h[2] = {1, -0.1}, P[2] = {1, 0}, Q[2];
+    setae_contact_options o = {1e-14, 0};
+    setae_contact_stats st;
+    CHECK(setae_contact_solve(C, 2, 1.0, h, NULL, &o, P, &st) == SETAE_OK);
+    CHECK(setae_contact_solve_dense(C, 2, 1.0, h, NULL, Q, &st) == SETAE_OK);
+    CHECK_CLOSE(P[0], 0.98 / 0.96, 1e-13);
+    CHECK_CLOSE(P[1], 0.1 / 0.96, 1e-13);
+    CHECK_CLOSE(Q[0], 0.98 / 0.96, 1e-14);
+    CHECK_CLOSE(Q[1], 0.1 / 0.96, 1e-14);
+    printf("pulled into contact (%s plan): P = (%.15g, %.15g), want (%.15g, %.15g)\n",
+           fl ? "dense" : "FFT", P[0], P[1], 0.98 / 0.96, 0.1 / 0.96);
+    setae_toeplitz_free(&C);
+  }
+  /* a warm start that misses a contact on a half-space row of 3: only the centre loaded */
+  double s = 1.5, c0 = 0.4, beta = 1.3;
+  kctx c = {SETAE_LATTICE_SQUARE, s, c0, 0, 0, K_HALF};
+  long ri[3] = {-1, 0, 1}, rj[3] = {0, 0, 0};
+  patch p = patch_make(&c, 3, ri, rj, 0);
+  double c1 = 1 / (PI * s), c2 = 1 / (2 * PI * s), det = (c0 + c2) * c0 - 2 * c1 * c1;
+  double h[3] = {0.8, 1.0, 0.8}, P[3] = {0, 5.0, 0};
+  double pp = (c0 * h[0] - c1 * h[1]) / (beta * det), q = ((c0 + c2) * h[1] - 2 * c1 * h[0]) / (beta * det);
+  setae_contact_options o = {1e-14, 0};
+  setae_contact_stats st;
+  CHECK(setae_contact_solve(p.C, 3, beta, h, NULL, &o, P, &st) == SETAE_OK);
+  CHECK_CLOSE(P[0], pp, 1e-13);
+  CHECK_CLOSE(P[1], q, 1e-13);
+  CHECK_CLOSE(P[2], pp, 1e-13);
+  printf("warm start missing two contacts: %zu iterations, P = (%.12g, %.12g, %.12g)\n",
+         st.iterations, P[0], P[1], P[2]);
+  patch_free(&p);
+}
+
 /* ---- random gaps: CG against the dense reference ---------------------------------------------- */
 
 static void compare_random(const kctx *c, double radius, double tol, int cold) {
@@ -520,6 +565,7 @@ int main(void) {
   test_none();
   test_two();
   test_three();
+  test_enter();
   kctx sq = {SETAE_LATTICE_SQUARE, 1.0, 0.55, 0, 0, K_HALF};
   kctx hx = {SETAE_LATTICE_HEXAGONAL, 1.0, 0.55, 0, 0, K_HALF};
   compare_random(&sq, 2.3, 1e-10, 1);  /* 21 sites */

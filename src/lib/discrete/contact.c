@@ -194,11 +194,11 @@ int setae_contact_solve(setae_toeplitz *C, size_t n, double beta, const double h
         G += r[j] * r[j];
         nc++;
       }
-    double tau;
-    if (nc == 0) {
-      tau = 1 / a0; /* nothing in contact: the overlapping pillars enter uncoupled */
+    if (nc == 0 || G == 0) {
+      /* no direction on the contact set (empty, or at equilibrium while free pillars overlap):
+       * the overlapping pillars enter with their uncoupled force, and the conjugation restarts */
       for (size_t j = 0; j < n; j++)
-        if (r[j] < 0) P[j] = -tau * r[j];
+        if (!ct_att(att, j) && !(P[j] > 0) && r[j] < 0) P[j] = -r[j] / a0;
       delta = 0;
     } else {
       double ratio = delta ? G / G_old : 0;
@@ -218,7 +218,7 @@ int setae_contact_solve(setae_toeplitz *C, size_t n, double beta, const double h
         rc = SETAE_ERR_SOLVER;
         break;
       }
-      tau = num / den;
+      double tau = num / den;
       size_t entered = 0;
       for (size_t j = 0; j < n; j++) {
         if (ct_att(att, j)) {
