@@ -169,7 +169,7 @@ static double hertz(double a_over_s, double c0, setae_lattice type, size_t *nc, 
 /* Measured: first order in s/a for both self terms (the error halves with s/a), +0.056 s/a with
  * the cell's own self term and -0.35 s/a with c0 = 1/(2b), b = s/4 (the pillar's self compliance
  * replaces the cell's: a local O(s) displacement error over the contact); the first-order
- * Richardson extrapolation 2 e(s) - e(2s) is within a few 1e-4 of Hertz. */
+ * Richardson extrapolation 2 e(s) - e(2s) at a/s = 40 is 4e-5 and -1.6e-4 from Hertz. */
 static void test_hertz(void) {
   /* c0 of a uniformly loaded square cell at its centre, 4 ln(1 + sqrt 2)/(pi s) (the consistent
    * self term), and c0 = 1/(2b) for pillars of radius b = s/4, lambda_f -> infinity */

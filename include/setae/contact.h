@@ -45,7 +45,10 @@
  *    length and A P for the exact gap, so round-off does not accumulate) and O(N) work. CG runs on
  *    the current contact set {P_j > 0} and the attached pillars; a pillar that overlaps while free
  *    enters with P_j = -tau r_j and restarts the conjugation (delta = 0); one that would go
- *    negative is set free (P_j = 0). Chosen over a primal-dual active set (semismooth Newton) with
+ *    negative is set free (P_j = 0); when the contact set has no direction (empty, or r = 0 on
+ *    it) while free pillars overlap, those enter with their uncoupled force -r_j/(beta c0). The
+ *    stopping test is the residual below, computed from a fresh product, so a slow iteration can
+ *    cost time but not accuracy. Chosen over a primal-dual active set (semismooth Newton) with
  *    SUNDIALS' PCG because it is the same Krylov work without an outer loop: the active set is
  *    updated at every CG step instead of once per Newton step, a warm start from the previous time
  *    level is simply the initial P, it needs no new link dependency, and it is the method the FFT

@@ -21,3 +21,8 @@ setae_warnings(setae_scaling)
 add_executable(setae_toeplitz_bench toeplitz_bench.c)
 target_link_libraries(setae_toeplitz_bench PRIVATE setae)
 setae_warnings(setae_toeplitz_bench)
+# The contact solve of one time level (setae/contact.h): CG against N, warm start, the dense
+# crossover (a program, not a test): build/validation/bench/setae_contact_bench validation/contact.csv
+add_executable(setae_contact_bench contact_bench.c)
+target_link_libraries(setae_contact_bench PRIVATE setae)
+setae_warnings(setae_contact_bench)
