@@ -43,13 +43,13 @@ static double now(void) {
 /* The plan of a lattice patch from the compliance table (lattice.h's layout is dj-major, the
  * plan's di-major: transposed here). */
 static setae_toeplitz *plan_of(const setae_lattice_sites *L, double c0, setae_backing type,
-                               unsigned flags) {
+                               double H, unsigned flags) {
   long i0, i1, j0, j1;
   setae_lattice_bounds(L, &i0, &i1, &j0, &j1);
   long dim = i1 - i0, djm = j1 - j0;
   size_t ti = (size_t)(2 * dim + 1), tj = (size_t)(2 * djm + 1);
   double *T = xmalloc(ti * tj * sizeof *T), *U = xmalloc(ti * tj * sizeof *U);
-  setae_backing_spec bk = {type, 0, 0};
+  setae_backing_spec bk = {type, H, 0.5};
   if (setae_lattice_compliance_table(L, c0, &bk, dim, djm, T) != SETAE_OK) exit(2);
   for (size_t a = 0; a < ti; a++)
     for (size_t b = 0; b < tj; b++) U[a * tj + b] = T[b * ti + a];
@@ -64,17 +64,21 @@ static setae_toeplitz *plan_of(const setae_lattice_sites *L, double c0, setae_ba
 
 /* ---- CG (FFT) against the dense reference ------------------------------------------------------ */
 
-static void compare(setae_lattice type, double radius, double tol, double approach, int attach) {
+static void compare(setae_lattice type, double radius, double tol, double approach, int attach,
+                    double H) {
   setae_lattice_sites *L = NULL;
   if (setae_lattice_create(type, 1.0, radius, &L) != SETAE_OK) exit(2);
   size_t n = setae_lattice_n(L);
   const double *x = setae_lattice_x(L), *y = setae_lattice_y(L);
   double c0 = 0.6, beta = 1.7;
-  setae_toeplitz *C = plan_of(L, c0, SETAE_BACKING_HALFSPACE, 0);
+  setae_backing bt = H > 0 ? SETAE_BACKING_LAYER : SETAE_BACKING_HALFSPACE;
+  setae_toeplitz *C = plan_of(L, c0, bt, H, 0);
   double *D = xmalloc(n * n * sizeof *D);
   for (size_t a = 0; a < n; a++)
     for (size_t b = 0; b < n; b++)
       D[a * n + b] = a == b ? c0 : 1 / (PI * hypot(x[a] - x[b], y[a] - y[b]));
+  if (H > 0 && setae_toeplitz_dense_matrix(C, D) != SETAE_OK) /* the layer: the plan's matrix */
+    exit(2);
   double *h = xmalloc(n * sizeof *h), *P = xmalloc(n * sizeof *P), *Q = xmalloc(n * sizeof *Q);
   unsigned char *att = xmalloc(n);
   double R = 2 * radius;
@@ -120,9 +124,9 @@ static void compare(setae_lattice type, double radius, double tol, double approa
   CHECK(res <= 1.01 * tol);
   CHECK(e <= 100 * tol * qmax);
   CHECK(s1.n_contact == s2.n_contact);
-  printf("%s n = %5zu: CG %3zu it, %.3f s; dense %zu exch, %.3f s; contact %zu + %zu attached; "
+  printf("%s%s n = %5zu: CG %3zu it, %.3f s; dense %zu exch, %.3f s; contact %zu + %zu attached; "
          "residual %.2g, min r/hmax %.2g, |P_cg - P_dense|/max P = %.2g\n",
-         type == SETAE_LATTICE_SQUARE ? "square" : "hex   ", n, s1.iterations, t1 - t0,
+         type == SETAE_LATTICE_SQUARE ? "square" : "hex   ", H > 0 ? " layer" : "", n, s1.iterations, t1 - t0,
          s2.iterations, t2 - t1, s1.n_contact, s1.n_attached, res, rmin / hmax, e / qmax);
   free(h);
   free(P);
@@ -143,7 +147,7 @@ static double hertz(double a_over_s, double c0, setae_lattice type, size_t *nc, 
   if (setae_lattice_create(type, 1.0, 1.4 * a, &L) != SETAE_OK) exit(2);
   size_t n = setae_lattice_n(L);
   const double *x = setae_lattice_x(L), *y = setae_lattice_y(L);
-  setae_toeplitz *C = plan_of(L, c0, SETAE_BACKING_HALFSPACE, 0);
+  setae_toeplitz *C = plan_of(L, c0, SETAE_BACKING_HALFSPACE, 0, 0);
   double *h = xmalloc(n * sizeof *h), *P = xmalloc(n * sizeof *P);
   for (size_t k = 0; k < n; k++) {
     h[k] = delta - (x[k] * x[k] + y[k] * y[k]) / (2 * R);
@@ -195,16 +199,19 @@ static void test_hertz(void) {
 }
 
 int main(void) {
-  compare(SETAE_LATTICE_SQUARE, 2.5, 1e-10, 0.5, 0);
-  compare(SETAE_LATTICE_HEXAGONAL, 4.5, 1e-10, 0.5, 0);
-  compare(SETAE_LATTICE_SQUARE, 9.0, 1e-10, 0.5, 0);
-  compare(SETAE_LATTICE_HEXAGONAL, 12.0, 1e-10, 0.5, 0);
-  compare(SETAE_LATTICE_SQUARE, 18.0, 1e-10, 0.5, 0);
-  compare(SETAE_LATTICE_HEXAGONAL, 24.0, 1e-10, 0.5, 0);
+  compare(SETAE_LATTICE_SQUARE, 2.5, 1e-10, 0.5, 0, 0);
+  compare(SETAE_LATTICE_HEXAGONAL, 4.5, 1e-10, 0.5, 0, 0);
+  compare(SETAE_LATTICE_SQUARE, 9.0, 1e-10, 0.5, 0, 0);
+  compare(SETAE_LATTICE_HEXAGONAL, 12.0, 1e-10, 0.5, 0, 0);
+  compare(SETAE_LATTICE_SQUARE, 18.0, 1e-10, 0.5, 0, 0);
+  compare(SETAE_LATTICE_HEXAGONAL, 24.0, 1e-10, 0.5, 0, 0);
   /* most of the patch in contact, a tenth of the pillars attached (any sign) */
-  compare(SETAE_LATTICE_SQUARE, 18.0, 1e-10, 1.2, 1);
-  compare(SETAE_LATTICE_HEXAGONAL, 24.0, 1e-8, 1.2, 1);
-  compare(SETAE_LATTICE_HEXAGONAL, 24.0, 1e-12, 1.2, 1);
+  compare(SETAE_LATTICE_SQUARE, 18.0, 1e-10, 1.2, 1, 0);
+  compare(SETAE_LATTICE_HEXAGONAL, 24.0, 1e-8, 1.2, 1, 0);
+  compare(SETAE_LATTICE_HEXAGONAL, 24.0, 1e-12, 1.2, 1, 0);
+  /* a layer H = 4 s, nu = 1/2: C_jk < 0 beyond d ~ H (not an M-matrix) */
+  compare(SETAE_LATTICE_HEXAGONAL, 16.0, 1e-10, 0.4, 0, 4.0);
+  compare(SETAE_LATTICE_SQUARE, 16.0, 1e-10, 0.4, 1, 4.0);
   test_hertz();
   CHECK_DONE();
 }

@@ -122,7 +122,8 @@ int setae_contact_solve_dense(setae_toeplitz *C, size_t n, double beta, const do
                               setae_contact_stats *st);
 
 /* The residual gap r = beta C P - h [length] of a given P (one product) and, when res is not NULL,
- * the relative residual defined above. Same argument checks; r must not overlap P or h. */
+ * the relative residual defined above (for h = 0: max_j |phi_j| in length units). Same argument
+ * checks; r must not overlap P or h. */
 int setae_contact_gap(setae_toeplitz *C, size_t n, double beta, const double h[],
                       const unsigned char attached[], const double P[], double r[],
                       double *res);
