@@ -189,6 +189,11 @@ static void test_none(void) {
     CHECK(e1 <= 1e-15);
     CHECK(e2 <= 1e-15);
     CHECK(st.n_contact == nc);
+    double pmin = INFINITY;
+    for (size_t k = 0; k < n; k++)
+      if (m && m[k]) pmin = fmin(pmin, h[k] / (beta * c.c0));
+    CHECK(st.p_min_attached == pmin || fabs(st.p_min_attached - pmin) <= 1e-15);
+    CHECK(st.n_attached == (m ? (n + 2) / 3 : 0));
     printf("none (%s): n = %zu, |P - exact| = %.2g (CG), %.2g (dense), contact %zu\n",
            pass ? "attached" : "free", n, e1, e2, st.n_contact);
   }
@@ -415,15 +420,19 @@ static void compare_random(const kctx *c, double radius, double tol, int cold) {
 
 /* ---- a 90-degree rotation of the gap field rotates P (square patch) -------------------------- */
 
-static void test_rotation(void) {
-  kctx c = {SETAE_LATTICE_SQUARE, 1.0, 0.6, 0, 0, K_HALF};
+/* square: (i, j) -> (-j, i) (90 degrees); hexagonal: (i, j) -> (-j, i + j) (60 degrees, the basis
+ * (1, 0) -> (1/2, sqrt3/2) -> (-1/2, sqrt3/2)) */
+static void test_rotation(setae_lattice type) {
+  kctx c = {type, 1.0, 0.6, 0, 0, K_HALF};
+  int hex = type == SETAE_LATTICE_HEXAGONAL;
   patch p = patch_lattice(&c, 7.0, 0);
   size_t n = p.n;
   size_t *rot = xmalloc(n * sizeof *rot);
-  for (size_t a = 0; a < n; a++) { /* (i, j) -> (-j, i) */
+  for (size_t a = 0; a < n; a++) {
+    long ri = -p.j[a], rj = hex ? p.i[a] + p.j[a] : p.i[a];
     rot[a] = n;
     for (size_t b = 0; b < n; b++)
-      if (p.i[b] == -p.j[a] && p.j[b] == p.i[a]) rot[a] = b;
+      if (p.i[b] == ri && p.j[b] == rj) rot[a] = b;
     CHECK(rot[a] < n);
   }
   double *h = xmalloc(n * sizeof *h), *hr = xmalloc(n * sizeof *hr);
@@ -444,7 +453,14 @@ static void test_rotation(void) {
     m = fmax(m, P[a]);
   }
   CHECK(e <= 1e-10 * m);
-  printf("rotation: n = %zu, max |P_rot - R P| / max P = %.2g\n", n, e / m);
+  /* the rotated positions are the rotation of the positions */
+  double ang = hex ? PI / 3 : PI / 2, ep = 0;
+  for (size_t a = 0; a < n; a++)
+    ep = fmax(ep, hypot(p.x[rot[a]] - (cos(ang) * p.x[a] - sin(ang) * p.y[a]),
+                        p.y[rot[a]] - (sin(ang) * p.x[a] + cos(ang) * p.y[a])));
+  CHECK(ep <= 1e-13);
+  printf("rotation (%s): n = %zu, max |P_rot - R P| / max P = %.2g\n", hex ? "60 deg" : "90 deg", n,
+         e / m);
   free(rot);
   free(h);
   free(hr);
@@ -534,6 +550,25 @@ static void test_refusals(void) {
   CHECK(setae_contact_solve(q.C, q.n, 1, hq, NULL, &o, Pq, &st) == SETAE_ERR_NOMEM);
   CHECK(setae_contact_solve_dense(q.C, q.n, 1, hq, NULL, Pq, &st) == SETAE_ERR_NOMEM);
   setae_fault_reset();
+  for (size_t a = 0; a < q.n; a++) Pq[a] = 0.5;
+  setae_fault_arm(SETAE_FAULT_ALLOC, 0);
+  CHECK(setae_contact_solve(q.C, q.n, 1, hq, NULL, &o, Pq, &st) == SETAE_ERR_NOMEM);
+  setae_fault_reset();
+  int same = 1;
+  for (size_t a = 0; a < q.n; a++) same &= Pq[a] == 0.5;
+  CHECK(same);
+  /* h = 0: P = 0 from any warm start, residual 0 */
+  double *hz = xmalloc(q.n * sizeof *hz);
+  for (size_t a = 0; a < q.n; a++) hz[a] = 0;
+  CHECK(setae_contact_solve(q.C, q.n, 1, hz, NULL, &o, Pq, &st) == SETAE_OK);
+  same = 1;
+  for (size_t a = 0; a < q.n; a++) same &= Pq[a] == 0;
+  CHECK(same && st.residual == 0 && st.iterations == 0);
+  CHECK(setae_contact_solve_dense(q.C, q.n, 1, hz, NULL, Pq, &st) == SETAE_OK);
+  same = 1;
+  for (size_t a = 0; a < q.n; a++) same &= Pq[a] == 0;
+  CHECK(same);
+  free(hz);
   for (long k = 1; k < 5; k++) {
     setae_fault_arm(SETAE_FAULT_ALLOC, k);
     CHECK(setae_contact_solve_dense(q.C, q.n, 1, hq, NULL, Pq, &st) == SETAE_ERR_NOMEM);
@@ -575,7 +610,8 @@ int main(void) {
   compare_random(&sq, 12.0, 1e-9, 0);  /* 441 */
   kctx ly = {SETAE_LATTICE_HEXAGONAL, 1.0, 0.55, 3.0, 0.5, K_LAYER};
   compare_random(&ly, 4.0, 1e-10, 1); /* a layer: C_jk < 0 at large d, not an M-matrix */
-  test_rotation();
+  test_rotation(SETAE_LATTICE_SQUARE);
+  test_rotation(SETAE_LATTICE_HEXAGONAL);
   test_warm();
   test_refusals();
   CHECK_DONE();
