@@ -75,7 +75,10 @@
  *   SETAE_ERR_NOMEM    an allocation failed;
  *   SETAE_ERR_SOLVER   C is not positive definite (a Cholesky failure, or a CG direction with
  *                      t . C t <= 0), the iteration cap was reached before the tolerance, or a
- *                      non-finite value appeared; never a silently wrong P. */
+ *                      non-finite value appeared; never a silently wrong P. Definiteness is seen
+ *                      only where the solve looks: on the contact sets it factorizes and the CG
+ *                      directions it takes. A P returned with SETAE_OK satisfies the conditions
+ *                      to the tolerance either way. */
 #ifndef SETAE_CONTACT_H
 #define SETAE_CONTACT_H
 
