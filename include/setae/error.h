@@ -15,7 +15,7 @@ extern "C" {
   X(SETAE_ERR_ROOT, -3, "root bracketing or root solve failed")                \
   X(SETAE_ERR_IO, -4, "file could not be opened, read or written")             \
   X(SETAE_ERR_PARSE, -5, "scene file is malformed")                            \
-  X(SETAE_ERR_SOLVER, -6, "time integrator failed")                            \
+  X(SETAE_ERR_SOLVER, -6, "numerical solve failed")                            \
   X(SETAE_ERR_UNSUPPORTED, -7, "combination of options is not supported")      \
   X(SETAE_ERR_STATE, -8, "object is not in a state that allows this call")
 
