@@ -25,6 +25,14 @@ extern char **environ;
 #define EXIT_INPUT 2  /* bad command line, scene file or output path */
 #define EXIT_SOLVER 3 /* the integrator failed, or gave no finite answer */
 
+/* The exit status of a failed setae_solver_run: a failed numerical solve (or memory) is the
+ * solver's; a scene the solver refuses before integrating (a scale it cannot resolve, a DAE too
+ * large) is bad input. A run that succeeds has passed the library's finiteness check of every
+ * result (setae_solver_run), so nothing here checks it again. */
+static int run_exit_code(int st) {
+  return st == SETAE_ERR_SOLVER || st == SETAE_ERR_NOMEM ? EXIT_SOLVER : EXIT_INPUT;
+}
+
 /* Every message and every line of stdout that echoes input goes through ESC (setae_escape):
  * control bytes are shown as \n, \x1b, ..., so one message stays one line. */
 #define ESC(buf, text) setae_escape(buf, sizeof buf, text)
@@ -318,12 +326,7 @@ static int cmd_run(int argc, char **argv) {
   } else if ((st = setae_solver_run(sv)) != SETAE_OK) {
     fprintf(stderr, "setae: %s: %s: %s\n", fb, setae_strerror(st),
             ESC(ob, setae_solver_message(sv)));
-    /* a scene the solver refuses before integrating (a scale it cannot resolve, a DAE too
-     * large) is bad input; a failed integration is the solver's */
-    code = st == SETAE_ERR_SOLVER || st == SETAE_ERR_NOMEM ? EXIT_SOLVER : EXIT_INPUT;
-  } else if (setae_output_check_finite(sv, err, sizeof err) != SETAE_OK) {
-    fprintf(stderr, "setae: %s: no finite answer: %s\n", fb, ESC(ob, err));
-    code = EXIT_SOLVER;
+    code = run_exit_code(st);
   } else if ((st = setae_output_begin(&o)) || (st = setae_output_protect(o, file, err, sizeof err)) ||
              (st = setae_output_add_csv(o, csv_path, sv, err, sizeof err)) ||
              (pout && (st = setae_output_add_pressure_csv(o, pout, sv, err, sizeof err))) ||
@@ -649,11 +652,7 @@ static int cmd_compare(int argc, char **argv) {
     if (st) {
       fprintf(stderr, "setae: %s with %s: %s: %s\n", ESC(b, scene_path), ESC(b2, mats[k]),
               setae_strerror(st), sv[k] ? ESC(err, setae_solver_message(sv[k])) : "");
-      code = st == SETAE_ERR_SOLVER || st == SETAE_ERR_NOMEM ? EXIT_SOLVER : EXIT_INPUT;
-    } else if (setae_output_check_finite(sv[k], err, sizeof err) != SETAE_OK) {
-      fprintf(stderr, "setae: %s with %s: no finite answer: %s\n", ESC(b, scene_path),
-              ESC(b2, mats[k]), err);
-      code = EXIT_SOLVER;
+      code = run_exit_code(st);
     }
   }
   if (!code && !dir) {

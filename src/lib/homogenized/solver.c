@@ -207,8 +207,9 @@ typedef struct {
   double cand_t, cand_Q, cand_d, cand_a; /* running global minimum of Q on unloading */
   double cand_dt;                        /* its time since t_m */
   int cand_kink;
-  double *scratch; /* 2 neq: y, y' filled from the closed forms (root functions) */
-  double *rwork;   /* 2 neq: the residual on the square-root clock */
+  double *scratch; /* 2 neq: y, y' filled from the closed forms (root functions, closed-form
+                    * unloading), or y' on the integrator's clock (the residual on the
+                    * square-root clock): the two formulations never meet in one pass */
   char ida_msg[256];
   /* the walk through the protocol pieces */
   double t_run_end; /* absolute */
@@ -255,7 +256,7 @@ static int res_fn(sunrealtype t, N_Vector y, N_Vector yp, N_Vector F, void *user
   double *f = N_VGetArrayPointer(F);
   if (!isfinite(t)) return 1;
   if (setae_model_residual_clock(&P->m, t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp), f,
-                                 P->rwork))
+                                 P->scratch))
     return 1;
   const size_t neq = setae_model_neq(&P->m);
   if (setae_model_abs_t(&P->m, t) >= P->sv->t_fault) P->sv->fault_hit = 1; /* once hit, the model stays broken */
@@ -623,7 +624,6 @@ static void pass_free(pass_t *P) {
   if (P->ytmp) N_VDestroy(P->ytmp);
   if (P->ctx) SUNContext_Free(&P->ctx);
   free(P->scratch);
-  free(P->rwork);
   setae_model_free(&P->m);
 }
 
@@ -680,8 +680,7 @@ static int pass_open(pass_t *P) {
   }
   P->ida = setae_fault_fire(SETAE_FAULT_ALLOC) ? NULL : IDACreate(P->ctx);
   P->scratch = setae_malloc(2 * neq * sizeof *P->scratch);
-  P->rwork = setae_malloc(2 * neq * sizeof *P->rwork);
-  if (!P->ida || !P->scratch || !P->rwork) return SETAE_ERR_NOMEM;
+  if (!P->ida || !P->scratch) return SETAE_ERR_NOMEM;
   int flag = IDASetErrHandlerFn(P->ida, ida_err_handler, P);
   if (flag < 0) return ida_fail(P, "IDASetErrHandlerFn", flag, 0);
   return SETAE_OK;
