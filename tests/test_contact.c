@@ -4,6 +4,7 @@
  * patches with complementarity checked on a matrix built here from the positions, a 90-degree
  * rotation of the gap field, warm starts, and every refusal and failure path. */
 #include "check.h"
+#include "testkit.h"
 #include "setae/contact.h"
 #include "setae/error.h"
 #include "setae/lattice.h"
@@ -15,26 +16,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-static const double PI = 3.14159265358979323846;
-
-static void *xmalloc(size_t n) {
-  void *p = malloc(n ? n : 1);
-  if (!p) {
-    fprintf(stderr, "out of memory in the test\n");
-    exit(2);
-  }
-  return p;
-}
-
-/* xorshift64*, uniform in [0, 1) */
-static uint64_t rng_state = 88172645463325252ull;
-static double urand(void) {
-  rng_state ^= rng_state >> 12;
-  rng_state ^= rng_state << 25;
-  rng_state ^= rng_state >> 27;
-  return (double)((rng_state * 2685821657736338717ull) >> 11) * (1.0 / 9007199254740992.0);
-}
 
 /* ---- a patch with its plan and an independent dense matrix ----------------------------------- */
 

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "testkit.h"
 #include "setae/error.h"
 #include "setae/io.h"
 #include "setae/solver.h"
@@ -18,24 +19,12 @@
 #include "scratch.h"
 
 static setae_solver *solved(void) {
-  setae_scene *sc = NULL;
-  setae_material *m = NULL;
-  setae_protocol *p = NULL;
+  setae_scene *sc = winkler_slp_scene();
   setae_solver *sv = NULL;
-  setae_scene_create(&sc);
-  setae_material_create_standard_solid(0.1, 1.0, &m);
-  setae_protocol_create_step_hold_retract(SETAE_CONTROL_DISPLACEMENT, 0.1, 10, 0.02, &p);
-  setae_scene_set_material(sc, m);
-  setae_scene_set_winkler(sc, 0.01);
-  setae_scene_set_sphere(sc, 5);
-  setae_scene_set_protocol(sc, p);
-  setae_scene_set_adhesion_slp(sc, 0.05);
-  setae_scene_set_output(sc, 11, NAN);
-  setae_solver_create(sc, &sv);
+  if (sc) setae_scene_set_output(sc, 11, NAN);
+  if (sc) setae_solver_create(sc, &sv);
   if (sv) setae_solver_set_pressure_times(sv, 2, (const double[]){1, 11}, 5);
   if (sv && setae_solver_run(sv) != SETAE_OK) setae_solver_free(&sv);
-  setae_material_free(&m);
-  setae_protocol_free(&p);
   setae_scene_free(&sc);
   return sv;
 }

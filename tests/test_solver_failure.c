@@ -4,29 +4,13 @@
 #include <string.h>
 
 #include "check.h"
+#include "testkit.h"
 #include "setae/error.h"
 #include "setae/solver.h"
 #include "homogenized/solver_hooks.h"
 
-static setae_scene *make_scene(void) {
-  setae_scene *sc = NULL;
-  setae_material *m = NULL;
-  setae_protocol *p = NULL;
-  setae_scene_create(&sc);
-  setae_material_create_standard_solid(0.1, 1.0, &m);
-  setae_protocol_create_step_hold_retract(SETAE_CONTROL_DISPLACEMENT, 0.1, 10, 0.02, &p);
-  setae_scene_set_material(sc, m);
-  setae_scene_set_winkler(sc, 0.01);
-  setae_scene_set_sphere(sc, 5);
-  setae_scene_set_protocol(sc, p);
-  setae_scene_set_adhesion_slp(sc, 0.05);
-  setae_material_free(&m);
-  setae_protocol_free(&p);
-  return sc;
-}
-
 int main(void) {
-  setae_scene *sc = make_scene();
+  setae_scene *sc = winkler_slp_scene();
   CHECK(setae_scene_check(sc, NULL, 0) == SETAE_OK);
   /* NaN in the residual from t = 12 on (inside the pinned stage) */
   setae_solver *sv = NULL;

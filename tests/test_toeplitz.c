@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "testkit.h"
 #include "setae/error.h"
 #include "setae/toeplitz.h"
 #include "util/fault.h"
@@ -119,13 +120,8 @@ static int fails_with(long di, long dj, void *ctx, double *v) {
 
 /* ---- vectors ---- */
 
-static uint64_t rng_state = 0x9e3779b97f4a7c15u;
-static double urand(void) { /* uniform in [-1, 1) (xorshift64*) */
-  rng_state ^= rng_state >> 12;
-  rng_state ^= rng_state << 25;
-  rng_state ^= rng_state >> 27;
-  return (double)((rng_state * 2685821657736338717u) >> 11) * 0x1.0p-52 - 1.0;
-}
+/* uniform in [-1, 1) from the shared generator (the same bits as 2^-52 (x >> 11) - 1) */
+static double urand_pm1(void) { return 2 * urand() - 1; }
 
 static double *vec(size_t n) {
   double *v = malloc((n ? n : 1) * sizeof *v);
@@ -135,7 +131,7 @@ static double *vec(size_t n) {
 
 static double *random_vec(size_t n) {
   double *v = vec(n);
-  for (size_t k = 0; k < n; k++) v[k] = urand();
+  for (size_t k = 0; k < n; k++) v[k] = urand_pm1();
   return v;
 }
 
@@ -225,9 +221,9 @@ static void fft_should_match_dense_on_patches(void) {
   sites a = {0};
   for (long i = -3; i <= 9; i++)
     for (long j = 11; j <= 70; j++)
-      if (urand() > 0) sites_add(&a, i, j);
+      if (urand_pm1() > 0) sites_add(&a, i, j);
   for (size_t k = a.n - 1; k > 0; k--) { /* shuffle */
-    size_t m = (size_t)((urand() + 1) * 0.5 * (double)(k + 1));
+    size_t m = (size_t)((urand_pm1() + 1) * 0.5 * (double)(k + 1));
     if (m > k) m = k;
     long ti = a.i[k], tj = a.j[k];
     a.i[k] = a.i[m];
@@ -546,6 +542,7 @@ static void failed_allocations_should_give_nomem(void) {
 }
 
 int main(void) {
+  rng_state = 0x9e3779b97f4a7c15u; /* this test's own sequence */
   fft_should_match_dense_on_patches();
   identity_kernel_should_give_x();
   separable_kernel_should_match_closed_form();

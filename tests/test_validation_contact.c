@@ -3,6 +3,7 @@
  * N ~ 2000 (with the iteration counts against N), and a sphere on a fine half-space lattice of
  * short stiff pillars against Hertz, Q = (4/3) E* sqrt(R) delta^(3/2), as the spacing/a -> 0. */
 #include "check.h"
+#include "testkit.h"
 #include "setae/contact.h"
 #include "setae/error.h"
 #include "setae/lattice.h"
@@ -14,25 +15,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
-
-static const double PI = 3.14159265358979323846;
-
-static void *xmalloc(size_t n) {
-  void *p = malloc(n ? n : 1);
-  if (!p) {
-    fprintf(stderr, "out of memory in the test\n");
-    exit(2);
-  }
-  return p;
-}
-
-static uint64_t rng_state = 0x9E3779B97F4A7C15ull;
-static double urand(void) {
-  rng_state ^= rng_state >> 12;
-  rng_state ^= rng_state << 25;
-  rng_state ^= rng_state >> 27;
-  return (double)((rng_state * 2685821657736338717ull) >> 11) * (1.0 / 9007199254740992.0);
-}
 
 static double now(void) {
   struct timespec t;
@@ -199,6 +181,7 @@ static void test_hertz(void) {
 }
 
 int main(void) {
+  rng_state = 0x9E3779B97F4A7C15ull; /* this test's own sequence */
   compare(SETAE_LATTICE_SQUARE, 2.5, 1e-10, 0.5, 0, 0);
   compare(SETAE_LATTICE_HEXAGONAL, 4.5, 1e-10, 0.5, 0, 0);
   compare(SETAE_LATTICE_SQUARE, 9.0, 1e-10, 0.5, 0, 0);
