@@ -12,6 +12,7 @@
 #include "setae/error.h"
 #include "setae/io.h"
 #include "io/output_hooks.h"
+#include "util/grow.h"
 
 typedef struct {
   char *path;          /* the target, as given */
@@ -77,13 +78,9 @@ int setae_output_protect(setae_output *o, const char *path, char *err, size_t er
     failf(err, errlen, path, "cannot stat: %s", strerror(errno));
     return SETAE_ERR_IO;
   }
-  if (o->nin == o->capin) {
-    size_t nc = o->capin ? 2 * o->capin : 8;
-    input *ni = realloc(o->in, nc * sizeof *ni);
-    if (!ni) return SETAE_ERR_NOMEM;
-    o->in = ni;
-    o->capin = nc;
-  }
+  input *ni = setae_grow(o->in, &o->capin, o->nin, sizeof *ni);
+  if (!ni) return SETAE_ERR_NOMEM;
+  o->in = ni;
   char *p = strdup(path);
   if (!p) return SETAE_ERR_NOMEM;
   o->in[o->nin++] = (input){p, st.st_dev, st.st_ino};
@@ -219,13 +216,9 @@ static void target_drop(target *t) {
 }
 
 static int push(setae_output *o, target *t) {
-  if (o->n == o->cap) {
-    size_t nc = o->cap ? 2 * o->cap : 8;
-    target *nt = realloc(o->t, nc * sizeof *nt);
-    if (!nt) return SETAE_ERR_NOMEM;
-    o->t = nt;
-    o->cap = nc;
-  }
+  target *nt = setae_grow(o->t, &o->cap, o->n, sizeof *nt);
+  if (!nt) return SETAE_ERR_NOMEM;
+  o->t = nt;
   o->t[o->n++] = *t;
   return SETAE_OK;
 }

@@ -7,19 +7,16 @@
 #include "io/scene_reader.h"
 #include "setae/error.h"
 #include "setae/protocol.h"
+#include "util/grow.h"
 
 /* Records the line of the point about to be appended to v->pt (v->pline[v->pt.n] = line). */
 static int push_line(load_state *st, scene_values *v, int line) {
-  if (v->pt.n == v->pline_cap) {
-    size_t cap = v->pline_cap ? 2 * v->pline_cap : 8;
-    int *p = realloc(v->pline, cap * sizeof *p);
-    if (!p) {
-      sr_fail(st, SETAE_ERR_NOMEM, line, "out of memory");
-      return 0;
-    }
-    v->pline = p;
-    v->pline_cap = cap;
+  int *p = setae_grow(v->pline, &v->pline_cap, v->pt.n, sizeof *p);
+  if (!p) {
+    sr_fail(st, SETAE_ERR_NOMEM, line, "out of memory");
+    return 0;
   }
+  v->pline = p;
   v->pline[v->pt.n] = line;
   return 1;
 }

@@ -18,6 +18,7 @@
 #include "setae/material.h"
 #include "setae/protocol.h"
 #include "setae/scene.h"
+#include "util/grow.h"
 
 /* ---- sections and keys -------------------------------------------------------------------- */
 
@@ -261,16 +262,12 @@ static char *reader(char *buf, int num, void *stream) {
 
 /* Appends one segment (a copy of value with inline '#'/';' comments removed) to raw value rv. */
 static int append_segment(load_state *st, raw_value *rv, const char *value, int line) {
-  if (rv->nseg == rv->cap) {
-    size_t cap = rv->cap ? 2 * rv->cap : 2;
-    segment *seg = realloc(rv->seg, cap * sizeof *seg);
-    if (!seg) {
-      sr_fail(st, SETAE_ERR_NOMEM, line, "out of memory");
-      return 0;
-    }
-    rv->seg = seg;
-    rv->cap = cap;
+  segment *seg = setae_grow(rv->seg, &rv->cap, rv->nseg, sizeof *seg);
+  if (!seg) {
+    sr_fail(st, SETAE_ERR_NOMEM, line, "out of memory");
+    return 0;
   }
+  rv->seg = seg;
   const char *end = value;
   int was_space = 1;
   while (*end && !(was_space && (*end == ';' || *end == '#'))) {
@@ -499,16 +496,12 @@ int sr_list_next(list_iter *it, char *buf, size_t buflen, int *line) {
 
 /* Appends x to v; 0 and a failure on allocation failure. */
 int sr_dvec_push(load_state *st, dvec *v, double x) {
-  if (v->n == v->cap) {
-    size_t cap = v->cap ? 2 * v->cap : 8;
-    double *p = realloc(v->v, cap * sizeof *p);
-    if (!p) {
-      sr_fail(st, SETAE_ERR_NOMEM, -1, "out of memory");
-      return 0;
-    }
-    v->v = p;
-    v->cap = cap;
+  double *p = setae_grow(v->v, &v->cap, v->n, sizeof *p);
+  if (!p) {
+    sr_fail(st, SETAE_ERR_NOMEM, -1, "out of memory");
+    return 0;
   }
+  v->v = p;
   v->v[v->n++] = x;
   return 1;
 }
