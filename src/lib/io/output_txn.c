@@ -223,18 +223,27 @@ static int push(setae_output *o, target *t) {
   return SETAE_OK;
 }
 
+/* A new target of an open transaction: path checked (check_target) and its temporary file
+ * created beside it, open as *fd. On failure nothing is left. */
+static int new_target(setae_output *o, const char *path, target *t, int *fd, char *err,
+                      size_t errlen) {
+  if (o->done) return SETAE_ERR_STATE;
+  int st = check_target(o, path, t, err, errlen);
+  if (st) return st;
+  *fd = make_temp(t, err, errlen);
+  if (*fd < 0) {
+    target_drop(t);
+    return SETAE_ERR_IO;
+  }
+  return SETAE_OK;
+}
+
 int setae_output_add(setae_output *o, const char *path, setae_output_writer write,
                      const void *ctx, char *err, size_t errlen) {
   if (!o || !write) return SETAE_ERR_INVALID;
-  if (o->done) return SETAE_ERR_STATE;
   target t;
-  int st = check_target(o, path, &t, err, errlen);
+  int fd, st = new_target(o, path, &t, &fd, err, errlen);
   if (st) return st;
-  int fd = make_temp(&t, err, errlen);
-  if (fd < 0) {
-    target_drop(&t);
-    return SETAE_ERR_IO;
-  }
   FILE *f = fdopen(fd, "w");
   if (!f) {
     failf(err, errlen, path, "cannot write: %s", strerror(errno));
@@ -265,15 +274,9 @@ int setae_output_add(setae_output *o, const char *path, setae_output_writer writ
 int setae_output_reserve(setae_output *o, const char *path, const char **tmp, char *err,
                          size_t errlen) {
   if (!o || !tmp) return SETAE_ERR_INVALID;
-  if (o->done) return SETAE_ERR_STATE;
   target t;
-  int st = check_target(o, path, &t, err, errlen);
+  int fd, st = new_target(o, path, &t, &fd, err, errlen);
   if (st) return st;
-  int fd = make_temp(&t, err, errlen);
-  if (fd < 0) {
-    target_drop(&t);
-    return SETAE_ERR_IO;
-  }
   if (close(fd) != 0) {
     failf(err, errlen, path, "cannot write: %s", strerror(errno));
     target_drop(&t);
