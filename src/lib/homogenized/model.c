@@ -177,8 +177,9 @@ static double brent_root(double (*f)(double, void *), void *par, double a, doubl
                          double rel, int *ok) {
   if (ok) *ok = 0;
   if (setae_fault_fire(SETAE_FAULT_GSL) || !(isfinite(a) && isfinite(b) && a < b)) return NAN;
-  const double fa = f(a, par), fb = f(b, par);
-  if (!(isfinite(fa) && isfinite(fb)) || (fa > 0) == (fb > 0)) return NAN;
+  /* gsl_root_fsolver_set evaluates f at both ends and reports a non-finite value (GSL_EBADFUNC)
+   * or ends of one sign (GSL_EINVAL) as a status: GSL's abort handler is off
+   * (setae_numerics_init), so the ends need no evaluation of their own here */
   gsl_function F = {f, par};
   gsl_root_fsolver *sv = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
   if (!sv) return NAN;
