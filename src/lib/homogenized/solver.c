@@ -1204,7 +1204,7 @@ static int check_finite(setae_solver *sv) {
       return SETAE_ERR_SOLVER;
     }
   }
-  if (sv->sum.t_m == sv->sum.t_m && !(S->a_m > 0)) { /* unloading started from a contact */
+  if (!isnan(S->t_m) && !(S->a_m > 0)) { /* unloading started from a contact */
     snprintf(sv->msg, sizeof sv->msg, "no contact at the start of unloading (a_m = %g)", S->a_m);
     return SETAE_ERR_SOLVER;
   }
