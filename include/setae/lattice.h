@@ -124,17 +124,7 @@ double setae_lattice_distance(setae_lattice type, double spacing, long di, long 
 
 /* ---- compliance coefficients (per unit E_inf*, [1/length]) ------------------------------------- */
 
-typedef enum {
-  SETAE_BACKING_NONE = 0,      /* C_jk = 0 */
-  SETAE_BACKING_HALFSPACE = 1, /* C_jk = 1/(pi d) */
-  SETAE_BACKING_LAYER = 2      /* bonded layer of thickness H on a rigid base */
-} setae_backing;
-
-typedef struct {
-  setae_backing type;
-  double H;  /* layer thickness > 0 [length]; layer only */
-  double nu; /* Poisson ratio in [0, 1/2]; layer only (the same nu as the pillars) */
-} setae_backing_spec;
+/* setae_backing and setae_backing_spec are declared in setae/scene.h. */
 
 /* c0 = 1/lambda_f + 1/lambda_s [1/length] (eq. 19), lambda_f = pi b^2 (1 - nu^2)/l (eq. 11),
  * lambda_s = f->lambda_s or 2b when that is NaN (eq. 12). Uses b, l, nu and lambda_s only (not

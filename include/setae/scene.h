@@ -52,7 +52,11 @@ typedef enum {
   SETAE_ADHESION_SCHAPERY = 3 /* Schapery's viscoelastic criterion at the edge (eqs. 53, 58-59) */
 } setae_adhesion_law;
 
-typedef enum { SETAE_FOUNDATION_WINKLER = 0, SETAE_FOUNDATION_FIBRILLAR = 1 } setae_foundation_type;
+typedef enum {
+  SETAE_FOUNDATION_WINKLER = 0,
+  SETAE_FOUNDATION_FIBRILLAR = 1,
+  SETAE_FOUNDATION_DISCRETE = 2 /* the pillar-by-pillar array of eq. 19 (setae/discrete.h) */
+} setae_foundation_type;
 
 typedef enum { SETAE_LATTICE_SQUARE = 0, SETAE_LATTICE_HEXAGONAL = 1 } setae_lattice;
 
@@ -77,6 +81,64 @@ typedef struct {
   double lambda_s; /* NaN: 2b */
 } setae_fibril_array;
 
+/* The backing layer of a discrete array (setae/lattice.h gives the kernels):
+ *   none      : C_jk = 0 (the paper's Section 4 assumption);
+ *   halfspace : C_jk = 1/(pi d_jk), the Boussinesq point load;
+ *   layer     : a layer of thickness H bonded to a rigid base, the same nu as the pillars. */
+typedef enum {
+  SETAE_BACKING_NONE = 0,
+  SETAE_BACKING_HALFSPACE = 1,
+  SETAE_BACKING_LAYER = 2
+} setae_backing;
+
+typedef struct {
+  setae_backing type;
+  double H;  /* layer thickness > 0 [length]; layer only (NaN otherwise) */
+  double nu; /* Poisson ratio in [0, 1/2]; layer only (the same nu as the pillars) */
+} setae_backing_spec;
+
+/* The discrete pillar array (eq. 19): the pillars of `array` at the lattice sites inside the
+ * patch |x| <= radius (setae/lattice.h), coupled through the backing layer. radius = NaN: the
+ * engine chooses a patch that covers the largest contact with a stated margin (setae/discrete.h).
+ * backing.nu is ignored on input (the array's nu is used). */
+typedef struct {
+  setae_fibril_array array;
+  setae_backing_spec backing;
+  double radius; /* > 0 [length], or NaN */
+} setae_discrete_array;
+
+/* The punch profile f (eq. 2 for the sphere): the punch surface is z = delta0(t) - f(x - x_p),
+ * x_p = (x0, y0) the centre offset (0 by default; the homogenized engine needs 0). With
+ * r = |x - x_p|:
+ *   sphere : f = r^2/(2R)
+ *   flat   : f = 0 for r <= radius_p, no contact outside (f = +inf)
+ *   cone   : f = r cot(half_angle), 0 < half_angle < pi/2
+ *   power  : f = r^n/(n R^(n-1)), n > 0 (n = 2 is the sphere)
+ * Unused fields are NaN. */
+typedef enum {
+  SETAE_PUNCH_SPHERE = 0,
+  SETAE_PUNCH_FLAT = 1,
+  SETAE_PUNCH_CONE = 2,
+  SETAE_PUNCH_POWER = 3
+} setae_punch_shape;
+
+typedef struct {
+  setae_punch_shape shape;
+  double R;          /* sphere, power [length] */
+  double radius_p;   /* flat [length] */
+  double half_angle; /* cone [rad] */
+  double n;          /* power [dimensionless] */
+  double x0, y0;     /* centre offset [length] */
+} setae_punch;
+
+/* f(x - x_p) of the punch at the point (x, y) [length]: >= 0, +inf where a flat punch has no
+ * surface. NaN for a NULL punch or an unknown shape. */
+double setae_punch_profile(const setae_punch *p, double x, double y);
+
+/* The largest r = |x - x_p| with f <= depth (depth >= 0): sqrt(2 R depth), radius_p,
+ * depth tan(half_angle), (n R^(n-1) depth)^(1/n). NaN for NULL or an unknown shape. */
+double setae_punch_reach(const setae_punch *p, double depth);
+
 typedef struct {
   double lambda_f, lambda_s, c0, A_e, c0bar, k_inf, E_inf;
   int from_geometry; /* 0 when c0bar was given directly */
@@ -96,6 +158,13 @@ int setae_scene_set_winkler(setae_scene *s, double k_inf);            /* k_inf >
 int setae_scene_set_fibrillar(setae_scene *s, const setae_fibril_array *f);
 int setae_scene_set_fibrillar_c0bar(setae_scene *s, double E_inf, double c0bar);
 int setae_scene_set_sphere(setae_scene *s, double R);                 /* R > 0 [length] */
+/* Any punch of the list above (setae_scene_set_sphere(s, R) is the sphere at the origin). Each
+ * used field must be finite and in range (R, radius_p > 0 in the scale range; 0 < half_angle <
+ * pi/2; n > 0 and finite; x0, y0 finite, 0 or in the scale range); unused fields are ignored. */
+int setae_scene_set_punch(setae_scene *s, const setae_punch *p);
+/* The discrete array: array as for setae_scene_set_fibrillar (spacing > 2b), backing.type known,
+ * H > 0 in the scale range for a layer, radius NaN or > 0 in the scale range. */
+int setae_scene_set_discrete(setae_scene *s, const setae_discrete_array *d);
 int setae_scene_set_protocol(setae_scene *s, const setae_protocol *p);
 int setae_scene_set_adhesion_none(setae_scene *s);
 int setae_scene_set_adhesion_slp(setae_scene *s, double dl_max);      /* dl_max >= 0 [length] */
@@ -105,6 +174,13 @@ int setae_scene_set_adhesion_schapery(setae_scene *s, double p_c);
 /* ... or with Gc > 0 [energy/area], b > 0 [length], chi > 0 [length^2]: p_c = sqrt(b E_inf Gc/chi).
  * Needs the fibrillar foundation (for E_inf), set before this call. */
 int setae_scene_set_adhesion_schapery_gc(setae_scene *s, double Gc, double b, double chi);
+/* The discrete array's pillar-force forms of the pc and schapery laws: the critical pillar force
+ * P_c > 0 [force] itself (the pressure forms above give P_c = p_c A_e there). For schapery on a
+ * discrete array with G_c > 0 [energy/area] (Kendall's flat pillar): P_c = sqrt(8 pi E_inf* G_c
+ * b^3), b the pillar radius; needs the discrete foundation, set before the call. */
+int setae_scene_set_adhesion_pc_force(setae_scene *s, double P_c);
+int setae_scene_set_adhesion_schapery_force(setae_scene *s, double P_c);
+int setae_scene_set_adhesion_schapery_kendall(setae_scene *s, double G_c);
 /* The most output times a scene may ask for: a run keeps every row in memory (about 40 bytes
  * each) and writes them all, so a larger n is refused up front rather than failing late. */
 #define SETAE_OUTPUT_N_MAX 1000000
@@ -120,6 +196,14 @@ const setae_material *setae_scene_material(const setae_scene *s);
 const setae_protocol *setae_scene_protocol(const setae_scene *s);
 setae_foundation_type setae_scene_foundation(const setae_scene *s);
 double setae_scene_k_inf(const setae_scene *s);
+/* The punch (a sphere set by setae_scene_set_sphere comes back as shape sphere, x0 = y0 = 0).
+ * SETAE_ERR_STATE when no punch is set. */
+int setae_scene_punch(const setae_scene *s, setae_punch *out);
+/* SETAE_ERR_STATE unless the foundation is discrete. */
+int setae_scene_discrete(const setae_scene *s, setae_discrete_array *out);
+/* The critical pillar force of the pc and schapery laws on a discrete array [force]: P_c as
+ * given, p_c A_e, or Kendall's sqrt(8 pi E_inf* G_c b^3); NaN for other laws or foundations. */
+double setae_scene_P_c(const setae_scene *s);
 /* SETAE_ERR_STATE unless the foundation is fibrillar. */
 int setae_scene_fibrillar(const setae_scene *s, setae_fibrillar_derived *out);
 double setae_scene_R(const setae_scene *s);

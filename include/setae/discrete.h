@@ -1,0 +1,143 @@
+/* setae/discrete.h: the discrete pillar-array engine (eq. 19), pillar by pillar, with the backing
+ * layer, any punch (setae/scene.h) and any protocol.
+ *
+ * The model. Pillars at the lattice sites x_j of the patch (setae/lattice.h); with the same
+ * material everywhere, E_inf* delta_j(t) = sum_k C_jk (Phi * dP_k)(t) (eq. 19), Phi the normalized
+ * creep function Phi(t) = 1 - sum_i h_i exp(-t/theta_i) (setae/material.h). Per pillar and creep
+ * term one internal variable,
+ *     theta_i u_ij' = P_j - u_ij,   u_ij(0) = 0,   so (Phi * dP_j)(t) = rho P_j + sum_i h_i u_ij,
+ * and the tip displacement of pillar j is w_j = (C W)_j / E_inf*, W_k = rho P_k + sum_i h_i u_ik.
+ * A pillar is free (P_j = 0, its tip follows its own creep recovery and its neighbours' loads)
+ * or attached (its tip is on the punch: w_j = delta0 - f(x_j), P_j of any sign).
+ *   touch : a free pillar attaches when delta0 - f(x_j) reaches w_j (rising);
+ *   detach: law none  P_j reaches 0;
+ *           law slp   delta0 - f(x_j) reaches -dl_max;
+ *           law pc    P_j reaches -P_c;
+ *           law schapery  rho P_j^2 + sum_i h_i v_ij = P_c^2 with P_j < 0, where
+ *                 theta_i v_ij' = min(P_j, 0)^2 - v_ij, v_ij = 0 from the moment t0_j that P_j
+ *                 turned tensile (so sum_i h_i v_ij = int_{t0_j}^t Phi'(t - tau) P_j^2 dtau, the
+ *                 discrete eq. 53).
+ * At an event, the forces are recomputed at the same instant, and every pillar then past its
+ * criterion goes too (an avalanche), until none is. Under force control delta0 is one more
+ * unknown, with sum_j P_j = Q(t); where the remaining pillars cannot carry Q, the run reports the
+ * jump (summary force_jump) and ends there.
+ *
+ * Two time integrators (setae_discrete_set_method):
+ *   IDA        : the DAE above (u, v differential; P and, under force control, delta0 algebraic),
+ *                per-pillar rootfinding events, exact Newton solves by eliminating u, v (the
+ *                Schur complement beta(cj) C_SS, beta = rho + sum h_i/(1 + cj theta_i)); C_SS by
+ *                Cholesky (dense) or by SUNDIALS' PCG with FFT products (setae/toeplitz.h).
+ *   RECURRENCE : the exact exponential recurrence per Prony term on a fixed step (the scheme of
+ *                FFT contact codes), one mixed complementarity solve per step (setae/contact.h),
+ *                events located inside the step.
+ *
+ * Units: those of the scene. Forces are compressive positive, displacements positive into the
+ * array. */
+#ifndef SETAE_DISCRETE_H
+#define SETAE_DISCRETE_H
+
+#include <stddef.h>
+
+#include "setae/lattice.h"
+#include "setae/scene.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum {
+  SETAE_DISCRETE_AUTO = 0,      /* IDA; the recurrence for large N (see README) */
+  SETAE_DISCRETE_IDA = 1,
+  SETAE_DISCRETE_RECURRENCE = 2
+} setae_discrete_method;
+
+typedef enum {
+  SETAE_DISCRETE_LINALG_AUTO = 0, /* dense below SETAE_DISCRETE_DENSE_CROSSOVER pillars */
+  SETAE_DISCRETE_LINALG_DENSE = 1,
+  SETAE_DISCRETE_LINALG_FFT = 2
+} setae_discrete_linalg;
+
+#define SETAE_DISCRETE_DENSE_CROSSOVER 1500u
+
+/* Pillar states. */
+typedef enum {
+  SETAE_PILLAR_FREE = 0,     /* never touched */
+  SETAE_PILLAR_ATTACHED = 1, /* on the punch */
+  SETAE_PILLAR_DETACHED = 2  /* touched and left (free again; may be touched again) */
+} setae_pillar_state;
+
+const char *setae_pillar_state_name(setae_pillar_state s);
+
+/* One output row. a: the largest distance of an attached pillar from the punch axis (0 when none
+ * is attached). delta is delta0 (NaN under force control once no pillar is attached). */
+typedef struct {
+  double t, delta, a, Q;
+  size_t n_attached;
+  int is_event; /* 1 for an event or breakpoint row */
+} setae_discrete_row;
+
+/* One pillar at one of the times of setae_discrete_set_pillar_times. delta: the tip displacement
+ * w_j; P the force. */
+typedef struct {
+  double t, x, y, P, delta;
+  setae_pillar_state state;
+} setae_pillar_row;
+
+typedef struct {
+  double t_m, delta_m, Q_m;            /* end of loading (setae_protocol_t_unload) */
+  double t_inc, delta_inc, Q_inc;      /* the first detachment (NaN: none) */
+  double t_pulloff, Q_pulloff, delta_pulloff; /* minimum of Q (just before an avalanche) */
+  double t_end, delta_end;             /* the last pillar leaves (NaN: not detached) */
+  int detached;                        /* 1 when no pillar is attached at the end */
+  int force_jump;                      /* 1: under force control Q could not be followed */
+  double t_jump, Q_jump;               /* where (NaN otherwise) */
+  double t_last;                       /* last time integrated */
+  size_t n_pillars, n_contact_max, touch_events, detach_events, largest_avalanche;
+  double radius;                       /* the patch radius used [length] */
+  int radius_auto;                     /* 1 when the engine chose it */
+  double r_touch_max;                  /* largest |x_j - x_p| of a pillar ever attached */
+  setae_discrete_method method;        /* the one that ran (IDA or RECURRENCE) */
+  setae_discrete_linalg linalg;        /* the one that ran (DENSE or FFT) */
+  long steps, residual_evals, nonlin_iters, err_test_fails, nonlin_conv_fails;
+  long root_evals, restarts, lin_solves, krylov_iters, products;
+  size_t unknowns;
+} setae_discrete_summary;
+
+typedef struct setae_discrete setae_discrete;
+
+/* The engine keeps its own copy of the scene, whose foundation must be discrete.
+ * SETAE_ERR_INVALID / SETAE_ERR_UNSUPPORTED with a message for a scene it cannot run (the message
+ * is then in *msg when msg is not NULL). */
+int setae_discrete_create(const setae_scene *scene, setae_discrete **out, char *msg,
+                          size_t msglen);
+void setae_discrete_free(setae_discrete **d);
+
+int setae_discrete_set_rtol(setae_discrete *d, double rtol);
+int setae_discrete_set_method(setae_discrete *d, setae_discrete_method m);
+int setae_discrete_set_linalg(setae_discrete *d, setae_discrete_linalg l);
+/* Recurrence: the number of steps per unit of the shortest time scale (default 20), and a cap. */
+int setae_discrete_set_steps_per_scale(setae_discrete *d, double k);
+int setae_discrete_set_max_steps(setae_discrete *d, long max_steps);
+/* Explicit output times (sorted, >= 0), replacing the scene's n equally spaced ones. */
+int setae_discrete_set_output_times(setae_discrete *d, size_t n, const double t[]);
+/* 1 (default): event and breakpoint rows in the output too. */
+int setae_discrete_set_event_rows(setae_discrete *d, int on);
+/* Pillar snapshots at the times t[] (sorted, >= 0). */
+int setae_discrete_set_pillar_times(setae_discrete *d, size_t n, const double t[]);
+
+/* Runs. On failure a status and a one-line message (naming the SUNDIALS flag for a solver
+ * failure); rows and summary must then not be used. */
+int setae_discrete_run(setae_discrete *d);
+const char *setae_discrete_message(const setae_discrete *d);
+const setae_discrete_summary *setae_discrete_get_summary(const setae_discrete *d);
+size_t setae_discrete_nrows(const setae_discrete *d);
+const setae_discrete_row *setae_discrete_rows(const setae_discrete *d);
+size_t setae_discrete_npillar_rows(const setae_discrete *d);
+const setae_pillar_row *setae_discrete_pillar_rows(const setae_discrete *d);
+/* The patch (valid after create). */
+const setae_lattice_sites *setae_discrete_sites(const setae_discrete *d);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
