@@ -1,0 +1,149 @@
+/* engine_impl.h: private layout of the discrete engine (setae/discrete.h): the problem (sites,
+ * punch profile, compliance, material, protocol, law, scales), the linear algebra on the attached
+ * set, the results, and the two time integrators (IDA: ida_engine.c; recurrence: recurrence.c). */
+#ifndef SETAE_DISCRETE_ENGINE_IMPL_H
+#define SETAE_DISCRETE_ENGINE_IMPL_H
+
+#include <stddef.h>
+
+#include "setae/discrete.h"
+#include "setae/protocol.h"
+#include "setae/toeplitz.h"
+
+/* ---- the problem ------------------------------------------------------------------------------ */
+
+typedef struct {
+  setae_lattice_sites *L;
+  size_t n;
+  const double *x, *y;
+  double *f; /* punch profile f(x_j - x_p) [length]; +inf where the punch has no surface */
+  double *r; /* |x_j - x_p| [length] */
+  double f_min; /* min_j f_j */
+  double c0;    /* diagonal compliance per unit E_inf* [1/length] */
+  double E;     /* E_inf* [pressure] */
+  double A_e;   /* cell area [length^2] */
+  setae_backing_spec bk;
+  setae_toeplitz *plan; /* products C x, FFT or dense */
+  double *Cd;           /* the dense N x N matrix (row-major) on the dense path, else NULL */
+  int dense;
+  /* material: Phi(t) = 1 - sum h_i exp(-t/theta_i), rho = Phi(0) */
+  size_t m;
+  double rho;
+  double *h, *theta;
+  /* protocol and law */
+  setae_protocol *prot;
+  setae_control control;
+  int shr; /* step-hold-retract */
+  double t_hold, V;
+  double t_unload; /* setae_protocol_t_unload */
+  double t_run_end; /* the end of the run: table end, t_stop, or +inf (SHR: until detached) */
+  setae_adhesion_law law;
+  double dl_max, P_c;
+  /* scales */
+  double d_s; /* length: the largest |delta0| of a displacement protocol, else from Q */
+  double P_s; /* force: E d_s / c0 */
+  double t_s; /* time: the shortest of theta_i and the protocol's knot spacing */
+} dproblem;
+
+/* Builds the problem of a scene on the patch of the given radius (> 0). linalg: DENSE or FFT
+ * (AUTO resolved by the caller). msg gets a one-line reason on failure. */
+int dproblem_init(dproblem *pb, const setae_scene *scene, double radius,
+                  setae_discrete_linalg linalg, char *msg, size_t msglen);
+void dproblem_free(dproblem *pb);
+
+/* The patch radius the engine chooses when the scene gives none: the reach of the punch at the
+ * largest approach, times 1.2, plus 2 spacings, plus the offset |x_p| (see README). */
+double dproblem_auto_radius(const setae_scene *scene);
+
+/* Protocol value (delta0 or Q) at t on the piece that holds t (piece k given). */
+double dproblem_value(const dproblem *pb, size_t k, double t);
+double dproblem_rate(const dproblem *pb, size_t k);
+
+/* ---- the linear algebra on the attached set -------------------------------------------------- */
+
+typedef struct {
+  dproblem *pb;
+  size_t n;
+  unsigned char *att; /* the current attached mask */
+  size_t *idx;        /* attached indices */
+  size_t ns;
+  long version;       /* bumped by dls_set_active */
+  /* dense: the Cholesky factor of C_SS in the leading ns x ns of fac (ld = n) */
+  double *fac;
+  long fac_version;
+  /* C_SS^{-1} 1_S (full length, 0 off S), valid for ones_version */
+  double *ones;
+  long ones_version;
+  /* FFT: SUNDIALS PCG on the masked operator (M C M + I - M) */
+  void *pcg;  /* SUNLinearSolver */
+  void *sunctx;
+  void *vx, *vb; /* N_Vector */
+  double *work, *work2;
+  double pcg_tol; /* relative residual of the inner solves */
+  long solves, krylov_iters, products;
+  char msg[200];
+} dlinsys;
+
+int dls_init(dlinsys *ls, dproblem *pb, void *sunctx);
+void dls_free(dlinsys *ls);
+/* Sets the attached set from a mask (copied). */
+int dls_set_active(dlinsys *ls, const unsigned char *att);
+/* y = C x (full length; one product). */
+int dls_product(dlinsys *ls, const double *x, double *y);
+/* Solves C_SS x_S = b_S for the current set: b and x are full length (values off S ignored in b,
+ * set to 0 in x). x may equal b. */
+int dls_solve(dlinsys *ls, const double *b, double *x);
+/* C_SS^{-1} 1_S (cached per set), full length. */
+int dls_ones(dlinsys *ls, const double **y);
+
+/* ---- results ---------------------------------------------------------------------------------- */
+
+typedef struct {
+  setae_discrete_row *rows;
+  size_t nrows, caprows;
+  setae_pillar_row *prow;
+  size_t nprow, capprow;
+  setae_discrete_summary S;
+} dresults;
+
+int dres_row(dresults *r, double t, double delta, double a, double Q, size_t natt, int is_event);
+int dres_pillars(dresults *r, const dproblem *pb, double t, const double *P, const double *w,
+                 const unsigned char *state);
+void dres_free(dresults *r);
+
+/* ---- the engine ------------------------------------------------------------------------------- */
+
+struct setae_discrete {
+  setae_scene *scene;
+  double rtol;
+  setae_discrete_method method;
+  setae_discrete_linalg linalg;
+  double steps_per_scale;
+  long max_steps;
+  int event_rows;
+  double *t_out;
+  size_t n_out;
+  int explicit_out;
+  double *t_pil;
+  size_t n_pil;
+  double radius;
+  int radius_auto;
+  dproblem pb;
+  int have_pb;
+  dresults res;
+  int ran;
+  char msg[320];
+};
+
+/* One integration of the problem d->pb into d->res with output times t_out[n_out] (sorted) and
+ * the pillar times; returns a status and leaves a message in d->msg. */
+int dsolve_ida(setae_discrete *d, const double *t_out, size_t n_out);
+int dsolve_recurrence(setae_discrete *d, const double *t_out, size_t n_out);
+
+/* Shared by both integrators: Q-minimum bookkeeping and the summary's event fields. */
+void dsum_reset(setae_discrete_summary *S);
+/* A candidate for the pull-off (t >= t_m only). */
+void dsum_q_candidate(setae_discrete_summary *S, const dproblem *pb, double t, double Q,
+                      double delta);
+
+#endif
