@@ -1,0 +1,313 @@
+/* engine.c: the discrete engine's handle (setae/discrete.h): options, the choice of integrator
+ * and linear algebra, the automatic patch, the results. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "discrete/engine_impl.h"
+#include "scene/scene_impl.h"
+#include "setae/error.h"
+#include "util/fault.h"
+#include "util/grow.h"
+#include "util/numerics.h"
+
+/* Above this many pillars AUTO uses the recurrence (IDA restarts at every per-pillar event; the
+ * benchmark in validation/bench shows where the two cross). */
+#define DISCRETE_IDA_MAX 4000u
+
+const char *setae_pillar_state_name(setae_pillar_state s) {
+  switch (s) {
+  case SETAE_PILLAR_FREE: return "free";
+  case SETAE_PILLAR_ATTACHED: return "attached";
+  case SETAE_PILLAR_DETACHED: return "detached";
+  }
+  return "unknown";
+}
+
+void dsum_reset(setae_discrete_summary *S) {
+  memset(S, 0, sizeof *S);
+  S->t_m = S->delta_m = S->Q_m = NAN;
+  S->t_inc = S->delta_inc = S->Q_inc = NAN;
+  S->t_pulloff = S->Q_pulloff = S->delta_pulloff = NAN;
+  S->t_end = S->delta_end = NAN;
+  S->t_jump = S->Q_jump = NAN;
+  S->t_last = NAN;
+  S->r_touch_max = 0;
+}
+
+void dsum_q_candidate(setae_discrete_summary *S, const dproblem *pb, double t, double Q,
+                      double delta) {
+  if (!(t >= pb->t_unload) || !isfinite(Q)) return;
+  if (isnan(S->Q_pulloff) || Q < S->Q_pulloff) {
+    S->Q_pulloff = Q;
+    S->t_pulloff = t;
+    S->delta_pulloff = delta;
+  }
+}
+
+int dres_row(dresults *r, double t, double delta, double a, double Q, size_t natt, int is_event) {
+  setae_discrete_row *nr = setae_grow(r->rows, &r->caprows, r->nrows, sizeof *r->rows);
+  if (!nr) return SETAE_ERR_NOMEM;
+  r->rows = nr;
+  r->rows[r->nrows++] = (setae_discrete_row){t, delta, a, Q, natt, is_event};
+  return SETAE_OK;
+}
+
+int dres_pillars(dresults *r, const dproblem *pb, double t, const double *P, const double *w,
+                 const unsigned char *state) {
+  for (size_t j = 0; j < pb->n; j++) {
+    setae_pillar_row *nr = setae_grow(r->prow, &r->capprow, r->nprow, sizeof *r->prow);
+    if (!nr) return SETAE_ERR_NOMEM;
+    r->prow = nr;
+    r->prow[r->nprow++] =
+        (setae_pillar_row){t, pb->x[j], pb->y[j], P[j], w[j], (setae_pillar_state)state[j]};
+  }
+  return SETAE_OK;
+}
+
+void dres_free(dresults *r) {
+  free(r->rows);
+  free(r->prow);
+  memset(r, 0, sizeof *r);
+}
+
+int setae_discrete_create(const setae_scene *scene, setae_discrete **out, char *msg,
+                          size_t msglen) {
+  char buf[320];
+  if (!msg) {
+    msg = buf;
+    msglen = sizeof buf;
+  }
+  setae_numerics_init();
+  if (!out || !scene) {
+    snprintf(msg, msglen, "NULL scene or handle");
+    return SETAE_ERR_INVALID;
+  }
+  *out = NULL;
+  int st = setae_scene_check(scene, msg, msglen);
+  if (st != SETAE_OK) return st;
+  setae_discrete_array da;
+  if (setae_scene_discrete(scene, &da) != SETAE_OK) {
+    snprintf(msg, msglen, "the scene's foundation is not discrete ([foundation] type = discrete)");
+    return SETAE_ERR_INVALID;
+  }
+  setae_discrete *d = setae_calloc(1, sizeof *d);
+  if (!d) return SETAE_ERR_NOMEM;
+  d->scene = setae_scene_clone(scene);
+  if (!d->scene) {
+    free(d);
+    return SETAE_ERR_NOMEM;
+  }
+  d->rtol = setae_scene_rtol(scene);
+  d->method = SETAE_DISCRETE_AUTO;
+  d->linalg = SETAE_DISCRETE_LINALG_AUTO;
+  d->steps_per_scale = 20;
+  d->max_steps = 2000000;
+  d->event_rows = 1;
+  d->radius = da.radius;
+  d->radius_auto = isnan(da.radius);
+  if (d->radius_auto) d->radius = dproblem_auto_radius(scene);
+  if (!(d->radius > 0) || !isfinite(d->radius)) {
+    snprintf(msg, msglen, "no patch radius could be chosen (give [foundation] radius)");
+    setae_discrete_free(&d);
+    return SETAE_ERR_INVALID;
+  }
+  double est = setae_lattice_count_estimate(da.array.lattice, da.array.spacing, d->radius);
+  if (!(est <= SETAE_LATTICE_N_MAX)) {
+    snprintf(msg, msglen,
+             "the patch of radius %.6g would need about %.3g pillars (at most %d fit): give a "
+             "smaller [foundation] radius or a larger spacing",
+             d->radius, est, SETAE_LATTICE_N_MAX);
+    setae_discrete_free(&d);
+    return SETAE_ERR_INVALID;
+  }
+  *out = d;
+  return SETAE_OK;
+}
+
+void setae_discrete_free(setae_discrete **pd) {
+  if (!pd || !*pd) return;
+  setae_discrete *d = *pd;
+  setae_scene_free(&d->scene);
+  free(d->t_out);
+  free(d->t_pil);
+  if (d->have_pb) dproblem_free(&d->pb);
+  dres_free(&d->res);
+  free(d);
+  *pd = NULL;
+}
+
+int setae_discrete_set_rtol(setae_discrete *d, double rtol) {
+  if (!d || !(rtol >= 1e-14 && rtol <= 1e-2)) return SETAE_ERR_INVALID;
+  d->rtol = rtol;
+  return SETAE_OK;
+}
+int setae_discrete_set_method(setae_discrete *d, setae_discrete_method m) {
+  if (!d || (m != SETAE_DISCRETE_AUTO && m != SETAE_DISCRETE_IDA && m != SETAE_DISCRETE_RECURRENCE))
+    return SETAE_ERR_INVALID;
+  d->method = m;
+  return SETAE_OK;
+}
+int setae_discrete_set_linalg(setae_discrete *d, setae_discrete_linalg l) {
+  if (!d || (l != SETAE_DISCRETE_LINALG_AUTO && l != SETAE_DISCRETE_LINALG_DENSE &&
+             l != SETAE_DISCRETE_LINALG_FFT))
+    return SETAE_ERR_INVALID;
+  d->linalg = l;
+  return SETAE_OK;
+}
+int setae_discrete_set_steps_per_scale(setae_discrete *d, double k) {
+  if (!d || !(k >= 1 && k <= 1e9)) return SETAE_ERR_INVALID;
+  d->steps_per_scale = k;
+  return SETAE_OK;
+}
+int setae_discrete_set_max_steps(setae_discrete *d, long max_steps) {
+  if (!d || max_steps < 1) return SETAE_ERR_INVALID;
+  d->max_steps = max_steps;
+  return SETAE_OK;
+}
+int setae_discrete_set_event_rows(setae_discrete *d, int on) {
+  if (!d) return SETAE_ERR_INVALID;
+  d->event_rows = on != 0;
+  return SETAE_OK;
+}
+
+static int copy_times(size_t n, const double t[], double **dst, size_t *dn) {
+  for (size_t k = 0; k < n; k++)
+    if (!isfinite(t[k]) || t[k] < 0 || (k && t[k] < t[k - 1])) return SETAE_ERR_INVALID;
+  double *c = NULL;
+  if (n) {
+    c = setae_malloc(n * sizeof *c);
+    if (!c) return SETAE_ERR_NOMEM;
+    memcpy(c, t, n * sizeof *c);
+  }
+  free(*dst);
+  *dst = c;
+  *dn = n;
+  return SETAE_OK;
+}
+
+int setae_discrete_set_output_times(setae_discrete *d, size_t n, const double t[]) {
+  if (!d || (n && !t)) return SETAE_ERR_INVALID;
+  int st = copy_times(n, t, &d->t_out, &d->n_out);
+  if (st == SETAE_OK) d->explicit_out = 1;
+  return st;
+}
+int setae_discrete_set_pillar_times(setae_discrete *d, size_t n, const double t[]) {
+  if (!d || (n && !t)) return SETAE_ERR_INVALID;
+  return copy_times(n, t, &d->t_pil, &d->n_pil);
+}
+
+/* One pass on the patch of radius d->radius. */
+static int run_once(setae_discrete *d, const double *t_out, size_t n_out) {
+  if (d->have_pb) dproblem_free(&d->pb);
+  d->have_pb = 0;
+  dres_free(&d->res);
+  setae_discrete_array da;
+  setae_scene_discrete(d->scene, &da);
+  double est = setae_lattice_count_estimate(da.array.lattice, da.array.spacing, d->radius);
+  setae_discrete_method m = d->method;
+  if (m == SETAE_DISCRETE_AUTO) m = est > DISCRETE_IDA_MAX ? SETAE_DISCRETE_RECURRENCE
+                                                           : SETAE_DISCRETE_IDA;
+  setae_discrete_linalg la = d->linalg;
+  if (la == SETAE_DISCRETE_LINALG_AUTO)
+    la = est > SETAE_DISCRETE_DENSE_CROSSOVER ? SETAE_DISCRETE_LINALG_FFT
+                                              : SETAE_DISCRETE_LINALG_DENSE;
+  int st = dproblem_init(&d->pb, d->scene, d->radius, la, d->msg, sizeof d->msg);
+  if (st != SETAE_OK) return st;
+  d->have_pb = 1;
+  if (!isfinite(d->pb.f_min)) {
+    snprintf(d->msg, sizeof d->msg,
+             "no pillar lies under the punch (no pillar of the %zu in the patch of radius %.6g "
+             "is covered by the flat punch)",
+             d->pb.n, d->radius);
+    return SETAE_ERR_INVALID;
+  }
+  dsum_reset(&d->res.S);
+  st = m == SETAE_DISCRETE_IDA ? dsolve_ida(d, t_out, n_out) : dsolve_recurrence(d, t_out, n_out);
+  d->res.S.method = m;
+  d->res.S.linalg = la;
+  d->res.S.radius = d->radius;
+  d->res.S.radius_auto = d->radius_auto;
+  d->res.S.n_pillars = d->pb.n;
+  return st;
+}
+
+int setae_discrete_run(setae_discrete *d) {
+  if (!d) return SETAE_ERR_INVALID;
+  setae_numerics_init();
+  d->ran = 0;
+  setae_discrete_array da;
+  setae_scene_discrete(d->scene, &da);
+  double s = da.array.spacing;
+  /* the output times: explicit, or n equally spaced on [0, t_last] (t_last from a first pass
+   * when the run has no known end) */
+  size_t n = d->explicit_out ? d->n_out : setae_scene_output_n(d->scene);
+  double *grid = NULL;
+  int st = SETAE_OK;
+  for (int attempt = 0; attempt < 4; attempt++) {
+    double t_last = d->pb.t_run_end;
+    if (!d->explicit_out && n) {
+      /* the end: the run's own end when it is finite, else from a pass without output */
+      double t_end_known = NAN;
+      setae_protocol *p = (setae_protocol *)setae_scene_protocol(d->scene);
+      double tf = setae_protocol_t_final(p), ts = setae_scene_t_stop(d->scene);
+      if (isfinite(tf)) t_end_known = isnan(ts) ? tf : fmin(tf, ts);
+      else if (!isnan(ts)) t_end_known = ts;
+      if (isnan(t_end_known)) {
+        st = run_once(d, NULL, 0);
+        if (st != SETAE_OK) break;
+        t_end_known = d->res.S.t_last;
+      }
+      t_last = t_end_known;
+      free(grid);
+      grid = setae_malloc(n * sizeof *grid);
+      if (!grid) {
+        st = SETAE_ERR_NOMEM;
+        break;
+      }
+      for (size_t k = 0; k < n; k++) grid[k] = n > 1 ? t_last * (double)k / (double)(n - 1) : 0;
+    }
+    st = d->explicit_out ? run_once(d, d->t_out, d->n_out) : run_once(d, grid, grid ? n : 0);
+    if (st != SETAE_OK) break;
+    /* an automatic patch must cover the contact with its margin: else enlarge and run again */
+    if (!d->radius_auto || d->res.S.r_touch_max <= d->radius - 2 * s) break;
+    d->radius = 1.5 * d->res.S.r_touch_max + 2 * s;
+    if (attempt == 3) {
+      snprintf(d->msg, sizeof d->msg,
+               "the automatic patch did not cover the contact after 4 attempts (radius %.6g)",
+               d->radius);
+      st = SETAE_ERR_SOLVER;
+    }
+  }
+  free(grid);
+  if (st == SETAE_OK) {
+    if (d->res.S.n_contact_max == 0) {
+      snprintf(d->msg, sizeof d->msg,
+               "no pillar touches the punch: the punch never reaches a pillar tip (closest "
+               "pillar at f = %.6g below the punch apex; the largest approach is %.6g)",
+               d->pb.f_min, d->pb.d_s);
+      return SETAE_ERR_INVALID;
+    }
+    d->ran = 1;
+  }
+  return st;
+}
+
+const char *setae_discrete_message(const setae_discrete *d) { return d ? d->msg : ""; }
+const setae_discrete_summary *setae_discrete_get_summary(const setae_discrete *d) {
+  return d && d->ran ? &d->res.S : NULL;
+}
+size_t setae_discrete_nrows(const setae_discrete *d) { return d && d->ran ? d->res.nrows : 0; }
+const setae_discrete_row *setae_discrete_rows(const setae_discrete *d) {
+  return d && d->ran ? d->res.rows : NULL;
+}
+size_t setae_discrete_npillar_rows(const setae_discrete *d) {
+  return d && d->ran ? d->res.nprow : 0;
+}
+const setae_pillar_row *setae_discrete_pillar_rows(const setae_discrete *d) {
+  return d && d->ran ? d->res.prow : NULL;
+}
+const setae_lattice_sites *setae_discrete_sites(const setae_discrete *d) {
+  return d && d->have_pb ? d->pb.L : NULL;
+}

@@ -1,0 +1,890 @@
+/* ida_engine.c: the discrete engine's IDA integrator (setae/discrete.h).
+ *
+ * Unknowns, N pillars and m creep terms: u_ij (m N, differential), v_ij (m N, differential, law
+ * schapery only), P_j (N, algebraic) and, under force control, delta0 (1, algebraic). Residual:
+ *   u rows   theta_i u_ij' - (P_j - u_ij)
+ *   v rows   theta_i v_ij' - (min(P_j, 0)^2 - v_ij)
+ *   P rows   attached: ((C W)_j - E (delta0 - f_j))/c0,  W = rho P + sum_i h_i u_i;  free: P_j
+ *   delta0   sum_j P_j - Q(t)  (force control), or delta0 - delta0(t) where it is prescribed
+ *            (the retraction of a force-controlled step-hold-retract).
+ * The Newton matrix J = dF/dy + cj dF/dy' is solved exactly by a custom SUNDIALS linear solver
+ * (type MATRIX_EMBEDDED): eliminating x_u = (b_u + x_P)/(1 + cj theta) leaves
+ * beta(cj) C_SS x_P,S = c0 b_P,S - (C q)_S (+ E x_delta), beta = rho + sum h_i/(1 + cj theta_i),
+ * q = sum_i h_i b_u,i/(1 + cj theta_i) + beta x_P,F, i.e. one product with C and one solve with
+ * C_SS (linsys.c: Cholesky, or PCG with FFT products), plus C_SS^{-1} 1_S under force control.
+ * This is the preconditioner of the issue's design card taken to its limit: the exact inverse
+ * of the Newton matrix, so no outer Krylov iteration is needed.
+ * Events: one root function per pillar (touch of a free pillar, detachment of an attached one),
+ * one per pillar for Schapery's t0_j (P_j turning tensile: the memory v restarts from 0), and
+ * dQ/dt (smooth minima of Q after t_m). At an event the set is updated, the forces recomputed
+ * (one linear solve), every pillar then past its criterion goes too (the avalanche), and IDA
+ * restarts from the consistent state. */
+#include <ida/ida.h>
+#include <math.h>
+#include <nvector/nvector_serial.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sundials/sundials_context.h>
+#include <sundials/sundials_linearsolver.h>
+
+#include "discrete/engine_impl.h"
+#include "setae/error.h"
+#include "util/fault.h"
+
+#define BAND 1e-10   /* root functions within this of zero at an event are simultaneous */
+#define TOL_STRICT 1e-12 /* strict violation after a consistent solve, relative to the scale */
+
+typedef struct {
+  setae_discrete *d;
+  dproblem *pb;
+  dresults *res;
+  dlinsys ls;
+  SUNContext ctx;
+  void *ida;
+  N_Vector y, yp, atol, id, ytmp;
+  SUNLinearSolver LS;
+  size_t n, m, off_v, off_P, off_d, neq;
+  int schap, has_d;
+  int dpres;       /* delta0 prescribed now */
+  double d_hold;   /* delta0 at t_hold (force SHR) */
+  size_t piece;
+  int qroot;       /* the dQ/dt root is active on this piece */
+  size_t nroots;
+  int *rinfo;
+  unsigned char *state, *att, *switched;
+  double *W, *CW, *U, *t1, *t2, *gv;
+  double delta; /* delta0 of the last consistent state */
+  size_t ns_prev;
+  int done, ended_free;
+  long steps, resevals, nniters, netf, nncf, rtevals, restarts;
+  const double *t_out;
+  size_t n_out, k_out, k_pil;
+  int inited;
+} irun;
+
+/* ---- protocol ------------------------------------------------------------------------------- */
+
+static double delta_presc(const irun *R, double t) {
+  const dproblem *pb = R->pb;
+  if (pb->control == SETAE_CONTROL_FORCE) return R->d_hold - pb->V * (t - pb->t_hold);
+  return dproblem_value(pb, R->piece, t);
+}
+static double delta_rate(const irun *R) {
+  const dproblem *pb = R->pb;
+  if (pb->control == SETAE_CONTROL_FORCE) return -pb->V;
+  return dproblem_rate(pb, R->piece);
+}
+static double q_target(const irun *R, double t) { return dproblem_value(R->pb, R->piece, t); }
+
+static double y_delta(const irun *R, double t, const double *y) {
+  return R->dpres ? delta_presc(R, t) : y[R->off_d];
+}
+
+/* W = rho P + sum h_i u_i and CW = C W. */
+static int compute_cw(irun *R, const double *y) {
+  const dproblem *pb = R->pb;
+  size_t n = R->n;
+  const double *P = y + R->off_P;
+  for (size_t k = 0; k < n; k++) {
+    double w = pb->rho * P[k];
+    for (size_t i = 0; i < R->m; i++) w += pb->h[i] * y[i * n + k];
+    if (!isfinite(w)) return 1;
+    R->W[k] = w;
+  }
+  return dls_product(&R->ls, R->W, R->CW) == SETAE_OK ? 0 : -1;
+}
+
+/* ---- residual ------------------------------------------------------------------------------- */
+
+static int resfn(realtype t, N_Vector yy, N_Vector yyp, N_Vector rr, void *ud) {
+  irun *R = ud;
+  const dproblem *pb = R->pb;
+  if (!isfinite(t) || setae_fault_fire(SETAE_FAULT_RESIDUAL)) return -1;
+  const double *y = N_VGetArrayPointer(yy), *yp = N_VGetArrayPointer(yyp);
+  double *r = N_VGetArrayPointer(rr);
+  size_t n = R->n;
+  int st = compute_cw(R, y);
+  if (st) return st;
+  const double *P = y + R->off_P;
+  double delta = y_delta(R, t, y);
+  for (size_t i = 0; i < R->m; i++)
+    for (size_t k = 0; k < n; k++)
+      r[i * n + k] = pb->theta[i] * yp[i * n + k] - (P[k] - y[i * n + k]);
+  if (R->schap)
+    for (size_t i = 0; i < R->m; i++)
+      for (size_t k = 0; k < n; k++) {
+        size_t q = R->off_v + i * n + k;
+        double pm = P[k] < 0 ? P[k] : 0;
+        r[q] = pb->theta[i] * yp[q] - (pm * pm - y[q]);
+      }
+  for (size_t k = 0; k < n; k++)
+    r[R->off_P + k] = R->att[k] ? (R->CW[k] - pb->E * (delta - pb->f[k])) / pb->c0 : P[k];
+  if (R->has_d) {
+    if (R->dpres) r[R->off_d] = y[R->off_d] - delta_presc(R, t);
+    else {
+      double Q = 0;
+      for (size_t k = 0; k < n; k++) Q += P[k];
+      r[R->off_d] = Q - q_target(R, t);
+    }
+  }
+  for (size_t q = 0; q < R->neq; q++)
+    if (!isfinite(r[q])) return 1;
+  return 0;
+}
+
+/* ---- the exact Newton solve (custom linear solver) ------------------------------------------ */
+
+static SUNLinearSolver_Type ls_gettype(SUNLinearSolver S) {
+  (void)S;
+  return SUNLINEARSOLVER_MATRIX_EMBEDDED;
+}
+static int ls_setup(SUNLinearSolver S, SUNMatrix A) {
+  (void)S;
+  (void)A;
+  return 0;
+}
+static int ls_free(SUNLinearSolver S) {
+  SUNLinSolFreeEmpty(S);
+  return 0;
+}
+
+static int ls_solve(SUNLinearSolver S, SUNMatrix A, N_Vector xv, N_Vector bv, realtype tol) {
+  (void)A;
+  (void)tol;
+  irun *R = S->content;
+  const dproblem *pb = R->pb;
+  size_t n = R->n, m = R->m;
+  double cj;
+  N_Vector ycur;
+  if (IDAGetCurrentCj(R->ida, &cj) != IDA_SUCCESS || IDAGetCurrentY(R->ida, &ycur) != IDA_SUCCESS)
+    return -1;
+  const double *b = N_VGetArrayPointer(bv), *yc = N_VGetArrayPointer(ycur);
+  double *x = N_VGetArrayPointer(xv);
+  double beta = pb->rho;
+  for (size_t i = 0; i < m; i++) beta += pb->h[i] / (1 + cj * pb->theta[i]);
+  double *q = R->t1, *Cq = R->t2;
+  for (size_t k = 0; k < n; k++) {
+    double z = 0;
+    for (size_t i = 0; i < m; i++) z += pb->h[i] * b[i * n + k] / (1 + cj * pb->theta[i]);
+    q[k] = z + (R->att[k] ? 0 : beta * b[R->off_P + k]);
+  }
+  if (dls_product(&R->ls, q, Cq) != SETAE_OK) return -1;
+  double *xP = x + R->off_P;
+  for (size_t k = 0; k < n; k++) Cq[k] = R->att[k] ? pb->c0 * b[R->off_P + k] - Cq[k] : 0;
+  double xd = 0;
+  if (R->has_d && !R->dpres) {
+    const double *y1;
+    if (R->ls.ns == 0 || dls_ones(&R->ls, &y1) != SETAE_OK) return -1;
+    if (dls_solve(&R->ls, Cq, q) != SETAE_OK) return -1; /* y0 in q */
+    double sF = 0, s0 = 0, s1 = 0;
+    for (size_t k = 0; k < n; k++) {
+      if (R->att[k]) {
+        s0 += q[k];
+        s1 += y1[k];
+      } else
+        sF += b[R->off_P + k];
+    }
+    xd = (beta * (b[R->off_d] - sF) - s0) / (pb->E * s1);
+    for (size_t k = 0; k < n; k++)
+      xP[k] = R->att[k] ? (q[k] + pb->E * xd * y1[k]) / beta : b[R->off_P + k];
+    x[R->off_d] = xd;
+  } else {
+    if (R->has_d) xd = b[R->off_d];
+    for (size_t k = 0; k < n; k++)
+      if (R->att[k]) Cq[k] += pb->E * xd;
+    if (dls_solve(&R->ls, Cq, q) != SETAE_OK) return -1;
+    for (size_t k = 0; k < n; k++) xP[k] = R->att[k] ? q[k] / beta : b[R->off_P + k];
+    if (R->has_d) x[R->off_d] = xd;
+  }
+  for (size_t i = 0; i < m; i++) {
+    double den = 1 + cj * pb->theta[i];
+    for (size_t k = 0; k < n; k++) x[i * n + k] = (b[i * n + k] + xP[k]) / den;
+  }
+  if (R->schap)
+    for (size_t i = 0; i < m; i++) {
+      double den = 1 + cj * pb->theta[i];
+      for (size_t k = 0; k < n; k++) {
+        size_t o = R->off_v + i * n + k;
+        double pk = yc[R->off_P + k];
+        x[o] = (b[o] + 2 * (pk < 0 ? pk : 0) * xP[k]) / den;
+      }
+    }
+  for (size_t q2 = 0; q2 < R->neq; q2++)
+    if (!isfinite(x[q2])) return 1;
+  return 0;
+}
+
+/* ---- root functions ------------------------------------------------------------------------- */
+
+/* The detachment function of attached pillar j (crosses from - to + at the event). */
+static double detach_fn(const irun *R, const double *y, size_t j, double delta) {
+  const dproblem *pb = R->pb;
+  double P = y[R->off_P + j];
+  switch (pb->law) {
+  case SETAE_ADHESION_NONE: return -P / pb->P_s;
+  case SETAE_ADHESION_SLP: return -(delta - pb->f[j] + pb->dl_max) / pb->d_s;
+  case SETAE_ADHESION_PC: return -(P + pb->P_c) / pb->P_s;
+  case SETAE_ADHESION_SCHAPERY: {
+    double pm = P < 0 ? P : 0, s = pb->rho * pm * pm;
+    for (size_t i = 0; i < R->m; i++) s += pb->h[i] * y[R->off_v + i * R->n + j];
+    return (s - pb->P_c * pb->P_c) / (pb->P_c * pb->P_c);
+  }
+  }
+  return -1;
+}
+
+static double touch_fn(const irun *R, size_t j, double delta) {
+  const dproblem *pb = R->pb;
+  if (!isfinite(pb->f[j])) return -1;
+  return (delta - pb->f[j] - R->CW[j] / pb->E) / pb->d_s;
+}
+
+/* All root values into g (CW must be current for y). */
+static void root_values(irun *R, double t, const double *y, const double *yp, double *g) {
+  size_t n = R->n;
+  double delta = y_delta(R, t, y);
+  for (size_t j = 0; j < n; j++)
+    g[j] = R->att[j] ? detach_fn(R, y, j, delta) : touch_fn(R, j, delta);
+  size_t o = n;
+  if (R->schap) {
+    for (size_t j = 0; j < n; j++) g[o + j] = R->att[j] ? -y[R->off_P + j] / R->pb->P_s : -1;
+    o += n;
+  }
+  double dq = 0;
+  size_t ns = 0;
+  for (size_t j = 0; j < n; j++) {
+    dq += yp[R->off_P + j];
+    ns += R->att[j];
+  }
+  g[o] = R->qroot ? dq * R->pb->t_s / (R->pb->P_s * (double)(ns ? ns : 1)) : -1;
+}
+
+static int rootfn(realtype t, N_Vector yy, N_Vector yyp, realtype *gout, void *ud) {
+  irun *R = ud;
+  if (!isfinite(t) || setae_fault_fire(SETAE_FAULT_ROOT)) return -1;
+  const double *y = N_VGetArrayPointer(yy);
+  if (compute_cw(R, y)) return -1;
+  root_values(R, t, y, N_VGetArrayPointer(yyp), gout);
+  for (size_t q = 0; q < R->nroots; q++)
+    if (!isfinite(gout[q])) return -1;
+  return 0;
+}
+
+/* ---- consistent states ---------------------------------------------------------------------- */
+
+/* U = sum h_i u_i into R->U; CU into R->t2. */
+static int hist_product(irun *R, const double *u, double *CU) {
+  size_t n = R->n;
+  for (size_t k = 0; k < n; k++) {
+    double s = 0;
+    for (size_t i = 0; i < R->m; i++) s += R->pb->h[i] * u[i * n + k];
+    R->U[k] = s;
+  }
+  return dls_product(&R->ls, R->U, CU);
+}
+
+/* Forces (and delta0 under force control) on the current set, from u at time t; then CW for the
+ * tips. y holds u (and v); P and delta are written into y. Under force control with no pillar
+ * attached it is not called. */
+static int consistent(irun *R, double t, double *y) {
+  const dproblem *pb = R->pb;
+  size_t n = R->n;
+  double *CU = R->t2, *rhs = R->t1, *P = y + R->off_P;
+  int st = dls_set_active(&R->ls, R->att);
+  if (st == SETAE_OK) st = hist_product(R, y, CU);
+  if (st != SETAE_OK) return st;
+  if (R->has_d && !R->dpres) {
+    const double *y1;
+    for (size_t k = 0; k < n; k++) rhs[k] = R->att[k] ? -pb->E * pb->f[k] - CU[k] : 0;
+    st = dls_ones(&R->ls, &y1);
+    if (st == SETAE_OK) st = dls_solve(&R->ls, rhs, P);
+    if (st != SETAE_OK) return st;
+    double s0 = 0, s1 = 0;
+    for (size_t k = 0; k < n; k++)
+      if (R->att[k]) {
+        s0 += P[k];
+        s1 += y1[k];
+      }
+    double delta = (pb->rho * q_target(R, t) - s0) / (pb->E * s1);
+    for (size_t k = 0; k < n; k++) P[k] = R->att[k] ? (P[k] + pb->E * delta * y1[k]) / pb->rho : 0;
+    y[R->off_d] = delta;
+    R->delta = delta;
+  } else {
+    double delta = R->dpres ? delta_presc(R, t) : 0;
+    if (R->has_d) y[R->off_d] = delta;
+    R->delta = delta;
+    for (size_t k = 0; k < n; k++) rhs[k] = R->att[k] ? pb->E * (delta - pb->f[k]) - CU[k] : 0;
+    st = dls_solve(&R->ls, rhs, P);
+    if (st != SETAE_OK) return st;
+    for (size_t k = 0; k < n; k++) P[k] /= pb->rho;
+  }
+  for (size_t k = 0; k < n; k++)
+    if (!isfinite(P[k])) {
+      snprintf(R->d->msg, sizeof R->d->msg, "non-finite pillar force at t = %.17g", t);
+      return SETAE_ERR_SOLVER;
+    }
+  return compute_cw(R, y) ? SETAE_ERR_SOLVER : SETAE_OK;
+}
+
+/* yp from a consistent y: u', v' from their ODEs, P' (and delta0') from the derivative of the
+ * constraints (one more solve). */
+static int derivatives(irun *R, double t, const double *y, double *yp) {
+  const dproblem *pb = R->pb;
+  size_t n = R->n;
+  const double *P = y + R->off_P;
+  for (size_t i = 0; i < R->m; i++)
+    for (size_t k = 0; k < n; k++)
+      yp[i * n + k] = (P[k] - y[i * n + k]) / pb->theta[i];
+  if (R->schap)
+    for (size_t i = 0; i < R->m; i++)
+      for (size_t k = 0; k < n; k++) {
+        size_t q = R->off_v + i * n + k;
+        double pm = P[k] < 0 ? P[k] : 0;
+        yp[q] = (pm * pm - y[q]) / pb->theta[i];
+      }
+  double *CU = R->t2, *rhs = R->t1, *Pp = yp + R->off_P;
+  int st = hist_product(R, yp, CU);
+  if (st != SETAE_OK) return st;
+  if (R->has_d && !R->dpres) {
+    const double *y1;
+    for (size_t k = 0; k < n; k++) rhs[k] = R->att[k] ? -CU[k] : 0;
+    st = dls_ones(&R->ls, &y1);
+    if (st == SETAE_OK) st = dls_solve(&R->ls, rhs, Pp);
+    if (st != SETAE_OK) return st;
+    double s0 = 0, s1 = 0;
+    for (size_t k = 0; k < n; k++)
+      if (R->att[k]) {
+        s0 += Pp[k];
+        s1 += y1[k];
+      }
+    double dd = (pb->rho * dproblem_rate(pb, R->piece) - s0) / (pb->E * s1);
+    for (size_t k = 0; k < n; k++) Pp[k] = R->att[k] ? (Pp[k] + pb->E * dd * y1[k]) / pb->rho : 0;
+    yp[R->off_d] = dd;
+  } else {
+    double dd = R->dpres ? delta_rate(R) : 0;
+    if (R->has_d) yp[R->off_d] = dd;
+    for (size_t k = 0; k < n; k++) rhs[k] = R->att[k] ? pb->E * dd - CU[k] : 0;
+    st = dls_solve(&R->ls, rhs, Pp);
+    if (st != SETAE_OK) return st;
+    for (size_t k = 0; k < n; k++) Pp[k] /= pb->rho;
+  }
+  return SETAE_OK;
+}
+
+/* ---- output --------------------------------------------------------------------------------- */
+
+static void row_values(irun *R, double t, const double *y, double *delta, double *a, double *Q,
+                       size_t *natt) {
+  double q = 0, amax = 0;
+  size_t na = 0;
+  for (size_t j = 0; j < R->n; j++) {
+    q += y[R->off_P + j];
+    if (R->att[j]) {
+      na++;
+      if (R->pb->r[j] > amax) amax = R->pb->r[j];
+    }
+  }
+  *Q = q;
+  *a = amax;
+  *natt = na;
+  *delta = (R->has_d && !R->dpres && na == 0) ? NAN : y_delta(R, t, y);
+}
+
+static int emit_row(irun *R, double t, const double *y, int is_event) {
+  if (is_event && !R->d->event_rows) return SETAE_OK;
+  double delta, a, Q;
+  size_t na;
+  row_values(R, t, y, &delta, &a, &Q, &na);
+  return dres_row(R->res, t, delta, a, Q, na, is_event);
+}
+
+static int emit_pillars(irun *R, double t, const double *y) {
+  if (compute_cw(R, y)) return SETAE_ERR_SOLVER;
+  for (size_t j = 0; j < R->n; j++) R->t1[j] = R->CW[j] / R->pb->E;
+  return dres_pillars(R->res, R->pb, t, y + R->off_P, R->t1, R->state);
+}
+
+/* Output rows and pillar snapshots at the requested times in (t0, t1] (t0 < 0: from 0), from
+ * IDA's interpolant (dense = 1) or from y itself. */
+static int emit_until(irun *R, double t1, const double *ynow, int dense) {
+  setae_discrete *d = R->d;
+  while (R->k_out < R->n_out && R->t_out[R->k_out] <= t1) {
+    const double *yv = ynow;
+    if (dense && R->t_out[R->k_out] < t1) {
+      if (IDAGetDky(R->ida, R->t_out[R->k_out], 0, R->ytmp) != IDA_SUCCESS) return SETAE_ERR_SOLVER;
+      yv = N_VGetArrayPointer(R->ytmp);
+    }
+    int st = emit_row(R, R->t_out[R->k_out], yv, 0);
+    if (st != SETAE_OK) return st;
+    R->k_out++;
+  }
+  while (R->k_pil < d->n_pil && d->t_pil[R->k_pil] <= t1) {
+    const double *yv = ynow;
+    if (dense && d->t_pil[R->k_pil] < t1) {
+      if (IDAGetDky(R->ida, d->t_pil[R->k_pil], 0, R->ytmp) != IDA_SUCCESS) return SETAE_ERR_SOLVER;
+      yv = N_VGetArrayPointer(R->ytmp);
+    }
+    int st = emit_pillars(R, d->t_pil[R->k_pil], yv);
+    if (st != SETAE_OK) return st;
+    R->k_pil++;
+  }
+  return SETAE_OK;
+}
+
+/* ---- events --------------------------------------------------------------------------------- */
+
+static int past_criterion(const irun *R, const double *y, size_t j, double delta) {
+  const dproblem *pb = R->pb;
+  double P = y[R->off_P + j];
+  switch (pb->law) {
+  case SETAE_ADHESION_NONE: return P < -TOL_STRICT * pb->P_s;
+  case SETAE_ADHESION_SLP: return delta - pb->f[j] < -pb->dl_max - TOL_STRICT * pb->d_s;
+  case SETAE_ADHESION_PC: return P < -pb->P_c - TOL_STRICT * pb->P_s;
+  case SETAE_ADHESION_SCHAPERY: return detach_fn(R, y, j, delta) > TOL_STRICT;
+  }
+  return 0;
+}
+
+static void attach(irun *R, double *y, size_t j) {
+  R->att[j] = 1;
+  R->state[j] = SETAE_PILLAR_ATTACHED;
+  if (R->schap)
+    for (size_t i = 0; i < R->m; i++) y[R->off_v + i * R->n + j] = 0;
+  if (R->pb->r[j] > R->res->S.r_touch_max) R->res->S.r_touch_max = R->pb->r[j];
+}
+static void detach(irun *R, double *y, size_t j) {
+  R->att[j] = 0;
+  R->state[j] = SETAE_PILLAR_DETACHED;
+  y[R->off_P + j] = 0;
+  if (R->schap)
+    for (size_t i = 0; i < R->m; i++) y[R->off_v + i * R->n + j] = 0;
+}
+
+/* Under force control with no pillar attached and Q(t) > 0: the punch comes down onto the
+ * highest tip(s), delta0 = min_j (f_j + w_j). */
+static void attach_nearest(irun *R, double *y) {
+  size_t n = R->n;
+  double best = INFINITY;
+  for (size_t j = 0; j < n; j++) {
+    double z = R->pb->f[j] + R->CW[j] / R->pb->E;
+    if (z < best) best = z;
+  }
+  for (size_t j = 0; j < n; j++) {
+    double z = R->pb->f[j] + R->CW[j] / R->pb->E;
+    if (isfinite(z) && z <= best + BAND * R->pb->d_s) attach(R, y, j);
+  }
+}
+
+/* Resolves the set at time t from y (u, v as they are; P, delta recomputed): round 0 switches
+ * the pillars flagged (rinfo, may be NULL) or within BAND of their root, then every pillar past
+ * its criterion, until none is. Counts the event. */
+static int resolve(irun *R, double t, double *y, const int *rinfo, int initial) {
+  dproblem *pb = R->pb;
+  setae_discrete_summary *S = &R->res->S;
+  size_t n = R->n, ntouch = 0, ndet = 0;
+  double *g = R->gv;
+  if (!initial) {
+    if (compute_cw(R, y)) return SETAE_ERR_SOLVER;
+    double delta = y_delta(R, t, y);
+    for (size_t j = 0; j < n; j++) {
+      double gj = R->att[j] ? detach_fn(R, y, j, delta) : touch_fn(R, j, delta);
+      g[j] = gj;
+    }
+    for (size_t j = 0; j < n; j++) {
+      int hit = (rinfo && rinfo[j] > 0) || g[j] > -BAND;
+      if (!hit) continue;
+      if (R->att[j]) {
+        detach(R, y, j);
+        ndet++;
+      } else if (isfinite(pb->f[j])) {
+        attach(R, y, j);
+        ntouch++;
+      }
+    }
+    if (R->schap)
+      for (size_t j = 0; j < n; j++)
+        if (R->att[j] && ((rinfo && rinfo[n + j] > 0) || y[R->off_P + j] <= 0))
+          for (size_t i = 0; i < R->m; i++)
+            if (y[R->off_P + j] >= -BAND * pb->P_s) y[R->off_v + i * n + j] = 0;
+  }
+  for (size_t round = 0;; round++) {
+    if (round > n + 10) {
+      snprintf(R->d->msg, sizeof R->d->msg,
+               "the avalanche at t = %.17g did not settle after %zu rounds", t, round);
+      return SETAE_ERR_SOLVER;
+    }
+    size_t ns = 0;
+    for (size_t j = 0; j < n; j++) ns += R->att[j];
+    if (R->has_d && !R->dpres && ns == 0) {
+      double Qt = q_target(R, t);
+      if (Qt > 0) {
+        int st = dls_set_active(&R->ls, R->att);
+        if (st == SETAE_OK) st = hist_product(R, y, R->CW);
+        if (st != SETAE_OK) return st;
+        /* CW holds C U: tips of free pillars (P = 0) */
+        attach_nearest(R, y);
+        ntouch++;
+        continue;
+      }
+      for (size_t j = 0; j < n; j++) y[R->off_P + j] = 0;
+      break;
+    }
+    int st = consistent(R, t, y);
+    if (st != SETAE_OK) return st;
+    double delta = y_delta(R, t, y);
+    size_t viol = 0;
+    for (size_t j = 0; j < n; j++) {
+      if (R->att[j]) {
+        if (past_criterion(R, y, j, delta)) {
+          detach(R, y, j);
+          ndet++;
+          viol++;
+        }
+      } else if (isfinite(pb->f[j]) &&
+                 delta - pb->f[j] - R->CW[j] / pb->E > TOL_STRICT * pb->d_s) {
+        attach(R, y, j);
+        ntouch++;
+        viol++;
+      }
+    }
+    if (!viol) break;
+  }
+  size_t ns = 0;
+  for (size_t j = 0; j < n; j++) ns += R->att[j];
+  if (ns > S->n_contact_max) S->n_contact_max = ns;
+  if (ntouch) S->touch_events++;
+  if (ndet) {
+    S->detach_events++;
+    if (ndet > S->largest_avalanche) S->largest_avalanche = ndet;
+    if (isnan(S->t_inc)) {
+      S->t_inc = t;
+      S->delta_inc = y_delta(R, t, y);
+      double Q = 0;
+      for (size_t j = 0; j < n; j++) Q += y[R->off_P + j];
+      S->Q_inc = Q;
+    }
+  }
+  if (ns == 0 && R->ns_prev > 0) {
+    S->t_end = t;
+    S->delta_end = y_delta(R, t, y);
+    if (R->has_d && !R->dpres) {
+      double Qt = q_target(R, t);
+      if (Qt < 0) {
+        S->force_jump = 1;
+        S->t_jump = t;
+      }
+    }
+  }
+  R->ns_prev = ns;
+  return SETAE_OK;
+}
+
+/* ---- driver --------------------------------------------------------------------------------- */
+
+static int ida_fail(irun *R, const char *what, int flag, double t) {
+  const char *name = IDAGetReturnFlagName(flag);
+  snprintf(R->d->msg, sizeof R->d->msg, "%s returned %s at t = %.17g%s%s", what,
+           name ? name : "an unknown flag", t, R->ls.msg[0] ? ": " : "", R->ls.msg);
+  free((void *)name);
+  return SETAE_ERR_SOLVER;
+}
+
+static void collect_stats(irun *R) {
+  if (!R->inited) return;
+  long v;
+  if (IDAGetNumSteps(R->ida, &v) == IDA_SUCCESS) R->steps += v;
+  if (IDAGetNumResEvals(R->ida, &v) == IDA_SUCCESS) R->resevals += v;
+  if (IDAGetNumNonlinSolvIters(R->ida, &v) == IDA_SUCCESS) R->nniters += v;
+  if (IDAGetNumErrTestFails(R->ida, &v) == IDA_SUCCESS) R->netf += v;
+  if (IDAGetNumNonlinSolvConvFails(R->ida, &v) == IDA_SUCCESS) R->nncf += v;
+  if (IDAGetNumGEvals(R->ida, &v) == IDA_SUCCESS) R->rtevals += v;
+}
+
+/* The next breakpoint after t: a protocol knot, t_hold, or the end of the run. */
+static double next_break(const irun *R, double t) {
+  const dproblem *pb = R->pb;
+  size_t nk = setae_protocol_nknots(pb->prot);
+  const double *tk = setae_protocol_knot_times(pb->prot);
+  double tb = pb->t_run_end;
+  for (size_t k = 0; k < nk; k++)
+    if (tk[k] > t) {
+      tb = fmin(tb, tk[k]);
+      break;
+    }
+  return tb;
+}
+
+static int restart(irun *R, double t) {
+  double *y = N_VGetArrayPointer(R->y), *yp = N_VGetArrayPointer(R->yp);
+  int st = derivatives(R, t, y, yp);
+  if (st != SETAE_OK) return st;
+  R->qroot = t >= R->pb->t_unload;
+  int flag;
+  if (!R->inited) {
+    flag = IDAInit(R->ida, resfn, t, R->y, R->yp);
+    if (flag == IDA_SUCCESS) flag = IDASVtolerances(R->ida, R->d->rtol, R->atol);
+    if (flag == IDA_SUCCESS) flag = IDASetId(R->ida, R->id);
+    if (flag == IDA_SUCCESS) flag = IDASetLinearSolver(R->ida, R->LS, NULL);
+    if (flag == IDA_SUCCESS) flag = IDARootInit(R->ida, (int)R->nroots, rootfn);
+    if (flag == IDA_SUCCESS) flag = IDASetMaxNumSteps(R->ida, 100000);
+    if (flag == IDA_SUCCESS) flag = IDASetUserData(R->ida, R);
+    if (flag == IDA_SUCCESS) {
+      int *dir = setae_malloc(R->nroots * sizeof *dir);
+      if (!dir) return SETAE_ERR_NOMEM;
+      for (size_t q = 0; q < R->nroots; q++) dir[q] = 1;
+      flag = IDASetRootDirection(R->ida, dir);
+      free(dir);
+    }
+    if (flag != IDA_SUCCESS) return ida_fail(R, "IDA set-up", flag, t);
+    R->inited = 1;
+  } else {
+    collect_stats(R);
+    flag = IDAReInit(R->ida, t, R->y, R->yp);
+    if (flag != IDA_SUCCESS) return ida_fail(R, "IDAReInit", flag, t);
+    R->restarts++;
+  }
+  double tb = next_break(R, t);
+  if (!isfinite(tb)) tb = t + 1e6 * (R->pb->t_s + R->pb->d_s / (R->pb->V > 0 ? R->pb->V : 1));
+  flag = IDASetStopTime(R->ida, tb);
+  if (flag != IDA_SUCCESS) return ida_fail(R, "IDASetStopTime", flag, t);
+  return SETAE_OK;
+}
+
+static void free_run(irun *R) {
+  if (R->ida) IDAFree(&R->ida);
+  if (R->LS) SUNLinSolFree(R->LS);
+  N_Vector *vs[] = {&R->y, &R->yp, &R->atol, &R->id, &R->ytmp};
+  for (size_t k = 0; k < sizeof vs / sizeof vs[0]; k++)
+    if (*vs[k]) N_VDestroy(*vs[k]);
+  dls_free(&R->ls);
+  free(R->rinfo);
+  free(R->state);
+  free(R->att);
+  free(R->switched);
+  free(R->W);
+  free(R->CW);
+  free(R->U);
+  free(R->t1);
+  free(R->t2);
+  free(R->gv);
+  if (R->ctx) SUNContext_Free(&R->ctx);
+}
+
+static int setup(irun *R, setae_discrete *d, const double *t_out, size_t n_out) {
+  dproblem *pb = &d->pb;
+  R->d = d;
+  R->pb = pb;
+  R->res = &d->res;
+  R->t_out = t_out;
+  R->n_out = n_out;
+  size_t n = pb->n, m = pb->m;
+  R->n = n;
+  R->m = m;
+  R->schap = pb->law == SETAE_ADHESION_SCHAPERY;
+  R->has_d = pb->control == SETAE_CONTROL_FORCE;
+  R->dpres = pb->control == SETAE_CONTROL_DISPLACEMENT;
+  R->off_v = m * n;
+  R->off_P = R->off_v + (R->schap ? m * n : 0);
+  R->off_d = R->off_P + n;
+  R->neq = R->off_d + (R->has_d ? 1 : 0);
+  R->nroots = n + (R->schap ? n : 0) + 1;
+  if (SUNContext_Create(NULL, &R->ctx) != 0) return SETAE_ERR_NOMEM;
+  if (dls_init(&R->ls, pb, R->ctx) != SETAE_OK) return SETAE_ERR_NOMEM;
+  sunindextype neq = (sunindextype)R->neq;
+  R->y = N_VNew_Serial(neq, R->ctx);
+  R->yp = N_VNew_Serial(neq, R->ctx);
+  R->atol = N_VNew_Serial(neq, R->ctx);
+  R->id = N_VNew_Serial(neq, R->ctx);
+  R->ytmp = N_VNew_Serial(neq, R->ctx);
+  R->rinfo = setae_malloc(R->nroots * sizeof *R->rinfo);
+  R->gv = setae_malloc(R->nroots * sizeof *R->gv);
+  R->state = setae_calloc(n, 1);
+  R->att = setae_calloc(n, 1);
+  R->switched = setae_calloc(n, 1);
+  R->W = setae_malloc(n * sizeof(double));
+  R->CW = setae_malloc(n * sizeof(double));
+  R->U = setae_malloc(n * sizeof(double));
+  R->t1 = setae_malloc(n * sizeof(double));
+  R->t2 = setae_malloc(n * sizeof(double));
+  if (!R->y || !R->yp || !R->atol || !R->id || !R->ytmp || !R->rinfo || !R->gv || !R->state ||
+      !R->att || !R->switched || !R->W || !R->CW || !R->U || !R->t1 || !R->t2)
+    return SETAE_ERR_NOMEM;
+  R->ida = IDACreate(R->ctx);
+  R->LS = SUNLinSolNewEmpty(R->ctx);
+  if (!R->ida || !R->LS) return SETAE_ERR_NOMEM;
+  R->LS->content = R;
+  R->LS->ops->gettype = ls_gettype;
+  R->LS->ops->setup = ls_setup;
+  R->LS->ops->solve = ls_solve;
+  R->LS->ops->free = ls_free;
+  double *at = N_VGetArrayPointer(R->atol), *id = N_VGetArrayPointer(R->id);
+  double aP = 1e-3 * d->rtol * pb->P_s;
+  for (size_t q = 0; q < R->neq; q++) {
+    at[q] = aP;
+    id[q] = q < R->off_P ? 1.0 : 0.0;
+  }
+  if (R->schap)
+    for (size_t q = R->off_v; q < R->off_P; q++) at[q] = aP * pb->P_s;
+  if (R->has_d) at[R->off_d] = 1e-3 * d->rtol * pb->d_s;
+  N_VConst(0.0, R->y);
+  N_VConst(0.0, R->yp);
+  return SETAE_OK;
+}
+
+/* The state at 0+: the punch at delta0(0+) (or the force Q(0+)), all pillars free before. */
+static int initial(irun *R) {
+  dproblem *pb = R->pb;
+  double *y = N_VGetArrayPointer(R->y);
+  size_t n = R->n;
+  R->piece = 0;
+  double v0 = dproblem_value(pb, 0, 0), r0 = dproblem_rate(pb, 0);
+  if (pb->control == SETAE_CONTROL_DISPLACEMENT) {
+    for (size_t j = 0; j < n; j++) {
+      double h = v0 - pb->f[j];
+      if (h > TOL_STRICT * pb->d_s || (fabs(h) <= TOL_STRICT * pb->d_s && r0 > 0)) attach(R, y, j);
+    }
+  } else if (v0 > 0 || r0 > 0) {
+    for (size_t j = 0; j < n; j++)
+      if (pb->f[j] <= pb->f_min + TOL_STRICT * pb->d_s) attach(R, y, j);
+  }
+  memset(R->CW, 0, n * sizeof *R->CW);
+  int st = resolve(R, 0, y, NULL, 1);
+  if (st != SETAE_OK) return st;
+  /* the initial contact is not an event of the summary */
+  R->res->S.touch_events = 0;
+  return SETAE_OK;
+}
+
+int dsolve_ida(setae_discrete *d, const double *t_out, size_t n_out) {
+  irun R;
+  memset(&R, 0, sizeof R);
+  int st = setup(&R, d, t_out, n_out);
+  if (st != SETAE_OK) {
+    if (!d->msg[0]) snprintf(d->msg, sizeof d->msg, "out of memory for %zu pillars", d->pb.n);
+    free_run(&R);
+    return st;
+  }
+  dproblem *pb = R.pb;
+  setae_discrete_summary *S = &R.res->S;
+  double *y = N_VGetArrayPointer(R.y);
+  double t = 0;
+  st = initial(&R);
+  if (st == SETAE_OK) st = restart(&R, t);
+  if (st == SETAE_OK) st = emit_until(&R, 0, y, 0);
+  double tout = fmin(next_break(&R, 0), R.pb->t_s);
+  int need_first = 1;
+  long steps_total = 0;
+  while (st == SETAE_OK && !R.done) {
+    if (t >= pb->t_run_end) break;
+    double tret;
+    if (need_first) tout = fmin(next_break(&R, t), t + pb->t_s);
+    int flag = IDASolve(R.ida, tout, &tret, R.y, R.yp, IDA_ONE_STEP);
+    need_first = 0;
+    if (flag < 0) {
+      st = ida_fail(&R, "IDASolve", flag, t);
+      break;
+    }
+    if (++steps_total > d->max_steps) {
+      st = ida_fail(&R, "IDASolve", IDA_TOO_MUCH_WORK, tret);
+      break;
+    }
+    st = emit_until(&R, tret, y, 1);
+    if (st != SETAE_OK) break;
+    t = tret;
+    {
+      double dl, a, Q;
+      size_t na;
+      row_values(&R, t, y, &dl, &a, &Q, &na);
+      dsum_q_candidate(S, pb, t, Q, dl);
+    }
+    if (flag == IDA_ROOT_RETURN) {
+      if (IDAGetRootInfo(R.ida, R.rinfo) != IDA_SUCCESS) {
+        st = ida_fail(&R, "IDAGetRootInfo", IDA_MEM_NULL, t);
+        break;
+      }
+      int set_change = 0;
+      for (size_t q = 0; q < R.n; q++) set_change |= R.rinfo[q] > 0;
+      if (R.schap)
+        for (size_t j = 0; j < R.n; j++)
+          if (R.rinfo[R.n + j] > 0)
+            for (size_t i = 0; i < R.m; i++) set_change |= y[R.off_v + i * R.n + j] != 0;
+      if (!set_change) continue; /* a smooth minimum of Q (recorded above), or nothing to reset */
+      st = emit_row(&R, t, y, 1);
+      if (st == SETAE_OK) st = resolve(&R, t, y, R.rinfo, 0);
+      if (st == SETAE_OK) st = emit_row(&R, t, y, 1);
+      if (st != SETAE_OK) break;
+      size_t ns = R.ls.ns;
+      if (S->force_jump || (ns == 0 && t >= pb->t_unload &&
+                            (pb->shr || pb->control == SETAE_CONTROL_FORCE))) {
+        if (ns == 0 && pb->shr) R.done = 1;
+        if (S->force_jump) R.done = 1;
+      }
+      if (ns == 0 && R.has_d && !R.dpres && !R.done) {
+        /* force control, contact lost at Q(t) = 0: wait for the force to rise again */
+        R.done = 1; /* reloading after full detachment under force control: the run ends */
+        R.ended_free = 1;
+      }
+      if (R.done) break;
+      st = restart(&R, t);
+      need_first = 1;
+    } else if (flag == IDA_TSTOP_RETURN) {
+      if (t >= pb->t_run_end) break;
+      if (fabs(t - pb->t_unload) <= 0) {
+        double dl, a, Q;
+        size_t na;
+        row_values(&R, t, y, &dl, &a, &Q, &na);
+        S->t_m = t;
+        S->delta_m = dl;
+        S->Q_m = Q;
+      }
+      R.piece = setae_protocol_segment(pb->prot, t);
+      if (pb->control == SETAE_CONTROL_FORCE && pb->shr && t >= pb->t_hold && !R.dpres) {
+        R.dpres = 1;
+        R.d_hold = y[R.off_d];
+      }
+      st = emit_row(&R, t, y, 1);
+      if (st == SETAE_OK) st = resolve(&R, t, y, NULL, 0);
+      if (st != SETAE_OK) break;
+      if (R.ls.ns == 0 && R.has_d && !R.dpres) {
+        R.done = 1;
+        R.ended_free = 1;
+        break;
+      }
+      st = restart(&R, t);
+      need_first = 1;
+    }
+  }
+  if (st == SETAE_OK) {
+    if (fabs(t - pb->t_unload) <= 0 && isnan(S->t_m)) {
+      double dl, a, Q;
+      size_t na;
+      row_values(&R, t, y, &dl, &a, &Q, &na);
+      S->t_m = t;
+      S->delta_m = dl;
+      S->Q_m = Q;
+    }
+    st = emit_row(&R, t, y, 1);
+  }
+  if (st == SETAE_OK) {
+    collect_stats(&R);
+    size_t ns = 0;
+    for (size_t j = 0; j < R.n; j++) ns += R.att[j];
+    S->detached = ns == 0;
+    if (!S->detached) S->t_end = S->delta_end = NAN;
+    S->t_last = t;
+    S->steps = R.steps;
+    S->residual_evals = R.resevals;
+    S->nonlin_iters = R.nniters;
+    S->err_test_fails = R.netf;
+    S->nonlin_conv_fails = R.nncf;
+    S->root_evals = R.rtevals;
+    S->restarts = R.restarts;
+    S->lin_solves = R.ls.solves;
+    S->krylov_iters = R.ls.krylov_iters;
+    S->products = R.ls.products;
+    S->unknowns = R.neq;
+  }
+  free_run(&R);
+  return st;
+}

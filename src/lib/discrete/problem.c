@@ -1,0 +1,222 @@
+/* problem.c: the discrete engine's problem (engine_impl.h): sites of the patch, the punch profile
+ * at each pillar, the compliance plan, the creep terms, the protocol, the law and the scales. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "discrete/engine_impl.h"
+#include "setae/error.h"
+#include "setae/lattice.h"
+#include "setae/material.h"
+#include "util/fault.h"
+
+/* The depth that a force Q > 0 makes on the relaxed, uncoupled array (the homogenized Winkler
+ * foundation k = E*/(c0 A_e)) under the punch: Q = k int (delta - f) dA over f < delta, in closed
+ * form per shape. Used for the scales and the automatic patch only. */
+static double force_depth(const setae_punch *pu, double k, double Q) {
+  if (!(Q > 0)) return 0;
+  switch (pu->shape) {
+  case SETAE_PUNCH_SPHERE: /* Q = pi k R delta^2 */
+    return sqrt(Q / (M_PI * k * pu->R));
+  case SETAE_PUNCH_FLAT: /* Q = pi k radius_p^2 delta */
+    return Q / (M_PI * k * pu->radius_p * pu->radius_p);
+  case SETAE_PUNCH_CONE: { /* Q = pi k delta^3 tan^2(alpha) / 3 */
+    double ta = tan(pu->half_angle);
+    return cbrt(3 * Q / (M_PI * k * ta * ta));
+  }
+  case SETAE_PUNCH_POWER: { /* Q = pi k n/(n+2) (n R^(n-1))^(2/n) delta^(1 + 2/n) */
+    double n = pu->n;
+    double c = M_PI * k * n / (n + 2) * pow(n * pow(pu->R, n - 1), 2 / n);
+    return pow(Q / c, 1 / (1 + 2 / n));
+  }
+  }
+  return NAN;
+}
+
+/* The largest approach of the protocol [length]. */
+static double largest_depth(const setae_scene *scene, double c0, double A_e, double E) {
+  const setae_protocol *p = setae_scene_protocol(scene);
+  size_t nk = setae_protocol_nknots(p);
+  const double *v = setae_protocol_knot_values(p);
+  double vmax = 0;
+  for (size_t k = 0; k < nk; k++)
+    if (v[k] > vmax) vmax = v[k];
+  if (setae_protocol_control(p) == SETAE_CONTROL_DISPLACEMENT) return vmax;
+  setae_punch pu;
+  if (setae_scene_punch(scene, &pu) != SETAE_OK) return NAN;
+  return force_depth(&pu, E / (c0 * A_e), vmax);
+}
+
+static double cell_area(setae_lattice t, double s) {
+  return t == SETAE_LATTICE_HEXAGONAL ? 0.5 * sqrt(3.0) * s * s : s * s;
+}
+
+double dproblem_auto_radius(const setae_scene *scene) {
+  setae_discrete_array da;
+  setae_punch pu;
+  double c0;
+  if (setae_scene_discrete(scene, &da) != SETAE_OK || setae_scene_punch(scene, &pu) != SETAE_OK ||
+      setae_compliance_c0(&da.array, &c0) != SETAE_OK)
+    return NAN;
+  double s = da.array.spacing;
+  double depth = largest_depth(scene, c0, cell_area(da.array.lattice, s), da.array.E_inf);
+  double reach = setae_punch_reach(&pu, depth > 0 ? depth : 0);
+  return 1.2 * reach + 2 * s + hypot(pu.x0, pu.y0);
+}
+
+double dproblem_value(const dproblem *pb, size_t k, double t) {
+  return setae_protocol_value_on(pb->prot, k, t);
+}
+double dproblem_rate(const dproblem *pb, size_t k) { return setae_protocol_rate_on(pb->prot, k); }
+
+void dproblem_free(dproblem *pb) {
+  if (!pb) return;
+  setae_lattice_free(&pb->L);
+  free(pb->f);
+  free(pb->r);
+  setae_toeplitz_free(&pb->plan);
+  free(pb->Cd);
+  free(pb->h);
+  free(pb->theta);
+  setae_protocol_free(&pb->prot);
+  memset(pb, 0, sizeof *pb);
+}
+
+int dproblem_init(dproblem *pb, const setae_scene *scene, double radius,
+                  setae_discrete_linalg linalg, char *msg, size_t msglen) {
+  memset(pb, 0, sizeof *pb);
+  setae_discrete_array da;
+  setae_punch pu;
+  int st = setae_scene_discrete(scene, &da);
+  if (st == SETAE_OK) st = setae_scene_punch(scene, &pu);
+  if (st != SETAE_OK) {
+    snprintf(msg, msglen, "the scene has no discrete foundation or no punch");
+    return SETAE_ERR_INVALID;
+  }
+  const setae_fibril_array *fa = &da.array;
+  st = setae_compliance_c0(fa, &pb->c0);
+  if (st != SETAE_OK) {
+    snprintf(msg, msglen, "the pillar geometry gives no diagonal compliance c0");
+    return st;
+  }
+  pb->E = fa->E_inf;
+  pb->A_e = cell_area(fa->lattice, fa->spacing);
+  pb->bk = da.backing;
+  pb->bk.nu = fa->nu;
+  double est = setae_lattice_count_estimate(fa->lattice, fa->spacing, radius);
+  if (!(est <= SETAE_LATTICE_N_MAX)) {
+    snprintf(msg, msglen,
+             "the patch of radius %.6g would need about %.3g pillars (at most %d fit): give a "
+             "smaller [foundation] radius or a larger spacing",
+             radius, est, SETAE_LATTICE_N_MAX);
+    return SETAE_ERR_INVALID;
+  }
+  st = setae_lattice_create(fa->lattice, fa->spacing, radius, &pb->L);
+  if (st != SETAE_OK) {
+    snprintf(msg, msglen, "the patch of radius %.6g could not be laid out (%s)", radius,
+             setae_strerror(st));
+    return st;
+  }
+  size_t n = setae_lattice_n(pb->L);
+  pb->n = n;
+  pb->x = setae_lattice_x(pb->L);
+  pb->y = setae_lattice_y(pb->L);
+  pb->f = setae_malloc(n * sizeof *pb->f);
+  pb->r = setae_malloc(n * sizeof *pb->r);
+  if (!pb->f || !pb->r) goto nomem;
+  pb->f_min = INFINITY;
+  for (size_t j = 0; j < n; j++) {
+    pb->f[j] = setae_punch_profile(&pu, pb->x[j], pb->y[j]);
+    pb->r[j] = hypot(pb->x[j] - pu.x0, pb->y[j] - pu.y0);
+    if (pb->f[j] < pb->f_min) pb->f_min = pb->f[j];
+  }
+
+  /* the kernel table (dj-major from the lattice) transposed to the plan's di-major layout */
+  long imin, imax, jmin, jmax;
+  setae_lattice_bounds(pb->L, &imin, &imax, &jmin, &jmax);
+  long di = imax - imin, dj = jmax - jmin;
+  size_t ni = (size_t)(2 * di + 1), nj = (size_t)(2 * dj + 1);
+  double *tl = setae_malloc(ni * nj * sizeof *tl), *tt = setae_malloc(ni * nj * sizeof *tt);
+  if (!tl || !tt) {
+    free(tl);
+    free(tt);
+    goto nomem;
+  }
+  st = setae_lattice_compliance_table(pb->L, pb->c0, &pb->bk, di, dj, tl);
+  if (st == SETAE_OK) {
+    for (size_t b = 0; b < nj; b++)
+      for (size_t a = 0; a < ni; a++) tt[a * nj + b] = tl[b * ni + a];
+    setae_toeplitz_patch patch = {imin, imax, jmin, jmax, n, setae_lattice_i(pb->L),
+                                  setae_lattice_j(pb->L)};
+    pb->dense = linalg == SETAE_DISCRETE_LINALG_DENSE;
+    st = setae_toeplitz_create_table(&patch, tt, pb->dense ? SETAE_TOEPLITZ_DENSE : 0u,
+                                     &pb->plan);
+  }
+  free(tl);
+  free(tt);
+  if (st != SETAE_OK) {
+    snprintf(msg, msglen, "the compliance of %zu pillars could not be set up (%s)", n,
+             setae_strerror(st));
+    dproblem_free(pb);
+    return st;
+  }
+  if (pb->dense) {
+    if (n > SIZE_MAX / n / sizeof(double)) goto nomem;
+    pb->Cd = setae_malloc(n * n * sizeof *pb->Cd);
+    if (!pb->Cd) goto nomem;
+    st = setae_toeplitz_dense_matrix(pb->plan, pb->Cd);
+    if (st != SETAE_OK) {
+      snprintf(msg, msglen, "the dense compliance of %zu pillars: %s", n, setae_strerror(st));
+      dproblem_free(pb);
+      return st;
+    }
+  }
+
+  const setae_material *mat = setae_scene_material(scene);
+  pb->m = setae_material_nterms(mat);
+  pb->rho = setae_material_rho(mat);
+  if (pb->m) {
+    pb->h = setae_malloc(pb->m * sizeof *pb->h);
+    pb->theta = setae_malloc(pb->m * sizeof *pb->theta);
+    if (!pb->h || !pb->theta) goto nomem;
+    memcpy(pb->h, setae_material_h(mat), pb->m * sizeof *pb->h);
+    memcpy(pb->theta, setae_material_theta(mat), pb->m * sizeof *pb->theta);
+  }
+  pb->prot = setae_protocol_clone(setae_scene_protocol(scene));
+  if (!pb->prot) goto nomem;
+  pb->control = setae_protocol_control(pb->prot);
+  pb->shr = setae_protocol_is_step_hold_retract(pb->prot);
+  pb->t_unload = setae_protocol_t_unload(pb->prot);
+  if (pb->shr) {
+    pb->t_hold = setae_protocol_knot_times(pb->prot)[1];
+    pb->V = setae_protocol_retract_speed(pb->prot);
+  } else {
+    pb->t_hold = NAN;
+    pb->V = NAN;
+  }
+  double t_stop = setae_scene_t_stop(scene);
+  pb->t_run_end = setae_protocol_t_final(pb->prot);
+  if (!isnan(t_stop) && t_stop < pb->t_run_end) pb->t_run_end = t_stop;
+  pb->law = setae_scene_adhesion(scene);
+  pb->dl_max = setae_scene_dl_max(scene);
+  pb->P_c = setae_scene_P_c(scene);
+
+  double depth = largest_depth(scene, pb->c0, pb->A_e, pb->E);
+  pb->d_s = depth > 0 ? depth : 1;
+  if (pb->control == SETAE_CONTROL_FORCE && pb->shr) /* retraction below the depth */
+    pb->d_s = fmax(pb->d_s, depth);
+  pb->P_s = pb->E * pb->d_s / pb->c0;
+  double ts = INFINITY;
+  for (size_t i = 0; i < pb->m; i++) ts = fmin(ts, pb->theta[i]);
+  size_t nk = setae_protocol_nknots(pb->prot);
+  const double *tk = setae_protocol_knot_times(pb->prot);
+  for (size_t k = 1; k < nk; k++) ts = fmin(ts, tk[k] - tk[k - 1]);
+  if (pb->shr) ts = fmin(ts, pb->d_s / pb->V);
+  pb->t_s = isfinite(ts) ? ts : 1;
+  return SETAE_OK;
+nomem:
+  snprintf(msg, msglen, "out of memory for %zu pillars", pb->n);
+  dproblem_free(pb);
+  return SETAE_ERR_NOMEM;
+}
