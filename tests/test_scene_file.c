@@ -196,7 +196,8 @@ static const bad_case bad_cases[] = {
     /* unknown choices */
     {3, 3, "model = maxwell", SETAE_ERR_PARSE, 3, "[material] model", "got 'maxwell'"},
     {7, 7, "type = pasternak", SETAE_ERR_PARSE, 7, "[foundation] type", "got 'pasternak'"},
-    {10, 10, "shape = cone", SETAE_ERR_PARSE, 10, "shape", "got 'cone'"},
+    {10, 10, "shape = ellipsoid", SETAE_ERR_PARSE, 10, "[punch] shape",
+     "expected 'sphere', 'flat', 'cone' or 'power', got 'ellipsoid'"},
     {13, 13, "type = ramp", SETAE_ERR_PARSE, 13, "[protocol] type", "got 'ramp'"},
     {18, 18, "law = jkr", SETAE_ERR_PARSE, 18, "law", "got 'jkr'"},
     {13, 13, "type = step-hold-retract\ncontrol = velocity", SETAE_ERR_PARSE, 14, "control",
@@ -269,7 +270,8 @@ static const bad_case bad_cases[] = {
      SETAE_ERR_PARSE, 6, "[foundation] lattice", "missing required key"},
     {7, 8, "type = fibrillar", SETAE_ERR_PARSE, 6, "[foundation] E_inf", "missing required key"},
     {7, 8, "type = fibrillar\nE_inf = 1\nmodulus = 3", SETAE_ERR_PARSE, 9, "modulus",
-     "unknown key, expected type, k_inf, E_inf, nu, b, l, spacing, lattice, lambda_s or c0bar"},
+     "unknown key, expected type, k_inf, E_inf, nu, b, l, spacing, lattice, lambda_s, c0bar, "
+     "backing, H or radius"},
     /* force control */
     {14, 14, "Q_max = 0.1", SETAE_ERR_PARSE, 14, "[protocol] Q_max",
      "key not used by control = displacement (the default"},
@@ -373,7 +375,7 @@ static const bad_case bad_cases[] = {
     {18, 19, "law = none\nb = 0.5", SETAE_ERR_PARSE, 19, "[adhesion] b",
      "key not used by law = none"},
     {18, 19, "law = pc\np_c = 0.1\nG_c = 0.04", SETAE_ERR_PARSE, 20, "G_c",
-     "unknown key, expected law, dl_max, p_c, Gc, b or chi"},
+     "unknown key, expected law, dl_max, p_c, Gc, b, chi or P_c"},
 };
 
 /* Loads text from a temporary file and checks status, *out == NULL and the message. */

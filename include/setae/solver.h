@@ -77,7 +77,8 @@ typedef struct {
 
 typedef struct setae_solver setae_solver;
 
-/* The solver keeps its own copy of the scene. */
+/* The solver keeps its own copy of the scene, which must pass setae_scene_check (its status
+ * otherwise). SETAE_ERR_UNSUPPORTED for a discrete foundation: setae/discrete.h runs those. */
 int setae_solver_create(const setae_scene *scene, setae_solver **out);
 void setae_solver_free(setae_solver **s);
 

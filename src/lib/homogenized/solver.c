@@ -59,6 +59,8 @@ int setae_solver_create(const setae_scene *scene, setae_solver **out) {
   if (!scene) return SETAE_ERR_INVALID;
   int st = setae_scene_check(scene, NULL, 0);
   if (st) return st;
+  /* the pillar-by-pillar array is the discrete engine's (setae/discrete.h), not this one's */
+  if (setae_scene_foundation(scene) == SETAE_FOUNDATION_DISCRETE) return SETAE_ERR_UNSUPPORTED;
   setae_solver *s = setae_calloc(1, sizeof *s);
   if (!s) return SETAE_ERR_NOMEM;
   s->scene = setae_scene_clone(scene);

@@ -6,13 +6,75 @@
 #include "io/scene_reader.h"
 #include "setae/error.h"
 
+/* Of the present keys among keys[0..n-1], the one on the second-earliest line fails with "key not
+ * used when FIRST is given (line L)". Returns the only present key, or -1 (none, or the failure). */
+static int exactly_one(load_state *st, const int keys[], size_t n) {
+  int first = sr_first_present(st, keys, n);
+  if (first < 0) return -1;
+  int rest[4], m = 0;
+  for (size_t i = 0; i < n && m < 4; i++)
+    if (keys[i] != first) rest[m++] = keys[i];
+  int second = sr_first_present(st, rest, (size_t)m);
+  if (second < 0) return first;
+  sr_fail(st, SETAE_ERR_PARSE, st->raw[second].line,
+          "[adhesion] %s: key not used when %s is given (line %d)", sr_key_desc[second].name,
+          sr_key_desc[first].name, st->raw[first].line);
+  return -1;
+}
+
+/* P_c on a homogenized foundation: an error at P_c. Returns 1 if P_c is absent. */
+static int no_pillar_force(load_state *st) {
+  if (!st->raw[K_P_C_FORCE].line) return 1;
+  const char *text = sr_scalar_text(st, K_P_C_FORCE);
+  if (!text) return 0;
+  sr_fail(st, SETAE_ERR_PARSE, st->raw[K_P_C_FORCE].line,
+          "[adhesion] P_c: expected p_c (a pressure) with type = %s (the critical pillar force "
+          "P_c needs [foundation] type = discrete), got '%s'",
+          st->raw[K_FTYPE].seg[0].text, text);
+  return 0;
+}
+
+/* law = pc or schapery on a discrete array: exactly one of p_c [pressure; P_c = p_c A_e], P_c
+ * [force] and, for schapery only, Gc [energy/area; Kendall's P_c = sqrt(8 pi E_inf Gc b^3) with
+ * the pillar radius b of the foundation]. The homogenized Gc form's b and chi are refused. */
+static int read_discrete_law(load_state *st, scene_values *v, int schapery) {
+  static const int homog_keys[] = {K_B_ADH, K_CHI};
+  static const int pc_keys[] = {K_P_C, K_P_C_FORCE, K_GC};
+  static const int gc_keys[] = {K_GC, K_B_ADH, K_CHI}; /* not used by law = pc */
+  if (!schapery && !sr_forbid_any(st, gc_keys, 3, K_LAW)) return 0;
+  int h = sr_first_present(st, homog_keys, 2);
+  if (h >= 0) {
+    sr_fail(st, SETAE_ERR_PARSE, st->raw[h].line,
+            "[adhesion] %s: key not used by type = discrete (Gc is then Kendall's: the foundation "
+            "gives the pillar radius b, and chi is not needed)",
+            sr_key_desc[h].name);
+    return 0;
+  }
+  int k = exactly_one(st, pc_keys, schapery ? 3 : 2);
+  if (st->status != SETAE_OK) return 0;
+  if (k < 0) {
+    sr_fail(st, SETAE_ERR_PARSE, st->section_line[SEC_ADHESION],
+            "[adhesion] p_c: missing required key for law = %s (or P_c%s)",
+            schapery ? "schapery" : "pc", schapery ? ", or Gc" : "");
+    return 0;
+  }
+  if (k == K_P_C) return sr_scalar_number(st, K_P_C, RANGE_SCALE, &v->p_c);
+  if (k == K_P_C_FORCE) {
+    v->force_form = 1;
+    return sr_scalar_number(st, K_P_C_FORCE, RANGE_SCALE, &v->P_c);
+  }
+  v->kendall = 1;
+  return sr_scalar_number(st, K_GC, RANGE_SCALE, &v->Gc);
+}
+
 /* [adhesion]: law = none | slp (dl_max >= 0) | pc (p_c > 0) | schapery (p_c > 0, or Gc > 0,
- * b > 0 and chi > 0 [length^2] instead of p_c; the Gc form needs the fibrillar foundation). */
+ * b > 0 and chi > 0 [length^2] instead of p_c; the Gc form needs the fibrillar foundation). On a
+ * discrete foundation pc and schapery take the pillar-force forms too (read_discrete_law). */
 int sr_read_adhesion(load_state *st, scene_values *v) {
   static const char *const laws[] = {"none", "slp", "pc", "schapery"};
   static const setae_adhesion_law law_ids[] = {SETAE_ADHESION_NONE, SETAE_ADHESION_SLP,
                                                SETAE_ADHESION_PC, SETAE_ADHESION_SCHAPERY};
-  static const int all_keys[] = {K_DL_MAX, K_P_C, K_GC, K_B_ADH, K_CHI};
+  static const int all_keys[] = {K_DL_MAX, K_P_C, K_GC, K_B_ADH, K_CHI, K_P_C_FORCE};
   static const int pc_keys[] = {K_DL_MAX, K_GC, K_B_ADH, K_CHI}; /* not used by law = pc */
   static const int gc_keys[] = {K_GC, K_B_ADH, K_CHI};
   const size_t n_gc = sizeof gc_keys / sizeof gc_keys[0];
@@ -28,12 +90,15 @@ int sr_read_adhesion(load_state *st, scene_values *v) {
            sr_require(st, K_DL_MAX, " for law = slp") &&
            sr_scalar_number(st, K_DL_MAX, RANGE_SCALE0, &v->dl_max);
   case SETAE_ADHESION_PC:
+    if (v->discrete) return sr_forbid(st, K_DL_MAX, K_LAW) && read_discrete_law(st, v, 0);
     return sr_forbid_any(st, pc_keys, sizeof pc_keys / sizeof pc_keys[0], K_LAW) &&
-           sr_require(st, K_P_C, " for law = pc") &&
+           no_pillar_force(st) && sr_require(st, K_P_C, " for law = pc") &&
            sr_scalar_number(st, K_P_C, RANGE_SCALE, &v->p_c);
   case SETAE_ADHESION_SCHAPERY: break;
   }
   if (!sr_forbid(st, K_DL_MAX, K_LAW)) return 0;
+  if (v->discrete) return read_discrete_law(st, v, 1);
+  if (!no_pillar_force(st)) return 0;
   /* p_c and Gc, b, chi exclude each other: whichever comes second is the one in error */
   int g = sr_first_present(st, gc_keys, n_gc);
   int pcline = st->raw[K_P_C].line;

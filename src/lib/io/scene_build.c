@@ -41,7 +41,14 @@ static void check_failed(load_state *st, const scene_values *v, int rc, setae_sc
     break;
   case SETAE_SCENE_FAULT_MATERIAL: k = K_MODEL; break;
   case SETAE_SCENE_FAULT_FOUNDATION: k = K_FTYPE; break;
-  case SETAE_SCENE_FAULT_PUNCH: k = K_R; break;
+  case SETAE_SCENE_FAULT_PUNCH: k = K_SHAPE; break;
+  case SETAE_SCENE_FAULT_PUNCH_SHAPE:
+    /* the shape, or the first offset that is not 0 */
+    k = v->punch.shape != SETAE_PUNCH_SPHERE ? K_SHAPE : v->punch.x0 != 0 ? K_X0 : K_Y0;
+    break;
+  case SETAE_SCENE_FAULT_LAW_CONSTANT:
+    k = v->force_form ? K_P_C_FORCE : v->kendall || v->gc_form ? K_GC : K_P_C;
+    break;
   case SETAE_SCENE_FAULT_T_STOP:
     if (!st->raw[K_T_STOP].line) {
       sr_fail(st, rc, st->section_line[SEC_OUTPUT], "[output] t_stop: %s", why);
@@ -75,8 +82,9 @@ void sr_build(load_state *st, const scene_values *v, setae_scene **out) {
   if (ok && !v->fibrillar) {
     ok = sr_setter_ok(st, setae_scene_set_winkler(scene, v->k_inf), K_K_INF, "rejected");
   } else if (ok) {
-    rc = v->from_c0bar ? setae_scene_set_fibrillar_c0bar(scene, v->fib.E_inf, v->c0bar)
-                       : setae_scene_set_fibrillar(scene, &v->fib);
+    rc = v->discrete     ? setae_scene_set_discrete(scene, &v->disc)
+         : v->from_c0bar ? setae_scene_set_fibrillar_c0bar(scene, v->fib.E_inf, v->c0bar)
+                         : setae_scene_set_fibrillar(scene, &v->fib);
     if (rc == SETAE_ERR_INVALID) {
       /* each input is in range, but k_inf = E_inf / c0bar is not (1e60 / 1e-60, ...) */
       sr_fail(st, rc, st->raw[K_E_INF].line,
@@ -88,7 +96,7 @@ void sr_build(load_state *st, const scene_values *v, setae_scene **out) {
       ok = sr_setter_ok(st, rc, v->from_c0bar ? K_C0BAR : K_E_INF, "rejected");
     }
   }
-  ok = ok && sr_setter_ok(st, setae_scene_set_sphere(scene, v->R), K_R, "rejected");
+  ok = ok && sr_setter_ok(st, setae_scene_set_punch(scene, &v->punch), K_SHAPE, "rejected");
   if (ok) {
     setae_control control = v->force ? SETAE_CONTROL_FORCE : SETAE_CONTROL_DISPLACEMENT;
     rc = v->table ? setae_protocol_create_table(control, v->pt.n, v->pt.v, v->pd.v, &p)
@@ -106,9 +114,32 @@ void sr_build(load_state *st, const scene_values *v, setae_scene **out) {
       ok = sr_setter_ok(st, setae_scene_set_adhesion_slp(scene, v->dl_max), K_DL_MAX, "rejected");
       break;
     case SETAE_ADHESION_PC:
-      ok = sr_setter_ok(st, setae_scene_set_adhesion_pc(scene, v->p_c), K_P_C, "rejected");
+      ok = v->force_form ? sr_setter_ok(st, setae_scene_set_adhesion_pc_force(scene, v->P_c),
+                                        K_P_C_FORCE, "rejected")
+                         : sr_setter_ok(st, setae_scene_set_adhesion_pc(scene, v->p_c), K_P_C,
+                                        "rejected");
       break;
     case SETAE_ADHESION_SCHAPERY:
+      if (v->force_form) {
+        ok = sr_setter_ok(st, setae_scene_set_adhesion_schapery_force(scene, v->P_c),
+                          K_P_C_FORCE, "rejected");
+        break;
+      }
+      if (v->kendall) {
+        rc = setae_scene_set_adhesion_schapery_kendall(scene, v->Gc);
+        if (rc == SETAE_ERR_INVALID) {
+          /* Gc is in range, but P_c is not: 1e60 * 1e60 * 1e60^3, ... */
+          sr_fail(st, rc, st->raw[K_GC].line,
+                  "[adhesion] Gc: expected a value that gives a critical pillar force "
+                  "P_c = sqrt(8 pi E_inf Gc b^3) in [" SR_MIN ", " SR_MAX
+                  "] (b and E_inf of [foundation]), got Gc = %s",
+                  st->raw[K_GC].seg[0].text);
+          ok = 0;
+        } else {
+          ok = sr_setter_ok(st, rc, K_GC, "rejected");
+        }
+        break;
+      }
       if (!v->gc_form) {
         ok = sr_setter_ok(st, setae_scene_set_adhesion_schapery(scene, v->p_c), K_P_C, "rejected");
         break;

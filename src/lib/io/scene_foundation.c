@@ -1,4 +1,5 @@
-/* scene_foundation.c: the [foundation] section: Winkler or fibrillar (geometry or c0bar). */
+/* scene_foundation.c: the [foundation] section: Winkler, fibrillar (geometry or c0bar) or the
+ * discrete pillar array (geometry, backing layer and patch radius). */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -6,47 +7,12 @@
 #include "io/scene_reader.h"
 #include "setae/error.h"
 
-/* [foundation]: type = winkler (k_inf > 0) | fibrillar (E_inf > 0 and either the pillar
- * geometry nu in [0, 0.5], b > 0, l > 0, spacing > 2b, lattice = square | hexagonal and the
- * optional lambda_s > 0, or c0bar > 0 instead of the geometry). */
-int sr_read_foundation(load_state *st, scene_values *v) {
-  static const char *const types[] = {"winkler", "fibrillar"};
+/* The pillar geometry of a fibrillar or discrete foundation (E_inf, nu, b, l, spacing > 2b,
+ * lattice, optional lambda_s) into v->fib; `when` names the variant that needs it. */
+static int read_geometry(load_state *st, scene_values *v, const char *when) {
   static const char *const lattices[] = {"square", "hexagonal"};
-  static const int fib_keys[] = {K_E_INF,   K_NU,      K_B,        K_L,
-                                 K_SPACING, K_LATTICE, K_LAMBDA_S, K_C0BAR};
-  static const int geom_keys[] = {K_NU, K_B, K_L, K_SPACING, K_LATTICE, K_LAMBDA_S};
-  const size_t n_geom = sizeof geom_keys / sizeof geom_keys[0];
-  if (!sr_section_present(st, SEC_FOUNDATION) || !sr_require(st, K_FTYPE, "")) return 0;
-  int t = sr_choice(st, K_FTYPE, types, 2, "'winkler' or 'fibrillar'");
-  if (t < 0) return 0;
-  if (t == 0)
-    return sr_forbid_any(st, fib_keys, sizeof fib_keys / sizeof fib_keys[0], K_FTYPE) &&
-           sr_require(st, K_K_INF, "") && sr_scalar_number(st, K_K_INF, RANGE_SCALE, &v->k_inf);
-
-  v->fibrillar = 1;
-  if (!sr_forbid(st, K_K_INF, K_FTYPE)) return 0;
-  /* c0bar and the geometry exclude each other: whichever comes second is the one in error */
-  int g = sr_first_present(st, geom_keys, n_geom);
-  int c0line = st->raw[K_C0BAR].line;
-  if (c0line && g >= 0) {
-    if (st->raw[g].line < c0line)
-      sr_fail(st, SETAE_ERR_PARSE, c0line,
-              "[foundation] c0bar: key not used when the pillar geometry is given (%s on line %d)",
-              sr_key_desc[g].name, st->raw[g].line);
-    else
-      sr_fail(st, SETAE_ERR_PARSE, st->raw[g].line,
-              "[foundation] %s: key not used when c0bar is given (line %d)", sr_key_desc[g].name,
-              c0line);
-    return 0;
-  }
-  if (!sr_require(st, K_E_INF, " for type = fibrillar")) return 0;
-  if (c0line) {
-    v->from_c0bar = 1;
-    return sr_scalar_number(st, K_E_INF, RANGE_SCALE, &v->fib.E_inf) &&
-           sr_scalar_number(st, K_C0BAR, RANGE_SCALE, &v->c0bar);
-  }
-  const char *when = " for type = fibrillar (unless c0bar is given)";
-  if (!sr_require(st, K_NU, when) || !sr_require(st, K_B, when) || !sr_require(st, K_L, when) ||
+  if (!sr_require(st, K_E_INF, when) || !sr_require(st, K_NU, when) ||
+      !sr_require(st, K_B, when) || !sr_require(st, K_L, when) ||
       !sr_require(st, K_SPACING, when) || !sr_require(st, K_LATTICE, when) ||
       !sr_scalar_number(st, K_E_INF, RANGE_SCALE, &v->fib.E_inf) ||
       !sr_scalar_number(st, K_NU, RANGE_POISSON, &v->fib.nu) ||
@@ -67,4 +33,79 @@ int sr_read_foundation(load_state *st, scene_values *v) {
   v->fib.lambda_s = NAN;
   return !st->raw[K_LAMBDA_S].line ||
          sr_scalar_number(st, K_LAMBDA_S, RANGE_SCALE, &v->fib.lambda_s);
+}
+
+/* type = discrete: the geometry, backing = none | halfspace | layer (H > 0, layer only) and the
+ * optional patch radius > 0 (NaN: the engine's choice). k_inf and c0bar are not used. */
+static int read_discrete(load_state *st, scene_values *v) {
+  static const char *const backings[] = {"none", "halfspace", "layer"};
+  static const setae_backing backing_ids[] = {SETAE_BACKING_NONE, SETAE_BACKING_HALFSPACE,
+                                              SETAE_BACKING_LAYER};
+  static const int not_discrete[] = {K_K_INF, K_C0BAR};
+  v->fibrillar = v->discrete = 1;
+  if (!sr_forbid_any(st, not_discrete, 2, K_FTYPE) ||
+      !read_geometry(st, v, " for type = discrete") ||
+      !sr_require(st, K_BACKING, " for type = discrete"))
+    return 0;
+  int b = sr_choice(st, K_BACKING, backings, 3, "'none', 'halfspace' or 'layer'");
+  if (b < 0) return 0;
+  v->disc.array = v->fib;
+  v->disc.backing.type = backing_ids[b];
+  v->disc.backing.H = v->disc.backing.nu = NAN;
+  v->disc.radius = NAN;
+  if (v->disc.backing.type == SETAE_BACKING_LAYER) {
+    if (!sr_require(st, K_H, " for backing = layer") ||
+        !sr_scalar_number(st, K_H, RANGE_SCALE, &v->disc.backing.H))
+      return 0;
+    v->disc.backing.nu = v->fib.nu;
+  } else if (!sr_forbid(st, K_H, K_BACKING)) {
+    return 0;
+  }
+  return !st->raw[K_RADIUS].line || sr_scalar_number(st, K_RADIUS, RANGE_SCALE, &v->disc.radius);
+}
+
+/* [foundation]: type = winkler (k_inf > 0) | fibrillar (E_inf > 0 and either the pillar
+ * geometry nu in [0, 0.5], b > 0, l > 0, spacing > 2b, lattice = square | hexagonal and the
+ * optional lambda_s > 0, or c0bar > 0 instead of the geometry) | discrete (the geometry, the
+ * backing and the optional radius, read_discrete). */
+int sr_read_foundation(load_state *st, scene_values *v) {
+  static const char *const types[] = {"winkler", "fibrillar", "discrete"};
+  static const int fib_keys[] = {K_E_INF,   K_NU,      K_B,        K_L,     K_SPACING,
+                                 K_LATTICE, K_LAMBDA_S, K_C0BAR, K_BACKING, K_H, K_RADIUS};
+  static const int discrete_keys[] = {K_BACKING, K_H, K_RADIUS};
+  static const int geom_keys[] = {K_NU, K_B, K_L, K_SPACING, K_LATTICE, K_LAMBDA_S};
+  const size_t n_geom = sizeof geom_keys / sizeof geom_keys[0];
+  if (!sr_section_present(st, SEC_FOUNDATION) || !sr_require(st, K_FTYPE, "")) return 0;
+  int t = sr_choice(st, K_FTYPE, types, 3, "'winkler', 'fibrillar' or 'discrete'");
+  if (t < 0) return 0;
+  if (t == 0)
+    return sr_forbid_any(st, fib_keys, sizeof fib_keys / sizeof fib_keys[0], K_FTYPE) &&
+           sr_require(st, K_K_INF, "") && sr_scalar_number(st, K_K_INF, RANGE_SCALE, &v->k_inf);
+  if (t == 2) return read_discrete(st, v);
+
+  v->fibrillar = 1;
+  if (!sr_forbid(st, K_K_INF, K_FTYPE) ||
+      !sr_forbid_any(st, discrete_keys, sizeof discrete_keys / sizeof discrete_keys[0], K_FTYPE))
+    return 0;
+  /* c0bar and the geometry exclude each other: whichever comes second is the one in error */
+  int g = sr_first_present(st, geom_keys, n_geom);
+  int c0line = st->raw[K_C0BAR].line;
+  if (c0line && g >= 0) {
+    if (st->raw[g].line < c0line)
+      sr_fail(st, SETAE_ERR_PARSE, c0line,
+              "[foundation] c0bar: key not used when the pillar geometry is given (%s on line %d)",
+              sr_key_desc[g].name, st->raw[g].line);
+    else
+      sr_fail(st, SETAE_ERR_PARSE, st->raw[g].line,
+              "[foundation] %s: key not used when c0bar is given (line %d)", sr_key_desc[g].name,
+              c0line);
+    return 0;
+  }
+  if (!sr_require(st, K_E_INF, " for type = fibrillar")) return 0;
+  if (c0line) {
+    v->from_c0bar = 1;
+    return sr_scalar_number(st, K_E_INF, RANGE_SCALE, &v->fib.E_inf) &&
+           sr_scalar_number(st, K_C0BAR, RANGE_SCALE, &v->c0bar);
+  }
+  return read_geometry(st, v, " for type = fibrillar (unless c0bar is given)");
 }

@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <gsl/gsl_math.h>
 #include <ini.h>
 
 #include "io/scene_load.h"
@@ -45,8 +46,16 @@ const sr_key_info sr_key_desc[K_COUNT] = {
     [K_LATTICE] = {SEC_FOUNDATION, "lattice", 0},
     [K_LAMBDA_S] = {SEC_FOUNDATION, "lambda_s", 0},
     [K_C0BAR] = {SEC_FOUNDATION, "c0bar", 0},
+    [K_BACKING] = {SEC_FOUNDATION, "backing", 0},
+    [K_H] = {SEC_FOUNDATION, "H", 0},
+    [K_RADIUS] = {SEC_FOUNDATION, "radius", 0},
     [K_SHAPE] = {SEC_PUNCH, "shape", 0},
     [K_R] = {SEC_PUNCH, "R", 0},
+    [K_RADIUS_P] = {SEC_PUNCH, "radius_p", 0},
+    [K_HALF_ANGLE] = {SEC_PUNCH, "half_angle", 0},
+    [K_N_POWER] = {SEC_PUNCH, "n", 0},
+    [K_X0] = {SEC_PUNCH, "x0", 0},
+    [K_Y0] = {SEC_PUNCH, "y0", 0},
     [K_PTYPE] = {SEC_PROTOCOL, "type", 0},
     [K_CONTROL] = {SEC_PROTOCOL, "control", 0},
     [K_DELTA_MAX] = {SEC_PROTOCOL, "delta_max", 0},
@@ -60,6 +69,7 @@ const sr_key_info sr_key_desc[K_COUNT] = {
     [K_GC] = {SEC_ADHESION, "Gc", 0},
     [K_B_ADH] = {SEC_ADHESION, "b", 0},
     [K_CHI] = {SEC_ADHESION, "chi", 0},
+    [K_P_C_FORCE] = {SEC_ADHESION, "P_c", 0}, /* keys are case-sensitive: P_c is not p_c */
     [K_N] = {SEC_OUTPUT, "n", 0},
     [K_T_STOP] = {SEC_OUTPUT, "t_stop", 0},
     [K_RTOL] = {SEC_SOLVER, "rtol", 0},
@@ -361,6 +371,10 @@ static const char *range_text(range r) {
   case RANGE_RHO: return " in [" SR_XSTR(SETAE_SCALE_MIN) ", 1)";
   case RANGE_POISSON: return " in [0, 0.5]";
   case RANGE_RTOL: return " in [1e-14, 1e-2]";
+  case RANGE_OFFSET:
+    return ": 0 or of magnitude in [" SR_XSTR(SETAE_SCALE_MIN) ", " SR_XSTR(SETAE_SCALE_MAX) "]";
+  case RANGE_HALF_ANGLE: return " strictly between 0 and pi/2 (radians)";
+  case RANGE_POSITIVE: return " > 0";
   case RANGE_ANY: break;
   }
   return "";
@@ -375,6 +389,9 @@ static int in_range(double v, range r) {
   case RANGE_RHO: return v >= SETAE_SCALE_MIN && v < 1;
   case RANGE_POISSON: return v >= 0 && v <= 0.5;
   case RANGE_RTOL: return v >= 1e-14 && v <= 1e-2;
+  case RANGE_OFFSET: return sr_in_scale0(v);
+  case RANGE_HALF_ANGLE: return v > 0 && v < M_PI_2;
+  case RANGE_POSITIVE: return v > 0;
   case RANGE_ANY: break;
   }
   return 1;

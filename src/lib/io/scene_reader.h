@@ -51,8 +51,16 @@ enum {
   K_LATTICE,
   K_LAMBDA_S,
   K_C0BAR,
+  K_BACKING,
+  K_H,
+  K_RADIUS,
   K_SHAPE,
   K_R,
+  K_RADIUS_P,
+  K_HALF_ANGLE,
+  K_N_POWER,
+  K_X0,
+  K_Y0,
   K_PTYPE,
   K_CONTROL,
   K_DELTA_MAX,
@@ -66,6 +74,7 @@ enum {
   K_GC,
   K_B_ADH,
   K_CHI,
+  K_P_C_FORCE,
   K_N,
   K_T_STOP,
   K_RTOL,
@@ -126,8 +135,11 @@ typedef struct {
   int prony;
   double rho, tau;
   dvec g, taus;
-  double k_inf, R;
-  int fibrillar;          /* type = fibrillar */
+  double k_inf;
+  int fibrillar;          /* type = fibrillar or discrete (E_inf and the pillar geometry) */
+  int discrete;           /* type = discrete */
+  setae_discrete_array disc; /* discrete: backing, H (NaN unless a layer), radius (NaN: auto) */
+  setae_punch punch;      /* [punch], unused fields NaN */
   int from_c0bar;         /* fibrillar given by E_inf and c0bar instead of the geometry */
   setae_fibril_array fib; /* E_inf and the pillar geometry (lambda_s NaN: 2b) */
   double c0bar;
@@ -140,7 +152,9 @@ typedef struct {
   setae_adhesion_law law;
   double dl_max;
   int gc_form; /* law = schapery given by Gc, b and chi instead of p_c */
-  double p_c, Gc, b_adh, chi;
+  int force_form;  /* discrete: law pc or schapery given by the pillar force P_c */
+  int kendall;     /* discrete: law schapery given by Gc alone (Kendall's P_c) */
+  double p_c, Gc, b_adh, chi, P_c;
   size_t n;
   double t_stop;
   int has_rtol;
@@ -166,7 +180,10 @@ typedef enum {
   RANGE_WEIGHT, /* a Prony weight g: in [0, SETAE_SCALE_MAX] */
   RANGE_RHO,    /* the standard solid's rho: in [SETAE_SCALE_MIN, 1) */
   RANGE_POISSON,
-  RANGE_RTOL
+  RANGE_RTOL,
+  RANGE_OFFSET,     /* a signed coordinate: 0, or of magnitude in the scale range */
+  RANGE_HALF_ANGLE, /* a cone's half angle: strictly inside (0, pi/2) [rad] */
+  RANGE_POSITIVE    /* a dimensionless exponent > 0 */
 } range;
 
 #define SR_STR(x) #x

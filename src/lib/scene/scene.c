@@ -10,16 +10,16 @@
 #include "util/scale.h"
 #include "scene/scene_impl.h"
 
-/* 1 if v > 0 lies in the scale range [SETAE_SCALE_MIN, SETAE_SCALE_MAX] (scene.h); 0 for NaN. */
-
 int setae_scene_create(setae_scene **out) {
   if (!out) return SETAE_ERR_INVALID;
   setae_scene *s = calloc(1, sizeof *s);
   if (!s) return SETAE_ERR_NOMEM;
   s->k_inf = NAN;
   s->R = NAN;
+  s->punch = (setae_punch){SETAE_PUNCH_SPHERE, NAN, NAN, NAN, NAN, NAN, NAN};
+  s->disc.radius = s->disc.backing.H = s->disc.backing.nu = NAN;
   s->dl_max = NAN;
-  s->p_c = s->Gc = s->b_adh = s->chi = NAN;
+  s->p_c = s->Gc = s->b_adh = s->chi = s->P_c = s->G_k = NAN;
   s->t_stop = NAN;
   s->n_out = 201;
   s->rtol = 1e-8;
@@ -66,28 +66,68 @@ int setae_scene_set_winkler(setae_scene *s, double k_inf) {
   return SETAE_OK;
 }
 
-int setae_scene_set_fibrillar(setae_scene *s, const setae_fibril_array *f) {
-  if (!s || !f) return SETAE_ERR_INVALID;
+/* The derived values of the pillar array f (eqs. 11, 12, 19, 23; scene.h) into *d: SETAE_OK, or
+ * SETAE_ERR_INVALID for an input out of range or a k_inf = E_inf / c0bar outside the scale range. */
+static int derive_array(const setae_fibril_array *f, setae_fibrillar_derived *d) {
+  if (!f) return SETAE_ERR_INVALID;
   if (!(setae_in_scale(f->E_inf) && f->nu >= 0 && f->nu <= 0.5 && setae_in_scale(f->b) && setae_in_scale(f->l) &&
         setae_in_scale(f->spacing) && f->spacing > 2 * f->b))
     return SETAE_ERR_INVALID;
   if (f->lattice != SETAE_LATTICE_SQUARE && f->lattice != SETAE_LATTICE_HEXAGONAL)
     return SETAE_ERR_INVALID;
   if (!isnan(f->lambda_s) && !setae_in_scale(f->lambda_s)) return SETAE_ERR_INVALID;
+  d->E_inf = f->E_inf;
+  d->lambda_f = M_PI * f->b * f->b * (1 - f->nu * f->nu) / f->l;
+  d->lambda_s = isnan(f->lambda_s) ? 2 * f->b : f->lambda_s;
+  d->c0 = 1 / d->lambda_f + 1 / d->lambda_s;
+  d->A_e = f->lattice == SETAE_LATTICE_SQUARE ? f->spacing * f->spacing
+                                               : 0.5 * sqrt(3.0) * f->spacing * f->spacing;
+  d->c0bar = d->c0 * d->A_e;
+  d->k_inf = f->E_inf / d->c0bar;
+  d->from_geometry = 1;
+  if (!setae_in_scale(d->k_inf)) return SETAE_ERR_INVALID; /* each input in range, the ratio not */
+  return SETAE_OK;
+}
+
+int setae_scene_set_fibrillar(setae_scene *s, const setae_fibril_array *f) {
+  if (!s || !f) return SETAE_ERR_INVALID;
   setae_fibrillar_derived d;
-  d.E_inf = f->E_inf;
-  d.lambda_f = M_PI * f->b * f->b * (1 - f->nu * f->nu) / f->l;
-  d.lambda_s = isnan(f->lambda_s) ? 2 * f->b : f->lambda_s;
-  d.c0 = 1 / d.lambda_f + 1 / d.lambda_s;
-  d.A_e = f->lattice == SETAE_LATTICE_SQUARE ? f->spacing * f->spacing
-                                              : 0.5 * sqrt(3.0) * f->spacing * f->spacing;
-  d.c0bar = d.c0 * d.A_e;
-  d.k_inf = f->E_inf / d.c0bar;
-  d.from_geometry = 1;
-  if (!setae_in_scale(d.k_inf)) return SETAE_ERR_INVALID; /* each input in range, the ratio not */
+  int rc = derive_array(f, &d);
+  if (rc != SETAE_OK) return rc;
   s->foundation = SETAE_FOUNDATION_FIBRILLAR;
   s->fib = d;
   s->k_inf = d.k_inf;
+  return SETAE_OK;
+}
+
+/* The array is validated as by setae_scene_set_fibrillar; the scene also keeps the derived values
+ * (s->fib: A_e for P_c = p_c A_e) and the Winkler-equivalent k_inf = E_inf / c0bar of eq. 23. */
+int setae_scene_set_discrete(setae_scene *s, const setae_discrete_array *d) {
+  if (!s || !d) return SETAE_ERR_INVALID;
+  setae_fibrillar_derived fd;
+  int rc = derive_array(&d->array, &fd);
+  if (rc != SETAE_OK) return rc;
+  setae_discrete_array c = *d;
+  switch (d->backing.type) {
+  case SETAE_BACKING_NONE:
+  case SETAE_BACKING_HALFSPACE: c.backing.H = c.backing.nu = NAN; break;
+  case SETAE_BACKING_LAYER:
+    if (!setae_in_scale(d->backing.H)) return SETAE_ERR_INVALID;
+    c.backing.nu = d->array.nu;
+    break;
+  default: return SETAE_ERR_INVALID;
+  }
+  if (!isnan(d->radius) && !setae_in_scale(d->radius)) return SETAE_ERR_INVALID;
+  s->foundation = SETAE_FOUNDATION_DISCRETE;
+  s->disc = c;
+  s->fib = fd;
+  s->k_inf = fd.k_inf;
+  return SETAE_OK;
+}
+
+int setae_scene_discrete(const setae_scene *s, setae_discrete_array *out) {
+  if (!s || !out || s->foundation != SETAE_FOUNDATION_DISCRETE) return SETAE_ERR_STATE;
+  *out = s->disc;
   return SETAE_OK;
 }
 
@@ -109,8 +149,72 @@ int setae_scene_fibrillar(const setae_scene *s, setae_fibrillar_derived *out) {
 
 int setae_scene_set_sphere(setae_scene *s, double R) {
   if (!s || !setae_in_scale(R)) return SETAE_ERR_INVALID;
+  s->punch = (setae_punch){SETAE_PUNCH_SPHERE, R, NAN, NAN, NAN, 0, 0};
+  s->has_punch = 1;
   s->R = R;
   return SETAE_OK;
+}
+
+/* The used fields of p are checked and copied, the unused ones stored as NaN. */
+int setae_scene_set_punch(setae_scene *s, const setae_punch *p) {
+  if (!s || !p || !isfinite(p->x0) || !isfinite(p->y0) || !setae_in_scale0(p->x0) ||
+      !setae_in_scale0(p->y0))
+    return SETAE_ERR_INVALID;
+  setae_punch c = {p->shape, NAN, NAN, NAN, NAN, p->x0, p->y0};
+  switch (p->shape) {
+  case SETAE_PUNCH_SPHERE:
+    if (!setae_in_scale(p->R)) return SETAE_ERR_INVALID;
+    c.R = p->R;
+    break;
+  case SETAE_PUNCH_FLAT:
+    if (!setae_in_scale(p->radius_p)) return SETAE_ERR_INVALID;
+    c.radius_p = p->radius_p;
+    break;
+  case SETAE_PUNCH_CONE:
+    if (!(p->half_angle > 0 && p->half_angle < M_PI_2)) return SETAE_ERR_INVALID;
+    c.half_angle = p->half_angle;
+    break;
+  case SETAE_PUNCH_POWER:
+    if (!setae_in_scale(p->R) || !(p->n > 0 && isfinite(p->n))) return SETAE_ERR_INVALID;
+    c.R = p->R;
+    c.n = p->n;
+    break;
+  default: return SETAE_ERR_INVALID;
+  }
+  s->punch = c;
+  s->has_punch = 1;
+  s->R = c.R;
+  return SETAE_OK;
+}
+
+int setae_scene_punch(const setae_scene *s, setae_punch *out) {
+  if (!s || !out) return SETAE_ERR_INVALID;
+  if (!s->has_punch) return SETAE_ERR_STATE;
+  *out = s->punch;
+  return SETAE_OK;
+}
+
+double setae_punch_profile(const setae_punch *p, double x, double y) {
+  if (!p) return NAN;
+  const double r = hypot(x - p->x0, y - p->y0);
+  switch (p->shape) {
+  case SETAE_PUNCH_SPHERE: return r * r / (2 * p->R);
+  case SETAE_PUNCH_FLAT: return r <= p->radius_p ? 0.0 : INFINITY;
+  case SETAE_PUNCH_CONE: return r / tan(p->half_angle);
+  case SETAE_PUNCH_POWER: return p->R / p->n * pow(r / p->R, p->n); /* r^n/(n R^(n-1)) */
+  }
+  return NAN;
+}
+
+double setae_punch_reach(const setae_punch *p, double depth) {
+  if (!p || !(depth >= 0)) return NAN;
+  switch (p->shape) {
+  case SETAE_PUNCH_SPHERE: return sqrt(2 * p->R * depth);
+  case SETAE_PUNCH_FLAT: return p->radius_p;
+  case SETAE_PUNCH_CONE: return depth * tan(p->half_angle);
+  case SETAE_PUNCH_POWER: return p->R * pow(p->n * depth / p->R, 1 / p->n); /* (n R^(n-1) d)^(1/n) */
+  }
+  return NAN;
 }
 
 int setae_scene_set_protocol(setae_scene *s, const setae_protocol *p) {
@@ -124,7 +228,7 @@ int setae_scene_set_protocol(setae_scene *s, const setae_protocol *p) {
 
 static void clear_law(setae_scene *s) {
   s->dl_max = NAN;
-  s->p_c = s->Gc = s->b_adh = s->chi = NAN;
+  s->p_c = s->Gc = s->b_adh = s->chi = s->P_c = s->G_k = NAN;
 }
 
 int setae_scene_set_adhesion_none(setae_scene *s) {
@@ -164,6 +268,37 @@ int setae_scene_set_adhesion_schapery_gc(setae_scene *s, double Gc, double b, do
   return SETAE_OK;
 }
 
+int setae_scene_set_adhesion_pc_force(setae_scene *s, double P_c) {
+  if (!s || !setae_in_scale(P_c)) return SETAE_ERR_INVALID;
+  clear_law(s);
+  s->adhesion = SETAE_ADHESION_PC;
+  s->P_c = P_c;
+  return SETAE_OK;
+}
+
+int setae_scene_set_adhesion_schapery_force(setae_scene *s, double P_c) {
+  if (!s || !setae_in_scale(P_c)) return SETAE_ERR_INVALID;
+  clear_law(s);
+  s->adhesion = SETAE_ADHESION_SCHAPERY;
+  s->P_c = P_c;
+  return SETAE_OK;
+}
+
+/* Kendall's critical force of a flat-ended pillar of radius b: P_c = sqrt(8 pi E_inf* G_c b^3). */
+static double kendall_P_c(const setae_fibril_array *a, double G_c) {
+  return sqrt(8 * M_PI * a->E_inf * G_c * a->b * a->b * a->b);
+}
+
+int setae_scene_set_adhesion_schapery_kendall(setae_scene *s, double G_c) {
+  if (!s || !setae_in_scale(G_c)) return SETAE_ERR_INVALID;
+  if (s->foundation != SETAE_FOUNDATION_DISCRETE) return SETAE_ERR_STATE;
+  if (!setae_in_scale(kendall_P_c(&s->disc.array, G_c))) return SETAE_ERR_INVALID;
+  clear_law(s);
+  s->adhesion = SETAE_ADHESION_SCHAPERY;
+  s->G_k = G_c;
+  return SETAE_OK;
+}
+
 int setae_scene_set_adhesion_slp(setae_scene *s, double dl_max) {
   if (!s || !(dl_max == 0 || setae_in_scale(dl_max))) return SETAE_ERR_INVALID;
   clear_law(s);
@@ -194,6 +329,16 @@ double setae_scene_R(const setae_scene *s) { return s->R; }
 setae_adhesion_law setae_scene_adhesion(const setae_scene *s) { return s->adhesion; }
 double setae_scene_dl_max(const setae_scene *s) { return s->dl_max; }
 double setae_scene_p_c(const setae_scene *s) { return s->p_c; }
+
+/* From the current foundation: P_c as given, Kendall's from G_c, or p_c A_e. */
+double setae_scene_P_c(const setae_scene *s) {
+  if (!s || s->foundation != SETAE_FOUNDATION_DISCRETE ||
+      (s->adhesion != SETAE_ADHESION_PC && s->adhesion != SETAE_ADHESION_SCHAPERY))
+    return NAN;
+  if (!isnan(s->P_c)) return s->P_c;
+  if (!isnan(s->G_k)) return kendall_P_c(&s->disc.array, s->G_k);
+  return s->p_c * s->fib.A_e;
+}
 size_t setae_scene_output_n(const setae_scene *s) { return s->n_out; }
 double setae_scene_t_stop(const setae_scene *s) { return s->t_stop; }
 double setae_scene_rtol(const setae_scene *s) { return s->rtol; }
@@ -213,6 +358,78 @@ static size_t reloading_knot(const setae_protocol *p) {
   return 0;
 }
 
+/* The restrictions of the homogenized model (Sections 2-5) on a complete scene: a sphere at the
+ * origin, a pressure-form law, a protocol that loads and then unloads, no adhesive unloading of a
+ * force table, a start at Q >= 0 and delta0(0+) >= 0. NULL when the scene passes. */
+static const char *homogenized_fault(const setae_scene *s, int *st, setae_scene_fault *f,
+                                     size_t *at) {
+  if (s->punch.shape != SETAE_PUNCH_SPHERE || s->punch.x0 != 0 || s->punch.y0 != 0) {
+    *st = SETAE_ERR_UNSUPPORTED;
+    *f = SETAE_SCENE_FAULT_PUNCH_SHAPE;
+    return "the homogenized model needs a sphere at the origin; use [foundation] type = discrete";
+  }
+  if (!isnan(s->P_c) || !isnan(s->G_k)) {
+    *f = SETAE_SCENE_FAULT_LAW_CONSTANT;
+    return "a critical pillar force P_c (given, or Kendall's from G_c) needs the discrete "
+           "foundation; the homogenized laws take the critical pressure p_c";
+  }
+  if (setae_protocol_control(s->protocol) == SETAE_CONTROL_FORCE &&
+      !setae_protocol_is_step_hold_retract(s->protocol) && s->adhesion != SETAE_ADHESION_NONE &&
+      setae_protocol_t_unload(s->protocol) < setae_protocol_t_final(s->protocol)) {
+    *st = SETAE_ERR_UNSUPPORTED;
+    *f = SETAE_SCENE_FAULT_LAW;
+    return "a force table that unloads can only be combined with law = none (adhesive unloading "
+           "under force control is not supported; use type = step-hold-retract, which retracts "
+           "under displacement control)";
+  }
+  if (setae_protocol_control(s->protocol) == SETAE_CONTROL_FORCE &&
+      setae_protocol_knot_values(s->protocol)[0] < 0) {
+    *f = SETAE_SCENE_FAULT_KNOT;
+    return "a force table must start at Q >= 0 (loading is non-adhesive)";
+  }
+  if (!setae_protocol_is_load_unload(s->protocol)) {
+    *st = SETAE_ERR_UNSUPPORTED;
+    *f = SETAE_SCENE_FAULT_KNOT;
+    *at = reloading_knot(s->protocol);
+    return "the protocol must load (non-decreasing delta0) and then unload (non-increasing); "
+           "re-loading after unloading is not supported";
+  }
+  if (setae_protocol_knot_values(s->protocol)[0] < 0) {
+    *f = SETAE_SCENE_FAULT_KNOT;
+    return "delta0(0+) must be >= 0 (the punch starts in contact or above the surface)";
+  }
+  return NULL;
+}
+
+/* The restrictions of the discrete engine (setae/discrete.h), which runs any punch and any
+ * protocol (loading, unloading and reloading, force-controlled unloading with any law): a force
+ * table starts at Q >= 0 and delta0(0+) >= 0 (no pillar is attached at t = 0); the law's critical
+ * force P_c in the scale range; no homogenized Gc, b, chi form. NULL when the scene passes. */
+static const char *discrete_fault(const setae_scene *s, int *st, setae_scene_fault *f) {
+  (void)st;
+  if (s->adhesion == SETAE_ADHESION_SCHAPERY && !isnan(s->chi)) {
+    *f = SETAE_SCENE_FAULT_LAW_CONSTANT;
+    return "the Gc, b, chi form of Schapery's law is the homogenized one; on a discrete array "
+           "give P_c, p_c or Kendall's G_c (setae_scene_set_adhesion_schapery_kendall)";
+  }
+  if ((s->adhesion == SETAE_ADHESION_PC || s->adhesion == SETAE_ADHESION_SCHAPERY) &&
+      !setae_in_scale(setae_scene_P_c(s))) {
+    *f = SETAE_SCENE_FAULT_LAW_CONSTANT;
+    return "the critical pillar force P_c (p_c A_e, or Kendall's sqrt(8 pi E_inf G_c b^3)) must "
+           "lie in [1e-60, 1e60]";
+  }
+  if (setae_protocol_control(s->protocol) == SETAE_CONTROL_FORCE &&
+      setae_protocol_knot_values(s->protocol)[0] < 0) {
+    *f = SETAE_SCENE_FAULT_KNOT;
+    return "a force table must start at Q >= 0 (no pillar is attached at t = 0)";
+  }
+  if (setae_protocol_knot_values(s->protocol)[0] < 0) {
+    *f = SETAE_SCENE_FAULT_KNOT;
+    return "delta0(0+) must be >= 0 (the punch starts in contact or above the surface)";
+  }
+  return NULL;
+}
+
 int setae_scene_check_fault(const setae_scene *s, setae_scene_fault *fault, size_t *knot,
                             char *msg, size_t msglen) {
   const char *why = NULL;
@@ -227,36 +444,19 @@ int setae_scene_check_fault(const setae_scene *s, setae_scene_fault *fault, size
   } else if (isnan(s->k_inf)) {
     why = "no foundation set";
     f = SETAE_SCENE_FAULT_FOUNDATION;
-  } else if (isnan(s->R)) {
+  } else if (!s->has_punch) {
     why = "no punch set";
     f = SETAE_SCENE_FAULT_PUNCH;
   } else if (!s->protocol) {
     why = "no protocol set";
     f = SETAE_SCENE_FAULT_PROTOCOL;
-  } else if (setae_protocol_control(s->protocol) == SETAE_CONTROL_FORCE &&
-             !setae_protocol_is_step_hold_retract(s->protocol) &&
-             s->adhesion != SETAE_ADHESION_NONE &&
-             setae_protocol_t_unload(s->protocol) < setae_protocol_t_final(s->protocol)) {
-    why = "a force table that unloads can only be combined with law = none (adhesive unloading "
-          "under force control is not supported; use type = step-hold-retract, which retracts "
-          "under displacement control)";
-    st = SETAE_ERR_UNSUPPORTED;
-    f = SETAE_SCENE_FAULT_LAW;
-  } else if (setae_protocol_control(s->protocol) == SETAE_CONTROL_FORCE &&
-             setae_protocol_knot_values(s->protocol)[0] < 0) {
-    why = "a force table must start at Q >= 0 (loading is non-adhesive)";
-    f = SETAE_SCENE_FAULT_KNOT;
-  } else if (!setae_protocol_is_load_unload(s->protocol)) {
-    why = "the protocol must load (non-decreasing delta0) and then unload (non-increasing); "
-          "re-loading after unloading is not supported";
-    st = SETAE_ERR_UNSUPPORTED;
-    f = SETAE_SCENE_FAULT_KNOT;
-    at = reloading_knot(s->protocol);
-  } else if (setae_protocol_knot_values(s->protocol)[0] < 0) {
-    why = "delta0(0+) must be >= 0 (the punch starts in contact or above the surface)";
-    f = SETAE_SCENE_FAULT_KNOT;
-  } else if (!isfinite(setae_protocol_t_final(s->protocol)) && isnan(s->t_stop) &&
-             !(setae_protocol_is_step_hold_retract(s->protocol))) {
+  } else if (s->foundation == SETAE_FOUNDATION_DISCRETE) {
+    why = discrete_fault(s, &st, &f);
+  } else {
+    why = homogenized_fault(s, &st, &f, &at);
+  }
+  if (!why && s && !isfinite(setae_protocol_t_final(s->protocol)) && isnan(s->t_stop) &&
+      !setae_protocol_is_step_hold_retract(s->protocol)) {
     why = "the protocol has no end and no t_stop is given";
     f = SETAE_SCENE_FAULT_T_STOP;
   }

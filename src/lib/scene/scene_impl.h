@@ -9,12 +9,17 @@ struct setae_scene {
   setae_protocol *protocol;
   setae_foundation_type foundation;
   double k_inf; /* relaxed foundation stiffness [pressure/length] */
-  setae_fibrillar_derived fib;
-  double R;     /* punch radius [length] */
+  setae_fibrillar_derived fib; /* fibrillar; for discrete the same derived values (A_e, k_inf) */
+  setae_discrete_array disc;   /* discrete only: as set, backing H and nu NaN unless a layer */
+  int has_punch;
+  setae_punch punch; /* unused fields NaN */
+  double R;     /* punch radius [length]: punch.R (sphere, power), NaN otherwise */
   setae_adhesion_law adhesion;
   double dl_max; /* SLP critical elongation [length] */
-  double p_c;    /* critical pressure of the pc and schapery laws [pressure] */
+  double p_c;    /* critical pressure of the pc and schapery laws [pressure] (NaN: a force form) */
   double Gc, b_adh, chi; /* Schapery in the Gc form (NaN otherwise) */
+  double P_c;    /* pc / schapery given by the pillar force [force] (NaN otherwise) */
+  double G_k;    /* schapery by Kendall's G_c [energy/area], P_c from the array (NaN otherwise) */
   size_t n_out;
   double t_stop;
   double rtol;
@@ -30,7 +35,9 @@ typedef enum {
   SETAE_SCENE_FAULT_PROTOCOL,   /* not set, or the protocol as a whole */
   SETAE_SCENE_FAULT_KNOT,       /* the protocol knot *knot (for a table: its point) */
   SETAE_SCENE_FAULT_LAW,        /* the adhesion law, in combination with the protocol */
-  SETAE_SCENE_FAULT_T_STOP      /* t_stop (missing where the protocol has no end) */
+  SETAE_SCENE_FAULT_T_STOP,     /* t_stop (missing where the protocol has no end) */
+  SETAE_SCENE_FAULT_PUNCH_SHAPE, /* the punch's shape or offset, for the foundation */
+  SETAE_SCENE_FAULT_LAW_CONSTANT /* the law's constant (p_c, P_c, Gc), for the foundation */
 } setae_scene_fault;
 
 /* setae_scene_check, also telling which part is at fault (*fault) and, for
