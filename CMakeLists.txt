@@ -43,6 +43,7 @@ target_include_directories(setae PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 target_link_libraries(setae PUBLIC SUNDIALS::ida_shared SUNDIALS::cvode_shared
                       SUNDIALS::nvecserial_shared
                       SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
+                      SUNDIALS::sunlinsolpcg_shared
                       GSL::gsl PkgConfig::INIH PkgConfig::FFTW3 ${MATH_LIBRARY})
 setae_warnings(setae)
 

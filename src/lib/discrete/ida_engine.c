@@ -330,6 +330,7 @@ static int consistent(irun *R, double t, double *y) {
 /* yp from a consistent y: u', v' from their ODEs, P' (and delta0') from the derivative of the
  * constraints (one more solve). */
 static int derivatives(irun *R, double t, const double *y, double *yp) {
+  (void)t;
   const dproblem *pb = R->pb;
   size_t n = R->n;
   const double *P = y + R->off_P;
@@ -492,7 +493,7 @@ static int resolve(irun *R, double t, double *y, const int *rinfo, int initial) 
       g[j] = gj;
     }
     for (size_t j = 0; j < n; j++) {
-      int hit = (rinfo && rinfo[j] > 0) || g[j] > -BAND;
+      int hit = rinfo && (rinfo[j] > 0 || g[j] > -BAND);
       if (!hit) continue;
       if (R->att[j]) {
         detach(R, y, j);
@@ -504,7 +505,7 @@ static int resolve(irun *R, double t, double *y, const int *rinfo, int initial) 
     }
     if (R->schap)
       for (size_t j = 0; j < n; j++)
-        if (R->att[j] && ((rinfo && rinfo[n + j] > 0) || y[R->off_P + j] <= 0))
+        if (R->att[j] && rinfo && (rinfo[n + j] > 0 || y[R->off_P + j] <= 0))
           for (size_t i = 0; i < R->m; i++)
             if (y[R->off_P + j] >= -BAND * pb->P_s) y[R->off_v + i * n + j] = 0;
   }
@@ -580,6 +581,16 @@ static int resolve(irun *R, double t, double *y, const int *rinfo, int initial) 
   return SETAE_OK;
 }
 
+/* IDA's messages: warnings are dropped, errors kept for the failure message. */
+static void err_handler(int code, const char *module, const char *function, char *msg,
+                        void *ud) {
+  (void)module;
+  (void)function;
+  irun *R = ud;
+  if (code == IDA_WARNING || !R) return;
+  snprintf(R->ls.msg, sizeof R->ls.msg, "%s", msg);
+}
+
 /* ---- driver --------------------------------------------------------------------------------- */
 
 static int ida_fail(irun *R, const char *what, int flag, double t) {
@@ -629,6 +640,7 @@ static int restart(irun *R, double t) {
     if (flag == IDA_SUCCESS) flag = IDARootInit(R->ida, (int)R->nroots, rootfn);
     if (flag == IDA_SUCCESS) flag = IDASetMaxNumSteps(R->ida, 100000);
     if (flag == IDA_SUCCESS) flag = IDASetUserData(R->ida, R);
+    if (flag == IDA_SUCCESS) flag = IDASetErrHandlerFn(R->ida, err_handler, R);
     if (flag == IDA_SUCCESS) {
       int *dir = setae_malloc(R->nroots * sizeof *dir);
       if (!dir) return SETAE_ERR_NOMEM;

@@ -1,6 +1,9 @@
 /* problem.c: the discrete engine's problem (engine_impl.h): sites of the patch, the punch profile
  * at each pillar, the compliance plan, the creep terms, the protocol, the law and the scales. */
 #include <math.h>
+#include <stdint.h>
+
+#define DP_PI 3.14159265358979323846
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -12,22 +15,22 @@
 #include "util/fault.h"
 
 /* The depth that a force Q > 0 makes on the relaxed, uncoupled array (the homogenized Winkler
- * foundation k = E*/(c0 A_e)) under the punch: Q = k int (delta - f) dA over f < delta, in closed
+ * foundation k = E_inf* / (c0 A_e)) under the punch: Q = k int (delta - f) dA over f < delta, in closed
  * form per shape. Used for the scales and the automatic patch only. */
 static double force_depth(const setae_punch *pu, double k, double Q) {
   if (!(Q > 0)) return 0;
   switch (pu->shape) {
   case SETAE_PUNCH_SPHERE: /* Q = pi k R delta^2 */
-    return sqrt(Q / (M_PI * k * pu->R));
+    return sqrt(Q / (DP_PI * k * pu->R));
   case SETAE_PUNCH_FLAT: /* Q = pi k radius_p^2 delta */
-    return Q / (M_PI * k * pu->radius_p * pu->radius_p);
+    return Q / (DP_PI * k * pu->radius_p * pu->radius_p);
   case SETAE_PUNCH_CONE: { /* Q = pi k delta^3 tan^2(alpha) / 3 */
     double ta = tan(pu->half_angle);
-    return cbrt(3 * Q / (M_PI * k * ta * ta));
+    return cbrt(3 * Q / (DP_PI * k * ta * ta));
   }
   case SETAE_PUNCH_POWER: { /* Q = pi k n/(n+2) (n R^(n-1))^(2/n) delta^(1 + 2/n) */
     double n = pu->n;
-    double c = M_PI * k * n / (n + 2) * pow(n * pow(pu->R, n - 1), 2 / n);
+    double c = DP_PI * k * n / (n + 2) * pow(n * pow(pu->R, n - 1), 2 / n);
     return pow(Q / c, 1 / (1 + 2 / n));
   }
   }
