@@ -61,6 +61,7 @@ typedef struct {
   const double *t_out;
   size_t n_out, k_out, k_pil;
   int inited;
+  int initial_phase;
 } irun;
 
 /* ---- protocol ------------------------------------------------------------------------------- */
@@ -438,6 +439,9 @@ static int emit_until(irun *R, double t1, const double *ynow, int dense) {
 static int past_criterion(const irun *R, const double *y, size_t j, double delta) {
   const dproblem *pb = R->pb;
   double P = y[R->off_P + j];
+  /* the contact at 0+ is made without adhesion (the Signorini problem of the step): a pillar
+   * only bonds once it has touched */
+  if (R->initial_phase) return P < -TOL_STRICT * pb->P_s;
   switch (pb->law) {
   case SETAE_ADHESION_NONE: return P < -TOL_STRICT * pb->P_s;
   case SETAE_ADHESION_SLP: return delta - pb->f[j] < -pb->dl_max - TOL_STRICT * pb->d_s;
@@ -761,10 +765,17 @@ static int initial(irun *R) {
       if (pb->f[j] <= pb->f_min + TOL_STRICT * pb->d_s) attach(R, y, j);
   }
   memset(R->CW, 0, n * sizeof *R->CW);
+  R->initial_phase = 1;
   int st = resolve(R, 0, y, NULL, 1);
+  R->initial_phase = 0;
   if (st != SETAE_OK) return st;
-  /* the initial contact is not an event of the summary */
-  R->res->S.touch_events = 0;
+  /* the initial contact is not an event of the summary: the pillars it leaves out were never
+   * attached */
+  setae_discrete_summary *S = &R->res->S;
+  S->touch_events = S->detach_events = S->largest_avalanche = 0;
+  S->t_inc = S->delta_inc = S->Q_inc = S->t_end = S->delta_end = NAN;
+  for (size_t j = 0; j < n; j++)
+    if (R->state[j] == SETAE_PILLAR_DETACHED) R->state[j] = SETAE_PILLAR_FREE;
   return SETAE_OK;
 }
 
