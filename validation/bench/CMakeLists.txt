@@ -26,3 +26,8 @@ setae_warnings(setae_toeplitz_bench)
 add_executable(setae_contact_bench contact_bench.c)
 target_link_libraries(setae_contact_bench PRIVATE setae)
 setae_warnings(setae_contact_bench)
+# The discrete array without backing against the homogenized model as spacing/a -> 0 (issue 10,
+# check 1): build/validation/bench/setae_discrete_homog validation/discrete_homog.csv
+add_executable(setae_discrete_homog discrete_homog.c)
+target_link_libraries(setae_discrete_homog PRIVATE setae)
+setae_warnings(setae_discrete_homog)
