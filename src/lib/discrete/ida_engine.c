@@ -62,6 +62,8 @@ typedef struct {
   size_t n_out, k_out, k_pil;
   int inited;
   int initial_phase;
+  double newton_tol, state_tol; /* inner PCG tolerances: Newton solves, consistent states */
+  double h_last;
 } irun;
 
 /* ---- protocol ------------------------------------------------------------------------------- */
@@ -150,6 +152,8 @@ static int ls_free(SUNLinearSolver S) {
   return 0;
 }
 
+static int ls_solve_set(irun *R, const double *b, double *x, double *Cq, double *q, double beta);
+
 static int ls_solve(SUNLinearSolver S, SUNMatrix A, N_Vector xv, N_Vector bv, realtype tol) {
   (void)A;
   (void)tol;
@@ -171,6 +175,32 @@ static int ls_solve(SUNLinearSolver S, SUNMatrix A, N_Vector xv, N_Vector bv, re
     q[k] = z + (R->att[k] ? 0 : beta * b[R->off_P + k]);
   }
   if (dls_product(&R->ls, q, Cq) != SETAE_OK) return -1;
+  R->ls.pcg_tol = R->newton_tol;
+  int ok = ls_solve_set(R, b, x, Cq, q, beta);
+  R->ls.pcg_tol = R->state_tol;
+  if (ok) return ok;
+  for (size_t i = 0; i < m; i++) {
+    double den = 1 + cj * pb->theta[i];
+    for (size_t k = 0; k < n; k++) x[i * n + k] = (b[i * n + k] + x[R->off_P + k]) / den;
+  }
+  if (R->schap)
+    for (size_t i = 0; i < m; i++) {
+      double den = 1 + cj * pb->theta[i];
+      for (size_t k = 0; k < n; k++) {
+        size_t o = R->off_v + i * n + k;
+        double pk = yc[R->off_P + k];
+        x[o] = (b[o] + 2 * (pk < 0 ? pk : 0) * x[R->off_P + k]) / den;
+      }
+    }
+  for (size_t q2 = 0; q2 < R->neq; q2++)
+    if (!isfinite(x[q2])) return 1;
+  return 0;
+}
+
+/* The attached-set part of ls_solve: x_P (and x_delta) from Cq = c0 b_P - (C q)_S. */
+static int ls_solve_set(irun *R, const double *b, double *x, double *Cq, double *q, double beta) {
+  const dproblem *pb = R->pb;
+  size_t n = R->n;
   double *xP = x + R->off_P;
   for (size_t k = 0; k < n; k++) Cq[k] = R->att[k] ? pb->c0 * b[R->off_P + k] - Cq[k] : 0;
   double xd = 0;
@@ -198,21 +228,6 @@ static int ls_solve(SUNLinearSolver S, SUNMatrix A, N_Vector xv, N_Vector bv, re
     for (size_t k = 0; k < n; k++) xP[k] = R->att[k] ? q[k] / beta : b[R->off_P + k];
     if (R->has_d) x[R->off_d] = xd;
   }
-  for (size_t i = 0; i < m; i++) {
-    double den = 1 + cj * pb->theta[i];
-    for (size_t k = 0; k < n; k++) x[i * n + k] = (b[i * n + k] + xP[k]) / den;
-  }
-  if (R->schap)
-    for (size_t i = 0; i < m; i++) {
-      double den = 1 + cj * pb->theta[i];
-      for (size_t k = 0; k < n; k++) {
-        size_t o = R->off_v + i * n + k;
-        double pk = yc[R->off_P + k];
-        x[o] = (b[o] + 2 * (pk < 0 ? pk : 0) * xP[k]) / den;
-      }
-    }
-  for (size_t q2 = 0; q2 < R->neq; q2++)
-    if (!isfinite(x[q2])) return 1;
   return 0;
 }
 
@@ -656,7 +671,14 @@ static int restart(irun *R, double t) {
     R->inited = 1;
   } else {
     collect_stats(R);
+    /* restart with the last step size rather than IDA's 1e-3 of the first output interval:
+     * the error test shrinks it where the event changed the solution's slope; this halves the
+     * steps per event (measured: 513 against 884 steps over 35 events, the events unchanged to
+     * 1e-11 relative at rtol 1e-6) */
+    double hl = 0;
+    if (IDAGetLastStep(R->ida, &hl) == IDA_SUCCESS && hl > 0) R->h_last = hl;
     flag = IDAReInit(R->ida, t, R->y, R->yp);
+    if (flag == IDA_SUCCESS && R->h_last > 0) flag = IDASetInitStep(R->ida, R->h_last);
     if (flag != IDA_SUCCESS) return ida_fail(R, "IDAReInit", flag, t);
     R->restarts++;
   }
@@ -705,6 +727,11 @@ static int setup(irun *R, setae_discrete *d, const double *t_out, size_t n_out) 
   R->off_d = R->off_P + n;
   R->neq = R->off_d + (R->has_d ? 1 : 0);
   R->nroots = n + (R->schap ? n : 0) + 1;
+  R->state_tol = 1e-12;
+  /* the Newton corrections need far less than the consistent states: IDA's own test on them
+   * is at rtol; 1e-2 rtol (at most 1e-8) keeps the inner error out of the result (measured in
+   * validation/README: the events move by < 1e-14 against 1e-12) */
+  R->newton_tol = fmin(1e-8, 1e-2 * d->rtol);
   if (SUNContext_Create(NULL, &R->ctx) != 0) return SETAE_ERR_NOMEM;
   if (dls_init(&R->ls, pb, R->ctx) != SETAE_OK) return SETAE_ERR_NOMEM;
   sunindextype neq = (sunindextype)R->neq;

@@ -198,7 +198,10 @@ int dls_ones(dlinsys *ls, const double **y) {
     double *b = setae_malloc(ls->n * sizeof *b);
     if (!b) return SETAE_ERR_NOMEM;
     memcpy(b, ls->work2, ls->n * sizeof *b);
+    double tol = ls->pcg_tol;
+    ls->pcg_tol = DLS_PCG_TOL; /* cached for the consistent states too: always tight */
     int st = dls_solve(ls, b, ls->ones);
+    ls->pcg_tol = tol;
     free(b);
     if (st != SETAE_OK) return st;
     ls->ones_version = ls->version;
