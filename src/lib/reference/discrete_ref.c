@@ -235,7 +235,15 @@ static int dref_sweep(dref *d, double v0) {
   double *ca = d->dU; /* criteria at dc (scratch) */
   int *fired = calloc(n, sizeof *fired);
   if (!fired) return SETAE_ERR_NOMEM;
-  int st = SETAE_ERR_SOLVER; /* unless the sweep reaches v0 */
+  /* the pillars at f = 0 are touched at delta = 0 itself, as the punch moves on */
+  int any = 0;
+  for (size_t j = 0; j < n; j++) any |= fired[j] = !d->inert[j] && d->in->f[j] == 0;
+  int st = any ? dref_resolve(d, 0.0, d->zero, NULL, 0.0, fired, 1) : SETAE_OK;
+  if (st) {
+    free(fired);
+    return st;
+  }
+  st = SETAE_ERR_SOLVER; /* unless the sweep reaches v0 */
   for (size_t it = 0; it < 4 * n + 8; it++) {
     if ((st = dref_forces(d, d->zero, dc, 1))) break;
     for (size_t j = 0; j < n; j++) ca[j] = dref_crit(d, j, dc, NULL, 1);
