@@ -55,6 +55,12 @@
  * while the protocol only retracts from then on (step-hold-retract, or a load-unload table), at
  * that moment (outputs after it are 0: no force without contact).
  *
+ * Accuracy (tests/test_validation_discrete_reference.c): CVODE's global error is about 100 rtol,
+ * and P = (W - U)/rho loses a further factor up to 1/(rho Psi(t)) late in a hold. Measured with
+ * rho = 1/8: forces to ~1e-11 of P(0+) at rtol 1e-12 (one pillar) and to 9e-11 of P(0+), 6e-10 of
+ * the present force, at rtol 1e-14 (37 pillars on a half-space); event times to ~3e-12. A closed
+ * form (eigen-decomposition of the constant matrix on each piece) would do better; not done here.
+ *
  * Cost: O(n^3) per change of set and O(n^2 (terms + 1)) per right-hand side: n up to ~200. */
 #ifndef SETAE_DISCRETE_REFERENCE_H
 #define SETAE_DISCRETE_REFERENCE_H

@@ -624,7 +624,6 @@ int setae_discrete_reference_run(const setae_discrete_reference *in,
   s.t_m = setae_protocol_t_unload(in->protocol);
   s.Q_m = s.t_inc = s.Q_inc = s.t_pulloff = s.t_end = s.r_contact_max = NAN;
   s.Q_pulloff = NAN;
-  if (in->x && in->y) s.r_contact_max = NAN;
   dref d = {0};
   d.sum = &s;
   cvode_t c = {0};
