@@ -31,3 +31,8 @@ setae_warnings(setae_contact_bench)
 add_executable(setae_discrete_homog discrete_homog.c)
 target_link_libraries(setae_discrete_homog PRIVATE setae)
 setae_warnings(setae_discrete_homog)
+# The half-space (Hertz) limit against the rigid base under a force step (issue 10, check 3):
+#   build/validation/bench/setae_discrete_hertz validation/discrete_hertz.csv validation/discrete_hertz_conv.csv
+add_executable(setae_discrete_hertz discrete_hertz.c)
+target_link_libraries(setae_discrete_hertz PRIVATE setae)
+setae_warnings(setae_discrete_hertz)
