@@ -96,6 +96,10 @@ typedef struct {
   double radius;                       /* the patch radius used [length] */
   int radius_auto;                     /* 1 when the engine chose it */
   double r_touch_max;                  /* largest |x_j - x_p| of a pillar ever attached */
+  int patch_limited;                   /* 1: a pillar within one spacing of the patch edge was
+                                        * attached, so a larger patch may change the result
+                                        * (only for a given radius: an automatic patch is
+                                        * enlarged instead) */
   setae_discrete_method method;        /* the one that ran (IDA or RECURRENCE) */
   setae_discrete_linalg linalg;        /* the one that ran (DENSE or FFT) */
   long steps, residual_evals, nonlin_iters, err_test_fails, nonlin_conv_fails;

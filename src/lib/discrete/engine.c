@@ -230,6 +230,7 @@ static int run_once(setae_discrete *d, const double *t_out, size_t n_out) {
   d->res.S.radius = d->radius;
   d->res.S.radius_auto = d->radius_auto;
   d->res.S.n_pillars = d->pb.n;
+  d->res.S.patch_limited = d->res.S.r_touch_max > d->radius - da.array.spacing;
   return st;
 }
 

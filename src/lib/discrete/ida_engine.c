@@ -502,8 +502,9 @@ static void attach_nearest(irun *R, double *y) {
 static int resolve(irun *R, double t, double *y, const int *rinfo, int initial) {
   dproblem *pb = R->pb;
   setae_discrete_summary *S = &R->res->S;
-  size_t n = R->n, ntouch = 0, ndet = 0;
+  size_t n = R->n, ntouch = 0, ndet = 0, best = (size_t)-1, fails = 0;
   double *g = R->gv;
+  memcpy(R->switched, R->att, n);
   if (!initial) {
     if (compute_cw(R, y)) return SETAE_ERR_SOLVER;
     double delta = y_delta(R, t, y);
@@ -529,7 +530,7 @@ static int resolve(irun *R, double t, double *y, const int *rinfo, int initial) 
             if (y[R->off_P + j] >= -BAND * pb->P_s) y[R->off_v + i * n + j] = 0;
   }
   for (size_t round = 0;; round++) {
-    if (round > n + 10) {
+    if (round > 10 * n + 100) {
       snprintf(R->d->msg, sizeof R->d->msg,
                "the avalanche at t = %.17g did not settle after %zu rounds", t, round);
       return SETAE_ERR_SOLVER;
@@ -553,22 +554,40 @@ static int resolve(irun *R, double t, double *y, const int *rinfo, int initial) 
     int st = consistent(R, t, y);
     if (st != SETAE_OK) return st;
     double delta = y_delta(R, t, y);
-    size_t viol = 0;
+    /* every pillar past its criterion switches; when the number of them fails to decrease
+     * three times in a row (possible under force control, where delta0 moves with the set, and
+     * on a layer, whose kernel is not an M-matrix), only the last one switches (Murty's rule,
+     * finite for a positive definite C, as in the dense contact solver) */
+    size_t viol = 0, last = n;
     for (size_t j = 0; j < n; j++) {
-      if (R->att[j]) {
-        if (past_criterion(R, y, j, delta)) {
-          detach(R, y, j);
-          ndet++;
-          viol++;
-        }
-      } else if (isfinite(pb->f[j]) &&
-                 delta - pb->f[j] - R->CW[j] / pb->E > TOL_STRICT * pb->d_s) {
-        attach(R, y, j);
-        ntouch++;
+      int v = R->att[j] ? past_criterion(R, y, j, delta)
+                        : isfinite(pb->f[j]) &&
+                              delta - pb->f[j] - R->CW[j] / pb->E > TOL_STRICT * pb->d_s;
+      if (v) {
         viol++;
+        last = j;
       }
     }
     if (!viol) break;
+    if (viol < best) {
+      best = viol;
+      fails = 0;
+    } else
+      fails++;
+    for (size_t j = 0; j < n; j++) {
+      if (fails >= 3 && j != last) continue;
+      if (R->att[j]) {
+        if (past_criterion(R, y, j, delta)) detach(R, y, j);
+      } else if (isfinite(pb->f[j]) &&
+                 delta - pb->f[j] - R->CW[j] / pb->E > TOL_STRICT * pb->d_s)
+        attach(R, y, j);
+    }
+  }
+  /* the event's count: net changes against the set before it */
+  ndet = ntouch = 0;
+  for (size_t j = 0; j < n; j++) {
+    ndet += R->switched[j] && !R->att[j];
+    ntouch += !R->switched[j] && R->att[j];
   }
   size_t ns = 0;
   for (size_t j = 0; j < n; j++) ns += R->att[j];
