@@ -1,6 +1,7 @@
 /* test_fault_injection.c: every failure site of the solver, made to fail on purpose in every
- * shipped scene, gives a clear failure (a status, a message, no results) or, where the fault
- * cannot matter, the clean run's results; never a crash, a hang or a wrong number.
+ * shipped scene (those of the homogenized solver; discrete ones are skipped), gives a clear
+ * failure (a status, a message, no results) or, where the fault cannot matter, the clean run's
+ * results; never a crash, a hang or a wrong number.
  * Usage: test_fault_injection MODELS_DIR */
 #define _POSIX_C_SOURCE 200809L
 #include <dirent.h>
@@ -35,6 +36,10 @@ static void one_scene(const char *path, const char *mat) {
   if (setae_scene_load(path, &sc, err, sizeof err)) {
     fprintf(stderr, "cannot load %s: %s\n", path, err);
     CHECK(0);
+    return;
+  }
+  if (setae_scene_foundation(sc) == SETAE_FOUNDATION_DISCRETE) {
+    setae_scene_free(&sc); /* the discrete engine's (setae/discrete.h), not this solver's */
     return;
   }
   if (mat) {

@@ -807,7 +807,42 @@ static void test_good_variants(void) {
   setae_scene_free(&s);
 }
 
-int main(void) {
+/* The two shipped discrete scenes (models/) load with the values their files give. */
+static void test_models(const char *dir) {
+  char path[4096], err[512];
+  setae_scene *s = NULL;
+  setae_discrete_array d;
+  setae_punch p;
+  snprintf(path, sizeof path, "%s/discrete_sphere_halfspace.ini", dir);
+  int rc = setae_scene_load(path, &s, err, sizeof err);
+  if (rc) fprintf(stderr, "%s\n", err);
+  CHECK(rc == SETAE_OK && s);
+  if (s) {
+    CHECK(setae_scene_discrete(s, &d) == SETAE_OK && d.backing.type == SETAE_BACKING_HALFSPACE &&
+          d.radius == 40 && d.array.spacing == 4 && d.array.l == 4);
+    CHECK(setae_scene_punch(s, &p) == SETAE_OK && p.shape == SETAE_PUNCH_SPHERE && p.R == 200);
+    CHECK(setae_scene_adhesion(s) == SETAE_ADHESION_SCHAPERY && setae_scene_P_c(s) == 0.5);
+    CHECK(setae_protocol_is_step_hold_retract(setae_scene_protocol(s)));
+    CHECK(setae_scene_output_n(s) == 201);
+    CHECK_CLOSE(setae_material_rho(setae_scene_material(s)), 0.5, 1e-15);
+  }
+  setae_scene_free(&s);
+  snprintf(path, sizeof path, "%s/discrete_flat_layer.ini", dir);
+  rc = setae_scene_load(path, &s, err, sizeof err);
+  if (rc) fprintf(stderr, "%s\n", err);
+  CHECK(rc == SETAE_OK && s);
+  if (s) {
+    CHECK(setae_scene_discrete(s, &d) == SETAE_OK && d.backing.type == SETAE_BACKING_LAYER &&
+          d.backing.H == 20);
+    CHECK(setae_scene_punch(s, &p) == SETAE_OK && p.shape == SETAE_PUNCH_FLAT &&
+          p.radius_p == 20);
+    CHECK(setae_scene_adhesion(s) == SETAE_ADHESION_PC && setae_scene_P_c(s) == 0.5);
+    CHECK(!setae_protocol_is_load_unload(setae_scene_protocol(s))); /* it reloads */
+  }
+  setae_scene_free(&s);
+}
+
+int main(int argc, char **argv) {
   test_discrete_setter();
   test_punch();
   test_pillar_force_laws();
@@ -818,5 +853,6 @@ int main(void) {
   test_file_power();
   test_bad_files();
   test_good_variants();
+  if (argc > 1) test_models(argv[1]);
   CHECK_DONE();
 }
