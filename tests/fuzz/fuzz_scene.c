@@ -4,7 +4,7 @@
  * with a scene that setae_scene_check refuses, a failure that leaves a scene behind, or a message
  * that is not one printable line "fuzz.ini:LINE: ..." (LINE >= 1; no line only for I/O and
  * memory failures), or a loaded scene with a value outside the documented limits (the scale range
- * of setae/scene.h, SETAE_OUTPUT_N_MAX). */
+ * of setae/scene.h, SETAE_OUTPUT_N_MAX, the punch and discrete-array ranges). */
 #include <math.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -33,16 +33,37 @@ static int in_scale0(double v) { return v == 0 || in_scale(v < 0 ? -v : v); }
 static int within_limits(const setae_scene *s) {
   const setae_material *m = setae_scene_material(s);
   const setae_protocol *p = setae_scene_protocol(s);
-  int ok = in_scale(setae_scene_k_inf(s)) && in_scale(setae_scene_R(s)) &&
+  setae_punch pu;
+  const int discrete = setae_scene_foundation(s) == SETAE_FOUNDATION_DISCRETE;
+  int ok = in_scale(setae_scene_k_inf(s)) && setae_scene_punch(s, &pu) == SETAE_OK &&
+           in_scale0(pu.x0) && in_scale0(pu.y0) && isfinite(pu.x0) && isfinite(pu.y0) &&
            setae_scene_output_n(s) >= 2 && setae_scene_output_n(s) <= SETAE_OUTPUT_N_MAX &&
            (isnan(setae_scene_t_stop(s)) || in_scale(setae_scene_t_stop(s))) &&
            setae_material_rho(m) >= SETAE_SCALE_MIN && setae_material_rho(m) <= 1;
+  switch (pu.shape) {
+  case SETAE_PUNCH_SPHERE: ok = ok && in_scale(pu.R) && in_scale(setae_scene_R(s)); break;
+  case SETAE_PUNCH_FLAT: ok = ok && in_scale(pu.radius_p); break;
+  case SETAE_PUNCH_CONE: ok = ok && pu.half_angle > 0 && pu.half_angle < 1.5707963267948966; break;
+  case SETAE_PUNCH_POWER: ok = ok && in_scale(pu.R) && pu.n > 0 && isfinite(pu.n); break;
+  default: ok = 0;
+  }
+  /* a homogenized scene has a sphere at the origin; a discrete one a patch radius, a layer H */
+  if (!discrete) ok = ok && pu.shape == SETAE_PUNCH_SPHERE && pu.x0 == 0 && pu.y0 == 0;
+  setae_discrete_array da;
+  if (discrete)
+    ok = ok && setae_scene_discrete(s, &da) == SETAE_OK &&
+         (isnan(da.radius) || in_scale(da.radius)) &&
+         (da.backing.type != SETAE_BACKING_LAYER || in_scale(da.backing.H)) &&
+         da.array.spacing > 2 * da.array.b;
   for (size_t i = 0; i < setae_material_nterms(m); i++)
     ok = ok && in_scale(setae_material_tau(m)[i]) && setae_material_g(m)[i] <= SETAE_SCALE_MAX;
   switch (setae_scene_adhesion(s)) {
   case SETAE_ADHESION_SLP: ok = ok && in_scale0(setae_scene_dl_max(s)); break;
   case SETAE_ADHESION_PC:
-  case SETAE_ADHESION_SCHAPERY: ok = ok && in_scale(setae_scene_p_c(s)); break;
+  case SETAE_ADHESION_SCHAPERY:
+    /* the pressure p_c on a homogenized scene; the pillar force P_c on a discrete one */
+    ok = ok && (discrete ? in_scale(setae_scene_P_c(s)) : in_scale(setae_scene_p_c(s)));
+    break;
   case SETAE_ADHESION_NONE: break;
   }
   const double *t = setae_protocol_knot_times(p), *v = setae_protocol_knot_values(p);
