@@ -6,8 +6,10 @@
  * Control: under displacement control delta0(t) is given; under force control Q(t) is given and
  * delta0(t) is an unknown (step-hold-retract under force control retracts at speed V under
  * displacement control after t_hold, Section 4.2.2). Force-controlled unloading (a force table
- * that decreases) is supported with law none only, and stops at Q = 0 (full detachment).
- * Punch (eq. 2, 24): paraboloid of radius R, w(r,t) = delta0(t) - r^2/(2R) H(t).
+ * that decreases) is supported with law none only, and stops at Q = 0 (full detachment), in the
+ * homogenized model; the discrete array (below) takes any law and any protocol.
+ * Punch (eq. 2, 24): paraboloid of radius R, w(r,t) = delta0(t) - r^2/(2R) H(t); the discrete
+ * array takes the other shapes of setae_punch too.
  * Adhesion laws used on unloading (loading is always non-adhesive, p(a,t) = 0 / w(a,t) = 0):
  *   none : non-adhesive unloading, p(a,t) = 0 at the receding edge;
  *   slp  : Shrimali-Lopez-Pamies maximum elongation, delta0(t) - a^2/(2R) = -dl_max (eq. 5);
@@ -195,27 +197,42 @@ int setae_scene_set_rtol(setae_scene *s, double rtol);
 const setae_material *setae_scene_material(const setae_scene *s);
 const setae_protocol *setae_scene_protocol(const setae_scene *s);
 setae_foundation_type setae_scene_foundation(const setae_scene *s);
+/* The relaxed Winkler stiffness [pressure/length]; for a discrete array its homogenized
+ * equivalent E_inf / c0bar (eq. 23), for reference only (the discrete engine does not use it). */
 double setae_scene_k_inf(const setae_scene *s);
-/* The punch (a sphere set by setae_scene_set_sphere comes back as shape sphere, x0 = y0 = 0).
- * SETAE_ERR_STATE when no punch is set. */
+/* The punch (a sphere set by setae_scene_set_sphere comes back as shape sphere, x0 = y0 = 0;
+ * unused fields NaN). SETAE_ERR_STATE when no punch is set, SETAE_ERR_INVALID for NULL. */
 int setae_scene_punch(const setae_scene *s, setae_punch *out);
-/* SETAE_ERR_STATE unless the foundation is discrete. */
+/* SETAE_ERR_STATE unless the foundation is discrete. backing.H and backing.nu come back NaN
+ * unless the backing is a layer (then nu is the array's). */
 int setae_scene_discrete(const setae_scene *s, setae_discrete_array *out);
 /* The critical pillar force of the pc and schapery laws on a discrete array [force]: P_c as
- * given, p_c A_e, or Kendall's sqrt(8 pi E_inf* G_c b^3); NaN for other laws or foundations. */
+ * given, p_c A_e, or Kendall's sqrt(8 pi E_inf* G_c b^3); NaN for other laws or foundations.
+ * Computed from the foundation set now (a law set before the array follows it); setae_scene_check
+ * refuses a discrete scene whose P_c is outside the scale range. */
 double setae_scene_P_c(const setae_scene *s);
 /* SETAE_ERR_STATE unless the foundation is fibrillar. */
 int setae_scene_fibrillar(const setae_scene *s, setae_fibrillar_derived *out);
-double setae_scene_R(const setae_scene *s);
+double setae_scene_R(const setae_scene *s); /* R of a sphere or power punch, NaN otherwise */
 setae_adhesion_law setae_scene_adhesion(const setae_scene *s);
 double setae_scene_dl_max(const setae_scene *s);
-double setae_scene_p_c(const setae_scene *s); /* pc and schapery laws, NaN otherwise */
+/* The critical pressure of the pc and schapery laws when given as a pressure (or, for schapery,
+ * from Gc, b and chi); NaN for other laws and for the pillar-force forms (P_c, Kendall's G_c). */
+double setae_scene_p_c(const setae_scene *s);
 size_t setae_scene_output_n(const setae_scene *s);
 double setae_scene_t_stop(const setae_scene *s);
 double setae_scene_rtol(const setae_scene *s);
 
 /* SETAE_OK when every required part is set and the parts can be combined; otherwise a status and
- * a one-line reason in msg (msg may be NULL). */
+ * a one-line reason in msg (msg may be NULL). Every scene: material, foundation, punch and
+ * protocol set; delta0(0+) >= 0 and a force table starting at Q >= 0; t_stop where the protocol
+ * has no end (step-hold-retract excepted).
+ * Winkler and fibrillar (the homogenized model) also need: a sphere at the origin
+ * (SETAE_ERR_UNSUPPORTED otherwise), a law given by the pressure p_c (not P_c or Kendall's G_c),
+ * a protocol that loads and then unloads (SETAE_ERR_UNSUPPORTED), and law none with a force table
+ * that unloads (SETAE_ERR_UNSUPPORTED).
+ * Discrete: any punch, any protocol (reloading; force-controlled unloading with any law); the
+ * critical pillar force P_c in the scale range, and no Gc, b, chi form of Schapery's law. */
 int setae_scene_check(const setae_scene *s, char *msg, size_t msglen);
 
 #ifdef __cplusplus
