@@ -405,8 +405,7 @@ static const char *homogenized_fault(const setae_scene *s, int *st, setae_scene_
  * protocol (loading, unloading and reloading, force-controlled unloading with any law): a force
  * table starts at Q >= 0 and delta0(0+) >= 0 (no pillar is attached at t = 0); the law's critical
  * force P_c in the scale range; no homogenized Gc, b, chi form. NULL when the scene passes. */
-static const char *discrete_fault(const setae_scene *s, int *st, setae_scene_fault *f) {
-  (void)st;
+static const char *discrete_fault(const setae_scene *s, setae_scene_fault *f) {
   if (s->adhesion == SETAE_ADHESION_SCHAPERY && !isnan(s->chi)) {
     *f = SETAE_SCENE_FAULT_LAW_CONSTANT;
     return "the Gc, b, chi form of Schapery's law is the homogenized one; on a discrete array "
@@ -451,7 +450,7 @@ int setae_scene_check_fault(const setae_scene *s, setae_scene_fault *fault, size
     why = "no protocol set";
     f = SETAE_SCENE_FAULT_PROTOCOL;
   } else if (s->foundation == SETAE_FOUNDATION_DISCRETE) {
-    why = discrete_fault(s, &st, &f);
+    why = discrete_fault(s, &f); /* every fault here is SETAE_ERR_INVALID */
   } else {
     why = homogenized_fault(s, &st, &f, &at);
   }
