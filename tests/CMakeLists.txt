@@ -34,3 +34,6 @@ add_test(NAME cli_safety
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_safety.sh $<TARGET_FILE:setae_cli>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_safety PROPERTIES LABELS unit)
+
+# the discrete engine's recurrence checks itself against closed forms and against IDA
+set_tests_properties(test_discrete_recurrence PROPERTIES LABELS validation)
