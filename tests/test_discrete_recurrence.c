@@ -13,6 +13,7 @@
 #include "setae/material.h"
 #include "setae/protocol.h"
 #include "setae/scene.h"
+#include "util/fault.h"
 
 /* The array: E_inf* = 1, pillars b = 0.5, l = 2, square lattice of spacing 2, patch radius 10
  * (5 spacings, 317 sites... see n below). Two-term Prony material. Sphere R, step-hold-retract to
@@ -305,11 +306,52 @@ static void force_refused(void) {
   setae_scene_free(&sc);
 }
 
+/* (6) Any allocation of a run may fail: the run reports SETAE_ERR_NOMEM (with a message) and
+ * leaks nothing (under the sanitizer build); once no site fails it succeeds. Every one of the
+ * first 100 allocation sites is failed (set-up, first levels), then every 7th (about 400 in all),
+ * each with the dense and the FFT path. */
+static void alloc_faults(void) {
+  setae_scene *sc = scene_new(SETAE_BACKING_HALFSPACE, SETAE_ADHESION_SCHAPERY, 0.02);
+  CHECK(sc != NULL);
+  if (!sc) return;
+  int ok = 0;
+  long k = 0;
+  for (; k < 5000 && !ok; k += k < 200 ? 1 : (k % 2 ? 13 : 1)) {
+    setae_discrete *d = NULL;
+    setae_fault_reset(); /* the count starts at the run */
+    int st = setae_discrete_create(sc, &d, NULL, 0);
+    if (!st) st = setae_discrete_set_method(d, SETAE_DISCRETE_RECURRENCE);
+    if (!st) st = setae_discrete_set_linalg(d, k % 2 ? SETAE_DISCRETE_LINALG_FFT
+                                                      : SETAE_DISCRETE_LINALG_DENSE);
+    if (!st) st = setae_discrete_set_steps_per_scale(d, 2);
+    CHECK(st == SETAE_OK);
+    if (st) break;
+    setae_fault_reset();
+    setae_fault_arm(SETAE_FAULT_ALLOC, k / 2);
+    st = setae_discrete_run(d);
+    setae_fault_reset();
+    if (st == SETAE_OK) ok = 1;
+    else {
+      if (st != SETAE_ERR_NOMEM)
+        fprintf(stderr, "fault %ld: %s: %s\n", k / 2, setae_strerror(st), setae_discrete_message(d));
+      CHECK(st == SETAE_ERR_NOMEM);
+      if (!setae_discrete_message(d)[0]) fprintf(stderr, "fault %ld: no message\n", k / 2);
+      CHECK(setae_discrete_message(d)[0] != '\0');
+      CHECK(setae_discrete_get_summary(d) == NULL);
+    }
+    setae_discrete_free(&d);
+  }
+  printf("allocation faults: the run succeeds from fault site %ld on\n", k / 2);
+  CHECK(ok);
+  setae_scene_free(&sc);
+}
+
 int main(void) {
   none_slp();
   converge(SETAE_ADHESION_PC, 0.02, "pc");
   converge(SETAE_ADHESION_SCHAPERY, 0.02, "schapery");
   cg_and_rows();
   force_refused();
+  alloc_faults();
   CHECK_DONE();
 }

@@ -263,6 +263,7 @@ int setae_discrete_run(setae_discrete *d) {
       free(grid);
       grid = setae_malloc(n * sizeof *grid);
       if (!grid) {
+        snprintf(d->msg, sizeof d->msg, "out of memory for %zu output times", n);
         st = SETAE_ERR_NOMEM;
         break;
       }

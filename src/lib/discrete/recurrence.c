@@ -636,6 +636,7 @@ static int run_steps(rrun *R) {
 }
 
 int dsolve_recurrence(setae_discrete *d, const double *t_out, size_t n_out) {
+  d->msg[0] = '\0';
   if (d->pb.control == SETAE_CONTROL_FORCE) {
     snprintf(d->msg, sizeof d->msg,
              "the recurrence integrator runs displacement control only; under force control "
@@ -665,6 +666,9 @@ int dsolve_recurrence(setae_discrete *d, const double *t_out, size_t n_out) {
     S->products = R.products;
     S->unknowns = R.n * (1 + R.m * (R.schap ? 2 : 1));
   }
+  if (st != SETAE_OK && !d->msg[0])
+    snprintf(d->msg, sizeof d->msg, "the recurrence stopped at t = %.17g: %s", R.t,
+             setae_strerror(st));
   free_run(&R);
   return st;
 }
