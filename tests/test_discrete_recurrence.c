@@ -15,9 +15,9 @@
 #include "setae/scene.h"
 #include "util/fault.h"
 
-/* The array: E_inf* = 1, pillars b = 0.5, l = 2, square lattice of spacing 2, patch radius 10
- * (5 spacings, 317 sites... see n below). Two-term Prony material. Sphere R, step-hold-retract to
- * delta_max held to t_hold and retracted at V. */
+/* The array: E_inf* = 1, nu = 0.3, pillars b = 0.5, l = 2, square lattice of spacing 2, patch
+ * radius 10 (5 spacings, 81 pillars). Two-term Prony material. Sphere R = 100 (29 pillars in
+ * contact at delta_max = 0.2), step-hold-retract held to t_hold = 2 and retracted at V = 0.05. */
 static const double E_INF = 1, NU = 0.3, B = 0.5, L = 2, S = 2, RADIUS = 10;
 static const double R_SPH = 100, D_MAX = 0.2, T_HOLD = 2, V_RET = 0.05;
 static const double G[2] = {1.0, 2.0}, TAU[2] = {0.5, 3.0};
@@ -333,7 +333,8 @@ static void alloc_faults(void) {
     if (st == SETAE_OK) ok = 1;
     else {
       if (st != SETAE_ERR_NOMEM)
-        fprintf(stderr, "fault %ld: %s: %s\n", k / 2, setae_strerror(st), setae_discrete_message(d));
+        fprintf(stderr, "fault %ld: %s: %s\n", k / 2, setae_strerror(st),
+                setae_discrete_message(d));
       CHECK(st == SETAE_ERR_NOMEM);
       if (!setae_discrete_message(d)[0]) fprintf(stderr, "fault %ld: no message\n", k / 2);
       CHECK(setae_discrete_message(d)[0] != '\0');

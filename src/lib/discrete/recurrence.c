@@ -89,7 +89,7 @@ typedef struct {
   size_t n_out, k_out, k_pil;
 } rrun;
 
-/* ---- one time level --------------------------------------------------------------------------- */
+/* ---- one time level -------------------------------------------------------------------------- */
 
 static double delta_at(const rrun *R, double t) { return dproblem_value(R->pb, R->piece, t); }
 
@@ -174,7 +174,8 @@ static int level_solve(rrun *R, const rlevel *from, double dt, double t1, rlevel
     if (!isfinite(pb->f[k])) R->heff[k] = -(2 * hfin + pb->d_s);
   memcpy(to->P, from->P, n * sizeof *to->P); /* the warm start */
   setae_contact_stats cs;
-  if (pb->dense) st = setae_contact_solve_dense(pb->plan, n, beta / pb->E, R->heff, R->att, to->P, &cs);
+  if (pb->dense)
+    st = setae_contact_solve_dense(pb->plan, n, beta / pb->E, R->heff, R->att, to->P, &cs);
   else {
     setae_contact_options opt = {R->cg_tol, 0};
     st = setae_contact_solve(pb->plan, n, beta / pb->E, R->heff, R->att, &opt, to->P, &cs);
