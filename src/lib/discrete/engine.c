@@ -12,9 +12,10 @@
 #include "util/grow.h"
 #include "util/numerics.h"
 
-/* Above this many pillars AUTO uses the recurrence (IDA restarts at every per-pillar event; the
- * benchmark in validation/bench shows where the two cross). */
-#define DISCRETE_IDA_MAX 4000u
+/* AUTO runs IDA: on the benchmark scene (validation/README, discrete engine) it was faster than
+ * the recurrence at every N measured, and it reaches tight tolerances that the second-order
+ * recurrence needs very many steps for; the recurrence also has no force control. */
+#define DISCRETE_IDA_MAX ((size_t)-1)
 
 const char *setae_pillar_state_name(setae_pillar_state s) {
   switch (s) {
