@@ -26,7 +26,10 @@
  *                              theta_i v_ij' = min(P_j, 0)^2 - v_ij (extra ODE states), v_j
  *                              reset to 0 at t0_j, the moment P_j turns tensile (a further root
  *                              -P_j/P_s per pillar, or a jump at an event), so that
- *                              sum_i h_i v_ij = int_{t0_j}^t Phi'(t - tau) P_j(tau)^2 dtau;
+ *                              sum_i h_i v_ij = int_{t0_j}^t Phi'(t - tau) P_j(tau)^2 dtau
+ *                              (when that root fires, t0_j is its instant even if P_j there is
+ *                              exactly 0, as CVODE often returns it; at an event the memory is
+ *                              kept only for a pillar tensile at t-, from the state, not a flag);
  * plus, on unloading (t >= t_m), dQ/dt (Q = sum P_j, dQ/dt from the same elimination
  * differentiated in t), whose rising zeros are the smooth minima of Q. Protocol knots are stop
  * times. Pillars with f_j = +inf (outside a flat punch) are inert.

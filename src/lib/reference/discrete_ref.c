@@ -158,28 +158,48 @@ static double dref_crit(const dref *d, size_t j, double delta, const double *v, 
   return -1;
 }
 
+/* The schapery memory of pillar j restarts: t0_j = t, v_j = 0. */
+static void dref_reset_memory(dref *d, double *v, size_t j) {
+  for (size_t i = 0; i < d->m; i++) v[i * d->n + j] = 0;
+  d->reinit = 1;
+}
+
 /* The event rule at one instant (state u, v held; delta the punch displacement): recompute,
  * detach or touch every pillar past its criterion (fired[j]: its root fired), repeat until none
- * is. Updates the summary's counters. */
+ * is. Updates the summary's counters.
+ * Schapery (v given): tens_root[j] (may be NULL) says that pillar j's tensile-crossing root fired
+ * at t, so that t0_j = t whatever the sign of the force recomputed there (it is 0 or a roundoff
+ * below: the root is located where -P_j first reaches >= 0, often exactly 0). The memory of a
+ * pillar is kept through the instant only when it was already tensile at t- (P_j(t-) < 0, the
+ * forces of the first round, on the set before the instant); every other attached pillar that is
+ * tensile in some round restarts its memory at t (a jump from compressive to tensile). The sign at
+ * t- is taken from the state itself, never from a flag carried over from an earlier event (the
+ * force may have turned compressive and back in between without an event). */
 static int dref_resolve(dref *d, double t, const double *u, double *v, double delta,
-                        const int *fired, int sweep) {
+                        const int *fired, const int *tens_root, int sweep) {
   const size_t n = d->n;
   size_t ndet = 0;
   memset(d->left, 0, n);
   memset(d->joined, 0, n);
   for (size_t it = 0; it < 2 * n + 4; it++) {
     if (dref_forces(d, u, delta, 1)) return SETAE_ERR_SOLVER;
-    if (d->schap && v)
+    if (d->schap && v) {
+      if (it == 0)
+        for (size_t j = 0; j < n; j++) {
+          d->tensile[j] = d->att[j] && d->P[j] < 0; /* the sign at t- */
+          if (d->att[j] && tens_root && tens_root[j]) {
+            dref_reset_memory(d, v, j);
+            d->tensile[j] = 1;
+          }
+        }
       for (size_t a = 0; a < d->ns; a++) {
         const size_t j = d->S[a];
         if (d->P[j] < 0 && !d->tensile[j]) {
-          for (size_t i = 0; i < d->m; i++) v[i * n + j] = 0; /* t0_j = t */
+          dref_reset_memory(d, v, j);
           d->tensile[j] = 1;
-          d->reinit = 1;
-        } else if (!(d->P[j] < 0)) {
-          d->tensile[j] = 0;
         }
       }
+    }
     size_t nd = 0, nt = 0;
     for (size_t j = 0; j < n; j++) {
       d->mark_d[j] = d->mark_t[j] = 0;
@@ -238,7 +258,7 @@ static int dref_sweep(dref *d, double v0) {
   /* the pillars at f = 0 are touched at delta = 0 itself, as the punch moves on */
   int any = 0;
   for (size_t j = 0; j < n; j++) any |= fired[j] = !d->inert[j] && d->in->f[j] == 0;
-  int st = any ? dref_resolve(d, 0.0, d->zero, NULL, 0.0, fired, 1) : SETAE_OK;
+  int st = any ? dref_resolve(d, 0.0, d->zero, NULL, 0.0, fired, NULL, 1) : SETAE_OK;
   if (st) {
     free(fired);
     return st;
@@ -273,7 +293,7 @@ static int dref_sweep(dref *d, double v0) {
       }
     }
     dc = best;
-    if ((st = dref_resolve(d, 0.0, d->zero, NULL, dc, fired, 1))) break;
+    if ((st = dref_resolve(d, 0.0, d->zero, NULL, dc, fired, NULL, 1))) break;
     if (dc >= v0) break;
     st = SETAE_ERR_SOLVER;
   }
@@ -540,6 +560,17 @@ static int run(dref *d, cvode_t *c, double *Qo, double *Po) {
     if ((st = emit(d, Y, t, delta, &next, Qo, Po, 0))) goto out;
     if (t >= t_lim || (retract_only && t >= s->t_m && d->ns == 0)) break;
     if (d->reinit) {
+      /* CVODE masks a root function that is exactly 0 at the (re)start and re-arms it, without a
+       * report, once it is nonzero: a pillar at P_j = 0 exactly here that turns tensile would keep
+       * a stale memory. So every attached pillar that is not tensile at the restart starts with
+       * v_j = 0 (harmless: v_j enters the criterion only while P_j < 0, and each later turn to
+       * tension is reported by its root and resets v_j again). */
+      if (d->schap) {
+        if ((st = dref_forces(d, Y, delta, 0))) goto out;
+        for (size_t j = 0; j < n; j++)
+          if (d->att[j] && !(d->P[j] < 0))
+            for (size_t i = 0; i < d->m; i++) Y[d->nu + i * n + j] = 0;
+      }
       long nst = 0;
       if (s->restarts) CVodeGetNumSteps(c->cv, &nst);
       s->steps += nst;
@@ -578,7 +609,7 @@ static int run(dref *d, cvode_t *c, double *Qo, double *Po) {
       if (pillar) {
         const size_t ns0 = d->ns;
         const int first = !isfinite(s->t_inc);
-        if ((st = dref_resolve(d, t, Y, d->schap ? Y + d->nu : NULL, dl, rf, 0))) goto out;
+        if ((st = dref_resolve(d, t, Y, d->schap ? Y + d->nu : NULL, dl, rf, d->schap ? rf + n : NULL, 0))) goto out;
         if (first && isfinite(s->t_inc)) s->Q_inc = Qb;
         d->reinit = 1;
         if ((st = dref_forces(d, Y, dl, 0))) goto out;
