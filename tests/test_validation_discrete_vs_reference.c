@@ -78,7 +78,7 @@ static void compare(setae_backing bk, double H, setae_adhesion_law law, double c
   }
   setae_discrete_reference in = {n, x, y, f, c0, C, E, m, p, law,
                                  law == SETAE_ADHESION_PC || law == SETAE_ADHESION_SCHAPERY ? crit : NAN,
-                                 law == SETAE_ADHESION_SLP ? crit : NAN, getenv("REF_RTOL") ? atof(getenv("REF_RTOL")) : 1e-12, NAN, 0, NULL};
+                                 law == SETAE_ADHESION_SLP ? crit : NAN, 1e-12, NAN, 0, NULL};
   setae_discrete_reference_summary Sr;
   st = setae_discrete_reference_run(&in, &Sr, NULL, NULL);
   CHECK(st == SETAE_OK);

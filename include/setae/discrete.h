@@ -46,7 +46,7 @@ extern "C" {
 #endif
 
 typedef enum {
-  SETAE_DISCRETE_AUTO = 0,      /* IDA; the recurrence for large N (see README) */
+  SETAE_DISCRETE_AUTO = 0,      /* IDA (the faster on every N measured; README) */
   SETAE_DISCRETE_IDA = 1,
   SETAE_DISCRETE_RECURRENCE = 2
 } setae_discrete_method;

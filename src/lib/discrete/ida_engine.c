@@ -52,7 +52,7 @@ typedef struct {
   int qroot;       /* the dQ/dt root is active on this piece */
   size_t nroots;
   int *rinfo;
-  unsigned char *state, *att, *switched;
+  unsigned char *state, *att, *switched, *pre_neg;
   double *W, *CW, *U, *t1, *t2, *gv;
   double delta; /* delta0 of the last consistent state */
   size_t ns_prev;
@@ -505,6 +505,10 @@ static int resolve(irun *R, double t, double *y, const int *rinfo, int initial) 
   size_t n = R->n, ntouch = 0, ndet = 0, best = (size_t)-1, fails = 0;
   double *g = R->gv;
   memcpy(R->switched, R->att, n);
+  /* Schapery: t0_j is the moment P_j turned tensile; a force that jumps from compressive to
+   * tensile at this instant (a neighbour left) starts its memory here */
+  unsigned char *pre_neg = R->pre_neg;
+  for (size_t j = 0; j < n; j++) pre_neg[j] = y[R->off_P + j] < 0;
   if (!initial) {
     if (compute_cw(R, y)) return SETAE_ERR_SOLVER;
     double delta = y_delta(R, t, y);
@@ -583,6 +587,10 @@ static int resolve(irun *R, double t, double *y, const int *rinfo, int initial) 
         attach(R, y, j);
     }
   }
+  if (R->schap)
+    for (size_t j = 0; j < n; j++)
+      if (R->att[j] && y[R->off_P + j] < 0 && !pre_neg[j])
+        for (size_t i = 0; i < R->m; i++) y[R->off_v + i * n + j] = 0;
   /* the event's count: net changes against the set before it */
   ndet = ntouch = 0;
   for (size_t j = 0; j < n; j++) {
@@ -719,6 +727,7 @@ static void free_run(irun *R) {
   free(R->state);
   free(R->att);
   free(R->switched);
+  free(R->pre_neg);
   free(R->W);
   free(R->CW);
   free(R->U);
@@ -764,13 +773,14 @@ static int setup(irun *R, setae_discrete *d, const double *t_out, size_t n_out) 
   R->state = setae_calloc(n, 1);
   R->att = setae_calloc(n, 1);
   R->switched = setae_calloc(n, 1);
+  R->pre_neg = setae_calloc(n, 1);
   R->W = setae_malloc(n * sizeof(double));
   R->CW = setae_malloc(n * sizeof(double));
   R->U = setae_malloc(n * sizeof(double));
   R->t1 = setae_malloc(n * sizeof(double));
   R->t2 = setae_malloc(n * sizeof(double));
   if (!R->y || !R->yp || !R->atol || !R->id || !R->ytmp || !R->rinfo || !R->gv || !R->state ||
-      !R->att || !R->switched || !R->W || !R->CW || !R->U || !R->t1 || !R->t2)
+      !R->att || !R->switched || !R->pre_neg || !R->W || !R->CW || !R->U || !R->t1 || !R->t2)
     return SETAE_ERR_NOMEM;
   R->ida = IDACreate(R->ctx);
   R->LS = SUNLinSolNewEmpty(R->ctx);

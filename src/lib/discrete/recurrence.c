@@ -531,8 +531,10 @@ static int setup(rrun *R, setae_discrete *d, const double *t_out, size_t n_out) 
   return SETAE_OK;
 }
 
-/* The state at 0+: the pillars the punch overlaps at delta0(0+) attach (as ida_engine.c), then
- * the zero-length level from rest and the avalanche rule. */
+/* The state at 0+, as ida_engine.c: the non-adhesive contact of the step (the zero-length level
+ * from rest is the LCP with every pillar free, so the pillars it presses are those in contact),
+ * plus, on a ramp from 0, the pillars the punch just reaches (with P = 0); a pillar bonds only
+ * once it has touched. */
 static int initial(rrun *R) {
   dproblem *pb = R->pb;
   R->piece = 0;
@@ -540,10 +542,12 @@ static int initial(rrun *R) {
   double v0 = dproblem_value(pb, 0, 0), r0 = dproblem_rate(pb, 0);
   for (size_t j = 0; j < R->n; j++) {
     double h = v0 - pb->f[j];
-    if (h > TOL_STRICT * pb->d_s || (fabs(h) <= TOL_STRICT * pb->d_s && r0 > 0)) attach(R, j);
+    if (fabs(h) <= TOL_STRICT * pb->d_s && r0 > 0) attach(R, j);
   }
   int st = resolve(R, 1);
-  R->res->S.touch_events = 0; /* the initial contact is not an event */
+  setae_discrete_summary *S = &R->res->S; /* the initial contact is not an event */
+  S->touch_events = S->detach_events = S->largest_avalanche = 0;
+  S->t_inc = S->delta_inc = S->Q_inc = S->t_end = S->delta_end = NAN;
   return st;
 }
 
