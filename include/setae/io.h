@@ -6,6 +6,7 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "setae/discrete.h"
 #include "setae/scene.h"
 #include "setae/solver.h"
 
@@ -119,6 +120,41 @@ int setae_output_check_finite(const setae_solver *s, char *err, size_t errlen);
 
 /* key = value lines: the scene's derived parameters, the events and the solver statistics. */
 void setae_print_summary(FILE *f, const setae_scene *scene, const setae_solver *s);
+
+/* ---- The discrete engine's outputs (setae/discrete.h) ---------------------------------------
+ * The time history t,delta,a,Q,n_attached with a header (delta, a, Q as in setae_discrete_row):
+ * every value finite, except delta on a row with no pillar attached, which may be NaN (delta0
+ * does not apply there under force control) and is written as "nan", as the homogenized writer
+ * writes it. Anything else non-finite gives SETAE_ERR_INVALID before a byte is written
+ * ("row K: Q = inf is not finite"). */
+int setae_output_add_discrete_rows(setae_output *o, const char *path, size_t n,
+                                   const setae_discrete_row rows[], char *err, size_t errlen);
+/* The pillar snapshots t,x,y,P,delta,state (setae_discrete_set_pillar_times; state by
+ * setae_pillar_state_name), every value finite. */
+int setae_output_add_pillar_rows(setae_output *o, const char *path, size_t n,
+                                 const setae_pillar_row rows[], char *err, size_t errlen);
+/* The same from a run of d (SETAE_ERR_STATE, "PATH: no results to write", unless d has run
+ * successfully). */
+int setae_output_add_discrete_csv(setae_output *o, const char *path, const setae_discrete *d,
+                                  char *err, size_t errlen);
+int setae_output_add_pillar_csv(setae_output *o, const char *path, const setae_discrete *d,
+                                char *err, size_t errlen);
+
+/* SETAE_OK if every value of the discrete summary S of a run of SCENE is finite where it
+ * applies and NaN only where it does not (t_inc, t_pulloff, t_end, t_jump and the values of
+ * their events are NaN when the event did not happen; delta at an event may be NaN under force
+ * control; Q_jump may be NaN); else SETAE_ERR_INVALID and one line naming the first bad value.
+ * setae_discrete_check_finite checks the summary, every row and every pillar row of d. */
+int setae_discrete_summary_check_finite(const setae_discrete_summary *S, const setae_scene *scene,
+                                        char *err, size_t errlen);
+int setae_discrete_check_finite(const setae_discrete *d, const setae_scene *scene, char *err,
+                                size_t errlen);
+
+/* key = value lines of a discrete run of SCENE: the array and the scene's parameters, the events,
+ * the patch (radius_auto = 1 with the rule when the engine chose it), the pillar counts, the
+ * integrator and linear algebra that ran, and the solver statistics. The keys the homogenized
+ * summary also has mean the same; a value that does not apply is "nan". */
+void setae_print_discrete_summary(FILE *f, const setae_scene *scene, const setae_discrete *d);
 
 /* Copies TEXT into buf (buflen >= 4) for a message or a key = value line: every control
  * character (bytes 0x00-0x1f and 0x7f, and the C1 controls U+0080-U+009F) and every byte that

@@ -1,0 +1,326 @@
+/* output_discrete.c: the discrete engine's CSV writers (time history, pillar snapshots), the
+ * finiteness checks of its results and its key = value summary (setae/io.h). */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "setae/discrete.h"
+#include "setae/error.h"
+#include "setae/io.h"
+#include "setae/material.h"
+#include "setae/protocol.h"
+
+/* The patch rule of the engine's automatic radius (src/lib/discrete/problem.c, engine.c). */
+static const char *const radius_rule =
+    "1.2 x the punch reach at the largest approach + 2 spacings (enlarged to 1.5 x the largest "
+    "contact radius + 2 spacings when the contact came within 2 spacings of the edge)";
+
+/* The first value of a row that the CSV may not hold, as "row K: NAME = VALUE is not finite":
+ * delta may be NaN only on a row with no pillar attached (force control, delta0 undefined). */
+static int row_finite(size_t k, const setae_discrete_row *r, char *err, size_t errlen) {
+  const char *bad = NULL;
+  double v = 0;
+  if (!isfinite(r->t)) bad = "t", v = r->t;
+  else if (!isfinite(r->delta) && !(isnan(r->delta) && r->n_attached == 0))
+    bad = "delta", v = r->delta;
+  else if (!isfinite(r->a)) bad = "a", v = r->a;
+  else if (!isfinite(r->Q)) bad = "Q", v = r->Q;
+  if (!bad) return SETAE_OK;
+  if (err) snprintf(err, errlen, "row %zu: %s = %g is not finite", k + 1, bad, v);
+  return SETAE_ERR_INVALID;
+}
+
+static int pillar_finite(size_t k, const setae_pillar_row *r, char *err, size_t errlen) {
+  const char *bad = NULL;
+  double v = 0;
+  if (!isfinite(r->t)) bad = "t", v = r->t;
+  else if (!isfinite(r->x)) bad = "x", v = r->x;
+  else if (!isfinite(r->y)) bad = "y", v = r->y;
+  else if (!isfinite(r->P)) bad = "P", v = r->P;
+  else if (!isfinite(r->delta)) bad = "delta", v = r->delta;
+  if (!bad) return SETAE_OK;
+  if (err) snprintf(err, errlen, "pillar row %zu: %s = %g is not finite", k + 1, bad, v);
+  return SETAE_ERR_INVALID;
+}
+
+typedef struct {
+  size_t n;
+  const void *rows;
+} table;
+
+static int write_rows(FILE *f, const void *ctx, char *err, size_t errlen) {
+  const table *tb = ctx;
+  const setae_discrete_row *r = tb->rows;
+  for (size_t k = 0; k < tb->n; k++) /* all checked before a byte is written */
+    if (row_finite(k, &r[k], err, errlen)) return SETAE_ERR_INVALID;
+  if (fputs("t,delta,a,Q,n_attached\n", f) == EOF) return SETAE_ERR_IO;
+  for (size_t k = 0; k < tb->n; k++)
+    if (fprintf(f, "%.12g,%.12g,%.12g,%.12g,%zu\n", r[k].t, r[k].delta, r[k].a, r[k].Q,
+                r[k].n_attached) < 0)
+      return SETAE_ERR_IO;
+  return SETAE_OK;
+}
+
+static int write_pillar_rows(FILE *f, const void *ctx, char *err, size_t errlen) {
+  const table *tb = ctx;
+  const setae_pillar_row *r = tb->rows;
+  for (size_t k = 0; k < tb->n; k++)
+    if (pillar_finite(k, &r[k], err, errlen)) return SETAE_ERR_INVALID;
+  if (fputs("t,x,y,P,delta,state\n", f) == EOF) return SETAE_ERR_IO;
+  for (size_t k = 0; k < tb->n; k++)
+    if (fprintf(f, "%.12g,%.12g,%.12g,%.12g,%.12g,%s\n", r[k].t, r[k].x, r[k].y, r[k].P,
+                r[k].delta, setae_pillar_state_name(r[k].state)) < 0)
+      return SETAE_ERR_IO;
+  return SETAE_OK;
+}
+
+int setae_output_add_discrete_rows(setae_output *o, const char *path, size_t n,
+                                   const setae_discrete_row rows[], char *err, size_t errlen) {
+  if (n && !rows) return SETAE_ERR_INVALID;
+  table tb = {n, rows};
+  return setae_output_add(o, path, write_rows, &tb, err, errlen);
+}
+
+int setae_output_add_pillar_rows(setae_output *o, const char *path, size_t n,
+                                 const setae_pillar_row rows[], char *err, size_t errlen) {
+  if (n && !rows) return SETAE_ERR_INVALID;
+  table tb = {n, rows};
+  return setae_output_add(o, path, write_pillar_rows, &tb, err, errlen);
+}
+
+/* "PATH: no results to write" unless d has run successfully */
+static int have_results(const setae_discrete *d, const char *path, char *err, size_t errlen) {
+  if (d && setae_discrete_get_summary(d) && setae_discrete_rows(d)) return SETAE_OK;
+  if (err) {
+    setae_escape(err, errlen, path ? path : "");
+    size_t k = strlen(err);
+    snprintf(err + k, errlen - k, ": no results to write");
+  }
+  return SETAE_ERR_STATE;
+}
+
+int setae_output_add_discrete_csv(setae_output *o, const char *path, const setae_discrete *d,
+                                  char *err, size_t errlen) {
+  int st = have_results(d, path, err, errlen);
+  if (st) return st;
+  return setae_output_add_discrete_rows(o, path, setae_discrete_nrows(d), setae_discrete_rows(d),
+                                        err, errlen);
+}
+
+int setae_output_add_pillar_csv(setae_output *o, const char *path, const setae_discrete *d,
+                                char *err, size_t errlen) {
+  int st = have_results(d, path, err, errlen);
+  if (st) return st;
+  return setae_output_add_pillar_rows(o, path, setae_discrete_npillar_rows(d),
+                                      setae_discrete_pillar_rows(d), err, errlen);
+}
+
+/* ---- finiteness ---------------------------------------------------------------------------- */
+
+typedef struct {
+  const char *key;
+  double v;
+  int may_be_nan; /* 1: NaN means "does not apply" even when the event happened */
+} value;
+
+/* An event: its time t (NaN: did not happen) and its values. Every value is refused when
+ * infinite; when the event happened, each value must be finite unless may_be_nan. */
+static int event_finite(const value *ev, size_t n, char *err, size_t errlen) {
+  for (size_t k = 0; k < n; k++) {
+    int happened = !isnan(ev[0].v);
+    if (isinf(ev[k].v) || (happened && isnan(ev[k].v) && !ev[k].may_be_nan)) {
+      if (err) snprintf(err, errlen, "%s = %g is not finite", ev[k].key, ev[k].v);
+      return SETAE_ERR_INVALID;
+    }
+  }
+  return SETAE_OK;
+}
+
+int setae_discrete_summary_check_finite(const setae_discrete_summary *S, const setae_scene *scene,
+                                        char *err, size_t errlen) {
+  if (!S || !scene) return SETAE_ERR_STATE;
+  int force = setae_protocol_control(setae_scene_protocol(scene)) == SETAE_CONTROL_FORCE;
+  /* always there: t_last and the patch (an "event" that always happens) */
+  const value run[] = {{"t_last", S->t_last, 0}, {"radius", S->radius, 0},
+                       {"r_touch_max", S->r_touch_max, 0}};
+  const value m[] = {{"t_m", S->t_m, 0}, {"delta_m", S->delta_m, 0}, {"Q_m", S->Q_m, 0}};
+  const value inc[] = {{"t_inc", S->t_inc, 0}, {"delta_inc", S->delta_inc, force},
+                       {"Q_inc", S->Q_inc, 0}};
+  const value po[] = {{"t_pulloff", S->t_pulloff, 0}, {"Q_pulloff", S->Q_pulloff, 0},
+                      {"delta_pulloff", S->delta_pulloff, force}};
+  const value end[] = {{"t_end", S->t_end, 0}, {"delta_end", S->delta_end, force}};
+  /* Q_jump: the engine may leave it NaN (the force that could not be carried) */
+  const value jump[] = {{"t_jump", S->t_jump, 0}, {"Q_jump", S->Q_jump, 1}};
+  if (isnan(S->t_last)) {
+    if (err) snprintf(err, errlen, "t_last = nan is not finite");
+    return SETAE_ERR_INVALID;
+  }
+  int st = event_finite(run, 3, err, errlen);
+  if (!st) st = event_finite(m, 3, err, errlen);
+  if (!st) st = event_finite(inc, 3, err, errlen);
+  if (!st) st = event_finite(po, 3, err, errlen);
+  if (!st) st = event_finite(end, 2, err, errlen);
+  if (!st) st = event_finite(jump, 2, err, errlen);
+  if (st) return st;
+  /* the flags and their events agree */
+  const char *bad = S->detached && isnan(S->t_end)        ? "t_end"
+                    : S->force_jump && isnan(S->t_jump)   ? "t_jump"
+                                                          : NULL;
+  if (bad) {
+    if (err) snprintf(err, errlen, "%s = nan is not finite", bad);
+    return SETAE_ERR_INVALID;
+  }
+  return SETAE_OK;
+}
+
+int setae_discrete_check_finite(const setae_discrete *d, const setae_scene *scene, char *err,
+                                size_t errlen) {
+  int st = have_results(d, "results", err, errlen);
+  if (st) return st;
+  st = setae_discrete_summary_check_finite(setae_discrete_get_summary(d), scene, err, errlen);
+  if (st) return st;
+  const setae_discrete_row *r = setae_discrete_rows(d);
+  for (size_t k = 0, n = setae_discrete_nrows(d); k < n; k++)
+    if ((st = row_finite(k, &r[k], err, errlen))) return st;
+  const setae_pillar_row *p = setae_discrete_pillar_rows(d);
+  for (size_t k = 0, n = setae_discrete_npillar_rows(d); k < n; k++)
+    if ((st = pillar_finite(k, &p[k], err, errlen))) return st;
+  return SETAE_OK;
+}
+
+/* ---- summary ------------------------------------------------------------------------------- */
+
+static void kv(FILE *f, const char *key, double v) {
+  if (isnan(v))
+    fprintf(f, "%s = nan\n", key);
+  else
+    fprintf(f, "%s = %.10g\n", key, v);
+}
+
+static void kl(FILE *f, const char *key, long v) { fprintf(f, "%s = %ld\n", key, v); }
+static void kz(FILE *f, const char *key, size_t v) { fprintf(f, "%s = %zu\n", key, v); }
+
+/* tau_R: the g-weighted mean relaxation time sum g tau / sum g, as in setae_print_summary. */
+static double tau_R_of(const setae_material *m) {
+  size_t n = setae_material_nterms(m);
+  const double *g = setae_material_g(m), *tau = setae_material_tau(m);
+  double a = 0, b = 0;
+  for (size_t i = 0; i < n; i++) {
+    a += g[i] * tau[i];
+    b += g[i];
+  }
+  return b > 0 ? a / b : NAN;
+}
+
+/* the array, the backing layer and the punch */
+static void print_geometry(FILE *f, const setae_scene *sc) {
+  static const char *const lattices[] = {"square", "hexagonal"};
+  static const char *const backings[] = {"none", "halfspace", "layer"};
+  static const char *const shapes[] = {"sphere", "flat", "cone", "power"};
+  setae_discrete_array da;
+  setae_punch pu;
+  fprintf(f, "foundation = discrete\n");
+  if (setae_scene_discrete(sc, &da) == SETAE_OK) {
+    kv(f, "E_inf", da.array.E_inf);
+    kv(f, "nu", da.array.nu);
+    kv(f, "b", da.array.b);
+    kv(f, "l", da.array.l);
+    kv(f, "spacing", da.array.spacing);
+    fprintf(f, "lattice = %s\n", lattices[da.array.lattice == SETAE_LATTICE_HEXAGONAL]);
+    fprintf(f, "backing = %s\n", (unsigned)da.backing.type < 3 ? backings[da.backing.type] : "?");
+    kv(f, "H", da.backing.type == SETAE_BACKING_LAYER ? da.backing.H : NAN);
+  }
+  if (setae_scene_punch(sc, &pu) == SETAE_OK) {
+    fprintf(f, "punch = %s\n", (unsigned)pu.shape < 4 ? shapes[pu.shape] : "?");
+    kv(f, "R", pu.R);
+    kv(f, "radius_p", pu.radius_p);
+    kv(f, "half_angle", pu.half_angle);
+    kv(f, "punch_n", pu.n);
+    kv(f, "x0", pu.x0);
+    kv(f, "y0", pu.y0);
+  }
+}
+
+void setae_print_discrete_summary(FILE *f, const setae_scene *sc, const setae_discrete *d) {
+  const setae_discrete_summary *S = setae_discrete_get_summary(d);
+  if (!S) return;
+  const setae_protocol *p = setae_scene_protocol(sc);
+  const setae_material *mat = setae_scene_material(sc);
+  const double *vk = setae_protocol_knot_values(p);
+  size_t nk = setae_protocol_nknots(p);
+  int force = setae_protocol_control(p) == SETAE_CONTROL_FORCE;
+  int shr = setae_protocol_is_step_hold_retract(p);
+  double vmax = 0;
+  for (size_t k = 0; k < nk; k++)
+    if (vk[k] > vmax) vmax = vk[k];
+  double dmax = force ? S->delta_m : vmax; /* delta00, as in setae_print_summary */
+  double V = setae_protocol_retract_speed(p);
+  double tauR = tau_R_of(mat);
+  setae_adhesion_law law = setae_scene_adhesion(sc);
+  static const char *const law_names[] = {"none", "slp", "pc", "schapery"};
+
+  print_geometry(f, sc);
+  kl(f, "prony_terms", (long)setae_material_nterms(mat));
+  kv(f, "rho", setae_material_rho(mat));
+  kv(f, "tau_R", tauR);
+  fprintf(f, "control = %s\n", force ? "force" : "displacement");
+  fprintf(f, "protocol = %s\n", shr ? "step-hold-retract" : "table");
+  kv(f, "Q_max", force ? vmax : NAN);
+  kv(f, "delta_max", dmax);
+  kv(f, "V", V);
+  fprintf(f, "law = %s\n", (unsigned)law < 4 ? law_names[law] : "?");
+  kv(f, "dl_max", law == SETAE_ADHESION_SLP ? setae_scene_dl_max(sc) : NAN);
+  kv(f, "P_c", setae_scene_P_c(sc));
+  /* eps0 = delta00/dl_max (nan for dl_max = 0: no length to compare with) */
+  double dl = setae_scene_dl_max(sc);
+  kv(f, "eps0", law == SETAE_ADHESION_SLP && dl > 0 ? dmax / dl : NAN);
+  kv(f, "eps1", shr ? dmax / (V * tauR) : NAN);
+
+  kv(f, "t_m", S->t_m);
+  kv(f, "delta_m", S->delta_m);
+  kv(f, "Q_m", S->Q_m);
+  fprintf(f, "incubation = %s\n",
+          law == SETAE_ADHESION_NONE ? "nan"
+          : (isnan(S->t_inc) ? "not ended by the end of the run" : "ended"));
+  kv(f, "t_inc", S->t_inc);
+  kv(f, "delta_inc", S->delta_inc);
+  kv(f, "Q_inc", S->Q_inc);
+  kv(f, "t_pulloff", S->t_pulloff);
+  kv(f, "Q_pulloff", S->Q_pulloff);
+  kv(f, "delta_pulloff", S->delta_pulloff);
+  kv(f, "t_end", S->t_end);
+  kv(f, "delta_end", S->delta_end);
+  fprintf(f, "detached = %s\n", S->detached ? "yes" : "no");
+  fprintf(f, "force_jump = %s\n", S->force_jump ? "yes" : "no");
+  kv(f, "t_jump", S->t_jump);
+  kv(f, "Q_jump", S->Q_jump);
+  fprintf(f, "end = %s\n",
+          S->force_jump ? "pull-off jump: under force control Q could not be followed past t_jump"
+          : S->detached ? "full detachment"
+                        : "end of protocol or t_stop");
+  kv(f, "t_last", S->t_last);
+  kv(f, "rtol", setae_scene_rtol(sc));
+
+  kz(f, "n_pillars", S->n_pillars);
+  kv(f, "radius", S->radius);
+  fprintf(f, "radius_auto = %d\n", S->radius_auto ? 1 : 0);
+  fprintf(f, "radius_rule = %s\n", S->radius_auto ? radius_rule : "given ([foundation] radius)");
+  kv(f, "r_touch_max", S->r_touch_max);
+  kz(f, "n_contact_max", S->n_contact_max);
+  kz(f, "touch_events", S->touch_events);
+  kz(f, "detach_events", S->detach_events);
+  kz(f, "largest_avalanche", S->largest_avalanche);
+  fprintf(f, "method = %s\n", S->method == SETAE_DISCRETE_RECURRENCE ? "recurrence" : "ida");
+  fprintf(f, "linalg = %s\n", S->linalg == SETAE_DISCRETE_LINALG_FFT ? "fft" : "dense");
+  kz(f, "unknowns", S->unknowns);
+  kl(f, "steps", S->steps);
+  kl(f, "residual_evals", S->residual_evals);
+  kl(f, "nonlin_iters", S->nonlin_iters);
+  kl(f, "err_test_fails", S->err_test_fails);
+  kl(f, "nonlin_conv_fails", S->nonlin_conv_fails);
+  kl(f, "root_evals", S->root_evals);
+  kl(f, "restarts", S->restarts);
+  kl(f, "lin_solves", S->lin_solves);
+  kl(f, "krylov_iters", S->krylov_iters);
+  kl(f, "products", S->products);
+}
