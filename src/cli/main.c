@@ -15,6 +15,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "cli.h"
+#include "setae/discrete.h"
 #include "setae/error.h"
 #include "setae/io.h"
 #include "setae/scene.h"
@@ -22,24 +24,17 @@
 
 extern char **environ;
 
-#define EXIT_INPUT 2  /* bad command line, scene file or output path */
-#define EXIT_SOLVER 3 /* the integrator failed, or gave no finite answer */
-
 /* The exit status of a failed setae_solver_run: a failed numerical solve (or memory) is the
  * solver's; a scene the solver refuses before integrating (a scale it cannot resolve, a DAE too
  * large) is bad input. A run that succeeds has passed the library's finiteness check of every
  * result (setae_solver_run), so nothing here checks it again. */
-static int run_exit_code(int st) {
+int cli_run_exit_code(int st) {
   return st == SETAE_ERR_SOLVER || st == SETAE_ERR_NOMEM ? EXIT_SOLVER : EXIT_INPUT;
 }
 
-/* Every message and every line of stdout that echoes input goes through ESC (setae_escape):
- * control bytes are shown as \n, \x1b, ..., so one message stays one line. */
-#define ESC(buf, text) setae_escape(buf, sizeof buf, text)
-
 /* One line on stderr: "PREFIX: MESSAGE" with the whole message escaped (library messages
  * already escape what they echo; escaping again changes nothing there). */
-static void report(const char *prefix, const char *msg) {
+void cli_report(const char *prefix, const char *msg) {
   char b[2048];
   fprintf(stderr, "%s: %s\n", prefix, ESC(b, msg));
 }
@@ -51,6 +46,7 @@ static const char *usage_main =
     "\n"
     "commands:\n"
     "  run FILE [--out CSV] [--rtol X] [--pressure-at T1,T2,... --pressure-out CSV]\n"
+    "           [--method M] [--linalg L] [--pillars-at T1,T2,... --pillars-out CSV]\n"
     "                                    solve the scene in FILE, print the summary\n"
     "  compare SCENE MATERIAL... [--out-dir DIR]\n"
     "                                    run SCENE once per material file, tabulate and chart\n"
@@ -60,28 +56,42 @@ static const char *usage_main =
     "  --version       print the version\n";
 
 static const char *usage_run =
-    "usage: setae run FILE [--out CSV] [--rtol X] [--pressure-at T1,T2,... --pressure-out CSV\n"
-    "                 [--pressure-points N]]\n"
+    "usage: setae run FILE [--out CSV] [--rtol X]\n"
+    "                 [--pressure-at T1,T2,... --pressure-out CSV [--pressure-points N]]\n"
+    "                 [--method ida|recurrence|auto] [--linalg dense|fft|auto]\n"
+    "                 [--pillars-at T1,T2,... --pillars-out CSV]\n"
     "\n"
     "Solves the scene file FILE (INI format, see README.md) and prints the summary as\n"
     "'key = value' lines on stdout. The time history goes to CSV (default: the scene file's\n"
-    "name with .csv, in the current directory), with the columns t,delta,a,Q,phase.\n"
+    "name with .csv, in the current directory), with the columns t,delta,a,Q,phase, or for a\n"
+    "discrete pillar array ([foundation] type = discrete) t,delta,a,Q,n_attached.\n"
     "\n"
     "  --out CSV   where to write the time history\n"
     "  --rtol X    relative tolerance of the integrator (overrides [solver] rtol), one number\n"
     "              in [1e-14, 1e-2] written as in scene files (no hex, no blanks)\n"
+    "\n"
+    "Homogenized scenes (winkler, fibrillar) only:\n"
     "  --pressure-at T1,T2,...   times >= 0, non-decreasing, at which to write the pressure\n"
     "                            profile p(r,t)\n"
     "  --pressure-out CSV        where to write them (columns t,r,p; r from 0 to a(t))\n"
     "  --pressure-points N       points per profile, 2 to 1000000 (default 101)\n"
     "\n"
+    "Discrete scenes only:\n"
+    "  --method M                the time integrator: ida, recurrence or auto (default)\n"
+    "  --linalg L                the attached-set solves: dense, fft or auto (default)\n"
+    "  --pillars-at T1,T2,...    times >= 0, non-decreasing, at which to write every pillar\n"
+    "  --pillars-out CSV         where to write them (columns t,x,y,P,delta,state); where\n"
+    "                            gnuplot is installed, a map of the pillar forces P goes\n"
+    "                            beside it (CSV with .png for .csv): one panel per time (the\n"
+    "                            last time only for more than 6)\n"
+    "\n"
     "Output files are written to temporary files beside them and renamed into place only when\n"
     "all of them are complete. An existing output that is not a regular file (a symbolic link,\n"
     "FIFO, device or directory), or that is the scene file itself, is refused.\n"
     "\n"
-    "Exit status: 0 on success, 2 for bad input (command line, scene file, output path), 3 if\n"
-    "the integrator failed or gave a value that is not finite. On failure no output file is\n"
-    "written or changed.\n";
+    "Exit status: 0 on success, 2 for bad input (command line, scene file, output path, a\n"
+    "scene that no pillar touches), 3 if the integrator failed or gave a value that is not\n"
+    "finite. On failure no output file is written or changed.\n";
 
 static const char *usage_compare =
     "usage: setae compare SCENE MATERIAL... [--out-dir DIR] [--rtol X]\n"
@@ -131,14 +141,14 @@ static int parse_rtol(const char *cmd, const char *arg, double *out) {
   return 0;
 }
 
-/* --pressure-at "T1,T2,...": finite times >= 0 in non-decreasing order. Returns the count and
- * the list in *out (the caller's), or 0 after printing one line. */
-static size_t parse_times(const char *arg, double **out) {
+/* --pressure-at / --pillars-at (OPT) "T1,T2,...": finite times >= 0 in non-decreasing order.
+ * Returns the count and the list in *out (the caller's), or 0 after printing one line. */
+static size_t parse_times(const char *opt, const char *arg, double **out) {
   static const char *want = "expected times >= 0 separated by commas, in non-decreasing order";
   char b[1024], b2[512];
   *out = NULL;
   if (!arg) {
-    fprintf(stderr, "setae run: --pressure-at needs a value: %s\n", want);
+    fprintf(stderr, "setae run: %s needs a value: %s\n", opt, want);
     return 0;
   }
   size_t len = strlen(arg), cap = 1;
@@ -146,7 +156,7 @@ static size_t parse_times(const char *arg, double **out) {
   double *t = malloc(cap * sizeof *t);
   char *copy = malloc(len + 1);
   if (!t || !copy) {
-    fprintf(stderr, "setae run: --pressure-at: out of memory\n");
+    fprintf(stderr, "setae run: %s: out of memory\n", opt);
     free(t);
     free(copy);
     return 0;
@@ -164,7 +174,7 @@ static size_t parse_times(const char *arg, double **out) {
                       : n && v < t[n - 1] ? " (smaller than the time before it)"
                                           : NULL;
     if (why) {
-      fprintf(stderr, "setae run: --pressure-at: %s, got '%s': time %zu is '%s'%s\n", want,
+      fprintf(stderr, "setae run: %s: %s, got '%s': time %zu is '%s'%s\n", opt, want,
               ESC(b, arg), n + 1, ESC(b2, p), why);
       free(t);
       free(copy);
@@ -196,8 +206,21 @@ static long parse_points(const char *arg) {
   return v;
 }
 
+/* --method / --linalg (OPT): one of the n names; returns its index, or -1 after one line. */
+static int parse_choice(const char *opt, const char *arg, const char *const names[], int n,
+                        const char *want) {
+  char b[1024];
+  for (int k = 0; arg && k < n; k++)
+    if (!strcmp(arg, names[k])) return k;
+  if (!arg)
+    fprintf(stderr, "setae run: %s needs a value: %s\n", opt, want);
+  else
+    fprintf(stderr, "setae run: %s: expected %s, got '%s'\n", opt, want, ESC(b, arg));
+  return -1;
+}
+
 /* The last component of path without its extension (a leading dot is kept); the caller's. */
-static char *base_name(const char *path) {
+char *cli_base_name(const char *path) {
   const char *b = strrchr(path, '/');
   b = b ? b + 1 : path;
   size_t n = strlen(b);
@@ -211,7 +234,7 @@ static char *base_name(const char *path) {
 }
 
 /* a + b as a new string (the caller's), NULL when out of memory */
-static char *concat3(const char *a, const char *b, const char *c) {
+char *cli_concat3(const char *a, const char *b, const char *c) {
   size_t na = strlen(a), nb = strlen(b), nc = strlen(c);
   char *s = malloc(na + nb + nc + 1);
   if (!s) return NULL;
@@ -237,70 +260,118 @@ static int preflight(const char *scene, const char *csv, const char *pout, char 
   return st;
 }
 
-static int cmd_run(int argc, char **argv) {
-  const char *file = NULL, *out = NULL, *pout = NULL;
-  double rtol = NAN, *pt = NULL;
-  size_t npt = 0;
-  long npr = 101;
+/* The command line of 'setae run'. */
+typedef struct {
+  const char *file, *out;
+  const char *pressure_out, *pillars_out;
+  double rtol;                    /* NaN: the scene's */
+  double *pressure_t, *pillar_t;  /* owned (run_args_free) */
+  size_t npressure_t, npillar_t;
+  long pressure_points;
+  setae_discrete_method method;
+  setae_discrete_linalg linalg;
+  const char *homogenized_only;   /* the first option given that only that engine has */
+  const char *discrete_only;      /* the same for the discrete engine */
+} run_args;
+
+static void run_args_free(run_args *a) {
+  free(a->pressure_t);
+  free(a->pillar_t);
+  a->pressure_t = a->pillar_t = NULL;
+}
+
+/* Parses the options of 'setae run' into a (freed by the caller in every case): 0, 1 when the
+ * help was printed, or EXIT_INPUT after one line on stderr. */
+static int parse_run_args(int argc, char **argv, run_args *a) {
+  static const char *const methods[] = {"auto", "ida", "recurrence"};
+  static const setae_discrete_method method_ids[] = {SETAE_DISCRETE_AUTO, SETAE_DISCRETE_IDA,
+                                                     SETAE_DISCRETE_RECURRENCE};
+  static const char *const linalgs[] = {"auto", "dense", "fft"};
+  static const setae_discrete_linalg linalg_ids[] = {
+      SETAE_DISCRETE_LINALG_AUTO, SETAE_DISCRETE_LINALG_DENSE, SETAE_DISCRETE_LINALG_FFT};
   char b[1024];
+  *a = (run_args){.rtol = NAN, .pressure_points = 101};
   for (int i = 0; i < argc; i++) {
-    const char *a = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
-    int bad = 0;
-    if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
+    const char *o = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
+    int bad = 0, k;
+    if (!strcmp(o, "-h") || !strcmp(o, "--help")) {
       fputs(usage_run, stdout);
-      free(pt);
-      return 0;
-    } else if (!strcmp(a, "--out") || !strcmp(a, "--pressure-out")) {
+      return 1;
+    } else if (!strcmp(o, "--out") || !strcmp(o, "--pressure-out") ||
+               !strcmp(o, "--pillars-out")) {
       if (!val) {
-        fprintf(stderr, "setae run: %s needs a file name\n", a);
+        fprintf(stderr, "setae run: %s needs a file name\n", o);
         bad = 1;
-      } else if (a[2] == 'o') {
-        out = val;
+      } else if (!strcmp(o, "--out")) {
+        a->out = val;
+      } else if (!strcmp(o, "--pressure-out")) {
+        a->pressure_out = val;
+        if (!a->homogenized_only) a->homogenized_only = o;
       } else {
-        pout = val;
+        a->pillars_out = val;
+        if (!a->discrete_only) a->discrete_only = o;
       }
       i++;
-    } else if (!strcmp(a, "--rtol")) {
-      bad = parse_rtol("setae run", val, &rtol);
+    } else if (!strcmp(o, "--rtol")) {
+      bad = parse_rtol("setae run", val, &a->rtol);
       i++;
-    } else if (!strcmp(a, "--pressure-at")) {
-      free(pt);
-      bad = !(npt = parse_times(val, &pt));
+    } else if (!strcmp(o, "--pressure-at")) {
+      free(a->pressure_t);
+      bad = !(a->npressure_t = parse_times(o, val, &a->pressure_t));
+      if (!a->homogenized_only) a->homogenized_only = o;
       i++;
-    } else if (!strcmp(a, "--pressure-points")) {
-      bad = !(npr = parse_points(val));
+    } else if (!strcmp(o, "--pressure-points")) {
+      bad = !(a->pressure_points = parse_points(val));
+      if (!a->homogenized_only) a->homogenized_only = o;
       i++;
-    } else if (a[0] == '-') {
-      fprintf(stderr, "setae run: unknown option '%s' (see 'setae run --help')\n", ESC(b, a));
+    } else if (!strcmp(o, "--pillars-at")) {
+      free(a->pillar_t);
+      bad = !(a->npillar_t = parse_times(o, val, &a->pillar_t));
+      if (!a->discrete_only) a->discrete_only = o;
+      i++;
+    } else if (!strcmp(o, "--method")) {
+      k = parse_choice(o, val, methods, 3, "'ida', 'recurrence' or 'auto'");
+      if (!(bad = k < 0)) a->method = method_ids[k];
+      if (!a->discrete_only) a->discrete_only = o;
+      i++;
+    } else if (!strcmp(o, "--linalg")) {
+      k = parse_choice(o, val, linalgs, 3, "'dense', 'fft' or 'auto'");
+      if (!(bad = k < 0)) a->linalg = linalg_ids[k];
+      if (!a->discrete_only) a->discrete_only = o;
+      i++;
+    } else if (o[0] == '-') {
+      fprintf(stderr, "setae run: unknown option '%s' (see 'setae run --help')\n", ESC(b, o));
       bad = 1;
-    } else if (!file) {
-      file = a;
+    } else if (!a->file) {
+      a->file = o;
     } else {
-      fprintf(stderr, "setae run: one scene file only, got '%s' too\n", ESC(b, a));
+      fprintf(stderr, "setae run: one scene file only, got '%s' too\n", ESC(b, o));
       bad = 1;
     }
-    if (bad) {
-      free(pt);
-      return EXIT_INPUT;
-    }
+    if (bad) return EXIT_INPUT;
   }
-  if (!file || (npt && !pout) || (pout && !npt)) {
-    if (file) fprintf(stderr, "setae run: --pressure-at and --pressure-out go together\n");
-    else fputs(usage_run, stderr);
-    free(pt);
+  if (!a->file) {
+    fputs(usage_run, stderr);
     return EXIT_INPUT;
   }
+  if (!a->npressure_t != !a->pressure_out) {
+    fprintf(stderr, "setae run: --pressure-at and --pressure-out go together\n");
+    return EXIT_INPUT;
+  }
+  if (!a->npillar_t != !a->pillars_out) {
+    fprintf(stderr, "setae run: --pillars-at and --pillars-out go together\n");
+    return EXIT_INPUT;
+  }
+  return 0;
+}
+
+/* 'setae run' on a homogenized (Winkler or fibrillar) scene. */
+static int run_homogenized(const setae_scene *scene, const run_args *a) {
+  const char *file = a->file, *out = a->out, *pout = a->pressure_out;
   char err[1024];
-  setae_scene *scene = NULL;
-  if (setae_scene_load(file, &scene, err, sizeof err)) {
-    report("setae", err);
-    free(pt);
-    return EXIT_INPUT;
-  }
-  if (!isnan(rtol)) setae_scene_set_rtol(scene, rtol);
-  char *csv = out ? NULL : base_name(file);
+  char *csv = out ? NULL : cli_base_name(file);
   if (csv) {
-    char *c = concat3(csv, ".csv", "");
+    char *c = cli_concat3(csv, ".csv", "");
     free(csv);
     csv = c;
   }
@@ -317,16 +388,18 @@ static int cmd_run(int argc, char **argv) {
     if (st == SETAE_ERR_NOMEM)
       fprintf(stderr, "setae: %s: out of memory\n", fb);
     else
-      report("setae", err);
+      cli_report("setae", err);
     code = st == SETAE_ERR_NOMEM ? EXIT_SOLVER : EXIT_INPUT;
   } else if ((st = setae_solver_create(scene, &sv)) != SETAE_OK ||
-             (npt && (st = setae_solver_set_pressure_times(sv, npt, pt, (size_t)npr)))) {
+             (a->npressure_t && (st = setae_solver_set_pressure_times(
+                                     sv, a->npressure_t, a->pressure_t,
+                                     (size_t)a->pressure_points)))) {
     fprintf(stderr, "setae: %s: %s\n", fb, setae_strerror(st));
     code = st == SETAE_ERR_NOMEM ? EXIT_SOLVER : EXIT_INPUT;
   } else if ((st = setae_solver_run(sv)) != SETAE_OK) {
     fprintf(stderr, "setae: %s: %s: %s\n", fb, setae_strerror(st),
             ESC(ob, setae_solver_message(sv)));
-    code = run_exit_code(st);
+    code = cli_run_exit_code(st);
   } else if ((st = setae_output_begin(&o)) || (st = setae_output_protect(o, file, err, sizeof err)) ||
              (st = setae_output_add_csv(o, csv_path, sv, err, sizeof err)) ||
              (pout && (st = setae_output_add_pressure_csv(o, pout, sv, err, sizeof err))) ||
@@ -334,7 +407,7 @@ static int cmd_run(int argc, char **argv) {
     if (st == SETAE_ERR_NOMEM)
       fprintf(stderr, "setae: %s: out of memory\n", fb);
     else
-      report("setae", err);
+      cli_report("setae", err);
     code = st == SETAE_ERR_NOMEM ? EXIT_SOLVER : EXIT_INPUT;
   } else {
     fprintf(stdout, "scene = %s\ncsv = %s\n", fb, ESC(ob, csv_path));
@@ -343,8 +416,46 @@ static int cmd_run(int argc, char **argv) {
   }
   setae_output_abort(&o);
   free(csv);
-  free(pt);
   setae_solver_free(&sv);
+  return code;
+}
+
+/* setae run: parse, load the scene, refuse the other engine's options, run on the engine the
+ * scene's foundation picks. */
+static int cmd_run(int argc, char **argv) {
+  run_args a;
+  int code = parse_run_args(argc, argv, &a);
+  if (code) {
+    run_args_free(&a);
+    return code == 1 ? 0 : code;
+  }
+  char err[1024], fb[1024];
+  setae_scene *scene = NULL;
+  if (setae_scene_load(a.file, &scene, err, sizeof err)) {
+    cli_report("setae", err);
+    run_args_free(&a);
+    return EXIT_INPUT;
+  }
+  int discrete = setae_scene_foundation(scene) == SETAE_FOUNDATION_DISCRETE;
+  if (discrete && a.homogenized_only) {
+    fprintf(stderr, "setae run: %s applies to the homogenized engine only, and %s is a discrete "
+                    "scene ([foundation] type = discrete)\n", a.homogenized_only, ESC(fb, a.file));
+    code = EXIT_INPUT;
+  } else if (!discrete && a.discrete_only) {
+    fprintf(stderr, "setae run: %s applies to discrete scenes only ([foundation] type = "
+                    "discrete), and %s is not one\n", a.discrete_only, ESC(fb, a.file));
+    code = EXIT_INPUT;
+  } else {
+    if (!isnan(a.rtol)) setae_scene_set_rtol(scene, a.rtol);
+    if (discrete) {
+      cli_discrete_opts d = {a.file,     a.out,       a.pillars_out, a.pillar_t,
+                             a.npillar_t, a.method, a.linalg};
+      code = cli_run_discrete(scene, &d);
+    } else {
+      code = run_homogenized(scene, &a);
+    }
+  }
+  run_args_free(&a);
   setae_scene_free(&scene);
   return code;
 }
@@ -374,10 +485,10 @@ static int material_stems(int nm, const char *const paths[], char *stems[]) {
   char **base = calloc((size_t)nm, sizeof *base);
   int fail = !base;
   for (int k = 0; k < nm && !fail; k++) {
-    base[k] = base_name(paths[k]);
+    base[k] = cli_base_name(paths[k]);
     if (base[k] && !*base[k]) {
       free(base[k]);
-      base[k] = concat3("material", "", "");
+      base[k] = cli_concat3("material", "", "");
     }
     if (!base[k]) {
       fail = 1;
@@ -390,13 +501,13 @@ static int material_stems(int nm, const char *const paths[], char *stems[]) {
         if (first < 0) first = j;
         v++;
       }
-    char *stem = concat3(base[k], "", "");
+    char *stem = cli_concat3(base[k], "", "");
     while (stem && stem_taken(k, stems, stem)) {
       char num[32];
       if (v < 2) v = 2;
       snprintf(num, sizeof num, "-%lu", v++);
       free(stem);
-      stem = concat3(base[k], num, "");
+      stem = cli_concat3(base[k], num, "");
     }
     if (!stem) {
       fail = 1;
@@ -458,7 +569,7 @@ static int write_chart(FILE *f, const void *ctx, char *err, size_t errlen) {
 
 /* Runs gnuplot (looked up on PATH, no shell) with the script on its standard input, its
  * output to /dev/null. Returns 0 if it exited with status 0, else 1 with the reason in why. */
-static int run_gnuplot(const char *script, size_t len, char *why, size_t whylen) {
+int cli_run_gnuplot(const char *script, size_t len, char *why, size_t whylen) {
   int fd[2];
   if (pipe(fd) != 0) {
     snprintf(why, whylen, "cannot create a pipe: %s", strerror(errno));
@@ -535,7 +646,7 @@ static int add_chart(setae_output *o, const char *dir, const char *scene_path, i
                      char *const csv[], char *const stems[], double t0, int *figure, char *err,
                      size_t errlen) {
   *figure = 0;
-  char *gp = concat3(dir, "/", "compare.gp"), *png = concat3(dir, "/", "compare.png");
+  char *gp = cli_concat3(dir, "/", "compare.gp"), *png = cli_concat3(dir, "/", "compare.png");
   const char **tmp_csv = malloc((size_t)nm * sizeof *tmp_csv);
   int st = gp && png && tmp_csv ? SETAE_OK : SETAE_ERR_NOMEM;
   chart c = {scene_path, png, nm, (const char *const *)csv, (const char *const *)stems, t0};
@@ -554,7 +665,7 @@ static int add_chart(setae_output *o, const char *dir, const char *scene_path, i
     struct stat sb;
     if (!ok)
       snprintf(why, sizeof why, "out of memory");
-    else if (run_gnuplot(text, len, why, sizeof why) == 0 &&
+    else if (cli_run_gnuplot(text, len, why, sizeof why) == 0 &&
              !(stat(tmp_png, &sb) == 0 && sb.st_size > 0))
       snprintf(why, sizeof why, "gnuplot wrote no figure");
     free(text);
@@ -619,7 +730,7 @@ static int cmd_compare(int argc, char **argv) {
   char err[1024];
   setae_scene *scene = NULL;
   if (setae_scene_load(scene_path, &scene, err, sizeof err)) {
-    report("setae", err);
+    cli_report("setae", err);
     free(mats);
     return EXIT_INPUT;
   }
@@ -637,7 +748,7 @@ static int cmd_compare(int argc, char **argv) {
   /* every material must load before anything runs or is written */
   for (int k = 0; k < nm && !code; k++)
     if (setae_material_load(mats[k], &mat[k], err, sizeof err)) {
-      report("setae", err);
+      cli_report("setae", err);
       code = EXIT_INPUT;
     }
   if (!code && material_stems(nm, mats, stems)) {
@@ -652,12 +763,12 @@ static int cmd_compare(int argc, char **argv) {
     if (st) {
       fprintf(stderr, "setae: %s with %s: %s: %s\n", ESC(b, scene_path), ESC(b2, mats[k]),
               setae_strerror(st), sv[k] ? ESC(err, setae_solver_message(sv[k])) : "");
-      code = run_exit_code(st);
+      code = cli_run_exit_code(st);
     }
   }
   if (!code && !dir) {
-    char *sb = base_name(scene_path);
-    dir = dirbuf = sb ? concat3("compare_", sb, "") : NULL;
+    char *sb = cli_base_name(scene_path);
+    dir = dirbuf = sb ? cli_concat3("compare_", sb, "") : NULL;
     free(sb);
     if (!dir) {
       fprintf(stderr, "setae compare: out of memory\n");
@@ -680,8 +791,8 @@ static int cmd_compare(int argc, char **argv) {
     if (!st) st = setae_output_protect(o, scene_path, err, sizeof err);
     for (int k = 0; k < nm && !st; k++) st = setae_output_protect(o, mats[k], err, sizeof err);
     for (int k = 0; k < nm && !st; k++) {
-      if (!(csv[k] = concat3(dir, "/", stems[k]))) st = SETAE_ERR_NOMEM;
-      char *c = st ? NULL : concat3(csv[k], ".csv", "");
+      if (!(csv[k] = cli_concat3(dir, "/", stems[k]))) st = SETAE_ERR_NOMEM;
+      char *c = st ? NULL : cli_concat3(csv[k], ".csv", "");
       free(csv[k]);
       if (!(csv[k] = c)) st = SETAE_ERR_NOMEM;
       if (!st) st = setae_output_add_csv(o, csv[k], sv[k], err, sizeof err);
@@ -692,7 +803,7 @@ static int cmd_compare(int argc, char **argv) {
     if (!st) st = setae_output_commit(o, err, sizeof err);
     if (st) {
       if (st == SETAE_ERR_NOMEM) snprintf(err, sizeof err, "out of memory");
-      report("setae compare", err);
+      cli_report("setae compare", err);
       code = st == SETAE_ERR_NOMEM ? EXIT_SOLVER : EXIT_INPUT;
     }
   }

@@ -1,0 +1,49 @@
+/* cli.h: what the commands of the setae program share (src/cli only; not part of libsetae). */
+#ifndef SETAE_CLI_H
+#define SETAE_CLI_H
+
+#include <stddef.h>
+
+#include "setae/discrete.h"
+#include "setae/io.h"
+#include "setae/scene.h"
+
+#define EXIT_INPUT 2  /* bad command line, scene file or output path */
+#define EXIT_SOLVER 3 /* the integrator failed, or gave no finite answer */
+
+/* Every message and every line of stdout that echoes input goes through ESC (setae_escape):
+ * control bytes are shown as \n, \x1b, ..., so one message stays one line. */
+#define ESC(buf, text) setae_escape(buf, sizeof buf, text)
+
+/* One line on stderr: "PREFIX: MESSAGE", the message escaped. */
+void cli_report(const char *prefix, const char *msg);
+
+/* The exit status of a failed run: the solver's (3) for a failed solve or memory, else bad
+ * input (2). */
+int cli_run_exit_code(int st);
+
+/* The last component of path without its extension (a leading dot is kept); the caller's. */
+char *cli_base_name(const char *path);
+/* a + b + c as a new string (the caller's), NULL when out of memory */
+char *cli_concat3(const char *a, const char *b, const char *c);
+
+/* Runs gnuplot (looked up on PATH, no shell) with the script on its standard input, its
+ * output to /dev/null. Returns 0 if it exited with status 0, else 1 with the reason in why. */
+int cli_run_gnuplot(const char *script, size_t len, char *why, size_t whylen);
+
+/* What 'setae run' passes to the discrete engine (src/cli/run_discrete.c). */
+typedef struct {
+  const char *file;        /* the scene file (protected: no output may replace it) */
+  const char *out;         /* the time history CSV, or NULL: FILE's base name .csv */
+  const char *pillars_out; /* the pillar snapshots CSV, or NULL (then npillar_t = 0) */
+  const double *pillar_t;  /* the snapshot times */
+  size_t npillar_t;
+  setae_discrete_method method;
+  setae_discrete_linalg linalg;
+} cli_discrete_opts;
+
+/* 'setae run' on a scene whose foundation is discrete (scene is the caller's, rtol already
+ * applied). Prints the summary on stdout, messages on stderr; returns the exit status. */
+int cli_run_discrete(const setae_scene *scene, const cli_discrete_opts *opt);
+
+#endif

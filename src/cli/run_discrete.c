@@ -1,0 +1,222 @@
+/* run_discrete.c: 'setae run' on a discrete pillar array (setae/discrete.h): run the engine,
+ * write the time history, the pillar snapshots and their force map in one output transaction,
+ * print the summary. */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "cli.h"
+#include "setae/discrete.h"
+#include "setae/error.h"
+#include "setae/io.h"
+#include "setae/scene.h"
+
+/* At most this many snapshots get a panel each; beyond it the map shows the last one only. */
+#define MAP_PANELS_MAX 6
+
+/* The force map beside the pillar CSV: NAME.csv -> NAME.png, any other name -> name.png. The
+ * caller's; NULL when out of memory. */
+static char *map_path(const char *pillars_csv) {
+  size_t n = strlen(pillars_csv);
+  if (n > 4 && !strcmp(pillars_csv + n - 4, ".csv")) {
+    char *s = cli_concat3(pillars_csv, "", "");
+    if (s) memcpy(s + n - 4, ".png", 4);
+    return s;
+  }
+  return cli_concat3(pillars_csv, ".png", "");
+}
+
+/* Refuses bad output paths before a long run (as the homogenized run's preflight does). */
+static int preflight(const char *scene, const char *const paths[], size_t n, char *err,
+                     size_t errlen) {
+  setae_output *o = NULL;
+  const char *tmp;
+  int st = setae_output_begin(&o);
+  if (!st) st = setae_output_protect(o, scene, err, errlen);
+  for (size_t k = 0; k < n && !st; k++)
+    if (paths[k]) st = setae_output_reserve(o, paths[k], &tmp, err, errlen);
+  setae_output_abort(&o);
+  return st;
+}
+
+/* The map: the snapshots [first, first + npanels) of n_per pillar rows each, in the CSV `data`
+ * (its header is data line 0), drawn as discs of the pillar radius b coloured by P on the
+ * symmetric range [-Pmax, Pmax] (compressive red, tensile blue, 0 light grey). */
+typedef struct {
+  const char *title;  /* the scene file */
+  const char *png;    /* where gnuplot writes */
+  const char *data;   /* the pillar CSV gnuplot reads */
+  const setae_pillar_row *rows;
+  size_t n_per, first, npanels, nsnap;
+  double b, extent, Pmax;
+} force_map;
+
+static int write_map(FILE *f, const force_map *m) {
+  char buf[1100]; /* the title (escaped, < 1024) and the words after it */
+  size_t cols = m->npanels < 3 ? m->npanels : 3, nrow = (m->npanels + cols - 1) / cols;
+  int bad = 0;
+  bad |= fprintf(f, "set terminal pngcairo size %zu,%zu noenhanced\nset output ", 560 * cols,
+                 520 * nrow) < 0;
+  bad |= setae_gnuplot_path(f, m->png) == EOF;
+  bad |= fprintf(f, "\nset datafile separator ','\nset multiplot layout %zu,%zu title ", nrow,
+                 cols) < 0;
+  snprintf(buf, sizeof buf, "%s: pillar force P%s", m->title,
+           m->npanels < m->nsnap ? " (last time only)" : "");
+  bad |= setae_gnuplot_string(f, buf) == EOF;
+  bad |= fprintf(f,
+                 "\nset size ratio -1\nunset key\nset xlabel 'x'\nset ylabel 'y'\n"
+                 "set palette defined (-1 '#2166ac', 0 '#e8e8e8', 1 '#b2182b')\n"
+                 "set cbrange [%.17g:%.17g]\nset cblabel 'P'\n"
+                 "set xrange [%.17g:%.17g]\nset yrange [%.17g:%.17g]\n",
+                 -m->Pmax, m->Pmax, -m->extent, m->extent, -m->extent, m->extent) < 0;
+  for (size_t k = m->first; k < m->first + m->npanels && !bad; k++) {
+    size_t a = 1 + k * m->n_per, z = (k + 1) * m->n_per; /* data lines, header at 0 */
+    bad |= fprintf(f, "set title 't = %.6g'\nplot ", m->rows[k * m->n_per].t) < 0;
+    bad |= setae_gnuplot_path(f, m->data) == EOF;
+    bad |= fprintf(f, " every ::%zu::%zu using 2:3:(%.17g):4 with circles lc palette "
+                      "fs solid 1.0 border lc rgb 'gray50'\n", a, z, m->b) < 0;
+  }
+  bad |= fputs("unset multiplot\n", f) == EOF;
+  return bad ? SETAE_ERR_IO : SETAE_OK;
+}
+
+/* Adds the map to the transaction: reserves PNG and runs gnuplot on the pillar CSV's temporary
+ * file. When there is no figure (no gnuplot, no snapshot in the run, gnuplot failed) says so on
+ * stderr and drops the PNG. Returns SETAE_OK (figure or not: *figure says) or the status of a
+ * failed reserve. */
+static int add_map(setae_output *o, const char *png, const char *pillars_csv, const char *title,
+                   const setae_discrete *d, const setae_scene *scene, int *figure, char *err,
+                   size_t errlen) {
+  *figure = 0;
+  const setae_discrete_summary *S = setae_discrete_get_summary(d);
+  const setae_pillar_row *rows = setae_discrete_pillar_rows(d);
+  size_t nrows = setae_discrete_npillar_rows(d), n_per = S->n_pillars;
+  const char *tmp_png = NULL;
+  int st = setae_output_reserve(o, png, &tmp_png, err, errlen);
+  if (st) return st;
+  char why[256] = "";
+  size_t nsnap = n_per ? nrows / n_per : 0;
+  setae_discrete_array da;
+  if (nsnap == 0 || setae_scene_discrete(scene, &da) != SETAE_OK) {
+    snprintf(why, sizeof why, "no pillar snapshot within the run (it ended at t = %.6g)",
+             S->t_last);
+  } else {
+    force_map m = {title, tmp_png, setae_output_temp_path(o, pillars_csv), rows, n_per, 0,
+                   nsnap, nsnap, da.array.b, S->radius + da.array.spacing, 0};
+    if (nsnap > MAP_PANELS_MAX) {
+      m.first = nsnap - 1;
+      m.npanels = 1;
+    }
+    for (size_t j = m.first * n_per; j < (m.first + m.npanels) * n_per; j++)
+      if (fabs(rows[j].P) > m.Pmax) m.Pmax = fabs(rows[j].P);
+    if (!(m.Pmax > 0)) m.Pmax = 1;
+    char *text = NULL;
+    size_t len = 0;
+    FILE *mf = open_memstream(&text, &len);
+    int ok = mf && m.data && write_map(mf, &m) == SETAE_OK;
+    if (mf && fclose(mf) != 0) ok = 0;
+    struct stat sb;
+    if (!ok)
+      snprintf(why, sizeof why, "out of memory");
+    else if (cli_run_gnuplot(text, len, why, sizeof why) == 0 &&
+             !(stat(tmp_png, &sb) == 0 && sb.st_size > 0))
+      snprintf(why, sizeof why, "gnuplot wrote no figure");
+    free(text);
+  }
+  if (why[0]) {
+    char b[1024];
+    fprintf(stderr, "setae run: no pillar force map: %s\n", ESC(b, why));
+    return setae_output_discard(o, png);
+  }
+  *figure = 1;
+  return SETAE_OK;
+}
+
+/* The engine with the options of the command line, run. On failure prints one line and
+ * returns the exit status (*d may then be set, the caller frees it). */
+static int run_engine(const setae_scene *scene, const cli_discrete_opts *opt, const char *fb,
+                      setae_discrete **d) {
+  char msg[1024], b[1024];
+  int st = setae_discrete_create(scene, d, msg, sizeof msg);
+  if (st == SETAE_OK) {
+    if ((st = setae_discrete_set_method(*d, opt->method)) ||
+        (st = setae_discrete_set_linalg(*d, opt->linalg)) ||
+        (opt->npillar_t &&
+         (st = setae_discrete_set_pillar_times(*d, opt->npillar_t, opt->pillar_t))))
+      snprintf(msg, sizeof msg, "%s", setae_strerror(st));
+  } else if (st == SETAE_ERR_NOMEM) {
+    snprintf(msg, sizeof msg, "out of memory");
+  }
+  if (st) {
+    fprintf(stderr, "setae: %s: %s\n", fb, ESC(b, msg));
+    return st == SETAE_ERR_NOMEM ? EXIT_SOLVER : EXIT_INPUT;
+  }
+  if ((st = setae_discrete_run(*d)) != SETAE_OK) {
+    /* the message names the SUNDIALS flag of a solver failure; "no pillar touches the punch"
+     * and other scenes the engine refuses are bad input */
+    fprintf(stderr, "setae: %s: %s: %s\n", fb, setae_strerror(st),
+            ESC(b, setae_discrete_message(*d)));
+    return cli_run_exit_code(st);
+  }
+  if ((st = setae_discrete_check_finite(*d, scene, msg, sizeof msg)) != SETAE_OK) {
+    fprintf(stderr, "setae: %s: %s\n", fb, ESC(b, msg));
+    return EXIT_SOLVER;
+  }
+  return 0;
+}
+
+int cli_run_discrete(const setae_scene *scene, const cli_discrete_opts *opt) {
+  const char *file = opt->file;
+  char err[1024], fb[1024], ob[1024];
+  ESC(fb, file);
+  char *csv = NULL, *png = NULL;
+  if (!opt->out) {
+    char *base = cli_base_name(file);
+    csv = base ? cli_concat3(base, ".csv", "") : NULL;
+    free(base);
+  }
+  if (opt->pillars_out) png = map_path(opt->pillars_out);
+  const char *csv_path = opt->out ? opt->out : csv;
+  setae_discrete *d = NULL;
+  setae_output *o = NULL;
+  int code = 0, st, figure = 0;
+  const char *paths[3] = {csv_path, opt->pillars_out, png};
+  if (!csv_path || (opt->pillars_out && !png)) {
+    fprintf(stderr, "setae: %s: out of memory\n", fb);
+    code = EXIT_SOLVER;
+  } else if ((st = preflight(file, paths, 3, err, sizeof err)) != SETAE_OK) {
+    if (st == SETAE_ERR_NOMEM)
+      fprintf(stderr, "setae: %s: out of memory\n", fb);
+    else
+      cli_report("setae", err);
+    code = st == SETAE_ERR_NOMEM ? EXIT_SOLVER : EXIT_INPUT;
+  } else if ((code = run_engine(scene, opt, fb, &d)) != 0) {
+    /* reported */
+  } else if ((st = setae_output_begin(&o)) ||
+             (st = setae_output_protect(o, file, err, sizeof err)) ||
+             (st = setae_output_add_discrete_csv(o, csv_path, d, err, sizeof err)) ||
+             (opt->pillars_out &&
+              ((st = setae_output_add_pillar_csv(o, opt->pillars_out, d, err, sizeof err)) ||
+               (st = add_map(o, png, opt->pillars_out, fb, d, scene, &figure, err,
+                             sizeof err)))) ||
+             (st = setae_output_commit(o, err, sizeof err))) {
+    if (st == SETAE_ERR_NOMEM)
+      fprintf(stderr, "setae: %s: out of memory\n", fb);
+    else
+      cli_report("setae", err);
+    code = st == SETAE_ERR_NOMEM ? EXIT_SOLVER : EXIT_INPUT;
+  } else {
+    printf("scene = %s\ncsv = %s\n", fb, ESC(ob, csv_path));
+    if (opt->pillars_out) printf("pillars_csv = %s\n", ESC(ob, opt->pillars_out));
+    if (figure) printf("pillars_map = %s\n", ESC(ob, png));
+    setae_print_discrete_summary(stdout, scene, d);
+  }
+  setae_output_abort(&o);
+  setae_discrete_free(&d);
+  free(csv);
+  free(png);
+  return code;
+}
