@@ -165,6 +165,13 @@ static int run_engine(const setae_scene *scene, const cli_discrete_opts *opt, co
     fprintf(stderr, "setae: %s: %s\n", fb, ESC(b, msg));
     return EXIT_SOLVER;
   }
+  /* snapshot times after the end of the run (a jump, full detachment, t_stop) have none */
+  size_t n_per = setae_discrete_get_summary(*d)->n_pillars;
+  size_t nsnap = n_per ? setae_discrete_npillar_rows(*d) / n_per : 0;
+  if (nsnap < opt->npillar_t)
+    fprintf(stderr, "setae run: --pillars-at: %zu of the %zu times are after the end of the run "
+                    "(t = %.10g); they have no snapshot\n", opt->npillar_t - nsnap,
+            opt->npillar_t, setae_discrete_get_summary(*d)->t_last);
   return 0;
 }
 

@@ -293,7 +293,9 @@ void setae_print_discrete_summary(FILE *f, const setae_scene *sc, const setae_di
   fprintf(f, "detached = %s\n", S->detached ? "yes" : "no");
   fprintf(f, "force_jump = %s\n", S->force_jump ? "yes" : "no");
   kv(f, "t_jump", S->t_jump);
-  kv(f, "Q_jump", S->Q_jump);
+  /* the force that could not be carried: Q(t_jump) of the protocol where the engine left it */
+  kv(f, "Q_jump", S->force_jump && isnan(S->Q_jump) ? setae_protocol_value(p, S->t_jump)
+                                                    : S->Q_jump);
   fprintf(f, "end = %s\n",
           S->force_jump ? "pull-off jump: under force control Q could not be followed past t_jump"
           : S->detached ? "full detachment"
