@@ -37,3 +37,10 @@ set_tests_properties(cli_safety PROPERTIES LABELS unit)
 
 # the discrete engine's recurrence checks itself against closed forms and against IDA
 set_tests_properties(test_discrete_recurrence PROPERTIES LABELS validation)
+
+# The command line on a discrete pillar array: the history, the summary, the pillar snapshots and
+# their force map, and the one-line refusals of the other engine's options.
+add_test(NAME cli_discrete
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_discrete.sh $<TARGET_FILE:setae_cli>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_discrete PROPERTIES LABELS unit TIMEOUT 300)

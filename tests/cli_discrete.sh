@@ -1,0 +1,130 @@
+#!/usr/bin/env bash
+# cli_discrete.sh: 'setae run' on a discrete pillar array: the time history, the summary keys, the
+# pillar snapshots and their force map, and the one-line refusals (exit 2, nothing written).
+# Usage: cli_discrete.sh SETAE SRCDIR
+set -u
+SETAE=$1
+SRC=$2
+SCENE=$SRC/tests/inputs/scene_discrete_slp.ini # 177 pillars, 51 output times
+N=177
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+fails=0
+fail() { echo "FAIL: $*" >&2; fails=$((fails + 1)); }
+# key = value of the summary in $out
+val() { echo "$out" | sed -n "s/^$1 = //p"; }
+
+# ---- a good run with snapshots at three times
+out=$("$SETAE" run "$SCENE" --out "$T/h.csv" --pillars-at 0.5,2.5,3.5 --pillars-out "$T/p.csv" \
+  2>"$T/good.err")
+rc=$?
+[ $rc -eq 0 ] || fail "good run: exit $rc: $(cat "$T/good.err")"
+[ "$(head -1 "$T/h.csv")" = "t,delta,a,Q,n_attached" ] || fail "history header: $(head -1 "$T/h.csv")"
+rows=$(($(wc -l <"$T/h.csv") - 1))
+# 51 output times plus the event rows; every row has 5 fields, t never decreases, and the last
+# row is at t_last
+[ "$rows" -ge 51 ] || fail "history rows: $rows, want >= 51"
+awk -F, 'NR > 1 && (NF != 5 || $1 + 0 < prev) { bad = 1 } NR > 1 { prev = $1 + 0 }
+         END { exit bad }' "$T/h.csv" || fail "history rows malformed or out of order"
+last_t=$(tail -1 "$T/h.csv" | cut -d, -f1)
+awk -v a="$last_t" -v b="$(val t_last)" 'BEGIN { exit !(a == b && a > 0) }' ||
+  fail "last row at t = $last_t, t_last = $(val t_last)"
+grep -q ',nan,\|inf' "$T/h.csv" && fail "non-finite values in a displacement-controlled history"
+for k in foundation E_inf spacing lattice backing punch R rho control protocol law dl_max eps0 \
+  eps1 t_m delta_m Q_m incubation t_inc delta_inc Q_inc t_pulloff Q_pulloff delta_pulloff \
+  t_end delta_end detached force_jump t_jump Q_jump end t_last rtol n_pillars radius \
+  radius_auto r_touch_max n_contact_max touch_events detach_events largest_avalanche method \
+  linalg unknowns steps residual_evals nonlin_iters err_test_fails nonlin_conv_fails \
+  root_evals restarts lin_solves krylov_iters products; do
+  echo "$out" | grep -q "^$k = " || fail "summary key $k missing"
+done
+[ "$(val foundation)" = discrete ] || fail "foundation = $(val foundation)"
+[ "$(val n_pillars)" = "$N" ] || fail "n_pillars = $(val n_pillars), want $N"
+[ "$(val radius_auto)" = 0 ] || fail "radius_auto = $(val radius_auto) for a given radius"
+[ "$(val method)" = ida ] && [ "$(val linalg)" = dense ] || fail "method/linalg: $(val method)/$(val linalg)"
+[ "$(val detached)" = yes ] && [ "$(val force_jump)" = no ] && [ "$(val t_jump)" = nan ] ||
+  fail "detached/force_jump/t_jump: $(val detached)/$(val force_jump)/$(val t_jump)"
+# every number of the summary is finite: nan only where it does not apply, never inf
+echo "$out" | grep -qi "= -\?inf" && fail "an infinite value in the summary"
+for k in t_m Q_m t_inc Q_inc t_pulloff Q_pulloff t_end t_last radius; do
+  [ "$(val $k)" != nan ] || fail "$k = nan where it applies"
+done
+[ "$(val pillars_csv)" = "$T/p.csv" ] || fail "pillars_csv = $(val pillars_csv)"
+
+# the snapshots: N rows at each of the three times, in order, with the state names
+[ "$(head -1 "$T/p.csv")" = "t,x,y,P,delta,state" ] || fail "pillar header: $(head -1 "$T/p.csv")"
+[ "$(($(wc -l <"$T/p.csv") - 1))" -eq $((3 * N)) ] || fail "pillar rows: $(wc -l <"$T/p.csv")"
+for t in 0.5 2.5 3.5; do
+  [ "$(awk -F, -v t=$t 'NR > 1 && $1 == t' "$T/p.csv" | wc -l)" -eq $N ] || fail "pillar rows at t = $t"
+done
+awk -F, 'NR > 1 && (NF != 6 || $6 !~ /^(free|attached|detached)$/) { bad = 1 } END { exit bad }' \
+  "$T/p.csv" || fail "pillar rows malformed"
+awk -F, 'NR > 1 && $1 == 0.5 && $6 == "attached" { n++ } END { exit !(n > 0) }' "$T/p.csv" ||
+  fail "no attached pillar at t = 0.5"
+
+# the force map beside it: a PNG (magic bytes), where gnuplot is installed
+if command -v gnuplot >/dev/null 2>&1; then
+  [ "$(val pillars_map)" = "$T/p.png" ] || fail "pillars_map = $(val pillars_map)"
+  [ "$(head -c 8 "$T/p.png" 2>/dev/null | od -An -tx1 | tr -d ' \n')" = 89504e470d0a1a0a ] ||
+    fail "p.png is not a PNG"
+else
+  [ ! -e "$T/p.png" ] && grep -q "no pillar force map" "$T/good.err" || fail "no gnuplot: map or message wrong"
+fi
+ls "$T" | grep -q 'tmp\|old-' && fail "temporary files left: $(ls "$T")"
+
+# --linalg fft and --method ida pass through to the engine
+out=$("$SETAE" run "$SCENE" --out "$T/fft.csv" --linalg fft --method ida 2>/dev/null) || fail "fft run"
+[ "$(val linalg)" = fft ] && [ "$(val method)" = ida ] || fail "--linalg fft: linalg = $(val linalg)"
+# the default history name: the scene's base name .csv in the current directory
+(cd "$T" && "$SETAE" run "$SCENE" >/dev/null 2>&1) && [ -s "$T/scene_discrete_slp.csv" ] ||
+  fail "default CSV name"
+rm -f "$T"/*.csv "$T"/*.png "$T/good.err"
+
+# ---- refusals: exit 2, one line naming the problem, nothing written, an old file untouched
+refused() { # what, expected substring, scene, arguments...
+  local what=$1 want=$2 scene=$3
+  shift 3
+  echo old >"$T/keep.csv"
+  "$SETAE" run "$scene" --out "$T/o.csv" "$@" >"$T/r.out" 2>"$T/r.err"
+  local rc=$?
+  [ $rc -eq 2 ] || fail "$what: exit $rc, want 2"
+  [ "$(wc -l <"$T/r.err")" -eq 1 ] || fail "$what: error is not one line: $(cat "$T/r.err")"
+  grep -q -- "$want" "$T/r.err" || fail "$what: error '$(cat "$T/r.err")' lacks '$want'"
+  [ ! -s "$T/r.out" ] || fail "$what: a summary printed"
+  [ "$(ls "$T" | grep -v '^r\.\(out\|err\)$\|^keep\.csv$\|\.ini$')" = "" ] ||
+    fail "$what: files left: $(ls "$T")"
+  [ "$(cat "$T/keep.csv")" = old ] || fail "$what: keep.csv changed"
+}
+P=(--pillars-out "$T/p.csv")
+refused "pillars-at alone" "--pillars-at and --pillars-out go together" "$SCENE" --pillars-at 1
+refused "pillars-out alone" "--pillars-at and --pillars-out go together" "$SCENE" "${P[@]}"
+refused "pillars-at order" "--pillars-at: .*smaller than the time before it" "$SCENE" \
+  --pillars-at 2,1 "${P[@]}"
+refused "pillars-at negative" "--pillars-at: .*time 1 is '-1' (negative)" "$SCENE" --pillars-at -1 "${P[@]}"
+refused "pillars-at hex" "--pillars-at: .*time 2 is '0x1'" "$SCENE" --pillars-at 1,0x1 "${P[@]}"
+refused "method value" "--method: expected 'ida', 'recurrence' or 'auto', got 'rk4'" "$SCENE" --method rk4
+refused "method missing" "--method needs a value" "$SCENE" --method
+refused "linalg value" "--linalg: expected 'dense', 'fft' or 'auto', got 'sparse'" "$SCENE" --linalg sparse
+refused "pressure on discrete" "--pressure-at applies to the homogenized engine only.*discrete" \
+  "$SCENE" --pressure-at 1 --pressure-out "$T/pr.csv"
+refused "pressure-points on discrete" "--pressure-points applies to the homogenized engine only" \
+  "$SCENE" --pressure-points 5
+HOM=$SRC/models/winkler_slp.ini
+refused "method on homogenized" "--method applies to discrete scenes only" "$HOM" --method ida
+refused "linalg on homogenized" "--linalg applies to discrete scenes only" "$HOM" --linalg fft
+refused "pillars on homogenized" "--pillars-at applies to discrete scenes only" "$HOM" \
+  --pillars-at 1 "${P[@]}"
+refused "scene is the output" "scene_discrete_slp.ini" "$SCENE" --pillars-at 1 --pillars-out "$SCENE"
+refused "map is the history" "o.png" "$SCENE" --out "$T/o.png" --pillars-at 1 --pillars-out "$T/o.csv"
+# a scene that no pillar touches (the sphere's apex over the centre of a cell, approach below the
+# nearest tip): the engine's message, exit 2
+sed -e 's/^R = 5/R = 5\nx0 = 0.01\ny0 = 0.01/' -e 's/^delta_max = .*/delta_max = 0.00001/' \
+  -e 's/^n = 51/n = 51\nt_stop = 10/' "$SCENE" >"$T/untouched.ini"
+refused "no pillar touches" "no pillar touches the punch" "$T/untouched.ini"
+# the engine's refusal of a scene (a flat punch that covers no pillar)
+sed -e 's/^shape = sphere/shape = flat/' -e 's/^R = 5/radius_p = 0.005\nx0 = 0.01\ny0 = 0.01/' \
+  "$SCENE" >"$T/uncovered.ini"
+refused "no pillar under the punch" "no pillar lies under the punch" "$T/uncovered.ini"
+
+[ $fails -eq 0 ] && echo "cli_discrete: all checks passed"
+exit $fails
