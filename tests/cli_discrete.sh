@@ -3,8 +3,8 @@
 # pillar snapshots and their force map, and the one-line refusals (exit 2, nothing written).
 # Usage: cli_discrete.sh SETAE SRCDIR
 set -u
-SETAE=$1
-SRC=$2
+SETAE=$(cd "$(dirname "$1")" && pwd)/$(basename "$1") # absolute: one check runs in another dir
+SRC=$(cd "$2" && pwd)
 SCENE=$SRC/tests/inputs/scene_discrete_slp.ini # 177 pillars, 51 output times
 N=177
 T=$(mktemp -d)
@@ -71,6 +71,13 @@ else
   [ ! -e "$T/p.png" ] && grep -q "no pillar force map" "$T/good.err" || fail "no gnuplot: map or message wrong"
 fi
 ls "$T" | grep -q 'tmp\|old-' && fail "temporary files left: $(ls "$T")"
+# without gnuplot: the CSVs, one line saying there is no map, no PNG, exit 0
+out=$(env PATH=/nonexistent "$SETAE" run "$SCENE" --out "$T/ng.csv" --pillars-at 1 \
+  --pillars-out "$T/ng_p.csv" 2>"$T/ng.err") || fail "run without gnuplot failed"
+[ -s "$T/ng_p.csv" ] && [ ! -e "$T/ng_p.png" ] && [ "$(val pillars_map)" = "" ] &&
+  [ "$(cat "$T/ng.err")" = "setae run: no pillar force map: gnuplot not found on PATH" ] ||
+  fail "without gnuplot: $(cat "$T/ng.err")"
+rm -f "$T/ng.err"
 
 # --linalg fft and --method ida pass through to the engine
 out=$("$SETAE" run "$SCENE" --out "$T/fft.csv" --linalg fft --method ida 2>/dev/null) || fail "fft run"
