@@ -33,7 +33,7 @@ grep -q ',nan,\|inf' "$T/h.csv" && fail "non-finite values in a displacement-con
 for k in foundation E_inf spacing lattice backing punch R rho control protocol law dl_max eps0 \
   eps1 t_m delta_m Q_m incubation t_inc delta_inc Q_inc t_pulloff Q_pulloff delta_pulloff \
   t_end delta_end detached force_jump t_jump Q_jump end t_last rtol n_pillars radius \
-  radius_auto r_touch_max n_contact_max touch_events detach_events largest_avalanche method \
+  radius_auto r_touch_max patch_limited n_contact_max touch_events detach_events largest_avalanche method \
   linalg unknowns steps residual_evals nonlin_iters err_test_fails nonlin_conv_fails \
   root_evals restarts lin_solves krylov_iters products; do
   echo "$out" | grep -q "^$k = " || fail "summary key $k missing"
@@ -79,9 +79,14 @@ out=$(env PATH=/nonexistent "$SETAE" run "$SCENE" --out "$T/ng.csv" --pillars-at
   fail "without gnuplot: $(cat "$T/ng.err")"
 rm -f "$T/ng.err"
 
-# --linalg fft and --method ida pass through to the engine
+[ "$(val patch_limited)" = 0 ] || fail "patch_limited = $(val patch_limited): the test scene's patch is too small"
+# --linalg fft, --method ida and --method recurrence pass through to the engine
 out=$("$SETAE" run "$SCENE" --out "$T/fft.csv" --linalg fft --method ida 2>/dev/null) || fail "fft run"
 [ "$(val linalg)" = fft ] && [ "$(val method)" = ida ] || fail "--linalg fft: linalg = $(val linalg)"
+out=$("$SETAE" run "$SCENE" --out "$T/rec.csv" --method recurrence 2>"$T/rec.err") ||
+  fail "recurrence run: $(cat "$T/rec.err")"
+[ "$(val method)" = recurrence ] || fail "--method recurrence: method = $(val method)"
+rm -f "$T/rec.err"
 # the default history name: the scene's base name .csv in the current directory
 (cd "$T" && "$SETAE" run "$SCENE" >/dev/null 2>&1) && [ -s "$T/scene_discrete_slp.csv" ] ||
   fail "default CSV name"

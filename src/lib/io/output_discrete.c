@@ -12,8 +12,8 @@
 
 /* The patch rule of the engine's automatic radius (src/lib/discrete/problem.c, engine.c). */
 static const char *const radius_rule =
-    "1.2 x the punch reach at the largest approach + 2 spacings (enlarged to 1.5 x the largest "
-    "contact radius + 2 spacings when the contact came within 2 spacings of the edge)";
+    "1.2 x the punch reach at the largest approach + 2 spacings + |x_p| (enlarged to 1.5 x the "
+    "largest contact radius + 2 spacings when the contact came within 2 spacings of the edge)";
 
 /* The first value of a row that the CSV may not hold, as "row K: NAME = VALUE is not finite":
  * delta may be NaN only on a row with no pillar attached (force control, delta0 undefined). */
@@ -308,6 +308,8 @@ void setae_print_discrete_summary(FILE *f, const setae_scene *sc, const setae_di
   fprintf(f, "radius_auto = %d\n", S->radius_auto ? 1 : 0);
   fprintf(f, "radius_rule = %s\n", S->radius_auto ? radius_rule : "given ([foundation] radius)");
   kv(f, "r_touch_max", S->r_touch_max);
+  /* a given patch whose edge the contact reached: a larger one may change the result */
+  fprintf(f, "patch_limited = %d\n", S->patch_limited ? 1 : 0);
   kz(f, "n_contact_max", S->n_contact_max);
   kz(f, "touch_events", S->touch_events);
   kz(f, "detach_events", S->detach_events);
