@@ -6,7 +6,7 @@
 #          validation/bench/discrete_wp.gp
 if (!exists("csv")) csv = 'validation/discrete_wp.csv'
 if (!exists("out")) out = 'validation/fig/discrete_wp.png'
-set terminal pngcairo size 1500,640 noenhanced font 'Sans,11' linewidth 1.5
+set terminal pngcairo size 1500,600 noenhanced font 'Sans,11' linewidth 1.5
 set output out
 set datafile separator ','
 ok(l, m) = (strcol(1) eq l && strcol(2) eq m && strcol(15) eq 'ok')
@@ -21,8 +21,8 @@ set yrange [5e-17:1]
 set grid lc rgb '#dddddd'
 set xlabel 'wall time per run [s] (min of 3)'
 set ylabel 'relative error'
-set key outside bottom center horizontal maxrows 3 box font ',9'
-if (nrec == 0) { set label 1 'recurrence: no run (skipped, see the status column of the CSV)' at graph 0.02, graph 0.96 font ',9' tc rgb '#009E73' }
+set key top right box opaque font ',8' spacing 0.9
+if (nrec == 0) { set label 1 'recurrence: no run (skipped, see the status column of the CSV)' at graph 0.02, graph 0.04 font ',9' tc rgb '#009E73' }
 do for [c = 12:14] {
   q = c == 12 ? 't_inc' : (c == 13 ? 't_end' : 'Q_pulloff')
   set title q
