@@ -16,8 +16,9 @@
 #include "util/fault.h"
 
 /* The array: E_inf* = 1, nu = 0.3, pillars b = 0.5, l = 2, square lattice of spacing 2, patch
- * radius 10 (5 spacings, 81 pillars). Two-term Prony material. Sphere R = 100 (29 pillars in
- * contact at delta_max = 0.2), step-hold-retract held to t_hold = 2 and retracted at V = 0.05. */
+ * radius 10 (5 spacings, 81 pillars). Two-term Prony material. Sphere R = 100 (29 pillars overlap
+ * it at delta_max = 0.2, 25 are in contact after the non-adhesive solve at 0+), step-hold-retract
+ * held to t_hold = 2 and retracted at V = 0.05. */
 static const double E_INF = 1, NU = 0.3, B = 0.5, L = 2, S = 2, RADIUS = 10;
 static const double R_SPH = 100, D_MAX = 0.2, T_HOLD = 2, V_RET = 0.05;
 static const double G[2] = {1.0, 2.0}, TAU[2] = {0.5, 3.0};

@@ -5,8 +5,10 @@
  * correspondence principle under force control the state at t is the elastic one at the load
  * Phi(t) Q0, so in the Hertz limit a(t)^3 ~ Phi(t) and a(inf)/a(0+) = rho^(-1/3); on a rigid base
  * (backing none, a Winkler foundation) a^4 ~ Phi(t) and the ratio is rho^(-1/4) (eq. 33).
- * The discrete contact radius is the area-equivalent a_eff = sqrt(n_attached A_e / pi) (the
- * largest attached distance jumps with the lattice rings). Standard solid rho = 0.1, tau = 1
+ * Two discrete measures of the contact radius: the area-equivalent a_eff = sqrt(n_attached A_e /
+ * pi) (the largest attached distance jumps with the lattice rings, and a_eff with the count), and
+ * the one from the punch displacement, which has no lattice noise: a^2 = R delta0 (Hertz) and
+ * a^2 = 2 R delta0 (Winkler), so a(inf)/a(0+) = sqrt(delta0(inf)/delta0(0+)) in both limits. Standard solid rho = 0.1, tau = 1
  * (theta = tau/rho = 10), R = 1000 b. Writes two CSVs: argv[1] the histories (t, a ratio for
  * each backing and the continuum curves), argv[2] the final ratio against a0/s for a sequence of
  * loads (the lattice convergence). Progress on stderr. */
@@ -79,19 +81,22 @@ int main(int argc, char **argv) {
   if (!dh || !dn) return 1;
   const setae_discrete_row *rh = setae_discrete_rows(dh), *rn = setae_discrete_rows(dn);
   size_t nh = setae_discrete_nrows(dh), nn = setae_discrete_nrows(dn);
-  fprintf(fh, "t,a_ratio_halfspace,a_ratio_none,hertz_rho_cbrt,winkler_rho_qrt,n_halfspace,n_none\n");
+  fprintf(fh, "t,a_ratio_halfspace,a_ratio_none,hertz_rho_cbrt,winkler_rho_qrt,n_halfspace,n_none,"
+              "a_delta_ratio_halfspace,a_delta_ratio_none\n");
   for (size_t k = 0; k < nh && k < nn; k++)
-    fprintf(fh, "%.6g,%.8f,%.8f,%.8f,%.8f,%zu,%zu\n", rh[k].t,
+    fprintf(fh, "%.6g,%.8f,%.8f,%.8f,%.8f,%zu,%zu,%.8f,%.8f\n", rh[k].t,
             a_eff(rh[k].n_attached) / a_eff(rh[0].n_attached),
             a_eff(rn[k].n_attached) / a_eff(rn[0].n_attached), cbrt(phi(rh[k].t) / RHO),
-            pow(phi(rn[k].t) / RHO, 0.25), rh[k].n_attached, rn[k].n_attached);
+            pow(phi(rn[k].t) / RHO, 0.25), rh[k].n_attached, rn[k].n_attached,
+            sqrt(rh[k].delta / rh[0].delta), sqrt(rn[k].delta / rn[0].delta));
   fprintf(stderr, "history: halfspace %zu -> %zu pillars, none %zu -> %zu\n", rh[0].n_attached,
           rh[nh - 1].n_attached, rn[0].n_attached, rn[nn - 1].n_attached);
   setae_discrete_free(&dh);
   setae_discrete_free(&dn);
   /* the lattice convergence of the final ratio: growing loads, growing a0/s */
-  fprintf(fc, "backing,Q0,a0_over_s,n0,n_end,ratio,theory,rel_err,seconds\n");
-  const double loads[] = {5, 15, 45, 100, 200};
+  fprintf(fc, "backing,Q0,a0_over_s,n0,n_end,ratio_count,ratio_delta,theory,rel_err_count,"
+              "rel_err_delta,seconds\n");
+  const double loads[] = {5, 15, 45, 100};
   double tl[2] = {0, T_END};
   for (int b = 0; b < 2; b++) {
     setae_backing bk = b ? SETAE_BACKING_NONE : SETAE_BACKING_HALFSPACE;
@@ -108,13 +113,14 @@ int main(int argc, char **argv) {
       if (!d) return 1;
       const setae_discrete_row *r = setae_discrete_rows(d);
       double ratio = a_eff(r[1].n_attached) / a_eff(r[0].n_attached);
+      double rd = sqrt(r[1].delta / r[0].delta);
       double sec = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
-      fprintf(fc, "%s,%g,%.4g,%zu,%zu,%.6f,%.6f,%.3e,%.2f\n", b ? "none" : "halfspace", loads[k],
-              a_eff(r[0].n_attached) / S, r[0].n_attached, r[1].n_attached, ratio, theory,
-              fabs(ratio - theory) / theory, sec);
+      fprintf(fc, "%s,%g,%.4g,%zu,%zu,%.6f,%.6f,%.6f,%.3e,%.3e,%.2f\n", b ? "none" : "halfspace",
+              loads[k], a_eff(r[0].n_attached) / S, r[0].n_attached, r[1].n_attached, ratio, rd,
+              theory, fabs(ratio - theory) / theory, fabs(rd - theory) / theory, sec);
       fflush(fc);
-      fprintf(stderr, "%s Q0 = %g: %zu -> %zu pillars, ratio %.4f (theory %.4f), %.1f s\n",
-              b ? "none" : "halfspace", loads[k], r[0].n_attached, r[1].n_attached, ratio,
+      fprintf(stderr, "%s Q0 = %g: %zu -> %zu pillars, ratio %.4f / %.4f (theory %.4f), %.1f s\n",
+              b ? "none" : "halfspace", loads[k], r[0].n_attached, r[1].n_attached, ratio, rd,
               theory, sec);
       setae_discrete_free(&d);
     }

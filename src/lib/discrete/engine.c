@@ -217,6 +217,20 @@ static int run_once(setae_discrete *d, const double *t_out, size_t n_out) {
   int st = dproblem_init(&d->pb, d->scene, d->radius, la, d->msg, sizeof d->msg);
   if (st != SETAE_OK) return st;
   d->have_pb = 1;
+  if (d->pb.control == SETAE_CONTROL_DISPLACEMENT && isfinite(d->pb.f_min)) {
+    /* does the punch reach any pillar? */
+    size_t nk = setae_protocol_nknots(d->pb.prot);
+    const double *v = setae_protocol_knot_values(d->pb.prot);
+    double vmax = -INFINITY;
+    for (size_t k = 0; k < nk; k++) vmax = fmax(vmax, v[k]);
+    if (!(vmax >= d->pb.f_min)) {
+      snprintf(d->msg, sizeof d->msg,
+               "no pillar touches the punch: its largest approach delta0 = %.6g stays below the "
+               "nearest pillar tip (f = %.6g under the punch)",
+               vmax, d->pb.f_min);
+      return SETAE_ERR_INVALID;
+    }
+  }
   if (!isfinite(d->pb.f_min)) {
     snprintf(d->msg, sizeof d->msg,
              "no pillar lies under the punch (no pillar of the %zu in the patch of radius %.6g "

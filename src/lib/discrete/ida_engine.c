@@ -52,7 +52,7 @@ typedef struct {
   int qroot;       /* the dQ/dt root is active on this piece */
   size_t nroots;
   int *rinfo;
-  unsigned char *state, *att, *switched, *pre_neg;
+  unsigned char *state, *att, *switched, *pre_neg, *nsw;
   double *W, *CW, *U, *t1, *t2, *gv;
   double delta; /* delta0 of the last consistent state */
   size_t ns_prev;
@@ -413,6 +413,11 @@ static int emit_row(irun *R, double t, const double *y, int is_event) {
   double delta, a, Q;
   size_t na;
   row_values(R, t, y, &delta, &a, &Q, &na);
+  const dresults *rs = R->res;
+  if (is_event && rs->nrows) { /* an event row that repeats the last row adds nothing */
+    const setae_discrete_row *l = &rs->rows[rs->nrows - 1];
+    if (l->t == t && l->Q == Q && l->n_attached == na) return SETAE_OK;
+  }
   return dres_row(R->res, t, delta, a, Q, na, is_event);
 }
 
@@ -505,6 +510,7 @@ static int resolve(irun *R, double t, double *y, const int *rinfo, int initial) 
   size_t n = R->n, ntouch = 0, ndet = 0, best = (size_t)-1, fails = 0;
   double *g = R->gv;
   memcpy(R->switched, R->att, n);
+  memset(R->nsw, 0, n);
   /* Schapery: t0_j is the moment P_j turned tensile; a force that jumps from compressive to
    * tensile at this instant (a neighbour left) starts its memory here */
   unsigned char *pre_neg = R->pre_neg;
@@ -567,6 +573,9 @@ static int resolve(irun *R, double t, double *y, const int *rinfo, int initial) 
       int v = R->att[j] ? past_criterion(R, y, j, delta)
                         : isfinite(pb->f[j]) &&
                               delta - pb->f[j] - R->CW[j] / pb->E > TOL_STRICT * pb->d_s;
+      /* a pillar that has switched back and forth at this instant is degenerate (P and its gap
+       * both zero to round-off): it keeps its state (checked below) */
+      if (v && R->nsw[j] >= 2) v = 0;
       if (v) {
         viol++;
         last = j;
@@ -579,12 +588,33 @@ static int resolve(irun *R, double t, double *y, const int *rinfo, int initial) 
     } else
       fails++;
     for (size_t j = 0; j < n; j++) {
-      if (fails >= 3 && j != last) continue;
+      if ((fails >= 3 && j != last) || R->nsw[j] >= 2) continue;
       if (R->att[j]) {
-        if (past_criterion(R, y, j, delta)) detach(R, y, j);
+        if (past_criterion(R, y, j, delta)) {
+          detach(R, y, j);
+          R->nsw[j]++;
+        }
       } else if (isfinite(pb->f[j]) &&
-                 delta - pb->f[j] - R->CW[j] / pb->E > TOL_STRICT * pb->d_s)
+                 delta - pb->f[j] - R->CW[j] / pb->E > TOL_STRICT * pb->d_s) {
         attach(R, y, j);
+        R->nsw[j]++;
+      }
+    }
+  }
+  { /* the held pillars must be degenerate indeed: within 1e-8 of both states */
+    double delta = y_delta(R, t, y);
+    for (size_t j = 0; j < n; j++) {
+      if (R->nsw[j] < 2) continue;
+      double P = y[R->off_P + j], gap = delta - pb->f[j] - R->CW[j] / pb->E;
+      int bad = R->att[j] ? past_criterion(R, y, j, delta) &&
+                                !(fabs(P) <= 1e-8 * pb->P_s || pb->law != SETAE_ADHESION_NONE)
+                          : gap > 1e-8 * pb->d_s;
+      if (bad) {
+        snprintf(R->d->msg, sizeof R->d->msg,
+                 "the avalanche at t = %.17g cycles on pillar %zu (P = %.3g, gap %.3g)", t, j, P,
+                 gap);
+        return SETAE_ERR_SOLVER;
+      }
     }
   }
   if (R->schap)
@@ -620,6 +650,7 @@ static int resolve(irun *R, double t, double *y, const int *rinfo, int initial) 
       if (Qt < 0) {
         S->force_jump = 1;
         S->t_jump = t;
+        S->Q_jump = Qt;
       }
     }
   }
@@ -728,6 +759,7 @@ static void free_run(irun *R) {
   free(R->att);
   free(R->switched);
   free(R->pre_neg);
+  free(R->nsw);
   free(R->W);
   free(R->CW);
   free(R->U);
@@ -774,13 +806,14 @@ static int setup(irun *R, setae_discrete *d, const double *t_out, size_t n_out) 
   R->att = setae_calloc(n, 1);
   R->switched = setae_calloc(n, 1);
   R->pre_neg = setae_calloc(n, 1);
+  R->nsw = setae_calloc(n, 1);
   R->W = setae_malloc(n * sizeof(double));
   R->CW = setae_malloc(n * sizeof(double));
   R->U = setae_malloc(n * sizeof(double));
   R->t1 = setae_malloc(n * sizeof(double));
   R->t2 = setae_malloc(n * sizeof(double));
   if (!R->y || !R->yp || !R->atol || !R->id || !R->ytmp || !R->rinfo || !R->gv || !R->state ||
-      !R->att || !R->switched || !R->pre_neg || !R->W || !R->CW || !R->U || !R->t1 || !R->t2)
+      !R->att || !R->switched || !R->pre_neg || !R->nsw || !R->W || !R->CW || !R->U || !R->t1 || !R->t2)
     return SETAE_ERR_NOMEM;
   R->ida = IDACreate(R->ctx);
   R->LS = SUNLinSolNewEmpty(R->ctx);
@@ -887,7 +920,8 @@ int dsolve_ida(setae_discrete *d, const double *t_out, size_t n_out) {
       if (R.schap)
         for (size_t j = 0; j < R.n; j++)
           if (R.rinfo[R.n + j] > 0)
-            for (size_t i = 0; i < R.m; i++) set_change |= y[R.off_v + i * R.n + j] != 0;
+            for (size_t i = 0; i < R.m; i++) /* memory below 1e-14 P_c^2 needs no restart */
+              set_change |= fabs(y[R.off_v + i * R.n + j]) > 1e-14 * pb->P_c * pb->P_c;
       if (!set_change) continue; /* a smooth minimum of Q (recorded above), or nothing to reset */
       st = emit_row(&R, t, y, 1);
       if (st == SETAE_OK) st = resolve(&R, t, y, R.rinfo, 0);
