@@ -52,7 +52,7 @@ typedef struct {
   int qroot;       /* the dQ/dt root is active on this piece */
   size_t nroots;
   int *rinfo;
-  unsigned char *state, *att, *switched, *pre_neg, *nsw, *tens_seen;
+  unsigned char *state, *att, *switched, *pre_neg, *nsw, *tens_seen, *neg_seen;
   double *W, *CW, *U, *t1, *t2, *gv;
   double delta; /* delta0 of the last consistent state */
   size_t ns_prev;
@@ -264,7 +264,8 @@ static void root_values(irun *R, double t, const double *y, const double *yp, do
     g[j] = R->att[j] ? detach_fn(R, y, j, delta) : touch_fn(R, j, delta);
   size_t o = n;
   if (R->schap) {
-    for (size_t j = 0; j < n; j++) g[o + j] = R->att[j] ? -y[R->off_P + j] / R->pb->P_s : -1;
+    for (size_t j = 0; j < n; j++)
+      g[o + j] = R->att[j] && R->tens_seen[j] ? -y[R->off_P + j] / R->pb->P_s : -1;
     o += n;
   }
   double dq = 0;
@@ -473,7 +474,7 @@ static int past_criterion(const irun *R, const double *y, size_t j, double delta
 
 static void attach(irun *R, double *y, size_t j) {
   R->att[j] = 1;
-  R->tens_seen[j] = 0;
+  R->tens_seen[j] = R->neg_seen[j] = 0;
   R->state[j] = SETAE_PILLAR_ATTACHED;
   if (R->schap)
     for (size_t i = 0; i < R->m; i++) y[R->off_v + i * R->n + j] = 0;
@@ -622,7 +623,6 @@ static int resolve(irun *R, double t, double *y, const int *rinfo, int initial) 
     for (size_t j = 0; j < n; j++) {
       if (R->att[j] && y[R->off_P + j] < 0 && !pre_neg[j])
         for (size_t i = 0; i < R->m; i++) y[R->off_v + i * n + j] = 0;
-      if (R->att[j] && y[R->off_P + j] < 0) R->tens_seen[j] = 1;
     }
   /* the event's count: net changes against the set before it */
   ndet = ntouch = 0;
@@ -708,6 +708,16 @@ static double next_break(const irun *R, double t) {
 
 static int restart(irun *R, double t) {
   double *y = N_VGetArrayPointer(R->y), *yp = N_VGetArrayPointer(R->yp);
+  /* Schapery's t0_j: the first time an attached pillar turns tensile its memory integral starts
+   * from 0 by itself (min(P, 0)^2 was 0 before), so no event is needed; a pillar that has been
+   * tensile gets its reset root armed here, and the driver restarts when an unarmed one turns
+   * compressive again (measured: 940 restarts and 11384 root evaluations against 149 events on
+   * the N = 1e4 benchmark scene with a root for every first crossing) */
+  if (R->schap)
+    for (size_t j = 0; j < R->n; j++) {
+      R->tens_seen[j] = R->att[j] && (y[R->off_P + j] < 0 || R->neg_seen[j]);
+      R->neg_seen[j] = 0;
+    }
   int st = derivatives(R, t, y, yp);
   if (st != SETAE_OK) return st;
   R->qroot = t >= R->pb->t_unload;
@@ -764,6 +774,7 @@ static void free_run(irun *R) {
   free(R->pre_neg);
   free(R->nsw);
   free(R->tens_seen);
+  free(R->neg_seen);
   free(R->W);
   free(R->CW);
   free(R->U);
@@ -812,13 +823,14 @@ static int setup(irun *R, setae_discrete *d, const double *t_out, size_t n_out) 
   R->pre_neg = setae_calloc(n, 1);
   R->nsw = setae_calloc(n, 1);
   R->tens_seen = setae_calloc(n, 1);
+  R->neg_seen = setae_calloc(n, 1);
   R->W = setae_malloc(n * sizeof(double));
   R->CW = setae_malloc(n * sizeof(double));
   R->U = setae_malloc(n * sizeof(double));
   R->t1 = setae_malloc(n * sizeof(double));
   R->t2 = setae_malloc(n * sizeof(double));
   if (!R->y || !R->yp || !R->atol || !R->id || !R->ytmp || !R->rinfo || !R->gv || !R->state ||
-      !R->att || !R->switched || !R->pre_neg || !R->nsw || !R->tens_seen || !R->W || !R->CW || !R->U || !R->t1 || !R->t2)
+      !R->att || !R->switched || !R->pre_neg || !R->nsw || !R->tens_seen || !R->neg_seen || !R->W || !R->CW || !R->U || !R->t1 || !R->t2)
     return SETAE_ERR_NOMEM;
   R->ida = IDACreate(R->ctx);
   R->LS = SUNLinSolNewEmpty(R->ctx);
@@ -915,6 +927,14 @@ int dsolve_ida(setae_discrete *d, const double *t_out, size_t n_out) {
       row_values(&R, t, y, &dl, &a, &Q, &na);
       dsum_q_candidate(S, pb, t, Q, dl);
     }
+    int rearm = 0;
+    if (R.schap)
+      for (size_t j = 0; j < R.n; j++) {
+        if (!R.att[j] || R.tens_seen[j]) continue;
+        double Pj = y[R.off_P + j];
+        if (Pj < 0) R.neg_seen[j] = 1;
+        else if (R.neg_seen[j] && Pj > 0) rearm = 1;
+      }
     if (flag == IDA_ROOT_RETURN) {
       if (IDAGetRootInfo(R.ida, R.rinfo) != IDA_SUCCESS) {
         st = ida_fail(&R, "IDAGetRootInfo", IDA_MEM_NULL, t);
@@ -922,17 +942,18 @@ int dsolve_ida(setae_discrete *d, const double *t_out, size_t n_out) {
       }
       int set_change = 0;
       for (size_t q = 0; q < R.n; q++) set_change |= R.rinfo[q] > 0;
-      /* Schapery: the first time an attached pillar turns tensile its memory integral starts
-       * from 0 by itself (min(P, 0)^2 was 0 before), so only a second tensile excursion needs
-       * the restart that sets t0_j (measured: 940 restarts against 149 events on the
-       * N = 1e4 benchmark scene before this rule) */
+      /* Schapery: a reset root is armed only for a pillar that has been tensile (see
+       * root_values), and then it needs the restart that sets t0_j */
       if (R.schap)
         for (size_t j = 0; j < R.n; j++)
-          if (R.rinfo[R.n + j] > 0) {
-            if (R.tens_seen[j]) set_change = 1;
-            R.tens_seen[j] = 1;
-          }
-      if (!set_change) continue; /* a smooth minimum of Q (recorded above), or nothing to reset */
+          if (R.rinfo[R.n + j] > 0) set_change = 1;
+      if (!set_change) { /* a smooth minimum of Q (recorded above) */
+        if (rearm) {
+          st = restart(&R, t);
+          need_first = 1;
+        }
+        continue;
+      }
       st = emit_row(&R, t, y, 1);
       if (st == SETAE_OK) st = resolve(&R, t, y, R.rinfo, 0);
       if (st == SETAE_OK) st = emit_row(&R, t, y, 1);
@@ -951,6 +972,7 @@ int dsolve_ida(setae_discrete *d, const double *t_out, size_t n_out) {
       if (R.done) break;
       st = restart(&R, t);
       need_first = 1;
+      rearm = 0;
     } else if (flag == IDA_TSTOP_RETURN) {
       if (t >= pb->t_run_end) break;
       if (fabs(t - pb->t_unload) <= 0) {
@@ -974,6 +996,12 @@ int dsolve_ida(setae_discrete *d, const double *t_out, size_t n_out) {
         R.ended_free = 1;
         break;
       }
+      st = restart(&R, t);
+      need_first = 1;
+      rearm = 0;
+    }
+    if (rearm && st == SETAE_OK && !R.done) { /* arm the reset root of a pillar that has been
+                                               * tensile and is compressive again */
       st = restart(&R, t);
       need_first = 1;
     }
