@@ -153,7 +153,13 @@ int dproblem_init(dproblem *pb, const setae_scene *scene, double radius,
     setae_toeplitz_patch patch = {imin, imax, jmin, jmax, n, setae_lattice_i(pb->L),
                                   setae_lattice_j(pb->L)};
     pb->dense = linalg == SETAE_DISCRETE_LINALG_DENSE;
-    st = setae_toeplitz_create_table(&patch, tt, pb->dense ? SETAE_TOEPLITZ_DENSE : 0u,
+    /* FFTW_MEASURE above 4000 pillars: its planning (about a second at N = 1e4) pays for
+     * itself in the tens of thousands of products of a run (N = 1e4 benchmark scene: 82 s with
+     * ESTIMATE, 62 s with MEASURE) */
+    unsigned fl = pb->dense ? SETAE_TOEPLITZ_DENSE
+                  : n > 4000 ? SETAE_TOEPLITZ_MEASURE
+                             : 0u;
+    st = setae_toeplitz_create_table(&patch, tt, fl,
                                      &pb->plan);
   }
   free(tl);
