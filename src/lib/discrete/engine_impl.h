@@ -80,6 +80,13 @@ typedef struct {
   void *vx, *vb; /* N_Vector */
   double *work, *work2;
   double pcg_tol; /* relative residual of the inner solves */
+  /* the PCG preconditioner: T. Chan's optimal circulant of C on the index box (P x Q) */
+  void *pc_fwd, *pc_inv; /* fftw_plan */
+  double *pc_grid, *pc_lam;
+  void *pc_spec; /* fftw_complex */
+  size_t pc_P, pc_Q;
+  long pc_i0, pc_j0;
+  int precond; /* 1 when the preconditioner is in use */
   long solves, krylov_iters, products;
   char msg[200];
 } dlinsys;

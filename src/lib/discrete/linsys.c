@@ -3,7 +3,18 @@
  * FFT path: SUNDIALS' PCG on the masked operator M C M + (I - M) (M the attached mask), whose
  * products are FFT products (setae/toeplitz.h); it is symmetric positive definite when C is, and
  * with the right-hand side zero off S its solution is C_SS^{-1} b_S, zero off S, so all vectors
- * keep the full length N while the set changes. */
+ * keep the full length N while the set changes.
+ * Its preconditioner is T. Chan's optimal circulant of C on the index box of the patch (P x Q
+ * sites, the box's own size, no padding), applied to the attached pillars:
+ *     z = M F^{-1} (F(M r) / lambda) + (I - M) r,
+ *     lambda(q) = sum_d c(d) w(d) e^{-i q.d},  w(d) = (P - |d_i|)(Q - |d_j|)/(P Q),
+ * the Rayleigh quotients of the box's block-Toeplitz matrix at the Fourier vectors, so lambda > 0
+ * for a positive definite C (checked; the preconditioner is dropped otherwise). It is the
+ * inverse of the whole box's compliance up to the circulant's wrap-around: on a large compact
+ * contact set it carries the long-range part of the kernel (1/(pi d) on a half-space), which is
+ * what makes C_SS ill-conditioned as the contact grows, at a quarter of a product's FFT size.
+ * Measured in validation/README (discrete engine). */
+#include <fftw3.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_linalg.h>
 #include <math.h>
@@ -18,6 +29,94 @@
 #include "util/fault.h"
 
 #define DLS_PCG_TOL 1e-12 /* relative 2-norm residual of an inner PCG solve */
+
+static int dls_psolve(void *data, N_Vector r, N_Vector z, realtype tol, int lr) {
+  (void)tol;
+  (void)lr;
+  dlinsys *ls = data;
+  const double *rr = N_VGetArrayPointer(r);
+  double *zz = N_VGetArrayPointer(z);
+  const setae_lattice_sites *L = ls->pb->L;
+  const long *li = setae_lattice_i(L), *lj = setae_lattice_j(L);
+  size_t P = ls->pc_P, Q = ls->pc_Q, n = ls->n;
+  memset(ls->pc_grid, 0, P * Q * sizeof *ls->pc_grid);
+  for (size_t k = 0; k < n; k++)
+    if (ls->att[k])
+      ls->pc_grid[(size_t)(li[k] - ls->pc_i0) * Q + (size_t)(lj[k] - ls->pc_j0)] = rr[k];
+  fftw_execute((fftw_plan)ls->pc_fwd);
+  fftw_complex *sp = ls->pc_spec;
+  size_t Qh = Q / 2 + 1;
+  for (size_t a = 0; a < P * Qh; a++) {
+    sp[a][0] *= ls->pc_lam[a];
+    sp[a][1] *= ls->pc_lam[a];
+  }
+  fftw_execute((fftw_plan)ls->pc_inv);
+  for (size_t k = 0; k < n; k++) {
+    double v = ls->att[k] ? ls->pc_grid[(size_t)(li[k] - ls->pc_i0) * Q + (size_t)(lj[k] - ls->pc_j0)]
+                          : rr[k];
+    if (!isfinite(v)) return -1;
+    zz[k] = v;
+  }
+  return 0;
+}
+
+/* The smallest 2^a 3^b 5^c >= n (FFTW is slow on large prime sizes: the box of a patch of
+ * radius 113 s is 227 = prime). */
+static size_t good_size(size_t n) {
+  for (size_t m = n;; m++) {
+    size_t k = m;
+    while (k % 2 == 0) k /= 2;
+    while (k % 3 == 0) k /= 3;
+    while (k % 5 == 0) k /= 5;
+    if (k == 1) return m;
+  }
+}
+
+/* Builds the circulant preconditioner (FFT path). Returns SETAE_OK also when it is not used
+ * (precond = 0: a non-positive eigenvalue, or SETAE_DISCRETE_NO_PRECOND in the environment for
+ * the benchmark's comparison). */
+static int dls_precond_init(dlinsys *ls) {
+  const dproblem *pb = ls->pb;
+  long imin, imax, jmin, jmax;
+  setae_lattice_bounds(pb->L, &imin, &imax, &jmin, &jmax);
+  /* the box is P0 x Q0; the torus P x Q is the next FFT-friendly size: the folded sequence's DFT
+   * at q = 2 pi k/P is still the Rayleigh quotient f_q^* T f_q / (P0 Q0) > 0 */
+  size_t P0 = (size_t)(imax - imin + 1), Q0 = (size_t)(jmax - jmin + 1);
+  size_t P = good_size(P0), Q = good_size(Q0), Qh = Q / 2 + 1;
+  ls->pc_P = P;
+  ls->pc_Q = Q;
+  ls->pc_i0 = imin;
+  ls->pc_j0 = jmin;
+  if (getenv("SETAE_DISCRETE_NO_PRECOND")) return SETAE_OK;
+  ls->pc_grid = setae_fault_fire(SETAE_FAULT_ALLOC) ? NULL : fftw_malloc(P * Q * sizeof(double));
+  ls->pc_spec = setae_fault_fire(SETAE_FAULT_ALLOC) ? NULL : fftw_malloc(P * Qh * sizeof(fftw_complex));
+  ls->pc_lam = setae_malloc(P * Qh * sizeof *ls->pc_lam);
+  if (!ls->pc_grid || !ls->pc_spec || !ls->pc_lam) return SETAE_ERR_NOMEM;
+  unsigned rigor = pb->n > 4000 ? FFTW_MEASURE : FFTW_ESTIMATE; /* as the product's plan */
+  ls->pc_fwd = fftw_plan_dft_r2c_2d((int)P, (int)Q, ls->pc_grid, ls->pc_spec, rigor);
+  ls->pc_inv = fftw_plan_dft_c2r_2d((int)P, (int)Q, ls->pc_spec, ls->pc_grid, rigor);
+  if (!ls->pc_fwd || !ls->pc_inv) return SETAE_ERR_NOMEM;
+  /* the weighted kernel folded onto the P x Q torus */
+  memset(ls->pc_grid, 0, P * Q * sizeof *ls->pc_grid);
+  for (long di = -(long)P0 + 1; di <= (long)P0 - 1; di++)
+    for (long dj = -(long)Q0 + 1; dj <= (long)Q0 - 1; dj++) {
+      double w = (double)(P0 - (size_t)labs(di)) * (double)(Q0 - (size_t)labs(dj)) /
+                 ((double)P0 * (double)Q0);
+      size_t a = (size_t)((di % (long)P + (long)P) % (long)P);
+      size_t b = (size_t)((dj % (long)Q + (long)Q) % (long)Q);
+      ls->pc_grid[a * Q + b] += w * setae_toeplitz_kernel(pb->plan, di, dj);
+    }
+  fftw_execute((fftw_plan)ls->pc_fwd);
+  fftw_complex *sp = ls->pc_spec;
+  double scale = 1.0 / ((double)P * (double)Q);
+  for (size_t a = 0; a < P * Qh; a++) {
+    double lam = sp[a][0];
+    if (!(lam > 0) || !isfinite(lam)) return SETAE_OK; /* not positive: no preconditioner */
+    ls->pc_lam[a] = scale / lam;
+  }
+  ls->precond = 1;
+  return SETAE_OK;
+}
 
 static int dls_atimes(void *data, N_Vector v, N_Vector z) {
   dlinsys *ls = data;
@@ -56,11 +155,13 @@ int dls_init(dlinsys *ls, dproblem *pb, void *sunctx) {
     ls->vx = N_VNew_Serial((sunindextype)n, (SUNContext)sunctx);
     ls->vb = ls->vx ? N_VNew_Serial((sunindextype)n, (SUNContext)sunctx) : NULL;
     if (!ls->vb) goto nomem;
-    SUNLinearSolver S = SUNLinSol_PCG((N_Vector)ls->vx, SUN_PREC_NONE,
+    if (dls_precond_init(ls) != SETAE_OK) goto nomem;
+    SUNLinearSolver S = SUNLinSol_PCG((N_Vector)ls->vx, ls->precond ? SUN_PREC_LEFT : SUN_PREC_NONE,
                                       (int)(n < 100000 ? n + 10 : 100000), (SUNContext)sunctx);
     if (!S) goto nomem;
     ls->pcg = S;
-    if (SUNLinSolSetATimes(S, ls, dls_atimes) != SUNLS_SUCCESS ||
+    if ((ls->precond && SUNLinSolSetPreconditioner(S, ls, NULL, dls_psolve) != SUNLS_SUCCESS) ||
+        SUNLinSolSetATimes(S, ls, dls_atimes) != SUNLS_SUCCESS ||
         SUNLinSolInitialize(S) != SUNLS_SUCCESS || SUNLinSolSetup(S, NULL) != SUNLS_SUCCESS)
       goto nomem;
   }
@@ -82,6 +183,13 @@ void dls_free(dlinsys *ls) {
   if (ls->pcg) SUNLinSolFree((SUNLinearSolver)ls->pcg);
   if (ls->vx) N_VDestroy((N_Vector)ls->vx);
   if (ls->vb) N_VDestroy((N_Vector)ls->vb);
+  if (ls->pc_fwd) fftw_destroy_plan((fftw_plan)ls->pc_fwd);
+  if (ls->pc_inv) fftw_destroy_plan((fftw_plan)ls->pc_inv);
+  if (ls->pc_grid) fftw_free(ls->pc_grid);
+  if (ls->pc_spec) fftw_free(ls->pc_spec);
+  free(ls->pc_lam);
+  ls->pc_fwd = ls->pc_inv = ls->pc_spec = NULL;
+  ls->pc_grid = ls->pc_lam = NULL;
   ls->att = NULL;
   ls->idx = NULL;
   ls->ones = ls->work = ls->work2 = ls->fac = NULL;
