@@ -346,7 +346,14 @@ static int consistent(irun *R, double t, double *y) {
 
 /* yp from a consistent y: u', v' from their ODEs, P' (and delta0') from the derivative of the
  * constraints (one more solve). */
+static int derivatives_at(irun *R, double t, const double *y, double *yp);
 static int derivatives(irun *R, double t, const double *y, double *yp) {
+  R->ls.pcg_tol = R->newton_tol;
+  int st = derivatives_at(R, t, y, yp);
+  R->ls.pcg_tol = R->state_tol;
+  return st;
+}
+static int derivatives_at(irun *R, double t, const double *y, double *yp) {
   (void)t;
   const dproblem *pb = R->pb;
   size_t n = R->n;
@@ -802,13 +809,15 @@ static int setup(irun *R, setae_discrete *d, const double *t_out, size_t n_out) 
   R->off_d = R->off_P + n;
   R->neq = R->off_d + (R->has_d ? 1 : 0);
   R->nroots = n + (R->schap ? n : 0) + 1;
-  R->state_tol = 1e-12;
-  /* the Newton corrections need far less than the consistent states: IDA's own test on them
-   * is at rtol; 1e-2 rtol (at most 1e-8) keeps the inner error out of the result (measured in
-   * validation/README: the events move by < 1e-14 against 1e-12) */
-  R->newton_tol = fmin(1e-8, 1e-2 * d->rtol);
+  /* inner PCG tolerances (FFT path): the consistent states to 1e-4 rtol (at least 1e-12, at
+   * most 1e-9), the Newton corrections and the derivatives y' (a predictor) to rtol/10 (at most
+   * 1e-8): IDA's own tests are at rtol; measured on the N = 1e4 benchmark scene, the events
+   * moved by < 1e-13 relative against 1e-12 everywhere */
+  R->state_tol = fmax(1e-12, fmin(1e-9, 1e-4 * d->rtol));
+  R->newton_tol = fmin(1e-8, 0.1 * d->rtol);
   if (SUNContext_Create(NULL, &R->ctx) != 0) return SETAE_ERR_NOMEM;
   if (dls_init(&R->ls, pb, R->ctx) != SETAE_OK) return SETAE_ERR_NOMEM;
+  R->ls.pcg_tol = R->state_tol;
   sunindextype neq = (sunindextype)R->neq;
   R->y = N_VNew_Serial(neq, R->ctx);
   R->yp = N_VNew_Serial(neq, R->ctx);
