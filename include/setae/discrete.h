@@ -52,12 +52,14 @@ typedef enum {
 } setae_discrete_method;
 
 typedef enum {
-  SETAE_DISCRETE_LINALG_AUTO = 0, /* dense below SETAE_DISCRETE_DENSE_CROSSOVER pillars */
+  SETAE_DISCRETE_LINALG_AUTO = 0, /* dense up to SETAE_DISCRETE_DENSE_CROSSOVER pillars (the
+                                   * benchmark: dense 0.21 s / FFT 0.41 s at N = 293, 5.3 s /
+                                   * 2.7 s at N = 997, CPU) */
   SETAE_DISCRETE_LINALG_DENSE = 1,
   SETAE_DISCRETE_LINALG_FFT = 2
 } setae_discrete_linalg;
 
-#define SETAE_DISCRETE_DENSE_CROSSOVER 1500u
+#define SETAE_DISCRETE_DENSE_CROSSOVER 500u
 
 /* Pillar states. */
 typedef enum {
