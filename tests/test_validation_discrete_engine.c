@@ -324,7 +324,47 @@ static void check_cycles(void) {
   setae_scene_free(&sc);
 }
 
+/* ---- force control to tension: the pull-off jump is reported, and Q is followed until then -- */
+static void check_force_jump(void) {
+  const double Pc = 0.3;
+  double tt[3] = {0, 5, 25}, vv[3] = {20, 20, -40};
+  setae_protocol *p = NULL;
+  setae_protocol_create_table(SETAE_CONTROL_FORCE, 3, tt, vv, &p);
+  setae_protocol *pp = setae_protocol_clone(p);
+  setae_scene *sc = make_scene(SETAE_BACKING_HALFSPACE, NAN, 30, 190, p, SETAE_ADHESION_PC, Pc);
+  CHECK(sc != NULL && pp != NULL);
+  if (!sc || !pp) return;
+  double times[101];
+  for (int k = 0; k < 101; k++) times[k] = 0.25 * k;
+  setae_discrete *d = run(sc, 1e-9, 101, times, 0);
+  CHECK(d != NULL);
+  if (d) {
+    const setae_discrete_summary *Sm = setae_discrete_get_summary(d);
+    CHECK(Sm->force_jump == 1 && Sm->detached == 1);
+    CHECK(isfinite(Sm->t_jump) && Sm->t_jump > 5 && Sm->t_jump < 25);
+    CHECK(Sm->t_end == Sm->t_jump);
+    CHECK_CLOSE(Sm->Q_jump, setae_protocol_value(pp, Sm->t_jump), 1e-12);
+    /* until the jump the force is the table's; the tensile force carried just before it is at
+     * most n_contact_max P_c */
+    size_t nr = setae_discrete_nrows(d), nq = 0;
+    const setae_discrete_row *rw = setae_discrete_rows(d);
+    for (size_t r = 0; r < nr; r++) {
+      if (rw[r].t <= 0 || rw[r].t >= Sm->t_jump) continue;
+      CHECK_CLOSE(rw[r].Q, setae_protocol_value(pp, rw[r].t), 1e-9);
+      nq++;
+    }
+    CHECK(nq > 20);
+    CHECK(-Sm->Q_jump <= (double)Sm->n_contact_max * Pc * (1 + 1e-9));
+    printf("force jump: t_jump = %.12g, Q_jump = %.12g, %zu detach events, largest avalanche %zu\n",
+           Sm->t_jump, Sm->Q_jump, Sm->detach_events, Sm->largest_avalanche);
+  }
+  setae_protocol_free(&pp);
+  setae_discrete_free(&d);
+  setae_scene_free(&sc);
+}
+
 int main(void) {
+  check_force_jump();
   check_none_slp();
   check_step_correspondence(SETAE_BACKING_HALFSPACE, NAN);
   check_step_correspondence(SETAE_BACKING_LAYER, 10.0);
