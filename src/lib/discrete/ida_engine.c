@@ -301,41 +301,56 @@ static int hist_product(irun *R, const double *u, double *CU) {
   return dls_product(&R->ls, R->U, CU);
 }
 
-/* Forces (and delta0 under force control) on the current set, from u at time t; then CW for the
- * tips. y holds u (and v); P and delta are written into y. Under force control with no pillar
- * attached it is not called. */
-static int consistent(irun *R, double t, double *y) {
+/* The forces X of the constraint rho C_SS X_S = E (d - g)_S - CU_S on the attached set (X = 0
+ * off it), with d given (prescribed delta0, or its rate) or, under force control, such that
+ * sum X = q (the force, or its rate); d is written to *d_out. g is f for a state, NULL (0) for
+ * the derivatives. */
+static int set_forces(irun *R, const double *CU, const double *g, double d_given, double q,
+                      double *X, double *d_out) {
   const dproblem *pb = R->pb;
   size_t n = R->n;
-  double *CU = R->t2, *rhs = R->t1, *P = y + R->off_P;
-  int st = dls_set_active(&R->ls, R->att);
-  if (st == SETAE_OK) st = hist_product(R, y, CU);
-  if (st != SETAE_OK) return st;
+  double *rhs = R->t1;
+  int st;
   if (R->has_d && !R->dpres) {
     const double *y1;
-    for (size_t k = 0; k < n; k++) rhs[k] = R->att[k] ? -pb->E * pb->f[k] - CU[k] : 0;
+    for (size_t k = 0; k < n; k++) rhs[k] = R->att[k] ? -pb->E * (g ? g[k] : 0) - CU[k] : 0;
     st = dls_ones(&R->ls, &y1);
-    if (st == SETAE_OK) st = dls_solve(&R->ls, rhs, P);
+    if (st == SETAE_OK) st = dls_solve(&R->ls, rhs, X);
     if (st != SETAE_OK) return st;
     double s0 = 0, s1 = 0;
     for (size_t k = 0; k < n; k++)
       if (R->att[k]) {
-        s0 += P[k];
+        s0 += X[k];
         s1 += y1[k];
       }
-    double delta = (pb->rho * q_target(R, t) - s0) / (pb->E * s1);
-    for (size_t k = 0; k < n; k++) P[k] = R->att[k] ? (P[k] + pb->E * delta * y1[k]) / pb->rho : 0;
-    y[R->off_d] = delta;
-    R->delta = delta;
+    double d = (pb->rho * q - s0) / (pb->E * s1);
+    for (size_t k = 0; k < n; k++) X[k] = R->att[k] ? (X[k] + pb->E * d * y1[k]) / pb->rho : 0;
+    *d_out = d;
   } else {
-    double delta = R->dpres ? delta_presc(R, t) : 0;
-    if (R->has_d) y[R->off_d] = delta;
-    R->delta = delta;
-    for (size_t k = 0; k < n; k++) rhs[k] = R->att[k] ? pb->E * (delta - pb->f[k]) - CU[k] : 0;
-    st = dls_solve(&R->ls, rhs, P);
+    for (size_t k = 0; k < n; k++)
+      rhs[k] = R->att[k] ? pb->E * (d_given - (g ? g[k] : 0)) - CU[k] : 0;
+    st = dls_solve(&R->ls, rhs, X);
     if (st != SETAE_OK) return st;
-    for (size_t k = 0; k < n; k++) P[k] /= pb->rho;
+    for (size_t k = 0; k < n; k++) X[k] /= pb->rho;
+    *d_out = d_given;
   }
+  return SETAE_OK;
+}
+
+/* Forces (and delta0 under force control) on the current set, from u at time t; then CW for the
+ * tips. y holds u (and v); P and delta are written into y. Under force control with no pillar
+ * attached it is not called. */
+static int consistent(irun *R, double t, double *y) {
+  size_t n = R->n;
+  double *P = y + R->off_P, delta;
+  int st = dls_set_active(&R->ls, R->att);
+  if (st == SETAE_OK) st = hist_product(R, y, R->t2);
+  if (st == SETAE_OK)
+    st = set_forces(R, R->t2, R->pb->f, R->dpres ? delta_presc(R, t) : 0,
+                    R->has_d && !R->dpres ? q_target(R, t) : 0, P, &delta);
+  if (st != SETAE_OK) return st;
+  if (R->has_d) y[R->off_d] = delta;
+  R->delta = delta;
   for (size_t k = 0; k < n; k++)
     if (!isfinite(P[k])) {
       snprintf(R->d->msg, sizeof R->d->msg, "non-finite pillar force at t = %.17g", t);
@@ -345,15 +360,8 @@ static int consistent(irun *R, double t, double *y) {
 }
 
 /* yp from a consistent y: u', v' from their ODEs, P' (and delta0') from the derivative of the
- * constraints (one more solve). */
-static int derivatives_at(irun *R, double t, const double *y, double *yp);
+ * constraints (one more solve, to the Newton tolerance: y' is IDA's predictor). */
 static int derivatives(irun *R, double t, const double *y, double *yp) {
-  R->ls.pcg_tol = R->newton_tol;
-  int st = derivatives_at(R, t, y, yp);
-  R->ls.pcg_tol = R->state_tol;
-  return st;
-}
-static int derivatives_at(irun *R, double t, const double *y, double *yp) {
   (void)t;
   const dproblem *pb = R->pb;
   size_t n = R->n;
@@ -368,33 +376,15 @@ static int derivatives_at(irun *R, double t, const double *y, double *yp) {
         double pm = P[k] < 0 ? P[k] : 0;
         yp[q] = (pm * pm - y[q]) / pb->theta[i];
       }
-  double *CU = R->t2, *rhs = R->t1, *Pp = yp + R->off_P;
-  int st = hist_product(R, yp, CU);
-  if (st != SETAE_OK) return st;
-  if (R->has_d && !R->dpres) {
-    const double *y1;
-    for (size_t k = 0; k < n; k++) rhs[k] = R->att[k] ? -CU[k] : 0;
-    st = dls_ones(&R->ls, &y1);
-    if (st == SETAE_OK) st = dls_solve(&R->ls, rhs, Pp);
-    if (st != SETAE_OK) return st;
-    double s0 = 0, s1 = 0;
-    for (size_t k = 0; k < n; k++)
-      if (R->att[k]) {
-        s0 += Pp[k];
-        s1 += y1[k];
-      }
-    double dd = (pb->rho * dproblem_rate(pb, R->piece) - s0) / (pb->E * s1);
-    for (size_t k = 0; k < n; k++) Pp[k] = R->att[k] ? (Pp[k] + pb->E * dd * y1[k]) / pb->rho : 0;
-    yp[R->off_d] = dd;
-  } else {
-    double dd = R->dpres ? delta_rate(R) : 0;
-    if (R->has_d) yp[R->off_d] = dd;
-    for (size_t k = 0; k < n; k++) rhs[k] = R->att[k] ? pb->E * dd - CU[k] : 0;
-    st = dls_solve(&R->ls, rhs, Pp);
-    if (st != SETAE_OK) return st;
-    for (size_t k = 0; k < n; k++) Pp[k] /= pb->rho;
-  }
-  return SETAE_OK;
+  double dd;
+  R->ls.pcg_tol = R->newton_tol;
+  int st = hist_product(R, yp, R->t2);
+  if (st == SETAE_OK)
+    st = set_forces(R, R->t2, NULL, R->dpres ? delta_rate(R) : 0,
+                    R->has_d && !R->dpres ? dproblem_rate(pb, R->piece) : 0, yp + R->off_P, &dd);
+  R->ls.pcg_tol = R->state_tol;
+  if (st == SETAE_OK && R->has_d) yp[R->off_d] = dd;
+  return st;
 }
 
 /* ---- output --------------------------------------------------------------------------------- */
