@@ -47,6 +47,26 @@ void dsum_q_candidate(setae_discrete_summary *S, const dproblem *pb, double t, d
   }
 }
 
+void dsum_event(setae_discrete_summary *S, double t, size_t ns, size_t *ns_prev, size_t ntouch,
+                size_t ndet, double delta, double Q) {
+  if (ns > S->n_contact_max) S->n_contact_max = ns;
+  if (ntouch) S->touch_events++;
+  if (ndet) {
+    S->detach_events++;
+    if (ndet > S->largest_avalanche) S->largest_avalanche = ndet;
+    if (isnan(S->t_inc)) {
+      S->t_inc = t;
+      S->delta_inc = delta;
+      S->Q_inc = Q;
+    }
+  }
+  if (ns == 0 && *ns_prev > 0) {
+    S->t_end = t;
+    S->delta_end = delta;
+  }
+  *ns_prev = ns;
+}
+
 int dres_row(dresults *r, double t, double delta, double a, double Q, size_t natt, int is_event) {
   setae_discrete_row *nr = setae_grow(r->rows, &r->caprows, r->nrows, sizeof *r->rows);
   if (!nr) return SETAE_ERR_NOMEM;

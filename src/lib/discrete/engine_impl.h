@@ -149,6 +149,11 @@ int dsolve_recurrence(setae_discrete *d, const double *t_out, size_t n_out);
 
 /* Shared by both integrators: Q-minimum bookkeeping and the summary's event fields. */
 void dsum_reset(setae_discrete_summary *S);
+/* The summary's bookkeeping of one event instant: ns pillars attached after it (*ns_prev before),
+ * ntouch / ndet net touches and detachments, delta0 and Q after it (Q_inc is the force once the
+ * first detachment has happened). */
+void dsum_event(setae_discrete_summary *S, double t, size_t ns, size_t *ns_prev, size_t ntouch,
+                size_t ndet, double delta, double Q);
 /* A candidate for the pull-off (t >= t_m only). */
 void dsum_q_candidate(setae_discrete_summary *S, const dproblem *pb, double t, double Q,
                       double delta);

@@ -629,32 +629,18 @@ static int resolve(irun *R, double t, double *y, const int *rinfo, int initial) 
   }
   size_t ns = 0;
   for (size_t j = 0; j < n; j++) ns += R->att[j];
-  if (ns > S->n_contact_max) S->n_contact_max = ns;
-  if (ntouch) S->touch_events++;
-  if (ndet) {
-    S->detach_events++;
-    if (ndet > S->largest_avalanche) S->largest_avalanche = ndet;
-    if (isnan(S->t_inc)) {
-      S->t_inc = t;
-      S->delta_inc = y_delta(R, t, y);
-      double Q = 0;
-      for (size_t j = 0; j < n; j++) Q += y[R->off_P + j];
-      S->Q_inc = Q;
+  double Q = 0;
+  for (size_t j = 0; j < n; j++) Q += y[R->off_P + j];
+  size_t ns_before = R->ns_prev;
+  dsum_event(S, t, ns, &R->ns_prev, ntouch, ndet, y_delta(R, t, y), Q);
+  if (ns == 0 && ns_before > 0 && R->has_d && !R->dpres) {
+    double Qt = q_target(R, t);
+    if (Qt < 0) { /* the remaining pillars could not carry the tensile force: the jump */
+      S->force_jump = 1;
+      S->t_jump = t;
+      S->Q_jump = Qt;
     }
   }
-  if (ns == 0 && R->ns_prev > 0) {
-    S->t_end = t;
-    S->delta_end = y_delta(R, t, y);
-    if (R->has_d && !R->dpres) {
-      double Qt = q_target(R, t);
-      if (Qt < 0) {
-        S->force_jump = 1;
-        S->t_jump = t;
-        S->Q_jump = Qt;
-      }
-    }
-  }
-  R->ns_prev = ns;
   return SETAE_OK;
 }
 

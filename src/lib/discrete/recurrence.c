@@ -351,25 +351,12 @@ static int resolve(rrun *R, int initial) {
   }
   size_t ns = 0;
   for (size_t j = 0; j < n; j++) ns += R->att[j];
-  if (ns > S->n_contact_max) S->n_contact_max = ns;
-  if (ntouch) S->touch_events++;
-  if (ndet) {
-    S->detach_events++;
-    if (ndet > S->largest_avalanche) S->largest_avalanche = ndet;
-    if (isnan(S->t_inc)) {
-      double dl, a, Q;
-      size_t na;
-      row_values(R, &dl, &a, &Q, &na);
-      S->t_inc = R->t;
-      S->delta_inc = dl;
-      S->Q_inc = Q;
-    }
+  {
+    double dl, a, Q;
+    size_t na;
+    row_values(R, &dl, &a, &Q, &na);
+    dsum_event(S, R->t, ns, &R->ns_prev, ntouch, ndet, delta_at(R, R->t), Q);
   }
-  if (ns == 0 && R->ns_prev > 0) {
-    S->t_end = R->t;
-    S->delta_end = delta_at(R, R->t);
-  }
-  R->ns_prev = ns;
   return SETAE_OK;
 }
 
