@@ -121,7 +121,9 @@ void setae_discrete_free(setae_discrete **d);
 int setae_discrete_set_rtol(setae_discrete *d, double rtol);
 int setae_discrete_set_method(setae_discrete *d, setae_discrete_method m);
 int setae_discrete_set_linalg(setae_discrete *d, setae_discrete_linalg l);
-/* Recurrence: the number of steps per unit of the shortest time scale (default 20), and a cap. */
+/* Recurrence: the number of steps per unit of the shortest time scale (default 20). The cap on
+ * the steps of a run, either integrator (default 2e5; exceeding it fails the run with
+ * IDA_TOO_MUCH_WORK, or SETAE_ERR_SOLVER with a message for the recurrence). */
 int setae_discrete_set_steps_per_scale(setae_discrete *d, double k);
 int setae_discrete_set_max_steps(setae_discrete *d, long max_steps);
 /* Explicit output times (sorted, >= 0), replacing the scene's n equally spaced ones. */

@@ -124,7 +124,8 @@ int setae_discrete_create(const setae_scene *scene, setae_discrete **out, char *
   d->method = SETAE_DISCRETE_AUTO;
   d->linalg = SETAE_DISCRETE_LINALG_AUTO;
   d->steps_per_scale = 20;
-  d->max_steps = 2000000;
+  d->max_steps = 200000; /* a run of 1e5 pillars takes ~2e3 steps; a law that never lets go
+                           * (P_c = 1e20) fails here in seconds, not minutes */
   d->event_rows = 1;
   d->radius = da.radius;
   d->radius_auto = isnan(da.radius);
