@@ -6,8 +6,9 @@
  *     a detachment: Q falls between them) to 1e-8;
  *  2. correspondence (loading, any backing): a displacement step held gives P(t) = Psi(t) P^e with
  *     P^e the elastic solution at E_inf* (setae_contact_solve_dense, block principal pivoting);
- *     halfspace and layer, forces per pillar and the contact count to 1e-8. Under force control,
- *     backing none, the state at t is the elastic one at the load Phi(t) Q_max: delta0(t) to 1e-8;
+ *     halfspace and layer, forces per pillar and the contact count to 1e-8. Under force control
+ *     (backing none, and half-space with a contact that grows by creep) the displacements at t
+ *     are the elastic ones at the load Phi(t) Q_max: delta0(t) to 1e-8, the contact set exactly;
  *  6. a load-unload-reload table with halfspace backing and law pc: at every output time no free
  *     pillar is above the punch surface, no free pillar carries a force, and no attached one is
  *     below -P_c. */
@@ -276,6 +277,95 @@ static void check_force_creep(void) {
   setae_scene_free(&sc);
 }
 
+/* ---- 2c: force control with half-space backing: a growing contact set. The displacements at t
+ * are the elastic ones (E_inf*, non-adhesive LCP) at the load Phi(t) Q0 (the elastic forces are
+ * then Phi * dP, not P: P is their relaxation convolution, checked on the held step above); the
+ * elastic depth for a load is found by bisection on delta0 over dense LCP solves (Q^e(delta0) is
+ * continuous and increasing). delta0(t) to 1e-8 and the contact count exactly. -------------- */
+static double lcp_force(setae_toeplitz *plan, size_t n, const double *f, double d, double *P) {
+  double *h = xmalloc(n * sizeof *h);
+  for (size_t j = 0; j < n; j++) h[j] = d - f[j];
+  setae_contact_stats cs;
+  int st = setae_contact_solve_dense(plan, n, 1 / E, h, NULL, P, &cs);
+  free(h);
+  if (st != SETAE_OK) return NAN;
+  double q = 0;
+  for (size_t j = 0; j < n; j++) q += P[j];
+  return q;
+}
+
+static void check_force_creep_halfspace(void) {
+  const double Q0 = 12, R = 190, rad = 30;
+  double tt[2] = {0, 12}, vv[2] = {Q0, Q0};
+  setae_protocol *p = NULL;
+  setae_protocol_create_table(SETAE_CONTROL_FORCE, 2, tt, vv, &p);
+  setae_scene *sc = make_scene(SETAE_BACKING_HALFSPACE, NAN, rad, R, p, SETAE_ADHESION_NONE, 0);
+  CHECK(sc != NULL);
+  if (!sc) return;
+  double times[7] = {0, 1, 2, 4, 6, 9, 12};
+  setae_discrete *d = run(sc, 1e-11, 7, times, 1);
+  CHECK(d != NULL);
+  if (!d) {
+    setae_scene_free(&sc);
+    return;
+  }
+  const setae_lattice_sites *Ls = setae_discrete_sites(d);
+  size_t n = setae_lattice_n(Ls);
+  const double *x = setae_lattice_x(Ls), *y = setae_lattice_y(Ls);
+  long imin, imax, jmin, jmax;
+  setae_lattice_bounds(Ls, &imin, &imax, &jmin, &jmax);
+  long di = imax - imin, dj = jmax - jmin;
+  size_t ni = (size_t)(2 * di + 1), nj = (size_t)(2 * dj + 1);
+  double *tl = xmalloc(ni * nj * sizeof *tl), *tab = xmalloc(ni * nj * sizeof *tab);
+  setae_backing_spec spec = {SETAE_BACKING_HALFSPACE, NAN, NU};
+  CHECK(setae_lattice_compliance_table(Ls, c0_of(), &spec, di, dj, tl) == SETAE_OK);
+  for (size_t b2 = 0; b2 < nj; b2++)
+    for (size_t a = 0; a < ni; a++) tab[a * nj + b2] = tl[b2 * ni + a];
+  setae_toeplitz_patch patch = {imin, imax, jmin, jmax, n, setae_lattice_i(Ls), setae_lattice_j(Ls)};
+  setae_toeplitz *plan = NULL;
+  CHECK(setae_toeplitz_create_table(&patch, tab, SETAE_TOEPLITZ_DENSE, &plan) == SETAE_OK);
+  double *f = xmalloc(n * sizeof *f), *Pe = xmalloc(n * sizeof *Pe);
+  for (size_t j = 0; j < n; j++) f[j] = (x[j] * x[j] + y[j] * y[j]) / (2 * R);
+  const setae_discrete_row *rw = setae_discrete_rows(d);
+  const setae_pillar_row *pr = setae_discrete_pillar_rows(d);
+  size_t nr = setae_discrete_nrows(d);
+  CHECK(nr == 7 && setae_discrete_npillar_rows(d) == 7 * n);
+  size_t n0 = 0, n1 = 0;
+  for (size_t r = 0; r < nr && r < 7; r++) {
+    double phi = 1 - (1 - RHO) * exp(-rw[r].t * RHO / TAU), Qe = phi * Q0;
+    double lo = 0, hi = 1;
+    while (lcp_force(plan, n, f, hi, Pe) < Qe) hi *= 2;
+    for (int it = 0; it < 200 && hi - lo > 1e-15 * hi; it++) {
+      double mid = 0.5 * (lo + hi);
+      if (lcp_force(plan, n, f, mid, Pe) < Qe) lo = mid;
+      else hi = mid;
+    }
+    lcp_force(plan, n, f, 0.5 * (lo + hi), Pe);
+    size_t ne = 0, na = 0;
+    for (size_t j = 0; j < n; j++) {
+      ne += Pe[j] > 1e-12;
+      na += pr[r * n + j].state == SETAE_PILLAR_ATTACHED && (Pe[j] > 1e-12);
+    }
+    CHECK_CLOSE(rw[r].delta, 0.5 * (lo + hi), 1e-8);
+    CHECK(rw[r].n_attached == ne);
+    CHECK(na == ne); /* the same pillars */
+    CHECK_CLOSE(rw[r].Q, Q0, 1e-10);
+    if (r == 0) n0 = ne;
+    n1 = ne;
+  }
+  CHECK(n1 > n0); /* the contact grew by creep */
+  printf("force creep, half-space: contact %zu -> %zu pillars, delta0 and the set as the elastic "
+         "path\n",
+         n0, n1);
+  free(tl);
+  free(tab);
+  free(f);
+  free(Pe);
+  setae_toeplitz_free(&plan);
+  setae_discrete_free(&d);
+  setae_scene_free(&sc);
+}
+
 /* ---- 6: load - unload - reload, no penetration, no force of the wrong sign ---------------- */
 static void check_cycles(void) {
   const double Pc = 0.3;
@@ -369,6 +459,7 @@ int main(void) {
   check_step_correspondence(SETAE_BACKING_HALFSPACE, NAN);
   check_step_correspondence(SETAE_BACKING_LAYER, 10.0);
   check_force_creep();
+  check_force_creep_halfspace();
   check_cycles();
   CHECK_DONE();
 }
