@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "scene/scene_impl.h"
+#include "io/summary_kv.h"
 #include "setae/error.h"
 #include "setae/io.h"
 
@@ -172,27 +173,7 @@ int setae_output_check_finite(const setae_solver *s, char *err, size_t errlen) {
   return SETAE_OK;
 }
 
-static void kv(FILE *f, const char *key, double v) {
-  if (isnan(v))
-    fprintf(f, "%s = nan\n", key);
-  else
-    fprintf(f, "%s = %.10g\n", key, v);
-}
 
-static void kl(FILE *f, const char *key, long v) { fprintf(f, "%s = %ld\n", key, v); }
-
-/* tau_R for the dimensionless groups: the g-weighted mean relaxation time sum g tau / sum g
- * (equal to tau for the standard solid). */
-static double tau_R_of(const setae_material *m) {
-  size_t n = setae_material_nterms(m);
-  const double *g = setae_material_g(m), *tau = setae_material_tau(m);
-  double a = 0, b = 0;
-  for (size_t i = 0; i < n; i++) {
-    a += g[i] * tau[i];
-    b += g[i];
-  }
-  return b > 0 ? a / b : NAN;
-}
 
 void setae_print_summary(FILE *f, const setae_scene *sc, const setae_solver *s) {
   const setae_summary *S = setae_solver_summary(s);
@@ -206,64 +187,64 @@ void setae_print_summary(FILE *f, const setae_scene *sc, const setae_solver *s) 
   /* delta00: the maximum depth, which is the depth at t_m (also under force control) */
   double dmax = force ? S->delta_m : vmax;
   double V = setae_protocol_retract_speed(p);
-  double tauR = tau_R_of(sc->material);
+  double tauR = setae_tau_R_of(sc->material);
   setae_fibrillar_derived fd;
   if (setae_scene_fibrillar(sc, &fd) == SETAE_OK) {
     fprintf(f, "foundation = fibrillar\n");
-    kv(f, "E_inf", fd.E_inf);
-    kv(f, "lambda_f", fd.lambda_f);
-    kv(f, "lambda_s", fd.lambda_s);
-    kv(f, "c0", fd.c0);
-    kv(f, "A_e", fd.A_e);
-    kv(f, "c0bar", fd.c0bar);
+    setae_kv(f, "E_inf", fd.E_inf);
+    setae_kv(f, "lambda_f", fd.lambda_f);
+    setae_kv(f, "lambda_s", fd.lambda_s);
+    setae_kv(f, "c0", fd.c0);
+    setae_kv(f, "A_e", fd.A_e);
+    setae_kv(f, "c0bar", fd.c0bar);
   } else {
     fprintf(f, "foundation = winkler\n");
   }
-  kv(f, "k_inf", sc->k_inf);
-  kv(f, "R", sc->R);
-  kl(f, "prony_terms", (long)setae_material_nterms(sc->material));
-  kv(f, "rho", setae_material_rho(sc->material));
-  kv(f, "tau_R", tauR);
+  setae_kv(f, "k_inf", sc->k_inf);
+  setae_kv(f, "R", sc->R);
+  setae_kl(f, "prony_terms", (long)setae_material_nterms(sc->material));
+  setae_kv(f, "rho", setae_material_rho(sc->material));
+  setae_kv(f, "tau_R", tauR);
   fprintf(f, "control = %s\n", force ? "force" : "displacement");
   fprintf(f, "protocol = %s\n", setae_protocol_is_step_hold_retract(p) ? "step-hold-retract" : "table");
-  kv(f, "Q_max", force ? vmax : NAN);
-  kv(f, "delta_max", dmax);
-  kv(f, "V", V);
+  setae_kv(f, "Q_max", force ? vmax : NAN);
+  setae_kv(f, "delta_max", dmax);
+  setae_kv(f, "V", V);
   static const char *law_names[] = {"none", "slp", "pc", "schapery"};
   fprintf(f, "law = %s\n", law_names[sc->adhesion]);
-  kv(f, "dl_max", sc->dl_max);
-  kv(f, "p_c", sc->p_c);
-  kv(f, "Gc", sc->Gc);
-  kv(f, "b", sc->b_adh);
-  kv(f, "chi", sc->chi);
+  setae_kv(f, "dl_max", sc->dl_max);
+  setae_kv(f, "p_c", sc->p_c);
+  setae_kv(f, "Gc", sc->Gc);
+  setae_kv(f, "b", sc->b_adh);
+  setae_kv(f, "chi", sc->chi);
   /* the dimensionless critical pressure p_c c0bar/(E_inf delta00) = p_c/(k_inf delta00) */
-  kv(f, "pc_bar", sc->p_c / (sc->k_inf * dmax));
-  kv(f, "eps0", sc->adhesion == SETAE_ADHESION_SLP ? dmax / sc->dl_max : NAN);
-  kv(f, "eps1", setae_protocol_is_step_hold_retract(p) ? dmax / (V * tauR) : NAN);
-  kv(f, "t_m", S->t_m);
-  kv(f, "delta_m", S->delta_m);
-  kv(f, "a_m", S->a_m);
-  kv(f, "Q_m", S->Q_m);
+  setae_kv(f, "pc_bar", sc->p_c / (sc->k_inf * dmax));
+  setae_kv(f, "eps0", sc->adhesion == SETAE_ADHESION_SLP ? dmax / sc->dl_max : NAN);
+  setae_kv(f, "eps1", setae_protocol_is_step_hold_retract(p) ? dmax / (V * tauR) : NAN);
+  setae_kv(f, "t_m", S->t_m);
+  setae_kv(f, "delta_m", S->delta_m);
+  setae_kv(f, "a_m", S->a_m);
+  setae_kv(f, "Q_m", S->Q_m);
   fprintf(f, "incubation = %s\n",
           sc->adhesion == SETAE_ADHESION_NONE ? "nan"
           : (isnan(S->t_inc) ? "not ended by the end of the run" : "ended"));
-  kv(f, "t_inc", S->t_inc);
-  kv(f, "delta_inc", S->delta_inc);
-  kv(f, "a_inc", S->a_inc);
-  kv(f, "Q_inc", S->Q_inc);
-  kv(f, "t_pulloff", S->t_pulloff);
-  kv(f, "Q_pulloff", S->Q_pulloff);
-  kv(f, "delta_pulloff", S->delta_pulloff);
-  kv(f, "a_pulloff", S->a_pulloff);
+  setae_kv(f, "t_inc", S->t_inc);
+  setae_kv(f, "delta_inc", S->delta_inc);
+  setae_kv(f, "a_inc", S->a_inc);
+  setae_kv(f, "Q_inc", S->Q_inc);
+  setae_kv(f, "t_pulloff", S->t_pulloff);
+  setae_kv(f, "Q_pulloff", S->Q_pulloff);
+  setae_kv(f, "delta_pulloff", S->delta_pulloff);
+  setae_kv(f, "a_pulloff", S->a_pulloff);
   fprintf(f, "pulloff_kind = %s\n",
           isnan(S->Q_pulloff) ? "nan" : (S->pulloff_at_kink ? "kink" : "smooth"));
-  kv(f, "Qbar_pulloff", S->Q_pulloff / (2 * M_PI * sc->R * dmax * dmax * sc->k_inf));
-  kv(f, "t_end", S->t_end);
-  kv(f, "delta_end", S->delta_end);
-  kv(f, "dt_inc", S->dt_inc);
-  kv(f, "dt_pulloff", S->dt_pulloff);
-  kv(f, "dt_end", S->dt_end);
-  kv(f, "t_tail", S->t_tail);
+  setae_kv(f, "Qbar_pulloff", S->Q_pulloff / (2 * M_PI * sc->R * dmax * dmax * sc->k_inf));
+  setae_kv(f, "t_end", S->t_end);
+  setae_kv(f, "delta_end", S->delta_end);
+  setae_kv(f, "dt_inc", S->dt_inc);
+  setae_kv(f, "dt_pulloff", S->dt_pulloff);
+  setae_kv(f, "dt_end", S->dt_end);
+  setae_kv(f, "t_tail", S->t_tail);
   fprintf(f, "detached = %s\n", S->detached ? "yes" : "no");
   /* under force control the run ends where Q can no longer be followed: with law none, at
    * Q -> 0, which is full detachment; nothing is continued past that point */
@@ -271,8 +252,8 @@ void setae_print_summary(FILE *f, const setae_scene *sc, const setae_solver *s) 
                                                ? "detached at Q = 0 (force control cannot follow further)"
                                                : "full detachment")
                                         : "end of protocol or t_stop");
-  kv(f, "t_last", S->t_last);
-  kv(f, "rtol", setae_scene_rtol(sc));
+  setae_kv(f, "t_last", S->t_last);
+  setae_kv(f, "rtol", setae_scene_rtol(sc));
   /* what the scene needed: the stages taken in closed form and the size of the DAE */
   fprintf(f, "loading_stage = %s\n", S->closed_form_loading ? "closed form" : "integrated");
   fprintf(f, "unloading_stage = %s\n", S->closed_form_unloading
@@ -281,18 +262,18 @@ void setae_print_summary(FILE *f, const setae_scene *sc, const setae_solver *s) 
   if (sc->adhesion == SETAE_ADHESION_SCHAPERY)
     fprintf(f, "schapery_memory = %s\n",
             S->closed_form_unloading ? "closed form" : "moment states n(n+2)");
-  kl(f, "unknowns", (long)S->unknowns);
+  setae_kl(f, "unknowns", (long)S->unknowns);
   if (S->closed_form_unloading) {
-    kl(f, "terms_merged", (long)S->terms_merged);
-    kv(f, "merge_bound", S->merge_bound);
+    setae_kl(f, "terms_merged", (long)S->terms_merged);
+    setae_kv(f, "merge_bound", S->merge_bound);
   }
-  kl(f, "steps", S->steps);
-  kl(f, "residual_evals", S->residual_evals);
-  kl(f, "jac_evals", S->jac_evals);
-  kl(f, "nonlin_iters", S->nonlin_iters);
-  kl(f, "err_test_fails", S->err_test_fails);
-  kl(f, "nonlin_conv_fails", S->nonlin_conv_fails);
-  kl(f, "root_evals", S->root_evals);
-  kl(f, "events", S->events);
-  kl(f, "restarts", S->restarts);
+  setae_kl(f, "steps", S->steps);
+  setae_kl(f, "residual_evals", S->residual_evals);
+  setae_kl(f, "jac_evals", S->jac_evals);
+  setae_kl(f, "nonlin_iters", S->nonlin_iters);
+  setae_kl(f, "err_test_fails", S->err_test_fails);
+  setae_kl(f, "nonlin_conv_fails", S->nonlin_conv_fails);
+  setae_kl(f, "root_evals", S->root_evals);
+  setae_kl(f, "events", S->events);
+  setae_kl(f, "restarts", S->restarts);
 }

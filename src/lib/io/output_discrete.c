@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "setae/discrete.h"
+#include "io/summary_kv.h"
 #include "setae/error.h"
 #include "setae/io.h"
 #include "setae/material.h"
@@ -190,27 +191,8 @@ int setae_discrete_check_finite(const setae_discrete *d, const setae_scene *scen
 
 /* ---- summary ------------------------------------------------------------------------------- */
 
-static void kv(FILE *f, const char *key, double v) {
-  if (isnan(v))
-    fprintf(f, "%s = nan\n", key);
-  else
-    fprintf(f, "%s = %.10g\n", key, v);
-}
-
-static void kl(FILE *f, const char *key, long v) { fprintf(f, "%s = %ld\n", key, v); }
 static void kz(FILE *f, const char *key, size_t v) { fprintf(f, "%s = %zu\n", key, v); }
 
-/* tau_R: the g-weighted mean relaxation time sum g tau / sum g, as in setae_print_summary. */
-static double tau_R_of(const setae_material *m) {
-  size_t n = setae_material_nterms(m);
-  const double *g = setae_material_g(m), *tau = setae_material_tau(m);
-  double a = 0, b = 0;
-  for (size_t i = 0; i < n; i++) {
-    a += g[i] * tau[i];
-    b += g[i];
-  }
-  return b > 0 ? a / b : NAN;
-}
 
 /* the array, the backing layer and the punch */
 static void print_geometry(FILE *f, const setae_scene *sc) {
@@ -221,23 +203,23 @@ static void print_geometry(FILE *f, const setae_scene *sc) {
   setae_punch pu;
   fprintf(f, "foundation = discrete\n");
   if (setae_scene_discrete(sc, &da) == SETAE_OK) {
-    kv(f, "E_inf", da.array.E_inf);
-    kv(f, "nu", da.array.nu);
-    kv(f, "b", da.array.b);
-    kv(f, "l", da.array.l);
-    kv(f, "spacing", da.array.spacing);
+    setae_kv(f, "E_inf", da.array.E_inf);
+    setae_kv(f, "nu", da.array.nu);
+    setae_kv(f, "b", da.array.b);
+    setae_kv(f, "l", da.array.l);
+    setae_kv(f, "spacing", da.array.spacing);
     fprintf(f, "lattice = %s\n", lattices[da.array.lattice == SETAE_LATTICE_HEXAGONAL]);
     fprintf(f, "backing = %s\n", (unsigned)da.backing.type < 3 ? backings[da.backing.type] : "?");
-    kv(f, "H", da.backing.type == SETAE_BACKING_LAYER ? da.backing.H : NAN);
+    setae_kv(f, "H", da.backing.type == SETAE_BACKING_LAYER ? da.backing.H : NAN);
   }
   if (setae_scene_punch(sc, &pu) == SETAE_OK) {
     fprintf(f, "punch = %s\n", (unsigned)pu.shape < 4 ? shapes[pu.shape] : "?");
-    kv(f, "R", pu.R);
-    kv(f, "radius_p", pu.radius_p);
-    kv(f, "half_angle", pu.half_angle);
-    kv(f, "punch_n", pu.n);
-    kv(f, "x0", pu.x0);
-    kv(f, "y0", pu.y0);
+    setae_kv(f, "R", pu.R);
+    setae_kv(f, "radius_p", pu.radius_p);
+    setae_kv(f, "half_angle", pu.half_angle);
+    setae_kv(f, "punch_n", pu.n);
+    setae_kv(f, "x0", pu.x0);
+    setae_kv(f, "y0", pu.y0);
   }
 }
 
@@ -255,59 +237,59 @@ void setae_print_discrete_summary(FILE *f, const setae_scene *sc, const setae_di
     if (vk[k] > vmax) vmax = vk[k];
   double dmax = force ? S->delta_m : vmax; /* delta00, as in setae_print_summary */
   double V = setae_protocol_retract_speed(p);
-  double tauR = tau_R_of(mat);
+  double tauR = setae_tau_R_of(mat);
   setae_adhesion_law law = setae_scene_adhesion(sc);
   static const char *const law_names[] = {"none", "slp", "pc", "schapery"};
 
   print_geometry(f, sc);
-  kl(f, "prony_terms", (long)setae_material_nterms(mat));
-  kv(f, "rho", setae_material_rho(mat));
-  kv(f, "tau_R", tauR);
+  setae_kl(f, "prony_terms", (long)setae_material_nterms(mat));
+  setae_kv(f, "rho", setae_material_rho(mat));
+  setae_kv(f, "tau_R", tauR);
   fprintf(f, "control = %s\n", force ? "force" : "displacement");
   fprintf(f, "protocol = %s\n", shr ? "step-hold-retract" : "table");
-  kv(f, "Q_max", force ? vmax : NAN);
-  kv(f, "delta_max", dmax);
-  kv(f, "V", V);
+  setae_kv(f, "Q_max", force ? vmax : NAN);
+  setae_kv(f, "delta_max", dmax);
+  setae_kv(f, "V", V);
   fprintf(f, "law = %s\n", (unsigned)law < 4 ? law_names[law] : "?");
-  kv(f, "dl_max", law == SETAE_ADHESION_SLP ? setae_scene_dl_max(sc) : NAN);
-  kv(f, "P_c", setae_scene_P_c(sc));
+  setae_kv(f, "dl_max", law == SETAE_ADHESION_SLP ? setae_scene_dl_max(sc) : NAN);
+  setae_kv(f, "P_c", setae_scene_P_c(sc));
   /* eps0 = delta00/dl_max (nan for dl_max = 0: no length to compare with) */
   double dl = setae_scene_dl_max(sc);
-  kv(f, "eps0", law == SETAE_ADHESION_SLP && dl > 0 ? dmax / dl : NAN);
-  kv(f, "eps1", shr ? dmax / (V * tauR) : NAN);
+  setae_kv(f, "eps0", law == SETAE_ADHESION_SLP && dl > 0 ? dmax / dl : NAN);
+  setae_kv(f, "eps1", shr ? dmax / (V * tauR) : NAN);
 
-  kv(f, "t_m", S->t_m);
-  kv(f, "delta_m", S->delta_m);
-  kv(f, "Q_m", S->Q_m);
+  setae_kv(f, "t_m", S->t_m);
+  setae_kv(f, "delta_m", S->delta_m);
+  setae_kv(f, "Q_m", S->Q_m);
   fprintf(f, "incubation = %s\n",
           law == SETAE_ADHESION_NONE ? "nan"
           : (isnan(S->t_inc) ? "not ended by the end of the run" : "ended"));
-  kv(f, "t_inc", S->t_inc);
-  kv(f, "delta_inc", S->delta_inc);
-  kv(f, "Q_inc", S->Q_inc);
-  kv(f, "t_pulloff", S->t_pulloff);
-  kv(f, "Q_pulloff", S->Q_pulloff);
-  kv(f, "delta_pulloff", S->delta_pulloff);
-  kv(f, "t_end", S->t_end);
-  kv(f, "delta_end", S->delta_end);
+  setae_kv(f, "t_inc", S->t_inc);
+  setae_kv(f, "delta_inc", S->delta_inc);
+  setae_kv(f, "Q_inc", S->Q_inc);
+  setae_kv(f, "t_pulloff", S->t_pulloff);
+  setae_kv(f, "Q_pulloff", S->Q_pulloff);
+  setae_kv(f, "delta_pulloff", S->delta_pulloff);
+  setae_kv(f, "t_end", S->t_end);
+  setae_kv(f, "delta_end", S->delta_end);
   fprintf(f, "detached = %s\n", S->detached ? "yes" : "no");
   fprintf(f, "force_jump = %s\n", S->force_jump ? "yes" : "no");
-  kv(f, "t_jump", S->t_jump);
+  setae_kv(f, "t_jump", S->t_jump);
   /* the force that could not be carried: Q(t_jump) of the protocol where the engine left it */
-  kv(f, "Q_jump", S->force_jump && isnan(S->Q_jump) ? setae_protocol_value(p, S->t_jump)
+  setae_kv(f, "Q_jump", S->force_jump && isnan(S->Q_jump) ? setae_protocol_value(p, S->t_jump)
                                                     : S->Q_jump);
   fprintf(f, "end = %s\n",
           S->force_jump ? "pull-off jump: under force control Q could not be followed past t_jump"
           : S->detached ? "full detachment"
                         : "end of protocol or t_stop");
-  kv(f, "t_last", S->t_last);
-  kv(f, "rtol", setae_scene_rtol(sc));
+  setae_kv(f, "t_last", S->t_last);
+  setae_kv(f, "rtol", setae_scene_rtol(sc));
 
   kz(f, "n_pillars", S->n_pillars);
-  kv(f, "radius", S->radius);
+  setae_kv(f, "radius", S->radius);
   fprintf(f, "radius_auto = %d\n", S->radius_auto ? 1 : 0);
   fprintf(f, "radius_rule = %s\n", S->radius_auto ? radius_rule : "given ([foundation] radius)");
-  kv(f, "r_touch_max", S->r_touch_max);
+  setae_kv(f, "r_touch_max", S->r_touch_max);
   /* a given patch whose edge the contact reached: a larger one may change the result */
   fprintf(f, "patch_limited = %d\n", S->patch_limited ? 1 : 0);
   kz(f, "n_contact_max", S->n_contact_max);
@@ -317,14 +299,14 @@ void setae_print_discrete_summary(FILE *f, const setae_scene *sc, const setae_di
   fprintf(f, "method = %s\n", S->method == SETAE_DISCRETE_RECURRENCE ? "recurrence" : "ida");
   fprintf(f, "linalg = %s\n", S->linalg == SETAE_DISCRETE_LINALG_FFT ? "fft" : "dense");
   kz(f, "unknowns", S->unknowns);
-  kl(f, "steps", S->steps);
-  kl(f, "residual_evals", S->residual_evals);
-  kl(f, "nonlin_iters", S->nonlin_iters);
-  kl(f, "err_test_fails", S->err_test_fails);
-  kl(f, "nonlin_conv_fails", S->nonlin_conv_fails);
-  kl(f, "root_evals", S->root_evals);
-  kl(f, "restarts", S->restarts);
-  kl(f, "lin_solves", S->lin_solves);
-  kl(f, "krylov_iters", S->krylov_iters);
-  kl(f, "products", S->products);
+  setae_kl(f, "steps", S->steps);
+  setae_kl(f, "residual_evals", S->residual_evals);
+  setae_kl(f, "nonlin_iters", S->nonlin_iters);
+  setae_kl(f, "err_test_fails", S->err_test_fails);
+  setae_kl(f, "nonlin_conv_fails", S->nonlin_conv_fails);
+  setae_kl(f, "root_evals", S->root_evals);
+  setae_kl(f, "restarts", S->restarts);
+  setae_kl(f, "lin_solves", S->lin_solves);
+  setae_kl(f, "krylov_iters", S->krylov_iters);
+  setae_kl(f, "products", S->products);
 }
