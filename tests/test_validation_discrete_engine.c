@@ -154,6 +154,30 @@ static void check_none_slp(void) {
   setae_scene_free(&sc);
 }
 
+/* The dense plan of the engine's own sites with the backing's kernel (tested in
+ * test_validation_compliance.c), for the elastic references. NULL on failure. */
+static setae_toeplitz *dense_plan(const setae_lattice_sites *Ls, setae_backing bk, double H) {
+  size_t n = setae_lattice_n(Ls);
+  long imin, imax, jmin, jmax;
+  setae_lattice_bounds(Ls, &imin, &imax, &jmin, &jmax);
+  long di = imax - imin, dj = jmax - jmin;
+  size_t ni = (size_t)(2 * di + 1), nj = (size_t)(2 * dj + 1);
+  double *tl = xmalloc(ni * nj * sizeof *tl), *tab = xmalloc(ni * nj * sizeof *tab);
+  setae_backing_spec spec = {bk, H, NU};
+  setae_toeplitz *plan = NULL;
+  if (setae_lattice_compliance_table(Ls, c0_of(), &spec, di, dj, tl) == SETAE_OK) {
+    for (size_t b2 = 0; b2 < nj; b2++)
+      for (size_t a = 0; a < ni; a++) tab[a * nj + b2] = tl[b2 * ni + a];
+    setae_toeplitz_patch patch = {imin, imax, jmin, jmax, n, setae_lattice_i(Ls),
+                                  setae_lattice_j(Ls)};
+    if (setae_toeplitz_create_table(&patch, tab, SETAE_TOEPLITZ_DENSE, &plan) != SETAE_OK)
+      plan = NULL;
+  }
+  free(tl);
+  free(tab);
+  return plan;
+}
+
 /* ---- 2: correspondence under a held step ---------------------------------------------------- */
 static void check_step_correspondence(setae_backing bk, double H) {
   const double d00 = 1, R = 190, rad = 26;
@@ -175,19 +199,8 @@ static void check_step_correspondence(setae_backing bk, double H) {
   const setae_lattice_sites *Ls = setae_discrete_sites(d);
   size_t n = setae_lattice_n(Ls);
   const double *x = setae_lattice_x(Ls), *y = setae_lattice_y(Ls);
-  long imin, imax, jmin, jmax;
-  setae_lattice_bounds(Ls, &imin, &imax, &jmin, &jmax);
-  long di = imax - imin, dj = jmax - jmin;
-  size_t ni = (size_t)(2 * di + 1), nj = (size_t)(2 * dj + 1);
-  double *tl = xmalloc(ni * nj * sizeof *tl), *tab = xmalloc(ni * nj * sizeof *tab);
-  double c0 = c0_of();
-  setae_backing_spec spec = {bk, H, NU};
-  CHECK(setae_lattice_compliance_table(Ls, c0, &spec, di, dj, tl) == SETAE_OK);
-  for (size_t b2 = 0; b2 < nj; b2++)
-    for (size_t a = 0; a < ni; a++) tab[a * nj + b2] = tl[b2 * ni + a];
-  setae_toeplitz_patch patch = {imin, imax, jmin, jmax, n, setae_lattice_i(Ls), setae_lattice_j(Ls)};
-  setae_toeplitz *plan = NULL;
-  CHECK(setae_toeplitz_create_table(&patch, tab, SETAE_TOEPLITZ_DENSE, &plan) == SETAE_OK);
+  setae_toeplitz *plan = dense_plan(Ls, bk, H);
+  CHECK(plan != NULL);
   double *h = xmalloc(n * sizeof *h), *Pe = xmalloc(n * sizeof *Pe);
   for (size_t j = 0; j < n; j++) h[j] = d00 - (x[j] * x[j] + y[j] * y[j]) / (2 * R);
   setae_contact_stats cs;
@@ -218,8 +231,6 @@ static void check_step_correspondence(setae_backing bk, double H) {
   printf("step correspondence, backing %d: %zu pillars, %zu in contact, Q^e = %.12g, worst "
          "pillar error %.3g of %.3g\n",
          (int)bk, n, ne, Qe, worst, pmax);
-  free(tl);
-  free(tab);
   free(h);
   free(Pe);
   setae_toeplitz_free(&plan);
@@ -284,6 +295,7 @@ static void check_force_creep(void) {
  * continuous and increasing). delta0(t) to 1e-8 and the contact count exactly. -------------- */
 static double lcp_force(setae_toeplitz *plan, size_t n, const double *f, double d, double *P) {
   double *h = xmalloc(n * sizeof *h);
+  memset(h, 0, n * sizeof *h);
   for (size_t j = 0; j < n; j++) h[j] = d - f[j];
   setae_contact_stats cs;
   int st = setae_contact_solve_dense(plan, n, 1 / E, h, NULL, P, &cs);
@@ -312,18 +324,13 @@ static void check_force_creep_halfspace(void) {
   const setae_lattice_sites *Ls = setae_discrete_sites(d);
   size_t n = setae_lattice_n(Ls);
   const double *x = setae_lattice_x(Ls), *y = setae_lattice_y(Ls);
-  long imin, imax, jmin, jmax;
-  setae_lattice_bounds(Ls, &imin, &imax, &jmin, &jmax);
-  long di = imax - imin, dj = jmax - jmin;
-  size_t ni = (size_t)(2 * di + 1), nj = (size_t)(2 * dj + 1);
-  double *tl = xmalloc(ni * nj * sizeof *tl), *tab = xmalloc(ni * nj * sizeof *tab);
-  setae_backing_spec spec = {SETAE_BACKING_HALFSPACE, NAN, NU};
-  CHECK(setae_lattice_compliance_table(Ls, c0_of(), &spec, di, dj, tl) == SETAE_OK);
-  for (size_t b2 = 0; b2 < nj; b2++)
-    for (size_t a = 0; a < ni; a++) tab[a * nj + b2] = tl[b2 * ni + a];
-  setae_toeplitz_patch patch = {imin, imax, jmin, jmax, n, setae_lattice_i(Ls), setae_lattice_j(Ls)};
-  setae_toeplitz *plan = NULL;
-  CHECK(setae_toeplitz_create_table(&patch, tab, SETAE_TOEPLITZ_DENSE, &plan) == SETAE_OK);
+  setae_toeplitz *plan = dense_plan(Ls, SETAE_BACKING_HALFSPACE, NAN);
+  CHECK(plan != NULL);
+  if (!plan) {
+    setae_discrete_free(&d);
+    setae_scene_free(&sc);
+    return;
+  }
   double *f = xmalloc(n * sizeof *f), *Pe = xmalloc(n * sizeof *Pe);
   for (size_t j = 0; j < n; j++) f[j] = (x[j] * x[j] + y[j] * y[j]) / (2 * R);
   const setae_discrete_row *rw = setae_discrete_rows(d);
@@ -357,8 +364,6 @@ static void check_force_creep_halfspace(void) {
   printf("force creep, half-space: contact %zu -> %zu pillars, delta0 and the set as the elastic "
          "path\n",
          n0, n1);
-  free(tl);
-  free(tab);
   free(f);
   free(Pe);
   setae_toeplitz_free(&plan);
