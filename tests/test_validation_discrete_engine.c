@@ -458,7 +458,54 @@ static void check_force_jump(void) {
   setae_scene_free(&sc);
 }
 
+/* ---- the automatic patch covers the contact: the same run on a patch 1.4 times as large gives the
+ * same events (the pillars beyond carry nothing), under displacement and force control -------- */
+static void check_auto_patch(setae_control control, double v) {
+  setae_protocol *p1 = NULL, *p2 = NULL;
+  setae_protocol_create_step_hold_retract(control, v, 10, 0.1, &p1);
+  setae_protocol_create_step_hold_retract(control, v, 10, 0.1, &p2);
+  setae_scene *sa = make_scene(SETAE_BACKING_HALFSPACE, NAN, NAN, 190, p1, SETAE_ADHESION_PC, 0.3);
+  CHECK(sa != NULL);
+  if (!sa) {
+    setae_protocol_free(&p2);
+    return;
+  }
+  setae_discrete *da = run(sa, 1e-10, 0, NULL, 0);
+  CHECK(da != NULL);
+  const setae_discrete_summary *Sa = da ? setae_discrete_get_summary(da) : NULL;
+  if (Sa) {
+    CHECK(Sa->radius_auto == 1 && !Sa->patch_limited);
+    CHECK(Sa->r_touch_max <= Sa->radius - 2 * S);
+    setae_scene *sb = make_scene(SETAE_BACKING_HALFSPACE, NAN, 1.4 * Sa->radius, 190, p2,
+                                 SETAE_ADHESION_PC, 0.3);
+    p2 = NULL;
+    setae_discrete *db = sb ? run(sb, 1e-10, 0, NULL, 0) : NULL;
+    const setae_discrete_summary *Sb = db ? setae_discrete_get_summary(db) : NULL;
+    CHECK(Sb != NULL);
+    if (Sb) {
+      printf("automatic patch (%s control): radius %.6g (%zu pillars) against %.6g (%zu): Q_off "
+             "%.12g / %.12g\n",
+             control == SETAE_CONTROL_FORCE ? "force" : "displacement", Sa->radius, Sa->n_pillars,
+             Sb->radius, Sb->n_pillars, Sa->Q_pulloff, Sb->Q_pulloff);
+      CHECK(Sb->n_pillars > 1.8 * (double)Sa->n_pillars);
+      /* the far pillars change the half-space sums only through their zero forces: equal to the
+       * integration error */
+      CHECK_CLOSE(Sa->t_inc, Sb->t_inc, 1e-8);
+      CHECK_CLOSE(Sa->t_end, Sb->t_end, 1e-8);
+      CHECK_CLOSE(Sa->Q_pulloff, Sb->Q_pulloff, 1e-8);
+      CHECK(Sa->n_contact_max == Sb->n_contact_max);
+    }
+    setae_discrete_free(&db);
+    setae_scene_free(&sb);
+  }
+  setae_protocol_free(&p2);
+  setae_discrete_free(&da);
+  setae_scene_free(&sa);
+}
+
 int main(void) {
+  check_auto_patch(SETAE_CONTROL_DISPLACEMENT, 1.0);
+  check_auto_patch(SETAE_CONTROL_FORCE, 8.0);
   check_force_jump();
   check_none_slp();
   check_step_correspondence(SETAE_BACKING_HALFSPACE, NAN);

@@ -67,6 +67,11 @@ void dsum_event(setae_discrete_summary *S, double t, size_t ns, size_t *ns_prev,
   *ns_prev = ns;
 }
 
+void dsum_reach(setae_discrete_summary *S, const dproblem *pb, const unsigned char *att) {
+  for (size_t j = 0; j < pb->n; j++)
+    if (att[j] && pb->r[j] > S->r_touch_max) S->r_touch_max = pb->r[j];
+}
+
 int dres_row(dresults *r, double t, double delta, double a, double Q, size_t natt, int is_event) {
   setae_discrete_row *nr = setae_grow(r->rows, &r->caprows, r->nrows, sizeof *r->rows);
   if (!nr) return SETAE_ERR_NOMEM;

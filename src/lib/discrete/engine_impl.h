@@ -154,6 +154,9 @@ void dsum_reset(setae_discrete_summary *S);
  * first detachment has happened). */
 void dsum_event(setae_discrete_summary *S, double t, size_t ns, size_t *ns_prev, size_t ntouch,
                 size_t ndet, double delta, double Q);
+/* r_touch_max over the pillars attached after an event (not the ones an avalanche round tried
+ * and dropped: under force control a first round can attach the whole reach of a huge delta0). */
+void dsum_reach(setae_discrete_summary *S, const dproblem *pb, const unsigned char *att);
 /* A candidate for the pull-off (t >= t_m only). */
 void dsum_q_candidate(setae_discrete_summary *S, const dproblem *pb, double t, double Q,
                       double delta);

@@ -475,7 +475,6 @@ static void attach(irun *R, double *y, size_t j) {
   R->state[j] = SETAE_PILLAR_ATTACHED;
   if (R->schap)
     for (size_t i = 0; i < R->m; i++) y[R->off_v + i * R->n + j] = 0;
-  if (R->pb->r[j] > R->res->S.r_touch_max) R->res->S.r_touch_max = R->pb->r[j];
 }
 static void detach(irun *R, double *y, size_t j) {
   R->att[j] = 0;
@@ -632,6 +631,7 @@ static int resolve(irun *R, double t, double *y, const int *rinfo, int initial) 
   double Q = 0;
   for (size_t j = 0; j < n; j++) Q += y[R->off_P + j];
   size_t ns_before = R->ns_prev;
+  dsum_reach(S, R->pb, R->att);
   dsum_event(S, t, ns, &R->ns_prev, ntouch, ndet, y_delta(R, t, y), Q);
   if (ns == 0 && ns_before > 0 && R->has_d && !R->dpres) {
     double Qt = q_target(R, t);

@@ -296,7 +296,6 @@ static void attach(rrun *R, size_t j) {
   R->state[j] = SETAE_PILLAR_ATTACHED;
   if (R->schap)
     for (size_t i = 0; i < R->m; i++) R->cur.V[i * R->n + j] = 0;
-  if (R->pb->r[j] > R->res->S.r_touch_max) R->res->S.r_touch_max = R->pb->r[j];
 }
 
 /* The force falls to 0 through the next (zero-length) level: the jump enters y with alpha = 1. */
@@ -355,6 +354,7 @@ static int resolve(rrun *R, int initial) {
     double dl, a, Q;
     size_t na;
     row_values(R, &dl, &a, &Q, &na);
+    dsum_reach(S, R->pb, R->att);
     dsum_event(S, R->t, ns, &R->ns_prev, ntouch, ndet, delta_at(R, R->t), Q);
   }
   return SETAE_OK;
