@@ -312,42 +312,64 @@ static void detach(rrun *R, size_t j) {
 static int resolve(rrun *R, int initial) {
   const dproblem *pb = R->pb;
   setae_discrete_summary *S = &R->res->S;
-  size_t n = R->n, ntouch = 0, ndet = 0;
+  size_t n = R->n, ntouch = 0, ndet = 0, best = (size_t)-1, fails = 0;
+  /* the set before the instant (for the net counts) and the switches of each pillar in it */
+  unsigned char *before = setae_malloc(2 * n), *nsw = before ? before + n : NULL;
+  if (!before) {
+    snprintf(R->d->msg, sizeof R->d->msg, "out of memory for the avalanche of %zu pillars", n);
+    return SETAE_ERR_NOMEM;
+  }
+  memcpy(before, R->att, n);
+  memset(nsw, 0, n);
   if (!initial)
     for (size_t j = 0; j < n; j++) {
       if (!(R->cur.g[j] > -BAND)) continue;
-      if (R->att[j]) {
-        detach(R, j);
-        ndet++;
-      } else if (isfinite(pb->f[j])) {
-        attach(R, j);
-        ntouch++;
-      }
+      if (R->att[j]) detach(R, j);
+      else if (isfinite(pb->f[j])) attach(R, j);
     }
+  int st = SETAE_OK;
   for (size_t round = 0;; round++) {
-    if (round > n + 10) {
+    if (round > 10 * n + 100) {
       snprintf(R->d->msg, sizeof R->d->msg,
                "the avalanche at t = %.17g did not settle after %zu rounds", R->t, round);
-      return SETAE_ERR_SOLVER;
+      st = SETAE_ERR_SOLVER;
+      break;
     }
-    int st = level_solve(R, &R->cur, 0, R->t, &R->trial);
-    if (st != SETAE_OK) return st;
+    st = level_solve(R, &R->cur, 0, R->t, &R->trial);
+    if (st != SETAE_OK) break;
     commit(R, R->t);
-    size_t viol = 0;
+    /* as ida_engine.c: every pillar past its criterion switches; one at a time (Murty's rule)
+     * when their number fails to fall three rounds in a row; a pillar that has switched twice
+     * at this instant keeps its state */
+    size_t viol = 0, last = n;
+    for (size_t j = 0; j < n; j++)
+      if (R->cur.g[j] > TOL_STRICT && nsw[j] < 2 && (R->att[j] || isfinite(pb->f[j]))) {
+        viol++;
+        last = j;
+      }
+    if (!viol) break;
+    if (viol < best) {
+      best = viol;
+      fails = 0;
+    } else
+      fails++;
     for (size_t j = 0; j < n; j++) {
-      if (!(R->cur.g[j] > TOL_STRICT)) continue;
+      if (!(R->cur.g[j] > TOL_STRICT) || nsw[j] >= 2 || (fails >= 3 && j != last)) continue;
       if (R->att[j]) {
         detach(R, j);
-        ndet++;
-        viol++;
+        nsw[j]++;
       } else if (isfinite(pb->f[j])) {
         attach(R, j);
-        ntouch++;
-        viol++;
+        nsw[j]++;
       }
     }
-    if (!viol) break;
   }
+  for (size_t j = 0; j < n; j++) {
+    ndet += before[j] && !R->att[j];
+    ntouch += !before[j] && R->att[j];
+  }
+  free(before);
+  if (st != SETAE_OK) return st;
   size_t ns = 0;
   for (size_t j = 0; j < n; j++) ns += R->att[j];
   {
