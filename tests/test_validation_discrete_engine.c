@@ -503,7 +503,52 @@ static void check_auto_patch(setae_control control, double v) {
   setae_scene_free(&sa);
 }
 
+/* ---- patches that cannot be run are refused at create, with the pillar count -------------- */
+static void check_refusals(void) {
+  char msg[400];
+  setae_protocol *p = NULL;
+  setae_protocol_create_step_hold_retract(SETAE_CONTROL_DISPLACEMENT, 1, 10, 0.1, &p);
+  setae_scene *sc = make_scene(SETAE_BACKING_HALFSPACE, NAN, 1e6, 190, p, SETAE_ADHESION_PC, 0.3);
+  CHECK(sc != NULL);
+  setae_discrete *d = NULL;
+  msg[0] = 0;
+  if (sc) {
+    CHECK(setae_discrete_create(sc, &d, msg, sizeof msg) == SETAE_ERR_INVALID && d == NULL);
+    CHECK(strstr(msg, "would need about 1.96e+11 pillars") != NULL);
+    printf("refused: %s\n", msg);
+  }
+  setae_scene_free(&sc);
+  /* under the site cap but over the memory of any machine this runs on (a 20-term material,
+   * Schapery: about 2.3 kB a pillar, 45 GB) */
+  double g[20], tau[20];
+  for (int k = 0; k < 20; k++) {
+    g[k] = 0.1;
+    tau[k] = pow(10.0, k - 10);
+  }
+  setae_material *m = NULL;
+  setae_protocol_create_step_hold_retract(SETAE_CONTROL_DISPLACEMENT, 1, 10, 0.1, &p);
+  sc = make_scene(SETAE_BACKING_HALFSPACE, NAN, 4 * sqrt(1.9e7 / PI), 190, p,
+                  SETAE_ADHESION_SCHAPERY, 0.3);
+  CHECK(sc && setae_material_create_prony(20, g, tau, &m) == SETAE_OK &&
+        setae_scene_set_material(sc, m) == SETAE_OK);
+  if (sc) {
+    msg[0] = 0;
+    int st = setae_discrete_create(sc, &d, msg, sizeof msg);
+    if (st == SETAE_OK) {
+      printf("note: this machine has the memory for 1.9e7 pillars of 20 terms; not run\n");
+      setae_discrete_free(&d);
+    } else {
+      CHECK(st == SETAE_ERR_INVALID && d == NULL);
+      CHECK(strstr(msg, "pillars") != NULL && strstr(msg, "GB") != NULL);
+      printf("refused: %s\n", msg);
+    }
+  }
+  setae_material_free(&m);
+  setae_scene_free(&sc);
+}
+
 int main(void) {
+  check_refusals();
   check_auto_patch(SETAE_CONTROL_DISPLACEMENT, 1.0);
   check_auto_patch(SETAE_CONTROL_FORCE, 8.0);
   check_force_jump();

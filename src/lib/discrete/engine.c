@@ -1,9 +1,11 @@
 /* engine.c: the discrete engine's handle (setae/discrete.h): options, the choice of integrator
  * and linear algebra, the automatic patch, the results. */
+#define _POSIX_C_SOURCE 200809L /* sysconf */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "discrete/engine_impl.h"
 #include "scene/scene_impl.h"
@@ -148,6 +150,27 @@ int setae_discrete_create(const setae_scene *scene, setae_discrete **out, char *
              d->radius, est, SETAE_LATTICE_N_MAX);
     setae_discrete_free(&d);
     return SETAE_ERR_INVALID;
+  }
+  /* memory: per pillar the IDA vectors (y, y', tolerances, id, a work copy: 5 (m(1 + schapery) +
+   * 1) doubles), the engine's work arrays (~12 doubles), the lattice (4 words), and the FFT grids
+   * (~4.5 doubles on a (2 s^-1 box)^2 grid, about 16 per pillar): refused when over the machine's
+   * physical memory, before anything is allocated */
+  {
+    double m = (double)setae_material_nterms(setae_scene_material(scene));
+    double per = 8.0 * (5.0 * (m * (setae_scene_adhesion(scene) == SETAE_ADHESION_SCHAPERY ? 2 : 1) +
+                               1) +
+                        12 + 4 + 4.5 * 16);
+    double need = est * per;
+    long pages = sysconf(_SC_PHYS_PAGES), psize = sysconf(_SC_PAGESIZE);
+    double have = pages > 0 && psize > 0 ? (double)pages * (double)psize : INFINITY;
+    if (need > have) {
+      snprintf(msg, msglen,
+               "the patch of radius %.6g would need about %.3g pillars and %.3g GB (this machine "
+               "has %.3g GB): give a smaller [foundation] radius or a larger spacing",
+               d->radius, est, need / 1e9, have / 1e9);
+      setae_discrete_free(&d);
+      return SETAE_ERR_INVALID;
+    }
   }
   *out = d;
   return SETAE_OK;
