@@ -1,0 +1,140 @@
+/* setae/fit.h: Prony series from measured moduli (DMA data): reading the data file, the
+ * non-negative least-squares solve, the trust-region refinement, and the material file.
+ *
+ * Model (generalized Maxwell, the moduli in the data's unit, t in s, omega in rad/s):
+ *     E(t)      = E_inf + sum_i E_i exp(-t/tau_i)
+ *     E'(omega) = E_inf + sum_i E_i (omega tau_i)^2 / (1 + (omega tau_i)^2)
+ *     E''(omega)=         sum_i E_i (omega tau_i)   / (1 + (omega tau_i)^2)
+ * with E_inf > 0, E_i >= 0, tau_i > 0. In setae's normalization (setae/material.h)
+ *     Psi(t) = E(t)/E_inf = 1 + sum_i g_i exp(-t/tau_i),  g_i = E_i/E_inf,
+ * and E_0 = E(0) = E_inf + sum E_i = E_inf/rho.
+ *
+ * Method (setae_fit_prony):
+ *  1. fixed relaxation times, log-spaced over the data's span (t_min..t_max, or
+ *     1/omega_max..1/omega_min), 2 per decade;
+ *  2. the weights E_inf, E_i by non-negative least squares (setae_fit_nnls) on the relative
+ *     residuals r_k = (model_k - data_k)/data_k (one per E, or one per E' and one per E'');
+ *     the terms it sets to zero are dropped (at most m/2 - 1/2 kept, the largest); with a
+ *     fixed number of terms T the closest neighbours (in log tau) are merged, weights summed
+ *     at their weight-averaged log time, until at most T remain (fewer when NNLS needs fewer);
+ *  3. weights and times refined together with GSL's gsl_multifit_nlinear (trust region,
+ *     Levenberg-Marquardt, analytic Jacobian, at most 500 iterations) in the log
+ *     parametrization w = log E, s = log tau, so that every weight and time stays positive;
+ *  4. auto only (terms = 0): a term whose largest contribution to any data point,
+ *     max_k E_i phi_i(x_k)/data_k, is below 1e-6 (it changes no fitted value by more than
+ *     1e-6 relative) is dropped, and step 3 is run again on the rest, until none is dropped.
+ *     In every mode a term with E_i < 1e-100 E_inf (no stiffness, and below the material
+ *     file's number range) is dropped at the end.
+ * The refined fit replaces the NNLS one only if its RMS is not larger. */
+#ifndef SETAE_FIT_H
+#define SETAE_FIT_H
+
+#include <stddef.h>
+
+#include "setae/io.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum {
+  SETAE_FIT_RELAXATION = 0, /* x = t [s], E = E(t) */
+  SETAE_FIT_DYNAMIC = 1     /* x = omega [rad/s], E = E', E2 = E'' */
+} setae_fit_kind;
+
+/* Measured data, in SI units (s, rad/s, Pa), x strictly increasing and > 0, moduli > 0.
+ * Filled by setae_fit_data_load (then owned: setae_fit_data_clear), or by the caller with
+ * arrays of its own (then not passed to setae_fit_data_clear). */
+typedef struct {
+  setae_fit_kind kind;
+  size_t n;         /* number of points */
+  double *x;        /* t or omega */
+  double *E;        /* E(t) or E'(omega) */
+  double *E2;       /* E''(omega); NULL for relaxation data */
+  /* where the data came from, for messages (may be NULL / 0) */
+  char *source;     /* file name */
+  int *line;        /* line of each point */
+  char x_name[16];  /* the first column's name as in the header ("t", "f", "omega") */
+  double x_scale;   /* x in the file = x / x_scale (2 pi for f in Hz, else 1) */
+  double E_scale;   /* moduli in the file = E / E_scale (1e-6 for MPa, ...) */
+} setae_fit_data;
+
+/* Reads a CSV data file. Grammar:
+ *   - lines starting with '#' and blank lines are ignored; fields are separated by commas,
+ *     blanks around a field are ignored; numbers are setae_parse_number's grammar;
+ *   - the first other line is the header: "t,E" (relaxation) or "f,E_storage,E_loss" /
+ *     "omega,E_storage,E_loss" (dynamic); each name may carry a unit suffix in brackets:
+ *     t[s], f[Hz], f[rad/s], omega[rad/s], omega[Hz], and E, E_storage, E_loss in
+ *     [Pa], [kPa], [MPa], [GPa];
+ *   - without a suffix a column takes the unit that UNITS declares (NULL or a comma-separated
+ *     list such as "Hz,MPa": one frequency unit Hz|rad/s and one modulus unit Pa|kPa|MPa|GPa),
+ *     else t in s, f in Hz, omega in rad/s, moduli in Pa; a suffix different from UNITS is an
+ *     error;
+ *   - every row has one number per column: x > 0 and strictly increasing, moduli > 0.
+ * Errors (SETAE_ERR_IO, SETAE_ERR_PARSE, SETAE_ERR_INVALID for a bad UNITS, SETAE_ERR_NOMEM)
+ * write one line into err: "FILE:LINE: column NAME: expected ..., got '...'". On success *out
+ * holds the data in SI units (the caller's: setae_fit_data_clear). */
+int setae_fit_data_load(const char *path, const char *units, setae_fit_data *out, char *err,
+                        size_t errlen);
+
+/* Frees what setae_fit_data_load allocated and zeroes d (NULL accepted). */
+void setae_fit_data_clear(setae_fit_data *d);
+
+typedef struct {
+  size_t terms; /* at most this many Prony terms; 0: auto (see above) */
+} setae_fit_options;
+
+typedef struct {
+  setae_fit_kind kind;
+  double E_inf;        /* relaxed modulus [Pa] */
+  double E_0;          /* E_inf + sum E_i [Pa] */
+  size_t n;            /* number of terms */
+  double *E;           /* E_i [Pa], n values, tau descending (owned: setae_fit_result_clear) */
+  double *tau;         /* tau_i [s] */
+  double *g;           /* g_i = E_i/E_inf */
+  double rms;          /* RMS of the relative residuals (every E', E'' value counts once) */
+  double rms_nnls;     /* the same after step 2 alone */
+  size_t worst;        /* index of the point with the largest |relative residual| */
+  int worst_loss;      /* 1 if that residual is in E'', else 0 (E or E') */
+  double worst_value;  /* that relative residual (signed) */
+  size_t iterations;   /* trust-region iterations, summed over the refinements */
+  int refined;         /* 1 if the refinement was kept */
+} setae_fit_result;
+
+/* Fits a Prony series to d (method above). The data must obey the loader's rules (x > 0
+ * strictly increasing, moduli > 0 and finite), else SETAE_ERR_INVALID. Too few residuals for
+ * the unknowns (m residuals, terms T: m >= 2T + 1 needed; auto: m >= 3) gives
+ * SETAE_ERR_INVALID with "SOURCE:LINE: column X: expected at least K points for T terms, got
+ * N" (LINE that of the last point, when d has lines). SETAE_ERR_SOLVER if no finite fit was
+ * found, or if the fitted spectrum is outside what setae_material_create_prony accepts.
+ * On success *r is the caller's (setae_fit_result_clear). */
+int setae_fit_prony(const setae_fit_data *d, const setae_fit_options *opt, setae_fit_result *r,
+                    char *err, size_t errlen);
+
+/* The fitted model at x (t or omega): *E1 = E(t) or E'(omega), *E2 = E''(omega) (0 for
+ * relaxation). E2 may be NULL. */
+void setae_fit_eval(const setae_fit_result *r, double x, double *E1, double *E2);
+
+/* Frees the arrays of r and zeroes it (NULL accepted). */
+void setae_fit_result_clear(setae_fit_result *r);
+
+/* Non-negative least squares (Lawson & Hanson, "Solving Least Squares Problems", 1974,
+ * chapter 23, algorithm NNLS): x = argmin ||A x - b||_2 subject to x >= 0, A row-major m x n
+ * (any m, n >= 1). Active-set method: the passive set grows by the variable with the largest
+ * positive gradient component w = A^T (b - A x); each unconstrained solve on the passive set
+ * is a Householder QR least-squares solve (gsl_linalg_QR_decomp / _lssolve); an infeasible
+ * solution is cut back to the boundary. Returns SETAE_OK (x[n] written, *resnorm =
+ * ||A x - b|| if resnorm is not NULL), SETAE_ERR_INVALID (non-finite input, m or n zero),
+ * SETAE_ERR_NOMEM, or SETAE_ERR_SOLVER (no convergence in 3n outer iterations). */
+int setae_fit_nnls(size_t m, size_t n, const double A[], const double b[], double x[],
+                   double *resnorm);
+
+/* Adds the material file PATH ([material] model = prony, g, tau; a comment header with E_inf,
+ * E_0, the RMS and COMMENT, which may be NULL) to the output transaction o (setae/io.h). */
+int setae_fit_output_add(setae_output *o, const char *path, const setae_fit_result *r,
+                         const char *comment, char *err, size_t errlen);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
