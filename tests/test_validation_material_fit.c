@@ -3,9 +3,10 @@
  * The reference spectrum: 5 terms, E_inf = 1 MPa, tau = 3e-4, 1.2e-2, 0.5, 17, 900 s (off any
  * log grid the fit starts from), E_i = 40, 12, 6, 2.5, 0.8 MPa.
  *  1. exact E(t) at 81 points log-spaced over 1e-5..1e5 s (10 decades), terms = auto and
- *     terms = 5: the fitted E agrees with the data to 1e-6 relative at every point;
+ *     terms = 5: the fitted E agrees with the data to 1e-6 relative at every point, and the
+ *     fit finds the 5 terms themselves (E_inf, E_i, tau_i to 1e-6 relative);
  *  2. exact E'(omega), E''(omega) at 81 frequencies over 8 decades (1e-3..1e5 rad/s, the
- *     reference times scaled into them): the same 1e-6;
+ *     reference times scaled by 1e-2 into them): the same checks;
  *  3. 1 % multiplicative noise (E (1 + 0.01 sqrt(3)(2u - 1)), u uniform: standard deviation
  *     sigma = 1 %), fixed seed: the RMS relative residual of the fit is at most 1.5 sigma, the
  *     fitted curve stays within 3 sigma of the exact one at every point, and no weight is
@@ -103,6 +104,13 @@ static void fit_should_recover_five_terms(int dyn, size_t terms) {
            r.rms_nnls, dev, r.E_inf, r.E_0, r.iterations);
     CHECK(dev <= 1e-6);
     CHECK(weights_positive(&r));
+    /* exact data: the spectrum itself comes back (sorted by tau descending) */
+    CHECK(r.n == 5);
+    for (size_t j = 0; j < 5 && r.n == 5; j++) {
+      CHECK_CLOSE(r.tau[j], tau[4 - j], 1e-6);
+      CHECK_CLOSE(r.E[j], E5[4 - j], 1e-6);
+    }
+    CHECK_CLOSE(r.E_inf, Einf5, 1e-6);
   }
   setae_fit_result_clear(&r);
   free(d.x);

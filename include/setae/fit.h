@@ -22,7 +22,9 @@
  *     parametrization w = log E, s = log tau, so that every weight and time stays positive;
  *  4. auto only (terms = 0): a term whose largest contribution to any data point,
  *     max_k E_i phi_i(x_k)/data_k, is below 1e-6 (it changes no fitted value by more than
- *     1e-6 relative) is dropped, and step 3 is run again on the rest, until none is dropped.
+ *     1e-6 relative) is dropped, two terms whose times differ by less than 10 % are merged
+ *     into one (weights summed, at the weight-averaged log time), and step 3 is run again on
+ *     the rest, until nothing changes.
  *     In every mode a term with E_i < 1e-100 E_inf (no stiffness, and below the material
  *     file's number range) is dropped at the end.
  * The refined fit replaces the NNLS one only if its RMS is not larger. */

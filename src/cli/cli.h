@@ -46,4 +46,8 @@ typedef struct {
  * applied). Prints the summary on stdout, messages on stderr; returns the exit status. */
 int cli_run_discrete(const setae_scene *scene, const cli_discrete_opts *opt);
 
+/* 'setae material SUBCOMMAND ...' (src/cli/material_fit.c): ARGV after "material". Returns the
+ * exit status. */
+int cli_material(int argc, char **argv);
+
 #endif

@@ -861,6 +861,8 @@ int main(int argc, char **argv) {
     code = cmd_run(argc - 2, argv + 2);
   } else if (!strcmp(argv[1], "compare")) {
     code = cmd_compare(argc - 2, argv + 2);
+  } else if (!strcmp(argv[1], "material")) {
+    code = cli_material(argc - 2, argv + 2);
   } else {
     fprintf(stderr, "setae: unknown command '%s' (see 'setae --help')\n", ESC(b, argv[1]));
     return EXIT_INPUT;

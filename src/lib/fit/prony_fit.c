@@ -17,6 +17,7 @@
 
 #define AUTO_PER_DECADE 2.0  /* relaxation times per decade of the data, terms = auto */
 #define DROP_REL 1e-6        /* auto: a term that changes no fitted value by this is dropped */
+#define MERGE_REL 0.1        /* auto: terms whose times differ by less than 10 % are merged */
 #define MAX_ITER 500         /* trust-region iterations per refinement */
 
 /* the problem in units of E_ref (the largest modulus of the data) */
@@ -265,6 +266,32 @@ static size_t merge_terms(size_t nt, size_t terms, double E[], double s[]) {
   return nt;
 }
 
+/* Auto: sorts the terms by s, then merges (as merge_terms does) every adjacent pair whose times
+ * differ by less than MERGE_REL (the refinement tends to split one relaxation into two close
+ * ones); returns the count kept. */
+static size_t merge_close(size_t nt, double E[], double s[]) {
+  for (size_t a = 1; a < nt; a++)
+    for (size_t b = a; b > 0 && s[b - 1] > s[b]; b--) {
+      double te = E[b], ts = s[b];
+      E[b] = E[b - 1];
+      s[b] = s[b - 1];
+      E[b - 1] = te;
+      s[b - 1] = ts;
+    }
+  size_t k = 0;
+  for (size_t j = 0; j < nt; j++) {
+    if (k && s[j] - s[k - 1] < log(1 + MERGE_REL)) {
+      double Es = E[k - 1] + E[j];
+      s[k - 1] = (E[k - 1] * s[k - 1] + E[j] * s[j]) / Es;
+      E[k - 1] = Es;
+    } else {
+      E[k] = E[j];
+      s[k++] = s[j];
+    }
+  }
+  return k;
+}
+
 /* Auto: drops every term whose largest contribution to a data point, max_k E_j phi_j(x_k)/y_k,
  * is below DROP_REL (it changes no fitted value by more than that fraction); returns the count
  * kept. */
@@ -351,7 +378,7 @@ int setae_fit_prony(const setae_fit_data *d, const setae_fit_options *opt, setae
     if (st) break;
     r->refined |= kept;
     if (terms) break;
-    size_t n1 = prune(&p, E, s);
+    size_t n1 = merge_close(prune(&p, E, s), E, s);
     if (n1 == p.nt) break;
     p.nt = n1;
   }

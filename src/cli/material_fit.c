@@ -1,0 +1,257 @@
+/* material_fit.c: 'setae material fit', a Prony material file from DMA data (setae/fit.h). */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "cli.h"
+#include "setae/error.h"
+#include "setae/fit.h"
+#include "setae/io.h"
+
+static const char *usage_material =
+    "usage: setae material fit DATA.csv --out MATERIAL.ini [--terms N|auto] [--plot FIT.png]\n"
+    "                          [--units LIST]\n"
+    "\n"
+    "Fits a Prony series (generalized Maxwell model) to measured moduli and writes it as a\n"
+    "material file ([material] model = prony) that 'setae run' and 'setae compare' read.\n"
+    "DATA.csv has a header and one row per point; '#' lines and blank lines are ignored:\n"
+    "  t,E                      relaxation modulus E(t), t in s\n"
+    "  f,E_storage,E_loss       storage and loss moduli, f in Hz\n"
+    "  omega,E_storage,E_loss   the same against omega in rad/s\n"
+    "A column name may carry its unit in brackets: t[s], f[Hz], f[rad/s], omega[rad/s],\n"
+    "omega[Hz], E[Pa], E_storage[MPa], E_loss[kPa], ... (Pa, kPa, MPa, GPa). Moduli default\n"
+    "to Pa. t or the frequency must be > 0 and strictly increasing, moduli > 0.\n"
+    "\n"
+    "  --out FILE     the material file to write (required)\n"
+    "  --terms N|auto at most N Prony terms (1 to 200), or auto (default): 2 relaxation times\n"
+    "                 per decade of the data, terms that change no fitted value by 1e-6 dropped\n"
+    "  --plot PNG     where gnuplot is installed, the data and the fit on log-log axes with the\n"
+    "                 relative residuals below\n"
+    "  --units LIST   the units of the columns that have no [unit] suffix: a frequency unit\n"
+    "                 (Hz or rad/s) and/or a modulus unit (Pa, kPa, MPa, GPa), comma-separated,\n"
+    "                 e.g. --units Hz,MPa; a suffix that disagrees is an error\n"
+    "\n"
+    "The fit minimizes the relative error (in E, or in E' and E'' together): non-negative\n"
+    "least squares on fixed log-spaced times, then a trust-region refinement of weights and\n"
+    "times in log parameters (every weight positive). The summary ('key = value' on stdout)\n"
+    "gives E_inf and E_0 in Pa, the terms, the RMS relative error and the worst point. The\n"
+    "material is normalized by E_inf: Psi(t) = E(t)/E_inf = 1 + sum g_i exp(-t/tau_i).\n"
+    "Outputs are written all together or not at all; exit status 2 for bad input, 3 if no\n"
+    "fit was found.\n";
+
+typedef struct {
+  const char *data, *out, *plot, *units;
+  size_t terms;
+} fit_args;
+
+/* 0, 1 after the help, or EXIT_INPUT after one line */
+static int parse_fit_args(int argc, char **argv, fit_args *a) {
+  char b[1024];
+  *a = (fit_args){0};
+  for (int i = 0; i < argc; i++) {
+    const char *o = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
+    if (!strcmp(o, "-h") || !strcmp(o, "--help")) {
+      fputs(usage_material, stdout);
+      return 1;
+    }
+    if (!strcmp(o, "--out") || !strcmp(o, "--plot") || !strcmp(o, "--units") ||
+        !strcmp(o, "--terms")) {
+      if (!val) {
+        fprintf(stderr, "setae material fit: %s needs a value (see 'setae material --help')\n", o);
+        return EXIT_INPUT;
+      }
+      i++;
+      if (!strcmp(o, "--out")) a->out = val;
+      else if (!strcmp(o, "--plot")) a->plot = val;
+      else if (!strcmp(o, "--units")) a->units = val;
+      else if (!strcmp(val, "auto")) a->terms = 0;
+      else {
+        long v = 0;
+        const char *p = val;
+        for (; *p >= '0' && *p <= '9' && v <= 200; p++) v = 10 * v + (*p - '0');
+        if (p == val || *p || v < 1 || v > 200) {
+          fprintf(stderr, "setae material fit: --terms: expected an integer from 1 to 200 or "
+                          "'auto', got '%s'\n", ESC(b, val));
+          return EXIT_INPUT;
+        }
+        a->terms = (size_t)v;
+      }
+    } else if (o[0] == '-') {
+      fprintf(stderr, "setae material fit: unknown option '%s' (see 'setae material --help')\n",
+              ESC(b, o));
+      return EXIT_INPUT;
+    } else if (!a->data) {
+      a->data = o;
+    } else {
+      fprintf(stderr, "setae material fit: one data file only, got '%s' too\n", ESC(b, o));
+      return EXIT_INPUT;
+    }
+  }
+  if (!a->data || !a->out) {
+    if (a->data) fprintf(stderr, "setae material fit: --out MATERIAL.ini is required\n");
+    else fputs(usage_material, stderr);
+    return EXIT_INPUT;
+  }
+  return 0;
+}
+
+/* The gnuplot script of the figure: the data and the fit (a smooth curve of 400 points over
+ * the data's span) as inline data blocks, so no data file name reaches gnuplot; the png's
+ * name goes in through setae_gnuplot_path. Returns 0 or 1 (stream error). */
+static int write_fit_plot(FILE *f, const char *png, const char *title, const setae_fit_data *d,
+                          const setae_fit_result *r) {
+  char b[1024];
+  int dyn = d->kind == SETAE_FIT_DYNAMIC, bad = 0;
+  bad |= fputs("set terminal pngcairo size 900,800 noenhanced\nset output ", f) == EOF;
+  bad |= setae_gnuplot_path(f, png) == EOF;
+  bad |= fputs("\n$data << EOD\n", f) == EOF;
+  for (size_t i = 0; i < d->n && !bad; i++) {
+    double f1, f2;
+    setae_fit_eval(r, d->x[i], &f1, &f2);
+    bad |= fprintf(f, "%.10g %.10g %.10g %.10g %.10g\n", d->x[i], d->E[i], dyn ? d->E2[i] : 1,
+                   f1 / d->E[i] - 1, dyn ? f2 / d->E2[i] - 1 : 0) < 0;
+  }
+  bad |= fputs("EOD\n$curve << EOD\n", f) == EOF;
+  double lo = log(d->x[0]), hi = log(d->x[d->n - 1]);
+  for (int k = 0; k < 400 && !bad; k++) {
+    double x = exp(lo + (hi - lo) * k / 399.0), f1, f2;
+    setae_fit_eval(r, x, &f1, &f2);
+    bad |= fprintf(f, "%.10g %.10g %.10g\n", x, f1, dyn ? f2 : 1) < 0;
+  }
+  bad |= fputs("EOD\nset multiplot layout 2,1 title ", f) == EOF;
+  bad |= setae_gnuplot_string(f, ESC(b, title)) == EOF;
+  bad |= fprintf(f,
+                 "\nset grid\nset key top left\nset logscale xy\nset format y '%%g'\n"
+                 "set xlabel '%s'\nset ylabel 'modulus [Pa]'\n",
+                 dyn ? "omega [rad/s]" : "t [s]") < 0;
+  if (dyn)
+    bad |= fputs("plot $data using 1:2 with points pt 7 ps 0.6 title \"E' data\", "
+                 "$curve using 1:2 with lines lw 2 title \"E' fit\", "
+                 "$data using 1:3 with points pt 5 ps 0.6 title \"E'' data\", "
+                 "$curve using 1:3 with lines lw 2 title \"E'' fit\"\n", f) == EOF;
+  else
+    bad |= fputs("plot $data using 1:2 with points pt 7 ps 0.6 title 'E data', "
+                 "$curve using 1:2 with lines lw 2 title 'E fit'\n", f) == EOF;
+  bad |= fputs("unset logscale y\nset format y '%.1e'\nset ylabel 'relative residual'\n", f) ==
+         EOF;
+  if (dyn)
+    bad |= fputs("plot $data using 1:4 with linespoints pt 7 ps 0.5 title \"E'\", "
+                 "$data using 1:5 with linespoints pt 5 ps 0.5 title \"E''\"\n", f) == EOF;
+  else
+    bad |= fputs("plot $data using 1:4 with linespoints pt 7 ps 0.5 title 'E'\n", f) == EOF;
+  bad |= fputs("unset multiplot\n", f) == EOF;
+  return bad;
+}
+
+/* Reserves PNG in o and draws it with gnuplot; when gnuplot cannot, says why on stderr and
+ * drops the target. *figure = 1 if drawn. Returns the status of a failed reserve/discard. */
+static int add_plot(setae_output *o, const char *png, const fit_args *a, const setae_fit_data *d,
+                    const setae_fit_result *r, int *figure, char *err, size_t errlen) {
+  const char *tmp = NULL;
+  *figure = 0;
+  int st = setae_output_reserve(o, png, &tmp, err, errlen);
+  if (st) return st;
+  char *text = NULL, why[256] = "";
+  size_t len = 0;
+  FILE *m = open_memstream(&text, &len);
+  int ok = m && !write_fit_plot(m, tmp, a->data, d, r);
+  if (m && fclose(m) != 0) ok = 0;
+  struct stat sb;
+  if (!ok)
+    snprintf(why, sizeof why, "out of memory");
+  else if (cli_run_gnuplot(text, len, why, sizeof why) == 0 &&
+           !(stat(tmp, &sb) == 0 && sb.st_size > 0))
+    snprintf(why, sizeof why, "gnuplot wrote no figure");
+  free(text);
+  if (why[0]) {
+    char b[1024];
+    fprintf(stderr, "setae material fit: no figure: %s\n", ESC(b, why));
+    return setae_output_discard(o, png);
+  }
+  *figure = 1;
+  return SETAE_OK;
+}
+
+static void print_fit_summary(const fit_args *a, const setae_fit_data *d,
+                              const setae_fit_result *r, int figure) {
+  char b[1024];
+  int dyn = d->kind == SETAE_FIT_DYNAMIC;
+  printf("data = %s\n", ESC(b, a->data));
+  printf("kind = %s\n", dyn ? "dynamic" : "relaxation");
+  printf("points = %zu\n", d->n);
+  printf("E_inf = %.10g\n", r->E_inf);
+  printf("E_0 = %.10g\n", r->E_0);
+  printf("modulus_unit = Pa\n");
+  printf("rho = %.10g\n", r->E_inf / r->E_0);
+  printf("terms = %zu\n", r->n);
+  printf("rms_rel = %.6g\n", r->rms);
+  printf("rms_rel_nnls = %.6g\n", r->rms_nnls);
+  printf("refined = %d\n", r->refined);
+  printf("iterations = %zu\n", r->iterations);
+  printf("worst_point = %zu\n", r->worst + 1);
+  if (d->line) printf("worst_line = %d\n", d->line[r->worst]);
+  printf("worst_column = %s\n", dyn ? (r->worst_loss ? "E_loss" : "E_storage") : "E");
+  printf("worst_%s = %.10g\n", d->x_name, d->x[r->worst] / d->x_scale);
+  printf("worst_rel = %.6g\n", r->worst_value);
+  printf("material = %s\n", ESC(b, a->out));
+  if (figure) printf("figure = %s\n", ESC(b, a->plot));
+}
+
+static int cmd_material_fit(int argc, char **argv) {
+  fit_args a;
+  int code = parse_fit_args(argc, argv, &a);
+  if (code) return code == 1 ? 0 : code;
+  char err[1024] = "";
+  setae_fit_data d;
+  int st = setae_fit_data_load(a.data, a.units, &d, err, sizeof err);
+  if (st) {
+    cli_report("setae", err);
+    return st == SETAE_ERR_NOMEM ? EXIT_SOLVER : EXIT_INPUT;
+  }
+  setae_fit_result r = {0};
+  setae_fit_options opt = {a.terms};
+  st = setae_fit_prony(&d, &opt, &r, err, sizeof err);
+  if (st) {
+    cli_report("setae", err);
+    setae_fit_data_clear(&d);
+    return st == SETAE_ERR_INVALID ? EXIT_INPUT : EXIT_SOLVER;
+  }
+  char *comment = cli_concat3("fitted to ", a.data, "");
+  setae_output *o = NULL;
+  int figure = 0;
+  st = comment ? setae_output_begin(&o) : SETAE_ERR_NOMEM;
+  if (!st) st = setae_output_protect(o, a.data, err, sizeof err);
+  if (!st) st = setae_fit_output_add(o, a.out, &r, comment, err, sizeof err);
+  if (!st && a.plot) st = add_plot(o, a.plot, &a, &d, &r, &figure, err, sizeof err);
+  if (!st) st = setae_output_commit(o, err, sizeof err);
+  if (st) {
+    if (st == SETAE_ERR_NOMEM) snprintf(err, sizeof err, "out of memory");
+    cli_report("setae material fit", err);
+    code = st == SETAE_ERR_NOMEM ? EXIT_SOLVER : EXIT_INPUT;
+  }
+  setae_output_abort(&o);
+  if (!code) print_fit_summary(&a, &d, &r, figure);
+  free(comment);
+  setae_fit_result_clear(&r);
+  setae_fit_data_clear(&d);
+  return code;
+}
+
+int cli_material(int argc, char **argv) {
+  char b[1024];
+  if (argc < 1) {
+    fputs(usage_material, stderr);
+    return EXIT_INPUT;
+  }
+  if (!strcmp(argv[0], "-h") || !strcmp(argv[0], "--help")) {
+    fputs(usage_material, stdout);
+    return 0;
+  }
+  if (!strcmp(argv[0], "fit")) return cmd_material_fit(argc - 1, argv + 1);
+  fprintf(stderr, "setae material: unknown subcommand '%s' (only 'fit'; see 'setae material "
+                  "--help')\n", ESC(b, argv[0]));
+  return EXIT_INPUT;
+}
