@@ -44,3 +44,9 @@ add_test(NAME cli_discrete
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_discrete.sh $<TARGET_FILE:setae_cli>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_discrete PROPERTIES LABELS unit TIMEOUT 300)
+
+# 'setae material fit': the shipped DMA example, units, and the one-line refusals of bad data.
+add_test(NAME cli_material_fit
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_material_fit.sh $<TARGET_FILE:setae_cli>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_material_fit PROPERTIES LABELS unit)

@@ -50,9 +50,12 @@ static const char *usage_main =
     "                                    solve the scene in FILE, print the summary\n"
     "  compare SCENE MATERIAL... [--out-dir DIR]\n"
     "                                    run SCENE once per material file, tabulate and chart\n"
+    "  material fit DATA.csv --out MATERIAL.ini [--terms N|auto] [--plot PNG] [--units LIST]\n"
+    "                                    fit a Prony material to E(t) or E', E'' (DMA) data\n"
     "\n"
     "options:\n"
-    "  -h, --help      this help; 'setae run --help' for the run command\n"
+    "  -h, --help      this help; 'setae run --help' for the run command, 'setae material\n"
+    "                  --help' for the material fit\n"
     "  --version       print the version\n";
 
 static const char *usage_run =
