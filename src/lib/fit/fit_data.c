@@ -102,8 +102,8 @@ static int read_header(const loader *L, char *text, int line, const unit_def *uf
     if (comma) *comma = '\0';
     char *f = trim(p);
     if (nc == MAXCOL)
-      return lfail(L, SETAE_ERR_PARSE, line, "column %d: %s, got '%s'", nc + 1, want,
-                   setae_escape(b, sizeof b, f));
+      return lfail(L, SETAE_ERR_PARSE, line, "column %s: %s, got %d or more columns",
+                   setae_escape(b, sizeof b, f), want, nc + 1);
     char *br = strchr(f, '[');
     const char *unit = NULL;
     if (br) {
