@@ -42,6 +42,15 @@ awk -F' = ' '$1 == "E_inf" { exit !($2 > 0.999e6 && $2 < 1.001e6) }' <<<"$out2" 
   >/dev/null || fail "--terms 3"
 grep -c "," "$T/fit3.ini" | grep -q . || fail "terms 3 file"
 
+# a relaxation modulus: the standard solid E(t) = 1 + 9 exp(-t/2) kPa, 41 points over 1e-2..1e2 s
+awk 'BEGIN { print "t,E[kPa]"; for (i = 0; i <= 40; i++) { t = 10 ^ (-2 + i / 10);
+  printf "%.15g,%.15g\n", t, 1 + 9 * exp(-t / 2) } }' >"$T/relax.csv"
+out3=$("$SETAE" material fit "$T/relax.csv" --out "$T/relax.ini" --terms auto) || fail "relaxation fit"
+echo "$out3" | grep -q "^terms = 1$" || fail "relaxation: 1 term expected: $out3"
+awk -F' = ' '$1 == "E_inf" { exit !($2 > 999.999 && $2 < 1000.001) }' <<<"$out3" || fail "relax E_inf"
+awk -F' = ' '$1 == "E_0" { exit !($2 > 9999.99 && $2 < 10000.01) }' <<<"$out3" || fail "relax E_0"
+grep -q "^g = 8.99999" "$T/relax.ini" || grep -q "^g = 9.00000" "$T/relax.ini" || fail "relax g"
+
 # bad input
 bad() { # name, expected substring, file contents, extra arguments...
   local name=$1 want=$2 body=$3
