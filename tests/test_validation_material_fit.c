@@ -12,15 +12,20 @@
  *     fitted curve stays within 3 sigma of the exact one at every point, and no weight is
  *     negative (every E_i, tau_i > 0, E_inf > 0);
  *  4. E', E'' of a 31-term spectrum over 30 decades (1e-15..1e15 rad/s, one term per decade,
- *     E_i ~ tau^-0.3, tau_i = 10^(j - 15.37) off the fit's grid, the width of WLF-shifted master curves): every value finite, every weight
- *     positive, RMS <= 1e-3, and the material file's reader accepts the spectrum. */
+ *     E_i ~ tau^-0.3, tau_i = 10^(j - 15.37) off the fit's grid; the width of WLF-shifted
+ *     master curves): every value finite, every weight positive, RMS <= 1e-3, and the
+ *     material file written by setae_fit_output_add reads back (setae_material_load) with the
+ *     same rho to 1e-12. */
+#define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <unistd.h>
 
 #include "check.h"
 #include "setae/error.h"
 #include "setae/fit.h"
+#include "setae/io.h"
 #include "testkit.h"
 
 #define NPT 81
@@ -165,9 +170,24 @@ static void fit_should_span_thirty_decades(void) {
            r.n, r.rms, r.rms_nnls, dev, r.E_inf, r.E_0, r.iterations, r.refined);
     CHECK(weights_positive(&r));
     CHECK(r.rms <= 1e-3);
+    /* the material file round trip */
+    char dir[64] = "/tmp/setae_fit_XXXXXX", ini[96];
+    CHECK(mkdtemp(dir) != NULL);
+    snprintf(ini, sizeof ini, "%s/fit30.ini", dir);
+    setae_output *o = NULL;
+    CHECK(setae_output_begin(&o) == SETAE_OK);
+    CHECK(setae_fit_output_add(o, ini, &r, "30 decades", err, sizeof err) == SETAE_OK);
+    CHECK(setae_output_commit(o, err, sizeof err) == SETAE_OK);
+    setae_output_abort(&o);
     setae_material *m = NULL;
-    CHECK(setae_material_create_prony(r.n, r.g, r.tau, &m) == SETAE_OK);
+    st = setae_material_load(ini, &m, err, sizeof err);
+    CHECK(st == SETAE_OK);
+    if (st) fprintf(stderr, "%s\n", err);
+    if (m) CHECK_CLOSE(setae_material_rho(m), r.E_inf / r.E_0, 1e-12);
+    if (m) CHECK(setae_material_nterms(m) == r.n);
     setae_material_free(&m);
+    remove(ini);
+    rmdir(dir);
   }
   setae_fit_result_clear(&r);
   free(d.x);

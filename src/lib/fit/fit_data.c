@@ -8,6 +8,7 @@
 
 #include "setae/error.h"
 #include "setae/fit.h"
+#include "util/fault.h"
 #include "setae/io.h"
 
 #define MAXCOL 3
@@ -70,13 +71,13 @@ void setae_fit_data_clear(setae_fit_data *d) {
 static int push(setae_fit_data *d, size_t *cap, const double v[], int ncol, int line) {
   if (d->n == *cap) {
     size_t c = *cap ? 2 * *cap : 64;
-    double *x = realloc(d->x, c * sizeof *x);
+    double *x = setae_realloc(d->x, c * sizeof *x);
     if (x) d->x = x;
-    double *E = x ? realloc(d->E, c * sizeof *E) : NULL;
+    double *E = x ? setae_realloc(d->E, c * sizeof *E) : NULL;
     if (E) d->E = E;
-    double *E2 = E && ncol == 3 ? realloc(d->E2, c * sizeof *E2) : NULL;
+    double *E2 = E && ncol == 3 ? setae_realloc(d->E2, c * sizeof *E2) : NULL;
     if (E2) d->E2 = E2;
-    int *ln = E && (ncol == 2 || E2) ? realloc(d->line, c * sizeof *ln) : NULL;
+    int *ln = E && (ncol == 2 || E2) ? setae_realloc(d->line, c * sizeof *ln) : NULL;
     if (!ln) return SETAE_ERR_NOMEM;
     d->line = ln;
     *cap = c;
@@ -133,7 +134,8 @@ static int read_header(const loader *L, char *text, int line, const unit_def *uf
       if (nc == 0 && !is_freq && !strcmp(unit, "s")) fits = 1, u = NULL;
       if (!fits)
         return lfail(L, SETAE_ERR_PARSE, line, "column %s: expected the unit %s, got '%s'", f,
-                     nc == 0 ? (is_freq ? "[Hz] or [rad/s]" : "[s]") : "[Pa], [kPa], [MPa] or [GPa]",
+                     nc == 0 ? (is_freq ? "[Hz] or [rad/s]" : "[s]")
+                             : "[Pa], [kPa], [MPa] or [GPa]",
                      setae_escape(b, sizeof b, unit));
       if (u && dflt && u != dflt)
         return lfail(L, SETAE_ERR_PARSE, line,
@@ -206,7 +208,7 @@ int setae_fit_data_load(const char *path, const char *units, setae_fit_data *out
     return SETAE_ERR_IO;
   }
   setae_fit_data d = {0};
-  d.source = malloc(strlen(path) + 1);
+  d.source = setae_malloc(strlen(path) + 1);
   if (!d.source) {
     fclose(f);
     snprintf(err, errlen, "out of memory");
@@ -250,8 +252,9 @@ int setae_fit_data_load(const char *path, const char *units, setae_fit_data *out
         break;
       }
       int sn = (int)setae_parse_number(fld, &v[c]);
-      const char *want = c == 0 ? (d.kind == SETAE_FIT_RELAXATION ? "a time > 0" : "a frequency > 0")
-                                : "a modulus > 0";
+      const char *want = c > 0                              ? "a modulus > 0"
+                         : d.kind == SETAE_FIT_RELAXATION ? "a time > 0"
+                                                          : "a frequency > 0";
       if (sn) {
         st = lfail(&L, SETAE_ERR_PARSE, line, "column %s: expected %s, got '%s'%s", names[c],
                    want, setae_escape(b, sizeof b, fld),
@@ -303,8 +306,8 @@ int setae_fit_data_load(const char *path, const char *units, setae_fit_data *out
                "column 1: expected the header t,E or f,E_storage,E_loss or "
                "omega,E_storage,E_loss, got an empty file");
   if (!st && d.n == 0)
-    st = lfail(&L, SETAE_ERR_PARSE, line, "column %s: expected data rows after the header, got none",
-               names[0]);
+    st = lfail(&L, SETAE_ERR_PARSE, line,
+               "column %s: expected data rows after the header, got none", names[0]);
   if (st) {
     setae_fit_data_clear(&d);
     return st;

@@ -11,22 +11,28 @@
 
 #include "setae/error.h"
 #include "setae/fit.h"
+#include "util/fault.h"
+
+/* a GSL allocation through the fault-injection site of allocations (util/fault.h) */
+#define FIT_GSL_ALLOC(call) (setae_fault_fire(SETAE_FAULT_ALLOC) ? NULL : (call))
 #include "util/numerics.h"
 
 /* z = argmin ||A_P z - b|| over the passive columns P (np of them, np <= m), other z_j = 0.
  * SETAE_OK, SETAE_ERR_NOMEM or SETAE_ERR_SOLVER. */
 static int passive_solve(size_t m, size_t n, const double A[], const double b[],
                          const size_t P[], size_t np, double z[]) {
-  gsl_matrix *Q = gsl_matrix_alloc(m, np);
-  gsl_vector *tau = gsl_vector_alloc(np < m ? np : m);
-  gsl_vector *bv = gsl_vector_alloc(m), *xv = gsl_vector_alloc(np), *res = gsl_vector_alloc(m);
+  gsl_matrix *Q = FIT_GSL_ALLOC(gsl_matrix_alloc(m, np));
+  gsl_vector *tau = FIT_GSL_ALLOC(gsl_vector_alloc(np < m ? np : m));
+  gsl_vector *bv = FIT_GSL_ALLOC(gsl_vector_alloc(m));
+  gsl_vector *xv = FIT_GSL_ALLOC(gsl_vector_alloc(np));
+  gsl_vector *res = FIT_GSL_ALLOC(gsl_vector_alloc(m));
   int st = Q && tau && bv && xv && res ? SETAE_OK : SETAE_ERR_NOMEM;
   if (!st) {
     for (size_t i = 0; i < m; i++) {
       gsl_vector_set(bv, i, b[i]);
       for (size_t k = 0; k < np; k++) gsl_matrix_set(Q, i, k, A[i * n + P[k]]);
     }
-    if (gsl_linalg_QR_decomp(Q, tau) != GSL_SUCCESS ||
+    if (setae_fault_fire(SETAE_FAULT_GSL) || gsl_linalg_QR_decomp(Q, tau) != GSL_SUCCESS ||
         gsl_linalg_QR_lssolve(Q, tau, bv, xv, res) != GSL_SUCCESS)
       st = SETAE_ERR_SOLVER;
   }
@@ -84,9 +90,10 @@ int setae_fit_nnls(size_t m, size_t n, const double A[], const double b[], doubl
     if (!isfinite(b[i])) return SETAE_ERR_INVALID;
     bnorm += fabs(b[i]);
   }
-  double *w = malloc(n * sizeof *w), *z = malloc(n * sizeof *z), *r = malloc(m * sizeof *r);
-  size_t *P = malloc(n * sizeof *P);
-  unsigned char *inP = calloc(n, 1);
+  double *w = setae_malloc(n * sizeof *w), *z = setae_malloc(n * sizeof *z);
+  double *r = setae_malloc(m * sizeof *r);
+  size_t *P = setae_malloc(n * sizeof *P);
+  unsigned char *inP = setae_calloc(n, 1);
   int st = w && z && r && P && inP ? SETAE_OK : SETAE_ERR_NOMEM;
   const double tol = 10 * DBL_EPSILON * anorm * (bnorm > 0 ? bnorm : 1) * (double)(m > n ? m : n);
   size_t np = 0, outer = 0;

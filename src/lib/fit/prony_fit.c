@@ -12,6 +12,10 @@
 
 #include "setae/error.h"
 #include "setae/fit.h"
+#include "util/fault.h"
+
+/* a GSL allocation through the fault-injection site of allocations (util/fault.h) */
+#define FIT_GSL_ALLOC(call) (setae_fault_fire(SETAE_FAULT_ALLOC) ? NULL : (call))
 #include "setae/material.h"
 #include "util/numerics.h"
 
@@ -115,8 +119,8 @@ static double rms_of(const fit_problem *p, double Einf, const double E[], const 
 /* Step 2: NNLS weights on the fixed log-times s[nt]: Einf and E[nt] (units of E_ref). */
 static int nnls_weights(const fit_problem *p, const double s[], double *Einf, double E[]) {
   size_t nc = p->nt + 1;
-  double *A = malloc(p->m * nc * sizeof *A), *b = malloc(p->m * sizeof *b);
-  double *x = malloc(nc * sizeof *x);
+  double *A = setae_malloc(p->m * nc * sizeof *A), *b = setae_malloc(p->m * sizeof *b);
+  double *x = setae_malloc(nc * sizeof *x);
   int st = A && b && x ? SETAE_OK : SETAE_ERR_NOMEM;
   for (size_t k = 0; k < p->m && !st; k++) {
     double xv;
@@ -149,8 +153,8 @@ static int refine(fit_problem *p, double *Einf, double E[], double s[], size_t *
   gsl_multifit_nlinear_parameters par = gsl_multifit_nlinear_default_parameters();
   par.trs = gsl_multifit_nlinear_trs_lm;
   gsl_multifit_nlinear_workspace *w =
-      gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &par, p->m, np);
-  gsl_vector *p0 = gsl_vector_alloc(np);
+      FIT_GSL_ALLOC(gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &par, p->m, np));
+  gsl_vector *p0 = FIT_GSL_ALLOC(gsl_vector_alloc(np));
   if (!w || !p0) {
     if (w) gsl_multifit_nlinear_free(w);
     gsl_vector_free(p0);
@@ -164,14 +168,14 @@ static int refine(fit_problem *p, double *Einf, double E[], double s[], size_t *
   gsl_multifit_nlinear_fdf fdf = {.f = resid_f, .df = resid_df, .fvv = NULL, .n = p->m,
                                   .p = np, .params = p};
   int st = SETAE_OK, info = 0;
-  if (gsl_multifit_nlinear_init(p0, &fdf, w) != GSL_SUCCESS) {
+  if (setae_fault_fire(SETAE_FAULT_GSL) || gsl_multifit_nlinear_init(p0, &fdf, w) != GSL_SUCCESS) {
     st = SETAE_ERR_SOLVER;
   } else {
     /* GSL_EMAXITER / GSL_ENOPROG still leave the best point found: judged by its RMS below */
     (void)gsl_multifit_nlinear_driver(MAX_ITER, 1e-14, 1e-15, 1e-15, NULL, NULL, &info, w);
     *iters += gsl_multifit_nlinear_niter(w);
     const gsl_vector *xv = gsl_multifit_nlinear_position(w);
-    double *E1 = malloc(p->nt * sizeof *E1), *s1 = malloc(p->nt * sizeof *s1);
+    double *E1 = setae_malloc(p->nt * sizeof *E1), *s1 = setae_malloc(p->nt * sizeof *s1);
     if (!E1 || !s1) {
       st = SETAE_ERR_NOMEM;
     } else {
@@ -347,7 +351,7 @@ int setae_fit_prony(const setae_fit_data *d, const setae_fit_options *opt, setae
   double lo = d->kind == SETAE_FIT_RELAXATION ? log(d->x[0]) : -log(d->x[d->n - 1]);
   double hi = d->kind == SETAE_FIT_RELAXATION ? log(d->x[d->n - 1]) : -log(d->x[0]);
   size_t ngrid = 1 + (size_t)ceil(AUTO_PER_DECADE * (hi - lo) / log(10.0));
-  double *E = calloc(ngrid, sizeof *E), *s = calloc(ngrid, sizeof *s);
+  double *E = setae_calloc(ngrid, sizeof *E), *s = setae_calloc(ngrid, sizeof *s);
   if (!E || !s) {
     free(E);
     free(s);
@@ -388,9 +392,9 @@ int setae_fit_prony(const setae_fit_data *d, const setae_fit_options *opt, setae
   if (!st) {
     r->kind = d->kind;
     r->n = p.nt;
-    r->E = malloc((p.nt ? p.nt : 1) * sizeof *r->E);
-    r->tau = malloc((p.nt ? p.nt : 1) * sizeof *r->tau);
-    r->g = malloc((p.nt ? p.nt : 1) * sizeof *r->g);
+    r->E = setae_malloc((p.nt ? p.nt : 1) * sizeof *r->E);
+    r->tau = setae_malloc((p.nt ? p.nt : 1) * sizeof *r->tau);
+    r->g = setae_malloc((p.nt ? p.nt : 1) * sizeof *r->g);
     if (!r->E || !r->tau || !r->g) st = SETAE_ERR_NOMEM;
   }
   if (!st) {
@@ -417,10 +421,14 @@ int setae_fit_prony(const setae_fit_data *d, const setae_fit_options *opt, setae
       r->E_0 += r->E[j];
     }
     setae_material *m = NULL;
-    int ms = isfinite(r->rms) && isfinite(r->E_0) ? setae_material_create_prony(p.nt, r->g, r->tau, &m)
-                                                  : SETAE_ERR_INVALID;
+    int ms = isfinite(r->rms) && isfinite(r->E_0)
+                 ? setae_material_create_prony(p.nt, r->g, r->tau, &m)
+                 : SETAE_ERR_INVALID;
     setae_material_free(&m);
-    if (ms) {
+    if (ms == SETAE_ERR_NOMEM) {
+      fail(err, errlen, "out of memory");
+      st = ms;
+    } else if (ms) {
       fail(err, errlen, "the fitted spectrum is not a valid setae material (%s)",
            setae_strerror(ms));
       st = SETAE_ERR_SOLVER;
