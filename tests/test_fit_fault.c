@@ -31,7 +31,7 @@ static void every_site_should_fail_cleanly(const char *path, setae_fault_site si
   for (long k = 0; k < hits; k++) {
     setae_fault_reset();
     setae_fault_arm(site, k);
-    setae_fit_result r;
+    setae_fit_result r = {0};
     err[0] = '\0';
     int st = load_and_fit(path, &r, err, sizeof err);
     if (st == SETAE_OK) {

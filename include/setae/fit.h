@@ -109,7 +109,8 @@ typedef struct {
  * SETAE_ERR_INVALID with "SOURCE:LINE: column X: expected at least K points for T terms, got
  * N" (LINE that of the last point, when d has lines). SETAE_ERR_SOLVER if no finite fit was
  * found, or if the fitted spectrum is outside what setae_material_create_prony accepts.
- * On success *r is the caller's (setae_fit_result_clear). */
+ * *r is zeroed first; on success it is the caller's (setae_fit_result_clear), on failure it
+ * holds nothing. */
 int setae_fit_prony(const setae_fit_data *d, const setae_fit_options *opt, setae_fit_result *r,
                     char *err, size_t errlen);
 

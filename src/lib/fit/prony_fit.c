@@ -320,12 +320,12 @@ static size_t prune(const fit_problem *p, double E[], double s[]) {
 int setae_fit_prony(const setae_fit_data *d, const setae_fit_options *opt, setae_fit_result *r,
                     char *err, size_t errlen) {
   setae_numerics_init();
+  if (r) memset(r, 0, sizeof *r);
   if (!d || !r || !data_ok(d)) {
     fail(err, errlen, "the data are not positive, finite and increasing in %s",
          d && d->x_name[0] ? d->x_name : "x");
     return SETAE_ERR_INVALID;
   }
-  memset(r, 0, sizeof *r);
   size_t terms = opt ? opt->terms : 0;
   fit_problem p = {.d = d, .m = d->kind == SETAE_FIT_DYNAMIC ? 2 * d->n : d->n};
   size_t need_m = terms ? 2 * terms + 1 : 3;
