@@ -51,6 +51,10 @@ awk -F' = ' '$1 == "E_inf" { exit !($2 > 999.999 && $2 < 1000.001) }' <<<"$out3"
 awk -F' = ' '$1 == "E_0" { exit !($2 > 9999.99 && $2 < 10000.01) }' <<<"$out3" || fail "relax E_0"
 grep -q "^g = 8.99999" "$T/relax.ini" || grep -q "^g = 9.00000" "$T/relax.ini" || fail "relax g"
 
+# a spreadsheet export: byte-order mark and CRLF line ends
+printf '\xef\xbb\xbft,E\r\n0.01,10\r\n0.1,9\r\n1,6\r\n10,2\r\n100,1\r\n' >"$T/crlf.csv"
+"$SETAE" material fit "$T/crlf.csv" --out "$T/crlf.ini" --terms 1 >/dev/null || fail "BOM/CRLF"
+
 # bad input
 bad() { # name, expected substring, file contents, extra arguments...
   local name=$1 want=$2 body=$3

@@ -62,7 +62,8 @@ typedef struct {
 } setae_fit_data;
 
 /* Reads a CSV data file. Grammar:
- *   - lines starting with '#' and blank lines are ignored; fields are separated by commas,
+ *   - a UTF-8 byte-order mark, lines starting with '#' and blank lines are ignored, and so is
+ *     a carriage return at the end of a line; fields are separated by commas,
  *     blanks around a field are ignored; numbers are setae_parse_number's grammar;
  *   - the first other line is the header: "t,E" (relaxation) or "f,E_storage,E_loss" /
  *     "omega,E_storage,E_loss" (dynamic); each name may carry a unit suffix in brackets:

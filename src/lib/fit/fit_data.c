@@ -232,7 +232,9 @@ int setae_fit_data_load(const char *path, const char *units, setae_fit_data *out
       st = lfail(&L, SETAE_ERR_PARSE, line, "expected text, got a NUL byte");
       break;
     }
-    char *s = trim(text);
+    char *s = text;
+    if (line == 1 && !strncmp(s, "\xef\xbb\xbf", 3)) s += 3; /* a UTF-8 byte-order mark */
+    s = trim(s);
     if (!*s || *s == '#') continue;
     if (!have_header) {
       st = read_header(&L, s, line, uf, um, &d, names, scale, &ncol);
