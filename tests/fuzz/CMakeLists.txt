@@ -29,3 +29,4 @@ endfunction()
 
 setae_fuzz_target(fuzz_scene)
 setae_fuzz_target(fuzz_solver)
+setae_fuzz_target(fuzz_fitdata)

@@ -15,9 +15,8 @@
 #include "util/numerics.h"
 
 /* AUTO runs IDA: on the benchmark scene (validation/README, discrete engine) it was faster than
- * the recurrence at every N measured, and it reaches tight tolerances that the second-order
- * recurrence needs very many steps for; the recurrence also has no force control. */
-#define DISCRETE_IDA_MAX ((size_t)-1)
+ * the recurrence at every accuracy measured, and it reaches tight tolerances that the
+ * second-order recurrence needs very many steps for; the recurrence also has no force control. */
 
 const char *setae_pillar_state_name(setae_pillar_state s) {
   switch (s) {
@@ -257,8 +256,7 @@ static int run_once(setae_discrete *d, const double *t_out, size_t n_out) {
   setae_scene_discrete(d->scene, &da);
   double est = setae_lattice_count_estimate(da.array.lattice, da.array.spacing, d->radius);
   setae_discrete_method m = d->method;
-  if (m == SETAE_DISCRETE_AUTO) m = est > DISCRETE_IDA_MAX ? SETAE_DISCRETE_RECURRENCE
-                                                           : SETAE_DISCRETE_IDA;
+  if (m == SETAE_DISCRETE_AUTO) m = SETAE_DISCRETE_IDA;
   setae_discrete_linalg la = d->linalg;
   if (la == SETAE_DISCRETE_LINALG_AUTO)
     la = est > SETAE_DISCRETE_DENSE_CROSSOVER ? SETAE_DISCRETE_LINALG_FFT
