@@ -138,6 +138,80 @@ int setae_fit_nnls(size_t m, size_t n, const double A[], const double b[], doubl
 int setae_fit_output_add(setae_output *o, const char *path, const setae_fit_result *r,
                          const char *comment, char *err, size_t errlen);
 
+/* ---- Part 2: scene parameters fitted to a measured force curve Q(t) ---- */
+
+struct setae_scene;
+
+/* A scene's scalar parameters by key, each > 0 (all in the scale range of setae/scene.h):
+ *   adhesion.p_c      the critical pressure of the pc and schapery laws [pressure]; setting it
+ *                     on a Schapery law given by Gc, b, chi replaces that form by p_c itself
+ *                     (setae_scene_set_adhesion_schapery);
+ *   adhesion.dl_max   the slp law's critical elongation [length];
+ *   foundation.k_inf  the Winkler foundation's relaxed stiffness [pressure/length];
+ *   material.rho, material.tau   a standard solid (one Prony term), rebuilt with
+ *                     setae_material_create_standard_solid (0 < rho < 1);
+ *   protocol.t_hold, protocol.V  a step-hold-retract protocol, rebuilt with the same control
+ *                     and delta_max (Q_max).
+ * An unknown key, or one that does not apply to this scene, gives SETAE_ERR_INVALID and one line
+ * "KEY: reason" in err; a value the underlying setter refuses gives its status and
+ * "KEY: value V refused (...)". A refused call changes nothing. */
+int setae_scene_set_param(struct setae_scene *s, const char *key, double value, char *err,
+                          size_t errlen);
+int setae_scene_get_param(const struct setae_scene *s, const char *key, double *value, char *err,
+                          size_t errlen);
+
+/* The most parameters one fit varies (there are 7 keys). */
+#define SETAE_SCENE_FIT_MAX 7
+
+typedef struct {
+  size_t max_iter; /* trust-region iterations (0: 100) */
+  double rtol;     /* the solver's rtol for every run (0: 1e-10) */
+  double h_rel;    /* forward-difference step, relative in each parameter (0: 1e-6) */
+  double xtol;     /* gsl_multifit_nlinear_driver's xtol, gtol, ftol (0: 1e-10, 1e-12, 0) */
+  double gtol;
+  double ftol;
+  double sv_tol;   /* near-singular: s_i < sv_tol s_max of the log-parameter J (0: 1e-8) */
+} setae_scene_fit_options;
+
+typedef struct {
+  size_t p;                                 /* parameters varied */
+  double estimate[SETAE_SCENE_FIT_MAX];     /* fitted values, in the order of keys[] */
+  double se[SETAE_SCENE_FIT_MAX];           /* standard errors (delta method, see below) */
+  double corr[SETAE_SCENE_FIT_MAX * SETAE_SCENE_FIT_MAX]; /* correlation, row-major p x p */
+  int singular[SETAE_SCENE_FIT_MAX];        /* 1: named by a near-singular direction of J */
+  double sv_ratio;                          /* s_min / s_max of the log-parameter J */
+  double rms;                               /* residual RMS, sqrt(SSR/n), in Q's unit */
+  double rms_scaled;                        /* the same divided by scale */
+  double scale;                             /* max |Q_k| */
+  size_t runs;                              /* solver runs (residual evaluations) */
+  size_t failed_runs;                       /* of which failed (trial steps rejected) */
+  size_t iterations;                        /* trust-region iterations */
+  int converged;                            /* 1: the driver met a tolerance */
+  char message[256];                        /* one-line status */
+} setae_scene_fit_result;
+
+/* Fits the keys[0..nvary-1] of the scene base (the others as they are) to the force curve
+ * (t[k], Q[k]), k = 0..n-1, t strictly increasing and >= 0, by nonlinear least squares:
+ *   r_k = (Q_model(t_k) - Q_k) / scale,  scale = max_k |Q_k|,
+ * Q_model from one homogenized run (setae_solver_run at rtol, event rows off) per evaluation
+ * (Q = 0 past full detachment). Unknowns x_j = log(value_j), so every value stays positive.
+ * GSL gsl_multifit_nlinear, trust region with Levenberg-Marquardt steps; the Jacobian by forward
+ * differences in x with step h_rel (relative step h_rel in each value), p runs per Jacobian.
+ * A run that fails gives residuals of 1e3 each (a cost far above any accepted point), so the
+ * trial step is rejected and the trust region shrinks; they are counted (failed_runs). (A GSL
+ * error return from f would end gsl_multifit_nlinear_driver instead of shrinking the region.)
+ * Statistics at the solution, with J the Jacobian in x:
+ *   s^2 = SSR/(n - p),  Cov(x) = s^2 (J^T J)^-1 (gsl_multifit_nlinear_covar),
+ *   se_j = value_j sqrt(Cov_jj) (delta method), corr_ij = Cov_ij / sqrt(Cov_ii Cov_jj);
+ * near-singular: every singular value s_i of J below sv_tol s_max flags the parameter with the
+ * largest |component| of the corresponding right singular vector.
+ * Returns SETAE_OK (result filled; check converged and message), SETAE_ERR_INVALID (bad data,
+ * n <= nvary, unknown / inapplicable / repeated key: message says which), SETAE_ERR_SOLVER (the
+ * run at the start failed, or GSL failed), SETAE_ERR_NOMEM. opt may be NULL (defaults). */
+int setae_fit_scene(const struct setae_scene *base, size_t n, const double t[], const double Q[],
+                    size_t nvary, const char *const keys[], const double start[],
+                    const setae_scene_fit_options *opt, setae_scene_fit_result *result);
+
 #ifdef __cplusplus
 }
 #endif

@@ -1,0 +1,130 @@
+/* scene_param.c: a scene's scalar parameters by key ("adhesion.p_c", ...), for fitting. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "scene/scene_impl.h"
+#include "setae/error.h"
+#include "setae/fit.h"
+
+typedef enum {
+  KEY_P_C = 0,
+  KEY_DL_MAX,
+  KEY_K_INF,
+  KEY_RHO,
+  KEY_TAU,
+  KEY_T_HOLD,
+  KEY_V,
+  KEY_COUNT
+} param_key;
+
+static const char *const key_names[KEY_COUNT] = {"adhesion.p_c",    "adhesion.dl_max",
+                                                 "foundation.k_inf", "material.rho",
+                                                 "material.tau",     "protocol.t_hold",
+                                                 "protocol.V"};
+
+static int key_lookup(const char *key) {
+  if (!key) return -1;
+  for (int i = 0; i < KEY_COUNT; i++)
+    if (strcmp(key, key_names[i]) == 0) return i;
+  return -1;
+}
+
+static int fail(char *err, size_t errlen, int status, const char *key, const char *why) {
+  if (err && errlen) snprintf(err, errlen, "%s: %s", key ? key : "(null)", why);
+  return status;
+}
+
+/* Whether key k applies to s; if not, the reason. */
+static const char *not_applicable(const setae_scene *s, int k) {
+  switch (k) {
+  case KEY_P_C:
+    if ((s->adhesion != SETAE_ADHESION_PC && s->adhesion != SETAE_ADHESION_SCHAPERY) ||
+        !isfinite(s->p_c))
+      return "applies only to the pc and schapery laws given by a pressure (or Gc, b, chi)";
+    return NULL;
+  case KEY_DL_MAX:
+    return s->adhesion == SETAE_ADHESION_SLP ? NULL : "applies only to the slp law";
+  case KEY_K_INF:
+    return s->foundation == SETAE_FOUNDATION_WINKLER ? NULL
+                                                     : "applies only to a winkler foundation";
+  case KEY_RHO:
+  case KEY_TAU:
+    return (s->material && setae_material_nterms(s->material) == 1)
+               ? NULL
+               : "applies only to a standard-solid material (one Prony term)";
+  case KEY_T_HOLD:
+  case KEY_V:
+    return (s->protocol && setae_protocol_is_step_hold_retract(s->protocol))
+               ? NULL
+               : "applies only to a step-hold-retract protocol";
+  default:
+    return "unknown key";
+  }
+}
+
+int setae_scene_get_param(const setae_scene *s, const char *key, double *value, char *err,
+                          size_t errlen) {
+  if (!s || !value) return fail(err, errlen, SETAE_ERR_INVALID, key, "NULL argument");
+  int k = key_lookup(key);
+  if (k < 0) return fail(err, errlen, SETAE_ERR_INVALID, key, "unknown key");
+  const char *why = not_applicable(s, k);
+  if (why) return fail(err, errlen, SETAE_ERR_INVALID, key, why);
+  switch (k) {
+  case KEY_P_C: *value = s->p_c; break;
+  case KEY_DL_MAX: *value = s->dl_max; break;
+  case KEY_K_INF: *value = s->k_inf; break;
+  case KEY_RHO: *value = setae_material_rho(s->material); break;
+  case KEY_TAU: *value = setae_material_tau(s->material)[0]; break;
+  case KEY_T_HOLD: *value = setae_protocol_knot_times(s->protocol)[1]; break;
+  default: *value = setae_protocol_retract_speed(s->protocol); break;
+  }
+  return SETAE_OK;
+}
+
+int setae_scene_set_param(setae_scene *s, const char *key, double value, char *err,
+                          size_t errlen) {
+  if (!s) return fail(err, errlen, SETAE_ERR_INVALID, key, "NULL scene");
+  int k = key_lookup(key);
+  if (k < 0) return fail(err, errlen, SETAE_ERR_INVALID, key, "unknown key");
+  const char *why = not_applicable(s, k);
+  if (why) return fail(err, errlen, SETAE_ERR_INVALID, key, why);
+  int st = SETAE_OK;
+  switch (k) {
+  case KEY_P_C:
+    st = s->adhesion == SETAE_ADHESION_PC ? setae_scene_set_adhesion_pc(s, value)
+                                          : setae_scene_set_adhesion_schapery(s, value);
+    break;
+  case KEY_DL_MAX: st = setae_scene_set_adhesion_slp(s, value); break;
+  case KEY_K_INF: st = setae_scene_set_winkler(s, value); break;
+  case KEY_RHO:
+  case KEY_TAU: {
+    double rho = setae_material_rho(s->material), tau = setae_material_tau(s->material)[0];
+    if (k == KEY_RHO) rho = value;
+    else tau = value;
+    setae_material *m = NULL;
+    st = setae_material_create_standard_solid(rho, tau, &m);
+    if (st == SETAE_OK) st = setae_scene_set_material(s, m);
+    setae_material_free(&m);
+    break;
+  }
+  default: {
+    const setae_protocol *p = s->protocol;
+    double v_max = setae_protocol_knot_values(p)[0];
+    double t_hold = setae_protocol_knot_times(p)[1], V = setae_protocol_retract_speed(p);
+    if (k == KEY_T_HOLD) t_hold = value;
+    else V = value;
+    setae_protocol *q = NULL;
+    st = setae_protocol_create_step_hold_retract(setae_protocol_control(p), v_max, t_hold, V, &q);
+    if (st == SETAE_OK) st = setae_scene_set_protocol(s, q);
+    setae_protocol_free(&q);
+    break;
+  }
+  }
+  if (st != SETAE_OK) {
+    if (err && errlen)
+      snprintf(err, errlen, "%s: value %.17g refused (%s)", key, value, setae_strerror(st));
+    return st;
+  }
+  return SETAE_OK;
+}
