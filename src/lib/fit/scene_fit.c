@@ -269,6 +269,9 @@ int setae_fit_scene(const setae_scene *base, size_t n, const double t[], const d
       else
         len = snprintf(r->message, sizeof r->message, "not converged after %zu iterations: %s",
                        r->iterations, gsl_strerror(gs));
+      if (len > 0 && (size_t)len < sizeof r->message)
+        len += snprintf(r->message + len, sizeof r->message - (size_t)len,
+                        "; residual RMS %.3g of max|Q|", r->rms_scaled);
       for (size_t j = 0; j < nvary && len > 0 && (size_t)len < sizeof r->message; j++)
         if (r->singular[j])
           len += snprintf(r->message + len, sizeof r->message - (size_t)len,
