@@ -47,7 +47,7 @@ target_link_libraries(setae PUBLIC SUNDIALS::ida_shared SUNDIALS::cvode_shared
                       GSL::gsl PkgConfig::INIH PkgConfig::FFTW3 ${MATH_LIBRARY})
 setae_warnings(setae)
 
-add_executable(setae_cli src/cli/main.c src/cli/run_discrete.c src/cli/material_fit.c)
+add_executable(setae_cli src/cli/main.c src/cli/run_discrete.c src/cli/material_fit.c src/cli/scene_fit.c)
 set_target_properties(setae_cli PROPERTIES OUTPUT_NAME setae)
 target_link_libraries(setae_cli PRIVATE setae)
 setae_warnings(setae_cli)

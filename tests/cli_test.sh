@@ -138,5 +138,23 @@ printf '[material]\nmodel = prony\ng = 1, -2\ntau = 1, 2\n' >"$T/badmat.ini"
 [ $? -eq 2 ] && grep -q "badmat.ini:3: \[material\] g" "$T/badmat.err" && [ ! -e "$T/cmp2" ] ||
   fail "compare with a bad material: $(cat "$T/badmat.err")"
 
+# fit: p_c, rho, tau back from the scene's own unloading curve, started off by 3x / 2x / 3x
+M="$SRC/models/schapery_standard_solid.ini"
+"$SETAE" fit --help | grep -q "usage: setae fit" || fail "fit --help"
+"$SETAE" run "$M" --out "$T/ss.csv" --rtol 1e-10 >/dev/null || fail "fit: the run for the data"
+awk -F, 'NR==1{print "t,Q"; next} $1>20 && $4!=0 && $1!=p {print $1","$4; p=$1}' "$T/ss.csv" \
+  >"$T/curve.csv"
+out=$("$SETAE" fit "$M" "$T/curve.csv" --vary adhesion.p_c,material.rho,material.tau \
+  --start 0.084,0.125,6) || fail "fit exit code"
+echo "$out" | grep -q "^material.rho = 0.25$" || fail "fit: rho: $out"
+echo "$out" | grep -q "^material.tau = 2$" || fail "fit: tau: $out"
+echo "$out" | grep -q "^adhesion.p_c = 0.02802495608$" || fail "fit: p_c: $out"
+echo "$out" | grep -q "^status = converged" || fail "fit: status: $out"
+"$SETAE" fit "$M" "$T/curve.csv" --vary foundation.k_inf 2>"$T/fit.err" >/dev/null
+[ $? -eq 2 ] && grep -q "foundation.k_inf" "$T/fit.err" || fail "fit: inapplicable key"
+printf 't,Q\n1,2\n1,3\n' >"$T/badcurve.csv"
+"$SETAE" fit "$M" "$T/badcurve.csv" --vary material.rho 2>"$T/fit.err" >/dev/null
+[ $? -eq 2 ] && grep -q "badcurve.csv:3: column t" "$T/fit.err" || fail "fit: bad data: $(cat "$T/fit.err")"
+
 [ $fails -eq 0 ] && echo "cli: all checks passed"
 exit $fails

@@ -212,6 +212,14 @@ int setae_fit_scene(const struct setae_scene *base, size_t n, const double t[], 
                     size_t nvary, const char *const keys[], const double start[],
                     const setae_scene_fit_options *opt, setae_scene_fit_result *result);
 
+/* Reads a force curve: CSV with the header "t,Q" (then one "t,Q" row per point), '#' lines,
+ * blank lines, a UTF-8 byte-order mark and a CR at a line end ignored, blanks around fields
+ * ignored, numbers as setae_parse_number reads them; t >= 0 strictly increasing, Q finite.
+ * On success *n points and *t, *Q arrays (the caller's: free()); on failure SETAE_ERR_IO,
+ * SETAE_ERR_PARSE or SETAE_ERR_NOMEM, *t = *Q = NULL, and one line "FILE:LINE: ..." in err. */
+int setae_fit_curve_load(const char *path, size_t *n, double **t, double **Q, char *err,
+                         size_t errlen);
+
 #ifdef __cplusplus
 }
 #endif

@@ -50,4 +50,8 @@ int cli_run_discrete(const setae_scene *scene, const cli_discrete_opts *opt);
  * exit status. */
 int cli_material(int argc, char **argv);
 
+/* 'setae fit SCENE DATA.csv --vary KEYS ...' (src/cli/scene_fit.c): ARGV after "fit".
+ * Returns the exit status. */
+int cli_fit(int argc, char **argv);
+
 #endif

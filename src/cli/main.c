@@ -52,6 +52,8 @@ static const char *usage_main =
     "                                    run SCENE once per material file, tabulate and chart\n"
     "  material fit DATA.csv --out MATERIAL.ini [--terms N|auto] [--plot PNG] [--units LIST]\n"
     "                                    fit a Prony material to E(t) or E', E'' (DMA) data\n"
+    "  fit SCENE DATA.csv --vary KEY[,KEY...] [--start V[,V...]] [--rtol X]\n"
+    "                                    fit scene parameters to a force curve Q(t)\n"
     "\n"
     "options:\n"
     "  -h, --help      this help; 'setae run --help' for the run command, 'setae material\n"
@@ -866,6 +868,8 @@ int main(int argc, char **argv) {
     code = cmd_compare(argc - 2, argv + 2);
   } else if (!strcmp(argv[1], "material")) {
     code = cli_material(argc - 2, argv + 2);
+  } else if (!strcmp(argv[1], "fit")) {
+    code = cli_fit(argc - 2, argv + 2);
   } else {
     fprintf(stderr, "setae: unknown command '%s' (see 'setae --help')\n", ESC(b, argv[1]));
     return EXIT_INPUT;
