@@ -184,6 +184,32 @@ int main(int argc, char **argv) {
   CHECK(r.se[0] > 0 && fabs(r.estimate[0] - truth[0]) <= 1.96 * r.se[0]);
   CHECK(fabs(r.rms_scaled - 0.01) < 0.002); /* the residual is the noise */
 
+  /* 3. coverage: 100 replicates of 1 % noise (seed 2024), all three parameters from the
+   * truth; each 95 % interval must cover the truth in 90 % to 99 % of the fits that converge
+   * (and they all must converge) */
+  enum { NREP = 100 };
+  int cover[3] = {0, 0, 0}, conv = 0;
+  rng = gsl_rng_alloc(gsl_rng_mt19937);
+  CHECK(rng != NULL);
+  if (!rng) return 1;
+  gsl_rng_set(rng, 2024);
+  t0 = now();
+  size_t runs = 0;
+  for (int rep = 0; rep < NREP; rep++) {
+    for (int k = 0; k < NDATA; k++) Qn[k] = Q[k] + gsl_ran_gaussian(rng, 0.01 * scale);
+    st = setae_fit_scene(sc, NDATA, t, Qn, 3, keys, truth, NULL, &r);
+    runs += r.runs;
+    if (st != SETAE_OK || !r.converged) continue;
+    conv++;
+    for (int j = 0; j < 3; j++) cover[j] += fabs(r.estimate[j] - truth[j]) <= 1.96 * r.se[j];
+  }
+  gsl_rng_free(rng);
+  dt = now() - t0;
+  printf("coverage over %d replicates (%d converged, %zu runs, %.2f s): p_c %d, rho %d, "
+         "tau %d\n", NREP, conv, runs, dt, cover[0], cover[1], cover[2]);
+  CHECK(conv == NREP);
+  for (int j = 0; j < 3; j++) CHECK(cover[j] >= 90 && cover[j] <= 99);
+
   /* bad input: an inapplicable key, a repeated key, too few points */
   const char *const bad[2] = {"foundation.k_inf", "material.rho"};
   CHECK(setae_fit_scene(sc, NDATA, t, Q, 1, bad, start, NULL, &r) == SETAE_ERR_INVALID);
