@@ -57,11 +57,17 @@ static int model_eval(scene_problem *pb, const double x[], double Qm[]) {
     const setae_row *rows = setae_solver_rows(sv);
     size_t nr = setae_solver_nrows(sv), k = 0;
     int detached = setae_solver_summary(sv)->detached;
-    for (size_t i = 0; i < nr && k < pb->n; i++) {
-      if (rows[i].is_event || rows[i].t != pb->t[k]) continue;
+    for (size_t i = 0; i < nr && k < pb->n && st == SETAE_OK; i++) {
+      if (rows[i].is_event) continue;
+      if (rows[i].t != pb->t[k]) { /* the rows are the output times, in order */
+        snprintf(pb->msg, sizeof pb->msg, "run gave a row at t = %.17g for the data time %.17g",
+                 rows[i].t, pb->t[k]);
+        st = SETAE_ERR_SOLVER;
+        break;
+      }
       Qm[k++] = rows[i].Q;
     }
-    if (k < pb->n && !detached) {
+    if (st == SETAE_OK && k < pb->n && !detached) {
       snprintf(pb->msg, sizeof pb->msg, "run ended at t = %.6g before the data time %.6g",
                setae_solver_summary(sv)->t_last, pb->t[k]);
       st = SETAE_ERR_SOLVER;
