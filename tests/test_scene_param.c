@@ -7,6 +7,7 @@
 
 #include "check.h"
 #include "scene/scene_impl.h"
+#include "util/fault.h"
 #include "setae/error.h"
 #include "setae/fit.h"
 #include "setae/io.h"
@@ -125,6 +126,55 @@ static void slp_fit_should_recover_k_inf_and_dl_max(const char *dir) {
   setae_scene_free(&sc);
 }
 
+/* Every allocation of a fit may fail (fault site ALLOC armed at each k in turn): the fit
+ * reports it (never SETAE_OK, always a message) and does not crash; a solver that fails from
+ * the start (RESIDUAL armed at 0) is SETAE_ERR_SOLVER naming the start. */
+static void fit_should_report_failures(const char *dir) {
+  setae_scene *sc = load(dir, "winkler_slp.ini");
+  CHECK(sc != NULL);
+  if (!sc) return;
+  enum { N = 20 };
+  double t[N], Q[N];
+  for (int k = 0; k < N; k++) {
+    t[k] = 10.5 + 0.1 * k;
+    Q[k] = 0.01 * (1.0 - 0.04 * k);
+  }
+  const char *const keys[1] = {"adhesion.dl_max"};
+  const double start[1] = {0.05};
+  setae_scene_fit_result r;
+  setae_fault_reset();
+  int st0 = setae_fit_scene(sc, N, t, Q, 1, keys, start, NULL, &r);
+  long count = setae_fault_count(SETAE_FAULT_ALLOC);
+  CHECK(st0 == SETAE_OK && count > 0);
+  long tried = 0;
+  for (long k = 0; k < count; k++, tried++) {
+    setae_fault_reset();
+    setae_fault_arm(SETAE_FAULT_ALLOC, k);
+    int st = setae_fit_scene(sc, N, t, Q, 1, keys, start, NULL, &r);
+    setae_fault_reset();
+    if (st == SETAE_OK || !r.message[0]) fprintf(stderr, "alloc %ld: status %d\n", k, st);
+    CHECK(st != SETAE_OK && r.message[0]);
+  }
+  printf("alloc faults: %ld allocation sites tried\n", tried);
+  setae_fault_arm(SETAE_FAULT_RESIDUAL, 0);
+  int st = setae_fit_scene(sc, N, t, Q, 1, keys, start, NULL, &r);
+  setae_fault_reset();
+  printf("residual fault: %d, %s\n", st, r.message);
+  CHECK(st == SETAE_ERR_SOLVER && strstr(r.message, "start") != NULL);
+  /* runs that start failing in the middle of the fit: counted, and reported */
+  setae_fault_reset();
+  (void)setae_fit_scene(sc, N, t, Q, 1, keys, start, NULL, &r);
+  long nres = setae_fault_count(SETAE_FAULT_RESIDUAL);
+  setae_fault_reset();
+  setae_fault_arm(SETAE_FAULT_RESIDUAL, nres / 2);
+  st = setae_fit_scene(sc, N, t, Q, 1, keys, start, NULL, &r);
+  setae_fault_reset();
+  printf("residual fault mid-fit: %d, %zu of %zu runs failed, %s\n", st, r.failed_runs, r.runs,
+         r.message);
+  CHECK(st == SETAE_ERR_SOLVER && r.failed_runs > 0 && r.message[0]);
+  setae_scene_free(&sc);
+}
+
 int main(int argc, char **argv) {
   const char *dir = argc > 1 ? argv[1] : "models";
   setae_scene *sc = load(dir, "winkler_slp.ini");
@@ -135,5 +185,6 @@ int main(int argc, char **argv) {
   pc_law_key_should_keep_the_law(dir);
   curve_reader_should_read_and_refuse();
   slp_fit_should_recover_k_inf_and_dl_max(dir);
+  fit_should_report_failures(dir);
   CHECK_DONE();
 }

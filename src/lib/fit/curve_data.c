@@ -6,6 +6,7 @@
 #include "setae/error.h"
 #include "setae/fit.h"
 #include "setae/io.h"
+#include "util/fault.h"
 
 #define CURVE_LINE_MAX 512
 
@@ -76,9 +77,9 @@ int setae_fit_curve_load(const char *path, size_t *n, double **t, double **Q, ch
     }
     if (*n == cap) {
       size_t nc = cap ? 2 * cap : 256;
-      double *nt = realloc(*t, nc * sizeof *nt);
+      double *nt = setae_realloc(*t, nc * sizeof *nt);
       if (nt) *t = nt;
-      double *nq = nt ? realloc(*Q, nc * sizeof *nq) : NULL;
+      double *nq = nt ? setae_realloc(*Q, nc * sizeof *nq) : NULL;
       if (nq) *Q = nq;
       if (!nt || !nq) {
         snprintf(err, errlen, "%s:%d: out of memory", path, lineno);

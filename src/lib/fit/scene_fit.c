@@ -17,6 +17,9 @@
 #include "util/fault.h"
 #include "util/numerics.h"
 
+/* GSL allocations through the fault-injection ALLOC site (util/fault.h) */
+#define FIT_GSL_ALLOC(call) (setae_fault_fire(SETAE_FAULT_ALLOC) ? NULL : (call))
+
 #define FAILED_RESIDUAL 1e3 /* each residual of a failed run: cost n 1e6/2, far above any fit */
 
 typedef struct {
@@ -105,8 +108,9 @@ static int resid_f(const gsl_vector *x, void *params, gsl_vector *f) {
  * (a relative step h_rel in value_j). A failed perturbed run is a GSL error (no Jacobian). */
 static int resid_df(const gsl_vector *x, void *params, gsl_matrix *J) {
   scene_problem *pb = params;
-  gsl_vector *f0 = gsl_vector_alloc(pb->n), *f1 = gsl_vector_alloc(pb->n);
-  gsl_vector *xp = gsl_vector_alloc(pb->p);
+  gsl_vector *f0 = FIT_GSL_ALLOC(gsl_vector_alloc(pb->n));
+  gsl_vector *f1 = FIT_GSL_ALLOC(gsl_vector_alloc(pb->n));
+  gsl_vector *xp = FIT_GSL_ALLOC(gsl_vector_alloc(pb->p));
   int st = (f0 && f1 && xp) ? GSL_SUCCESS : GSL_ENOMEM;
   size_t failed0 = pb->failed;
   if (st == GSL_SUCCESS) st = resid_f(x, pb, f0);
@@ -132,16 +136,17 @@ static int fit_statistics(scene_problem *pb, gsl_multifit_nlinear_workspace *w, 
                           setae_scene_fit_result *r) {
   size_t n = pb->n, p = pb->p;
   const gsl_vector *x = gsl_multifit_nlinear_position(w);
-  gsl_matrix *J = gsl_matrix_alloc(n, p), *cov = gsl_matrix_alloc(p, p);
-  gsl_matrix *V = gsl_matrix_alloc(p, p);
-  gsl_vector *f = gsl_vector_alloc(n), *S = gsl_vector_alloc(p), *work = gsl_vector_alloc(p);
+  gsl_matrix *J = FIT_GSL_ALLOC(gsl_matrix_alloc(n, p));
+  gsl_matrix *cov = FIT_GSL_ALLOC(gsl_matrix_alloc(p, p));
+  gsl_matrix *V = FIT_GSL_ALLOC(gsl_matrix_alloc(p, p));
+  gsl_vector *f = FIT_GSL_ALLOC(gsl_vector_alloc(n));
+  gsl_vector *S = FIT_GSL_ALLOC(gsl_vector_alloc(p));
+  gsl_vector *work = FIT_GSL_ALLOC(gsl_vector_alloc(p));
   int st = (J && cov && V && f && S && work) ? SETAE_OK : SETAE_ERR_NOMEM;
   /* a fresh Jacobian at the solution (the workspace's may be that of a rejected trial) */
-  if (st == SETAE_OK && resid_df(x, pb, J) != GSL_SUCCESS) {
-    st = SETAE_ERR_SOLVER;
-    snprintf(r->message, sizeof r->message, "no Jacobian at the solution: %s", pb->msg);
-  }
-  if (st == SETAE_OK && resid_f(x, pb, f) != GSL_SUCCESS) st = SETAE_ERR_SOLVER;
+  int gs = st == SETAE_OK ? resid_df(x, pb, J) : GSL_SUCCESS;
+  if (gs == GSL_SUCCESS && st == SETAE_OK) gs = resid_f(x, pb, f);
+  if (gs != GSL_SUCCESS) st = gs == GSL_ENOMEM ? SETAE_ERR_NOMEM : SETAE_ERR_SOLVER;
   double ssr = 0;
   if (st == SETAE_OK) {
     gsl_blas_ddot(f, f, &ssr);
@@ -238,8 +243,8 @@ int setae_fit_scene(const setae_scene *base, size_t n, const double t[], const d
   gsl_multifit_nlinear_parameters par = gsl_multifit_nlinear_default_parameters();
   par.trs = gsl_multifit_nlinear_trs_lm;
   gsl_multifit_nlinear_workspace *w =
-      gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &par, n, nvary);
-  gsl_vector *x0 = gsl_vector_alloc(nvary);
+      FIT_GSL_ALLOC(gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &par, n, nvary));
+  gsl_vector *x0 = FIT_GSL_ALLOC(gsl_vector_alloc(nvary));
   if (!w || !x0) {
     if (w) gsl_multifit_nlinear_free(w);
     gsl_vector_free(x0);
@@ -266,6 +271,10 @@ int setae_fit_scene(const setae_scene *base, size_t n, const double t[], const d
     const gsl_vector *x = gsl_multifit_nlinear_position(w);
     for (size_t j = 0; j < nvary; j++) r->estimate[j] = exp(gsl_vector_get(x, j));
     st = fit_statistics(&pb, w, opt_or(o.sv_tol, 1e-8), r);
+    if (st != SETAE_OK)
+      snprintf(r->message, sizeof r->message, "no statistics at the solution (GSL: %s): %s",
+               gs == GSL_SUCCESS ? "converged" : gsl_strerror(gs),
+               pb.msg[0] ? pb.msg : setae_strerror(st));
     if (st == SETAE_OK) {
       int len;
       if (gs == GSL_SUCCESS)
