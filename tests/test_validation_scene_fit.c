@@ -217,6 +217,9 @@ int main(int argc, char **argv) {
   const char *const twice[2] = {"material.rho", "material.rho"};
   CHECK(setae_fit_scene(sc, NDATA, t, Q, 2, twice, start, NULL, &r) == SETAE_ERR_INVALID);
   CHECK(setae_fit_scene(sc, 2, t, Q, 2, keys, start, NULL, &r) == SETAE_ERR_INVALID);
+  const double rho_bad[1] = {1.5}; /* a start outside the model: bad input, named */
+  CHECK(setae_fit_scene(sc, NDATA, t, Q, 1, keys + 1, rho_bad, NULL, &r) == SETAE_ERR_INVALID);
+  CHECK(strstr(r.message, "start: material.rho") != NULL);
 
   setae_scene_free(&sc);
   CHECK_DONE();

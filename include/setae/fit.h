@@ -206,7 +206,8 @@ typedef struct {
  * near-singular: every singular value s_i of J below sv_tol s_max flags the parameter with the
  * largest |component| of the corresponding right singular vector.
  * Returns SETAE_OK (result filled; check converged and message), SETAE_ERR_INVALID (bad data,
- * n <= nvary, unknown / inapplicable / repeated key: message says which), SETAE_ERR_SOLVER (the
+ * n <= nvary, unknown / inapplicable / repeated key, a start the scene refuses: message
+ * says which), SETAE_ERR_SOLVER (the
  * run at the start failed, or GSL failed), SETAE_ERR_NOMEM. opt may be NULL (defaults). */
 int setae_fit_scene(const struct setae_scene *base, size_t n, const double t[], const double Q[],
                     size_t nvary, const char *const keys[], const double start[],

@@ -232,6 +232,20 @@ int setae_fit_scene(const setae_scene *base, size_t n, const double t[], const d
       return SETAE_ERR_INVALID;
     }
   }
+  /* the start must be a valid scene (rho < 1, ...): a bad start is bad input, not a failed run */
+  setae_scene *s0 = setae_scene_clone(base);
+  if (!s0) {
+    snprintf(r->message, sizeof r->message, "out of memory");
+    return SETAE_ERR_NOMEM;
+  }
+  int st0 = SETAE_OK;
+  for (size_t j = 0; j < nvary && st0 == SETAE_OK; j++) {
+    char err[160];
+    st0 = setae_scene_set_param(s0, keys[j], start[j], err, sizeof err);
+    if (st0 != SETAE_OK) snprintf(r->message, sizeof r->message, "start: %s", err);
+  }
+  setae_scene_free(&s0);
+  if (st0 != SETAE_OK) return st0;
   setae_scene_fit_options o = {0};
   if (opt) o = *opt;
   scene_problem pb = {.base = base, .n = n, .p = nvary, .t = t, .Q = Q, .keys = keys,
