@@ -207,8 +207,9 @@ typedef struct {
  * largest |component| of the corresponding right singular vector.
  * Returns SETAE_OK (result filled; check converged and message), SETAE_ERR_INVALID (bad data,
  * n <= nvary, unknown / inapplicable / repeated key, a start the scene refuses: message
- * says which), SETAE_ERR_SOLVER (the
- * run at the start failed, or GSL failed), SETAE_ERR_NOMEM. opt may be NULL (defaults). */
+ * says which), SETAE_ERR_SOLVER (the run at the start failed, or GSL failed, or no statistics
+ * at the end point), SETAE_ERR_NOMEM. opt may be NULL (defaults). The fit is local: a start in
+ * another basin converges there (see rms_scaled). */
 int setae_fit_scene(const struct setae_scene *base, size_t n, const double t[], const double Q[],
                     size_t nvary, const char *const keys[], const double start[],
                     const setae_scene_fit_options *opt, setae_scene_fit_result *result);
