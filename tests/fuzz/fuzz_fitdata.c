@@ -1,5 +1,5 @@
-/* fuzz_fitdata.c: libFuzzer target for the DMA / relaxation data reader and the Prony fit
- * (setae/fit.h). Every input is a data file (written to a scratch file: the reader takes a
+/* fuzz_fitdata.c: libFuzzer target for the DMA / relaxation data reader, the Prony fit and the
+ * t,Q force-curve reader of setae fit (setae/fit.h). Every input is a data file (written to a scratch file: the reader takes a
  * path). One that loads (at most 60 points, so that a run stays fast) is fitted with terms
  * auto; a fit that succeeds must give a positive E_inf, non-negative weights, positive times and
  * a finite RMS; a refusal must leave a one-line message. Nothing may crash, hang or trip a
@@ -35,6 +35,19 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   }
   close(fd);
   char err[512] = "";
+  /* the same bytes as a t,Q force curve (setae fit) */
+  size_t nq = 0;
+  double *tq = NULL, *qq = NULL;
+  int sq = setae_fit_curve_load(path, &nq, &tq, &qq, err, sizeof err);
+  if (sq == SETAE_OK) {
+    for (size_t k = 0; k < nq; k++) must(isfinite(tq[k]) && isfinite(qq[k]), "curve value");
+    for (size_t k = 1; k < nq; k++) must(tq[k] > tq[k - 1], "curve times not increasing");
+  } else {
+    must(err[0] != '\0' && strchr(err, '\n') == NULL, "curve error is not one line");
+  }
+  free(tq);
+  free(qq);
+  err[0] = '\0';
   setae_fit_data d;
   memset(&d, 0, sizeof d);
   int st = setae_fit_data_load(path, NULL, &d, err, sizeof err);
