@@ -2,6 +2,8 @@
 #ifndef SETAE_CLI_H
 #define SETAE_CLI_H
 
+#include <stdio.h>
+
 #include <stddef.h>
 
 #include "setae/discrete.h"
@@ -30,6 +32,13 @@ char *cli_concat3(const char *a, const char *b, const char *c);
 /* Runs gnuplot (looked up on PATH, no shell) with the script on its standard input, its
  * output to /dev/null. Returns 0 if it exited with status 0, else 1 with the reason in why. */
 int cli_run_gnuplot(const char *script, size_t len, char *why, size_t whylen);
+
+/* Draws the figure PNG (a temporary file of an output transaction): the gnuplot script that
+ * script(f, ctx) writes (0: written) is run by cli_run_gnuplot, and PNG must then exist and not
+ * be empty. Returns 0, or 1 with the reason in why ("out of memory", gnuplot's failure, "gnuplot
+ * wrote no figure"). */
+typedef int (*cli_script_fn)(FILE *f, const void *ctx);
+int cli_draw(cli_script_fn script, const void *ctx, const char *png, char *why, size_t whylen);
 
 /* What 'setae run' passes to the discrete engine (src/cli/run_discrete.c). */
 typedef struct {

@@ -542,6 +542,10 @@ typedef struct {
 
 /* The gnuplot script of the chart. Every name goes in as a gnuplot string literal
  * (setae_gnuplot_string / _path): nothing of a file name is ever read as gnuplot code. */
+static int write_chart(FILE *f, const void *ctx, char *err, size_t errlen);
+/* write_chart as a cli_script_fn (its messages are not needed there) */
+static int chart_script(FILE *f, const void *ctx) { return write_chart(f, ctx, NULL, 0); }
+
 static int write_chart(FILE *f, const void *ctx, char *err, size_t errlen) {
   const chart *c = ctx;
   char b[1024];
@@ -644,6 +648,27 @@ int cli_run_gnuplot(const char *script, size_t len, char *why, size_t whylen) {
   return 1;
 }
 
+int cli_draw(cli_script_fn script, const void *ctx, const char *png, char *why, size_t whylen) {
+  char *text = NULL;
+  size_t len = 0;
+  FILE *m = open_memstream(&text, &len);
+  int ok = m && script(m, ctx) == 0;
+  if (m && fclose(m) != 0) ok = 0;
+  int bad = 0;
+  struct stat sb;
+  if (!ok) {
+    snprintf(why, whylen, "out of memory");
+    bad = 1;
+  } else if (cli_run_gnuplot(text, len, why, whylen) != 0) {
+    bad = 1;
+  } else if (!(stat(png, &sb) == 0 && sb.st_size > 0)) {
+    snprintf(why, whylen, "gnuplot wrote no figure");
+    bad = 1;
+  }
+  free(text);
+  return bad;
+}
+
 /* Adds DIR/compare.gp (the chart's script, naming the final files) and, where gnuplot can draw
  * it from the temporary CSVs, DIR/compare.png, to the transaction o. Returns SETAE_OK (figure
  * or not: *figure says) or the status of a failed add. */
@@ -662,18 +687,8 @@ static int add_chart(setae_output *o, const char *dir, const char *scene_path, i
     /* the same script, run on the temporary files before anything is renamed */
     for (int k = 0; k < nm; k++) tmp_csv[k] = setae_output_temp_path(o, csv[k]);
     chart run = {scene_path, tmp_png, nm, tmp_csv, (const char *const *)stems, t0};
-    char *text = NULL, why[256] = "";
-    size_t len = 0;
-    FILE *m = open_memstream(&text, &len);
-    int ok = m && write_chart(m, &run, NULL, 0) == SETAE_OK;
-    if (m && fclose(m) != 0) ok = 0;
-    struct stat sb;
-    if (!ok)
-      snprintf(why, sizeof why, "out of memory");
-    else if (cli_run_gnuplot(text, len, why, sizeof why) == 0 &&
-             !(stat(tmp_png, &sb) == 0 && sb.st_size > 0))
-      snprintf(why, sizeof why, "gnuplot wrote no figure");
-    free(text);
+    char why[256] = "";
+    cli_draw(chart_script, &run, tmp_png, why, sizeof why);
     if (why[0]) {
       char b[1024];
       fprintf(stderr, "setae compare: no figure: %s\n", ESC(b, why));

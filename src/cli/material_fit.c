@@ -4,7 +4,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #include "cli.h"
 #include "setae/error.h"
@@ -146,6 +145,17 @@ static int write_fit_plot(FILE *f, const char *png, const char *title, const set
   return bad;
 }
 
+/* write_fit_plot as a cli_script_fn */
+typedef struct {
+  const char *png, *title;
+  const setae_fit_data *d;
+  const setae_fit_result *r;
+} fit_plot;
+static int fit_plot_script(FILE *f, const void *ctx) {
+  const fit_plot *p = ctx;
+  return write_fit_plot(f, p->png, p->title, p->d, p->r) != 0;
+}
+
 /* Reserves PNG in o and draws it with gnuplot; when gnuplot cannot, says why on stderr and
  * drops the target. *figure = 1 if drawn. Returns the status of a failed reserve/discard. */
 static int add_plot(setae_output *o, const char *png, const fit_args *a, const setae_fit_data *d,
@@ -154,18 +164,9 @@ static int add_plot(setae_output *o, const char *png, const fit_args *a, const s
   *figure = 0;
   int st = setae_output_reserve(o, png, &tmp, err, errlen);
   if (st) return st;
-  char *text = NULL, why[256] = "";
-  size_t len = 0;
-  FILE *m = open_memstream(&text, &len);
-  int ok = m && !write_fit_plot(m, tmp, a->data, d, r);
-  if (m && fclose(m) != 0) ok = 0;
-  struct stat sb;
-  if (!ok)
-    snprintf(why, sizeof why, "out of memory");
-  else if (cli_run_gnuplot(text, len, why, sizeof why) == 0 &&
-           !(stat(tmp, &sb) == 0 && sb.st_size > 0))
-    snprintf(why, sizeof why, "gnuplot wrote no figure");
-  free(text);
+  char why[256] = "";
+  fit_plot fp = {tmp, a->data, d, r};
+  cli_draw(fit_plot_script, &fp, tmp, why, sizeof why);
   if (why[0]) {
     char b[1024];
     fprintf(stderr, "setae material fit: no figure: %s\n", ESC(b, why));

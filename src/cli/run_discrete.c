@@ -6,7 +6,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #include "cli.h"
 #include "setae/discrete.h"
@@ -53,6 +52,10 @@ typedef struct {
   size_t n_per, first, npanels, nsnap;
   double b, extent, Pmax;
 } force_map;
+
+static int write_map(FILE *f, const force_map *m);
+/* write_map as a cli_script_fn */
+static int map_script(FILE *f, const void *ctx) { return write_map(f, ctx) != SETAE_OK; }
 
 static int write_map(FILE *f, const force_map *m) {
   char buf[1100]; /* the title (escaped, < 1024) and the words after it */
@@ -113,18 +116,10 @@ static int add_map(setae_output *o, const char *png, const char *pillars_csv, co
     for (size_t j = m.first * n_per; j < (m.first + m.npanels) * n_per; j++)
       if (fabs(rows[j].P) > m.Pmax) m.Pmax = fabs(rows[j].P);
     if (!(m.Pmax > 0)) m.Pmax = 1;
-    char *text = NULL;
-    size_t len = 0;
-    FILE *mf = open_memstream(&text, &len);
-    int ok = mf && m.data && write_map(mf, &m) == SETAE_OK;
-    if (mf && fclose(mf) != 0) ok = 0;
-    struct stat sb;
-    if (!ok)
+    if (!m.data)
       snprintf(why, sizeof why, "out of memory");
-    else if (cli_run_gnuplot(text, len, why, sizeof why) == 0 &&
-             !(stat(tmp_png, &sb) == 0 && sb.st_size > 0))
-      snprintf(why, sizeof why, "gnuplot wrote no figure");
-    free(text);
+    else
+      cli_draw(map_script, &m, tmp_png, why, sizeof why);
   }
   if (why[0]) {
     char b[1024];
