@@ -68,6 +68,24 @@ void dsum_event(setae_discrete_summary *S, double t, size_t ns, size_t *ns_prev,
   *ns_prev = ns;
 }
 
+size_t dav_murty(size_t viol, size_t last, size_t *best, size_t *fails) {
+  if (viol < *best) {
+    *best = viol;
+    *fails = 0;
+  } else
+    ++*fails;
+  return *fails >= 3 ? last : (size_t)-1;
+}
+
+void dav_net(size_t n, const unsigned char *before, const unsigned char *after, size_t *ntouch,
+             size_t *ndet) {
+  *ntouch = *ndet = 0;
+  for (size_t j = 0; j < n; j++) {
+    *ndet += before[j] && !after[j];
+    *ntouch += !before[j] && after[j];
+  }
+}
+
 void dsum_reach(setae_discrete_summary *S, const dproblem *pb, const unsigned char *att) {
   for (size_t j = 0; j < pb->n; j++)
     if (att[j] && pb->r[j] > S->r_touch_max) S->r_touch_max = pb->r[j];

@@ -157,6 +157,14 @@ void dsum_event(setae_discrete_summary *S, double t, size_t ns, size_t *ns_prev,
 /* r_touch_max over the pillars attached after an event (not the ones an avalanche round tried
  * and dropped: under force control a first round can attach the whole reach of a huge delta0). */
 void dsum_reach(setae_discrete_summary *S, const dproblem *pb, const unsigned char *att);
+/* Murty's safeguard of one avalanche round (both integrators): viol > 0 pillars are past their
+ * criterion, the last of them at index last. Returns the only pillar to switch in this round
+ * when their number has failed to fall three rounds in a row (finite for a positive definite C,
+ * as in the dense contact solver), else (size_t)-1: switch them all. */
+size_t dav_murty(size_t viol, size_t last, size_t *best, size_t *fails);
+/* The net touches and detachments of an instant, from the attached sets before and after. */
+void dav_net(size_t n, const unsigned char *before, const unsigned char *after, size_t *ntouch,
+             size_t *ndet);
 /* A candidate for the pull-off (t >= t_m only). */
 void dsum_q_candidate(setae_discrete_summary *S, const dproblem *pb, double t, double Q,
                       double delta);

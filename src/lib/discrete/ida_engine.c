@@ -505,7 +505,7 @@ static void attach_nearest(irun *R, double *y) {
 static int resolve(irun *R, double t, double *y, const int *rinfo, int initial) {
   dproblem *pb = R->pb;
   setae_discrete_summary *S = &R->res->S;
-  size_t n = R->n, ntouch = 0, ndet = 0, best = (size_t)-1, fails = 0;
+  size_t n = R->n, ntouch, ndet, best = (size_t)-1, fails = 0;
   double *g = R->gv;
   memcpy(R->switched, R->att, n);
   memset(R->nsw, 0, n);
@@ -523,13 +523,10 @@ static int resolve(irun *R, double t, double *y, const int *rinfo, int initial) 
     for (size_t j = 0; j < n; j++) {
       int hit = rinfo && (rinfo[j] > 0 || g[j] > -BAND);
       if (!hit) continue;
-      if (R->att[j]) {
+      if (R->att[j])
         detach(R, y, j);
-        ndet++;
-      } else if (isfinite(pb->f[j])) {
+      else if (isfinite(pb->f[j]))
         attach(R, y, j);
-        ntouch++;
-      }
     }
     if (R->schap)
       for (size_t j = 0; j < n; j++)
@@ -553,7 +550,6 @@ static int resolve(irun *R, double t, double *y, const int *rinfo, int initial) 
         if (st != SETAE_OK) return st;
         /* CW holds C U: tips of free pillars (P = 0) */
         attach_nearest(R, y);
-        ntouch++;
         continue;
       }
       for (size_t j = 0; j < n; j++) y[R->off_P + j] = 0;
@@ -580,13 +576,9 @@ static int resolve(irun *R, double t, double *y, const int *rinfo, int initial) 
       }
     }
     if (!viol) break;
-    if (viol < best) {
-      best = viol;
-      fails = 0;
-    } else
-      fails++;
+    size_t only = dav_murty(viol, last, &best, &fails);
     for (size_t j = 0; j < n; j++) {
-      if ((fails >= 3 && j != last) || R->nsw[j] >= 2) continue;
+      if ((only != (size_t)-1 && j != only) || R->nsw[j] >= 2) continue;
       if (R->att[j]) {
         if (past_criterion(R, y, j, delta)) {
           detach(R, y, j);
@@ -621,11 +613,7 @@ static int resolve(irun *R, double t, double *y, const int *rinfo, int initial) 
         for (size_t i = 0; i < R->m; i++) y[R->off_v + i * n + j] = 0;
     }
   /* the event's count: net changes against the set before it */
-  ndet = ntouch = 0;
-  for (size_t j = 0; j < n; j++) {
-    ndet += R->switched[j] && !R->att[j];
-    ntouch += !R->switched[j] && R->att[j];
-  }
+  dav_net(n, R->switched, R->att, &ntouch, &ndet);
   size_t ns = 0;
   for (size_t j = 0; j < n; j++) ns += R->att[j];
   double Q = 0;

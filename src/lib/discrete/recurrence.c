@@ -312,7 +312,7 @@ static void detach(rrun *R, size_t j) {
 static int resolve(rrun *R, int initial) {
   const dproblem *pb = R->pb;
   setae_discrete_summary *S = &R->res->S;
-  size_t n = R->n, ntouch = 0, ndet = 0, best = (size_t)-1, fails = 0;
+  size_t n = R->n, ntouch, ndet, best = (size_t)-1, fails = 0;
   /* the set before the instant (for the net counts) and the switches of each pillar in it */
   unsigned char *before = setae_malloc(2 * n), *nsw = before ? before + n : NULL;
   if (!before) {
@@ -348,13 +348,10 @@ static int resolve(rrun *R, int initial) {
         last = j;
       }
     if (!viol) break;
-    if (viol < best) {
-      best = viol;
-      fails = 0;
-    } else
-      fails++;
+    size_t only = dav_murty(viol, last, &best, &fails);
     for (size_t j = 0; j < n; j++) {
-      if (!(R->cur.g[j] > TOL_STRICT) || nsw[j] >= 2 || (fails >= 3 && j != last)) continue;
+      if (!(R->cur.g[j] > TOL_STRICT) || nsw[j] >= 2 || (only != (size_t)-1 && j != only))
+        continue;
       if (R->att[j]) {
         detach(R, j);
         nsw[j]++;
@@ -364,10 +361,7 @@ static int resolve(rrun *R, int initial) {
       }
     }
   }
-  for (size_t j = 0; j < n; j++) {
-    ndet += before[j] && !R->att[j];
-    ntouch += !before[j] && R->att[j];
-  }
+  dav_net(n, before, R->att, &ntouch, &ndet);
   free(before);
   if (st != SETAE_OK) return st;
   size_t ns = 0;
