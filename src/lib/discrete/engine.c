@@ -326,21 +326,19 @@ int setae_discrete_run(setae_discrete *d) {
   size_t n = d->explicit_out ? d->n_out : setae_scene_output_n(d->scene);
   double *grid = NULL;
   int st = SETAE_OK;
+  /* the run's own end when it is finite (the table's end or t_stop), else NaN: from a first
+   * pass without output (the same for every patch) */
+  double tf = setae_protocol_t_final(setae_scene_protocol(d->scene));
+  double ts = setae_scene_t_stop(d->scene);
+  double t_end_known = isfinite(tf) ? (isnan(ts) ? tf : fmin(tf, ts)) : ts;
   for (int attempt = 0; attempt < 4; attempt++) {
-    double t_last = d->pb.t_run_end;
     if (!d->explicit_out && n) {
-      /* the end: the run's own end when it is finite, else from a pass without output */
-      double t_end_known = NAN;
-      setae_protocol *p = (setae_protocol *)setae_scene_protocol(d->scene);
-      double tf = setae_protocol_t_final(p), ts = setae_scene_t_stop(d->scene);
-      if (isfinite(tf)) t_end_known = isnan(ts) ? tf : fmin(tf, ts);
-      else if (!isnan(ts)) t_end_known = ts;
-      if (isnan(t_end_known)) {
+      double t_last = t_end_known;
+      if (isnan(t_last)) {
         st = run_once(d, NULL, 0);
         if (st != SETAE_OK) break;
-        t_end_known = d->res.S.t_last;
+        t_last = d->res.S.t_last;
       }
-      t_last = t_end_known;
       free(grid);
       grid = setae_malloc(n * sizeof *grid);
       if (!grid) {
