@@ -47,7 +47,8 @@ target_link_libraries(setae PUBLIC SUNDIALS::ida_shared SUNDIALS::cvode_shared
                       GSL::gsl PkgConfig::INIH PkgConfig::FFTW3 ${MATH_LIBRARY})
 setae_warnings(setae)
 
-add_executable(setae_cli src/cli/main.c src/cli/run_discrete.c src/cli/material_fit.c src/cli/scene_fit.c)
+file(GLOB SETAE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.c)
+add_executable(setae_cli ${SETAE_CLI_SOURCES})
 set_target_properties(setae_cli PROPERTIES OUTPUT_NAME setae)
 target_link_libraries(setae_cli PRIVATE setae)
 setae_warnings(setae_cli)

@@ -118,7 +118,23 @@ int setae_write_pressure_csv(const char *path, const setae_solver *s, char *err,
 int setae_summary_check_finite(const setae_summary *S, char *err, size_t errlen);
 int setae_output_check_finite(const setae_solver *s, char *err, size_t errlen);
 
-/* key = value lines: the scene's derived parameters, the events and the solver statistics. */
+/* A summary's keys, one call per key in the printed order: a number (NaN: does not apply), an
+ * integer, or a text value. The same list feeds the key = value printout, JSON output and the
+ * columns of a sweep, so they can never disagree. */
+typedef struct {
+  void (*number)(void *ctx, const char *key, double v);
+  void (*integer)(void *ctx, const char *key, long v);
+  void (*text)(void *ctx, const char *key, const char *v);
+  void *ctx;
+} setae_summary_visitor;
+
+/* The homogenized summary of a run of s on scene, key by key to v (the keys of
+ * setae_print_summary). */
+void setae_summary_visit(const setae_scene *scene, const setae_solver *s,
+                         const setae_summary_visitor *v);
+
+/* key = value lines: the scene's derived parameters, the events and the solver statistics
+ * (numbers with %.10g, NaN as "nan"). */
 void setae_print_summary(FILE *f, const setae_scene *scene, const setae_solver *s);
 
 /* ---- The discrete engine's outputs (setae/discrete.h) ---------------------------------------
@@ -155,6 +171,9 @@ int setae_discrete_check_finite(const setae_discrete *d, const setae_scene *scen
  * integrator and linear algebra that ran, and the solver statistics. The keys the homogenized
  * summary also has mean the same; a value that does not apply is "nan". */
 void setae_print_discrete_summary(FILE *f, const setae_scene *scene, const setae_discrete *d);
+/* The same keys to a visitor. */
+void setae_discrete_summary_visit(const setae_scene *scene, const setae_discrete *d,
+                                  const setae_summary_visitor *v);
 
 /* Copies TEXT into buf (buflen >= 4) for a message or a key = value line: every control
  * character (bytes 0x00-0x1f and 0x7f, and the C1 controls U+0080-U+009F) and every byte that

@@ -175,7 +175,7 @@ int setae_output_check_finite(const setae_solver *s, char *err, size_t errlen) {
 
 
 
-void setae_print_summary(FILE *f, const setae_scene *sc, const setae_solver *s) {
+void setae_summary_visit(const setae_scene *sc, const setae_solver *s, const setae_summary_visitor *f) {
   const setae_summary *S = setae_solver_summary(s);
   const setae_protocol *p = sc->protocol;
   const double *vk = setae_protocol_knot_values(p);
@@ -190,7 +190,7 @@ void setae_print_summary(FILE *f, const setae_scene *sc, const setae_solver *s) 
   double tauR = setae_tau_R_of(sc->material);
   setae_fibrillar_derived fd;
   if (setae_scene_fibrillar(sc, &fd) == SETAE_OK) {
-    fprintf(f, "foundation = fibrillar\n");
+    setae_ks(f, "foundation", "fibrillar");
     setae_kv(f, "E_inf", fd.E_inf);
     setae_kv(f, "lambda_f", fd.lambda_f);
     setae_kv(f, "lambda_s", fd.lambda_s);
@@ -198,20 +198,20 @@ void setae_print_summary(FILE *f, const setae_scene *sc, const setae_solver *s) 
     setae_kv(f, "A_e", fd.A_e);
     setae_kv(f, "c0bar", fd.c0bar);
   } else {
-    fprintf(f, "foundation = winkler\n");
+    setae_ks(f, "foundation", "winkler");
   }
   setae_kv(f, "k_inf", sc->k_inf);
   setae_kv(f, "R", sc->R);
   setae_kl(f, "prony_terms", (long)setae_material_nterms(sc->material));
   setae_kv(f, "rho", setae_material_rho(sc->material));
   setae_kv(f, "tau_R", tauR);
-  fprintf(f, "control = %s\n", force ? "force" : "displacement");
-  fprintf(f, "protocol = %s\n", setae_protocol_is_step_hold_retract(p) ? "step-hold-retract" : "table");
+  setae_ks(f, "control", force ? "force" : "displacement");
+  setae_ks(f, "protocol", setae_protocol_is_step_hold_retract(p) ? "step-hold-retract" : "table");
   setae_kv(f, "Q_max", force ? vmax : NAN);
   setae_kv(f, "delta_max", dmax);
   setae_kv(f, "V", V);
   static const char *law_names[] = {"none", "slp", "pc", "schapery"};
-  fprintf(f, "law = %s\n", law_names[sc->adhesion]);
+  setae_ks(f, "law", law_names[sc->adhesion]);
   setae_kv(f, "dl_max", sc->dl_max);
   setae_kv(f, "p_c", sc->p_c);
   setae_kv(f, "Gc", sc->Gc);
@@ -225,7 +225,7 @@ void setae_print_summary(FILE *f, const setae_scene *sc, const setae_solver *s) 
   setae_kv(f, "delta_m", S->delta_m);
   setae_kv(f, "a_m", S->a_m);
   setae_kv(f, "Q_m", S->Q_m);
-  fprintf(f, "incubation = %s\n",
+  setae_ks(f, "incubation",
           sc->adhesion == SETAE_ADHESION_NONE ? "nan"
           : (isnan(S->t_inc) ? "not ended by the end of the run" : "ended"));
   setae_kv(f, "t_inc", S->t_inc);
@@ -236,7 +236,7 @@ void setae_print_summary(FILE *f, const setae_scene *sc, const setae_solver *s) 
   setae_kv(f, "Q_pulloff", S->Q_pulloff);
   setae_kv(f, "delta_pulloff", S->delta_pulloff);
   setae_kv(f, "a_pulloff", S->a_pulloff);
-  fprintf(f, "pulloff_kind = %s\n",
+  setae_ks(f, "pulloff_kind",
           isnan(S->Q_pulloff) ? "nan" : (S->pulloff_at_kink ? "kink" : "smooth"));
   setae_kv(f, "Qbar_pulloff", S->Q_pulloff / (2 * M_PI * sc->R * dmax * dmax * sc->k_inf));
   setae_kv(f, "t_end", S->t_end);
@@ -245,22 +245,22 @@ void setae_print_summary(FILE *f, const setae_scene *sc, const setae_solver *s) 
   setae_kv(f, "dt_pulloff", S->dt_pulloff);
   setae_kv(f, "dt_end", S->dt_end);
   setae_kv(f, "t_tail", S->t_tail);
-  fprintf(f, "detached = %s\n", S->detached ? "yes" : "no");
+  setae_ks(f, "detached", S->detached ? "yes" : "no");
   /* under force control the run ends where Q can no longer be followed: with law none, at
    * Q -> 0, which is full detachment; nothing is continued past that point */
-  fprintf(f, "end = %s\n", S->detached ? (force && !setae_protocol_is_step_hold_retract(p)
+  setae_ks(f, "end", S->detached ? (force && !setae_protocol_is_step_hold_retract(p)
                                                ? "detached at Q = 0 (force control cannot follow further)"
                                                : "full detachment")
                                         : "end of protocol or t_stop");
   setae_kv(f, "t_last", S->t_last);
   setae_kv(f, "rtol", setae_scene_rtol(sc));
   /* what the scene needed: the stages taken in closed form and the size of the DAE */
-  fprintf(f, "loading_stage = %s\n", S->closed_form_loading ? "closed form" : "integrated");
-  fprintf(f, "unloading_stage = %s\n", S->closed_form_unloading
+  setae_ks(f, "loading_stage", S->closed_form_loading ? "closed form" : "integrated");
+  setae_ks(f, "unloading_stage", S->closed_form_unloading
                                               ? "closed forms of X_i, M_i on one ramp; a^2 integrated"
                                               : "internal variables integrated");
   if (sc->adhesion == SETAE_ADHESION_SCHAPERY)
-    fprintf(f, "schapery_memory = %s\n",
+    setae_ks(f, "schapery_memory",
             S->closed_form_unloading ? "closed form" : "moment states n(n+2)");
   setae_kl(f, "unknowns", (long)S->unknowns);
   if (S->closed_form_unloading) {
@@ -276,4 +276,9 @@ void setae_print_summary(FILE *f, const setae_scene *sc, const setae_solver *s) 
   setae_kl(f, "root_evals", S->root_evals);
   setae_kl(f, "events", S->events);
   setae_kl(f, "restarts", S->restarts);
+}
+
+void setae_print_summary(FILE *f, const setae_scene *sc, const setae_solver *s) {
+  setae_summary_visitor v = setae_kv_file(f);
+  setae_summary_visit(sc, s, &v);
 }

@@ -191,29 +191,29 @@ int setae_discrete_check_finite(const setae_discrete *d, const setae_scene *scen
 
 /* ---- summary ------------------------------------------------------------------------------- */
 
-static void kz(FILE *f, const char *key, size_t v) { fprintf(f, "%s = %zu\n", key, v); }
+static void kz(const setae_summary_visitor *f, const char *key, size_t v) { setae_kl(f, key, (long)v); }
 
 
 /* the array, the backing layer and the punch */
-static void print_geometry(FILE *f, const setae_scene *sc) {
+static void print_geometry(const setae_summary_visitor *f, const setae_scene *sc) {
   static const char *const lattices[] = {"square", "hexagonal"};
   static const char *const backings[] = {"none", "halfspace", "layer"};
   static const char *const shapes[] = {"sphere", "flat", "cone", "power"};
   setae_discrete_array da;
   setae_punch pu;
-  fprintf(f, "foundation = discrete\n");
+  setae_ks(f, "foundation", "discrete");
   if (setae_scene_discrete(sc, &da) == SETAE_OK) {
     setae_kv(f, "E_inf", da.array.E_inf);
     setae_kv(f, "nu", da.array.nu);
     setae_kv(f, "b", da.array.b);
     setae_kv(f, "l", da.array.l);
     setae_kv(f, "spacing", da.array.spacing);
-    fprintf(f, "lattice = %s\n", lattices[da.array.lattice == SETAE_LATTICE_HEXAGONAL]);
-    fprintf(f, "backing = %s\n", (unsigned)da.backing.type < 3 ? backings[da.backing.type] : "?");
+    setae_ks(f, "lattice", lattices[da.array.lattice == SETAE_LATTICE_HEXAGONAL]);
+    setae_ks(f, "backing", (unsigned)da.backing.type < 3 ? backings[da.backing.type] : "?");
     setae_kv(f, "H", da.backing.type == SETAE_BACKING_LAYER ? da.backing.H : NAN);
   }
   if (setae_scene_punch(sc, &pu) == SETAE_OK) {
-    fprintf(f, "punch = %s\n", (unsigned)pu.shape < 4 ? shapes[pu.shape] : "?");
+    setae_ks(f, "punch", (unsigned)pu.shape < 4 ? shapes[pu.shape] : "?");
     setae_kv(f, "R", pu.R);
     setae_kv(f, "radius_p", pu.radius_p);
     setae_kv(f, "half_angle", pu.half_angle);
@@ -223,7 +223,8 @@ static void print_geometry(FILE *f, const setae_scene *sc) {
   }
 }
 
-void setae_print_discrete_summary(FILE *f, const setae_scene *sc, const setae_discrete *d) {
+void setae_discrete_summary_visit(const setae_scene *sc, const setae_discrete *d,
+                                  const setae_summary_visitor *f) {
   const setae_discrete_summary *S = setae_discrete_get_summary(d);
   if (!S) return;
   const setae_protocol *p = setae_scene_protocol(sc);
@@ -245,12 +246,12 @@ void setae_print_discrete_summary(FILE *f, const setae_scene *sc, const setae_di
   setae_kl(f, "prony_terms", (long)setae_material_nterms(mat));
   setae_kv(f, "rho", setae_material_rho(mat));
   setae_kv(f, "tau_R", tauR);
-  fprintf(f, "control = %s\n", force ? "force" : "displacement");
-  fprintf(f, "protocol = %s\n", shr ? "step-hold-retract" : "table");
+  setae_ks(f, "control", force ? "force" : "displacement");
+  setae_ks(f, "protocol", shr ? "step-hold-retract" : "table");
   setae_kv(f, "Q_max", force ? vmax : NAN);
   setae_kv(f, "delta_max", dmax);
   setae_kv(f, "V", V);
-  fprintf(f, "law = %s\n", (unsigned)law < 4 ? law_names[law] : "?");
+  setae_ks(f, "law", (unsigned)law < 4 ? law_names[law] : "?");
   setae_kv(f, "dl_max", law == SETAE_ADHESION_SLP ? setae_scene_dl_max(sc) : NAN);
   setae_kv(f, "P_c", setae_scene_P_c(sc));
   /* eps0 = delta00/dl_max (nan for dl_max = 0: no length to compare with) */
@@ -261,7 +262,7 @@ void setae_print_discrete_summary(FILE *f, const setae_scene *sc, const setae_di
   setae_kv(f, "t_m", S->t_m);
   setae_kv(f, "delta_m", S->delta_m);
   setae_kv(f, "Q_m", S->Q_m);
-  fprintf(f, "incubation = %s\n",
+  setae_ks(f, "incubation",
           law == SETAE_ADHESION_NONE ? "nan"
           : (isnan(S->t_inc) ? "not ended by the end of the run" : "ended"));
   setae_kv(f, "t_inc", S->t_inc);
@@ -272,13 +273,13 @@ void setae_print_discrete_summary(FILE *f, const setae_scene *sc, const setae_di
   setae_kv(f, "delta_pulloff", S->delta_pulloff);
   setae_kv(f, "t_end", S->t_end);
   setae_kv(f, "delta_end", S->delta_end);
-  fprintf(f, "detached = %s\n", S->detached ? "yes" : "no");
-  fprintf(f, "force_jump = %s\n", S->force_jump ? "yes" : "no");
+  setae_ks(f, "detached", S->detached ? "yes" : "no");
+  setae_ks(f, "force_jump", S->force_jump ? "yes" : "no");
   setae_kv(f, "t_jump", S->t_jump);
   /* the force that could not be carried: Q(t_jump) of the protocol where the engine left it */
   setae_kv(f, "Q_jump", S->force_jump && isnan(S->Q_jump) ? setae_protocol_value(p, S->t_jump)
                                                     : S->Q_jump);
-  fprintf(f, "end = %s\n",
+  setae_ks(f, "end",
           S->force_jump ? "pull-off jump: under force control Q could not be followed past t_jump"
           : S->detached ? "full detachment"
                         : "end of protocol or t_stop");
@@ -287,17 +288,17 @@ void setae_print_discrete_summary(FILE *f, const setae_scene *sc, const setae_di
 
   kz(f, "n_pillars", S->n_pillars);
   setae_kv(f, "radius", S->radius);
-  fprintf(f, "radius_auto = %d\n", S->radius_auto ? 1 : 0);
-  fprintf(f, "radius_rule = %s\n", S->radius_auto ? radius_rule : "given ([foundation] radius)");
+  setae_kl(f, "radius_auto", (long)(S->radius_auto ? 1 : 0));
+  setae_ks(f, "radius_rule", S->radius_auto ? radius_rule : "given ([foundation] radius)");
   setae_kv(f, "r_touch_max", S->r_touch_max);
   /* a given patch whose edge the contact reached: a larger one may change the result */
-  fprintf(f, "patch_limited = %d\n", S->patch_limited ? 1 : 0);
+  setae_kl(f, "patch_limited", (long)(S->patch_limited ? 1 : 0));
   kz(f, "n_contact_max", S->n_contact_max);
   kz(f, "touch_events", S->touch_events);
   kz(f, "detach_events", S->detach_events);
   kz(f, "largest_avalanche", S->largest_avalanche);
-  fprintf(f, "method = %s\n", S->method == SETAE_DISCRETE_RECURRENCE ? "recurrence" : "ida");
-  fprintf(f, "linalg = %s\n", S->linalg == SETAE_DISCRETE_LINALG_FFT ? "fft" : "dense");
+  setae_ks(f, "method", S->method == SETAE_DISCRETE_RECURRENCE ? "recurrence" : "ida");
+  setae_ks(f, "linalg", S->linalg == SETAE_DISCRETE_LINALG_FFT ? "fft" : "dense");
   kz(f, "unknowns", S->unknowns);
   setae_kl(f, "steps", S->steps);
   setae_kl(f, "residual_evals", S->residual_evals);
@@ -309,4 +310,9 @@ void setae_print_discrete_summary(FILE *f, const setae_scene *sc, const setae_di
   setae_kl(f, "lin_solves", S->lin_solves);
   setae_kl(f, "krylov_iters", S->krylov_iters);
   setae_kl(f, "products", S->products);
+}
+
+void setae_print_discrete_summary(FILE *f, const setae_scene *sc, const setae_discrete *d) {
+  setae_summary_visitor v = setae_kv_file(f);
+  setae_discrete_summary_visit(sc, d, &v);
 }

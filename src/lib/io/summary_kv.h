@@ -7,10 +7,14 @@
 
 #include "setae/material.h"
 
-/* "key = v" with %.10g, or "key = nan". */
-void setae_kv(FILE *f, const char *key, double v);
-/* "key = v" for an integer. */
-void setae_kl(FILE *f, const char *key, long v);
+#include "setae/io.h"
+
+/* One key to the visitor: a number, an integer, a text. */
+void setae_kv(const setae_summary_visitor *f, const char *key, double v);
+void setae_kl(const setae_summary_visitor *f, const char *key, long v);
+void setae_ks(const setae_summary_visitor *f, const char *key, const char *v);
+/* The visitor that prints "key = v" lines to f (%.10g, "nan"); ctx is the FILE. */
+setae_summary_visitor setae_kv_file(FILE *f);
 /* tau_R for the dimensionless groups: the g-weighted mean relaxation time sum g tau / sum g
  * (equal to tau for the standard solid; NaN for an elastic material). */
 double setae_tau_R_of(const setae_material *m);
