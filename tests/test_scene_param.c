@@ -61,35 +61,49 @@ static void pc_law_key_should_keep_the_law(const char *dir) {
 static void curve_reader_should_read_and_refuse(void) {
   const char *path = "test_scene_param_curve.csv";
   char err[300];
-  size_t n = 0;
-  double *t = NULL, *Q = NULL;
+  setae_curve c;
   FILE *f = fopen(path, "w");
   CHECK(f != NULL);
   if (!f) return;
   fputs("\xEF\xBB\xBF# a comment\n\n t , Q \r\n0,1\n0.5, -2e-3\r\n1,3\n", f);
   fclose(f);
-  CHECK(setae_fit_curve_load(path, &n, &t, &Q, err, sizeof err) == SETAE_OK);
-  CHECK(n == 3 && t && Q && t[1] == 0.5 && Q[1] == -2e-3 && Q[2] == 3);
-  free(t);
-  free(Q);
-  const char *bad[] = {"t,E\n0,1\n", "t,Q\n0,1\n0,2\n", "t,Q\n0,nan\n", "t,Q\n0,1,2\n",
-                       "t,Q\n-1,1\n", ""};
-  const char *want[] = {":1: expected the header", ":3: column t", ":2: column Q",
-                        ":2: expected two", ":2: column t", "no 't,Q' header"};
-  for (int i = 0; i < 6; i++) {
+  CHECK(setae_fit_curve_read(path, &c, err, sizeof err) == SETAE_OK);
+  CHECK(c.axis == SETAE_CURVE_T && c.n == 3 && c.x && c.Q && !c.sigma && c.x[1] == 0.5 &&
+        c.Q[1] == -2e-3 && c.Q[2] == 3);
+  setae_curve_free(&c);
+  CHECK(c.x == NULL && c.n == 0);
+  /* Q(delta) with sigma: delta may fall and rise again, and be negative */
+  f = fopen(path, "w");
+  CHECK(f != NULL);
+  if (!f) return;
+  fputs("delta,Q,sigma\n0.02,1,0.1\n0.01,0.5,0.1\n-0.001,-0.2,0.05\n0.005,0.1,0.1\n", f);
+  fclose(f);
+  CHECK(setae_fit_curve_read(path, &c, err, sizeof err) == SETAE_OK);
+  CHECK(c.axis == SETAE_CURVE_DELTA && c.n == 4 && c.sigma && c.sigma[2] == 0.05 &&
+        c.x[2] == -0.001 && c.x[3] == 0.005);
+  setae_curve_free(&c);
+  const char *bad[] = {"t,E\n0,1\n",          "t,Q\n0,1\n0,2\n",    "t,Q\n0,nan\n",
+                       "t,Q\n0,1,2\n",        "t,Q\n-1,1\n",        "",
+                       "delta,Q\n1,1\n1,2\n", "t,Q,sigma\n0,1,0\n", "t,Q,sigma\n0,1\n",
+                       "t,Q,w\n0,1,1\n",      "t,Q\n"};
+  const char *want[] = {":1: expected the header", ":3: column t",         ":2: column Q",
+                        ":2: expected 2",          ":2: column t",         "no 't,Q' or",
+                        ":3: column delta",        ":2: column sigma",     ":2: expected 3",
+                        ":1: expected the header", ":1: no data rows"};
+  for (int i = 0; i < 11; i++) {
     f = fopen(path, "w");
     CHECK(f != NULL);
     if (!f) return;
     fputs(bad[i], f);
     fclose(f);
     err[0] = 0;
-    CHECK(setae_fit_curve_load(path, &n, &t, &Q, err, sizeof err) == SETAE_ERR_PARSE);
-    CHECK(t == NULL && Q == NULL && n == 0);
+    CHECK(setae_fit_curve_read(path, &c, err, sizeof err) == SETAE_ERR_PARSE);
+    CHECK(c.x == NULL && c.Q == NULL && c.n == 0);
     if (!strstr(err, want[i])) fprintf(stderr, "case %d: %s\n", i, err);
-    CHECK(strstr(err, want[i]) != NULL);
+    CHECK(strstr(err, want[i]) != NULL && strchr(err, '\n') == NULL);
   }
   remove(path);
-  CHECK(setae_fit_curve_load("no/such/file.csv", &n, &t, &Q, err, sizeof err) == SETAE_ERR_IO);
+  CHECK(setae_fit_curve_read("no/such/file.csv", &c, err, sizeof err) == SETAE_ERR_IO);
 }
 
 /* k_inf and dl_max of the SLP scene back from its own unloading, started 2x off */

@@ -135,8 +135,9 @@ int main(int argc, char **argv) {
 
   /* every corner of the 3x box: p_c and tau x3 or /3, rho x3 (<1), /3 or /2. One start,
    * (3 p_c, 3 rho, tau/3), falls into the elastic limit rho, tau -> 0 (a local minimum of the
-   * unloading-only data): it must show as a poor fit (RMS > 5 % of max |Q|), never as a
-   * silent wrong answer; all the others recover the truth to 1e-6. */
+   * unloading-only data): it must show as a poor fit (RMS > 5 % of max |Q|) that fails by
+   * name (converged = 0, rho or tau degenerate), never as a silent wrong answer; all the others
+   * recover the truth to 1e-6. */
   const double fac[2] = {3, 1.0 / 3}, rfac[3] = {3, 1.0 / 3, 0.5};
   int recovered = 0;
   for (int a = 0; a < 2; a++)
@@ -151,7 +152,17 @@ int main(int argc, char **argv) {
                fac[a], rfac[b], fac[c], e, r.rms_scaled, r.runs, r.failed_runs, r.message);
         CHECK(st == SETAE_OK);
         if (e <= 1e-6) recovered++;
-        else CHECK(r.rms_scaled > 0.05);
+        else {
+          printf("    not recovered: p_c %.4g rho %.4g tau %.4g; singular %d %d %d, degenerate "
+                 "%d %d %d, s_min/s_max %.3g, converged %d\n",
+                 r.estimate[0], r.estimate[1], r.estimate[2], r.singular[0], r.singular[1],
+                 r.singular[2], r.degenerate[0], r.degenerate[1], r.degenerate[2], r.sv_ratio,
+                 r.converged);
+          /* never a silent wrong answer: a poor fit, and it fails by name */
+          CHECK(r.rms_scaled > 0.05);
+          CHECK(!r.converged && (r.degenerate[1] || r.degenerate[2]));
+          CHECK(strstr(r.message, "ran off") != NULL);
+        }
       }
   CHECK(recovered >= 11);
 

@@ -160,8 +160,52 @@ int setae_scene_set_param(struct setae_scene *s, const char *key, double value, 
 int setae_scene_get_param(const struct setae_scene *s, const char *key, double *value, char *err,
                           size_t errlen);
 
-/* The most parameters one fit varies (there are 7 keys). */
+/* The most parameters one fit varies (there are 7 keys), and the most curves one fit takes. */
 #define SETAE_SCENE_FIT_MAX 7
+#define SETAE_FIT_SETS_MAX 16
+
+/* ---- Measured force curves ----
+ * The abscissa: the time t (Q(t), any protocol and control) or the punch displacement delta
+ * (Q(delta), displacement control only: each delta is mapped to the time at which the
+ * protocol's delta0(t) reaches it, see setae_fit_scenes). */
+typedef enum { SETAE_CURVE_T = 0, SETAE_CURVE_DELTA = 1 } setae_curve_axis;
+const char *setae_curve_axis_name(setae_curve_axis axis); /* "t" or "delta" */
+
+/* A measured curve: n points (x_k, Q_k) in the scene's units, with an optional standard
+ * deviation sigma_k > 0 per point (NULL when the data gave none). t strictly increasing and
+ * >= 0; delta finite with no two consecutive values equal (it may fall and rise again). */
+typedef struct {
+  setae_curve_axis axis;
+  size_t n;
+  double *x, *Q, *sigma;
+} setae_curve;
+
+/* Reads a curve: CSV with the header "t,Q" or "delta,Q", optionally with a third column
+ * "sigma" ("t,Q,sigma"), then one row per point; '#' lines, blank lines, a UTF-8 byte-order
+ * mark and a CR at a line end ignored, blanks around fields ignored, numbers as
+ * setae_parse_number reads them. On success the caller owns *out (setae_curve_free); on failure
+ * SETAE_ERR_IO, SETAE_ERR_PARSE or SETAE_ERR_NOMEM, *out empty, and one line
+ * "FILE:LINE: column NAME: expected ..." in err. */
+int setae_fit_curve_read(const char *path, setae_curve *out, char *err, size_t errlen);
+/* Frees the arrays of c and empties it (c may be NULL). */
+void setae_curve_free(setae_curve *c);
+
+/* ---- Fitting scene parameters to measured curves ---- */
+
+/* The weight of each residual r_k = (Q_model(x_k) - Q_k) / w_k:
+ *   SCALE:    w_k = max |Q| of the point's curve (every point of a curve counts alike, and
+ *             curves of different amplitude count alike);
+ *   SIGMA:    w_k = sigma_k from the data (every curve must have a sigma column);
+ *   RELATIVE: w_k = |Q_k| + rel_floor max |Q| of the curve (a relative error, with a floor so
+ *             that the points near Q = 0 of a pull-off curve do not dominate);
+ *   AUTO:     SIGMA if every curve has sigma, else SCALE. */
+typedef enum {
+  SETAE_FIT_WEIGHTS_AUTO = 0,
+  SETAE_FIT_WEIGHTS_SCALE = 1,
+  SETAE_FIT_WEIGHTS_SIGMA = 2,
+  SETAE_FIT_WEIGHTS_RELATIVE = 3
+} setae_fit_weights;
+const char *setae_fit_weights_name(setae_fit_weights w); /* "auto", "scale", "sigma", ... */
 
 typedef struct {
   size_t max_iter; /* trust-region iterations (0: 100) */
@@ -171,6 +215,9 @@ typedef struct {
   double gtol;
   double ftol;
   double sv_tol;   /* near-singular: s_i < sv_tol s_max of the log-parameter J (0: 1e-8) */
+  setae_fit_weights weights; /* (0: AUTO) */
+  double rel_floor;          /* RELATIVE weights' floor (0: 0.01) */
+  double edge_factor;        /* degenerate limit: see the result's degenerate[] (0: 1e3) */
 } setae_scene_fit_options;
 
 typedef struct {
@@ -179,48 +226,89 @@ typedef struct {
   double se[SETAE_SCENE_FIT_MAX];           /* standard errors (delta method, see below) */
   double corr[SETAE_SCENE_FIT_MAX * SETAE_SCENE_FIT_MAX]; /* correlation, row-major p x p */
   int singular[SETAE_SCENE_FIT_MAX];        /* 1: named by a near-singular direction of J */
+  int degenerate[SETAE_SCENE_FIT_MAX];      /* 1: ran to a limit of the model (see below) */
   double sv_ratio;                          /* s_min / s_max of the log-parameter J */
-  double rms;                               /* residual RMS, sqrt(SSR/n), in Q's unit */
-  double rms_scaled;                        /* the same divided by scale */
-  double scale;                             /* max |Q_k| */
+  size_t n;                                 /* data points, all curves */
+  size_t nsets;                             /* curves */
+  double rms;             /* unweighted residual RMS sqrt(sum (Q_model - Q)^2 / n), Q's unit */
+  double rms_scaled;      /* the weighted residual RMS sqrt(SSR / n) (for SCALE: relative to
+                           * max |Q|; for SIGMA: sqrt(chi^2 / n)) */
+  double chi2_dof;        /* SSR / (n - p): about 1 when SIGMA weights are the true noise */
+  double rms_set[SETAE_FIT_SETS_MAX];        /* unweighted RMS of each curve, Q's unit */
+  double rms_set_scaled[SETAE_FIT_SETS_MAX]; /* the same divided by that curve's max |Q| */
+  double scale;           /* max |Q| over all curves */
+  setae_fit_weights weights;                /* the weights used (never AUTO) */
   size_t runs;                              /* solver runs (residual evaluations) */
   size_t failed_runs;                       /* of which failed (trial steps rejected) */
   size_t iterations;                        /* trust-region iterations */
-  int converged;                            /* 1: the driver met a tolerance */
-  char message[256];                        /* one-line status */
+  int converged;                            /* 1: the driver met a tolerance, and no parameter
+                                             * ran to a degenerate limit */
+  char message[320];                        /* one-line status */
 } setae_scene_fit_result;
 
-/* Fits the keys[0..nvary-1] of the scene base (the others as they are) to the force curve
- * (t[k], Q[k]), k = 0..n-1, t strictly increasing and >= 0, by nonlinear least squares:
- *   r_k = (Q_model(t_k) - Q_k) / scale,  scale = max_k |Q_k|,
- * Q_model from one homogenized run (setae_solver_run at rtol, event rows off) per evaluation
- * (Q = 0 past full detachment). Unknowns x_j = log(value_j), so every value stays positive.
- * GSL gsl_multifit_nlinear, trust region with Levenberg-Marquardt steps; the Jacobian by forward
- * differences in x with step h_rel (relative step h_rel in each value), p runs per Jacobian.
- * A run that fails gives residuals of 1e3 each (a cost far above any accepted point), so the
- * trial step is rejected and the trust region shrinks; they are counted (failed_runs). (A GSL
- * error return from f would end gsl_multifit_nlinear_driver instead of shrinking the region.)
+/* One curve and the scene it was measured on (the scenes of a joint fit differ in what the
+ * experiments changed, for example protocol.V; the varied keys are shared by all). */
+typedef struct {
+  const struct setae_scene *scene;
+  const setae_curve *curve;
+} setae_fit_set;
+
+/* Fits the keys[0..nvary-1] (values start[]) of every set's scene, the other parameters as
+ * they are, to all the curves together by nonlinear least squares on the residuals
+ * r_k = (Q_model(x_k) - Q_k) / w_k (weights above). Q_model of a curve comes from one
+ * homogenized run of its scene (setae_solver_run at rtol, event rows off) per evaluation, at
+ * the data times, with Q = 0 past full detachment. For a Q(delta) curve each delta_k is mapped
+ * to a time on the scene's protocol: walking forward from the time of the point before, the
+ * first time on a piece where delta0 changes at which delta0(t) = delta_k (a held piece is
+ * skipped; a point at the end of a hold maps to the start of the next piece: on
+ * step-hold-retract, delta_max maps to t_hold); this is redone for every evaluation, since
+ * protocol.V or protocol.t_hold may be varied. A delta the protocol never reaches after the
+ * previous point is bad input.
+ * Unknowns x_j = log(value_j), so every value stays positive. GSL gsl_multifit_nlinear, trust
+ * region with Levenberg-Marquardt steps; the Jacobian by forward differences in x with step
+ * h_rel (relative step h_rel in each value), p runs per Jacobian. A run that fails gives
+ * residuals of 1e3 each (a cost far above any accepted point), so the trial step is rejected
+ * and the trust region shrinks; they are counted (failed_runs). (A GSL error return from f
+ * would end gsl_multifit_nlinear_driver instead of shrinking the region.)
  * Statistics at the solution, with J the Jacobian in x:
  *   s^2 = SSR/(n - p),  Cov(x) = s^2 (J^T J)^-1 (gsl_multifit_nlinear_covar),
  *   se_j = value_j sqrt(Cov_jj) (delta method), corr_ij = Cov_ij / sqrt(Cov_ii Cov_jj);
  * near-singular: every singular value s_i of J below sv_tol s_max flags the parameter with the
  * largest |component| of the corresponding right singular vector.
+ * Degenerate limit: a parameter that ended more than edge_factor times above or below its
+ * start has run off, most often to a limit of the model where the data no longer pin it (the
+ * 3x-off start (3 p_c, 3 rho, tau/3) on unloading-only Schapery data runs to rho = 1.5e-4,
+ * tau = 3.7e-4: the elastic limit, a local minimum with a residual of 14 % of max |Q|). Such
+ * a fit is not converged (converged = 0, degenerate[j] = 1, the message names the parameter,
+ * its value and the factor, and asks for a start nearer the answer), whatever the driver said.
+ * A start taken from the estimate itself passes the test, so a fit that truly moves that far
+ * can be confirmed by a second run.
  * Returns SETAE_OK (result filled; check converged and message), SETAE_ERR_INVALID (bad data,
- * n <= nvary, unknown / inapplicable / repeated key, a start the scene refuses: message
- * says which), SETAE_ERR_SOLVER (the run at the start failed, or GSL failed, or no statistics
- * at the end point), SETAE_ERR_NOMEM. opt may be NULL (defaults). The fit is local: a start in
- * another basin converges there (see rms_scaled). */
+ * n <= nvary, unknown / inapplicable / repeated key, a start the scene refuses, a Q(delta)
+ * curve on a force-controlled scene or beyond the protocol, sigma weights without sigma:
+ * message says which), SETAE_ERR_SOLVER (the run at the start failed, or GSL failed, or no
+ * statistics at the end point), SETAE_ERR_NOMEM. opt may be NULL (defaults). The fit is local:
+ * a start in another basin converges there (see rms_scaled). */
+int setae_fit_scenes(size_t nsets, const setae_fit_set sets[], size_t nvary,
+                     const char *const keys[], const double start[],
+                     const setae_scene_fit_options *opt, setae_scene_fit_result *result);
+
+/* One Q(t) curve (t[k], Q[k]) on one scene: setae_fit_scenes with one set. */
 int setae_fit_scene(const struct setae_scene *base, size_t n, const double t[], const double Q[],
                     size_t nvary, const char *const keys[], const double start[],
                     const setae_scene_fit_options *opt, setae_scene_fit_result *result);
 
-/* Reads a force curve: CSV with the header "t,Q" (then one "t,Q" row per point), '#' lines,
- * blank lines, a UTF-8 byte-order mark and a CR at a line end ignored, blanks around fields
- * ignored, numbers as setae_parse_number reads them; t >= 0 strictly increasing, Q finite.
- * On success *n points and *t, *Q arrays (the caller's: free()); on failure SETAE_ERR_IO,
- * SETAE_ERR_PARSE or SETAE_ERR_NOMEM, *t = *Q = NULL, and one line "FILE:LINE: ..." in err. */
-int setae_fit_curve_load(const char *path, size_t *n, double **t, double **Q, char *err,
-                         size_t errlen);
+/* The model curve of scene with keys[] set to values[]: Qm[k] = Q_model at the curve's points
+ * (as the fit evaluates it, at rtol; 0 past full detachment). With nvary = 0 the scene as it
+ * is. Returns SETAE_OK, or a status and one line in err. */
+int setae_fit_model(const struct setae_scene *scene, const setae_curve *curve, size_t nvary,
+                    const char *const keys[], const double values[], double rtol, double Qm[],
+                    char *err, size_t errlen);
+
+/* The times of a Q(delta) curve's points on scene's protocol (the rule of setae_fit_scenes),
+ * t[0..n-1] strictly increasing; or SETAE_ERR_INVALID and one line "point K: ..." in err. */
+int setae_fit_delta_times(const struct setae_scene *scene, size_t n, const double delta[],
+                          double t[], char *err, size_t errlen);
 
 #ifdef __cplusplus
 }

@@ -33,6 +33,19 @@ setae_number_status setae_parse_number(const char *text, double *out);
  * caller (setae_scene_free). */
 int setae_scene_load(const char *path, setae_scene **out, char *err, size_t errlen);
 
+/* The text of the scene file PATH with each parameter keys[i] ("section.key", the names of
+ * setae_scene_set_param in setae/fit.h) set to values[i] (%.17g): the key's line in its
+ * section is replaced (with its continuation lines), or added at the end of the section, or
+ * the section is added; every other line is kept as it was. Setting adhesion.p_c on a
+ * Schapery law given by Gc, b, chi comments those three lines out (p_c replaces them,
+ * eq. 63). comment (may be NULL) goes first, each of its lines as a '#' line. The text is read
+ * back before it is returned: it must load as a scene and give every value (to 1e-14
+ * relative; rho is stored through g). On success *text (NUL-terminated, the caller's: free())
+ * and *len; else a status and one line in err. */
+int setae_scene_edit(const char *path, const char *comment, size_t nkeys,
+                     const char *const keys[], const double values[], char **text, size_t *len,
+                     char *err, size_t errlen);
+
 /* Reads the [material] section of FILE (a material file, or a whole scene file whose other
  * sections are checked for syntax only), with the same one-line errors. *out is the caller's. */
 int setae_material_load(const char *path, setae_material **out, char *err, size_t errlen);

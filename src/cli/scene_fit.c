@@ -1,4 +1,4 @@
-/* scene_fit.c: 'setae fit', scene parameters fitted to a measured force curve (setae/fit.h). */
+/* scene_fit.c: 'setae fit', scene parameters fitted to measured force curves (setae/fit.h). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -11,23 +11,35 @@
 #include "setae/scene.h"
 
 static const char *usage_fit =
-    "usage: setae fit SCENE DATA.csv --vary KEY[,KEY...] [--start V[,V...]] [--rtol X]\n"
+    "usage: setae fit SCENE DATA.csv [SCENE2 DATA2.csv ...] --vary KEY[,KEY...]\n"
+    "                 [--start V[,V...]] [--weights auto|scale|sigma|relative] [--rtol X]\n"
+    "                 [--plot FIT.png] [--out FITTED.ini[,FITTED2.ini...]]\n"
     "\n"
-    "Fits the scene's parameters KEY to the force curve in DATA.csv (header 't,Q', one row per\n"
-    "point, '#' lines and blank lines ignored) by nonlinear least squares on the relative\n"
-    "residuals (Q_model - Q)/max|Q| (trust region, finite-difference Jacobian, one homogenized\n"
-    "run per evaluation, parameters in log so they stay positive). Keys: adhesion.p_c,\n"
-    "adhesion.dl_max, foundation.k_inf, material.rho, material.tau (standard solid),\n"
-    "protocol.t_hold, protocol.V (step-hold-retract).\n"
+    "Fits the parameters KEY, shared by every pair, to the force curves: each DATA.csv was\n"
+    "measured on its SCENE (for example the same scene at two retraction speeds). A curve is\n"
+    "Q(t) (header 't,Q') or Q(delta) (header 'delta,Q', displacement control), optionally with\n"
+    "a third column 'sigma' (the standard deviation of each Q). Nonlinear least squares on\n"
+    "the weighted residuals (Q_model - Q)/w (trust region, finite-difference Jacobian, one\n"
+    "homogenized run per curve and evaluation, parameters in log so they stay positive).\n"
+    "Keys: adhesion.p_c, adhesion.dl_max, foundation.k_inf, material.rho, material.tau\n"
+    "(standard solid), protocol.t_hold, protocol.V (step-hold-retract).\n"
     "\n"
-    "  --vary KEYS    the parameters to fit (comma-separated, at most 7; required)\n"
-    "  --start VALUES their start values (default: the scene's own)\n"
-    "  --rtol X       the solver's relative tolerance per run (default 1e-10)\n"
+    "  --vary KEYS     the parameters to fit (comma-separated, at most 7; required)\n"
+    "  --start VALUES  their start values (default: the first scene's own)\n"
+    "  --weights W     scale: w = max|Q| of the curve; sigma: w = the data's sigma;\n"
+    "                  relative: w = |Q| + 0.01 max|Q|; auto (default): sigma if every curve\n"
+    "                  has it, else scale\n"
+    "  --rtol X        the solver's relative tolerance per run (default 1e-10)\n"
+    "  --plot FIT.png  the data, the fitted curves and the weighted residuals (gnuplot)\n"
+    "  --out FILES     the fitted scene files, one per SCENE: the scene with the estimates\n"
+    "                  written in, read back and checked\n"
     "\n"
     "Prints 'key = value' lines: each estimate, its standard error (KEY.se, from the\n"
     "covariance scaled by the residual variance), the correlations (corr.KEY1.KEY2), the\n"
-    "residual RMS, the runs used and the status. Exit status 2 for bad input, 3 if the fit\n"
-    "failed or did not converge.\n";
+    "residual RMS (all curves and each), chi2_dof, the runs used and the status. A parameter\n"
+    "that the data cannot determine is named (KEY.identifiable = no); one that ran off to a\n"
+    "limit of the model fails the fit. Exit status 2 for bad input, 3 if the fit failed or\n"
+    "did not converge (then no file is written).\n";
 
 /* Splits list at commas into at most max pieces (list is modified); the count, or 0 */
 static size_t split(char *list, char *out[], size_t max) {
@@ -42,27 +54,49 @@ static size_t split(char *list, char *out[], size_t max) {
   return k;
 }
 
-int cli_fit(int argc, char **argv) {
-  char b[1024], err[512];
-  const char *pos[2] = {NULL, NULL}, *vary = NULL, *start_s = NULL;
-  double rtol = 0;
+typedef struct {
+  const char *scene_path[SETAE_FIT_SETS_MAX], *data_path[SETAE_FIT_SETS_MAX];
+  size_t nsets;
+  const char *vary, *start, *plot, *out, *weights_s;
+  double rtol;
+  setae_fit_weights weights;
+} fit_args;
+
+/* 1: help printed; 0: parsed; else the exit status */
+static int parse_args(int argc, char **argv, fit_args *a) {
+  char b[1024];
+  const char *pos[2 * SETAE_FIT_SETS_MAX + 1];
   size_t npos = 0;
+  memset(a, 0, sizeof *a);
   for (int i = 0; i < argc; i++) {
     const char *o = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
     if (!strcmp(o, "-h") || !strcmp(o, "--help")) {
       fputs(usage_fit, stdout);
-      return 0;
+      return 1;
     }
-    if (!strcmp(o, "--vary") || !strcmp(o, "--start") || !strcmp(o, "--rtol")) {
+    if (!strcmp(o, "--vary") || !strcmp(o, "--start") || !strcmp(o, "--rtol") ||
+        !strcmp(o, "--plot") || !strcmp(o, "--out") || !strcmp(o, "--weights")) {
       if (!val) {
         fprintf(stderr, "setae fit: %s needs a value (see 'setae fit --help')\n", o);
         return EXIT_INPUT;
       }
       i++;
-      if (!strcmp(o, "--vary")) vary = val;
-      else if (!strcmp(o, "--start")) start_s = val;
-      else if (setae_parse_number(val, &rtol) != SETAE_NUMBER_OK || !(rtol >= 1e-14) ||
-               !(rtol <= 1e-2)) {
+      if (!strcmp(o, "--vary")) a->vary = val;
+      else if (!strcmp(o, "--start")) a->start = val;
+      else if (!strcmp(o, "--plot")) a->plot = val;
+      else if (!strcmp(o, "--out")) a->out = val;
+      else if (!strcmp(o, "--weights")) {
+        static const char *names[] = {"auto", "scale", "sigma", "relative"};
+        int k = 0;
+        while (k < 4 && strcmp(val, names[k])) k++;
+        if (k == 4) {
+          fprintf(stderr, "setae fit: --weights: expected auto, scale, sigma or relative, got "
+                          "'%s'\n", ESC(b, val));
+          return EXIT_INPUT;
+        }
+        a->weights = (setae_fit_weights)k;
+      } else if (setae_parse_number(val, &a->rtol) != SETAE_NUMBER_OK || !(a->rtol >= 1e-14) ||
+                 !(a->rtol <= 1e-2)) {
         fprintf(stderr, "setae fit: --rtol: expected a number in [1e-14, 1e-2], got '%s'\n",
                 ESC(b, val));
         return EXIT_INPUT;
@@ -70,85 +104,267 @@ int cli_fit(int argc, char **argv) {
     } else if (o[0] == '-' && o[1]) {
       fprintf(stderr, "setae fit: unknown option '%s' (see 'setae fit --help')\n", ESC(b, o));
       return EXIT_INPUT;
-    } else if (npos < 2) {
+    } else if (npos < 2 * SETAE_FIT_SETS_MAX) {
       pos[npos++] = o;
     } else {
-      fprintf(stderr, "setae fit: unexpected argument '%s'\n", ESC(b, o));
+      fprintf(stderr, "setae fit: at most %d SCENE DATA pairs, got '%s' too\n",
+              SETAE_FIT_SETS_MAX, ESC(b, o));
       return EXIT_INPUT;
     }
   }
-  if (npos != 2 || !vary) {
-    fprintf(stderr, "setae fit: expected SCENE DATA.csv --vary KEY[,KEY...] "
-                    "(see 'setae fit --help')\n");
+  if (npos < 2 || npos % 2 || !a->vary) {
+    fprintf(stderr, "setae fit: expected SCENE DATA.csv [SCENE2 DATA2.csv ...] --vary "
+                    "KEY[,KEY...] (see 'setae fit --help')\n");
     return EXIT_INPUT;
   }
-  char vbuf[512], sbuf[512];
-  char *keys[SETAE_SCENE_FIT_MAX], *starts[SETAE_SCENE_FIT_MAX];
-  if (strlen(vary) >= sizeof vbuf || (start_s && strlen(start_s) >= sizeof sbuf)) {
-    fprintf(stderr, "setae fit: --vary or --start too long\n");
+  a->nsets = npos / 2;
+  for (size_t i = 0; i < a->nsets; i++) {
+    a->scene_path[i] = pos[2 * i];
+    a->data_path[i] = pos[2 * i + 1];
+  }
+  return 0;
+}
+
+/* the figure: data and fit above, weighted residuals below, one colour per curve */
+typedef struct {
+  const char *png;
+  const fit_args *a;
+  const setae_curve *curves;
+  double *const *Qm;
+  const double *const *w;
+} fit_plot;
+
+static int fit_plot_script(FILE *f, const void *ctx) {
+  const fit_plot *p = ctx;
+  char b[1024];
+  int bad = 0;
+  setae_curve_axis ax = p->curves[0].axis;
+  int mixed = 0;
+  for (size_t i = 0; i < p->a->nsets; i++) mixed |= p->curves[i].axis != ax;
+  bad |= fputs("set terminal pngcairo size 900,800 noenhanced\nset output ", f) == EOF;
+  bad |= setae_gnuplot_path(f, p->png) == EOF;
+  bad |= fputs("\n", f) == EOF;
+  for (size_t i = 0; i < p->a->nsets && !bad; i++) {
+    const setae_curve *c = &p->curves[i];
+    bad |= fprintf(f, "$d%zu << EOD\n", i) < 0;
+    for (size_t k = 0; k < c->n && !bad; k++)
+      bad |= fprintf(f, "%.10g %.10g %.10g %.10g\n", c->x[k], c->Q[k], p->Qm[i][k],
+                     (p->Qm[i][k] - c->Q[k]) / p->w[i][k]) < 0;
+    bad |= fputs("EOD\n", f) == EOF;
+  }
+  bad |= fputs("set multiplot layout 2,1 title ", f) == EOF;
+  bad |= setae_gnuplot_string(f, ESC(b, p->a->vary)) == EOF;
+  bad |= fprintf(f, "\nset grid\nset key top right\nset lmargin 12\nset rmargin 4\nset xlabel '%s'\nset ylabel 'Q'\n",
+                 mixed ? "t or delta" : ax == SETAE_CURVE_T ? "t" : "delta") < 0;
+  for (int panel = 0; panel < 2 && !bad; panel++) {
+    if (panel == 1)
+      bad |= fprintf(f, "set ylabel 'residual (Q_fit - Q)/w (weights: %s)'\n",
+                     setae_fit_weights_name(p->a->weights)) < 0;
+    bad |= fputs("plot ", f) == EOF;
+    for (size_t i = 0; i < p->a->nsets && !bad; i++) {
+      char title[64];
+      snprintf(title, sizeof title, "curve %zu", i + 1);
+      if (panel == 0) {
+        bad |= fprintf(f, "%s$d%zu using 1:2 with points pt 7 ps 0.5 lc %zu title ",
+                       i ? ", " : "", i, i + 1) < 0;
+        bad |= setae_gnuplot_string(f, ESC(b, p->a->data_path[i])) == EOF;
+        bad |= fprintf(f, ", $d%zu using 1:3 with lines lw 2 lc %zu title '%s fit'", i, i + 1,
+                       title) < 0;
+      } else {
+        bad |= fprintf(f, "%s$d%zu using 1:4 with points pt 7 ps 0.4 lc %zu title '%s'",
+                       i ? ", " : "", i, i + 1, title) < 0;
+      }
+    }
+    bad |= fputs("\n", f) == EOF;
+  }
+  bad |= fputs("unset multiplot\n", f) == EOF;
+  return bad;
+}
+
+/* the fitted scene files: one writer per scene (its edited text) */
+static int write_text(FILE *f, const void *ctx, char *err, size_t errlen) {
+  const char *text = ctx;
+  if (fputs(text, f) == EOF) {
+    snprintf(err, errlen, "write error");
+    return SETAE_ERR_IO;
+  }
+  return SETAE_OK;
+}
+
+static void print_result(const fit_args *a, char *const keys[], const setae_scene_fit_result *r,
+                         int figure, char *const outs[]) {
+  char b[1024];
+  size_t p = r->p;
+  for (size_t j = 0; j < p; j++) printf("%s = %.10g\n", keys[j], r->estimate[j]);
+  for (size_t j = 0; j < p; j++) printf("%s.se = %.4g\n", keys[j], r->se[j]);
+  for (size_t i = 0; i < p; i++)
+    for (size_t j = i + 1; j < p; j++)
+      printf("corr.%s.%s = %.4f\n", keys[i], keys[j], r->corr[i * p + j]);
+  for (size_t j = 0; j < p; j++)
+    if (r->singular[j]) printf("%s.identifiable = no\n", keys[j]);
+  for (size_t j = 0; j < p; j++)
+    if (r->degenerate[j]) printf("%s.degenerate = yes\n", keys[j]);
+  printf("curves = %zu\npoints = %zu\nweights = %s\nrms = %.4g\nrms_weighted = %.4g\n"
+         "chi2_dof = %.4g\n",
+         r->nsets, r->n, setae_fit_weights_name(r->weights), r->rms, r->rms_scaled,
+         r->chi2_dof);
+  for (size_t i = 0; i < r->nsets && r->nsets > 1; i++)
+    printf("curve%zu.rms = %.4g\ncurve%zu.rms_relative = %.4g\n", i + 1, r->rms_set[i], i + 1,
+           r->rms_set_scaled[i]);
+  printf("rms_relative = %.4g\nruns = %zu\nfailed_runs = %zu\niterations = %zu\n",
+         r->rms / r->scale, r->runs, r->failed_runs, r->iterations);
+  if (figure) printf("figure = %s\n", ESC(b, a->plot));
+  for (size_t i = 0; outs && i < a->nsets; i++)
+    printf("%s = %s\n", a->nsets > 1 ? "fitted_scene" : "fitted_scene", ESC(b, outs[i]));
+  printf("status = %s\n", r->message);
+}
+
+int cli_fit(int argc, char **argv) {
+  char b[1024], err[600];
+  fit_args a;
+  int code = parse_args(argc, argv, &a);
+  if (code) return code == 1 ? 0 : code;
+  char vbuf[512], sbuf[512], obuf[2048];
+  char *keys[SETAE_SCENE_FIT_MAX], *starts[SETAE_SCENE_FIT_MAX], *outs[SETAE_FIT_SETS_MAX];
+  if (strlen(a.vary) >= sizeof vbuf || (a.start && strlen(a.start) >= sizeof sbuf) ||
+      (a.out && strlen(a.out) >= sizeof obuf)) {
+    fprintf(stderr, "setae fit: --vary, --start or --out too long\n");
     return EXIT_INPUT;
   }
-  strcpy(vbuf, vary);
+  strcpy(vbuf, a.vary);
   size_t p = split(vbuf, keys, SETAE_SCENE_FIT_MAX);
   if (!p) {
     fprintf(stderr, "setae fit: --vary: expected 1 to %d comma-separated keys, got '%s'\n",
-            SETAE_SCENE_FIT_MAX, ESC(b, vary));
+            SETAE_SCENE_FIT_MAX, ESC(b, a.vary));
     return EXIT_INPUT;
   }
-  setae_scene *sc = NULL;
-  int st = setae_scene_load(pos[0], &sc, err, sizeof err);
-  if (st != SETAE_OK) {
-    cli_report("setae fit", err);
-    return EXIT_INPUT;
-  }
-  double start[SETAE_SCENE_FIT_MAX];
-  for (size_t j = 0; j < p; j++) {
-    if (setae_scene_get_param(sc, keys[j], &start[j], err, sizeof err) != SETAE_OK) {
-      cli_report("setae fit: --vary", err);
-      setae_scene_free(&sc);
+  if (a.out) {
+    strcpy(obuf, a.out);
+    if (split(obuf, outs, SETAE_FIT_SETS_MAX) != a.nsets) {
+      fprintf(stderr, "setae fit: --out: expected %zu comma-separated file names (one per "
+                      "SCENE), got '%s'\n", a.nsets, ESC(b, a.out));
       return EXIT_INPUT;
     }
   }
-  if (start_s) {
-    strcpy(sbuf, start_s);
+  setae_scene *sc[SETAE_FIT_SETS_MAX] = {NULL};
+  setae_curve cv[SETAE_FIT_SETS_MAX];
+  memset(cv, 0, sizeof cv);
+  setae_fit_set sets[SETAE_FIT_SETS_MAX];
+  double *Qm[SETAE_FIT_SETS_MAX] = {NULL}, *wts[SETAE_FIT_SETS_MAX] = {NULL};
+  char *texts[SETAE_FIT_SETS_MAX] = {NULL};
+  setae_output *o = NULL;
+  double start[SETAE_SCENE_FIT_MAX];
+  setae_scene_fit_result r;
+  code = 0;
+  for (size_t i = 0; i < a.nsets && !code; i++) {
+    int st = setae_scene_load(a.scene_path[i], &sc[i], err, sizeof err);
+    if (st == SETAE_OK) st = setae_fit_curve_read(a.data_path[i], &cv[i], err, sizeof err);
+    if (st != SETAE_OK) {
+      cli_report("setae fit", err);
+      code = st == SETAE_ERR_NOMEM ? EXIT_SOLVER : EXIT_INPUT;
+    }
+    sets[i].scene = sc[i];
+    sets[i].curve = &cv[i];
+  }
+  for (size_t j = 0; j < p && !code; j++)
+    if (setae_scene_get_param(sc[0], keys[j], &start[j], err, sizeof err) != SETAE_OK) {
+      cli_report("setae fit: --vary", err);
+      code = EXIT_INPUT;
+    }
+  if (!code && a.start) {
+    strcpy(sbuf, a.start);
     size_t ns = split(sbuf, starts, SETAE_SCENE_FIT_MAX);
     for (size_t j = 0; j < ns && ns == p; j++)
       if (setae_parse_number(starts[j], &start[j]) != SETAE_NUMBER_OK || !(start[j] > 0)) ns = 0;
     if (ns != p) {
       fprintf(stderr, "setae fit: --start: expected %zu positive numbers, got '%s'\n", p,
-              ESC(b, start_s));
-      setae_scene_free(&sc);
-      return EXIT_INPUT;
+              ESC(b, a.start));
+      code = EXIT_INPUT;
     }
   }
-  size_t n = 0;
-  double *t = NULL, *Q = NULL;
-  st = setae_fit_curve_load(pos[1], &n, &t, &Q, err, sizeof err);
-  if (st != SETAE_OK) {
-    cli_report("setae fit", err);
-    setae_scene_free(&sc);
-    return st == SETAE_ERR_NOMEM ? EXIT_SOLVER : EXIT_INPUT;
+  if (!code) {
+    setae_scene_fit_options opt = {0};
+    opt.rtol = a.rtol;
+    opt.weights = a.weights;
+    int st = setae_fit_scenes(a.nsets, sets, p, (const char *const *)keys, start, &opt, &r);
+    if (st != SETAE_OK) {
+      cli_report("setae fit", r.message);
+      code = st == SETAE_ERR_INVALID ? EXIT_INPUT : EXIT_SOLVER;
+    } else if (!r.converged) {
+      a.plot = NULL; /* a fit that failed is not a result: no files */
+      a.out = NULL;
+      print_result(&a, keys, &r, 0, NULL);
+      cli_report("setae fit", r.message);
+      code = EXIT_SOLVER;
+    }
   }
-  setae_scene_fit_options opt = {0};
-  opt.rtol = rtol;
-  setae_scene_fit_result r;
-  st = setae_fit_scene(sc, n, t, Q, p, (const char *const *)keys, start, &opt, &r);
-  free(t);
-  free(Q);
-  setae_scene_free(&sc);
-  if (st != SETAE_OK) {
-    cli_report("setae fit", r.message);
-    return st == SETAE_ERR_INVALID ? EXIT_INPUT : EXIT_SOLVER;
+  int figure = 0;
+  if (!code && (a.plot || a.out)) {
+    int st = setae_output_begin(&o);
+    for (size_t i = 0; i < a.nsets && st == SETAE_OK; i++) {
+      st = setae_output_protect(o, a.data_path[i], err, sizeof err);
+      if (st == SETAE_OK) st = setae_output_protect(o, a.scene_path[i], err, sizeof err);
+    }
+    if (st == SETAE_ERR_NOMEM) snprintf(err, sizeof err, "out of memory");
+    for (size_t i = 0; a.out && i < a.nsets && st == SETAE_OK; i++) {
+      char comment[1024];
+      int len = snprintf(comment, sizeof comment, "fitted by setae fit to %s:",
+                         ESC(b, a.data_path[i]));
+      for (size_t j = 0; j < p && len > 0 && (size_t)len < sizeof comment; j++)
+        len += snprintf(comment + len, sizeof comment - (size_t)len, " %s = %.10g (se %.3g)",
+                        keys[j], r.estimate[j], r.se[j]);
+      size_t tl;
+      st = setae_scene_edit(a.scene_path[i], comment, p, (const char *const *)keys, r.estimate,
+                            &texts[i], &tl, err, sizeof err);
+      if (st == SETAE_OK) st = setae_output_add(o, outs[i], write_text, texts[i], err, sizeof err);
+    }
+    for (size_t i = 0; a.plot && i < a.nsets && st == SETAE_OK; i++) {
+      Qm[i] = malloc(cv[i].n * sizeof *Qm[i]);
+      wts[i] = malloc(cv[i].n * sizeof *wts[i]);
+      if (!Qm[i] || !wts[i]) {
+        st = SETAE_ERR_NOMEM;
+        snprintf(err, sizeof err, "out of memory");
+        break;
+      }
+      st = setae_fit_model(sc[i], &cv[i], p, (const char *const *)keys, r.estimate, a.rtol,
+                           Qm[i], err, sizeof err);
+      double qmax = 0;
+      for (size_t k = 0; k < cv[i].n; k++) qmax = fmax(qmax, fabs(cv[i].Q[k]));
+      for (size_t k = 0; k < cv[i].n; k++)
+        wts[i][k] = r.weights == SETAE_FIT_WEIGHTS_SIGMA      ? cv[i].sigma[k]
+                    : r.weights == SETAE_FIT_WEIGHTS_RELATIVE ? fabs(cv[i].Q[k]) + 0.01 * qmax
+                                                              : qmax;
+    }
+    if (a.plot && st == SETAE_OK) {
+      const char *tmp = NULL;
+      st = setae_output_reserve(o, a.plot, &tmp, err, sizeof err);
+      if (st == SETAE_OK) {
+        char why[256] = "";
+        a.weights = r.weights;
+        fit_plot fp = {tmp, &a, cv, Qm, (const double *const *)wts};
+        cli_draw(fit_plot_script, &fp, tmp, why, sizeof why);
+        if (why[0]) {
+          fprintf(stderr, "setae fit: no figure: %s\n", ESC(b, why));
+          st = setae_output_discard(o, a.plot);
+        } else {
+          figure = 1;
+        }
+      }
+    }
+    if (st == SETAE_OK) st = setae_output_commit(o, err, sizeof err);
+    if (st != SETAE_OK) {
+      cli_report("setae fit", err);
+      code = st == SETAE_ERR_NOMEM || st == SETAE_ERR_SOLVER ? EXIT_SOLVER : EXIT_INPUT;
+    }
   }
-  for (size_t j = 0; j < p; j++) printf("%s = %.10g\n", keys[j], r.estimate[j]);
-  for (size_t j = 0; j < p; j++) printf("%s.se = %.4g\n", keys[j], r.se[j]);
-  for (size_t i = 0; i < p; i++)
-    for (size_t j = i + 1; j < p; j++)
-      printf("corr.%s.%s = %.4f\n", keys[i], keys[j], r.corr[i * p + j]);
-  for (size_t j = 0; j < p; j++)
-    if (r.singular[j]) printf("%s.identifiable = no\n", keys[j]);
-  printf("points = %zu\nrms = %.4g\nrms_relative = %.4g\nruns = %zu\nfailed_runs = %zu\n"
-         "iterations = %zu\nstatus = %s\n",
-         n, r.rms, r.rms_scaled, r.runs, r.failed_runs, r.iterations, r.message);
-  return r.converged ? 0 : EXIT_SOLVER;
+  if (!code) print_result(&a, keys, &r, figure, a.out ? outs : NULL);
+  setae_output_abort(&o);
+  for (size_t i = 0; i < SETAE_FIT_SETS_MAX; i++) {
+    setae_scene_free(&sc[i]);
+    setae_curve_free(&cv[i]);
+    free(Qm[i]);
+    free(wts[i]);
+    free(texts[i]);
+  }
+  return code;
 }

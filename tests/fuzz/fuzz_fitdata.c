@@ -35,18 +35,22 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   }
   close(fd);
   char err[512] = "";
-  /* the same bytes as a t,Q force curve (setae fit) */
-  size_t nq = 0;
-  double *tq = NULL, *qq = NULL;
-  int sq = setae_fit_curve_load(path, &nq, &tq, &qq, err, sizeof err);
+  /* the same bytes as a force curve Q(t) or Q(delta) (setae fit) */
+  setae_curve cq;
+  int sq = setae_fit_curve_read(path, &cq, err, sizeof err);
   if (sq == SETAE_OK) {
-    for (size_t k = 0; k < nq; k++) must(isfinite(tq[k]) && isfinite(qq[k]), "curve value");
-    for (size_t k = 1; k < nq; k++) must(tq[k] > tq[k - 1], "curve times not increasing");
+    must(cq.n > 0, "curve without points");
+    for (size_t k = 0; k < cq.n; k++)
+      must(isfinite(cq.x[k]) && isfinite(cq.Q[k]) && (!cq.sigma || cq.sigma[k] > 0),
+           "curve value");
+    for (size_t k = 1; k < cq.n; k++)
+      must(cq.axis == SETAE_CURVE_T ? cq.x[k] > cq.x[k - 1] : cq.x[k] != cq.x[k - 1],
+           "curve abscissa not increasing / repeated");
   } else {
     must(err[0] != '\0' && strchr(err, '\n') == NULL, "curve error is not one line");
+    must(cq.x == NULL && cq.Q == NULL && cq.sigma == NULL && cq.n == 0, "curve not emptied");
   }
-  free(tq);
-  free(qq);
+  setae_curve_free(&cq);
   err[0] = '\0';
   setae_fit_data d;
   memset(&d, 0, sizeof d);

@@ -1,4 +1,6 @@
-/* curve_data.c: reading a measured force curve Q(t) ("t,Q" CSV) for setae_fit_scene. */
+/* curve_data.c: reading a measured force curve ("t,Q" or "delta,Q" CSV, optional sigma column)
+ * for setae_fit_scenes (setae/fit.h). */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -9,6 +11,7 @@
 #include "util/fault.h"
 
 #define CURVE_LINE_MAX 512
+#define CURVE_FIELDS_MAX 3
 
 /* the field [b, e) without blanks, copied into out (NUL-terminated); 0 if too long */
 static int field(const char *b, const char *e, char *out, size_t outlen) {
@@ -20,20 +23,68 @@ static int field(const char *b, const char *e, char *out, size_t outlen) {
   return 1;
 }
 
-int setae_fit_curve_load(const char *path, size_t *n, double **t, double **Q, char *err,
-                         size_t errlen) {
+/* splits s at commas into at most CURVE_FIELDS_MAX + 1 fields; the count, 0 on a too long one */
+static int split(const char *s, char out[][CURVE_LINE_MAX]) {
+  int nf = 0;
+  const char *b = s;
+  for (;;) {
+    const char *c = strchr(b, ',');
+    const char *e = c ? c : b + strlen(b);
+    if (nf == CURVE_FIELDS_MAX + 1 || !field(b, e, out[nf], CURVE_LINE_MAX)) return 0;
+    nf++;
+    if (!c) return nf;
+    b = c + 1;
+  }
+}
+
+void setae_curve_free(setae_curve *c) {
+  if (!c) return;
+  free(c->x);
+  free(c->Q);
+  free(c->sigma);
+  memset(c, 0, sizeof *c);
+}
+
+const char *setae_curve_axis_name(setae_curve_axis axis) {
+  return axis == SETAE_CURVE_DELTA ? "delta" : "t";
+}
+
+static int grow(setae_curve *c, size_t *cap, int with_sigma) {
+  if (c->n < *cap) return 1;
+  size_t nc = *cap ? 2 * *cap : 256;
+  double *nx = setae_realloc(c->x, nc * sizeof *nx);
+  if (!nx) return 0;
+  c->x = nx;
+  double *nq = setae_realloc(c->Q, nc * sizeof *nq);
+  if (!nq) return 0;
+  c->Q = nq;
+  if (with_sigma) {
+    double *ns = setae_realloc(c->sigma, nc * sizeof *ns);
+    if (!ns) return 0;
+    c->sigma = ns;
+  }
+  *cap = nc;
+  return 1;
+}
+
+int setae_fit_curve_read(const char *path, setae_curve *out, char *err, size_t errlen) {
   if (!err) errlen = 0;
-  if (!path || !n || !t || !Q) return SETAE_ERR_INVALID;
-  *n = 0;
-  *t = *Q = NULL;
+  if (!path || !out) return SETAE_ERR_INVALID;
+  memset(out, 0, sizeof *out);
   FILE *f = fopen(path, "r");
   if (!f) {
     snprintf(err, errlen, "%s: cannot open for reading", path);
     return SETAE_ERR_IO;
   }
-  char line[CURVE_LINE_MAX + 2], a[CURVE_LINE_MAX], b[CURVE_LINE_MAX];
-  int lineno = 0, header = 0, st = SETAE_OK;
+  char(*fl)[CURVE_LINE_MAX] = setae_malloc((CURVE_FIELDS_MAX + 1) * sizeof *fl);
+  char line[CURVE_LINE_MAX + 2];
+  int lineno = 0, header = 0, nfields = 0, st = SETAE_OK;
   size_t cap = 0;
+  const char *xname = "t";
+  if (!fl) {
+    snprintf(err, errlen, "%s: out of memory", path);
+    st = SETAE_ERR_NOMEM;
+  }
   while (st == SETAE_OK && fgets(line, sizeof line, f)) {
     lineno++;
     size_t len = strlen(line);
@@ -47,65 +98,85 @@ int setae_fit_curve_load(const char *path, size_t *n, double **t, double **Q, ch
     if (lineno == 1 && !strncmp(s, "\xEF\xBB\xBF", 3)) s += 3;
     while (*s == ' ' || *s == '\t') s++;
     if (!*s || *s == '#') continue;
-    char *comma = strchr(s, ',');
-    if (!comma || strchr(comma + 1, ',') || !field(s, comma, a, sizeof a) ||
-        !field(comma + 1, s + strlen(s), b, sizeof b)) {
-      snprintf(err, errlen, "%s:%d: expected two comma-separated fields (t,Q)", path, lineno);
+    int nf = split(s, fl);
+    if (!header) {
+      if ((nf != 2 && nf != 3) || (strcmp(fl[0], "t") && strcmp(fl[0], "delta")) ||
+          strcmp(fl[1], "Q") || (nf == 3 && strcmp(fl[2], "sigma"))) {
+        snprintf(err, errlen,
+                 "%s:%d: expected the header 't,Q' or 'delta,Q' (with an optional third column "
+                 "'sigma')",
+                 path, lineno);
+        st = SETAE_ERR_PARSE;
+        break;
+      }
+      header = 1;
+      nfields = nf;
+      out->axis = strcmp(fl[0], "t") ? SETAE_CURVE_DELTA : SETAE_CURVE_T;
+      xname = setae_curve_axis_name(out->axis);
+      continue;
+    }
+    if (nf != nfields) {
+      snprintf(err, errlen, "%s:%d: expected %d comma-separated fields (%s,Q%s)", path, lineno,
+               nfields, xname, nfields == 3 ? ",sigma" : "");
       st = SETAE_ERR_PARSE;
       break;
     }
-    if (!header) {
-      if (strcmp(a, "t") || strcmp(b, "Q")) {
-        snprintf(err, errlen, "%s:%d: expected the header 't,Q'", path, lineno);
-        st = SETAE_ERR_PARSE;
-      }
-      header = 1;
-      continue;
+    double xv, qv, sv = 1;
+    const size_t n = out->n;
+    if (setae_parse_number(fl[0], &xv) != SETAE_NUMBER_OK) {
+      snprintf(err, errlen, "%s:%d: column %s: expected a finite number", path, lineno, xname);
+      st = SETAE_ERR_PARSE;
+      break;
     }
-    double tv, qv;
-    if (setae_parse_number(a, &tv) != SETAE_NUMBER_OK || !(tv >= 0) ||
-        (*n > 0 && !(tv > (*t)[*n - 1]))) {
+    if (out->axis == SETAE_CURVE_T && (!(xv >= 0) || (n > 0 && !(xv > out->x[n - 1])))) {
       snprintf(err, errlen, "%s:%d: column t: expected a number >= 0 above the previous t",
                path, lineno);
       st = SETAE_ERR_PARSE;
       break;
     }
-    if (setae_parse_number(b, &qv) != SETAE_NUMBER_OK) {
+    if (out->axis == SETAE_CURVE_DELTA && n > 0 && xv == out->x[n - 1]) {
+      snprintf(err, errlen,
+               "%s:%d: column delta: the same delta as the line before (a held displacement "
+               "has no place on a Q(delta) curve: fit Q(t) instead)",
+               path, lineno);
+      st = SETAE_ERR_PARSE;
+      break;
+    }
+    if (setae_parse_number(fl[1], &qv) != SETAE_NUMBER_OK) {
       snprintf(err, errlen, "%s:%d: column Q: expected a finite number", path, lineno);
       st = SETAE_ERR_PARSE;
       break;
     }
-    if (*n == cap) {
-      size_t nc = cap ? 2 * cap : 256;
-      double *nt = setae_realloc(*t, nc * sizeof *nt);
-      if (nt) *t = nt;
-      double *nq = nt ? setae_realloc(*Q, nc * sizeof *nq) : NULL;
-      if (nq) *Q = nq;
-      if (!nt || !nq) {
-        snprintf(err, errlen, "%s:%d: out of memory", path, lineno);
-        st = SETAE_ERR_NOMEM;
-        break;
-      }
-      cap = nc;
+    if (nfields == 3 &&
+        (setae_parse_number(fl[2], &sv) != SETAE_NUMBER_OK || !(sv > 0) || !isfinite(sv))) {
+      snprintf(err, errlen, "%s:%d: column sigma: expected a finite number > 0", path, lineno);
+      st = SETAE_ERR_PARSE;
+      break;
     }
-    (*t)[*n] = tv;
-    (*Q)[*n] = qv;
-    (*n)++;
+    if (!grow(out, &cap, nfields == 3)) {
+      snprintf(err, errlen, "%s:%d: out of memory", path, lineno);
+      st = SETAE_ERR_NOMEM;
+      break;
+    }
+    out->x[n] = xv;
+    out->Q[n] = qv;
+    if (nfields == 3) out->sigma[n] = sv;
+    out->n = n + 1;
   }
+  free(fl);
   if (st == SETAE_OK && ferror(f)) {
     snprintf(err, errlen, "%s: read error", path);
     st = SETAE_ERR_IO;
   }
   if (st == SETAE_OK && !header) {
-    snprintf(err, errlen, "%s:%d: no 't,Q' header", path, lineno);
+    snprintf(err, errlen, "%s:%d: no 't,Q' or 'delta,Q' header", path, lineno);
+    st = SETAE_ERR_PARSE;
+  }
+  if (st == SETAE_OK && out->n == 0) {
+    snprintf(err, errlen, "%s:%d: no data rows after the header", path, lineno);
     st = SETAE_ERR_PARSE;
   }
   fclose(f);
-  if (st != SETAE_OK) {
-    free(*t);
-    free(*Q);
-    *t = *Q = NULL;
-    *n = 0;
-  }
+  if (st != SETAE_OK) setae_curve_free(out);
   return st;
 }

@@ -22,68 +22,181 @@
 
 #define FAILED_RESIDUAL 1e3 /* each residual of a failed run: cost n 1e6/2, far above any fit */
 
+const char *setae_fit_weights_name(setae_fit_weights w) {
+  switch (w) {
+  case SETAE_FIT_WEIGHTS_AUTO: return "auto";
+  case SETAE_FIT_WEIGHTS_SCALE: return "scale";
+  case SETAE_FIT_WEIGHTS_SIGMA: return "sigma";
+  case SETAE_FIT_WEIGHTS_RELATIVE: return "relative";
+  }
+  return "?";
+}
+
 typedef struct {
-  const setae_scene *base;
-  size_t n, p;
-  const double *t, *Q;
+  size_t nsets, n, p;
+  const setae_fit_set *sets;
+  size_t off[SETAE_FIT_SETS_MAX + 1]; /* the residuals of set i: off[i] .. off[i+1]-1 */
+  double *w;                          /* the weight of each residual */
+  double *tbuf;                       /* a Q(delta) curve's times, largest curve */
   const char *const *keys;
-  double scale, rtol, h_rel;
+  double rtol, h_rel;
   size_t runs, failed;
   char msg[200]; /* the last failure, for the status message */
 } scene_problem;
 
-/* Q_model at the data times for the parameters x (log values): SETAE_OK and Qm[n], or a status
- * (msg set). */
-static int model_eval(scene_problem *pb, const double x[], double Qm[]) {
-  pb->runs++;
-  setae_scene *s = setae_scene_clone(pb->base);
-  if (!s) {
-    snprintf(pb->msg, sizeof pb->msg, "out of memory");
-    return SETAE_ERR_NOMEM;
+int setae_fit_delta_times(const setae_scene *sc, size_t n, const double delta[], double t[],
+                          char *err, size_t errlen) {
+  if (!err) errlen = 0;
+  const setae_protocol *pr = sc->protocol;
+  if (setae_protocol_control(pr) != SETAE_CONTROL_DISPLACEMENT) {
+    snprintf(err, errlen, "a Q(delta) curve needs a displacement-controlled scene (under force "
+                          "control delta is a result: fit Q(t))");
+    return SETAE_ERR_INVALID;
   }
+  const size_t nk = setae_protocol_nknots(pr);
+  const double *tk = setae_protocol_knot_times(pr);
+  const double tf = setae_protocol_t_final(pr);
+  size_t k = 0;        /* the piece of the previous point */
+  double tprev = 0.0;  /* its time */
+  for (size_t j = 0; j < n; j++) {
+    int found = 0;
+    for (; k < nk && !found; k++) {
+      const double ta = fmax(tk[k], tprev), tb = k + 1 < nk ? tk[k + 1] : tf;
+      const double rate = setae_protocol_rate_on(pr, k);
+      if (!(rate != 0) || !(tb > ta) || (j > 0 && !(tb > tprev))) continue;
+      const double va = setae_protocol_value_on(pr, k, ta);
+      const double tj = ta + (delta[j] - va) / rate;
+      /* on the piece: at or after its start (strictly after the previous point), before its
+       * end (the end of a piece is the start of the next) */
+      if (tj >= ta && tj < tb && (j == 0 || tj > tprev) && isfinite(tj)) {
+        t[j] = tj;
+        tprev = tj;
+        found = 1;
+        break;
+      }
+    }
+    if (!found) {
+      snprintf(err, errlen,
+               "point %zu: delta = %.6g is not reached by the protocol after t = %.6g", j + 1,
+               delta[j], tprev);
+      return SETAE_ERR_INVALID;
+    }
+  }
+  return SETAE_OK;
+}
+
+/* Q of the scene s at the curve's points (times tt[]): SETAE_OK and Qm[n], or a status (msg). */
+static int run_curve(const setae_scene *s, const setae_curve *c, double rtol, double *tt,
+                     double Qm[], char *msg, size_t msglen) {
+  const double *t = c->x;
   int st = SETAE_OK;
-  for (size_t j = 0; j < pb->p && st == SETAE_OK; j++)
-    st = setae_scene_set_param(s, pb->keys[j], exp(x[j]), pb->msg, sizeof pb->msg);
+  if (c->axis == SETAE_CURVE_DELTA) {
+    st = setae_fit_delta_times(s, c->n, c->x, tt, msg, msglen);
+    t = tt;
+  }
   setae_solver *sv = NULL;
   if (st == SETAE_OK) {
     st = setae_solver_create(s, &sv);
-    if (st != SETAE_OK) snprintf(pb->msg, sizeof pb->msg, "solver: %s", setae_strerror(st));
+    if (st != SETAE_OK) snprintf(msg, msglen, "solver: %s", setae_strerror(st));
   }
-  if (st == SETAE_OK) st = setae_solver_set_rtol(sv, pb->rtol);
+  if (st == SETAE_OK) st = setae_solver_set_rtol(sv, rtol);
   if (st == SETAE_OK) st = setae_solver_set_event_rows(sv, 0);
-  if (st == SETAE_OK) st = setae_solver_set_output_times(sv, pb->n, pb->t);
+  if (st == SETAE_OK) st = setae_solver_set_output_times(sv, c->n, t);
   if (st == SETAE_OK) {
     st = setae_solver_run(sv);
-    if (st != SETAE_OK) snprintf(pb->msg, sizeof pb->msg, "run: %s", setae_solver_message(sv));
+    if (st != SETAE_OK) snprintf(msg, msglen, "run: %s", setae_solver_message(sv));
   }
   if (st == SETAE_OK) {
     const setae_row *rows = setae_solver_rows(sv);
     size_t nr = setae_solver_nrows(sv), k = 0;
     int detached = setae_solver_summary(sv)->detached;
-    for (size_t i = 0; i < nr && k < pb->n && st == SETAE_OK; i++) {
+    for (size_t i = 0; i < nr && k < c->n && st == SETAE_OK; i++) {
       if (rows[i].is_event) continue;
-      if (rows[i].t != pb->t[k]) { /* the rows are the output times, in order */
-        snprintf(pb->msg, sizeof pb->msg, "run gave a row at t = %.17g for the data time %.17g",
-                 rows[i].t, pb->t[k]);
+      if (rows[i].t != t[k]) { /* the rows are the output times, in order */
+        snprintf(msg, msglen, "run gave a row at t = %.17g for the data time %.17g", rows[i].t,
+                 t[k]);
         st = SETAE_ERR_SOLVER;
         break;
       }
       Qm[k++] = rows[i].Q;
     }
-    if (st == SETAE_OK && k < pb->n && !detached) {
-      snprintf(pb->msg, sizeof pb->msg, "run ended at t = %.6g before the data time %.6g",
-               setae_solver_summary(sv)->t_last, pb->t[k]);
+    if (st == SETAE_OK && k < c->n && !detached) {
+      snprintf(msg, msglen, "run ended at t = %.6g before the data time %.6g",
+               setae_solver_summary(sv)->t_last, t[k]);
       st = SETAE_ERR_SOLVER;
     }
-    for (; k < pb->n; k++) Qm[k] = 0.0; /* past full detachment */
-    for (k = 0; k < pb->n && st == SETAE_OK; k++)
+    for (; k < c->n; k++) Qm[k] = 0.0; /* past full detachment */
+    for (k = 0; k < c->n && st == SETAE_OK; k++)
       if (!isfinite(Qm[k])) {
-        snprintf(pb->msg, sizeof pb->msg, "run gave a non-finite force at t = %.6g", pb->t[k]);
+        snprintf(msg, msglen, "run gave a non-finite force at t = %.6g", t[k]);
         st = SETAE_ERR_SOLVER;
       }
   }
   setae_solver_free(&sv);
+  return st;
+}
+
+/* the scene of set i with the keys at the values v[] (clone; NULL and msg on failure) */
+static setae_scene *scene_at(const setae_scene *base, size_t p, const char *const keys[],
+                             const double v[], int *st, char *msg, size_t msglen) {
+  setae_scene *s = setae_scene_clone(base);
+  if (!s) {
+    snprintf(msg, msglen, "out of memory");
+    *st = SETAE_ERR_NOMEM;
+    return NULL;
+  }
+  *st = SETAE_OK;
+  for (size_t j = 0; j < p && *st == SETAE_OK; j++)
+    *st = setae_scene_set_param(s, keys[j], v[j], msg, msglen);
+  if (*st != SETAE_OK) setae_scene_free(&s);
+  return s;
+}
+
+int setae_fit_model(const setae_scene *scene, const setae_curve *c, size_t nvary,
+                    const char *const keys[], const double values[], double rtol, double Qm[],
+                    char *err, size_t errlen) {
+  char msg[200] = "";
+  if (!err) errlen = 0;
+  if (!scene || !c || !c->x || !c->Q || c->n == 0 || !Qm || (nvary && (!keys || !values))) {
+    snprintf(err, errlen, "invalid arguments");
+    return SETAE_ERR_INVALID;
+  }
+  setae_numerics_init();
+  int st;
+  setae_scene *s = scene_at(scene, nvary, keys, values, &st, msg, sizeof msg);
+  double *tt = s && c->axis == SETAE_CURVE_DELTA ? setae_malloc(c->n * sizeof *tt) : NULL;
+  if (s && c->axis == SETAE_CURVE_DELTA && !tt) {
+    st = SETAE_ERR_NOMEM;
+    snprintf(msg, sizeof msg, "out of memory");
+  }
+  if (st == SETAE_OK) st = run_curve(s, c, rtol > 0 ? rtol : 1e-10, tt, Qm, msg, sizeof msg);
+  if (st != SETAE_OK) snprintf(err, errlen, "%s", msg);
+  free(tt);
   setae_scene_free(&s);
+  return st;
+}
+
+/* Q_model of every set at the parameters x (log values): SETAE_OK and Qm[n], or a status (msg
+ * set). */
+static int model_eval(scene_problem *pb, const double x[], double Qm[]) {
+  pb->runs++;
+  double v[SETAE_SCENE_FIT_MAX];
+  for (size_t j = 0; j < pb->p; j++) v[j] = exp(x[j]);
+  int st = SETAE_OK;
+  for (size_t i = 0; i < pb->nsets && st == SETAE_OK; i++) {
+    setae_scene *s = scene_at(pb->sets[i].scene, pb->p, pb->keys, v, &st, pb->msg,
+                              sizeof pb->msg);
+    if (st == SETAE_OK)
+      st = run_curve(s, pb->sets[i].curve, pb->rtol, pb->tbuf, Qm + pb->off[i], pb->msg,
+                     sizeof pb->msg);
+    if (st != SETAE_OK && pb->nsets > 1) {
+      char m[sizeof pb->msg];
+      memcpy(m, pb->msg, sizeof m);
+      m[sizeof m - 24] = 0; /* room for the prefix */
+      snprintf(pb->msg, sizeof pb->msg, "curve %zu: %.170s", i + 1, m);
+    }
+    setae_scene_free(&s);
+  }
   return st;
 }
 
@@ -100,7 +213,11 @@ static int resid_f(const gsl_vector *x, void *params, gsl_vector *f) {
     for (size_t k = 0; k < pb->n; k++) Qm[k] = FAILED_RESIDUAL;
     return GSL_SUCCESS;
   }
-  for (size_t k = 0; k < pb->n; k++) Qm[k] = (Qm[k] - pb->Q[k]) / pb->scale;
+  for (size_t i = 0; i < pb->nsets; i++) {
+    const double *Q = pb->sets[i].curve->Q;
+    for (size_t k = pb->off[i]; k < pb->off[i + 1]; k++)
+      Qm[k] = (Qm[k] - Q[k - pb->off[i]]) / pb->w[k];
+  }
   return GSL_SUCCESS;
 }
 
@@ -151,7 +268,20 @@ static int fit_statistics(scene_problem *pb, gsl_multifit_nlinear_workspace *w, 
   if (st == SETAE_OK) {
     gsl_blas_ddot(f, f, &ssr);
     r->rms_scaled = sqrt(ssr / (double)n);
-    r->rms = r->rms_scaled * pb->scale;
+    r->chi2_dof = ssr / (double)(n - p);
+    double all = 0;
+    for (size_t i = 0; i < pb->nsets; i++) {
+      double si = 0, qmax = 0;
+      for (size_t k = pb->off[i]; k < pb->off[i + 1]; k++) {
+        const double d = gsl_vector_get(f, k) * pb->w[k];
+        si += d * d;
+        qmax = fmax(qmax, fabs(pb->sets[i].curve->Q[k - pb->off[i]]));
+      }
+      all += si;
+      r->rms_set[i] = sqrt(si / (double)(pb->off[i + 1] - pb->off[i]));
+      r->rms_set_scaled[i] = r->rms_set[i] / qmax;
+    }
+    r->rms = sqrt(all / (double)n);
     if (gsl_multifit_nlinear_covar(J, 0.0, cov) != GSL_SUCCESS) st = SETAE_ERR_SOLVER;
   }
   if (st == SETAE_OK) {
@@ -187,41 +317,57 @@ static int fit_statistics(scene_problem *pb, gsl_multifit_nlinear_workspace *w, 
   return st;
 }
 
-int setae_fit_scene(const setae_scene *base, size_t n, const double t[], const double Q[],
-                    size_t nvary, const char *const keys[], const double start[],
-                    const setae_scene_fit_options *opt, setae_scene_fit_result *r) {
-  if (!r) return SETAE_ERR_INVALID;
-  memset(r, 0, sizeof *r);
-  setae_numerics_init();
-  if (!base || !t || !Q || !keys || !start || nvary == 0 || nvary > SETAE_SCENE_FIT_MAX) {
-    snprintf(r->message, sizeof r->message, "invalid arguments (1 to %d keys)",
-             SETAE_SCENE_FIT_MAX);
+/* the checks of the arguments and the data; SETAE_OK or SETAE_ERR_INVALID (message set) */
+static int check_input(size_t nsets, const setae_fit_set sets[], size_t nvary,
+                       const char *const keys[], const double start[], setae_fit_weights weights,
+                       setae_scene_fit_result *r) {
+  if (!sets || !keys || !start || nvary == 0 || nvary > SETAE_SCENE_FIT_MAX || nsets == 0 ||
+      nsets > SETAE_FIT_SETS_MAX) {
+    snprintf(r->message, sizeof r->message, "invalid arguments (1 to %d keys, 1 to %d curves)",
+             SETAE_SCENE_FIT_MAX, SETAE_FIT_SETS_MAX);
     return SETAE_ERR_INVALID;
+  }
+  size_t n = 0;
+  for (size_t i = 0; i < nsets; i++) {
+    const setae_curve *c = sets[i].curve;
+    char cn[32] = "";
+    if (nsets > 1) snprintf(cn, sizeof cn, "curve %zu: ", i + 1);
+    if (!sets[i].scene || !c || !c->x || !c->Q || c->n == 0) {
+      snprintf(r->message, sizeof r->message, "%sno scene or no data", cn);
+      return SETAE_ERR_INVALID;
+    }
+    double scale = 0;
+    for (size_t k = 0; k < c->n; k++) {
+      const double x = c->x[k];
+      int ok = isfinite(x) && isfinite(c->Q[k]) && (!c->sigma || (c->sigma[k] > 0 &&
+                                                                  isfinite(c->sigma[k])));
+      if (c->axis == SETAE_CURVE_T) ok = ok && x >= 0 && (k == 0 || x > c->x[k - 1]);
+      else ok = ok && (k == 0 || x != c->x[k - 1]);
+      if (!ok) {
+        snprintf(r->message, sizeof r->message,
+                 "%sdata point %zu: %s must be finite%s, Q finite, sigma > 0", cn, k + 1,
+                 setae_curve_axis_name(c->axis),
+                 c->axis == SETAE_CURVE_T ? ", >= 0 and increasing" : " and change");
+        return SETAE_ERR_INVALID;
+      }
+      scale = fmax(scale, fabs(c->Q[k]));
+    }
+    if (!(scale > 0)) {
+      snprintf(r->message, sizeof r->message, "%sthe data force is zero everywhere", cn);
+      return SETAE_ERR_INVALID;
+    }
+    if (weights == SETAE_FIT_WEIGHTS_SIGMA && !c->sigma) {
+      snprintf(r->message, sizeof r->message,
+               "%ssigma weights need a 'sigma' column in the data", cn);
+      return SETAE_ERR_INVALID;
+    }
+    n += c->n;
   }
   if (n <= nvary) {
     snprintf(r->message, sizeof r->message, "%zu points for %zu parameters: need more", n, nvary);
     return SETAE_ERR_INVALID;
   }
-  double scale = 0;
-  for (size_t k = 0; k < n; k++) {
-    if (!isfinite(t[k]) || !isfinite(Q[k]) || t[k] < 0 || (k > 0 && !(t[k] > t[k - 1]))) {
-      snprintf(r->message, sizeof r->message,
-               "data point %zu: t must be finite, >= 0 and increasing, Q finite", k + 1);
-      return SETAE_ERR_INVALID;
-    }
-    scale = fmax(scale, fabs(Q[k]));
-  }
-  if (!(scale > 0)) {
-    snprintf(r->message, sizeof r->message, "the data force is zero everywhere");
-    return SETAE_ERR_INVALID;
-  }
   for (size_t j = 0; j < nvary; j++) {
-    double v;
-    char err[160];
-    if (setae_scene_get_param(base, keys[j], &v, err, sizeof err) != SETAE_OK) {
-      snprintf(r->message, sizeof r->message, "%s", err);
-      return SETAE_ERR_INVALID;
-    }
     for (size_t i = 0; i < j; i++)
       if (strcmp(keys[i], keys[j]) == 0) {
         snprintf(r->message, sizeof r->message, "%s: varied twice", keys[j]);
@@ -232,27 +378,110 @@ int setae_fit_scene(const setae_scene *base, size_t n, const double t[], const d
       return SETAE_ERR_INVALID;
     }
   }
-  /* the start must be a valid scene (rho < 1, ...): a bad start is bad input, not a failed run */
-  setae_scene *s0 = setae_scene_clone(base);
-  if (!s0) {
+  /* every key applies to every scene, and the start is a valid scene (rho < 1, ...) whose
+   * Q(delta) points the protocol reaches: a bad start is bad input, not a failed run */
+  for (size_t i = 0; i < nsets; i++) {
+    char err[200], cn[32] = "";
+    if (nsets > 1) snprintf(cn, sizeof cn, "curve %zu: ", i + 1);
+    for (size_t j = 0; j < nvary; j++) {
+      double v;
+      if (setae_scene_get_param(sets[i].scene, keys[j], &v, err, sizeof err) != SETAE_OK) {
+        snprintf(r->message, sizeof r->message, "%s%s", cn, err);
+        return SETAE_ERR_INVALID;
+      }
+    }
+    int st;
+    setae_scene *s0 = scene_at(sets[i].scene, nvary, keys, start, &st, err, sizeof err);
+    if (st != SETAE_OK) {
+      snprintf(r->message, sizeof r->message, "%sstart: %s", cn, err);
+      return st;
+    }
+    const setae_curve *c = sets[i].curve;
+    if (c->axis == SETAE_CURVE_DELTA) {
+      double *tt = setae_malloc(c->n * sizeof *tt);
+      st = tt ? setae_fit_delta_times(s0, c->n, c->x, tt, err, sizeof err) : SETAE_ERR_NOMEM;
+      if (st != SETAE_OK)
+        snprintf(r->message, sizeof r->message, "%s%s", cn, tt ? err : "out of memory");
+      free(tt);
+    }
+    setae_scene_free(&s0);
+    if (st != SETAE_OK) return st;
+  }
+  return SETAE_OK;
+}
+
+/* The degenerate limits (setae/fit.h): flags and a message suffix; 1 if any. */
+static int degenerate(setae_scene_fit_result *r, size_t p, const char *const keys[],
+                      const double start[], double factor, int *len) {
+  int any = 0;
+  for (size_t j = 0; j < p; j++) {
+    const double q = r->estimate[j] / start[j];
+    if (!(q > factor || q < 1.0 / factor)) continue;
+    r->degenerate[j] = 1;
+    any = 1;
+    if (*len > 0 && (size_t)*len < sizeof r->message)
+      *len += snprintf(r->message + *len, sizeof r->message - (size_t)*len,
+                       "; %s ran off to %.3g (%.3g times its start): a limit of the model "
+                       "(such as rho, tau -> 0, the elastic limit) or a start too far off, not "
+                       "an answer; start nearer (from this estimate, to accept it)",
+                       keys[j], r->estimate[j], q);
+  }
+  return any;
+}
+
+int setae_fit_scenes(size_t nsets, const setae_fit_set sets[], size_t nvary,
+                     const char *const keys[], const double start[],
+                     const setae_scene_fit_options *opt, setae_scene_fit_result *r) {
+  if (!r) return SETAE_ERR_INVALID;
+  memset(r, 0, sizeof *r);
+  setae_numerics_init();
+  setae_scene_fit_options o = {0};
+  if (opt) o = *opt;
+  setae_fit_weights wk = o.weights;
+  if ((unsigned)wk > SETAE_FIT_WEIGHTS_RELATIVE) {
+    snprintf(r->message, sizeof r->message, "unknown weights %d", (int)wk);
+    return SETAE_ERR_INVALID;
+  }
+  int st = check_input(nsets, sets, nvary, keys, start, wk, r);
+  if (st != SETAE_OK) return st;
+  if (wk == SETAE_FIT_WEIGHTS_AUTO) {
+    wk = SETAE_FIT_WEIGHTS_SIGMA;
+    for (size_t i = 0; i < nsets; i++)
+      if (!sets[i].curve->sigma) wk = SETAE_FIT_WEIGHTS_SCALE;
+  }
+  scene_problem pb = {.nsets = nsets, .p = nvary, .sets = sets, .keys = keys,
+                      .rtol = opt_or(o.rtol, 1e-10), .h_rel = opt_or(o.h_rel, 1e-6)};
+  size_t nmax = 0;
+  for (size_t i = 0; i < nsets; i++) {
+    pb.off[i] = pb.n;
+    pb.n += sets[i].curve->n;
+    if (sets[i].curve->n > nmax) nmax = sets[i].curve->n;
+  }
+  pb.off[nsets] = pb.n;
+  const size_t n = pb.n;
+  pb.w = setae_malloc(n * sizeof *pb.w);
+  pb.tbuf = setae_malloc(nmax * sizeof *pb.tbuf);
+  if (!pb.w || !pb.tbuf) {
+    free(pb.w);
+    free(pb.tbuf);
     snprintf(r->message, sizeof r->message, "out of memory");
     return SETAE_ERR_NOMEM;
   }
-  int st0 = SETAE_OK;
-  for (size_t j = 0; j < nvary && st0 == SETAE_OK; j++) {
-    char err[160];
-    st0 = setae_scene_set_param(s0, keys[j], start[j], err, sizeof err);
-    if (st0 != SETAE_OK) snprintf(r->message, sizeof r->message, "start: %s", err);
+  const double floor_rel = opt_or(o.rel_floor, 0.01);
+  for (size_t i = 0; i < nsets; i++) {
+    const setae_curve *c = sets[i].curve;
+    double scale = 0;
+    for (size_t k = 0; k < c->n; k++) scale = fmax(scale, fabs(c->Q[k]));
+    r->scale = fmax(r->scale, scale);
+    for (size_t k = 0; k < c->n; k++)
+      pb.w[pb.off[i] + k] = wk == SETAE_FIT_WEIGHTS_SIGMA      ? c->sigma[k]
+                            : wk == SETAE_FIT_WEIGHTS_RELATIVE ? fabs(c->Q[k]) + floor_rel * scale
+                                                               : scale;
   }
-  setae_scene_free(&s0);
-  if (st0 != SETAE_OK) return st0;
-  setae_scene_fit_options o = {0};
-  if (opt) o = *opt;
-  scene_problem pb = {.base = base, .n = n, .p = nvary, .t = t, .Q = Q, .keys = keys,
-                      .scale = scale, .rtol = opt_or(o.rtol, 1e-10),
-                      .h_rel = opt_or(o.h_rel, 1e-6)};
   r->p = nvary;
-  r->scale = scale;
+  r->n = n;
+  r->nsets = nsets;
+  r->weights = wk;
 
   gsl_multifit_nlinear_parameters par = gsl_multifit_nlinear_default_parameters();
   par.trs = gsl_multifit_nlinear_trs_lm;
@@ -262,13 +491,14 @@ int setae_fit_scene(const setae_scene *base, size_t n, const double t[], const d
   if (!w || !x0) {
     if (w) gsl_multifit_nlinear_free(w);
     gsl_vector_free(x0);
+    free(pb.w);
+    free(pb.tbuf);
     snprintf(r->message, sizeof r->message, "out of memory");
     return SETAE_ERR_NOMEM;
   }
   for (size_t j = 0; j < nvary; j++) gsl_vector_set(x0, j, log(start[j]));
   gsl_multifit_nlinear_fdf fdf = {
       .f = resid_f, .df = resid_df, .fvv = NULL, .n = n, .p = nvary, .params = &pb};
-  int st = SETAE_OK;
   int gs = gsl_multifit_nlinear_init(x0, &fdf, w);
   if (gs == GSL_SUCCESS && pb.failed > 0) gs = GSL_EBADFUNC;
   if (gs != GSL_SUCCESS) {
@@ -300,16 +530,40 @@ int setae_fit_scene(const setae_scene *base, size_t n, const double t[], const d
                        r->iterations, gsl_strerror(gs));
       if (len > 0 && (size_t)len < sizeof r->message)
         len += snprintf(r->message + len, sizeof r->message - (size_t)len,
-                        "; residual RMS %.3g of max|Q|", r->rms_scaled);
-      for (size_t j = 0; j < nvary && len > 0 && (size_t)len < sizeof r->message; j++)
-        if (r->singular[j])
-          len += snprintf(r->message + len, sizeof r->message - (size_t)len,
-                          "; %s not identifiable (near-singular Jacobian)", keys[j]);
+                        "; weighted residual RMS %.3g", r->rms_scaled);
+      if (degenerate(r, nvary, keys, start, opt_or(o.edge_factor, 1e3), &len)) {
+        r->converged = 0;
+      } else {
+        for (size_t j = 0; j < nvary && len > 0 && (size_t)len < sizeof r->message; j++)
+          if (r->singular[j])
+            len += snprintf(r->message + len, sizeof r->message - (size_t)len,
+                            "; %s not identifiable (near-singular Jacobian)", keys[j]);
+      }
     }
   }
   r->runs = pb.runs;
   r->failed_runs = pb.failed;
   gsl_multifit_nlinear_free(w);
   gsl_vector_free(x0);
+  free(pb.w);
+  free(pb.tbuf);
   return st;
+}
+
+int setae_fit_scene(const setae_scene *base, size_t n, const double t[], const double Q[],
+                    size_t nvary, const char *const keys[], const double start[],
+                    const setae_scene_fit_options *opt, setae_scene_fit_result *r) {
+  setae_curve c = {SETAE_CURVE_T, n, (double *)t, (double *)Q, NULL};
+  setae_fit_set set = {base, &c};
+  if (!base || !t || !Q) {
+    if (r) {
+      memset(r, 0, sizeof *r);
+      snprintf(r->message, sizeof r->message, "invalid arguments");
+    }
+    return SETAE_ERR_INVALID;
+  }
+  setae_scene_fit_options o = {0};
+  if (opt) o = *opt;
+  if (o.weights == SETAE_FIT_WEIGHTS_AUTO) o.weights = SETAE_FIT_WEIGHTS_SCALE;
+  return setae_fit_scenes(1, &set, nvary, keys, start, &o, r);
 }

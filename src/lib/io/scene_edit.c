@@ -1,0 +1,241 @@
+/* scene_edit.c: a scene file with some parameters replaced (the fitted scene of 'setae fit'),
+ * checked by reading it back (setae/io.h, setae_scene_edit). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "io/scene_load.h"
+#include "setae/error.h"
+#include "setae/fit.h"
+#include "setae/io.h"
+#include "util/fault.h"
+
+#define EDIT_MAX_KEYS 16
+
+/* A growing text buffer; ok = 0 once an allocation failed. */
+typedef struct {
+  char *s;
+  size_t len, cap;
+  int ok;
+} sbuf;
+
+static void put(sbuf *b, const char *text, size_t n) {
+  if (!b->ok) return;
+  if (b->len + n + 1 > b->cap) {
+    size_t nc = b->cap ? 2 * b->cap : 4096;
+    while (nc < b->len + n + 1) nc *= 2;
+    char *ns = setae_realloc(b->s, nc);
+    if (!ns) {
+      b->ok = 0;
+      return;
+    }
+    b->s = ns;
+    b->cap = nc;
+  }
+  memcpy(b->s + b->len, text, n);
+  b->len += n;
+  b->s[b->len] = 0;
+}
+static void puts_(sbuf *b, const char *text) { put(b, text, strlen(text)); }
+
+/* [name] of a section header line (blanks trimmed) into sec; 1 if the line is one */
+static int section_of(const char *line, size_t n, char *sec, size_t seclen) {
+  size_t i = 0;
+  while (i < n && (line[i] == ' ' || line[i] == '\t')) i++;
+  if (i == n || line[i] != '[') return 0;
+  const char *e = memchr(line + i, ']', n - i);
+  if (!e) return 0;
+  const char *b = line + i + 1;
+  while (b < e && (*b == ' ' || *b == '\t')) b++;
+  while (e > b && (e[-1] == ' ' || e[-1] == '\t')) e--;
+  if ((size_t)(e - b) >= seclen) return 0;
+  memcpy(sec, b, (size_t)(e - b));
+  sec[e - b] = 0;
+  return 1;
+}
+
+/* the key of a "key = value" line (not indented) into key; 1 if the line is one */
+static int key_of(const char *line, size_t n, char *key, size_t keylen) {
+  if (n == 0 || line[0] == ' ' || line[0] == '\t' || line[0] == '#' || line[0] == ';')
+    return 0;
+  const char *eq = memchr(line, '=', n);
+  if (!eq) return 0;
+  const char *e = eq;
+  while (e > line && (e[-1] == ' ' || e[-1] == '\t')) e--;
+  if ((size_t)(e - line) >= keylen || e == line) return 0;
+  memcpy(key, line, (size_t)(e - line));
+  key[e - line] = 0;
+  return 1;
+}
+
+/* an indented non-blank line: the continuation of the key before */
+static int continuation(const char *line, size_t n) {
+  if (n == 0 || (line[0] != ' ' && line[0] != '\t')) return 0;
+  for (size_t i = 0; i < n; i++)
+    if (line[i] != ' ' && line[i] != '\t' && line[i] != '\r') return line[i] != '#' && line[i] != ';';
+  return 0;
+}
+
+typedef struct {
+  char sec[32], key[32];
+  double v;
+  int done;
+} edit;
+
+/* "key = %.17g" for the edits of section sec not yet written */
+static void put_pending(sbuf *b, edit *ed, size_t ne, const char *sec) {
+  char line[128];
+  for (size_t i = 0; i < ne; i++)
+    if (!ed[i].done && !strcmp(ed[i].sec, sec)) {
+      snprintf(line, sizeof line, "%s = %.17g\n", ed[i].key, ed[i].v);
+      puts_(b, line);
+      ed[i].done = 1;
+    }
+}
+
+int setae_scene_edit(const char *path, const char *comment, size_t nkeys,
+                     const char *const keys[], const double values[], char **text, size_t *len,
+                     char *err, size_t errlen) {
+  if (!err) errlen = 0;
+  if (text) *text = NULL;
+  if (len) *len = 0;
+  if (!path || !text || !len || (nkeys && (!keys || !values)) || nkeys > EDIT_MAX_KEYS) {
+    snprintf(err, errlen, "setae_scene_edit: invalid arguments");
+    return SETAE_ERR_INVALID;
+  }
+  edit ed[EDIT_MAX_KEYS];
+  for (size_t i = 0; i < nkeys; i++) {
+    const char *dot = strchr(keys[i], '.');
+    if (!dot || dot == keys[i] || (size_t)(dot - keys[i]) >= sizeof ed[i].sec ||
+        strlen(dot + 1) >= sizeof ed[i].key || !dot[1] || !isfinite(values[i])) {
+      snprintf(err, errlen, "setae_scene_edit: bad key '%.40s' or value", keys[i]);
+      return SETAE_ERR_INVALID;
+    }
+    memcpy(ed[i].sec, keys[i], (size_t)(dot - keys[i]));
+    ed[i].sec[dot - keys[i]] = 0;
+    snprintf(ed[i].key, sizeof ed[i].key, "%s", dot + 1);
+    ed[i].v = values[i];
+    ed[i].done = 0;
+  }
+  /* p_c replaces Schapery's fracture form Gc, b, chi (eq. 63) */
+  int pc_edit = 0;
+  for (size_t i = 0; i < nkeys; i++)
+    pc_edit |= !strcmp(ed[i].sec, "adhesion") && !strcmp(ed[i].key, "p_c");
+
+  FILE *f = fopen(path, "rb");
+  if (!f) {
+    snprintf(err, errlen, "%s: cannot open for reading", path);
+    return SETAE_ERR_IO;
+  }
+  sbuf in = {NULL, 0, 0, 1}, out = {NULL, 0, 0, 1};
+  char chunk[4096];
+  size_t got;
+  while ((got = fread(chunk, 1, sizeof chunk, f)) > 0) put(&in, chunk, got);
+  int rd_err = ferror(f);
+  fclose(f);
+  if (rd_err || !in.ok) {
+    free(in.s);
+    snprintf(err, errlen, "%s: %s", path, rd_err ? "read error" : "out of memory");
+    return rd_err ? SETAE_ERR_IO : SETAE_ERR_NOMEM;
+  }
+  if (comment) {
+    /* each line of the comment as a '#' line */
+    const char *c = comment;
+    while (*c) {
+      const char *e = strchr(c, '\n');
+      size_t n = e ? (size_t)(e - c) : strlen(c);
+      puts_(&out, "# ");
+      put(&out, c, n);
+      puts_(&out, "\n");
+      c += n + (e ? 1 : 0);
+    }
+  }
+  char sec[64] = "", key[64];
+  int skipping = 0; /* dropping the continuation lines of a replaced key */
+  const char *p = in.s ? in.s : "";
+  while (*p) {
+    const char *e = strchr(p, '\n');
+    size_t n = e ? (size_t)(e - p) : strlen(p);
+    size_t nn = n + (e ? 1 : 0);
+    char name[64];
+    if (skipping && continuation(p, n)) {
+      p += nn;
+      continue;
+    }
+    skipping = 0;
+    if (section_of(p, n, name, sizeof name)) {
+      put_pending(&out, ed, nkeys, sec); /* keys the old section did not have */
+      snprintf(sec, sizeof sec, "%s", name);
+      put(&out, p, n);
+      puts_(&out, "\n");
+    } else if (key_of(p, n, key, sizeof key)) {
+      int hit = 0;
+      char line[160];
+      for (size_t i = 0; i < nkeys && !hit; i++)
+        if (!strcmp(ed[i].sec, sec) && !strcmp(ed[i].key, key)) {
+          snprintf(line, sizeof line, "%s = %.17g\n", key, ed[i].v);
+          puts_(&out, line);
+          ed[i].done = 1;
+          hit = 1;
+        }
+      if (!hit && pc_edit && !strcmp(sec, "adhesion") &&
+          (!strcmp(key, "Gc") || !strcmp(key, "b") || !strcmp(key, "chi"))) {
+        puts_(&out, "# replaced by the fitted p_c: ");
+        hit = 1;
+        put(&out, p, n);
+        puts_(&out, "\n");
+      } else if (!hit) {
+        put(&out, p, n);
+        puts_(&out, "\n");
+      } else {
+        skipping = 1;
+      }
+    } else {
+      put(&out, p, n);
+      puts_(&out, "\n");
+    }
+    p += nn;
+  }
+  put_pending(&out, ed, nkeys, sec);
+  for (size_t i = 0; i < nkeys; i++) /* a section the file does not have */
+    if (!ed[i].done) {
+      puts_(&out, "\n[");
+      puts_(&out, ed[i].sec);
+      puts_(&out, "]\n");
+      put_pending(&out, ed, nkeys, ed[i].sec);
+    }
+  free(in.s);
+  if (!out.ok) {
+    free(out.s);
+    snprintf(err, errlen, "%s: out of memory", path);
+    return SETAE_ERR_NOMEM;
+  }
+  /* read back: the file must load, and give every value exactly */
+  setae_scene *sc = NULL;
+  char lerr[400];
+  int st = setae_scene_load_mem(path, out.s ? out.s : "", out.len, &sc, lerr, sizeof lerr);
+  if (st != SETAE_OK) {
+    snprintf(err, errlen, "the edited scene does not load: %s", lerr);
+  } else {
+    for (size_t i = 0; i < nkeys && st == SETAE_OK; i++) {
+      double v;
+      st = setae_scene_get_param(sc, keys[i], &v, lerr, sizeof lerr);
+      if (st != SETAE_OK)
+        snprintf(err, errlen, "the edited scene: %s", lerr);
+      else if (!(fabs(v - values[i]) <= 1e-14 * fabs(values[i]))) { /* rho: via g, to an ulp */
+        snprintf(err, errlen, "the edited scene gives %s = %.17g, not %.17g", keys[i], v,
+                 values[i]);
+        st = SETAE_ERR_INVALID;
+      }
+    }
+  }
+  setae_scene_free(&sc);
+  if (st != SETAE_OK) {
+    free(out.s);
+    return st;
+  }
+  *text = out.s;
+  *len = out.len;
+  return SETAE_OK;
+}
