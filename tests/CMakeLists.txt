@@ -50,3 +50,10 @@ add_test(NAME cli_material_fit
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_material_fit.sh $<TARGET_FILE:setae_cli>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_material_fit PROPERTIES LABELS unit)
+
+# 'setae fit': a Q(t) fit with its figure and fitted scene, a joint Q(delta) fit of two speeds,
+# the one-line refusals and a failed fit that writes nothing.
+add_test(NAME cli_fit
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_fit.sh $<TARGET_FILE:setae_cli>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_fit PROPERTIES LABELS unit)
