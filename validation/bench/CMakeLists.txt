@@ -48,3 +48,11 @@ foreach(prog discrete_bench discrete_wp discrete_figs)
     setae_warnings(setae_${prog})
   endif()
 endforeach()
+# Fitting measured curves (issue 11; programs, not tests): the Section 6 worked example (SLP
+# against Schapery at two speeds) and the speed of one fit. validation/bench/fit_figs.sh runs them.
+add_executable(setae_fit_section6 fit_section6.c)
+target_link_libraries(setae_fit_section6 PRIVATE setae GSL::gsl)
+setae_warnings(setae_fit_section6)
+add_executable(setae_fit_bench fit_bench.c)
+target_link_libraries(setae_fit_bench PRIVATE setae GSL::gsl)
+setae_warnings(setae_fit_bench)
