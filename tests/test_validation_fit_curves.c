@@ -275,6 +275,47 @@ static void scene_edit_should_round_trip(const char *dir) {
         SETAE_ERR_IO);
 }
 
+/* 6. every shipped homogenized scene: each key that applies, set to a new value, written in
+ * and read back */
+static void scene_edit_should_cover_the_shipped_scenes(const char *dir) {
+  static const char *const names[] = {
+      "fibrillar_force_creep.ini", "fibrillar_force_slp.ini", "fibrillar_force_table.ini",
+      "fibrillar_ramp.ini", "fibrillar_step.ini", "pc_winkler.ini", "schapery_standard_solid.ini",
+      "schapery_winkler.ini", "winkler_none.ini", "winkler_slp.ini", "winkler_table_ramp.ini",
+      "slp_standard_solid.ini", "fig2_eps1_5.ini", "fig3_eps0_1.ini"};
+  static const char *const all[] = {"adhesion.p_c", "adhesion.dl_max", "foundation.k_inf",
+                                    "material.rho", "material.tau", "protocol.t_hold",
+                                    "protocol.V"};
+  int edits = 0;
+  for (size_t f = 0; f < sizeof names / sizeof names[0]; f++) {
+    char path[1024], err[400];
+    snprintf(path, sizeof path, "%s/%s", dir, names[f]);
+    setae_scene *sc = load(dir, names[f]);
+    CHECK(sc != NULL);
+    if (!sc) continue;
+    const char *keys[7];
+    double v[7];
+    size_t n = 0;
+    for (size_t i = 0; i < 7; i++) {
+      double x;
+      if (setae_scene_get_param(sc, all[i], &x, err, sizeof err) != SETAE_OK) continue;
+      keys[n] = all[i];
+      v[n++] = strcmp(all[i], "material.rho") ? 1.25 * x : 0.5 * x;
+    }
+    char *text = NULL;
+    size_t len;
+    int st = setae_scene_edit(path, "edited", n, keys, v, &text, &len, err, sizeof err);
+    if (st != SETAE_OK) fprintf(stderr, "%s: %s\n", names[f], err);
+    CHECK(st == SETAE_OK);
+    edits += (int)n;
+    free(text);
+    setae_scene_free(&sc);
+  }
+  printf("scene edit: %d keys over %zu shipped scenes written and read back\n", edits,
+         sizeof names / sizeof names[0]);
+  CHECK(edits >= 30);
+}
+
 int main(int argc, char **argv) {
   const char *dir = argc > 1 ? argv[1] : "models";
   delta_times_should_follow_the_protocol(dir);
@@ -282,5 +323,6 @@ int main(int argc, char **argv) {
   sigma_weights_should_give_unit_chi2(dir);
   joint_fit_should_recover_three_parameters(dir);
   scene_edit_should_round_trip(dir);
+  scene_edit_should_cover_the_shipped_scenes(dir);
   CHECK_DONE();
 }

@@ -45,6 +45,11 @@ int setae_scene_load(const char *path, setae_scene **out, char *err, size_t errl
 int setae_scene_edit(const char *path, const char *comment, size_t nkeys,
                      const char *const keys[], const double values[], char **text, size_t *len,
                      char *err, size_t errlen);
+/* The same on the scene text data[0..data_len) (up to a NUL), named path in messages. */
+int setae_scene_edit_mem(const char *path, const char *data, size_t data_len,
+                         const char *comment, size_t nkeys, const char *const keys[],
+                         const double values[], char **text, size_t *len, char *err,
+                         size_t errlen);
 
 /* Reads the [material] section of FILE (a material file, or a whole scene file whose other
  * sections are checked for syntax only), with the same one-line errors. *out is the caller's. */

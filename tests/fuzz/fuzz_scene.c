@@ -13,6 +13,9 @@
 #include <string.h>
 
 #include "io/scene_load.h"
+#include "scene/scene_impl.h"
+#include "setae/fit.h"
+#include "setae/io.h"
 #include "setae/error.h"
 #include "setae/material.h"
 #include "setae/protocol.h"
@@ -74,6 +77,46 @@ static int within_limits(const setae_scene *s) {
   return ok;
 }
 
+/* The fitted-scene writer on a scene that loaded: every parameter key that applies, set to
+ * 1.5x its value (a value the setter refuses is skipped), must give a text that loads and reads
+ * back (setae_scene_edit_mem checks that itself and must not fail on a scene it can load) */
+static void edit_round_trip(const setae_scene *s, const char *data, size_t size) {
+  static const char *const all[] = {"adhesion.p_c",   "adhesion.dl_max", "foundation.k_inf",
+                                    "material.rho",   "material.tau",    "protocol.t_hold",
+                                    "protocol.V"};
+  const char *keys[7];
+  double v[7];
+  size_t n = 0;
+  char err[512];
+  setae_scene *c = setae_scene_clone(s);
+  if (!c) return;
+  for (size_t i = 0; i < 7; i++) {
+    double x;
+    if (setae_scene_get_param(c, all[i], &x, err, sizeof err) != SETAE_OK) continue;
+    x *= strcmp(all[i], "material.rho") ? 1.5 : 0.5;
+    if (setae_scene_set_param(c, all[i], x, err, sizeof err) != SETAE_OK) continue;
+    keys[n] = all[i];
+    v[n++] = x;
+  }
+  setae_scene_free(&c);
+  char *text = NULL;
+  size_t len = 0;
+  int st = setae_scene_edit_mem("fuzz.ini", data, size, NULL, n, keys, v, &text, &len, err,
+                                sizeof err);
+  if (st == SETAE_ERR_NOMEM) return;
+  /* the input loaded only up to a NUL the editor also stops at; an edit of a text that needs
+   * what a line-based edit cannot see (a key continued on indented lines of another key, a
+   * duplicate section) may fail the read-back: then it must say so in one line, and never
+   * hand out a text */
+  if (st != SETAE_OK) {
+    if (text) broken("edit failed with a text", err);
+    if (!memchr(err, '\0', sizeof err) || strchr(err, '\n')) broken("edit message", err);
+    return;
+  }
+  if (!text || strlen(text) != len) broken("edit text", err);
+  free(text);
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   static const char name[] = "fuzz.ini";
   char err[512];
@@ -85,6 +128,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     if (!s) broken("success without a scene", err);
     if (setae_scene_check(s, NULL, 0) != SETAE_OK) broken("loaded scene fails the check", err);
     if (!within_limits(s)) broken("loaded scene outside the documented limits", err);
+    edit_round_trip(s, (const char *)data, size);
     setae_scene_free(&s);
     return 0;
   }

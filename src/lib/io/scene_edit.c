@@ -94,9 +94,10 @@ static void put_pending(sbuf *b, edit *ed, size_t ne, const char *sec) {
     }
 }
 
-int setae_scene_edit(const char *path, const char *comment, size_t nkeys,
-                     const char *const keys[], const double values[], char **text, size_t *len,
-                     char *err, size_t errlen) {
+int setae_scene_edit_mem(const char *path, const char *data, size_t data_len,
+                         const char *comment, size_t nkeys, const char *const keys[],
+                         const double values[], char **text, size_t *len, char *err,
+                         size_t errlen) {
   if (!err) errlen = 0;
   if (text) *text = NULL;
   if (len) *len = 0;
@@ -123,21 +124,17 @@ int setae_scene_edit(const char *path, const char *comment, size_t nkeys,
   for (size_t i = 0; i < nkeys; i++)
     pc_edit |= !strcmp(ed[i].sec, "adhesion") && !strcmp(ed[i].key, "p_c");
 
-  FILE *f = fopen(path, "rb");
-  if (!f) {
-    snprintf(err, errlen, "%s: cannot open for reading", path);
-    return SETAE_ERR_IO;
-  }
   sbuf in = {NULL, 0, 0, 1}, out = {NULL, 0, 0, 1};
-  char chunk[4096];
-  size_t got;
-  while ((got = fread(chunk, 1, sizeof chunk, f)) > 0) put(&in, chunk, got);
-  int rd_err = ferror(f);
-  fclose(f);
-  if (rd_err || !in.ok) {
-    free(in.s);
-    snprintf(err, errlen, "%s: %s", path, rd_err ? "read error" : "out of memory");
-    return rd_err ? SETAE_ERR_IO : SETAE_ERR_NOMEM;
+  if (!data && data_len) {
+    snprintf(err, errlen, "setae_scene_edit: invalid arguments");
+    return SETAE_ERR_INVALID;
+  }
+  /* the text up to the first NUL (the loader refuses a NUL byte anyway) */
+  const char *nul = data ? memchr(data, 0, data_len) : NULL;
+  put(&in, data ? data : "", data ? (nul ? (size_t)(nul - data) : data_len) : 0);
+  if (!in.ok) {
+    snprintf(err, errlen, "%s: out of memory", path);
+    return SETAE_ERR_NOMEM;
   }
   if (comment) {
     /* each line of the comment as a '#' line */
@@ -238,4 +235,36 @@ int setae_scene_edit(const char *path, const char *comment, size_t nkeys,
   *text = out.s;
   *len = out.len;
   return SETAE_OK;
+}
+
+int setae_scene_edit(const char *path, const char *comment, size_t nkeys,
+                     const char *const keys[], const double values[], char **text, size_t *len,
+                     char *err, size_t errlen) {
+  if (!err) errlen = 0;
+  if (text) *text = NULL;
+  if (len) *len = 0;
+  if (!path) {
+    snprintf(err, errlen, "setae_scene_edit: invalid arguments");
+    return SETAE_ERR_INVALID;
+  }
+  FILE *f = fopen(path, "rb");
+  if (!f) {
+    snprintf(err, errlen, "%s: cannot open for reading", path);
+    return SETAE_ERR_IO;
+  }
+  sbuf in = {NULL, 0, 0, 1};
+  char chunk[4096];
+  size_t got;
+  while ((got = fread(chunk, 1, sizeof chunk, f)) > 0) put(&in, chunk, got);
+  int rd_err = ferror(f);
+  fclose(f);
+  if (rd_err || !in.ok) {
+    free(in.s);
+    snprintf(err, errlen, "%s: %s", path, rd_err ? "read error" : "out of memory");
+    return rd_err ? SETAE_ERR_IO : SETAE_ERR_NOMEM;
+  }
+  int st = setae_scene_edit_mem(path, in.s, in.len, comment, nkeys, keys, values, text, len, err,
+                                errlen);
+  free(in.s);
+  return st;
 }
