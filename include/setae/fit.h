@@ -206,6 +206,11 @@ typedef enum {
   SETAE_FIT_WEIGHTS_RELATIVE = 3
 } setae_fit_weights;
 const char *setae_fit_weights_name(setae_fit_weights w); /* "auto", "scale", "sigma", ... */
+/* The weights w[0..c->n-1] of the curve's residuals for the rule wk (AUTO: sigma if c has it,
+ * else scale) and the RELATIVE floor rel_floor (0: 0.01). SETAE_ERR_INVALID for SIGMA without
+ * sigma or an unknown rule. */
+int setae_fit_curve_weights(const setae_curve *c, setae_fit_weights wk, double rel_floor,
+                            double w[]);
 
 typedef struct {
   size_t max_iter; /* trust-region iterations (0: 100) */

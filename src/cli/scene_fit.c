@@ -328,12 +328,7 @@ int cli_fit(int argc, char **argv) {
       }
       st = setae_fit_model(sc[i], &cv[i], p, (const char *const *)keys, r.estimate, a.rtol,
                            Qm[i], err, sizeof err);
-      double qmax = 0;
-      for (size_t k = 0; k < cv[i].n; k++) qmax = fmax(qmax, fabs(cv[i].Q[k]));
-      for (size_t k = 0; k < cv[i].n; k++)
-        wts[i][k] = r.weights == SETAE_FIT_WEIGHTS_SIGMA      ? cv[i].sigma[k]
-                    : r.weights == SETAE_FIT_WEIGHTS_RELATIVE ? fabs(cv[i].Q[k]) + 0.01 * qmax
-                                                              : qmax;
+      if (st == SETAE_OK) st = setae_fit_curve_weights(&cv[i], r.weights, 0, wts[i]);
     }
     if (a.plot && st == SETAE_OK) {
       const char *tmp = NULL;

@@ -20,6 +20,8 @@
 /* GSL allocations through the fault-injection ALLOC site (util/fault.h) */
 #define FIT_GSL_ALLOC(call) (setae_fault_fire(SETAE_FAULT_ALLOC) ? NULL : (call))
 
+static double opt_or(double v, double dflt) { return v > 0 ? v : dflt; }
+
 #define FAILED_RESIDUAL 1e3 /* each residual of a failed run: cost n 1e6/2, far above any fit */
 
 const char *setae_fit_weights_name(setae_fit_weights w) {
@@ -30,6 +32,22 @@ const char *setae_fit_weights_name(setae_fit_weights w) {
   case SETAE_FIT_WEIGHTS_RELATIVE: return "relative";
   }
   return "?";
+}
+
+int setae_fit_curve_weights(const setae_curve *c, setae_fit_weights wk, double rel_floor,
+                            double w[]) {
+  if (!c || !c->Q || !w || (wk == SETAE_FIT_WEIGHTS_SIGMA && !c->sigma) ||
+      (unsigned)wk > SETAE_FIT_WEIGHTS_RELATIVE)
+    return SETAE_ERR_INVALID;
+  if (wk == SETAE_FIT_WEIGHTS_AUTO) wk = c->sigma ? SETAE_FIT_WEIGHTS_SIGMA : SETAE_FIT_WEIGHTS_SCALE;
+  const double fl = opt_or(rel_floor, 0.01);
+  double scale = 0;
+  for (size_t k = 0; k < c->n; k++) scale = fmax(scale, fabs(c->Q[k]));
+  for (size_t k = 0; k < c->n; k++)
+    w[k] = wk == SETAE_FIT_WEIGHTS_SIGMA      ? c->sigma[k]
+           : wk == SETAE_FIT_WEIGHTS_RELATIVE ? fabs(c->Q[k]) + fl * scale
+                                              : scale;
+  return SETAE_OK;
 }
 
 typedef struct {
@@ -246,7 +264,6 @@ static int resid_df(const gsl_vector *x, void *params, gsl_matrix *J) {
   return st;
 }
 
-static double opt_or(double v, double dflt) { return v > 0 ? v : dflt; }
 
 /* The statistics at the solution (see setae/fit.h). */
 static int fit_statistics(scene_problem *pb, gsl_multifit_nlinear_workspace *w, double sv_tol,
@@ -467,16 +484,10 @@ int setae_fit_scenes(size_t nsets, const setae_fit_set sets[], size_t nvary,
     snprintf(r->message, sizeof r->message, "out of memory");
     return SETAE_ERR_NOMEM;
   }
-  const double floor_rel = opt_or(o.rel_floor, 0.01);
   for (size_t i = 0; i < nsets; i++) {
     const setae_curve *c = sets[i].curve;
-    double scale = 0;
-    for (size_t k = 0; k < c->n; k++) scale = fmax(scale, fabs(c->Q[k]));
-    r->scale = fmax(r->scale, scale);
-    for (size_t k = 0; k < c->n; k++)
-      pb.w[pb.off[i] + k] = wk == SETAE_FIT_WEIGHTS_SIGMA      ? c->sigma[k]
-                            : wk == SETAE_FIT_WEIGHTS_RELATIVE ? fabs(c->Q[k]) + floor_rel * scale
-                                                               : scale;
+    for (size_t k = 0; k < c->n; k++) r->scale = fmax(r->scale, fabs(c->Q[k]));
+    setae_fit_curve_weights(c, wk, o.rel_floor, pb.w + pb.off[i]);
   }
   r->p = nvary;
   r->n = n;
