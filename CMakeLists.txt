@@ -18,7 +18,9 @@ find_package(GSL REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 find_library(MATH_LIBRARY m)
+include(GNUInstallDirs)
 
 # Warning flags, set once.
 function(setae_warnings target)
@@ -36,16 +38,38 @@ if(SETAE_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# include/setae/version.h from the project version
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/cmake/version.h.in
+               ${PROJECT_BINARY_DIR}/include/setae/version.h @ONLY)
+
+# libsetae, twice from the same sources: the static library `setae` (the CLI, the tests, the
+# fuzz targets and the benchmarks link it, and may use its private symbols such as the fault
+# hooks of src/lib/util/fault.h) and the shared library `setae_shared`; both are installed as
+# libsetae (cmake/SetaeInstall.cmake).
+set(SETAE_SUNDIALS_COMPONENTS ida cvode nvecserial sunmatrixdense sunlinsoldense sunlinsolpcg)
+list(TRANSFORM SETAE_SUNDIALS_COMPONENTS PREPEND SUNDIALS:: OUTPUT_VARIABLE SETAE_SUNDIALS_TARGETS)
+list(TRANSFORM SETAE_SUNDIALS_TARGETS APPEND _shared)
+set(SETAE_DEPENDENCIES ${SETAE_SUNDIALS_TARGETS} GSL::gsl PkgConfig::INIH PkgConfig::FFTW3
+                       PkgConfig::CJSON)
+if(MATH_LIBRARY)
+  list(APPEND SETAE_DEPENDENCIES m)
+endif()
 file(GLOB_RECURSE SETAE_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/lib/*.c)
-add_library(setae ${SETAE_LIB_SOURCES})
-target_include_directories(setae PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/lib)
-target_link_libraries(setae PUBLIC SUNDIALS::ida_shared SUNDIALS::cvode_shared
-                      SUNDIALS::nvecserial_shared
-                      SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
-                      SUNDIALS::sunlinsolpcg_shared
-                      GSL::gsl PkgConfig::INIH PkgConfig::FFTW3 ${MATH_LIBRARY})
-setae_warnings(setae)
+function(setae_library target type scope)
+  add_library(${target} ${type} ${SETAE_LIB_SOURCES})
+  target_include_directories(${target}
+    PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+           $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/lib)
+  target_link_libraries(${target} ${scope} ${SETAE_DEPENDENCIES})
+  set_target_properties(${target} PROPERTIES OUTPUT_NAME setae)
+  setae_warnings(${target})
+endfunction()
+setae_library(setae STATIC PUBLIC)
+# The public headers include none of the dependencies' headers: the shared library links them
+# privately (a program that uses libsetae.so links libsetae only).
+setae_library(setae_shared SHARED PRIVATE)
 
 file(GLOB SETAE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.c)
 add_executable(setae_cli ${SETAE_CLI_SOURCES})
@@ -64,3 +88,6 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/validation/CMakeLists.txt)
   add_subdirectory(validation)
 endif()
 add_subdirectory(validation/bench)
+
+# Installation: headers, libsetae (shared and static), the CLI, setaeConfig.cmake, setae.pc.
+include(cmake/SetaeInstall.cmake)

@@ -175,6 +175,36 @@ void setae_print_discrete_summary(FILE *f, const setae_scene *scene, const setae
 void setae_discrete_summary_visit(const setae_scene *scene, const setae_discrete *d,
                                   const setae_summary_visitor *v);
 
+/* ---- The summary as JSON ------------------------------------------------------------------
+ * One JSON object on one line, built from the visitor above, so it has the keys of the
+ * key = value summary in the same order:
+ *   number   a JSON number that reads back as the same double (the shortest of %.15g, %.16g,
+ *            %.17g that does), always with a fraction or an exponent ("1.0", "2.5e-07"); NaN
+ *            (does not apply), and any other non-finite value, is null, never a number;
+ *   integer  a JSON integer, exact ("%ld");
+ *   text     a JSON string of the text escaped as on the key = value line (setae_escape: valid
+ *            UTF-8, control bytes as \n, \xHH), so the two outputs agree to the byte.
+ * The decimal point is '.' whatever the locale. A setae_json collects such keys; its visitor
+ * lets a program add its own (the CLI adds scene and csv) before a summary's. */
+typedef struct setae_json setae_json;
+
+/* An empty object, owned by the caller (setae_json_free). SETAE_ERR_NOMEM. */
+int setae_json_create(setae_json **out);
+/* The visitor that appends each key it is given to j (ctx is j, valid while j is). An
+ * allocation failure on the way is remembered and reported by setae_json_print. */
+setae_summary_visitor setae_json_visitor(setae_json *j);
+/* The object as text, without a newline, in *out (from malloc: the caller frees it with free).
+ * SETAE_ERR_NOMEM if an append or the printing ran out of memory; *out is then NULL. */
+int setae_json_print(const setae_json *j, char **out);
+/* Frees *j and sets it to NULL (NULL accepted). */
+void setae_json_free(setae_json **j);
+
+/* The summary of a run of s on scene (the keys of setae_print_summary) / of a discrete run of d
+ * (the keys of setae_print_discrete_summary) as one JSON object in *out (the caller frees it).
+ * SETAE_ERR_STATE unless the run succeeded, SETAE_ERR_NOMEM. */
+int setae_summary_json(const setae_scene *scene, const setae_solver *s, char **out);
+int setae_discrete_summary_json(const setae_scene *scene, const setae_discrete *d, char **out);
+
 /* Copies TEXT into buf (buflen >= 4) for a message or a key = value line: every control
  * character (bytes 0x00-0x1f and 0x7f, and the C1 controls U+0080-U+009F) and every byte that
  * is not part of valid UTF-8 is written as an escape (\n, \t, \r, else \xHH), so an echoed

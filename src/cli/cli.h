@@ -49,7 +49,14 @@ typedef struct {
   size_t npillar_t;
   setae_discrete_method method;
   setae_discrete_linalg linalg;
+  int json;                /* --format json: the summary as one JSON object */
 } cli_discrete_opts;
+
+/* For 'setae run --format json': a new JSON object (setae_json_free) holding the text keys
+ * keys[k] = values[k] (those with values[k] NULL left out), for the summary's keys to follow
+ * through its visitor. SETAE_OK or SETAE_ERR_NOMEM. */
+int cli_json_start(setae_json **j, size_t n, const char *const keys[],
+                   const char *const values[]);
 
 /* 'setae run' on a scene whose foundation is discrete (scene is the caller's, rtol already
  * applied). Prints the summary on stdout, messages on stderr; returns the exit status. */

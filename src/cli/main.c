@@ -21,6 +21,7 @@
 #include "setae/io.h"
 #include "setae/scene.h"
 #include "setae/solver.h"
+#include "setae/version.h"
 
 extern char **environ;
 
@@ -47,6 +48,7 @@ static const char *usage_main =
     "commands:\n"
     "  run FILE [--out CSV] [--rtol X] [--pressure-at T1,T2,... --pressure-out CSV]\n"
     "           [--method M] [--linalg L] [--pillars-at T1,T2,... --pillars-out CSV]\n"
+    "           [--format text|json]\n"
     "                                    solve the scene in FILE, print the summary\n"
     "  compare SCENE MATERIAL... [--out-dir DIR]\n"
     "                                    run SCENE once per material file, tabulate and chart\n"
@@ -64,16 +66,19 @@ static const char *usage_run =
     "usage: setae run FILE [--out CSV] [--rtol X]\n"
     "                 [--pressure-at T1,T2,... --pressure-out CSV [--pressure-points N]]\n"
     "                 [--method ida|recurrence|auto] [--linalg dense|fft|auto]\n"
-    "                 [--pillars-at T1,T2,... --pillars-out CSV]\n"
+    "                 [--pillars-at T1,T2,... --pillars-out CSV] [--format text|json]\n"
     "\n"
     "Solves the scene file FILE (INI format, see README.md) and prints the summary as\n"
-    "'key = value' lines on stdout. The time history goes to CSV (default: the scene file's\n"
+    "'key = value' lines on stdout (or one JSON object, --format json). The time history goes to CSV (default: the scene file's\n"
     "name with .csv, in the current directory), with the columns t,delta,a,Q,phase, or for a\n"
     "discrete pillar array ([foundation] type = discrete) t,delta,a,Q,n_attached.\n"
     "\n"
     "  --out CSV   where to write the time history\n"
     "  --rtol X    relative tolerance of the integrator (overrides [solver] rtol), one number\n"
     "              in [1e-14, 1e-2] written as in scene files (no hex, no blanks)\n"
+    "  --format F  text (default): 'key = value' lines; json: the same keys in the same order\n"
+    "              as one JSON object on one line: numbers as JSON numbers that read back as\n"
+    "              the same double, nan as null, integers as integers, text as strings\n"
     "\n"
     "Homogenized scenes (winkler, fibrillar) only:\n"
     "  --pressure-at T1,T2,...   times >= 0, non-decreasing, at which to write the pressure\n"
@@ -277,6 +282,7 @@ typedef struct {
   setae_discrete_linalg linalg;
   const char *homogenized_only;   /* the first option given that only that engine has */
   const char *discrete_only;      /* the same for the discrete engine */
+  int json;                       /* --format json */
 } run_args;
 
 static void run_args_free(run_args *a) {
@@ -339,6 +345,11 @@ static int parse_run_args(int argc, char **argv, run_args *a) {
       if (!(bad = k < 0)) a->method = method_ids[k];
       if (!a->discrete_only) a->discrete_only = o;
       i++;
+    } else if (!strcmp(o, "--format")) {
+      static const char *const formats[] = {"text", "json"};
+      k = parse_choice(o, val, formats, 2, "'text' or 'json'");
+      if (!(bad = k < 0)) a->json = k == 1;
+      i++;
     } else if (!strcmp(o, "--linalg")) {
       k = parse_choice(o, val, linalgs, 3, "'dense', 'fft' or 'auto'");
       if (!(bad = k < 0)) a->linalg = linalg_ids[k];
@@ -370,6 +381,32 @@ static int parse_run_args(int argc, char **argv, run_args *a) {
   return 0;
 }
 
+int cli_json_start(setae_json **j, size_t n, const char *const keys[],
+                   const char *const values[]) {
+  int st = setae_json_create(j);
+  setae_summary_visitor v = st ? (setae_summary_visitor){0} : setae_json_visitor(*j);
+  for (size_t k = 0; k < n && !st; k++)
+    if (values[k]) v.text(v.ctx, keys[k], values[k]);
+  return st;
+}
+
+/* --format json of a homogenized run: the keys the text output has, in its order (scene, csv,
+ * pressure_csv when written, then the summary's), in *json (the caller's). */
+static int homogenized_json(const setae_scene *scene, const setae_solver *sv, const char *file,
+                            const char *csv, const char *pout, char **json) {
+  static const char *const keys[] = {"scene", "csv", "pressure_csv"};
+  const char *const values[] = {file, csv, pout};
+  setae_json *j = NULL;
+  int st = cli_json_start(&j, 3, keys, values);
+  if (!st) {
+    setae_summary_visitor v = setae_json_visitor(j);
+    setae_summary_visit(scene, sv, &v);
+    st = setae_json_print(j, json);
+  }
+  setae_json_free(&j);
+  return st;
+}
+
 /* 'setae run' on a homogenized (Winkler or fibrillar) scene. */
 static int run_homogenized(const setae_scene *scene, const run_args *a) {
   const char *file = a->file, *out = a->out, *pout = a->pressure_out;
@@ -385,6 +422,7 @@ static int run_homogenized(const setae_scene *scene, const run_args *a) {
   setae_output *o = NULL;
   int code = 0, st;
   char fb[1024], ob[1024];
+  char *json = NULL; /* --format json: the summary, made before anything is written */
   ESC(fb, file);
   if (!csv_path) {
     fprintf(stderr, "setae: %s: out of memory\n", fb);
@@ -408,18 +446,22 @@ static int run_homogenized(const setae_scene *scene, const run_args *a) {
   } else if ((st = setae_output_begin(&o)) || (st = setae_output_protect(o, file, err, sizeof err)) ||
              (st = setae_output_add_csv(o, csv_path, sv, err, sizeof err)) ||
              (pout && (st = setae_output_add_pressure_csv(o, pout, sv, err, sizeof err))) ||
+             (a->json && (st = homogenized_json(scene, sv, file, csv_path, pout, &json))) ||
              (st = setae_output_commit(o, err, sizeof err))) {
     if (st == SETAE_ERR_NOMEM)
       fprintf(stderr, "setae: %s: out of memory\n", fb);
     else
       cli_report("setae", err);
     code = st == SETAE_ERR_NOMEM ? EXIT_SOLVER : EXIT_INPUT;
+  } else if (json) {
+    printf("%s\n", json);
   } else {
     fprintf(stdout, "scene = %s\ncsv = %s\n", fb, ESC(ob, csv_path));
     if (pout) fprintf(stdout, "pressure_csv = %s\n", ESC(ob, pout));
     setae_print_summary(stdout, scene, sv);
   }
   setae_output_abort(&o);
+  free(json);
   free(csv);
   setae_solver_free(&sv);
   return code;
@@ -454,7 +496,7 @@ static int cmd_run(int argc, char **argv) {
     if (!isnan(a.rtol)) setae_scene_set_rtol(scene, a.rtol);
     if (discrete) {
       cli_discrete_opts d = {a.file,     a.out,       a.pillars_out, a.pillar_t,
-                             a.npillar_t, a.method, a.linalg};
+                             a.npillar_t, a.method, a.linalg,      a.json};
       code = cli_run_discrete(scene, &d);
     } else {
       code = run_homogenized(scene, &a);
@@ -873,7 +915,7 @@ int main(int argc, char **argv) {
     return 0;
   }
   if (!strcmp(argv[1], "--version")) {
-    printf("setae 0.1.0\n");
+    printf("setae %s\n", setae_version());
     return 0;
   }
   int code;

@@ -170,11 +170,30 @@ static int run_engine(const setae_scene *scene, const cli_discrete_opts *opt, co
   return 0;
 }
 
+/* --format json of a discrete run: the keys the text output has, in its order (scene, csv,
+ * pillars_csv and pillars_map when written, then the summary's), in *json (the caller's). */
+static int discrete_json(const setae_scene *scene, const setae_discrete *d,
+                         const cli_discrete_opts *opt, const char *csv, const char *png,
+                         int figure, char **json) {
+  static const char *const keys[] = {"scene", "csv", "pillars_csv", "pillars_map"};
+  const char *const values[] = {opt->file, csv, opt->pillars_out, figure ? png : NULL};
+  setae_json *j = NULL;
+  int st = cli_json_start(&j, 4, keys, values);
+  if (!st) {
+    setae_summary_visitor v = setae_json_visitor(j);
+    setae_discrete_summary_visit(scene, d, &v);
+    st = setae_json_print(j, json);
+  }
+  setae_json_free(&j);
+  return st;
+}
+
 int cli_run_discrete(const setae_scene *scene, const cli_discrete_opts *opt) {
   const char *file = opt->file;
   char err[1024], fb[1024], ob[1024];
   ESC(fb, file);
   char *csv = NULL, *png = NULL;
+  char *json = NULL; /* --format json: the summary, made before anything is written */
   if (!opt->out) {
     char *base = cli_base_name(file);
     csv = base ? cli_concat3(base, ".csv", "") : NULL;
@@ -204,12 +223,15 @@ int cli_run_discrete(const setae_scene *scene, const cli_discrete_opts *opt) {
               ((st = setae_output_add_pillar_csv(o, opt->pillars_out, d, err, sizeof err)) ||
                (st = add_map(o, png, opt->pillars_out, fb, d, scene, &figure, err,
                              sizeof err)))) ||
+             (opt->json && (st = discrete_json(scene, d, opt, csv_path, png, figure, &json))) ||
              (st = setae_output_commit(o, err, sizeof err))) {
     if (st == SETAE_ERR_NOMEM)
       fprintf(stderr, "setae: %s: out of memory\n", fb);
     else
       cli_report("setae", err);
     code = st == SETAE_ERR_NOMEM ? EXIT_SOLVER : EXIT_INPUT;
+  } else if (json) {
+    printf("%s\n", json);
   } else {
     printf("scene = %s\ncsv = %s\n", fb, ESC(ob, csv_path));
     if (opt->pillars_out) printf("pillars_csv = %s\n", ESC(ob, opt->pillars_out));
@@ -218,6 +240,7 @@ int cli_run_discrete(const setae_scene *scene, const cli_discrete_opts *opt) {
   }
   setae_output_abort(&o);
   setae_discrete_free(&d);
+  free(json);
   free(csv);
   free(png);
   return code;
