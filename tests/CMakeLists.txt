@@ -50,3 +50,10 @@ add_test(NAME cli_material_fit
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_material_fit.sh $<TARGET_FILE:setae_cli>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_material_fit PROPERTIES LABELS unit)
+
+# 'setae run --format json' parsed by jq: one object, the text summary's keys in order, the same
+# values (nan <-> null); --help and --version.
+add_test(NAME cli_json
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_json.sh $<TARGET_FILE:setae_cli>
+                 ${PROJECT_SOURCE_DIR} ${PROJECT_VERSION})
+set_tests_properties(cli_json PROPERTIES LABELS unit)
