@@ -57,3 +57,15 @@ add_test(NAME cli_json
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_json.sh $<TARGET_FILE:setae_cli>
                  ${PROJECT_SOURCE_DIR} ${PROJECT_VERSION})
 set_tests_properties(cli_json PROPERTIES LABELS unit)
+
+# setae as a dependency: cmake --install into a scratch prefix, then tests/consumer built against
+# the installed tree with find_package(setae) (shared and static) and with pkg-config (shared and
+# --static), each run on a shipped scene against closed forms. (Not in the fuzz build, whose
+# static library carries libFuzzer's instrumentation.)
+if(NOT SETAE_FUZZ)
+  add_test(NAME cli_install
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_install.sh ${CMAKE_COMMAND}
+                   ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_C_COMPILER}
+                   ${PKG_CONFIG_EXECUTABLE} ${PROJECT_VERSION})
+  set_tests_properties(cli_install PROPERTIES LABELS unit TIMEOUT 300)
+endif()
