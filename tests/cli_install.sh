@@ -4,7 +4,8 @@
 # CMake package, setae.pc), then builds tests/consumer/main.c against the INSTALLED tree four
 # ways and runs each on models/winkler_slp.ini (it checks the solver against closed forms):
 #   find_package(setae) + setae::setae (shared), + setae::setae_static,
-#   cc $(pkg-config --cflags --libs setae), and pkg-config --static against libsetae.a.
+#   cc $(pkg-config --cflags --libs setae), and pkg-config --static against libsetae.a (the
+#   README's lines).
 # Usage: cli_install.sh CMAKE BUILD_DIR SRC_DIR CC PKG_CONFIG VERSION
 set -u
 CMAKE=$1
@@ -89,11 +90,12 @@ if "$CC" -o "$T/pc-shared" "$SRC/tests/consumer/main.c" $("$PKG_CONFIG" --cflags
 else
   fail "pkg-config: the consumer did not build: $(cat "$T/pc-shared.log")"
 fi
-step "cc \$(pkg-config --cflags --libs --static setae) against libsetae.a"
-mkdir "$T/a" && cp "$lib/libsetae.a" "$T/a/"
+step "cc \$(pkg-config --cflags --libs --static setae) against libsetae.a (README's line)"
+# --no-as-needed: a libsetae.so that the link named would be loaded, and the check below sees it
 # shellcheck disable=SC2046
-if "$CC" -o "$T/pc-static" "$SRC/tests/consumer/main.c" $("$PKG_CONFIG" --cflags setae) -L"$T/a" \
-    $("$PKG_CONFIG" --libs --static setae) 2>"$T/pc-static.log"; then
+if "$CC" -o "$T/pc-static" "$SRC/tests/consumer/main.c" -Wl,--no-as-needed \
+    $("$PKG_CONFIG" --cflags setae) \
+    $("$PKG_CONFIG" --libs --static setae | sed 's/-lsetae /-l:libsetae.a /') 2>"$T/pc-static.log"; then
   needs pc-static "$T/pc-static" no
   run pc-static "$T/pc-static"
 else
