@@ -18,6 +18,10 @@ set_target_properties(setae_shared PROPERTIES
 target_link_options(setae_shared PRIVATE
                     -Wl,--version-script=${PROJECT_SOURCE_DIR}/cmake/libsetae.map)
 set_target_properties(setae PROPERTIES EXPORT_NAME setae_static)
+# The fuzz build instruments the static library only and installs nothing: no shared one there.
+if(SETAE_FUZZ)
+  set_target_properties(setae_shared PROPERTIES EXCLUDE_FROM_ALL ON)
+endif()
 
 # A sanitizer build's library needs the sanitizer runtime in every program that links it.
 set(SETAE_PC_SANITIZE "")

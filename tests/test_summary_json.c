@@ -216,10 +216,10 @@ static void summaries_should_match_the_visitor(const char *dir) {
     check_number(out, "Q_pulloff", setae_solver_summary(s)->Q_pulloff);
     check_number(out, "p_c", NAN); /* SLP: p_c does not apply */
   }
-  CHECK(setae_summary_json(NULL, s, &out) == SETAE_ERR_INVALID && !out);
-  CHECK(setae_summary_json(sc, s, NULL) == SETAE_ERR_INVALID);
   free(out);
   out = NULL;
+  CHECK(setae_summary_json(NULL, s, &out) == SETAE_ERR_INVALID && !out);
+  CHECK(setae_summary_json(sc, s, NULL) == SETAE_ERR_INVALID);
 
   /* every allocation of the JSON made to fail: NOMEM and no text, or (past the last) success */
   long hits;

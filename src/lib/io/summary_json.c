@@ -67,6 +67,7 @@ static void format_double(char *buf, size_t len, double v) {
 
 static void json_number(void *ctx, const char *key, double v) {
   setae_json *j = ctx;
+  if (!j) return;
   char buf[40];
   cJSON *item = NULL;
   if (!setae_fault_fire(SETAE_FAULT_ALLOC)) {
@@ -82,6 +83,7 @@ static void json_number(void *ctx, const char *key, double v) {
 
 static void json_integer(void *ctx, const char *key, long v) {
   setae_json *j = ctx;
+  if (!j) return;
   char buf[32];
   snprintf(buf, sizeof buf, "%ld", v); /* exact for every long, not rounded to a double */
   add(j, key, setae_fault_fire(SETAE_FAULT_ALLOC) ? NULL : cJSON_CreateRaw(buf));
@@ -89,6 +91,7 @@ static void json_integer(void *ctx, const char *key, long v) {
 
 static void json_text(void *ctx, const char *key, const char *v) {
   setae_json *j = ctx;
+  if (!j) return;
   /* escaped as on the key = value line: valid UTF-8, no control byte; 4 bytes per byte fit */
   size_t n = v ? strlen(v) : 0, len = 4 * n + 8;
   char *buf = n < ((size_t)-1 - 8) / 4 ? setae_malloc(len) : NULL;
