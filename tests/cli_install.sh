@@ -79,6 +79,13 @@ for kind in shared static; do
   fi
 done
 
+# the version check (SameMajorVersion): the next major release is not this one
+"$CMAKE" -S "$SRC/tests/consumer" -B "$T/cmake-v" -DCMAKE_C_COMPILER="$CC" -DCMAKE_PREFIX_PATH="$P" \
+  -DCONSUMER_SETAE_VERSION=$((${VERSION%%.*} + 1)).0 >"$T/cmake-v.log" 2>&1 &&
+  fail "find_package(setae $((${VERSION%%.*} + 1)).0) accepted version $VERSION"
+grep -q "setaeConfig.cmake, version: $VERSION" "$T/cmake-v.log" ||
+  fail "find_package(setae $((${VERSION%%.*} + 1)).0): $(tail -5 "$T/cmake-v.log")"
+
 export PKG_CONFIG_PATH=$lib/pkgconfig
 [ "$("$PKG_CONFIG" --modversion setae)" = "$VERSION" ] || fail "pkg-config --modversion setae"
 step "cc \$(pkg-config --cflags --libs setae)"

@@ -4,8 +4,9 @@
 cmake_minimum_required(VERSION 3.18)
 project(setae_consumer LANGUAGES C)
 option(CONSUMER_STATIC "link the static libsetae.a" OFF)
+set(CONSUMER_SETAE_VERSION 0.1 CACHE STRING "the setae version asked for")
 
-find_package(setae 0.1 REQUIRED)
+find_package(setae ${CONSUMER_SETAE_VERSION} REQUIRED)
 add_executable(consumer main.c)
 if(CONSUMER_STATIC)
   target_link_libraries(consumer PRIVATE setae::setae_static)
