@@ -42,10 +42,10 @@ endif()
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/cmake/version.h.in
                ${PROJECT_BINARY_DIR}/include/setae/version.h @ONLY)
 
-# libsetae, twice from the same sources: the static library `setae` (the CLI, the tests, the
-# fuzz targets and the benchmarks link it, and may use its private symbols such as the fault
-# hooks of src/lib/util/fault.h) and the shared library `setae_shared`; both are installed as
-# libsetae (cmake/SetaeInstall.cmake).
+# libsetae from one compilation of the sources (position-independent objects): the static
+# library `setae` (the CLI, the tests, the fuzz targets and the benchmarks link it, and may use
+# its private symbols such as the fault hooks of src/lib/util/fault.h) and the shared library
+# `setae_shared`; both are installed as libsetae (cmake/SetaeInstall.cmake).
 set(SETAE_SUNDIALS_COMPONENTS ida cvode nvecserial sunmatrixdense sunlinsoldense sunlinsolpcg)
 list(TRANSFORM SETAE_SUNDIALS_COMPONENTS PREPEND SUNDIALS:: OUTPUT_VARIABLE SETAE_SUNDIALS_TARGETS)
 list(TRANSFORM SETAE_SUNDIALS_TARGETS APPEND _shared)
@@ -55,16 +55,20 @@ if(MATH_LIBRARY)
   list(APPEND SETAE_DEPENDENCIES m)
 endif()
 file(GLOB_RECURSE SETAE_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/lib/*.c)
+set(SETAE_INCLUDE_DIRS $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                       $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>)
+add_library(setae_objects OBJECT ${SETAE_LIB_SOURCES})
+set_target_properties(setae_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(setae_objects PUBLIC ${SETAE_INCLUDE_DIRS}
+                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/lib)
+target_link_libraries(setae_objects PRIVATE ${SETAE_DEPENDENCIES}) # their include directories
+setae_warnings(setae_objects)
 function(setae_library target type scope)
-  add_library(${target} ${type} ${SETAE_LIB_SOURCES})
+  add_library(${target} ${type} $<TARGET_OBJECTS:setae_objects>)
   target_include_directories(${target}
-    PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-           $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
-           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/lib)
+    PUBLIC ${SETAE_INCLUDE_DIRS} $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${target} ${scope} ${SETAE_DEPENDENCIES})
   set_target_properties(${target} PROPERTIES OUTPUT_NAME setae)
-  setae_warnings(${target})
 endfunction()
 setae_library(setae STATIC PUBLIC)
 # The public headers include none of the dependencies' headers: the shared library links them
