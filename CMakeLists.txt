@@ -19,6 +19,10 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 find_library(MATH_LIBRARY m)
+# setae sweep: worker threads, and FFTW's planner made thread-safe (libfftw3_threads, in
+# libfftw3-dev)
+find_package(Threads REQUIRED)
+find_library(FFTW3_THREADS_LIBRARY fftw3_threads REQUIRED)
 
 # Warning flags, set once.
 function(setae_warnings target)
@@ -44,7 +48,8 @@ target_link_libraries(setae PUBLIC SUNDIALS::ida_shared SUNDIALS::cvode_shared
                       SUNDIALS::nvecserial_shared
                       SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
                       SUNDIALS::sunlinsolpcg_shared
-                      GSL::gsl PkgConfig::INIH PkgConfig::FFTW3 ${MATH_LIBRARY})
+                      GSL::gsl PkgConfig::INIH PkgConfig::FFTW3 ${MATH_LIBRARY}
+                      ${FFTW3_THREADS_LIBRARY} Threads::Threads)
 setae_warnings(setae)
 
 file(GLOB SETAE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.c)

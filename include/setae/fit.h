@@ -151,7 +151,13 @@ struct setae_scene;
  *   material.rho, material.tau   a standard solid (one Prony term), rebuilt with
  *                     setae_material_create_standard_solid (0 < rho < 1);
  *   protocol.t_hold, protocol.V  a step-hold-retract protocol, rebuilt with the same control
- *                     and delta_max (Q_max).
+ *                     and delta_max (Q_max);
+ *   protocol.delta_max (displacement control), protocol.Q_max (force control)  the step of a
+ *                     step-hold-retract protocol, rebuilt with the same t_hold and V;
+ *   adhesion.P_c      the critical pillar force of the pc and schapery laws on a discrete array
+ *                     when given as a force [force];
+ *   foundation.E_inf, foundation.b, foundation.l, foundation.spacing   a discrete array's
+ *                     relaxed reduced modulus and pillar geometry (setae_scene_set_discrete).
  * An unknown key, or one that does not apply to this scene, gives SETAE_ERR_INVALID and one line
  * "KEY: reason" in err; a value the underlying setter refuses gives its status and
  * "KEY: value V refused (...)". A refused call changes nothing. */

@@ -63,4 +63,8 @@ int cli_material(int argc, char **argv);
  * Returns the exit status. */
 int cli_fit(int argc, char **argv);
 
+/* 'setae sweep SCENE --vary KEY=SPEC ... --out MAP.csv' (src/cli/sweep.c): ARGV after "sweep".
+ * Returns the exit status. */
+int cli_sweep(int argc, char **argv);
+
 #endif

@@ -54,6 +54,8 @@ static const char *usage_main =
     "                                    fit a Prony material to E(t) or E', E'' (DMA) data\n"
     "  fit SCENE DATA.csv --vary KEY[,KEY...] [--start V[,V...]] [--rtol X]\n"
     "                                    fit scene parameters to a force curve Q(t)\n"
+    "  sweep SCENE --vary KEY=SPEC [--vary ...] --out MAP.csv [--plot PNG]\n"
+    "                                    run SCENE over a grid of parameters, one row per point\n"
     "\n"
     "options:\n"
     "  -h, --help      this help; 'setae run --help' for the run command, 'setae material\n"
@@ -885,6 +887,8 @@ int main(int argc, char **argv) {
     code = cli_material(argc - 2, argv + 2);
   } else if (!strcmp(argv[1], "fit")) {
     code = cli_fit(argc - 2, argv + 2);
+  } else if (!strcmp(argv[1], "sweep")) {
+    code = cli_sweep(argc - 2, argv + 2);
   } else {
     fprintf(stderr, "setae: unknown command '%s' (see 'setae --help')\n", ESC(b, argv[1]));
     return EXIT_INPUT;

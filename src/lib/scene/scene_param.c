@@ -1,4 +1,5 @@
-/* scene_param.c: a scene's scalar parameters by key ("adhesion.p_c", ...), for fitting. */
+/* scene_param.c: a scene's scalar parameters by key ("adhesion.p_c", ...), for fitting and
+ * sweeps (setae/fit.h). */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -15,13 +16,23 @@ typedef enum {
   KEY_TAU,
   KEY_T_HOLD,
   KEY_V,
+  KEY_DELTA_MAX,
+  KEY_Q_MAX,
+  KEY_P_C_FORCE,
+  KEY_D_E_INF,
+  KEY_D_B,
+  KEY_D_L,
+  KEY_D_SPACING,
   KEY_COUNT
 } param_key;
 
 static const char *const key_names[KEY_COUNT] = {"adhesion.p_c",    "adhesion.dl_max",
                                                  "foundation.k_inf", "material.rho",
                                                  "material.tau",     "protocol.t_hold",
-                                                 "protocol.V"};
+                                                 "protocol.V",       "protocol.delta_max",
+                                                 "protocol.Q_max",   "adhesion.P_c",
+                                                 "foundation.E_inf", "foundation.b",
+                                                 "foundation.l",     "foundation.spacing"};
 
 static int key_lookup(const char *key) {
   if (!key) return -1;
@@ -58,8 +69,41 @@ static const char *not_applicable(const setae_scene *s, int k) {
     return (s->protocol && setae_protocol_is_step_hold_retract(s->protocol))
                ? NULL
                : "applies only to a step-hold-retract protocol";
+  case KEY_DELTA_MAX:
+  case KEY_Q_MAX: {
+    int force = k == KEY_Q_MAX;
+    if (!s->protocol || !setae_protocol_is_step_hold_retract(s->protocol))
+      return "applies only to a step-hold-retract protocol";
+    if ((setae_protocol_control(s->protocol) == SETAE_CONTROL_FORCE) != force)
+      return force ? "applies only under force control (protocol.delta_max under displacement "
+                     "control)"
+                   : "applies only under displacement control (protocol.Q_max under force "
+                     "control)";
+    return NULL;
+  }
+  case KEY_P_C_FORCE:
+    return isfinite(s->P_c) && (s->adhesion == SETAE_ADHESION_PC ||
+                                s->adhesion == SETAE_ADHESION_SCHAPERY)
+               ? NULL
+               : "applies only to the pc and schapery laws given by the pillar force P_c";
+  case KEY_D_E_INF:
+  case KEY_D_B:
+  case KEY_D_L:
+  case KEY_D_SPACING:
+    return s->foundation == SETAE_FOUNDATION_DISCRETE ? NULL
+                                                      : "applies only to a discrete foundation";
   default:
     return "unknown key";
+  }
+}
+
+/* The field of the discrete array that key k names. */
+static double *disc_field(setae_discrete_array *d, int k) {
+  switch (k) {
+  case KEY_D_E_INF: return &d->array.E_inf;
+  case KEY_D_B: return &d->array.b;
+  case KEY_D_L: return &d->array.l;
+  default: return &d->array.spacing;
   }
 }
 
@@ -77,7 +121,15 @@ int setae_scene_get_param(const setae_scene *s, const char *key, double *value, 
   case KEY_RHO: *value = setae_material_rho(s->material); break;
   case KEY_TAU: *value = setae_material_tau(s->material)[0]; break;
   case KEY_T_HOLD: *value = setae_protocol_knot_times(s->protocol)[1]; break;
-  default: *value = setae_protocol_retract_speed(s->protocol); break;
+  case KEY_V: *value = setae_protocol_retract_speed(s->protocol); break;
+  case KEY_DELTA_MAX:
+  case KEY_Q_MAX: *value = setae_protocol_knot_values(s->protocol)[0]; break;
+  case KEY_P_C_FORCE: *value = s->P_c; break;
+  default: {
+    setae_discrete_array d = s->disc;
+    *value = *disc_field(&d, k);
+    break;
+  }
   }
   return SETAE_OK;
 }
@@ -108,12 +160,26 @@ int setae_scene_set_param(setae_scene *s, const char *key, double value, char *e
     setae_material_free(&m);
     break;
   }
+  case KEY_P_C_FORCE:
+    st = s->adhesion == SETAE_ADHESION_PC ? setae_scene_set_adhesion_pc_force(s, value)
+                                          : setae_scene_set_adhesion_schapery_force(s, value);
+    break;
+  case KEY_D_E_INF:
+  case KEY_D_B:
+  case KEY_D_L:
+  case KEY_D_SPACING: {
+    setae_discrete_array d = s->disc;
+    *disc_field(&d, k) = value;
+    st = setae_scene_set_discrete(s, &d);
+    break;
+  }
   default: {
     const setae_protocol *p = s->protocol;
     double v_max = setae_protocol_knot_values(p)[0];
     double t_hold = setae_protocol_knot_times(p)[1], V = setae_protocol_retract_speed(p);
     if (k == KEY_T_HOLD) t_hold = value;
-    else V = value;
+    else if (k == KEY_V) V = value;
+    else v_max = value;
     setae_protocol *q = NULL;
     st = setae_protocol_create_step_hold_retract(setae_protocol_control(p), v_max, t_hold, V, &q);
     if (st == SETAE_OK) st = setae_scene_set_protocol(s, q);

@@ -1,8 +1,10 @@
 /* fault.c: the counters and triggers of the private fault-injection sites (util/fault.h). */
 #include "util/fault.h"
 
-static long hits[SETAE_FAULT_NSITES];
-static long armed[SETAE_FAULT_NSITES] = {-1, -1, -1, -1, -1, -1};
+/* Per thread, so that runs on several threads (setae/sweep.h) share no mutable state: a test arms
+ * and counts the sites of the runs on its own thread. */
+static _Thread_local long hits[SETAE_FAULT_NSITES];
+static _Thread_local long armed[SETAE_FAULT_NSITES] = {-1, -1, -1, -1, -1, -1};
 
 void setae_fault_arm(setae_fault_site site, long k) {
   if (site >= 0 && site < SETAE_FAULT_NSITES) armed[site] = k;

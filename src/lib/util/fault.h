@@ -3,9 +3,10 @@
  * Each site counts its hits. A site armed at k fails at its k-th hit (0-based) and at every hit
  * after it, until setae_fault_reset. Failing means what that site's real failure means: an
  * allocation returns NULL, a residual, root or Jacobian function reports an error, a GSL solve
- * reports non-convergence, an edge-history lookup gives NaN. The state is global and not
- * thread-safe: for tests only (production code never arms a site, and an unarmed site costs one
- * increment and one compare). */
+ * reports non-convergence, an edge-history lookup gives NaN. For tests only (production code
+ * never arms a site, and an unarmed site costs one
+ * increment and one compare). The counters and triggers are thread-local: a site armed on one
+ * thread fires only in the runs of that thread, and the counts of one thread are its own. */
 #ifndef SETAE_FAULT_H
 #define SETAE_FAULT_H
 

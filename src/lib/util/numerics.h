@@ -3,8 +3,15 @@
 #define SETAE_NUMERICS_H
 
 /* Turns GSL's default error handler (which aborts the process) off, so that every GSL failure
- * comes back as a status that setae checks. Idempotent; called by every public entry point that
- * may reach GSL (material creation, solver and reference runs, the exact solution). */
+ * comes back as a status that setae checks. Done once (pthread_once), so it is safe to call from
+ * several threads; called by every public entry point that may reach GSL (material creation,
+ * solver and reference runs, the exact solution). */
 void setae_numerics_init(void);
+
+/* setae_numerics_init, and FFTW's planner made thread-safe (fftw_make_planner_thread_safe, from
+ * libfftw3_threads): FFTW's plan creation and destruction touch the planner's global state, and
+ * only fftw_execute is thread-safe by itself. Called once before runs on several threads start
+ * (setae_sweep_run); done once. */
+void setae_numerics_threads_init(void);
 
 #endif

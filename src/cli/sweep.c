@@ -1,0 +1,597 @@
+/* sweep.c: 'setae sweep', a parameter map (setae/sweep.h): arguments, progress, SIGINT, the map
+ * file, its figure, and (built with SETAE_MPI) the points handed out over MPI ranks. */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#ifdef SETAE_HAVE_MPI
+#include <mpi.h>
+#endif
+
+#include "cli.h"
+#include "setae/error.h"
+#include "setae/io.h"
+#include "setae/scene.h"
+#include "setae/sweep.h"
+
+#define EXIT_INTERRUPTED 130 /* as a shell reports a command ended by SIGINT */
+
+static const char *usage_sweep =
+    "usage: setae sweep SCENE --vary KEY=SPEC [--vary KEY=SPEC ...] --out MAP.csv\n"
+    "                   [--plot MAP.png] [--samples N [--seed S]] [--threads N] [--rtol X]\n"
+    "                   [--force] [--progress]\n"
+    "\n"
+    "Runs SCENE once per point of a grid (or of a Latin hypercube) of scene parameters and\n"
+    "writes one CSV row per point: the varied values, status, message, then every key of the\n"
+    "summary that 'setae run' prints. A point that fails keeps its status (the error's name)\n"
+    "and message and has no other cell; the sweep goes on.\n"
+    "\n"
+    "  --vary KEY=SPEC  a parameter and its values; SPEC is a:b:n (n values, linear), a:b:n:log\n"
+    "                   (n values, geometric, 0 < a < b) or v1,v2,... Several --vary make a grid,\n"
+    "                   the first key varying slowest. Keys: adhesion.p_c, adhesion.dl_max,\n"
+    "                   adhesion.P_c, foundation.k_inf, foundation.E_inf, foundation.b,\n"
+    "                   foundation.l, foundation.spacing (discrete), material.rho, material.tau\n"
+    "                   (standard solid), protocol.t_hold, protocol.V, protocol.delta_max,\n"
+    "                   protocol.Q_max (step-hold-retract)\n"
+    "  --out MAP.csv    the map file (written whole or not at all)\n"
+    "  --plot MAP.png   one key: the summary's Q_pulloff, t_inc, t_pulloff, t_end against it;\n"
+    "                   two keys: a heat map of Q_pulloff with contours, failed points marked\n"
+    "  --samples N      a Latin hypercube of N points over the ranges instead of the grid\n"
+    "  --seed S         its seed (an integer >= 0, default 1)\n"
+    "  --threads N      worker threads (default: every core)\n"
+    "  --rtol X         the integrator's relative tolerance for every point\n"
+    "  --force          run a design of more than 10000000 points\n"
+    "  --progress       show progress on stderr even when it is not a terminal\n"
+    "\n"
+    "SIGINT stops the sweep: the points running finish, and the map holds the points finished,\n"
+    "with a last line '# partial: K of N points finished (stopped)' (no file when none\n"
+    "finished); exit status 130. A second SIGINT ends the program at once (the map is then not\n"
+    "written). Built with -DSETAE_MPI=ON, 'mpirun -n K setae sweep ...' hands the points out to\n"
+    "ranks 1..K-1 and rank 0 writes the map; without mpirun it runs here, with a note.\n"
+    "Exit status 0 when the map was written (failed points included), 2 for bad input, 130\n"
+    "when interrupted.\n";
+
+typedef struct {
+  const char *scene, *out, *plot;
+  const char *vary[SETAE_SWEEP_KEYS_MAX + 1];
+  size_t nvary;
+  size_t samples;
+  unsigned long seed;
+  unsigned threads;
+  double rtol;
+  int force, progress;
+} sweep_args;
+
+/* An integer in [lo, hi] written as a number. */
+static int parse_uint(const char *t, double lo, double hi, double *v) {
+  return setae_parse_number(t, v) == SETAE_NUMBER_OK && *v >= lo && *v <= hi && *v == floor(*v)
+             ? 0
+             : -1;
+}
+
+/* 0, 1 when the help was printed, or EXIT_INPUT after one line on stderr. */
+static int parse_args(int argc, char **argv, sweep_args *a, int quiet) {
+  char b[1024];
+  memset(a, 0, sizeof *a);
+  a->seed = 1;
+  a->rtol = NAN;
+  int seed_given = 0;
+  for (int i = 0; i < argc; i++) {
+    const char *o = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
+    double v;
+    if (!strcmp(o, "-h") || !strcmp(o, "--help")) {
+      if (!quiet) fputs(usage_sweep, stdout);
+      return 1;
+    } else if (!strcmp(o, "--force")) {
+      a->force = 1;
+    } else if (!strcmp(o, "--progress")) {
+      a->progress = 1;
+    } else if (!strcmp(o, "--vary") || !strcmp(o, "--out") || !strcmp(o, "--plot") ||
+               !strcmp(o, "--samples") || !strcmp(o, "--seed") || !strcmp(o, "--threads") ||
+               !strcmp(o, "--rtol")) {
+      if (!val) {
+        if (!quiet) fprintf(stderr, "setae sweep: %s needs a value (see 'setae sweep --help')\n", o);
+        return EXIT_INPUT;
+      }
+      i++;
+      const char *bad = NULL;
+      if (!strcmp(o, "--vary")) {
+        if (a->nvary == SETAE_SWEEP_KEYS_MAX) bad = "at most 8 keys in one sweep";
+        else a->vary[a->nvary++] = val;
+      } else if (!strcmp(o, "--out")) {
+        a->out = val;
+      } else if (!strcmp(o, "--plot")) {
+        a->plot = val;
+      } else if (!strcmp(o, "--samples")) {
+        if (parse_uint(val, 1, 1e15, &v)) bad = "expected an integer >= 1";
+        else a->samples = (size_t)v;
+      } else if (!strcmp(o, "--seed")) {
+        if (parse_uint(val, 0, 4294967295.0, &v)) bad = "expected an integer in [0, 4294967295]";
+        else a->seed = (unsigned long)v, seed_given = 1;
+      } else if (!strcmp(o, "--threads")) {
+        if (parse_uint(val, 1, 4096, &v)) bad = "expected an integer in [1, 4096]";
+        else a->threads = (unsigned)v;
+      } else if (setae_parse_number(val, &a->rtol) != SETAE_NUMBER_OK || !(a->rtol >= 1e-14) ||
+                 !(a->rtol <= 1e-2)) {
+        bad = "expected a number in [1e-14, 1e-2]";
+      }
+      if (bad) {
+        char vb[512];
+        if (!quiet) fprintf(stderr, "setae sweep: %s: %s, got '%s'\n", o, bad, ESC(vb, val));
+        return EXIT_INPUT;
+      }
+    } else if (o[0] == '-' && o[1]) {
+      if (!quiet)
+        fprintf(stderr, "setae sweep: unknown option '%s' (see 'setae sweep --help')\n", ESC(b, o));
+      return EXIT_INPUT;
+    } else if (!a->scene) {
+      a->scene = o;
+    } else {
+      if (!quiet) fprintf(stderr, "setae sweep: unexpected argument '%s'\n", ESC(b, o));
+      return EXIT_INPUT;
+    }
+  }
+  const char *missing = !a->scene ? "a SCENE file" : !a->nvary ? "--vary KEY=SPEC" : !a->out ? "--out MAP.csv" : NULL;
+  if (missing) {
+    if (!quiet) fprintf(stderr, "setae sweep: %s is required (see 'setae sweep --help')\n", missing);
+    return EXIT_INPUT;
+  }
+  if (seed_given && !a->samples) {
+    if (!quiet) fprintf(stderr, "setae sweep: --seed applies to --samples N only\n");
+    return EXIT_INPUT;
+  }
+  if (a->plot && a->nvary > 2) {
+    if (!quiet)
+      fprintf(stderr, "setae sweep: --plot draws one or two varied keys, and %zu are given\n",
+              a->nvary);
+    return EXIT_INPUT;
+  }
+  return 0;
+}
+
+/* ---- progress on stderr ---- */
+typedef struct {
+  int on, tty;
+  double t0, last;
+} progress;
+
+static double now_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void progress_show(void *ctx, size_t done, size_t failed, size_t total) {
+  progress *p = ctx;
+  if (!p->on) return;
+  double t = now_s();
+  /* a terminal line at most 10 times a second, a log line once every 2 s, and the last */
+  if (done < total && t - p->last < (p->tty ? 0.1 : 2.0)) return;
+  p->last = t;
+  double el = t - p->t0, rate = el > 0 ? (double)done / el : 0;
+  char eta[32] = "?";
+  if (rate > 0) snprintf(eta, sizeof eta, "%.0f s", (double)(total - done) / rate);
+  fprintf(stderr, "%ssetae sweep: %zu/%zu points done, %zu failed, %.3g points/s, ETA %s%s",
+          p->tty ? "\r" : "", done, total, failed, rate, eta, p->tty ? "\033[K" : "\n");
+  fflush(stderr);
+}
+
+static void progress_end(progress *p) {
+  if (p->on && p->tty) fputc('\n', stderr);
+}
+
+/* ---- SIGINT ---- */
+static setae_sweep *volatile g_sweep;
+static volatile sig_atomic_t g_interrupted;
+
+static void on_sigint(int sig) {
+  (void)sig;
+  g_interrupted = 1;
+  if (g_sweep) setae_sweep_request_stop(g_sweep);
+  signal(SIGINT, SIG_DFL); /* a second SIGINT ends the program */
+}
+
+static void catch_sigint(setae_sweep *s) {
+  g_sweep = s;
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_sigint;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, NULL);
+}
+
+static void release_sigint(void) {
+  signal(SIGINT, SIG_DFL);
+  g_sweep = NULL;
+}
+
+/* ---- the figure ---- */
+typedef struct {
+  const setae_sweep *s;
+  const char *png;
+  int log_x, log_y; /* keys given as a:b:n:log */
+} map_plot;
+
+static double cell_number(const setae_sweep *s, size_t i, const char *key) {
+  const char *c = setae_sweep_cell(s, i, key);
+  double v;
+  return c && setae_parse_number(c, &v) == SETAE_NUMBER_OK ? v : NAN;
+}
+
+static int failed_point(const setae_sweep *s, size_t i) {
+  const char *st = setae_sweep_status(s, i);
+  return st && strcmp(st, "ok") != 0;
+}
+
+static void put_num(FILE *f, double v) {
+  if (isfinite(v)) fprintf(f, "%.10g", v);
+  else fputs("NaN", f);
+}
+
+static int plot_1d(FILE *f, const map_plot *m) {
+  static const char *const q[4] = {"Q_pulloff", "t_inc", "t_pulloff", "t_end"};
+  const setae_sweep *s = m->s;
+  size_t n = setae_sweep_npoints(s), nfail = 0;
+  char b[512];
+  double x;
+  fputs("$data << EOD\n", f);
+  for (size_t i = 0; i < n; i++) {
+    if (!setae_sweep_point_done(s, i) || failed_point(s, i)) continue;
+    setae_sweep_point(s, i, &x);
+    put_num(f, x);
+    for (int k = 0; k < 4; k++) {
+      fputc(' ', f);
+      put_num(f, cell_number(s, i, q[k]));
+    }
+    fputc('\n', f);
+  }
+  fputs("EOD\n", f);
+  for (size_t i = 0; i < n; i++) {
+    if (!failed_point(s, i) || nfail++ >= 500) continue;
+    setae_sweep_point(s, i, &x);
+    fprintf(f, "set arrow from %.10g, graph 0 to %.10g, graph 1 nohead lc rgb 'red' dt 2\n", x, x);
+  }
+  fprintf(f, "set multiplot layout 2,2 title '%zu points, %zu failed (red dashed lines)'\n", n,
+          setae_sweep_nfailed(s));
+  fputs("set grid\nset key off\nset xlabel ", f);
+  setae_gnuplot_string(f, ESC(b, setae_sweep_key(s, 0)));
+  fputc('\n', f);
+  if (m->log_x) fputs("set logscale x\n", f);
+  const char *style = setae_sweep_is_lhs(s) ? "points pt 7 ps 0.7" : "linespoints pt 7 ps 0.7 lw 2";
+  for (int k = 0; k < 4; k++)
+    fprintf(f, "set ylabel '%s'\nplot $data using 1:%d with %s\n", q[k], k + 2, style);
+  fputs("unset multiplot\n", f);
+  return ferror(f) ? 1 : 0;
+}
+
+static int plot_2d(FILE *f, const map_plot *m) {
+  const setae_sweep *s = m->s;
+  size_t n = setae_sweep_npoints(s), n1 = setae_sweep_dim(s, 1), nfail = 0;
+  int lhs = setae_sweep_is_lhs(s);
+  char b[512];
+  double x[2];
+  fputs("$grid << EOD\n", f);
+  for (size_t i = 0; i < n; i++) {
+    if (!lhs && i > 0 && i % n1 == 0) fputc('\n', f);
+    setae_sweep_point(s, i, x);
+    double qv = setae_sweep_point_done(s, i) ? cell_number(s, i, "Q_pulloff") : NAN;
+    if (lhs && !isfinite(qv)) continue;
+    fprintf(f, "%.10g %.10g ", x[0], x[1]);
+    put_num(f, qv);
+    fputc('\n', f);
+  }
+  fputs("EOD\n$failed << EOD\n", f);
+  for (size_t i = 0; i < n; i++) {
+    if (!failed_point(s, i)) continue;
+    setae_sweep_point(s, i, x);
+    fprintf(f, "%.10g %.10g 0\n", x[0], x[1]);
+    nfail++;
+  }
+  fputs("EOD\nset xlabel ", f);
+  setae_gnuplot_string(f, ESC(b, setae_sweep_key(s, 0)));
+  fputs("\nset ylabel ", f);
+  setae_gnuplot_string(f, ESC(b, setae_sweep_key(s, 1)));
+  fputc('\n', f);
+  if (m->log_x) fputs("set logscale x\n", f);
+  if (m->log_y) fputs("set logscale y\n", f);
+  fprintf(f, "set title 'Q_pulloff: %zu points, %zu failed (red crosses)'\n", n, nfail);
+  fputs("set key outside bottom center horizontal\nset palette rgbformulae 33,13,10\n"
+        "set cblabel 'Q_pulloff'\n",
+        f);
+  const char *failed = nfail ? ", $failed using 1:2:3 with points pt 2 ps 2 lw 2 lc rgb 'red' "
+                               "title 'failed'"
+                             : "";
+  if (lhs) {
+    fprintf(f, "set view map\nsplot $grid using 1:2:3 with points pt 7 ps 1.5 palette "
+               "title 'Q_pulloff'%s\n", failed);
+  } else {
+    fputs("set contour base\nset cntrparam levels auto 10\nunset surface\nset table $cont\n"
+          "splot $grid using 1:2:3 with lines notitle\nunset table\nunset contour\nset surface\n"
+          "set pm3d map\n",
+          f);
+    fprintf(f, "splot $grid using 1:2:3 with pm3d notitle, $cont using 1:2:3 with lines "
+               "lc rgb 'black' title 'contours'%s\n", failed);
+  }
+  return ferror(f) ? 1 : 0;
+}
+
+static int map_script(FILE *f, const void *ctx) {
+  const map_plot *m = ctx;
+  fputs("set terminal pngcairo size 1000,800 noenhanced\nset output ", f);
+  setae_gnuplot_path(f, m->png);
+  fputc('\n', f);
+  return setae_sweep_nkeys(m->s) == 1 ? plot_1d(f, m) : plot_2d(f, m);
+}
+
+/* Whether the k-th --vary argument is a log range (its SPEC ends in ":log"). */
+static int is_log(const char *arg) {
+  size_t n = strlen(arg);
+  return n > 4 && !strcmp(arg + n - 4, ":log");
+}
+
+/* Writes the map (and its figure) through one transaction. 0 or an exit status. */
+static int write_outputs(const sweep_args *a, const setae_sweep *s) {
+  char err[1024];
+  setae_output *o = NULL;
+  int st = setae_output_begin(&o);
+  if (!st) st = setae_output_protect(o, a->scene, err, sizeof err);
+  if (!st) st = setae_output_add_sweep(o, a->out, s, err, sizeof err);
+  int figure = 0;
+  if (!st && a->plot) {
+    const char *tmp = NULL;
+    st = setae_output_reserve(o, a->plot, &tmp, err, sizeof err);
+    if (!st) {
+      char why[256] = "";
+      map_plot m = {s, tmp, is_log(a->vary[0]), a->nvary > 1 && is_log(a->vary[1])};
+      cli_draw(map_script, &m, tmp, why, sizeof why);
+      if (why[0]) {
+        char b[512];
+        fprintf(stderr, "setae sweep: no figure: %s\n", ESC(b, why));
+        st = setae_output_discard(o, a->plot);
+      } else {
+        figure = 1;
+      }
+    }
+  }
+  if (!st) st = setae_output_commit(o, err, sizeof err);
+  setae_output_abort(&o);
+  if (st) {
+    if (st == SETAE_ERR_NOMEM) snprintf(err, sizeof err, "out of memory writing the map");
+    cli_report("setae sweep", err);
+    return st == SETAE_ERR_NOMEM ? EXIT_SOLVER : EXIT_INPUT;
+  }
+  char b[1024];
+  printf("map = %s\n", ESC(b, a->out));
+  if (figure) printf("plot = %s\n", ESC(b, a->plot));
+  return 0;
+}
+
+/* Loads the scene and builds the design; 0 or an exit status after one line (unless quiet). */
+static int build(const sweep_args *a, setae_scene **scene, setae_sweep **sw, int quiet) {
+  char err[1024];
+  if (setae_scene_load(a->scene, scene, err, sizeof err)) {
+    if (!quiet) cli_report("setae sweep", err);
+    return EXIT_INPUT;
+  }
+  if (!isnan(a->rtol)) setae_scene_set_rtol(*scene, a->rtol);
+  int st = setae_sweep_create(*scene, sw);
+  if (st) {
+    if (!quiet) {
+      char m[512] = "";
+      setae_scene_check(*scene, m, sizeof m);
+      fprintf(stderr, "setae sweep: %s: %s\n", ESC(err, a->scene), m[0] ? m : setae_strerror(st));
+    }
+    return st == SETAE_ERR_NOMEM ? EXIT_SOLVER : EXIT_INPUT;
+  }
+  for (size_t k = 0; k < a->nvary && !st; k++) st = setae_sweep_add_vary(*sw, a->vary[k], err, sizeof err);
+  if (!st && a->samples) st = setae_sweep_set_lhs(*sw, a->samples, a->seed);
+  if (!st) st = setae_sweep_prepare(*sw, a->force, err, sizeof err);
+  if (!st && a->threads) st = setae_sweep_set_threads(*sw, a->threads);
+  if (st) {
+    if (!quiet) {
+      if (st == SETAE_ERR_NOMEM) fprintf(stderr, "setae sweep: out of memory\n");
+      else cli_report("setae sweep", err);
+    }
+    return st == SETAE_ERR_NOMEM ? EXIT_SOLVER : EXIT_INPUT;
+  }
+  return 0;
+}
+
+/* The map and the figure can be written: checked before the points run (and nothing is left). */
+static int preflight(const sweep_args *a) {
+  char err[1024];
+  setae_output *o = NULL;
+  const char *tmp;
+  int st = setae_output_begin(&o);
+  if (!st) st = setae_output_protect(o, a->scene, err, sizeof err);
+  if (!st) st = setae_output_reserve(o, a->out, &tmp, err, sizeof err);
+  if (!st && a->plot) st = setae_output_reserve(o, a->plot, &tmp, err, sizeof err);
+  setae_output_abort(&o);
+  if (st) {
+    if (st == SETAE_ERR_NOMEM) snprintf(err, sizeof err, "out of memory");
+    cli_report("setae sweep", err);
+    return EXIT_INPUT;
+  }
+  return 0;
+}
+
+/* After the points: the note on failed points, the map, the exit status. */
+static int finish(const sweep_args *a, const setae_sweep *s, int run_st, const char *run_err) {
+  size_t done = setae_sweep_ndone(s), n = setae_sweep_npoints(s), failed = setae_sweep_nfailed(s);
+  if (run_st == SETAE_ERR_NOMEM) {
+    cli_report("setae sweep", run_err);
+    return EXIT_SOLVER;
+  }
+  if (done == 0) {
+    fprintf(stderr, "setae sweep: interrupted before any point finished; no map written\n");
+    return EXIT_INTERRUPTED;
+  }
+  int code = write_outputs(a, s);
+  if (code) return code;
+  printf("points = %zu\npoints_done = %zu\npoints_failed = %zu\n", n, done, failed);
+  if (failed)
+    fprintf(stderr, "setae sweep: %zu of %zu points failed (their status and message are in the "
+                    "map)\n", failed, done);
+  if (done < n) {
+    char b[1024];
+    fprintf(stderr, "setae sweep: interrupted: %s holds %zu of %zu points (marked partial)\n",
+            ESC(b, a->out), done, n);
+    return EXIT_INTERRUPTED;
+  }
+  return 0;
+}
+
+static int run_here(const sweep_args *a, setae_sweep *s) {
+  progress p = {a->progress || isatty(2), isatty(2), now_s(), 0};
+  setae_sweep_set_progress(s, progress_show, &p);
+  char err[512] = "";
+  catch_sigint(s);
+  int st = setae_sweep_run(s, err, sizeof err);
+  release_sigint();
+  progress_end(&p);
+  return finish(a, s, st, err);
+}
+
+#ifdef SETAE_HAVE_MPI
+/* ---- over MPI: rank 0 hands out point indices, ranks 1.. run them and send the rows back ---- */
+enum { TAG_WORK = 1, TAG_ROW = 2, TAG_STOP = 3 };
+
+static int mpi_worker(const setae_sweep *s) {
+  signal(SIGINT, SIG_IGN); /* rank 0 decides when to stop */
+  for (;;) {
+    unsigned long long i;
+    MPI_Status ms;
+    MPI_Recv(&i, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_ANY_TAG, MPI_COMM_WORLD, &ms);
+    if (ms.MPI_TAG == TAG_STOP) return 0;
+    char *buf = NULL;
+    size_t len = 0;
+    if (setae_sweep_run_point(s, (size_t)i, &buf, &len) != SETAE_OK || len > (size_t)1 << 30) {
+      free(buf);
+      buf = NULL;
+      len = 0; /* an empty row: rank 0 reports it */
+    }
+    MPI_Send(buf ? buf : "", (int)len, MPI_CHAR, 0, TAG_ROW, MPI_COMM_WORLD);
+    free(buf);
+  }
+}
+
+static int mpi_master(const sweep_args *a, setae_sweep *s, int size) {
+  size_t n = setae_sweep_npoints(s), next = 0;
+  int busy = 0, nomem = 0;
+  size_t *assigned = calloc((size_t)size, sizeof *assigned);
+  progress p = {a->progress || isatty(2), isatty(2), now_s(), 0};
+  catch_sigint(s);
+  if (!assigned) nomem = 1;
+  for (int r = 1; r < size && !nomem; r++) {
+    if (next < n && !setae_sweep_stop_requested(s)) {
+      unsigned long long i = next;
+      assigned[r] = next++;
+      MPI_Send(&i, 1, MPI_UNSIGNED_LONG_LONG, r, TAG_WORK, MPI_COMM_WORLD);
+      busy++;
+    }
+  }
+  while (busy > 0) {
+    MPI_Status ms;
+    int len = 0;
+    MPI_Probe(MPI_ANY_SOURCE, TAG_ROW, MPI_COMM_WORLD, &ms);
+    MPI_Get_count(&ms, MPI_CHAR, &len);
+    char *buf = malloc(len > 0 ? (size_t)len : 1);
+    int r = ms.MPI_SOURCE;
+    if (!buf) {
+      MPI_Recv(NULL, 0, MPI_CHAR, r, TAG_ROW, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      nomem = 1;
+    } else {
+      MPI_Recv(buf, len, MPI_CHAR, r, TAG_ROW, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      if (len == 0 || setae_sweep_store_row(s, assigned[r], buf, (size_t)len) != SETAE_OK)
+        nomem = 1;
+      free(buf);
+    }
+    busy--;
+    progress_show(&p, setae_sweep_ndone(s), setae_sweep_nfailed(s), n);
+    if (!nomem && next < n && !setae_sweep_stop_requested(s)) {
+      unsigned long long i = next;
+      assigned[r] = next++;
+      MPI_Send(&i, 1, MPI_UNSIGNED_LONG_LONG, r, TAG_WORK, MPI_COMM_WORLD);
+      busy++;
+    }
+  }
+  release_sigint();
+  progress_end(&p);
+  for (int r = 1; r < size; r++) {
+    unsigned long long z = 0;
+    MPI_Send(&z, 1, MPI_UNSIGNED_LONG_LONG, r, TAG_STOP, MPI_COMM_WORLD);
+  }
+  free(assigned);
+  if (nomem) return finish(a, s, SETAE_ERR_NOMEM, "out of memory, or a rank could not run a point");
+  return finish(a, s, SETAE_OK, "");
+}
+
+/* Started by mpirun (or another launcher that sets its rank variables)? */
+static int under_mpi_launcher(void) {
+  static const char *const vars[] = {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_SIZE",
+                                     "MPI_LOCALNRANKS"};
+  for (size_t k = 0; k < sizeof vars / sizeof vars[0]; k++)
+    if (getenv(vars[k])) return 1;
+  return 0;
+}
+#endif
+
+int cli_sweep(int argc, char **argv) {
+  sweep_args a;
+  int rank = 0, size = 1, mpi = 0;
+#ifdef SETAE_HAVE_MPI
+  if (under_mpi_launcher()) {
+    int prov;
+    if (MPI_Init_thread(NULL, NULL, MPI_THREAD_FUNNELED, &prov) == MPI_SUCCESS) {
+      mpi = 1;
+      MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+      MPI_Comm_size(MPI_COMM_WORLD, &size);
+    }
+  }
+#endif
+  int code = parse_args(argc, argv, &a, rank != 0);
+  setae_scene *scene = NULL;
+  setae_sweep *s = NULL;
+  if (!code) code = build(&a, &scene, &s, rank != 0);
+  if (!code && rank == 0) code = preflight(&a);
+#ifdef SETAE_HAVE_MPI
+  if (mpi) {
+    /* every rank learns whether rank 0 goes on (its checks are the ones reported) */
+    int any = code, worst = 0;
+    MPI_Allreduce(&any, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    if (worst && !code) {
+      if (rank == 0)
+        fprintf(stderr, "setae sweep: another rank could not read the scene or build the "
+                        "design\n");
+      code = worst;
+    }
+  }
+  if (!code && mpi && size > 1) {
+    code = rank == 0 ? mpi_master(&a, s, size) : mpi_worker(s);
+  } else
+#endif
+  {
+    if (!code && rank == 0) {
+#ifdef SETAE_HAVE_MPI
+      if (!mpi)
+        fprintf(stderr, "setae sweep: note: not started by mpirun; running on this machine's "
+                        "threads\n");
+#endif
+      code = run_here(&a, s);
+    }
+  }
+  setae_sweep_free(&s);
+  setae_scene_free(&scene);
+#ifdef SETAE_HAVE_MPI
+  if (mpi) MPI_Finalize();
+#endif
+  (void)mpi;
+  (void)size;
+  return code == 1 ? 0 : code;
+}
