@@ -50,3 +50,10 @@ add_test(NAME cli_material_fit
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_material_fit.sh $<TARGET_FILE:setae_cli>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_material_fit PROPERTIES LABELS unit)
+
+# 'setae sweep': the map and its figure, bad input (one line, exit 2, no map), the 1e7-point
+# guard, and SIGINT (a whole map of the finished points marked partial, or none).
+add_test(NAME cli_sweep
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_sweep.sh $<TARGET_FILE:setae_cli>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_sweep PROPERTIES LABELS unit TIMEOUT 120)

@@ -452,6 +452,7 @@ static int run_here(const sweep_args *a, setae_sweep *s) {
   setae_sweep_set_progress(s, progress_show, &p);
   char err[512] = "";
   catch_sigint(s);
+  progress_show(&p, setae_sweep_ndone(s), setae_sweep_nfailed(s), setae_sweep_npoints(s));
   int st = setae_sweep_run(s, err, sizeof err);
   release_sigint();
   progress_end(&p);
@@ -487,6 +488,7 @@ static int mpi_master(const sweep_args *a, setae_sweep *s, int size) {
   size_t *assigned = calloc((size_t)size, sizeof *assigned);
   progress p = {a->progress || isatty(2), isatty(2), now_s(), 0};
   catch_sigint(s);
+  progress_show(&p, 0, 0, n);
   if (!assigned) nomem = 1;
   for (int r = 1; r < size && !nomem; r++) {
     if (next < n && !setae_sweep_stop_requested(s)) {
