@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # deps.sh: installs the Debian packages setae needs, if any is missing (run as root).
-# With --dev also what the full test run needs: clang and its runtime (libFuzzer, sanitizers).
+# With --dev also what the full test run needs: clang and its runtime (libFuzzer, sanitizers),
+# and OpenMPI for the MPI build of setae sweep.
 set -euo pipefail
 pkgs=(cmake make gcc pkg-config libsundials-dev libgsl-dev libinih-dev libfftw3-dev gnuplot-nox)
-if [ "${1:-}" = "--dev" ]; then pkgs+=(clang-14 libclang-rt-14-dev); fi
+if [ "${1:-}" = "--dev" ]; then pkgs+=(clang-14 libclang-rt-14-dev libopenmpi-dev openmpi-bin); fi
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # test.sh: install what is missing, then
 #   1. a Release build with warnings as errors and every test;
+#   1b. the setae program built with MPI (-DSETAE_MPI=ON): a 2-rank sweep equals the serial one;
 #   2. the same suite built with AddressSanitizer + UndefinedBehaviorSanitizer (gcc);
 #   3. each libFuzzer target (clang) for SETAE_FUZZ_SECONDS (default 60) from the shipped scenes.
 # Progress goes to stderr; any failure stops the run with a nonzero exit.
@@ -14,6 +15,11 @@ stage "release build and tests"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DSETAE_WERROR=ON >/dev/null
 cmake --build build -j"$jobs"
 ctest --test-dir build --output-on-failure -j"$jobs"
+
+stage "MPI build of setae sweep: 2 ranks against the serial map"
+cmake -S . -B build-mpi -DCMAKE_BUILD_TYPE=Release -DSETAE_WERROR=ON -DSETAE_MPI=ON >/dev/null
+cmake --build build-mpi -j"$jobs" --target setae_cli
+bash tests/cli_sweep_mpi.sh build-mpi/setae build/setae .
 
 stage "sanitizer build (ASan + UBSan) and tests"
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSETAE_SANITIZE=ON -DSETAE_WERROR=ON >/dev/null
