@@ -121,7 +121,7 @@ for _ in $(seq 1 300); do
 done
 kill -INT "$pid"
 sleep 0.05
-kill -INT "$pid"
+kill -INT "$pid" 2>/dev/null # (gone already if the first point finished and was written)
 wait "$pid"
 rc=$?
 [ $rc -eq 130 ] || fail "second SIGINT: exit code $rc, want 130"

@@ -14,7 +14,8 @@
  * radix (n_1, ..., n_d). A Latin hypercube of N samples (setae_sweep_set_lhs) instead takes, per
  * key, a random permutation pi of 0..N-1 and a uniform u in [0, 1) per sample (GSL's MT19937
  * seeded with the given seed, keys in the order given, per key first the permutation, then the
- * N offsets): q_i = (pi(i) + u_i)/N, mapped onto [a, b] linearly (a:b:n), in log (a:b:n:log),
+ * N offsets): q_i = (pi(i) + u_i)/N, mapped onto [a, b] linearly (a:b:n), as a (b/a)^q_i
+ * (a:b:n:log),
  * or onto the list index floor(q_i len) (a list); the n of a range is not used. So every one of
  * the N equal strata of each range holds exactly one sample, and the same seed gives the same
  * design on every machine.
@@ -74,7 +75,7 @@ typedef struct {
 } setae_sweep_spec;
 
 /* The k-th value of the spec (k < n; NaN otherwise): the list's, or a + (b - a) k/(n-1), or
- * exp(log a + (log b - log a) k/(n-1)); the ends are a and b exactly. */
+ * a (b/a)^(k/(n-1)); the ends are a and b exactly. */
 double setae_sweep_spec_value(const setae_sweep_spec *s, size_t k);
 
 /* Parses SPEC (grammar above) into *out. SETAE_ERR_INVALID with one line in err naming what was

@@ -301,7 +301,7 @@ static int plot_2d(FILE *f, const map_plot *m) {
   if (m->log_x) fputs("set logscale x\n", f);
   if (m->log_y) fputs("set logscale y\n", f);
   fprintf(f, "set title 'Q_pulloff: %zu points, %zu failed (red crosses); black lines: contours'\n", n, nfail);
-  fputs("unset key\nset palette rgbformulae 33,13,10\n"
+  fputs("unset key\nset autoscale fix\nset palette rgbformulae 33,13,10\n"
         "set cblabel 'Q_pulloff'\n",
         f);
   const char *failed = nfail ? ", $failed using 1:2:3 with points pt 2 ps 2 lw 2 lc rgb 'red' "

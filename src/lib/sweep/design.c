@@ -40,8 +40,7 @@ double setae_sweep_spec_value(const setae_sweep_spec *o, size_t k) {
   if (k == 0) return o->a;
   if (k == o->n - 1) return o->b;
   double t = (double)k / (double)(o->n - 1);
-  return o->kind == SETAE_SWEEP_LOG ? exp(log(o->a) + t * (log(o->b) - log(o->a)))
-                                    : o->a + t * (o->b - o->a);
+  return o->kind == SETAE_SWEEP_LOG ? o->a * pow(o->b / o->a, t) : o->a + t * (o->b - o->a);
 }
 
 int setae_sweep_spec_parse(const char *spec, setae_sweep_spec *out, char *err, size_t errlen) {
@@ -193,7 +192,7 @@ int setae_sweep_set_lhs(setae_sweep *s, size_t samples, unsigned long seed) {
 /* q in [0, 1) onto the spec's range (or list). */
 static double lhs_map(const setae_sweep_spec *sp, double q) {
   switch (sp->kind) {
-  case SETAE_SWEEP_LOG: return exp(log(sp->a) + q * (log(sp->b) - log(sp->a)));
+  case SETAE_SWEEP_LOG: return sp->a * pow(sp->b / sp->a, q);
   case SETAE_SWEEP_LINEAR: return sp->a + q * (sp->b - sp->a);
   default: {
     size_t j = (size_t)(q * (double)sp->n);
