@@ -125,6 +125,50 @@ static void bad_keys_and_designs_should_be_refused(void) {
   setae_scene_free(&sc);
 }
 
+/* The keys a sweep adds to setae_scene_set_param: each reads back, changes what it names and
+ * nothing else, and is refused (naming the key) where it does not apply. */
+static void new_scene_keys_should_set_what_they_name(void) {
+  char err[256];
+  double v = 0;
+  setae_scene *w = load("winkler_slp.ini"), *f = load("fibrillar_force_slp.ini");
+  setae_scene *d = load("discrete_flat_layer.ini");
+  CHECK(w && f && d);
+  if (!w || !f || !d) goto done;
+  CHECK(setae_scene_get_param(w, "protocol.delta_max", &v, err, sizeof err) == SETAE_OK && v == 0.1);
+  CHECK(setae_scene_set_param(w, "protocol.delta_max", 0.2, err, sizeof err) == SETAE_OK);
+  CHECK(setae_protocol_knot_values(setae_scene_protocol(w))[0] == 0.2);
+  CHECK(setae_protocol_retract_speed(setae_scene_protocol(w)) == 0.02);
+  CHECK(setae_scene_get_param(w, "protocol.t_hold", &v, err, sizeof err) == SETAE_OK && v == 10);
+  CHECK(setae_scene_get_param(w, "protocol.Q_max", &v, err, sizeof err) == SETAE_ERR_INVALID);
+  CHECK(strstr(err, "protocol.Q_max") == err && strstr(err, "force control"));
+  CHECK(setae_scene_get_param(f, "protocol.Q_max", &v, err, sizeof err) == SETAE_OK && v == 0.01);
+  CHECK(setae_scene_set_param(f, "protocol.Q_max", 0.02, err, sizeof err) == SETAE_OK);
+  CHECK(setae_protocol_control(setae_scene_protocol(f)) == SETAE_CONTROL_FORCE);
+  CHECK(setae_protocol_knot_values(setae_scene_protocol(f))[0] == 0.02);
+  CHECK(setae_scene_get_param(f, "protocol.delta_max", &v, err, sizeof err) == SETAE_ERR_INVALID);
+  CHECK(setae_scene_get_param(w, "adhesion.P_c", &v, err, sizeof err) == SETAE_ERR_INVALID);
+  CHECK(setae_scene_get_param(w, "foundation.spacing", &v, err, sizeof err) == SETAE_ERR_INVALID);
+  CHECK(strstr(err, "discrete"));
+  CHECK(setae_scene_get_param(d, "adhesion.P_c", &v, err, sizeof err) == SETAE_OK && v == 0.5);
+  CHECK(setae_scene_set_param(d, "adhesion.P_c", 0.7, err, sizeof err) == SETAE_OK);
+  CHECK(setae_scene_P_c(d) == 0.7 && setae_scene_adhesion(d) == SETAE_ADHESION_PC);
+  setae_discrete_array da;
+  CHECK(setae_scene_set_param(d, "foundation.spacing", 5, err, sizeof err) == SETAE_OK);
+  CHECK(setae_scene_discrete(d, &da) == SETAE_OK && da.array.spacing == 5 && da.array.b == 1);
+  CHECK(setae_scene_set_param(d, "foundation.b", 1.5, err, sizeof err) == SETAE_OK);
+  CHECK(setae_scene_set_param(d, "foundation.l", 3, err, sizeof err) == SETAE_OK);
+  CHECK(setae_scene_set_param(d, "foundation.E_inf", 2, err, sizeof err) == SETAE_OK);
+  CHECK(setae_scene_discrete(d, &da) == SETAE_OK && da.array.b == 1.5 && da.array.l == 3 &&
+        da.array.E_inf == 2 && da.array.spacing == 5 && da.backing.type == SETAE_BACKING_LAYER);
+  /* spacing <= 2b is refused and changes nothing */
+  CHECK(setae_scene_set_param(d, "foundation.spacing", 2, err, sizeof err) == SETAE_ERR_INVALID);
+  CHECK(setae_scene_discrete(d, &da) == SETAE_OK && da.array.spacing == 5);
+done:
+  setae_scene_free(&w);
+  setae_scene_free(&f);
+  setae_scene_free(&d);
+}
+
 /* The grid is row-major: the first key slowest. */
 static void grid_should_be_in_row_major_order(void) {
   setae_scene *sc = load("winkler_slp.ini");
@@ -407,6 +451,7 @@ int main(int argc, char **argv) {
   good_specs_should_parse();
   bad_specs_should_say_what_was_expected();
   bad_keys_and_designs_should_be_refused();
+  new_scene_keys_should_set_what_they_name();
   grid_should_be_in_row_major_order();
   lhs_should_hit_each_stratum_once();
   failed_point_should_be_a_row_without_numbers();
