@@ -134,7 +134,8 @@ static void new_scene_keys_should_set_what_they_name(void) {
   setae_scene *d = load("discrete_flat_layer.ini");
   CHECK(w && f && d);
   if (!w || !f || !d) goto done;
-  CHECK(setae_scene_get_param(w, "protocol.delta_max", &v, err, sizeof err) == SETAE_OK && v == 0.1);
+  CHECK(setae_scene_get_param(w, "protocol.delta_max", &v, err, sizeof err) == SETAE_OK &&
+        v == 0.1);
   CHECK(setae_scene_set_param(w, "protocol.delta_max", 0.2, err, sizeof err) == SETAE_OK);
   CHECK(setae_protocol_knot_values(setae_scene_protocol(w))[0] == 0.2);
   CHECK(setae_protocol_retract_speed(setae_scene_protocol(w)) == 0.02);
@@ -199,7 +200,7 @@ static void lhs_should_hit_each_stratum_once(void) {
   if (!sc) return;
   enum { N = 37 };
   double d1[N][3], d2[N][3], d3[N][3];
-  double (*d[3])[3] = {d1, d2, d3};
+  double(*d[3])[3] = {d1, d2, d3};
   unsigned long seeds[3] = {7, 7, 8};
   for (int r = 0; r < 3; r++) {
     setae_sweep *s = NULL;
@@ -211,7 +212,8 @@ static void lhs_should_hit_each_stratum_once(void) {
     CHECK(setae_sweep_set_lhs(s, N, seeds[r]) == SETAE_OK);
     CHECK(setae_sweep_prepare(s, 0, err, sizeof err) == SETAE_OK);
     CHECK(setae_sweep_npoints(s) == N && setae_sweep_is_lhs(s));
-    for (size_t i = 0; i < N; i++) setae_sweep_point(s, i, d[r][i]);
+    for (size_t i = 0; i < N; i++)
+      setae_sweep_point(s, i, d[r][i]);
     setae_sweep_free(&s);
   }
   int hit_v[N] = {0}, hit_t[N] = {0}, list_count[3] = {0};
@@ -221,11 +223,14 @@ static void lhs_should_hit_each_stratum_once(void) {
     int sv = (int)floor(qv * N), st = (int)floor(qt * N);
     if (sv >= 0 && sv < N) hit_v[sv]++;
     if (st >= 0 && st < N) hit_t[st]++;
-    for (int k = 0; k < 3; k++) list_count[k] += d1[i][2] == 0.01 * (k + 1);
+    for (int k = 0; k < 3; k++)
+      list_count[k] += d1[i][2] == 0.01 * (k + 1);
   }
-  for (int k = 0; k < N; k++) CHECK(hit_v[k] == 1 && hit_t[k] == 1);
+  for (int k = 0; k < N; k++)
+    CHECK(hit_v[k] == 1 && hit_t[k] == 1);
   /* the list: strata of 1/3 each hold 12 or 13 of the 37 samples */
-  for (int k = 0; k < 3; k++) CHECK(list_count[k] == 12 || list_count[k] == 13);
+  for (int k = 0; k < 3; k++)
+    CHECK(list_count[k] == 12 || list_count[k] == 13);
   CHECK(list_count[0] + list_count[1] + list_count[2] == N);
   CHECK(memcmp(d1, d2, sizeof d1) == 0);
   CHECK(memcmp(d1, d3, sizeof d1) != 0);
@@ -267,7 +272,8 @@ static setae_sweep *run(const char *scene, const char *const *vary, size_t nv, u
   setae_sweep *s = NULL;
   char err[512];
   int st = setae_sweep_create(sc, &s);
-  for (size_t k = 0; k < nv && !st; k++) st = setae_sweep_add_vary(s, vary[k], err, sizeof err);
+  for (size_t k = 0; k < nv && !st; k++)
+    st = setae_sweep_add_vary(s, vary[k], err, sizeof err);
   if (!st) st = setae_sweep_prepare(s, 0, err, sizeof err);
   if (!st) st = setae_sweep_set_threads(s, threads);
   if (!st) st = setae_sweep_run(s, err, sizeof err);
@@ -309,7 +315,8 @@ static void failed_point_should_be_a_row_without_numbers(void) {
     }
     CHECK(strstr(t, "# partial") == NULL);
     int lines = 0;
-    for (const char *p = t; *p; p++) lines += *p == '\n';
+    for (const char *p = t; *p; p++)
+      lines += *p == '\n';
     CHECK(lines == 4);
     free(t);
   }
@@ -332,7 +339,7 @@ static void rows_should_serialize_and_partial_maps_be_marked(void) {
   CHECK(setae_sweep_point_done(s, 2) && !setae_sweep_point_done(s, 0));
   CHECK(setae_sweep_ndone(s) == 1 && setae_sweep_nfailed(s) == 0);
   CHECK(setae_sweep_store_row(s, 2, buf, len) == SETAE_OK && setae_sweep_ndone(s) == 1);
-  CHECK(setae_sweep_store_row(s, 0, buf, len - 1) == SETAE_ERR_INVALID); /* no final NUL */
+  CHECK(setae_sweep_store_row(s, 0, buf, len - 1) == SETAE_ERR_INVALID);   /* no final NUL */
   CHECK(setae_sweep_store_row(s, 0, "ok\0\0key", 8) == SETAE_ERR_INVALID); /* key alone */
   CHECK(setae_sweep_store_row(s, 9, buf, len) == SETAE_ERR_INVALID);
   /* a row with a comma, a quote and blanks in its text is quoted */
@@ -461,7 +468,8 @@ int main(int argc, char **argv) {
   (void)put;
   (void)holds;
   static const char *files[] = {"f.csv", "p.csv", "a.csv", "b.csv"};
-  for (size_t k = 0; k < 4; k++) remove(at(files[k]));
+  for (size_t k = 0; k < 4; k++)
+    remove(at(files[k]));
   CHECK(entries() == 0);
   rmdir(dir);
   CHECK_DONE();

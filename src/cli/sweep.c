@@ -96,27 +96,36 @@ static int parse_args(int argc, char **argv, sweep_args *a, int quiet) {
                !strcmp(o, "--samples") || !strcmp(o, "--seed") || !strcmp(o, "--threads") ||
                !strcmp(o, "--rtol")) {
       if (!val) {
-        if (!quiet) fprintf(stderr, "setae sweep: %s needs a value (see 'setae sweep --help')\n", o);
+        if (!quiet)
+          fprintf(stderr, "setae sweep: %s needs a value (see 'setae sweep --help')\n", o);
         return EXIT_INPUT;
       }
       i++;
       const char *bad = NULL;
       if (!strcmp(o, "--vary")) {
-        if (a->nvary == SETAE_SWEEP_KEYS_MAX) bad = "at most 8 keys in one sweep";
-        else a->vary[a->nvary++] = val;
+        if (a->nvary == SETAE_SWEEP_KEYS_MAX)
+          bad = "at most 8 keys in one sweep";
+        else
+          a->vary[a->nvary++] = val;
       } else if (!strcmp(o, "--out")) {
         a->out = val;
       } else if (!strcmp(o, "--plot")) {
         a->plot = val;
       } else if (!strcmp(o, "--samples")) {
-        if (parse_uint(val, 1, 1e15, &v)) bad = "expected an integer >= 1";
-        else a->samples = (size_t)v;
+        if (parse_uint(val, 1, 1e15, &v))
+          bad = "expected an integer >= 1";
+        else
+          a->samples = (size_t)v;
       } else if (!strcmp(o, "--seed")) {
-        if (parse_uint(val, 0, 4294967295.0, &v)) bad = "expected an integer in [0, 4294967295]";
-        else a->seed = (unsigned long)v, seed_given = 1;
+        if (parse_uint(val, 0, 4294967295.0, &v))
+          bad = "expected an integer in [0, 4294967295]";
+        else
+          a->seed = (unsigned long)v, seed_given = 1;
       } else if (!strcmp(o, "--threads")) {
-        if (parse_uint(val, 1, 4096, &v)) bad = "expected an integer in [1, 4096]";
-        else a->threads = (unsigned)v;
+        if (parse_uint(val, 1, 4096, &v))
+          bad = "expected an integer in [1, 4096]";
+        else
+          a->threads = (unsigned)v;
       } else if (setae_parse_number(val, &a->rtol) != SETAE_NUMBER_OK || !(a->rtol >= 1e-14) ||
                  !(a->rtol <= 1e-2)) {
         bad = "expected a number in [1e-14, 1e-2]";
@@ -137,9 +146,13 @@ static int parse_args(int argc, char **argv, sweep_args *a, int quiet) {
       return EXIT_INPUT;
     }
   }
-  const char *missing = !a->scene ? "a SCENE file" : !a->nvary ? "--vary KEY=SPEC" : !a->out ? "--out MAP.csv" : NULL;
+  const char *missing = !a->scene   ? "a SCENE file"
+                        : !a->nvary ? "--vary KEY=SPEC"
+                        : !a->out   ? "--out MAP.csv"
+                                    : NULL;
   if (missing) {
-    if (!quiet) fprintf(stderr, "setae sweep: %s is required (see 'setae sweep --help')\n", missing);
+    if (!quiet)
+      fprintf(stderr, "setae sweep: %s is required (see 'setae sweep --help')\n", missing);
     return EXIT_INPUT;
   }
   if (seed_given && !a->samples) {
@@ -230,8 +243,10 @@ static int failed_point(const setae_sweep *s, size_t i) {
 }
 
 static void put_num(FILE *f, double v) {
-  if (isfinite(v)) fprintf(f, "%.10g", v);
-  else fputs("NaN", f);
+  if (isfinite(v))
+    fprintf(f, "%.10g", v);
+  else
+    fputs("NaN", f);
 }
 
 static int plot_1d(FILE *f, const map_plot *m) {
@@ -300,7 +315,8 @@ static int plot_2d(FILE *f, const map_plot *m) {
   fputc('\n', f);
   if (m->log_x) fputs("set logscale x\n", f);
   if (m->log_y) fputs("set logscale y\n", f);
-  fprintf(f, "set title 'Q_pulloff: %zu points, %zu failed (red crosses); black lines: contours'\n", n, nfail);
+  fprintf(f, "set title 'Q_pulloff: %zu points, %zu failed (red crosses); black lines: contours'\n",
+          n, nfail);
   fputs("unset key\nset autoscale fix\nset palette rgbformulae 33,13,10\n"
         "set cblabel 'Q_pulloff'\n",
         f);
@@ -308,15 +324,19 @@ static int plot_2d(FILE *f, const map_plot *m) {
                                "title 'failed'"
                              : "";
   if (lhs) {
-    fprintf(f, "set view map\nsplot $grid using 1:2:3 with points pt 7 ps 1.5 palette "
-               "title 'Q_pulloff'%s\n", failed);
+    fprintf(f,
+            "set view map\nsplot $grid using 1:2:3 with points pt 7 ps 1.5 palette "
+            "title 'Q_pulloff'%s\n",
+            failed);
   } else {
     fputs("set contour base\nset cntrparam levels auto 10\nunset surface\nset table $cont\n"
           "splot $grid using 1:2:3 with lines notitle\nunset table\nunset contour\nset surface\n"
           "set pm3d map\n",
           f);
-    fprintf(f, "splot $grid using 1:2:3 with pm3d notitle, $cont using 1:2:3 with lines "
-               "lc rgb 'black' title 'contours'%s\n", failed);
+    fprintf(f,
+            "splot $grid using 1:2:3 with pm3d notitle, $cont using 1:2:3 with lines "
+            "lc rgb 'black' title 'contours'%s\n",
+            failed);
   }
   return ferror(f) ? 1 : 0;
 }
@@ -389,14 +409,17 @@ static int build(const sweep_args *a, setae_scene **scene, setae_sweep **sw, int
     }
     return st == SETAE_ERR_NOMEM ? EXIT_SOLVER : EXIT_INPUT;
   }
-  for (size_t k = 0; k < a->nvary && !st; k++) st = setae_sweep_add_vary(*sw, a->vary[k], err, sizeof err);
+  for (size_t k = 0; k < a->nvary && !st; k++)
+    st = setae_sweep_add_vary(*sw, a->vary[k], err, sizeof err);
   if (!st && a->samples) st = setae_sweep_set_lhs(*sw, a->samples, a->seed);
   if (!st) st = setae_sweep_prepare(*sw, a->force, err, sizeof err);
   if (!st && a->threads) st = setae_sweep_set_threads(*sw, a->threads);
   if (st) {
     if (!quiet) {
-      if (st == SETAE_ERR_NOMEM) fprintf(stderr, "setae sweep: out of memory\n");
-      else cli_report("setae sweep", err);
+      if (st == SETAE_ERR_NOMEM)
+        fprintf(stderr, "setae sweep: out of memory\n");
+      else
+        cli_report("setae sweep", err);
     }
     return st == SETAE_ERR_NOMEM ? EXIT_SOLVER : EXIT_INPUT;
   }
@@ -436,8 +459,10 @@ static int finish(const sweep_args *a, const setae_sweep *s, int run_st, const c
   if (code) return code;
   printf("points = %zu\npoints_done = %zu\npoints_failed = %zu\n", n, done, failed);
   if (failed)
-    fprintf(stderr, "setae sweep: %zu of %zu points failed (their status and message are in the "
-                    "map)\n", failed, done);
+    fprintf(stderr,
+            "setae sweep: %zu of %zu points failed (their status and message are in the "
+            "map)\n",
+            failed, done);
   if (done < n) {
     char b[1024];
     fprintf(stderr, "setae sweep: interrupted: %s holds %zu of %zu points (marked partial)\n",

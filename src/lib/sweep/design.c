@@ -1,4 +1,5 @@
-/* design.c: a sweep's keys, their SPECs, and the design (grid or Latin hypercube) of setae/sweep.h. */
+/* design.c: a sweep's keys, their SPECs, and its design (grid or Latin hypercube). */
+ */
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
 #include <math.h>
@@ -18,7 +19,8 @@ static int fail(char *err, size_t errlen, const char *fmt, const char *a, const 
   return SETAE_ERR_INVALID;
 }
 
-/* The count n of a range: an integer >= 1 written as a number (setae_parse_number), at most 1e15. */
+/* The count n of a range: an integer >= 1 written as a number (setae_parse_number), at most 1e15.
+ */
 static int parse_count(const char *t, size_t *n) {
   double v;
   if (setae_parse_number(t, &v) != SETAE_NUMBER_OK || !(v >= 1) || v > 1e15 || v != floor(v))
@@ -48,7 +50,8 @@ int setae_sweep_spec_parse(const char *spec, setae_sweep_spec *out, char *err, s
   if (!spec || !out) return fail(err, errlen, expect, "(null)", NULL);
   char buf[512];
   size_t len = strlen(spec);
-  if (len == 0 || len >= sizeof buf) return fail(err, errlen, expect, len ? "(too long)" : "", NULL);
+  if (len == 0 || len >= sizeof buf)
+    return fail(err, errlen, expect, len ? "(too long)" : "", NULL);
   memcpy(buf, spec, len + 1);
   setae_sweep_spec o = {SETAE_SWEEP_LIST, NAN, NAN, 0, NULL};
   if (strchr(buf, ':')) {
@@ -59,8 +62,7 @@ int setae_sweep_spec_parse(const char *spec, setae_sweep_spec *out, char *err, s
       p = strchr(p, ':');
       if (p) *p++ = 0;
     }
-    if (np < 3 || np > 4 || strchr(part[np - 1], ':'))
-      return fail(err, errlen, expect, spec, NULL);
+    if (np < 3 || np > 4 || strchr(part[np - 1], ':')) return fail(err, errlen, expect, spec, NULL);
     if (np == 4 && strcmp(part[3], "log") != 0)
       return fail(err, errlen, "expected 'log' after a:b:n, got '%s'%s", part[3], NULL);
     o.kind = np == 4 ? SETAE_SWEEP_LOG : SETAE_SWEEP_LINEAR;
@@ -78,7 +80,8 @@ int setae_sweep_spec_parse(const char *spec, setae_sweep_spec *out, char *err, s
       return fail(err, errlen, "a range of n > 1 values needs a != b, got %s%s", spec, NULL);
   } else {
     size_t n = 1;
-    for (const char *p = buf; *p; p++) n += *p == ',';
+    for (const char *p = buf; *p; p++)
+      n += *p == ',';
     o.values = malloc(n * sizeof *o.values);
     if (!o.values) return SETAE_ERR_NOMEM;
     char *p = buf;
@@ -87,8 +90,9 @@ int setae_sweep_spec_parse(const char *spec, setae_sweep_spec *out, char *err, s
       if (c) *c = 0;
       if (setae_parse_number(p, &o.values[k]) != SETAE_NUMBER_OK) {
         free(o.values);
-        return fail(err, errlen, *p ? "list: expected a finite number, got '%s'%s"
-                                    : "list: an empty value%s%s", p, NULL);
+        return fail(err, errlen,
+                    *p ? "list: expected a finite number, got '%s'%s" : "list: an empty value%s%s",
+                    p, NULL);
       }
       p = c ? c + 1 : p + strlen(p);
     }
@@ -125,9 +129,11 @@ void setae_sweep_free(setae_sweep **sp) {
     setae_sweep_spec_clear(&s->specs[k]);
   }
   if (s->rows)
-    for (size_t i = 0; i < s->npoints; i++) setae_sweep_row_free(s->rows[i]);
+    for (size_t i = 0; i < s->npoints; i++)
+      setae_sweep_row_free(s->rows[i]);
   free(s->rows);
-  for (size_t k = 0; k < s->nschemas; k++) free(s->schemas[k].keys);
+  for (size_t k = 0; k < s->nschemas; k++)
+    free(s->schemas[k].keys);
   free(s->schemas);
   free(s->design);
   setae_scene_free(&s->scene);
@@ -213,7 +219,8 @@ static int build_lhs(setae_sweep *s) {
   }
   gsl_rng_set(r, s->seed);
   for (size_t k = 0; k < d; k++) {
-    for (size_t i = 0; i < N; i++) perm[i] = i;
+    for (size_t i = 0; i < N; i++)
+      perm[i] = i;
     gsl_ran_shuffle(r, perm, N, sizeof *perm);
     for (size_t i = 0; i < N; i++) {
       double q = ((double)perm[i] + gsl_rng_uniform(r)) / (double)N;
@@ -236,14 +243,18 @@ int setae_sweep_prepare(setae_sweep *s, int force, char *err, size_t errlen) {
     n = s->samples;
   } else {
     for (size_t k = 0; k < s->nkeys; k++) {
-      if (s->specs[k].n > SIZE_MAX / n) overflow = 1;
-      else n *= s->specs[k].n;
+      if (s->specs[k].n > SIZE_MAX / n)
+        overflow = 1;
+      else
+        n *= s->specs[k].n;
     }
   }
   if (overflow || (n > SETAE_SWEEP_POINTS_MAX && (!force || n > SIZE_MAX / sizeof(void *) / 4))) {
     char nb[64];
-    if (overflow) snprintf(nb, sizeof nb, "more than %zu", (size_t)SIZE_MAX);
-    else snprintf(nb, sizeof nb, "%zu", n);
+    if (overflow)
+      snprintf(nb, sizeof nb, "more than %zu", (size_t)SIZE_MAX);
+    else
+      snprintf(nb, sizeof nb, "%zu", n);
     if (err && errlen)
       snprintf(err, errlen, "the %s has %s points, more than %u; give --force to run it%s",
                s->lhs ? "design" : "grid", nb, SETAE_SWEEP_POINTS_MAX,

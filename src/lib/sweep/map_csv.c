@@ -11,7 +11,8 @@
 static void put_field(FILE *f, const char *t) {
   size_t n = strlen(t);
   int q = n && (t[0] == ' ' || t[0] == '\t' || t[n - 1] == ' ' || t[n - 1] == '\t');
-  for (const char *p = t; *p && !q; p++) q = *p == ',' || *p == '"' || *p == '\r' || *p == '\n';
+  for (const char *p = t; *p && !q; p++)
+    q = *p == ',' || *p == '"' || *p == '\r' || *p == '\n';
   if (!q) {
     fputs(t, f);
     return;
@@ -37,7 +38,8 @@ typedef struct {
 static void columns_free(columns *c) {
   free(c->cols);
   if (c->map)
-    for (size_t k = 0; k < c->nmap; k++) free(c->map[k]);
+    for (size_t k = 0; k < c->nmap; k++)
+      free(c->map[k]);
   free(c->map);
 }
 
@@ -67,7 +69,8 @@ static int merge_schema(columns *c, const sweep_schema *sc) {
 
 static int build_columns(const setae_sweep *s, columns *c) {
   size_t total = 0;
-  for (size_t k = 0; k < s->nschemas; k++) total += s->schemas[k].nkeys;
+  for (size_t k = 0; k < s->nschemas; k++)
+    total += s->schemas[k].nkeys;
   c->cols = malloc((total ? total : 1) * sizeof *c->cols);
   c->map = calloc(s->nschemas ? s->nschemas : 1, sizeof *c->map);
   c->ncols = 0;
@@ -132,7 +135,8 @@ static int write_map(FILE *f, const void *ctx, char *err, size_t errlen) {
     put_field(f, r->status);
     fputc(',', f);
     put_field(f, r->message);
-    for (size_t j = 0; j < c.ncols; j++) cell[j] = NULL;
+    for (size_t j = 0; j < c.ncols; j++)
+      cell[j] = NULL;
     if (r->schema != SIZE_MAX) {
       const char *v = r->values;
       for (size_t j = 0; j < r->nvalues; j++, v += strlen(v) + 1)

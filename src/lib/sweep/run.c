@@ -36,6 +36,7 @@ typedef struct {
   char *p;
   size_t len, cap;
   int oom;
+  char bad[96]; /* the first number of the summary that is infinite ("" if none) */
 } strbuf;
 
 static void sb_put(strbuf *b, const char *t) {
@@ -43,7 +44,8 @@ static void sb_put(strbuf *b, const char *t) {
   if (b->oom) return;
   if (b->len + n > b->cap) {
     size_t c = b->cap ? 2 * b->cap : 1024;
-    while (c < b->len + n) c *= 2;
+    while (c < b->len + n)
+      c *= 2;
     char *q = realloc(b->p, c);
     if (!q) {
       b->oom = 1;
@@ -68,10 +70,15 @@ static void format_number(char *out, size_t outlen, double v) {
   }
 }
 
-void setae_sweep_format_number(char *out, size_t outlen, double v) { format_number(out, outlen, v); }
+void setae_sweep_format_number(char *out, size_t outlen, double v) {
+  format_number(out, outlen, v);
+}
 
 static void v_number(void *ctx, const char *key, double v) {
   char b[40];
+  strbuf *sb = ctx;
+  if (isinf(v) && !sb->bad[0])
+    snprintf(sb->bad, sizeof sb->bad, "%.60s = %s is not finite", key, v > 0 ? "inf" : "-inf");
   format_number(b, sizeof b, v);
   sb_put(ctx, key);
   sb_put(ctx, b);
@@ -117,6 +124,10 @@ static int run_scene(const setae_scene *sc, strbuf *b) {
       sb_put(b, "ok");
       sb_put(b, "");
       setae_discrete_summary_visit(sc, d, &v);
+      if (b->bad[0]) {
+        st = SETAE_ERR_INVALID;
+        snprintf(msg, sizeof msg, "%s", b->bad);
+      }
     }
     setae_discrete_free(&d);
     return st ? failed_row(b, st, msg) : (b->oom ? SETAE_ERR_NOMEM : SETAE_OK);
@@ -133,6 +144,10 @@ static int run_scene(const setae_scene *sc, strbuf *b) {
     sb_put(b, "ok");
     sb_put(b, "");
     setae_summary_visit(sc, sv, &v);
+    if (b->bad[0]) {
+      st = SETAE_ERR_INVALID;
+      snprintf(msg, sizeof msg, "%s", b->bad);
+    }
   }
   setae_solver_free(&sv);
   return st ? failed_row(b, st, msg) : (b->oom ? SETAE_ERR_NOMEM : SETAE_OK);
@@ -144,7 +159,7 @@ int setae_sweep_run_point(const setae_sweep *s, size_t i, char **buf, size_t *le
   *len = 0;
   double x[SETAE_SWEEP_KEYS_MAX];
   setae_sweep_point(s, i, x);
-  strbuf b = {NULL, 0, 0, 0};
+  strbuf b = {NULL, 0, 0, 0, ""};
   int st = SETAE_OK;
   setae_scene *sc = setae_scene_clone(s->scene);
   if (!sc) {
@@ -350,7 +365,8 @@ int setae_sweep_run(setae_sweep *s, char *err, size_t errlen) {
       for (; started < nt; started++)
         if (pthread_create(&th[started], NULL, worker, &R) != 0) break;
     if (started == 0) worker(&R); /* no thread could start: run on this one */
-    for (unsigned k = 0; k < started; k++) pthread_join(th[k], NULL);
+    for (unsigned k = 0; k < started; k++)
+      pthread_join(th[k], NULL);
     free(th);
   }
   if (atomic_load(&R.nomem)) {
