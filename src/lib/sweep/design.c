@@ -1,5 +1,4 @@
 /* design.c: a sweep's keys, their SPECs, and its design (grid or Latin hypercube). */
- */
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
 #include <math.h>
