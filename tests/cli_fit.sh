@@ -69,6 +69,7 @@ bad 2 "material.nu" "$S" "$T/q.csv" --vary material.nu
 printf 'delta,Q\n0.5,1\n0.4,2\n' >"$T/far.csv"
 bad 2 "not reached" "$S" "$T/far.csv" --vary adhesion.p_c --out "$T/o.ini"
 bad 2 "force" "$SRC/models/fibrillar_force_slp.ini" "$T/d_slow.csv" --vary adhesion.dl_max
+bad 2 "discrete" "$SRC/models/discrete_sphere_halfspace.ini" "$T/q.csv" --vary adhesion.P_c
 printf 't,Q\n1,1\n1,2\n' >"$T/dup.csv"
 bad 2 "dup.csv:3: column t" "$S" "$T/dup.csv" --vary adhesion.p_c
 # a start 3x off in the wrong corner runs off to the elastic limit: a failed fit, named

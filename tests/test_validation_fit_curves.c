@@ -282,10 +282,12 @@ static void scene_edit_should_cover_the_shipped_scenes(const char *dir) {
       "fibrillar_force_creep.ini", "fibrillar_force_slp.ini", "fibrillar_force_table.ini",
       "fibrillar_ramp.ini", "fibrillar_step.ini", "pc_winkler.ini", "schapery_standard_solid.ini",
       "schapery_winkler.ini", "winkler_none.ini", "winkler_slp.ini", "winkler_table_ramp.ini",
-      "slp_standard_solid.ini", "fig2_eps1_5.ini", "fig3_eps0_1.ini"};
-  static const char *const all[] = {"adhesion.p_c", "adhesion.dl_max", "foundation.k_inf",
-                                    "material.rho", "material.tau", "protocol.t_hold",
-                                    "protocol.V"};
+      "slp_standard_solid.ini", "fig2_eps1_5.ini", "fig3_eps0_1.ini",
+      "discrete_sphere_halfspace.ini", "discrete_flat_layer.ini"};
+  static const char *const all[] = {
+      "adhesion.p_c", "adhesion.dl_max", "foundation.k_inf", "material.rho", "material.tau",
+      "protocol.t_hold", "protocol.V", "protocol.delta_max", "protocol.Q_max", "adhesion.P_c",
+      "foundation.E_inf", "foundation.b", "foundation.l", "foundation.spacing"};
   int edits = 0;
   for (size_t f = 0; f < sizeof names / sizeof names[0]; f++) {
     char path[1024], err[400];
@@ -293,10 +295,10 @@ static void scene_edit_should_cover_the_shipped_scenes(const char *dir) {
     setae_scene *sc = load(dir, names[f]);
     CHECK(sc != NULL);
     if (!sc) continue;
-    const char *keys[7];
-    double v[7];
+    const char *keys[14];
+    double v[14];
     size_t n = 0;
-    for (size_t i = 0; i < 7; i++) {
+    for (size_t i = 0; i < sizeof all / sizeof all[0]; i++) {
       double x;
       if (setae_scene_get_param(sc, all[i], &x, err, sizeof err) != SETAE_OK) continue;
       keys[n] = all[i];

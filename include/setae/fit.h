@@ -138,7 +138,7 @@ int setae_fit_nnls(size_t m, size_t n, const double A[], const double b[], doubl
 int setae_fit_output_add(setae_output *o, const char *path, const setae_fit_result *r,
                          const char *comment, char *err, size_t errlen);
 
-/* ---- Part 2: scene parameters fitted to a measured force curve Q(t) ---- */
+/* ---- Part 2: scene parameters fitted to measured force curves Q(t) or Q(delta) ---- */
 
 struct setae_scene;
 
@@ -166,7 +166,7 @@ int setae_scene_set_param(struct setae_scene *s, const char *key, double value, 
 int setae_scene_get_param(const struct setae_scene *s, const char *key, double *value, char *err,
                           size_t errlen);
 
-/* The most parameters one fit varies (there are 7 keys), and the most curves one fit takes. */
+/* The most parameters one fit varies (of the keys above), and the most curves one fit takes. */
 #define SETAE_SCENE_FIT_MAX 7
 #define SETAE_FIT_SETS_MAX 16
 
@@ -298,7 +298,8 @@ typedef struct {
  * n <= nvary, unknown / inapplicable / repeated key, a start the scene refuses, a Q(delta)
  * curve on a force-controlled scene or beyond the protocol, sigma weights without sigma:
  * message says which), SETAE_ERR_SOLVER (the run at the start failed, or GSL failed, or no
- * statistics at the end point), SETAE_ERR_NOMEM. opt may be NULL (defaults). The fit is local:
+ * statistics at the end point), SETAE_ERR_UNSUPPORTED (a discrete scene: the fit runs the
+ * homogenized model), SETAE_ERR_NOMEM. opt may be NULL (defaults). The fit is local:
  * a start in another basin converges there (see rms_scaled). */
 int setae_fit_scenes(size_t nsets, const setae_fit_set sets[], size_t nvary,
                      const char *const keys[], const double start[],

@@ -22,7 +22,8 @@ static const char *usage_fit =
     "the weighted residuals (Q_model - Q)/w (trust region, finite-difference Jacobian, one\n"
     "homogenized run per curve and evaluation, parameters in log so they stay positive).\n"
     "Keys: adhesion.p_c, adhesion.dl_max, foundation.k_inf, material.rho, material.tau\n"
-    "(standard solid), protocol.t_hold, protocol.V (step-hold-retract).\n"
+    "(standard solid), protocol.t_hold, protocol.V, protocol.delta_max, protocol.Q_max\n"
+    "(step-hold-retract). Homogenized scenes only (winkler, fibrillar).\n"
     "\n"
     "  --vary KEYS     the parameters to fit (comma-separated, at most 7; required)\n"
     "  --start VALUES  their start values (default: the first scene's own)\n"
@@ -289,7 +290,7 @@ int cli_fit(int argc, char **argv) {
     int st = setae_fit_scenes(a.nsets, sets, p, (const char *const *)keys, start, &opt, &r);
     if (st != SETAE_OK) {
       cli_report("setae fit", r.message);
-      code = st == SETAE_ERR_INVALID ? EXIT_INPUT : EXIT_SOLVER;
+      code = st == SETAE_ERR_INVALID || st == SETAE_ERR_UNSUPPORTED ? EXIT_INPUT : EXIT_SOLVER;
     } else if (!r.converged) {
       a.plot = NULL; /* a fit that failed is not a result: no files */
       a.out = NULL;

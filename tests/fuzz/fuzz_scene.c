@@ -81,16 +81,17 @@ static int within_limits(const setae_scene *s) {
  * 1.5x its value (a value the setter refuses is skipped), must give a text that loads and reads
  * back (setae_scene_edit_mem checks that itself and must not fail on a scene it can load) */
 static void edit_round_trip(const setae_scene *s, const char *data, size_t size) {
-  static const char *const all[] = {"adhesion.p_c",   "adhesion.dl_max", "foundation.k_inf",
-                                    "material.rho",   "material.tau",    "protocol.t_hold",
-                                    "protocol.V"};
-  const char *keys[7];
-  double v[7];
+  static const char *const all[] = {
+      "adhesion.p_c", "adhesion.dl_max", "foundation.k_inf", "material.rho", "material.tau",
+      "protocol.t_hold", "protocol.V", "protocol.delta_max", "protocol.Q_max", "adhesion.P_c",
+      "foundation.E_inf", "foundation.b", "foundation.l", "foundation.spacing"};
+  const char *keys[14];
+  double v[14];
   size_t n = 0;
   char err[512];
   setae_scene *c = setae_scene_clone(s);
   if (!c) return;
-  for (size_t i = 0; i < 7; i++) {
+  for (size_t i = 0; i < sizeof all / sizeof all[0]; i++) {
     double x;
     if (setae_scene_get_param(c, all[i], &x, err, sizeof err) != SETAE_OK) continue;
     x *= strcmp(all[i], "material.rho") ? 1.5 : 0.5;

@@ -353,6 +353,12 @@ static int check_input(size_t nsets, const setae_fit_set sets[], size_t nvary,
       snprintf(r->message, sizeof r->message, "%sno scene or no data", cn);
       return SETAE_ERR_INVALID;
     }
+    if (setae_scene_foundation(sets[i].scene) == SETAE_FOUNDATION_DISCRETE) {
+      snprintf(r->message, sizeof r->message,
+               "%sa discrete pillar array: the fit runs the homogenized model (winkler or "
+               "fibrillar scenes)", cn);
+      return SETAE_ERR_UNSUPPORTED;
+    }
     double scale = 0;
     for (size_t k = 0; k < c->n; k++) {
       const double x = c->x[k];
