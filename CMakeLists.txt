@@ -53,6 +53,12 @@ set_target_properties(setae_cli PROPERTIES OUTPUT_NAME setae)
 target_link_libraries(setae_cli PRIVATE setae)
 setae_warnings(setae_cli)
 
+# --- cJSON for 'setae formulas --format json' (issue 13; the integrator unifies this block with
+# the one of 'setae run --format json') ---
+pkg_check_modules(CJSON_FORMULAS REQUIRED IMPORTED_TARGET libcjson)
+target_link_libraries(setae_cli PRIVATE PkgConfig::CJSON_FORMULAS)
+# --- end cJSON (issue 13) ---
+
 enable_testing()
 add_subdirectory(tests)
 if(SETAE_FUZZ)

@@ -2,7 +2,7 @@
 # deps.sh: installs the Debian packages setae needs, if any is missing (run as root).
 # With --dev also what the full test run needs: clang and its runtime (libFuzzer, sanitizers).
 set -euo pipefail
-pkgs=(cmake make gcc pkg-config libsundials-dev libgsl-dev libinih-dev libfftw3-dev gnuplot-nox)
+pkgs=(cmake make gcc pkg-config libsundials-dev libgsl-dev libinih-dev libfftw3-dev gnuplot-nox libcjson-dev jq)
 if [ "${1:-}" = "--dev" ]; then pkgs+=(clang-14 libclang-rt-14-dev); fi
 missing=()
 for p in "${pkgs[@]}"; do

@@ -63,4 +63,8 @@ int cli_material(int argc, char **argv);
  * Returns the exit status. */
 int cli_fit(int argc, char **argv);
 
+/* 'setae formulas SCENE [--format text|json]' (src/cli/formulas.c): ARGV after "formulas".
+ * Returns the exit status. */
+int cli_formulas(int argc, char **argv);
+
 #endif

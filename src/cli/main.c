@@ -54,6 +54,8 @@ static const char *usage_main =
     "                                    fit a Prony material to E(t) or E', E'' (DMA) data\n"
     "  fit SCENE DATA.csv --vary KEY[,KEY...] [--start V[,V...]] [--rtol X]\n"
     "                                    fit scene parameters to a force curve Q(t)\n"
+    "  formulas SCENE [--format text|json]\n"
+    "                                    the paper's closed forms, the converged answer, a verdict\n"
     "\n"
     "options:\n"
     "  -h, --help      this help; 'setae run --help' for the run command, 'setae material\n"
@@ -885,6 +887,8 @@ int main(int argc, char **argv) {
     code = cli_material(argc - 2, argv + 2);
   } else if (!strcmp(argv[1], "fit")) {
     code = cli_fit(argc - 2, argv + 2);
+  } else if (!strcmp(argv[1], "formulas")) {
+    code = cli_formulas(argc - 2, argv + 2);
   } else {
     fprintf(stderr, "setae: unknown command '%s' (see 'setae --help')\n", ESC(b, argv[1]));
     return EXIT_INPUT;

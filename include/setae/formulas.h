@@ -1,0 +1,196 @@
+/* setae/formulas.h: the paper's closed-form results next to the converged numerics, with a
+ * verdict on whether each can be trusted at the scene's parameters (issue 13).
+ *
+ * Scope: a homogenized scene (Winkler or fibrillar foundation, k_inf [pressure/length]) with a
+ * sphere R, the step-hold-retract protocol under displacement control (eq. 54: a step delta00 held
+ * to t_m, retracted at speed V) and either
+ *   law slp      : the exact results of Section 2 (eqs. 4-6, 9, 90 with gamma = 1), any material;
+ *   law schapery : the fast-unloading asymptotics of Section 5 (eqs. 61-90), with the critical
+ *                  pressure p_c and pbar_c = p_c/k_inf [length] (b Gc/(chi E_inf) = (p_c/E_inf)^2,
+ *                  chi an area: validation/ERRATA.md E3).
+ * Every other scene (law none or pc, force control, a table, a discrete array) has no formula;
+ * setae_formulas_create then succeeds and setae_formulas_nrows is 0, with the reason in
+ * setae_formulas_why_none.
+ *
+ * The Section 5 formulas as used here (Q_s = pi k_inf R delta00^2, a_m^2 = 2 R delta00,
+ * D = t_inc - t_m, D0 = sqrt(rho) pbar_c/V, T = rho delta00/V):
+ *   eq. 61  int_0^D Phi(D - u) Psi(u) int_0^u Psi du = pbar_c^2/(2 V^2)   (exact; Phi(t_inc - tau),
+ *           ERRATA E5), solved by GSL quadrature and Brent;
+ *   eq. 69  D = D0 (eps read as eps1, ERRATA E7);
+ *   eq. 79  a^2 = a_m^2 (1 - V (t - t_inc)/(rho delta00)), t_inc from eq. 69; compared at the
+ *           half-debonding time t_h = t_m + D0 + T/2 of the formula (a = a_m/sqrt 2);
+ *   eq. 85  Q_off = Q(t_inc) = Q(t_m) - pi a_m^2 p_c/sqrt(rho), with eq. 86 Q(t_m) = Q_s: the
+ *           pull-off force only for pbar_c >= sqrt(rho) delta00 (ERRATA E8);
+ *   E8      below that threshold the pull-off is smooth, Q_off = -pi k_inf R pbar_c^2/rho (derived
+ *           in ERRATA E8, not in the paper);
+ *   eq. 87  delta0(t_inc) = delta00 - sqrt(rho) pbar_c;
+ *   eq. 89  t_end - t_inc = T; with eq. 69, t_end - t_m = D0 + T;
+ *   eq. 90  gamma = 1/rho, the slope of (a_m^2 - a^2)/a_m^2 against V (t - t_inc)/delta00
+ *           (least squares over the converged (t_inc, t_end)).
+ * Prony materials: every formula above is stated in terms of rho = Phi(0) = 1/Psi(0) only, and
+ * eq. 61 takes the spectrum's Phi and Psi, so they are used as they stand. Eq. 65's eta (stated
+ * only for the standard solid, "1/eta proportional to tau_R") is read as the spectrum's initial
+ * slope eta = -Psi'(0)/Psi(0) = Phi'(0)/Phi(0) = rho sum g_i/tau_i (= (1 - rho)/tau_R for the
+ * standard solid), and tau_R as sum g_i tau_i/sum g_i (the summary's tau_R).
+ *
+ * The validity criterion (measured in validation/README.md, "Issue 13", from the maps of
+ * validation/bench/formulas_map.c; tested by tests/test_validation_formulas.c). Small parameters:
+ *   eps1 = delta00/(V tau_R) (eq. 10);
+ *   etaD0 = eta D0 (= (1 - rho) sqrt(rho) (pbar_c/delta00) eps1 for the standard solid);
+ *   mu_inc = 1 - rho Psi(D0), the fraction of the glassy modulus relaxed over the incubation
+ *            (= etaD0 to first order; smaller for broad spectra, whose fast terms saturate);
+ *   mu_end = 1 - rho Psi(D0 + T), the same over incubation and debonding;
+ *   dwell = Psi(t_m) - 1 = sum g_i exp(-t_m/tau_i), the long-dwell error (ERRATA E9).
+ * The predicted error of each formula is
+ *   eq. 69        E = mu_inc/3                     (first order: D = D0 (1 + eta D0/3), E7)
+ *   eq. 87        E = (mu_inc/3) sqrt(rho) P/|1 - sqrt(rho) P|,  P = pbar_c/delta00
+ *   eq. 85        E = mu_end + dwell                (above the threshold; below it, "does not
+ *                                                  apply: below the strong-adhesion threshold")
+ *   E8            E = mu_end + dwell                (below the threshold only)
+ *   eq. 89        E = mu_end + (1 + 1/rho) dwell
+ *   eq. 89 + 69   E = mu_end + (1 + 1/rho) dwell
+ *   eq. 79        E = mu_end (1 + sqrt(rho) P/rho) + dwell/rho
+ *   eq. 90        E = mu_end + dwell/rho
+ *   eq. 86        E = dwell/(1 + dwell)             (exact: Q(t_m) = Q_s Psi(t_m))
+ *   eq. 61 and the Section 2 results: exact (E = 0).
+ * Verdict: "holds" if E <= 1e-2, "rough" if E <= 1e-1, else "does not apply", with the reason:
+ * the largest contribution to E ("outside the fast-unloading regime" for mu, "short dwell" for
+ * dwell), or the threshold. The coefficients of mu are first-order estimates that the maps bound
+ * from above (the criterion is conservative: a formula it calls "holds" is within 1 %); see
+ * validation/README.md for where they are sharp and where conservative. */
+#ifndef SETAE_FORMULAS_H
+#define SETAE_FORMULAS_H
+
+#include <stddef.h>
+
+#include "setae/material.h"
+#include "setae/scene.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum {
+  /* Section 5, law schapery */
+  SETAE_FORMULA_EQ61 = 0,  /* t_inc - t_m, exact quadrature */
+  SETAE_FORMULA_EQ69,      /* t_inc - t_m = sqrt(rho) pbar_c/V */
+  SETAE_FORMULA_EQ79,      /* a(t_h) = a_m/sqrt(2) */
+  SETAE_FORMULA_EQ85,      /* Q_off = Q_s - pi a_m^2 p_c/sqrt(rho) */
+  SETAE_FORMULA_E8,        /* Q_off = -pi k_inf R pbar_c^2/rho (below the threshold) */
+  SETAE_FORMULA_EQ86,      /* Q(t_m) = Q_s */
+  SETAE_FORMULA_EQ87,      /* delta0(t_inc) = delta00 - sqrt(rho) pbar_c */
+  SETAE_FORMULA_EQ89,      /* t_end - t_inc = rho delta00/V */
+  SETAE_FORMULA_EQ89_69,   /* t_end - t_m = (sqrt(rho) pbar_c + rho delta00)/V */
+  SETAE_FORMULA_EQ90,      /* gamma = 1/rho */
+  /* Section 2, law slp: exact */
+  SETAE_FORMULA_SLP_TINC,  /* eqs. 5, 9: t_inc - t_m = dl_max/V */
+  SETAE_FORMULA_SLP_QM,    /* eq. 4 at t_m: Q(t_m) = Q_s Psi(t_m) */
+  SETAE_FORMULA_SLP_QINC,  /* eq. 4 at t_inc */
+  SETAE_FORMULA_SLP_QOFF,  /* eq. 4: the global minimum of Q (kink or smooth) */
+  SETAE_FORMULA_SLP_A,     /* eq. 6: a(t_h) = a_m/sqrt(2), t_h = t_inc + delta00/(2V) */
+  SETAE_FORMULA_SLP_TEND,  /* t_end - t_m = (dl_max + delta00)/V */
+  SETAE_FORMULA_SLP_DEND,  /* delta0(t_end) = -dl_max */
+  SETAE_FORMULA_SLP_EQ90,  /* gamma = 1 */
+  SETAE_FORMULA_COUNT
+} setae_formula_id;
+
+typedef enum {
+  SETAE_VERDICT_HOLDS = 0,         /* predicted error <= 1 % */
+  SETAE_VERDICT_ROUGH = 1,         /* <= 10 % */
+  SETAE_VERDICT_DOES_NOT_APPLY = 2 /* > 10 %, or outside the formula's statement */
+} setae_verdict;
+
+/* Static name: "holds", "rough", "does not apply". */
+const char *setae_verdict_name(setae_verdict v);
+
+/* The parameters the formulas and the criterion need (times, lengths, forces in the scene's
+ * units). */
+typedef struct {
+  int law;          /* SETAE_ADHESION_SCHAPERY or SETAE_ADHESION_SLP */
+  double k_inf, R;  /* [pressure/length], [length] */
+  double delta00, t_m, V;
+  double p_c;       /* schapery [pressure] (NaN for slp) */
+  double dl_max;    /* slp [length] (NaN for schapery) */
+  /* derived */
+  double rho, tau_R, eta;        /* eta = rho sum g_i/tau_i [1/time] */
+  double pbar_c, P;              /* p_c/k_inf [length], pbar_c/delta00 */
+  double threshold;              /* sqrt(rho): the strong-adhesion threshold of P (eq. 85) */
+  double eps1, D0, T, etaD0;     /* eq. 10; sqrt(rho) pbar_c/V; rho delta00/V; eta D0 */
+  double mu_inc, mu_end, dwell;  /* see the header comment */
+  double a_m, Q_s;               /* sqrt(2 R delta00), pi k_inf R delta00^2 */
+} setae_formulas_params;
+
+/* The parameters of a step-hold-retract, displacement-controlled Schapery (p_c [pressure]) or
+ * SLP (dl_max [length]) problem with material m; out is filled (derived fields included).
+ * SETAE_ERR_INVALID for a NULL or non-finite argument or a value out of range. */
+int setae_formulas_params_set(const setae_material *m, int law, double k_inf, double R,
+                              double delta00, double t_m, double V, double p_c_or_dl_max,
+                              setae_formulas_params *out);
+
+/* The closed-form value of formula id (not eq. 61; see setae_formulas_eq61) at p, in the unit of
+ * setae_formulas_unit(id). NaN if id does not belong to p's law. */
+double setae_formulas_value(setae_formula_id id, const setae_formulas_params *p);
+
+/* Eq. 61 (read with Phi(t_inc - tau), ERRATA E5): D = t_inc - t_m from
+ * int_0^D Phi(D-u) Psi(u) int_0^u Psi dv du = pbar_c^2/(2 V^2), by GSL's adaptive quadrature
+ * (relative tolerance 1e-13) and Brent's method on log D (bracket from the bounds rho D^2/2 <= F
+ * <= D^2/(2 rho^2), ERRATA E6). Thread-safe (no static state). SETAE_ERR_ROOT if the root or the
+ * quadrature failed, SETAE_ERR_NOMEM. */
+int setae_formulas_eq61(const setae_material *m, double pbar_c, double V, double *D);
+/* The left side F(D) of eq. 61 (same quadrature); NaN on failure. */
+double setae_formulas_eq61_F(const setae_material *m, double D);
+
+/* The criterion: the predicted relative error of formula id at p (0 for the exact results),
+ * the verdict, and a static reason (never NULL). For eq. 85 below the threshold and E8 above it
+ * the verdict is "does not apply" whatever the error. */
+setae_verdict setae_formulas_judge(setae_formula_id id, const setae_formulas_params *p,
+                                   double *predicted, const char **reason);
+
+/* Static strings of a formula: its equation label ("61", "69", ..., "E8", "2:5"), the quantity
+ * ("t_inc - t_m"), and its unit ("time", "length", "force", "1"). */
+const char *setae_formulas_label(setae_formula_id id);
+const char *setae_formulas_quantity(setae_formula_id id);
+const char *setae_formulas_unit(setae_formula_id id);
+
+/* One printed row. */
+typedef struct {
+  setae_formula_id id;
+  double value;      /* the formula */
+  double converged;  /* the solver at rtol */
+  double check;      /* the solver at rtol_check (NaN if not run or failed) */
+  double rel_diff;   /* |value - converged|/|converged| */
+  double convergence;/* |converged - check|/|check|, the numerical uncertainty (NaN: not run) */
+  double predicted;  /* the criterion's predicted error */
+  setae_verdict verdict;
+  const char *reason;
+} setae_formula_row;
+
+typedef struct setae_formulas setae_formulas;
+
+/* A handle for scene (copied). Always SETAE_OK for a scene that passes setae_scene_check (its
+ * status otherwise); when no formula applies, nrows stays 0 after run and why_none says why. */
+int setae_formulas_create(const setae_scene *scene, setae_formulas **out);
+void setae_formulas_free(setae_formulas **f);
+/* rtol of the converged run (default 1e-10) and of the convergence check (default 1e-12; 0 runs
+ * no check). Each in [1e-14, 1e-2] (or 0 for the check). */
+int setae_formulas_set_rtol(setae_formulas *f, double rtol, double rtol_check);
+/* 1 (default): also the run with output times that eqs. 79 and 90 need; 0: those rows get NaN
+ * converged values (the map of validation/bench runs only the summary). */
+int setae_formulas_set_curves(setae_formulas *f, int on);
+/* Evaluates the formulas and runs the solver. SETAE_ERR_SOLVER (message in setae_formulas_message)
+ * if the converged run failed; a failed check run only leaves check and convergence NaN. */
+int setae_formulas_run(setae_formulas *f);
+const char *setae_formulas_message(const setae_formulas *f);
+/* NULL when formulas apply, else a static one-line reason ("law none: ..."). */
+const char *setae_formulas_why_none(const setae_formulas *f);
+const setae_formulas_params *setae_formulas_get_params(const setae_formulas *f);
+size_t setae_formulas_nrows(const setae_formulas *f);
+const setae_formula_row *setae_formulas_rows(const setae_formulas *f);
+/* rtol used for the converged run and the check. */
+double setae_formulas_rtol(const setae_formulas *f);
+double setae_formulas_rtol_check(const setae_formulas *f);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

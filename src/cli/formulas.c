@@ -1,0 +1,231 @@
+/* formulas.c: 'setae formulas SCENE [--format text|json]', the paper's closed forms next to the
+ * converged answer with a verdict (setae/formulas.h); argument parsing and printing only. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cjson/cJSON.h>
+
+#include "cli.h"
+#include "setae/error.h"
+#include "setae/formulas.h"
+#include "setae/io.h"
+#include "setae/scene.h"
+
+static const char *usage_formulas =
+    "usage: setae formulas SCENE [--format text|json] [--rtol X] [--rtol-check X]\n"
+    "\n"
+    "For a step-hold-retract scene under displacement control with law schapery (Section 5,\n"
+    "eqs. 61-90) or law slp (Section 2, exact), prints each formula of the paper: its value,\n"
+    "the converged solver's value, their difference, the small parameters that control it and\n"
+    "a verdict: 'holds' (predicted error <= 1 %), 'rough' (<= 10 %) or 'does not apply', with\n"
+    "the reason. The criterion is stated in include/setae/formulas.h and validation/README.md.\n"
+    "A scene with no formula (law none or pc, force control, a table, a discrete array) gets\n"
+    "one line saying why, and exit status 0.\n"
+    "\n"
+    "  --format F      text (default: key = value lines, one block per formula) or json\n"
+    "  --rtol X        the converged run's tolerance (default 1e-10)\n"
+    "  --rtol-check X  the convergence check's tolerance (default 1e-12; 0: no check)\n"
+    "\n"
+    "Exit status 2 for bad input, 3 if the solver failed.\n";
+
+/* one number in [1e-14, 1e-2] (or 0 when zero_ok); 0 on success */
+static int parse_tol(const char *opt, const char *arg, int zero_ok, double *out) {
+  char b[1024];
+  double v = NAN;
+  if (arg && setae_parse_number(arg, &v) == SETAE_NUMBER_OK &&
+      ((v >= 1e-14 && v <= 1e-2) || (zero_ok && v == 0))) {
+    *out = v;
+    return 0;
+  }
+  fprintf(stderr, "setae formulas: %s: expected one number in [1e-14, 1e-2]%s, got '%s'\n", opt,
+          zero_ok ? " or 0" : "", arg ? ESC(b, arg) : "");
+  return 1;
+}
+
+static const char *law_name(int law) { return law == SETAE_ADHESION_SLP ? "slp" : "schapery"; }
+
+typedef struct {
+  const char *key;
+  double v;
+} kv;
+
+/* the parameters, in printing order */
+static size_t param_list(const setae_formulas_params *p, kv out[]) {
+  size_t n = 0;
+  const kv all[] = {{"rho", p->rho},
+                    {"tau_R", p->tau_R},
+                    {"eta", p->eta},
+                    {"k_inf", p->k_inf},
+                    {"R", p->R},
+                    {"delta00", p->delta00},
+                    {"t_m", p->t_m},
+                    {"V", p->V},
+                    {"p_c", p->p_c},
+                    {"pbar_c", p->pbar_c},
+                    {"pbar_c_over_delta00", p->P},
+                    {"threshold_sqrt_rho", p->threshold},
+                    {"dl_max", p->dl_max},
+                    {"a_m", p->a_m},
+                    {"Q_s", p->Q_s},
+                    {"eps1", p->eps1},
+                    {"D0", p->D0},
+                    {"T_debond", p->T},
+                    {"etaD0", p->etaD0},
+                    {"mu_inc", p->mu_inc},
+                    {"mu_end", p->mu_end},
+                    {"dwell", p->dwell}};
+  for (size_t k = 0; k < sizeof all / sizeof all[0]; k++) out[n++] = all[k];
+  return n;
+}
+
+static int print_json(const char *scene, const setae_formulas *f) {
+  char b[1024];
+  cJSON *root = cJSON_CreateObject();
+  int ok = root != NULL;
+  ok = ok && cJSON_AddStringToObject(root, "scene", ESC(b, scene));
+  const char *why = setae_formulas_why_none(f);
+  if (why) {
+    ok = ok && cJSON_AddStringToObject(root, "none", why);
+    ok = ok && cJSON_AddArrayToObject(root, "formulas");
+  } else {
+    const setae_formulas_params *p = setae_formulas_get_params(f);
+    ok = ok && cJSON_AddStringToObject(root, "law", law_name(p->law));
+    ok = ok && cJSON_AddNumberToObject(root, "rtol", setae_formulas_rtol(f));
+    ok = ok && cJSON_AddNumberToObject(root, "rtol_check", setae_formulas_rtol_check(f));
+    cJSON *par = ok ? cJSON_AddObjectToObject(root, "params") : NULL;
+    ok = par != NULL;
+    kv l[32];
+    size_t np = param_list(p, l);
+    for (size_t k = 0; ok && k < np; k++)
+      ok = cJSON_AddNumberToObject(par, l[k].key, l[k].v) != NULL; /* NaN comes out null */
+    cJSON *arr = ok ? cJSON_AddArrayToObject(root, "formulas") : NULL;
+    ok = arr != NULL;
+    const setae_formula_row *r = setae_formulas_rows(f);
+    for (size_t k = 0; ok && k < setae_formulas_nrows(f); k++) {
+      cJSON *o = cJSON_CreateObject();
+      ok = o && cJSON_AddItemToArray(arr, o);
+      ok = ok && cJSON_AddStringToObject(o, "eq", setae_formulas_label(r[k].id));
+      ok = ok && cJSON_AddStringToObject(o, "quantity", setae_formulas_quantity(r[k].id));
+      ok = ok && cJSON_AddStringToObject(o, "unit", setae_formulas_unit(r[k].id));
+      ok = ok && cJSON_AddNumberToObject(o, "value", r[k].value);
+      ok = ok && cJSON_AddNumberToObject(o, "converged", r[k].converged);
+      ok = ok && cJSON_AddNumberToObject(o, "check", r[k].check);
+      ok = ok && cJSON_AddNumberToObject(o, "rel_diff", r[k].rel_diff);
+      ok = ok && cJSON_AddNumberToObject(o, "convergence", r[k].convergence);
+      ok = ok && cJSON_AddNumberToObject(o, "predicted_error", r[k].predicted);
+      ok = ok && cJSON_AddStringToObject(o, "verdict", setae_verdict_name(r[k].verdict));
+      ok = ok && cJSON_AddStringToObject(o, "reason", r[k].reason);
+    }
+  }
+  char *txt = ok ? cJSON_Print(root) : NULL;
+  cJSON_Delete(root);
+  if (!txt) {
+    fprintf(stderr, "setae formulas: out of memory\n");
+    return EXIT_SOLVER;
+  }
+  puts(txt);
+  cJSON_free(txt);
+  return 0;
+}
+
+static void print_text(const char *scene, const setae_formulas *f) {
+  char b[1024];
+  const char *why = setae_formulas_why_none(f);
+  if (why) {
+    printf("no formula applies to %s: %s\n", ESC(b, scene), why);
+    return;
+  }
+  const setae_formulas_params *p = setae_formulas_get_params(f);
+  printf("scene = %s\nlaw = %s\nrtol = %g\nrtol_check = %g\n", ESC(b, scene), law_name(p->law),
+         setae_formulas_rtol(f), setae_formulas_rtol_check(f));
+  kv l[32];
+  size_t np = param_list(p, l);
+  for (size_t k = 0; k < np; k++) printf("%s = %.10g\n", l[k].key, l[k].v);
+  const setae_formula_row *r = setae_formulas_rows(f);
+  for (size_t k = 0; k < setae_formulas_nrows(f); k++) {
+    printf("\nformula = %s\nquantity = %s\nunit = %s\nvalue = %.10g\nconverged = %.10g\n"
+           "check = %.10g\nrel_diff = %.3e\nconvergence = %.3e\npredicted_error = %.3e\n"
+           "verdict = %s\nreason = %s\n",
+           setae_formulas_label(r[k].id), setae_formulas_quantity(r[k].id),
+           setae_formulas_unit(r[k].id), r[k].value, r[k].converged, r[k].check, r[k].rel_diff,
+           r[k].convergence, r[k].predicted, setae_verdict_name(r[k].verdict), r[k].reason);
+  }
+}
+
+int cli_formulas(int argc, char **argv) {
+  char b[1024], err[1024];
+  const char *file = NULL;
+  int json = 0;
+  double rtol = 1e-10, rtol_check = 1e-12;
+  for (int i = 0; i < argc; i++) {
+    const char *o = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
+    if (!strcmp(o, "-h") || !strcmp(o, "--help")) {
+      fputs(usage_formulas, stdout);
+      return 0;
+    }
+    if (!strcmp(o, "--format")) {
+      if (!val || (strcmp(val, "text") && strcmp(val, "json"))) {
+        fprintf(stderr, "setae formulas: --format: expected text or json, got '%s'\n",
+                val ? ESC(b, val) : "");
+        return EXIT_INPUT;
+      }
+      json = !strcmp(val, "json");
+      i++;
+    } else if (!strcmp(o, "--rtol") || !strcmp(o, "--rtol-check")) {
+      int check = !strcmp(o, "--rtol-check");
+      if (parse_tol(o, val, check, check ? &rtol_check : &rtol)) return EXIT_INPUT;
+      i++;
+    } else if (o[0] == '-' && o[1]) {
+      fprintf(stderr, "setae formulas: unknown option '%s' (see 'setae formulas --help')\n",
+              ESC(b, o));
+      return EXIT_INPUT;
+    } else if (!file) {
+      file = o;
+    } else {
+      fprintf(stderr, "setae formulas: unexpected argument '%s'\n", ESC(b, o));
+      return EXIT_INPUT;
+    }
+  }
+  if (!file) {
+    fprintf(stderr, "setae formulas: expected a SCENE file (see 'setae formulas --help')\n");
+    return EXIT_INPUT;
+  }
+  setae_scene *sc = NULL;
+  if (setae_scene_load(file, &sc, err, sizeof err) != SETAE_OK) {
+    cli_report("setae formulas", err);
+    return EXIT_INPUT;
+  }
+  setae_formulas *f = NULL;
+  int st = setae_formulas_create(sc, &f);
+  setae_scene_free(&sc);
+  if (st != SETAE_OK) {
+    fprintf(stderr, "setae formulas: %s: %s\n", ESC(b, file), setae_strerror(st));
+    return st == SETAE_ERR_NOMEM ? EXIT_SOLVER : EXIT_INPUT;
+  }
+  st = setae_formulas_set_rtol(f, rtol, rtol_check);
+  st = st ? st : setae_formulas_run(f);
+  if (st != SETAE_OK) {
+    fprintf(stderr, "setae formulas: %s: %s\n", ESC(b, file),
+            *setae_formulas_message(f) ? setae_formulas_message(f) : setae_strerror(st));
+    setae_formulas_free(&f);
+    return cli_run_exit_code(st);
+  }
+  /* results checked finite before printing: every converged value of an applicable row */
+  const setae_formula_row *r = setae_formulas_rows(f);
+  for (size_t k = 0; k < setae_formulas_nrows(f); k++) {
+    if (!isfinite(r[k].value) || !isfinite(r[k].converged)) {
+      fprintf(stderr, "setae formulas: %s: formula %s: a value is not finite (formula %g, "
+                      "solver %g)\n",
+              ESC(b, file), setae_formulas_label(r[k].id), r[k].value, r[k].converged);
+      setae_formulas_free(&f);
+      return EXIT_SOLVER;
+    }
+  }
+  int code = 0;
+  if (json) code = print_json(file, f);
+  else print_text(file, f);
+  setae_formulas_free(&f);
+  return code;
+}
