@@ -48,3 +48,10 @@ foreach(prog discrete_bench discrete_wp discrete_figs)
     setae_warnings(setae_${prog})
   endif()
 endforeach()
+# Validity maps of the Section 5 formulas (issue 13; a program, not a test): two threads,
+#   build/validation/bench/setae_formulas_map models validation, then
+#   gnuplot -e "dir='validation'" validation/bench/formulas_map.gp
+find_package(Threads REQUIRED)
+add_executable(setae_formulas_map formulas_map.c)
+target_link_libraries(setae_formulas_map PRIVATE setae Threads::Threads)
+setae_warnings(setae_formulas_map)

@@ -221,8 +221,9 @@ int setae_formulas_eq61(const setae_material *m, double pbar_c, double V, double
   int st = gsl_root_fsolver_set(so, &F, lo, hi), status = GSL_CONTINUE;
   for (int it = 0; !st && !s.failed && it < 300 && status == GSL_CONTINUE; it++) {
     st = gsl_root_fsolver_iterate(so);
+    /* on log D: 1e-14 absolute is a relative 1e-14 in D, and stays above ulp(log D) */
     status = gsl_root_test_interval(gsl_root_fsolver_x_lower(so), gsl_root_fsolver_x_upper(so),
-                                    1e-15, 0);
+                                    1e-14, 4e-16);
   }
   double x = gsl_root_fsolver_root(so);
   gsl_root_fsolver_free(so);
@@ -272,6 +273,11 @@ static const char *R_BELOW = "below the strong-adhesion threshold pbar_c < sqrt(
 static const char *R_ABOVE = "above the strong-adhesion threshold: the pull-off is at the kink "
                              "t_inc (see row 85)";
 
+/* first-order error estimates E1 (the coefficients of mu measured on the maps: exact at first
+ * order for the standard solid) amplified by 1/(1 - 2 mu) beyond first order (no estimate once
+ * mu >= 1/2), and the dwell floor */
+static double amplify(double e1, double mu) { return mu < 0.5 ? e1 / (1 - 2 * mu) : INFINITY; }
+
 setae_verdict setae_formulas_judge(setae_formula_id id, const setae_formulas_params *p,
                                    double *predicted, const char **reason) {
   double e_mu = 0, e_dw = 0;
@@ -282,39 +288,46 @@ setae_verdict setae_formulas_judge(setae_formula_id id, const setae_formulas_par
     if (reason) *reason = "unknown formula";
     return SETAE_VERDICT_DOES_NOT_APPLY;
   }
-  const double sr = sqrt(p->rho), dw = p->dwell;
+  const double sr = sqrt(p->rho), dw = p->dwell, mi = p->mu_inc, me = p->mu_end;
+  const double md = fmax(me - mi, 0), x = p->P / sr;
+  const double e89 = amplify(mi + md / 2, me); /* the debonding duration, eq. 89 */
   switch (id) {
   case SETAE_FORMULA_EQ61: why = R_EXACT5; break;
-  case SETAE_FORMULA_EQ69: e_mu = p->mu_inc / 3; break;
-  case SETAE_FORMULA_EQ87: e_mu = p->mu_inc / 3 * sr * p->P; break;
+  case SETAE_FORMULA_EQ69: e_mu = amplify(mi / 3, mi); break;
+  case SETAE_FORMULA_EQ87: e_mu = sr * p->P * amplify(mi / 3, mi); break;
   case SETAE_FORMULA_EQ85:
-    e_mu = p->mu_end;
-    e_dw = dw;
     gate = p->P < sr;
     if (gate) why = R_BELOW;
+    e_mu = amplify(mi / 6 * 2 * x / fabs(2 * x - 1) + 0.15 * md, me);
+    e_dw = 1.5 * dw;
     break;
   case SETAE_FORMULA_E8:
-    e_mu = p->mu_end;
-    e_dw = dw;
     gate = p->P >= sr;
     if (gate) why = R_ABOVE;
+    e_mu = amplify(mi / 3, me);
+    e_dw = 1.5 * dw;
     break;
   case SETAE_FORMULA_EQ86:
     e_dw = dw / (1 + dw);
     why = R_EXACT86;
     break;
   case SETAE_FORMULA_EQ89:
+    e_mu = e89;
+    e_dw = 1.5 * dw;
+    break;
   case SETAE_FORMULA_EQ89_69:
-    e_mu = p->mu_end;
-    e_dw = (1 + 1 / p->rho) * dw;
+    e_mu = (p->D0 * amplify(mi / 3, mi) + p->T * e89) / (p->D0 + p->T);
+    e_dw = 1.5 * dw;
     break;
   case SETAE_FORMULA_EQ79:
-    e_mu = p->mu_end * (1 + sr * p->P / p->rho);
-    e_dw = dw / p->rho;
+    /* a^2 at t_h: the shift of t_inc, (x mu_inc/3) of a_m^2, and half the slope's error; the
+     * difference in a is that in a^2 over 2 a(t_h)/a_m = sqrt 2 */
+    e_mu = amplify(x * mi / 3 + (mi + md / 2) / 2, me) / sqrt(2.0);
+    e_dw = 1.5 * dw;
     break;
   case SETAE_FORMULA_EQ90:
-    e_mu = p->mu_end;
-    e_dw = dw / p->rho;
+    e_mu = e89;
+    e_dw = 1.5 * dw;
     break;
   default: why = R_EXACT2; break; /* Section 2 */
   }
