@@ -204,8 +204,33 @@ int main(int argc, char **argv) {
 
   /* ---- 1. the maps ---- */
   const double rhos[] = {0.01, 0.1, 0.5};
-  const int nx = (int)lround(5 / step) + 1, ny = (int)lround(4 / step) + 1; /* eps1 1e-4..10, P 1e-2..1e2 */
-  const size_t per = (size_t)nx * (size_t)ny, npts = NMAT * 3 * per;
+  /* eps1 from 10^x0 to 10 with x0 = -4 + log10(tau_min/tau_R) rounded down (the fast-unloading
+   * regime of a spectrum is set by its fastest term, not by tau_R), but no smaller than the
+   * absolute clock resolves; P from 1e-2 to 1e2 */
+  int x0[NMAT], nx[NMAT];
+  const int ny = (int)lround(4 / step) + 1;
+  size_t npts = 0, off[NMAT * 3 + 1];
+  for (int k = 0; k < NMAT; k++) {
+    setae_material *m = material_at(k, 0.1);
+    setae_formulas_params q;
+    if (!m || setae_formulas_params_set(m, SETAE_ADHESION_SCHAPERY, KK, RR, D00, 1, 1, 1, &q))
+      return 1;
+    const size_t nt = setae_material_nterms(m);
+    x0[k] = (int)floor(-4 + log10(setae_material_tau(m)[nt - 1] / q.tau_R) + 1e-9);
+    /* the solver resolves a retraction time scale >= 1e-12 t_m on the absolute clock
+     * (README, "Exit status"): delta00/V = eps1 tau_R >= 2e-12 t_m */
+    const int xr = (int)ceil(log10(2e-12 * 40 * tau_max(m) / q.tau_R) - 1e-9);
+    if (x0[k] < xr) x0[k] = xr;
+    if (x0[k] > -4) x0[k] = -4;
+    nx[k] = (int)lround((1 - x0[k]) / step) + 1;
+    setae_material_free(&m);
+  }
+  off[0] = 0;
+  for (int k = 0; k < NMAT; k++)
+    for (int r = 0; r < 3; r++) {
+      npts += (size_t)nx[k] * (size_t)ny;
+      off[k * 3 + r + 1] = npts;
+    }
   point_t *pts = calloc(npts, sizeof *pts);
   setae_material **mats = calloc(npts, sizeof *mats), *mm[NMAT][3];
   if (!pts || !mats) return 1;
@@ -221,14 +246,14 @@ int main(int argc, char **argv) {
   for (int k = 0; k < NMAT; k++)
     for (int r = 0; r < 3; r++)
       for (int y = 0; y < ny; y++)
-        for (int x = 0; x < nx; x++, i++) {
+        for (int x = 0; x < nx[k]; x++, i++) {
           pts[i].mat = k;
           pts[i].rho = rhos[r];
-          pts[i].eps1 = pow(10.0, -4 + step * x);
+          pts[i].eps1 = pow(10.0, x0[k] + step * x);
           pts[i].P = pow(10.0, -2 + step * y);
           mats[i] = mm[k][r];
         }
-  fprintf(stderr, "formulas_map: %zu map points (%d x %d per panel), 2 threads\n", npts, nx, ny);
+  fprintf(stderr, "formulas_map: %zu map points, 2 threads\n", npts);
   run_all(pts, mats, npts, 1);
   /* the agreement of the criterion with the measured error, per formula and material */
   FILE *fa = open_out(argv[2], "formulas_map_agreement.csv");
@@ -240,9 +265,10 @@ int main(int argc, char **argv) {
       snprintf(name, sizeof name, "formulas_map_%s_rho%g.csv", mat_name[k], rhos[r]);
       FILE *f = open_out(argv[2], name);
       header(f);
-      const point_t *P0 = &pts[(size_t)(k * 3 + r) * per];
+      const point_t *P0 = &pts[off[k * 3 + r]];
+      const size_t per = off[k * 3 + r + 1] - off[k * 3 + r];
       for (int y = 0; y < ny; y++) {
-        for (int x = 0; x < nx; x++) row(f, &P0[y * nx + x]);
+        for (int x = 0; x < nx[k]; x++) row(f, &P0[y * nx[k] + x]);
         fprintf(f, "\n");
       }
       fclose(f);
