@@ -50,3 +50,9 @@ add_test(NAME cli_material_fit
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_material_fit.sh $<TARGET_FILE:setae_cli>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_material_fit PROPERTIES LABELS unit)
+
+# 'setae formulas': the paper's closed forms with verdicts, JSON (jq), no-formula scenes, bad input.
+add_test(NAME cli_formulas
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_formulas.sh $<TARGET_FILE:setae_cli>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_formulas PROPERTIES LABELS unit)

@@ -32,6 +32,7 @@
 #include <time.h>
 
 #include "setae/error.h"
+#include "setae/formulas.h"
 #include "setae/material.h"
 #include "setae/protocol.h"
 #include "setae/reference.h"
@@ -164,57 +165,21 @@ static int run_converged(const case_t *c, const setae_material *m, size_t nout, 
 }
 
 /* ------------------------------------------------------------------------------------------ */
-/* eq. 61 by quadrature */
-
-typedef struct {
-  const setae_material *m;
-  double D;
-} q61_t;
-
-static double q61_integrand(double u, void *vp) {
-  const q61_t *q = vp;
-  return setae_material_creep(q->m, q->D - u) * setae_material_relaxation(q->m, u) *
-         setae_material_relaxation_integral(q->m, u);
-}
+/* eq. 61 by quadrature: the library's (setae/formulas.h), one implementation for setae formulas
+ * and this program */
 
 /* F(D) = int_0^D Phi(D - u) Psi(u) int_0^u Psi du */
 static double eq61_F(const setae_material *m, double D) {
-  static gsl_integration_workspace *w = NULL;
-  if (!w) w = gsl_integration_workspace_alloc(1000);
-  q61_t q = {m, D};
-  gsl_function f = {q61_integrand, &q};
-  double r = NAN, err = NAN;
-  int st = gsl_integration_qag(&f, 0, D, 0, 1e-13, 1000, GSL_INTEG_GAUSS61, w, &r, &err);
-  if (st && st != GSL_EROUND) die("eq. 61 quadrature failed");
-  return r;
+  double F = setae_formulas_eq61_F(m, D);
+  if (!isfinite(F)) die("eq. 61 quadrature failed");
+  return F;
 }
 
-typedef struct {
-  const setae_material *m;
-  double rhs;
-} s61_t;
-static double s61_fn(double lnD, void *vp) {
-  const s61_t *s = vp;
-  return log(eq61_F(s->m, exp(lnD))) - log(s->rhs);
-}
-
-/* D = t_inc - t_m from eq. 61: F(D) = pbar_c^2/(2 V^2). Bracket: rho D^2/2 <= F <= D^2/(2 rho^2). */
+/* D = t_inc - t_m from eq. 61: F(D) = pbar_c^2/(2 V^2) */
 static double eq61_dinc(const setae_material *m, double pbar, double V) {
-  const double rho = setae_material_rho(m), rhs = pbar * pbar / (2 * V * V);
-  s61_t s = {m, rhs};
-  gsl_function F = {s61_fn, &s};
-  double lo = log(rho * sqrt(2 * rhs)) - 1e-3, hi = log(sqrt(2 * rhs / rho)) + 1e-3;
-  gsl_root_fsolver *so = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
-  if (gsl_root_fsolver_set(so, &F, lo, hi)) die("eq. 61: no bracket");
-  int status = GSL_CONTINUE;
-  for (int it = 0; it < 300 && status == GSL_CONTINUE; it++) {
-    gsl_root_fsolver_iterate(so);
-    status = gsl_root_test_interval(gsl_root_fsolver_x_lower(so), gsl_root_fsolver_x_upper(so),
-                                    1e-15, 0);
-  }
-  double x = gsl_root_fsolver_root(so);
-  gsl_root_fsolver_free(so);
-  return exp(x);
+  double D = NAN;
+  if (setae_formulas_eq61(m, pbar, V, &D)) die("eq. 61: no root");
+  return D;
 }
 
 /* ------------------------------------------------------------------------------------------ */
@@ -339,21 +304,24 @@ static int schapery_case(const case_t *c, result_t *R) {
   }
   R->d61 = eq61_dinc(m, pbar, V);
 
-  /* formula values */
-  const double Qs = M_PI * KK * RR * D00 * D00, Q85 = Qs - M_PI * sm * c->P * D00 * KK / sr;
+  /* formula values: the library's closed forms (setae/formulas.h), except eq. 79 (here the
+   * debonded fraction at t_mid) and the eps of eq. 66 reading, which only this program tests */
+  setae_formulas_params fp;
+  if (setae_formulas_params_set(m, SETAE_ADHESION_SCHAPERY, KK, RR, D00, tm, V, pbar * KK, &fp))
+    die("formula parameters");
   const metrics_t *H = &R->hi, *L = &R->lo;
   R->f[F61] = R->d61;
-  R->f[F69E1] = d69;
+  R->f[F69E1] = setae_formulas_value(SETAE_FORMULA_EQ69, &fp);
   R->f[F69E] = (1 - c->rho) * d69; /* tau_R eta = 1 - rho */
   R->f[F79] = clip01(1 - V * (t_mid - tinc69) / (c->rho * D00)); /* a^2/a_m^2 at t_mid */
-  R->f[F90] = 1 / c->rho;
-  R->f[F85] = Q85;
-  R->f[F85OFF] = Q85;
-  R->f[F86] = Qs;
-  R->f[F87] = D00 - sr * pbar;
-  R->f[F89] = c->rho * D00 / V;
-  R->f[F8969] = tend_f - tm;
-  R->f[FWEAK] = c->P < sr ? -M_PI * KK * RR * pbar * pbar / c->rho : NAN;
+  R->f[F90] = setae_formulas_value(SETAE_FORMULA_EQ90, &fp);
+  R->f[F85] = setae_formulas_value(SETAE_FORMULA_EQ85, &fp);
+  R->f[F85OFF] = R->f[F85];
+  R->f[F86] = setae_formulas_value(SETAE_FORMULA_EQ86, &fp);
+  R->f[F87] = setae_formulas_value(SETAE_FORMULA_EQ87, &fp);
+  R->f[F89] = setae_formulas_value(SETAE_FORMULA_EQ89, &fp);
+  R->f[F8969] = setae_formulas_value(SETAE_FORMULA_EQ89_69, &fp);
+  R->f[FWEAK] = c->P < sr ? setae_formulas_value(SETAE_FORMULA_E8, &fp) : NAN;
   /* numeric counterparts, hi and lo */
   double nh[NF], nl[NF];
   nh[F61] = nh[F69E1] = nh[F69E] = H->dinc;

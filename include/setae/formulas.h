@@ -178,7 +178,8 @@ int setae_formulas_set_rtol(setae_formulas *f, double rtol, double rtol_check);
  * converged values (the map of validation/bench runs only the summary). */
 int setae_formulas_set_curves(setae_formulas *f, int on);
 /* Evaluates the formulas and runs the solver. SETAE_ERR_SOLVER (message in setae_formulas_message)
- * if the converged run failed; a failed check run only leaves check and convergence NaN. */
+ * if the converged run failed; a failed check run (capped at 20000 IDA steps) only leaves check
+ * and convergence NaN. */
 int setae_formulas_run(setae_formulas *f);
 const char *setae_formulas_message(const setae_formulas *f);
 /* NULL when formulas apply, else a static one-line reason ("law none: ..."). */

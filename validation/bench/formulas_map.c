@@ -258,7 +258,7 @@ int main(int argc, char **argv) {
   /* the agreement of the criterion with the measured error, per formula and material */
   FILE *fa = open_out(argv[2], "formulas_map_agreement.csv");
   fprintf(fa, "formula,material,rho,points,same_class,criterion_optimistic,criterion_conservative,"
-              "worst_optimistic_err,worst_optimistic_pred,max_convergence\n");
+              "worst_optimistic_err,worst_optimistic_pred,max_convergence,checks_failed\n");
   for (int k = 0; k < NMAT; k++)
     for (int r = 0; r < 3; r++) {
       char name[256];
@@ -273,7 +273,7 @@ int main(int argc, char **argv) {
       }
       fclose(f);
       for (int j = 0; j < NF; j++) {
-        size_t n = 0, same = 0, opt = 0, cons = 0;
+        size_t n = 0, same = 0, opt = 0, cons = 0, nck = 0;
         double wo_e = 0, wo_p = NAN, mc = 0;
         for (size_t q = 0; q < per; q++) {
           const point_t *p = &P0[q];
@@ -294,9 +294,10 @@ int main(int argc, char **argv) {
           }
           cons += cp > cm;
           if (isfinite(p->conv[j])) mc = fmax(mc, p->conv[j]);
+          else nck++;
         }
-        fprintf(fa, "%s,%s,%g,%zu,%zu,%zu,%zu,%.3e,%.3e,%.2e\n", fcol[j], mat_name[k], rhos[r], n,
-                same, opt, cons, wo_e, wo_p, mc);
+        fprintf(fa, "%s,%s,%g,%zu,%zu,%zu,%zu,%.3e,%.3e,%.2e,%zu\n", fcol[j], mat_name[k], rhos[r],
+                n, same, opt, cons, wo_e, wo_p, mc, nck);
       }
     }
   fclose(fa);

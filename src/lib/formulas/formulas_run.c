@@ -11,7 +11,7 @@
 #include "setae/formulas.h"
 #include "setae/solver.h"
 
-enum { NCURVE = 201 };
+enum { NCURVE = 201, CHECK_MAX_STEPS = 20000 };
 
 struct setae_formulas {
   setae_scene *scene; /* a copy, without t_stop */
@@ -124,6 +124,9 @@ static int run_once(setae_formulas *f, double rtol, size_t n, const double *t, d
   setae_solver *sv = NULL;
   int st = setae_solver_create(f->scene, &sv);
   st = st ? st : setae_solver_set_rtol(sv, rtol);
+  /* the check is a convergence check, not a result: capped (a few hundred steps is typical; at
+   * rtol 1e-12 IDA can grind through 1e6 steps on a broad spectrum, validation/README.md) */
+  st = st ? st : (report ? 0 : setae_solver_set_max_steps(sv, CHECK_MAX_STEPS));
   st = st ? st : setae_solver_set_event_rows(sv, 0);
   st = st ? st : setae_solver_set_output_times(sv, n, t);
   st = st ? st : setae_solver_run(sv);
