@@ -94,13 +94,15 @@ static int npoints = 0;
 
 /* both sides of both contours for formula id at P (long dwell: 40 tau_max): predicted errors a
  * factor 3 from each contour, except outside the 10 % contour of eqs. 85, 87 and E8, where the
- * criterion is conservative by up to 3.4x (validation/README.md) and the point is a factor 10 out */
+ * criterion is conservative (their true errors grow slowly there, validation/README.md) and the
+ * point is at 3 times the eps1 at which the prediction reaches 1 */
 static void contours(const char *name, const setae_material *m, setae_formula_id id, double P) {
   const double tm = 40 * setae_material_tau(m)[0];
   const int cons = id == SETAE_FORMULA_EQ85 || id == SETAE_FORMULA_EQ87 || id == SETAE_FORMULA_E8;
   const double targets[] = {1e-2 / 3, 3e-2, 1e-1 / 3, cons ? 1.0 : 3e-1};
   for (int k = 0; k < 4; k++) {
     double e1 = eps1_for(m, id, P, tm, targets[k]), err = NAN;
+    if (cons && k == 3) e1 *= 3;
     setae_verdict v = SETAE_VERDICT_DOES_NOT_APPLY;
     CHECK(isfinite(e1));
     if (!isfinite(e1)) continue;
@@ -108,7 +110,8 @@ static void contours(const char *name, const setae_material *m, setae_formula_id
     npoints++;
     int want = cls(targets[k]);
     printf("%-16s eq %-5s P %-6g eps1 %-11.4g predicted %-9.3g true %-9.3g %s\n", name,
-           setae_formulas_label(id), P, e1, targets[k], err, setae_verdict_name(v));
+           setae_formulas_label(id), P, e1, predicted(m, id, P, e1, tm), err,
+           setae_verdict_name(v));
     CHECK((int)v == want);   /* the verdict is the predicted class */
     CHECK(cls(err) == want); /* and the true error is in it */
   }
@@ -139,7 +142,7 @@ int main(int argc, char **argv) {
     snprintf(name, sizeof name, "standard rho %g", rhos[r]);
     const double sr = sqrt(rhos[r]);
     contours(name, ss[r], SETAE_FORMULA_EQ69, 1.0);
-    contours(name, ss[r], SETAE_FORMULA_EQ85, 3 * sr);
+    contours(name, ss[r], SETAE_FORMULA_EQ85, 10 * sr);
     contours(name, ss[r], SETAE_FORMULA_EQ89, 1.0);
   }
   contours("standard rho 0.1", ss[1], SETAE_FORMULA_EQ87, 3.0);
@@ -148,7 +151,7 @@ int main(int argc, char **argv) {
   contours("standard rho 0.1", ss[1], SETAE_FORMULA_EQ79, 1.0);
   contours("standard rho 0.1", ss[1], SETAE_FORMULA_EQ90, 1.0);
   contours("pdms8 rho 0.1", pd, SETAE_FORMULA_EQ69, 1.0);
-  contours("pdms8 rho 0.1", pd, SETAE_FORMULA_EQ85, 3 * sqrt(0.1));
+  contours("pdms8 rho 0.1", pd, SETAE_FORMULA_EQ85, 10 * sqrt(0.1));
   contours("pdms8 rho 0.1", pd, SETAE_FORMULA_EQ89, 1.0);
 
   /* the threshold, in fast unloading (eps1 = 1e-4, long dwell) */

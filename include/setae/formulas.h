@@ -41,23 +41,28 @@
  *            (= etaD0 to first order; smaller for broad spectra, whose fast terms saturate);
  *   mu_end = 1 - rho Psi(D0 + T), the same over incubation and debonding;
  *   dwell = Psi(t_m) - 1 = sum g_i exp(-t_m/tau_i), the long-dwell error (ERRATA E9).
- * The predicted error of each formula is
- *   eq. 69        E = mu_inc/3                     (first order: D = D0 (1 + eta D0/3), E7)
- *   eq. 87        E = (mu_inc/3) sqrt(rho) P/|1 - sqrt(rho) P|,  P = pbar_c/delta00
- *   eq. 85        E = mu_end + dwell                (above the threshold; below it, "does not
- *                                                  apply: below the strong-adhesion threshold")
- *   E8            E = mu_end + dwell                (below the threshold only)
- *   eq. 89        E = mu_end + (1 + 1/rho) dwell
- *   eq. 89 + 69   E = mu_end + (1 + 1/rho) dwell
- *   eq. 79        E = mu_end (1 + sqrt(rho) P/rho) + dwell/rho
- *   eq. 90        E = mu_end + dwell/rho
- *   eq. 86        E = dwell/(1 + dwell)             (exact: Q(t_m) = Q_s Psi(t_m))
+ * The predicted error E of each formula: a first-order estimate E1 in the relaxed fractions
+ * (mu_deb = mu_end - mu_inc; for the standard solid each E1 is the exact first-order error, fitted
+ * on the maps to 1e-3), amplified beyond first order as A_k(E1, mu) = E1/(1 - k mu) (infinite for
+ * k mu >= 1, where no estimate is given), plus the dwell floor:
+ *   eq. 69        A_2(mu_inc/3, mu_inc)            (D = D0 (1 + eta D0/3), ERRATA E7)
+ *   eq. 87        sqrt(rho) P A_2(mu_inc/3, mu_inc) (P = pbar_c/delta00; difference over delta00)
+ *   eq. 85        A_2.5((mu_inc/6) 2x/(2x - 1) + 0.15 mu_deb, mu_end) + 1.5 dwell, x = P/sqrt(rho);
+ *                 below the threshold x < 1: "does not apply: below the strong-adhesion threshold"
+ *   E8            A_2(mu_inc/3, mu_end) + 1.5 dwell (below the threshold only)
+ *   eq. 89        A_2(mu_inc + mu_deb/2, mu_end) + 1.5 dwell
+ *   eq. 89 + 69   (D0 E69 + T E89)/(D0 + T), dwell as eq. 89
+ *   eq. 79        A_2(x mu_inc/3 + (mu_inc + mu_deb/2)/2, mu_end)/sqrt(2) + 1.5 dwell (difference
+ *                 in a(t_h) over a_m)
+ *   eq. 90        as eq. 89
+ *   eq. 86        dwell/(1 + dwell)                 (exact: Q(t_m) = Q_s Psi(t_m))
  *   eq. 61 and the Section 2 results: exact (E = 0).
  * Verdict: "holds" if E <= 1e-2, "rough" if E <= 1e-1, else "does not apply", with the reason:
- * the largest contribution to E ("outside the fast-unloading regime" for mu, "short dwell" for
- * dwell), or the threshold. The coefficients of mu are first-order estimates that the maps bound
- * from above (the criterion is conservative: a formula it calls "holds" is within 1 %); see
- * validation/README.md for where they are sharp and where conservative. */
+ * the larger contribution to E ("outside the fast-unloading regime" for mu, "short dwell" for
+ * dwell), or the threshold. On the maps (4437 points, three materials, rho = 0.01, 0.1, 0.5) the
+ * criterion never puts a formula in a better class than its true error, and agrees with the
+ * true class at 95-100 % of the points (eq. 87 on the Prony spectra: 65-80 %, conservative);
+ * validation/README.md, "Issue 13". */
 #ifndef SETAE_FORMULAS_H
 #define SETAE_FORMULAS_H
 
@@ -158,7 +163,8 @@ typedef struct {
   double value;      /* the formula */
   double converged;  /* the solver at rtol */
   double check;      /* the solver at rtol_check (NaN if not run or failed) */
-  double rel_diff;   /* |value - converged|/|converged| */
+  double rel_diff;   /* |value - converged|/scale: scale = |converged|, a_m for a(t_h), delta00
+                      * for delta0(t_inc) and delta0(t_end) (quantities that vanish or change sign) */
   double convergence;/* |converged - check|/|check|, the numerical uncertainty (NaN: not run) */
   double predicted;  /* the criterion's predicted error */
   setae_verdict verdict;

@@ -212,10 +212,11 @@ int cli_formulas(int argc, char **argv) {
     setae_formulas_free(&f);
     return cli_run_exit_code(st);
   }
-  /* results checked finite before printing: every converged value of an applicable row */
+  /* results checked finite before printing: every formula value, and every converged value
+   * (NaN, printed 'nan', where the solver could not give it: a(t_h) or gamma, see the header) */
   const setae_formula_row *r = setae_formulas_rows(f);
   for (size_t k = 0; k < setae_formulas_nrows(f); k++) {
-    if (!isfinite(r[k].value) || !isfinite(r[k].converged)) {
+    if (!isfinite(r[k].value) || isinf(r[k].converged)) {
       fprintf(stderr, "setae formulas: %s: formula %s: a value is not finite (formula %g, "
                       "solver %g)\n",
               ESC(b, file), setae_formulas_label(r[k].id), r[k].value, r[k].converged);

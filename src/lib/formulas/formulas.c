@@ -276,7 +276,10 @@ static const char *R_ABOVE = "above the strong-adhesion threshold: the pull-off 
 /* first-order error estimates E1 (the coefficients of mu measured on the maps: exact at first
  * order for the standard solid) amplified by 1/(1 - 2 mu) beyond first order (no estimate once
  * mu >= 1/2), and the dwell floor */
-static double amplify(double e1, double mu) { return mu < 0.5 ? e1 / (1 - 2 * mu) : INFINITY; }
+static double amplify_k(double e1, double mu, double k) {
+  return k * mu < 1 ? e1 / (1 - k * mu) : INFINITY;
+}
+static double amplify(double e1, double mu) { return amplify_k(e1, mu, 2); }
 
 setae_verdict setae_formulas_judge(setae_formula_id id, const setae_formulas_params *p,
                                    double *predicted, const char **reason) {
@@ -298,7 +301,7 @@ setae_verdict setae_formulas_judge(setae_formula_id id, const setae_formulas_par
   case SETAE_FORMULA_EQ85:
     gate = p->P < sr;
     if (gate) why = R_BELOW;
-    e_mu = amplify(mi / 6 * 2 * x / fabs(2 * x - 1) + 0.15 * md, me);
+    e_mu = amplify_k(mi / 6 * 2 * x / fabs(2 * x - 1) + 0.15 * md, me, 2.5);
     e_dw = 1.5 * dw;
     break;
   case SETAE_FORMULA_E8:

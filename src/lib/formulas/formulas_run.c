@@ -128,7 +128,7 @@ static int run_once(setae_formulas *f, double rtol, size_t n, const double *t, d
    * rtol 1e-12 IDA can grind through 1e6 steps on a broad spectrum, validation/README.md) */
   st = st ? st : (report ? 0 : setae_solver_set_max_steps(sv, CHECK_MAX_STEPS));
   st = st ? st : setae_solver_set_event_rows(sv, 0);
-  st = st ? st : setae_solver_set_output_times(sv, n, t);
+  st = st ? st : (n ? setae_solver_set_output_times(sv, n, t) : 0);
   st = st ? st : setae_solver_run(sv);
   if (st) {
     if (report)
@@ -239,10 +239,19 @@ int setae_formulas_run(setae_formulas *f) {
   run_out hi, ck;
   const double th1[1] = {t_h};
   int st = run_once(f, f->rtol, 1, th1, t_h, &hi, 1);
+  if (st == SETAE_ERR_SOLVER) {
+    /* the output time itself can trip the integrator (IDAGetDky's IDA_BAD_T right after t_m on
+     * a microsecond unloading, validation/README.md): the events without it, a(t_h) NaN */
+    char first[sizeof f->msg];
+    memcpy(first, f->msg, sizeof first);
+    st = run_once(f, f->rtol, 0, NULL, t_h, &hi, 1);
+    if (st) memcpy(f->msg, first, sizeof first);
+    else hi.a_h = NAN;
+  }
   if (st) return st;
   double *tc = NULL;
   size_t nt = 1;
-  if (f->curves && hi.S.detached && isfinite(hi.S.t_inc)) {
+  if (f->curves && hi.S.detached && isfinite(hi.S.t_inc) && isfinite(hi.a_h)) {
     tc = malloc((NCURVE + 1) * sizeof *tc);
     if (!tc) return SETAE_ERR_NOMEM;
     /* interior points of the converged (t_inc, t_end), on the unloading clock, and t_h */
@@ -258,10 +267,11 @@ int setae_formulas_run(setae_formulas *f) {
     }
     tc[j] = t_h;
     nt++;
-    st = run_once(f, f->rtol, nt, tc, t_h, &hi, 1);
-    if (st) {
+    /* a failed curve run leaves the first run's events, gamma NaN */
+    if (run_once(f, f->rtol, nt, tc, t_h, &hi, 0)) {
       free(tc);
-      return st;
+      tc = NULL;
+      nt = 1;
     }
   }
   int have_ck = 0;
