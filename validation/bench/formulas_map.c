@@ -304,7 +304,8 @@ int main(int argc, char **argv) {
   free(pts);
   free(mats);
 
-  /* ---- 2. convergence orders in eps1: rho -> 0, rho -> 1, Prony ---- */
+  /* ---- 2. convergence orders in eps1: rho -> 0, rho -> 1, Prony; each material on the last
+   * three decades of its map (10^(x0+2), 10^(x0+1), 10^x0) ---- */
   const double orhos[] = {0.001, 0.01, 0.1, 0.5, 0.9, 0.99}, oP[] = {0.1, 1, 10};
   const double oe[] = {1e-2, 1e-3, 1e-4};
   enum { NOR = 6, NOP = 3, NOE = 3 };
@@ -322,14 +323,15 @@ int main(int argc, char **argv) {
     for (int r = 0; r < NOR; r++)
       for (int j = 0; j < NOP; j++)
         for (int e = 0; e < NOE; e++, i++) {
-          op[i] = (point_t){k, orhos[r], oe[e], oP[j], 0, {0}, {0}, {0}, {0}, {0}};
+          op[i] = (point_t){k, orhos[r], oe[e] * pow(10.0, x0[k] + 4), oP[j], 0, {0}, {0}, {0},
+                            {0}, {0}};
           omats[i] = om[k][r];
         }
   fprintf(stderr, "formulas_map: %zu order points\n", no);
   run_all(op, omats, no, 1);
   FILE *fo = open_out(argv[2], "formulas_map_orders.csv");
-  fprintf(fo, "material,rho,P,formula,err_eps1_1e-2,err_eps1_1e-3,err_eps1_1e-4,order_1e-2_1e-3,"
-              "order_1e-3_1e-4,convergence_1e-4,mu_inc_1e-4,etaD0_1e-4\n");
+  fprintf(fo, "material,rho,P,formula,eps1_lo,err_eps1_hi,err_eps1_mid,err_eps1_lo,order_hi_mid,"
+              "order_mid_lo,convergence_lo,mu_inc_lo,etaD0_lo\n");
   for (i = 0; i < no; i += NOE) {
     const point_t *p = &op[i];
     for (int j = 0; j < NF; j++) {
@@ -338,9 +340,9 @@ int main(int argc, char **argv) {
           (FID[j] == SETAE_FORMULA_E8 && p->P >= sqrt(p->rho)))
         continue;
       double e0 = p[0].err[j], e1 = p[1].err[j], e2 = p[2].err[j];
-      fprintf(fo, "%s,%g,%g,%s,%.4e,%.4e,%.4e,%.3f,%.3f,%.2e,%.3e,%.3e\n", mat_name[p->mat], p->rho,
-              p->P, fcol[j], e0, e1, e2, log10(e0 / e1), log10(e1 / e2), p[2].conv[j],
-              p[2].par.mu_inc, p[2].par.etaD0);
+      fprintf(fo, "%s,%g,%g,%s,%.0e,%.4e,%.4e,%.4e,%.3f,%.3f,%.2e,%.3e,%.3e\n", mat_name[p->mat],
+              p->rho, p->P, fcol[j], p[2].eps1, e0, e1, e2, log10(e0 / e1), log10(e1 / e2),
+              p[2].conv[j], p[2].par.mu_inc, p[2].par.etaD0);
     }
   }
   fclose(fo);

@@ -1,11 +1,11 @@
 # formulas_map.gp: the validity maps of eqs. 69, 85 and 89 (issue 13) from setae_formulas_map's
 # CSVs: log10 of the relative error against the converged solver over (eps1, pbar_c/delta00), one
 # panel per material (rows) and rho (columns); solid lines: the measured 1 % and 10 % contours;
-# dashed: the criterion's (setae/formulas.h); dotted for eq. 85: the threshold pbar_c = sqrt(rho) delta00.
+# dashed: the criterion's (setae/formulas.h; for eq. 85 only above the threshold, below which it
+# says "does not apply"); dotted for eq. 85: the threshold pbar_c = sqrt(rho) delta00.
 # Usage: gnuplot -e "dir='validation'" validation/bench/formulas_map.gp
 if (!exists("dir")) dir = 'validation'
 set terminal pngcairo size 1500,1350 font ",10"
-set datafile separator ","
 mats = "standard_solid pdms_8term broad_20term"
 mtitle(i) = i == 1 ? "standard solid" : i == 2 ? "8-term PDMS-like" : "20-term broad"
 rhos = "0.01 0.1 0.5"
@@ -31,20 +31,27 @@ do for [fi = 1:3] {
   do for [mi = 1:3] {
     do for [ri = 1:3] {
       file = sprintf("%s/formulas_map_%s_rho%s.csv", dir, word(mats, mi), word(rhos, ri))
-      set table $CM separator comma
+      set datafile separator ","
+      set table $CM
       splot file skip 1 using 1:2:(lg(column(ecol(f)))) with lines
       unset table
-      set table $CP separator comma
-      splot file skip 1 using 1:2:(lg(column(pcol(f)))) with lines
+      set table $CP
+      splot file skip 1 using 1:2:(lg(f eq "85" && column(4) < sqrt(column(5)) ? 1 : column(pcol(f)))) with lines
       unset table
+      unset contour
+      set table $IM
+      plot file skip 1 using 1:2:(lg(column(ecol(f)))) with table
+      unset table
+      set contour base
+      set datafile separator whitespace
       set title sprintf("%s, rho = %s", mtitle(mi), word(rhos, ri))
       thr = log10(sqrt(word(rhos, ri) + 0))
       if (f eq "85") {
-        set arrow 1 from -4,thr to 1,thr nohead dt 3 lw 2 lc rgb "black" front
+        set arrow 1 from graph 0, first thr to graph 1, first thr nohead dt 3 lw 2 lc rgb "black" front
       } else {
         unset arrow 1
       }
-      plot file skip 1 using 1:2:(lg(column(ecol(f)))) with image notitle, \
+      plot $IM using 1:2:3 with image notitle, \
            $CM using 1:2 with lines lw 2 lc rgb "black" notitle, \
            $CP using 1:2 with lines lw 2 dt 2 lc rgb "white" notitle
     }
