@@ -21,6 +21,9 @@ for eq in 61 69 79 85 E8 86 87 89 89+69 90; do
 done
 [ "$(echo "$out" | grep -c '^verdict = ')" = 10 ] || fail "schapery: 10 verdicts expected"
 [ "$(echo "$out" | grep -c '^reason = ')" = 10 ] || fail "schapery: 10 reasons expected"
+echo "$out" | grep -q '^small_parameters = eps1 5, etaD0 0.7115, mu_inc' ||
+  fail "schapery: eq. 69's small parameters"
+echo "$out" | grep -q '^small_parameters = none (exact)$' || fail "schapery: eq. 61 is exact"
 for k in rho eps1 etaD0 mu_inc mu_end dwell threshold_sqrt_rho; do
   echo "$out" | grep -q "^$k = " || fail "schapery: parameter $k missing"
 done
@@ -50,6 +53,8 @@ if command -v jq >/dev/null; then
   jq -e '.formulas[] | select(.eq == "61") | .rel_diff < 1e-9' "$T/f.json" >/dev/null ||
     fail "json: eq. 61"
   jq -e '.params.rho == 0.25 and .params.eps1 > 0' "$T/f.json" >/dev/null || fail "json params"
+  jq -e '.formulas[] | select(.eq == "86") | .small_parameters | keys == ["dwell"]' "$T/f.json" \
+    >/dev/null || fail "json: eq. 86 is controlled by the dwell only"
   "$SETAE" formulas "$SRC/models/winkler_none.ini" --format json >"$T/n.json" || fail "json none"
   jq -e '(.formulas | length) == 0 and (.none | test("law none"))' "$T/n.json" >/dev/null ||
     fail "json: no formula"

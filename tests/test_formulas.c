@@ -259,6 +259,11 @@ int main(void) {
     setae_scene_free(&sc);
   }
   CHECK(!strcmp(setae_verdict_name(SETAE_VERDICT_ROUGH), "rough"));
+  CHECK(setae_formulas_controls(SETAE_FORMULA_EQ61) == 0);
+  CHECK(setae_formulas_controls(SETAE_FORMULA_SLP_QOFF) == 0);
+  CHECK(setae_formulas_controls(SETAE_FORMULA_EQ86) == SETAE_SMALL_DWELL);
+  CHECK(setae_formulas_controls(SETAE_FORMULA_EQ85) & SETAE_SMALL_P);
+  CHECK(setae_formulas_controls(SETAE_FORMULA_EQ69) & SETAE_SMALL_ETAD0);
   CHECK(!strcmp(setae_formulas_label(SETAE_FORMULA_EQ89_69), "89+69"));
   setae_material_free(&m);
   CHECK_DONE();

@@ -157,6 +157,18 @@ const char *setae_formulas_label(setae_formula_id id);
 const char *setae_formulas_quantity(setae_formula_id id);
 const char *setae_formulas_unit(setae_formula_id id);
 
+/* The small parameters that control formula id, as a mask of these bits (0 for the exact rows:
+ * eq. 61, the Section 2 results). */
+enum {
+  SETAE_SMALL_EPS1 = 1,   /* eps1 (eq. 10) */
+  SETAE_SMALL_ETAD0 = 2,  /* eta D0 */
+  SETAE_SMALL_MU_INC = 4, /* mu_inc */
+  SETAE_SMALL_MU_END = 8, /* mu_end */
+  SETAE_SMALL_DWELL = 16, /* Psi(t_m) - 1 */
+  SETAE_SMALL_P = 32      /* pbar_c/delta00 against the threshold sqrt(rho) */
+};
+unsigned setae_formulas_controls(setae_formula_id id);
+
 /* One printed row. */
 typedef struct {
   setae_formula_id id;

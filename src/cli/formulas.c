@@ -80,6 +80,17 @@ static size_t param_list(const setae_formulas_params *p, kv out[]) {
   return n;
 }
 
+/* the small parameters of row id: their keys and values (n returned) */
+static size_t small_list(setae_formula_id id, const setae_formulas_params *p, kv out[]) {
+  const unsigned c = setae_formulas_controls(id);
+  const kv all[] = {{"eps1", p->eps1},     {"etaD0", p->etaD0},   {"mu_inc", p->mu_inc},
+                    {"mu_end", p->mu_end}, {"dwell", p->dwell},   {"pbar_c_over_delta00", p->P}};
+  size_t n = 0;
+  for (unsigned k = 0; k < 6; k++)
+    if (c & (1u << k)) out[n++] = all[k];
+  return n;
+}
+
 static int print_json(const char *scene, const setae_formulas *f) {
   char b[1024];
   cJSON *root = cJSON_CreateObject();
@@ -115,6 +126,11 @@ static int print_json(const char *scene, const setae_formulas *f) {
       ok = ok && cJSON_AddNumberToObject(o, "rel_diff", r[k].rel_diff);
       ok = ok && cJSON_AddNumberToObject(o, "convergence", r[k].convergence);
       ok = ok && cJSON_AddNumberToObject(o, "predicted_error", r[k].predicted);
+      cJSON *sp = ok ? cJSON_AddObjectToObject(o, "small_parameters") : NULL;
+      ok = sp != NULL;
+      kv sl[6];
+      size_t ns = small_list(r[k].id, p, sl);
+      for (size_t j = 0; ok && j < ns; j++) ok = cJSON_AddNumberToObject(sp, sl[j].key, sl[j].v) != NULL;
       ok = ok && cJSON_AddStringToObject(o, "verdict", setae_verdict_name(r[k].verdict));
       ok = ok && cJSON_AddStringToObject(o, "reason", r[k].reason);
     }
@@ -151,6 +167,11 @@ static void print_text(const char *scene, const setae_formulas *f) {
            setae_formulas_label(r[k].id), setae_formulas_quantity(r[k].id),
            setae_formulas_unit(r[k].id), r[k].value, r[k].converged, r[k].check, r[k].rel_diff,
            r[k].convergence, r[k].predicted, setae_verdict_name(r[k].verdict), r[k].reason);
+    kv sl[6];
+    size_t ns = small_list(r[k].id, p, sl);
+    printf("small_parameters =");
+    for (size_t j = 0; j < ns; j++) printf("%s %s %.4g", j ? "," : "", sl[j].key, sl[j].v);
+    printf("%s\n", ns ? "" : " none (exact)");
   }
 }
 

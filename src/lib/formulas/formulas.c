@@ -54,6 +54,22 @@ const char *setae_formulas_unit(setae_formula_id id) { return valid_id(id) ? MET
 
 static int is_slp_id(setae_formula_id id) { return id >= SETAE_FORMULA_SLP_TINC; }
 
+unsigned setae_formulas_controls(setae_formula_id id) {
+  const unsigned rate = SETAE_SMALL_EPS1 | SETAE_SMALL_ETAD0 | SETAE_SMALL_MU_INC;
+  switch (id) {
+  case SETAE_FORMULA_EQ69: return rate;
+  case SETAE_FORMULA_EQ87: return rate | SETAE_SMALL_P;
+  case SETAE_FORMULA_EQ85:
+  case SETAE_FORMULA_E8:
+  case SETAE_FORMULA_EQ79: return rate | SETAE_SMALL_MU_END | SETAE_SMALL_DWELL | SETAE_SMALL_P;
+  case SETAE_FORMULA_EQ89:
+  case SETAE_FORMULA_EQ89_69:
+  case SETAE_FORMULA_EQ90: return rate | SETAE_SMALL_MU_END | SETAE_SMALL_DWELL;
+  case SETAE_FORMULA_EQ86: return SETAE_SMALL_DWELL;
+  default: return 0;
+  }
+}
+
 /* Psi(t) - 1 = sum g_i exp(-t/tau_i), without the cancellation of Psi(t) - 1 */
 static double psi_minus_1(const setae_material *m, double t) {
   size_t n = setae_material_nterms(m);
