@@ -91,6 +91,9 @@ if(SETAE_MPI)
   target_compile_definitions(setae_cli PRIVATE SETAE_HAVE_MPI)
 endif()
 
+# 'setae formulas --format json' writes its nested object with cJSON directly
+target_link_libraries(setae_cli PRIVATE PkgConfig::CJSON)
+
 enable_testing()
 add_subdirectory(tests)
 if(SETAE_FUZZ)

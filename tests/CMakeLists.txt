@@ -81,3 +81,8 @@ add_test(NAME cli_sweep
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_sweep.sh $<TARGET_FILE:setae_cli>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_sweep PROPERTIES LABELS unit TIMEOUT 120)
+# 'setae formulas': the paper's closed forms with verdicts, JSON (jq), no-formula scenes, bad input.
+add_test(NAME cli_formulas
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_formulas.sh $<TARGET_FILE:setae_cli>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_formulas PROPERTIES LABELS unit)

@@ -59,6 +59,8 @@ static const char *usage_main =
     "                                    fit scene parameters to force curves Q(t) or Q(delta)\n"
     "  sweep SCENE --vary KEY=SPEC [--vary ...] --out MAP.csv [--plot PNG]\n"
     "                                    run SCENE over a grid of parameters, one row per point\n"
+    "  formulas SCENE [--format text|json]\n"
+    "                                    the paper's closed forms, the converged answer, a verdict\n"
     "\n"
     "options:\n"
     "  -h, --help      this help; 'setae run --help' for the run command, 'setae material\n"
@@ -933,6 +935,8 @@ int main(int argc, char **argv) {
     code = cli_fit(argc - 2, argv + 2);
   } else if (!strcmp(argv[1], "sweep")) {
     code = cli_sweep(argc - 2, argv + 2);
+  } else if (!strcmp(argv[1], "formulas")) {
+    code = cli_formulas(argc - 2, argv + 2);
   } else {
     fprintf(stderr, "setae: unknown command '%s' (see 'setae --help')\n", ESC(b, argv[1]));
     return EXIT_INPUT;

@@ -56,3 +56,10 @@ setae_warnings(setae_fit_section6)
 add_executable(setae_fit_bench fit_bench.c)
 target_link_libraries(setae_fit_bench PRIVATE setae GSL::gsl)
 setae_warnings(setae_fit_bench)
+# Validity maps of the Section 5 formulas (issue 13; a program, not a test): two threads,
+#   build/validation/bench/setae_formulas_map models validation, then
+#   gnuplot -e "dir='validation'" validation/bench/formulas_map.gp
+find_package(Threads REQUIRED)
+add_executable(setae_formulas_map formulas_map.c)
+target_link_libraries(setae_formulas_map PRIVATE setae Threads::Threads)
+setae_warnings(setae_formulas_map)
