@@ -485,7 +485,8 @@ static int run_here(const sweep_args *a, setae_sweep *s) {
 }
 
 #ifdef SETAE_HAVE_MPI
-/* ---- over MPI: rank 0 hands out point indices, ranks 1.. run them and send the rows back ---- */
+/* ---- over MPI: rank 0 hands out point indices, ranks 1.. run them and send the rows back;
+ * rank 0 runs points itself while no row is waiting ---- */
 enum { TAG_WORK = 1, TAG_ROW = 2, TAG_STOP = 3 };
 
 static int mpi_worker(const setae_sweep *s) {
@@ -523,10 +524,24 @@ static int mpi_master(const sweep_args *a, setae_sweep *s, int size) {
       busy++;
     }
   }
-  while (busy > 0) {
+  while (busy > 0 || (!nomem && next < n && !setae_sweep_stop_requested(s))) {
     MPI_Status ms;
-    int len = 0;
-    MPI_Probe(MPI_ANY_SOURCE, TAG_ROW, MPI_COMM_WORLD, &ms);
+    int len = 0, flag = 0;
+    MPI_Iprobe(MPI_ANY_SOURCE, TAG_ROW, MPI_COMM_WORLD, &flag, &ms);
+    if (!flag && !nomem && next < n && !setae_sweep_stop_requested(s)) {
+      /* no row waiting: rank 0 runs the next point itself (a worker waits at most one point) */
+      char *row = NULL;
+      size_t rl = 0;
+      size_t i = next++;
+      if (setae_sweep_run_point(s, i, &row, &rl) != SETAE_OK ||
+          setae_sweep_store_row(s, i, row, rl) != SETAE_OK)
+        nomem = 1;
+      free(row);
+      progress_show(&p, setae_sweep_ndone(s), setae_sweep_nfailed(s), n);
+      continue;
+    }
+    if (busy == 0) break;
+    if (!flag) MPI_Probe(MPI_ANY_SOURCE, TAG_ROW, MPI_COMM_WORLD, &ms);
     MPI_Get_count(&ms, MPI_CHAR, &len);
     char *buf = malloc(len > 0 ? (size_t)len : 1);
     int r = ms.MPI_SOURCE;
