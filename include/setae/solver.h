@@ -116,6 +116,10 @@ int setae_solver_set_merge_tol(setae_solver *s, double tol);
 int setae_solver_set_max_steps(setae_solver *s, long max_steps);
 /* 1 (default) to include event and breakpoint rows in the output, 0 to leave them out. */
 int setae_solver_set_event_rows(setae_solver *s, int on);
+/* 1: summary only, no rows at all (neither output nor event rows; pressure profiles asked for
+ * are still made). The integration is the same, so the summary is bitwise the one of a run with
+ * rows. 0 (default): rows. */
+int setae_solver_set_summary_only(setae_solver *s, int on);
 
 /* Runs the scene. On failure returns SETAE_ERR_SOLVER (or another status) and leaves a one-line
  * message, naming the SUNDIALS flag (e.g. "IDASolve returned IDA_CONV_FAIL at t = ..."), in

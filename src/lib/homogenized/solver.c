@@ -25,6 +25,7 @@ struct setae_solver {
   size_t n_req;
   double *t_req; /* explicit output times, or NULL */
   int event_rows;
+  int summary_only; /* no rows at all */
   char msg[512];
   setae_summary sum;
   setae_row *rows;
@@ -177,6 +178,12 @@ int setae_solver_set_fault(setae_solver *s, double t_fault, int mode) {
   return SETAE_OK;
 }
 
+int setae_solver_set_summary_only(setae_solver *s, int on) {
+  if (!s) return SETAE_ERR_INVALID;
+  s->summary_only = on ? 1 : 0;
+  return SETAE_OK;
+}
+
 int setae_solver_set_event_rows(setae_solver *s, int on) {
   if (!s) return SETAE_ERR_INVALID;
   s->event_rows = on ? 1 : 0;
@@ -193,6 +200,28 @@ const setae_row *setae_solver_rows(const setae_solver *s) { return s->ok ? s->ro
 
 enum { ROOT_INC = 0, ROOT_DETACH = 1, ROOT_QMIN = 2 };
 
+/* A deferred emission of output rows: the requested times t with t < hi (or t <= hi when incl)
+ * that earlier items have not taken, evaluated by the item's kind in the model context it was
+ * recorded in; ITEM_ROW is an event row, computed when it happened. */
+enum { ITEM_ROW = 0, ITEM_IDA, ITEM_LOAD, ITEM_TAIL };
+typedef struct {
+  int kind, incl;
+  double hi; /* absolute */
+  /* the model context of the rows */
+  setae_phase phase;
+  size_t seg;
+  int seg_force, clock_sq;
+  double t_off, clk_te, clk_u0;
+  /* ITEM_IDA: IDA's interpolating polynomial of the step, components n..2n (and d under force
+   * control), as Taylor coefficients at tref on IDA's clock */
+  double tref;
+  int q;
+  size_t off;
+  /* ITEM_TAIL: the tail's leading order from the stop (finish_tail) */
+  double Ts, ss, ds, dps;
+  setae_row row; /* ITEM_ROW */
+} defer_item;
+
 typedef struct {
   setae_solver *sv;
   setae_model m;
@@ -204,6 +233,20 @@ typedef struct {
   const double *tout;
   size_t nout, iout, ipt;
   int emit;
+  /* one pass with the output times not known before the end (the run ends at detachment): the
+   * rows are deferred, each emission of output rows recorded as an item (its kind, upper time
+   * bound and the model context it needs), and evaluated at the equally spaced times over
+   * [0, t_last] once t_last is known (replay_items); event rows are computed on the way */
+  int defer;
+  defer_item *items;
+  size_t nitems, capitems;
+  double *dcoef; /* Taylor coefficients of the IDA steps the IDA items use */
+  size_t ndcoef, capdcoef;
+  double d_tn, d_hu; /* the step the last stored coefficients belong to */
+  int d_q;
+  size_t d_off;
+  long d_restarts;
+  double *tout_own; /* the output times of the deferred rows */
   int roots[3]; /* root kinds active, in IDA's order */
   int nroots;
   double cand_t, cand_Q, cand_d, cand_a; /* running global minimum of Q on unloading */
@@ -346,11 +389,125 @@ static int add_row(setae_solver *sv, double t, double d, double a, double Q, set
  * (T + t_off, or the requested output time itself). */
 static double tabs(const pass_t *P, double T) { return setae_model_abs_t(&P->m, T); }
 
+/* A new item for a deferred emission, with the model's context now; NULL when out of memory. */
+static defer_item *push_item(pass_t *P, int kind, double hi, int incl) {
+  defer_item *grown = setae_grow(P->items, &P->capitems, P->nitems, sizeof *grown);
+  if (!grown) return NULL;
+  P->items = grown;
+  defer_item *it = &P->items[P->nitems++];
+  const setae_model *m = &P->m;
+  memset(it, 0, sizeof *it);
+  it->kind = kind;
+  it->hi = hi;
+  it->incl = incl;
+  it->phase = m->phase;
+  it->seg = m->seg;
+  it->seg_force = m->seg_force;
+  it->clock_sq = m->clock_sq;
+  it->t_off = m->t_off;
+  it->clk_te = m->clk_te;
+  it->clk_u0 = m->clk_u0;
+  return it;
+}
+
+static void ctx_load(setae_model *m, const defer_item *c) {
+  m->phase = c->phase;
+  m->seg = c->seg;
+  m->seg_force = c->seg_force;
+  m->clock_sq = c->clock_sq;
+  m->t_off = c->t_off;
+  m->clk_te = c->clk_te;
+  m->clk_u0 = c->clk_u0;
+}
+
+/* A row: added, or recorded as an item while the rows are deferred. */
+static int put_row(pass_t *P, double t, double d, double a, double Q, setae_phase ph,
+                   int is_event) {
+  if (!P->defer) return add_row(P->sv, t, d, a, Q, ph, is_event);
+  defer_item *it = push_item(P, ITEM_ROW, t, 1);
+  if (!it) return SETAE_ERR_NOMEM;
+  it->row = (setae_row){.t = t, .delta = d, .a = a, .Q = Q, .phase = ph, .is_event = is_event};
+  return SETAE_OK;
+}
+
 static int row_from_state(pass_t *P, double T, double t_abs, const double *y, int is_event) {
   setae_model *m = &P->m;
   double s = y[2 * m->n];
-  return add_row(P->sv, t_abs, setae_model_delta(m, y, T), sqrt(s > 0 ? s : 0),
+  return put_row(P, t_abs, setae_model_delta(m, y, T), sqrt(s > 0 ? s : 0),
                  setae_model_force(m, y, T), m->phase, is_event);
+}
+
+/* the components an output row needs: M_i and s (n..2n), and d under force control */
+static size_t row_nv(const setae_model *m) { return m->n + 1 + (m->force ? 1 : 0); }
+
+/* The IDA item's polynomial: the last step's, as Taylor coefficients at its end from IDAGetDky
+ * (the same polynomial IDAGetDky evaluates in the step; shared by the items of one step). */
+static int store_step(pass_t *P, defer_item *it) {
+  const setae_model *m = &P->m;
+  double tn, hu;
+  int q;
+  if (IDAGetCurrentTime(P->ida, &tn) < 0 || IDAGetLastStep(P->ida, &hu) < 0 ||
+      IDAGetLastOrder(P->ida, &q) < 0)
+    return fail(P, "IDAGetCurrentTime/IDAGetLastStep failed");
+  if (P->ndcoef && tn == P->d_tn && hu == P->d_hu && q == P->d_q &&
+      P->sv->sum.restarts == P->d_restarts) {
+    it->tref = tn;
+    it->q = q;
+    it->off = P->d_off;
+    return SETAE_OK;
+  }
+  const size_t nv = row_nv(m), need = (size_t)(q + 1) * nv;
+  while (P->ndcoef + need > P->capdcoef) {
+    double *grown = setae_grow(P->dcoef, &P->capdcoef, P->capdcoef, sizeof *grown);
+    if (!grown) return SETAE_ERR_NOMEM;
+    P->dcoef = grown;
+  }
+  double *c = P->dcoef + P->ndcoef, fact = 1;
+  for (int k = 0; k <= q; k++) {
+    if (k > 0) fact *= k;
+    int flag = IDAGetDky(P->ida, tn, k, P->ytmp);
+    if (flag < 0) return ida_fail(P, "IDAGetDky", flag, tabs(P, tn));
+    const double *d = N_VGetArrayPointer(P->ytmp) + m->n;
+    for (size_t v = 0; v < nv; v++) c[(size_t)k * nv + v] = d[v] / fact;
+  }
+  it->tref = P->d_tn = tn;
+  it->q = P->d_q = q;
+  it->off = P->d_off = P->ndcoef;
+  P->d_hu = hu;
+  P->d_restarts = P->sv->sum.restarts;
+  P->ndcoef += need;
+  return SETAE_OK;
+}
+
+/* y (components n..2n, and d) at T from the item's polynomial */
+static void eval_step(const pass_t *P, const defer_item *it, double T, double *y) {
+  const size_t nv = row_nv(&P->m);
+  const double *c = P->dcoef + it->off, x = T - it->tref;
+  for (size_t v = 0; v < nv; v++) {
+    double val = c[(size_t)it->q * nv + v];
+    for (int k = it->q - 1; k >= 0; k--) val = val * x + c[(size_t)k * nv + v];
+    y[P->m.n + v] = val;
+  }
+}
+
+/* Output rows at the requested times in (.., hi) (or (.., hi] when incl) from IDA's dense output
+ * of the current step (it NULL), or from the item's stored polynomial. */
+static int rows_ida(pass_t *P, double hi, int incl, const defer_item *it) {
+  while (P->iout < P->nout && (P->tout[P->iout] < hi || (incl && P->tout[P->iout] == hi))) {
+    double to = P->tout[P->iout], To = setae_model_clock_T(&P->m, to);
+    double *y = N_VGetArrayPointer(P->ytmp);
+    if (it) {
+      eval_step(P, it, To, y);
+    } else {
+      int flag = IDAGetDky(P->ida, To, 0, P->ytmp);
+      if (flag < 0) return ida_fail(P, "IDAGetDky", flag, to);
+    }
+    setae_model_cf_fill(&P->m, To, y, NULL);
+    int st = row_from_state(P, To, to, y, 0);
+    if (st) return st;
+    P->iout++;
+  }
+  return SETAE_OK;
 }
 
 /* Pressure profile at t from the state y (edge-history lookup for every r). */
@@ -383,20 +540,20 @@ static int emit_until(pass_t *P, double Tret, int inclusive) {
     if (st) return st;
     P->ipt++;
   }
-  while (P->iout < P->nout && (P->tout[P->iout] < tret || (inclusive && P->tout[P->iout] == tret))) {
-    double to = P->tout[P->iout], To = setae_model_clock_T(&P->m, to);
-    int flag = IDAGetDky(P->ida, To, 0, P->ytmp);
-    if (flag < 0) return ida_fail(P, "IDAGetDky", flag, to);
-    setae_model_cf_fill(&P->m, To, N_VGetArrayPointer(P->ytmp), NULL);
-    int st = row_from_state(P, To, to, N_VGetArrayPointer(P->ytmp), 0);
-    if (st) return st;
-    P->iout++;
+  if (P->defer) {
+    defer_item *it = push_item(P, ITEM_IDA, tret, inclusive);
+    if (!it) return SETAE_ERR_NOMEM;
+    return store_step(P, it);
   }
-  return SETAE_OK;
+  return rows_ida(P, tret, inclusive, NULL);
+}
+
+static int event_rows_on(const pass_t *P) {
+  return P->emit && P->sv->event_rows && !P->sv->summary_only;
 }
 
 static int emit_event(pass_t *P, double t, const double *y) {
-  if (!P->emit || !P->sv->event_rows) return SETAE_OK;
+  if (!event_rows_on(P)) return SETAE_OK;
   return row_from_state(P, t, tabs(P, t), y, 1);
 }
 
@@ -626,6 +783,9 @@ static void pass_free(pass_t *P) {
   if (P->ytmp) N_VDestroy(P->ytmp);
   if (P->ctx) SUNContext_Free(&P->ctx);
   free(P->scratch);
+  free(P->items);
+  free(P->dcoef);
+  free(P->tout_own);
   setae_model_free(&P->m);
 }
 
@@ -752,6 +912,27 @@ static void initial_state(pass_t *P, double *t0_out) {
   *t0_out = t0;
 }
 
+/* Output rows at the requested times <= hi on the closed-form loading stage. */
+static int rows_load(pass_t *P, double hi) {
+  setae_model *m = &P->m;
+  double *yt = N_VGetArrayPointer(P->ytmp);
+  while (P->iout < P->nout && P->tout[P->iout] <= hi) {
+    const double to = P->tout[P->iout];
+    loading_state(m, P->Mk, to, yt);
+    m->seg = setae_protocol_segment(m->prot, to);
+    int st = row_from_state(P, to, to, yt, 0);
+    if (st) return st;
+    P->iout++;
+  }
+  return SETAE_OK;
+}
+
+static int emit_load(pass_t *P, double hi) {
+  if (!P->emit) return SETAE_OK;
+  if (!P->defer) return rows_load(P, hi);
+  return push_item(P, ITEM_LOAD, hi, 1) ? SETAE_OK : SETAE_ERR_NOMEM;
+}
+
 /* Step 3: the loading stage of a displacement protocol from its closed form (no integration
  * there): the rows and pressure profiles it covers, and the state at its end, where the
  * integrator starts (P->t, P->k_start). */
@@ -777,31 +958,20 @@ static int closed_form_loading(pass_t *P) {
   }
   const double t_skip = tk[nl - 1];
   double *yt = N_VGetArrayPointer(P->ytmp);
-  size_t next_knot = 1;
-  while (P->emit && P->iout < P->nout && P->tout[P->iout] <= t_skip) {
-    double to = P->tout[P->iout];
-    while (next_knot + 1 < nl && tk[next_knot] < to) { /* breakpoint rows, in time order */
-      loading_state(m, Mk, tk[next_knot], yt);
-      m->seg = next_knot;
-      if ((st = emit_event(P, tk[next_knot], yt))) return st;
-      next_knot++;
-    }
-    loading_state(m, Mk, to, yt);
-    m->seg = setae_protocol_segment(prot, to);
-    if ((st = row_from_state(P, to, to, yt, 0))) return st;
-    P->iout++;
+  /* the output rows up to each inner knot, then the knot's breakpoint row: in time order */
+  for (size_t j = 1; j + 1 < nl; j++) {
+    if ((st = emit_load(P, tk[j]))) return st;
+    if (!event_rows_on(P)) continue;
+    loading_state(m, Mk, tk[j], yt);
+    m->seg = j;
+    if ((st = emit_event(P, tk[j], yt))) return st;
   }
+  if ((st = emit_load(P, t_skip))) return st;
   while (P->emit && P->ipt < sv->n_pt && sv->t_pt[P->ipt] <= t_skip) {
     loading_state(m, Mk, sv->t_pt[P->ipt], yt);
     m->seg = setae_protocol_segment(prot, sv->t_pt[P->ipt]);
     if ((st = pressure_profile(P, sv->t_pt[P->ipt], sv->t_pt[P->ipt], yt))) return st;
     P->ipt++;
-  }
-  while (next_knot + 1 < nl) {
-    loading_state(m, Mk, tk[next_knot], yt);
-    m->seg = next_knot;
-    if ((st = emit_event(P, tk[next_knot], yt))) return st;
-    next_knot++;
   }
   loading_state(m, Mk, t_skip, y);
   m->seg = nl - 2; /* the last loading piece, which ends at t_skip */
@@ -884,6 +1054,20 @@ static int handle_roots(pass_t *P) {
   return SETAE_OK;
 }
 
+/* Output rows at the requested times <= te (= it->hi) on the tail (finish_tail). */
+static int rows_tail(pass_t *P, const defer_item *it) {
+  setae_model *m = &P->m;
+  const double u0 = m->clk_u0, te = it->hi;
+  while (P->iout < P->nout && P->tout[P->iout] <= te) {
+    const double to = P->tout[P->iout++], To = setae_model_clock_T(m, to);
+    const double sT = it->ss * (u0 - To) / (u0 - it->Ts);
+    int st = add_row(P->sv, to, it->ds + it->dps * (To - it->Ts), sqrt(sT > 0 ? sT : 0),
+                     setae_model_Qprescribed(m, To), to < te ? m->phase : SETAE_PHASE_DETACHED, 0);
+    if (st) return st;
+  }
+  return SETAE_OK;
+}
+
 /* The tail of a force-controlled unloading to Q = 0 (see integrate_piece): from the stop at
  * T_s to t_e, s = s_s (u0 - T)/(u0 - T_s) and delta0 = delta0_s + delta0'(T_s) (T - T_s), the
  * leading order of a^2 ~ sqrt(Q), with Q itself the prescribed force; the contact is lost at
@@ -896,12 +1080,15 @@ static int finish_tail(pass_t *P) {
   const double Ts = P->t, ss = y[2 * m->n], ds = setae_model_delta(m, y, Ts), dps = yp[setae_model_id(m)];
   const double u0 = m->clk_u0, te = m->clk_te;
   int st;
-  while (P->emit && P->iout < P->nout && P->tout[P->iout] <= te) {
-    const double to = P->tout[P->iout++], To = setae_model_clock_T(m, to);
-    const double sT = ss * (u0 - To) / (u0 - Ts);
-    if ((st = add_row(sv, to, ds + dps * (To - Ts), sqrt(sT > 0 ? sT : 0),
-                      setae_model_Qprescribed(m, To), to < te ? m->phase : SETAE_PHASE_DETACHED, 0)))
-      return st;
+  if (P->emit) {
+    defer_item tail = {.hi = te, .Ts = Ts, .ss = ss, .ds = ds, .dps = dps};
+    defer_item *it = P->defer ? push_item(P, ITEM_TAIL, te, 1) : &tail;
+    if (!it) return SETAE_ERR_NOMEM;
+    it->Ts = Ts;
+    it->ss = ss;
+    it->ds = ds;
+    it->dps = dps;
+    if (!P->defer && (st = rows_tail(P, it))) return st;
   }
   while (P->emit && P->ipt < sv->n_pt && sv->t_pt[P->ipt] <= te) /* p ~ 0 on a vanishing disc */
     if ((st = add_prow(sv, sv->t_pt[P->ipt++], 0.0, 0.0))) return st;
@@ -913,8 +1100,7 @@ static int finish_tail(pass_t *P) {
   m->phase = SETAE_PHASE_DETACHED;
   P->t = u0;
   P->finished = 1;
-  if (P->emit && sv->event_rows)
-    return add_row(sv, te, S->delta_end, 0.0, 0.0, SETAE_PHASE_DETACHED, 1);
+  if (event_rows_on(P)) return put_row(P, te, S->delta_end, 0.0, 0.0, SETAE_PHASE_DETACHED, 1);
   return SETAE_OK;
 }
 
@@ -1037,6 +1223,46 @@ static int integrate_piece(pass_t *P, size_t k) {
   }
 }
 
+/* The deferred rows: the n equally spaced output times over [0, t_last], taken by the items in
+ * the order they were recorded, each in its own model context (restored after). */
+static int replay_items(pass_t *P, double t_last) {
+  setae_solver *sv = P->sv;
+  setae_model *m = &P->m;
+  const size_t nout = sv->scene->n_out;
+  double *tout = P->tout_own = setae_malloc(nout * sizeof *tout);
+  if (!tout) return SETAE_ERR_NOMEM;
+  for (size_t k = 0; k < nout; k++) tout[k] = t_last * (double)k / (double)(nout - 1);
+  tout[nout - 1] = t_last;
+  P->tout = tout;
+  P->nout = nout;
+  P->iout = 0;
+  P->defer = 0;
+  defer_item now = {0};
+  now.phase = m->phase;
+  now.seg = m->seg;
+  now.seg_force = m->seg_force;
+  now.clock_sq = m->clock_sq;
+  now.t_off = m->t_off;
+  now.clk_te = m->clk_te;
+  now.clk_u0 = m->clk_u0;
+  int st = SETAE_OK;
+  for (size_t j = 0; j < P->nitems && !st; j++) {
+    const defer_item *it = &P->items[j];
+    ctx_load(m, it);
+    switch (it->kind) {
+    case ITEM_ROW:
+      st = add_row(sv, it->row.t, it->row.delta, it->row.a, it->row.Q, it->row.phase,
+                   it->row.is_event);
+      break;
+    case ITEM_IDA: st = rows_ida(P, it->hi, it->incl, it); break;
+    case ITEM_LOAD: st = rows_load(P, it->hi); break;
+    default: st = rows_tail(P, it); break;
+    }
+  }
+  ctx_load(m, &now);
+  return st;
+}
+
 /* Step 6: rows past the end of contact (a = 0, Q = 0 exactly), the pull-off force (the global
  * minimum of Q over the candidates) and the solver statistics. */
 static int finish_pass(pass_t *P) {
@@ -1047,6 +1273,7 @@ static int finish_pass(pass_t *P) {
   int st;
   if (!S->detached) consider_min(P, P->t, N_VGetArrayPointer(P->yy), 0);
   S->t_last = tabs(P, P->t);
+  if (P->defer && (st = replay_items(P, S->t_last))) return st;
   if (P->emit && S->detached) {
     while (P->ipt < sv->n_pt && sv->t_pt[P->ipt] <= P->t_run_end)
       if ((st = add_prow(sv, sv->t_pt[P->ipt++], 0.0, 0.0))) return st;
@@ -1085,13 +1312,15 @@ static void summary_clear(setae_summary *S) {
 /* Runs one pass to t_run_end: open, state at 0+, closed-form loading where it applies, IDA
  * set-up, then the protocol pieces one by one, and the finish. With emit, rows at tout[] and
  * events are recorded. */
-static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size_t nout, int emit) {
+static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size_t nout, int emit,
+                    int defer) {
   pass_t P;
   memset(&P, 0, sizeof P);
   P.sv = sv;
   P.tout = tout;
   P.nout = nout;
   P.emit = emit;
+  P.defer = defer;
   P.cand_Q = NAN;
   P.t_run_end = t_run_end;
   summary_clear(&sv->sum);
@@ -1221,23 +1450,24 @@ static int run_all(setae_solver *sv) {
   if (st) return st;
   double *tout = NULL;
   size_t nout = sv->n_req;
-  if (sv->t_req) {
+  int defer = 0;
+  if (sv->summary_only) {
+    nout = 0; /* no rows at all (the pressure profiles asked for are still made) */
+  } else if (sv->t_req) {
     tout = sv->t_req;
+  } else if (isnan(sc->t_stop) && !isfinite(setae_protocol_t_final(prot))) {
+    /* the output spans [0, t_end], the end of contact: the rows wait for it (one pass) */
+    defer = 1;
+    nout = 0;
   } else {
     double t_last = t_run_end;
-    if (isnan(sc->t_stop) && !isfinite(setae_protocol_t_final(prot))) {
-      /* first pass: find the end of contact, so the output spans [0, t_end] */
-      st = run_pass(sv, t_run_end, NULL, 0, 0);
-      if (st) return st;
-      t_last = sv->sum.t_last;
-    }
     nout = sc->n_out;
     tout = setae_malloc(nout * sizeof *tout);
     if (!tout) return SETAE_ERR_NOMEM;
     for (size_t k = 0; k < nout; k++) tout[k] = t_last * (double)k / (double)(nout - 1);
     tout[nout - 1] = t_last;
   }
-  st = run_pass(sv, t_run_end, tout, nout, 1);
+  st = run_pass(sv, t_run_end, tout, nout, 1, defer);
   if (tout != sv->t_req) free(tout);
   if (st == SETAE_OK) st = check_finite(sv);
   return st;
