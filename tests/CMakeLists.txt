@@ -50,3 +50,9 @@ add_test(NAME cli_material_fit
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_material_fit.sh $<TARGET_FILE:setae_cli>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_material_fit PROPERTIES LABELS unit)
+
+# setae run --summary-only (issue 12): the summary of a run with rows, and no CSV.
+add_test(NAME cli_summary_only
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_summary_only.sh $<TARGET_FILE:setae_cli>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_summary_only PROPERTIES LABELS unit)

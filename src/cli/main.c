@@ -80,6 +80,8 @@ static const char *usage_run =
     "                            profile p(r,t)\n"
     "  --pressure-out CSV        where to write them (columns t,r,p; r from 0 to a(t))\n"
     "  --pressure-points N       points per profile, 2 to 1000000 (default 101)\n"
+    "  --summary-only            the summary alone: no time history is stored or written\n"
+    "                            (no CSV; not with --out)\n"
     "\n"
     "Discrete scenes only:\n"
     "  --method M                the time integrator: ida, recurrence or auto (default)\n"
@@ -259,7 +261,7 @@ static int preflight(const char *scene, const char *csv, const char *pout, char 
   const char *tmp;
   int st = setae_output_begin(&o);
   if (!st) st = setae_output_protect(o, scene, err, errlen);
-  if (!st) st = setae_output_reserve(o, csv, &tmp, err, errlen);
+  if (!st && csv) st = setae_output_reserve(o, csv, &tmp, err, errlen);
   if (!st && pout) st = setae_output_reserve(o, pout, &tmp, err, errlen);
   setae_output_abort(&o);
   return st;
@@ -277,6 +279,7 @@ typedef struct {
   setae_discrete_linalg linalg;
   const char *homogenized_only;   /* the first option given that only that engine has */
   const char *discrete_only;      /* the same for the discrete engine */
+  int summary_only;               /* --summary-only: no rows, no CSV */
 } run_args;
 
 static void run_args_free(run_args *a) {
@@ -334,6 +337,9 @@ static int parse_run_args(int argc, char **argv, run_args *a) {
       bad = !(a->npillar_t = parse_times(o, val, &a->pillar_t));
       if (!a->discrete_only) a->discrete_only = o;
       i++;
+    } else if (!strcmp(o, "--summary-only")) {
+      a->summary_only = 1;
+      if (!a->homogenized_only) a->homogenized_only = o;
     } else if (!strcmp(o, "--method")) {
       k = parse_choice(o, val, methods, 3, "'ida', 'recurrence' or 'auto'");
       if (!(bad = k < 0)) a->method = method_ids[k];
@@ -363,6 +369,10 @@ static int parse_run_args(int argc, char **argv, run_args *a) {
     fprintf(stderr, "setae run: --pressure-at and --pressure-out go together\n");
     return EXIT_INPUT;
   }
+  if (a->summary_only && a->out) {
+    fprintf(stderr, "setae run: --summary-only writes no time history, so not with --out\n");
+    return EXIT_INPUT;
+  }
   if (!a->npillar_t != !a->pillars_out) {
     fprintf(stderr, "setae run: --pillars-at and --pillars-out go together\n");
     return EXIT_INPUT;
@@ -374,19 +384,19 @@ static int parse_run_args(int argc, char **argv, run_args *a) {
 static int run_homogenized(const setae_scene *scene, const run_args *a) {
   const char *file = a->file, *out = a->out, *pout = a->pressure_out;
   char err[1024];
-  char *csv = out ? NULL : cli_base_name(file);
+  char *csv = out || a->summary_only ? NULL : cli_base_name(file);
   if (csv) {
     char *c = cli_concat3(csv, ".csv", "");
     free(csv);
     csv = c;
   }
-  const char *csv_path = out ? out : csv;
+  const char *csv_path = out ? out : csv; /* NULL with --summary-only */
   setae_solver *sv = NULL;
   setae_output *o = NULL;
   int code = 0, st;
   char fb[1024], ob[1024];
   ESC(fb, file);
-  if (!csv_path) {
+  if (!csv_path && !a->summary_only) {
     fprintf(stderr, "setae: %s: out of memory\n", fb);
     code = EXIT_SOLVER;
   } else if ((st = preflight(file, csv_path, pout, err, sizeof err)) != SETAE_OK) {
@@ -396,6 +406,7 @@ static int run_homogenized(const setae_scene *scene, const run_args *a) {
       cli_report("setae", err);
     code = st == SETAE_ERR_NOMEM ? EXIT_SOLVER : EXIT_INPUT;
   } else if ((st = setae_solver_create(scene, &sv)) != SETAE_OK ||
+             (st = setae_solver_set_summary_only(sv, a->summary_only)) != SETAE_OK ||
              (a->npressure_t && (st = setae_solver_set_pressure_times(
                                      sv, a->npressure_t, a->pressure_t,
                                      (size_t)a->pressure_points)))) {
@@ -406,7 +417,7 @@ static int run_homogenized(const setae_scene *scene, const run_args *a) {
             ESC(ob, setae_solver_message(sv)));
     code = cli_run_exit_code(st);
   } else if ((st = setae_output_begin(&o)) || (st = setae_output_protect(o, file, err, sizeof err)) ||
-             (st = setae_output_add_csv(o, csv_path, sv, err, sizeof err)) ||
+             (csv_path && (st = setae_output_add_csv(o, csv_path, sv, err, sizeof err))) ||
              (pout && (st = setae_output_add_pressure_csv(o, pout, sv, err, sizeof err))) ||
              (st = setae_output_commit(o, err, sizeof err))) {
     if (st == SETAE_ERR_NOMEM)
@@ -415,7 +426,8 @@ static int run_homogenized(const setae_scene *scene, const run_args *a) {
       cli_report("setae", err);
     code = st == SETAE_ERR_NOMEM ? EXIT_SOLVER : EXIT_INPUT;
   } else {
-    fprintf(stdout, "scene = %s\ncsv = %s\n", fb, ESC(ob, csv_path));
+    fprintf(stdout, "scene = %s\n", fb);
+    if (csv_path) fprintf(stdout, "csv = %s\n", ESC(ob, csv_path));
     if (pout) fprintf(stdout, "pressure_csv = %s\n", ESC(ob, pout));
     setae_print_summary(stdout, scene, sv);
   }
