@@ -73,6 +73,9 @@ typedef struct {
   size_t terms;            /* Prony terms of the material */
   size_t terms_merged;     /* fast terms merged into the relaxed modulus on unloading */
   double merge_bound;      /* their bound on |dp| after t_m, relative to k_inf delta_scale */
+  int direct_unloading;    /* 1 if the closed-form Schapery unloading was solved point by point
+                            * (setae_solver_set_direct_unloading): no IDA; steps then counts its
+                            * grid points and residual_evals its evaluations of G */
 } setae_summary;
 
 typedef struct setae_solver setae_solver;
@@ -104,6 +107,14 @@ int setae_solver_set_closed_form_loading(setae_solver *s, int on);
  * 0: the internal variables (and the n(n+2) Schapery moments) are integrated, as for every other
  * protocol. */
 int setae_solver_set_closed_form_unloading(setae_solver *s, int on);
+
+/* 1 (default): where the unloading is in closed form (above) and the law is Schapery's, a^2 is
+ * fixed at each time by an algebraic condition of closed forms (s = s_m pinned, G(s, t) = p_c^2
+ * receding), so the unloading stage is solved point by point without IDA: the events are roots
+ * of closed-form functions of t (incubation end, detachment G(0, t) = p_c^2, dQ/dt = 0), found to
+ * roundoff by Brent's method on a grid of the IDA path's step cap. rtol then no longer limits
+ * the event values. 0: IDA integrates a^2 (the closed-form formulation above). */
+int setae_solver_set_direct_unloading(setae_solver *s, int on);
 
 /* Budget for merging fast Prony terms into the relaxed modulus on unloading, where the memory is
  * in closed form: the fastest terms are merged while their summed bound on the pressure they

@@ -158,6 +158,12 @@ double setae_cf_schapery_G(const setae_cf_memory *m, double p0, const double *d,
       else
         hi = x;
       double xn = dp < 0 ? x - f / dp : 0.5 * (lo + hi);
+      /* a converged Newton step ends the search (x itself is one end of the bracket now, so the
+       * safeguard below would bisect away from it) */
+      if (fabs(xn - x) <= 1e-13 * x1 && xn >= lo && xn <= hi) {
+        x = xn;
+        break;
+      }
       if (!(xn > lo && xn < hi)) xn = 0.5 * (lo + hi);
       double step = fabs(xn - x);
       x = xn;

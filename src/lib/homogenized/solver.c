@@ -2,6 +2,7 @@
 #include "setae/solver.h"
 
 #include <ida/ida.h>
+#include <float.h>
 #include <math.h>
 #include <nvector/nvector_serial.h>
 #include <stdarg.h>
@@ -26,6 +27,7 @@ struct setae_solver {
   double *t_req; /* explicit output times, or NULL */
   int event_rows;
   int summary_only; /* no rows at all */
+  int direct;       /* the closed-form Schapery unloading point by point (default 1) */
   char msg[512];
   setae_summary sum;
   setae_row *rows;
@@ -76,6 +78,7 @@ int setae_solver_create(const setae_scene *scene, setae_solver **out) {
   s->closed_form = 1;
   s->cf_unloading = 1;
   s->merge_tol = -1;
+  s->direct = 1;
   *out = s;
   return SETAE_OK;
 }
@@ -178,6 +181,12 @@ int setae_solver_set_fault(setae_solver *s, double t_fault, int mode) {
   return SETAE_OK;
 }
 
+int setae_solver_set_direct_unloading(setae_solver *s, int on) {
+  if (!s) return SETAE_ERR_INVALID;
+  s->direct = on ? 1 : 0;
+  return SETAE_OK;
+}
+
 int setae_solver_set_summary_only(setae_solver *s, int on) {
   if (!s) return SETAE_ERR_INVALID;
   s->summary_only = on ? 1 : 0;
@@ -203,7 +212,7 @@ enum { ROOT_INC = 0, ROOT_DETACH = 1, ROOT_QMIN = 2 };
 /* A deferred emission of output rows: the requested times t with t < hi (or t <= hi when incl)
  * that earlier items have not taken, evaluated by the item's kind in the model context it was
  * recorded in; ITEM_ROW is an event row, computed when it happened. */
-enum { ITEM_ROW = 0, ITEM_IDA, ITEM_LOAD, ITEM_TAIL };
+enum { ITEM_ROW = 0, ITEM_IDA, ITEM_LOAD, ITEM_TAIL, ITEM_DIRECT };
 typedef struct {
   int kind, incl;
   double hi; /* absolute */
@@ -247,6 +256,9 @@ typedef struct {
   size_t d_off;
   long d_restarts;
   double *tout_own; /* the output times of the deferred rows */
+  int direct;       /* the unloading stage by direct_unloading, without IDA */
+  long d_evals, d_points; /* its evaluations of Schapery's functional, its grid points */
+  double d_T, d_sv, d_sp; /* the last receding point solved with its slope ds/dT */
   int roots[3]; /* root kinds active, in IDA's order */
   int nroots;
   double cand_t, cand_Q, cand_d, cand_a; /* running global minimum of Q on unloading */
@@ -575,6 +587,7 @@ static void consider_min(pass_t *P, double t, const double *y, int kink) {
 static void accumulate_stats(pass_t *P) {
   long v;
   setae_summary *S = &P->sv->sum;
+  if (!P->ida) return; /* the unloading solved point by point: no IDA */
   if (IDAGetNumSteps(P->ida, &v) == IDA_SUCCESS) S->steps += v;
   if (IDAGetNumResEvals(P->ida, &v) == IDA_SUCCESS) S->residual_evals += v;
   if (IDAGetNumLinResEvals(P->ida, &v) == IDA_SUCCESS) S->residual_evals += v;
@@ -840,11 +853,8 @@ static int pass_open(pass_t *P) {
     *v[k] = setae_fault_fire(SETAE_FAULT_ALLOC) ? NULL : N_VNew_Serial((sunindextype)neq, P->ctx);
     if (!*v[k]) return SETAE_ERR_NOMEM;
   }
-  P->ida = setae_fault_fire(SETAE_FAULT_ALLOC) ? NULL : IDACreate(P->ctx);
   P->scratch = setae_malloc(2 * neq * sizeof *P->scratch);
-  if (!P->ida || !P->scratch) return SETAE_ERR_NOMEM;
-  int flag = IDASetErrHandlerFn(P->ida, ida_err_handler, P);
-  if (flag < 0) return ida_fail(P, "IDASetErrHandlerFn", flag, 0);
+  if (!P->scratch) return SETAE_ERR_NOMEM;
   return SETAE_OK;
 }
 
@@ -989,6 +999,10 @@ static int ida_setup(pass_t *P) {
   const size_t n = m->n, neq = setae_model_neq(m);
   double *idv = N_VGetArrayPointer(P->id);
   int st, flag;
+  P->ida = setae_fault_fire(SETAE_FAULT_ALLOC) ? NULL : IDACreate(P->ctx);
+  if (!P->ida) return SETAE_ERR_NOMEM;
+  if ((flag = IDASetErrHandlerFn(P->ida, ida_err_handler, P)) < 0)
+    return ida_fail(P, "IDASetErrHandlerFn", flag, 0);
   if ((st = restart(P, P->t, 1))) return st;
   P->A = setae_fault_fire(SETAE_FAULT_ALLOC)
              ? NULL
@@ -1104,6 +1118,383 @@ static int finish_tail(pass_t *P) {
   return SETAE_OK;
 }
 
+/* ---------------------------------------------------------------------------------------------
+ * The closed-form Schapery unloading solved point by point. On one displacement ramp after a
+ * closed-form loading, X_i, M_i and Schapery's functional G(v, t) of every point are closed forms
+ * (model_cf.c, schapery_cf.c), so the DAE that IDA would integrate has one unknown, a^2 = s, fixed
+ * by an algebraic condition at each time: s = s_m while pinned, G(s, t) = p_c^2 while receding.
+ * Every quantity is then a function of t that can be evaluated exactly, and the events are roots
+ * of such functions: the end of incubation G(s_m, t) = p_c^2, detachment G(0, t) = p_c^2 (the
+ * centre fails), the smooth minima of Q, dQ/dt = Q_t + Q_s s' = 0 with s' = -G_t/G_s. They are
+ * bracketed on a grid of the step cap the IDA path uses (0.05 t_scale, or a quarter of the time
+ * since t_m: IDA's steps, within which its root search sees one sign change, are no longer) and
+ * located by Brent's method to roundoff. No IDA memory is created. */
+
+/* Brent's zeroin on [a, b], f(a) fa and f(b) fb of opposite signs (or one of them 0): the root to
+ * tol + 4 eps |x|. NaN when f is not finite or 200 iterations do not converge. */
+static double zeroin(double (*f)(double, void *), void *par, double a, double b, double fa,
+                     double fb, double tol) {
+  if (fa == 0) return a;
+  if (fb == 0) return b;
+  if (!(isfinite(fa) && isfinite(fb)) || (fa > 0) == (fb > 0)) return NAN;
+  double c = a, fc = fa, d = b - a, e = d;
+  for (int it = 0; it < 200; it++) {
+    if ((fb > 0) == (fc > 0)) {
+      c = a;
+      fc = fa;
+      d = e = b - a;
+    }
+    if (fabs(fc) < fabs(fb)) {
+      a = b;
+      b = c;
+      c = a;
+      fa = fb;
+      fb = fc;
+      fc = fa;
+    }
+    const double tl = 2 * DBL_EPSILON * fabs(b) + 0.5 * tol, xm = 0.5 * (c - b);
+    if (fabs(xm) <= tl || fb == 0) return b;
+    if (fabs(e) >= tl && fabs(fa) > fabs(fb)) {
+      double p, q, r, sr = fb / fa;
+      if (a == c) {
+        p = 2 * xm * sr;
+        q = 1 - sr;
+      } else {
+        q = fa / fc;
+        r = fb / fc;
+        p = sr * (2 * xm * q * (q - r) - (b - a) * (r - 1));
+        q = (q - 1) * (r - 1) * (sr - 1);
+      }
+      if (p > 0) q = -q;
+      else p = -p;
+      if (2 * p < fmin(3 * xm * q - fabs(tl * q), fabs(e * q))) {
+        e = d;
+        d = p / q;
+      } else {
+        d = xm;
+        e = d;
+      }
+    } else {
+      d = xm;
+      e = d;
+    }
+    a = b;
+    fa = fb;
+    b += fabs(d) > tl ? d : (xm > 0 ? tl : -tl);
+    fb = f(b, par);
+    if (!isfinite(fb)) return NAN;
+  }
+  return NAN;
+}
+
+typedef struct {
+  pass_t *P;
+  double T, v, s_hi;
+  int pinned, fail;
+} dpar;
+
+/* G(v, T)/p_c^2 - 1: the receding edge's condition (negative inside the contact) */
+static double d_edge(pass_t *P, double T, double v) {
+  P->d_evals++;
+  const double pc2 = P->m.pc * P->m.pc;
+  return setae_model_schapery_G_cf(&P->m, T, v) / pc2 - 1;
+}
+static double d_edge_v(double v, void *vp) {
+  dpar *q = vp;
+  return d_edge(q->P, q->T, v);
+}
+static double d_edge_T(double T, void *vp) {
+  dpar *q = vp;
+  return d_edge(q->P, T, q->v);
+}
+
+/* s at T on the receding branch below s_hi (s(T) <= s_hi, the contact only recedes): 0 once the
+ * centre has failed; NaN on a failure. The root is bracketed from the prediction of the last
+ * solved point and its slope (P->d_T, d_sv, d_sp), expanding the step until the sign changes,
+ * and then located by Brent's method on the bracket. */
+static double d_s(pass_t *P, double T, double s_hi) {
+  dpar q = {.P = P, .T = T};
+  const double h0 = d_edge(P, T, 0.0);
+  if (!(h0 < 0)) return isfinite(h0) ? 0.0 : NAN;
+  const double tol = 1e-15 * P->m.s_m;
+  double g = P->d_sv + (isfinite(P->d_sp) ? P->d_sp * (T - P->d_T) : 0.0);
+  if (!(g > 0 && g < s_hi)) {
+    const double hh = d_edge(P, T, s_hi);
+    if (!isfinite(hh)) return NAN;
+    if (hh <= 0) return s_hi; /* the edge holds where it is */
+    return zeroin(d_edge_v, &q, 0.0, s_hi, h0, hh, tol);
+  }
+  double hg = d_edge(P, T, g);
+  if (!isfinite(hg)) return NAN;
+  if (hg == 0) return g;
+  double step = fmax(1e-6 * P->m.s_m, 0.1 * fabs(g - P->d_sv));
+  for (int it = 0; it < 60; it++) {
+    /* hg > 0: the point g has failed, the edge lies below it; else above */
+    double g2 = hg > 0 ? g - step : g + step;
+    if (hg > 0 && !(g2 > 0)) return zeroin(d_edge_v, &q, 0.0, g, h0, hg, tol);
+    if (hg < 0 && !(g2 < s_hi)) {
+      const double hh = d_edge(P, T, s_hi);
+      if (!isfinite(hh)) return NAN;
+      if (hh <= 0) return s_hi;
+      return zeroin(d_edge_v, &q, g, s_hi, hg, hh, tol);
+    }
+    const double h2 = d_edge(P, T, g2);
+    if (!isfinite(h2)) return NAN;
+    if ((h2 > 0) != (hg > 0) || h2 == 0)
+      return g2 < g ? zeroin(d_edge_v, &q, g2, g, h2, hg, tol) : zeroin(d_edge_v, &q, g, g2, hg, h2, tol);
+    g = g2;
+    hg = h2;
+    step *= 4;
+  }
+  return NAN;
+}
+
+/* y (and y' with s' = sp, if yp) at T with contact area s, from the closed forms */
+static void d_state(pass_t *P, double T, double s, double sp, double *y, double *yp) {
+  y[2 * P->m.n] = s;
+  if (yp) yp[2 * P->m.n] = sp;
+  setae_model_cf_fill(&P->m, T, y, yp);
+}
+
+/* dQ/dT at T with contact area s (scaled as IDA's root function): s' = 0 pinned, else
+ * -G_t/G_s from central differences (steps ~ eps^(1/3) of the scales: error ~ 1e-11) */
+static double d_qrate(pass_t *P, double T, double s, int pinned) {
+  setae_model *m = &P->m;
+  double sp = 0;
+  if (!pinned && s > 0) {
+    const double eT = 6e-6 * fmax(T, 0.05 * m->t_scale), ev = 6e-6 * m->s_m;
+    const double gT = (d_edge(P, T + eT, s) - d_edge(P, T - eT, s)) / (2 * eT);
+    const double lo = s - ev > 0 ? s - ev : s, gv = (d_edge(P, T, s + ev) - d_edge(P, T, lo)) /
+                                                    (s + ev - lo);
+    sp = gv != 0 ? -gT / gv : NAN;
+    P->d_T = T; /* the prediction of the next d_s */
+    P->d_sv = s;
+    P->d_sp = sp;
+  }
+  double *y = P->scratch, *yp = P->scratch + setae_model_neq(m);
+  d_state(P, T, s, sp, y, yp);
+  return setae_model_force_rate(m, y, yp, T) * m->t_scale / (M_PI * m->k_inf * m->red_Q_scale);
+}
+
+static double d_qrate_fn(double T, void *vp) {
+  dpar *q = vp;
+  double s = q->pinned ? q->P->m.s_m : d_s(q->P, T, q->s_hi);
+  if (!(s > 0)) {
+    q->fail = 1;
+    return NAN;
+  }
+  return d_qrate(q->P, T, s, q->pinned);
+}
+
+static double d_inc_fn(double T, void *vp) {
+  dpar *q = vp;
+  return -d_edge(q->P, T, q->P->m.s_m); /* decreasing through 0 at the end of incubation */
+}
+
+/* Output rows (and pressure profiles) at the requested times in (.., hi) or (.., hi] (absolute),
+ * from the closed forms in the active phase, s below s_hi */
+static int rows_direct(pass_t *P, double hi, int incl, double s_hi) {
+  setae_model *m = &P->m;
+  double *y = N_VGetArrayPointer(P->ytmp);
+  const long evals = P->d_evals; /* the rows' evaluations are not the run's (summary-only) */
+  while (P->iout < P->nout && (P->tout[P->iout] < hi || (incl && P->tout[P->iout] == hi))) {
+    const double to = P->tout[P->iout], To = setae_model_clock_T(m, to);
+    const double s = m->phase == SETAE_PHASE_PINNED ? m->s_m : d_s(P, To, s_hi);
+    if (isnan(s)) return fail(P, "no contact radius for the receding edge at t = %.10g", to);
+    d_state(P, To, s, 0, y, NULL);
+    int st = row_from_state(P, To, to, y, 0);
+    if (st) return st;
+    P->iout++;
+  }
+  P->d_evals = evals;
+  return SETAE_OK;
+}
+
+static int emit_direct(pass_t *P, double Thi, int incl, double s_hi) {
+  if (!P->emit) return SETAE_OK;
+  setae_model *m = &P->m;
+  const double hi = tabs(P, Thi);
+  double *y = N_VGetArrayPointer(P->ytmp);
+  const long evals = P->d_evals;
+  while (P->ipt < P->sv->n_pt &&
+         (P->sv->t_pt[P->ipt] < hi || (incl && P->sv->t_pt[P->ipt] == hi))) {
+    const double to = P->sv->t_pt[P->ipt], To = setae_model_clock_T(m, to);
+    const double s = m->phase == SETAE_PHASE_PINNED ? m->s_m : d_s(P, To, s_hi);
+    if (isnan(s)) return fail(P, "no contact radius for the receding edge at t = %.10g", to);
+    d_state(P, To, s, 0, y, NULL);
+    int st = pressure_profile(P, To, to, y);
+    if (st) return st;
+    P->ipt++;
+  }
+  P->d_evals = evals;
+  if (!P->defer) return rows_direct(P, hi, incl, s_hi);
+  defer_item *it = push_item(P, ITEM_DIRECT, hi, incl);
+  if (!it) return SETAE_ERR_NOMEM;
+  it->ss = s_hi;
+  return SETAE_OK;
+}
+
+/* The unloading piece from T = 0 (t_m) to T_end (integrator clock), as IDA's path would walk
+ * it: the same events, candidates, rows and summary entries. */
+static int direct_unloading(pass_t *P, double T_end) {
+  setae_model *m = &P->m;
+  setae_summary *S = &P->sv->sum;
+  double *y = N_VGetArrayPointer(P->yy), *yp = N_VGetArrayPointer(P->yp);
+  const double tolT = 1e-15 * m->t_scale;
+  double T = P->t, s = m->s_m;
+  int st;
+  d_state(P, T, s, 0, y, yp);
+  consider_min(P, T, y, 0);
+  if ((st = emit_event(P, T, y))) return st;
+  int pinned = m->phase == SETAE_PHASE_PINNED;
+  double fi = -d_edge(P, T, m->s_m), q = d_qrate(P, T, s, pinned);
+  for (;;) {
+    if (++P->d_points > P->sv->max_steps)
+      return fail(P, "the direct unloading took more than %ld points at t = %.10g",
+                  P->sv->max_steps, tabs(P, T));
+    const double T1 = fmin(T + fmax(0.05 * m->t_scale, 0.25 * T), T_end);
+    dpar par = {.P = P, .s_hi = s, .pinned = pinned};
+    double s1 = s, fi1 = fi, T_ev = INFINITY, T_det = INFINITY;
+    if (pinned) {
+      fi1 = -d_edge(P, T1, m->s_m);
+      if (!isfinite(fi1)) return fail(P, "Schapery's functional is not finite at t = %.10g", tabs(P, T1));
+      if (fi > 0 && fi1 <= 0) T_ev = zeroin(d_inc_fn, &par, T, T1, fi, fi1, tolT);
+    } else {
+      const double h0 = d_edge(P, T1, 0.0);
+      if (!isfinite(h0)) return fail(P, "Schapery's functional is not finite at t = %.10g", tabs(P, T1));
+      if (h0 >= 0) { /* the centre fails in (T, T1]: detachment */
+        par.v = 0.0;
+        T_det = zeroin(d_edge_T, &par, T, T1, d_edge(P, T, 0.0), h0, tolT);
+        s1 = 0;
+      } else {
+        s1 = d_s(P, T1, s);
+      }
+    }
+    if (isnan(T_ev) || isnan(T_det) || isnan(s1))
+      return fail(P, "no root of the direct unloading's conditions near t = %.10g", tabs(P, T));
+    /* a smooth minimum of Q before the other events of (T, T1] */
+    const double T_top = fmin(T1, fmin(T_ev, T_det));
+    double Tq_hi = T_top;
+    if (T_top > T && T_det <= T1) Tq_hi = T + 0.999 * (T_det - T); /* s > 0 there */
+    double q1 = q, T_q = INFINITY;
+    if (Tq_hi == T1 && !pinned) q1 = s1 > 0 ? d_qrate(P, T1, s1, 0) : NAN;
+    else if (Tq_hi > T) q1 = d_qrate_fn(Tq_hi, &par);
+    if (par.fail || !isfinite(q1))
+      return fail(P, "dQ/dt is not finite near t = %.10g", tabs(P, Tq_hi));
+    if (q < 0 && q1 >= 0) {
+      T_q = zeroin(d_qrate_fn, &par, T, Tq_hi, q, q1, 1e2 * tolT);
+      if (isnan(T_q) || par.fail) return fail(P, "no root of dQ/dt near t = %.10g", tabs(P, T));
+    }
+    if (T_q < T_top || (T_q == T1 && T_ev > T1 && T_det > T1)) {
+      const double sq = pinned ? m->s_m : d_s(P, T_q, s);
+      if (!(sq > 0)) return fail(P, "no contact radius at the minimum of Q near t = %.10g", tabs(P, T_q));
+      if ((st = emit_direct(P, T_q, 1, s))) return st;
+      d_state(P, T_q, sq, 0, y, yp);
+      S->events++;
+      consider_min(P, T_q, y, 0);
+      if ((st = emit_event(P, T_q, y))) return st;
+      T = T_q;
+      s = sq;
+      fi = pinned ? -d_edge(P, T, m->s_m) : fi;
+      q = 0.0; /* the root just handled does not fire again */
+      continue;
+    }
+    if (T_ev <= T1) { /* the end of incubation */
+      if ((st = emit_direct(P, T_ev, 1, s))) return st;
+      d_state(P, T_ev, m->s_m, 0, y, yp);
+      S->events++;
+      if ((st = emit_event(P, T_ev, y))) return st;
+      record_event(&S->t_inc, &S->delta_inc, &S->a_inc, &S->Q_inc, P, T_ev, y);
+      S->dt_inc = setae_model_cf_x(m, T_ev);
+      consider_min(P, T_ev, y, 1);
+      m->phase = SETAE_PHASE_RECEDING;
+      pinned = 0;
+      T = T_ev;
+      s = m->s_m;
+      P->d_T = T;
+      P->d_sv = s;
+      P->d_sp = NAN;
+      q = d_qrate(P, T, s, 0);
+      continue;
+    }
+    if (T_det <= T1) {
+      if ((st = emit_direct(P, T_det, 1, s))) return st;
+      d_state(P, T_det, 0.0, 0, y, yp);
+      S->events++;
+      if ((st = emit_event(P, T_det, y))) return st;
+      S->t_end = tabs(P, T_det);
+      S->dt_end = setae_model_cf_x(m, T_det);
+      S->delta_end = setae_model_delta(m, y, T_det);
+      S->detached = 1;
+      m->phase = SETAE_PHASE_DETACHED;
+      P->finished = 1;
+      P->t = T_det;
+      break;
+    }
+    const int last = T1 >= T_end;
+    if ((st = emit_direct(P, T1, last, s))) return st;
+    T = T1;
+    s = s1;
+    fi = fi1;
+    q = q1;
+    if (last) {
+      d_state(P, T, s, 0, y, yp);
+      P->t = T;
+      break;
+    }
+  }
+  S->steps += P->d_points;
+  S->residual_evals += P->d_evals;
+  return SETAE_OK;
+}
+
+/* direct_unloading; when it fails (SETAE_ERR_SOLVER: a root it cannot bracket, a non-finite
+ * value), everything recorded since t_m is put back and IDA is set up to take the piece from
+ * t_m: returns 1 then, else direct_unloading's status. */
+static int direct_try(pass_t *P, double T_end) {
+  setae_solver *sv = P->sv;
+  setae_model *m = &P->m;
+  const size_t neq = setae_model_neq(m), nrows = sv->nrows, nprows = sv->nprows;
+  const size_t nitems = P->nitems, iout = P->iout, ipt = P->ipt;
+  const setae_summary S0 = sv->sum;
+  const double cand[6] = {P->cand_t, P->cand_Q, P->cand_d, P->cand_a, P->cand_dt, P->t};
+  const int kink = P->cand_kink;
+  const setae_phase ph = m->phase;
+  double *y0 = setae_malloc(2 * neq * sizeof *y0);
+  if (!y0) return SETAE_ERR_NOMEM;
+  memcpy(y0, N_VGetArrayPointer(P->yy), neq * sizeof *y0);
+  memcpy(y0 + neq, N_VGetArrayPointer(P->yp), neq * sizeof *y0);
+  int st = direct_unloading(P, T_end);
+  if (st == SETAE_ERR_SOLVER) {
+    sv->nrows = nrows;
+    sv->nprows = nprows;
+    P->nitems = nitems;
+    P->iout = iout;
+    P->ipt = ipt;
+    sv->sum = S0;
+    sv->sum.direct_unloading = 0;
+    sv->sum.unknowns = neq;
+    P->cand_t = cand[0];
+    P->cand_Q = cand[1];
+    P->cand_d = cand[2];
+    P->cand_a = cand[3];
+    P->cand_dt = cand[4];
+    P->t = cand[5];
+    P->cand_kink = kink;
+    P->finished = 0;
+    m->phase = ph;
+    memcpy(N_VGetArrayPointer(P->yy), y0, neq * sizeof *y0);
+    memcpy(N_VGetArrayPointer(P->yp), y0 + neq, neq * sizeof *y0);
+    P->direct = 0;
+    P->d_points = P->d_evals = 0;
+    sv->msg[0] = '\0';
+    st = ida_setup(P);
+    if (st == SETAE_OK) st = 1;
+  }
+  free(y0);
+  return st;
+}
+
 /* Step 5, per protocol piece k: switch to the piece (and to unloading at t_m), restart IDA there
  * and step to the piece's end (an IDA stop time), handling roots and emitting output on the
  * way. */
@@ -1159,6 +1550,9 @@ static int integrate_piece(pass_t *P, size_t k) {
       const double q_stop = qk[k] * fmin(0.1, fmax(1e-3, fmax(q_safe, q_acc)));
       P->T_tail = m->clk_u0 * (1 - sqrt(q_stop / qk[k]));
     }
+    if (P->direct && m->cf && P->unloading_started &&
+        (st = direct_try(P, setae_model_clock_T(m, t_seg_end))) != 1)
+      return st; /* else IDA takes the piece from t_m */
     if ((st = restart(P, P->t, 0))) return st;
     if (P->atol_start > 0) { /* the first piece is over: back to the variables' own scales */
       double *at = N_VGetArrayPointer(P->atol);
@@ -1256,6 +1650,7 @@ static int replay_items(pass_t *P, double t_last) {
       break;
     case ITEM_IDA: st = rows_ida(P, it->hi, it->incl, it); break;
     case ITEM_LOAD: st = rows_load(P, it->hi); break;
+    case ITEM_DIRECT: st = rows_direct(P, it->hi, it->incl, it->ss); break;
     default: st = rows_tail(P, it); break;
     }
   }
@@ -1339,7 +1734,11 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
   P.skip = !m->force && sv->closed_form && !P.unloading_started && m->nk_load >= 2 &&
            tk[m->nk_load - 1] <= t_run_end && m->n > 0;
   if (P.skip && (st = closed_form_loading(&P))) goto done;
-  if ((st = ida_setup(&P))) goto done;
+  /* the closed-form Schapery unloading solved point by point (direct_unloading), or IDA */
+  P.direct = sv->direct && P.skip && m->cf && m->law == SETAE_ADHESION_SCHAPERY &&
+             !isfinite(sv->t_fault);
+  if (P.direct) sv->sum.direct_unloading = 1, sv->sum.unknowns = 1;
+  else if ((st = ida_setup(&P))) goto done;
   /* the row at t = 0 is the state at 0+ */
   if (!P.skip && (st = emit_until(&P, P.t, 1)) != SETAE_OK) goto done;
   for (size_t k = P.k_start; k < setae_protocol_nknots(prot) && !P.finished; k++)
