@@ -100,7 +100,8 @@ int setae_model_init(setae_model *m, const setae_scene *scene, int flags) {
     m->nmom = 0;
     m->cf_a = setae_malloc(8 * m->n * sizeof *m->cf_a);
     m->cf_slow = setae_calloc(m->n, 1);
-    if (!m->cf_a || !m->cf_slow) {
+    m->cf_cache = setae_malloc(SETAE_CF_CACHE * (m->n + 3) * sizeof *m->cf_cache);
+    if (!m->cf_a || !m->cf_slow || !m->cf_cache) {
       setae_model_free(m);
       return SETAE_ERR_NOMEM;
     }
@@ -123,6 +124,8 @@ void setae_model_free(setae_model *m) {
   m->cf_a = NULL;
   free(m->cf_slow);
   m->cf_slow = NULL;
+  free(m->cf_cache);
+  m->cf_cache = NULL;
   free(m->red);
   m->red = NULL;
   m->uh = NULL;

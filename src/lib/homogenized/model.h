@@ -72,6 +72,12 @@ typedef struct {
   double cf_r, cf_dm;       /* unloading rate, delta0(t_m) */
   double *cf_a;             /* a_i, then work (8 n) */
   unsigned char *cf_slow;   /* n: term i Taylor-expanded in the current evaluation */
+  /* while cf_cache_on: each point's coefficients (p0, d_i) and tensile onset x0, which do not
+   * depend on t, kept for the last few points v (slot 0 v = 0, slot 1 v = s_m, the others in
+   * turn): SETAE_CF_CACHE slots of (v, p0, x0, d[n]); cf_begin empties it */
+  double *cf_cache;
+  int cf_cache_on;
+  unsigned cf_cache_next;
   /* fast Prony terms merged into the relaxed modulus on unloading (closed form only) */
   double merge_tol;         /* budget for the pressure bound, relative to k_inf delta_scale */
   size_t n_merged;
@@ -170,6 +176,7 @@ static inline double setae_model_cf_x(const setae_model *m, double T) { return T
 
 /* Closed-form unloading (model_cf.c). eligible: displacement control, law schapery and
  * one linear unloading piece from t_m. begin: coefficients from the state y at t_m (A_m set). */
+#define SETAE_CF_CACHE 4
 int setae_model_cf_eligible(const setae_model *m);
 int setae_model_cf_begin(setae_model *m, const double y[]);
 double setae_model_schapery_G_cf(setae_model *m, double t, double v);

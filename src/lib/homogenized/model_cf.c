@@ -90,6 +90,7 @@ int setae_model_cf_begin(setae_model *m, const double y[]) {
   if (st) return st;
   m->A_m = setae_model_A(m, y, m->t_m); /* with the terms that remain */
   m->cf_dm = setae_model_delta(m, y, m->t_m);
+  for (size_t k = 0; k < SETAE_CF_CACHE; k++) m->cf_cache[k * (n + 3)] = NAN; /* empty */
   for (size_t i = 0; i < n; i++) {
     m->cf_a[i] = m->g[i] * (y[i] - m->tau[i] * m->cf_r);
     CF(m, 6)[i] = exp(-m->t_m / m->tau[i]); /* for F_i */
@@ -112,11 +113,25 @@ static double cf_coeffs(setae_model *m, double v, double *d) {
 
 double setae_model_schapery_G_cf(setae_model *m, double t, double v) {
   if (!isfinite(v) || !isfinite(t)) return NAN;
-  double *d = CF(m, 1);
-  const double p0 = cf_coeffs(m, v, d);
   const setae_cf_memory c = {m->n, m->tau, CF(m, 7), m->h, m->theta, m->rho, m->cf_r,
                              CF(m, 2), CF(m, 3), CF(m, 4), m->cf_slow};
-  return setae_cf_schapery_G(&c, p0, d, setae_model_cf_x(m, t));
+  if (m->cf_cache_on) {
+    const size_t w = m->n + 3;
+    double *slot = NULL;
+    for (size_t k = 0; k < SETAE_CF_CACHE && !slot; k++)
+      if (m->cf_cache[k * w] == v) slot = m->cf_cache + k * w;
+    if (!slot) {
+      size_t k = v == 0 ? 0 : (v == m->s_m ? 1 : 2 + m->cf_cache_next++ % (SETAE_CF_CACHE - 2));
+      slot = m->cf_cache + k * w;
+      slot[0] = v;
+      slot[1] = cf_coeffs(m, v, slot + 3);
+      slot[2] = NAN;
+    }
+    return setae_cf_schapery_G(&c, slot[1], slot + 3, setae_model_cf_x(m, t), slot + 2);
+  }
+  double *d = CF(m, 1);
+  const double p0 = cf_coeffs(m, v, d);
+  return setae_cf_schapery_G(&c, p0, d, setae_model_cf_x(m, t), NULL);
 }
 
 /* F_i(u) = int_0^u E_i(w, t_m) dw (w = r^2): the memory part of the force moment of term i over

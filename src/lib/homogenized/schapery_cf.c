@@ -136,7 +136,8 @@ double setae_cf_pressure(const setae_cf_memory *m, double p0, const double *d, d
 
 #define CF_MMAX 24
 
-double setae_cf_schapery_G(const setae_cf_memory *m, double p0, const double *d, double x1) {
+double setae_cf_schapery_G(const setae_cf_memory *m, double p0, const double *d, double x1,
+                           double *x0_io) {
   const size_t n = m->n;
   if (!(isfinite(p0) && isfinite(x1))) return NAN;
   double *D = m->D, *eX = m->eX, *eK = m->eK;
@@ -148,7 +149,9 @@ double setae_cf_schapery_G(const setae_cf_memory *m, double p0, const double *d,
   /* x0: p(x0) = 0 on [0, x1], p decreasing; safeguarded Newton. G depends on x0 only at third
    * order (p^2 has a double zero there). */
   double x0 = 0;
-  if (p0 > 0) {
+  if (x0_io && isfinite(*x0_io) && *x0_io <= x1) {
+    x0 = *x0_io;
+  } else if (p0 > 0) {
     double lo = 0, hi = x1;
     double x = lo + (hi - lo) * p0 / (p0 - p1);
     for (int it = 0; it < 100; it++) {
@@ -171,6 +174,7 @@ double setae_cf_schapery_G(const setae_cf_memory *m, double p0, const double *d,
     }
     x0 = x;
   }
+  if (x0_io) *x0_io = x0;
   const double X = x1 - x0, r = m->r;
   /* on [t0, t], s = (u - t0)/X: p = P0 + r X s - sum_i D_i (1 - e^{-lambda_i X s}). Terms slow
    * on the window (lambda X <= 1) whose weight is large next to p go into a polynomial in s by

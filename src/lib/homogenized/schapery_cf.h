@@ -25,7 +25,9 @@ typedef struct {
 /* p(x) and, if dpdx is not NULL, dp/dx. */
 double setae_cf_pressure(const setae_cf_memory *c, double p0, const double *d, double x,
                          double *dpdx);
-/* G at x1 (0 while the point is in compression); NaN for non-finite input. */
-double setae_cf_schapery_G(const setae_cf_memory *c, double p0, const double *d, double x1);
+/* G at x1 (0 while the point is in compression); NaN for non-finite input. x0: NULL, or the
+ * point's tensile onset (which does not depend on x1) if finite, else set to it once found. */
+double setae_cf_schapery_G(const setae_cf_memory *c, double p0, const double *d, double x1,
+                           double *x0);
 
 #endif

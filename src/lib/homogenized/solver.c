@@ -259,6 +259,7 @@ typedef struct {
   int direct;       /* the unloading stage by direct_unloading, without IDA */
   long d_evals, d_points; /* its evaluations of Schapery's functional, its grid points */
   double d_T, d_sv, d_sp; /* the last receding point solved with its slope ds/dT */
+  double d_gv;            /* and the slope of the edge condition in v there */
   int roots[3]; /* root kinds active, in IDA's order */
   int nroots;
   double cand_t, cand_Q, cand_d, cand_a; /* running global minimum of Q on unloading */
@@ -1214,11 +1215,12 @@ static double d_edge_T(double T, void *vp) {
  * and then located by Brent's method on the bracket. */
 static double d_s(pass_t *P, double T, double s_hi) {
   dpar q = {.P = P, .T = T};
-  const double h0 = d_edge(P, T, 0.0);
-  if (!(h0 < 0)) return isfinite(h0) ? 0.0 : NAN;
   const double tol = 1e-15 * P->m.s_m;
   double g = P->d_sv + (isfinite(P->d_sp) ? P->d_sp * (T - P->d_T) : 0.0);
+  double h0 = NAN; /* the centre's condition, evaluated when the bracket reaches it */
   if (!(g > 0 && g < s_hi)) {
+    h0 = d_edge(P, T, 0.0);
+    if (!(h0 < 0)) return isfinite(h0) ? 0.0 : NAN;
     const double hh = d_edge(P, T, s_hi);
     if (!isfinite(hh)) return NAN;
     if (hh <= 0) return s_hi; /* the edge holds where it is */
@@ -1227,11 +1229,34 @@ static double d_s(pass_t *P, double T, double s_hi) {
   double hg = d_edge(P, T, g);
   if (!isfinite(hg)) return NAN;
   if (hg == 0) return g;
+  /* secant iterations from the prediction, started with the slope dG/dv of the last point: a
+   * few evaluations; the bracket below when they leave (0, s_hi) or do not settle */
+  if (isfinite(P->d_gv) && P->d_gv > 0) {
+    double x = g, hx = hg, slope = P->d_gv;
+    for (int it = 0; it < 8; it++) {
+      const double xn = x - hx / slope;
+      if (!(xn > 0 && xn < s_hi)) break;
+      if (fabs(xn - x) <= tol + 4 * DBL_EPSILON * xn) return xn;
+      const double hn = d_edge(P, T, xn);
+      if (!isfinite(hn)) return NAN;
+      if (hn == 0) return xn;
+      if (hn != hx) slope = (hn - hx) / (xn - x);
+      if (!(slope > 0)) break;
+      x = xn;
+      hx = hn;
+    }
+    g = x;
+    hg = hx;
+  }
   double step = fmax(1e-6 * P->m.s_m, 0.1 * fabs(g - P->d_sv));
   for (int it = 0; it < 60; it++) {
     /* hg > 0: the point g has failed, the edge lies below it; else above */
     double g2 = hg > 0 ? g - step : g + step;
-    if (hg > 0 && !(g2 > 0)) return zeroin(d_edge_v, &q, 0.0, g, h0, hg, tol);
+    if (hg > 0 && !(g2 > 0)) {
+      h0 = d_edge(P, T, 0.0);
+      if (!(h0 < 0)) return isfinite(h0) ? 0.0 : NAN;
+      return zeroin(d_edge_v, &q, 0.0, g, h0, hg, tol);
+    }
     if (hg < 0 && !(g2 < s_hi)) {
       const double hh = d_edge(P, T, s_hi);
       if (!isfinite(hh)) return NAN;
@@ -1270,6 +1295,7 @@ static double d_qrate(pass_t *P, double T, double s, int pinned) {
     P->d_T = T; /* the prediction of the next d_s */
     P->d_sv = s;
     P->d_sp = sp;
+    P->d_gv = gv;
   }
   double *y = P->scratch, *yp = P->scratch + setae_model_neq(m);
   d_state(P, T, s, sp, y, yp);
@@ -1296,7 +1322,11 @@ static double d_inc_fn(double T, void *vp) {
 static int rows_direct(pass_t *P, double hi, int incl, double s_hi) {
   setae_model *m = &P->m;
   double *y = N_VGetArrayPointer(P->ytmp);
-  const long evals = P->d_evals; /* the rows' evaluations are not the run's (summary-only) */
+  /* the rows' evaluations are not the run's: neither counted nor in the cache (so that the
+   * run is the same with and without rows) */
+  const long evals = P->d_evals;
+  const int cache = m->cf_cache_on;
+  m->cf_cache_on = 0;
   while (P->iout < P->nout && (P->tout[P->iout] < hi || (incl && P->tout[P->iout] == hi))) {
     const double to = P->tout[P->iout], To = setae_model_clock_T(m, to);
     const double s = m->phase == SETAE_PHASE_PINNED ? m->s_m : d_s(P, To, s_hi);
@@ -1307,6 +1337,7 @@ static int rows_direct(pass_t *P, double hi, int incl, double s_hi) {
     P->iout++;
   }
   P->d_evals = evals;
+  m->cf_cache_on = cache;
   return SETAE_OK;
 }
 
@@ -1316,6 +1347,8 @@ static int emit_direct(pass_t *P, double Thi, int incl, double s_hi) {
   const double hi = tabs(P, Thi);
   double *y = N_VGetArrayPointer(P->ytmp);
   const long evals = P->d_evals;
+  const int cache = m->cf_cache_on;
+  m->cf_cache_on = 0;
   while (P->ipt < P->sv->n_pt &&
          (P->sv->t_pt[P->ipt] < hi || (incl && P->sv->t_pt[P->ipt] == hi))) {
     const double to = P->sv->t_pt[P->ipt], To = setae_model_clock_T(m, to);
@@ -1327,6 +1360,7 @@ static int emit_direct(pass_t *P, double Thi, int incl, double s_hi) {
     P->ipt++;
   }
   P->d_evals = evals;
+  m->cf_cache_on = cache;
   if (!P->defer) return rows_direct(P, hi, incl, s_hi);
   defer_item *it = push_item(P, ITEM_DIRECT, hi, incl);
   if (!it) return SETAE_ERR_NOMEM;
@@ -1382,7 +1416,7 @@ static int direct_unloading(pass_t *P, double T_end) {
     if (par.fail || !isfinite(q1))
       return fail(P, "dQ/dt is not finite near t = %.10g", tabs(P, Tq_hi));
     if (q < 0 && q1 >= 0) {
-      T_q = zeroin(d_qrate_fn, &par, T, Tq_hi, q, q1, 1e2 * tolT);
+      T_q = zeroin(d_qrate_fn, &par, T, Tq_hi, q, q1, 1e4 * tolT);
       if (isnan(T_q) || par.fail) return fail(P, "no root of dQ/dt near t = %.10g", tabs(P, T));
     }
     if (T_q < T_top || (T_q == T1 && T_ev > T1 && T_det > T1)) {
@@ -1413,7 +1447,7 @@ static int direct_unloading(pass_t *P, double T_end) {
       s = m->s_m;
       P->d_T = T;
       P->d_sv = s;
-      P->d_sp = NAN;
+      P->d_sp = P->d_gv = NAN;
       q = d_qrate(P, T, s, 0);
       continue;
     }
@@ -1464,7 +1498,9 @@ static int direct_try(pass_t *P, double T_end) {
   if (!y0) return SETAE_ERR_NOMEM;
   memcpy(y0, N_VGetArrayPointer(P->yy), neq * sizeof *y0);
   memcpy(y0 + neq, N_VGetArrayPointer(P->yp), neq * sizeof *y0);
+  m->cf_cache_on = 1;
   int st = direct_unloading(P, T_end);
+  m->cf_cache_on = 0;
   if (st == SETAE_ERR_SOLVER) {
     sv->nrows = nrows;
     sv->nprows = nprows;
