@@ -84,6 +84,11 @@ typedef struct setae_solver setae_solver;
  * otherwise). SETAE_ERR_UNSUPPORTED for a discrete foundation: setae/discrete.h runs those. */
 int setae_solver_create(const setae_scene *scene, setae_solver **out);
 void setae_solver_free(setae_solver **s);
+/* Replaces the solver's copy of the scene (checked as by create), keeping every setting made on
+ * the solver (rtol if set, else the new scene's; output times, summary-only, ...): one handle serves a sweep of scenes. The
+ * results of the last run are no longer available. A solver is used by one thread at a time;
+ * solvers share no state, so each thread may run its own. */
+int setae_solver_set_scene(setae_solver *s, const setae_scene *scene);
 
 /* Overrides the scene's rtol. */
 int setae_solver_set_rtol(setae_solver *s, double rtol);

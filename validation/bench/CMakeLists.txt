@@ -48,3 +48,11 @@ foreach(prog discrete_bench discrete_wp discrete_figs)
     setae_warnings(setae_${prog})
   endif()
 endforeach()
+# Sweep throughput of the homogenized solver on the standard-solid Schapery scene, 1 and 2
+# threads, direct unloading and IDA (issue 12; a program, not a test):
+#   build/validation/bench/setae_throughput . validation/throughput.csv, then
+#   gnuplot -e "csv='validation/throughput.csv'; out='validation/fig/throughput.png'" validation/bench/throughput.gp
+find_package(Threads REQUIRED)
+add_executable(setae_throughput throughput.c)
+target_link_libraries(setae_throughput PRIVATE setae Threads::Threads)
+setae_warnings(setae_throughput)

@@ -23,6 +23,7 @@
 struct setae_solver {
   setae_scene *scene;
   double rtol;
+  int rtol_set; /* rtol from setae_solver_set_rtol (else the scene's) */
   size_t n_req;
   double *t_req; /* explicit output times, or NULL */
   int event_rows;
@@ -83,6 +84,20 @@ int setae_solver_create(const setae_scene *scene, setae_solver **out) {
   return SETAE_OK;
 }
 
+int setae_solver_set_scene(setae_solver *s, const setae_scene *scene) {
+  if (!s || !scene) return SETAE_ERR_INVALID;
+  int st = setae_scene_check(scene, NULL, 0);
+  if (st) return st;
+  if (setae_scene_foundation(scene) == SETAE_FOUNDATION_DISCRETE) return SETAE_ERR_UNSUPPORTED;
+  setae_scene *c = setae_scene_clone(scene);
+  if (!c) return SETAE_ERR_NOMEM;
+  setae_scene_free(&s->scene);
+  s->scene = c;
+  if (!s->rtol_set) s->rtol = c->rtol;
+  s->ok = 0; /* the last run's results belong to the old scene */
+  return SETAE_OK;
+}
+
 void setae_solver_free(setae_solver **s) {
   if (!s || !*s) return;
   setae_scene_free(&(*s)->scene);
@@ -97,6 +112,7 @@ void setae_solver_free(setae_solver **s) {
 int setae_solver_set_rtol(setae_solver *s, double rtol) {
   if (!s || !(rtol >= 1e-14 && rtol <= 1e-2)) return SETAE_ERR_INVALID;
   s->rtol = rtol;
+  s->rtol_set = 1;
   return SETAE_OK;
 }
 
