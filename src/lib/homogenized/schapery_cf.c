@@ -162,8 +162,10 @@ double setae_cf_schapery_G(const setae_cf_memory *m, double p0, const double *d,
         hi = x;
       double xn = dp < 0 ? x - f / dp : 0.5 * (lo + hi);
       /* a converged Newton step ends the search (x itself is one end of the bracket now, so the
-       * safeguard below would bisect away from it) */
-      if (fabs(xn - x) <= 1e-13 * x1 && xn >= lo && xn <= hi) {
+       * safeguard below would bisect away from it): a step below 1e-7 of the window x1 - x
+       * leaves an error of its square, ~1e-14 of the window, and G depends on x0 only at third
+       * order */
+      if (fabs(xn - x) <= fmax(1e-7 * (x1 - fmax(x, xn)), 1e-13 * x1) && xn >= lo && xn <= hi) {
         x = xn;
         break;
       }
