@@ -76,6 +76,7 @@ typedef struct {
    * depend on t, kept for the last few points v (slot 0 v = 0, slot 1 v = s_m, the others in
    * turn): SETAE_CF_CACHE slots of (v, p0, x0, d[n]); cf_begin empties it */
   double *cf_cache;
+  double cf_x0_hint; /* the last onset found while cf_cache_on: where the next search starts */
   int cf_cache_on;
   unsigned cf_cache_next;
   /* fast Prony terms merged into the relaxed modulus on unloading (closed form only) */

@@ -91,6 +91,7 @@ int setae_model_cf_begin(setae_model *m, const double y[]) {
   m->A_m = setae_model_A(m, y, m->t_m); /* with the terms that remain */
   m->cf_dm = setae_model_delta(m, y, m->t_m);
   for (size_t k = 0; k < SETAE_CF_CACHE; k++) m->cf_cache[k * (n + 3)] = NAN; /* empty */
+  m->cf_x0_hint = NAN;
   for (size_t i = 0; i < n; i++) {
     m->cf_a[i] = m->g[i] * (y[i] - m->tau[i] * m->cf_r);
     CF(m, 6)[i] = exp(-m->t_m / m->tau[i]); /* for F_i */
@@ -127,11 +128,14 @@ double setae_model_schapery_G_cf(setae_model *m, double t, double v) {
       slot[1] = cf_coeffs(m, v, slot + 3);
       slot[2] = NAN;
     }
-    return setae_cf_schapery_G(&c, slot[1], slot + 3, setae_model_cf_x(m, t), slot + 2);
+    const double G = setae_cf_schapery_G(&c, slot[1], slot + 3, setae_model_cf_x(m, t), slot + 2,
+                                         m->cf_x0_hint);
+    if (slot[2] > 0) m->cf_x0_hint = slot[2]; /* the next point's start */
+    return G;
   }
   double *d = CF(m, 1);
   const double p0 = cf_coeffs(m, v, d);
-  return setae_cf_schapery_G(&c, p0, d, setae_model_cf_x(m, t), NULL);
+  return setae_cf_schapery_G(&c, p0, d, setae_model_cf_x(m, t), NULL, NAN);
 }
 
 /* F_i(u) = int_0^u E_i(w, t_m) dw (w = r^2): the memory part of the force moment of term i over

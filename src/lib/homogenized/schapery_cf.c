@@ -137,7 +137,7 @@ double setae_cf_pressure(const setae_cf_memory *m, double p0, const double *d, d
 #define CF_MMAX 24
 
 double setae_cf_schapery_G(const setae_cf_memory *m, double p0, const double *d, double x1,
-                           double *x0_io) {
+                           double *x0_io, double hint) {
   const size_t n = m->n;
   if (!(isfinite(p0) && isfinite(x1))) return NAN;
   double *D = m->D, *eX = m->eX, *eK = m->eK;
@@ -153,7 +153,7 @@ double setae_cf_schapery_G(const setae_cf_memory *m, double p0, const double *d,
     x0 = *x0_io;
   } else if (p0 > 0) {
     double lo = 0, hi = x1;
-    double x = lo + (hi - lo) * p0 / (p0 - p1);
+    double x = hint > lo && hint < hi ? hint : lo + (hi - lo) * p0 / (p0 - p1);
     for (int it = 0; it < 100; it++) {
       double dp, f = setae_cf_pressure(m, p0, d, x, &dp);
       if (f > 0)

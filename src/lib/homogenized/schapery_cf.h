@@ -26,8 +26,9 @@ typedef struct {
 double setae_cf_pressure(const setae_cf_memory *c, double p0, const double *d, double x,
                          double *dpdx);
 /* G at x1 (0 while the point is in compression); NaN for non-finite input. x0: NULL, or the
- * point's tensile onset (which does not depend on x1) if finite, else set to it once found. */
+ * point's tensile onset (which does not depend on x1) if finite, else set to it once found;
+ * hint: where the search for it starts (a neighbouring point's onset), or NaN. */
 double setae_cf_schapery_G(const setae_cf_memory *c, double p0, const double *d, double x1,
-                           double *x0);
+                           double *x0, double hint);
 
 #endif
