@@ -1148,7 +1148,8 @@ static int finish_tail(pass_t *P) {
  * located by Brent's method to roundoff. No IDA memory is created. */
 
 /* Brent's zeroin on [a, b], f(a) fa and f(b) fb of opposite signs (or one of them 0): the root to
- * tol + 4 eps |x|. NaN when f is not finite or 200 iterations do not converge. */
+ * tol + 4 eps |x| (or the point an interpolation step below that tolerance reaches). NaN when f
+ * is not finite or 200 iterations do not converge. */
 static double zeroin(double (*f)(double, void *), void *par, double a, double b, double fa,
                      double fb, double tol) {
   if (fa == 0) return a;
@@ -1187,6 +1188,10 @@ static double zeroin(double (*f)(double, void *), void *par, double a, double b,
       if (2 * p < fmin(3 * xm * q - fabs(tl * q), fabs(e * q))) {
         e = d;
         d = p / q;
+        /* an interpolation step (inside the bracket) below the tolerance: its error is of a
+         * higher order than the step (superlinear convergence), so b + d is the root; the
+         * bisections that would shrink the bracket's far end are not needed */
+        if (fabs(d) <= tl) return b + d;
       } else {
         d = xm;
         e = d;
