@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "homogenized/schapery_cf.h"
 #include "setae/error.h"
 #include "setae/io.h"
 #include "setae/material.h"
@@ -159,8 +160,39 @@ static void fallback(const char *dir) {
   setae_scene_free(&sc);
 }
 
+/* dG/dx1 of the closed form against central differences of G (two terms: one slow and large,
+ * expanded in the Taylor branch, one fast) */
+static void dG_closed_form(void) {
+  const double tau[2] = {2, 0.3}, rtau[2] = {0.5, 1 / 0.3}, h[2] = {0.5, 0.25}, th[2] = {8, 0.9};
+  double D[2], eX[2], eK[2];
+  unsigned char sl[2];
+  const setae_cf_memory c = {2, tau, rtau, h, th, 0.25, -0.002, D, eX, eK, sl};
+  const double dsets[2][2] = {{0.012, 0.01}, {0.5, 0.0}};
+  double worst = 0;
+  int n = 0;
+  for (int j = 0; j < 2; j++)
+    for (int k = 0; k < 40; k++) {
+      const double x1 = j ? 0.05 + 0.02 * k : 0.5 + 0.3 * k, p0 = j ? 1e-4 : 0.004 + 2e-4 * k;
+      const double e = 1e-5 * x1;
+      double dG, x0 = NAN;
+      const double G = setae_cf_schapery_G_dx(&c, p0, dsets[j], x1, &x0, NAN, &dG);
+      const double fd = (setae_cf_schapery_G(&c, p0, dsets[j], x1 + e, NULL, NAN) -
+                         setae_cf_schapery_G(&c, p0, dsets[j], x1 - e, NULL, NAN)) / (2 * e);
+      /* the same G with the onset cached, and from a start elsewhere */
+      CHECK(setae_cf_schapery_G(&c, p0, dsets[j], x1, &x0, NAN) == G);
+      CHECK(fabs(setae_cf_schapery_G(&c, p0, dsets[j], x1, NULL, 0.5 * x1) - G) <= 1e-14 * G);
+      if (G > 0) {
+        worst = fmax(worst, fabs(dG - fd) / fabs(fd));
+        n++;
+      }
+    }
+  CHECK(n > 40 && worst <= 1e-8);
+  printf("dG/dx1 against central differences: %d points, worst %.1e\n", n, worst);
+}
+
 int main(int argc, char **argv) {
   const char *dir = argc > 1 ? argv[1] : "models";
+  dG_closed_form();
   compare(dir, "schapery_standard_solid.ini", NULL);
   compare(dir, "schapery_winkler.ini", NULL);
   compare(dir, "schapery_standard_solid.ini", "acrylic_psa_10term.ini");

@@ -181,6 +181,8 @@ static inline double setae_model_cf_x(const setae_model *m, double T) { return T
 int setae_model_cf_eligible(const setae_model *m);
 int setae_model_cf_begin(setae_model *m, const double y[]);
 double setae_model_schapery_G_cf(setae_model *m, double t, double v);
+/* the same and dG/dt (integrator clock; NULL: not wanted) */
+double setae_model_schapery_G_cf_dt(setae_model *m, double t, double v, double *dGdt);
 void setae_model_cf_F(const setae_model *m, double u, double *F);
 /* On unloading in the closed-form formulation: X_i and M_i (and their rates, if yp) from the
  * closed forms at t, given s = y[2n] (and s' = yp[2n]); no-op otherwise. */

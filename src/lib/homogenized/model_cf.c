@@ -113,6 +113,11 @@ static double cf_coeffs(setae_model *m, double v, double *d) {
 }
 
 double setae_model_schapery_G_cf(setae_model *m, double t, double v) {
+  return setae_model_schapery_G_cf_dt(m, t, v, NULL);
+}
+
+double setae_model_schapery_G_cf_dt(setae_model *m, double t, double v, double *dGdt) {
+  if (dGdt) *dGdt = NAN;
   if (!isfinite(v) || !isfinite(t)) return NAN;
   const setae_cf_memory c = {m->n, m->tau, CF(m, 7), m->h, m->theta, m->rho, m->cf_r,
                              CF(m, 2), CF(m, 3), CF(m, 4), m->cf_slow};
@@ -128,14 +133,14 @@ double setae_model_schapery_G_cf(setae_model *m, double t, double v) {
       slot[1] = cf_coeffs(m, v, slot + 3);
       slot[2] = NAN;
     }
-    const double G = setae_cf_schapery_G(&c, slot[1], slot + 3, setae_model_cf_x(m, t), slot + 2,
-                                         m->cf_x0_hint);
+    const double G = setae_cf_schapery_G_dx(&c, slot[1], slot + 3, setae_model_cf_x(m, t),
+                                            slot + 2, m->cf_x0_hint, dGdt);
     if (slot[2] > 0) m->cf_x0_hint = slot[2]; /* the next point's start */
     return G;
   }
   double *d = CF(m, 1);
   const double p0 = cf_coeffs(m, v, d);
-  return setae_cf_schapery_G(&c, p0, d, setae_model_cf_x(m, t), NULL, NAN);
+  return setae_cf_schapery_G_dx(&c, p0, d, setae_model_cf_x(m, t), NULL, NAN, dGdt);
 }
 
 /* F_i(u) = int_0^u E_i(w, t_m) dw (w = r^2): the memory part of the force moment of term i over

@@ -138,13 +138,22 @@ double setae_cf_pressure(const setae_cf_memory *m, double p0, const double *d, d
 
 double setae_cf_schapery_G(const setae_cf_memory *m, double p0, const double *d, double x1,
                            double *x0_io, double hint) {
+  return setae_cf_schapery_G_dx(m, p0, d, x1, x0_io, hint, NULL);
+}
+
+/* dG/dx1 = 2 rho p1 p'(x1) + sum_k (h_k/theta_k) (p1^2 - S_k/theta_k), S_k the memory integral
+ * of term k (x0 does not move with x1) */
+double setae_cf_schapery_G_dx(const setae_cf_memory *m, double p0, const double *d, double x1,
+                              double *x0_io, double hint, double *dGdx) {
+  if (dGdx) *dGdx = 0.0;
   const size_t n = m->n;
   if (!(isfinite(p0) && isfinite(x1))) return NAN;
   double *D = m->D, *eX = m->eX, *eK = m->eK;
   unsigned char *slow = m->slow;
   const double *rtau = m->rtau; /* 1/tau_i */
   if (!(x1 > 0)) return 0.0;
-  const double p1 = setae_cf_pressure(m, p0, d, x1, NULL);
+  double dp1;
+  const double p1 = setae_cf_pressure(m, p0, d, x1, &dp1);
   if (p1 >= 0) return 0.0; /* still in compression */
   /* x0: p(x0) = 0 on [0, x1], p decreasing; safeguarded Newton. G depends on x0 only at third
    * order (p^2 has a double zero there). */
@@ -210,7 +219,7 @@ double setae_cf_schapery_G(const setae_cf_memory *m, double p0, const double *d,
   for (int a = 0; a <= M; a++)
     for (int b = 0; b <= M; b++) c2[a + b] += c[a] * c[b];
   for (size_t k = 0; k < n; k++) eK[k] = exp(-X / m->theta[k]);
-  double G = m->rho * p1 * p1;
+  double G = m->rho * p1 * p1, dG = 2 * m->rho * p1 * dp1;
   for (size_t k = 0; k < n; k++) {
     if (m->h[k] == 0) continue; /* a merged term */
     const double al = 1 / m->theta[k], ea = eK[k];
@@ -230,6 +239,8 @@ double setae_cf_schapery_G(const setae_cf_memory *m, double p0, const double *d,
       S += D[i] * pairs;
     }
     G += m->h[k] / m->theta[k] * S;
+    dG += m->h[k] / m->theta[k] * (p1 * p1 - S / m->theta[k]);
   }
+  if (dGdx) *dGdx = dG;
   return G;
 }

@@ -30,5 +30,8 @@ double setae_cf_pressure(const setae_cf_memory *c, double p0, const double *d, d
  * hint: where the search for it starts (a neighbouring point's onset), or NaN. */
 double setae_cf_schapery_G(const setae_cf_memory *c, double p0, const double *d, double x1,
                            double *x0, double hint);
+/* The same, and dG/dx1 in *dGdx (0 where G is 0). */
+double setae_cf_schapery_G_dx(const setae_cf_memory *c, double p0, const double *d, double x1,
+                              double *x0, double hint, double *dGdx);
 
 #endif

@@ -1303,13 +1303,17 @@ static void d_state(pass_t *P, double T, double s, double sp, double *y, double 
 }
 
 /* dQ/dT at T with contact area s (scaled as IDA's root function): s' = 0 pinned, else
- * -G_t/G_s from central differences (steps ~ eps^(1/3) of the scales: error ~ 1e-11) */
+ * -G_t/G_s, G_t in closed form (schapery_cf.c) and G_s from central differences (step ~
+ * eps^(1/3) of s_m: error ~ 1e-11) */
 static double d_qrate(pass_t *P, double T, double s, int pinned) {
   setae_model *m = &P->m;
   double sp = 0;
   if (!pinned && s > 0) {
-    const double eT = 6e-6 * fmax(T, 0.05 * m->t_scale), ev = 6e-6 * m->s_m;
-    const double gT = (d_edge(P, T + eT, s) - d_edge(P, T - eT, s)) / (2 * eT);
+    const double ev = 6e-6 * m->s_m;
+    double GT;
+    P->d_evals++;
+    setae_model_schapery_G_cf_dt(m, T, s, &GT);
+    const double gT = GT / (m->pc * m->pc);
     const double lo = s - ev > 0 ? s - ev : s, gv = (d_edge(P, T, s + ev) - d_edge(P, T, lo)) /
                                                     (s + ev - lo);
     sp = gv != 0 ? -gT / gv : NAN;
