@@ -1287,7 +1287,8 @@ static double d_s(pass_t *P, double T, double s_hi) {
     const double h2 = d_edge(P, T, g2);
     if (!isfinite(h2)) return NAN;
     if ((h2 > 0) != (hg > 0) || h2 == 0)
-      return g2 < g ? zeroin(d_edge_v, &q, g2, g, h2, hg, tol) : zeroin(d_edge_v, &q, g, g2, hg, h2, tol);
+      return g2 < g ? zeroin(d_edge_v, &q, g2, g, h2, hg, tol)
+                    : zeroin(d_edge_v, &q, g, g2, hg, h2, tol);
     g = g2;
     hg = h2;
     step *= 4;
@@ -1416,11 +1417,13 @@ static int direct_unloading(pass_t *P, double T_end) {
     double s1 = s, fi1 = fi, T_ev = INFINITY, T_det = INFINITY;
     if (pinned) {
       fi1 = -d_edge(P, T1, m->s_m);
-      if (!isfinite(fi1)) return fail(P, "Schapery's functional is not finite at t = %.10g", tabs(P, T1));
+      if (!isfinite(fi1))
+        return fail(P, "Schapery's functional is not finite at t = %.10g", tabs(P, T1));
       if (fi > 0 && fi1 <= 0) T_ev = zeroin(d_inc_fn, &par, T, T1, fi, fi1, tolT);
     } else {
       const double h0 = d_edge(P, T1, 0.0);
-      if (!isfinite(h0)) return fail(P, "Schapery's functional is not finite at t = %.10g", tabs(P, T1));
+      if (!isfinite(h0))
+        return fail(P, "Schapery's functional is not finite at t = %.10g", tabs(P, T1));
       if (h0 >= 0) { /* the centre fails in (T, T1]: detachment */
         par.v = 0.0;
         T_det = zeroin(d_edge_T, &par, T, T1, d_edge(P, T, 0.0), h0, tolT);
@@ -1446,7 +1449,8 @@ static int direct_unloading(pass_t *P, double T_end) {
     }
     if (T_q < T_top || (T_q == T1 && T_ev > T1 && T_det > T1)) {
       const double sq = pinned ? m->s_m : d_s(P, T_q, s);
-      if (!(sq > 0)) return fail(P, "no contact radius at the minimum of Q near t = %.10g", tabs(P, T_q));
+      if (!(sq > 0))
+        return fail(P, "no contact radius at the minimum of Q near t = %.10g", tabs(P, T_q));
       if ((st = emit_direct(P, T_q, 1, s))) return st;
       d_state(P, T_q, sq, 0, y, yp);
       S->events++;
