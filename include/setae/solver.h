@@ -73,6 +73,9 @@ typedef struct {
   size_t terms;            /* Prony terms of the material */
   size_t terms_merged;     /* fast terms merged into the relaxed modulus on unloading */
   double merge_bound;      /* their bound on |dp| after t_m, relative to k_inf delta_scale */
+  int direct_unloading;    /* 1 if the closed-form Schapery unloading was solved point by point
+                            * (setae_solver_set_direct_unloading): no IDA; steps then counts its
+                            * grid points and residual_evals its evaluations of G */
 } setae_summary;
 
 typedef struct setae_solver setae_solver;
@@ -81,6 +84,11 @@ typedef struct setae_solver setae_solver;
  * otherwise). SETAE_ERR_UNSUPPORTED for a discrete foundation: setae/discrete.h runs those. */
 int setae_solver_create(const setae_scene *scene, setae_solver **out);
 void setae_solver_free(setae_solver **s);
+/* Replaces the solver's copy of the scene (checked as by create), keeping every setting made on
+ * the solver (rtol if set, else the new scene's; output times, summary-only, ...): one handle serves a sweep of scenes. The
+ * results of the last run are no longer available. A solver is used by one thread at a time;
+ * solvers share no state, so each thread may run its own. */
+int setae_solver_set_scene(setae_solver *s, const setae_scene *scene);
 
 /* Overrides the scene's rtol. */
 int setae_solver_set_rtol(setae_solver *s, double rtol);
@@ -105,6 +113,14 @@ int setae_solver_set_closed_form_loading(setae_solver *s, int on);
  * protocol. */
 int setae_solver_set_closed_form_unloading(setae_solver *s, int on);
 
+/* 1 (default): where the unloading is in closed form (above) and the law is Schapery's, a^2 is
+ * fixed at each time by an algebraic condition of closed forms (s = s_m pinned, G(s, t) = p_c^2
+ * receding), so the unloading stage is solved point by point without IDA: the events are roots
+ * of closed-form functions of t (incubation end, detachment G(0, t) = p_c^2, dQ/dt = 0), found to
+ * roundoff by Brent's method on a grid of the IDA path's step cap. rtol then no longer limits
+ * the event values. 0: IDA integrates a^2 (the closed-form formulation above). */
+int setae_solver_set_direct_unloading(setae_solver *s, int on);
+
 /* Budget for merging fast Prony terms into the relaxed modulus on unloading, where the memory is
  * in closed form: the fastest terms are merged while their summed bound on the pressure they
  * add after t_m stays <= tol k_inf delta_scale (delta_scale = the largest |delta0| of the
@@ -116,6 +132,10 @@ int setae_solver_set_merge_tol(setae_solver *s, double tol);
 int setae_solver_set_max_steps(setae_solver *s, long max_steps);
 /* 1 (default) to include event and breakpoint rows in the output, 0 to leave them out. */
 int setae_solver_set_event_rows(setae_solver *s, int on);
+/* 1: summary only, no rows at all (neither output nor event rows; pressure profiles asked for
+ * are still made). The integration is the same, so the summary is bitwise the one of a run with
+ * rows. 0 (default): rows. */
+int setae_solver_set_summary_only(setae_solver *s, int on);
 
 /* Runs the scene. On failure returns SETAE_ERR_SOLVER (or another status) and leaves a one-line
  * message, naming the SUNDIALS flag (e.g. "IDASolve returned IDA_CONV_FAIL at t = ..."), in

@@ -136,21 +136,33 @@ double setae_cf_pressure(const setae_cf_memory *m, double p0, const double *d, d
 
 #define CF_MMAX 24
 
-double setae_cf_schapery_G(const setae_cf_memory *m, double p0, const double *d, double x1) {
+double setae_cf_schapery_G(const setae_cf_memory *m, double p0, const double *d, double x1,
+                           double *x0_io, double hint) {
+  return setae_cf_schapery_G_dx(m, p0, d, x1, x0_io, hint, NULL);
+}
+
+/* dG/dx1 = 2 rho p1 p'(x1) + sum_k (h_k/theta_k) (p1^2 - S_k/theta_k), S_k the memory integral
+ * of term k (x0 does not move with x1) */
+double setae_cf_schapery_G_dx(const setae_cf_memory *m, double p0, const double *d, double x1,
+                              double *x0_io, double hint, double *dGdx) {
+  if (dGdx) *dGdx = 0.0;
   const size_t n = m->n;
   if (!(isfinite(p0) && isfinite(x1))) return NAN;
   double *D = m->D, *eX = m->eX, *eK = m->eK;
   unsigned char *slow = m->slow;
   const double *rtau = m->rtau; /* 1/tau_i */
   if (!(x1 > 0)) return 0.0;
-  const double p1 = setae_cf_pressure(m, p0, d, x1, NULL);
+  double dp1;
+  const double p1 = setae_cf_pressure(m, p0, d, x1, &dp1);
   if (p1 >= 0) return 0.0; /* still in compression */
   /* x0: p(x0) = 0 on [0, x1], p decreasing; safeguarded Newton. G depends on x0 only at third
    * order (p^2 has a double zero there). */
   double x0 = 0;
-  if (p0 > 0) {
+  if (x0_io && isfinite(*x0_io) && *x0_io <= x1) {
+    x0 = *x0_io;
+  } else if (p0 > 0) {
     double lo = 0, hi = x1;
-    double x = lo + (hi - lo) * p0 / (p0 - p1);
+    double x = hint > lo && hint < hi ? hint : lo + (hi - lo) * p0 / (p0 - p1);
     for (int it = 0; it < 100; it++) {
       double dp, f = setae_cf_pressure(m, p0, d, x, &dp);
       if (f > 0)
@@ -158,6 +170,14 @@ double setae_cf_schapery_G(const setae_cf_memory *m, double p0, const double *d,
       else
         hi = x;
       double xn = dp < 0 ? x - f / dp : 0.5 * (lo + hi);
+      /* a converged Newton step ends the search (x itself is one end of the bracket now, so the
+       * safeguard below would bisect away from it): a step below 1e-7 of the window x1 - x
+       * leaves an error of its square, ~1e-14 of the window, and G depends on x0 only at third
+       * order */
+      if (fabs(xn - x) <= fmax(1e-7 * (x1 - fmax(x, xn)), 1e-13 * x1) && xn >= lo && xn <= hi) {
+        x = xn;
+        break;
+      }
       if (!(xn > lo && xn < hi)) xn = 0.5 * (lo + hi);
       double step = fabs(xn - x);
       x = xn;
@@ -165,6 +185,7 @@ double setae_cf_schapery_G(const setae_cf_memory *m, double p0, const double *d,
     }
     x0 = x;
   }
+  if (x0_io) *x0_io = x0;
   const double X = x1 - x0, r = m->r;
   /* on [t0, t], s = (u - t0)/X: p = P0 + r X s - sum_i D_i (1 - e^{-lambda_i X s}). Terms slow
    * on the window (lambda X <= 1) whose weight is large next to p go into a polynomial in s by
@@ -198,7 +219,7 @@ double setae_cf_schapery_G(const setae_cf_memory *m, double p0, const double *d,
   for (int a = 0; a <= M; a++)
     for (int b = 0; b <= M; b++) c2[a + b] += c[a] * c[b];
   for (size_t k = 0; k < n; k++) eK[k] = exp(-X / m->theta[k]);
-  double G = m->rho * p1 * p1;
+  double G = m->rho * p1 * p1, dG = 2 * m->rho * p1 * dp1;
   for (size_t k = 0; k < n; k++) {
     if (m->h[k] == 0) continue; /* a merged term */
     const double al = 1 / m->theta[k], ea = eK[k];
@@ -218,6 +239,8 @@ double setae_cf_schapery_G(const setae_cf_memory *m, double p0, const double *d,
       S += D[i] * pairs;
     }
     G += m->h[k] / m->theta[k] * S;
+    dG += m->h[k] / m->theta[k] * (p1 * p1 - S / m->theta[k]);
   }
+  if (dGdx) *dGdx = dG;
   return G;
 }

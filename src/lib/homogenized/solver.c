@@ -2,6 +2,7 @@
 #include "setae/solver.h"
 
 #include <ida/ida.h>
+#include <float.h>
 #include <math.h>
 #include <nvector/nvector_serial.h>
 #include <stdarg.h>
@@ -22,9 +23,12 @@
 struct setae_solver {
   setae_scene *scene;
   double rtol;
+  int rtol_set; /* rtol from setae_solver_set_rtol (else the scene's) */
   size_t n_req;
   double *t_req; /* explicit output times, or NULL */
   int event_rows;
+  int summary_only; /* no rows at all */
+  int direct;       /* the closed-form Schapery unloading point by point (default 1) */
   char msg[512];
   setae_summary sum;
   setae_row *rows;
@@ -75,7 +79,22 @@ int setae_solver_create(const setae_scene *scene, setae_solver **out) {
   s->closed_form = 1;
   s->cf_unloading = 1;
   s->merge_tol = -1;
+  s->direct = 1;
   *out = s;
+  return SETAE_OK;
+}
+
+int setae_solver_set_scene(setae_solver *s, const setae_scene *scene) {
+  if (!s || !scene) return SETAE_ERR_INVALID;
+  int st = setae_scene_check(scene, NULL, 0);
+  if (st) return st;
+  if (setae_scene_foundation(scene) == SETAE_FOUNDATION_DISCRETE) return SETAE_ERR_UNSUPPORTED;
+  setae_scene *c = setae_scene_clone(scene);
+  if (!c) return SETAE_ERR_NOMEM;
+  setae_scene_free(&s->scene);
+  s->scene = c;
+  if (!s->rtol_set) s->rtol = c->rtol;
+  s->ok = 0; /* the last run's results belong to the old scene */
   return SETAE_OK;
 }
 
@@ -93,6 +112,7 @@ void setae_solver_free(setae_solver **s) {
 int setae_solver_set_rtol(setae_solver *s, double rtol) {
   if (!s || !(rtol >= 1e-14 && rtol <= 1e-2)) return SETAE_ERR_INVALID;
   s->rtol = rtol;
+  s->rtol_set = 1;
   return SETAE_OK;
 }
 
@@ -177,6 +197,18 @@ int setae_solver_set_fault(setae_solver *s, double t_fault, int mode) {
   return SETAE_OK;
 }
 
+int setae_solver_set_direct_unloading(setae_solver *s, int on) {
+  if (!s) return SETAE_ERR_INVALID;
+  s->direct = on ? 1 : 0;
+  return SETAE_OK;
+}
+
+int setae_solver_set_summary_only(setae_solver *s, int on) {
+  if (!s) return SETAE_ERR_INVALID;
+  s->summary_only = on ? 1 : 0;
+  return SETAE_OK;
+}
+
 int setae_solver_set_event_rows(setae_solver *s, int on) {
   if (!s) return SETAE_ERR_INVALID;
   s->event_rows = on ? 1 : 0;
@@ -193,6 +225,28 @@ const setae_row *setae_solver_rows(const setae_solver *s) { return s->ok ? s->ro
 
 enum { ROOT_INC = 0, ROOT_DETACH = 1, ROOT_QMIN = 2 };
 
+/* A deferred emission of output rows: the requested times t with t < hi (or t <= hi when incl)
+ * that earlier items have not taken, evaluated by the item's kind in the model context it was
+ * recorded in; ITEM_ROW is an event row, computed when it happened. */
+enum { ITEM_ROW = 0, ITEM_IDA, ITEM_LOAD, ITEM_TAIL, ITEM_DIRECT };
+typedef struct {
+  int kind, incl;
+  double hi; /* absolute */
+  /* the model context of the rows */
+  setae_phase phase;
+  size_t seg;
+  int seg_force, clock_sq;
+  double t_off, clk_te, clk_u0;
+  /* ITEM_IDA: IDA's interpolating polynomial of the step, components n..2n (and d under force
+   * control), as Taylor coefficients at tref on IDA's clock */
+  double tref;
+  int q;
+  size_t off;
+  /* ITEM_TAIL: the tail's leading order from the stop (finish_tail) */
+  double Ts, ss, ds, dps;
+  setae_row row; /* ITEM_ROW */
+} defer_item;
+
 typedef struct {
   setae_solver *sv;
   setae_model m;
@@ -204,6 +258,24 @@ typedef struct {
   const double *tout;
   size_t nout, iout, ipt;
   int emit;
+  /* one pass with the output times not known before the end (the run ends at detachment): the
+   * rows are deferred, each emission of output rows recorded as an item (its kind, upper time
+   * bound and the model context it needs), and evaluated at the equally spaced times over
+   * [0, t_last] once t_last is known (replay_items); event rows are computed on the way */
+  int defer;
+  defer_item *items;
+  size_t nitems, capitems;
+  double *dcoef; /* Taylor coefficients of the IDA steps the IDA items use */
+  size_t ndcoef, capdcoef;
+  double d_tn, d_hu; /* the step the last stored coefficients belong to */
+  int d_q;
+  size_t d_off;
+  long d_restarts;
+  double *tout_own; /* the output times of the deferred rows */
+  int direct;       /* the unloading stage by direct_unloading, without IDA */
+  long d_evals, d_points; /* its evaluations of Schapery's functional, its grid points */
+  double d_T, d_sv, d_sp; /* the last receding point solved with its slope ds/dT */
+  double d_gv;            /* and the slope of the edge condition in v there */
   int roots[3]; /* root kinds active, in IDA's order */
   int nroots;
   double cand_t, cand_Q, cand_d, cand_a; /* running global minimum of Q on unloading */
@@ -346,11 +418,125 @@ static int add_row(setae_solver *sv, double t, double d, double a, double Q, set
  * (T + t_off, or the requested output time itself). */
 static double tabs(const pass_t *P, double T) { return setae_model_abs_t(&P->m, T); }
 
+/* A new item for a deferred emission, with the model's context now; NULL when out of memory. */
+static defer_item *push_item(pass_t *P, int kind, double hi, int incl) {
+  defer_item *grown = setae_grow(P->items, &P->capitems, P->nitems, sizeof *grown);
+  if (!grown) return NULL;
+  P->items = grown;
+  defer_item *it = &P->items[P->nitems++];
+  const setae_model *m = &P->m;
+  memset(it, 0, sizeof *it);
+  it->kind = kind;
+  it->hi = hi;
+  it->incl = incl;
+  it->phase = m->phase;
+  it->seg = m->seg;
+  it->seg_force = m->seg_force;
+  it->clock_sq = m->clock_sq;
+  it->t_off = m->t_off;
+  it->clk_te = m->clk_te;
+  it->clk_u0 = m->clk_u0;
+  return it;
+}
+
+static void ctx_load(setae_model *m, const defer_item *c) {
+  m->phase = c->phase;
+  m->seg = c->seg;
+  m->seg_force = c->seg_force;
+  m->clock_sq = c->clock_sq;
+  m->t_off = c->t_off;
+  m->clk_te = c->clk_te;
+  m->clk_u0 = c->clk_u0;
+}
+
+/* A row: added, or recorded as an item while the rows are deferred. */
+static int put_row(pass_t *P, double t, double d, double a, double Q, setae_phase ph,
+                   int is_event) {
+  if (!P->defer) return add_row(P->sv, t, d, a, Q, ph, is_event);
+  defer_item *it = push_item(P, ITEM_ROW, t, 1);
+  if (!it) return SETAE_ERR_NOMEM;
+  it->row = (setae_row){.t = t, .delta = d, .a = a, .Q = Q, .phase = ph, .is_event = is_event};
+  return SETAE_OK;
+}
+
 static int row_from_state(pass_t *P, double T, double t_abs, const double *y, int is_event) {
   setae_model *m = &P->m;
   double s = y[2 * m->n];
-  return add_row(P->sv, t_abs, setae_model_delta(m, y, T), sqrt(s > 0 ? s : 0),
+  return put_row(P, t_abs, setae_model_delta(m, y, T), sqrt(s > 0 ? s : 0),
                  setae_model_force(m, y, T), m->phase, is_event);
+}
+
+/* the components an output row needs: M_i and s (n..2n), and d under force control */
+static size_t row_nv(const setae_model *m) { return m->n + 1 + (m->force ? 1 : 0); }
+
+/* The IDA item's polynomial: the last step's, as Taylor coefficients at its end from IDAGetDky
+ * (the same polynomial IDAGetDky evaluates in the step; shared by the items of one step). */
+static int store_step(pass_t *P, defer_item *it) {
+  const setae_model *m = &P->m;
+  double tn, hu;
+  int q;
+  if (IDAGetCurrentTime(P->ida, &tn) < 0 || IDAGetLastStep(P->ida, &hu) < 0 ||
+      IDAGetLastOrder(P->ida, &q) < 0)
+    return fail(P, "IDAGetCurrentTime/IDAGetLastStep failed");
+  if (P->ndcoef && tn == P->d_tn && hu == P->d_hu && q == P->d_q &&
+      P->sv->sum.restarts == P->d_restarts) {
+    it->tref = tn;
+    it->q = q;
+    it->off = P->d_off;
+    return SETAE_OK;
+  }
+  const size_t nv = row_nv(m), need = (size_t)(q + 1) * nv;
+  while (P->ndcoef + need > P->capdcoef) {
+    double *grown = setae_grow(P->dcoef, &P->capdcoef, P->capdcoef, sizeof *grown);
+    if (!grown) return SETAE_ERR_NOMEM;
+    P->dcoef = grown;
+  }
+  double *c = P->dcoef + P->ndcoef, fact = 1;
+  for (int k = 0; k <= q; k++) {
+    if (k > 0) fact *= k;
+    int flag = IDAGetDky(P->ida, tn, k, P->ytmp);
+    if (flag < 0) return ida_fail(P, "IDAGetDky", flag, tabs(P, tn));
+    const double *d = N_VGetArrayPointer(P->ytmp) + m->n;
+    for (size_t v = 0; v < nv; v++) c[(size_t)k * nv + v] = d[v] / fact;
+  }
+  it->tref = P->d_tn = tn;
+  it->q = P->d_q = q;
+  it->off = P->d_off = P->ndcoef;
+  P->d_hu = hu;
+  P->d_restarts = P->sv->sum.restarts;
+  P->ndcoef += need;
+  return SETAE_OK;
+}
+
+/* y (components n..2n, and d) at T from the item's polynomial */
+static void eval_step(const pass_t *P, const defer_item *it, double T, double *y) {
+  const size_t nv = row_nv(&P->m);
+  const double *c = P->dcoef + it->off, x = T - it->tref;
+  for (size_t v = 0; v < nv; v++) {
+    double val = c[(size_t)it->q * nv + v];
+    for (int k = it->q - 1; k >= 0; k--) val = val * x + c[(size_t)k * nv + v];
+    y[P->m.n + v] = val;
+  }
+}
+
+/* Output rows at the requested times in (.., hi) (or (.., hi] when incl) from IDA's dense output
+ * of the current step (it NULL), or from the item's stored polynomial. */
+static int rows_ida(pass_t *P, double hi, int incl, const defer_item *it) {
+  while (P->iout < P->nout && (P->tout[P->iout] < hi || (incl && P->tout[P->iout] == hi))) {
+    double to = P->tout[P->iout], To = setae_model_clock_T(&P->m, to);
+    double *y = N_VGetArrayPointer(P->ytmp);
+    if (it) {
+      eval_step(P, it, To, y);
+    } else {
+      int flag = IDAGetDky(P->ida, To, 0, P->ytmp);
+      if (flag < 0) return ida_fail(P, "IDAGetDky", flag, to);
+    }
+    setae_model_cf_fill(&P->m, To, y, NULL);
+    int st = row_from_state(P, To, to, y, 0);
+    if (st) return st;
+    P->iout++;
+  }
+  return SETAE_OK;
 }
 
 /* Pressure profile at t from the state y (edge-history lookup for every r). */
@@ -383,20 +569,20 @@ static int emit_until(pass_t *P, double Tret, int inclusive) {
     if (st) return st;
     P->ipt++;
   }
-  while (P->iout < P->nout && (P->tout[P->iout] < tret || (inclusive && P->tout[P->iout] == tret))) {
-    double to = P->tout[P->iout], To = setae_model_clock_T(&P->m, to);
-    int flag = IDAGetDky(P->ida, To, 0, P->ytmp);
-    if (flag < 0) return ida_fail(P, "IDAGetDky", flag, to);
-    setae_model_cf_fill(&P->m, To, N_VGetArrayPointer(P->ytmp), NULL);
-    int st = row_from_state(P, To, to, N_VGetArrayPointer(P->ytmp), 0);
-    if (st) return st;
-    P->iout++;
+  if (P->defer) {
+    defer_item *it = push_item(P, ITEM_IDA, tret, inclusive);
+    if (!it) return SETAE_ERR_NOMEM;
+    return store_step(P, it);
   }
-  return SETAE_OK;
+  return rows_ida(P, tret, inclusive, NULL);
+}
+
+static int event_rows_on(const pass_t *P) {
+  return P->emit && P->sv->event_rows && !P->sv->summary_only;
 }
 
 static int emit_event(pass_t *P, double t, const double *y) {
-  if (!P->emit || !P->sv->event_rows) return SETAE_OK;
+  if (!event_rows_on(P)) return SETAE_OK;
   return row_from_state(P, t, tabs(P, t), y, 1);
 }
 
@@ -418,6 +604,7 @@ static void consider_min(pass_t *P, double t, const double *y, int kink) {
 static void accumulate_stats(pass_t *P) {
   long v;
   setae_summary *S = &P->sv->sum;
+  if (!P->ida) return; /* the unloading solved point by point: no IDA */
   if (IDAGetNumSteps(P->ida, &v) == IDA_SUCCESS) S->steps += v;
   if (IDAGetNumResEvals(P->ida, &v) == IDA_SUCCESS) S->residual_evals += v;
   if (IDAGetNumLinResEvals(P->ida, &v) == IDA_SUCCESS) S->residual_evals += v;
@@ -626,6 +813,9 @@ static void pass_free(pass_t *P) {
   if (P->ytmp) N_VDestroy(P->ytmp);
   if (P->ctx) SUNContext_Free(&P->ctx);
   free(P->scratch);
+  free(P->items);
+  free(P->dcoef);
+  free(P->tout_own);
   setae_model_free(&P->m);
 }
 
@@ -680,11 +870,8 @@ static int pass_open(pass_t *P) {
     *v[k] = setae_fault_fire(SETAE_FAULT_ALLOC) ? NULL : N_VNew_Serial((sunindextype)neq, P->ctx);
     if (!*v[k]) return SETAE_ERR_NOMEM;
   }
-  P->ida = setae_fault_fire(SETAE_FAULT_ALLOC) ? NULL : IDACreate(P->ctx);
   P->scratch = setae_malloc(2 * neq * sizeof *P->scratch);
-  if (!P->ida || !P->scratch) return SETAE_ERR_NOMEM;
-  int flag = IDASetErrHandlerFn(P->ida, ida_err_handler, P);
-  if (flag < 0) return ida_fail(P, "IDASetErrHandlerFn", flag, 0);
+  if (!P->scratch) return SETAE_ERR_NOMEM;
   return SETAE_OK;
 }
 
@@ -752,6 +939,27 @@ static void initial_state(pass_t *P, double *t0_out) {
   *t0_out = t0;
 }
 
+/* Output rows at the requested times <= hi on the closed-form loading stage. */
+static int rows_load(pass_t *P, double hi) {
+  setae_model *m = &P->m;
+  double *yt = N_VGetArrayPointer(P->ytmp);
+  while (P->iout < P->nout && P->tout[P->iout] <= hi) {
+    const double to = P->tout[P->iout];
+    loading_state(m, P->Mk, to, yt);
+    m->seg = setae_protocol_segment(m->prot, to);
+    int st = row_from_state(P, to, to, yt, 0);
+    if (st) return st;
+    P->iout++;
+  }
+  return SETAE_OK;
+}
+
+static int emit_load(pass_t *P, double hi) {
+  if (!P->emit) return SETAE_OK;
+  if (!P->defer) return rows_load(P, hi);
+  return push_item(P, ITEM_LOAD, hi, 1) ? SETAE_OK : SETAE_ERR_NOMEM;
+}
+
 /* Step 3: the loading stage of a displacement protocol from its closed form (no integration
  * there): the rows and pressure profiles it covers, and the state at its end, where the
  * integrator starts (P->t, P->k_start). */
@@ -777,31 +985,20 @@ static int closed_form_loading(pass_t *P) {
   }
   const double t_skip = tk[nl - 1];
   double *yt = N_VGetArrayPointer(P->ytmp);
-  size_t next_knot = 1;
-  while (P->emit && P->iout < P->nout && P->tout[P->iout] <= t_skip) {
-    double to = P->tout[P->iout];
-    while (next_knot + 1 < nl && tk[next_knot] < to) { /* breakpoint rows, in time order */
-      loading_state(m, Mk, tk[next_knot], yt);
-      m->seg = next_knot;
-      if ((st = emit_event(P, tk[next_knot], yt))) return st;
-      next_knot++;
-    }
-    loading_state(m, Mk, to, yt);
-    m->seg = setae_protocol_segment(prot, to);
-    if ((st = row_from_state(P, to, to, yt, 0))) return st;
-    P->iout++;
+  /* the output rows up to each inner knot, then the knot's breakpoint row: in time order */
+  for (size_t j = 1; j + 1 < nl; j++) {
+    if ((st = emit_load(P, tk[j]))) return st;
+    if (!event_rows_on(P)) continue;
+    loading_state(m, Mk, tk[j], yt);
+    m->seg = j;
+    if ((st = emit_event(P, tk[j], yt))) return st;
   }
+  if ((st = emit_load(P, t_skip))) return st;
   while (P->emit && P->ipt < sv->n_pt && sv->t_pt[P->ipt] <= t_skip) {
     loading_state(m, Mk, sv->t_pt[P->ipt], yt);
     m->seg = setae_protocol_segment(prot, sv->t_pt[P->ipt]);
     if ((st = pressure_profile(P, sv->t_pt[P->ipt], sv->t_pt[P->ipt], yt))) return st;
     P->ipt++;
-  }
-  while (next_knot + 1 < nl) {
-    loading_state(m, Mk, tk[next_knot], yt);
-    m->seg = next_knot;
-    if ((st = emit_event(P, tk[next_knot], yt))) return st;
-    next_knot++;
   }
   loading_state(m, Mk, t_skip, y);
   m->seg = nl - 2; /* the last loading piece, which ends at t_skip */
@@ -819,6 +1016,10 @@ static int ida_setup(pass_t *P) {
   const size_t n = m->n, neq = setae_model_neq(m);
   double *idv = N_VGetArrayPointer(P->id);
   int st, flag;
+  P->ida = setae_fault_fire(SETAE_FAULT_ALLOC) ? NULL : IDACreate(P->ctx);
+  if (!P->ida) return SETAE_ERR_NOMEM;
+  if ((flag = IDASetErrHandlerFn(P->ida, ida_err_handler, P)) < 0)
+    return ida_fail(P, "IDASetErrHandlerFn", flag, 0);
   if ((st = restart(P, P->t, 1))) return st;
   P->A = setae_fault_fire(SETAE_FAULT_ALLOC)
              ? NULL
@@ -884,6 +1085,20 @@ static int handle_roots(pass_t *P) {
   return SETAE_OK;
 }
 
+/* Output rows at the requested times <= te (= it->hi) on the tail (finish_tail). */
+static int rows_tail(pass_t *P, const defer_item *it) {
+  setae_model *m = &P->m;
+  const double u0 = m->clk_u0, te = it->hi;
+  while (P->iout < P->nout && P->tout[P->iout] <= te) {
+    const double to = P->tout[P->iout++], To = setae_model_clock_T(m, to);
+    const double sT = it->ss * (u0 - To) / (u0 - it->Ts);
+    int st = add_row(P->sv, to, it->ds + it->dps * (To - it->Ts), sqrt(sT > 0 ? sT : 0),
+                     setae_model_Qprescribed(m, To), to < te ? m->phase : SETAE_PHASE_DETACHED, 0);
+    if (st) return st;
+  }
+  return SETAE_OK;
+}
+
 /* The tail of a force-controlled unloading to Q = 0 (see integrate_piece): from the stop at
  * T_s to t_e, s = s_s (u0 - T)/(u0 - T_s) and delta0 = delta0_s + delta0'(T_s) (T - T_s), the
  * leading order of a^2 ~ sqrt(Q), with Q itself the prescribed force; the contact is lost at
@@ -896,12 +1111,15 @@ static int finish_tail(pass_t *P) {
   const double Ts = P->t, ss = y[2 * m->n], ds = setae_model_delta(m, y, Ts), dps = yp[setae_model_id(m)];
   const double u0 = m->clk_u0, te = m->clk_te;
   int st;
-  while (P->emit && P->iout < P->nout && P->tout[P->iout] <= te) {
-    const double to = P->tout[P->iout++], To = setae_model_clock_T(m, to);
-    const double sT = ss * (u0 - To) / (u0 - Ts);
-    if ((st = add_row(sv, to, ds + dps * (To - Ts), sqrt(sT > 0 ? sT : 0),
-                      setae_model_Qprescribed(m, To), to < te ? m->phase : SETAE_PHASE_DETACHED, 0)))
-      return st;
+  if (P->emit) {
+    defer_item tail = {.hi = te, .Ts = Ts, .ss = ss, .ds = ds, .dps = dps};
+    defer_item *it = P->defer ? push_item(P, ITEM_TAIL, te, 1) : &tail;
+    if (!it) return SETAE_ERR_NOMEM;
+    it->Ts = Ts;
+    it->ss = ss;
+    it->ds = ds;
+    it->dps = dps;
+    if (!P->defer && (st = rows_tail(P, it))) return st;
   }
   while (P->emit && P->ipt < sv->n_pt && sv->t_pt[P->ipt] <= te) /* p ~ 0 on a vanishing disc */
     if ((st = add_prow(sv, sv->t_pt[P->ipt++], 0.0, 0.0))) return st;
@@ -913,9 +1131,433 @@ static int finish_tail(pass_t *P) {
   m->phase = SETAE_PHASE_DETACHED;
   P->t = u0;
   P->finished = 1;
-  if (P->emit && sv->event_rows)
-    return add_row(sv, te, S->delta_end, 0.0, 0.0, SETAE_PHASE_DETACHED, 1);
+  if (event_rows_on(P)) return put_row(P, te, S->delta_end, 0.0, 0.0, SETAE_PHASE_DETACHED, 1);
   return SETAE_OK;
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * The closed-form Schapery unloading solved point by point. On one displacement ramp after a
+ * closed-form loading, X_i, M_i and Schapery's functional G(v, t) of every point are closed forms
+ * (model_cf.c, schapery_cf.c), so the DAE that IDA would integrate has one unknown, a^2 = s, fixed
+ * by an algebraic condition at each time: s = s_m while pinned, G(s, t) = p_c^2 while receding.
+ * Every quantity is then a function of t that can be evaluated exactly, and the events are roots
+ * of such functions: the end of incubation G(s_m, t) = p_c^2, detachment G(0, t) = p_c^2 (the
+ * centre fails), the smooth minima of Q, dQ/dt = Q_t + Q_s s' = 0 with s' = -G_t/G_s. They are
+ * bracketed on a grid of the step cap the IDA path uses (0.05 t_scale, or a quarter of the time
+ * since t_m: IDA's steps, within which its root search sees one sign change, are no longer) and
+ * located by Brent's method to roundoff. No IDA memory is created. */
+
+/* Brent's zeroin on [a, b], f(a) fa and f(b) fb of opposite signs (or one of them 0): the root to
+ * tol + 4 eps |x| (or the point an interpolation step below that tolerance reaches). NaN when f
+ * is not finite or 200 iterations do not converge. */
+static double zeroin(double (*f)(double, void *), void *par, double a, double b, double fa,
+                     double fb, double tol) {
+  if (fa == 0) return a;
+  if (fb == 0) return b;
+  if (!(isfinite(fa) && isfinite(fb)) || (fa > 0) == (fb > 0)) return NAN;
+  double c = a, fc = fa, d = b - a, e = d;
+  for (int it = 0; it < 200; it++) {
+    if ((fb > 0) == (fc > 0)) {
+      c = a;
+      fc = fa;
+      d = e = b - a;
+    }
+    if (fabs(fc) < fabs(fb)) {
+      a = b;
+      b = c;
+      c = a;
+      fa = fb;
+      fb = fc;
+      fc = fa;
+    }
+    const double tl = 2 * DBL_EPSILON * fabs(b) + 0.5 * tol, xm = 0.5 * (c - b);
+    if (fabs(xm) <= tl || fb == 0) return b;
+    if (fabs(e) >= tl && fabs(fa) > fabs(fb)) {
+      double p, q, r, sr = fb / fa;
+      if (a == c) {
+        p = 2 * xm * sr;
+        q = 1 - sr;
+      } else {
+        q = fa / fc;
+        r = fb / fc;
+        p = sr * (2 * xm * q * (q - r) - (b - a) * (r - 1));
+        q = (q - 1) * (r - 1) * (sr - 1);
+      }
+      if (p > 0) q = -q;
+      else p = -p;
+      if (2 * p < fmin(3 * xm * q - fabs(tl * q), fabs(e * q))) {
+        e = d;
+        d = p / q;
+        /* an interpolation step (inside the bracket) below the tolerance: its error is of a
+         * higher order than the step (superlinear convergence), so b + d is the root; the
+         * bisections that would shrink the bracket's far end are not needed */
+        if (fabs(d) <= tl) return b + d;
+      } else {
+        d = xm;
+        e = d;
+      }
+    } else {
+      d = xm;
+      e = d;
+    }
+    a = b;
+    fa = fb;
+    b += fabs(d) > tl ? d : (xm > 0 ? tl : -tl);
+    fb = f(b, par);
+    if (!isfinite(fb)) return NAN;
+  }
+  return NAN;
+}
+
+typedef struct {
+  pass_t *P;
+  double T, v, s_hi;
+  int pinned, fail;
+} dpar;
+
+/* G(v, T)/p_c^2 - 1: the receding edge's condition (negative inside the contact) */
+static double d_edge(pass_t *P, double T, double v) {
+  P->d_evals++;
+  const double pc2 = P->m.pc * P->m.pc;
+  return setae_model_schapery_G_cf(&P->m, T, v) / pc2 - 1;
+}
+static double d_edge_v(double v, void *vp) {
+  dpar *q = vp;
+  return d_edge(q->P, q->T, v);
+}
+static double d_edge_T(double T, void *vp) {
+  dpar *q = vp;
+  return d_edge(q->P, T, q->v);
+}
+
+/* s at T on the receding branch below s_hi (s(T) <= s_hi, the contact only recedes): 0 once the
+ * centre has failed; NaN on a failure. The root is bracketed from the prediction of the last
+ * solved point and its slope (P->d_T, d_sv, d_sp), expanding the step until the sign changes,
+ * and then located by Brent's method on the bracket. */
+static double d_s(pass_t *P, double T, double s_hi) {
+  dpar q = {.P = P, .T = T};
+  const double tol = 1e-15 * P->m.s_m;
+  double g = P->d_sv + (isfinite(P->d_sp) ? P->d_sp * (T - P->d_T) : 0.0);
+  double h0 = NAN; /* the centre's condition, evaluated when the bracket reaches it */
+  if (!(g > 0 && g < s_hi)) {
+    h0 = d_edge(P, T, 0.0);
+    if (!(h0 < 0)) return isfinite(h0) ? 0.0 : NAN;
+    const double hh = d_edge(P, T, s_hi);
+    if (!isfinite(hh)) return NAN;
+    if (hh <= 0) return s_hi; /* the edge holds where it is */
+    return zeroin(d_edge_v, &q, 0.0, s_hi, h0, hh, tol);
+  }
+  double hg = d_edge(P, T, g);
+  if (!isfinite(hg)) return NAN;
+  if (hg == 0) return g;
+  /* secant iterations from the prediction, started with the slope dG/dv of the last point: a
+   * few evaluations; the bracket below when they leave (0, s_hi) or do not settle */
+  if (isfinite(P->d_gv) && P->d_gv > 0) {
+    double x = g, hx = hg, slope = P->d_gv;
+    for (int it = 0; it < 8; it++) {
+      const double xn = x - hx / slope;
+      if (!(xn > 0 && xn < s_hi)) break;
+      if (fabs(xn - x) <= tol + 4 * DBL_EPSILON * xn) return xn;
+      const double hn = d_edge(P, T, xn);
+      if (!isfinite(hn)) return NAN;
+      if (hn == 0) return xn;
+      if (hn != hx) slope = (hn - hx) / (xn - x);
+      if (!(slope > 0)) break;
+      x = xn;
+      hx = hn;
+    }
+    g = x;
+    hg = hx;
+  }
+  double step = fmax(1e-6 * P->m.s_m, 0.1 * fabs(g - P->d_sv));
+  for (int it = 0; it < 60; it++) {
+    /* hg > 0: the point g has failed, the edge lies below it; else above */
+    double g2 = hg > 0 ? g - step : g + step;
+    if (hg > 0 && !(g2 > 0)) {
+      h0 = d_edge(P, T, 0.0);
+      if (!(h0 < 0)) return isfinite(h0) ? 0.0 : NAN;
+      return zeroin(d_edge_v, &q, 0.0, g, h0, hg, tol);
+    }
+    if (hg < 0 && !(g2 < s_hi)) {
+      const double hh = d_edge(P, T, s_hi);
+      if (!isfinite(hh)) return NAN;
+      if (hh <= 0) return s_hi;
+      return zeroin(d_edge_v, &q, g, s_hi, hg, hh, tol);
+    }
+    const double h2 = d_edge(P, T, g2);
+    if (!isfinite(h2)) return NAN;
+    if ((h2 > 0) != (hg > 0) || h2 == 0)
+      return g2 < g ? zeroin(d_edge_v, &q, g2, g, h2, hg, tol)
+                    : zeroin(d_edge_v, &q, g, g2, hg, h2, tol);
+    g = g2;
+    hg = h2;
+    step *= 4;
+  }
+  return NAN;
+}
+
+/* y (and y' with s' = sp, if yp) at T with contact area s, from the closed forms */
+static void d_state(pass_t *P, double T, double s, double sp, double *y, double *yp) {
+  y[2 * P->m.n] = s;
+  if (yp) yp[2 * P->m.n] = sp;
+  setae_model_cf_fill(&P->m, T, y, yp);
+}
+
+/* dQ/dT at T with contact area s (scaled as IDA's root function): s' = 0 pinned, else
+ * -G_t/G_s, G_t in closed form (schapery_cf.c) and G_s from central differences (step ~
+ * eps^(1/3) of s_m: error ~ 1e-11) */
+static double d_qrate(pass_t *P, double T, double s, int pinned) {
+  setae_model *m = &P->m;
+  double sp = 0;
+  if (!pinned && s > 0) {
+    const double ev = 6e-6 * m->s_m;
+    double GT;
+    P->d_evals++;
+    setae_model_schapery_G_cf_dt(m, T, s, &GT);
+    const double gT = GT / (m->pc * m->pc);
+    const double lo = s - ev > 0 ? s - ev : s, gv = (d_edge(P, T, s + ev) - d_edge(P, T, lo)) /
+                                                    (s + ev - lo);
+    sp = gv != 0 ? -gT / gv : NAN;
+    P->d_T = T; /* the prediction of the next d_s */
+    P->d_sv = s;
+    P->d_sp = sp;
+    P->d_gv = gv;
+  }
+  double *y = P->scratch, *yp = P->scratch + setae_model_neq(m);
+  d_state(P, T, s, sp, y, yp);
+  return setae_model_force_rate(m, y, yp, T) * m->t_scale / (M_PI * m->k_inf * m->red_Q_scale);
+}
+
+static double d_qrate_fn(double T, void *vp) {
+  dpar *q = vp;
+  double s = q->pinned ? q->P->m.s_m : d_s(q->P, T, q->s_hi);
+  if (!(s > 0)) {
+    q->fail = 1;
+    return NAN;
+  }
+  return d_qrate(q->P, T, s, q->pinned);
+}
+
+static double d_inc_fn(double T, void *vp) {
+  dpar *q = vp;
+  return -d_edge(q->P, T, q->P->m.s_m); /* decreasing through 0 at the end of incubation */
+}
+
+/* Output rows (and pressure profiles) at the requested times in (.., hi) or (.., hi] (absolute),
+ * from the closed forms in the active phase, s below s_hi */
+static int rows_direct(pass_t *P, double hi, int incl, double s_hi) {
+  setae_model *m = &P->m;
+  double *y = N_VGetArrayPointer(P->ytmp);
+  /* the rows' evaluations are not the run's: neither counted nor in the cache (so that the
+   * run is the same with and without rows) */
+  const long evals = P->d_evals;
+  const int cache = m->cf_cache_on;
+  m->cf_cache_on = 0;
+  while (P->iout < P->nout && (P->tout[P->iout] < hi || (incl && P->tout[P->iout] == hi))) {
+    const double to = P->tout[P->iout], To = setae_model_clock_T(m, to);
+    const double s = m->phase == SETAE_PHASE_PINNED ? m->s_m : d_s(P, To, s_hi);
+    if (isnan(s)) return fail(P, "no contact radius for the receding edge at t = %.10g", to);
+    d_state(P, To, s, 0, y, NULL);
+    int st = row_from_state(P, To, to, y, 0);
+    if (st) return st;
+    P->iout++;
+  }
+  P->d_evals = evals;
+  m->cf_cache_on = cache;
+  return SETAE_OK;
+}
+
+static int emit_direct(pass_t *P, double Thi, int incl, double s_hi) {
+  if (!P->emit) return SETAE_OK;
+  setae_model *m = &P->m;
+  const double hi = tabs(P, Thi);
+  double *y = N_VGetArrayPointer(P->ytmp);
+  const long evals = P->d_evals;
+  const int cache = m->cf_cache_on;
+  m->cf_cache_on = 0;
+  while (P->ipt < P->sv->n_pt &&
+         (P->sv->t_pt[P->ipt] < hi || (incl && P->sv->t_pt[P->ipt] == hi))) {
+    const double to = P->sv->t_pt[P->ipt], To = setae_model_clock_T(m, to);
+    const double s = m->phase == SETAE_PHASE_PINNED ? m->s_m : d_s(P, To, s_hi);
+    if (isnan(s)) return fail(P, "no contact radius for the receding edge at t = %.10g", to);
+    d_state(P, To, s, 0, y, NULL);
+    int st = pressure_profile(P, To, to, y);
+    if (st) return st;
+    P->ipt++;
+  }
+  P->d_evals = evals;
+  m->cf_cache_on = cache;
+  if (!P->defer) return rows_direct(P, hi, incl, s_hi);
+  defer_item *it = push_item(P, ITEM_DIRECT, hi, incl);
+  if (!it) return SETAE_ERR_NOMEM;
+  it->ss = s_hi;
+  return SETAE_OK;
+}
+
+/* The unloading piece from T = 0 (t_m) to T_end (integrator clock), as IDA's path would walk
+ * it: the same events, candidates, rows and summary entries. */
+static int direct_unloading(pass_t *P, double T_end) {
+  setae_model *m = &P->m;
+  setae_summary *S = &P->sv->sum;
+  double *y = N_VGetArrayPointer(P->yy), *yp = N_VGetArrayPointer(P->yp);
+  const double tolT = 1e-15 * m->t_scale;
+  double T = P->t, s = m->s_m;
+  int st;
+  d_state(P, T, s, 0, y, yp);
+  consider_min(P, T, y, 0);
+  if ((st = emit_event(P, T, y))) return st;
+  int pinned = m->phase == SETAE_PHASE_PINNED;
+  double fi = -d_edge(P, T, m->s_m), q = d_qrate(P, T, s, pinned);
+  for (;;) {
+    if (++P->d_points > P->sv->max_steps)
+      return fail(P, "the direct unloading took more than %ld points at t = %.10g",
+                  P->sv->max_steps, tabs(P, T));
+    const double T1 = fmin(T + fmax(0.05 * m->t_scale, 0.25 * T), T_end);
+    dpar par = {.P = P, .s_hi = s, .pinned = pinned};
+    double s1 = s, fi1 = fi, T_ev = INFINITY, T_det = INFINITY;
+    if (pinned) {
+      fi1 = -d_edge(P, T1, m->s_m);
+      if (!isfinite(fi1))
+        return fail(P, "Schapery's functional is not finite at t = %.10g", tabs(P, T1));
+      if (fi > 0 && fi1 <= 0) T_ev = zeroin(d_inc_fn, &par, T, T1, fi, fi1, tolT);
+    } else {
+      const double h0 = d_edge(P, T1, 0.0);
+      if (!isfinite(h0))
+        return fail(P, "Schapery's functional is not finite at t = %.10g", tabs(P, T1));
+      if (h0 >= 0) { /* the centre fails in (T, T1]: detachment */
+        par.v = 0.0;
+        T_det = zeroin(d_edge_T, &par, T, T1, d_edge(P, T, 0.0), h0, tolT);
+        s1 = 0;
+      } else {
+        s1 = d_s(P, T1, s);
+      }
+    }
+    if (isnan(T_ev) || isnan(T_det) || isnan(s1))
+      return fail(P, "no root of the direct unloading's conditions near t = %.10g", tabs(P, T));
+    /* a smooth minimum of Q before the other events of (T, T1] */
+    const double T_top = fmin(T1, fmin(T_ev, T_det));
+    double Tq_hi = T_top;
+    if (T_top > T && T_det <= T1) Tq_hi = T + 0.999 * (T_det - T); /* s > 0 there */
+    double q1 = q, T_q = INFINITY;
+    if (Tq_hi == T1 && !pinned) q1 = s1 > 0 ? d_qrate(P, T1, s1, 0) : NAN;
+    else if (Tq_hi > T) q1 = d_qrate_fn(Tq_hi, &par);
+    if (par.fail || !isfinite(q1))
+      return fail(P, "dQ/dt is not finite near t = %.10g", tabs(P, Tq_hi));
+    if (q < 0 && q1 >= 0) {
+      T_q = zeroin(d_qrate_fn, &par, T, Tq_hi, q, q1, 1e4 * tolT);
+      if (isnan(T_q) || par.fail) return fail(P, "no root of dQ/dt near t = %.10g", tabs(P, T));
+    }
+    if (T_q < T_top || (T_q == T1 && T_ev > T1 && T_det > T1)) {
+      const double sq = pinned ? m->s_m : d_s(P, T_q, s);
+      if (!(sq > 0))
+        return fail(P, "no contact radius at the minimum of Q near t = %.10g", tabs(P, T_q));
+      if ((st = emit_direct(P, T_q, 1, s))) return st;
+      d_state(P, T_q, sq, 0, y, yp);
+      S->events++;
+      consider_min(P, T_q, y, 0);
+      if ((st = emit_event(P, T_q, y))) return st;
+      T = T_q;
+      s = sq;
+      fi = pinned ? -d_edge(P, T, m->s_m) : fi;
+      q = 0.0; /* the root just handled does not fire again */
+      continue;
+    }
+    if (T_ev <= T1) { /* the end of incubation */
+      if ((st = emit_direct(P, T_ev, 1, s))) return st;
+      d_state(P, T_ev, m->s_m, 0, y, yp);
+      S->events++;
+      if ((st = emit_event(P, T_ev, y))) return st;
+      record_event(&S->t_inc, &S->delta_inc, &S->a_inc, &S->Q_inc, P, T_ev, y);
+      S->dt_inc = setae_model_cf_x(m, T_ev);
+      consider_min(P, T_ev, y, 1);
+      m->phase = SETAE_PHASE_RECEDING;
+      pinned = 0;
+      T = T_ev;
+      s = m->s_m;
+      P->d_T = T;
+      P->d_sv = s;
+      P->d_sp = P->d_gv = NAN;
+      q = d_qrate(P, T, s, 0);
+      continue;
+    }
+    if (T_det <= T1) {
+      if ((st = emit_direct(P, T_det, 1, s))) return st;
+      d_state(P, T_det, 0.0, 0, y, yp);
+      S->events++;
+      if ((st = emit_event(P, T_det, y))) return st;
+      S->t_end = tabs(P, T_det);
+      S->dt_end = setae_model_cf_x(m, T_det);
+      S->delta_end = setae_model_delta(m, y, T_det);
+      S->detached = 1;
+      m->phase = SETAE_PHASE_DETACHED;
+      P->finished = 1;
+      P->t = T_det;
+      break;
+    }
+    const int last = T1 >= T_end;
+    if ((st = emit_direct(P, T1, last, s))) return st;
+    T = T1;
+    s = s1;
+    fi = fi1;
+    q = q1;
+    if (last) {
+      d_state(P, T, s, 0, y, yp);
+      P->t = T;
+      break;
+    }
+  }
+  S->steps += P->d_points;
+  S->residual_evals += P->d_evals;
+  return SETAE_OK;
+}
+
+/* direct_unloading; when it fails (SETAE_ERR_SOLVER: a root it cannot bracket, a non-finite
+ * value), everything recorded since t_m is put back and IDA is set up to take the piece from
+ * t_m: returns 1 then, else direct_unloading's status. */
+static int direct_try(pass_t *P, double T_end) {
+  setae_solver *sv = P->sv;
+  setae_model *m = &P->m;
+  const size_t neq = setae_model_neq(m), nrows = sv->nrows, nprows = sv->nprows;
+  const size_t nitems = P->nitems, iout = P->iout, ipt = P->ipt;
+  const setae_summary S0 = sv->sum;
+  const double cand[6] = {P->cand_t, P->cand_Q, P->cand_d, P->cand_a, P->cand_dt, P->t};
+  const int kink = P->cand_kink;
+  const setae_phase ph = m->phase;
+  double *y0 = setae_malloc(2 * neq * sizeof *y0);
+  if (!y0) return SETAE_ERR_NOMEM;
+  memcpy(y0, N_VGetArrayPointer(P->yy), neq * sizeof *y0);
+  memcpy(y0 + neq, N_VGetArrayPointer(P->yp), neq * sizeof *y0);
+  m->cf_cache_on = 1;
+  int st = direct_unloading(P, T_end);
+  m->cf_cache_on = 0;
+  if (st == SETAE_ERR_SOLVER) {
+    sv->nrows = nrows;
+    sv->nprows = nprows;
+    P->nitems = nitems;
+    P->iout = iout;
+    P->ipt = ipt;
+    sv->sum = S0;
+    sv->sum.direct_unloading = 0;
+    sv->sum.unknowns = neq;
+    P->cand_t = cand[0];
+    P->cand_Q = cand[1];
+    P->cand_d = cand[2];
+    P->cand_a = cand[3];
+    P->cand_dt = cand[4];
+    P->t = cand[5];
+    P->cand_kink = kink;
+    P->finished = 0;
+    m->phase = ph;
+    memcpy(N_VGetArrayPointer(P->yy), y0, neq * sizeof *y0);
+    memcpy(N_VGetArrayPointer(P->yp), y0 + neq, neq * sizeof *y0);
+    P->direct = 0;
+    P->d_points = P->d_evals = 0;
+    sv->msg[0] = '\0';
+    st = ida_setup(P);
+    if (st == SETAE_OK) st = 1;
+  }
+  free(y0);
+  return st;
 }
 
 /* Step 5, per protocol piece k: switch to the piece (and to unloading at t_m), restart IDA there
@@ -973,6 +1615,9 @@ static int integrate_piece(pass_t *P, size_t k) {
       const double q_stop = qk[k] * fmin(0.1, fmax(1e-3, fmax(q_safe, q_acc)));
       P->T_tail = m->clk_u0 * (1 - sqrt(q_stop / qk[k]));
     }
+    if (P->direct && m->cf && P->unloading_started &&
+        (st = direct_try(P, setae_model_clock_T(m, t_seg_end))) != 1)
+      return st; /* else IDA takes the piece from t_m */
     if ((st = restart(P, P->t, 0))) return st;
     if (P->atol_start > 0) { /* the first piece is over: back to the variables' own scales */
       double *at = N_VGetArrayPointer(P->atol);
@@ -1037,6 +1682,47 @@ static int integrate_piece(pass_t *P, size_t k) {
   }
 }
 
+/* The deferred rows: the n equally spaced output times over [0, t_last], taken by the items in
+ * the order they were recorded, each in its own model context (restored after). */
+static int replay_items(pass_t *P, double t_last) {
+  setae_solver *sv = P->sv;
+  setae_model *m = &P->m;
+  const size_t nout = sv->scene->n_out;
+  double *tout = P->tout_own = setae_malloc(nout * sizeof *tout);
+  if (!tout) return SETAE_ERR_NOMEM;
+  for (size_t k = 0; k < nout; k++) tout[k] = t_last * (double)k / (double)(nout - 1);
+  tout[nout - 1] = t_last;
+  P->tout = tout;
+  P->nout = nout;
+  P->iout = 0;
+  P->defer = 0;
+  defer_item now = {0};
+  now.phase = m->phase;
+  now.seg = m->seg;
+  now.seg_force = m->seg_force;
+  now.clock_sq = m->clock_sq;
+  now.t_off = m->t_off;
+  now.clk_te = m->clk_te;
+  now.clk_u0 = m->clk_u0;
+  int st = SETAE_OK;
+  for (size_t j = 0; j < P->nitems && !st; j++) {
+    const defer_item *it = &P->items[j];
+    ctx_load(m, it);
+    switch (it->kind) {
+    case ITEM_ROW:
+      st = add_row(sv, it->row.t, it->row.delta, it->row.a, it->row.Q, it->row.phase,
+                   it->row.is_event);
+      break;
+    case ITEM_IDA: st = rows_ida(P, it->hi, it->incl, it); break;
+    case ITEM_LOAD: st = rows_load(P, it->hi); break;
+    case ITEM_DIRECT: st = rows_direct(P, it->hi, it->incl, it->ss); break;
+    default: st = rows_tail(P, it); break;
+    }
+  }
+  ctx_load(m, &now);
+  return st;
+}
+
 /* Step 6: rows past the end of contact (a = 0, Q = 0 exactly), the pull-off force (the global
  * minimum of Q over the candidates) and the solver statistics. */
 static int finish_pass(pass_t *P) {
@@ -1047,6 +1733,7 @@ static int finish_pass(pass_t *P) {
   int st;
   if (!S->detached) consider_min(P, P->t, N_VGetArrayPointer(P->yy), 0);
   S->t_last = tabs(P, P->t);
+  if (P->defer && (st = replay_items(P, S->t_last))) return st;
   if (P->emit && S->detached) {
     while (P->ipt < sv->n_pt && sv->t_pt[P->ipt] <= P->t_run_end)
       if ((st = add_prow(sv, sv->t_pt[P->ipt++], 0.0, 0.0))) return st;
@@ -1085,13 +1772,15 @@ static void summary_clear(setae_summary *S) {
 /* Runs one pass to t_run_end: open, state at 0+, closed-form loading where it applies, IDA
  * set-up, then the protocol pieces one by one, and the finish. With emit, rows at tout[] and
  * events are recorded. */
-static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size_t nout, int emit) {
+static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size_t nout, int emit,
+                    int defer) {
   pass_t P;
   memset(&P, 0, sizeof P);
   P.sv = sv;
   P.tout = tout;
   P.nout = nout;
   P.emit = emit;
+  P.defer = defer;
   P.cand_Q = NAN;
   P.t_run_end = t_run_end;
   summary_clear(&sv->sum);
@@ -1110,7 +1799,11 @@ static int run_pass(setae_solver *sv, double t_run_end, const double *tout, size
   P.skip = !m->force && sv->closed_form && !P.unloading_started && m->nk_load >= 2 &&
            tk[m->nk_load - 1] <= t_run_end && m->n > 0;
   if (P.skip && (st = closed_form_loading(&P))) goto done;
-  if ((st = ida_setup(&P))) goto done;
+  /* the closed-form Schapery unloading solved point by point (direct_unloading), or IDA */
+  P.direct = sv->direct && P.skip && m->cf && m->law == SETAE_ADHESION_SCHAPERY &&
+             !isfinite(sv->t_fault);
+  if (P.direct) sv->sum.direct_unloading = 1, sv->sum.unknowns = 1;
+  else if ((st = ida_setup(&P))) goto done;
   /* the row at t = 0 is the state at 0+ */
   if (!P.skip && (st = emit_until(&P, P.t, 1)) != SETAE_OK) goto done;
   for (size_t k = P.k_start; k < setae_protocol_nknots(prot) && !P.finished; k++)
@@ -1221,23 +1914,24 @@ static int run_all(setae_solver *sv) {
   if (st) return st;
   double *tout = NULL;
   size_t nout = sv->n_req;
-  if (sv->t_req) {
+  int defer = 0;
+  if (sv->summary_only) {
+    nout = 0; /* no rows at all (the pressure profiles asked for are still made) */
+  } else if (sv->t_req) {
     tout = sv->t_req;
+  } else if (isnan(sc->t_stop) && !isfinite(setae_protocol_t_final(prot))) {
+    /* the output spans [0, t_end], the end of contact: the rows wait for it (one pass) */
+    defer = 1;
+    nout = 0;
   } else {
     double t_last = t_run_end;
-    if (isnan(sc->t_stop) && !isfinite(setae_protocol_t_final(prot))) {
-      /* first pass: find the end of contact, so the output spans [0, t_end] */
-      st = run_pass(sv, t_run_end, NULL, 0, 0);
-      if (st) return st;
-      t_last = sv->sum.t_last;
-    }
     nout = sc->n_out;
     tout = setae_malloc(nout * sizeof *tout);
     if (!tout) return SETAE_ERR_NOMEM;
     for (size_t k = 0; k < nout; k++) tout[k] = t_last * (double)k / (double)(nout - 1);
     tout[nout - 1] = t_last;
   }
-  st = run_pass(sv, t_run_end, tout, nout, 1);
+  st = run_pass(sv, t_run_end, tout, nout, 1, defer);
   if (tout != sv->t_req) free(tout);
   if (st == SETAE_OK) st = check_finite(sv);
   return st;

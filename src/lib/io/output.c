@@ -256,9 +256,11 @@ void setae_summary_visit(const setae_scene *sc, const setae_solver *s, const set
   setae_kv(f, "rtol", setae_scene_rtol(sc));
   /* what the scene needed: the stages taken in closed form and the size of the DAE */
   setae_ks(f, "loading_stage", S->closed_form_loading ? "closed form" : "integrated");
-  setae_ks(f, "unloading_stage", S->closed_form_unloading
-                                              ? "closed forms of X_i, M_i on one ramp; a^2 integrated"
-                                              : "internal variables integrated");
+  setae_ks(f, "unloading_stage",
+           S->direct_unloading        ? "closed forms on one ramp; a^2 solved point by point, no IDA"
+           : S->closed_form_unloading ? "closed forms of X_i, M_i on one ramp; a^2 integrated"
+                                      : "internal variables integrated");
+  setae_kl(f, "direct_unloading", S->direct_unloading ? 1 : 0);
   if (sc->adhesion == SETAE_ADHESION_SCHAPERY)
     setae_ks(f, "schapery_memory",
             S->closed_form_unloading ? "closed form" : "moment states n(n+2)");
