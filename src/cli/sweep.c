@@ -511,19 +511,24 @@ static int mpi_worker(const setae_sweep *s) {
 static int mpi_master(const sweep_args *a, setae_sweep *s, int size) {
   size_t n = setae_sweep_npoints(s), next = 0;
   int busy = 0, nomem = 0;
-  size_t *assigned = calloc((size_t)size, sizeof *assigned);
+  /* each worker has up to AHEAD points queued (MPI keeps the order of one sender's messages),
+   * so it starts its next point while rank 0 is busy; its rows come back in that order */
+  enum { AHEAD = 2 };
+  size_t *assigned = calloc((size_t)size * AHEAD, sizeof *assigned);
+  int *queued = calloc((size_t)size, sizeof *queued);
   progress p = {a->progress || isatty(2), isatty(2), now_s(), 0};
   catch_sigint(s);
   progress_show(&p, 0, 0, n);
-  if (!assigned) nomem = 1;
-  for (int r = 1; r < size && !nomem; r++) {
-    if (next < n && !setae_sweep_stop_requested(s)) {
-      unsigned long long i = next;
-      assigned[r] = next++;
-      MPI_Send(&i, 1, MPI_UNSIGNED_LONG_LONG, r, TAG_WORK, MPI_COMM_WORLD);
-      busy++;
+  if (!assigned || !queued) nomem = 1;
+  for (int k = 0; k < AHEAD; k++)
+    for (int r = 1; r < size && !nomem; r++) {
+      if (next < n && !setae_sweep_stop_requested(s)) {
+        unsigned long long i = next;
+        assigned[(size_t)r * AHEAD + (size_t)queued[r]++] = next++;
+        MPI_Send(&i, 1, MPI_UNSIGNED_LONG_LONG, r, TAG_WORK, MPI_COMM_WORLD);
+        busy++;
+      }
     }
-  }
   while (busy > 0 || (!nomem && next < n && !setae_sweep_stop_requested(s))) {
     MPI_Status ms;
     int len = 0, flag = 0;
@@ -550,15 +555,17 @@ static int mpi_master(const sweep_args *a, setae_sweep *s, int size) {
       nomem = 1;
     } else {
       MPI_Recv(buf, len, MPI_CHAR, r, TAG_ROW, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-      if (len == 0 || setae_sweep_store_row(s, assigned[r], buf, (size_t)len) != SETAE_OK)
-        nomem = 1;
+      size_t *q = assigned + (size_t)r * AHEAD;
+      if (len == 0 || setae_sweep_store_row(s, q[0], buf, (size_t)len) != SETAE_OK) nomem = 1;
+      for (int k = 1; k < queued[r]; k++) q[k - 1] = q[k]; /* the oldest point came back */
+      queued[r]--;
       free(buf);
     }
     busy--;
     progress_show(&p, setae_sweep_ndone(s), setae_sweep_nfailed(s), n);
     if (!nomem && next < n && !setae_sweep_stop_requested(s)) {
       unsigned long long i = next;
-      assigned[r] = next++;
+      assigned[(size_t)r * AHEAD + (size_t)queued[r]++] = next++;
       MPI_Send(&i, 1, MPI_UNSIGNED_LONG_LONG, r, TAG_WORK, MPI_COMM_WORLD);
       busy++;
     }
@@ -570,6 +577,7 @@ static int mpi_master(const sweep_args *a, setae_sweep *s, int size) {
     MPI_Send(&z, 1, MPI_UNSIGNED_LONG_LONG, r, TAG_STOP, MPI_COMM_WORLD);
   }
   free(assigned);
+  free(queued);
   if (nomem) return finish(a, s, SETAE_ERR_NOMEM, "out of memory, or a rank could not run a point");
   return finish(a, s, SETAE_OK, "");
 }

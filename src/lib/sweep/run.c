@@ -135,8 +135,7 @@ static int run_scene(const setae_scene *sc, strbuf *b) {
   setae_solver *sv = NULL;
   int st = setae_scene_check(sc, msg, sizeof msg);
   if (!st) st = setae_solver_create(sc, &sv);
-  if (!st) st = setae_solver_set_output_times(sv, 1, t0);
-  if (!st) st = setae_solver_set_event_rows(sv, 0);
+  if (!st) st = setae_solver_set_summary_only(sv, 1); /* one pass, no rows stored */
   if (!st && (st = setae_solver_run(sv)) != SETAE_OK)
     snprintf(msg, sizeof msg, "%s", setae_solver_message(sv));
   if (!st) st = setae_summary_check_finite(setae_solver_summary(sv), msg, sizeof msg);
