@@ -58,16 +58,17 @@ static void sb_put(strbuf *b, const char *t) {
   b->len += n;
 }
 
-/* The shortest of %.15g, %.16g, %.17g that reads back as v (NaN: "nan"). */
+/* %.15g when that reads back as v (the short form of a value given in a few digits, such as a
+ * varied 0.0002), else %.17g (which always reads back); NaN: "nan". Either way the text is a
+ * function of the bits alone, so equal text means equal bits. (The shortest of %.15g, %.16g,
+ * %.17g cost up to three printf and three strtod a value: a third of a sweep.) */
 static void format_number(char *out, size_t outlen, double v) {
   if (isnan(v)) {
     snprintf(out, outlen, "nan");
     return;
   }
-  for (int prec = 15; prec <= 17; prec++) {
-    snprintf(out, outlen, "%.*g", prec, v);
-    if (strtod(out, NULL) == v) return;
-  }
+  snprintf(out, outlen, "%.15g", v);
+  if (strtod(out, NULL) != v) snprintf(out, outlen, "%.17g", v);
 }
 
 void setae_sweep_format_number(char *out, size_t outlen, double v) {

@@ -45,7 +45,7 @@ struct setae_sweep {
   pthread_mutex_t lock;
 };
 
-/* The shortest of %.15g, %.16g, %.17g that reads back as v, "nan" for NaN (outlen >= 32). */
+/* %.15g if it reads back as v, else %.17g (both exact), "nan" for NaN (outlen >= 32). */
 void setae_sweep_format_number(char *out, size_t outlen, double v);
 
 /* Frees a row (NULL accepted). */
