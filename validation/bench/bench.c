@@ -54,7 +54,7 @@ typedef struct {
   char msg[200];
 } run_out;
 
-/* One IDA run at rtol with outputs at tout[]; form 0: setae's choice; 1: the moment states for
+/* One IDA run at rtol with outputs at tout[]; form 0: setae's choice (but IDA on the unloading); 1: the moment states for
  * the Schapery memory (the formulation setae used before the closed form); 2: the closed form
  * without merging fast Prony terms. */
 static void run_ida_form(const setae_scene *sc, double rtol, const double *tout, int form,
@@ -63,6 +63,9 @@ static void run_ida_form(const setae_scene *sc, double rtol, const double *tout,
   int st = setae_solver_create(sc, &sv);
   st = st ? st : setae_solver_set_rtol(sv, rtol);
   st = st ? st : setae_solver_set_closed_form_unloading(sv, form != 1);
+  /* IDA on every stage: the closed-form Schapery unloading solved point by point without IDA
+   * (setae's default since issue 12) is measured by validation/bench/throughput.c */
+  st = st ? st : setae_solver_set_direct_unloading(sv, 0);
   st = st ? st : (form == 2 ? setae_solver_set_merge_tol(sv, 0.0) : 0);
   o->steps = o->res = o->jac = o->events = 0;
   st = st ? st : setae_solver_set_output_times(sv, NOUT, tout);
