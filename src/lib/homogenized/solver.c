@@ -1304,8 +1304,8 @@ static void d_state(pass_t *P, double T, double s, double sp, double *y, double 
 }
 
 /* dQ/dT at T with contact area s (scaled as IDA's root function): s' = 0 pinned, else
- * -G_t/G_s, G_t in closed form (schapery_cf.c) and G_s from central differences (step ~
- * eps^(1/3) of s_m: error ~ 1e-11) */
+ * -G_t/G_s, G_t in closed form (schapery_cf.c) and G_s from differences on [0, s_m] (step
+ * ~ eps^(1/3) of s_m: central where they fit, else one-sided of second order; error ~ 1e-10) */
 static double d_qrate(pass_t *P, double T, double s, int pinned) {
   setae_model *m = &P->m;
   double sp = 0;
@@ -1315,8 +1315,19 @@ static double d_qrate(pass_t *P, double T, double s, int pinned) {
     P->d_evals++;
     setae_model_schapery_G_cf_dt(m, T, s, &GT);
     const double gT = GT / (m->pc * m->pc);
-    const double lo = s - ev > 0 ? s - ev : s, gv = (d_edge(P, T, s + ev) - d_edge(P, T, lo)) /
-                                                    (s + ev - lo);
+    /* G is evaluated only on [0, s_m], the points that have been in contact: at and just
+     * after the end of incubation s + ev would reach beyond a_m^2, where G has a kink (those
+     * points were never compressed), and a central difference across it gets dG/dv, and with
+     * it the sign of dQ/dt, wrong: a smooth minimum of Q just after t_inc was then missed */
+    double gv;
+    if (s + ev <= m->s_m && s - ev > 0)
+      gv = (d_edge(P, T, s + ev) - d_edge(P, T, s - ev)) / (2 * ev);
+    else if (s + ev > m->s_m && s - 2 * ev > 0) /* one-sided, second order, from below */
+      gv = (3 * d_edge(P, T, s) - 4 * d_edge(P, T, s - ev) + d_edge(P, T, s - 2 * ev)) /
+           (2 * ev);
+    else /* near the centre: one-sided, second order, from above */
+      gv = (-3 * d_edge(P, T, s) + 4 * d_edge(P, T, s + ev) - d_edge(P, T, s + 2 * ev)) /
+           (2 * ev);
     sp = gv != 0 ? -gT / gv : NAN;
     P->d_T = T; /* the prediction of the next d_s */
     P->d_sv = s;
