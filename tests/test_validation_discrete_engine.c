@@ -487,7 +487,7 @@ static void check_auto_patch(setae_control control, double v) {
              "%.12g / %.12g\n",
              control == SETAE_CONTROL_FORCE ? "force" : "displacement", Sa->radius, Sa->n_pillars,
              Sb->radius, Sb->n_pillars, Sa->Q_pulloff, Sb->Q_pulloff);
-      CHECK(Sb->n_pillars > 1.8 * (double)Sa->n_pillars);
+      CHECK((double)Sb->n_pillars > 1.8 * (double)Sa->n_pillars);
       /* the far pillars change the half-space sums only through their zero forces: equal to the
        * integration error */
       CHECK_CLOSE(Sa->t_inc, Sb->t_inc, 1e-8);
