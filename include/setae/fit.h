@@ -284,6 +284,8 @@ typedef struct {
  * Statistics at the solution, with J the Jacobian in x:
  *   s^2 = SSR/(n - p),  Cov(x) = s^2 (J^T J)^-1 (gsl_multifit_nlinear_covar),
  *   se_j = value_j sqrt(Cov_jj) (delta method), corr_ij = Cov_ij / sqrt(Cov_ii Cov_jj);
+ *   a parameter with Cov_jj = 0 (J does not depend on it: the covariance zeroes it) has
+ *   se_j = +inf, singular[j] = 1 and corr_ij = 0 for i != j (corr_jj = 1);
  * near-singular: every singular value s_i of J below sv_tol s_max flags the parameter with the
  * largest |component| of the corresponding right singular vector.
  * Degenerate limit: a parameter that ended more than edge_factor times above or below its

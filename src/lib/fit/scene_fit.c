@@ -303,12 +303,20 @@ static int fit_statistics(scene_problem *pb, gsl_multifit_nlinear_workspace *w, 
   }
   if (st == SETAE_OK) {
     double s2 = ssr / (double)(n - p);
+    /* a zero (or not positive) variance: gsl_multifit_nlinear_covar zeroes the rows and
+     * columns of the parameters J does not determine; their se is unbounded, not 0, and a
+     * correlation with them is 0 (not 0/0) */
     for (size_t i = 0; i < p; i++) {
       double ci = gsl_matrix_get(cov, i, i);
-      r->se[i] = r->estimate[i] * sqrt(s2 * ci);
+      const int ok_i = ci > 0 && isfinite(ci);
+      r->se[i] = ok_i ? r->estimate[i] * sqrt(s2 * ci) : INFINITY;
+      if (!ok_i) r->singular[i] = 1;
       for (size_t j = 0; j < p; j++) {
         double cj = gsl_matrix_get(cov, j, j);
-        r->corr[i * p + j] = gsl_matrix_get(cov, i, j) / sqrt(ci * cj);
+        const int ok_j = cj > 0 && isfinite(cj);
+        r->corr[i * p + j] = i == j ? 1.0
+                             : ok_i && ok_j ? gsl_matrix_get(cov, i, j) / sqrt(ci * cj)
+                                            : 0.0;
       }
     }
     /* J = U S V^T (gsl_linalg_SV_decomp overwrites J with U) */
