@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "io/scene_load.h"
 #include "setae/error.h"
 #include "setae/fit.h"
 #include "setae/io.h"
@@ -50,8 +51,67 @@ static void unused_parameter_should_not_get_se_zero(const char *dir) {
   setae_scene_free(&sc);
 }
 
+static const char scene_head[] =
+    "[material]\nmodel = standard-solid\nrho = 0.1\ntau = 1\n"
+    "[foundation]\ntype = winkler\nk_inf = 0.01\n"
+    "[punch]\nshape = sphere\nR = 5\n"
+    "[adhesion]\nlaw = slp\ndl_max = 0.06666666667\n[output]\nn = 11\n";
+
+static setae_scene *table_scene(const char *points) {
+  char text[1024], err[512];
+  snprintf(text, sizeof text, "%s[protocol]\ntype = table\npoints = %s\n", scene_head, points);
+  setae_scene *sc = NULL;
+  if (setae_scene_load_mem("table.ini", text, strlen(text), &sc, err, sizeof err) != SETAE_OK)
+    fprintf(stderr, "%s\n", err);
+  return sc;
+}
+
+/* Q(delta) times on tables, by hand from the knots: a point at a knot maps to that knot (a
+ * peak, the end of the table), a hold is skipped (its end is the start of the next piece),
+ * several holds, negative deltas. */
+static void delta_times_at_knots(void) {
+  setae_scene *sc = table_scene("0:0, 5:0.1, 10:0.1, 20:-0.1");
+  CHECK(sc != NULL);
+  char err[300] = "";
+  if (sc) {
+    const double d[] = {0.0, 0.02, 0.1, 0.05, 0.0, -0.05, -0.1};
+    const double want[] = {0.0, 1.0, 10.0, 12.5, 15.0, 17.5, 20.0};
+    double t[7];
+    int st = setae_fit_delta_times(sc, 7, d, t, err, sizeof err);
+    if (st != SETAE_OK) fprintf(stderr, "delta times: %s\n", err);
+    CHECK(st == SETAE_OK);
+    for (int k = 0; st == SETAE_OK && k < 7; k++) CHECK_CLOSE(t[k], want[k], 1e-14);
+    /* and the model runs to the point at the end of the table */
+    double Qm[7];
+    setae_curve c = {SETAE_CURVE_DELTA, 7, (double *)d, Qm, NULL};
+    st = setae_fit_model(sc, &c, 0, NULL, NULL, 1e-8, Qm, err, sizeof err);
+    if (st != SETAE_OK) fprintf(stderr, "model: %s\n", err);
+    CHECK(st == SETAE_OK);
+    setae_scene_free(&sc);
+  }
+  /* two holds and a return: up, hold, up, hold, down to the end */
+  sc = table_scene("0:0, 2:0.2, 4:0.2, 5:0.3, 8:0.3, 11:0");
+  CHECK(sc != NULL);
+  if (sc) {
+    const double d[] = {0.1, 0.2, 0.25, 0.3, 0.2, 0.0};
+    const double want[] = {1.0, 4.0, 4.5, 8.0, 9.0, 11.0};
+    double t[6];
+    int st = setae_fit_delta_times(sc, 6, d, t, err, sizeof err);
+    if (st != SETAE_OK) fprintf(stderr, "delta times: %s\n", err);
+    CHECK(st == SETAE_OK);
+    for (int k = 0; st == SETAE_OK && k < 6; k++) CHECK_CLOSE(t[k], want[k], 1e-14);
+    /* below the end of the table: never reached, one line naming the point */
+    const double d2[] = {0.1, -0.01};
+    err[0] = 0;
+    CHECK(setae_fit_delta_times(sc, 2, d2, t, err, sizeof err) == SETAE_ERR_INVALID);
+    CHECK(strstr(err, "point 2") != NULL && strchr(err, '\n') == NULL);
+    setae_scene_free(&sc);
+  }
+}
+
 int main(int argc, char **argv) {
   const char *dir = argc > 1 ? argv[1] : "models";
   unused_parameter_should_not_get_se_zero(dir);
+  delta_times_at_knots();
   CHECK_DONE();
 }

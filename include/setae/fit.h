@@ -272,7 +272,8 @@ typedef struct {
  * to a time on the scene's protocol: walking forward from the time of the point before, the
  * first time on a piece where delta0 changes at which delta0(t) = delta_k (a held piece is
  * skipped; a point at the end of a hold maps to the start of the next piece: on
- * step-hold-retract, delta_max maps to t_hold); this is redone for every evaluation, since
+ * step-hold-retract, delta_max maps to t_hold; a point at the end of the last piece on which
+ * delta0 moves, such as the last knot of a table, maps to that end); this is redone for every evaluation, since
  * protocol.V or protocol.t_hold may be varied. A delta the protocol never reaches after the
  * previous point is bad input.
  * Unknowns x_j = log(value_j), so every value stays positive. GSL gsl_multifit_nlinear, trust

@@ -74,6 +74,14 @@ int setae_fit_delta_times(const setae_scene *sc, size_t n, const double delta[],
   const size_t nk = setae_protocol_nknots(pr);
   const double *tk = setae_protocol_knot_times(pr);
   const double tf = setae_protocol_t_final(pr);
+  const double *vk = setae_protocol_knot_values(pr);
+  /* the last piece on which delta0 moves: its end (the end of a table, or the start of a final
+   * hold) is reached by no later piece, so a point there maps to that end */
+  size_t last_moving = nk;
+  for (size_t i = 0; i < nk; i++) {
+    const double tb = i + 1 < nk ? tk[i + 1] : tf;
+    if (setae_protocol_rate_on(pr, i) != 0 && tb > tk[i]) last_moving = i;
+  }
   size_t k = 0;        /* the piece of the previous point */
   double tprev = 0.0;  /* its time */
   for (size_t j = 0; j < n; j++) {
@@ -83,10 +91,13 @@ int setae_fit_delta_times(const setae_scene *sc, size_t n, const double delta[],
       const double rate = setae_protocol_rate_on(pr, k);
       if (!(rate != 0) || !(tb > ta) || (j > 0 && !(tb > tprev))) continue;
       const double va = setae_protocol_value_on(pr, k, ta);
-      const double tj = ta + (delta[j] - va) / rate;
+      double tj = ta + (delta[j] - va) / rate;
+      if (k == last_moving && k + 1 < nk && delta[j] == vk[k + 1] && (j == 0 || tb > tprev))
+        tj = tb; /* at the end: the knot itself (not before or after it by rounding) */
+      const int end_ok = k == last_moving && k + 1 < nk && tj == tb;
       /* on the piece: at or after its start (strictly after the previous point), before its
        * end (the end of a piece is the start of the next) */
-      if (tj >= ta && tj < tb && (j == 0 || tj > tprev) && isfinite(tj)) {
+      if (tj >= ta && (tj < tb || end_ok) && (j == 0 || tj > tprev) && isfinite(tj)) {
         t[j] = tj;
         tprev = tj;
         found = 1;
