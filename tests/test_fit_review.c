@@ -109,9 +109,84 @@ static void delta_times_at_knots(void) {
   }
 }
 
+/* One edit of rho (0.2) and V (0.03) on the scene text in: either the result loads and gives
+ * the new rho, V and the old tau, k_inf, t_hold (never a wrong file), or a one-line error.
+ * Returns 1 if edited, 0 if refused. */
+static char last_err[600];
+
+static int edit_case(const char *name, const char *in) {
+  const char *const keys[2] = {"material.rho", "protocol.V"};
+  const double vals[2] = {0.2, 0.03};
+  char *text = NULL, err[600] = "";
+  size_t len = 0;
+  int st = setae_scene_edit_mem(name, in, strlen(in), "fitted", 2, keys, vals, &text, &len, err,
+                                sizeof err);
+  if (st != SETAE_OK) {
+    printf("edit %s: refused: %s\n", name, err);
+    CHECK(err[0] && strchr(err, '\n') == NULL && text == NULL);
+    snprintf(last_err, sizeof last_err, "%s", err);
+    return 0;
+  }
+  setae_scene *sc = NULL;
+  char lerr[600];
+  CHECK(setae_scene_load_mem(name, text, len, &sc, lerr, sizeof lerr) == SETAE_OK);
+  if (sc) {
+    const char *const other[] = {"material.tau", "foundation.k_inf", "protocol.t_hold",
+                                 "material.rho", "protocol.V"};
+    const double want[] = {1.0, 0.01, 10.0, 0.2, 0.03};
+    for (int i = 0; i < 5; i++) {
+      double v = NAN;
+      CHECK(setae_scene_get_param(sc, other[i], &v, lerr, sizeof lerr) == SETAE_OK);
+      if (!(fabs(v - want[i]) <= 1e-14 * want[i]))
+        fprintf(stderr, "edit %s: %s = %.17g, want %.17g\n", name, other[i], v, want[i]);
+      CHECK(fabs(v - want[i]) <= 1e-14 * want[i]);
+    }
+  }
+  setae_scene_free(&sc);
+  printf("edit %s: ok\n", name);
+  free(text);
+  return 1;
+}
+
+#define S_MAT "[material]\nmodel = standard-solid\nrho = 0.1\ntau = 1\n"
+#define S_FND "[foundation]\ntype = winkler\nk_inf = 0.01\n"
+#define S_PUN "[punch]\nshape = sphere\nR = 5\n"
+#define S_PRO "[protocol]\ntype = step-hold-retract\ndelta_max = 0.1\nt_hold = 10\nV = 0.02\n"
+#define S_ADH "[adhesion]\nlaw = slp\ndl_max = 0.06666666667\n[output]\nn = 11\n"
+
+static void scene_editor_inputs(void) {
+  CHECK(edit_case("plain", S_MAT S_FND S_PUN S_PRO S_ADH));
+  CHECK(edit_case("inline", "[material]\nmodel = standard-solid\nrho = 0.1 ; c\ntau = 1 ; d\n"
+                  S_FND S_PUN S_PRO S_ADH));
+  CHECK(!edit_case("blanks", "[ material ]\nmodel = standard-solid\nrho = 0.1\ntau = 1\n"
+            S_FND S_PUN S_PRO S_ADH));
+  /* an input the loader refuses: its own error, with its own line numbers */
+  CHECK(!edit_case("twice", S_MAT "rho = 0.1\n" S_FND S_PUN S_PRO S_ADH));
+  CHECK(strstr(last_err, "twice:5: [material] rho: duplicate key (first set on line 3)"));
+  CHECK(!edit_case("section twice", S_MAT S_FND S_PUN S_PRO S_ADH "[material]\nrho = 0.1\n"));
+  CHECK(edit_case("crlf", "[material]\r\nmodel = standard-solid\r\nrho = 0.1\r\ntau = 1\r\n"
+                  "[foundation]\r\ntype = winkler\r\nk_inf = 0.01\r\n"
+                  S_PUN S_PRO "[adhesion]\r\nlaw = slp\r\ndl_max = 0.06666666667\r\n"
+                  "[output]\r\nn = 11"));
+  CHECK(edit_case("no newline", S_MAT S_FND S_PUN S_PRO S_ADH "# end"));
+  CHECK(edit_case("continued", "[material]\nmodel = standard-solid\nrho =\n  0.1\ntau = 1\n"
+                  S_FND S_PUN S_PRO S_ADH));
+  CHECK(!edit_case("case", "[material]\nmodel = standard-solid\nRho = 0.1\ntau = 1\n"
+            S_FND S_PUN S_PRO S_ADH));
+  CHECK(edit_case("colon", "[material]\nmodel = standard-solid\nrho : 0.1\ntau = 1\n"
+                  S_FND S_PUN S_PRO S_ADH));
+  CHECK(edit_case("indented", "[material]\n  rho = 0.1\nmodel = standard-solid\ntau = 1\n"
+                  S_FND S_PUN S_PRO S_ADH));
+  CHECK(edit_case("blank in continuation", "[material]\nmodel = standard-solid\nrho =\n\n"
+                  "  # c\n  0.1\ntau = 1\n" S_FND S_PUN S_PRO S_ADH));
+  CHECK(edit_case("missing", "[material]\nmodel = standard-solid\ntau = 1\n"
+                  S_FND S_PUN S_PRO S_ADH));
+}
+
 int main(int argc, char **argv) {
   const char *dir = argc > 1 ? argv[1] : "models";
   unused_parameter_should_not_get_se_zero(dir);
   delta_times_at_knots();
+  scene_editor_inputs();
   CHECK_DONE();
 }

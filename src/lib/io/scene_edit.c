@@ -55,18 +55,30 @@ static int section_of(const char *line, size_t n, char *sec, size_t seclen) {
   return 1;
 }
 
-/* the key of a "key = value" line (not indented) into key; 1 if the line is one */
-static int key_of(const char *line, size_t n, char *key, size_t keylen) {
-  if (n == 0 || line[0] == ' ' || line[0] == '\t' || line[0] == '#' || line[0] == ';')
+/* the key of a "key = value" or "key: value" line into key; 1 if the line is one. As the
+ * loader (inih) reads it: the key ends at the first '=' or ':'; an indented line is a key only
+ * when no key is open in the section (key_open = 0), else it continues that key. */
+static int key_of(const char *line, size_t n, int key_open, char *key, size_t keylen) {
+  size_t i = 0;
+  while (i < n && (line[i] == ' ' || line[i] == '\t')) i++;
+  if (i == n || (i > 0 && key_open) || line[i] == '#' || line[i] == ';' || line[i] == '[')
     return 0;
-  const char *eq = memchr(line, '=', n);
-  if (!eq) return 0;
+  const char *b = line + i, *eq = b;
+  while (eq < line + n && *eq != '=' && *eq != ':') eq++;
+  if (eq == line + n) return 0;
   const char *e = eq;
-  while (e > line && (e[-1] == ' ' || e[-1] == '\t')) e--;
-  if ((size_t)(e - line) >= keylen || e == line) return 0;
-  memcpy(key, line, (size_t)(e - line));
-  key[e - line] = 0;
+  while (e > b && (e[-1] == ' ' || e[-1] == '\t')) e--;
+  if ((size_t)(e - b) >= keylen || e == b) return 0;
+  memcpy(key, b, (size_t)(e - b));
+  key[e - b] = 0;
   return 1;
+}
+
+/* a blank line or a comment: it neither ends nor continues a key (inih) */
+static int blank_or_comment(const char *line, size_t n) {
+  size_t i = 0;
+  while (i < n && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) i++;
+  return i == n || line[i] == '#' || line[i] == ';';
 }
 
 /* an indented non-blank line: the continuation of the key before */
@@ -136,10 +148,12 @@ int setae_scene_edit_mem(const char *path, const char *data, size_t data_len,
     snprintf(err, errlen, "%s: out of memory", path);
     return SETAE_ERR_NOMEM;
   }
+  int ncomment = 0;
   if (comment) {
     /* each line of the comment as a '#' line */
     const char *c = comment;
     while (*c) {
+      ncomment++;
       const char *e = strchr(c, '\n');
       size_t n = e ? (size_t)(e - c) : strlen(c);
       puts_(&out, "# ");
@@ -150,6 +164,7 @@ int setae_scene_edit_mem(const char *path, const char *data, size_t data_len,
   }
   char sec[64] = "", key[64];
   int skipping = 0; /* dropping the continuation lines of a replaced key */
+  int key_open = 0; /* a key line was seen in this section (indented lines continue it) */
   const char *p = in.s ? in.s : "";
   while (*p) {
     const char *e = strchr(p, '\n');
@@ -160,13 +175,18 @@ int setae_scene_edit_mem(const char *path, const char *data, size_t data_len,
       p += nn;
       continue;
     }
-    skipping = 0;
-    if (section_of(p, n, name, sizeof name)) {
+    if (!(skipping && blank_or_comment(p, n))) skipping = 0;
+    if (key_open && continuation(p, n)) {
+      put(&out, p, n); /* a continuation of a key kept */
+      puts_(&out, "\n");
+    } else if (section_of(p, n, name, sizeof name)) {
+      key_open = 0;
       put_pending(&out, ed, nkeys, sec); /* keys the old section did not have */
       snprintf(sec, sizeof sec, "%s", name);
       put(&out, p, n);
       puts_(&out, "\n");
-    } else if (key_of(p, n, key, sizeof key)) {
+    } else if (key_of(p, n, key_open, key, sizeof key)) {
+      key_open = 1;
       int hit = 0;
       char line[160];
       for (size_t i = 0; i < nkeys && !hit; i++)
@@ -202,8 +222,8 @@ int setae_scene_edit_mem(const char *path, const char *data, size_t data_len,
       puts_(&out, "]\n");
       put_pending(&out, ed, nkeys, ed[i].sec);
     }
-  free(in.s);
   if (!out.ok) {
+    free(in.s);
     free(out.s);
     snprintf(err, errlen, "%s: out of memory", path);
     return SETAE_ERR_NOMEM;
@@ -213,7 +233,17 @@ int setae_scene_edit_mem(const char *path, const char *data, size_t data_len,
   char lerr[400];
   int st = setae_scene_load_mem(path, out.s ? out.s : "", out.len, &sc, lerr, sizeof lerr);
   if (st != SETAE_OK) {
-    snprintf(err, errlen, "the edited scene does not load: %s", lerr);
+    /* the input's own error, with its own line numbers, if it has one */
+    setae_scene *sc0 = NULL;
+    char err0[400];
+    int st0 = setae_scene_load_mem(path, in.s ? in.s : "", in.len,
+                                   &sc0, err0, sizeof err0);
+    setae_scene_free(&sc0);
+    if (st0 != SETAE_OK)
+      snprintf(err, errlen, "%s", err0);
+    else
+      snprintf(err, errlen, "the edited scene does not load (line numbers of the edited text, "
+                            "after %d comment lines): %s", ncomment, lerr);
   } else {
     for (size_t i = 0; i < nkeys && st == SETAE_OK; i++) {
       double v;
@@ -228,6 +258,7 @@ int setae_scene_edit_mem(const char *path, const char *data, size_t data_len,
     }
   }
   setae_scene_free(&sc);
+  free(in.s);
   if (st != SETAE_OK) {
     free(out.s);
     return st;
