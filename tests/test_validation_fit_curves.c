@@ -77,9 +77,13 @@ static void delta_times_should_follow_the_protocol(const char *dir) {
   /* 0.1 is reached at the end of the ramp (t = 2), which is the start of the hold: the next
    * piece where delta changes after the hold starts at t = 10 */
   for (int k = 0; k < 5 && st == SETAE_OK; k++) CHECK_CLOSE(t2[k], want2[k], 1e-14);
-  /* -0.1 is the table's very end (t_final): not inside any piece, refused */
+  /* -0.1 is the table's very end (t_final): the end of the last moving piece, t = 20; below
+   * it, never reached, refused */
+  CHECK(setae_fit_delta_times(tab, 6, d2, t2, err, sizeof err) == SETAE_OK);
+  CHECK_CLOSE(t2[5], 20.0, 1e-14);
+  const double d2b[6] = {0.02, 0.06, 0.1, 0.08, 0.0, -0.1000001};
   err[0] = 0;
-  CHECK(setae_fit_delta_times(tab, 6, d2, t2, err, sizeof err) == SETAE_ERR_INVALID);
+  CHECK(setae_fit_delta_times(tab, 6, d2b, t2, err, sizeof err) == SETAE_ERR_INVALID);
   CHECK(strstr(err, "point 6") != NULL);
   /* down the unloading ramp, then back up: 0.04 is never reached again after 0.03 */
   const double d3[3] = {0.05, 0.03, 0.04};
