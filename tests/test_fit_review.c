@@ -183,10 +183,41 @@ static void scene_editor_inputs(void) {
                   S_FND S_PUN S_PRO S_ADH));
 }
 
+/* Weights so small that the weighted residuals overflow (sigma = 1e-310, a valid sigma > 0):
+ * never SETAE_OK with a converged fit and a non-finite number to print. */
+static void tiny_sigma_should_not_print_inf(const char *dir) {
+  setae_scene *sc = load(dir, "winkler_slp.ini");
+  CHECK(sc != NULL);
+  if (!sc) return;
+  enum { N = 9 };
+  double t[N], Q[N], sg[N];
+  for (int k = 0; k < N; k++) {
+    t[k] = 1.0 + k;
+    sg[k] = 1e-310;
+  }
+  setae_curve c = {SETAE_CURVE_T, N, t, Q, sg};
+  const char *const k1[1] = {"foundation.k_inf"};
+  const double v1[1] = {0.012};
+  char err[300];
+  CHECK(setae_fit_model(sc, &c, 1, k1, v1, 1e-10, Q, err, sizeof err) == SETAE_OK);
+  setae_fit_set set = {sc, &c};
+  const double start[1] = {0.01};
+  setae_scene_fit_result r;
+  int st = setae_fit_scenes(1, &set, 1, k1, start, NULL, &r);
+  printf("tiny sigma: st %d conv %d, %s; est %g se %g rms_w %g chi2 %g\n", st, r.converged,
+         r.message, r.estimate[0], r.se[0], r.rms_scaled, r.chi2_dof);
+  if (st == SETAE_OK && r.converged) {
+    CHECK(isfinite(r.estimate[0]) && isfinite(r.se[0]) && isfinite(r.rms_scaled) &&
+          isfinite(r.chi2_dof) && isfinite(r.rms));
+  }
+  setae_scene_free(&sc);
+}
+
 int main(int argc, char **argv) {
   const char *dir = argc > 1 ? argv[1] : "models";
   unused_parameter_should_not_get_se_zero(dir);
   delta_times_at_knots();
   scene_editor_inputs();
+  tiny_sigma_should_not_print_inf(dir);
   CHECK_DONE();
 }
