@@ -68,6 +68,10 @@ bad 2 "expected SCENE DATA.csv" "$S" "$T/q.csv" "$S" --vary adhesion.p_c
 bad 2 "material.nu" "$S" "$T/q.csv" --vary material.nu
 printf 'delta,Q\n0.5,1\n0.4,2\n' >"$T/far.csv"
 bad 2 "not reached" "$S" "$T/far.csv" --vary adhesion.p_c --out "$T/o.ini"
+bad 2 "far.csv (on .*schapery_standard_solid.ini): point 1: delta = 0.5 is not reached" \
+  "$S" "$T/far.csv" --vary adhesion.p_c --out "$T/o.ini"
+bad 2 "far.csv (on .*schapery_standard_solid.ini): point 1: delta = 0.5 is not reached" \
+  "$S" "$T/d_slow.csv" "$S" "$T/far.csv" --vary adhesion.p_c
 bad 2 "force" "$SRC/models/fibrillar_force_slp.ini" "$T/d_slow.csv" --vary adhesion.dl_max
 bad 2 "discrete" "$SRC/models/discrete_sphere_halfspace.ini" "$T/q.csv" --vary adhesion.P_c
 printf 't,Q\n1,1\n1,2\n' >"$T/dup.csv"

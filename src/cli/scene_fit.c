@@ -289,7 +289,24 @@ int cli_fit(int argc, char **argv) {
     opt.weights = a.weights;
     int st = setae_fit_scenes(a.nsets, sets, p, (const char *const *)keys, start, &opt, &r);
     if (st != SETAE_OK) {
-      cli_report("setae fit", r.message);
+      /* the message names a curve ("curve K: ...", or the only one): name its files */
+      size_t k = a.nsets == 1 ? 1 : 0;
+      int used = 0;
+      if (a.nsets > 1 && sscanf(r.message, "curve %zu: %n", &k, &used) >= 1 && used > 0 &&
+          k >= 1 && k <= a.nsets) {
+      } else if (a.nsets > 1) {
+        k = 0;
+        used = 0;
+      }
+      if (k) {
+        char m[sizeof r.message + 64], b2[1024];
+        snprintf(m, sizeof m, "%s", r.message + used);
+        fprintf(stderr, "setae fit: %s (on %s): ", ESC(b, a.data_path[k - 1]),
+                ESC(b2, a.scene_path[k - 1]));
+        fprintf(stderr, "%s\n", ESC(b, m));
+      } else {
+        cli_report("setae fit", r.message);
+      }
       code = st == SETAE_ERR_INVALID || st == SETAE_ERR_UNSUPPORTED ? EXIT_INPUT : EXIT_SOLVER;
     } else if (!r.converged) {
       a.plot = NULL; /* a fit that failed is not a result: no files */
