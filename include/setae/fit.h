@@ -272,7 +272,8 @@ typedef struct {
  * to a time on the scene's protocol: walking forward from the time of the point before, the
  * first time on a piece where delta0 changes at which delta0(t) = delta_k (a held piece is
  * skipped; a point at the end of a hold maps to the start of the next piece: on
- * step-hold-retract, delta_max maps to t_hold); this is redone for every evaluation, since
+ * step-hold-retract, delta_max maps to t_hold; a point at the end of the last piece on which
+ * delta0 moves, such as the last knot of a table, maps to that end); this is redone for every evaluation, since
  * protocol.V or protocol.t_hold may be varied. A delta the protocol never reaches after the
  * previous point is bad input.
  * Unknowns x_j = log(value_j), so every value stays positive. GSL gsl_multifit_nlinear, trust
@@ -284,6 +285,8 @@ typedef struct {
  * Statistics at the solution, with J the Jacobian in x:
  *   s^2 = SSR/(n - p),  Cov(x) = s^2 (J^T J)^-1 (gsl_multifit_nlinear_covar),
  *   se_j = value_j sqrt(Cov_jj) (delta method), corr_ij = Cov_ij / sqrt(Cov_ii Cov_jj);
+ *   a parameter with Cov_jj = 0 (J does not depend on it: the covariance zeroes it) has
+ *   se_j = +inf, singular[j] = 1 and corr_ij = 0 for i != j (corr_jj = 1);
  * near-singular: every singular value s_i of J below sv_tol s_max flags the parameter with the
  * largest |component| of the corresponding right singular vector.
  * Degenerate limit: a parameter that ended more than edge_factor times above or below its
