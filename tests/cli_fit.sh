@@ -90,5 +90,18 @@ else
   [ ! -e "$T/o.ini" ] && [ ! -e "$T/o.png" ] || fail "file left by a failed fit"
 fi
 
+# a fit that runs off (SLP on the fast Schapery experiment): exit 3, the status on one stderr
+# line, nothing on stdout, no file
+C="$SRC/models/curves"
+rm -f "$T/o.ini" "$T/o.png"
+"$SETAE" fit "$C/slp_fast.ini" "$C/schapery_fast.csv" --vary adhesion.dl_max --start 0.004 \
+  --out "$T/o.ini" --plot "$T/o.png" >"$T/so" 2>"$T/se"
+rc=$?
+[ $rc -eq 3 ] || fail "run-off fit: exit $rc, not 3"
+[ ! -s "$T/so" ] || fail "run-off fit printed a result: $(cat "$T/so")"
+[ "$(wc -l <"$T/se")" -eq 1 ] && grep -q "adhesion.dl_max ran off" "$T/se" ||
+  fail "run-off fit message: $(cat "$T/se")"
+[ ! -e "$T/o.ini" ] && [ ! -e "$T/o.png" ] || fail "file left by the run-off fit"
+
 [ $fails -eq 0 ] && echo "cli_fit: all checks passed"
 exit $((fails > 0))

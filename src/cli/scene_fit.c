@@ -40,7 +40,7 @@ static const char *usage_fit =
     "residual RMS (all curves and each), chi2_dof, the runs used and the status. A parameter\n"
     "that the data cannot determine is named (KEY.identifiable = no); one that ran off to a\n"
     "limit of the model fails the fit. Exit status 2 for bad input, 3 if the fit failed or\n"
-    "did not converge (then no file is written).\n";
+    "did not converge (then only its status, on stderr: no key = value lines, no file).\n";
 
 /* Splits list at commas into at most max pieces (list is modified); the count, or 0 */
 static size_t split(char *list, char *out[], size_t max) {
@@ -309,9 +309,8 @@ int cli_fit(int argc, char **argv) {
       }
       code = st == SETAE_ERR_INVALID || st == SETAE_ERR_UNSUPPORTED ? EXIT_INPUT : EXIT_SOLVER;
     } else if (!r.converged) {
-      a.plot = NULL; /* a fit that failed is not a result: no files */
-      a.out = NULL;
-      print_result(&a, keys, &r, 0, NULL);
+      /* a fit that failed is not a result: no files and no key = value lines, only the
+       * status (which names a parameter that ran off, with its value) */
       cli_report("setae fit", r.message);
       code = EXIT_SOLVER;
     }
