@@ -17,6 +17,12 @@
  * control bytes are shown as \n, \x1b, ..., so one message stays one line. */
 #define ESC(buf, text) setae_escape(buf, sizeof buf, text)
 
+/* --rtol and its kin (OPT): ARG as exactly one number in the scene files' grammar, no blanks
+ * around it, in [1e-14, 1e-2] (or 0 when zero_ok). 0 and *out on success; else 1 and the line
+ * "OPT: expected one number in [1e-14, 1e-2], got 'ARG' (why)" in msg (ARG escaped). */
+int cli_parse_tol(const char *opt, const char *arg, int zero_ok, double *out, char *msg,
+                  size_t msglen);
+
 /* One line on stderr: "PREFIX: MESSAGE", the message escaped. */
 void cli_report(const char *prefix, const char *msg);
 

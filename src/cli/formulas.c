@@ -30,17 +30,11 @@ static const char *usage_formulas =
     "\n"
     "Exit status 2 for bad input, 3 if the solver failed.\n";
 
-/* one number in [1e-14, 1e-2] (or 0 when zero_ok); 0 on success */
+/* one number in [1e-14, 1e-2] (or 0 when zero_ok); 0 on success, else one line and 1 */
 static int parse_tol(const char *opt, const char *arg, int zero_ok, double *out) {
-  char b[1024];
-  double v = NAN;
-  if (arg && setae_parse_number(arg, &v) == SETAE_NUMBER_OK &&
-      ((v >= 1e-14 && v <= 1e-2) || (zero_ok && v == 0))) {
-    *out = v;
-    return 0;
-  }
-  fprintf(stderr, "setae formulas: %s: expected one number in [1e-14, 1e-2]%s, got '%s'\n", opt,
-          zero_ok ? " or 0" : "", arg ? ESC(b, arg) : "");
+  char msg[1200];
+  if (!cli_parse_tol(opt, arg, zero_ok, out, msg, sizeof msg)) return 0;
+  fprintf(stderr, "setae formulas: %s\n", msg);
   return 1;
 }
 

@@ -141,21 +141,31 @@ static const char *number_why(int st) {
                                         : " (out of range)";
 }
 
+int cli_parse_tol(const char *opt, const char *arg, int zero_ok, double *out, char *msg,
+                  size_t msglen) {
+  char b[1024];
+  double v = 0;
+  int st = arg ? cli_number(arg, &v) : SETAE_NUMBER_MALFORMED;
+  if (st == SETAE_NUMBER_OK && ((v >= 1e-14 && v <= 1e-2) || (zero_ok && v == 0))) {
+    *out = v;
+    return 0;
+  }
+  snprintf(msg, msglen, "%s: expected one number in [1e-14, 1e-2]%s, got '%s'%s", opt,
+           zero_ok ? " or 0" : "", arg ? ESC(b, arg) : "", number_why(st));
+  return 1;
+}
+
 /* --rtol: one number in [1e-14, 1e-2]. On error prints one line naming cmd and returns 1. */
 static int parse_rtol(const char *cmd, const char *arg, double *out) {
-  char b[1024];
+  char msg[1200];
   if (!arg) {
     fprintf(stderr, "%s: --rtol needs a value: a number in [1e-14, 1e-2]\n", cmd);
     return 1;
   }
-  double v = 0;
-  int st = cli_number(arg, &v);
-  if (st != SETAE_NUMBER_OK || !(v >= 1e-14 && v <= 1e-2)) {
-    fprintf(stderr, "%s: --rtol: expected one number in [1e-14, 1e-2], got '%s'%s\n", cmd,
-            ESC(b, arg), number_why(st));
+  if (cli_parse_tol("--rtol", arg, 0, out, msg, sizeof msg)) {
+    fprintf(stderr, "%s: %s\n", cmd, msg);
     return 1;
   }
-  *out = v;
   return 0;
 }
 

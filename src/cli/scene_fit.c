@@ -96,10 +96,8 @@ static int parse_args(int argc, char **argv, fit_args *a) {
           return EXIT_INPUT;
         }
         a->weights = (setae_fit_weights)k;
-      } else if (setae_parse_number(val, &a->rtol) != SETAE_NUMBER_OK || !(a->rtol >= 1e-14) ||
-                 !(a->rtol <= 1e-2)) {
-        fprintf(stderr, "setae fit: --rtol: expected a number in [1e-14, 1e-2], got '%s'\n",
-                ESC(b, val));
+      } else if (cli_parse_tol("--rtol", val, 0, &a->rtol, b, sizeof b)) {
+        fprintf(stderr, "setae fit: %s\n", b);
         return EXIT_INPUT;
       }
     } else if (o[0] == '-' && o[1]) {

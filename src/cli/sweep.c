@@ -102,6 +102,7 @@ static int parse_args(int argc, char **argv, sweep_args *a, int quiet) {
       }
       i++;
       const char *bad = NULL;
+      char vmsg[1200];
       if (!strcmp(o, "--vary")) {
         if (a->nvary == SETAE_SWEEP_KEYS_MAX)
           bad = "at most 8 keys in one sweep";
@@ -126,9 +127,9 @@ static int parse_args(int argc, char **argv, sweep_args *a, int quiet) {
           bad = "expected an integer in [1, 4096]";
         else
           a->threads = (unsigned)v;
-      } else if (setae_parse_number(val, &a->rtol) != SETAE_NUMBER_OK || !(a->rtol >= 1e-14) ||
-                 !(a->rtol <= 1e-2)) {
-        bad = "expected a number in [1e-14, 1e-2]";
+      } else if (cli_parse_tol("--rtol", val, 0, &a->rtol, vmsg, sizeof vmsg)) {
+        if (!quiet) fprintf(stderr, "setae sweep: %s\n", vmsg);
+        return EXIT_INPUT;
       }
       if (bad) {
         char vb[512];
