@@ -56,6 +56,10 @@ typedef struct {
   size_t off[SETAE_FIT_SETS_MAX + 1]; /* the residuals of set i: off[i] .. off[i+1]-1 */
   double *w;                          /* the weight of each residual */
   double *tbuf;                       /* a Q(delta) curve's times, largest curve */
+  /* the residuals of the last successful evaluation, at cache_x: the Jacobian's base point is
+   * the point GSL has just evaluated (an accepted trial step), so it is not run again */
+  double *cache_f, cache_x[SETAE_SCENE_FIT_MAX];
+  int cache_ok;
   const char *const *keys;
   double rtol, h_rel;
   size_t runs, failed;
@@ -235,6 +239,10 @@ static int resid_f(const gsl_vector *x, void *params, gsl_vector *f) {
   for (size_t j = 0; j < pb->p; j++) xv[j] = gsl_vector_get(x, j);
   double *Qm = f->stride == 1 ? f->data : NULL;
   if (!Qm) return GSL_EINVAL;
+  if (pb->cache_ok && !memcmp(xv, pb->cache_x, pb->p * sizeof *xv)) {
+    memcpy(Qm, pb->cache_f, pb->n * sizeof *Qm);
+    return GSL_SUCCESS;
+  }
   int st = model_eval(pb, xv, Qm);
   if (st == SETAE_ERR_NOMEM) return GSL_ENOMEM;
   if (st != SETAE_OK) {
@@ -247,6 +255,9 @@ static int resid_f(const gsl_vector *x, void *params, gsl_vector *f) {
     for (size_t k = pb->off[i]; k < pb->off[i + 1]; k++)
       Qm[k] = (Qm[k] - Q[k - pb->off[i]]) / pb->w[k];
   }
+  memcpy(pb->cache_x, xv, pb->p * sizeof *xv);
+  memcpy(pb->cache_f, Qm, pb->n * sizeof *Qm);
+  pb->cache_ok = 1;
   return GSL_SUCCESS;
 }
 
@@ -289,8 +300,9 @@ static int fit_statistics(scene_problem *pb, gsl_multifit_nlinear_workspace *w, 
   gsl_vector *work = FIT_GSL_ALLOC(gsl_vector_alloc(p));
   int st = (J && cov && V && f && S && work) ? SETAE_OK : SETAE_ERR_NOMEM;
   /* a fresh Jacobian at the solution (the workspace's may be that of a rejected trial) */
-  int gs = st == SETAE_OK ? resid_df(x, pb, J) : GSL_SUCCESS;
-  if (gs == GSL_SUCCESS && st == SETAE_OK) gs = resid_f(x, pb, f);
+  /* f first: the Jacobian's base point then comes from the cache (resid_f) */
+  int gs = st == SETAE_OK ? resid_f(x, pb, f) : GSL_SUCCESS;
+  if (gs == GSL_SUCCESS && st == SETAE_OK) gs = resid_df(x, pb, J);
   if (gs != GSL_SUCCESS) st = gs == GSL_ENOMEM ? SETAE_ERR_NOMEM : SETAE_ERR_SOLVER;
   double ssr = 0;
   if (st == SETAE_OK) {
@@ -503,9 +515,11 @@ int setae_fit_scenes(size_t nsets, const setae_fit_set sets[], size_t nvary,
   const size_t n = pb.n;
   pb.w = setae_malloc(n * sizeof *pb.w);
   pb.tbuf = setae_malloc(nmax * sizeof *pb.tbuf);
-  if (!pb.w || !pb.tbuf) {
+  pb.cache_f = setae_malloc(n * sizeof *pb.cache_f);
+  if (!pb.w || !pb.tbuf || !pb.cache_f) {
     free(pb.w);
     free(pb.tbuf);
+    free(pb.cache_f);
     snprintf(r->message, sizeof r->message, "out of memory");
     return SETAE_ERR_NOMEM;
   }
@@ -529,6 +543,7 @@ int setae_fit_scenes(size_t nsets, const setae_fit_set sets[], size_t nvary,
     gsl_vector_free(x0);
     free(pb.w);
     free(pb.tbuf);
+    free(pb.cache_f);
     snprintf(r->message, sizeof r->message, "out of memory");
     return SETAE_ERR_NOMEM;
   }
@@ -583,6 +598,7 @@ int setae_fit_scenes(size_t nsets, const setae_fit_set sets[], size_t nvary,
   gsl_vector_free(x0);
   free(pb.w);
   free(pb.tbuf);
+  free(pb.cache_f);
   return st;
 }
 
