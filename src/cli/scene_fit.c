@@ -214,7 +214,7 @@ static void print_result(const fit_args *a, char *const keys[], const setae_scen
          r->rms / r->scale, r->runs, r->failed_runs, r->iterations);
   if (figure) printf("figure = %s\n", ESC(b, a->plot));
   for (size_t i = 0; outs && i < a->nsets; i++)
-    printf("%s = %s\n", a->nsets > 1 ? "fitted_scene" : "fitted_scene", ESC(b, outs[i]));
+    printf("fitted_scene = %s\n", ESC(b, outs[i]));
   printf("status = %s\n", r->message);
 }
 
