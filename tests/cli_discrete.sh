@@ -87,6 +87,18 @@ out=$("$SETAE" run "$SCENE" --out "$T/rec.csv" --method recurrence 2>"$T/rec.err
   fail "recurrence run: $(cat "$T/rec.err")"
 [ "$(val method)" = recurrence ] || fail "--method recurrence: method = $(val method)"
 rm -f "$T/rec.err"
+# issue 18, item 4: the recurrence prints the step it used, never a tolerance it did not use
+printf '%s\n' "$out" | grep -q '^rtol = ' && fail "recurrence printed an rtol it does not use"
+[ "$(val steps_per_scale)" = 20 ] || fail "recurrence steps_per_scale = $(val steps_per_scale)"
+dt20=$(val dt)
+out=$("$SETAE" run "$SCENE" --out "$T/rec.csv" --method recurrence --steps-per-scale 80 2>/dev/null) ||
+  fail "recurrence run at --steps-per-scale 80"
+[ "$(val steps_per_scale)" = 80 ] || fail "--steps-per-scale 80: steps_per_scale = $(val steps_per_scale)"
+awk -v a="$dt20" -v b="$(val dt)" 'BEGIN { r = a / b; exit !(r > 3.999999 && r < 4.000001) }' ||
+  fail "--steps-per-scale 80: dt = $(val dt), want dt(20)/4 = $dt20/4"
+out=$("$SETAE" run "$SCENE" --out "$T/rec.csv" --method ida 2>/dev/null) || fail "ida run"
+[ -n "$(val rtol)" ] && [ -z "$(val steps_per_scale)" ] && [ -z "$(val dt)" ] ||
+  fail "ida run: rtol = '$(val rtol)', steps_per_scale = '$(val steps_per_scale)'"
 # the default history name: the scene's base name .csv in the current directory
 (cd "$T" && "$SETAE" run "$SCENE" >/dev/null 2>&1) && [ -s "$T/scene_discrete_slp.csv" ] ||
   fail "default CSV name"
@@ -116,6 +128,16 @@ refused "pillars-at negative" "--pillars-at: .*time 1 is '-1' (negative)" "$SCEN
 refused "pillars-at hex" "--pillars-at: .*time 2 is '0x1'" "$SCENE" --pillars-at 1,0x1 "${P[@]}"
 refused "method value" "--method: expected 'ida', 'recurrence' or 'auto', got 'rk4'" "$SCENE" --method rk4
 refused "method missing" "--method needs a value" "$SCENE" --method
+refused "rtol with the recurrence" "--rtol does not apply to --method recurrence" "$SCENE" \
+  --method recurrence --rtol 1e-14
+refused "rtol with the recurrence, either order" "--rtol does not apply to --method recurrence" \
+  "$SCENE" --rtol 1e-3 --method recurrence
+refused "steps-per-scale with ida" "--steps-per-scale sets the step of --method recurrence only" \
+  "$SCENE" --steps-per-scale 40
+refused "steps-per-scale value" "--steps-per-scale: expected one number in \[1, 1e9\], got '0.5'" \
+  "$SCENE" --method recurrence --steps-per-scale 0.5
+refused "steps-per-scale missing" "--steps-per-scale needs a value" "$SCENE" --method recurrence \
+  --steps-per-scale
 refused "linalg value" "--linalg: expected 'dense', 'fft' or 'auto', got 'sparse'" "$SCENE" --linalg sparse
 refused "pressure on discrete" "--pressure-at applies to the homogenized engine only.*discrete" \
   "$SCENE" --pressure-at 1 --pressure-out "$T/pr.csv"

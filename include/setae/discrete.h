@@ -107,6 +107,10 @@ typedef struct {
   long steps, residual_evals, nonlin_iters, err_test_fails, nonlin_conv_fails;
   long root_evals, restarts, lin_solves, krylov_iters, products;
   size_t unknowns;
+  /* The recurrence's step (NaN for IDA): it steps at dt = t_s/steps_per_scale (t_s the shortest
+   * time scale), clipped to land on knots and output times. Its error is second order in dt
+   * (tests/test_discrete_recurrence.c measures the order); rtol does not set it. */
+  double dt, steps_per_scale;
 } setae_discrete_summary;
 
 typedef struct setae_discrete setae_discrete;

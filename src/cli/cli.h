@@ -55,6 +55,7 @@ typedef struct {
   size_t npillar_t;
   setae_discrete_method method;
   setae_discrete_linalg linalg;
+  double steps_per_scale;  /* the recurrence's step, or NaN: the engine's default */
   int json;                /* --format json: the summary as one JSON object */
 } cli_discrete_opts;
 

@@ -72,6 +72,7 @@ static const char *usage_run =
     "                 [--pressure-at T1,T2,... --pressure-out CSV [--pressure-points N]]\n"
     "                 [--method ida|recurrence|auto] [--linalg dense|fft|auto]\n"
     "                 [--pillars-at T1,T2,... --pillars-out CSV] [--format text|json]\n"
+    "                 [--steps-per-scale K]\n"
     "\n"
     "Solves the scene file FILE (INI format, see README.md) and prints the summary as\n"
     "'key = value' lines on stdout (or one JSON object: --format json). The time history\n"
@@ -97,6 +98,9 @@ static const char *usage_run =
     "Discrete scenes only:\n"
     "  --method M                the time integrator: ida, recurrence or auto (default)\n"
     "  --linalg L                the attached-set solves: dense, fft or auto (default)\n"
+    "  --steps-per-scale K       --method recurrence only: its fixed step dt = t_s/K (t_s the\n"
+    "                            shortest time scale; default 20, K in [1, 1e9]); its error is\n"
+    "                            second order in dt, and --rtol does not apply to it\n"
     "  --pillars-at T1,T2,...    times >= 0, non-decreasing, at which to write every pillar\n"
     "  --pillars-out CSV         where to write them (columns t,x,y,P,delta,state); where\n"
     "                            gnuplot is installed, a map of the pillar forces P goes\n"
@@ -234,6 +238,26 @@ static long parse_points(const char *arg) {
   return v;
 }
 
+/* --steps-per-scale: a number in [1, 1e9] written as in scene files. On error prints one line
+ * and returns 1. */
+static int parse_steps_per_scale(const char *arg, double *out) {
+  char b[1024];
+  double v = 0;
+  int st;
+  if (!arg) {
+    fprintf(stderr, "setae run: --steps-per-scale needs a value: a number in [1, 1e9]\n");
+    return 1;
+  }
+  st = cli_number(arg, &v);
+  if (st != SETAE_NUMBER_OK || !(v >= 1 && v <= 1e9)) {
+    fprintf(stderr, "setae run: --steps-per-scale: expected one number in [1, 1e9], got '%s'%s\n",
+            ESC(b, arg), number_why(st));
+    return 1;
+  }
+  *out = v;
+  return 0;
+}
+
 /* --method / --linalg (OPT): one of the n names; returns its index, or -1 after one line. */
 static int parse_choice(const char *opt, const char *arg, const char *const names[], int n,
                         const char *want) {
@@ -293,6 +317,7 @@ typedef struct {
   const char *file, *out;
   const char *pressure_out, *pillars_out;
   double rtol;                    /* NaN: the scene's */
+  double steps_per_scale;         /* NaN: the engine's default */
   double *pressure_t, *pillar_t;  /* owned (run_args_free) */
   size_t npressure_t, npillar_t;
   long pressure_points;
@@ -320,7 +345,7 @@ static int parse_run_args(int argc, char **argv, run_args *a) {
   static const setae_discrete_linalg linalg_ids[] = {
       SETAE_DISCRETE_LINALG_AUTO, SETAE_DISCRETE_LINALG_DENSE, SETAE_DISCRETE_LINALG_FFT};
   char b[1024];
-  *a = (run_args){.rtol = NAN, .pressure_points = 101};
+  *a = (run_args){.rtol = NAN, .steps_per_scale = NAN, .pressure_points = 101};
   for (int i = 0; i < argc; i++) {
     const char *o = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
     int bad = 0, k;
@@ -367,6 +392,10 @@ static int parse_run_args(int argc, char **argv, run_args *a) {
       if (!(bad = k < 0)) a->method = method_ids[k];
       if (!a->discrete_only) a->discrete_only = o;
       i++;
+    } else if (!strcmp(o, "--steps-per-scale")) {
+      bad = parse_steps_per_scale(val, &a->steps_per_scale);
+      if (!a->discrete_only) a->discrete_only = o;
+      i++;
     } else if (!strcmp(o, "--format")) {
       static const char *const formats[] = {"text", "json"};
       k = parse_choice(o, val, formats, 2, "'text' or 'json'");
@@ -402,6 +431,17 @@ static int parse_run_args(int argc, char **argv, run_args *a) {
   }
   if (!a->npillar_t != !a->pillars_out) {
     fprintf(stderr, "setae run: --pillars-at and --pillars-out go together\n");
+    return EXIT_INPUT;
+  }
+  /* the recurrence steps at a fixed dt: a tolerance it would not use is refused, not printed */
+  if (a->method == SETAE_DISCRETE_RECURRENCE && !isnan(a->rtol)) {
+    fprintf(stderr, "setae run: --rtol does not apply to --method recurrence, which steps at the "
+                    "fixed dt = t_s/K (second order in dt): set K with --steps-per-scale\n");
+    return EXIT_INPUT;
+  }
+  if (a->method != SETAE_DISCRETE_RECURRENCE && !isnan(a->steps_per_scale)) {
+    fprintf(stderr, "setae run: --steps-per-scale sets the step of --method recurrence only "
+                    "(IDA adapts its step to --rtol)\n");
     return EXIT_INPUT;
   }
   return 0;
@@ -523,8 +563,9 @@ static int cmd_run(int argc, char **argv) {
   } else {
     if (!isnan(a.rtol)) setae_scene_set_rtol(scene, a.rtol);
     if (discrete) {
-      cli_discrete_opts d = {a.file,     a.out,       a.pillars_out, a.pillar_t,
-                             a.npillar_t, a.method, a.linalg,      a.json};
+      cli_discrete_opts d = {a.file,     a.out,    a.pillars_out, a.pillar_t,
+                             a.npillar_t, a.method, a.linalg,      a.steps_per_scale,
+                             a.json};
       code = cli_run_discrete(scene, &d);
     } else {
       code = run_homogenized(scene, &a);

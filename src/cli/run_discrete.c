@@ -139,6 +139,8 @@ static int run_engine(const setae_scene *scene, const cli_discrete_opts *opt, co
   if (st == SETAE_OK) {
     if ((st = setae_discrete_set_method(*d, opt->method)) ||
         (st = setae_discrete_set_linalg(*d, opt->linalg)) ||
+        (!isnan(opt->steps_per_scale) &&
+         (st = setae_discrete_set_steps_per_scale(*d, opt->steps_per_scale))) ||
         (opt->npillar_t &&
          (st = setae_discrete_set_pillar_times(*d, opt->npillar_t, opt->pillar_t))))
       snprintf(msg, sizeof msg, "%s", setae_strerror(st));

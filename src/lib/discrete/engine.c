@@ -35,6 +35,7 @@ void dsum_reset(setae_discrete_summary *S) {
   S->t_end = S->delta_end = NAN;
   S->t_jump = S->Q_jump = NAN;
   S->t_last = NAN;
+  S->dt = S->steps_per_scale = NAN;
   S->r_touch_max = 0;
 }
 

@@ -514,6 +514,8 @@ static int setup(rrun *R, setae_discrete *d, const double *t_out, size_t n_out) 
   R->m = pb->m;
   R->schap = pb->law == SETAE_ADHESION_SCHAPERY;
   R->dt = pb->t_s / d->steps_per_scale;
+  d->res.S.dt = R->dt;
+  d->res.S.steps_per_scale = d->steps_per_scale;
   R->cg_tol = fmax(1e-13, fmin(1e-10, 1e-4 * d->rtol));
   size_t n = R->n, m = R->m ? R->m : 1;
   if (alloc_level(&R->cur, n, R->m, R->schap) != SETAE_OK ||

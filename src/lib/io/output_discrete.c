@@ -284,7 +284,14 @@ void setae_discrete_summary_visit(const setae_scene *sc, const setae_discrete *d
           : S->detached ? "full detachment"
                         : "end of protocol or t_stop");
   setae_kv(f, "t_last", S->t_last);
-  setae_kv(f, "rtol", setae_scene_rtol(sc));
+  /* the tolerance that ran: IDA's rtol, or the recurrence's fixed step (its error is second
+   * order in dt, and rtol does not set it: never print a tolerance that was not used) */
+  if (S->method == SETAE_DISCRETE_RECURRENCE) {
+    setae_kv(f, "steps_per_scale", S->steps_per_scale);
+    setae_kv(f, "dt", S->dt);
+  } else {
+    setae_kv(f, "rtol", setae_scene_rtol(sc));
+  }
 
   kz(f, "n_pillars", S->n_pillars);
   setae_kv(f, "radius", S->radius);
