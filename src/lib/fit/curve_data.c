@@ -9,6 +9,7 @@
 #include "setae/fit.h"
 #include "setae/io.h"
 #include "util/fault.h"
+#include "util/lines.h"
 
 #define CURVE_LINE_MAX 512
 #define CURVE_FIELDS_MAX 3
@@ -67,17 +68,19 @@ static int grow(setae_curve *c, size_t *cap, int with_sigma) {
   return 1;
 }
 
-int setae_fit_curve_read(const char *path, setae_curve *out, char *err, size_t errlen) {
+int setae_fit_curve_read(const char *file, setae_curve *out, char *err, size_t errlen) {
   if (!err) errlen = 0;
-  if (!path || !out) return SETAE_ERR_INVALID;
+  if (!file || !out) return SETAE_ERR_INVALID;
+  char path[512]; /* the name in messages, escaped: a message stays one printable line */
+  setae_escape(path, sizeof path, file);
   memset(out, 0, sizeof *out);
-  FILE *f = fopen(path, "r");
+  FILE *f = fopen(file, "r");
   if (!f) {
     snprintf(err, errlen, "%s: cannot open for reading", path);
     return SETAE_ERR_IO;
   }
   char(*fl)[CURVE_LINE_MAX] = setae_malloc((CURVE_FIELDS_MAX + 1) * sizeof *fl);
-  char line[CURVE_LINE_MAX + 2];
+  char line[CURVE_LINE_MAX + 1];
   int lineno = 0, header = 0, nfields = 0, st = SETAE_OK;
   size_t cap = 0;
   const char *xname = "t";
@@ -85,15 +88,24 @@ int setae_fit_curve_read(const char *path, setae_curve *out, char *err, size_t e
     snprintf(err, errlen, "%s: out of memory", path);
     st = SETAE_ERR_NOMEM;
   }
-  while (st == SETAE_OK && fgets(line, sizeof line, f)) {
-    lineno++;
-    size_t len = strlen(line);
-    if (len == sizeof line - 1 && line[len - 1] != '\n') {
-      snprintf(err, errlen, "%s:%d: line longer than %d bytes", path, lineno, CURVE_LINE_MAX);
-      st = SETAE_ERR_PARSE;
+  setae_lines rd;
+  setae_lines_file(&rd, f);
+  while (st == SETAE_OK) {
+    /* the shared line reader (util/lines.h): a NUL or control byte, or an over-long line, is
+     * refused with its line, never cut off or split into lines that fgets() would hand on */
+    setae_lines_status rs = setae_lines_next(&rd, line, CURVE_LINE_MAX, NULL);
+    lineno = rd.lineno;
+    if (rs == SETAE_LINES_END) break;
+    if (rs != SETAE_LINES_OK) {
+      char msg[400];
+      setae_lines_message(&rd, rs, line, CURVE_LINE_MAX, msg, sizeof msg);
+      if (rs == SETAE_LINES_IO)
+        snprintf(err, errlen, "%s: %s", path, msg);
+      else
+        snprintf(err, errlen, "%s:%d: %s", path, lineno, msg);
+      st = rs == SETAE_LINES_IO ? SETAE_ERR_IO : SETAE_ERR_PARSE;
       break;
     }
-    while (len && (line[len - 1] == '\n' || line[len - 1] == '\r')) line[--len] = 0;
     char *s = line;
     if (lineno == 1 && !strncmp(s, "\xEF\xBB\xBF", 3)) s += 3;
     while (*s == ' ' || *s == '\t') s++;
@@ -164,10 +176,6 @@ int setae_fit_curve_read(const char *path, setae_curve *out, char *err, size_t e
     out->n = n + 1;
   }
   free(fl);
-  if (st == SETAE_OK && ferror(f)) {
-    snprintf(err, errlen, "%s: read error", path);
-    st = SETAE_ERR_IO;
-  }
   if (st == SETAE_OK && !header) {
     snprintf(err, errlen, "%s:%d: no 't,Q' or 'delta,Q' header", path, lineno);
     st = SETAE_ERR_PARSE;

@@ -9,6 +9,7 @@
 #include "setae/error.h"
 #include "setae/fit.h"
 #include "util/fault.h"
+#include "util/lines.h"
 #include "setae/io.h"
 
 #define MAXCOL 3
@@ -220,16 +221,23 @@ int setae_fit_data_load(const char *path, const char *units, setae_fit_data *out
   int ncol = 0, line = 0, have_header = 0, prev_line = 0;
   size_t cap = 0;
   char text[FIELD_MAX];
-  while (!st && fgets(text, sizeof text, f)) {
-    line++;
-    size_t len = strlen(text);
-    if (len == sizeof text - 1 && text[len - 1] != '\n' && !feof(f)) {
-      st = lfail(&L, SETAE_ERR_PARSE, line, "expected a line of at most %d bytes",
-                 FIELD_MAX - 2);
-      break;
-    }
-    if (memchr(text, '\0', len) != NULL && strlen(text) != len) {
-      st = lfail(&L, SETAE_ERR_PARSE, line, "expected text, got a NUL byte");
+  setae_lines rd;
+  setae_lines_file(&rd, f);
+  while (!st) {
+    /* the shared line reader (util/lines.h): a NUL or control byte, or an over-long line, is
+     * refused with its line, never cut off or split into lines that fgets() would hand on */
+    setae_lines_status rs = setae_lines_next(&rd, text, FIELD_MAX - 2, NULL);
+    line = rd.lineno;
+    if (rs == SETAE_LINES_END) break;
+    if (rs != SETAE_LINES_OK) {
+      char msg[400];
+      setae_lines_message(&rd, rs, text, FIELD_MAX - 2, msg, sizeof msg);
+      if (rs == SETAE_LINES_IO) {
+        snprintf(err, errlen, "%s: %s", setae_escape(b, sizeof b, path), msg);
+        st = SETAE_ERR_IO;
+      } else {
+        st = lfail(&L, SETAE_ERR_PARSE, line, "%s", msg);
+      }
       break;
     }
     char *s = text;
@@ -297,10 +305,6 @@ int setae_fit_data_load(const char *path, const char *units, setae_fit_data *out
       break;
     }
     prev_line = line;
-  }
-  if (!st && ferror(f)) {
-    snprintf(err, errlen, "%s: cannot read: %s", setae_escape(b, sizeof b, path), strerror(errno));
-    st = SETAE_ERR_IO;
   }
   fclose(f);
   if (!st && !have_header)

@@ -20,6 +20,7 @@
 #include "setae/protocol.h"
 #include "setae/scene.h"
 #include "util/grow.h"
+#include "util/lines.h"
 
 /* ---- sections and keys -------------------------------------------------------------------- */
 
@@ -198,72 +199,33 @@ static void classify(load_state *st, const char *line) {
 
 _Static_assert(INI_MAX_LINE > SETAE_SCENE_LINE_MAX, "inih's line buffer holds a longest line");
 
-/* Next byte of the source (the file or the memory buffer), or EOF. */
-static int src_getc(load_state *st) {
-  if (st->f) return getc(st->f);
-  return st->mem_pos < st->mem_len ? st->mem[st->mem_pos++] : EOF;
-}
+/* The source of an INI parse: the loader state and its line reader (util/lines.h). */
+typedef struct {
+  load_state *st;
+  setae_lines lines;
+} scene_source;
 
-/* Consumes the next byte if it is c; returns 1 if it was. */
-static int src_accept(load_state *st, int c) {
-  if (st->f) {
-    int d = getc(st->f);
-    if (d == c) return 1;
-    if (d != EOF) ungetc(d, st->f);
-    return 0;
-  }
-  if (st->mem_pos < st->mem_len && st->mem[st->mem_pos] == c) {
-    st->mem_pos++;
-    return 1;
-  }
-  return 0;
-}
-
-/* ini_reader: reads one physical line byte by byte (so a NUL byte cannot hide the rest of a
- * line from strlen), counts lines, strips the line end (LF or CR LF) and rejects a NUL byte, a
+/* ini_reader: one physical line from the shared line reader (util/lines.h: byte by byte, so a
+ * NUL byte cannot hide the rest of a line from strlen; LF or CR LF stripped; a NUL byte, a
  * control character other than tab (a CR only before LF) and a line longer than the buffer inih
- * gives it (num - 1 = SETAE_SCENE_LINE_MAX characters, the line end not counted) instead of
- * letting inih split it silently. Stops the parse after the first failure. */
+ * gives it (num - 1 = SETAE_SCENE_LINE_MAX characters, the line end not counted) refused instead
+ * of letting inih split it silently), then classified. Stops the parse after the first failure. */
 static char *reader(char *buf, int num, void *stream) {
-  load_state *st = stream;
+  scene_source *src = stream;
+  load_state *st = src->st;
   if (st->status != SETAE_OK || num < 2) return NULL;
-  size_t len = 0, max = (size_t)num - 1;
+  size_t max = (size_t)num - 1;
   if (max > SETAE_SCENE_LINE_MAX) max = SETAE_SCENE_LINE_MAX;
-  int started = 0;
-  errno = 0;
-  for (;;) {
-    int c = src_getc(st);
-    if (c == EOF) {
-      if (st->f && ferror(st->f)) {
-        sr_fail(st, SETAE_ERR_IO, -1, "cannot read: %s", strerror(errno ? errno : EIO));
-        return NULL;
-      }
-      if (!started) return NULL;
-      break;
-    }
-    if (!started) {
-      started = 1;
-      st->lineno++;
-    }
-    if (c == '\n' || (c == '\r' && src_accept(st, '\n'))) break;
-    if (c == 0 || (c < 0x20 && c != '\t') || c == 0x7F) {
-      sr_fail(st, SETAE_ERR_PARSE, st->lineno,
-              "expected text, tabs and a line end (LF or CR LF), got %s byte 0x%02x at column "
-              "%zu",
-              c == 0 ? "NUL" : "control", (unsigned)c, len + 1);
-      return NULL;
-    }
-    if (len == max) {
-      char head[48];
-      buf[len] = '\0';
-      sr_copy_trimmed(head, sizeof head, buf, buf + len);
-      sr_fail(st, SETAE_ERR_PARSE, st->lineno,
-              "line too long: expected at most %zu characters, got '%s...'", max, head);
-      return NULL;
-    }
-    buf[len++] = (char)c;
+  setae_lines_status rc = setae_lines_next(&src->lines, buf, max, NULL);
+  st->lineno = src->lines.lineno;
+  if (rc == SETAE_LINES_END) return NULL;
+  if (rc != SETAE_LINES_OK) {
+    char msg[400];
+    setae_lines_message(&src->lines, rc, buf, max, msg, sizeof msg);
+    sr_fail(st, rc == SETAE_LINES_IO ? SETAE_ERR_IO : SETAE_ERR_PARSE,
+            rc == SETAE_LINES_IO ? -1 : st->lineno, "%s", msg);
+    return NULL;
   }
-  buf[len] = '\0';
   classify(st, buf);
   return st->status == SETAE_OK ? buf : NULL;
 }
@@ -562,7 +524,12 @@ static void begin(load_state *st, const char *path, char *err, size_t errlen) {
 
 /* Reads the source of st (st->f, or st->mem) into st: raw values with their lines. */
 static int parse(load_state *st) {
-  int rc = ini_parse_stream(reader, st, handler, st);
+  scene_source src = {st, {0}};
+  if (st->f)
+    setae_lines_file(&src.lines, st->f);
+  else
+    setae_lines_mem(&src.lines, st->mem, st->mem_len);
+  int rc = ini_parse_stream(reader, &src, handler, st);
   if (st->status == SETAE_OK && rc == -2) sr_fail(st, SETAE_ERR_NOMEM, -1, "out of memory");
   if (st->status == SETAE_OK && rc != 0)
     sr_fail(st, SETAE_ERR_PARSE, rc, "malformed line (rejected by the INI parser)");
