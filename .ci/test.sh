@@ -3,7 +3,8 @@
 #   1. a Release build with warnings as errors and every test;
 #   1b. the setae program built with MPI (-DSETAE_MPI=ON): a 2-rank sweep equals the serial one;
 #   2. the same suite built with AddressSanitizer + UndefinedBehaviorSanitizer (gcc);
-#   3. each libFuzzer target (clang) for SETAE_FUZZ_SECONDS (default 60) from the shipped scenes.
+#   3. each libFuzzer target (clang) for SETAE_FUZZ_SECONDS (default 60) from the shipped scenes,
+#      after a check that the library is instrumented; each target's final coverage is printed.
 # Progress goes to stderr; any failure stops the run with a nonzero exit.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -32,6 +33,8 @@ if [ -f tests/fuzz/run.sh ]; then
   stage "fuzz targets, ${SETAE_FUZZ_SECONDS:-60} s each"
   CC=clang-14 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSETAE_FUZZ=ON >/dev/null
   cmake --build build-fuzz -j"$jobs"
+  # every object of libsetae must carry the coverage counters and ASan, or the fuzzers are blind
+  bash tests/fuzz/check_instrumented.sh build-fuzz .
   ctest --test-dir build-fuzz --output-on-failure -j"$jobs" -L fuzz
   bash tests/fuzz/run.sh build-fuzz "${SETAE_FUZZ_SECONDS:-60}"
 fi

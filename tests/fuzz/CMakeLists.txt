@@ -8,8 +8,13 @@ endif()
 
 set(SETAE_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=undefined
                           -fno-omit-frame-pointer)
-target_compile_options(setae PRIVATE -fsanitize=fuzzer-no-link ${SETAE_FUZZ_SANITIZERS})
+# The library's sources are compiled once, by the object library setae_objects (the static and
+# shared libraries only collect its objects): the instrumentation goes there, or libsetae has no
+# coverage counters and no sanitizers and the fuzzers see only their own harness.
+# check_instrumented.sh (ctest fuzz_instrumented) fails when an object lacks them.
+target_compile_options(setae_objects PRIVATE -fsanitize=fuzzer-no-link ${SETAE_FUZZ_SANITIZERS})
 target_link_options(setae INTERFACE -fsanitize=address,undefined)
+target_link_options(setae_shared PRIVATE -fsanitize=address,undefined)
 
 # The seed corpus, read from the source tree (libFuzzer writes new inputs only to the first
 # corpus directory, a scratch one: see run.sh).
@@ -30,3 +35,10 @@ endfunction()
 setae_fuzz_target(fuzz_scene)
 setae_fuzz_target(fuzz_solver)
 setae_fuzz_target(fuzz_fitdata)
+setae_fuzz_target(fuzz_lines)
+
+# every object of libsetae carries sanitizer coverage (and ASan) instrumentation
+add_test(NAME fuzz_instrumented
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_instrumented.sh ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(fuzz_instrumented PROPERTIES LABELS fuzz)
