@@ -181,6 +181,25 @@ static void scene_editor_inputs(void) {
                   "  # c\n  0.1\ntau = 1\n" S_FND S_PUN S_PRO S_ADH));
   CHECK(edit_case("missing", "[material]\nmodel = standard-solid\ntau = 1\n"
                   S_FND S_PUN S_PRO S_ADH));
+  /* issue 18, item 2: a NUL byte hides nothing from the editor either. The text after it (a
+   * comment line's NUL, padding, then more scene) used to be cut off and the rest written back
+   * as the fitted file; the input is refused as the loader refuses it, naming its line. */
+  {
+    static const char head[] = S_MAT S_FND S_PUN S_PRO S_ADH "# fitted\0";
+    static const char tail[] = "         \n[solver]\nrtol = 1e-3\n";
+    char in[sizeof head + sizeof tail];
+    memcpy(in, head, sizeof head - 1);
+    memcpy(in + sizeof head - 1, tail, sizeof tail - 1);
+    const char *const keys[1] = {"material.rho"};
+    const double vals[1] = {0.2};
+    char *text = NULL, err[600] = "";
+    size_t len = 0;
+    int st = setae_scene_edit_mem("nul", in, sizeof head + sizeof tail - 2, "fitted", 1, keys,
+                                  vals, &text, &len, err, sizeof err);
+    printf("edit nul: %d: %s\n", st, err);
+    CHECK(st != SETAE_OK && text == NULL && strstr(err, "nul:21:") && strstr(err, "NUL byte"));
+    free(text);
+  }
 }
 
 /* Weights so small that the weighted residuals overflow (sigma = 1e-310, a valid sigma > 0):

@@ -10,8 +10,10 @@
 #include "setae/fit.h"
 #include "setae/io.h"
 #include "util/fault.h"
+#include "util/lines.h"
 
 #define EDIT_MAX_KEYS 16
+#define EDIT_LINE_MAX 4096 /* a longer line is refused here; the loader refuses one over 199 */
 
 /* A growing text buffer; ok = 0 once an allocation failed. */
 typedef struct {
@@ -141,9 +143,24 @@ int setae_scene_edit_mem(const char *path, const char *data, size_t data_len,
     snprintf(err, errlen, "setae_scene_edit: invalid arguments");
     return SETAE_ERR_INVALID;
   }
-  /* the text up to the first NUL (the loader refuses a NUL byte anyway) */
-  const char *nul = data ? memchr(data, 0, data_len) : NULL;
-  put(&in, data ? data : "", data ? (nul ? (size_t)(nul - data) : data_len) : 0);
+  /* every byte of the input through the loaders' byte-exact line reader (util/lines.h): a NUL
+   * or control byte anywhere is refused with its line and column, so nothing after it can hide
+   * from the editor's string functions (the input itself need not load: the edit may add a
+   * missing key; the edited text is loaded below) */
+  {
+    setae_lines rd;
+    char line[EDIT_LINE_MAX + 1], why[200];
+    setae_lines_status ls;
+    setae_lines_mem(&rd, data ? data : "", data ? data_len : 0);
+    while ((ls = setae_lines_next(&rd, line, EDIT_LINE_MAX, NULL)) == SETAE_LINES_OK) {
+    }
+    if (ls != SETAE_LINES_END) {
+      snprintf(err, errlen, "%s:%d: %s", path, rd.lineno,
+               setae_lines_message(&rd, ls, line, EDIT_LINE_MAX, why, sizeof why));
+      return SETAE_ERR_INVALID;
+    }
+  }
+  put(&in, data ? data : "", data ? data_len : 0);
   if (!in.ok) {
     snprintf(err, errlen, "%s: out of memory", path);
     return SETAE_ERR_NOMEM;
