@@ -10,4 +10,8 @@
  * the file system would. For tests only. */
 void setae_output_fail_rename(setae_output *o, size_t k);
 
+/* The k-th target (0-based, in the order added or reserved) of o is written to /dev/full, as on
+ * a full disk: every write to it fails with ENOSPC. For tests only. */
+void setae_output_fail_space(setae_output *o, size_t k);
+
 #endif

@@ -39,6 +39,8 @@ struct setae_output {
   size_t nin, capin;
   int done; /* committed (or the commit failed): nothing more may be added */
   size_t fail_rename; /* test hook (output_hooks.h): the rename of target fail_rename - 1 fails */
+  size_t fail_space;  /* test hook (output_hooks.h): target fail_space - 1 is written to /dev/full */
+  size_t added;       /* targets added so far (for fail_space) */
 };
 
 /* err = "ESCAPED_PATH: " followed by the formatted text (err may be NULL). */
@@ -235,7 +237,35 @@ static int new_target(setae_output *o, const char *path, target *t, int *fd, cha
     target_drop(t);
     return SETAE_ERR_IO;
   }
+  if (o->fail_space && o->fail_space == ++o->added) { /* test hook: a full disk */
+    int full = open("/dev/full", O_WRONLY);
+    if (full >= 0) {
+      dup2(full, *fd);
+      close(full);
+    }
+  }
   return SETAE_OK;
+}
+
+/* The errno of a failed write to f, whose stream error may have lost it: a writer stops at its
+ * first failed fputs, and the stream keeps no errno (fflush then has nothing to write, and errno
+ * may have been overwritten since). A failed fflush has just set errno; else one byte is written
+ * past the end of the file again (and cut off), which reports what the disk says now (ENOSPC,
+ * EDQUOT, EFBIG, EIO); else seen, the errno right after the writer, if it is a write's; else EIO. */
+static int write_errno(FILE *f, int flushed, int seen) {
+  if (flushed) return flushed;
+  int fd = fileno(f);
+  struct stat st;
+  if (fd >= 0 && fstat(fd, &st) == 0) {
+    ssize_t w = pwrite(fd, "\n", 1, st.st_size);
+    if (w < 0 && errno != EINTR) return errno;
+    if (w == 1 && ftruncate(fd, st.st_size) != 0) return errno;
+  }
+  switch (seen) {
+  case ENOSPC: case EDQUOT: case EFBIG: case EIO: case EROFS: case EPIPE: case ENXIO:
+    return seen;
+  default: return EIO;
+  }
 }
 
 int setae_output_add(setae_output *o, const char *path, setae_output_writer write,
@@ -252,10 +282,14 @@ int setae_output_add(setae_output *o, const char *path, setae_output_writer writ
     return SETAE_ERR_IO;
   }
   char inner[512] = "";
-  st = write(f, ctx, inner, sizeof inner);
-  int e = 0;
   errno = 0;
-  if (fflush(f) != 0 || ferror(f)) e = errno ? errno : EIO;
+  st = write(f, ctx, inner, sizeof inner);
+  int seen = errno, e = 0;
+  errno = 0;
+  if (fflush(f) != 0)
+    e = write_errno(f, errno ? errno : EIO, seen);
+  else if (ferror(f))
+    e = write_errno(f, 0, seen);
   if (fclose(f) != 0 && !e) e = errno ? errno : EIO;
   if (st == SETAE_OK && e) st = SETAE_ERR_IO;
   if (st != SETAE_OK) {
@@ -414,6 +448,10 @@ int setae_output_commit(setae_output *o, char *err, size_t errlen) {
 
 void setae_output_fail_rename(setae_output *o, size_t k) {
   if (o) o->fail_rename = k + 1;
+}
+
+void setae_output_fail_space(setae_output *o, size_t k) {
+  if (o) o->fail_space = k + 1;
 }
 
 void setae_output_abort(setae_output **o) {
