@@ -91,3 +91,10 @@ add_test(NAME cli_summary_only
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_summary_only.sh $<TARGET_FILE:setae_cli>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_summary_only PROPERTIES LABELS unit)
+
+# Signals at output time (run, compare, fit, material fit, sweep held by a slow fake gnuplot):
+# nothing left behind, gnuplot killed; a full disk (tmpfs, where it can be mounted) named as such.
+add_test(NAME cli_signals
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_signals.sh $<TARGET_FILE:setae_cli>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_signals PROPERTIES LABELS unit TIMEOUT 120)

@@ -112,6 +112,38 @@ int setae_output_commit(setae_output *o, char *err, size_t errlen);
 /* Removes the temporary files not committed, frees *o and sets it to NULL (NULL accepted). */
 void setae_output_abort(setae_output **o);
 
+/* Signals. While any transaction is open, a handler of its own is installed for SIGHUP, SIGINT,
+ * SIGQUIT, SIGTERM, SIGPIPE and SIGXFSZ (those not ignored when the first transaction began; the
+ * previous actions are put back when the last one ends, unless the program has replaced the
+ * handler meanwhile). A signal whose previous action was a handler of the program's goes on to
+ * that handler (install it before the first transaction begins); one whose action was the
+ * default first kills and reaps the children started by setae_output_spawnp, removes the
+ * temporary file of every target of every open transaction, and then ends the program by the
+ * same signal with its default action. The commit runs with these signals blocked, so a
+ * signal never leaves it half done: it acts when the commit has ended, after the renames (then
+ * there is no temporary file left) or after their undoing. The same signals are blocked while a
+ * temporary file is created or removed, so that none exists that a handler would not see.
+ * Handlers run on the thread the signal is delivered to; a program whose other threads do not
+ * block these signals may have the handler read the registry while a transaction is changed.
+ *
+ * setae_output_signal_exit(SIG) does the second case from a handler of the program's (for a
+ * program whose handler decides, e.g. a second SIGINT): async-signal-safe, does not return. */
+void setae_output_signal_exit(int sig);
+
+/* DIR was just created (mkdir) to hold targets of o: it is removed (rmdir, so only while empty)
+ * when o ends without a successful commit (setae_output_abort, or a signal as above). */
+int setae_output_created_dir(setae_output *o, const char *dir);
+
+/* Starts FILE (looked up on PATH as execvp does, no shell) with ARGV, its standard input from
+ * the descriptor in_fd (-1: /dev/null), standard output and error to /dev/null, and the signal
+ * mask of the caller; 0 and *pid, or an errno value. Until setae_output_waitpid reaps it, a
+ * signal that ends the program (above) kills it before the temporary files are removed, so a
+ * program that draws into a temporary file (gnuplot) cannot write it again afterwards. */
+int setae_output_spawnp(const char *file, char *const argv[], int in_fd, long *pid);
+/* Waits for the child pid of setae_output_spawnp to end (EINTR retried) and reaps it: 0 and its
+ * wait status in *status, or -1 with errno. */
+int setae_output_waitpid(long pid, int *status);
+
 /* Writers for a transaction. The time history t,delta,a,Q,phase with a header; every value must
  * be finite, except delta on a detached row, which may be NaN (after detachment under a force
  * table delta does not apply). Anything else non-finite gives SETAE_ERR_INVALID before a byte

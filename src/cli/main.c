@@ -660,25 +660,12 @@ int cli_run_gnuplot(const char *script, size_t len, char *why, size_t whylen) {
     close(fd[1]);
     return 1;
   }
-  posix_spawn_file_actions_t fa;
-  int rc = posix_spawn_file_actions_init(&fa);
-  if (rc) {
-    snprintf(why, whylen, "cannot start gnuplot: %s", strerror(rc));
-    close(fd[0]);
-    close(fd[1]);
-    return 1;
-  }
-  if (fd[0] != 0) {
-    if (!rc) rc = posix_spawn_file_actions_adddup2(&fa, fd[0], 0);
-    if (!rc) rc = posix_spawn_file_actions_addclose(&fa, fd[0]);
-  }
-  if (!rc) rc = posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-  if (!rc) rc = posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+  /* started through the output transactions, so a signal that ends setae ends gnuplot first
+   * (before the temporary figure it draws is removed) */
   char arg0[] = "gnuplot";
   char *args[] = {arg0, NULL};
-  pid_t pid = -1;
-  if (!rc) rc = posix_spawnp(&pid, "gnuplot", &fa, NULL, args, environ);
-  posix_spawn_file_actions_destroy(&fa);
+  long pid = -1;
+  int rc = setae_output_spawnp("gnuplot", args, fd[0], &pid);
   close(fd[0]);
   if (rc) {
     snprintf(why, whylen, rc == ENOENT ? "gnuplot not found on PATH" : "cannot start gnuplot: %s",
@@ -702,9 +689,7 @@ int cli_run_gnuplot(const char *script, size_t len, char *why, size_t whylen) {
   close(fd[1]);
   if (restore) sigaction(SIGPIPE, &old, NULL);
   int status = 0;
-  pid_t r;
-  while ((r = waitpid(pid, &status, 0)) < 0 && errno == EINTR) continue;
-  if (r < 0) {
+  if (setae_output_waitpid(pid, &status) != 0) {
     snprintf(why, whylen, "cannot wait for gnuplot: %s", strerror(errno));
     return 1;
   }
@@ -865,20 +850,28 @@ static int cmd_compare(int argc, char **argv) {
       code = EXIT_SOLVER;
     }
   }
+  int st = SETAE_OK;
+  if (!code && (st = setae_output_begin(&o)) != SETAE_OK) {
+    fprintf(stderr, "setae compare: out of memory\n");
+    code = EXIT_SOLVER;
+  }
   if (!code) {
-    struct stat st;
+    /* a directory made here goes with the transaction: removed unless it commits (a signal too) */
+    struct stat sb;
     if (mkdir(dir, 0777) == 0) {
       created = 1;
-    } else if (errno != EEXIST || stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
+      if (setae_output_created_dir(o, dir) != SETAE_OK) {
+        fprintf(stderr, "setae compare: out of memory\n");
+        code = EXIT_SOLVER;
+      }
+    } else if (errno != EEXIST || stat(dir, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
       fprintf(stderr, "setae compare: %s: cannot create the directory: %s\n", ESC(b, dir),
               strerror(errno == EEXIST ? ENOTDIR : errno));
       code = EXIT_INPUT;
     }
   }
-  int st = SETAE_OK;
   if (!code) {
-    st = setae_output_begin(&o);
-    if (!st) st = setae_output_protect(o, scene_path, err, sizeof err);
+    st = setae_output_protect(o, scene_path, err, sizeof err);
     for (int k = 0; k < nm && !st; k++) st = setae_output_protect(o, mats[k], err, sizeof err);
     for (int k = 0; k < nm && !st; k++) {
       if (!(csv[k] = cli_concat3(dir, "/", stems[k]))) st = SETAE_ERR_NOMEM;

@@ -200,19 +200,26 @@ static void progress_end(progress *p) {
   if (p->on && p->tty) fputc('\n', stderr);
 }
 
-/* ---- SIGINT ---- */
+/* ---- SIGINT ----
+ * Installed before the first output transaction begins and kept to the end, so a transaction's
+ * handler (setae/io.h) passes SIGINT on to it. While the points run, the first SIGINT stops the
+ * sweep (the points running finish, the map holds the points finished); any other SIGINT (a
+ * second one, or one before or after the points, while the map or the figure is written) ends
+ * the program as the default action would, after the temporary files are removed and gnuplot is
+ * killed (setae_output_signal_exit). */
 static setae_sweep *volatile g_sweep;
-static volatile sig_atomic_t g_interrupted;
+static volatile sig_atomic_t g_interrupted, g_running;
 
 static void on_sigint(int sig) {
-  (void)sig;
-  g_interrupted = 1;
-  if (g_sweep) setae_sweep_request_stop(g_sweep);
-  signal(SIGINT, SIG_DFL); /* a second SIGINT ends the program */
+  if (g_running && !g_interrupted) {
+    g_interrupted = 1;
+    if (g_sweep) setae_sweep_request_stop(g_sweep);
+    return;
+  }
+  setae_output_signal_exit(sig);
 }
 
-static void catch_sigint(setae_sweep *s) {
-  g_sweep = s;
+static void install_sigint(void) {
   struct sigaction sa;
   memset(&sa, 0, sizeof sa);
   sa.sa_handler = on_sigint;
@@ -220,8 +227,13 @@ static void catch_sigint(setae_sweep *s) {
   sigaction(SIGINT, &sa, NULL);
 }
 
+static void catch_sigint(setae_sweep *s) {
+  g_sweep = s;
+  g_running = 1;
+}
+
 static void release_sigint(void) {
-  signal(SIGINT, SIG_DFL);
+  g_running = 0;
   g_sweep = NULL;
 }
 
@@ -607,6 +619,9 @@ int cli_sweep(int argc, char **argv) {
   }
 #endif
   int code = parse_args(argc, argv, &a, rank != 0);
+  struct sigaction old_int;
+  int restore_int = 0;
+  if (rank == 0) restore_int = sigaction(SIGINT, NULL, &old_int) == 0, install_sigint();
   setae_scene *scene = NULL;
   setae_sweep *s = NULL;
   if (!code) code = build(&a, &scene, &s, rank != 0);
@@ -639,6 +654,7 @@ int cli_sweep(int argc, char **argv) {
   }
   setae_sweep_free(&s);
   setae_scene_free(&scene);
+  if (restore_int) sigaction(SIGINT, &old_int, NULL);
 #ifdef SETAE_HAVE_MPI
   if (mpi) MPI_Finalize();
 #endif

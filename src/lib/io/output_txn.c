@@ -2,11 +2,15 @@
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
 #include <fcntl.h>
+#include <pthread.h>
+#include <signal.h>
+#include <spawn.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "setae/error.h"
@@ -41,7 +45,199 @@ struct setae_output {
   size_t fail_rename; /* test hook (output_hooks.h): the rename of target fail_rename - 1 fails */
   size_t fail_space;  /* test hook (output_hooks.h): target fail_space - 1 is written to /dev/full */
   size_t added;       /* targets added so far (for fail_space) */
+  setae_output *next; /* the open transactions (the signal handler's list) */
+  char *dir;          /* a directory created for the targets (setae_output_created_dir) */
+  int committed;
 };
+
+/* ---- signals (see io.h): the open transactions, their handler, the children to kill ----
+ * Every change of what the handler reads (the list, a transaction's targets and their
+ * temporary names, the children) is made with the guarded signals blocked on the calling
+ * thread, so the handler never sees it half made on that thread. */
+static const int guarded[] = {SIGHUP, SIGINT, SIGQUIT, SIGTERM, SIGPIPE, SIGXFSZ};
+#define NGUARDED (sizeof guarded / sizeof guarded[0])
+#define NCHILDREN 16
+static pthread_mutex_t g_lock = PTHREAD_MUTEX_INITIALIZER;
+static setae_output *volatile g_open;
+static size_t g_nopen;
+static struct sigaction g_old[NGUARDED];
+static int g_installed[NGUARDED];
+static volatile sig_atomic_t g_child[NCHILDREN]; /* pids (0: free) */
+
+static void block_guarded(sigset_t *old) {
+  sigset_t s;
+  sigemptyset(&s);
+  for (size_t k = 0; k < NGUARDED; k++)
+    sigaddset(&s, guarded[k]);
+  pthread_sigmask(SIG_BLOCK, &s, old);
+}
+
+static void restore_mask(const sigset_t *old) { pthread_sigmask(SIG_SETMASK, old, NULL); }
+
+/* Async-signal-safe: kills and reaps the children, removes every temporary file. */
+static void cleanup_all(void) {
+  for (size_t k = 0; k < NCHILDREN; k++) {
+    pid_t c = (pid_t)g_child[k];
+    if (c > 0) {
+      kill(c, SIGKILL);
+      while (waitpid(c, NULL, 0) < 0 && errno == EINTR) continue;
+      g_child[k] = 0;
+    }
+  }
+  for (setae_output *o = g_open; o; o = o->next)
+    for (size_t k = 0; k < o->n; k++)
+      if (o->t[k].tmp) unlink(o->t[k].tmp);
+  for (setae_output *o = g_open; o; o = o->next)
+    if (o->dir && !o->committed) rmdir(o->dir);
+}
+
+void setae_output_signal_exit(int sig) {
+  int e = errno;
+  cleanup_all();
+  struct sigaction dfl;
+  memset(&dfl, 0, sizeof dfl);
+  dfl.sa_handler = SIG_DFL;
+  sigemptyset(&dfl.sa_mask);
+  sigaction(sig, &dfl, NULL);
+  sigset_t s;
+  sigemptyset(&s);
+  sigaddset(&s, sig);
+  pthread_sigmask(SIG_UNBLOCK, &s, NULL);
+  raise(sig);
+  errno = e;
+  _exit(128 + sig); /* a signal whose default action does not end the program */
+}
+
+static void on_signal(int sig, siginfo_t *info, void *uc) {
+  for (size_t k = 0; k < NGUARDED; k++) {
+    if (guarded[k] != sig) continue;
+    const struct sigaction *old = &g_old[k];
+    if (old->sa_flags & SA_SIGINFO) {
+      if (old->sa_sigaction) {
+        old->sa_sigaction(sig, info, uc);
+        return;
+      }
+    } else if (old->sa_handler != SIG_DFL && old->sa_handler != SIG_IGN) {
+      old->sa_handler(sig);
+      return;
+    }
+  }
+  setae_output_signal_exit(sig);
+}
+
+/* o joins the open transactions (the handler installed with the first). */
+static void guard_enter(setae_output *o) {
+  sigset_t m;
+  pthread_mutex_lock(&g_lock);
+  block_guarded(&m);
+  if (g_nopen++ == 0)
+    for (size_t k = 0; k < NGUARDED; k++) {
+      struct sigaction cur, sa;
+      g_installed[k] = 0;
+      if (sigaction(guarded[k], NULL, &cur) != 0 ||
+          (!(cur.sa_flags & SA_SIGINFO) && cur.sa_handler == SIG_IGN))
+        continue;
+      memset(&sa, 0, sizeof sa);
+      sa.sa_sigaction = on_signal;
+      sa.sa_flags = SA_SIGINFO | SA_RESTART;
+      sigemptyset(&sa.sa_mask);
+      for (size_t j = 0; j < NGUARDED; j++) /* one handler at a time */
+        sigaddset(&sa.sa_mask, guarded[j]);
+      g_old[k] = cur;
+      if (sigaction(guarded[k], &sa, NULL) == 0) g_installed[k] = 1;
+    }
+  o->next = g_open;
+  g_open = o;
+  restore_mask(&m);
+  pthread_mutex_unlock(&g_lock);
+}
+
+/* o leaves them (the previous actions back with the last, where the handler is still ours). */
+static void guard_leave(setae_output *o) {
+  sigset_t m;
+  pthread_mutex_lock(&g_lock);
+  block_guarded(&m);
+  for (setae_output *volatile *p = &g_open; *p; p = &(*p)->next)
+    if (*p == o) {
+      *p = o->next;
+      break;
+    }
+  if (--g_nopen == 0)
+    for (size_t k = 0; k < NGUARDED; k++) {
+      struct sigaction cur;
+      if (g_installed[k] && sigaction(guarded[k], NULL, &cur) == 0 &&
+          (cur.sa_flags & SA_SIGINFO) && cur.sa_sigaction == on_signal)
+        sigaction(guarded[k], &g_old[k], NULL);
+      g_installed[k] = 0;
+    }
+  restore_mask(&m);
+  pthread_mutex_unlock(&g_lock);
+}
+
+int setae_output_spawnp(const char *file, char *const argv[], int in_fd, long *pid) {
+  if (!file || !argv || !pid) return EINVAL;
+  posix_spawn_file_actions_t fa;
+  posix_spawnattr_t at;
+  int rc = posix_spawn_file_actions_init(&fa);
+  if (rc) return rc;
+  rc = posix_spawnattr_init(&at);
+  if (rc) {
+    posix_spawn_file_actions_destroy(&fa);
+    return rc;
+  }
+  if (in_fd < 0)
+    rc = posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+  else if (in_fd != 0) {
+    rc = posix_spawn_file_actions_adddup2(&fa, in_fd, 0);
+    if (!rc) rc = posix_spawn_file_actions_addclose(&fa, in_fd);
+  }
+  if (!rc) rc = posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  if (!rc) rc = posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+  /* the child is registered before any guarded signal can act: they are blocked here, and the
+   * child gets the caller's mask back */
+  sigset_t m;
+  block_guarded(&m);
+  if (!rc) rc = posix_spawnattr_setsigmask(&at, &m);
+  if (!rc) rc = posix_spawnattr_setflags(&at, POSIX_SPAWN_SETSIGMASK);
+  extern char **environ;
+  pid_t p = -1;
+  if (!rc) rc = posix_spawnp(&p, file, &fa, &at, argv, environ);
+  if (!rc) {
+    *pid = (long)p;
+    for (size_t k = 0; k < NCHILDREN; k++)
+      if (g_child[k] == 0) {
+        g_child[k] = (sig_atomic_t)p;
+        break;
+      }
+  }
+  restore_mask(&m);
+  posix_spawnattr_destroy(&at);
+  posix_spawn_file_actions_destroy(&fa);
+  return rc;
+}
+
+int setae_output_waitpid(long pid, int *status) {
+  /* wait without reaping, so the pid is not free for reuse while it is still registered */
+  siginfo_t si;
+  int r;
+  while ((r = waitid(P_PID, (id_t)pid, &si, WEXITED | WNOWAIT)) < 0 && errno == EINTR) continue;
+  sigset_t m;
+  block_guarded(&m);
+  for (size_t k = 0; k < NCHILDREN; k++)
+    if (g_child[k] == (sig_atomic_t)pid) g_child[k] = 0;
+  int st = 0;
+  pid_t w;
+  while ((w = waitpid((pid_t)pid, &st, 0)) < 0 && errno == EINTR) continue;
+  int e = errno;
+  restore_mask(&m);
+  if (w < 0) {
+    errno = e;
+    return -1;
+  }
+  (void)r;
+  if (status) *status = st;
+  return 0;
+}
 
 /* err = "ESCAPED_PATH: " followed by the formatted text (err may be NULL). */
 static void failf(char *err, size_t errlen, const char *path, const char *fmt, ...) {
@@ -70,7 +266,9 @@ static const char *kind_of(mode_t m) {
 int setae_output_begin(setae_output **out) {
   if (!out) return SETAE_ERR_INVALID;
   *out = calloc(1, sizeof **out);
-  return *out ? SETAE_OK : SETAE_ERR_NOMEM;
+  if (!*out) return SETAE_ERR_NOMEM;
+  guard_enter(*out);
+  return SETAE_OK;
 }
 
 int setae_output_protect(setae_output *o, const char *path, char *err, size_t errlen) {
@@ -217,26 +415,39 @@ static void target_drop(target *t) {
   memset(t, 0, sizeof *t);
 }
 
-static int push(setae_output *o, target *t) {
-  target *nt = setae_grow(o->t, &o->cap, o->n, sizeof *nt);
-  if (!nt) return SETAE_ERR_NOMEM;
-  o->t = nt;
-  o->t[o->n++] = *t;
-  return SETAE_OK;
+/* Drops the last target of o (its temporary file removed), with the signals blocked. */
+static void drop_last(setae_output *o) {
+  sigset_t m;
+  block_guarded(&m);
+  target_drop(&o->t[--o->n]);
+  restore_mask(&m);
 }
 
-/* A new target of an open transaction: path checked (check_target) and its temporary file
- * created beside it, open as *fd. On failure nothing is left. */
-static int new_target(setae_output *o, const char *path, target *t, int *fd, char *err,
-                      size_t errlen) {
+/* A new target of an open transaction: path checked (check_target), the target appended to
+ * o->t and its temporary file created beside it, open as *fd (with the signals blocked, so the
+ * handler knows every temporary file there is). On failure nothing is left. */
+static int new_target(setae_output *o, const char *path, int *fd, char *err, size_t errlen) {
   if (o->done) return SETAE_ERR_STATE;
-  int st = check_target(o, path, t, err, errlen);
+  target t;
+  int st = check_target(o, path, &t, err, errlen);
   if (st) return st;
-  *fd = make_temp(t, err, errlen);
+  sigset_t m;
+  block_guarded(&m);
+  target *nt = setae_grow(o->t, &o->cap, o->n, sizeof *nt);
+  if (!nt) {
+    restore_mask(&m);
+    target_drop(&t);
+    return SETAE_ERR_NOMEM;
+  }
+  o->t = nt;
+  o->t[o->n++] = t;
+  *fd = make_temp(&o->t[o->n - 1], err, errlen);
   if (*fd < 0) {
-    target_drop(t);
+    target_drop(&o->t[--o->n]);
+    restore_mask(&m);
     return SETAE_ERR_IO;
   }
+  restore_mask(&m);
   if (o->fail_space && o->fail_space == ++o->added) { /* test hook: a full disk */
     int full = open("/dev/full", O_WRONLY);
     if (full >= 0) {
@@ -246,7 +457,6 @@ static int new_target(setae_output *o, const char *path, target *t, int *fd, cha
   }
   return SETAE_OK;
 }
-
 /* The errno of a failed write to f, whose stream error may have lost it: a writer stops at its
  * first failed fputs, and the stream keeps no errno (fflush then has nothing to write, and errno
  * may have been overwritten since). A failed fflush has just set errno; else one byte is written
@@ -271,14 +481,13 @@ static int write_errno(FILE *f, int flushed, int seen) {
 int setae_output_add(setae_output *o, const char *path, setae_output_writer write,
                      const void *ctx, char *err, size_t errlen) {
   if (!o || !write) return SETAE_ERR_INVALID;
-  target t;
-  int fd, st = new_target(o, path, &t, &fd, err, errlen);
+  int fd, st = new_target(o, path, &fd, err, errlen);
   if (st) return st;
   FILE *f = fdopen(fd, "w");
   if (!f) {
     failf(err, errlen, path, "cannot write: %s", strerror(errno));
     close(fd);
-    target_drop(&t);
+    drop_last(o);
     return SETAE_ERR_IO;
   }
   char inner[512] = "";
@@ -297,29 +506,21 @@ int setae_output_add(setae_output *o, const char *path, setae_output_writer writ
       failf(err, errlen, path, "cannot write: %s", strerror(e));
     else
       failf(err, errlen, path, "%s", inner[0] ? inner : setae_strerror(st));
-    target_drop(&t);
+    drop_last(o);
     return st;
   }
-  st = push(o, &t);
-  if (st) target_drop(&t);
-  return st;
+  return SETAE_OK;
 }
 
 int setae_output_reserve(setae_output *o, const char *path, const char **tmp, char *err,
                          size_t errlen) {
   if (!o || !tmp) return SETAE_ERR_INVALID;
-  target t;
-  int fd, st = new_target(o, path, &t, &fd, err, errlen);
+  int fd, st = new_target(o, path, &fd, err, errlen);
   if (st) return st;
   if (close(fd) != 0) {
     failf(err, errlen, path, "cannot write: %s", strerror(errno));
-    target_drop(&t);
+    drop_last(o);
     return SETAE_ERR_IO;
-  }
-  st = push(o, &t);
-  if (st) {
-    target_drop(&t);
-    return st;
   }
   *tmp = o->t[o->n - 1].tmp;
   return SETAE_OK;
@@ -340,10 +541,13 @@ const char *setae_output_temp_path(const setae_output *o, const char *path) {
 int setae_output_discard(setae_output *o, const char *path) {
   target *t = find(o, path);
   if (!t || o->done) return t ? SETAE_ERR_STATE : SETAE_ERR_INVALID;
+  sigset_t m;
+  block_guarded(&m);
   target_drop(t);
   size_t k = (size_t)(t - o->t);
   memmove(t, t + 1, (o->n - k - 1) * sizeof *t);
   o->n--;
+  restore_mask(&m);
   return SETAE_OK;
 }
 
@@ -397,10 +601,7 @@ static size_t roll_back(setae_output *o, size_t k) {
   return lost;
 }
 
-int setae_output_commit(setae_output *o, char *err, size_t errlen) {
-  if (!o) return SETAE_ERR_INVALID;
-  if (o->done) return SETAE_ERR_STATE;
-  o->done = 1;
+static int commit_blocked(setae_output *o, char *err, size_t errlen) {
   /* every target once more, just before the renames: still absent, or the same regular file */
   for (size_t k = 0; k < o->n; k++) {
     const target *t = &o->t[k];
@@ -446,6 +647,30 @@ int setae_output_commit(setae_output *o, char *err, size_t errlen) {
   return SETAE_OK;
 }
 
+/* The commit with the guarded signals blocked: one that arrives acts after it (io.h). */
+int setae_output_commit(setae_output *o, char *err, size_t errlen) {
+  if (!o) return SETAE_ERR_INVALID;
+  if (o->done) return SETAE_ERR_STATE;
+  o->done = 1;
+  sigset_t m;
+  block_guarded(&m);
+  int st = commit_blocked(o, err, errlen);
+  if (!st) o->committed = 1;
+  restore_mask(&m);
+  return st;
+}
+
+int setae_output_created_dir(setae_output *o, const char *dir) {
+  if (!o || !dir || o->dir) return SETAE_ERR_INVALID;
+  char *d = strdup(dir);
+  if (!d) return SETAE_ERR_NOMEM;
+  sigset_t m;
+  block_guarded(&m);
+  o->dir = d;
+  restore_mask(&m);
+  return SETAE_OK;
+}
+
 void setae_output_fail_rename(setae_output *o, size_t k) {
   if (o) o->fail_rename = k + 1;
 }
@@ -457,7 +682,14 @@ void setae_output_fail_space(setae_output *o, size_t k) {
 void setae_output_abort(setae_output **o) {
   if (!o || !*o) return;
   setae_output *p = *o;
+  sigset_t m;
+  block_guarded(&m);
   for (size_t k = 0; k < p->n; k++) target_drop(&p->t[k]);
+  p->n = 0;
+  if (p->dir && !p->committed) rmdir(p->dir);
+  restore_mask(&m);
+  guard_leave(p);
+  free(p->dir);
   for (size_t k = 0; k < p->nin; k++) free(p->in[k].path);
   free(p->t);
   free(p->in);
