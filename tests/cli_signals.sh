@@ -115,7 +115,7 @@ FULL
     fail "full disk: run says '$(cat "$T/full_run.err")'"
   grep -q "cmp/.*csv: cannot write: No space left on device" "$T/full_cmp.err" ||
     fail "full disk: compare says '$(cat "$T/full_cmp.err")'"
-  grep -q "m.csv: cannot write: No space left on device" "$T/full_sweep.err" ||
+  grep -q "m.csv: .*No space left on device" "$T/full_sweep.err" ||
     fail "full disk: sweep says '$(cat "$T/full_sweep.err")'"
 else
   echo "note: no tmpfs can be mounted here (unshare); the full-disk cases are covered by test_output_full" >&2

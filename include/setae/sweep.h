@@ -153,6 +153,21 @@ const char *setae_sweep_message(const setae_sweep *s, size_t i);
  * point, a key this point's summary does not print, or no row). */
 const char *setae_sweep_cell(const setae_sweep *s, size_t i, const char *key);
 
+/* ---- Streaming the rows ----
+ * setae_sweep_spool makes the sweep write each row, as soon as every point before it in grid
+ * order has one, to an anonymous scratch file in the directory of BESIDE (the map's: created and
+ * unlinked at once, so nothing is left whatever happens), and free it: the rows in memory are
+ * then only those that finished ahead of an earlier point. Call it after prepare, before run.
+ * A failed write to it stops the sweep (setae_sweep_run: SETAE_ERR_IO and the errno's text).
+ * Afterwards setae_sweep_status, _message and _cell give NULL for a spooled row outside
+ * setae_sweep_foreach, which calls fn(ctx, s, i) for every finished point in grid order with its
+ * row readable by those three (read back from the file one at a time); a nonzero return of fn
+ * stops it and is returned (SETAE_ERR_IO when the file cannot be read back). The map writer
+ * reads the rows this way. SETAE_ERR_IO with a message in err when the file cannot be made. */
+int setae_sweep_spool(setae_sweep *s, const char *beside, char *err, size_t errlen);
+typedef int (*setae_sweep_row_fn)(void *ctx, const setae_sweep *s, size_t i);
+int setae_sweep_foreach(setae_sweep *s, setae_sweep_row_fn fn, void *ctx);
+
 /* The status's name as a sweep writes it: "ok", "nomem", "invalid", "root", "io", "parse",
  * "solver", "unsupported", "state", or "unknown". */
 const char *setae_sweep_status_name(int status);
@@ -166,7 +181,11 @@ const char *setae_sweep_status_name(int status);
  * is quoted as RFC 4180 says (double quotes, inner ones doubled). When some points have no row
  * (a stopped sweep), the rows that exist are written and a last line
  *   # partial: K of N points finished (stopped)
- * marks the file as partial. Through an output transaction, so the file is whole or absent. */
+ * marks the file as partial; when the sweep stopped because a row could not be stored for lack
+ * of memory (setae_sweep_run's SETAE_ERR_NOMEM), the line is
+ *   # partial: K of N points finished (stopped: out of memory)
+ * and the rows that finished are written all the same. Through an output transaction, so the
+ * file is whole or absent. */
 int setae_output_add_sweep(setae_output *o, const char *path, const setae_sweep *s, char *err,
                            size_t errlen);
 

@@ -238,22 +238,37 @@ static void release_sigint(void) {
 }
 
 /* ---- the figure ---- */
+/* What the figure needs of each point, gathered in one pass over the rows (setae_sweep_foreach:
+ * most rows are no longer in memory): Q_pulloff, t_inc, t_pulloff, t_end (NaN where a point has
+ * none), and whether the point failed. */
+static const char *const plot_keys[4] = {"Q_pulloff", "t_inc", "t_pulloff", "t_end"};
+typedef struct {
+  double *q;              /* 4 per point */
+  unsigned char *failed;  /* 1 per point */
+} plot_data;
+
 typedef struct {
   const setae_sweep *s;
   const char *png;
   int log_x, log_y; /* keys given as a:b:n:log */
+  const plot_data *d;
 } map_plot;
 
-static double cell_number(const setae_sweep *s, size_t i, const char *key) {
-  const char *c = setae_sweep_cell(s, i, key);
-  double v;
-  return c && setae_parse_number(c, &v) == SETAE_NUMBER_OK ? v : NAN;
+static int gather(void *ctx, const setae_sweep *s, size_t i) {
+  plot_data *d = ctx;
+  const char *st = setae_sweep_status(s, i);
+  d->failed[i] = st && strcmp(st, "ok") != 0;
+  for (int k = 0; k < 4; k++) {
+    const char *c = setae_sweep_cell(s, i, plot_keys[k]);
+    double v;
+    d->q[4 * i + (size_t)k] = c && setae_parse_number(c, &v) == SETAE_NUMBER_OK ? v : NAN;
+  }
+  return 0;
 }
 
-static int failed_point(const setae_sweep *s, size_t i) {
-  const char *st = setae_sweep_status(s, i);
-  return st && strcmp(st, "ok") != 0;
-}
+static double cell_number(const map_plot *m, size_t i, int k) { return m->d->q[4 * i + (size_t)k]; }
+
+static int failed_point(const map_plot *m, size_t i) { return m->d->failed[i]; }
 
 static void put_num(FILE *f, double v) {
   if (isfinite(v))
@@ -263,25 +278,25 @@ static void put_num(FILE *f, double v) {
 }
 
 static int plot_1d(FILE *f, const map_plot *m) {
-  static const char *const q[4] = {"Q_pulloff", "t_inc", "t_pulloff", "t_end"};
+  const char *const *q = plot_keys;
   const setae_sweep *s = m->s;
   size_t n = setae_sweep_npoints(s), nfail = 0;
   char b[512];
   double x;
   fputs("$data << EOD\n", f);
   for (size_t i = 0; i < n; i++) {
-    if (!setae_sweep_point_done(s, i) || failed_point(s, i)) continue;
+    if (!setae_sweep_point_done(s, i) || failed_point(m, i)) continue;
     setae_sweep_point(s, i, &x);
     put_num(f, x);
     for (int k = 0; k < 4; k++) {
       fputc(' ', f);
-      put_num(f, cell_number(s, i, q[k]));
+      put_num(f, cell_number(m, i, k));
     }
     fputc('\n', f);
   }
   fputs("EOD\n", f);
   for (size_t i = 0; i < n; i++) {
-    if (!failed_point(s, i) || nfail++ >= 500) continue;
+    if (!failed_point(m, i) || nfail++ >= 500) continue;
     setae_sweep_point(s, i, &x);
     fprintf(f, "set arrow from %.10g, graph 0 to %.10g, graph 1 nohead lc rgb 'red' dt 2\n", x, x);
   }
@@ -308,7 +323,7 @@ static int plot_2d(FILE *f, const map_plot *m) {
   for (size_t i = 0; i < n; i++) {
     if (!lhs && i > 0 && i % n1 == 0) fputc('\n', f);
     setae_sweep_point(s, i, x);
-    double qv = setae_sweep_point_done(s, i) ? cell_number(s, i, "Q_pulloff") : NAN;
+    double qv = setae_sweep_point_done(s, i) ? cell_number(m, i, 0) : NAN;
     if (lhs && !isfinite(qv)) continue;
     fprintf(f, "%.10g %.10g ", x[0], x[1]);
     put_num(f, qv);
@@ -316,7 +331,7 @@ static int plot_2d(FILE *f, const map_plot *m) {
   }
   fputs("EOD\n$failed << EOD\n", f);
   for (size_t i = 0; i < n; i++) {
-    if (!failed_point(s, i)) continue;
+    if (!failed_point(m, i)) continue;
     setae_sweep_point(s, i, x);
     fprintf(f, "%.10g %.10g 0\n", x[0], x[1]);
     nfail++;
@@ -369,7 +384,7 @@ static int is_log(const char *arg) {
 }
 
 /* Writes the map (and its figure) through one transaction. 0 or an exit status. */
-static int write_outputs(const sweep_args *a, const setae_sweep *s) {
+static int write_outputs(const sweep_args *a, setae_sweep *s) {
   char err[1024];
   setae_output *o = NULL;
   int st = setae_output_begin(&o);
@@ -381,8 +396,17 @@ static int write_outputs(const sweep_args *a, const setae_sweep *s) {
     st = setae_output_reserve(o, a->plot, &tmp, err, sizeof err);
     if (!st) {
       char why[256] = "";
-      map_plot m = {s, tmp, is_log(a->vary[0]), a->nvary > 1 && is_log(a->vary[1])};
-      cli_draw(map_script, &m, tmp, why, sizeof why);
+      size_t n = setae_sweep_npoints(s);
+      plot_data d = {calloc(4 * n, sizeof *d.q), calloc(n, 1)};
+      map_plot m = {s, tmp, is_log(a->vary[0]), a->nvary > 1 && is_log(a->vary[1]), &d};
+      if (!d.q || !d.failed)
+        snprintf(why, sizeof why, "out of memory");
+      else if (setae_sweep_foreach(s, gather, &d) != SETAE_OK)
+        snprintf(why, sizeof why, "cannot read the rows back");
+      else
+        cli_draw(map_script, &m, tmp, why, sizeof why);
+      free(d.q);
+      free(d.failed);
       if (why[0]) {
         char b[512];
         fprintf(stderr, "setae sweep: no figure: %s\n", ESC(b, why));
@@ -457,12 +481,23 @@ static int preflight(const sweep_args *a) {
   return 0;
 }
 
-/* After the points: the note on failed points, the map, the exit status. */
-static int finish(const sweep_args *a, const setae_sweep *s, int run_st, const char *run_err) {
+/* After the points: the note on failed points, the map, the exit status. Out of memory, the
+ * points finished are written all the same (marked partial), and the exit status is 3. */
+static int finish(const sweep_args *a, setae_sweep *s, int run_st, const char *run_err) {
   size_t done = setae_sweep_ndone(s), n = setae_sweep_npoints(s), failed = setae_sweep_nfailed(s);
+  char b[1024];
+  if (run_st == SETAE_ERR_IO) { /* the rows' scratch file beside the map */
+    fprintf(stderr, "setae sweep: %s: %s; no map written\n", ESC(b, a->out), run_err);
+    return EXIT_INPUT;
+  }
   if (run_st == SETAE_ERR_NOMEM) {
     cli_report("setae sweep", run_err);
-    return EXIT_SOLVER;
+    if (done == 0) return EXIT_SOLVER;
+    int code = write_outputs(a, s);
+    if (!code)
+      fprintf(stderr, "setae sweep: %s holds the %zu of %zu points finished (marked partial)\n",
+              ESC(b, a->out), done, n);
+    return code ? code : EXIT_SOLVER;
   }
   if (done == 0) {
     fprintf(stderr, "setae sweep: interrupted before any point finished; no map written\n");
@@ -477,7 +512,6 @@ static int finish(const sweep_args *a, const setae_sweep *s, int run_st, const c
             "map)\n",
             failed, done);
   if (done < n) {
-    char b[1024];
     fprintf(stderr, "setae sweep: interrupted: %s holds %zu of %zu points (marked partial)\n",
             ESC(b, a->out), done, n);
     return EXIT_INTERRUPTED;
@@ -626,6 +660,18 @@ int cli_sweep(int argc, char **argv) {
   setae_sweep *s = NULL;
   if (!code) code = build(&a, &scene, &s, rank != 0);
   if (!code && rank == 0) code = preflight(&a);
+  if (!code && rank == 0) {
+    /* the rows go to a scratch file beside the map as they finish in grid order (memory holds
+     * only those ahead of an unfinished point) */
+    char err[1024];
+    int st = setae_sweep_spool(s, a.out, err, sizeof err);
+    if (st) {
+      char b[1024];
+      fprintf(stderr, "setae sweep: %s: %s\n", ESC(b, a.out),
+              st == SETAE_ERR_NOMEM ? "out of memory" : err);
+      code = st == SETAE_ERR_NOMEM ? EXIT_SOLVER : EXIT_INPUT;
+    }
+  }
 #ifdef SETAE_HAVE_MPI
   if (mpi) {
     /* every rank learns whether rank 0 goes on (its checks are the ones reported) */

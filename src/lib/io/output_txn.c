@@ -16,6 +16,7 @@
 #include "setae/error.h"
 #include "setae/io.h"
 #include "io/output_hooks.h"
+#include "io/output_signals.h"
 #include "util/grow.h"
 
 typedef struct {
@@ -73,6 +74,9 @@ static void block_guarded(sigset_t *old) {
 }
 
 static void restore_mask(const sigset_t *old) { pthread_sigmask(SIG_SETMASK, old, NULL); }
+
+void setae_output_block_signals(sigset_t *old) { block_guarded(old); }
+void setae_output_restore_signals(const sigset_t *old) { restore_mask(old); }
 
 /* Async-signal-safe: kills and reaps the children, removes every temporary file. */
 static void cleanup_all(void) {

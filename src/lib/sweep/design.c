@@ -131,6 +131,8 @@ void setae_sweep_free(setae_sweep **sp) {
     for (size_t i = 0; i < s->npoints; i++)
       setae_sweep_row_free(s->rows[i]);
   free(s->rows);
+  free(s->state);
+  if (s->spool) fclose(s->spool);
   for (size_t k = 0; k < s->nschemas; k++)
     free(s->schemas[k].keys);
   free(s->schemas);
@@ -262,12 +264,21 @@ int setae_sweep_prepare(setae_sweep *s, int force, char *err, size_t errlen) {
   }
   s->npoints = n;
   s->rows = calloc(n, sizeof *s->rows);
-  if (!s->rows) return SETAE_ERR_NOMEM;
+  s->state = calloc(n, 1);
+  if (!s->rows || !s->state) {
+    free(s->rows);
+    free(s->state);
+    s->rows = NULL;
+    s->state = NULL;
+    return SETAE_ERR_NOMEM;
+  }
   if (s->lhs) {
     setae_numerics_init();
     int st = build_lhs(s);
     if (st) {
       free(s->rows);
+      free(s->state);
+      s->state = NULL;
       s->rows = NULL;
       free(s->design);
       s->design = NULL;

@@ -76,16 +76,18 @@ static int build_columns(const setae_sweep *s, columns *c) {
   c->ncols = 0;
   c->nmap = s->nschemas;
   if (!c->cols || !c->map) return SETAE_ERR_NOMEM;
-  /* schemas in the order of their first row in grid order */
-  char *seen = calloc(s->nschemas ? s->nschemas : 1, 1);
-  if (!seen) return SETAE_ERR_NOMEM;
-  for (size_t i = 0; i < s->npoints; i++) {
-    const sweep_row *r = s->rows[i];
-    if (!r || r->schema == SIZE_MAX || seen[r->schema]) continue;
-    seen[r->schema] = 1;
-    merge_schema(c, &s->schemas[r->schema]);
+  /* schemas in the order of their first row in grid order (each knows its first point) */
+  size_t *order = malloc((s->nschemas ? s->nschemas : 1) * sizeof *order);
+  if (!order) return SETAE_ERR_NOMEM;
+  for (size_t k = 0; k < s->nschemas; k++) {
+    size_t j = k;
+    for (; j > 0 && s->schemas[order[j - 1]].first > s->schemas[k].first; j--)
+      order[j] = order[j - 1];
+    order[j] = k;
   }
-  free(seen);
+  for (size_t k = 0; k < s->nschemas; k++)
+    merge_schema(c, &s->schemas[order[k]]);
+  free(order);
   for (size_t k = 0; k < s->nschemas; k++) {
     const sweep_schema *sc = &s->schemas[k];
     c->map[k] = malloc((sc->nkeys ? sc->nkeys : 1) * sizeof **c->map);
@@ -95,6 +97,45 @@ static int build_columns(const setae_sweep *s, columns *c) {
       c->map[k][j] = col_find(c, key);
   }
   return SETAE_OK;
+}
+
+typedef struct {
+  FILE *f;
+  const columns *c;
+  const char **cell;
+} map_rows;
+
+/* One row of the map (a setae_sweep_foreach callback). */
+static int put_row(void *ctx, const setae_sweep *s, size_t i) {
+  const map_rows *m = ctx;
+  FILE *f = m->f;
+  const columns *c = m->c;
+  const char **cell = m->cell;
+  const sweep_row *r = s->rows[i];
+  double x[SETAE_SWEEP_KEYS_MAX];
+  setae_sweep_point(s, i, x);
+  for (size_t k = 0; k < s->nkeys; k++) {
+    char b[40];
+    setae_sweep_format_number(b, sizeof b, x[k]);
+    fputs(b, f);
+    fputc(',', f);
+  }
+  put_field(f, r->status);
+  fputc(',', f);
+  put_field(f, r->message);
+  for (size_t j = 0; j < c->ncols; j++)
+    cell[j] = NULL;
+  if (r->schema != SIZE_MAX) {
+    const char *v = r->values;
+    for (size_t j = 0; j < r->nvalues; j++, v += strlen(v) + 1)
+      cell[c->map[r->schema][j]] = v;
+  }
+  for (size_t j = 0; j < c->ncols; j++) {
+    fputc(',', f);
+    if (cell[j]) put_field(f, cell[j]);
+  }
+  fputc('\n', f);
+  return 0;
 }
 
 static int write_map(FILE *f, const void *ctx, char *err, size_t errlen) {
@@ -121,35 +162,16 @@ static int write_map(FILE *f, const void *ctx, char *err, size_t errlen) {
     put_field(f, c.cols[j]);
   }
   fputc('\n', f);
-  double x[SETAE_SWEEP_KEYS_MAX];
-  for (size_t i = 0; i < s->npoints; i++) {
-    const sweep_row *r = s->rows[i];
-    if (!r) continue;
-    setae_sweep_point(s, i, x);
-    for (size_t k = 0; k < s->nkeys; k++) {
-      char b[40];
-      setae_sweep_format_number(b, sizeof b, x[k]);
-      fputs(b, f);
-      fputc(',', f);
-    }
-    put_field(f, r->status);
-    fputc(',', f);
-    put_field(f, r->message);
-    for (size_t j = 0; j < c.ncols; j++)
-      cell[j] = NULL;
-    if (r->schema != SIZE_MAX) {
-      const char *v = r->values;
-      for (size_t j = 0; j < r->nvalues; j++, v += strlen(v) + 1)
-        cell[c.map[r->schema][j]] = v;
-    }
-    for (size_t j = 0; j < c.ncols; j++) {
-      fputc(',', f);
-      if (cell[j]) put_field(f, cell[j]);
-    }
-    fputc('\n', f);
+  map_rows mr = {f, &c, cell};
+  if (setae_sweep_foreach((setae_sweep *)s, put_row, &mr) != SETAE_OK) {
+    free(cell);
+    columns_free(&c);
+    if (err && errlen) snprintf(err, errlen, "cannot read the rows back from their scratch file");
+    return SETAE_ERR_IO;
   }
   if (s->ndone < s->npoints)
-    fprintf(f, "# partial: %zu of %zu points finished (stopped)\n", s->ndone, s->npoints);
+    fprintf(f, "# partial: %zu of %zu points finished (stopped%s)\n", s->ndone, s->npoints,
+            s->out_of_memory ? ": out of memory" : "");
   free(cell);
   columns_free(&c);
   return SETAE_OK;

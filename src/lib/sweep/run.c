@@ -1,19 +1,24 @@
 /* run.c: one point of a sweep (a fresh scene copy, one run, its summary as a row), the rows'
  * store, and the threaded runner with dynamic scheduling (setae/sweep.h). */
 #define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <fcntl.h>
 #include <math.h>
+#include <signal.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
+#include "io/output_signals.h"
 #include "scene/scene_impl.h"
 #include "setae/discrete.h"
 #include "setae/error.h"
 #include "setae/fit.h"
 #include "setae/solver.h"
 #include "sweep/sweep_impl.h"
+#include "util/fault.h"
 #include "util/numerics.h"
 
 const char *setae_sweep_status_name(int status) {
@@ -192,26 +197,147 @@ void setae_sweep_row_free(sweep_row *r) {
 }
 
 static char *dup_n(const char *p, size_t n) {
-  char *q = malloc(n ? n : 1);
+  char *q = setae_malloc(n ? n : 1);
   if (q && n) memcpy(q, p, n);
   return q;
 }
 
 /* The schema of the key sequence keys[0..len) (found or added), or SIZE_MAX when out of memory. */
-static size_t find_schema(setae_sweep *s, const char *keys, size_t len, size_t nkeys) {
+static size_t find_schema(setae_sweep *s, size_t i, const char *keys, size_t len,
+                          size_t nkeys) {
   for (size_t k = 0; k < s->nschemas; k++)
-    if (s->schemas[k].len == len && !memcmp(s->schemas[k].keys, keys, len)) return k;
+    if (s->schemas[k].len == len && !memcmp(s->schemas[k].keys, keys, len)) {
+      if (i < s->schemas[k].first) s->schemas[k].first = i;
+      return k;
+    }
   if (s->nschemas == s->cap_schemas) {
     size_t c = s->cap_schemas ? 2 * s->cap_schemas : 4;
-    sweep_schema *q = realloc(s->schemas, c * sizeof *q);
+    sweep_schema *q = setae_realloc(s->schemas, c * sizeof *q);
     if (!q) return SIZE_MAX;
     s->schemas = q;
     s->cap_schemas = c;
   }
   char *kc = dup_n(keys, len);
   if (!kc) return SIZE_MAX;
-  s->schemas[s->nschemas] = (sweep_schema){kc, len, nkeys};
+  s->schemas[s->nschemas] = (sweep_schema){kc, len, nkeys, i};
   return s->nschemas++;
+}
+
+/* ---- the spool: rows written out in grid order as soon as their predecessors are, and then
+ * freed, so the rows held in memory are only those that finished ahead of an earlier point (a
+ * reorder buffer). A record: the point, the schema (SIZE_MAX: none), the byte count, then the
+ * status, the message and the values, each NUL-terminated. ---- */
+
+static size_t row_bytes(const sweep_row *r) {
+  size_t n = strlen(r->status) + 1 + strlen(r->message) + 1;
+  const char *v = r->values;
+  for (size_t j = 0; j < r->nvalues; j++) {
+    size_t c = strlen(v) + 1;
+    n += c;
+    v += c;
+  }
+  return n;
+}
+
+static int spool_put(FILE *f, size_t i, const sweep_row *r) {
+  size_t head[3] = {i, r->schema, row_bytes(r)};
+  size_t a = strlen(r->status) + 1, b = strlen(r->message) + 1, c = head[2] - a - b;
+  return fwrite(head, sizeof head, 1, f) == 1 && fwrite(r->status, 1, a, f) == a &&
+                 fwrite(r->message, 1, b, f) == b && (c == 0 || fwrite(r->values, 1, c, f) == c)
+             ? 0
+             : -1;
+}
+
+/* Writes the held rows that follow the spooled ones without a gap (the caller holds the lock). */
+static void spool_drain(setae_sweep *s) {
+  if (!s->spool || s->spool_errno) return;
+  while (s->next_spool < s->npoints && s->state[s->next_spool] == POINT_HELD) {
+    size_t i = s->next_spool;
+    errno = 0;
+    if (spool_put(s->spool, i, s->rows[i]) != 0) {
+      s->spool_errno = errno ? errno : EIO;
+      atomic_store(&s->stop, 1);
+      return;
+    }
+    setae_sweep_row_free(s->rows[i]);
+    s->rows[i] = NULL;
+    s->state[i] = POINT_SPOOLED;
+    s->next_spool++;
+  }
+}
+
+int setae_sweep_spool(setae_sweep *s, const char *beside, char *err, size_t errlen) {
+  if (!s || !s->prepared || !beside || s->spool) return SETAE_ERR_INVALID;
+  const char *slash = strrchr(beside, '/');
+  size_t dl = slash ? (size_t)(slash - beside) + 1 : 0;
+  char *name = malloc(dl + 32);
+  if (!name) return SETAE_ERR_NOMEM;
+  memcpy(name, beside, dl);
+  memcpy(name + dl, ".setae-spool-XXXXXX", 20);
+  /* the name exists only between mkstemp and unlink, with the signals that would end the
+   * program blocked: nothing is left whatever happens */
+  sigset_t m;
+  setae_output_block_signals(&m);
+  int fd = mkstemp(name);
+  int e = errno;
+  if (fd >= 0) unlink(name);
+  setae_output_restore_signals(&m);
+  free(name);
+  FILE *f = fd >= 0 ? fdopen(fd, "w+b") : NULL;
+  if (!f) {
+    if (fd >= 0) {
+      e = errno;
+      close(fd);
+    }
+    if (err && errlen) snprintf(err, errlen, "cannot create a scratch file for the rows: %s", strerror(e));
+    return SETAE_ERR_IO;
+  }
+  pthread_mutex_lock(&s->lock);
+  s->spool = f;
+  spool_drain(s);
+  pthread_mutex_unlock(&s->lock);
+  return SETAE_OK;
+}
+
+int setae_sweep_foreach(setae_sweep *s, setae_sweep_row_fn fn, void *ctx) {
+  if (!s || !s->prepared || !fn) return SETAE_ERR_INVALID;
+  int st = SETAE_OK;
+  if (s->spool && (fflush(s->spool) != 0 || fseek(s->spool, 0, SEEK_SET) != 0)) st = SETAE_ERR_IO;
+  for (size_t i = 0; i < s->npoints && !st; i++) {
+    if (s->state[i] == POINT_HELD) {
+      st = fn(ctx, s, i);
+      continue;
+    }
+    if (s->state[i] != POINT_SPOOLED) continue;
+    size_t head[3];
+    sweep_row *r = calloc(1, sizeof *r);
+    char *bytes = NULL;
+    if (!r) {
+      st = SETAE_ERR_NOMEM;
+      break;
+    }
+    if (fread(head, sizeof head, 1, s->spool) != 1 || head[0] != i || head[2] < 2 ||
+        !(bytes = malloc(head[2])) || fread(bytes, 1, head[2], s->spool) != head[2] ||
+        bytes[head[2] - 1] != 0) {
+      st = bytes || head[0] != i ? SETAE_ERR_IO : SETAE_ERR_NOMEM;
+      free(bytes);
+      free(r);
+      break;
+    }
+    /* the status, message and values in one block: the row's strings point into it */
+    r->status = bytes;
+    r->message = bytes + strlen(bytes) + 1;
+    r->values = r->message + strlen(r->message) + 1;
+    r->schema = head[1];
+    r->nvalues = head[1] == SIZE_MAX ? 0 : s->schemas[head[1]].nkeys;
+    s->rows[i] = r;
+    st = fn(ctx, s, i);
+    s->rows[i] = NULL;
+    free(bytes);
+    free(r);
+  }
+  if (s->spool) fseek(s->spool, 0, SEEK_END);
+  return st;
 }
 
 /* Stores the serialized row as point i's (the caller holds the lock or is the only thread). */
@@ -234,8 +360,9 @@ static int store_locked(setae_sweep *s, size_t i, const char *buf, size_t len) {
     ncell++;
     q += a + c;
   }
-  sweep_row *r = calloc(1, sizeof *r);
-  char *keys = ncell ? malloc(klen) : NULL;
+  if (s->state[i] == POINT_SPOOLED) return SETAE_ERR_STATE; /* written already */
+  sweep_row *r = setae_calloc(1, sizeof *r);
+  char *keys = ncell ? setae_malloc(klen) : NULL;
   if (!r || (ncell && !keys)) {
     free(r);
     free(keys);
@@ -243,7 +370,7 @@ static int store_locked(setae_sweep *s, size_t i, const char *buf, size_t len) {
   }
   r->status = dup_n(status, strlen(status) + 1);
   r->message = dup_n(message, strlen(message) + 1);
-  r->values = ncell ? malloc(vlen) : NULL;
+  r->values = ncell ? setae_malloc(vlen) : NULL;
   r->nvalues = ncell;
   r->schema = SIZE_MAX;
   if (!r->status || !r->message || (ncell && !r->values)) {
@@ -261,7 +388,7 @@ static int store_locked(setae_sweep *s, size_t i, const char *buf, size_t len) {
     q += a + c;
   }
   if (ncell) {
-    r->schema = find_schema(s, keys, klen, ncell);
+    r->schema = find_schema(s, i, keys, klen, ncell);
     free(keys);
     if (r->schema == SIZE_MAX) {
       setae_sweep_row_free(r);
@@ -275,8 +402,10 @@ static int store_locked(setae_sweep *s, size_t i, const char *buf, size_t len) {
     setae_sweep_row_free(s->rows[i]);
   }
   s->rows[i] = r;
+  s->state[i] = POINT_HELD;
   s->ndone++;
   s->nfailed += (size_t)failed;
+  spool_drain(s);
   return SETAE_OK;
 }
 
@@ -304,7 +433,7 @@ static void *worker(void *arg) {
     size_t i = atomic_fetch_add(&R->next, 1);
     if (i >= s->npoints) break;
     pthread_mutex_lock(&s->lock);
-    int done = s->rows[i] != NULL;
+    int done = s->state[i] != POINT_NONE;
     pthread_mutex_unlock(&s->lock);
     if (done) continue;
     char *buf = NULL;
@@ -312,6 +441,7 @@ static void *worker(void *arg) {
     int st = setae_sweep_run_point(s, i, &buf, &len);
     pthread_mutex_lock(&s->lock);
     if (!st) st = store_locked(s, i, buf, len);
+    if (st) s->out_of_memory = 1;
     if (!st && s->progress) s->progress(s->progress_ctx, s->ndone, s->nfailed, s->npoints);
     pthread_mutex_unlock(&s->lock);
     free(buf);
@@ -361,16 +491,27 @@ int setae_sweep_run(setae_sweep *s, char *err, size_t errlen) {
   } else {
     pthread_t *th = malloc(nt * sizeof *th);
     unsigned started = 0;
+    /* the workers leave the signals that end the program to this thread (setae/io.h) */
+    sigset_t m;
+    setae_output_block_signals(&m);
     if (th)
       for (; started < nt; started++)
         if (pthread_create(&th[started], NULL, worker, &R) != 0) break;
+    setae_output_restore_signals(&m);
     if (started == 0) worker(&R); /* no thread could start: run on this one */
     for (unsigned k = 0; k < started; k++)
       pthread_join(th[k], NULL);
     free(th);
   }
+  if (s->spool_errno) {
+    if (err && errlen)
+      snprintf(err, errlen, "cannot write the rows' scratch file: %s", strerror(s->spool_errno));
+    return SETAE_ERR_IO;
+  }
   if (atomic_load(&R.nomem)) {
-    if (err && errlen) snprintf(err, errlen, "out of memory storing a point's row");
+    if (err && errlen)
+      snprintf(err, errlen, "out of memory storing a point's row (%zu of %zu points finished)",
+               s->ndone, s->npoints);
     return SETAE_ERR_NOMEM;
   }
   if (s->ndone < s->npoints) {
@@ -386,16 +527,20 @@ int setae_sweep_run(setae_sweep *s, char *err, size_t errlen) {
 size_t setae_sweep_ndone(const setae_sweep *s) { return s ? s->ndone : 0; }
 size_t setae_sweep_nfailed(const setae_sweep *s) { return s ? s->nfailed : 0; }
 int setae_sweep_point_done(const setae_sweep *s, size_t i) {
+  return s && s->prepared && i < s->npoints && s->state[i] != POINT_NONE;
+}
+/* a row in memory: held, or a spooled one read back for setae_sweep_foreach */
+static int row_here(const setae_sweep *s, size_t i) {
   return s && s->prepared && i < s->npoints && s->rows[i] != NULL;
 }
 const char *setae_sweep_status(const setae_sweep *s, size_t i) {
-  return setae_sweep_point_done(s, i) ? s->rows[i]->status : NULL;
+  return row_here(s, i) ? s->rows[i]->status : NULL;
 }
 const char *setae_sweep_message(const setae_sweep *s, size_t i) {
-  return setae_sweep_point_done(s, i) ? s->rows[i]->message : NULL;
+  return row_here(s, i) ? s->rows[i]->message : NULL;
 }
 const char *setae_sweep_cell(const setae_sweep *s, size_t i, const char *key) {
-  if (!setae_sweep_point_done(s, i) || !key) return NULL;
+  if (!row_here(s, i) || !key) return NULL;
   const sweep_row *r = s->rows[i];
   if (r->schema == SIZE_MAX) return NULL;
   const char *k = s->schemas[r->schema].keys, *v = r->values;

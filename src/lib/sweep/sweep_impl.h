@@ -12,6 +12,7 @@ typedef struct {
   char *keys;   /* the keys, each NUL-terminated, one after another */
   size_t len;   /* bytes of keys */
   size_t nkeys;
+  size_t first; /* the first point (in grid order) whose row has it */
 } sweep_schema;
 
 /* One finished point. */
@@ -34,7 +35,12 @@ struct setae_sweep {
   int prepared;
   size_t npoints;
   double *design; /* LHS: npoints x nkeys values; NULL for a grid (computed from the index) */
-  sweep_row **rows; /* npoints entries, NULL until the point is finished */
+  sweep_row **rows; /* npoints entries, NULL until the point is finished (or once spooled) */
+  unsigned char *state; /* npoints entries: POINT_NONE, POINT_HELD (in rows) or POINT_SPOOLED */
+  FILE *spool;          /* the rows written in grid order (setae_sweep_spool), or NULL */
+  size_t next_spool;    /* the first point not yet spooled */
+  int spool_errno;      /* a failed write to the spool (the sweep stops) */
+  int out_of_memory;    /* a row could not be stored (the sweep stops) */
   sweep_schema *schemas;
   size_t nschemas, cap_schemas;
   size_t ndone, nfailed;
@@ -44,6 +50,8 @@ struct setae_sweep {
   atomic_int stop;
   pthread_mutex_t lock;
 };
+
+enum { POINT_NONE = 0, POINT_HELD = 1, POINT_SPOOLED = 2 };
 
 /* %.15g if it reads back as v, else %.17g (both exact), "nan" for NaN (outlen >= 32). */
 void setae_sweep_format_number(char *out, size_t outlen, double v);
