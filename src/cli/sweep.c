@@ -52,10 +52,15 @@ static const char *usage_sweep =
     "SIGINT stops the sweep: the points running finish, and the map holds the points finished,\n"
     "with a last line '# partial: K of N points finished (stopped)' (no file when none\n"
     "finished); exit status 130. A second SIGINT ends the program at once (the map is then not\n"
-    "written). Built with -DSETAE_MPI=ON, 'mpirun -n K setae sweep ...' hands the points out to\n"
-    "ranks 1..K-1 and rank 0 writes the map; without mpirun it runs here, with a note.\n"
-    "Exit status 0 when the map was written (failed points included), 2 for bad input, 130\n"
-    "when interrupted.\n";
+    "written), as SIGINT or SIGTERM does while the map or the figure is written: no file is left.\n"
+    "The rows go, in grid order as they finish, to a scratch file beside the map (unlinked at\n"
+    "once), so memory holds only the rows ahead of an unfinished point; when a row cannot be\n"
+    "stored for lack of memory, the map holds the points finished, marked '(stopped: out of\n"
+    "memory)', and the exit status is 3. Built with -DSETAE_MPI=ON, 'mpirun -n K setae sweep\n"
+    "...' hands the points out to ranks 1..K-1 and rank 0 writes the map; without mpirun it\n"
+    "runs here, with a note.\n"
+    "Exit status 0 when the map was written (failed points included), 2 for bad input or an\n"
+    "output that cannot be written, 3 out of memory, 130 when interrupted.\n";
 
 typedef struct {
   const char *scene, *out, *plot;
