@@ -171,9 +171,14 @@ static int refine(fit_problem *p, double *Einf, double E[], double s[], size_t *
   if (setae_fault_fire(SETAE_FAULT_GSL) || gsl_multifit_nlinear_init(p0, &fdf, w) != GSL_SUCCESS) {
     st = SETAE_ERR_SOLVER;
   } else {
-    /* GSL_EMAXITER / GSL_ENOPROG still leave the best point found: judged by its RMS below */
-    (void)gsl_multifit_nlinear_driver(MAX_ITER, 1e-14, 1e-15, 1e-15, NULL, NULL, &info, w);
-    *iters += gsl_multifit_nlinear_niter(w);
+    /* GSL_EMAXITER still leaves the best point found: judged by its RMS below. The driver
+     * returns GSL_EMAXITER with info = GSL_ENOPROG when its first iteration found no step that
+     * lowers the cost (no progress from the start point): that iteration took no step and is not
+     * counted */
+    const int gs = gsl_multifit_nlinear_driver(MAX_ITER, 1e-14, 1e-15, 1e-15, NULL, NULL, &info, w);
+    size_t taken = gsl_multifit_nlinear_niter(w);
+    if (gs == GSL_EMAXITER && info == GSL_ENOPROG && taken > 0) taken--;
+    *iters += taken;
     const gsl_vector *xv = gsl_multifit_nlinear_position(w);
     double *E1 = setae_malloc(p->nt * sizeof *E1), *s1 = setae_malloc(p->nt * sizeof *s1);
     if (!E1 || !s1) {

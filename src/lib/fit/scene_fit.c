@@ -22,6 +22,20 @@
 
 static double opt_or(double v, double dflt) { return v > 0 ? v : dflt; }
 
+/* The stopping test that gsl_multifit_nlinear_driver reports in info on GSL_SUCCESS: 1, 2, 3, or
+ * GSL_ETOLX, GSL_ETOLG, GSL_ETOLF (that quantity reached machine precision first). */
+static const char *setae_fit_driver_info_name(int info) {
+  switch (info) {
+  case 1: return "small step";
+  case 2: return "small gradient";
+  case 3: return "small cost change";
+  case GSL_ETOLX: return "step at machine precision";
+  case GSL_ETOLG: return "gradient at machine precision";
+  case GSL_ETOLF: return "cost change at machine precision";
+  default: return "tolerance met";
+  }
+}
+
 #define FAILED_RESIDUAL 1e3 /* each residual of a failed run: cost n 1e6/2, far above any fit */
 
 const char *setae_fit_weights_name(setae_fit_weights w) {
@@ -561,7 +575,12 @@ int setae_fit_scenes(size_t nsets, const setae_fit_set sets[], size_t nvary,
     size_t max_iter = o.max_iter ? o.max_iter : 100;
     gs = gsl_multifit_nlinear_driver(max_iter, opt_or(o.xtol, 1e-10), opt_or(o.gtol, 1e-12),
                                      o.ftol > 0 ? o.ftol : 0.0, NULL, NULL, &info, w);
+    /* gsl_multifit_nlinear_driver returns GSL_EMAXITER with info = GSL_ENOPROG when its first
+     * iteration found no step that lowers the cost (16 trial steps rejected): no iteration was
+     * taken, whatever the limit */
+    const int noprog = gs == GSL_EMAXITER && info == GSL_ENOPROG;
     r->iterations = gsl_multifit_nlinear_niter(w);
+    if (noprog && r->iterations > 0) r->iterations--;
     r->converged = gs == GSL_SUCCESS;
     const gsl_vector *x = gsl_multifit_nlinear_position(w);
     for (size_t j = 0; j < nvary; j++) r->estimate[j] = exp(gsl_vector_get(x, j));
@@ -574,8 +593,16 @@ int setae_fit_scenes(size_t nsets, const setae_fit_set sets[], size_t nvary,
       int len;
       if (gs == GSL_SUCCESS)
         len = snprintf(r->message, sizeof r->message, "converged (%s) after %zu iterations",
-                       info == 1 ? "small step" : info == 2 ? "small gradient" : "small cost",
-                       r->iterations);
+                       setae_fit_driver_info_name(info), r->iterations);
+      else if (noprog)
+        len = snprintf(r->message, sizeof r->message,
+                       "not converged: no progress from the start point (GSL_ENOPROG: no trial "
+                       "step lowered the cost; the start is a minimum, or the cost is flat or "
+                       "noisy there)");
+      else if (gs == GSL_EMAXITER)
+        len = snprintf(r->message, sizeof r->message,
+                       "not converged: the limit of %zu iterations was reached (GSL_EMAXITER)",
+                       max_iter);
       else
         len = snprintf(r->message, sizeof r->message, "not converged after %zu iterations: %s",
                        r->iterations, gsl_strerror(gs));
