@@ -102,10 +102,12 @@ typedef enum {
 typedef enum {
   SETAE_VERDICT_HOLDS = 0,         /* predicted error <= 1 % */
   SETAE_VERDICT_ROUGH = 1,         /* <= 10 % */
-  SETAE_VERDICT_DOES_NOT_APPLY = 2 /* > 10 %, or outside the formula's statement */
+  SETAE_VERDICT_DOES_NOT_APPLY = 2, /* > 10 %, or outside the formula's statement */
+  SETAE_VERDICT_UNVERIFIED = 3     /* the converged answer is not confirmed: its convergence
+                                    * check failed or moved it too far, or it has no value */
 } setae_verdict;
 
-/* Static name: "holds", "rough", "does not apply". */
+/* Static name: "holds", "rough", "does not apply", "unverified". */
 const char *setae_verdict_name(setae_verdict v);
 
 /* The parameters the formulas and the criterion need (times, lengths, forces in the scene's
@@ -150,6 +152,17 @@ double setae_formulas_eq61_F(const setae_material *m, double D);
  * the verdict is "does not apply" whatever the error. */
 setae_verdict setae_formulas_judge(setae_formula_id id, const setae_formulas_params *p,
                                    double *predicted, const char **reason);
+
+/* The verdict of a printed row, from the criterion's verdict `predicted` (setae_formulas_judge),
+ * the measured difference rel_diff from the converged answer and the convergence check
+ * (convergence; checked = 0 when no check was asked for). Never better than the measured class
+ * (rel_diff <= 1e-2 holds, <= 1e-1 rough, else does not apply) nor than the prediction; a
+ * predicted "does not apply" stays. "unverified" when the converged answer has no value, or a
+ * check was asked for and failed (convergence NaN) or moved the answer by more than a tenth of
+ * max(rel_diff, 1e-2). *reason (if not NULL) is set to a static string when the measurement
+ * decides, and left alone otherwise. */
+setae_verdict setae_formulas_verdict(setae_verdict predicted, double rel_diff, double convergence,
+                                     int checked, const char **reason);
 
 /* Static strings of a formula: its equation label ("61", "69", ..., "E8", "2:5"), the quantity
  * ("t_inc - t_m"), and its unit ("time", "length", "force", "1"). */

@@ -16,6 +16,7 @@ const char *setae_verdict_name(setae_verdict v) {
   switch (v) {
   case SETAE_VERDICT_HOLDS: return "holds";
   case SETAE_VERDICT_ROUGH: return "rough";
+  case SETAE_VERDICT_UNVERIFIED: return "unverified";
   default: return "does not apply";
   }
 }
@@ -359,4 +360,36 @@ setae_verdict setae_formulas_judge(setae_formula_id id, const setae_formulas_par
   if (!gate && v != SETAE_VERDICT_HOLDS) why = e_dw > e_mu ? R_DWELL : R_REGIME;
   if (reason) *reason = why;
   return v;
+}
+
+static setae_verdict class_of(double e) {
+  return e <= 1e-2 ? SETAE_VERDICT_HOLDS : e <= 1e-1 ? SETAE_VERDICT_ROUGH : SETAE_VERDICT_DOES_NOT_APPLY;
+}
+
+setae_verdict setae_formulas_verdict(setae_verdict predicted, double rel_diff, double convergence,
+                                     int checked, const char **reason) {
+  if (predicted == SETAE_VERDICT_DOES_NOT_APPLY) return predicted;
+  if (!(rel_diff >= 0 && rel_diff < INFINITY)) {
+    if (reason) *reason = "no converged value to compare the formula with";
+    return SETAE_VERDICT_UNVERIFIED;
+  }
+  if (checked && isnan(convergence)) {
+    if (reason)
+      *reason = "the convergence check failed, so the converged answer is not confirmed";
+    return SETAE_VERDICT_UNVERIFIED;
+  }
+  if (checked && !(convergence <= 0.1 * fmax(rel_diff, 1e-2))) {
+    if (reason)
+      *reason = "the converged answer is not converged: rtol and rtol_check differ by more than "
+                "a tenth of max(rel_diff, 1e-2)";
+    return SETAE_VERDICT_UNVERIFIED;
+  }
+  const setae_verdict vm = class_of(rel_diff);
+  if (vm > predicted) {
+    if (reason)
+      *reason = "the measured difference from the converged answer is larger than the "
+                "criterion predicts";
+    return vm;
+  }
+  return predicted;
 }

@@ -290,6 +290,9 @@ int setae_formulas_run(setae_formulas *f) {
     r->rel_diff = fabs(r->value - r->converged) / sc;
     r->convergence = have_ck ? fabs(r->converged - r->check) / scale_of(ids[k], p, r->check) : NAN;
     r->verdict = setae_formulas_judge(ids[k], p, &r->predicted, &r->reason);
+    /* the verdict also follows the measurement: the difference and the convergence check */
+    r->verdict = setae_formulas_verdict(r->verdict, r->rel_diff, r->convergence,
+                                        f->rtol_check > 0, &r->reason);
   }
   return SETAE_OK;
 }
