@@ -155,7 +155,11 @@ int main(void) {
     setae_scene_free(&sc);
     setae_scene *s1 = shr_scene(5, V, 0, 2e-9, NAN), *s0 = shr_scene(5, V, -1, 0, NAN);
     setae_solver *v1 = NULL, *v0 = NULL;
-    CHECK(run(s1, &v1) == SETAE_OK && run(s0, &v0) == SETAE_OK);
+    /* issue 18: at the threshold the least force found is the kink at t_inc, Q = +Q_m, not the
+     * tension just before detachment: a pull-off of the wrong sign, refused */
+    const int st1 = run(s1, &v1);
+    CHECK(st1 == SETAE_ERR_SOLVER && strstr(setae_solver_message(v1), "not a tension") != NULL);
+    CHECK(run(s0, &v0) == SETAE_OK);
     const setae_summary *S1 = setae_solver_summary(v1), *S0 = setae_solver_summary(v0);
     if (S1 && S0) {
       printf("p_c 2e-9: t_end %.10g (law none %.10g)\n", S1->t_end, S0->t_end);

@@ -825,6 +825,88 @@ static void pass_free(pass_t *P) {
  * factorization; the audit's 60-term scene (3841 unknowns) took more than 20 s. */
 #define SETAE_DENSE_MAX 500
 
+/* The digits the double-precision model keeps (issue 18, item 5; validation/README.md). The
+ * contact's geometry and memory are differences of numbers of the size of the displacement scale
+ * D (m->delta_scale: the largest |delta0| of a displacement protocol, sqrt(Q_max/(pi k_inf R))
+ * under force control): the edge elongation s/(2R) - delta0, the pressure delta0 - v/(2R) +
+ * sum g_i (X_i - E_i), and the force pi k_inf (s delta0 - s^2/(4R) + sum M_i). Each carries an
+ * absolute rounding error of ~DBL_EPSILON D, while the answer lives on the law's own length:
+ * dl_max (slp), p_c/k_inf (pc, schapery), or for law none the retraction lag V sum g_i tau_i.
+ * The pull-off force then has a relative error of about DBL_EPSILON D / L (measured: 0.05 to 0.8
+ * times that on winkler_slp from D/L = 1.5e9 to 1.5e15; the sign is lost at 1.5e17), so a run is
+ * refused where DBL_EPSILON D / L > rtol, the digits asked for. On the absolute clock (every
+ * unloading but the closed-form one, which counts t - t_m exactly) delta0 also carries
+ * DBL_EPSILON t_m r, r = D/t_scale the unloading rate, refused in the same way. */
+static int digits_check(pass_t *P) {
+  const setae_model *m = &P->m;
+  const setae_scene *sc = P->sv->scene;
+  const double rtol = P->sv->rtol, D = m->delta_scale;
+  double L = NAN;
+  const char *what = NULL, *key = NULL;
+  char lbuf[96];
+  /* the retraction lag V sum g_i tau_i: the viscous part of the pressure under steady
+   * unloading, on which a slow pull-off happens whatever the law (and law none detaches) */
+  const double rate = m->shr ? m->V : D / m->t_scale;
+  double lag = 0;
+  for (size_t i = 0; i < m->n; i++) lag += m->g[i] * m->tau[i];
+  lag *= rate;
+  if (m->law == SETAE_ADHESION_SLP && m->dl_max > 0) {
+    L = m->dl_max;
+    what = "max(dl_max, the retraction lag V sum g_i tau_i)";
+    key = "dl_max";
+  } else if (m->law == SETAE_ADHESION_PC || m->law == SETAE_ADHESION_SCHAPERY) {
+    L = m->pc;
+    what = "max(p_c/k_inf, the retraction lag V sum g_i tau_i)";
+    key = "p_c";
+  } else {
+    L = 0;
+    what = "the retraction lag V sum g_i tau_i";
+    key = "V";
+  }
+  if (!(L >= lag)) L = lag;
+  if (!(L > 0) || !what) return SETAE_OK; /* no length of its own: every answer is on D's scale */
+  const double lim = rtol / DBL_EPSILON; /* the largest D/L (or t_m r/L) kept to rtol */
+  snprintf(lbuf, sizeof lbuf, "%s = %.3g", what, L);
+  if (m->law == SETAE_ADHESION_SCHAPERY) {
+    /* Schapery's G = p_c^2 compares squares: DBL_EPSILON (D/L)^2, and the receding edge is lost
+     * altogether (a positive pull-off at the kink) from D/L = 1.4e4 to 4e4 whatever rtol
+     * (measured on schapery_winkler at p_c/k_inf = 0.05 and 0.5): the bound is never looser than
+     * DBL_EPSILON (D/L)^2 <= 1e-9, D/L <= 2.1e3 */
+    const double lim2 = sqrt(fmin(rtol, 1e-9) / DBL_EPSILON);
+    if (!(D / L <= lim2)) {
+      snprintf(P->sv->msg, sizeof P->sv->msg,
+               "the displacement scale D = %.3g is %.3g times %s: Schapery's criterion G = p_c^2 "
+               "compares squared pressures of size (k_inf D)^2, which keep only DBL_EPSILON "
+               "(D/L)^2 = %.3g of p_c^2, above min(rtol, 1e-9) = %.3g (the bound: D/L <= "
+               "sqrt(min(rtol, 1e-9)/DBL_EPSILON) = %.3g, D <= %.3g): reduce %s or enlarge p_c",
+               D, D / L, lbuf, DBL_EPSILON * (D / L) * (D / L), fmin(rtol, 1e-9), lim2, lim2 * L,
+               m->force ? "Q_max" : "delta_max");
+      return SETAE_ERR_UNSUPPORTED;
+    }
+  }
+  if (!(D / L <= lim)) {
+    snprintf(P->sv->msg, sizeof P->sv->msg,
+             "the displacement scale D = %.3g is %.3g times %s: delta0 - a^2/(2R), the pressure "
+             "and the force moments are differences of numbers of size D, which keep only "
+             "DBL_EPSILON D/L = %.3g of the pull-off's scale, above rtol = %.3g (the bound: D/L <= "
+             "rtol/DBL_EPSILON = %.3g, D <= %.3g): reduce %s, enlarge %s, or loosen rtol",
+             D, D / L, lbuf, DBL_EPSILON * D / L, rtol, lim, lim * L,
+             m->force ? "Q_max" : "delta_max", key);
+    return SETAE_ERR_UNSUPPORTED;
+  }
+  const double tu = setae_protocol_t_unload(sc->protocol), r = D / m->t_scale;
+  if (!m->cf && isfinite(tu) && tu > 0 && r > 0 && !(tu * r / L <= lim)) {
+    snprintf(P->sv->msg, sizeof P->sv->msg,
+             "the unloading starts at t_unload = %.3g, where the absolute clock resolves time to "
+             "DBL_EPSILON t_unload and delta0 (rate %.3g) to %.3g, which is %.3g of %s, above "
+             "rtol = %.3g (the bound: t_unload <= rtol L/(DBL_EPSILON rate) = %.3g): shorten the "
+             "hold, or loosen rtol",
+             tu, r, DBL_EPSILON * tu * r, DBL_EPSILON * tu * r / L, lbuf, rtol, lim * L / r);
+    return SETAE_ERR_UNSUPPORTED;
+  }
+  return SETAE_OK;
+}
+
 /* Step 1: the model, the SUNDIALS context, the vectors and the IDA memory. Every constructor is
  * checked for NULL before its result is passed on; the ALLOC fault site reaches them all. */
 static int pass_open(pass_t *P) {
@@ -861,6 +943,7 @@ static int pass_open(pass_t *P) {
              P->m.pc * P->m.k_inf, P->m.k_inf * P->m.delta_scale);
     return SETAE_ERR_UNSUPPORTED;
   }
+  if ((st = digits_check(P))) return st; /* refused before anything is allocated */
   if (setae_fault_fire(SETAE_FAULT_ALLOC) || SUNContext_Create(NULL, &P->ctx)) {
     P->ctx = NULL;
     return SETAE_ERR_NOMEM;
@@ -1909,6 +1992,15 @@ static int check_finite(setae_solver *sv) {
                groups[g].name, groups[g].v[0], groups[g].v[1], groups[g].v[2], groups[g].v[3]);
       return SETAE_ERR_SOLVER;
     }
+  }
+  /* an adhesive law pulls: the least force of a run that detached is a tension (the contact
+   * ends at Q = 0 after a tensile edge), so a positive pull-off is a lost sign, never a result */
+  if (S->detached && sv->scene->adhesion != SETAE_ADHESION_NONE && S->Q_pulloff > 0) {
+    snprintf(sv->msg, sizeof sv->msg,
+             "the pull-off force Q_pulloff = %.3g is not a tension: the adhesive contact lost "
+             "its sign (at t = %.10g)",
+             S->Q_pulloff, S->t_pulloff);
+    return SETAE_ERR_SOLVER;
   }
   if (!isnan(S->t_m) && !(S->a_m > 0)) { /* unloading started from a contact */
     snprintf(sv->msg, sizeof sv->msg, "no contact at the start of unloading (a_m = %g)", S->a_m);
