@@ -107,6 +107,10 @@ typedef struct {
   long steps, residual_evals, nonlin_iters, err_test_fails, nonlin_conv_fails;
   long root_evals, restarts, lin_solves, krylov_iters, products;
   size_t unknowns;
+  /* fast Prony terms merged into the relaxed modulus (issue 18; README "Numerics of the discrete
+   * engine"): how many, and the bound of what they could add, relative to the largest approach */
+  size_t terms_merged;
+  double merge_bound;
 } setae_discrete_summary;
 
 typedef struct setae_discrete setae_discrete;

@@ -54,6 +54,19 @@ const double *setae_material_theta(const setae_material *m);
 /* rho = Psi(inf)/Psi(0) = 1/(1 + sum g_i), the relaxed/instantaneous modulus ratio. */
 double setae_material_rho(const setae_material *m);
 
+/* The fast-term merge shared by the engines (homogenized closed-form unloading, discrete): a
+ * relaxation term much faster than the protocol has relaxed, so it is dropped from Psi (its weight
+ * is already in the relaxed modulus) and the creep spectrum of the terms that remain is computed
+ * again by the exact interconversion. b[i] >= 0 is the caller's bound on what term i (in m's order,
+ * tau descending) can contribute, in the caller's relative units; terms are taken from the fastest
+ * while the sum of their bounds stays <= tol, keeping at least min_keep terms. On success
+ * *n_merged terms were merged with the bound sum *bound, and *out is the reduced material, or NULL
+ * when nothing was merged (also when the interconversion would drop or merge a remaining term
+ * itself). Errors as setae_material_create_prony; *out NULL then. */
+int setae_material_merge_fast(const setae_material *m, const double b[], double tol,
+                              size_t min_keep, setae_material **out, size_t *n_merged,
+                              double *bound);
+
 /* Psi(t) for t >= 0. */
 double setae_material_relaxation(const setae_material *m, double t);
 /* integral_0^t Psi(s) ds = t + sum g_i tau_i (1 - exp(-t/tau_i)), computed with expm1. */

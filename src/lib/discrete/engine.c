@@ -1,6 +1,7 @@
 /* engine.c: the discrete engine's handle (setae/discrete.h): options, the choice of integrator
  * and linear algebra, the automatic patch, the results. */
 #define _POSIX_C_SOURCE 200809L /* sysconf */
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -265,6 +266,53 @@ int setae_discrete_set_pillar_times(setae_discrete *d, size_t n, const double t[
   return copy_times(n, t, &d->t_pil, &d->n_pil);
 }
 
+/* The jump at 0+ of the merged terms, in closed form (problem.c, merge_fast): on the attached set
+ * of 0+, until it first changes (t_c), every force of the full material is the reduced material's
+ * times Psi(t)/Psi_red(t), to the rate part of the bound; free tips are unchanged (W = Phi * dP
+ * is the material-free G on a fixed set). Returns 1 when what the jump leaves after t_c,
+ * sum g_i |delta0(0+)| e^{-t_c/tau_i} / d_s over the merged terms, with the rate bound, exceeds
+ * the budget: then the run must be made with every term. */
+static int merge_correct(setae_discrete *d, double merge_tol) {
+  dproblem *pb = &d->pb;
+  dresults *r = &d->res;
+  if (!pb->mat_red) return 0;
+  const setae_material *full = setae_scene_material(d->scene), *red = pb->mat_red;
+  /* the first change of the set: the first row with another count, or the first detachment */
+  size_t kc = r->nrows;
+  for (size_t k = 1; k < r->nrows; k++)
+    if (r->rows[k].n_attached != r->rows[0].n_attached) {
+      kc = k;
+      break;
+    }
+  double t_c = kc < r->nrows ? r->rows[kc - 1].t : INFINITY; /* the last time known unchanged */
+  if (r->nrows == 0) t_c = 0;
+  if (!isnan(r->S.t_inc)) t_c = fmin(t_c, r->S.t_inc);
+  size_t nf = setae_material_nterms(full), nr = setae_material_nterms(red);
+  const double *g = setae_material_g(full), *tau = setae_material_tau(full);
+  double left = 0;
+  for (size_t i = nr; i < nf; i++)
+    left += g[i] * pb->d_jump * (isfinite(t_c) ? exp(-t_c / tau[i]) : 0.0) / pb->d_s;
+  if (!(pb->merge_bound + left <= merge_tol)) return 1;
+  for (size_t k = 0; k < kc; k++) {
+    double t = r->rows[k].t;
+    r->rows[k].Q *= setae_material_relaxation(full, t) / setae_material_relaxation(red, t);
+  }
+  double t_end = kc < r->nrows ? r->rows[kc].t : INFINITY;
+  for (size_t k = 0; k < r->nprow; k++)
+    if (r->prow[k].t < t_end)
+      r->prow[k].P *= setae_material_relaxation(full, r->prow[k].t) /
+                      setae_material_relaxation(red, r->prow[k].t);
+  setae_discrete_summary *S = &r->S;
+  if (S->t_m < t_end) S->Q_m *= setae_material_relaxation(full, S->t_m) /
+                                setae_material_relaxation(red, S->t_m);
+  if (S->t_pulloff < t_end)
+    S->Q_pulloff *= setae_material_relaxation(full, S->t_pulloff) /
+                    setae_material_relaxation(red, S->t_pulloff);
+  S->terms_merged = pb->n_merged;
+  S->merge_bound = pb->merge_bound + left;
+  return 0;
+}
+
 /* One pass on the patch of radius d->radius. */
 static int run_once(setae_discrete *d, const double *t_out, size_t n_out) {
   if (d->have_pb) dproblem_free(&d->pb);
@@ -279,7 +327,8 @@ static int run_once(setae_discrete *d, const double *t_out, size_t n_out) {
   if (la == SETAE_DISCRETE_LINALG_AUTO)
     la = est > SETAE_DISCRETE_DENSE_CROSSOVER ? SETAE_DISCRETE_LINALG_FFT
                                               : SETAE_DISCRETE_LINALG_DENSE;
-  int st = dproblem_init(&d->pb, d->scene, d->radius, la, d->msg, sizeof d->msg);
+  double merge_tol = d->no_merge ? 0.0 : 0.1 * d->rtol;
+  int st = dproblem_init(&d->pb, d->scene, d->radius, la, merge_tol, d->msg, sizeof d->msg);
   if (st != SETAE_OK) return st;
   d->have_pb = 1;
   if (d->pb.control == SETAE_CONTROL_DISPLACEMENT && isfinite(d->pb.f_min)) {
@@ -311,13 +360,52 @@ static int run_once(setae_discrete *d, const double *t_out, size_t n_out) {
   d->res.S.radius_auto = d->radius_auto;
   d->res.S.n_pillars = d->pb.n;
   d->res.S.patch_limited = d->res.S.r_touch_max > d->radius - da.array.spacing;
+  if (st == SETAE_OK && merge_correct(d, merge_tol)) { /* again, with every term */
+    d->no_merge = 1;
+    st = run_once(d, t_out, n_out);
+    d->no_merge = 0;
+  }
   return st;
+}
+
+/* The absolute clock (issue 18): IDA's time t carries a rounding of DBL_EPSILON t, so delta0(t)
+ * on a piece of rate r is known only to DBL_EPSILON t |r|. Against the largest approach d_s that
+ * must stay below 0.05 rtol, or the error test sees the noise (measured on a 61-pillar retraction
+ * at t = 10: runs at 0.022 rtol, IDA_TOO_MUCH_WORK at 0.22 rtol). Refused before any step. */
+static int clock_check(setae_discrete *d) {
+  const setae_protocol *p = setae_scene_protocol(d->scene);
+  if (setae_protocol_control(p) != SETAE_CONTROL_DISPLACEMENT) return SETAE_OK;
+  size_t nk = setae_protocol_nknots(p);
+  const double *tk = setae_protocol_knot_times(p), *vk = setae_protocol_knot_values(p);
+  double ds = 0;
+  for (size_t k = 0; k < nk; k++) ds = fmax(ds, fabs(vk[k]));
+  if (!(ds > 0)) return SETAE_OK;
+  for (size_t k = 0; k < nk; k++) {
+    /* the piece after knot k ends at the next knot; the tail of step-hold-retract at the
+     * retraction's own scale ds/V after t_hold */
+    double r = fabs(setae_protocol_rate_on(p, k));
+    if (!(r > 0)) continue;
+    double t_hi = k + 1 < nk ? tk[k + 1] : tk[k] + ds / r;
+    double noise = DBL_EPSILON * t_hi * r / ds;
+    if (noise > 0.05 * d->rtol) {
+      snprintf(d->msg, sizeof d->msg,
+               "the protocol's rate %.3g at t = %.3g moves delta0 by %.3g of its largest value "
+               "%.3g within one rounding of the time (DBL_EPSILON t), above 0.05 rtol = %.3g, "
+               "which the absolute clock cannot resolve: slow the retraction ([protocol] V), "
+               "shorten the times before it, or raise rtol",
+               r, tk[k], noise, ds, 0.05 * d->rtol);
+      return SETAE_ERR_UNSUPPORTED;
+    }
+  }
+  return SETAE_OK;
 }
 
 int setae_discrete_run(setae_discrete *d) {
   if (!d) return SETAE_ERR_INVALID;
   setae_numerics_init();
   d->ran = 0;
+  int cst = clock_check(d);
+  if (cst != SETAE_OK) return cst;
   setae_discrete_array da;
   setae_scene_discrete(d->scene, &da);
   double s = da.array.spacing;

@@ -7,6 +7,7 @@
 #include <stddef.h>
 
 #include "setae/discrete.h"
+#include "setae/material.h"
 #include "setae/protocol.h"
 #include "setae/toeplitz.h"
 
@@ -30,6 +31,11 @@ typedef struct {
   size_t m;
   double rho;
   double *h, *theta;
+  /* fast terms merged (problem.c, dproblem_init's merge_tol): the reduced material (NULL when
+   * none), how many, the bound of their contribution (relative to d_s), and delta0(0+) */
+  setae_material *mat_red;
+  size_t n_merged;
+  double merge_bound, d_jump;
   /* protocol and law */
   setae_protocol *prot;
   setae_control control;
@@ -48,7 +54,7 @@ typedef struct {
 /* Builds the problem of a scene on the patch of the given radius (> 0). linalg: DENSE or FFT
  * (AUTO resolved by the caller). msg gets a one-line reason on failure. */
 int dproblem_init(dproblem *pb, const setae_scene *scene, double radius,
-                  setae_discrete_linalg linalg, char *msg, size_t msglen);
+                  setae_discrete_linalg linalg, double merge_tol, char *msg, size_t msglen);
 void dproblem_free(dproblem *pb);
 
 /* The patch radius the engine chooses when the scene gives none: the reach of the punch at the
@@ -139,6 +145,7 @@ struct setae_discrete {
   int have_pb;
   dresults res;
   int ran;
+  int no_merge; /* 1: run with every Prony term (the merge's a-posteriori check failed) */
   char msg[320];
 };
 

@@ -720,7 +720,7 @@ static int restart(irun *R, double t) {
     double hl = 0;
     if (IDAGetLastStep(R->ida, &hl) == IDA_SUCCESS && hl > 0) R->h_last = hl;
     flag = IDAReInit(R->ida, t, R->y, R->yp);
-    if (flag == IDA_SUCCESS && R->h_last > 0) flag = IDASetInitStep(R->ida, R->h_last);
+    if (flag == IDA_SUCCESS && R->h_last > 0) flag = IDASetInitStep(R->ida, fmin(R->h_last, 1e-2 * R->pb->t_s));
     if (flag != IDA_SUCCESS) return ida_fail(R, "IDAReInit", flag, t);
     R->restarts++;
   }

@@ -82,12 +82,39 @@ void dproblem_free(dproblem *pb) {
   free(pb->Cd);
   free(pb->h);
   free(pb->theta);
+  setae_material_free(&pb->mat_red);
   setae_protocol_free(&pb->prot);
   memset(pb, 0, sizeof *pb);
 }
 
+/* The fast-term merge (issue 18), displacement control. Relaxation term i adds to every force,
+ * in displacement units (P c0/E_inf*),
+ *   g_i int e^{-(t-s)/tau_i} dw(s) <= g_i (tau_i r_max + |delta0(0+)| e^{-t/tau_i}),
+ * w an attached tip (rate delta0', r_max the protocol's largest |rate|) and the jump at 0+ the only
+ * jump of a protocol. The jump part is taken in closed form (engine.c: on a fixed set after 0+ the
+ * forces are those of the reduced material times Psi(t)/Psi_red(t), to the rate part of the bound)
+ * until the first change of the attached set t_c, and what it leaves after t_c,
+ * g_i |delta0(0+)| e^{-t_c/tau_i}, is checked after the run (engine.c). So the terms merged are
+ * those, from the fastest, whose rate bounds b_i = g_i tau_i r_max / d_s sum to <= merge_tol. */
+static int merge_fast(dproblem *pb, const setae_material *mat, double merge_tol) {
+  size_t n = setae_material_nterms(mat);
+  if (!(merge_tol > 0) || n == 0 || pb->control != SETAE_CONTROL_DISPLACEMENT) return SETAE_OK;
+  double r = 0;
+  size_t nk = setae_protocol_nknots(pb->prot);
+  for (size_t k = 0; k + 1 < nk; k++) r = fmax(r, fabs(setae_protocol_rate_on(pb->prot, k)));
+  if (pb->shr) r = fmax(r, pb->V);
+  double *b = setae_malloc(n * sizeof *b);
+  if (!b) return SETAE_ERR_NOMEM;
+  const double *g = setae_material_g(mat), *tau = setae_material_tau(mat);
+  for (size_t i = 0; i < n; i++) b[i] = g[i] * tau[i] * r / pb->d_s;
+  int st = setae_material_merge_fast(mat, b, merge_tol, 0, &pb->mat_red, &pb->n_merged,
+                                     &pb->merge_bound);
+  free(b);
+  return st;
+}
+
 int dproblem_init(dproblem *pb, const setae_scene *scene, double radius,
-                  setae_discrete_linalg linalg, char *msg, size_t msglen) {
+                  setae_discrete_linalg linalg, double merge_tol, char *msg, size_t msglen) {
   memset(pb, 0, sizeof *pb);
   setae_discrete_array da;
   setae_punch pu;
@@ -182,16 +209,6 @@ int dproblem_init(dproblem *pb, const setae_scene *scene, double radius,
     }
   }
 
-  const setae_material *mat = setae_scene_material(scene);
-  pb->m = setae_material_nterms(mat);
-  pb->rho = setae_material_rho(mat);
-  if (pb->m) {
-    pb->h = setae_malloc(pb->m * sizeof *pb->h);
-    pb->theta = setae_malloc(pb->m * sizeof *pb->theta);
-    if (!pb->h || !pb->theta) goto nomem;
-    memcpy(pb->h, setae_material_h(mat), pb->m * sizeof *pb->h);
-    memcpy(pb->theta, setae_material_theta(mat), pb->m * sizeof *pb->theta);
-  }
   pb->prot = setae_protocol_clone(setae_scene_protocol(scene));
   if (!pb->prot) goto nomem;
   pb->control = setae_protocol_control(pb->prot);
@@ -216,6 +233,24 @@ int dproblem_init(dproblem *pb, const setae_scene *scene, double radius,
   if (pb->control == SETAE_CONTROL_FORCE && pb->shr) /* retraction below the depth */
     pb->d_s = fmax(pb->d_s, depth);
   pb->P_s = pb->E * pb->d_s / pb->c0;
+  pb->d_jump = fabs(setae_protocol_knot_values(pb->prot)[0]);
+  const setae_material *mat = setae_scene_material(scene);
+  st = merge_fast(pb, mat, merge_tol);
+  if (st != SETAE_OK) {
+    snprintf(msg, msglen, "the fast-term merge failed (%s)", setae_strerror(st));
+    dproblem_free(pb);
+    return st;
+  }
+  if (pb->mat_red) mat = pb->mat_red;
+  pb->m = setae_material_nterms(mat);
+  pb->rho = setae_material_rho(mat);
+  if (pb->m) {
+    pb->h = setae_malloc(pb->m * sizeof *pb->h);
+    pb->theta = setae_malloc(pb->m * sizeof *pb->theta);
+    if (!pb->h || !pb->theta) goto nomem;
+    memcpy(pb->h, setae_material_h(mat), pb->m * sizeof *pb->h);
+    memcpy(pb->theta, setae_material_theta(mat), pb->m * sizeof *pb->theta);
+  }
   double ts = INFINITY;
   for (size_t i = 0; i < pb->m; i++) ts = fmin(ts, pb->theta[i]);
   size_t nk = setae_protocol_nknots(pb->prot);

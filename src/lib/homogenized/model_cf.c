@@ -40,27 +40,25 @@ static int cf_merge(setae_model *m, const double y[]) {
   const double *tk = setae_protocol_knot_times(m->prot);
   double rl = 0;
   for (size_t k = 0; k + 1 < m->nk_load; k++) rl = fmax(rl, fabs(setae_protocol_rate_on(m->prot, k)));
-  double sum = 0;
-  size_t keep = n; /* terms are sorted by tau descending: merge from the end */
-  while (keep > 1) {
-    const size_t i = keep - 1;
+  double *b = setae_malloc(n * sizeof *b);
+  if (!b) return SETAE_ERR_NOMEM;
+  for (size_t i = 0; i < n; i++) {
     const double ta = m->tau[i];
     double em = 0;
     for (size_t k = 0; k < m->nk_load; k++)
       em = fmax(em, exp(-(m->t_m - tk[k]) / ta) * fabs(m->X_knot[k * n + i]));
-    const double b = m->g[i] * (fabs(y[i]) + ta * fabs(m->cf_r) + em + ta * rl) / m->delta_scale;
-    if (sum + b > m->merge_tol) break;
-    sum += b;
-    keep--;
+    b[i] = m->g[i] * (fabs(y[i]) + ta * fabs(m->cf_r) + em + ta * rl) / m->delta_scale;
   }
-  if (keep == n) return SETAE_OK;
-  setae_material *red = NULL;
-  int st = setae_material_create_prony(keep, m->g, m->tau, &red);
+  setae_material *red = NULL, *full = NULL;
+  size_t merged = 0;
+  double sum = 0;
+  int st = setae_material_create_prony(n, m->g, m->tau, &full);
+  if (!st) st = setae_material_merge_fast(full, b, m->merge_tol, 1, &red, &merged, &sum);
+  setae_material_free(&full);
+  free(b);
   if (st) return st;
-  if (setae_material_nterms(red) != keep) {
-    setae_material_free(&red);
-    return SETAE_OK; /* a term was dropped or merged by the material itself: keep them all */
-  }
+  if (!red) return SETAE_OK;
+  const size_t keep = n - merged;
   m->red = setae_malloc(3 * n * sizeof *m->red);
   if (!m->red) {
     setae_material_free(&red);

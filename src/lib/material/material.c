@@ -372,6 +372,43 @@ int setae_material_create_prony(size_t n, const double g[], const double tau[],
   return SETAE_OK;
 }
 
+int setae_material_merge_fast(const setae_material *m, const double b[], double tol,
+                              size_t min_keep, setae_material **out, size_t *n_merged,
+                              double *bound) {
+  if (!out || !n_merged || !bound)
+    return SETAE_ERR_INVALID;
+  *out = NULL;
+  *n_merged = 0;
+  *bound = 0;
+  if (!m || !b)
+    return SETAE_ERR_INVALID;
+  if (!(tol > 0))
+    return SETAE_OK;
+  size_t keep = m->n; /* terms are sorted by tau descending: merge from the end */
+  double sum = 0;
+  while (keep > min_keep) {
+    const double bi = b[keep - 1];
+    if (!(bi >= 0) || !(sum + bi <= tol))
+      break;
+    sum += bi;
+    keep--;
+  }
+  if (keep == m->n)
+    return SETAE_OK;
+  setae_material *red = NULL;
+  int st = setae_material_create_prony(keep, m->g, m->tau, &red);
+  if (st)
+    return st;
+  if (setae_material_nterms(red) != keep) {
+    setae_material_free(&red);
+    return SETAE_OK; /* a term was dropped or merged by the material itself: keep them all */
+  }
+  *out = red;
+  *n_merged = m->n - keep;
+  *bound = sum;
+  return SETAE_OK;
+}
+
 /* One-term material with g = (1-rho)/rho; requires 0 < rho < 1 and finite tau > 0. */
 int setae_material_create_standard_solid(double rho, double tau, setae_material **out) {
   if (out)
