@@ -111,6 +111,10 @@ typedef struct {
    * time scale), clipped to land on knots and output times. Its error is second order in dt
    * (tests/test_discrete_recurrence.c measures the order); rtol does not set it. */
   double dt, steps_per_scale;
+  /* fast Prony terms merged into the relaxed modulus (issue 18; README "Numerics of the discrete
+   * engine"): how many, and the bound of what they could add, relative to the largest approach */
+  size_t terms_merged;
+  double merge_bound;
 } setae_discrete_summary;
 
 typedef struct setae_discrete setae_discrete;
