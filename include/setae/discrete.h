@@ -48,7 +48,9 @@ extern "C" {
 typedef enum {
   SETAE_DISCRETE_AUTO = 0,      /* IDA (the faster on every N measured; README) */
   SETAE_DISCRETE_IDA = 1,
-  SETAE_DISCRETE_RECURRENCE = 2
+  SETAE_DISCRETE_RECURRENCE = 2,
+  SETAE_DISCRETE_REDUCED = 3    /* exact between events (issue 19): the attached-set basis of
+                                 * n + 2 solves per set change, then local ODEs by CVODE */
 } setae_discrete_method;
 
 typedef enum {
@@ -111,6 +113,9 @@ typedef struct {
    * time scale), clipped to land on knots and output times. Its error is second order in dt
    * (tests/test_discrete_recurrence.c measures the order); rtol does not set it. */
   double dt, steps_per_scale;
+  /* REDUCED (0 otherwise): the attached-set bases built (n + 2 solves each) and the avalanche
+   * rounds re-solved (one solve each), so lin_solves = (n + 2) set_changes + avalanche_rounds */
+  long set_changes, avalanche_rounds;
 } setae_discrete_summary;
 
 typedef struct setae_discrete setae_discrete;

@@ -70,7 +70,7 @@ static const char *usage_main =
 static const char *usage_run =
     "usage: setae run FILE [--out CSV] [--rtol X]\n"
     "                 [--pressure-at T1,T2,... --pressure-out CSV [--pressure-points N]]\n"
-    "                 [--method ida|recurrence|auto] [--linalg dense|fft|auto]\n"
+    "                 [--method ida|recurrence|reduced|auto] [--linalg dense|fft|auto]\n"
     "                 [--pillars-at T1,T2,... --pillars-out CSV] [--format text|json]\n"
     "                 [--steps-per-scale K]\n"
     "\n"
@@ -96,7 +96,7 @@ static const char *usage_run =
     "                            (no CSV; not with --out)\n"
     "\n"
     "Discrete scenes only:\n"
-    "  --method M                the time integrator: ida, recurrence or auto (default)\n"
+    "  --method M                the time integrator: ida, recurrence, reduced or auto (default)\n"
     "  --linalg L                the attached-set solves: dense, fft or auto (default)\n"
     "  --steps-per-scale K       --method recurrence only: its fixed step dt = t_s/K (t_s the\n"
     "                            shortest time scale; default 20, K in [1, 1e9]); its error is\n"
@@ -338,9 +338,10 @@ static void run_args_free(run_args *a) {
 /* Parses the options of 'setae run' into a (freed by the caller in every case): 0, 1 when the
  * help was printed, or EXIT_INPUT after one line on stderr. */
 static int parse_run_args(int argc, char **argv, run_args *a) {
-  static const char *const methods[] = {"auto", "ida", "recurrence"};
+  static const char *const methods[] = {"auto", "ida", "recurrence", "reduced"};
   static const setae_discrete_method method_ids[] = {SETAE_DISCRETE_AUTO, SETAE_DISCRETE_IDA,
-                                                     SETAE_DISCRETE_RECURRENCE};
+                                                     SETAE_DISCRETE_RECURRENCE,
+                                                     SETAE_DISCRETE_REDUCED};
   static const char *const linalgs[] = {"auto", "dense", "fft"};
   static const setae_discrete_linalg linalg_ids[] = {
       SETAE_DISCRETE_LINALG_AUTO, SETAE_DISCRETE_LINALG_DENSE, SETAE_DISCRETE_LINALG_FFT};
@@ -388,7 +389,7 @@ static int parse_run_args(int argc, char **argv, run_args *a) {
       a->summary_only = 1;
       if (!a->homogenized_only) a->homogenized_only = o;
     } else if (!strcmp(o, "--method")) {
-      k = parse_choice(o, val, methods, 3, "'ida', 'recurrence' or 'auto'");
+      k = parse_choice(o, val, methods, 4, "'ida', 'recurrence', 'reduced' or 'auto'");
       if (!(bad = k < 0)) a->method = method_ids[k];
       if (!a->discrete_only) a->discrete_only = o;
       i++;

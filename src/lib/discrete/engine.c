@@ -212,7 +212,8 @@ int setae_discrete_set_rtol(setae_discrete *d, double rtol) {
   return SETAE_OK;
 }
 int setae_discrete_set_method(setae_discrete *d, setae_discrete_method m) {
-  if (!d || (m != SETAE_DISCRETE_AUTO && m != SETAE_DISCRETE_IDA && m != SETAE_DISCRETE_RECURRENCE))
+  if (!d || (m != SETAE_DISCRETE_AUTO && m != SETAE_DISCRETE_IDA && m != SETAE_DISCRETE_RECURRENCE &&
+             m != SETAE_DISCRETE_REDUCED))
     return SETAE_ERR_INVALID;
   d->method = m;
   return SETAE_OK;
@@ -305,7 +306,9 @@ static int run_once(setae_discrete *d, const double *t_out, size_t n_out) {
     return SETAE_ERR_INVALID;
   }
   dsum_reset(&d->res.S);
-  st = m == SETAE_DISCRETE_IDA ? dsolve_ida(d, t_out, n_out) : dsolve_recurrence(d, t_out, n_out);
+  st = m == SETAE_DISCRETE_IDA       ? dsolve_ida(d, t_out, n_out)
+       : m == SETAE_DISCRETE_REDUCED ? dsolve_reduced(d, t_out, n_out)
+                                     : dsolve_recurrence(d, t_out, n_out);
   d->res.S.method = m;
   d->res.S.linalg = la;
   d->res.S.radius = d->radius;

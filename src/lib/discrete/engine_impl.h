@@ -146,6 +146,7 @@ struct setae_discrete {
  * the pillar times; returns a status and leaves a message in d->msg. */
 int dsolve_ida(setae_discrete *d, const double *t_out, size_t n_out);
 int dsolve_recurrence(setae_discrete *d, const double *t_out, size_t n_out);
+int dsolve_reduced(setae_discrete *d, const double *t_out, size_t n_out); /* reduced.c */
 
 /* Shared by both integrators: Q-minimum bookkeeping and the summary's event fields. */
 void dsum_reset(setae_discrete_summary *S);

@@ -304,7 +304,9 @@ void setae_discrete_summary_visit(const setae_scene *sc, const setae_discrete *d
   kz(f, "touch_events", S->touch_events);
   kz(f, "detach_events", S->detach_events);
   kz(f, "largest_avalanche", S->largest_avalanche);
-  setae_ks(f, "method", S->method == SETAE_DISCRETE_RECURRENCE ? "recurrence" : "ida");
+  setae_ks(f, "method", S->method == SETAE_DISCRETE_RECURRENCE ? "recurrence"
+                       : S->method == SETAE_DISCRETE_REDUCED  ? "reduced"
+                                                              : "ida");
   setae_ks(f, "linalg", S->linalg == SETAE_DISCRETE_LINALG_FFT ? "fft" : "dense");
   kz(f, "unknowns", S->unknowns);
   setae_kl(f, "steps", S->steps);
@@ -317,6 +319,10 @@ void setae_discrete_summary_visit(const setae_scene *sc, const setae_discrete *d
   setae_kl(f, "lin_solves", S->lin_solves);
   setae_kl(f, "krylov_iters", S->krylov_iters);
   setae_kl(f, "products", S->products);
+  if (S->method == SETAE_DISCRETE_REDUCED) { /* its bases and avalanche re-solves */
+    setae_kl(f, "set_changes", S->set_changes);
+    setae_kl(f, "avalanche_rounds", S->avalanche_rounds);
+  }
 }
 
 void setae_print_discrete_summary(FILE *f, const setae_scene *sc, const setae_discrete *d) {
