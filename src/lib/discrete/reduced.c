@@ -598,7 +598,7 @@ static double next_break(const rrun *R, double t) {
   return tb;
 }
 
-static int restart(rrun *R, double t) {
+static int restart(rrun *R, double t, int jump) {
   R->qroot = t >= R->pb->t_unload;
   int flag;
   if (!R->inited) {
@@ -620,10 +620,15 @@ static int restart(rrun *R, double t) {
     R->inited = 1;
   } else {
     collect_stats(R);
+    /* after a set change the forces jump and excite the fastest relaxation term: CVODE's own
+     * first-step estimate (from y') then, not the last step (which failed its error test 7 times
+     * over at an event of the 8-term series, CV_ERR_FAILURE), and so at a knot, where the rate
+     * of delta0 jumps; the last step where only a Schapery memory restarted */
     double hl = 0;
     if (CVodeGetLastStep(R->cv, &hl) == CV_SUCCESS && hl > 0) R->h_last = hl;
     flag = CVodeReInit(R->cv, t, R->y);
-    if (flag == CV_SUCCESS && R->h_last > 0) flag = CVodeSetInitStep(R->cv, R->h_last);
+    if (flag == CV_SUCCESS)
+      flag = CVodeSetInitStep(R->cv, !jump && R->h_last > 0 ? R->h_last : 0.0);
     if (flag != CV_SUCCESS) return cv_fail(R, "CVodeReInit", flag, t);
     R->restarts++;
   }
@@ -765,7 +770,7 @@ int dsolve_reduced(setae_discrete *d, const double *t_out, size_t n_out) {
   double *y = N_VGetArrayPointer(R.y);
   double t = 0;
   st = initial(&R);
-  if (st == SETAE_OK) st = restart(&R, t);
+  if (st == SETAE_OK) st = restart(&R, t, 1);
   if (st == SETAE_OK) st = emit_until(&R, 0, y, 0);
   long steps_total = 0;
   while (st == SETAE_OK && !R.done) {
@@ -806,7 +811,7 @@ int dsolve_reduced(setae_discrete *d, const double *t_out, size_t n_out) {
           for (size_t j = 0; j < R.n; j++)
             if (R.rinfo[R.n + j] > 0)
               for (size_t i = 0; i < R.m; i++) y[R.off_v + i * R.n + j] = 0;
-          st = restart(&R, t);
+          st = restart(&R, t, 0);
         }
         continue;
       }
@@ -816,7 +821,7 @@ int dsolve_reduced(setae_discrete *d, const double *t_out, size_t n_out) {
       if (st != SETAE_OK) break;
       if (R.ls.ns == 0 && t >= pb->t_unload && pb->shr) R.done = 1;
       if (R.done) break;
-      st = restart(&R, t);
+      st = restart(&R, t, 1);
     } else if (flag == CV_TSTOP_RETURN) {
       if (t >= pb->t_run_end) break;
       if (fabs(t - pb->t_unload) <= 0) mark_end_of_loading(&R, t, y);
@@ -824,7 +829,7 @@ int dsolve_reduced(setae_discrete *d, const double *t_out, size_t n_out) {
       R.piece = setae_protocol_segment(pb->prot, t);
       if (st == SETAE_OK) st = resolve(&R, t, y, NULL, 0);
       if (st != SETAE_OK) break;
-      st = restart(&R, t);
+      st = restart(&R, t, 1);
     }
   }
   if (st == SETAE_OK) {
