@@ -94,7 +94,10 @@ int db_run(const setae_scene *sc, const db_opts *o, setae_discrete **out, double
 }
 
 const char *db_method_name(setae_discrete_method m) {
-  return m == SETAE_DISCRETE_IDA ? "ida" : m == SETAE_DISCRETE_RECURRENCE ? "recurrence" : "auto";
+  return m == SETAE_DISCRETE_IDA         ? "ida"
+         : m == SETAE_DISCRETE_RECURRENCE ? "recurrence"
+         : m == SETAE_DISCRETE_REDUCED    ? "reduced"
+                                          : "auto";
 }
 const char *db_linalg_name(setae_discrete_linalg l) {
   return l == SETAE_DISCRETE_LINALG_DENSE ? "dense" : l == SETAE_DISCRETE_LINALG_FFT ? "fft"

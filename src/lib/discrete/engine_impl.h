@@ -102,6 +102,8 @@ int dls_product(dlinsys *ls, const double *x, double *y);
 int dls_solve(dlinsys *ls, const double *b, double *x);
 /* C_SS^{-1} 1_S (cached per set), full length. */
 int dls_ones(dlinsys *ls, const double **y);
+/* dls_solve from the initial guess in x (PCG warm start; the dense path solves directly). */
+int dls_solve_warm(dlinsys *ls, const double *b, double *x);
 
 /* ---- results ---------------------------------------------------------------------------------- */
 

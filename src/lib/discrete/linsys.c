@@ -317,3 +317,48 @@ int dls_ones(dlinsys *ls, const double **y) {
   *y = ls->ones;
   return SETAE_OK;
 }
+
+/* dls_solve from the initial guess x (full length; its values off S are ignored): PCG starts from
+ * it (a warm start, issue 19: the reduced engine's bases change by a ring of pillars per event);
+ * the dense path solves directly. x is overwritten with the solution; b must not alias x. */
+int dls_solve_warm(dlinsys *ls, const double *b, double *x) {
+  size_t n = ls->n;
+  if (ls->pb->dense || ls->ns == 0) return dls_solve(ls, b, x);
+  ls->solves++;
+  SUNLinearSolver S = ls->pcg;
+  double *bb = N_VGetArrayPointer((N_Vector)ls->vb);
+  double *xx = N_VGetArrayPointer((N_Vector)ls->vx);
+  double nb = 0;
+  for (size_t j = 0; j < n; j++) {
+    bb[j] = ls->att[j] ? b[j] : 0.0;
+    nb += bb[j] * bb[j];
+    xx[j] = ls->att[j] && isfinite(x[j]) ? x[j] : 0.0;
+  }
+  nb = sqrt(nb);
+  if (nb == 0) {
+    for (size_t j = 0; j < n; j++) x[j] = 0;
+    return SETAE_OK;
+  }
+  SUNLinSolSetZeroGuess(S, SUNFALSE);
+  int flag = SUNLinSolSolve(S, NULL, (N_Vector)ls->vx, (N_Vector)ls->vb, ls->pcg_tol * nb);
+  ls->krylov_iters += SUNLinSolNumIters(S);
+  if (flag != SUNLS_SUCCESS) {
+    snprintf(ls->msg, sizeof ls->msg,
+             "SUNLinSol_PCG returned %s (%d) on the %zu attached pillars after %d iterations "
+             "(residual %.3g of %.3g)",
+             flag == SUNLS_RES_REDUCED ? "SUNLS_RES_REDUCED"
+             : flag == SUNLS_CONV_FAIL ? "SUNLS_CONV_FAIL"
+             : flag == SUNLS_ATIMES_FAIL_UNREC ? "SUNLS_ATIMES_FAIL_UNREC"
+                                              : "a failure",
+             flag, ls->ns, SUNLinSolNumIters(S), SUNLinSolResNorm(S), nb);
+    return SETAE_ERR_SOLVER;
+  }
+  for (size_t j = 0; j < n; j++) {
+    if (!isfinite(xx[j])) {
+      snprintf(ls->msg, sizeof ls->msg, "non-finite value in the attached-set solve");
+      return SETAE_ERR_SOLVER;
+    }
+    x[j] = ls->att[j] ? xx[j] : 0.0;
+  }
+  return SETAE_OK;
+}

@@ -57,7 +57,7 @@ typedef struct {
   double *Wz, *Wy, *Wq, *Zt, *Yt, *Gt, *u0;
   double *P, *W, *t1, *t2, *gv, *ex;
   size_t ns_prev;
-  int done, initial_phase, inited;
+  int done, initial_phase, inited, cold;
   long steps, rhsevals, nniters, netf, nncf, rtevals, restarts, set_changes, rounds;
   const double *t_out;
   size_t n_out, k_out, k_pil;
@@ -270,16 +270,25 @@ static int build_basis(rrun *R, double t, const double *y) {
   const dproblem *pb = R->pb;
   size_t n = R->n, m = R->m;
   dlinsys *ls = &R->ls;
+  /* warm starts (PCG): z and y from the previous set's, q_i from the previous q_i decayed to t
+   * (SETAE_DISCRETE_COLD_START in the environment: from 0, for the benchmark's comparison) */
+  int warm = R->have_basis && !R->cold;
+  if (warm) decays(R, t);
   int st = dls_set_active(ls, R->att);
   for (size_t j = 0; j < n && st == SETAE_OK; j++) R->t1[j] = R->att[j] ? 1.0 : 0.0;
-  if (st == SETAE_OK) st = dls_solve(ls, R->t1, R->Wz);
+  if (st == SETAE_OK) st = warm ? dls_solve_warm(ls, R->t1, R->Wz) : dls_solve(ls, R->t1, R->Wz);
   for (size_t j = 0; j < n && st == SETAE_OK; j++) R->t1[j] = R->att[j] ? pb->f[j] : 0.0;
-  if (st == SETAE_OK) st = dls_solve(ls, R->t1, R->Wy);
+  if (st == SETAE_OK) st = warm ? dls_solve_warm(ls, R->t1, R->Wy) : dls_solve(ls, R->t1, R->Wy);
   for (size_t i = 0; i < m && st == SETAE_OK; i++) {
     double *wq = R->Wq + i * n;
     for (size_t j = 0; j < n; j++) R->t1[j] = R->att[j] ? 0.0 : pb->h[i] * y[i * n + j];
     st = dls_product(ls, R->t1, R->t2);
-    if (st == SETAE_OK) st = dls_solve(ls, R->t2, wq);
+    if (st != SETAE_OK) break;
+    if (warm) {
+      for (size_t j = 0; j < n; j++) wq[j] = R->batt[j] ? -wq[j] * R->ex[i] : 0.0;
+      st = dls_solve_warm(ls, R->t2, wq);
+    } else
+      st = dls_solve(ls, R->t2, wq);
     if (st != SETAE_OK) break;
     for (size_t j = 0; j < n; j++) wq[j] = R->att[j] ? -wq[j] : R->t1[j];
   }
@@ -338,7 +347,12 @@ static int consistent(rrun *R, double t, const double *y) {
   if (st == SETAE_OK) st = dls_product(ls, R->t1, R->t2);
   for (size_t j = 0; j < n; j++)
     R->t2[j] = R->att[j] ? pb->E * (delta - pb->f[j]) - R->t2[j] : 0;
-  if (st == SETAE_OK) st = dls_solve(ls, R->t2, R->P); /* W_S into P */
+  if (R->have_basis && !R->cold) { /* the guess: W of the basis at t */
+    decays(R, t);
+    for (size_t j = 0; j < n; j++) R->P[j] = w_of(R, j, delta);
+    if (st == SETAE_OK) st = dls_solve_warm(ls, R->t2, R->P); /* W_S into P */
+  } else if (st == SETAE_OK)
+    st = dls_solve(ls, R->t2, R->P);
   if (st != SETAE_OK) {
     snprintf(R->d->msg, sizeof R->d->msg, "the forces of the %zu attached pillars at t = %.17g: %s",
              ls->ns, t, ls->msg[0] ? ls->msg : setae_strerror(st));
@@ -671,6 +685,7 @@ static int setup(rrun *R, setae_discrete *d, const double *t_out, size_t n_out) 
   if (dls_init(&R->ls, pb, R->ctx) != SETAE_OK) return SETAE_ERR_NOMEM;
   /* the basis holds for a whole interval: its solves are tight */
   R->ls.pcg_tol = fmax(1e-13, fmin(1e-10, 1e-2 * d->rtol));
+  R->cold = getenv("SETAE_DISCRETE_COLD_START") != NULL;
   sunindextype neq = (sunindextype)(R->neq ? R->neq : 1);
   R->y = N_VNew_Serial(neq, R->ctx);
   R->atol = N_VNew_Serial(neq, R->ctx);
