@@ -22,7 +22,7 @@
  * unknown, with sum_j P_j = Q(t); where the remaining pillars cannot carry Q, the run reports the
  * jump (summary force_jump) and ends there.
  *
- * Two time integrators (setae_discrete_set_method):
+ * Three time integrators (setae_discrete_set_method):
  *   IDA        : the DAE above (u, v differential; P and, under force control, delta0 algebraic),
  *                per-pillar rootfinding events, exact Newton solves by eliminating u, v (the
  *                Schur complement beta(cj) C_SS, beta = rho + sum h_i/(1 + cj theta_i)); C_SS by
@@ -30,6 +30,11 @@
  *   RECURRENCE : the exact exponential recurrence per Prony term on a fixed step (the scheme of
  *                FFT contact codes), one mixed complementarity solve per step (setae/contact.h),
  *                events located inside the step.
+ *   REDUCED    : exact between events (reduced.c): per attached set the basis C_SS z = 1_S,
+ *                C_SS y = f_S, C_SS q_i = C_SF h_i u_iF (n + 2 solves), then each pillar's own
+ *                linear ODE, all at once by CVODE with no product inside an interval; the
+ *                avalanche rule as IDA's. Displacement control only; not AUTO's choice yet (it
+ *                was slower than IDA on the N = 1e4 benchmark scene: validation/README).
  *
  * Units: those of the scene. Forces are compressive positive, displacements positive into the
  * array. */
