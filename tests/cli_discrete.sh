@@ -126,7 +126,7 @@ refused "pillars-at order" "--pillars-at: .*smaller than the time before it" "$S
   --pillars-at 2,1 "${P[@]}"
 refused "pillars-at negative" "--pillars-at: .*time 1 is '-1' (negative)" "$SCENE" --pillars-at -1 "${P[@]}"
 refused "pillars-at hex" "--pillars-at: .*time 2 is '0x1'" "$SCENE" --pillars-at 1,0x1 "${P[@]}"
-refused "method value" "--method: expected 'ida', 'recurrence' or 'auto', got 'rk4'" "$SCENE" --method rk4
+refused "method value" "--method: expected 'ida', 'recurrence', 'reduced' or 'auto', got 'rk4'" "$SCENE" --method rk4
 refused "method missing" "--method needs a value" "$SCENE" --method
 refused "rtol with the recurrence" "--rtol does not apply to --method recurrence" "$SCENE" \
   --method recurrence --rtol 1e-14
