@@ -22,7 +22,7 @@
  * unknown, with sum_j P_j = Q(t); where the remaining pillars cannot carry Q, the run reports the
  * jump (summary force_jump) and ends there.
  *
- * Two time integrators (setae_discrete_set_method):
+ * Three time integrators (setae_discrete_set_method):
  *   IDA        : the DAE above (u, v differential; P and, under force control, delta0 algebraic),
  *                per-pillar rootfinding events, exact Newton solves by eliminating u, v (the
  *                Schur complement beta(cj) C_SS, beta = rho + sum h_i/(1 + cj theta_i)); C_SS by
@@ -30,6 +30,11 @@
  *   RECURRENCE : the exact exponential recurrence per Prony term on a fixed step (the scheme of
  *                FFT contact codes), one mixed complementarity solve per step (setae/contact.h),
  *                events located inside the step.
+ *   REDUCED    : exact between events (reduced.c): per attached set the basis C_SS z = 1_S,
+ *                C_SS y = f_S, C_SS q_i = C_SF h_i u_iF (n + 2 solves), then each pillar's own
+ *                linear ODE, all at once by CVODE with no product inside an interval; the
+ *                avalanche rule as IDA's. Displacement control only; not AUTO's choice yet (it
+ *                was slower than IDA on the N = 1e4 benchmark scene: validation/README).
  *
  * Units: those of the scene. Forces are compressive positive, displacements positive into the
  * array. */
@@ -48,7 +53,9 @@ extern "C" {
 typedef enum {
   SETAE_DISCRETE_AUTO = 0,      /* IDA (the faster on every N measured; README) */
   SETAE_DISCRETE_IDA = 1,
-  SETAE_DISCRETE_RECURRENCE = 2
+  SETAE_DISCRETE_RECURRENCE = 2,
+  SETAE_DISCRETE_REDUCED = 3    /* exact between events (issue 19): the attached-set basis of
+                                 * n + 2 solves per set change, then local ODEs by CVODE */
 } setae_discrete_method;
 
 typedef enum {
@@ -115,6 +122,9 @@ typedef struct {
    * engine"): how many, and the bound of what they could add, relative to the largest approach */
   size_t terms_merged;
   double merge_bound;
+  /* REDUCED (0 otherwise): the attached-set bases built (n + 2 solves each) and the avalanche
+   * rounds re-solved (one solve each), so lin_solves = (n + 2) set_changes + avalanche_rounds */
+  long set_changes, avalanche_rounds;
 } setae_discrete_summary;
 
 typedef struct setae_discrete setae_discrete;

@@ -108,6 +108,8 @@ int dls_product(dlinsys *ls, const double *x, double *y);
 int dls_solve(dlinsys *ls, const double *b, double *x);
 /* C_SS^{-1} 1_S (cached per set), full length. */
 int dls_ones(dlinsys *ls, const double **y);
+/* dls_solve from the initial guess in x (PCG warm start; the dense path solves directly). */
+int dls_solve_warm(dlinsys *ls, const double *b, double *x);
 
 /* ---- results ---------------------------------------------------------------------------------- */
 
@@ -153,6 +155,7 @@ struct setae_discrete {
  * the pillar times; returns a status and leaves a message in d->msg. */
 int dsolve_ida(setae_discrete *d, const double *t_out, size_t n_out);
 int dsolve_recurrence(setae_discrete *d, const double *t_out, size_t n_out);
+int dsolve_reduced(setae_discrete *d, const double *t_out, size_t n_out); /* reduced.c */
 
 /* Shared by both integrators: Q-minimum bookkeeping and the summary's event fields. */
 void dsum_reset(setae_discrete_summary *S);
