@@ -89,6 +89,12 @@ typedef struct {
   int precond; /* 1 when the preconditioner is in use */
   long solves, krylov_iters, products;
   char msg[200];
+  /* FFT path, issue 18 item 11: with refine set, dls_solve adds one correction solve on the true
+   * residual (iterative refinement) and leaves in err_max the largest correction, a measured
+   * bound on the error of the unrefined solve (0 on the dense path and without refine) */
+  int refine;
+  double err_max;
+  double *xsave;
 } dlinsys;
 
 int dls_init(dlinsys *ls, dproblem *pb, void *sunctx);
@@ -120,6 +126,8 @@ void dres_free(dresults *r);
 
 /* ---- the engine ------------------------------------------------------------------------------- */
 
+struct dstate_view;
+
 struct setae_discrete {
   setae_scene *scene;
   double rtol;
@@ -140,7 +148,25 @@ struct setae_discrete {
   dresults res;
   int ran;
   char msg[320];
+  /* verification hook (tests; NULL otherwise): called by the IDA integrator after every resolved
+   * instant (the contact at 0+, each event and each breakpoint) with the consistent state */
+  void (*state_hook)(void *ud, const struct dstate_view *s);
+  void *state_hook_data;
 };
+
+/* The consistent state the hook sees. P, w (tip displacements C W / E_inf*) and att have n
+ * entries; the punch surface over pillar j is at delta - pb->f[j]. tol_P [force] and tol_w
+ * [length] are the switch tolerances of this state (the measured accuracy of its solve): the
+ * engine guarantees, under law none, P_j >= -tol_P on attached pillars and
+ * w_j >= delta - f_j - tol_w on free ones. */
+typedef struct dstate_view {
+  double t, delta;
+  size_t n;
+  const double *P, *w;
+  const unsigned char *att;
+  double tol_P, tol_w;
+  const dproblem *pb;
+} dstate_view;
 
 /* One integration of the problem d->pb into d->res with output times t_out[n_out] (sorted) and
  * the pillar times; returns a status and leaves a message in d->msg. */

@@ -34,6 +34,11 @@
 
 #define BAND 1e-10   /* root functions within this of zero at an event are simultaneous */
 #define TOL_STRICT 1e-12 /* strict violation after a consistent solve, relative to the scale */
+/* the floor of the forces' absolute tolerance, relative to P_s: the round-off of a force from
+ * the constraint (differences of terms of order P_s) is a few ulps of P_s, and below ~1e-16 P_s
+ * IDA's Newton test cannot be met (measured: rtol 1e-12 and P_c = 1e-6 P_s fail with a floor of
+ * 1e-16 and run in 1245 steps with 1e-14; issue 18, item 3) */
+#define ATOL_FLOOR 1e-14
 
 typedef struct {
   setae_discrete *d;
@@ -64,6 +69,10 @@ typedef struct {
   int initial_phase;
   double newton_tol, state_tol; /* inner PCG tolerances: Newton solves, consistent states */
   double h_last;
+  /* the switch tolerances of the current consistent state (issue 18, item 11): a force
+   * [force], a tip position [length], and the part of them measured from the solve (the
+   * refinement's correction: 0 on the dense path), see consistent() */
+  double tolP, tolw, errP;
 } irun;
 
 /* ---- protocol ------------------------------------------------------------------------------- */
@@ -238,7 +247,7 @@ static double detach_fn(const irun *R, const double *y, size_t j, double delta) 
   const dproblem *pb = R->pb;
   double P = y[R->off_P + j];
   switch (pb->law) {
-  case SETAE_ADHESION_NONE: return -P / pb->P_s;
+  case SETAE_ADHESION_NONE: return -(P + R->tolP) / pb->P_s;
   case SETAE_ADHESION_SLP: return -(delta - pb->f[j] + pb->dl_max) / pb->d_s;
   case SETAE_ADHESION_PC: return -(P + pb->P_c) / pb->P_s;
   case SETAE_ADHESION_SCHAPERY: {
@@ -250,10 +259,19 @@ static double detach_fn(const irun *R, const double *y, size_t j, double delta) 
   return -1;
 }
 
+/* The tip of free pillar j against the punch surface (> 0: inside the punch) [length]. */
+static double touch_gap(const irun *R, size_t j, double delta) {
+  const dproblem *pb = R->pb;
+  return delta - pb->f[j] - R->CW[j] / pb->E;
+}
+
 static double touch_fn(const irun *R, size_t j, double delta) {
   const dproblem *pb = R->pb;
   if (!isfinite(pb->f[j])) return -1;
-  return (delta - pb->f[j] - R->CW[j] / pb->E) / pb->d_s;
+  /* shifted by the switch tolerance, as the avalanche's test: after a resolve every free pillar
+   * has touch_fn <= 0, so it sees its rising crossing (unshifted, a pillar left free within the
+   * tolerance inside the punch never saw one again) */
+  return (touch_gap(R, j, delta) - R->tolw) / pb->d_s;
 }
 
 /* All root values into g (CW must be current for y). */
@@ -337,6 +355,26 @@ static int set_forces(irun *R, const double *CU, const double *g, double d_given
   return SETAE_OK;
 }
 
+/* The switch tolerances of a consistent state (CW current). The force: TOL_STRICT P_s, or twice
+ * the measured error of the forces where that is larger (FFT path: the largest correction of the
+ * refinement step, over rho; under force control delta0's error adds at most as much). The tip:
+ * TOL_STRICT d_s, the force tolerance's own tip displacement tolP c0/E, or ten times the largest
+ * misfit of an attached tip (the residual of the state, from a fresh product), whichever is
+ * largest. Before issue 18 the switch tests used 1e-12 P_s while the PCG forces were solved to
+ * a relative residual of 1e-10 (rtol 1e-6): a just-touched pillar's sign was noise. */
+static void set_tolerances(irun *R, double delta) {
+  const dproblem *pb = R->pb;
+  double mis = 0;
+  for (size_t k = 0; k < R->n; k++)
+    if (R->att[k]) {
+      double e = fabs(R->CW[k] / pb->E - (delta - pb->f[k]));
+      if (e > mis) mis = e;
+    }
+  R->errP = 2 * R->ls.err_max / pb->rho;
+  R->tolP = fmax(TOL_STRICT * pb->P_s, R->errP);
+  R->tolw = fmax(fmax(TOL_STRICT * pb->d_s, R->tolP * pb->c0 / pb->E), 10 * mis);
+}
+
 /* Forces (and delta0 under force control) on the current set, from u at time t; then CW for the
  * tips. y holds u (and v); P and delta are written into y. Under force control with no pillar
  * attached it is not called. */
@@ -345,9 +383,11 @@ static int consistent(irun *R, double t, double *y) {
   double *P = y + R->off_P, delta;
   int st = dls_set_active(&R->ls, R->att);
   if (st == SETAE_OK) st = hist_product(R, y, R->t2);
+  R->ls.refine = !R->pb->dense;
   if (st == SETAE_OK)
     st = set_forces(R, R->t2, R->pb->f, R->dpres ? delta_presc(R, t) : 0,
                     R->has_d && !R->dpres ? q_target(R, t) : 0, P, &delta);
+  R->ls.refine = 0;
   if (st != SETAE_OK) return st;
   if (R->has_d) y[R->off_d] = delta;
   R->delta = delta;
@@ -356,7 +396,9 @@ static int consistent(irun *R, double t, double *y) {
       snprintf(R->d->msg, sizeof R->d->msg, "non-finite pillar force at t = %.17g", t);
       return SETAE_ERR_SOLVER;
     }
-  return compute_cw(R, y) ? SETAE_ERR_SOLVER : SETAE_OK;
+  if (compute_cw(R, y)) return SETAE_ERR_SOLVER;
+  set_tolerances(R, delta);
+  return SETAE_OK;
 }
 
 /* yp from a consistent y: u', v' from their ODEs, P' (and delta0') from the derivative of the
@@ -459,12 +501,13 @@ static int past_criterion(const irun *R, const double *y, size_t j, double delta
   double P = y[R->off_P + j];
   /* the contact at 0+ is made without adhesion (the Signorini problem of the step): a pillar
    * only bonds once it has touched */
-  if (R->initial_phase) return P < -TOL_STRICT * pb->P_s;
+  if (R->initial_phase) return P < -R->tolP;
   switch (pb->law) {
-  case SETAE_ADHESION_NONE: return P < -TOL_STRICT * pb->P_s;
-  case SETAE_ADHESION_SLP: return delta - pb->f[j] < -pb->dl_max - TOL_STRICT * pb->d_s;
-  case SETAE_ADHESION_PC: return P < -pb->P_c - TOL_STRICT * pb->P_s;
-  case SETAE_ADHESION_SCHAPERY: return detach_fn(R, y, j, delta) > TOL_STRICT;
+  case SETAE_ADHESION_NONE: return P < -R->tolP;
+  case SETAE_ADHESION_SLP: return delta - pb->f[j] < -pb->dl_max - fmax(TOL_STRICT * pb->d_s, R->tolw);
+  case SETAE_ADHESION_PC: return P < -pb->P_c - R->tolP;
+  case SETAE_ADHESION_SCHAPERY:
+    return detach_fn(R, y, j, delta) > fmax(TOL_STRICT, 2 * pb->rho * R->errP / pb->P_c);
   }
   return 0;
 }
@@ -502,7 +545,43 @@ static void attach_nearest(irun *R, double *y) {
 /* Resolves the set at time t from y (u, v as they are; P, delta recomputed): round 0 switches
  * the pillars flagged (rinfo, may be NULL) or within BAND of their root, then every pillar past
  * its criterion, until none is. Counts the event. */
-static int resolve(irun *R, double t, double *y, const int *rinfo, int initial) {
+/* The time derivatives of the root functions of the first n roots at an event (into out), from
+ * IDA's y' there: a pillar within BAND of its root switches in round 0 only when its function
+ * rises (a pillar that has just attached has P ~ 0, i.e. it sits on its detachment root, but
+ * moves away from it; switching it back was issue 18's spurious detachments). One product. */
+static int root_rates(irun *R, const double *y, const double *yp, double *out) {
+  const dproblem *pb = R->pb;
+  size_t n = R->n;
+  double dd = R->has_d && !R->dpres ? yp[R->off_d] : delta_rate(R);
+  for (size_t k = 0; k < n; k++) {
+    double w = pb->rho * yp[R->off_P + k];
+    for (size_t i = 0; i < R->m; i++) w += pb->h[i] * yp[i * n + k];
+    R->U[k] = w;
+  }
+  if (dls_product(&R->ls, R->U, R->t1) != SETAE_OK) return SETAE_ERR_SOLVER;
+  for (size_t j = 0; j < n; j++) {
+    double P = y[R->off_P + j], Pd = yp[R->off_P + j];
+    if (!R->att[j]) {
+      out[j] = dd - R->t1[j] / pb->E;
+      continue;
+    }
+    switch (pb->law) {
+    case SETAE_ADHESION_NONE:
+    case SETAE_ADHESION_PC: out[j] = -Pd; break;
+    case SETAE_ADHESION_SLP: out[j] = -dd; break;
+    case SETAE_ADHESION_SCHAPERY: {
+      double sd = 2 * pb->rho * (P < 0 ? P : 0) * Pd;
+      for (size_t i = 0; i < R->m; i++) sd += pb->h[i] * yp[R->off_v + i * n + j];
+      out[j] = sd;
+      break;
+    }
+    }
+  }
+  return SETAE_OK;
+}
+
+static int resolve(irun *R, double t, double *y, const double *yp, const int *rinfo,
+                   int initial) {
   dproblem *pb = R->pb;
   setae_discrete_summary *S = &R->res->S;
   size_t n = R->n, ntouch, ndet, best = (size_t)-1, fails = 0;
@@ -520,8 +599,10 @@ static int resolve(irun *R, double t, double *y, const int *rinfo, int initial) 
       double gj = R->att[j] ? detach_fn(R, y, j, delta) : touch_fn(R, j, delta);
       g[j] = gj;
     }
+    double *gd = R->t2;
+    if (rinfo && yp && root_rates(R, y, yp, gd) != SETAE_OK) return SETAE_ERR_SOLVER;
     for (size_t j = 0; j < n; j++) {
-      int hit = rinfo && (rinfo[j] > 0 || g[j] > -BAND);
+      int hit = rinfo && (rinfo[j] > 0 || (g[j] > -BAND && (!yp || gd[j] > 0)));
       if (!hit) continue;
       if (R->att[j])
         detach(R, y, j);
@@ -565,8 +646,7 @@ static int resolve(irun *R, double t, double *y, const int *rinfo, int initial) 
     size_t viol = 0, last = n;
     for (size_t j = 0; j < n; j++) {
       int v = R->att[j] ? past_criterion(R, y, j, delta)
-                        : isfinite(pb->f[j]) &&
-                              delta - pb->f[j] - R->CW[j] / pb->E > TOL_STRICT * pb->d_s;
+                        : isfinite(pb->f[j]) && touch_gap(R, j, delta) > R->tolw;
       /* a pillar that has switched back and forth at this instant is degenerate (P and its gap
        * both zero to round-off): it keeps its state (checked below) */
       if (v && R->nsw[j] >= 2) v = 0;
@@ -584,21 +664,35 @@ static int resolve(irun *R, double t, double *y, const int *rinfo, int initial) 
           detach(R, y, j);
           R->nsw[j]++;
         }
-      } else if (isfinite(pb->f[j]) &&
-                 delta - pb->f[j] - R->CW[j] / pb->E > TOL_STRICT * pb->d_s) {
+      } else if (isfinite(pb->f[j]) && touch_gap(R, j, delta) > R->tolw) {
         attach(R, y, j);
         R->nsw[j]++;
       }
     }
   }
+  /* a held free pillar inside the punch beyond the tolerance is attached (left free, it would
+   * never see its touch root again: issue 18); the forces are then solved once more */
+  for (size_t pass = 0; pass < n; pass++) {
+    double delta = y_delta(R, t, y);
+    int any = 0;
+    for (size_t j = 0; j < n; j++)
+      if (!R->att[j] && R->nsw[j] >= 2 && isfinite(pb->f[j]) && touch_gap(R, j, delta) > R->tolw) {
+        attach(R, y, j);
+        R->nsw[j]++;
+        any = 1;
+      }
+    if (!any) break;
+    int st = consistent(R, t, y);
+    if (st != SETAE_OK) return st;
+  }
   { /* the held pillars must be degenerate indeed: within 1e-8 of both states */
     double delta = y_delta(R, t, y);
     for (size_t j = 0; j < n; j++) {
       if (R->nsw[j] < 2) continue;
-      double P = y[R->off_P + j], gap = delta - pb->f[j] - R->CW[j] / pb->E;
+      double P = y[R->off_P + j], gap = touch_gap(R, j, delta);
       int bad = R->att[j] ? past_criterion(R, y, j, delta) &&
                                 !(fabs(P) <= 1e-8 * pb->P_s || pb->law != SETAE_ADHESION_NONE)
-                          : gap > 1e-8 * pb->d_s;
+                          : isfinite(pb->f[j]) && gap > R->tolw;
       if (bad) {
         snprintf(R->d->msg, sizeof R->d->msg,
                  "the avalanche at t = %.17g cycles on pillar %zu (P = %.3g, gap %.3g)", t, j, P,
@@ -629,6 +723,17 @@ static int resolve(irun *R, double t, double *y, const int *rinfo, int initial) 
       S->Q_jump = Qt;
     }
   }
+  return SETAE_OK;
+}
+
+/* The verification hook of the engine (tests): the consistent state after a resolve. */
+static int state_hook(irun *R, double t, const double *y) {
+  setae_discrete *d = R->d;
+  if (!d->state_hook) return SETAE_OK;
+  if (compute_cw(R, y)) return SETAE_ERR_SOLVER;
+  for (size_t j = 0; j < R->n; j++) R->t1[j] = R->CW[j] / R->pb->E;
+  dstate_view v = {t, y_delta(R, t, y), R->n, y + R->off_P, R->t1, R->att, R->tolP, R->tolw, R->pb};
+  d->state_hook(d->state_hook_data, &v);
   return SETAE_OK;
 }
 
@@ -755,6 +860,17 @@ static void free_run(irun *R) {
   if (R->ctx) SUNContext_Free(&R->ctx);
 }
 
+/* The force scale of the absolute tolerances: P_s, or the critical force P_c where that is
+ * smaller (laws pc and schapery), so that the criterion's own quantities (P + P_c, and
+ * P^2 + sum h v against P_c^2) are resolved to rtol down to the floor ATOL_FLOOR P_s (issue 18,
+ * item 3: with atol = 1e-3 rtol P_s the memory v ~ P_c^2 = 1e-20 was below IDA's resolution and
+ * the Schapery root fired on noise at every step: 2e5 steps, IDA_TOO_MUCH_WORK) */
+static double crit_force_scale(const dproblem *pb) {
+  if ((pb->law == SETAE_ADHESION_PC || pb->law == SETAE_ADHESION_SCHAPERY) && pb->P_c < pb->P_s)
+    return pb->P_c;
+  return pb->P_s;
+}
+
 static int setup(irun *R, setae_discrete *d, const double *t_out, size_t n_out) {
   dproblem *pb = &d->pb;
   R->d = d;
@@ -779,6 +895,8 @@ static int setup(irun *R, setae_discrete *d, const double *t_out, size_t n_out) 
    * moved by < 1e-13 relative against 1e-12 everywhere */
   R->state_tol = fmax(1e-12, fmin(1e-9, 1e-4 * d->rtol));
   R->newton_tol = fmin(1e-8, 0.1 * d->rtol);
+  R->tolP = TOL_STRICT * pb->P_s;
+  R->tolw = TOL_STRICT * pb->d_s;
   if (SUNContext_Create(NULL, &R->ctx) != 0) return SETAE_ERR_NOMEM;
   if (dls_init(&R->ls, pb, R->ctx) != SETAE_OK) return SETAE_ERR_NOMEM;
   R->ls.pcg_tol = R->state_tol;
@@ -814,13 +932,13 @@ static int setup(irun *R, setae_discrete *d, const double *t_out, size_t n_out) 
   R->LS->ops->solve = ls_solve;
   R->LS->ops->free = ls_free;
   double *at = N_VGetArrayPointer(R->atol), *id = N_VGetArrayPointer(R->id);
-  double aP = 1e-3 * d->rtol * pb->P_s;
+  double Pm = crit_force_scale(pb), aP = fmax(1e-3 * d->rtol * Pm, ATOL_FLOOR * pb->P_s);
   for (size_t q = 0; q < R->neq; q++) {
     at[q] = aP;
     id[q] = q < R->off_P ? 1.0 : 0.0;
   }
   if (R->schap)
-    for (size_t q = R->off_v; q < R->off_P; q++) at[q] = aP * pb->P_s;
+    for (size_t q = R->off_v; q < R->off_P; q++) at[q] = aP * Pm;
   if (R->has_d) at[R->off_d] = 1e-3 * d->rtol * pb->d_s;
   N_VConst(0.0, R->y);
   N_VConst(0.0, R->yp);
@@ -845,7 +963,8 @@ static int initial(irun *R) {
   }
   memset(R->CW, 0, n * sizeof *R->CW);
   R->initial_phase = 1;
-  int st = resolve(R, 0, y, NULL, 1);
+  int st = resolve(R, 0, y, NULL, NULL, 1);
+  if (st == SETAE_OK) st = state_hook(R, 0, y);
   R->initial_phase = 0;
   if (st != SETAE_OK) return st;
   /* the initial contact is not an event of the summary: the pillars it leaves out were never
@@ -928,7 +1047,8 @@ int dsolve_ida(setae_discrete *d, const double *t_out, size_t n_out) {
         continue;
       }
       st = emit_row(&R, t, y, 1);
-      if (st == SETAE_OK) st = resolve(&R, t, y, R.rinfo, 0);
+      if (st == SETAE_OK) st = resolve(&R, t, y, N_VGetArrayPointer(R.yp), R.rinfo, 0);
+      if (st == SETAE_OK) st = state_hook(&R, t, y);
       if (st == SETAE_OK) st = emit_row(&R, t, y, 1);
       if (st != SETAE_OK) break;
       size_t ns = R.ls.ns;
@@ -962,7 +1082,8 @@ int dsolve_ida(setae_discrete *d, const double *t_out, size_t n_out) {
         R.d_hold = y[R.off_d];
       }
       st = emit_row(&R, t, y, 1);
-      if (st == SETAE_OK) st = resolve(&R, t, y, NULL, 0);
+      if (st == SETAE_OK) st = resolve(&R, t, y, NULL, NULL, 0);
+      if (st == SETAE_OK) st = state_hook(&R, t, y);
       if (st != SETAE_OK) break;
       if (R.ls.ns == 0 && R.has_d && !R.dpres) {
         R.done = 1;

@@ -145,7 +145,9 @@ int dls_init(dlinsys *ls, dproblem *pb, void *sunctx) {
   ls->ones = setae_malloc(n * sizeof *ls->ones);
   ls->work = setae_malloc(n * sizeof *ls->work);
   ls->work2 = setae_malloc(n * sizeof *ls->work2);
-  if (!ls->att || !ls->idx || !ls->ones || !ls->work || !ls->work2) goto nomem;
+  ls->xsave = pb->dense ? NULL : setae_malloc(n * sizeof *ls->xsave);
+  if (!ls->att || !ls->idx || !ls->ones || !ls->work || !ls->work2 || (!pb->dense && !ls->xsave))
+    goto nomem;
   ls->fac_version = ls->ones_version = -1;
   ls->pcg_tol = DLS_PCG_TOL;
   if (pb->dense) {
@@ -179,6 +181,8 @@ void dls_free(dlinsys *ls) {
   free(ls->ones);
   free(ls->work);
   free(ls->work2);
+  free(ls->xsave);
+  ls->xsave = NULL;
   free(ls->fac);
   if (ls->pcg) SUNLinSolFree((SUNLinearSolver)ls->pcg);
   if (ls->vx) N_VDestroy((N_Vector)ls->vx);
@@ -276,9 +280,42 @@ int dls_solve(dlinsys *ls, const double *b, double *x) {
     for (size_t j = 0; j < n; j++) x[j] = 0;
     return SETAE_OK;
   }
+  ls->err_max = 0;
   SUNLinSolSetZeroGuess(S, SUNTRUE);
   int flag = SUNLinSolSolve(S, NULL, (N_Vector)ls->vx, (N_Vector)ls->vb, ls->pcg_tol * nb);
   ls->krylov_iters += SUNLinSolNumIters(S);
+  if (flag == SUNLS_SUCCESS && ls->refine) {
+    /* one step of iterative refinement: r = b - C_SS x0 from a fresh product, C_SS e = r to the
+     * same relative tolerance, x = x0 + e; max|e| measures the error of x0, and the error left
+     * in x is about pcg_tol cond(C_SS) times smaller (a correction that PCG only reduces is
+     * still used: it is smaller than the one it replaces) */
+    for (size_t j = 0; j < n; j++) ls->work[j] = ls->att[j] ? xx[j] : 0.0;
+    if (setae_toeplitz_apply(ls->pb->plan, ls->work, ls->work2) != SETAE_OK) {
+      snprintf(ls->msg, sizeof ls->msg, "compliance product failed");
+      return SETAE_ERR_SOLVER;
+    }
+    ls->products++;
+    double nr = 0;
+    for (size_t j = 0; j < n; j++) {
+      ls->xsave[j] = xx[j];
+      bb[j] = ls->att[j] ? b[j] - ls->work2[j] : 0.0;
+      nr += bb[j] * bb[j];
+      xx[j] = 0;
+    }
+    nr = sqrt(nr);
+    if (nr > 0) {
+      SUNLinSolSetZeroGuess(S, SUNTRUE);
+      int f2 = SUNLinSolSolve(S, NULL, (N_Vector)ls->vx, (N_Vector)ls->vb,
+                              fmax(ls->pcg_tol * nr, 1e-16 * nb));
+      ls->krylov_iters += SUNLinSolNumIters(S);
+      if (f2 != SUNLS_SUCCESS && f2 != SUNLS_RES_REDUCED) flag = f2;
+    }
+    for (size_t j = 0; j < n && flag == SUNLS_SUCCESS; j++) {
+      double e = ls->att[j] ? xx[j] : 0.0;
+      if (fabs(e) > ls->err_max) ls->err_max = fabs(e);
+      xx[j] = ls->xsave[j] + e;
+    }
+  }
   if (flag != SUNLS_SUCCESS) {
     snprintf(ls->msg, sizeof ls->msg,
              "SUNLinSol_PCG returned %s (%d) on the %zu attached pillars after %d iterations",
