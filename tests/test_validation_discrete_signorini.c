@@ -353,7 +353,9 @@ static int check_scales(void) {
   if (!S1 || !S2) return 0;
   printf("rescaled: Q_off %.15g x 1e10 = %.15g against %.15g; t_end %.15g / %.15g\n",
          S1->Q_pulloff, S1->Q_pulloff * 1e10, S2->Q_pulloff, S1->t_end, S2->t_end);
-  CHECK(fabs(S1->Q_pulloff * 1e10 - S2->Q_pulloff) <= 1e-9 * fabs(S2->Q_pulloff));
+  /* equal to the accuracy at P_c = 1e-10 P_s (the tolerance floor: 3e-5, validation/README),
+   * not to round-off: the rounding of the two problems differs */
+  CHECK(fabs(S1->Q_pulloff * 1e10 - S2->Q_pulloff) <= 1e-4 * fabs(S2->Q_pulloff));
   CHECK(fabs(S1->t_end - S2->t_end) <= 1e-9 * S2->t_end);
   setae_discrete_free(&d1);
   setae_discrete_free(&d2);
