@@ -92,7 +92,9 @@ static setae_discrete *run(setae_scene *sc, setae_discrete_linalg lin, double rt
   setae_discrete *d = NULL;
   char msg[400];
   if (!sc) return NULL;
-  if (setae_discrete_create(sc, &d, msg, sizeof msg) != SETAE_OK) {
+  int cs = setae_discrete_create(sc, &d, msg, sizeof msg); /* the engine keeps its own copy */
+  setae_scene_free(&sc);
+  if (cs != SETAE_OK) {
     fprintf(stderr, "create: %s\n", msg);
     return NULL;
   }
