@@ -100,7 +100,10 @@ static setae_discrete *run(const setae_scene *sc, setae_discrete_method method,
   }
   st = setae_discrete_set_method(d, method);
   if (!st) st = setae_discrete_set_linalg(d, la);
-  if (!st) st = setae_discrete_set_rtol(d, 1e-10);
+  /* rtol 1e-11: at 1e-10 the table pc case's t_end differs by 1.2e-9 of t_hold, the two engines'
+   * own integration error (it falls to 2.7e-11 at 1e-11 and 3.2e-12 at 1e-12), so 1e-9 is
+   * asserted one decade tighter in rtol */
+  if (!st) st = setae_discrete_set_rtol(d, 1e-11);
   if (!st) st = setae_discrete_set_output_times(d, nt, tt);
   if (!st) st = setae_discrete_set_event_rows(d, 0);
   if (!st) st = setae_discrete_run(d);
@@ -275,13 +278,10 @@ int main(void) {
   case_t t = {SETAE_BACKING_HALFSPACE, NAN, SETAE_ADHESION_PC, 0.02, MAT_SOLID, 0.5, 0.5, 1, 1};
   compare("table pc solid", &t, DN);
   /* Schapery on the reloading table: a pillar tensile, then compressive, then tensile again must
-   * restart its memory (t0_j). The IDA engine disarms that reset root at a restart that finds the
-   * pillar compressive (ida_engine.c restart(): tens_seen from P < 0 or neg_seen only, and
-   * neg_seen is not tracked for an armed pillar), so it keeps the decayed memory: here t_pulloff
-   * differs by 0.2 t_hold and Q_pulloff by 5e-4. With the arm kept (tens_seen[j] ||= its old
-   * value) IDA agrees with this engine to 9e-12 / 2e-11 / 3.5e-11 (t_pulloff, Q_pulloff, t_end;
-   * checked by hand). Until that is fixed the pull-off and t_end are not compared here. */
+   * restart its memory (t0_j). The IDA engine used to disarm that reset root at a restart that
+   * found the pillar compressive (ida_engine.c restart()), so it kept the decayed memory: t_pulloff
+   * differed by 0.2 t_hold and Q_pulloff by 5e-4. Fixed: the arm is kept while attached. */
   t.law = SETAE_ADHESION_SCHAPERY;
-  compare_x("table schapery solid", &t, DN, 1);
+  compare("table schapery solid", &t, DN);
   CHECK_DONE();
 }

@@ -791,7 +791,10 @@ static int restart(irun *R, double t) {
    * the N = 1e4 benchmark scene with a root for every first crossing) */
   if (R->schap)
     for (size_t j = 0; j < R->n; j++) {
-      R->tens_seen[j] = R->att[j] && (y[R->off_P + j] < 0 || R->neg_seen[j]);
+      /* once armed, armed while attached: a pillar that was tensile, is compressive at another
+       * pillar's event and turns tensile later must still restart its memory at that t0_j (the
+       * arming used to be dropped at such a restart; the reduced engine found it) */
+      R->tens_seen[j] = R->att[j] && (y[R->off_P + j] < 0 || R->neg_seen[j] || R->tens_seen[j]);
       R->neg_seen[j] = 0;
     }
   int st = derivatives(R, t, y, yp);
