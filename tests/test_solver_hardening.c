@@ -155,15 +155,21 @@ int main(void) {
     setae_scene_free(&sc);
     setae_scene *s1 = shr_scene(5, V, 0, 2e-9, NAN), *s0 = shr_scene(5, V, -1, 0, NAN);
     setae_solver *v1 = NULL, *v0 = NULL;
-    /* issue 18: at the threshold the least force found is the kink at t_inc, Q = +Q_m, not the
-     * tension just before detachment: a pull-off of the wrong sign, refused */
-    const int st1 = run(s1, &v1);
-    CHECK(st1 == SETAE_ERR_SOLVER && strstr(setae_solver_message(v1), "not a tension") != NULL);
-    CHECK(run(s0, &v0) == SETAE_OK);
+    CHECK(run(s1, &v1) == SETAE_OK && run(s0, &v0) == SETAE_OK);
     const setae_summary *S1 = setae_solver_summary(v1), *S0 = setae_solver_summary(v0);
     if (S1 && S0) {
       printf("p_c 2e-9: t_end %.10g (law none %.10g)\n", S1->t_end, S0->t_end);
       CHECK_CLOSE(S1->t_end, S0->t_end, 1e-4);
+      /* issue 18: the pull-off is the tension just before detachment (it had been the kink at
+       * t_inc, +Q_m): for a small p_c the edge holds p = -p_c sqrt(Psi(0)) and the contact's
+       * pressure is linear in r^2 with slope k_inf Psi(t)/(2R), so Q = pi s (-p_e + k_inf Psi s
+       * /(4R)) is least at -pi R p_e^2/(k_inf Psi(t)), to O(p_c) (1.7e-6 here) */
+      const double Psi = 1 + 9 * exp(-S1->t_pulloff), pe2 = 2e-9 * 2e-9 * 10;
+      printf("p_c 2e-9: Q_pulloff %.10g (small-p_c limit %.10g)\n", S1->Q_pulloff,
+             -M_PI * 5 * pe2 / (0.01 * Psi));
+      CHECK(S1->Q_pulloff < 0 && !S1->pulloff_at_kink);
+      CHECK_CLOSE(S1->Q_pulloff, -M_PI * 5 * pe2 / (0.01 * Psi), 1e-5);
+      CHECK(S1->t_pulloff < S1->t_end && S1->t_pulloff > S1->t_end - 1e-4);
     }
     setae_solver_free(&v1);
     setae_solver_free(&v0);

@@ -884,6 +884,21 @@ static int digits_check(pass_t *P) {
       return SETAE_ERR_UNSUPPORTED;
     }
   }
+  if ((m->law == SETAE_ADHESION_PC || m->law == SETAE_ADHESION_SCHAPERY) && !m->cf &&
+      m->pc > 0 && !(rtol * (D / m->pc) * (D / m->pc) <= 1)) {
+    /* a critical-pressure law pulls off at the end of contact, Q_off ~ -pi k_inf R L^2 (L =
+     * p_c/k_inf; the edge tensile by ~p_c, the contact radius ~ sqrt(2 R L)), (L/D)^2 of the
+     * force scale; with the internal variables integrated, Q carries ~1e-2 rtol of its scale
+     * (measured, issue 18 round two), so the pull-off keeps ~1e-2 rtol (D/L)^2 of itself */
+    snprintf(P->sv->msg, sizeof P->sv->msg,
+             "the displacement scale D = %.3g is %.3g times p_c/k_inf = %.3g: the pull-off of a "
+             "critical-pressure law is (L/D)^2 = %.3g of the force scale, below rtol = %.3g, the "
+             "accuracy of the integrated force (the bound: rtol (D/L)^2 <= 1, D <= %.3g): "
+             "reduce %s, enlarge p_c, or tighten rtol",
+             D, D / m->pc, m->pc, (m->pc / D) * (m->pc / D), rtol, m->pc / sqrt(rtol),
+             m->force ? "Q_max" : "delta_max");
+    return SETAE_ERR_UNSUPPORTED;
+  }
   if (!(D / L <= lim)) {
     snprintf(P->sv->msg, sizeof P->sv->msg,
              "the displacement scale D = %.3g is %.3g times %s: delta0 - a^2/(2R), the pressure "
@@ -1537,8 +1552,44 @@ static int direct_unloading(pass_t *P, double T_end) {
     else if (Tq_hi > T) q1 = d_qrate_fn(Tq_hi, &par);
     if (par.fail || !isfinite(q1))
       return fail(P, "dQ/dt is not finite near t = %.10g", tabs(P, Tq_hi));
-    if (q < 0 && q1 >= 0) {
-      T_q = zeroin(d_qrate_fn, &par, T, Tq_hi, q, q1, 1e4 * tolT);
+    double Tq_lo = T, q_lo = q;
+    if (T_det <= T1 && q1 < 0 && Tq_hi > T) {
+      /* Q still falls at 0.999 of the way to detachment: the contact ends at Q = 0 with a
+       * tensile edge (Q ~ pi s (p_edge + k_inf Psi s/(4R)) < 0 for small s), so the least Q is
+       * a smooth minimum later still, at s ~ 2R p_c sqrt(Psi(0))/(k_inf Psi) -- for a small p_c
+       * within 1e-4 of the interval of T_det (validation/README.md, issue 18 round two). Walk
+       * towards T_det in steps of 1e-3 of the rest until dQ/dt turns; the last tensile state
+       * is a candidate where it never does. */
+      double gap = T_det - Tq_hi;
+      Tq_lo = Tq_hi;
+      q_lo = q1;
+      while (gap > tolT) {
+        gap *= 1e-3;
+        const double Tn = T_det - gap;
+        if (!(Tn > Tq_lo)) break;
+        const double qn = d_qrate_fn(Tn, &par);
+        if (par.fail || !isfinite(qn)) { /* no contact left to evaluate: the end is here */
+          par.fail = 0;
+          break;
+        }
+        if (qn >= 0) {
+          Tq_hi = Tn;
+          q1 = qn;
+          break;
+        }
+        Tq_lo = Tn;
+        q_lo = qn;
+      }
+      if (q1 < 0) { /* no turn found: the last state evaluated, the last tensile one */
+        const double sl = d_s(P, Tq_lo, s);
+        if (sl > 0) {
+          d_state(P, Tq_lo, sl, 0, y, yp);
+          consider_min(P, Tq_lo, y, 0);
+        }
+      }
+    }
+    if (q_lo < 0 && q1 >= 0) {
+      T_q = zeroin(d_qrate_fn, &par, Tq_lo, Tq_hi, q_lo, q1, 1e4 * tolT);
       if (isnan(T_q) || par.fail) return fail(P, "no root of dQ/dt near t = %.10g", tabs(P, T));
     }
     if (T_q < T_top || (T_q == T1 && T_ev > T1 && T_det > T1)) {
