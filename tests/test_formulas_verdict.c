@@ -3,6 +3,7 @@
  * convergence check leaves a row "unverified", whatever the criterion predicts. */
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "check.h"
 #include "setae/error.h"
@@ -57,10 +58,16 @@ static void huge_delta(void) {
     /* rtol 1e-2 (the solver refuses tighter ones at this delta00), with and without a check */
     CHECK(setae_formulas_set_rtol(f, 1e-2, pass ? 0 : 1e-12) == SETAE_OK);
     st = setae_formulas_run(f);
-    CHECK(st == SETAE_OK);
+    /* issue 18, round two: the exact module now refuses with the solver's digits bound (its
+     * +1.6e23 is never a value), and the run reports the refusal, not rows */
+    printf("pass %d: %s\n", pass, setae_formulas_message(f));
+    CHECK(st == SETAE_ERR_UNSUPPORTED);
+    CHECK(strstr(setae_formulas_message(f), "exact Section 2") != NULL);
+    CHECK(strstr(setae_formulas_message(f), "the bound") != NULL);
+    CHECK(setae_formulas_nrows(f) == 0);
     if (st) {
-      fprintf(stderr, "%s\n", setae_formulas_message(f));
-      break;
+      st = SETAE_OK;
+      continue;
     }
     const setae_formula_row *r = setae_formulas_rows(f);
     for (size_t k = 0; k < setae_formulas_nrows(f); k++) {

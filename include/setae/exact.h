@@ -1,4 +1,5 @@
-/* setae/exact.h: closed-form references (kept apart from the solver; they share no code with it).
+/* setae/exact.h: closed-form references (kept apart from the solver; they share no code with it
+ * but the digits bound, homogenized/digits.c, so that both refuse alike).
  *
  * Section 2, Winkler foundation + SLP criterion, step-hold-retract protocol (eq. 54):
  *   loading 0 < t < t_m:  a^2 = 2 R delta00,  Q = pi k_inf R delta00^2 Psi(t)            (eq. 35)
@@ -37,6 +38,14 @@ typedef struct {
 /* Events of the exact solution. Returns 0 (SETAE_OK) or a negative setae status. */
 int setae_exact_winkler_slp_solve(const setae_exact_winkler_slp *p,
                                   setae_exact_winkler_slp_events *ev);
+/* The same with the digits asked for: where the pull-off would keep fewer than rtol of its
+ * digits (DBL_EPSILON D/L > min(rtol, 1e-6), D = V t_end, L = max(dl_max, V sum g_i tau_i); the
+ * homogenized solver's bound and words) it returns SETAE_ERR_UNSUPPORTED with the bound in msg
+ * (msg may be NULL); never a pull-off of the wrong sign (SETAE_ERR_SOLVER). The call above is
+ * this one at rtol 1e-8. */
+int setae_exact_winkler_slp_solve_rtol(const setae_exact_winkler_slp *p, double rtol,
+                                       setae_exact_winkler_slp_events *ev, char *msg,
+                                       size_t len);
 /* a(t), delta0(t) and Q(t) of the exact solution for t > 0 (a = Q = 0 after t_end). */
 double setae_exact_winkler_slp_radius(const setae_exact_winkler_slp *p, double t);
 double setae_exact_winkler_slp_delta(const setae_exact_winkler_slp *p, double t);

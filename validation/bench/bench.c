@@ -227,7 +227,12 @@ int main(int argc, char **argv) {
                                     setae_protocol_knot_values(p)[0], setae_protocol_t_unload(p),
                                     setae_protocol_retract_speed(p), setae_scene_dl_max(sc)};
       setae_exact_winkler_slp_events ev;
-      setae_exact_winkler_slp_solve(&ex, &ev);
+      char emsg[600];
+      const int est = setae_exact_winkler_slp_solve_rtol(&ex, 1e-12, &ev, emsg, sizeof emsg);
+      if (est) { /* refused (its digits bound): reported, never a reference */
+        fprintf(stderr, "%s: the exact solution: %s\n", B->name, emsg);
+        exit(1);
+      }
       ref.t_inc = ev.t_inc;
       ref.Q_off = ev.Q_pulloff;
       ref.t_end = ev.t_end;

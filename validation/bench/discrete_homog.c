@@ -65,7 +65,11 @@ int main(int argc, char **argv) {
     double g = (1 - rho) / rho;
     setae_exact_winkler_slp ex = {1, &g, &tau, E / (c0 * s * s), R, d00, tm, V, dl};
     setae_exact_winkler_slp_events ev;
-    if (setae_exact_winkler_slp_solve(&ex, &ev) != SETAE_OK) return 1;
+    char emsg[600];
+    if (setae_exact_winkler_slp_solve_rtol(&ex, 1e-8, &ev, emsg, sizeof emsg) != SETAE_OK) {
+      fprintf(stderr, "s/a = %g: the exact solution: %s\n", ratios[k], emsg); /* refused */
+      return 1;
+    }
     double sec = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
     fprintf(out, "%.6g,%zu,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.6e,%.6e,%.6e,%.3f\n", ratios[k],
             S->n_contact_max, S->t_inc, S->t_end, S->Q_pulloff, ev.t_inc, ev.t_end, ev.Q_pulloff,

@@ -214,10 +214,11 @@ int setae_formulas_run(setae_formulas *f) {
                                   setae_material_tau(m), p->k_inf, p->R, p->delta00, p->t_m,
                                   p->V, p->dl_max};
     setae_exact_winkler_slp_events ev;
-    int st = setae_exact_winkler_slp_solve(&ex, &ev);
+    char emsg[sizeof f->msg - 32];
+    /* refused where its pull-off would lose the digits asked for (the solver's bound) */
+    int st = setae_exact_winkler_slp_solve_rtol(&ex, f->rtol, &ev, emsg, sizeof emsg);
     if (st) {
-      snprintf(f->msg, sizeof f->msg, "the exact Section 2 solution failed: %s",
-               setae_strerror(st));
+      snprintf(f->msg, sizeof f->msg, "the exact Section 2 solution: %s", emsg);
       return st;
     }
     for (size_t k = 0; k < nid; k++) {

@@ -13,6 +13,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include "util/grow.h"
+#include "homogenized/digits.h"
 #include "homogenized/model.h"
 #include "homogenized/solver_hooks.h"
 #include "scene/scene_impl.h"
@@ -899,16 +900,9 @@ static int digits_check(pass_t *P) {
              m->force ? "Q_max" : "delta_max");
     return SETAE_ERR_UNSUPPORTED;
   }
-  if (!(D / L <= lim)) {
-    snprintf(P->sv->msg, sizeof P->sv->msg,
-             "the displacement scale D = %.3g is %.3g times %s: delta0 - a^2/(2R), the pressure "
-             "and the force moments are differences of numbers of size D, which keep only "
-             "DBL_EPSILON D/L = %.3g of the pull-off's scale, above rtol = %.3g (the bound: D/L <= "
-             "rtol/DBL_EPSILON = %.3g, D <= %.3g): reduce %s, enlarge %s, or loosen rtol",
-             D, D / L, lbuf, DBL_EPSILON * D / L, rtol, lim, lim * L,
-             m->force ? "Q_max" : "delta_max", key);
-    return SETAE_ERR_UNSUPPORTED;
-  }
+  int st = setae_digits_bound(D, L, lbuf, rtol, m->force ? "Q_max" : "delta_max", key,
+                              P->sv->msg, sizeof P->sv->msg);
+  if (st) return st;
   const double tu = setae_protocol_t_unload(sc->protocol), r = D / m->t_scale;
   if (!m->cf && isfinite(tu) && tu > 0 && r > 0 && !(tu * r / L <= lim)) {
     snprintf(P->sv->msg, sizeof P->sv->msg,

@@ -5,7 +5,9 @@
 #include <gsl/gsl_math.h>
 #include <gsl/gsl_roots.h>
 #include <math.h>
+#include <stdio.h>
 
+#include "homogenized/digits.h"
 #include "setae/error.h"
 #include "util/numerics.h"
 
@@ -122,10 +124,42 @@ static void scan_minima(const setae_exact_winkler_slp *p, double a, double b,
 
 int setae_exact_winkler_slp_solve(const setae_exact_winkler_slp *p,
                                   setae_exact_winkler_slp_events *ev) {
+  return setae_exact_winkler_slp_solve_rtol(p, 1e-8, ev, NULL, 0);
+}
+
+int setae_exact_winkler_slp_solve_rtol(const setae_exact_winkler_slp *p, double rtol,
+                                       setae_exact_winkler_slp_events *ev, char *msg,
+                                       size_t len) {
+  char own[600];
+  if (!msg || len == 0) {
+    msg = own;
+    len = sizeof own;
+  }
+  msg[0] = '\0';
   setae_numerics_init();
   if (!p || !ev || !(p->k_inf > 0 && p->R > 0 && p->delta00 > 0 && p->t_m > 0 && p->V > 0 &&
-                     p->dl_max >= 0))
+                     p->dl_max >= 0) || !(rtol > 0)) {
+    snprintf(msg, len, "the exact Section 2 solution needs k_inf, R, delta00, t_m, V, rtol > 0 "
+                       "and dl_max >= 0");
     return SETAE_ERR_INVALID;
+  }
+  /* The digits (issue 18): Q = pi k_inf s (delta00 Psi - V I - s Psi/(4R)) is a difference of
+   * numbers of size D = V t_end (the depth and the absolute clock's displacement), the pull-off
+   * lives on L = max(dl_max, V sum g_i tau_i) near the end of contact, at a fraction ~L/D of the
+   * receding interval. The solver's bound, with rtol at most 1e-6: beyond D/L ~ 1e10 the
+   * minimum lies closer to t_end than the scan's last point (1e-12 of the interval), and the
+   * kink (a positive force, +1.6e23 at delta00 = 1e12) was reported. */
+  double lag = 0;
+  for (size_t i = 0; i < p->n; i++) lag += p->g[i] * p->tau[i];
+  lag *= p->V;
+  const double L = fmax(p->dl_max, lag), D = p->V * t_end_of(p);
+  if (L > 0) {
+    char what[96];
+    snprintf(what, sizeof what, "max(dl_max, the retraction lag V sum g_i tau_i) = %.3g", L);
+    int st = setae_digits_bound(D, L, what, fmin(rtol, 1e-6), "delta00 (or t_m V)", "dl_max",
+                                msg, len);
+    if (st) return st;
+  }
   ev->a_m = sqrt(2 * p->R * p->delta00);
   ev->Q_m = setae_exact_winkler_slp_force(p, p->t_m);
   ev->t_inc = t_inc_of(p);
@@ -142,5 +176,12 @@ int setae_exact_winkler_slp_solve(const setae_exact_winkler_slp *p,
   if (ev->pulloff_at_kink == 0 && ev->t_pulloff < ev->t_inc) ev->pulloff_at_kink = 0;
   ev->delta_pulloff = setae_exact_winkler_slp_delta(p, ev->t_pulloff);
   ev->a_pulloff = setae_exact_winkler_slp_radius(p, ev->t_pulloff);
+  /* a tensile edge (L > 0) ends the contact at Q = 0 from below: the least Q is a tension */
+  if (L > 0 && !(ev->Q_pulloff < 0)) {
+    snprintf(msg, len, "the exact Section 2 pull-off Q_pulloff = %.3g is not a tension (at t = "
+                       "%.10g): its minimum before t_end was not resolved",
+             ev->Q_pulloff, ev->t_pulloff);
+    return SETAE_ERR_SOLVER;
+  }
   return SETAE_OK;
 }
