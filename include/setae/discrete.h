@@ -125,6 +125,11 @@ typedef struct {
   /* REDUCED (0 otherwise): the attached-set bases built (n + 2 solves each) and the avalanche
    * rounds re-solved (one solve each), so lin_solves = (n + 2) set_changes + avalanche_rounds */
   long set_changes, avalanche_rounds;
+  /* issue 18: the retraction cap of a step-hold-retract run without t_stop, t_unload + 100 L/V
+   * (L = delta_max + dl_max (slp) + P_c (row sum of |C|)/(E_inf* rho) (pc, schapery); NaN
+   * otherwise), and 1 when the run ended there with a pillar still attached */
+  double t_cap;
+  int capped;
 } setae_discrete_summary;
 
 typedef struct setae_discrete setae_discrete;
@@ -160,6 +165,33 @@ size_t setae_discrete_nrows(const setae_discrete *d);
 const setae_discrete_row *setae_discrete_rows(const setae_discrete *d);
 size_t setae_discrete_npillar_rows(const setae_discrete *d);
 const setae_pillar_row *setae_discrete_pillar_rows(const setae_discrete *d);
+/* The estimated cost of a run (issue 18), before it: from the patch radius, the material, the
+ * protocol and its time scales, with the integrator and linear algebra the run would choose.
+ *   pillars   the patch's estimated count pi radius^2 / A_e;
+ *   unknowns  pillars (m (1 + schapery) + 1) (+ 1 under force control), m the Prony terms;
+ *   bytes     the memory of the run: the integrator's vectors, the engine's work arrays, the
+ *             lattice, the FFT grids or the dense matrix and its factor (2 N^2 doubles);
+ *   steps     the recurrence: its fixed steps T K / t_s exactly (T the end of the run, t_s the
+ *             shortest time scale, K steps_per_scale); IDA and REDUCED: a model fitted to the
+ *             measured runs (validation/README): (knots + 2 rings + log10(1 + T/t_s)) *
+ *             10 (1 + log10(1/rtol)/2), rings = the contact radius at the largest approach over
+ *             the spacing, + 1 (a factor ~3 either way on the scenes measured);
+ *   pillar_steps  pillars * steps, the work bound's measure;
+ *   over_work / over_memory  1 when pillar_steps > SETAE_DISCRETE_WORK_WARN or bytes >
+ *             SETAE_DISCRETE_MEMORY_WARN (setae run then warns on stderr before the run; a run
+ *             over the machine's physical memory is refused by create and by run). */
+#define SETAE_DISCRETE_WORK_WARN 2e7   /* pillars x steps: about a minute of CPU (2.3 us each on
+                                        * the N = 1e4 benchmark scene) */
+#define SETAE_DISCRETE_MEMORY_WARN 1e9 /* bytes */
+typedef struct {
+  double pillars, unknowns, bytes, steps, pillar_steps, t_end;
+  setae_discrete_method method;
+  setae_discrete_linalg linalg;
+  int over_work, over_memory;
+  double bytes_limit; /* the machine's physical memory: a run above it is refused */
+} setae_discrete_cost;
+int setae_discrete_estimate(const setae_discrete *d, setae_discrete_cost *est);
+
 /* The patch (valid after create). */
 const setae_lattice_sites *setae_discrete_sites(const setae_discrete *d);
 

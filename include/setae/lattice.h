@@ -93,6 +93,16 @@ int setae_lattice_create(setae_lattice type, double spacing, double radius,
 /* Accepts NULL and *L == NULL; sets *L to NULL. */
 void setae_lattice_free(setae_lattice_sites **L);
 
+/* The patch of radius around the lattice site nearest (xc, yc): the sites (i0 + i, j0 + j) of the
+ * lattice itself, (i, j) those of setae_lattice_create's patch and (i0, j0) the nearest site, at
+ * their own positions (so the index offsets, hence the compliance, are those of the centred
+ * patch, and the bounds are those moved by (i0, j0)). Errors as setae_lattice_create, and
+ * SETAE_ERR_INVALID for a centre not finite or farther than SETAE_LATTICE_CENTRE_MAX spacings
+ * from the origin (the positions must keep their digits: rounding DBL_EPSILON |x_c| <= 2.2e-10 s). */
+#define SETAE_LATTICE_CENTRE_MAX 1e6
+int setae_lattice_create_around(setae_lattice type, double spacing, double radius, double xc,
+                                double yc, setae_lattice_sites **out);
+
 setae_lattice setae_lattice_type(const setae_lattice_sites *L);
 double setae_lattice_spacing(const setae_lattice_sites *L);
 double setae_lattice_radius(const setae_lattice_sites *L);
@@ -114,7 +124,8 @@ int setae_lattice_site(const setae_lattice_sites *L, size_t k, long *i, long *j,
                        double *y);
 
 /* The index bounding box of the sites: imin <= i <= imax, jmin <= j <= jmax for every site (and
- * each bound is reached). imin = -imax and jmin = -jmax by the symmetry of the patch. */
+ * each bound is reached). imin = -imax and jmin = -jmax by the symmetry of the patch (the patch of
+ * setae_lattice_create_around: those moved by its centre's index pair). */
 void setae_lattice_bounds(const setae_lattice_sites *L, long *imin, long *imax, long *jmin,
                           long *jmax);
 

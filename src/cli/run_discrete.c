@@ -151,6 +151,18 @@ static int run_engine(const setae_scene *scene, const cli_discrete_opts *opt, co
     fprintf(stderr, "setae: %s: %s\n", fb, ESC(b, msg));
     return st == SETAE_ERR_NOMEM ? EXIT_SOLVER : EXIT_INPUT;
   }
+  {
+    /* a run whose estimated cost passes the stated bounds says so before it starts (issue 18;
+     * README "Numerics of the discrete engine") */
+    setae_discrete_cost c;
+    if (setae_discrete_estimate(*d, &c) == SETAE_OK && (c.over_work || c.over_memory) &&
+        c.bytes <= c.bytes_limit) /* else refused by the run, with its own message */
+      fprintf(stderr,
+              "setae run: %s: a large run: about %.3g pillars x %.3g steps = %.3g (bound %.3g) "
+              "and %.3g GB (bound %.3g GB); it may take long\n",
+              fb, c.pillars, c.steps, c.pillar_steps, SETAE_DISCRETE_WORK_WARN, c.bytes / 1e9,
+              SETAE_DISCRETE_MEMORY_WARN / 1e9);
+  }
   if ((st = setae_discrete_run(*d)) != SETAE_OK) {
     /* the message names the SUNDIALS flag of a solver failure; "no pillar touches the punch"
      * and other scenes the engine refuses are bad input */

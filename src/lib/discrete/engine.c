@@ -14,6 +14,7 @@
 #include "util/fault.h"
 #include "util/grow.h"
 #include "util/numerics.h"
+#include "setae/lattice.h"
 
 /* AUTO runs IDA: on the benchmark scene (validation/README, discrete engine) it was faster than
  * the recurrence at every accuracy measured, and it reaches tight tolerances that the
@@ -38,6 +39,7 @@ void dsum_reset(setae_discrete_summary *S) {
   S->t_last = NAN;
   S->dt = S->steps_per_scale = NAN;
   S->r_touch_max = 0;
+  S->t_cap = NAN;
 }
 
 void dsum_q_candidate(setae_discrete_summary *S, const dproblem *pb, double t, double Q,
@@ -119,6 +121,60 @@ void dres_free(dresults *r) {
   memset(r, 0, sizeof *r);
 }
 
+/* The memory of a run on n pillars [bytes] (issue 18; setae_discrete_estimate), per pillar in
+ * doubles: IDA's ~20 vectors of its n (m (1 + schapery) + 1) unknowns (6 history arrays, the error
+ * weights, predictors, residual and work vectors, and the engine's y, y', tolerances, id), or
+ * the reduced engine's ~16 CVODE vectors of its m (1 + schapery) local unknowns plus its 3 m
+ * basis arrays, or the recurrence's 4 state copies; then the engine's ~12 work arrays, the
+ * lattice (4 words), and the FFT grids (~4.5 doubles on a (2 s^-1 box)^2 grid, about 72 per
+ * pillar) or, dense, the matrix and its Cholesky factor (2 n doubles per pillar). */
+static double run_bytes(setae_discrete_method m, setae_discrete_linalg la, double n, double nt,
+                        int schap, int force) {
+  double ps = nt * (schap ? 2 : 1), per;
+  if (m == SETAE_DISCRETE_REDUCED) per = 16 * ps + 3 * nt;
+  else if (m == SETAE_DISCRETE_RECURRENCE) per = 4 * ps;
+  else per = 20 * (ps + 1);
+  per += 12 + 4 + (la == SETAE_DISCRETE_LINALG_FFT ? 4.5 * 16 : 2 * n);
+  return 8.0 * (n * per + (force ? 20 : 0));
+}
+
+static setae_discrete_method method_of(setae_discrete_method m) {
+  return m == SETAE_DISCRETE_AUTO ? SETAE_DISCRETE_IDA : m;
+}
+static setae_discrete_linalg linalg_of(setae_discrete_linalg l, double est) {
+  if (l != SETAE_DISCRETE_LINALG_AUTO) return l;
+  return est > SETAE_DISCRETE_DENSE_CROSSOVER ? SETAE_DISCRETE_LINALG_FFT
+                                              : SETAE_DISCRETE_LINALG_DENSE;
+}
+
+/* Refused when the run's memory (run_bytes) is over the machine's physical memory, before
+ * anything is allocated: at create with the default integrator and linear algebra, and again at
+ * each pass with those chosen (dense, reduced). */
+static int memory_check(const setae_scene *scene, double radius, setae_discrete_method m,
+                        setae_discrete_linalg la, char *msg, size_t msglen) {
+  setae_discrete_array da;
+  if (setae_scene_discrete(scene, &da) != SETAE_OK) return SETAE_ERR_INVALID;
+  double est = setae_lattice_count_estimate(da.array.lattice, da.array.spacing, radius);
+  m = method_of(m);
+  la = linalg_of(la, est);
+  double need = run_bytes(m, la, est, (double)setae_material_nterms(setae_scene_material(scene)),
+                          setae_scene_adhesion(scene) == SETAE_ADHESION_SCHAPERY,
+                          setae_protocol_control(setae_scene_protocol(scene)) ==
+                              SETAE_CONTROL_FORCE);
+  long pages = sysconf(_SC_PHYS_PAGES), psize = sysconf(_SC_PAGESIZE);
+  double have = pages > 0 && psize > 0 ? (double)pages * (double)psize : INFINITY;
+  if (need > have) {
+    snprintf(msg, msglen,
+             "the patch of radius %.6g would need about %.3g pillars and %.3g GB%s (this machine "
+             "has %.3g GB): give a smaller [foundation] radius or a larger spacing",
+             radius, est, need / 1e9,
+             la == SETAE_DISCRETE_LINALG_DENSE ? " with the dense linear algebra" : "",
+             have / 1e9);
+    return SETAE_ERR_INVALID;
+  }
+  return SETAE_OK;
+}
+
 int setae_discrete_create(const setae_scene *scene, setae_discrete **out, char *msg,
                           size_t msglen) {
   char buf[320];
@@ -170,28 +226,60 @@ int setae_discrete_create(const setae_scene *scene, setae_discrete **out, char *
     setae_discrete_free(&d);
     return SETAE_ERR_INVALID;
   }
-  /* memory: per pillar the IDA vectors (y, y', tolerances, id, a work copy: 5 (m(1 + schapery) +
-   * 1) doubles), the engine's work arrays (~12 doubles), the lattice (4 words), and the FFT grids
-   * (~4.5 doubles on a (2 s^-1 box)^2 grid, about 16 per pillar): refused when over the machine's
-   * physical memory, before anything is allocated */
-  {
-    double m = (double)setae_material_nterms(setae_scene_material(scene));
-    double per = 8.0 * (5.0 * (m * (setae_scene_adhesion(scene) == SETAE_ADHESION_SCHAPERY ? 2 : 1) +
-                               1) +
-                        12 + 4 + 4.5 * 16);
-    double need = est * per;
-    long pages = sysconf(_SC_PHYS_PAGES), psize = sysconf(_SC_PAGESIZE);
-    double have = pages > 0 && psize > 0 ? (double)pages * (double)psize : INFINITY;
-    if (need > have) {
-      snprintf(msg, msglen,
-               "the patch of radius %.6g would need about %.3g pillars and %.3g GB (this machine "
-               "has %.3g GB): give a smaller [foundation] radius or a larger spacing",
-               d->radius, est, need / 1e9, have / 1e9);
-      setae_discrete_free(&d);
-      return SETAE_ERR_INVALID;
-    }
+  st = memory_check(scene, d->radius, d->method, d->linalg, msg, msglen);
+  if (st != SETAE_OK) {
+    setae_discrete_free(&d);
+    return st;
   }
   *out = d;
+  return SETAE_OK;
+}
+
+int setae_discrete_estimate(const setae_discrete *d, setae_discrete_cost *c) {
+  if (!d || !c) return SETAE_ERR_INVALID;
+  memset(c, 0, sizeof *c);
+  const setae_scene *sc = d->scene;
+  setae_discrete_array da;
+  if (setae_scene_discrete(sc, &da) != SETAE_OK) return SETAE_ERR_INVALID;
+  const setae_material *mat = setae_scene_material(sc);
+  const setae_protocol *p = setae_scene_protocol(sc);
+  double s = da.array.spacing, c0 = NAN;
+  double n = setae_lattice_count_estimate(da.array.lattice, s, d->radius);
+  c->method = method_of(d->method);
+  c->linalg = linalg_of(d->linalg, n);
+  double nt = (double)setae_material_nterms(mat);
+  int schap = setae_scene_adhesion(sc) == SETAE_ADHESION_SCHAPERY;
+  int force = setae_protocol_control(p) == SETAE_CONTROL_FORCE;
+  c->pillars = n;
+  c->unknowns = n * (nt * (schap ? 2 : 1) + 1) + (force ? 1 : 0);
+  c->bytes = run_bytes(c->method, c->linalg, n, nt, schap, force);
+  double d_s, reach, t_s;
+  dproblem_scales(sc, &d_s, &reach, &t_s);
+  setae_compliance_c0(&da.array, &c0);
+  /* the end of the run: the table's or t_stop, else the retraction's L/V after t_unload with the
+   * diagonal compliance only (a lower bound of problem.c's L_cap) */
+  double tf = setae_protocol_t_final(p), ts = setae_scene_t_stop(sc);
+  double T = isnan(ts) ? tf : fmin(tf, ts);
+  if (!isfinite(T)) {
+    setae_adhesion_law law = setae_scene_adhesion(sc);
+    double L = d_s + (law == SETAE_ADHESION_SLP ? setae_scene_dl_max(sc) : 0.0);
+    if ((law == SETAE_ADHESION_PC || law == SETAE_ADHESION_SCHAPERY) && setae_scene_P_c(sc) > 0)
+      L += setae_scene_P_c(sc) * c0 / (da.array.E_inf * setae_material_rho(mat));
+    T = setae_protocol_t_unload(p) + L / setae_protocol_retract_speed(p);
+  }
+  c->t_end = T;
+  if (c->method == SETAE_DISCRETE_RECURRENCE) {
+    c->steps = ceil(T * d->steps_per_scale / t_s);
+  } else {
+    double rings = fmin(d->radius, reach) / s + 1;
+    double knots = (double)setae_protocol_nknots(p);
+    c->steps = (knots + 2 * rings + log10(1 + T / t_s)) * 10 * (1 + 0.5 * log10(1 / d->rtol));
+  }
+  c->pillar_steps = c->pillars * c->steps;
+  c->over_work = !(c->pillar_steps <= SETAE_DISCRETE_WORK_WARN);
+  c->over_memory = !(c->bytes <= SETAE_DISCRETE_MEMORY_WARN);
+  long pages = sysconf(_SC_PHYS_PAGES), psize = sysconf(_SC_PAGESIZE);
+  c->bytes_limit = pages > 0 && psize > 0 ? (double)pages * (double)psize : INFINITY;
   return SETAE_OK;
 }
 
@@ -315,6 +403,22 @@ static int merge_correct(setae_discrete *d, double merge_tol) {
   return 0;
 }
 
+/* The retraction cap (problem.c): a step-hold-retract run without t_stop ends at t_cap =
+ * t_unload + 100 L_cap/V at the latest. Refused before any step where that is not a finite
+ * time. (Without a finite end IDA's stop time was +inf and a retraction with P_c = 1e20 crept to
+ * IDA_TOO_MUCH_WORK at t = 7.7e10 in 2e5 steps; with the cap it detaches at t = 3.4e21 in 458
+ * steps: validation/README.) */
+static int cap_check(setae_discrete *d) {
+  const dproblem *pb = &d->pb;
+  if (!pb->shr || isfinite(pb->t_run_end)) return SETAE_OK;
+  snprintf(d->msg, sizeof d->msg,
+           "the retraction has no finite end: t_unload + 100 L/V = %.3g (L = delta_max + dl_max "
+           "(slp) + P_c max_j sum_k|C_jk|/(E_inf* rho) = %.3g, [protocol] V = %.3g): give "
+           "[output] t_stop, or lower [adhesion] P_c or dl_max",
+           pb->t_cap, pb->L_cap, pb->V);
+  return SETAE_ERR_UNSUPPORTED;
+}
+
 /* One pass on the patch of radius d->radius. */
 static int run_once(setae_discrete *d, const double *t_out, size_t n_out) {
   if (d->have_pb) dproblem_free(&d->pb);
@@ -330,9 +434,14 @@ static int run_once(setae_discrete *d, const double *t_out, size_t n_out) {
     la = est > SETAE_DISCRETE_DENSE_CROSSOVER ? SETAE_DISCRETE_LINALG_FFT
                                               : SETAE_DISCRETE_LINALG_DENSE;
   double merge_tol = d->no_merge ? 0.0 : 0.1 * d->rtol;
-  int st = dproblem_init(&d->pb, d->scene, d->radius, la, merge_tol, d->msg, sizeof d->msg);
+  int st = memory_check(d->scene, d->radius, m, la, d->msg, sizeof d->msg);
+  if (st != SETAE_OK) return st;
+  st = dproblem_init(&d->pb, d->scene, d->radius, la, merge_tol, d->radius_auto, d->msg,
+                     sizeof d->msg);
   if (st != SETAE_OK) return st;
   d->have_pb = 1;
+  st = cap_check(d);
+  if (st != SETAE_OK) return st;
   if (d->pb.control == SETAE_CONTROL_DISPLACEMENT && isfinite(d->pb.f_min)) {
     /* does the punch reach any pillar? */
     size_t nk = setae_protocol_nknots(d->pb.prot);
@@ -363,7 +472,11 @@ static int run_once(setae_discrete *d, const double *t_out, size_t n_out) {
   d->res.S.radius = d->radius;
   d->res.S.radius_auto = d->radius_auto;
   d->res.S.n_pillars = d->pb.n;
-  d->res.S.patch_limited = d->res.S.r_touch_max > d->radius - da.array.spacing;
+  /* distances from the patch centre: at most r_touch_max + c_off (the punch is c_off from it) */
+  d->res.S.patch_limited = d->res.S.r_touch_max + d->pb.c_off > d->radius - da.array.spacing;
+  d->res.S.t_cap = d->pb.t_cap;
+  d->res.S.capped = st == SETAE_OK && !d->res.S.detached && isfinite(d->pb.t_cap) &&
+                    d->res.S.t_last >= d->pb.t_cap;
   if (st == SETAE_OK && merge_correct(d, merge_tol)) { /* again, with every term */
     d->no_merge = 1;
     st = run_once(d, t_out, n_out);
@@ -443,8 +556,8 @@ int setae_discrete_run(setae_discrete *d) {
     st = d->explicit_out ? run_once(d, d->t_out, d->n_out) : run_once(d, grid, grid ? n : 0);
     if (st != SETAE_OK) break;
     /* an automatic patch must cover the contact with its margin: else enlarge and run again */
-    if (!d->radius_auto || d->res.S.r_touch_max <= d->radius - 2 * s) break;
-    d->radius = 1.5 * d->res.S.r_touch_max + 2 * s;
+    if (!d->radius_auto || d->res.S.r_touch_max + d->pb.c_off <= d->radius - 2 * s) break;
+    d->radius = 1.5 * (d->res.S.r_touch_max + d->pb.c_off) + 2 * s;
     if (attempt == 3) {
       snprintf(d->msg, sizeof d->msg,
                "the automatic patch did not cover the contact after 4 attempts (radius %.6g)",

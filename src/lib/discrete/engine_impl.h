@@ -49,17 +49,29 @@ typedef struct {
   double d_s; /* length: the largest |delta0| of a displacement protocol, else from Q */
   double P_s; /* force: E d_s / c0 */
   double t_s; /* time: the shortest of theta_i and the protocol's knot spacing */
+  /* issue 18: the patch centre's distance from the punch centre (0 for a patch around a site at
+   * x_p) [length]; the sum of |C| over the patch's index offsets (>= every row sum of |C|)
+   * [1/length]; the retraction cap of a step-hold-retract run without t_stop, t_unload +
+   * 100 L_cap/V (NaN otherwise; problem.c) */
+  double c_off, c_sum, t_cap, L_cap;
+  int c_neg; /* 1 when a compliance entry is negative (c_sum is then the table's sum of |C|) */
 } dproblem;
 
 /* Builds the problem of a scene on the patch of the given radius (> 0). linalg: DENSE or FFT
  * (AUTO resolved by the caller). msg gets a one-line reason on failure. */
 int dproblem_init(dproblem *pb, const setae_scene *scene, double radius,
-                  setae_discrete_linalg linalg, double merge_tol, char *msg, size_t msglen);
+                  setae_discrete_linalg linalg, double merge_tol, int around_punch, char *msg,
+                  size_t msglen); /* around_punch: the patch around the site nearest x_p */
 void dproblem_free(dproblem *pb);
 
 /* The patch radius the engine chooses when the scene gives none: the reach of the punch at the
- * largest approach, times 1.2, plus 2 spacings, plus the offset |x_p| (see README). */
+ * largest approach, times 1.2, plus 2 spacings; laid out around the lattice site nearest the
+ * punch centre (see README). */
 double dproblem_auto_radius(const setae_scene *scene);
+
+/* The scales of a scene before any patch (the estimate, engine.c): d_s, the punch's reach at the
+ * largest approach, and the shortest time scale t_s (with every Prony term). NaN when unknown. */
+void dproblem_scales(const setae_scene *scene, double *d_s, double *reach, double *t_s);
 
 /* Protocol value (delta0 or Q) at t on the piece that holds t (piece k given). */
 double dproblem_value(const dproblem *pb, size_t k, double t);

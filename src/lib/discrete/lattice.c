@@ -183,3 +183,50 @@ double setae_lattice_distance(setae_lattice type, double spacing, long di, long 
   if (type == SETAE_LATTICE_HEXAGONAL) return spacing * sqrt(a * a + a * b + b * b);
   return NAN;
 }
+
+/* The patch around the lattice site nearest (xc, yc) (issue 18: the automatic patch of an offset
+ * punch): the origin's patch moved by that site's index pair, so the site set is the same lattice
+ * and the index offsets (hence the compliance table) are those of the origin's patch. */
+int setae_lattice_create_around(setae_lattice type, double spacing, double radius, double xc,
+                                double yc, setae_lattice_sites **out) {
+  if (!out || !type_known(type) || !isfinite(xc) || !isfinite(yc) || !isfinite(spacing) ||
+      !(spacing > 0))
+    return SETAE_ERR_INVALID;
+  double dy = type == SETAE_LATTICE_SQUARE ? spacing : SQRT3_2 * spacing;
+  if (!(fabs(xc) <= SETAE_LATTICE_CENTRE_MAX * spacing &&
+        fabs(yc) <= SETAE_LATTICE_CENTRE_MAX * spacing))
+    return SETAE_ERR_INVALID;
+  long i0 = 0, j0 = 0;
+  double best = INFINITY;
+  long jr = lround(yc / dy);
+  for (long j = jr - 1; j <= jr + 1; j++) {
+    double shift = type == SETAE_LATTICE_SQUARE ? 0.0 : 0.5 * (double)j;
+    long ir = lround(xc / spacing - shift);
+    for (long i = ir - 1; i <= ir + 1; i++) {
+      double x = ((double)i + shift) * spacing, y = (double)j * dy;
+      double d2 = (x - xc) * (x - xc) + (y - yc) * (y - yc);
+      if (d2 < best) {
+        best = d2;
+        i0 = i;
+        j0 = j;
+      }
+    }
+  }
+  setae_lattice_sites *L = NULL;
+  int st = setae_lattice_create(type, spacing, radius, &L);
+  if (st != SETAE_OK) return st;
+  for (size_t k = 0; k < L->n; k++) {
+    long i = L->i[k] + i0, j = L->j[k] + j0;
+    L->i[k] = i;
+    L->j[k] = j;
+    L->x[k] = type == SETAE_LATTICE_SQUARE ? (double)i * spacing
+                                            : ((double)i + 0.5 * (double)j) * spacing;
+    L->y[k] = (double)j * dy;
+  }
+  L->imin += i0;
+  L->imax += i0;
+  L->jmin += j0;
+  L->jmax += j0;
+  *out = L;
+  return SETAE_OK;
+}

@@ -65,7 +65,34 @@ double dproblem_auto_radius(const setae_scene *scene) {
   double s = da.array.spacing;
   double depth = largest_depth(scene, c0, cell_area(da.array.lattice, s), da.array.E_inf);
   double reach = setae_punch_reach(&pu, depth > 0 ? depth : 0);
-  return 1.2 * reach + 2 * s + hypot(pu.x0, pu.y0);
+  /* the automatic patch is laid out around the site nearest the punch's centre (dproblem_init,
+   * around_punch), so the offset |x_p| adds nothing: the 2 spacings cover the distance to that
+   * site (at most s/sqrt(2)) */
+  return 1.2 * reach + 2 * s;
+}
+
+void dproblem_scales(const setae_scene *scene, double *d_s, double *reach, double *t_s) {
+  setae_discrete_array da;
+  setae_punch pu;
+  double c0;
+  *d_s = *reach = *t_s = NAN;
+  if (setae_scene_discrete(scene, &da) != SETAE_OK || setae_scene_punch(scene, &pu) != SETAE_OK ||
+      setae_compliance_c0(&da.array, &c0) != SETAE_OK)
+    return;
+  double depth = largest_depth(scene, c0, cell_area(da.array.lattice, da.array.spacing),
+                               da.array.E_inf);
+  *d_s = depth > 0 ? depth : 1;
+  *reach = setae_punch_reach(&pu, depth > 0 ? depth : 0);
+  const setae_material *mat = setae_scene_material(scene);
+  const setae_protocol *p = setae_scene_protocol(scene);
+  double ts = INFINITY;
+  const double *th = setae_material_theta(mat);
+  for (size_t i = 0; i < setae_material_nterms(mat); i++) ts = fmin(ts, th[i]);
+  size_t nk = setae_protocol_nknots(p);
+  const double *tk = setae_protocol_knot_times(p);
+  for (size_t k = 1; k < nk; k++) ts = fmin(ts, tk[k] - tk[k - 1]);
+  if (setae_protocol_is_step_hold_retract(p)) ts = fmin(ts, *d_s / setae_protocol_retract_speed(p));
+  *t_s = isfinite(ts) && ts > 0 ? ts : 1;
 }
 
 double dproblem_value(const dproblem *pb, size_t k, double t) {
@@ -114,7 +141,8 @@ static int merge_fast(dproblem *pb, const setae_material *mat, double merge_tol)
 }
 
 int dproblem_init(dproblem *pb, const setae_scene *scene, double radius,
-                  setae_discrete_linalg linalg, double merge_tol, char *msg, size_t msglen) {
+                  setae_discrete_linalg linalg, double merge_tol, int around_punch, char *msg,
+                  size_t msglen) {
   memset(pb, 0, sizeof *pb);
   setae_discrete_array da;
   setae_punch pu;
@@ -142,7 +170,19 @@ int dproblem_init(dproblem *pb, const setae_scene *scene, double radius,
              radius, est, SETAE_LATTICE_N_MAX);
     return SETAE_ERR_INVALID;
   }
-  st = setae_lattice_create(fa->lattice, fa->spacing, radius, &pb->L);
+  if (around_punch &&
+      !(fabs(pu.x0) <= SETAE_LATTICE_CENTRE_MAX * fa->spacing &&
+        fabs(pu.y0) <= SETAE_LATTICE_CENTRE_MAX * fa->spacing)) {
+    snprintf(msg, msglen,
+             "the punch centre (x0, y0) = (%.6g, %.6g) is more than %.0e spacings from the "
+             "origin, where the pillar positions lose their digits: move [punch] x0, y0 nearer "
+             "the origin (the array is periodic)",
+             pu.x0, pu.y0, SETAE_LATTICE_CENTRE_MAX);
+    return SETAE_ERR_INVALID;
+  }
+  st = around_punch
+           ? setae_lattice_create_around(fa->lattice, fa->spacing, radius, pu.x0, pu.y0, &pb->L)
+           : setae_lattice_create(fa->lattice, fa->spacing, radius, &pb->L);
   if (st != SETAE_OK) {
     snprintf(msg, msglen, "the patch of radius %.6g could not be laid out (%s)", radius,
              setae_strerror(st));
@@ -156,6 +196,16 @@ int dproblem_init(dproblem *pb, const setae_scene *scene, double radius,
   pb->r = setae_malloc(n * sizeof *pb->r);
   if (!pb->f || !pb->r) goto nomem;
   pb->f_min = INFINITY;
+  {
+    /* the patch centre (the middle of the index box: the origin, or the site nearest the punch) */
+    long i0, i1, j0, j1;
+    setae_lattice_bounds(pb->L, &i0, &i1, &j0, &j1);
+    double ic = 0.5 * (double)(i0 + i1), jc = 0.5 * (double)(j0 + j1);
+    double xc = fa->lattice == SETAE_LATTICE_SQUARE ? ic * fa->spacing
+                                                    : (ic + 0.5 * jc) * fa->spacing;
+    double yc = jc * (fa->lattice == SETAE_LATTICE_SQUARE ? 1.0 : 0.5 * sqrt(3.0)) * fa->spacing;
+    pb->c_off = hypot(xc - pu.x0, yc - pu.y0);
+  }
   for (size_t j = 0; j < n; j++) {
     pb->f[j] = setae_punch_profile(&pu, pb->x[j], pb->y[j]);
     pb->r[j] = hypot(pb->x[j] - pu.x0, pb->y[j] - pu.y0);
@@ -175,6 +225,14 @@ int dproblem_init(dproblem *pb, const setae_scene *scene, double radius,
   }
   st = setae_lattice_compliance_table(pb->L, pb->c0, &pb->bk, di, dj, tl);
   if (st == SETAE_OK) {
+    /* the sum of |C| over every index offset of the patch: at least every row sum of |C|
+     * (replaced below by the largest row sum itself when no entry is negative) */
+    double cs = 0;
+    for (size_t q = 0; q < ni * nj; q++) {
+      cs += fabs(tl[q]);
+      if (tl[q] < 0) pb->c_neg = 1;
+    }
+    pb->c_sum = cs;
     for (size_t b = 0; b < nj; b++)
       for (size_t a = 0; a < ni; a++) tt[a * nj + b] = tl[b * ni + a];
     setae_toeplitz_patch patch = {imin, imax, jmin, jmax, n, setae_lattice_i(pb->L),
@@ -209,6 +267,22 @@ int dproblem_init(dproblem *pb, const setae_scene *scene, double radius,
     }
   }
 
+  if (!pb->c_neg) { /* the largest row sum of C = |C|: one product with the ones */
+    double *one = setae_malloc(n * sizeof *one), *cs = setae_malloc(n * sizeof *cs);
+    if (!one || !cs) {
+      free(one);
+      free(cs);
+      goto nomem;
+    }
+    for (size_t j = 0; j < n; j++) one[j] = 1;
+    if (setae_toeplitz_apply(pb->plan, one, cs) == SETAE_OK) {
+      double mx = 0;
+      for (size_t j = 0; j < n; j++) mx = fmax(mx, cs[j]);
+      if (mx > 0 && mx <= pb->c_sum) pb->c_sum = mx;
+    }
+    free(one);
+    free(cs);
+  }
   pb->prot = setae_protocol_clone(setae_scene_protocol(scene));
   if (!pb->prot) goto nomem;
   pb->control = setae_protocol_control(pb->prot);
@@ -258,6 +332,22 @@ int dproblem_init(dproblem *pb, const setae_scene *scene, double radius,
   for (size_t k = 1; k < nk; k++) ts = fmin(ts, tk[k] - tk[k - 1]);
   if (pb->shr) ts = fmin(ts, pb->d_s / pb->V);
   pb->t_s = isfinite(ts) ? ts : 1;
+  /* A step-hold-retract run without t_stop ends at full detachment, with a cap (as the
+   * homogenized engine's, solver.c run_end): t_unload + 100 L/V, L the largest retraction that can
+   * matter, delta_max + dl_max (slp) + P_c c_sum / (E_inf* rho) (pc, schapery: a pillar force
+   * P_c/rho needs at most a tip displacement P_c (row sum of |C|) / (E_inf* rho), and c_sum bounds
+   * every row sum). The run ends there with detached = no (engine.c checks that the absolute clock
+   * resolves the retraction up to t_unload + L/V before any step). */
+  pb->t_cap = pb->L_cap = NAN;
+  if (!isfinite(pb->t_run_end) && pb->shr && pb->V > 0) {
+    double rho_full = setae_material_rho(setae_scene_material(scene));
+    double L = pb->d_s + (pb->law == SETAE_ADHESION_SLP && pb->dl_max > 0 ? pb->dl_max : 0.0);
+    if ((pb->law == SETAE_ADHESION_PC || pb->law == SETAE_ADHESION_SCHAPERY) && pb->P_c > 0)
+      L += pb->P_c * pb->c_sum / (pb->E * rho_full);
+    pb->L_cap = L;
+    pb->t_cap = pb->t_unload + 100.0 * L / pb->V;
+    if (isfinite(pb->t_cap)) pb->t_run_end = pb->t_cap;
+  }
   return SETAE_OK;
 nomem:
   snprintf(msg, msglen, "out of memory for %zu pillars", pb->n);

@@ -282,6 +282,7 @@ void setae_discrete_summary_visit(const setae_scene *sc, const setae_discrete *d
   setae_ks(f, "end",
           S->force_jump ? "pull-off jump: under force control Q could not be followed past t_jump"
           : S->detached ? "full detachment"
+          : S->capped   ? "retraction cap t_cap = t_unload + 100 L/V reached, still attached"
                         : "end of protocol or t_stop");
   setae_kv(f, "t_last", S->t_last);
   /* the tolerance that ran: IDA's rtol, or the recurrence's fixed step (its error is second
@@ -323,6 +324,11 @@ void setae_discrete_summary_visit(const setae_scene *sc, const setae_discrete *d
     setae_kl(f, "set_changes", S->set_changes);
     setae_kl(f, "avalanche_rounds", S->avalanche_rounds);
   }
+  /* issue 18: the fast Prony terms merged into the relaxed modulus and their bound, and the
+   * retraction cap of a step-hold-retract run without t_stop */
+  kz(f, "terms_merged", S->terms_merged);
+  setae_kv(f, "merge_bound", S->merge_bound);
+  setae_kv(f, "t_cap", S->t_cap);
 }
 
 void setae_print_discrete_summary(FILE *f, const setae_scene *sc, const setae_discrete *d) {
