@@ -647,7 +647,7 @@ static int restart(rrun *R, double t, int jump) {
     R->restarts++;
   }
   double tb = next_break(R, t);
-  if (!isfinite(tb)) tb = t + 1e6 * (R->pb->t_s + R->pb->d_s / (R->pb->V > 0 ? R->pb->V : 1));
+  tb = fmin(tb, t + 1e6 * (R->pb->t_s + R->pb->d_s / (R->pb->V > 0 ? R->pb->V : 1)));
   flag = CVodeSetStopTime(R->cv, tb);
   if (flag != CV_SUCCESS) return cv_fail(R, "CVodeSetStopTime", flag, t);
   return SETAE_OK;
@@ -791,7 +791,7 @@ int dsolve_reduced(setae_discrete *d, const double *t_out, size_t n_out) {
   while (st == SETAE_OK && !R.done) {
     if (t >= pb->t_run_end) break;
     double tret, tout = next_break(&R, t);
-    if (!isfinite(tout)) tout = t + 1e6 * (pb->t_s + pb->d_s / (pb->V > 0 ? pb->V : 1));
+    tout = fmin(tout, t + 1e6 * (pb->t_s + pb->d_s / (pb->V > 0 ? pb->V : 1)));
     int flag = CVode(R.cv, tout, R.y, &tret, CV_ONE_STEP);
     if (flag < 0) {
       st = cv_fail(&R, "CVode", flag, t);
