@@ -13,8 +13,9 @@
 
 /* The patch rule of the engine's automatic radius (src/lib/discrete/problem.c, engine.c). */
 static const char *const radius_rule =
-    "1.2 x the punch reach at the largest approach + 2 spacings + |x_p| (enlarged to 1.5 x the "
-    "largest contact radius + 2 spacings when the contact came within 2 spacings of the edge)";
+    "1.2 x the punch reach at the largest approach + 2 spacings, around the lattice site nearest "
+    "the punch centre (enlarged to 1.5 x the largest contact radius + 2 spacings when the contact "
+    "came within 2 spacings of the edge)";
 
 /* The first value of a row that the CSV may not hold, as "row K: NAME = VALUE is not finite":
  * delta may be NaN only on a row with no pillar attached (force control, delta0 undefined). */
