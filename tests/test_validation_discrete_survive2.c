@@ -299,9 +299,57 @@ static void check_slp_far(void) {
   setae_scene_free(&sc);
 }
 
+/* 2b. setae_lattice_create_around: the centre is the nearest site (brute force over a window),
+ * and the sites are the origin patch's moved by its index pair */
+static void check_around(void) {
+  const double cs[][2] = {{12.3, 7.1}, {-50, 0}, {50, 0.01}, {1.99, -1.01}, {-7.7, 33.3}};
+  for (int type = 0; type < 2; type++) {
+    setae_lattice lt = type ? SETAE_LATTICE_HEXAGONAL : SETAE_LATTICE_SQUARE;
+    double dy = type ? 0.5 * sqrt(3.0) * S : S;
+    setae_lattice_sites *L0 = NULL;
+    CHECK(setae_lattice_create(lt, S, 10, &L0) == SETAE_OK);
+    for (size_t c = 0; c < sizeof cs / sizeof cs[0]; c++) {
+      double best = INFINITY;
+      long bi = 0, bj = 0;
+      for (long j = -40; j <= 40; j++)
+        for (long i = -60; i <= 60; i++) {
+          double x = ((double)i + (type ? 0.5 * (double)j : 0.0)) * S, y = (double)j * dy;
+          double d2 = (x - cs[c][0]) * (x - cs[c][0]) + (y - cs[c][1]) * (y - cs[c][1]);
+          if (d2 < best) {
+            best = d2;
+            bi = i;
+            bj = j;
+          }
+        }
+      setae_lattice_sites *Lp = NULL;
+      CHECK(setae_lattice_create_around(lt, S, 10, cs[c][0], cs[c][1], &Lp) == SETAE_OK);
+      if (!Lp) continue;
+      long i0, i1, j0, j1;
+      setae_lattice_bounds(Lp, &i0, &i1, &j0, &j1);
+      CHECK((i0 + i1) == 2 * bi && (j0 + j1) == 2 * bj);
+      size_t n = setae_lattice_n(Lp);
+      int ok = n == setae_lattice_n(L0);
+      for (size_t k = 0; ok && k < n; k++) {
+        long i = setae_lattice_i(Lp)[k], j = setae_lattice_j(Lp)[k];
+        double x = ((double)i + (type ? 0.5 * (double)j : 0.0)) * S, y = (double)j * dy;
+        ok = i - bi == setae_lattice_i(L0)[k] && j - bj == setae_lattice_j(L0)[k] &&
+             setae_lattice_x(Lp)[k] == x && setae_lattice_y(Lp)[k] == y;
+      }
+      CHECK(ok);
+      setae_lattice_free(&Lp);
+    }
+    setae_lattice_free(&L0);
+  }
+  setae_lattice_sites *Lp = NULL;
+  CHECK(setae_lattice_create_around(SETAE_LATTICE_SQUARE, S, 10, 1e7 * S, 0, &Lp) ==
+        SETAE_ERR_INVALID && Lp == NULL);
+  CHECK(setae_lattice_create_around(SETAE_LATTICE_SQUARE, S, 10, NAN, 0, &Lp) == SETAE_ERR_INVALID);
+}
+
 int main(void) {
   check_no_detach();
   check_offset();
+  check_around();
   check_estimate();
   check_slp_far();
   CHECK_DONE();
