@@ -10,24 +10,40 @@
  * for any delta0(t): n + 2 solves per set (the basis), none inside the interval. With the full
  * vectors Wz = [z; 0], Wy = [y; 0], Wq_i = [-q_i; h_i u_iF(t_e)],
  *     W(t) = E delta0(t) Wz - E Wy + sum_i e^{-s/theta_i} Wq_i
- * on every pillar, and the tips w = C W / E come from the n + 2 products C Wz, C Wy, C Wq_i. Each
- * attached pillar then obeys its own linear ODE, rho P_j = W_j(t) - sum_i h_i u_ij,
- * theta_i u_ij' = P_j - u_ij (and Schapery's theta_i v_ij' = min(P_j, 0)^2 - v_ij), integrated for
- * all pillars at once by CVODE (BDF) at O(N n) a right-hand side, with no product; its Newton
- * systems are block diagonal, the same diagonal-plus-rank-one m x m block per pillar, solved
- * exactly in closed form by a custom SUNDIALS linear solver (MATRIX_EMBEDDED). The root functions
- * of the IDA engine (touch, detachment by the law, Schapery's t0_j, dQ/dt after t_m) are O(N n)
- * from the same closed forms. At an event the avalanche rule re-solves the forces per round (one
+ * on every pillar, and the tips w = C W / E come from the n + 2 products C Wz, C Wy, C Wq_i.
+ *
+ * Each attached pillar then obeys the same linear ODE u' = A u + b W_j(t),
+ * A = -Theta^{-1} (I + 1 h^T / rho), b = Theta^{-1} 1 / rho, with a forcing that is, between two
+ * knots, alpha_j + beta_j s + sum_i c_ij e^{-s/theta_i}. A is similar to a symmetric matrix
+ * (D^{1/2} (H^{-1} + 1 1^T / rho) D^{1/2}, D = H Theta^{-1}; GSL's symmetric eigensolver, once a
+ * run), so u_j(t + s) = Phi(s) u_j(t) + K(s) [alpha_j, beta_j, c_j] exactly, with one m x m Phi and
+ * one m x (m + 2) K per time offset (O(m^3)) shared by every pillar, at O(m^2) a pillar. Free
+ * pillars decay exactly. Schapery's memory theta_i v_ij' = min(P_j, 0)^2 - v_ij is the only part
+ * not in closed form: product integration over each sub-step (the kernel e^{-(s1-s)/theta_i}
+ * exact, through incomplete gamma functions; min(P_j, 0)^2 interpolated at 5 Gauss-Legendre
+ * nodes; a sign change of P_j inside located by Brent and the tensile part integrated alone).
+ *
+ * Events: the root functions of the IDA engine (touch, detachment by the law, Schapery's t0_j,
+ * dQ/dt after t_m), O(N m) from the same closed forms, are sampled at the ends and the middle of
+ * each step; the step is accepted when no function could cross zero unseen (its deviation from
+ * the chord at the middle below half its smallest sampled magnitude, plus 100 rtol), and halved
+ * otherwise; a rising sign change is then located by GSL's Brent solver to round-off on that
+ * pillar's closed form alone. At an event the avalanche rule re-solves the forces per round (one
  * solve each, engine.c's dav_* helpers), then the basis of the new set is built once. Protocol
  * knots need no solve: the basis holds for any delta0(t). */
-#include <cvode/cvode.h>
+#include <float.h>
+#include <gsl/gsl_eigen.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_integration.h>
+#include <gsl/gsl_matrix.h>
+#include <gsl/gsl_roots.h>
+#include <gsl/gsl_sf_gamma.h>
 #include <math.h>
-#include <nvector/nvector_serial.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
 #include <sundials/sundials_context.h>
-#include <sundials/sundials_linearsolver.h>
 
 #include "discrete/engine_impl.h"
 #include "setae/error.h"
@@ -35,6 +51,7 @@
 
 #define BAND 1e-10       /* root functions within this of zero at an event are simultaneous */
 #define TOL_STRICT 1e-12 /* strict violation after a consistent solve, relative to the scale */
+#define NQ 5             /* Gauss-Legendre nodes of the memory's product integration */
 
 typedef struct {
   setae_discrete *d;
@@ -42,10 +59,7 @@ typedef struct {
   dresults *res;
   dlinsys ls;
   SUNContext ctx;
-  void *cv;
-  N_Vector y, atol, ytmp;
-  SUNLinearSolver LS;
-  size_t n, m, off_v, neq, nroots;
+  size_t n, m, off_v, neq, nroots, npr;
   int schap;
   size_t piece;
   int qroot;
@@ -57,11 +71,20 @@ typedef struct {
   double *Wz, *Wy, *Wq, *Zt, *Yt, *Gt, *u0;
   double *P, *W, *t1, *t2, *gv, *ex;
   size_t ns_prev;
-  int done, initial_phase, inited, cold;
-  long steps, rhsevals, nniters, netf, nncf, rtevals, restarts, set_changes, rounds;
+  int done, initial_phase, cold;
+  long steps, rejected, advances, rtevals, events, set_changes, rounds;
   const double *t_out;
   size_t n_out, k_out, k_pil;
-  double h_last;
+  /* the closed form: A = V diag(lam) Vi, bb = Vi b */
+  double *lam, *V, *Vi, *bb;
+  double *pr;               /* propagators: [Phi (m m) | K (m (m + 2))] at the end and NQ nodes */
+  double *prs;              /* one more, for a single pillar's trial times */
+  double qx[NQ], qb[NQ][NQ]; /* nodes on [0, 1]; l_k(1 - eta) = sum_p qb[k][p] eta^p */
+  double *qw;               /* product-integration weights, m x NQ */
+  double *y, *ym, *y1, *ys, *g0, *gm, *g1, *coef;
+  double h;
+  size_t bj;                /* Brent: the function's index */
+  double bt, *by;           /* Brent: from time bt, state by */
 } rrun;
 
 /* ---- the closed forms ------------------------------------------------------------------------ */
@@ -106,95 +129,290 @@ static void forces(rrun *R, double t, const double *y, double *P) {
   }
 }
 
-/* ---- the local ODEs -------------------------------------------------------------------------- */
+/* ---- the exact propagation of the pillars ---------------------------------------------------- */
 
-static int rhsfn(realtype t, N_Vector yy, N_Vector yd, void *ud) {
-  rrun *R = ud;
-  const dproblem *pb = R->pb;
-  if (!isfinite(t) || setae_fault_fire(SETAE_FAULT_RESIDUAL)) return -1;
-  const double *y = N_VGetArrayPointer(yy);
-  double *dy = N_VGetArrayPointer(yd);
-  size_t n = R->n;
-  forces(R, t, y, R->P);
-  for (size_t i = 0; i < R->m; i++) {
-    double it = 1 / pb->theta[i];
-    for (size_t k = 0; k < n; k++) dy[i * n + k] = (R->P[k] - y[i * n + k]) * it;
+/* expm1(x)/x and (expm1(x) - x)/x^2, accurate at small |x| */
+static double phi1(double x) { return x == 0 ? 1 : expm1(x) / x; }
+static double phi2(double x) {
+  if (fabs(x) > 0.1) return (expm1(x) - x) / (x * x);
+  double s = 0, term = 0.5; /* sum x^p / (p + 2)! */
+  for (int p = 0; p < 14; p++) {
+    s += term;
+    term *= x / (p + 3);
   }
-  if (R->schap)
-    for (size_t i = 0; i < R->m; i++) {
-      double it = 1 / pb->theta[i];
-      for (size_t k = 0; k < n; k++) {
-        size_t q = R->off_v + i * n + k;
-        double pm = R->P[k] < 0 ? R->P[k] : 0;
-        dy[q] = (pm * pm - y[q]) * it;
+  return s;
+}
+
+/* The symmetric form of A, its eigenvectors (GSL), V and Vi = V^{-1}, bb = Vi b. */
+static int modes(rrun *R) {
+  const dproblem *pb = R->pb;
+  size_t m = R->m;
+  if (!m) return SETAE_OK;
+  for (size_t i = 0; i < m; i++)
+    if (!(pb->h[i] > 0) || !(pb->theta[i] > 0)) {
+      snprintf(R->d->msg, sizeof R->d->msg,
+               "the reduced engine needs positive Prony terms (h_%zu = %g; use --method ida)", i,
+               pb->h[i]);
+      return SETAE_ERR_UNSUPPORTED;
+    }
+  gsl_matrix *S = gsl_matrix_alloc(m, m), *Q = gsl_matrix_alloc(m, m);
+  gsl_vector *ev = gsl_vector_alloc(m);
+  gsl_eigen_symmv_workspace *w = gsl_eigen_symmv_alloc(m);
+  int st = SETAE_ERR_NOMEM;
+  if (S && Q && ev && w) {
+    for (size_t i = 0; i < m; i++)
+      for (size_t k = 0; k < m; k++) {
+        double di = pb->h[i] / pb->theta[i], dk = pb->h[k] / pb->theta[k];
+        gsl_matrix_set(S, i, k, sqrt(di * dk) * ((i == k ? 1 / pb->h[i] : 0) + 1 / pb->rho));
+      }
+    st = gsl_eigen_symmv(S, ev, Q, w) == GSL_SUCCESS ? SETAE_OK : SETAE_ERR_SOLVER;
+  }
+  if (st == SETAE_OK) {
+    for (size_t k = 0; k < m; k++) R->lam[k] = -gsl_vector_get(ev, k);
+    for (size_t i = 0; i < m; i++) {
+      double Ti = 1 / sqrt(pb->h[i] * pb->theta[i]);
+      for (size_t k = 0; k < m; k++) {
+        R->V[i * m + k] = Ti * gsl_matrix_get(Q, i, k);
+        R->Vi[k * m + i] = gsl_matrix_get(Q, i, k) / Ti;
       }
     }
-  for (size_t q = 0; q < R->neq; q++)
-    if (!isfinite(dy[q])) return 1;
-  return 0;
+    for (size_t k = 0; k < m; k++) {
+      double s = 0;
+      for (size_t i = 0; i < m; i++) s += R->Vi[k * m + i] / (pb->rho * pb->theta[i]);
+      R->bb[k] = s;
+    }
+    for (size_t k = 0; k < m; k++)
+      if (!(R->lam[k] < 0) || !isfinite(R->lam[k])) st = SETAE_ERR_SOLVER;
+    if (st != SETAE_OK)
+      snprintf(R->d->msg, sizeof R->d->msg, "the pillar ODE has a non-decaying mode");
+  } else if (st == SETAE_ERR_SOLVER)
+    snprintf(R->d->msg, sizeof R->d->msg, "gsl_eigen_symmv failed on the pillar ODE");
+  gsl_eigen_symmv_free(w);
+  gsl_vector_free(ev);
+  gsl_matrix_free(Q);
+  gsl_matrix_free(S);
+  return st;
 }
 
-/* The Newton system (I - gamma J) x = b, per pillar: d_i x_i + a_i (h . x) = b_i on the u block of
- * an attached pillar (d_i = 1 + gamma/theta_i, a_i = gamma/(rho theta_i)), x_i = b_i/d_i on a free
- * one; Schapery's v block below it: d_i x_v,i - 2 gamma pm (h . x_u)/(rho theta_i) = b_v,i. */
-static SUNLinearSolver_Type ls_gettype(SUNLinearSolver S) {
-  (void)S;
-  return SUNLINEARSOLVER_MATRIX_EMBEDDED;
+/* Phi(s) and K(s) into pr (npr doubles). */
+static void propagator(const rrun *R, double s, double *pr) {
+  const dproblem *pb = R->pb;
+  size_t m = R->m, mc = m + 2;
+  double *Phi = pr, *K = pr + m * m;
+  for (size_t r = 0; r < m * m; r++) Phi[r] = 0;
+  for (size_t r = 0; r < m * mc; r++) K[r] = 0;
+  for (size_t k = 0; k < m; k++) {
+    double l = R->lam[k], ek = exp(l * s), bk = R->bb[k];
+    double fk[2 + 64];
+    fk[0] = s * phi1(l * s) * bk;
+    fk[1] = s * s * phi2(l * s) * bk;
+    for (size_t i = 0; i < m; i++) {
+      double mu = -1 / pb->theta[i], a = fmax(l, mu), b = fmin(l, mu);
+      fk[2 + i] = exp(a * s) * s * phi1((b - a) * s) * bk;
+    }
+    for (size_t r = 0; r < m; r++) {
+      double vr = R->V[r * m + k];
+      for (size_t c = 0; c < m; c++) Phi[r * m + c] += vr * ek * R->Vi[k * m + c];
+      for (size_t c = 0; c < mc; c++) K[r * mc + c] += vr * fk[c];
+    }
+  }
 }
-static int ls_setup(SUNLinearSolver S, SUNMatrix A) {
-  (void)S;
-  (void)A;
-  return 0;
+
+/* Product-integration weights of the memory over a sub-step of length s, into R->qw. */
+static void mem_weights(rrun *R, double s) {
+  const dproblem *pb = R->pb;
+  for (size_t i = 0; i < R->m; i++) {
+    double X = s / pb->theta[i];
+    for (size_t k = 0; k < NQ; k++) {
+      double w = 0, fact = 1;
+      if (X > 0)
+        for (size_t p = 0; p < NQ; p++) {
+          if (p) fact *= (double)p;
+          w += R->qb[k][p] * fact * gsl_sf_gamma_inc_P((double)p + 1, X) / pow(X, (double)p);
+        }
+      R->qw[i * NQ + k] = w;
+    }
+  }
 }
-static int ls_free(SUNLinearSolver S) {
-  SUNLinSolFreeEmpty(S);
-  return 0;
+
+/* The forcing of attached pillar j from time ta: alpha, beta, c_i into coef (decays() at ta). */
+static void forcing(const rrun *R, size_t j, double ta, double *coef) {
+  const dproblem *pb = R->pb;
+  coef[0] = pb->E * (delta_at(R, ta) * R->Wz[j] - R->Wy[j]);
+  coef[1] = pb->E * dproblem_rate(pb, R->piece) * R->Wz[j];
+  for (size_t i = 0; i < R->m; i++) coef[2 + i] = R->Wq[i * R->n + j] * R->ex[i];
 }
-static int ls_solve(SUNLinearSolver S, SUNMatrix A, N_Vector xv, N_Vector bv, realtype tol) {
-  (void)A;
-  (void)tol;
-  rrun *R = S->content;
+
+/* u of pillar j at ta + s into uo from u at ta (stride n), its force returned. */
+static double pillar_at(const rrun *R, const double *pr, const double *u, size_t stride,
+                        const double *coef, double s, double *uo) {
+  const dproblem *pb = R->pb;
+  size_t m = R->m, mc = m + 2;
+  const double *Phi = pr, *K = pr + m * m;
+  double W = coef[0] + coef[1] * s, hu = 0;
+  for (size_t i = 0; i < m; i++) W += coef[2 + i] * exp(-s / pb->theta[i]);
+  for (size_t r = 0; r < m; r++) {
+    double v = 0;
+    for (size_t c = 0; c < m; c++) v += Phi[r * m + c] * u[c * stride];
+    for (size_t c = 0; c < mc; c++) v += K[r * mc + c] * coef[c];
+    uo[r] = v;
+    hu += pb->h[r] * v;
+  }
+  return (W - hu) / pb->rho;
+}
+
+typedef struct {
+  const rrun *R;
+  const double *u, *coef;
+  size_t stride;
+  double *pr, *uo;
+} pctx;
+
+static double p_brent(double s, void *p) {
+  pctx *c = p;
+  propagator(c->R, s, c->pr);
+  return pillar_at(c->R, c->pr, c->u, c->stride, c->coef, s, c->uo);
+}
+
+/* A root of f in [lo, hi] (f(lo), f(hi) of opposite signs or zero) by GSL's Brent solver. */
+static double brent(gsl_function *F, double lo, double hi, double flo, double fhi) {
+  if (flo == 0) return lo;
+  if (fhi == 0) return hi;
+  gsl_root_fsolver *s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+  if (!s) return hi;
+  gsl_error_handler_t *old = gsl_set_error_handler_off();
+  double r = hi;
+  if (gsl_root_fsolver_set(s, F, lo, hi) == GSL_SUCCESS) {
+    for (int it = 0; it < 200; it++) {
+      if (gsl_root_fsolver_iterate(s) != GSL_SUCCESS) break;
+      double a = gsl_root_fsolver_x_lower(s), b = gsl_root_fsolver_x_upper(s);
+      r = b;
+      if (gsl_root_test_interval(a, b, 0, 4 * DBL_EPSILON) == GSL_SUCCESS) break;
+    }
+    /* the side where f has its end value fhi's sign */
+    double a = gsl_root_fsolver_x_lower(s), b = gsl_root_fsolver_x_upper(s);
+    double fb = GSL_FN_EVAL(F, b);
+    r = (fb == 0 || (fb > 0) == (fhi > 0)) ? b : a;
+    (void)a;
+  }
+  gsl_set_error_handler(old);
+  gsl_root_fsolver_free(s);
+  return r;
+}
+
+/* The memory of pillar j over [ta + s0, ta + s1] where it is tensile throughout: v (m values,
+ * stride n) in place, from its values at s0. */
+static void mem_piece(rrun *R, const double *u, size_t stride, const double *coef, double s0,
+                      double s1, double *v, size_t vstride) {
+  const dproblem *pb = R->pb;
+  double hs = s1 - s0, f[NQ], uo[64];
+  if (!(hs > 0)) return;
+  for (size_t k = 0; k < NQ; k++) {
+    double s = s0 + R->qx[k] * hs;
+    propagator(R, s, R->prs);
+    double Pk = pillar_at(R, R->prs, u, stride, coef, s, uo);
+    double pm = Pk < 0 ? Pk : 0;
+    f[k] = pm * pm;
+  }
+  mem_weights(R, hs);
+  for (size_t i = 0; i < R->m; i++) {
+    double a = exp(-hs / pb->theta[i]) * v[i * vstride];
+    for (size_t k = 0; k < NQ; k++) a += R->qw[i * NQ + k] * f[k];
+    v[i * vstride] = a;
+  }
+}
+
+/* The propagators at s and at the NQ nodes of [0, s], and the weights at s, for advance(). */
+static void prep_step(rrun *R, double s) {
+  propagator(R, s, R->pr);
+  if (R->schap) {
+    for (size_t k = 0; k < NQ; k++) propagator(R, R->qx[k] * s, R->pr + (k + 1) * R->npr);
+    mem_weights(R, s);
+  }
+}
+
+/* The state ya at ta to yb (a different array) at ta + s, pillars [j0, j1) (prep_step(s)). */
+static void advance(rrun *R, double ta, const double *ya, double s, double *yb, size_t j0,
+                    size_t j1) {
   const dproblem *pb = R->pb;
   size_t n = R->n, m = R->m;
-  double gamma;
-  N_Vector ycur;
-  if (CVodeGetCurrentGamma(R->cv, &gamma) != CV_SUCCESS ||
-      CVodeGetCurrentState(R->cv, &ycur) != CV_SUCCESS)
-    return -1;
-  const double *b = N_VGetArrayPointer(bv);
-  double *x = N_VGetArrayPointer(xv);
-  double num = 0, den = 1;
-  for (size_t i = 0; i < m; i++) {
-    double di = 1 + gamma / pb->theta[i], ai = gamma / (pb->rho * pb->theta[i]);
-    den += pb->h[i] * ai / di;
-  }
-  if (R->schap) {
-    double tc;
-    if (CVodeGetCurrentTime(R->cv, &tc) != CV_SUCCESS) return -1;
-    forces(R, tc, N_VGetArrayPointer(ycur), R->t2);
-  }
-  for (size_t k = 0; k < n; k++) {
-    double sig = 0;
-    if (R->att[k]) {
-      num = 0;
-      for (size_t i = 0; i < m; i++) num += pb->h[i] * b[i * n + k] / (1 + gamma / pb->theta[i]);
-      sig = num / den;
+  double ed[64], uo[64];
+  for (size_t i = 0; i < m; i++) ed[i] = exp(-s / pb->theta[i]);
+  decays(R, ta);
+  R->advances++;
+  for (size_t j = j0; j < j1; j++) {
+    if (!R->att[j]) {
+      for (size_t i = 0; i < m; i++) yb[i * n + j] = ya[i * n + j] * ed[i];
+      if (R->schap)
+        for (size_t i = 0; i < m; i++) yb[R->off_v + i * n + j] = ya[R->off_v + i * n + j] * ed[i];
+      continue;
     }
+    double *coef = R->coef;
+    forcing(R, j, ta, coef);
+    double Pb = pillar_at(R, R->pr, ya + j, n, coef, s, uo);
+    for (size_t i = 0; i < m; i++) yb[i * n + j] = uo[i];
+    if (!R->schap) continue;
+    /* the memory: P at ta, the nodes and ta + s */
+    double hu = 0, W = coef[0];
     for (size_t i = 0; i < m; i++) {
-      double di = 1 + gamma / pb->theta[i], ai = gamma / (pb->rho * pb->theta[i]);
-      x[i * n + k] = (b[i * n + k] - (R->att[k] ? ai * sig : 0)) / di;
+      W += coef[2 + i];
+      hu += pb->h[i] * ya[i * n + j];
     }
-    if (R->schap)
+    double Pa = (W - hu) / pb->rho;
+    double Pn[NQ], f[NQ];
+    int neg = Pa < 0 || Pb < 0, pos = Pa > 0 || Pb > 0;
+    for (size_t k = 0; k < NQ; k++) {
+      Pn[k] = pillar_at(R, R->pr + (k + 1) * R->npr, ya + j, n, coef, R->qx[k] * s, uo);
+      double pm = Pn[k] < 0 ? Pn[k] : 0;
+      f[k] = pm * pm;
+      neg |= Pn[k] < 0;
+      pos |= Pn[k] > 0;
+    }
+    double *vb = yb + R->off_v + j;
+    const double *va = ya + R->off_v + j;
+    if (!neg) { /* compressive throughout: decay */
+      for (size_t i = 0; i < m; i++) vb[i * n] = va[i * n] * ed[i];
+      continue;
+    }
+    if (!pos) { /* tensile throughout */
       for (size_t i = 0; i < m; i++) {
-        size_t o = R->off_v + i * n + k;
-        double di = 1 + gamma / pb->theta[i];
-        double pm = R->att[k] && R->t2[k] < 0 ? R->t2[k] : 0;
-        x[o] = (b[o] + 2 * gamma * pm * sig / (pb->rho * pb->theta[i])) / di;
+        double a = ed[i] * va[i * n];
+        for (size_t k = 0; k < NQ; k++) a += R->qw[i * NQ + k] * f[k];
+        vb[i * n] = a;
       }
+      continue;
+    }
+    /* a sign change inside: the first one, by Brent, and the tensile side alone */
+    double ts[NQ + 2], Ps[NQ + 2];
+    ts[0] = 0;
+    Ps[0] = Pa;
+    for (size_t k = 0; k < NQ; k++) {
+      ts[k + 1] = R->qx[k] * s;
+      Ps[k + 1] = Pn[k];
+    }
+    ts[NQ + 1] = s;
+    Ps[NQ + 1] = Pb;
+    size_t k = 0;
+    while (k + 1 < NQ + 2 && !((Ps[k] < 0 && Ps[k + 1] >= 0) || (Ps[k] >= 0 && Ps[k + 1] < 0)))
+      k++;
+    double sc = s;
+    if (k + 1 < NQ + 2) {
+      pctx c = {R, ya + j, coef, n, R->prs, uo};
+      gsl_function F = {p_brent, &c};
+      sc = brent(&F, ts[k], ts[k + 1], Ps[k], Ps[k + 1]);
+    }
+    double vtmp[64];
+    for (size_t i = 0; i < m; i++) vtmp[i] = va[i * n];
+    if (Ps[k] < 0) { /* tensile before sc, compressive after */
+      mem_piece(R, ya + j, n, coef, 0, sc, vtmp, 1);
+      for (size_t i = 0; i < m; i++) vb[i * n] = vtmp[i] * exp(-(s - sc) / pb->theta[i]);
+    } else { /* compressive before sc, tensile after */
+      for (size_t i = 0; i < m; i++) vtmp[i] *= exp(-sc / pb->theta[i]);
+      mem_piece(R, ya + j, n, coef, sc, s, vtmp, 1);
+      for (size_t i = 0; i < m; i++) vb[i * n] = vtmp[i];
+    }
+    mem_weights(R, s); /* mem_piece used the weights */
   }
-  for (size_t q = 0; q < R->neq; q++)
-    if (!isfinite(x[q])) return 1;
-  return 0;
 }
 
 /* ---- root functions -------------------------------------------------------------------------- */
@@ -250,17 +468,6 @@ static void root_values(rrun *R, double t, const double *y, double *g) {
     dq += wd / pb->rho;
   }
   g[o] = dq * pb->t_s / (pb->P_s * (double)(ns ? ns : 1));
-}
-
-static int rootfn(realtype t, N_Vector yy, realtype *gout, void *ud) {
-  rrun *R = ud;
-  if (!isfinite(t) || setae_fault_fire(SETAE_FAULT_ROOT)) return -1;
-  const double *y = N_VGetArrayPointer(yy);
-  forces(R, t, y, R->P);
-  root_values(R, t, y, gout);
-  for (size_t q = 0; q < R->nroots; q++)
-    if (!isfinite(gout[q])) return -1;
-  return 0;
 }
 
 /* ---- the basis and the consistent forces ----------------------------------------------------- */
@@ -420,26 +627,6 @@ static int emit_pillars(rrun *R, double t, const double *y) {
   return dres_pillars(R->res, R->pb, t, R->t1, R->t2, R->state);
 }
 
-/* Rows and snapshots at the requested times in (.., t1], from CVODE's interpolant (dense) or y. */
-static int emit_until(rrun *R, double t1, const double *ynow, int dense) {
-  setae_discrete *d = R->d;
-  for (int pass = 0; pass < 2; pass++) {
-    const double *tt = pass ? d->t_pil : R->t_out;
-    size_t nt = pass ? d->n_pil : R->n_out, *k = pass ? &R->k_pil : &R->k_out;
-    while (*k < nt && tt[*k] <= t1) {
-      const double *yv = ynow;
-      if (dense && tt[*k] < t1) {
-        if (CVodeGetDky(R->cv, tt[*k], 0, R->ytmp) != CV_SUCCESS) return SETAE_ERR_SOLVER;
-        yv = N_VGetArrayPointer(R->ytmp);
-      }
-      int st = pass ? emit_pillars(R, tt[*k], yv) : emit_row(R, tt[*k], yv, 0);
-      if (st != SETAE_OK) return st;
-      ++*k;
-    }
-  }
-  return SETAE_OK;
-}
-
 /* ---- events ---------------------------------------------------------------------------------- */
 
 static int past_criterion(const rrun *R, const double *y, size_t j, double delta) {
@@ -569,35 +756,146 @@ static int resolve(rrun *R, double t, double *y, const int *rinfo, int initial) 
   return SETAE_OK;
 }
 
+/* ---- the event search ------------------------------------------------------------------------ */
+
+/* All root values at ta + s into g and the state into yb, from ya at ta. */
+static int sample(rrun *R, double ta, const double *ya, double s, double *yb, double *g) {
+  if (setae_fault_fire(SETAE_FAULT_ROOT) || setae_fault_fire(SETAE_FAULT_RESIDUAL)) return -1;
+  prep_step(R, s);
+  advance(R, ta, ya, s, yb, 0, R->n);
+  double t = ta + s;
+  forces(R, t, yb, R->P);
+  decays(R, t);
+  root_values(R, t, yb, g);
+  R->rtevals++;
+  for (size_t q = 0; q < R->nroots; q++)
+    if (!isfinite(g[q])) return 1;
+  return 0;
+}
+
+/* Root function bj at bt + s from the state by at bt (the one pillar alone where it can). */
+static double g_brent(double tt, void *p) {
+  rrun *R = p;
+  size_t n = R->n, q = R->bj;
+  double s = tt - R->bt;
+  if (q == R->nroots - 1) { /* dQ/dt: all pillars */
+    prep_step(R, s);
+    advance(R, R->bt, R->by, s, R->ys, 0, n);
+    forces(R, tt, R->ys, R->P);
+    decays(R, tt);
+    root_values(R, tt, R->ys, R->gv);
+    return R->gv[q];
+  }
+  size_t j = q < n ? q : q - n;
+  double delta = delta_at(R, tt);
+  if (!R->att[j]) {
+    decays(R, tt);
+    return q < n ? touch_fn(R, j, delta) : -1;
+  }
+  prep_step(R, s);
+  advance(R, R->bt, R->by, s, R->ys, j, j + 1);
+  decays(R, tt);
+  double w = w_of(R, j, delta);
+  for (size_t i = 0; i < R->m; i++) w -= R->pb->h[i] * R->ys[i * n + j];
+  double P = w / R->pb->rho;
+  return q < n ? detach_fn(R, R->ys, j, P, delta) : -P / R->pb->P_s;
+}
+
+/* One step from t (state R->y, roots R->g0) towards at most tb. Returns 0 (accepted to *tn),
+ * 1 (a root at *tn: R->rinfo set) or an error. */
+static int step(rrun *R, double t, double tb, double *tn) {
+  const dproblem *pb = R->pb;
+  size_t nr = R->nroots, n = R->n;
+  double gtol = 100 * R->d->rtol, dtol = 0.02 * pow(R->d->rtol / 1e-6, 0.2);
+  double hmin = 64 * DBL_EPSILON * fmax(fabs(t), pb->t_s);
+  double H = fmin(R->h, tb - t);
+  for (;;) {
+    int last = H >= tb - t;
+    double tend = last ? tb : t + H, tm = t + 0.5 * (tend - t);
+    if (sample(R, t, R->y, tm - t, R->ym, R->gm) || sample(R, tm, R->ym, tend - tm, R->y1, R->g1)) {
+      snprintf(R->d->msg, sizeof R->d->msg,
+               "non-finite pillar state or root function at t = %.17g", tm);
+      return SETAE_ERR_SOLVER;
+    }
+    double r = 0;
+    int c1 = 0, c2 = 0;
+    for (size_t q = 0; q < nr; q++) {
+      double a = R->g0[q], b = R->gm[q], c = R->g1[q];
+      if (a < 0 && b >= 0) {
+        c1 = 1;
+        continue;
+      }
+      if (b < 0 && c >= 0) {
+        c2 = 1;
+        continue;
+      }
+      double dq = fabs(b - 0.5 * (a + c));
+      double lo = fmin(fabs(a), fmin(fabs(b), fabs(c)));
+      double rq = dq / (0.5 * lo + gtol);
+      if (R->schap && q >= n && q < 2 * n && R->att[q - n]) rq = fmax(rq, dq / dtol);
+      r = fmax(r, rq);
+    }
+    if (r > 1 && H > hmin) {
+      R->rejected++;
+      H = fmax(hmin, H * fmax(0.1, 0.9 / sqrt(r)));
+      continue;
+    }
+    double grow = r > 0 ? fmin(4, 0.9 / sqrt(r)) : 4;
+    R->h = fmax(hmin, H * fmax(1, grow));
+    R->steps++;
+    /* the earliest rising sign change: the first half's, else the second's */
+    double ttol = 8 * DBL_EPSILON * fmax(fabs(t), pb->t_s), tstar = INFINITY;
+    for (int half = 0; half < 2 && !isfinite(tstar); half++) {
+      if (!(half ? c2 : c1)) continue;
+      const double *ga = half ? R->gm : R->g0, *gb = half ? R->g1 : R->gm;
+      double ta = half ? tm : t, tz = half ? tend : tm;
+      for (size_t q = 0; q < nr; q++) {
+        R->rinfo[q] = 0;
+        if (!(ga[q] < 0 && gb[q] >= 0)) continue;
+        R->bj = q;
+        R->bt = ta;
+        R->by = half ? R->ym : R->y;
+        gsl_function F = {g_brent, R};
+        double tr = brent(&F, ta, tz, ga[q], gb[q]);
+        if (!half && tr <= t + ttol) continue; /* the root just handled */
+        R->rinfo[q] = 1;
+        R->gv[q] = tr;
+        tstar = fmin(tstar, tr);
+      }
+      if (isfinite(tstar)) {
+        for (size_t q = 0; q < nr; q++)
+          if (R->rinfo[q]) R->rinfo[q] = R->gv[q] <= tstar + ttol;
+        const double *yfrom = half ? R->ym : R->y;
+        if (sample(R, ta, yfrom, tstar - ta, R->y1, R->g1)) {
+          snprintf(R->d->msg, sizeof R->d->msg, "non-finite pillar state at t = %.17g", tstar);
+          return SETAE_ERR_SOLVER;
+        }
+      }
+    }
+    double *sw = R->y;
+    R->y = R->y1;
+    R->y1 = sw;
+    sw = R->g0;
+    R->g0 = R->g1;
+    R->g1 = sw;
+    if (isfinite(tstar)) {
+      *tn = tstar;
+      return 1;
+    }
+    *tn = tend;
+    return 0;
+  }
+}
+
+/* The root values at t after an event (the state R->y). */
+static void refresh_roots(rrun *R, double t) {
+  R->qroot = t >= R->pb->t_unload;
+  forces(R, t, R->y, R->P);
+  decays(R, t);
+  root_values(R, t, R->y, R->g0);
+}
+
 /* ---- driver ---------------------------------------------------------------------------------- */
-
-static void err_handler(int code, const char *module, const char *function, char *msg,
-                        void *ud) {
-  (void)module;
-  (void)function;
-  rrun *R = ud;
-  if (code == CV_WARNING || !R) return;
-  snprintf(R->ls.msg, sizeof R->ls.msg, "%s", msg);
-}
-
-static int cv_fail(rrun *R, const char *what, int flag, double t) {
-  char *name = CVodeGetReturnFlagName(flag);
-  snprintf(R->d->msg, sizeof R->d->msg, "%s returned %s at t = %.17g%s%s", what,
-           name ? name : "an unknown flag", t, R->ls.msg[0] ? ": " : "", R->ls.msg);
-  free(name);
-  return SETAE_ERR_SOLVER;
-}
-
-static void collect_stats(rrun *R) {
-  if (!R->inited) return;
-  long v;
-  if (CVodeGetNumSteps(R->cv, &v) == CV_SUCCESS) R->steps += v;
-  if (CVodeGetNumRhsEvals(R->cv, &v) == CV_SUCCESS) R->rhsevals += v;
-  if (CVodeGetNumNonlinSolvIters(R->cv, &v) == CV_SUCCESS) R->nniters += v;
-  if (CVodeGetNumErrTestFails(R->cv, &v) == CV_SUCCESS) R->netf += v;
-  if (CVodeGetNumNonlinSolvConvFails(R->cv, &v) == CV_SUCCESS) R->nncf += v;
-  if (CVodeGetNumGEvals(R->cv, &v) == CV_SUCCESS) R->rtevals += v;
-}
 
 static double next_break(const rrun *R, double t) {
   const dproblem *pb = R->pb;
@@ -609,60 +907,40 @@ static double next_break(const rrun *R, double t) {
       tb = fmin(tb, tk[k]);
       break;
     }
+  if (!isfinite(tb)) tb = t + 1e6 * (pb->t_s + pb->d_s / (pb->V > 0 ? pb->V : 1));
   return tb;
 }
 
-static int restart(rrun *R, double t, int jump) {
-  R->qroot = t >= R->pb->t_unload;
-  int flag;
-  if (!R->inited) {
-    flag = CVodeInit(R->cv, rhsfn, t, R->y);
-    if (flag == CV_SUCCESS) flag = CVodeSVtolerances(R->cv, 0.1 * R->d->rtol, R->atol);
-    if (flag == CV_SUCCESS) flag = CVodeSetLinearSolver(R->cv, R->LS, NULL);
-    if (flag == CV_SUCCESS) flag = CVodeRootInit(R->cv, (int)R->nroots, rootfn);
-    if (flag == CV_SUCCESS) flag = CVodeSetMaxNumSteps(R->cv, 100000);
-    if (flag == CV_SUCCESS) flag = CVodeSetUserData(R->cv, R);
-    if (flag == CV_SUCCESS) flag = CVodeSetErrHandlerFn(R->cv, err_handler, R);
-    if (flag == CV_SUCCESS) {
-      int *dir = setae_malloc(R->nroots * sizeof *dir);
-      if (!dir) return SETAE_ERR_NOMEM;
-      for (size_t q = 0; q < R->nroots; q++) dir[q] = 1;
-      flag = CVodeSetRootDirection(R->cv, dir);
-      free(dir);
+static double next_output(const rrun *R) {
+  double t = INFINITY;
+  if (R->k_out < R->n_out) t = R->t_out[R->k_out];
+  if (R->k_pil < R->d->n_pil) t = fmin(t, R->d->t_pil[R->k_pil]);
+  return t;
+}
+
+/* Rows and snapshots at the requested times in (.., t1] from the state at t1 (the steps end at
+ * every requested time). */
+static int emit_until(rrun *R, double t1, const double *y) {
+  setae_discrete *d = R->d;
+  for (int pass = 0; pass < 2; pass++) {
+    const double *tt = pass ? d->t_pil : R->t_out;
+    size_t nt = pass ? d->n_pil : R->n_out, *k = pass ? &R->k_pil : &R->k_out;
+    while (*k < nt && tt[*k] <= t1) {
+      int st = pass ? emit_pillars(R, tt[*k], y) : emit_row(R, tt[*k], y, 0);
+      if (st != SETAE_OK) return st;
+      ++*k;
     }
-    if (flag != CV_SUCCESS) return cv_fail(R, "CVODE set-up", flag, t);
-    R->inited = 1;
-  } else {
-    collect_stats(R);
-    /* after a set change the forces jump and excite the fastest relaxation term: CVODE's own
-     * first-step estimate (from y') then, not the last step (which failed its error test 7 times
-     * over at an event of the 8-term series, CV_ERR_FAILURE), and so at a knot, where the rate
-     * of delta0 jumps; the last step where only a Schapery memory restarted */
-    double hl = 0;
-    if (CVodeGetLastStep(R->cv, &hl) == CV_SUCCESS && hl > 0) R->h_last = hl;
-    flag = CVodeReInit(R->cv, t, R->y);
-    if (flag == CV_SUCCESS)
-      flag = CVodeSetInitStep(R->cv, !jump && R->h_last > 0 ? R->h_last : 0.0);
-    if (flag != CV_SUCCESS) return cv_fail(R, "CVodeReInit", flag, t);
-    R->restarts++;
   }
-  double tb = next_break(R, t);
-  if (!isfinite(tb)) tb = t + 1e6 * (R->pb->t_s + R->pb->d_s / (R->pb->V > 0 ? R->pb->V : 1));
-  flag = CVodeSetStopTime(R->cv, tb);
-  if (flag != CV_SUCCESS) return cv_fail(R, "CVodeSetStopTime", flag, t);
   return SETAE_OK;
 }
 
 static void free_run(rrun *R) {
-  if (R->cv) CVodeFree(&R->cv);
-  if (R->LS) SUNLinSolFree(R->LS);
-  N_Vector *vs[] = {&R->y, &R->atol, &R->ytmp};
-  for (size_t k = 0; k < sizeof vs / sizeof vs[0]; k++)
-    if (*vs[k]) N_VDestroy(*vs[k]);
   dls_free(&R->ls);
-  void *ps[] = {R->rinfo, R->state, R->att, R->switched, R->pre_neg, R->nsw, R->batt,
-                R->Wz, R->Wy, R->Wq, R->Zt, R->Yt, R->Gt, R->u0, R->P, R->W, R->t1,
-                R->t2, R->gv, R->ex};
+  void *ps[] = {R->rinfo, R->state, R->att, R->switched, R->pre_neg, R->nsw, R->batt, R->Wz,
+                R->Wy,    R->Wq,    R->Zt,  R->Yt,       R->Gt,      R->u0,  R->P,    R->W,
+                R->t1,    R->t2,    R->gv,  R->ex,       R->lam,     R->V,   R->Vi,   R->bb,
+                R->pr,    R->prs,   R->qw,  R->y,        R->ym,      R->y1,  R->ys,   R->g0,
+                R->gm,    R->g1,    R->coef};
   for (size_t k = 0; k < sizeof ps / sizeof ps[0]; k++) free(ps[k]);
   if (R->ctx) SUNContext_Free(&R->ctx);
 }
@@ -677,28 +955,37 @@ static int setup(rrun *R, setae_discrete *d, const double *t_out, size_t n_out) 
   size_t n = pb->n, m = pb->m;
   R->n = n;
   R->m = m;
+  if (m > 64) {
+    snprintf(d->msg, sizeof d->msg,
+             "the reduced engine takes at most 64 Prony terms, not %zu (use --method ida)", m);
+    return SETAE_ERR_UNSUPPORTED;
+  }
   R->schap = pb->law == SETAE_ADHESION_SCHAPERY;
   R->off_v = m * n;
   R->neq = m * n * (R->schap ? 2 : 1);
   R->nroots = n + (R->schap ? n : 0) + 1;
+  R->npr = m * m + m * (m + 2);
   if (SUNContext_Create(NULL, &R->ctx) != 0) return SETAE_ERR_NOMEM;
   if (dls_init(&R->ls, pb, R->ctx) != SETAE_OK) return SETAE_ERR_NOMEM;
   /* the basis holds for a whole interval: its solves are tight */
   R->ls.pcg_tol = fmax(1e-13, fmin(1e-10, 1e-2 * d->rtol));
   R->cold = getenv("SETAE_DISCRETE_COLD_START") != NULL;
-  sunindextype neq = (sunindextype)(R->neq ? R->neq : 1);
-  R->y = N_VNew_Serial(neq, R->ctx);
-  R->atol = N_VNew_Serial(neq, R->ctx);
-  R->ytmp = N_VNew_Serial(neq, R->ctx);
+  size_t neq = R->neq ? R->neq : 1, mm = m ? m : 1;
   R->rinfo = setae_malloc(R->nroots * sizeof *R->rinfo);
   R->gv = setae_malloc(R->nroots * sizeof *R->gv);
+  R->g0 = setae_calloc(R->nroots, sizeof(double));
+  R->gm = setae_calloc(R->nroots, sizeof(double));
+  R->g1 = setae_calloc(R->nroots, sizeof(double));
+  R->y = setae_calloc(neq, sizeof(double));
+  R->ym = setae_calloc(neq, sizeof(double));
+  R->y1 = setae_calloc(neq, sizeof(double));
+  R->ys = setae_calloc(neq, sizeof(double));
   R->state = setae_calloc(n, 1);
   R->att = setae_calloc(n, 1);
   R->switched = setae_calloc(n, 1);
   R->pre_neg = setae_calloc(n, 1);
   R->nsw = setae_calloc(n, 1);
   R->batt = setae_calloc(n, 1);
-  size_t mm = m ? m : 1;
   R->Wz = setae_calloc(n, sizeof(double));
   R->Wy = setae_calloc(n, sizeof(double));
   R->Wq = setae_calloc(mm * n, sizeof(double));
@@ -711,28 +998,45 @@ static int setup(rrun *R, setae_discrete *d, const double *t_out, size_t n_out) 
   R->t1 = setae_calloc(n, sizeof(double));
   R->t2 = setae_calloc(n, sizeof(double));
   R->ex = setae_calloc(mm, sizeof(double));
-  if (!R->y || !R->atol || !R->ytmp || !R->rinfo || !R->gv || !R->state || !R->att ||
-      !R->switched || !R->pre_neg || !R->nsw || !R->batt || !R->Wz || !R->Wy || !R->Wq ||
-      !R->Zt || !R->Yt || !R->Gt || !R->u0 || !R->P || !R->W || !R->t1 || !R->t2 || !R->ex)
+  R->lam = setae_calloc(mm, sizeof(double));
+  R->V = setae_calloc(mm * mm, sizeof(double));
+  R->Vi = setae_calloc(mm * mm, sizeof(double));
+  R->bb = setae_calloc(mm, sizeof(double));
+  R->pr = setae_calloc((NQ + 1) * (R->npr ? R->npr : 1), sizeof(double));
+  R->prs = setae_calloc(R->npr ? R->npr : 1, sizeof(double));
+  R->qw = setae_calloc(mm * NQ, sizeof(double));
+  R->coef = setae_calloc(mm + 2, sizeof(double));
+  if (!R->rinfo || !R->gv || !R->g0 || !R->gm || !R->g1 || !R->y || !R->ym || !R->y1 || !R->ys ||
+      !R->state || !R->att || !R->switched || !R->pre_neg || !R->nsw || !R->batt || !R->Wz ||
+      !R->Wy || !R->Wq || !R->Zt || !R->Yt || !R->Gt || !R->u0 || !R->P || !R->W || !R->t1 ||
+      !R->t2 || !R->ex || !R->lam || !R->V || !R->Vi || !R->bb || !R->pr || !R->prs || !R->qw ||
+      !R->coef)
     return SETAE_ERR_NOMEM;
-  R->cv = CVodeCreate(CV_BDF, R->ctx);
-  R->LS = SUNLinSolNewEmpty(R->ctx);
-  if (!R->cv || !R->LS) return SETAE_ERR_NOMEM;
-  R->LS->content = R;
-  R->LS->ops->gettype = ls_gettype;
-  R->LS->ops->setup = ls_setup;
-  R->LS->ops->solve = ls_solve;
-  R->LS->ops->free = ls_free;
-  double *at = N_VGetArrayPointer(R->atol);
-  double aP = 1e-4 * d->rtol * pb->P_s;
-  for (size_t q = 0; q < (size_t)neq; q++) at[q] = q < R->off_v ? aP : aP * pb->P_s;
-  N_VConst(0.0, R->y);
-  return SETAE_OK;
+  /* the Gauss-Legendre nodes on [0, 1] and the Lagrange basis l_k(1 - eta) in powers of eta */
+  gsl_integration_fixed_workspace *gw =
+      gsl_integration_fixed_alloc(gsl_integration_fixed_legendre, NQ, 0, 1, 0, 0);
+  if (!gw) return SETAE_ERR_NOMEM;
+  memcpy(R->qx, gsl_integration_fixed_nodes(gw), sizeof R->qx);
+  gsl_integration_fixed_free(gw);
+  for (size_t k = 0; k < NQ; k++) {
+    double c[NQ] = {1};
+    size_t deg = 0;
+    for (size_t l = 0; l < NQ; l++) {
+      if (l == k) continue;
+      /* times ((1 - x_l) - eta) / (x_k - x_l) */
+      double a = (1 - R->qx[l]) / (R->qx[k] - R->qx[l]), b = -1 / (R->qx[k] - R->qx[l]);
+      for (size_t p = deg + 2; p-- > 0;) c[p] = a * c[p] + (p ? b * c[p - 1] : 0);
+      deg++;
+    }
+    memcpy(R->qb[k], c, sizeof c);
+  }
+  R->h = 1e-4 * pb->t_s;
+  return modes(R);
 }
 
 static int initial(rrun *R) {
   dproblem *pb = R->pb;
-  double *y = N_VGetArrayPointer(R->y);
+  double *y = R->y;
   size_t n = R->n;
   R->piece = 0;
   double v0 = dproblem_value(pb, 0, 0), r0 = dproblem_rate(pb, 0);
@@ -782,89 +1086,82 @@ int dsolve_reduced(setae_discrete *d, const double *t_out, size_t n_out) {
   }
   dproblem *pb = R.pb;
   setae_discrete_summary *S = &R.res->S;
-  double *y = N_VGetArrayPointer(R.y);
   double t = 0;
   st = initial(&R);
-  if (st == SETAE_OK) st = restart(&R, t, 1);
-  if (st == SETAE_OK) st = emit_until(&R, 0, y, 0);
-  long steps_total = 0;
+  if (st == SETAE_OK) st = emit_until(&R, 0, R.y);
+  if (st == SETAE_OK) refresh_roots(&R, t);
   while (st == SETAE_OK && !R.done) {
     if (t >= pb->t_run_end) break;
-    double tret, tout = next_break(&R, t);
-    if (!isfinite(tout)) tout = t + 1e6 * (pb->t_s + pb->d_s / (pb->V > 0 ? pb->V : 1));
-    int flag = CVode(R.cv, tout, R.y, &tret, CV_ONE_STEP);
-    if (flag < 0) {
-      st = cv_fail(&R, "CVode", flag, t);
+    double tk = next_break(&R, t), tb = fmin(tk, next_output(&R));
+    double tn;
+    int r = step(&R, t, tb, &tn);
+    if (r < 0 || r > 1) {
+      st = r;
       break;
     }
-    if (++steps_total > d->max_steps) {
-      st = cv_fail(&R, "CVode", CV_TOO_MUCH_WORK, tret);
+    if (R.steps + R.rejected > d->max_steps) {
+      snprintf(d->msg, sizeof d->msg, "the reduced engine took more than %ld steps by t = %.17g",
+               d->max_steps, tn);
+      st = SETAE_ERR_SOLVER;
       break;
     }
-    st = emit_until(&R, tret, y, 1);
+    t = tn;
+    double *y = R.y;
+    st = emit_until(&R, t, y);
     if (st != SETAE_OK) break;
-    t = tret;
     {
       double dl, a, Q;
       size_t na;
       row_values(&R, t, y, &dl, &a, &Q, &na);
       dsum_q_candidate(S, pb, t, Q, dl);
     }
-    if (flag == CV_ROOT_RETURN) {
-      if (CVodeGetRootInfo(R.cv, R.rinfo) != CV_SUCCESS) {
-        st = cv_fail(&R, "CVodeGetRootInfo", CV_MEM_NULL, t);
-        break;
-      }
-      int set_change = 0, reset = 0;
+    if (r == 1) {
+      int set_change = 0;
       for (size_t q = 0; q < R.n; q++) set_change |= R.rinfo[q] > 0;
-      if (R.schap) /* t0_j: a pillar turning tensile again restarts its memory from 0 */
-        for (size_t j = 0; j < R.n; j++)
-          if (R.rinfo[R.n + j] > 0)
-            for (size_t i = 0; i < R.m; i++) reset |= y[R.off_v + i * R.n + j] != 0;
       if (!set_change) {
-        if (reset) {
+        if (R.schap) /* t0_j: a pillar turning tensile again restarts its memory from 0 */
           for (size_t j = 0; j < R.n; j++)
             if (R.rinfo[R.n + j] > 0)
               for (size_t i = 0; i < R.m; i++) y[R.off_v + i * R.n + j] = 0;
-          st = restart(&R, t, 0);
-        }
+        refresh_roots(&R, t);
         continue;
       }
+      R.events++;
       st = emit_row(&R, t, y, 1);
       if (st == SETAE_OK) st = resolve(&R, t, y, R.rinfo, 0);
       if (st == SETAE_OK) st = emit_row(&R, t, y, 1);
       if (st != SETAE_OK) break;
       if (R.ls.ns == 0 && t >= pb->t_unload && pb->shr) R.done = 1;
       if (R.done) break;
-      st = restart(&R, t, 1);
-    } else if (flag == CV_TSTOP_RETURN) {
+      refresh_roots(&R, t);
+    } else if (t == tk) {
       if (t >= pb->t_run_end) break;
       if (fabs(t - pb->t_unload) <= 0) mark_end_of_loading(&R, t, y);
+      R.events++;
       st = emit_row(&R, t, y, 1);
       R.piece = setae_protocol_segment(pb->prot, t);
       if (st == SETAE_OK) st = resolve(&R, t, y, NULL, 0);
       if (st != SETAE_OK) break;
-      st = restart(&R, t, 1);
+      refresh_roots(&R, t);
     }
   }
   if (st == SETAE_OK) {
-    if (fabs(t - pb->t_unload) <= 0 && isnan(S->t_m)) mark_end_of_loading(&R, t, y);
-    st = emit_row(&R, t, y, 1);
+    if (fabs(t - pb->t_unload) <= 0 && isnan(S->t_m)) mark_end_of_loading(&R, t, R.y);
+    st = emit_row(&R, t, R.y, 1);
   }
   if (st == SETAE_OK) {
-    collect_stats(&R);
     size_t ns = 0;
     for (size_t j = 0; j < R.n; j++) ns += R.att[j];
     S->detached = ns == 0;
     if (!S->detached) S->t_end = S->delta_end = NAN;
     S->t_last = t;
     S->steps = R.steps;
-    S->residual_evals = R.rhsevals;
-    S->nonlin_iters = R.nniters;
-    S->err_test_fails = R.netf;
-    S->nonlin_conv_fails = R.nncf;
+    S->residual_evals = R.advances;
+    S->nonlin_iters = 0;
+    S->err_test_fails = R.rejected;
+    S->nonlin_conv_fails = 0;
     S->root_evals = R.rtevals;
-    S->restarts = R.restarts;
+    S->restarts = R.events;
     S->lin_solves = R.ls.solves;
     S->krylov_iters = R.ls.krylov_iters;
     S->products = R.ls.products;
