@@ -41,7 +41,7 @@ done
 [ "$(val foundation)" = discrete ] || fail "foundation = $(val foundation)"
 [ "$(val n_pillars)" = "$N" ] || fail "n_pillars = $(val n_pillars), want $N"
 [ "$(val radius_auto)" = 0 ] || fail "radius_auto = $(val radius_auto) for a given radius"
-[ "$(val method)" = ida ] && [ "$(val linalg)" = dense ] || fail "method/linalg: $(val method)/$(val linalg)"
+[ "$(val method)" = reduced ] && [ "$(val linalg)" = dense ] || fail "method/linalg: $(val method)/$(val linalg)"
 [ "$(val detached)" = yes ] && [ "$(val force_jump)" = no ] && [ "$(val t_jump)" = nan ] ||
   fail "detached/force_jump/t_jump: $(val detached)/$(val force_jump)/$(val t_jump)"
 # every number of the summary is finite: nan only where it does not apply, never inf

@@ -88,8 +88,9 @@ bad "map is a directory" "dir.csv" "$S" --vary protocol.V=0.01,0.02 --out "$T/di
 
 # SIGINT: the points finished are written, in grid order, with the partial marker as last line.
 # (A background job of a script starts with SIGINT ignored; setae sweep installs its own handler.)
+# The pillars at spacing 2.1 keep a point slow enough (~0.1 s) to be interrupted.
 D=$M/discrete_sphere_halfspace.ini
-"$SETAE" sweep "$D" --vary protocol.V=0.01:0.05:30 --threads 1 --progress --out "$T/int.csv" \
+"$SETAE" sweep "$D" --vary protocol.V=0.01:0.05:30 --vary foundation.spacing=2.1 --threads 1 --progress --out "$T/int.csv" \
   >"$T/int.out" 2>"$T/int.err" &
 pid=$!
 for _ in $(seq 1 300); do
@@ -112,7 +113,7 @@ else
 fi
 # a second SIGINT ends the program at once: no map and no temporary file (the map is only
 # written, through a temporary file renamed into place, after the points)
-"$SETAE" sweep "$D" --vary protocol.V=0.01:0.05:4 --threads 1 --progress --out "$T/none.csv" \
+"$SETAE" sweep "$D" --vary protocol.V=0.01:0.05:4 --vary foundation.spacing=2.1 --threads 1 --progress --out "$T/none.csv" \
   >/dev/null 2>"$T/none.err" &
 pid=$!
 for _ in $(seq 1 300); do

@@ -247,7 +247,30 @@ static void none_closed_form(mat_kind mk, const char *name) {
   setae_scene_free(&sc);
 }
 
+/* AUTO runs the reduced engine under displacement control and IDA under force control (the
+ * reduced engine has none); the summary names the engine that ran. */
+static void auto_choice(void) {
+  case_t c = {SETAE_BACKING_HALFSPACE, NAN, SETAE_ADHESION_PC, 0.02, MAT_SOLID, 0.7, 0.3, 0, 1};
+  setae_scene *sc = scene_new(&c);
+  CHECK(sc != NULL);
+  if (!sc) return;
+  double t1 = 1;
+  setae_discrete *d = run(sc, SETAE_DISCRETE_AUTO, SETAE_DISCRETE_LINALG_DENSE, 1, &t1);
+  CHECK(d != NULL && setae_discrete_get_summary(d)->method == SETAE_DISCRETE_REDUCED);
+  setae_discrete_free(&d);
+  setae_protocol *p = NULL;
+  CHECK(setae_protocol_create_step_hold_retract(SETAE_CONTROL_FORCE, 1.0, T_HOLD, 0.5, &p) ==
+        SETAE_OK);
+  CHECK(setae_scene_set_protocol(sc, p) == SETAE_OK);
+  setae_protocol_free(&p);
+  d = run(sc, SETAE_DISCRETE_AUTO, SETAE_DISCRETE_LINALG_DENSE, 1, &t1);
+  CHECK(d != NULL && setae_discrete_get_summary(d)->method == SETAE_DISCRETE_IDA);
+  setae_discrete_free(&d);
+  setae_scene_free(&sc);
+}
+
 int main(void) {
+  auto_choice();
   none_closed_form(MAT_SOLID, "solid");
   none_closed_form(MAT_PDMS8, "pdms8");
   const setae_discrete_linalg DN = SETAE_DISCRETE_LINALG_DENSE;

@@ -1,7 +1,7 @@
 /* discrete_reduced_bench.c: the reduced engine (exact between events, issue 19) against the IDA
  * engine on the issue-10 speed scene (discrete_common.h: standard-solid Schapery, half-space,
  * sphere, step-hold-retract to full detachment; a program, not a test). For N = 1e3, 1e4, 1e5
- * (and up to N_MAX): reduced with warm-started PCG, reduced cold (SETAE_DISCRETE_COLD_START),
+ * (and up to N_MAX): reduced with warm-started PCG (SETAE_DISCRETE_WARM_START), reduced cold (the default),
  * and IDA while its projected time stays under the cap. One run each (the machine is shared:
  * cpu_s is the process CPU time, wall_s includes waiting for a core); maxrss_mb is the process's
  * peak resident set so far (a bound for the run). Progress on stderr.
@@ -38,15 +38,15 @@ int main(int argc, char **argv) {
     for (int variant = 0; variant < 3; variant++) {
       setae_discrete_method m = variant < 2 ? SETAE_DISCRETE_REDUCED : SETAE_DISCRETE_IDA;
       const char *start = variant == 0 ? "warm" : variant == 1 ? "cold" : "-";
-      if (variant == 1 && ns[k] > 1e5) continue; /* cold only where it is quick */
+      if (variant == 0 && ns[k] > 1e4) continue; /* warm only where it is quick */
       if (variant == 2 && ida_last_n > 0 && ida_last_s * pow(ns[k] / ida_last_n, 1.3) > cap) {
         fprintf(out, "%.0f,ida,-,,,,,,,,,,,,,,,,,,\"skipped: projected %.0f s > cap %.0f s\"\n",
                 ns[k], ida_last_s * pow(ns[k] / ida_last_n, 1.3), cap);
         fflush(out);
         continue;
       }
-      if (variant == 1) setenv("SETAE_DISCRETE_COLD_START", "1", 1);
-      else unsetenv("SETAE_DISCRETE_COLD_START");
+      if (variant == 0) setenv("SETAE_DISCRETE_WARM_START", "1", 1);
+      else unsetenv("SETAE_DISCRETE_WARM_START");
       db_opts o = {m, SETAE_DISCRETE_LINALG_AUTO, 1e-6, 0, 0, NULL, 0, NULL};
       setae_discrete *d = NULL;
       double w;
@@ -84,7 +84,7 @@ int main(int argc, char **argv) {
       }
       setae_discrete_free(&d);
     }
-    unsetenv("SETAE_DISCRETE_COLD_START");
+    unsetenv("SETAE_DISCRETE_WARM_START");
     setae_scene_free(&sc);
   }
   if (out != stdout) fclose(out);

@@ -15,9 +15,11 @@
 #include "util/grow.h"
 #include "util/numerics.h"
 
-/* AUTO runs IDA: on the benchmark scene (validation/README, discrete engine) it was faster than
- * the recurrence at every accuracy measured, and it reaches tight tolerances that the
- * second-order recurrence needs very many steps for; the recurrence also has no force control. */
+/* AUTO runs the reduced engine under displacement control (issue 19: faster than IDA on the
+ * benchmark scene, equal to it at rtol 1e-11 to <= 1e-9) and IDA under force control (the reduced
+ * engine has none); IDA was faster than the recurrence at every accuracy measured, and it reaches
+ * tight tolerances that the second-order recurrence needs very many steps for; the recurrence
+ * also has no force control. */
 
 const char *setae_pillar_state_name(setae_pillar_state s) {
   switch (s) {
@@ -324,7 +326,7 @@ static int run_once(setae_discrete *d, const double *t_out, size_t n_out) {
   setae_scene_discrete(d->scene, &da);
   double est = setae_lattice_count_estimate(da.array.lattice, da.array.spacing, d->radius);
   setae_discrete_method m = d->method;
-  if (m == SETAE_DISCRETE_AUTO) m = SETAE_DISCRETE_IDA;
+
   setae_discrete_linalg la = d->linalg;
   if (la == SETAE_DISCRETE_LINALG_AUTO)
     la = est > SETAE_DISCRETE_DENSE_CROSSOVER ? SETAE_DISCRETE_LINALG_FFT
@@ -354,6 +356,10 @@ static int run_once(setae_discrete *d, const double *t_out, size_t n_out) {
              d->pb.n, d->radius);
     return SETAE_ERR_INVALID;
   }
+  /* AUTO: the reduced engine under displacement control (faster than IDA on the benchmark
+   * scene, validation/README issue 19); IDA under force control (the reduced engine has none) */
+  if (m == SETAE_DISCRETE_AUTO)
+    m = d->pb.control == SETAE_CONTROL_DISPLACEMENT ? SETAE_DISCRETE_REDUCED : SETAE_DISCRETE_IDA;
   dsum_reset(&d->res.S);
   st = m == SETAE_DISCRETE_IDA       ? dsolve_ida(d, t_out, n_out)
        : m == SETAE_DISCRETE_REDUCED ? dsolve_reduced(d, t_out, n_out)

@@ -71,7 +71,9 @@ typedef struct {
   double *Wz, *Wy, *Wq, *Zt, *Yt, *Gt, *u0;
   double *P, *W, *t1, *t2, *gv, *ex;
   size_t ns_prev;
-  int done, initial_phase, cold;
+  int done, initial_phase, cold, need_mem, have_wr;
+  double *Wr;               /* the last avalanche round's W_S, on the set wr_att */
+  unsigned char *wr_att;
   long steps, rejected, advances, rtevals, events, set_changes, rounds;
   const double *t_out;
   size_t n_out, k_out, k_pil;
@@ -80,7 +82,7 @@ typedef struct {
   double *pr;               /* propagators: [Phi (m m) | K (m (m + 2))] at the end and NQ nodes */
   double *prs;              /* one more, for a single pillar's trial times */
   double qx[NQ], qb[NQ][NQ]; /* nodes on [0, 1]; l_k(1 - eta) = sum_p qb[k][p] eta^p */
-  double *qw;               /* product-integration weights, m x NQ */
+  double *qw, *qw2;         /* product-integration weights, m x NQ (the step's, a piece's) */
   double *y, *ym, *y1, *ys, *g0, *gm, *g1, *coef;
   double h;
   size_t bj;                /* Brent: the function's index */
@@ -194,13 +196,14 @@ static int modes(rrun *R) {
   return st;
 }
 
-/* Phi(s) and K(s) into pr (npr doubles). */
+/* Phi(s), K(s) and e^{-s/theta_i} into pr (npr doubles). */
 static void propagator(const rrun *R, double s, double *pr) {
   const dproblem *pb = R->pb;
   size_t m = R->m, mc = m + 2;
   double *Phi = pr, *K = pr + m * m;
   for (size_t r = 0; r < m * m; r++) Phi[r] = 0;
   for (size_t r = 0; r < m * mc; r++) K[r] = 0;
+  for (size_t i = 0; i < m; i++) K[m * mc + i] = exp(-s / pb->theta[i]);
   for (size_t k = 0; k < m; k++) {
     double l = R->lam[k], ek = exp(l * s), bk = R->bb[k];
     double fk[2 + 64];
@@ -250,7 +253,7 @@ static double pillar_at(const rrun *R, const double *pr, const double *u, size_t
   size_t m = R->m, mc = m + 2;
   const double *Phi = pr, *K = pr + m * m;
   double W = coef[0] + coef[1] * s, hu = 0;
-  for (size_t i = 0; i < m; i++) W += coef[2 + i] * exp(-s / pb->theta[i]);
+  for (size_t i = 0; i < m; i++) W += coef[2 + i] * K[m * mc + i];
   for (size_t r = 0; r < m; r++) {
     double v = 0;
     for (size_t c = 0; c < m; c++) v += Phi[r * m + c] * u[c * stride];
@@ -314,10 +317,13 @@ static void mem_piece(rrun *R, const double *u, size_t stride, const double *coe
     double pm = Pk < 0 ? Pk : 0;
     f[k] = pm * pm;
   }
+  double *qw = R->qw;
+  R->qw = R->qw2; /* the step's weights stay */
   mem_weights(R, hs);
+  R->qw = qw;
   for (size_t i = 0; i < R->m; i++) {
     double a = exp(-hs / pb->theta[i]) * v[i * vstride];
-    for (size_t k = 0; k < NQ; k++) a += R->qw[i * NQ + k] * f[k];
+    for (size_t k = 0; k < NQ; k++) a += R->qw2[i * NQ + k] * f[k];
     v[i * vstride] = a;
   }
 }
@@ -325,7 +331,7 @@ static void mem_piece(rrun *R, const double *u, size_t stride, const double *coe
 /* The propagators at s and at the NQ nodes of [0, s], and the weights at s, for advance(). */
 static void prep_step(rrun *R, double s) {
   propagator(R, s, R->pr);
-  if (R->schap) {
+  if (R->schap && R->need_mem) {
     for (size_t k = 0; k < NQ; k++) propagator(R, R->qx[k] * s, R->pr + (k + 1) * R->npr);
     mem_weights(R, s);
   }
@@ -351,7 +357,7 @@ static void advance(rrun *R, double ta, const double *ya, double s, double *yb, 
     forcing(R, j, ta, coef);
     double Pb = pillar_at(R, R->pr, ya + j, n, coef, s, uo);
     for (size_t i = 0; i < m; i++) yb[i * n + j] = uo[i];
-    if (!R->schap) continue;
+    if (!R->schap || !R->need_mem) continue;
     /* the memory: P at ta, the nodes and ta + s */
     double hu = 0, W = coef[0];
     for (size_t i = 0; i < m; i++) {
@@ -411,7 +417,6 @@ static void advance(rrun *R, double ta, const double *ya, double s, double *yb, 
       mem_piece(R, ya + j, n, coef, sc, s, vtmp, 1);
       for (size_t i = 0; i < m; i++) vb[i * n] = vtmp[i];
     }
-    mem_weights(R, s); /* mem_piece used the weights */
   }
 }
 
@@ -477,8 +482,8 @@ static int build_basis(rrun *R, double t, const double *y) {
   const dproblem *pb = R->pb;
   size_t n = R->n, m = R->m;
   dlinsys *ls = &R->ls;
-  /* warm starts (PCG): z and y from the previous set's, q_i from the previous q_i decayed to t
-   * (SETAE_DISCRETE_COLD_START in the environment: from 0, for the benchmark's comparison) */
+  /* warm starts (PCG, SETAE_DISCRETE_WARM_START): z and y from the previous set's, q_i from the
+   * previous q_i decayed to t */
   int warm = R->have_basis && !R->cold;
   if (warm) decays(R, t);
   int st = dls_set_active(ls, R->att);
@@ -554,9 +559,11 @@ static int consistent(rrun *R, double t, const double *y) {
   if (st == SETAE_OK) st = dls_product(ls, R->t1, R->t2);
   for (size_t j = 0; j < n; j++)
     R->t2[j] = R->att[j] ? pb->E * (delta - pb->f[j]) - R->t2[j] : 0;
-  if (R->have_basis && !R->cold) { /* the guess: W of the basis at t */
+  if (R->have_basis && !R->cold) {
+    /* the guess: the previous round's W where the pillar stayed attached, else W of the basis */
     decays(R, t);
-    for (size_t j = 0; j < n; j++) R->P[j] = w_of(R, j, delta);
+    for (size_t j = 0; j < n; j++)
+      R->P[j] = R->have_wr && R->wr_att[j] && R->att[j] ? R->Wr[j] : w_of(R, j, delta);
     if (st == SETAE_OK) st = dls_solve_warm(ls, R->t2, R->P); /* W_S into P */
   } else if (st == SETAE_OK)
     st = dls_solve(ls, R->t2, R->P);
@@ -568,6 +575,9 @@ static int consistent(rrun *R, double t, const double *y) {
   for (size_t j = 0; j < n; j++) {
     if (R->att[j]) R->t1[j] = R->P[j];
   }
+  memcpy(R->Wr, R->P, n * sizeof *R->Wr);
+  memcpy(R->wr_att, R->att, n);
+  R->have_wr = 1;
   st = dls_product(ls, R->t1, R->W);
   if (st != SETAE_OK) return st;
   for (size_t j = 0; j < n; j++) {
@@ -671,6 +681,7 @@ static int resolve(rrun *R, double t, double *y, const int *rinfo, int initial) 
   double delta = delta_at(R, t);
   memcpy(R->switched, R->att, n);
   memset(R->nsw, 0, n);
+  R->have_wr = 0;
   free_decay(R, t, y);
   if (R->have_basis) forces(R, t, y, R->P);
   else memset(R->P, 0, n * sizeof *R->P);
@@ -792,8 +803,10 @@ static double g_brent(double tt, void *p) {
     decays(R, tt);
     return q < n ? touch_fn(R, j, delta) : -1;
   }
+  R->need_mem = q < n && R->schap;
   prep_step(R, s);
   advance(R, R->bt, R->by, s, R->ys, j, j + 1);
+  R->need_mem = 1;
   decays(R, tt);
   double w = w_of(R, j, delta);
   for (size_t i = 0; i < R->m; i++) w -= R->pb->h[i] * R->ys[i * n + j];
@@ -939,7 +952,7 @@ static void free_run(rrun *R) {
   void *ps[] = {R->rinfo, R->state, R->att, R->switched, R->pre_neg, R->nsw, R->batt, R->Wz,
                 R->Wy,    R->Wq,    R->Zt,  R->Yt,       R->Gt,      R->u0,  R->P,    R->W,
                 R->t1,    R->t2,    R->gv,  R->ex,       R->lam,     R->V,   R->Vi,   R->bb,
-                R->pr,    R->prs,   R->qw,  R->y,        R->ym,      R->y1,  R->ys,   R->g0,
+                R->pr,    R->prs,   R->qw,  R->qw2, R->Wr, R->wr_att, R->y,        R->ym,      R->y1,  R->ys,   R->g0,
                 R->gm,    R->g1,    R->coef};
   for (size_t k = 0; k < sizeof ps / sizeof ps[0]; k++) free(ps[k]);
   if (R->ctx) SUNContext_Free(&R->ctx);
@@ -964,12 +977,14 @@ static int setup(rrun *R, setae_discrete *d, const double *t_out, size_t n_out) 
   R->off_v = m * n;
   R->neq = m * n * (R->schap ? 2 : 1);
   R->nroots = n + (R->schap ? n : 0) + 1;
-  R->npr = m * m + m * (m + 2);
+  R->npr = m * m + m * (m + 2) + m;
   if (SUNContext_Create(NULL, &R->ctx) != 0) return SETAE_ERR_NOMEM;
   if (dls_init(&R->ls, pb, R->ctx) != SETAE_OK) return SETAE_ERR_NOMEM;
   /* the basis holds for a whole interval: its solves are tight */
   R->ls.pcg_tol = fmax(1e-13, fmin(1e-10, 1e-2 * d->rtol));
-  R->cold = getenv("SETAE_DISCRETE_COLD_START") != NULL;
+  /* PCG from 0: a warm start (SETAE_DISCRETE_WARM_START in the environment, for the benchmark's
+   * comparison) saves half a Krylov iteration a solve but costs one product for its residual */
+  R->cold = getenv("SETAE_DISCRETE_WARM_START") == NULL;
   size_t neq = R->neq ? R->neq : 1, mm = m ? m : 1;
   R->rinfo = setae_malloc(R->nroots * sizeof *R->rinfo);
   R->gv = setae_malloc(R->nroots * sizeof *R->gv);
@@ -1005,11 +1020,14 @@ static int setup(rrun *R, setae_discrete *d, const double *t_out, size_t n_out) 
   R->pr = setae_calloc((NQ + 1) * (R->npr ? R->npr : 1), sizeof(double));
   R->prs = setae_calloc(R->npr ? R->npr : 1, sizeof(double));
   R->qw = setae_calloc(mm * NQ, sizeof(double));
+  R->qw2 = setae_calloc(mm * NQ, sizeof(double));
+  R->Wr = setae_calloc(n, sizeof(double));
+  R->wr_att = setae_calloc(n, 1);
   R->coef = setae_calloc(mm + 2, sizeof(double));
   if (!R->rinfo || !R->gv || !R->g0 || !R->gm || !R->g1 || !R->y || !R->ym || !R->y1 || !R->ys ||
       !R->state || !R->att || !R->switched || !R->pre_neg || !R->nsw || !R->batt || !R->Wz ||
       !R->Wy || !R->Wq || !R->Zt || !R->Yt || !R->Gt || !R->u0 || !R->P || !R->W || !R->t1 ||
-      !R->t2 || !R->ex || !R->lam || !R->V || !R->Vi || !R->bb || !R->pr || !R->prs || !R->qw ||
+      !R->t2 || !R->ex || !R->lam || !R->V || !R->Vi || !R->bb || !R->pr || !R->prs || !R->qw || !R->qw2 || !R->Wr || !R->wr_att ||
       !R->coef)
     return SETAE_ERR_NOMEM;
   /* the Gauss-Legendre nodes on [0, 1] and the Lagrange basis l_k(1 - eta) in powers of eta */
@@ -1031,6 +1049,7 @@ static int setup(rrun *R, setae_discrete *d, const double *t_out, size_t n_out) 
     memcpy(R->qb[k], c, sizeof c);
   }
   R->h = 1e-4 * pb->t_s;
+  R->need_mem = 1;
   return modes(R);
 }
 
