@@ -711,16 +711,21 @@ static int resolve(rrun *R, double t, double *y, const int *rinfo, int initial) 
     int st = consistent(R, t, y);
     if (st != SETAE_OK) return st;
     size_t viol = 0, last = n;
+    int fresh = 1;
     for (size_t j = 0; j < n; j++) {
       int v = R->att[j] ? past_criterion(R, y, j, delta) : touch_violated(R, j, delta);
       if (v && R->nsw[j] >= 2) v = 0;
       if (v) {
         viol++;
         last = j;
+        fresh &= R->nsw[j] == 0;
       }
     }
     if (!viol) break;
-    size_t only = dav_murty(viol, last, &best, &fails);
+    /* Murty's one-pillar rounds break cycles: a round where every violator switches for the first
+     * time at this instant (a cascade, as at pull-off) is no cycle and switches them all (each
+     * pillar switches at most twice in any case) */
+    size_t only = fresh ? (size_t)-1 : dav_murty(viol, last, &best, &fails);
     for (size_t j = 0; j < n; j++) {
       if ((only != (size_t)-1 && j != only) || R->nsw[j] >= 2) continue;
       if (R->att[j]) {
