@@ -68,8 +68,11 @@ int main(int argc, char **argv) {
       }
       const setae_discrete_summary *S = setae_discrete_get_summary(d);
       double sets = S->set_changes > 0 ? (double)S->set_changes : (double)S->restarts + 1;
-      fprintf(stderr, " N = %zu, %.3f s wall, %.3f s cpu, %ld steps, %ld solves, Q_off %.10g\n",
-              S->n_pillars, w, cpu, S->steps, S->lin_solves, S->Q_pulloff);
+      fprintf(stderr,
+              " N = %zu, %.3f s wall, %.3f s cpu, %ld steps (%ld rejected, %ld samples, %ld "
+              "advances), %ld solves, Q_off %.10g\n",
+              S->n_pillars, w, cpu, S->steps, S->err_test_fails, S->root_evals, S->residual_evals,
+              S->lin_solves, S->Q_pulloff);
       fprintf(out, "%zu,%s,%s,%.4f,%.4f,%.1f,%ld,%ld,%ld,%ld,%ld,%ld,%.2f,%.2f,%zu,%zu,%zu,%.12g,%.12g,"
                    "%.12g,ok\n",
               S->n_pillars, db_method_name(m), start, w, cpu, (double)ru.ru_maxrss / 1024.0,

@@ -367,18 +367,19 @@ static void advance(rrun *R, double ta, const double *ya, double s, double *yb, 
     double Pa = (W - hu) / pb->rho;
     double Pn[NQ], f[NQ];
     int neg = Pa < 0 || Pb < 0, pos = Pa > 0 || Pb > 0;
+    double *vb = yb + R->off_v + j;
+    const double *va = ya + R->off_v + j;
+    if (!neg) { /* compressive at both ends: throughout, as the step control assumes of every
+                 * root function (P crossing 0 downwards is Schapery's root t0_j) */
+      for (size_t i = 0; i < m; i++) vb[i * n] = va[i * n] * ed[i];
+      continue;
+    }
     for (size_t k = 0; k < NQ; k++) {
       Pn[k] = pillar_at(R, R->pr + (k + 1) * R->npr, ya + j, n, coef, R->qx[k] * s, uo);
       double pm = Pn[k] < 0 ? Pn[k] : 0;
       f[k] = pm * pm;
       neg |= Pn[k] < 0;
       pos |= Pn[k] > 0;
-    }
-    double *vb = yb + R->off_v + j;
-    const double *va = ya + R->off_v + j;
-    if (!neg) { /* compressive throughout: decay */
-      for (size_t i = 0; i < m; i++) vb[i * n] = va[i * n] * ed[i];
-      continue;
     }
     if (!pos) { /* tensile throughout */
       for (size_t i = 0; i < m; i++) {
@@ -412,8 +413,9 @@ static void advance(rrun *R, double ta, const double *ya, double s, double *yb, 
     if (Ps[k] < 0) { /* tensile before sc, compressive after */
       mem_piece(R, ya + j, n, coef, 0, sc, vtmp, 1);
       for (size_t i = 0; i < m; i++) vb[i * n] = vtmp[i] * exp(-(s - sc) / pb->theta[i]);
-    } else { /* compressive before sc, tensile after */
-      for (size_t i = 0; i < m; i++) vtmp[i] *= exp(-sc / pb->theta[i]);
+    } else { /* compressive before sc, tensile after: Schapery's t0_j = sc, the memory restarts
+              * from 0 (it is 0 already when the pillar is tensile for the first time) */
+      for (size_t i = 0; i < m; i++) vtmp[i] = 0;
       mem_piece(R, ya + j, n, coef, sc, s, vtmp, 1);
       for (size_t i = 0; i < m; i++) vb[i * n] = vtmp[i];
     }
@@ -839,6 +841,19 @@ static int step(rrun *R, double t, double tb, double *tn) {
     int c1 = 0, c2 = 0;
     for (size_t q = 0; q < nr; q++) {
       double a = R->g0[q], b = R->gm[q], c = R->g1[q];
+      if (R->schap && q >= n && q < 2 * n) {
+        /* Schapery's t0_j: the memory's integration restarts it where P_j turns tensile (no
+         * event); P_j itself must be resolved */
+        if (!R->att[q - n]) continue;
+        double dq = fabs(b - 0.5 * (a + c));
+        double rq = dq / dtol;
+        if (!((a < 0) != (b < 0) || (b < 0) != (c < 0))) {
+          double lo = fmin(fabs(a), fmin(fabs(b), fabs(c)));
+          rq = fmax(rq, dq / (0.5 * lo + gtol));
+        }
+        r = fmax(r, rq);
+        continue;
+      }
       if (a < 0 && b >= 0) {
         c1 = 1;
         continue;
@@ -849,9 +864,7 @@ static int step(rrun *R, double t, double tb, double *tn) {
       }
       double dq = fabs(b - 0.5 * (a + c));
       double lo = fmin(fabs(a), fmin(fabs(b), fabs(c)));
-      double rq = dq / (0.5 * lo + gtol);
-      if (R->schap && q >= n && q < 2 * n && R->att[q - n]) rq = fmax(rq, dq / dtol);
-      r = fmax(r, rq);
+      r = fmax(r, dq / (0.5 * lo + gtol));
     }
     if (r > 1 && H > hmin) {
       R->rejected++;
@@ -869,7 +882,7 @@ static int step(rrun *R, double t, double tb, double *tn) {
       double ta = half ? tm : t, tz = half ? tend : tm;
       for (size_t q = 0; q < nr; q++) {
         R->rinfo[q] = 0;
-        if (!(ga[q] < 0 && gb[q] >= 0)) continue;
+        if (!(ga[q] < 0 && gb[q] >= 0) || (R->schap && q >= n && q < 2 * n)) continue;
         R->bj = q;
         R->bt = ta;
         R->by = half ? R->ym : R->y;
