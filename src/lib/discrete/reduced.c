@@ -54,6 +54,11 @@
 #define NQ 5             /* Gauss-Legendre nodes of the memory's product integration */
 
 typedef struct {
+  double te;
+  size_t q;
+} rcand;
+
+typedef struct {
   setae_discrete *d;
   dproblem *pb;
   dresults *res;
@@ -73,6 +78,7 @@ typedef struct {
   size_t ns_prev;
   int done, initial_phase, cold, need_mem, have_wr;
   double *Wr;               /* the last avalanche round's W_S, on the set wr_att */
+  rcand *cand;              /* the root search's candidates */
   unsigned char *wr_att;
   long steps, rejected, advances, rtevals, events, set_changes, rounds;
   const double *t_out;
@@ -821,6 +827,11 @@ static double g_brent(double tt, void *p) {
   return q < n ? detach_fn(R, R->ys, j, P, delta) : -P / R->pb->P_s;
 }
 
+static int cand_cmp(const void *a, const void *b) {
+  const rcand *x = a, *y = b;
+  return x->te < y->te ? -1 : x->te > y->te ? 1 : (x->q > y->q) - (x->q < y->q);
+}
+
 /* One step from t (state R->y, roots R->g0) towards at most tb. Returns 0 (accepted to *tn),
  * 1 (a root at *tn: R->rinfo set) or an error. */
 static int step(rrun *R, double t, double tb, double *tn) {
@@ -880,14 +891,31 @@ static int step(rrun *R, double t, double tb, double *tn) {
       if (!(half ? c2 : c1)) continue;
       const double *ga = half ? R->gm : R->g0, *gb = half ? R->g1 : R->gm;
       double ta = half ? tm : t, tz = half ? tend : tm;
+      /* the candidates by their chord's root; after the first root tstar, a later candidate
+       * still negative at tstar crosses after it (one crossing a sub-step, as the step control
+       * assumes) and needs no search */
+      size_t nc = 0;
       for (size_t q = 0; q < nr; q++) {
         R->rinfo[q] = 0;
         if (!(ga[q] < 0 && gb[q] >= 0) || (R->schap && q >= n && q < 2 * n)) continue;
+        R->cand[nc].q = q;
+        R->cand[nc].te = ta + (tz - ta) * (-ga[q] / (gb[q] - ga[q]));
+        nc++;
+      }
+      qsort(R->cand, nc, sizeof *R->cand, cand_cmp);
+      R->bt = ta;
+      R->by = half ? R->ym : R->y;
+      gsl_function F = {g_brent, R};
+      for (size_t c = 0; c < nc; c++) {
+        size_t q = R->cand[c].q;
         R->bj = q;
-        R->bt = ta;
-        R->by = half ? R->ym : R->y;
-        gsl_function F = {g_brent, R};
-        double tr = brent(&F, ta, tz, ga[q], gb[q]);
+        double hi = tz, ghi = gb[q];
+        if (isfinite(tstar)) {
+          ghi = g_brent(tstar, R);
+          if (ghi < 0) continue;
+          hi = tstar;
+        }
+        double tr = brent(&F, ta, hi, ga[q], ghi);
         if (!half && tr <= t + ttol) continue; /* the root just handled */
         R->rinfo[q] = 1;
         R->gv[q] = tr;
@@ -970,7 +998,7 @@ static void free_run(rrun *R) {
   void *ps[] = {R->rinfo, R->state, R->att, R->switched, R->pre_neg, R->nsw, R->batt, R->Wz,
                 R->Wy,    R->Wq,    R->Zt,  R->Yt,       R->Gt,      R->u0,  R->P,    R->W,
                 R->t1,    R->t2,    R->gv,  R->ex,       R->lam,     R->V,   R->Vi,   R->bb,
-                R->pr,    R->prs,   R->qw,  R->qw2, R->Wr, R->wr_att, R->y,        R->ym,      R->y1,  R->ys,   R->g0,
+                R->pr,    R->prs,   R->qw,  R->qw2, R->Wr, R->wr_att, R->cand, R->y,        R->ym,      R->y1,  R->ys,   R->g0,
                 R->gm,    R->g1,    R->coef};
   for (size_t k = 0; k < sizeof ps / sizeof ps[0]; k++) free(ps[k]);
   if (R->ctx) SUNContext_Free(&R->ctx);
@@ -1040,12 +1068,13 @@ static int setup(rrun *R, setae_discrete *d, const double *t_out, size_t n_out) 
   R->qw = setae_calloc(mm * NQ, sizeof(double));
   R->qw2 = setae_calloc(mm * NQ, sizeof(double));
   R->Wr = setae_calloc(n, sizeof(double));
+  R->cand = setae_calloc(R->nroots, sizeof *R->cand);
   R->wr_att = setae_calloc(n, 1);
   R->coef = setae_calloc(mm + 2, sizeof(double));
   if (!R->rinfo || !R->gv || !R->g0 || !R->gm || !R->g1 || !R->y || !R->ym || !R->y1 || !R->ys ||
       !R->state || !R->att || !R->switched || !R->pre_neg || !R->nsw || !R->batt || !R->Wz ||
       !R->Wy || !R->Wq || !R->Zt || !R->Yt || !R->Gt || !R->u0 || !R->P || !R->W || !R->t1 ||
-      !R->t2 || !R->ex || !R->lam || !R->V || !R->Vi || !R->bb || !R->pr || !R->prs || !R->qw || !R->qw2 || !R->Wr || !R->wr_att ||
+      !R->t2 || !R->ex || !R->lam || !R->V || !R->Vi || !R->bb || !R->pr || !R->prs || !R->qw || !R->qw2 || !R->Wr || !R->wr_att || !R->cand ||
       !R->coef)
     return SETAE_ERR_NOMEM;
   /* the Gauss-Legendre nodes on [0, 1] and the Lagrange basis l_k(1 - eta) in powers of eta */
