@@ -189,7 +189,7 @@ static void compare(const char *name, const case_t *c, setae_discrete_linalg la)
 /* Backing none, law slp: every pillar on its own, P_j = (E/c0) [Psi(t)(delta_max - f_j) -
  * V int_{t_hold}^t Psi(t - tau) dtau] while delta0(t) - f_j >= -dl_max, so Q(t) and the detachment
  * instants t_j = t_hold + (delta_max + dl_max - f_j)/V are closed forms: <= 1e-10 asserted (the
- * solves are exact, the local ODEs integrated at rtol 1e-11). */
+ * solves are exact, the local ODEs in closed form). */
 static void none_closed_form(mat_kind mk, const char *name) {
   const double dl_max = 0.1;
   case_t c = {SETAE_BACKING_NONE, NAN, SETAE_ADHESION_SLP, dl_max, mk, 0.3, -0.2, 0, 1};

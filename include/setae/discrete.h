@@ -32,9 +32,9 @@
  *                events located inside the step.
  *   REDUCED    : exact between events (reduced.c): per attached set the basis C_SS z = 1_S,
  *                C_SS y = f_S, C_SS q_i = C_SF h_i u_iF (n + 2 solves), then each pillar's own
- *                linear ODE, all at once by CVODE with no product inside an interval; the
- *                avalanche rule as IDA's. Displacement control only; not AUTO's choice yet (it
- *                was slower than IDA on the N = 1e4 benchmark scene: validation/README).
+ *                linear ODE in closed form (one small eigenproblem a run, no product inside
+ *                an interval), events by Brent on those closed forms; the avalanche rule as
+ *                IDA's. Displacement control only; AUTO's choice there (validation/README).
  *
  * Units: those of the scene. Forces are compressive positive, displacements positive into the
  * array. */
@@ -51,11 +51,11 @@ extern "C" {
 #endif
 
 typedef enum {
-  SETAE_DISCRETE_AUTO = 0,      /* IDA (the faster on every N measured; README) */
+  SETAE_DISCRETE_AUTO = 0,      /* REDUCED under displacement control, IDA under force control */
   SETAE_DISCRETE_IDA = 1,
   SETAE_DISCRETE_RECURRENCE = 2,
   SETAE_DISCRETE_REDUCED = 3    /* exact between events (issue 19): the attached-set basis of
-                                 * n + 2 solves per set change, then local ODEs by CVODE */
+                                 * n + 2 solves per set change, then local ODEs exactly */
 } setae_discrete_method;
 
 typedef enum {
