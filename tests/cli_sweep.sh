@@ -88,13 +88,13 @@ bad "map is a directory" "dir.csv" "$S" --vary protocol.V=0.01,0.02 --out "$T/di
 
 # SIGINT: the points finished are written, in grid order, with the partial marker as last line.
 # (A background job of a script starts with SIGINT ignored; setae sweep installs its own handler.)
-# The pillars at spacing 2.1 keep a point slow enough (~0.1 s) to be interrupted.
+# 120 points of ~0.1 s (pillars at spacing 2.1) outlast the 2 s between progress lines.
 D=$M/discrete_sphere_halfspace.ini
-"$SETAE" sweep "$D" --vary protocol.V=0.01:0.05:30 --vary foundation.spacing=2.1 --threads 1 --progress --out "$T/int.csv" \
+"$SETAE" sweep "$D" --vary protocol.V=0.01:0.05:120 --vary foundation.spacing=2.1 --threads 1 --progress --out "$T/int.csv" \
   >"$T/int.out" 2>"$T/int.err" &
 pid=$!
 for _ in $(seq 1 300); do
-  grep -q "[1-9][0-9]*/30 points done" "$T/int.err" 2>/dev/null && break
+  grep -q "[1-9][0-9]*/120 points done" "$T/int.err" 2>/dev/null && break
   sleep 0.1
 done
 kill -INT "$pid"
@@ -103,17 +103,19 @@ rc=$?
 [ $rc -eq 130 ] || fail "SIGINT: exit code $rc, want 130 ($(cat "$T/int.err"))"
 if [ -e "$T/int.csv" ]; then
   last=$(tail -1 "$T/int.csv")
-  k=$(echo "$last" | sed -n 's/^# partial: \([0-9]*\) of 30 points finished (stopped)$/\1/p')
-  [ -n "$k" ] && [ "$k" -ge 1 ] && [ "$k" -lt 30 ] || fail "SIGINT: last line '$last'"
+  k=$(echo "$last" | sed -n 's/^# partial: \([0-9]*\) of 120 points finished (stopped)$/\1/p')
+  [ -n "$k" ] && [ "$k" -ge 1 ] && [ "$k" -lt 120 ] || fail "SIGINT: last line '$last'"
   [ "$(wc -l <"$T/int.csv")" -eq $((k + 2)) ] || fail "SIGINT: $k points but $(wc -l <"$T/int.csv") lines"
   [ "$(grep -c ',ok,' "$T/int.csv")" -eq "$k" ] || fail "SIGINT: rows are not whole"
-  grep -q "interrupted: .* holds $k of 30 points (marked partial)" "$T/int.err" || fail "SIGINT: no note"
+  grep -q "interrupted: .* holds $k of 120 points (marked partial)" "$T/int.err" || fail "SIGINT: no note"
 else
   fail "SIGINT after a finished point: no map"
 fi
 # a second SIGINT ends the program at once: no map and no temporary file (the map is only
 # written, through a temporary file renamed into place, after the points)
-"$SETAE" sweep "$D" --vary protocol.V=0.01:0.05:4 --vary foundation.spacing=2.1 --threads 1 --progress --out "$T/none.csv" \
+# (points of ~1 s: 4569 pillars, a patch of radius 80 at spacing 2.1)
+sed 's/^radius = 40$/radius = 80/; s/^spacing = 4$/spacing = 2.1/' "$D" >"$T/slow.ini"
+"$SETAE" sweep "$T/slow.ini" --vary protocol.V=0.01:0.05:4 --threads 1 --progress --out "$T/none.csv" \
   >/dev/null 2>"$T/none.err" &
 pid=$!
 for _ in $(seq 1 300); do
