@@ -1,5 +1,5 @@
 # discrete_reduced.gp: chart of validation/discrete_reduced.csv (setae_discrete_reduced_bench):
-# wall time against N of the reduced engine (warm and cold PCG starts) and of the IDA engine.
+# CPU time against N of the reduced engine (warm and cold PCG starts) and of the IDA engine.
 # Usage: gnuplot -e "csv='validation/discrete_reduced.csv'; out='validation/fig/discrete_reduced.png'" \
 #          validation/bench/discrete_reduced.gp
 if (!exists("csv")) csv = 'validation/discrete_reduced.csv'
@@ -12,9 +12,9 @@ set logscale xy
 set format x '1e%L'
 set grid lc rgb '#dddddd'
 set xlabel 'pillars N'
-set ylabel 'wall time of a run [s]'
+set ylabel 'CPU time of a run [s] (the machine is shared)'
 set key top left
 set title 'speed scene (halfspace, sphere, Schapery, step-hold-retract to detachment; rtol 1e-6)'
-plot rows('reduced', 'warm') using 1:4 with linespoints pt 7 title 'reduced, warm-started PCG', \
-     rows('reduced', 'cold') using 1:4 with linespoints pt 5 title 'reduced, cold PCG', \
-     rows('ida', '-') using 1:4 with linespoints pt 9 title 'IDA (full coupling)'
+plot rows('reduced', 'warm') using 1:5 with linespoints pt 7 title 'reduced, warm-started PCG', \
+     rows('reduced', 'cold') using 1:5 with linespoints pt 5 title 'reduced, cold PCG', \
+     rows('ida', '-') using 1:5 with linespoints pt 9 title 'IDA (full coupling)'
