@@ -68,6 +68,7 @@ typedef struct {
   int schap;
   size_t piece;
   int qroot;
+  double qnoise; /* the rounding error of the dQ/dt root's last value (root_values) */
   int *rinfo;
   unsigned char *state, *att, *switched, *pre_neg, *nsw, *batt;
   /* the basis of the set batt, built at t_e */
@@ -469,18 +470,27 @@ static void root_values(rrun *R, double t, const double *y, double *g) {
     return;
   }
   /* dQ/dt = sum_S P_j', rho P_j' = W_j' - sum_i h_i (P_j - u_ij)/theta_i */
-  double rate = dproblem_rate(pb, R->piece), dq = 0;
+  double rate = dproblem_rate(pb, R->piece), dq = 0, dqa = 0;
   size_t ns = 0;
   for (size_t j = 0; j < n; j++) {
     if (!R->att[j]) continue;
     ns++;
-    double wd = pb->E * rate * R->Wz[j];
-    for (size_t i = 0; i < m; i++)
-      wd -= R->ex[i] * R->Wq[i * n + j] / pb->theta[i] +
-            pb->h[i] * (R->P[j] - y[i * n + j]) / pb->theta[i];
+    double wd = pb->E * rate * R->Wz[j], wa = fabs(wd);
+    for (size_t i = 0; i < m; i++) {
+      double a1 = R->ex[i] * R->Wq[i * n + j] / pb->theta[i];
+      double a2 = pb->h[i] * (R->P[j] - y[i * n + j]) / pb->theta[i];
+      wd -= a1 + a2;
+      wa += fabs(a1) + pb->h[i] * (fabs(R->P[j]) + fabs(y[i * n + j])) / pb->theta[i];
+    }
     dq += wd / pb->rho;
+    dqa += wa / pb->rho;
   }
-  g[o] = dq * pb->t_s / (pb->P_s * (double)(ns ? ns : 1));
+  double sc = pb->t_s / (pb->P_s * (double)(ns ? ns : 1));
+  g[o] = dq * sc;
+  /* P_j - u_ij cancels once the forces have relaxed far beyond P_s (a retraction to P_c =
+   * 1e20): the rate is then rounding noise of this size, which the step control must not try
+   * to resolve */
+  R->qnoise = 64 * DBL_EPSILON * dqa * sc;
 }
 
 /* ---- the basis and the consistent forces ----------------------------------------------------- */
@@ -852,6 +862,8 @@ static int step(rrun *R, double t, double tb, double *tn) {
     int c1 = 0, c2 = 0;
     for (size_t q = 0; q < nr; q++) {
       double a = R->g0[q], b = R->gm[q], c = R->g1[q];
+      /* the dQ/dt root (the last) within its rounding noise: no crossing, no curvature */
+      if (R->qroot && q == nr - 1 && fmax(fabs(a), fmax(fabs(b), fabs(c))) <= R->qnoise) continue;
       if (R->schap && q >= n && q < 2 * n) {
         /* Schapery's t0_j: the memory's integration restarts it where P_j turns tensile (no
          * event); P_j itself must be resolved */
