@@ -88,6 +88,10 @@ static setae_scene *scene(int elastic, double E, double spacing, setae_lattice l
   return sc;
 }
 
+/* the integrator of run(): IDA, or the reduced engine (the default under displacement control)
+ * for the ramps */
+static setae_discrete_method g_method = SETAE_DISCRETE_IDA;
+
 static setae_discrete *run(setae_scene *sc, setae_discrete_linalg lin, double rtol, sig_check *c) {
   setae_discrete *d = NULL;
   char msg[400];
@@ -98,7 +102,7 @@ static setae_discrete *run(setae_scene *sc, setae_discrete_linalg lin, double rt
     fprintf(stderr, "create: %s\n", msg);
     return NULL;
   }
-  setae_discrete_set_method(d, SETAE_DISCRETE_IDA);
+  setae_discrete_set_method(d, g_method);
   setae_discrete_set_linalg(d, lin);
   setae_discrete_set_rtol(d, rtol);
   if (c) {
@@ -369,6 +373,10 @@ int main(void) {
   ok &= check_scales();
   ok &= check_ramp();
   ok &= check_creep();
+  /* the ramps again on the reduced engine (AUTO's choice under displacement control) */
+  g_method = SETAE_DISCRETE_REDUCED;
+  printf("reduced engine:\n");
+  ok &= check_ramp();
   CHECK(ok);
   CHECK_DONE();
 }

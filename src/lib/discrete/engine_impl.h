@@ -169,8 +169,9 @@ struct setae_discrete {
   int ran;
   int no_merge; /* 1: run with every Prony term (the merge's a-posteriori check failed) */
   char msg[320];
-  /* verification hook (tests; NULL otherwise): called by the IDA integrator after every resolved
-   * instant (the contact at 0+, each event and each breakpoint) with the consistent state */
+  /* verification hook (tests; NULL otherwise): called by the IDA and reduced integrators after
+   * every resolved instant (the contact at 0+, each event; IDA also each breakpoint) with the
+   * consistent state */
   void (*state_hook)(void *ud, const struct dstate_view *s);
   void *state_hook_data;
 };

@@ -787,6 +787,13 @@ static int resolve(rrun *R, double t, double *y, const int *rinfo, int initial) 
   }
   dsum_reach(S, pb, R->att);
   dsum_event(S, t, ns, &R->ns_prev, ntouch, ndet, delta, Q);
+  if (R->d->state_hook) { /* the verification hook (tests): the consistent state */
+    decays(R, t);
+    for (size_t j = 0; j < n; j++) R->t1[j] = tip_of(R, j, delta);
+    dstate_view v = {t, delta, n, R->P, R->t1, R->att, TOL_STRICT * pb->P_s,
+                     TOL_STRICT * pb->d_s, pb};
+    R->d->state_hook(R->d->state_hook_data, &v);
+  }
   return SETAE_OK;
 }
 
@@ -1039,7 +1046,8 @@ static int setup(rrun *R, setae_discrete *d, const double *t_out, size_t n_out) 
   if (SUNContext_Create(NULL, &R->ctx) != 0) return SETAE_ERR_NOMEM;
   if (dls_init(&R->ls, pb, R->ctx) != SETAE_OK) return SETAE_ERR_NOMEM;
   /* the basis holds for a whole interval: its solves are tight */
-  R->ls.pcg_tol = fmax(1e-13, fmin(1e-10, 1e-2 * d->rtol));
+  R->ls.pcg_tol = 1e-12;
+  R->ls.refine = !pb->dense;
   /* PCG from 0: a warm start (SETAE_DISCRETE_WARM_START in the environment, for the benchmark's
    * comparison) saves half a Krylov iteration a solve but costs one product for its residual */
   R->cold = getenv("SETAE_DISCRETE_WARM_START") == NULL;
