@@ -14,6 +14,7 @@
 #include "setae/protocol.h"
 #include "setae/scene.h"
 #include "util/fault.h"
+#include "adhesion_kit.h"
 
 /* The array: E_inf* = 1, nu = 0.3, pillars b = 0.5, l = 2, square lattice of spacing 2, patch
  * radius 10 (5 spacings, 81 pillars). Two-term Prony material. Sphere R = 100 (29 pillars overlap
@@ -38,14 +39,7 @@ static setae_scene *scene_new(setae_backing backing, setae_adhesion_law law, dou
   if (!st) st = setae_scene_set_discrete(sc, &da);
   if (!st) st = setae_scene_set_sphere(sc, R_SPH);
   if (!st) st = setae_scene_set_protocol(sc, p);
-  if (!st) {
-    switch (law) {
-    case SETAE_ADHESION_SLP: st = setae_scene_set_adhesion_slp(sc, param); break;
-    case SETAE_ADHESION_PC: st = setae_scene_set_adhesion_pc_force(sc, param); break;
-    case SETAE_ADHESION_SCHAPERY: st = setae_scene_set_adhesion_schapery_force(sc, param); break;
-    case SETAE_ADHESION_NONE: st = setae_scene_set_adhesion_none(sc); break;
-    }
-  }
+  if (!st) st = tk_set_adhesion(sc, law, param);
   setae_material_free(&m);
   setae_protocol_free(&p);
   if (st) {

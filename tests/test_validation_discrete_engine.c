@@ -27,6 +27,7 @@
 #include "setae/scene.h"
 #include "setae/toeplitz.h"
 #include "testkit.h"
+#include "adhesion_kit.h"
 
 static const double RHO = 0.5, TAU = 1.0, E = 1.0, NU = 0.5, B = 1.0, L = 4.0, S = 4.0;
 
@@ -41,14 +42,7 @@ static setae_scene *make_scene(setae_backing bk, double H, double radius, double
   if (!st) st = setae_scene_set_discrete(sc, &da);
   if (!st) st = setae_scene_set_sphere(sc, R);
   if (!st) st = setae_scene_set_protocol(sc, p);
-  if (!st) {
-    switch (law) {
-    case SETAE_ADHESION_NONE: st = setae_scene_set_adhesion_none(sc); break;
-    case SETAE_ADHESION_SLP: st = setae_scene_set_adhesion_slp(sc, crit); break;
-    case SETAE_ADHESION_PC: st = setae_scene_set_adhesion_pc_force(sc, crit); break;
-    case SETAE_ADHESION_SCHAPERY: st = setae_scene_set_adhesion_schapery_force(sc, crit); break;
-    }
-  }
+  if (!st) st = tk_set_adhesion(sc, law, crit);
   if (!st) st = setae_scene_set_output(sc, 2, NAN);
   setae_material_free(&m);
   setae_protocol_free(&p);

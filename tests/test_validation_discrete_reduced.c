@@ -14,6 +14,7 @@
 #include "setae/material.h"
 #include "setae/protocol.h"
 #include "setae/scene.h"
+#include "adhesion_kit.h"
 
 /* The array of test_discrete_recurrence: E_inf* = 1, nu = 0.3, b = 0.5, l = 2, square lattice of
  * spacing 2, patch radius 10 (81 pillars); a sphere R = 100 at delta_max = 0.2 (about 25 pillars in
@@ -72,14 +73,7 @@ static setae_scene *scene_new(const case_t *c) {
   setae_punch pu = {SETAE_PUNCH_SPHERE, R_SPH, NAN, NAN, NAN, c->x0, c->y0};
   if (!st) st = setae_scene_set_punch(sc, &pu);
   if (!st) st = setae_scene_set_protocol(sc, p);
-  if (!st) {
-    switch (c->law) {
-    case SETAE_ADHESION_SLP: st = setae_scene_set_adhesion_slp(sc, c->param); break;
-    case SETAE_ADHESION_PC: st = setae_scene_set_adhesion_pc_force(sc, c->param); break;
-    case SETAE_ADHESION_SCHAPERY: st = setae_scene_set_adhesion_schapery_force(sc, c->param); break;
-    case SETAE_ADHESION_NONE: st = setae_scene_set_adhesion_none(sc); break;
-    }
-  }
+  if (!st) st = tk_set_adhesion(sc, c->law, c->param);
   setae_material_free(&m);
   setae_protocol_free(&p);
   if (st) {

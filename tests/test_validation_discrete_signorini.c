@@ -28,6 +28,7 @@
 #include "setae/material.h"
 #include "setae/protocol.h"
 #include "setae/scene.h"
+#include "adhesion_kit.h"
 
 static const double NU = 0.5, B = 1.0, L = 4.0, PI = 3.14159265358979323846;
 
@@ -70,14 +71,7 @@ static setae_scene *scene(int elastic, double E, double spacing, setae_lattice l
   if (!st) st = setae_scene_set_discrete(sc, &da);
   if (!st) st = setae_scene_set_sphere(sc, R);
   if (!st) st = setae_scene_set_protocol(sc, p);
-  if (!st) {
-    switch (law) {
-    case SETAE_ADHESION_NONE: st = setae_scene_set_adhesion_none(sc); break;
-    case SETAE_ADHESION_SLP: st = setae_scene_set_adhesion_slp(sc, crit); break;
-    case SETAE_ADHESION_PC: st = setae_scene_set_adhesion_pc_force(sc, crit); break;
-    case SETAE_ADHESION_SCHAPERY: st = setae_scene_set_adhesion_schapery_force(sc, crit); break;
-    }
-  }
+  if (!st) st = tk_set_adhesion(sc, law, crit);
   if (!st) st = setae_scene_set_output(sc, 2, NAN);
   setae_material_free(&m);
   setae_protocol_free(&p);

@@ -16,6 +16,7 @@
 #include "setae/protocol.h"
 #include "setae/scene.h"
 #include "testkit.h"
+#include "adhesion_kit.h"
 
 static const double E = 1, NU = 0.5, B = 1, L = 4, S = 4, R = 120, RAD = 17;
 static const double D00 = 1, TM = 10, V = 0.1;
@@ -37,12 +38,7 @@ static void compare(setae_backing bk, double H, setae_adhesion_law law, double c
   if (!st) st = setae_scene_set_discrete(sc, &da);
   if (!st) st = setae_scene_set_sphere(sc, R);
   if (!st) st = setae_scene_set_protocol(sc, p);
-  if (!st) switch (law) {
-    case SETAE_ADHESION_NONE: st = setae_scene_set_adhesion_none(sc); break;
-    case SETAE_ADHESION_SLP: st = setae_scene_set_adhesion_slp(sc, crit); break;
-    case SETAE_ADHESION_PC: st = setae_scene_set_adhesion_pc_force(sc, crit); break;
-    case SETAE_ADHESION_SCHAPERY: st = setae_scene_set_adhesion_schapery_force(sc, crit); break;
-    }
+  if (!st) st = tk_set_adhesion(sc, law, crit);
   if (!st) st = setae_scene_set_output(sc, 2, NAN);
   CHECK(st == SETAE_OK);
   setae_discrete *d = NULL;
