@@ -105,6 +105,30 @@ int dres_row(dresults *r, double t, double delta, double a, double Q, size_t nat
   return SETAE_OK;
 }
 
+int dres_event_row(dresults *r, double t, double delta, double a, double Q, size_t natt) {
+  if (r->nrows) {
+    const setae_discrete_row *l = &r->rows[r->nrows - 1];
+    if (l->t == t && l->Q == Q && l->n_attached == natt) return SETAE_OK;
+  }
+  return dres_row(r, t, delta, a, Q, natt, 1);
+}
+
+void dres_row_stats(const dproblem *pb, const double *P, const unsigned char *att, double *Q,
+                    double *a, size_t *natt) {
+  double q = 0, amax = 0;
+  size_t na = 0;
+  for (size_t j = 0; j < pb->n; j++) {
+    q += P[j];
+    if (att[j]) {
+      na++;
+      if (pb->r[j] > amax) amax = pb->r[j];
+    }
+  }
+  *Q = q;
+  *a = amax;
+  *natt = na;
+}
+
 int dres_pillars(dresults *r, const dproblem *pb, double t, const double *P, const double *w,
                  const unsigned char *state) {
   for (size_t j = 0; j < pb->n; j++) {

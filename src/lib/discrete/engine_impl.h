@@ -140,6 +140,13 @@ typedef struct {
 } dresults;
 
 int dres_row(dresults *r, double t, double delta, double a, double Q, size_t natt, int is_event);
+/* An event row, unless it repeats the last row (same t, Q and attached count): it adds nothing. */
+int dres_event_row(dresults *r, double t, double delta, double a, double Q, size_t natt);
+/* The row values of the forces P on the attached set att: Q = sum_j P_j, a = the largest r_j of
+ * an attached pillar (0 when none), natt = the attached count. The one rule of every
+ * integrator's rows. */
+void dres_row_stats(const dproblem *pb, const double *P, const unsigned char *att, double *Q,
+                    double *a, size_t *natt);
 int dres_pillars(dresults *r, const dproblem *pb, double t, const double *P, const double *w,
                  const unsigned char *state);
 void dres_free(dresults *r);

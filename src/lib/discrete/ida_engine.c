@@ -433,19 +433,8 @@ static int derivatives(irun *R, double t, const double *y, double *yp) {
 
 static void row_values(irun *R, double t, const double *y, double *delta, double *a, double *Q,
                        size_t *natt) {
-  double q = 0, amax = 0;
-  size_t na = 0;
-  for (size_t j = 0; j < R->n; j++) {
-    q += y[R->off_P + j];
-    if (R->att[j]) {
-      na++;
-      if (R->pb->r[j] > amax) amax = R->pb->r[j];
-    }
-  }
-  *Q = q;
-  *a = amax;
-  *natt = na;
-  *delta = (R->has_d && !R->dpres && na == 0) ? NAN : y_delta(R, t, y);
+  dres_row_stats(R->pb, y + R->off_P, R->att, Q, a, natt);
+  *delta = (R->has_d && !R->dpres && *natt == 0) ? NAN : y_delta(R, t, y);
 }
 
 static int emit_row(irun *R, double t, const double *y, int is_event) {
@@ -453,12 +442,8 @@ static int emit_row(irun *R, double t, const double *y, int is_event) {
   double delta, a, Q;
   size_t na;
   row_values(R, t, y, &delta, &a, &Q, &na);
-  const dresults *rs = R->res;
-  if (is_event && rs->nrows) { /* an event row that repeats the last row adds nothing */
-    const setae_discrete_row *l = &rs->rows[rs->nrows - 1];
-    if (l->t == t && l->Q == Q && l->n_attached == na) return SETAE_OK;
-  }
-  return dres_row(R->res, t, delta, a, Q, na, is_event);
+  return is_event ? dres_event_row(R->res, t, delta, a, Q, na)
+                  : dres_row(R->res, t, delta, a, Q, na, 0);
 }
 
 static int emit_pillars(irun *R, double t, const double *y) {

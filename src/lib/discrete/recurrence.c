@@ -233,18 +233,7 @@ static void commit(rrun *R, double t) {
 /* ---- output --------------------------------------------------------------------------------- */
 
 static void row_values(const rrun *R, double *delta, double *a, double *Q, size_t *natt) {
-  double q = 0, amax = 0;
-  size_t na = 0;
-  for (size_t j = 0; j < R->n; j++) {
-    q += R->cur.P[j];
-    if (R->att[j]) {
-      na++;
-      if (R->pb->r[j] > amax) amax = R->pb->r[j];
-    }
-  }
-  *Q = q;
-  *a = amax;
-  *natt = na;
+  dres_row_stats(R->pb, R->cur.P, R->att, Q, a, natt);
   *delta = delta_at(R, R->t);
 }
 

@@ -620,18 +620,7 @@ static int consistent(rrun *R, double t, const double *y) {
 static void row_values(rrun *R, double t, const double *y, double *delta, double *a, double *Q,
                        size_t *natt) {
   forces(R, t, y, R->t1);
-  double q = 0, amax = 0;
-  size_t na = 0;
-  for (size_t j = 0; j < R->n; j++) {
-    q += R->t1[j];
-    if (R->att[j]) {
-      na++;
-      if (R->pb->r[j] > amax) amax = R->pb->r[j];
-    }
-  }
-  *Q = q;
-  *a = amax;
-  *natt = na;
+  dres_row_stats(R->pb, R->t1, R->att, Q, a, natt);
   *delta = delta_at(R, t);
 }
 
@@ -640,12 +629,8 @@ static int emit_row(rrun *R, double t, const double *y, int is_event) {
   double delta, a, Q;
   size_t na;
   row_values(R, t, y, &delta, &a, &Q, &na);
-  const dresults *rs = R->res;
-  if (is_event && rs->nrows) { /* an event row that repeats the last row adds nothing */
-    const setae_discrete_row *l = &rs->rows[rs->nrows - 1];
-    if (l->t == t && l->Q == Q && l->n_attached == na) return SETAE_OK;
-  }
-  return dres_row(R->res, t, delta, a, Q, na, is_event);
+  return is_event ? dres_event_row(R->res, t, delta, a, Q, na)
+                  : dres_row(R->res, t, delta, a, Q, na, 0);
 }
 
 static int emit_pillars(rrun *R, double t, const double *y) {
