@@ -236,36 +236,11 @@ static int dls_factor(dlinsys *ls) {
   return SETAE_OK;
 }
 
-int dls_solve(dlinsys *ls, const double *b, double *x) {
-  size_t ns = ls->ns, n = ls->n;
-  ls->solves++;
-  if (ns == 0) {
-    for (size_t j = 0; j < n; j++) x[j] = 0;
-    return SETAE_OK;
-  }
-  if (ls->pb->dense) {
-    if (ls->fac_version != ls->version) {
-      int st = dls_factor(ls);
-      if (st != SETAE_OK) return st;
-    }
-    for (size_t a = 0; a < ns; a++) ls->work[a] = b[ls->idx[a]];
-    gsl_matrix_view A = gsl_matrix_view_array(ls->fac, ns, ns);
-    gsl_vector_view v = gsl_vector_view_array(ls->work, ns);
-    int gs = gsl_linalg_cholesky_svx(&A.matrix, &v.vector);
-    if (gs != GSL_SUCCESS) {
-      snprintf(ls->msg, sizeof ls->msg, "GSL cholesky_svx: %s", gsl_strerror(gs));
-      return SETAE_ERR_SOLVER;
-    }
-    for (size_t j = 0; j < n; j++) x[j] = 0;
-    for (size_t a = 0; a < ns; a++) {
-      if (!isfinite(ls->work[a])) {
-        snprintf(ls->msg, sizeof ls->msg, "non-finite value in the attached-set solve");
-        return SETAE_ERR_SOLVER;
-      }
-      x[ls->idx[a]] = ls->work[a];
-    }
-    return SETAE_OK;
-  }
+/* The FFT path's PCG solve of C_SS x_S = b_S (full length; x = 0 off S), from x = 0 or, with
+ * warm, from the caller's x (its values off S ignored; x must not alias b then), with the
+ * refinement step of ls->refine. Failures name the SUNDIALS flag, the set size and the residual. */
+static int pcg_solve(dlinsys *ls, const double *b, double *x, int warm) {
+  size_t n = ls->n;
   SUNLinearSolver S = ls->pcg;
   double *bb = N_VGetArrayPointer((N_Vector)ls->vb);
   double *xx = N_VGetArrayPointer((N_Vector)ls->vx);
@@ -273,7 +248,7 @@ int dls_solve(dlinsys *ls, const double *b, double *x) {
   for (size_t j = 0; j < n; j++) {
     bb[j] = ls->att[j] ? b[j] : 0.0;
     nb += bb[j] * bb[j];
-    xx[j] = 0;
+    xx[j] = warm && ls->att[j] && isfinite(x[j]) ? x[j] : 0.0;
   }
   nb = sqrt(nb);
   if (nb == 0) {
@@ -281,7 +256,7 @@ int dls_solve(dlinsys *ls, const double *b, double *x) {
     return SETAE_OK;
   }
   ls->err_max = 0;
-  SUNLinSolSetZeroGuess(S, SUNTRUE);
+  SUNLinSolSetZeroGuess(S, warm ? SUNFALSE : SUNTRUE);
   int flag = SUNLinSolSolve(S, NULL, (N_Vector)ls->vx, (N_Vector)ls->vb, ls->pcg_tol * nb);
   ls->krylov_iters += SUNLinSolNumIters(S);
   if (flag == SUNLS_SUCCESS && ls->refine) {
@@ -318,12 +293,13 @@ int dls_solve(dlinsys *ls, const double *b, double *x) {
   }
   if (flag != SUNLS_SUCCESS) {
     snprintf(ls->msg, sizeof ls->msg,
-             "SUNLinSol_PCG returned %s (%d) on the %zu attached pillars after %d iterations",
+             "SUNLinSol_PCG returned %s (%d) on the %zu attached pillars after %d iterations "
+             "(residual %.3g of %.3g)",
              flag == SUNLS_RES_REDUCED ? "SUNLS_RES_REDUCED"
              : flag == SUNLS_CONV_FAIL ? "SUNLS_CONV_FAIL"
              : flag == SUNLS_ATIMES_FAIL_UNREC ? "SUNLS_ATIMES_FAIL_UNREC"
                                               : "a failure",
-             flag, ns, SUNLinSolNumIters(S));
+             flag, ls->ns, SUNLinSolNumIters(S), SUNLinSolResNorm(S), nb);
     return SETAE_ERR_SOLVER;
   }
   for (size_t j = 0; j < n; j++) {
@@ -334,6 +310,39 @@ int dls_solve(dlinsys *ls, const double *b, double *x) {
     x[j] = ls->att[j] ? xx[j] : 0.0;
   }
   return SETAE_OK;
+}
+
+int dls_solve(dlinsys *ls, const double *b, double *x) {
+  size_t ns = ls->ns, n = ls->n;
+  ls->solves++;
+  if (ns == 0) {
+    for (size_t j = 0; j < n; j++) x[j] = 0;
+    return SETAE_OK;
+  }
+  if (ls->pb->dense) {
+    if (ls->fac_version != ls->version) {
+      int st = dls_factor(ls);
+      if (st != SETAE_OK) return st;
+    }
+    for (size_t a = 0; a < ns; a++) ls->work[a] = b[ls->idx[a]];
+    gsl_matrix_view A = gsl_matrix_view_array(ls->fac, ns, ns);
+    gsl_vector_view v = gsl_vector_view_array(ls->work, ns);
+    int gs = gsl_linalg_cholesky_svx(&A.matrix, &v.vector);
+    if (gs != GSL_SUCCESS) {
+      snprintf(ls->msg, sizeof ls->msg, "GSL cholesky_svx: %s", gsl_strerror(gs));
+      return SETAE_ERR_SOLVER;
+    }
+    for (size_t j = 0; j < n; j++) x[j] = 0;
+    for (size_t a = 0; a < ns; a++) {
+      if (!isfinite(ls->work[a])) {
+        snprintf(ls->msg, sizeof ls->msg, "non-finite value in the attached-set solve");
+        return SETAE_ERR_SOLVER;
+      }
+      x[ls->idx[a]] = ls->work[a];
+    }
+    return SETAE_OK;
+  }
+  return pcg_solve(ls, b, x, 0);
 }
 
 int dls_ones(dlinsys *ls, const double **y) {
@@ -359,43 +368,7 @@ int dls_ones(dlinsys *ls, const double **y) {
  * it (a warm start, issue 19: the reduced engine's bases change by a ring of pillars per event);
  * the dense path solves directly. x is overwritten with the solution; b must not alias x. */
 int dls_solve_warm(dlinsys *ls, const double *b, double *x) {
-  size_t n = ls->n;
   if (ls->pb->dense || ls->ns == 0) return dls_solve(ls, b, x);
   ls->solves++;
-  SUNLinearSolver S = ls->pcg;
-  double *bb = N_VGetArrayPointer((N_Vector)ls->vb);
-  double *xx = N_VGetArrayPointer((N_Vector)ls->vx);
-  double nb = 0;
-  for (size_t j = 0; j < n; j++) {
-    bb[j] = ls->att[j] ? b[j] : 0.0;
-    nb += bb[j] * bb[j];
-    xx[j] = ls->att[j] && isfinite(x[j]) ? x[j] : 0.0;
-  }
-  nb = sqrt(nb);
-  if (nb == 0) {
-    for (size_t j = 0; j < n; j++) x[j] = 0;
-    return SETAE_OK;
-  }
-  SUNLinSolSetZeroGuess(S, SUNFALSE);
-  int flag = SUNLinSolSolve(S, NULL, (N_Vector)ls->vx, (N_Vector)ls->vb, ls->pcg_tol * nb);
-  ls->krylov_iters += SUNLinSolNumIters(S);
-  if (flag != SUNLS_SUCCESS) {
-    snprintf(ls->msg, sizeof ls->msg,
-             "SUNLinSol_PCG returned %s (%d) on the %zu attached pillars after %d iterations "
-             "(residual %.3g of %.3g)",
-             flag == SUNLS_RES_REDUCED ? "SUNLS_RES_REDUCED"
-             : flag == SUNLS_CONV_FAIL ? "SUNLS_CONV_FAIL"
-             : flag == SUNLS_ATIMES_FAIL_UNREC ? "SUNLS_ATIMES_FAIL_UNREC"
-                                              : "a failure",
-             flag, ls->ns, SUNLinSolNumIters(S), SUNLinSolResNorm(S), nb);
-    return SETAE_ERR_SOLVER;
-  }
-  for (size_t j = 0; j < n; j++) {
-    if (!isfinite(xx[j])) {
-      snprintf(ls->msg, sizeof ls->msg, "non-finite value in the attached-set solve");
-      return SETAE_ERR_SOLVER;
-    }
-    x[j] = ls->att[j] ? xx[j] : 0.0;
-  }
-  return SETAE_OK;
+  return pcg_solve(ls, b, x, 1);
 }
