@@ -144,6 +144,11 @@ void setae_discrete_free(setae_discrete **d);
 int setae_discrete_set_rtol(setae_discrete *d, double rtol);
 int setae_discrete_set_method(setae_discrete *d, setae_discrete_method m);
 int setae_discrete_set_linalg(setae_discrete *d, setae_discrete_linalg l);
+/* Process-wide: the threads that the FFT plans made from now on may use (FFTW's own setting,
+ * fftw_plan_with_nthreads; 1 to 64; default 1). FFTW's planner still chooses one thread where
+ * that is faster. Call it before setae_discrete_create, from one thread, and not while a sweep
+ * runs (a sweep's workers plan with one thread each). SETAE_ERR_INVALID for k out of range. */
+int setae_discrete_fft_threads(int k);
 /* Recurrence: the number of steps per unit of the shortest time scale (default 20). The cap on
  * the steps of a run, either integrator (default 2e5; exceeding it fails the run with
  * IDA_TOO_MUCH_WORK, or SETAE_ERR_SOLVER with a message for the recurrence). */

@@ -5,7 +5,11 @@
  * and IDA while its projected time stays under the cap. One run each (the machine is shared:
  * cpu_s is the process CPU time, wall_s includes waiting for a core); maxrss_mb is the process's
  * peak resident set so far (a bound for the run). Progress on stderr.
- * Usage: setae_discrete_reduced_bench [CSV] [N_MAX = 1e5] [CAP_S = 120] [P_C = 0.3]; then
+ * Every run starts with FFTW's wisdom forgotten (fftw_forget_wisdom), so each pays its own FFT
+ * planning, as a single 'setae run' does. FFT_THREADS (default 1) goes to
+ * setae_discrete_fft_threads.
+ * Usage: setae_discrete_reduced_bench [CSV] [N_MAX = 1e5] [CAP_S = 120] [P_C = 0.3]
+ *   [FFT_THREADS = 1]; then
  *   gnuplot -e "csv='validation/discrete_reduced.csv'; out='validation/fig/discrete_reduced.png'" \
  *     validation/bench/discrete_reduced.gp */
 #define _POSIX_C_SOURCE 200809L
@@ -16,6 +20,8 @@
 #include <sys/resource.h>
 #include <time.h>
 
+#include <fftw3.h>
+
 #include "discrete_common.h"
 #include "setae/error.h"
 
@@ -23,8 +29,10 @@ int main(int argc, char **argv) {
   FILE *out = argc > 1 ? fopen(argv[1], "w") : stdout;
   double nmax = argc > 2 ? atof(argv[2]) : 1e5, cap = argc > 3 ? atof(argv[3]) : 120;
   double Pc = argc > 4 ? atof(argv[4]) : 0.3;
+  int threads = argc > 5 ? atoi(argv[5]) : 1;
   if (!out) return 2;
-  fprintf(out, "N,method,start,wall_s,cpu_s,maxrss_mb,steps,set_changes,avalanche_rounds,"
+  if (setae_discrete_fft_threads(threads) != SETAE_OK) return 2;
+  fprintf(out, "N,method,start,fft_threads,wall_s,cpu_s,maxrss_mb,steps,set_changes,avalanche_rounds,"
                "lin_solves,krylov_iters,products,krylov_per_set,products_per_set,"
                "detach_events,largest_avalanche,n_contact_max,Q_pulloff,t_inc,t_end,status\n");
   fflush(out);
@@ -40,8 +48,8 @@ int main(int argc, char **argv) {
       const char *start = variant == 0 ? "warm" : variant == 1 ? "cold" : "-";
       if (variant == 0 && ns[k] > 1e4) continue; /* warm only where it is quick */
       if (variant == 2 && ida_last_n > 0 && ida_last_s * pow(ns[k] / ida_last_n, 1.3) > cap) {
-        fprintf(out, "%.0f,ida,-,,,,,,,,,,,,,,,,,,\"skipped: projected %.0f s > cap %.0f s\"\n",
-                ns[k], ida_last_s * pow(ns[k] / ida_last_n, 1.3), cap);
+        fprintf(out, "%.0f,ida,-,%d,,,,,,,,,,,,,,,,,,\"skipped: projected %.0f s > cap %.0f s\"\n",
+                ns[k], threads, ida_last_s * pow(ns[k] / ida_last_n, 1.3), cap);
         fflush(out);
         continue;
       }
@@ -52,6 +60,7 @@ int main(int argc, char **argv) {
       double w;
       char msg[400];
       fprintf(stderr, "N ~ %.0f %s %s ...", ns[k], db_method_name(m), start);
+      fftw_forget_wisdom();
       clock_t c0 = clock();
       int st = db_run(sc, &o, &d, &w, msg, sizeof msg);
       double cpu = (double)(clock() - c0) / CLOCKS_PER_SEC;
@@ -61,7 +70,7 @@ int main(int argc, char **argv) {
         fprintf(stderr, " %s: %s\n", setae_strerror(st), msg);
         for (char *c = msg; *c; c++)
           if (*c == '"') *c = '\'';
-        fprintf(out, "%.0f,%s,%s,,,,,,,,,,,,,,,,,,\"%s: %s\"\n", ns[k], db_method_name(m), start,
+        fprintf(out, "%.0f,%s,%s,%d,,,,,,,,,,,,,,,,,,\"%s: %s\"\n", ns[k], db_method_name(m), start, threads,
                 setae_strerror(st), msg);
         fflush(out);
         continue;
@@ -73,9 +82,9 @@ int main(int argc, char **argv) {
               "advances), %ld solves, Q_off %.10g\n",
               S->n_pillars, w, cpu, S->steps, S->err_test_fails, S->root_evals, S->residual_evals,
               S->lin_solves, S->Q_pulloff);
-      fprintf(out, "%zu,%s,%s,%.4f,%.4f,%.1f,%ld,%ld,%ld,%ld,%ld,%ld,%.2f,%.2f,%zu,%zu,%zu,%.12g,%.12g,"
+      fprintf(out, "%zu,%s,%s,%d,%.4f,%.4f,%.1f,%ld,%ld,%ld,%ld,%ld,%ld,%.2f,%.2f,%zu,%zu,%zu,%.12g,%.12g,"
                    "%.12g,ok\n",
-              S->n_pillars, db_method_name(m), start, w, cpu, (double)ru.ru_maxrss / 1024.0,
+              S->n_pillars, db_method_name(m), start, threads, w, cpu, (double)ru.ru_maxrss / 1024.0,
               S->steps, S->set_changes, S->avalanche_rounds, S->lin_solves, S->krylov_iters,
               S->products, (double)S->krylov_iters / sets, (double)S->products / sets,
               S->detach_events, S->largest_avalanche, S->n_contact_max, S->Q_pulloff, S->t_inc,

@@ -333,6 +333,11 @@ int setae_discrete_set_method(setae_discrete *d, setae_discrete_method m) {
   d->method = m;
   return SETAE_OK;
 }
+int setae_discrete_fft_threads(int k) {
+  if (k < 1 || k > 64) return SETAE_ERR_INVALID;
+  return setae_numerics_fft_threads(k) == 0 ? SETAE_OK : SETAE_ERR_NOMEM;
+}
+
 int setae_discrete_set_linalg(setae_discrete *d, setae_discrete_linalg l) {
   if (!d || (l != SETAE_DISCRETE_LINALG_AUTO && l != SETAE_DISCRETE_LINALG_DENSE &&
              l != SETAE_DISCRETE_LINALG_FFT))

@@ -30,6 +30,7 @@
 
 #include "discrete/engine_impl.h"
 #include "setae/error.h"
+#include "util/nvec.h"
 #include "util/fault.h"
 
 #define BAND 1e-10   /* root functions within this of zero at an event are simultaneous */
@@ -889,11 +890,11 @@ static int setup(irun *R, setae_discrete *d, const double *t_out, size_t n_out) 
   if (dls_init(&R->ls, pb, R->ctx) != SETAE_OK) return SETAE_ERR_NOMEM;
   R->ls.pcg_tol = R->state_tol;
   sunindextype neq = (sunindextype)R->neq;
-  R->y = N_VNew_Serial(neq, R->ctx);
-  R->yp = N_VNew_Serial(neq, R->ctx);
-  R->atol = N_VNew_Serial(neq, R->ctx);
-  R->id = N_VNew_Serial(neq, R->ctx);
-  R->ytmp = N_VNew_Serial(neq, R->ctx);
+  R->y = setae_nvec_new(neq, R->ctx);
+  R->yp = setae_nvec_new(neq, R->ctx);
+  R->atol = setae_nvec_new(neq, R->ctx);
+  R->id = setae_nvec_new(neq, R->ctx);
+  R->ytmp = setae_nvec_new(neq, R->ctx);
   R->rinfo = setae_malloc(R->nroots * sizeof *R->rinfo);
   R->gv = setae_malloc(R->nroots * sizeof *R->gv);
   R->state = setae_calloc(n, 1);

@@ -29,6 +29,11 @@
 #include "util/fault.h"
 
 #define DLS_PCG_TOL 1e-12 /* relative 2-norm residual of an inner PCG solve */
+/* the refinement's correction is solved to pcg_tol of its own residual, but not below
+ * DLS_REFINE_FLOOR |b|: 1e-16 |b| (the rounding of the product itself) took 12 % more products
+ * at N = 1e4 for no change in any output (validation/README, "The pruned product, the vector
+ * operations and the refinement floor") */
+#define DLS_REFINE_FLOOR 1e-14
 
 static int dls_psolve(void *data, N_Vector r, N_Vector z, realtype tol, int lr) {
   (void)tol;
@@ -281,7 +286,7 @@ static int pcg_solve(dlinsys *ls, const double *b, double *x, int warm) {
     if (nr > 0) {
       SUNLinSolSetZeroGuess(S, SUNTRUE);
       int f2 = SUNLinSolSolve(S, NULL, (N_Vector)ls->vx, (N_Vector)ls->vb,
-                              fmax(ls->pcg_tol * nr, 1e-16 * nb));
+                              fmax(ls->pcg_tol * nr, DLS_REFINE_FLOOR * nb));
       ls->krylov_iters += SUNLinSolNumIters(S);
       if (f2 != SUNLS_SUCCESS && f2 != SUNLS_RES_REDUCED) flag = f2;
     }

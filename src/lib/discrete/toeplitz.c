@@ -24,11 +24,15 @@ struct setae_toeplitz {
   /* FFT path */
   size_t P, Q, Qh;     /* grid P x Q, spectrum P x Qh, Qh = Q/2 + 1 */
   size_t *off;         /* grid offset of site k: (i_k - i0) Q + (j_k - j0) */
-  double *xg;          /* input grid: zero except at the sites (r2c preserves it) */
-  double *yg;          /* output grid */
-  fftw_complex *spec;  /* spectrum work array */
+  double *xg;          /* input rows 0..ni-1 of the grid: zero except at the sites (the row
+                        * transforms preserve it) */
+  double *yg;          /* output rows 0..ni-1 */
+  fftw_complex *spec;  /* spectrum work array, P x Qh */
   double *ghat;        /* Re DFT of the embedded kernel, times 1/(P Q) */
-  fftw_plan fwd, inv;
+  /* the 2-D transform as its two passes, pruned (see setae_toeplitz_apply): r2c of the ni rows
+   * that hold sites, complex DFTs of the Qh columns forward and back, c2r of the ni rows that
+   * are read */
+  fftw_plan rows_fwd, cols_fwd, cols_inv, rows_inv;
 };
 
 /* ---- allocation through the fault site (util/fault.h), so tests can fail each one ---- */
@@ -59,8 +63,10 @@ static size_t tz_fft_size(size_t n) {
 void setae_toeplitz_free(setae_toeplitz **pp) {
   if (!pp || !*pp) return;
   setae_toeplitz *p = *pp;
-  if (p->fwd) fftw_destroy_plan(p->fwd);
-  if (p->inv) fftw_destroy_plan(p->inv);
+  if (p->rows_fwd) fftw_destroy_plan(p->rows_fwd);
+  if (p->cols_fwd) fftw_destroy_plan(p->cols_fwd);
+  if (p->cols_inv) fftw_destroy_plan(p->cols_inv);
+  if (p->rows_inv) fftw_destroy_plan(p->rows_inv);
   fftw_free(p->xg);
   fftw_free(p->yg);
   fftw_free(p->spec);
@@ -170,35 +176,56 @@ static int tz_setup_dense(setae_toeplitz *p, const size_t *boxoff) {
 
 /* The FFT path: grid sizes, buffers, FFTW plans, and the kernel spectrum g^. */
 static int tz_setup_fft(setae_toeplitz *p, const size_t *boxoff, unsigned flags) {
-  size_t P = tz_fft_size(p->ti), Q = tz_fft_size(p->tj), Qh = Q / 2 + 1;
+  size_t P = tz_fft_size(p->ti), Q = tz_fft_size(p->tj), Qh = Q / 2 + 1, ni = p->ni;
   if (P > INT_MAX || Q > INT_MAX) return SETAE_ERR_INVALID;
   size_t M = tz_mul(P, Q, sizeof(double)), Mh = tz_mul(P, Qh, sizeof(fftw_complex));
-  if (!M || !Mh) return SETAE_ERR_INVALID;
+  size_t Mr = tz_mul(ni, Q, sizeof(double));
+  if (!M || !Mh || !Mr) return SETAE_ERR_INVALID;
   p->P = P;
   p->Q = Q;
   p->Qh = Qh;
   p->off = setae_malloc(p->n * sizeof *p->off);
   if (!p->off) return SETAE_ERR_NOMEM;
   for (size_t k = 0; k < p->n; k++) p->off[k] = (boxoff[k] / p->nj) * Q + boxoff[k] % p->nj;
-  p->xg = tz_fftw_malloc(M * sizeof *p->xg);
-  p->yg = tz_fftw_malloc(M * sizeof *p->yg);
+  p->xg = tz_fftw_malloc(Mr * sizeof *p->xg);
+  p->yg = tz_fftw_malloc(Mr * sizeof *p->yg);
   p->spec = tz_fftw_malloc(Mh * sizeof *p->spec);
   p->ghat = tz_fftw_malloc(Mh * sizeof *p->ghat);
   if (!p->xg || !p->yg || !p->spec || !p->ghat) return SETAE_ERR_NOMEM;
 
   /* plans first: FFTW_MEASURE overwrites the arrays while it plans */
   unsigned rigor = (flags & SETAE_TOEPLITZ_MEASURE) ? FFTW_MEASURE : FFTW_ESTIMATE;
+  int q = (int)Q, pp = (int)P, rows = (int)ni, qh = (int)Qh;
   if (!setae_fault_fire(SETAE_FAULT_ALLOC))
-    p->fwd = fftw_plan_dft_r2c_2d((int)P, (int)Q, p->xg, p->spec, rigor | FFTW_PRESERVE_INPUT);
-  if (!p->fwd) return SETAE_ERR_NOMEM;
+    p->rows_fwd = fftw_plan_many_dft_r2c(1, &q, rows, p->xg, NULL, 1, q, p->spec, NULL, 1, qh,
+                                         rigor | FFTW_PRESERVE_INPUT);
+  if (!p->rows_fwd) return SETAE_ERR_NOMEM;
   if (!setae_fault_fire(SETAE_FAULT_ALLOC))
-    p->inv = fftw_plan_dft_c2r_2d((int)P, (int)Q, p->spec, p->yg, rigor | FFTW_DESTROY_INPUT);
-  if (!p->inv) return SETAE_ERR_NOMEM;
+    p->cols_fwd = fftw_plan_many_dft(1, &pp, qh, p->spec, NULL, qh, 1, p->spec, NULL, qh, 1,
+                                     FFTW_FORWARD, rigor);
+  if (!p->cols_fwd) return SETAE_ERR_NOMEM;
+  if (!setae_fault_fire(SETAE_FAULT_ALLOC))
+    p->cols_inv = fftw_plan_many_dft(1, &pp, qh, p->spec, NULL, qh, 1, p->spec, NULL, qh, 1,
+                                     FFTW_BACKWARD, rigor);
+  if (!p->cols_inv) return SETAE_ERR_NOMEM;
+  if (!setae_fault_fire(SETAE_FAULT_ALLOC))
+    p->rows_inv = fftw_plan_many_dft_c2r(1, &q, rows, p->spec, NULL, 1, qh, p->yg, NULL, 1, q,
+                                         rigor | FFTW_DESTROY_INPUT);
+  if (!p->rows_inv) return SETAE_ERR_NOMEM;
 
-  /* the kernel laid out circularly on the grid: g(a, b) = c(a', b'), a' = a or a - P */
-  double *g = p->xg;
+  /* the kernel laid out circularly on the whole grid, g(a, b) = c(a', b'), a' = a or a - P, and
+   * its DFT, once, by a full 2-D plan on a grid of its own */
+  double *g = setae_fault_fire(SETAE_FAULT_ALLOC) ? NULL : fftw_malloc(M * sizeof *g);
+  if (!g) return SETAE_ERR_NOMEM;
+  fftw_plan kp = setae_fault_fire(SETAE_FAULT_ALLOC)
+                     ? NULL
+                     : fftw_plan_dft_r2c_2d(pp, q, g, p->spec, FFTW_ESTIMATE | FFTW_DESTROY_INPUT);
+  if (!kp) {
+    fftw_free(g);
+    return SETAE_ERR_NOMEM;
+  }
   memset(g, 0, M * sizeof *g);
-  size_t ni = p->ni, nj = p->nj;
+  size_t nj = p->nj;
   for (size_t a = 0; a < P; a++) {
     size_t ta; /* table row of a' = a (a < ni) or a - P (a > P - ni) */
     if (a < ni)
@@ -211,11 +238,13 @@ static int tz_setup_fft(setae_toeplitz *p, const size_t *boxoff, unsigned flags)
     for (size_t b = 0; b < nj; b++) row[b] = tz_at(p, ta, b + nj - 1);
     for (size_t b = Q - nj + 1; b < Q; b++) row[b] = tz_at(p, ta, b + nj - 1 - Q);
   }
-  fftw_execute(p->fwd);
+  fftw_execute(kp);
+  fftw_destroy_plan(kp);
+  fftw_free(g);
   /* g is real and even (c(-d) = c(d)), so g^ is real: the imaginary part is rounding noise */
   double scale = 1.0 / ((double)P * (double)Q);
   for (size_t m = 0; m < P * Qh; m++) p->ghat[m] = p->spec[m][0] * scale;
-  memset(g, 0, M * sizeof *g); /* the input grid stays zero off the sites */
+  memset(p->xg, 0, Mr * sizeof *p->xg); /* the input rows stay zero off the sites */
   return SETAE_OK;
 }
 
@@ -307,16 +336,25 @@ int setae_toeplitz_apply(setae_toeplitz *p, const double x[], double y[]) {
   }
   const size_t *off = p->off;
   double *xg = p->xg, *yg = p->yg;
+  /* The 2-D DFT of the P x Q grid is a DFT of each row, then of each column. Only the first ni
+   * rows of the input are not zero (the sites' box), so the row pass transforms those and the
+   * spectrum's other rows are zero; after the column passes and the kernel's multiplication only
+   * the first ni rows of the output are read, so the inverse row pass transforms those: 2 ni row
+   * transforms where the full 2-D transforms take 2 P >= 4 ni - 2 (validation/README, "Vector
+   * operations and the pruned product": 26 % less time a product at N = 1e4). */
   for (size_t k = 0; k < n; k++) xg[off[k]] = x[k];
-  fftw_execute(p->fwd);
-  size_t Mh = p->P * p->Qh;
+  fftw_execute(p->rows_fwd);
+  size_t Qh = p->Qh, Mh = p->P * Qh, Mr = p->ni * Qh;
   fftw_complex *s = p->spec;
+  memset(s + Mr, 0, (Mh - Mr) * sizeof *s);
+  fftw_execute(p->cols_fwd);
   const double *gh = p->ghat;
   for (size_t m = 0; m < Mh; m++) {
     s[m][0] *= gh[m];
     s[m][1] *= gh[m];
   }
-  fftw_execute(p->inv);
+  fftw_execute(p->cols_inv);
+  fftw_execute(p->rows_inv);
   for (size_t k = 0; k < n; k++) y[k] = yg[off[k]];
   return SETAE_OK;
 }

@@ -18,6 +18,7 @@
 #include "homogenized/solver_hooks.h"
 #include "scene/scene_impl.h"
 #include "setae/error.h"
+#include "util/nvec.h"
 #include "util/fault.h"
 #include "util/numerics.h"
 
@@ -959,7 +960,7 @@ static int pass_open(pass_t *P) {
   }
   N_Vector *v[5] = {&P->yy, &P->yp, &P->atol, &P->id, &P->ytmp};
   for (int k = 0; k < 5; k++) {
-    *v[k] = setae_fault_fire(SETAE_FAULT_ALLOC) ? NULL : N_VNew_Serial((sunindextype)neq, P->ctx);
+    *v[k] = setae_fault_fire(SETAE_FAULT_ALLOC) ? NULL : setae_nvec_new((sunindextype)neq, P->ctx);
     if (!*v[k]) return SETAE_ERR_NOMEM;
   }
   P->scratch = setae_malloc(2 * neq * sizeof *P->scratch);

@@ -14,4 +14,9 @@ void setae_numerics_init(void);
  * (setae_sweep_run); done once. */
 void setae_numerics_threads_init(void);
 
+/* FFTW's threads initialised once (fftw_init_threads) and the plans made from now on allowed k
+ * threads (fftw_plan_with_nthreads); the planner is made thread-safe first. 0, or -1 when
+ * fftw_init_threads failed. */
+int setae_numerics_fft_threads(int k);
+
 #endif
