@@ -1,5 +1,6 @@
 /* engine.c: the discrete engine's handle (setae/discrete.h): options, the choice of integrator
- * and linear algebra, the automatic patch, the results. */
+ * and linear algebra, the automatic patch, the results. It dispatches to the integrators
+ * (integrators.h) and calls nothing they call back: what they share is in events.h. */
 #define _POSIX_C_SOURCE 200809L /* sysconf */
 #include <float.h>
 #include <math.h>
@@ -9,10 +10,11 @@
 #include <unistd.h>
 
 #include "discrete/engine_impl.h"
+#include "discrete/events.h"
+#include "discrete/integrators.h"
 #include "scene/scene_impl.h"
 #include "setae/error.h"
 #include "util/fault.h"
-#include "util/grow.h"
 #include "util/numerics.h"
 #include "setae/lattice.h"
 
@@ -21,131 +23,6 @@
  * engine has none); IDA was faster than the recurrence at every accuracy measured, and it reaches
  * tight tolerances that the second-order recurrence needs very many steps for; the recurrence
  * also has no force control. */
-
-const char *setae_pillar_state_name(setae_pillar_state s) {
-  switch (s) {
-  case SETAE_PILLAR_FREE: return "free";
-  case SETAE_PILLAR_ATTACHED: return "attached";
-  case SETAE_PILLAR_DETACHED: return "detached";
-  }
-  return "unknown";
-}
-
-void dsum_reset(setae_discrete_summary *S) {
-  memset(S, 0, sizeof *S);
-  S->t_m = S->delta_m = S->Q_m = NAN;
-  S->t_inc = S->delta_inc = S->Q_inc = NAN;
-  S->t_pulloff = S->Q_pulloff = S->delta_pulloff = NAN;
-  S->t_end = S->delta_end = NAN;
-  S->t_jump = S->Q_jump = NAN;
-  S->t_last = NAN;
-  S->dt = S->steps_per_scale = NAN;
-  S->r_touch_max = 0;
-  S->t_cap = NAN;
-}
-
-void dsum_q_candidate(setae_discrete_summary *S, const dproblem *pb, double t, double Q,
-                      double delta) {
-  if (!(t >= pb->t_unload) || !isfinite(Q)) return;
-  if (isnan(S->Q_pulloff) || Q < S->Q_pulloff) {
-    S->Q_pulloff = Q;
-    S->t_pulloff = t;
-    S->delta_pulloff = delta;
-  }
-}
-
-void dsum_event(setae_discrete_summary *S, double t, size_t ns, size_t *ns_prev, size_t ntouch,
-                size_t ndet, double delta, double Q) {
-  if (ns > S->n_contact_max) S->n_contact_max = ns;
-  if (ntouch) S->touch_events++;
-  if (ndet) {
-    S->detach_events++;
-    if (ndet > S->largest_avalanche) S->largest_avalanche = ndet;
-    if (isnan(S->t_inc)) {
-      S->t_inc = t;
-      S->delta_inc = delta;
-      S->Q_inc = Q;
-    }
-  }
-  if (ns == 0 && *ns_prev > 0) {
-    S->t_end = t;
-    S->delta_end = delta;
-  }
-  *ns_prev = ns;
-}
-
-size_t dav_murty(size_t viol, size_t last, size_t *best, size_t *fails) {
-  if (viol < *best) {
-    *best = viol;
-    *fails = 0;
-  } else
-    ++*fails;
-  return *fails >= 3 ? last : (size_t)-1;
-}
-
-void dav_net(size_t n, const unsigned char *before, const unsigned char *after, size_t *ntouch,
-             size_t *ndet) {
-  *ntouch = *ndet = 0;
-  for (size_t j = 0; j < n; j++) {
-    *ndet += before[j] && !after[j];
-    *ntouch += !before[j] && after[j];
-  }
-}
-
-void dsum_reach(setae_discrete_summary *S, const dproblem *pb, const unsigned char *att) {
-  for (size_t j = 0; j < pb->n; j++)
-    if (att[j] && pb->r[j] > S->r_touch_max) S->r_touch_max = pb->r[j];
-}
-
-int dres_row(dresults *r, double t, double delta, double a, double Q, size_t natt, int is_event) {
-  setae_discrete_row *nr = setae_grow(r->rows, &r->caprows, r->nrows, sizeof *r->rows);
-  if (!nr) return SETAE_ERR_NOMEM;
-  r->rows = nr;
-  r->rows[r->nrows++] = (setae_discrete_row){t, delta, a, Q, natt, is_event};
-  return SETAE_OK;
-}
-
-int dres_event_row(dresults *r, double t, double delta, double a, double Q, size_t natt) {
-  if (r->nrows) {
-    const setae_discrete_row *l = &r->rows[r->nrows - 1];
-    if (l->t == t && l->Q == Q && l->n_attached == natt) return SETAE_OK;
-  }
-  return dres_row(r, t, delta, a, Q, natt, 1);
-}
-
-void dres_row_stats(const dproblem *pb, const double *P, const unsigned char *att, double *Q,
-                    double *a, size_t *natt) {
-  double q = 0, amax = 0;
-  size_t na = 0;
-  for (size_t j = 0; j < pb->n; j++) {
-    q += P[j];
-    if (att[j]) {
-      na++;
-      if (pb->r[j] > amax) amax = pb->r[j];
-    }
-  }
-  *Q = q;
-  *a = amax;
-  *natt = na;
-}
-
-int dres_pillars(dresults *r, const dproblem *pb, double t, const double *P, const double *w,
-                 const unsigned char *state) {
-  for (size_t j = 0; j < pb->n; j++) {
-    setae_pillar_row *nr = setae_grow(r->prow, &r->capprow, r->nprow, sizeof *r->prow);
-    if (!nr) return SETAE_ERR_NOMEM;
-    r->prow = nr;
-    r->prow[r->nprow++] =
-        (setae_pillar_row){t, pb->x[j], pb->y[j], P[j], w[j], (setae_pillar_state)state[j]};
-  }
-  return SETAE_OK;
-}
-
-void dres_free(dresults *r) {
-  free(r->rows);
-  free(r->prow);
-  memset(r, 0, sizeof *r);
-}
 
 /* The memory of a run on n pillars [bytes] (issue 18; setae_discrete_estimate), per pillar in
  * doubles: IDA's ~20 vectors of its n (m (1 + schapery) + 1) unknowns (6 history arrays, the error

@@ -1,6 +1,9 @@
 /* engine_impl.h: private layout of the discrete engine (setae/discrete.h): the problem (sites,
- * punch profile, compliance, material, protocol, law, scales), the linear algebra on the attached
- * set, the results, and the two time integrators (IDA: ida_engine.c; recurrence: recurrence.c). */
+ * punch profile, compliance, material, protocol, law, scales; problem.c), the linear algebra on
+ * the attached set (linsys.c), the results and the handle. The modules, every arrow pointing
+ * down: engine.c (the public API, dispatch) -> the integrators (integrators.h: ida_engine.c,
+ * recurrence.c, reduced.c) -> events.h (law criteria, avalanche rule, summary, result rows),
+ * linsys.c, problem.c. */
 #ifndef SETAE_DISCRETE_ENGINE_IMPL_H
 #define SETAE_DISCRETE_ENGINE_IMPL_H
 
@@ -139,18 +142,6 @@ typedef struct {
   setae_discrete_summary S;
 } dresults;
 
-int dres_row(dresults *r, double t, double delta, double a, double Q, size_t natt, int is_event);
-/* An event row, unless it repeats the last row (same t, Q and attached count): it adds nothing. */
-int dres_event_row(dresults *r, double t, double delta, double a, double Q, size_t natt);
-/* The row values of the forces P on the attached set att: Q = sum_j P_j, a = the largest r_j of
- * an attached pillar (0 when none), natt = the attached count. The one rule of every
- * integrator's rows. */
-void dres_row_stats(const dproblem *pb, const double *P, const unsigned char *att, double *Q,
-                    double *a, size_t *natt);
-int dres_pillars(dresults *r, const dproblem *pb, double t, const double *P, const double *w,
-                 const unsigned char *state);
-void dres_free(dresults *r);
-
 /* ---- the engine ------------------------------------------------------------------------------- */
 
 struct dstate_view;
@@ -196,33 +187,5 @@ typedef struct dstate_view {
   double tol_P, tol_w;
   const dproblem *pb;
 } dstate_view;
-
-/* One integration of the problem d->pb into d->res with output times t_out[n_out] (sorted) and
- * the pillar times; returns a status and leaves a message in d->msg. */
-int dsolve_ida(setae_discrete *d, const double *t_out, size_t n_out);
-int dsolve_recurrence(setae_discrete *d, const double *t_out, size_t n_out);
-int dsolve_reduced(setae_discrete *d, const double *t_out, size_t n_out); /* reduced.c */
-
-/* Shared by both integrators: Q-minimum bookkeeping and the summary's event fields. */
-void dsum_reset(setae_discrete_summary *S);
-/* The summary's bookkeeping of one event instant: ns pillars attached after it (*ns_prev before),
- * ntouch / ndet net touches and detachments, delta0 and Q after it (Q_inc is the force once the
- * first detachment has happened). */
-void dsum_event(setae_discrete_summary *S, double t, size_t ns, size_t *ns_prev, size_t ntouch,
-                size_t ndet, double delta, double Q);
-/* r_touch_max over the pillars attached after an event (not the ones an avalanche round tried
- * and dropped: under force control a first round can attach the whole reach of a huge delta0). */
-void dsum_reach(setae_discrete_summary *S, const dproblem *pb, const unsigned char *att);
-/* Murty's safeguard of one avalanche round (both integrators): viol > 0 pillars are past their
- * criterion, the last of them at index last. Returns the only pillar to switch in this round
- * when their number has failed to fall three rounds in a row (finite for a positive definite C,
- * as in the dense contact solver), else (size_t)-1: switch them all. */
-size_t dav_murty(size_t viol, size_t last, size_t *best, size_t *fails);
-/* The net touches and detachments of an instant, from the attached sets before and after. */
-void dav_net(size_t n, const unsigned char *before, const unsigned char *after, size_t *ntouch,
-             size_t *ndet);
-/* A candidate for the pull-off (t >= t_m only). */
-void dsum_q_candidate(setae_discrete_summary *S, const dproblem *pb, double t, double Q,
-                      double delta);
 
 #endif

@@ -29,6 +29,8 @@
 #include <sundials/sundials_linearsolver.h>
 
 #include "discrete/engine_impl.h"
+#include "discrete/events.h"
+#include "discrete/integrators.h"
 #include "setae/error.h"
 #include "util/fault.h"
 
@@ -242,21 +244,11 @@ static int ls_solve_set(irun *R, const double *b, double *x, double *Cq, double 
 
 /* ---- root functions ------------------------------------------------------------------------- */
 
-/* The detachment function of attached pillar j (crosses from - to + at the event). */
+/* The detachment function of attached pillar j (crosses from - to + at the event; events.h),
+ * law none's shifted by the force's switch tolerance. */
 static double detach_fn(const irun *R, const double *y, size_t j, double delta) {
-  const dproblem *pb = R->pb;
-  double P = y[R->off_P + j];
-  switch (pb->law) {
-  case SETAE_ADHESION_NONE: return -(P + R->tolP) / pb->P_s;
-  case SETAE_ADHESION_SLP: return -(delta - pb->f[j] + pb->dl_max) / pb->d_s;
-  case SETAE_ADHESION_PC: return -(P + pb->P_c) / pb->P_s;
-  case SETAE_ADHESION_SCHAPERY: {
-    double pm = P < 0 ? P : 0, s = pb->rho * pm * pm;
-    for (size_t i = 0; i < R->m; i++) s += pb->h[i] * y[R->off_v + i * R->n + j];
-    return (s - pb->P_c * pb->P_c) / (pb->P_c * pb->P_c);
-  }
-  }
-  return -1;
+  const double *v = R->schap ? y + R->off_v + j : NULL;
+  return dlaw_detach(R->pb, j, y[R->off_P + j], delta, v, R->n, R->tolP);
 }
 
 /* The tip of free pillar j against the punch surface (> 0: inside the punch) [length]. */
@@ -481,20 +473,14 @@ static int emit_until(irun *R, double t1, const double *ynow, int dense) {
 
 /* ---- events --------------------------------------------------------------------------------- */
 
+/* The law's criterion (events.h) with the switch tolerances of the consistent state. */
 static int past_criterion(const irun *R, const double *y, size_t j, double delta) {
   const dproblem *pb = R->pb;
-  double P = y[R->off_P + j];
-  /* the contact at 0+ is made without adhesion (the Signorini problem of the step): a pillar
-   * only bonds once it has touched */
-  if (R->initial_phase) return P < -R->tolP;
-  switch (pb->law) {
-  case SETAE_ADHESION_NONE: return P < -R->tolP;
-  case SETAE_ADHESION_SLP: return delta - pb->f[j] < -pb->dl_max - fmax(TOL_STRICT * pb->d_s, R->tolw);
-  case SETAE_ADHESION_PC: return P < -pb->P_c - R->tolP;
-  case SETAE_ADHESION_SCHAPERY:
-    return detach_fn(R, y, j, delta) > fmax(TOL_STRICT, 2 * pb->rho * R->errP / pb->P_c);
-  }
-  return 0;
+  dlaw_tol tol = {R->tolP, fmax(TOL_STRICT * pb->d_s, R->tolw), TOL_STRICT};
+  if (pb->law == SETAE_ADHESION_SCHAPERY)
+    tol.g = fmax(TOL_STRICT, 2 * pb->rho * R->errP / pb->P_c);
+  const double *v = R->schap ? y + R->off_v + j : NULL;
+  return dlaw_past(pb, j, y[R->off_P + j], delta, v, R->n, &tol, R->initial_phase);
 }
 
 static void attach(irun *R, double *y, size_t j) {

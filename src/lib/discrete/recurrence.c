@@ -50,6 +50,8 @@
 #include <string.h>
 
 #include "discrete/engine_impl.h"
+#include "discrete/events.h"
+#include "discrete/integrators.h"
 #include "setae/contact.h"
 #include "setae/error.h"
 #include "util/fault.h"
@@ -111,21 +113,10 @@ static double level_coeffs(rrun *R, double dt) {
   return beta;
 }
 
-/* The detachment function of attached pillar j at a level (crosses from - to + at the event). */
+/* The detachment function of attached pillar j at a level (crosses from - to + at the event;
+ * events.h). */
 static double detach_fn(const rrun *R, const rlevel *L, size_t j, double delta) {
-  const dproblem *pb = R->pb;
-  double P = L->P[j];
-  switch (pb->law) {
-  case SETAE_ADHESION_NONE: return -P / pb->P_s;
-  case SETAE_ADHESION_SLP: return -(delta - pb->f[j] + pb->dl_max) / pb->d_s;
-  case SETAE_ADHESION_PC: return -(P + pb->P_c) / pb->P_s;
-  case SETAE_ADHESION_SCHAPERY: {
-    double pm = P < 0 ? P : 0, s = pb->rho * pm * pm;
-    for (size_t i = 0; i < R->m; i++) s += pb->h[i] * L->V[i * R->n + j];
-    return (s - pb->P_c * pb->P_c) / (pb->P_c * pb->P_c);
-  }
-  }
-  return -1;
+  return dlaw_detach(R->pb, j, L->P[j], delta, L->V ? L->V + j : NULL, R->n, 0);
 }
 
 /* The event functions of level L at time t (delta0 = delta), beta of its solve. */

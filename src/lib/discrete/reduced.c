@@ -46,6 +46,8 @@
 #include <sundials/sundials_context.h>
 
 #include "discrete/engine_impl.h"
+#include "discrete/events.h"
+#include "discrete/integrators.h"
 #include "setae/error.h"
 #include "util/fault.h"
 
@@ -432,18 +434,8 @@ static void advance(rrun *R, double ta, const double *ya, double s, double *yb, 
 /* ---- root functions -------------------------------------------------------------------------- */
 
 static double detach_fn(const rrun *R, const double *y, size_t j, double P, double delta) {
-  const dproblem *pb = R->pb;
-  switch (pb->law) {
-  case SETAE_ADHESION_NONE: return -P / pb->P_s;
-  case SETAE_ADHESION_SLP: return -(delta - pb->f[j] + pb->dl_max) / pb->d_s;
-  case SETAE_ADHESION_PC: return -(P + pb->P_c) / pb->P_s;
-  case SETAE_ADHESION_SCHAPERY: {
-    double pm = P < 0 ? P : 0, s = pb->rho * pm * pm;
-    for (size_t i = 0; i < R->m; i++) s += pb->h[i] * y[R->off_v + i * R->n + j];
-    return (s - pb->P_c * pb->P_c) / (pb->P_c * pb->P_c);
-  }
-  }
-  return -1;
+  const double *v = R->schap ? y + R->off_v + j : NULL;
+  return dlaw_detach(R->pb, j, P, delta, v, R->n, 0); /* events.h */
 }
 
 /* The touch function of a free pillar (decays() called for t). */
@@ -644,15 +636,9 @@ static int emit_pillars(rrun *R, double t, const double *y) {
 
 static int past_criterion(const rrun *R, const double *y, size_t j, double delta) {
   const dproblem *pb = R->pb;
-  double P = R->P[j];
-  if (R->initial_phase) return P < -TOL_STRICT * pb->P_s;
-  switch (pb->law) {
-  case SETAE_ADHESION_NONE: return P < -TOL_STRICT * pb->P_s;
-  case SETAE_ADHESION_SLP: return delta - pb->f[j] < -pb->dl_max - TOL_STRICT * pb->d_s;
-  case SETAE_ADHESION_PC: return P < -pb->P_c - TOL_STRICT * pb->P_s;
-  case SETAE_ADHESION_SCHAPERY: return detach_fn(R, y, j, P, delta) > TOL_STRICT;
-  }
-  return 0;
+  dlaw_tol tol = {TOL_STRICT * pb->P_s, TOL_STRICT * pb->d_s, TOL_STRICT}; /* events.h */
+  const double *v = R->schap ? y + R->off_v + j : NULL;
+  return dlaw_past(pb, j, R->P[j], delta, v, R->n, &tol, R->initial_phase);
 }
 
 static void attach(rrun *R, double *y, size_t j) {
