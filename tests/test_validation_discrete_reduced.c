@@ -241,8 +241,8 @@ static void none_closed_form(mat_kind mk, const char *name) {
   setae_scene_free(&sc);
 }
 
-/* AUTO runs the reduced engine under displacement control and IDA under force control (the
- * reduced engine has none); the summary names the engine that ran. */
+/* AUTO runs the reduced engine under displacement control and under force control (issue 19;
+ * test_validation_discrete_reduced_force); the summary names the engine that ran. */
 static void auto_choice(void) {
   case_t c = {SETAE_BACKING_HALFSPACE, NAN, SETAE_ADHESION_PC, 0.02, MAT_SOLID, 0.7, 0.3, 0, 1};
   setae_scene *sc = scene_new(&c);
@@ -258,7 +258,7 @@ static void auto_choice(void) {
   CHECK(setae_scene_set_protocol(sc, p) == SETAE_OK);
   setae_protocol_free(&p);
   d = run(sc, SETAE_DISCRETE_AUTO, SETAE_DISCRETE_LINALG_DENSE, 1, &t1);
-  CHECK(d != NULL && setae_discrete_get_summary(d)->method == SETAE_DISCRETE_IDA);
+  CHECK(d != NULL && setae_discrete_get_summary(d)->method == SETAE_DISCRETE_REDUCED);
   setae_discrete_free(&d);
   setae_scene_free(&sc);
 }

@@ -16,9 +16,8 @@
 #include "util/numerics.h"
 #include "setae/lattice.h"
 
-/* AUTO runs the reduced engine under displacement control (issue 19: faster than IDA on the
- * benchmark scene, equal to it at rtol 1e-11 to <= 1e-9) and IDA under force control (the reduced
- * engine has none); IDA was faster than the recurrence at every accuracy measured, and it reaches
+/* AUTO runs the reduced engine (issue 19: faster than IDA on the benchmark scene, equal to it at
+ * rtol 1e-11 to <= 1e-9 under displacement and force control); IDA was faster than the recurrence at every accuracy measured, and it reaches
  * tight tolerances that the second-order recurrence needs very many steps for; the recurrence
  * also has no force control. */
 
@@ -489,10 +488,9 @@ static int run_once(setae_discrete *d, const double *t_out, size_t n_out) {
              d->pb.n, d->radius);
     return SETAE_ERR_INVALID;
   }
-  /* AUTO: the reduced engine under displacement control (faster than IDA on the benchmark
-   * scene, validation/README issue 19); IDA under force control (the reduced engine has none) */
-  if (m == SETAE_DISCRETE_AUTO)
-    m = d->pb.control == SETAE_CONTROL_DISPLACEMENT ? SETAE_DISCRETE_REDUCED : SETAE_DISCRETE_IDA;
+  /* AUTO: the reduced engine, under displacement and force control (faster than IDA, equal to it
+   * at rtol 1e-11 to <= 1e-9: validation/README issue 19) */
+  if (m == SETAE_DISCRETE_AUTO) m = SETAE_DISCRETE_REDUCED;
   dsum_reset(&d->res.S);
   st = m == SETAE_DISCRETE_IDA       ? dsolve_ida(d, t_out, n_out)
        : m == SETAE_DISCRETE_REDUCED ? dsolve_reduced(d, t_out, n_out)

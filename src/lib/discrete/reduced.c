@@ -94,11 +94,73 @@ typedef struct {
   double h;
   size_t bj;                /* Brent: the function's index */
   double bt, *by;           /* Brent: from time bt, state by */
+  /* force control (fc: Q(t) prescribed; dpres: the retraction of a force-controlled
+   * step-hold-retract, delta0 = d_hold - V (t - t_hold)): the basis sums Zs = sum_S z_j,
+   * Ys = sum_S y_j, Qq_i = sum_S Wq_ij, and the anchor tA, UA_i = sum_S u_ij(tA) of delta0's
+   * closed form; dcur is delta0 of the last consistent state; Zr the round's C_SS^{-1} 1_S */
+  int fc, dpres;
+  double d_hold, Zs, Ys, tA, dcur;
+  double *Qq, *UA, *Zr;
+  double xa, xb, *xc;       /* delta0(ta + s) = xa + xb s + sum_i xc_i e^{-s/theta_i} (expand) */
 } rrun;
 
 /* ---- the closed forms ------------------------------------------------------------------------ */
 
-static double delta_at(const rrun *R, double t) { return dproblem_value(R->pb, R->piece, t); }
+/* expm1(x)/x and (expm1(x) - x)/x^2, accurate at small |x| */
+static double phi1(double x) { return x == 0 ? 1 : expm1(x) / x; }
+static double phi2(double x) {
+  if (fabs(x) > 0.1) return (expm1(x) - x) / (x * x);
+  double s = 0, term = 0.5; /* sum x^p / (p + 2)! */
+  for (int p = 0; p < 14; p++) {
+    s += term;
+    term *= x / (p + 3);
+  }
+  return s;
+}
+
+/* Force control on a fixed set S: summing rho P_j = W_j - sum_i h_i u_ij over S,
+ *     rho Q(t) = E (delta0 Zs - Ys) + sum_i e^{-(t - t_e)/theta_i} Qq_i - sum_i h_i U_i(t),
+ * with U_i = sum_S u_ij, theta_i U_i' = Q(t) - U_i. Q is linear on a protocol piece, so U_i has
+ * a closed form from the anchor tA, and delta0 is explicit:
+ *     E Zs delta0(ta + s) = rho Q(ta + s) + sum_i h_i U_i(ta + s) - sum_i e_i Qq_i + E Ys
+ *                         = E Zs (xa + xb s + sum_i xc_i e^{-s/theta_i}).
+ * (Zs > 0 on a nonempty set: C_SS is positive definite.) The expansion at ta into R->xa, xb, xc;
+ * under displacement control xa = delta0(ta), xb its rate, xc = 0. */
+static void expand(const rrun *R, double ta, double *xa, double *xb, double *xc) {
+  const dproblem *pb = R->pb;
+  size_t m = R->m;
+  if (!R->fc) {
+    double r = R->dpres ? -pb->V : dproblem_rate(pb, R->piece);
+    *xa = R->dpres ? R->d_hold - pb->V * (ta - pb->t_hold) : dproblem_value(pb, R->piece, ta);
+    *xb = r;
+    for (size_t i = 0; i < m; i++) xc[i] = 0;
+    return;
+  }
+  double r = dproblem_rate(pb, R->piece), QA = dproblem_value(pb, R->piece, R->tA);
+  double Qa = dproblem_value(pb, R->piece, ta), EZ = pb->E * R->Zs;
+  double a = pb->rho * Qa + pb->E * R->Ys, b = pb->rho * r;
+  for (size_t i = 0; i < m; i++) {
+    double th = pb->theta[i], x = (ta - R->tA) / th, eA = exp(-x);
+    /* U_i(ta) from the anchor: the decay of UA_i plus the response to QA + r (t - tA) */
+    double U = R->UA[i] * eA - QA * expm1(-x) + r * th * x * x * phi2(-x);
+    double ee = exp(-(ta - R->t_e) / th);
+    a += pb->h[i] * (Qa - r * th);
+    b += pb->h[i] * r;
+    xc[i] = (pb->h[i] * (U - Qa + r * th) - ee * R->Qq[i]) / EZ;
+  }
+  *xa = a / EZ;
+  *xb = b / EZ;
+}
+
+/* delta0 at t (force control: of the basis set, from its anchor; NaN on the empty set) */
+static double delta_at(const rrun *R, double t) {
+  if (R->fc && !(R->Zs > 0)) return NAN;
+  double a, b, c[64];
+  expand(R, t, &a, &b, c);
+  for (size_t i = 0; i < R->m; i++) a += c[i];
+  return a;
+}
+
 
 /* e^{-s/theta_i} into R->ex. */
 static void decays(rrun *R, double t) {
@@ -139,18 +201,6 @@ static void forces(rrun *R, double t, const double *y, double *P) {
 }
 
 /* ---- the exact propagation of the pillars ---------------------------------------------------- */
-
-/* expm1(x)/x and (expm1(x) - x)/x^2, accurate at small |x| */
-static double phi1(double x) { return x == 0 ? 1 : expm1(x) / x; }
-static double phi2(double x) {
-  if (fabs(x) > 0.1) return (expm1(x) - x) / (x * x);
-  double s = 0, term = 0.5; /* sum x^p / (p + 2)! */
-  for (int p = 0; p < 14; p++) {
-    s += term;
-    term *= x / (p + 3);
-  }
-  return s;
-}
 
 /* The symmetric form of A, its eigenvectors (GSL), V and Vi = V^{-1}, bb = Vi b. */
 static int modes(rrun *R) {
@@ -248,9 +298,11 @@ static void mem_weights(rrun *R, double s) {
 /* The forcing of attached pillar j from time ta: alpha, beta, c_i into coef (decays() at ta). */
 static void forcing(const rrun *R, size_t j, double ta, double *coef) {
   const dproblem *pb = R->pb;
-  coef[0] = pb->E * (delta_at(R, ta) * R->Wz[j] - R->Wy[j]);
-  coef[1] = pb->E * dproblem_rate(pb, R->piece) * R->Wz[j];
-  for (size_t i = 0; i < R->m; i++) coef[2 + i] = R->Wq[i * R->n + j] * R->ex[i];
+  (void)ta; /* expand(R, ta) called */
+  coef[0] = pb->E * (R->xa * R->Wz[j] - R->Wy[j]);
+  coef[1] = pb->E * R->xb * R->Wz[j];
+  for (size_t i = 0; i < R->m; i++)
+    coef[2 + i] = R->Wq[i * R->n + j] * R->ex[i] + pb->E * R->xc[i] * R->Wz[j];
 }
 
 /* u of pillar j at ta + s into uo from u at ta (stride n), its force returned. */
@@ -351,6 +403,7 @@ static void advance(rrun *R, double ta, const double *ya, double s, double *yb, 
   size_t n = R->n, m = R->m;
   double ed[64], uo[64];
   for (size_t i = 0; i < m; i++) ed[i] = exp(-s / pb->theta[i]);
+  expand(R, ta, &R->xa, &R->xb, R->xc);
   decays(R, ta);
   R->advances++;
   for (size_t j = j0; j < j1; j++) {
@@ -469,9 +522,15 @@ static void root_values(rrun *R, double t, const double *y, double *g) {
     g[o] = -1;
     return;
   }
-  /* dQ/dt = sum_S P_j', rho P_j' = W_j' - sum_i h_i (P_j - u_ij)/theta_i */
-  double rate = dproblem_rate(pb, R->piece), dq = 0, dqa = 0;
   size_t ns = 0;
+  if (R->fc) { /* Q(t) prescribed: dQ/dt is the piece's rate */
+    for (size_t j = 0; j < n; j++) ns += R->att[j];
+    g[o] = dproblem_rate(pb, R->piece) * pb->t_s / (pb->P_s * (double)(ns ? ns : 1));
+    R->qnoise = 0;
+    return;
+  }
+  /* dQ/dt = sum_S P_j', rho P_j' = W_j' - sum_i h_i (P_j - u_ij)/theta_i */
+  double rate = R->dpres ? -pb->V : dproblem_rate(pb, R->piece), dq = 0, dqa = 0;
   for (size_t j = 0; j < n; j++) {
     if (!R->att[j]) continue;
     ns++;
@@ -494,6 +553,19 @@ static void root_values(rrun *R, double t, const double *y, double *g) {
 }
 
 /* ---- the basis and the consistent forces ----------------------------------------------------- */
+
+/* The anchor of delta0's closed form under force control at t: U_i = sum_S u_ij (S the basis
+ * set), from the state y at t. */
+static void reanchor(rrun *R, double t, const double *y) {
+  size_t n = R->n;
+  R->tA = t;
+  for (size_t i = 0; i < R->m; i++) {
+    double U = 0;
+    for (size_t j = 0; j < n; j++)
+      if (R->batt[j]) U += y[i * n + j];
+    R->UA[i] = U;
+  }
+}
 
 /* The basis of the current set R->att at t from the state y (u at t; the free u exact). */
 static int build_basis(rrun *R, double t, const double *y) {
@@ -536,6 +608,15 @@ static int build_basis(rrun *R, double t, const double *y) {
   R->t_e = t;
   R->have_basis = 1;
   R->set_changes++;
+  R->Zs = R->Ys = 0;
+  for (size_t i = 0; i < m; i++) R->Qq[i] = 0;
+  for (size_t j = 0; j < n; j++) {
+    if (!R->att[j]) continue;
+    R->Zs += R->Wz[j];
+    R->Ys += R->Wy[j];
+    for (size_t i = 0; i < m; i++) R->Qq[i] += R->Wq[i * n + j];
+  }
+  reanchor(R, t, y);
   return SETAE_OK;
 }
 
@@ -553,17 +634,21 @@ static void free_decay(rrun *R, double t, double *y) {
       if (!R->batt[j]) y[i * n + j] = R->u0[i * n + j] * R->ex[i];
 }
 
-/* The forces P on the current set at t (and the tips of all pillars into R->W): from the basis
- * when the set is the basis set, else by one solve (an avalanche round). */
+/* The forces P on the current set at t (and the tips of all pillars into R->W; delta0 into
+ * R->dcur): from the basis when the set is the basis set, else by one solve (an avalanche round;
+ * two under force control). */
 static int consistent(rrun *R, double t, const double *y) {
   const dproblem *pb = R->pb;
   size_t n = R->n, m = R->m;
-  double delta = delta_at(R, t);
   if (same_set(R)) {
+    double delta = delta_at(R, t);
+    R->dcur = delta;
     forces(R, t, y, R->P);
+    decays(R, t);
     for (size_t j = 0; j < n; j++) R->W[j] = tip_of(R, j, delta);
     return SETAE_OK;
   }
+  double delta = R->fc ? 0.0 : delta_at(R, t);
   dlinsys *ls = &R->ls;
   R->rounds++;
   int st = dls_set_active(ls, R->att);
@@ -577,7 +662,25 @@ static int consistent(rrun *R, double t, const double *y) {
   if (st == SETAE_OK) st = dls_product(ls, R->t1, R->t2);
   for (size_t j = 0; j < n; j++)
     R->t2[j] = R->att[j] ? pb->E * (delta - pb->f[j]) - R->t2[j] : 0;
-  if (R->have_basis && !R->cold) {
+  if (R->fc) {
+    /* force control: W_S = X0 + E delta0 C_SS^{-1} 1_S, delta0 from sum_S P_j = Q(t) (two
+     * solves, as the IDA engine's set_forces; from 0) */
+    if (st == SETAE_OK) st = dls_solve(ls, R->t2, R->P);
+    for (size_t j = 0; j < n; j++) R->t2[j] = R->att[j] ? 1.0 : 0.0;
+    if (st == SETAE_OK) st = dls_solve(ls, R->t2, R->Zr);
+    if (st == SETAE_OK) {
+      double s0 = 0, s1 = 0, hu = 0;
+      for (size_t j = 0; j < n; j++) {
+        if (!R->att[j]) continue;
+        s0 += R->P[j];
+        s1 += R->Zr[j];
+        for (size_t i = 0; i < m; i++) hu += pb->h[i] * y[i * n + j];
+      }
+      delta = (pb->rho * dproblem_value(pb, R->piece, t) + hu - s0) / (pb->E * s1);
+      for (size_t j = 0; j < n; j++)
+        if (R->att[j]) R->P[j] += pb->E * delta * R->Zr[j];
+    }
+  } else if (R->have_basis && !R->cold) {
     /* the guess: the previous round's W where the pillar stayed attached, else W of the basis */
     decays(R, t);
     for (size_t j = 0; j < n; j++)
@@ -590,6 +693,7 @@ static int consistent(rrun *R, double t, const double *y) {
              ls->ns, t, ls->msg[0] ? ls->msg : setae_strerror(st));
     return st;
   }
+  R->dcur = delta;
   for (size_t j = 0; j < n; j++) {
     if (R->att[j]) R->t1[j] = R->P[j];
   }
@@ -621,7 +725,7 @@ static void row_values(rrun *R, double t, const double *y, double *delta, double
                        size_t *natt) {
   forces(R, t, y, R->t1);
   dres_row_stats(R->pb, R->t1, R->att, Q, a, natt);
-  *delta = delta_at(R, t);
+  *delta = R->fc && *natt == 0 ? NAN : delta_at(R, t); /* as the IDA engine's rows */
 }
 
 static int emit_row(rrun *R, double t, const double *y, int is_event) {
@@ -636,6 +740,7 @@ static int emit_row(rrun *R, double t, const double *y, int is_event) {
 static int emit_pillars(rrun *R, double t, const double *y) {
   forces(R, t, y, R->t1);
   double delta = delta_at(R, t);
+  if (isnan(delta)) delta = 0; /* force control, no pillar attached: the tips do not depend on it */
   for (size_t j = 0; j < R->n; j++) R->t2[j] = tip_of(R, j, delta);
   return dres_pillars(R->res, R->pb, t, R->t1, R->t2, R->state);
 }
@@ -667,6 +772,34 @@ static void detach(rrun *R, double *y, size_t j) {
   R->P[j] = 0;
   if (R->schap)
     for (size_t i = 0; i < R->m; i++) y[R->off_v + i * R->n + j] = 0;
+}
+
+/* Under force control with no pillar attached: the free tips C [0; W_F] / E into R->W. */
+static int free_tips(rrun *R, const double *y) {
+  const dproblem *pb = R->pb;
+  size_t n = R->n;
+  int st = dls_set_active(&R->ls, R->att);
+  for (size_t j = 0; j < n; j++) {
+    double s = 0;
+    for (size_t i = 0; i < R->m; i++) s += pb->h[i] * y[i * n + j];
+    R->t1[j] = s;
+  }
+  if (st == SETAE_OK) st = dls_product(&R->ls, R->t1, R->W);
+  if (st != SETAE_OK) return st;
+  for (size_t j = 0; j < n; j++) R->W[j] /= pb->E;
+  return SETAE_OK;
+}
+
+/* The punch comes down onto the highest tip(s): delta0 = min_j (f_j + w_j) (the IDA engine's
+ * attach_nearest). */
+static void attach_nearest(rrun *R, double *y) {
+  const dproblem *pb = R->pb;
+  double best = INFINITY;
+  for (size_t j = 0; j < R->n; j++) best = fmin(best, pb->f[j] + R->W[j]);
+  for (size_t j = 0; j < R->n; j++) {
+    double z = pb->f[j] + R->W[j];
+    if (isfinite(z) && z <= best + BAND * pb->d_s) attach(R, y, j);
+  }
 }
 
 static int touch_violated(const rrun *R, size_t j, double delta) {
@@ -711,8 +844,23 @@ static int resolve(rrun *R, double t, double *y, const int *rinfo, int initial) 
                "the avalanche at t = %.17g did not settle after %zu rounds", t, round);
       return SETAE_ERR_SOLVER;
     }
+    if (R->fc) {
+      size_t na = 0;
+      for (size_t j = 0; j < n; j++) na += R->att[j];
+      if (na == 0) { /* force control with no pillar attached (as the IDA engine) */
+        int st = free_tips(R, y);
+        if (st != SETAE_OK) return st;
+        if (dproblem_value(pb, R->piece, t) > 0) { /* the punch comes down on the highest tips */
+          attach_nearest(R, y);
+          continue;
+        }
+        for (size_t j = 0; j < n; j++) R->P[j] = 0;
+        break;
+      }
+    }
     int st = consistent(R, t, y);
     if (st != SETAE_OK) return st;
+    delta = R->dcur;
     size_t viol = 0, last = n;
     int fresh = 1;
     for (size_t j = 0; j < n; j++) {
@@ -770,8 +918,17 @@ static int resolve(rrun *R, double t, double *y, const int *rinfo, int initial) 
     ns += R->att[j];
     Q += R->P[j];
   }
+  size_t ns_before = R->ns_prev;
   dsum_reach(S, pb, R->att);
   dsum_event(S, t, ns, &R->ns_prev, ntouch, ndet, delta, Q);
+  if (ns == 0 && ns_before > 0 && R->fc) {
+    double Qt = dproblem_value(pb, R->piece, t);
+    if (Qt < 0) { /* the remaining pillars could not carry the tensile force: the jump */
+      S->force_jump = 1;
+      S->t_jump = t;
+      S->Q_jump = Qt;
+    }
+  }
   if (R->d->state_hook) { /* the verification hook (tests): the consistent state */
     decays(R, t);
     for (size_t j = 0; j < n; j++) R->t1[j] = tip_of(R, j, delta);
@@ -1002,7 +1159,7 @@ static void free_run(rrun *R) {
   void *ps[] = {R->rinfo, R->state, R->att, R->switched, R->pre_neg, R->nsw, R->batt, R->Wz,
                 R->Wy,    R->Wq,    R->Zt,  R->Yt,       R->Gt,      R->u0,  R->P,    R->W,
                 R->t1,    R->t2,    R->gv,  R->ex,       R->lam,     R->V,   R->Vi,   R->bb,
-                R->pr,    R->prs,   R->qw,  R->qw2, R->Wr, R->wr_att, R->cand, R->y,        R->ym,      R->y1,  R->ys,   R->g0,
+                R->pr,    R->prs,   R->qw,  R->qw2, R->Wr, R->wr_att, R->cand, R->Qq, R->UA, R->xc, R->Zr, R->y,        R->ym,      R->y1,  R->ys,   R->g0,
                 R->gm,    R->g1,    R->coef};
   for (size_t k = 0; k < sizeof ps / sizeof ps[0]; k++) free(ps[k]);
   if (R->ctx) SUNContext_Free(&R->ctx);
@@ -1076,6 +1233,12 @@ static int setup(rrun *R, setae_discrete *d, const double *t_out, size_t n_out) 
   R->cand = setae_calloc(R->nroots, sizeof *R->cand);
   R->wr_att = setae_calloc(n, 1);
   R->coef = setae_calloc(mm + 2, sizeof(double));
+  R->Qq = setae_calloc(mm, sizeof(double));
+  R->UA = setae_calloc(mm, sizeof(double));
+  R->xc = setae_calloc(mm, sizeof(double));
+  R->Zr = setae_calloc(n, sizeof(double));
+  R->fc = pb->control == SETAE_CONTROL_FORCE;
+  if (!R->Qq || !R->UA || !R->xc || !R->Zr) return SETAE_ERR_NOMEM;
   if (!R->rinfo || !R->gv || !R->g0 || !R->gm || !R->g1 || !R->y || !R->ym || !R->y1 || !R->ys ||
       !R->state || !R->att || !R->switched || !R->pre_neg || !R->nsw || !R->batt || !R->Wz ||
       !R->Wy || !R->Wq || !R->Zt || !R->Yt || !R->Gt || !R->u0 || !R->P || !R->W || !R->t1 ||
@@ -1111,9 +1274,14 @@ static int initial(rrun *R) {
   size_t n = R->n;
   R->piece = 0;
   double v0 = dproblem_value(pb, 0, 0), r0 = dproblem_rate(pb, 0);
-  for (size_t j = 0; j < n; j++) {
-    double h = v0 - pb->f[j];
-    if (h > TOL_STRICT * pb->d_s || (fabs(h) <= TOL_STRICT * pb->d_s && r0 > 0)) attach(R, y, j);
+  if (!R->fc) {
+    for (size_t j = 0; j < n; j++) {
+      double h = v0 - pb->f[j];
+      if (h > TOL_STRICT * pb->d_s || (fabs(h) <= TOL_STRICT * pb->d_s && r0 > 0)) attach(R, y, j);
+    }
+  } else if (v0 > 0 || r0 > 0) { /* force control: the punch on the highest tips (IDA's rule) */
+    for (size_t j = 0; j < n; j++)
+      if (pb->f[j] <= pb->f_min + TOL_STRICT * pb->d_s) attach(R, y, j);
   }
   R->initial_phase = 1;
   int st = resolve(R, 0, y, NULL, 1);
@@ -1144,11 +1312,6 @@ static void mark_end_of_loading(rrun *R, double t, const double *y) {
 int dsolve_reduced(setae_discrete *d, const double *t_out, size_t n_out) {
   rrun R;
   memset(&R, 0, sizeof R);
-  if (d->pb.control != SETAE_CONTROL_DISPLACEMENT) {
-    snprintf(d->msg, sizeof d->msg,
-             "the reduced engine runs displacement control only (use --method ida)");
-    return SETAE_ERR_UNSUPPORTED;
-  }
   int st = setup(&R, d, t_out, n_out);
   if (st != SETAE_OK) {
     if (!d->msg[0]) snprintf(d->msg, sizeof d->msg, "out of memory for %zu pillars", d->pb.n);
@@ -1160,7 +1323,8 @@ int dsolve_reduced(setae_discrete *d, const double *t_out, size_t n_out) {
   double t = 0;
   st = initial(&R);
   if (st == SETAE_OK) st = emit_until(&R, 0, R.y);
-  if (st == SETAE_OK) refresh_roots(&R, t);
+  if (st == SETAE_OK && R.fc && R.ls.ns == 0) R.done = 1; /* force control, no contact at 0+ */
+  if (st == SETAE_OK && !R.done) refresh_roots(&R, t);
   while (st == SETAE_OK && !R.done) {
     if (t >= pb->t_run_end) break;
     double tk = next_break(&R, t), tb = fmin(tk, next_output(&R));
@@ -1203,6 +1367,8 @@ int dsolve_reduced(setae_discrete *d, const double *t_out, size_t n_out) {
       if (st == SETAE_OK) st = emit_row(&R, t, y, 1);
       if (st != SETAE_OK) break;
       if (R.ls.ns == 0 && t >= pb->t_unload && pb->shr) R.done = 1;
+      /* force control: the run ends when the contact is lost (the jump, or Q(t) = 0) */
+      if (R.ls.ns == 0 && R.fc) R.done = 1;
       if (R.done) break;
       refresh_roots(&R, t);
     } else if (t == tk) {
@@ -1210,9 +1376,17 @@ int dsolve_reduced(setae_discrete *d, const double *t_out, size_t n_out) {
       if (fabs(t - pb->t_unload) <= 0) mark_end_of_loading(&R, t, y);
       R.events++;
       st = emit_row(&R, t, y, 1);
+      if (R.fc && pb->shr && t >= pb->t_hold) {
+        /* force-controlled step-hold-retract: the retraction at V under displacement control */
+        R.d_hold = delta_at(&R, t);
+        R.fc = 0;
+        R.dpres = 1;
+      }
       R.piece = setae_protocol_segment(pb->prot, t);
+      if (R.fc) reanchor(&R, t, y); /* Q(t)'s new piece: delta0's closed form from here */
       if (st == SETAE_OK) st = resolve(&R, t, y, NULL, 0);
       if (st != SETAE_OK) break;
+      if (R.ls.ns == 0 && R.fc) break; /* force control, contact lost at a knot: the run ends */
       refresh_roots(&R, t);
     }
   }
