@@ -34,7 +34,7 @@
  *                C_SS y = f_S, C_SS q_i = C_SF h_i u_iF (n + 2 solves), then each pillar's own
  *                linear ODE in closed form (one small eigenproblem a run, no product inside
  *                an interval), events by Brent on those closed forms; the avalanche rule as
- *                IDA's. Displacement control only; AUTO's choice there (validation/README).
+ *                IDA's. Displacement and force control (delta0 explicit on a set); AUTO's choice.
  *
  * Units: those of the scene. Forces are compressive positive, displacements positive into the
  * array. */
@@ -51,7 +51,7 @@ extern "C" {
 #endif
 
 typedef enum {
-  SETAE_DISCRETE_AUTO = 0,      /* REDUCED under displacement control, IDA under force control */
+  SETAE_DISCRETE_AUTO = 0,      /* REDUCED (displacement and force control) */
   SETAE_DISCRETE_IDA = 1,
   SETAE_DISCRETE_RECURRENCE = 2,
   SETAE_DISCRETE_REDUCED = 3    /* exact between events (issue 19): the attached-set basis of

@@ -1,5 +1,5 @@
 /* reduced.c: the discrete engine's reduced integrator, exact between events (issue 19;
- * setae/discrete.h, displacement control).
+ * setae/discrete.h, displacement and force control).
  *
  * On an interval with the attached set S fixed, a free pillar's internal variables only decay,
  * u_iF(t) = u_iF(t_e) e^{-s/theta_i} (s = t - t_e), so the constraint of S,
@@ -30,7 +30,14 @@
  * otherwise; a rising sign change is then located by GSL's Brent solver to round-off on that
  * pillar's closed form alone. At an event the avalanche rule re-solves the forces per round (one
  * solve each, engine.c's dav_* helpers), then the basis of the new set is built once. Protocol
- * knots need no solve: the basis holds for any delta0(t). */
+ * knots need no solve: the basis holds for any delta0(t).
+ *
+ * Force control: summed over S, rho Q = E (delta0 Zs - Ys) + sum_i e^{-s/theta_i} Qq_i -
+ * sum_i h_i U_i with U_i = sum_S u_ij, theta_i U_i' = Q - U_i; Q linear on a piece, so U_i and
+ * delta0 are closed forms from an anchor (expand(): delta0 = a + b s + sum_i c_i e^{-s/theta_i}),
+ * and the pillars see the same kind of forcing. An avalanche round solves delta0 from sum_S P = Q
+ * (two solves: C_SS^{-1} 1_S too); the empty set ends the run (the pull-off jump when Q < 0); a
+ * force step-hold-retract retracts under displacement control from t_hold (dpres). */
 #include <float.h>
 #include <gsl/gsl_eigen.h>
 #include <gsl/gsl_errno.h>
