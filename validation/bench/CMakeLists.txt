@@ -71,3 +71,10 @@ find_package(Threads REQUIRED)
 add_executable(setae_throughput throughput.c)
 target_link_libraries(setae_throughput PRIVATE setae Threads::Threads)
 setae_warnings(setae_throughput)
+# Work against accuracy of the reduced engine, IDA and the recurrence (issue 19; a program, not a test):
+#   build/validation/bench/setae_discrete_wp_reduced validation/discrete_wp_reduced.csv 3 1000 3000, then
+#   gnuplot -e "csv='validation/discrete_wp_reduced.csv'; out='validation/fig/discrete_wp_reduced.png'" \
+#     validation/bench/discrete_wp_reduced.gp
+add_executable(setae_discrete_wp_reduced discrete_wp_reduced.c)
+target_link_libraries(setae_discrete_wp_reduced PRIVATE setae_discrete_common m)
+setae_warnings(setae_discrete_wp_reduced)
