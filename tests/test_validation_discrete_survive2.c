@@ -217,7 +217,7 @@ static void check_estimate(void) {
            c.pillars, c.unknowns, c.bytes, c.steps);
     CHECK(fabs(c.pillars - n) <= 1e-12 * n && fabs(c.unknowns - 2 * n) <= 1e-12 * n);
     CHECK(c.bytes > 0 && c.steps > 10 && c.steps < 1e4 && !c.over_work && !c.over_memory);
-    CHECK(c.method == SETAE_DISCRETE_IDA && c.linalg == SETAE_DISCRETE_LINALG_DENSE);
+    CHECK(c.method == SETAE_DISCRETE_REDUCED && c.linalg == SETAE_DISCRETE_LINALG_DENSE); /* AUTO, displacement: the reduced engine, as the run */
     CHECK(setae_discrete_estimate(NULL, &c) == SETAE_ERR_INVALID);
   }
   setae_discrete_free(&d);

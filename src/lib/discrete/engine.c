@@ -147,25 +147,89 @@ void dres_free(dresults *r) {
   memset(r, 0, sizeof *r);
 }
 
-/* The memory of a run on n pillars [bytes] (issue 18; setae_discrete_estimate), per pillar in
- * doubles: IDA's ~20 vectors of its n (m (1 + schapery) + 1) unknowns (6 history arrays, the error
- * weights, predictors, residual and work vectors, and the engine's y, y', tolerances, id), or
- * the reduced engine's ~16 CVODE vectors of its m (1 + schapery) local unknowns plus its 3 m
- * basis arrays, or the recurrence's 4 state copies; then the engine's ~12 work arrays, the
+/* The FFT sizes of the compliance product (toeplitz.c tz_fft_size: the smallest EVEN 2^a 3^b 5^c
+ * >= n, 1 for n = 1) and of the circulant preconditioner (linsys.c good_size: the smallest
+ * 2^a 3^b 5^c >= n), as those files choose them. */
+static double smooth_size(double n, int even) {
+  if (!(n >= 1) || !(n <= 1e15)) return n;
+  for (double m = ceil(n);; m++) {
+    double r = m;
+    while (fmod(r, 2) == 0) r /= 2;
+    while (fmod(r, 3) == 0) r /= 3;
+    while (fmod(r, 5) == 0) r /= 5;
+    if (r == 1 && (!even || fmod(m, 2) == 0 || m == 1)) return m;
+  }
+}
+
+/* The index box of the patch of radius (setae/lattice.h's sites; the same box for a patch around
+ * an off-axis punch): an upper bound of its sides ni x nj. Square: |i|, |j| <= r/s; hexagonal:
+ * |j| <= 2 r/(sqrt(3) s), |i| <= |i + j/2| + |j|/2 <= 2 r/(sqrt(3) s) (at j = -r/(sqrt(3) s)). */
+static void box_sides(setae_lattice type, double spacing, double radius, double *ni, double *nj) {
+  double r = radius / spacing * (1 + 16 * DBL_EPSILON);
+  double h = type == SETAE_LATTICE_SQUARE ? floor(r) : floor(2 * r / sqrt(3.0)) + 1;
+  *ni = *nj = 2 * h + 1;
+}
+
+/* The memory of a run on n pillars [bytes] (issue 18; setae_discrete_estimate, memory_check).
+ * The reduced engine's is counted from its allocations (issue 19), in bytes, for m = nt Prony
+ * terms, n_v = 1 + schap (Schapery's memory doubles the local states and the root functions) and
+ * the index box ni x nj of the patch (table ti x tj = (2 ni - 1)(2 nj - 1)):
+ *   problem.c:  the lattice (i, j, x, y) and f, r: 48 n; the kernel table 8 ti tj; while it is
+ *               set up, also its two copies tl, tt (16 ti tj) and toeplitz.c's box offsets (8 n);
+ *   toeplitz.c: FFT: the site offsets 8 n, the grids xg, yg (8 P Q each) and spec, ghat
+ *               (16 P (Q/2 + 1) each), P x Q = tz_fft_size(ti) x tz_fft_size(tj); dense: C (8 n^2)
+ *               and its copy x (8 n); problem.c's dense C again (8 n^2);
+ *   linsys.c:   the mask (n), idx, ones, work, work2 (32 n); dense: the Cholesky factor (8 n^2);
+ *               FFT: xsave, the vectors x, b (24 n), PCG's 4 vectors r, p, z, Ap (32 n), the
+ *               preconditioner's grid (8 P' Q'), spectrum (16 P' (Q'/2 + 1)) and eigenvalues
+ *               (8 P' (Q'/2 + 1)), P' x Q' = good_size(ni) x good_size(nj);
+ *   reduced.c:  per root function (n n_v + 1: rinfo, gv, g0, gm, g1, cand) 52; per local unknown
+ *               (m n n_v: y, ym, y1, ys) 32; the basis Wq, its tips Gt and u0 (24 m n); Wz, Wy,
+ *               Zt, Yt, P, W, t1, t2, Wr (72 n); 7 masks (7 n);
+ *   engine.c:   the pillar snapshots asked for (48 n bytes each, 96 n with the doubling growth of
+ *               their array; measured 75 n);
+ *   fixed:      2 MB (FFTW's plans, SUNDIALS' context, the heap's slack: measured 1.5 MB at
+ *               N = 5e3).
+ * The peak is the larger of the set-up's (the problem with the table's copies) and the run's (the
+ * problem, the linear algebra and the engine's arrays); measured against the peak RSS in
+ * tests/test_discrete_memory.c. The result rows (O(events)) are not counted.
+ * For IDA (per pillar, in doubles): ~20 vectors of its n (m (1 + schap) + 1) unknowns (6 history
+ * arrays, the error weights, predictors, residual and work vectors, and the engine's y, y',
+ * tolerances, id), or the recurrence's 4 state copies; then the engine's ~12 work arrays, the
  * lattice (4 words), and the FFT grids (~4.5 doubles on a (2 s^-1 box)^2 grid, about 72 per
- * pillar) or, dense, the matrix and its Cholesky factor (2 n doubles per pillar). */
+ * pillar) or, dense, the matrices above (3 n doubles per pillar). */
 static double run_bytes(setae_discrete_method m, setae_discrete_linalg la, double n, double nt,
-                        int schap, int force) {
+                        int schap, int force, double ni, double nj, double npil) {
+  int dense = la != SETAE_DISCRETE_LINALG_FFT;
+  if (m == SETAE_DISCRETE_REDUCED) {
+    double nv = schap ? 2 : 1, ti = 2 * ni - 1, tj = 2 * nj - 1;
+    double prob = 48 * n + 8 * ti * tj, setup = 16 * ti * tj + 8 * n, lin = 33 * n;
+    if (dense) {
+      prob += 16 * n * n + 8 * n;
+      lin += 8 * n * n;
+    } else {
+      double P = smooth_size(ti, 1), Q = smooth_size(tj, 1);
+      double Pp = smooth_size(ni, 0), Qp = smooth_size(nj, 0);
+      prob += 8 * n + 16 * P * Q + 32 * P * (floor(Q / 2) + 1);
+      lin += 56 * n + 8 * Pp * Qp + 24 * Pp * (floor(Qp / 2) + 1);
+    }
+    double eng = 52 * (n * nv + 1) + 32 * nt * n * nv + 24 * nt * n + 79 * n + 96 * n * npil;
+    return 2e6 + prob + fmax(setup, lin + eng);
+  }
   double ps = nt * (schap ? 2 : 1), per;
-  if (m == SETAE_DISCRETE_REDUCED) per = 16 * ps + 3 * nt;
-  else if (m == SETAE_DISCRETE_RECURRENCE) per = 4 * ps;
+  if (m == SETAE_DISCRETE_RECURRENCE) per = 4 * ps;
   else per = 20 * (ps + 1);
-  per += 12 + 4 + (la == SETAE_DISCRETE_LINALG_FFT ? 4.5 * 16 : 2 * n);
+  per += 12 + 4 + (dense ? 3 * n : 4.5 * 16);
   return 8.0 * (n * per + (force ? 20 : 0));
 }
 
-static setae_discrete_method method_of(setae_discrete_method m) {
-  return m == SETAE_DISCRETE_AUTO ? SETAE_DISCRETE_IDA : m;
+/* AUTO as run_once resolves it: the reduced engine under displacement control, IDA under force
+ * control. */
+static setae_discrete_method method_of(setae_discrete_method m, const setae_scene *scene) {
+  if (m != SETAE_DISCRETE_AUTO) return m;
+  return setae_protocol_control(setae_scene_protocol(scene)) == SETAE_CONTROL_DISPLACEMENT
+             ? SETAE_DISCRETE_REDUCED
+             : SETAE_DISCRETE_IDA;
 }
 static setae_discrete_linalg linalg_of(setae_discrete_linalg l, double est) {
   if (l != SETAE_DISCRETE_LINALG_AUTO) return l;
@@ -173,28 +237,41 @@ static setae_discrete_linalg linalg_of(setae_discrete_linalg l, double est) {
                                               : SETAE_DISCRETE_LINALG_DENSE;
 }
 
+/* The run's memory (run_bytes) on the patch of radius with the integrator m (AUTO resolved as
+ * the run resolves it) and the linear algebra la, npil pillar snapshots. */
+static double scene_bytes(const setae_scene *scene, double radius, setae_discrete_method m,
+                          setae_discrete_linalg la, double npil, double *est_out) {
+  setae_discrete_array da;
+  if (setae_scene_discrete(scene, &da) != SETAE_OK) return NAN;
+  double est = setae_lattice_count_estimate(da.array.lattice, da.array.spacing, radius), ni, nj;
+  box_sides(da.array.lattice, da.array.spacing, radius, &ni, &nj);
+  if (est_out) *est_out = est;
+  return run_bytes(method_of(m, scene), linalg_of(la, est), est,
+                   (double)setae_material_nterms(setae_scene_material(scene)),
+                   setae_scene_adhesion(scene) == SETAE_ADHESION_SCHAPERY,
+                   setae_protocol_control(setae_scene_protocol(scene)) == SETAE_CONTROL_FORCE, ni,
+                   nj, npil);
+}
+
 /* Refused when the run's memory (run_bytes) is over the machine's physical memory, before
  * anything is allocated: at create with the default integrator and linear algebra, and again at
- * each pass with those chosen (dense, reduced). */
+ * each pass with those chosen (dense, reduced) and the pillar snapshots asked for. */
 static int memory_check(const setae_scene *scene, double radius, setae_discrete_method m,
-                        setae_discrete_linalg la, char *msg, size_t msglen) {
-  setae_discrete_array da;
-  if (setae_scene_discrete(scene, &da) != SETAE_OK) return SETAE_ERR_INVALID;
-  double est = setae_lattice_count_estimate(da.array.lattice, da.array.spacing, radius);
-  m = method_of(m);
+                        setae_discrete_linalg la, double npil, char *msg, size_t msglen) {
+  double est = NAN, need = scene_bytes(scene, radius, m, la, npil, &est);
+  if (isnan(need)) return SETAE_ERR_INVALID;
   la = linalg_of(la, est);
-  double need = run_bytes(m, la, est, (double)setae_material_nterms(setae_scene_material(scene)),
-                          setae_scene_adhesion(scene) == SETAE_ADHESION_SCHAPERY,
-                          setae_protocol_control(setae_scene_protocol(scene)) ==
-                              SETAE_CONTROL_FORCE);
   long pages = sysconf(_SC_PHYS_PAGES), psize = sysconf(_SC_PAGESIZE);
   double have = pages > 0 && psize > 0 ? (double)pages * (double)psize : INFINITY;
+  const char *lim = getenv("SETAE_DISCRETE_MEMORY_LIMIT"); /* tests: a smaller machine [bytes] */
+  if (lim && atof(lim) > 0) have = fmin(have, atof(lim));
   if (need > have) {
     snprintf(msg, msglen,
-             "the patch of radius %.6g would need about %.3g pillars and %.3g GB%s (this machine "
-             "has %.3g GB): give a smaller [foundation] radius or a larger spacing",
+             "the patch of radius %.6g would need about %.3g pillars and %.3g GB%s%s (this "
+             "machine has %.3g GB): give a smaller [foundation] radius or a larger spacing",
              radius, est, need / 1e9,
              la == SETAE_DISCRETE_LINALG_DENSE ? " with the dense linear algebra" : "",
+             method_of(m, scene) == SETAE_DISCRETE_REDUCED ? " in the reduced engine" : "",
              have / 1e9);
     return SETAE_ERR_INVALID;
   }
@@ -252,7 +329,7 @@ int setae_discrete_create(const setae_scene *scene, setae_discrete **out, char *
     setae_discrete_free(&d);
     return SETAE_ERR_INVALID;
   }
-  st = memory_check(scene, d->radius, d->method, d->linalg, msg, msglen);
+  st = memory_check(scene, d->radius, d->method, d->linalg, 0, msg, msglen);
   if (st != SETAE_OK) {
     setae_discrete_free(&d);
     return st;
@@ -271,14 +348,14 @@ int setae_discrete_estimate(const setae_discrete *d, setae_discrete_cost *c) {
   const setae_protocol *p = setae_scene_protocol(sc);
   double s = da.array.spacing, c0 = NAN;
   double n = setae_lattice_count_estimate(da.array.lattice, s, d->radius);
-  c->method = method_of(d->method);
+  c->method = method_of(d->method, sc);
   c->linalg = linalg_of(d->linalg, n);
   double nt = (double)setae_material_nterms(mat);
   int schap = setae_scene_adhesion(sc) == SETAE_ADHESION_SCHAPERY;
   int force = setae_protocol_control(p) == SETAE_CONTROL_FORCE;
   c->pillars = n;
   c->unknowns = n * (nt * (schap ? 2 : 1) + 1) + (force ? 1 : 0);
-  c->bytes = run_bytes(c->method, c->linalg, n, nt, schap, force);
+  c->bytes = scene_bytes(sc, d->radius, d->method, d->linalg, (double)d->n_pil, NULL);
   double d_s, reach, t_s;
   dproblem_scales(sc, &d_s, &reach, &t_s);
   setae_compliance_c0(&da.array, &c0);
@@ -460,7 +537,7 @@ static int run_once(setae_discrete *d, const double *t_out, size_t n_out) {
     la = est > SETAE_DISCRETE_DENSE_CROSSOVER ? SETAE_DISCRETE_LINALG_FFT
                                               : SETAE_DISCRETE_LINALG_DENSE;
   double merge_tol = d->no_merge ? 0.0 : 0.1 * d->rtol;
-  int st = memory_check(d->scene, d->radius, m, la, d->msg, sizeof d->msg);
+  int st = memory_check(d->scene, d->radius, m, la, (double)d->n_pil, d->msg, sizeof d->msg);
   if (st != SETAE_OK) return st;
   st = dproblem_init(&d->pb, d->scene, d->radius, la, merge_tol, d->radius_auto, d->msg,
                      sizeof d->msg);
