@@ -162,7 +162,7 @@ static double estimate_of(double n, setae_control ctl, setae_discrete_method m, 
 /* 1. estimate against the measured peak */
 static void check_against_rss(void) {
   const double ns[2] = {2e4, 8e4};
-  for (int k = 0; k < 2; k++) {
+  for (int k = 0; k < (UNDER_ASAN ? 1 : 2); k++) { /* ASan: the small one (no ratio checked) */
     double r[4];
     char msg[400];
     size_t npil = k == 1 ? 2 : 0;
