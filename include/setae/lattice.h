@@ -103,6 +103,21 @@ void setae_lattice_free(setae_lattice_sites **L);
 int setae_lattice_create_around(setae_lattice type, double spacing, double radius, double xc,
                                 double yc, setae_lattice_sites **out);
 
+/* A rectangular sample of nx x ny sites (issue 20, [foundation] patch = rectangle): ny rows of nx
+ * sites. Square: rows and columns aligned, the sites (k - (nx-1)/2, t - (ny-1)/2) s,
+ * k < nx, t < ny. Hexagonal: rows t at y = (t - (ny-1)/2) s sqrt(3)/2, the odd rows (odd index j)
+ * shifted by s/2 along x, as a lab array of rows; the x positions then have their centroid at 0.
+ * The positions are the lattice's own moved by one constant vector so that the centroid of the
+ * sites is the origin (for an even count no site sits at the origin); the index pairs (i, j) are
+ * those of the lattice (x = (i + j/2) s on the hexagonal one, up to that vector), so the
+ * compliance of two sites is that of their index difference and the FFT product runs on the index
+ * box (on the square lattice exactly the rectangle; on the hexagonal one a parallelogram's box of
+ * (nx + ny/2) x ny). setae_lattice_radius is the largest |x| of a site (s/2 for a single site). Errors: SETAE_ERR_INVALID
+ * for a NULL out, an unknown type, spacing not finite and > 0, nx or ny < 1 or nx ny >
+ * SETAE_LATTICE_N_MAX; SETAE_ERR_NOMEM. */
+int setae_lattice_create_rect(setae_lattice type, double spacing, long nx, long ny,
+                              setae_lattice_sites **out);
+
 setae_lattice setae_lattice_type(const setae_lattice_sites *L);
 double setae_lattice_spacing(const setae_lattice_sites *L);
 double setae_lattice_radius(const setae_lattice_sites *L);
@@ -125,7 +140,8 @@ int setae_lattice_site(const setae_lattice_sites *L, size_t k, long *i, long *j,
 
 /* The index bounding box of the sites: imin <= i <= imax, jmin <= j <= jmax for every site (and
  * each bound is reached). imin = -imax and jmin = -jmax by the symmetry of the patch (the patch of
- * setae_lattice_create_around: those moved by its centre's index pair). */
+ * setae_lattice_create_around: those moved by its centre's index pair; a rectangle's are not
+ * symmetric in general). */
 void setae_lattice_bounds(const setae_lattice_sites *L, long *imin, long *imax, long *jmin,
                           long *jmax);
 

@@ -167,6 +167,18 @@ int setae_scene_set_punch(setae_scene *s, const setae_punch *p);
 /* The discrete array: array as for setae_scene_set_fibrillar (spacing > 2b), backing.type known,
  * H > 0 in the scale range for a layer, radius NaN or > 0 in the scale range. */
 int setae_scene_set_discrete(setae_scene *s, const setae_discrete_array *d);
+/* The patch of a discrete array (issue 20): the disc |x| <= radius of setae_discrete_array, or a
+ * rectangular sample of nx x ny pillars centred on the origin (setae/lattice.h,
+ * setae_lattice_create_rect), the finite array of an experiment. set after
+ * setae_scene_set_discrete (which makes the patch a disc again): nx, ny >= 1, nx ny <= 2e7
+ * (SETAE_LATTICE_N_MAX); SETAE_ERR_STATE unless the foundation is discrete, SETAE_ERR_INVALID
+ * otherwise. For a rectangle, setae_scene_discrete gives radius = sqrt(nx ny A_e / pi), the disc
+ * of the same area (so the engine's count estimate pi radius^2 / A_e is nx ny).
+ * setae_scene_rectangle: SETAE_OK and the counts for a rectangle, SETAE_ERR_STATE for a disc (or
+ * no discrete foundation), SETAE_ERR_INVALID for NULL. */
+int setae_scene_set_rectangle(setae_scene *s, long nx, long ny);
+int setae_scene_rectangle(const setae_scene *s, long *nx, long *ny);
+
 int setae_scene_set_protocol(setae_scene *s, const setae_protocol *p);
 int setae_scene_set_adhesion_none(setae_scene *s);
 int setae_scene_set_adhesion_slp(setae_scene *s, double dl_max);      /* dl_max >= 0 [length] */

@@ -2,6 +2,7 @@
 #include "setae/lattice.h"
 
 #include <float.h>
+#include <limits.h>
 #include <gsl/gsl_math.h>
 #include <math.h>
 #include <stdlib.h>
@@ -133,6 +134,65 @@ int setae_lattice_create(setae_lattice type, double spacing, double radius,
       if (j > L->jmax) L->jmax = j;
     }
   }
+  *out = L;
+  return SETAE_OK;
+}
+
+/* A rectangle of nx x ny sites (setae/lattice.h): rows t = 0..ny-1 of nx sites each; square rows
+ * are aligned, hexagonal rows alternate by half a spacing (the odd rows shifted by +s/2). The
+ * index pairs are (il + k - floor(j/2) [hexagonal], j = jl + t) with il, jl the lower halves, and
+ * the positions are those of the lattice moved by the constant that puts the sites' centroid at
+ * the origin (only index differences enter the compliance). */
+int setae_lattice_create_rect(setae_lattice type, double spacing, long nx, long ny,
+                              setae_lattice_sites **out) {
+  if (!out || !type_known(type) || !isfinite(spacing) || !(spacing > 0) || nx < 1 || ny < 1 ||
+      nx > SETAE_LATTICE_N_MAX || ny > SETAE_LATTICE_N_MAX ||
+      (double)nx * (double)ny > (double)SETAE_LATTICE_N_MAX)
+    return SETAE_ERR_INVALID;
+  size_t n = (size_t)nx * (size_t)ny;
+  setae_lattice_sites *L = setae_calloc(1, sizeof *L);
+  if (!L) return SETAE_ERR_NOMEM;
+  L->i = setae_malloc(n * sizeof *L->i);
+  L->j = setae_malloc(n * sizeof *L->j);
+  L->x = setae_malloc(n * sizeof *L->x);
+  L->y = setae_malloc(n * sizeof *L->y);
+  if (!L->i || !L->j || !L->x || !L->y) {
+    setae_lattice_free(&L);
+    return SETAE_ERR_NOMEM;
+  }
+  L->type = type;
+  L->spacing = spacing;
+  L->n = n;
+  int hex = type == SETAE_LATTICE_HEXAGONAL;
+  double dy = hex ? SQRT3_2 * spacing : spacing;
+  long il = -(nx - 1) / 2, jl = -(ny - 1) / 2;
+  /* the centroid in lattice units: x of row t is (il + k + o_t/2), o_t = 1 on odd rows j */
+  long n_odd = 0;
+  for (long t = 0; t < ny; t++) n_odd += ((jl + t) % 2 != 0);
+  double xc = (double)il + 0.5 * (double)(nx - 1) + (hex ? 0.5 * (double)n_odd / (double)ny : 0.0);
+  double yc = (double)jl + 0.5 * (double)(ny - 1);
+  size_t q = 0;
+  double rmax = 0;
+  L->imin = L->jmin = LONG_MAX;
+  L->imax = L->jmax = LONG_MIN;
+  for (long t = 0; t < ny; t++) {
+    long j = jl + t;
+    long odd = j % 2 != 0;
+    long fl = (j - odd) / 2; /* floor(j/2) */
+    for (long k = 0; k < nx; k++, q++) {
+      long i = il + k - (hex ? fl : 0);
+      L->i[q] = i;
+      L->j[q] = j;
+      L->x[q] = ((double)(il + k) + (hex ? 0.5 * (double)odd : 0.0) - xc) * spacing;
+      L->y[q] = ((double)j - yc) * dy;
+      rmax = fmax(rmax, hypot(L->x[q], L->y[q]));
+      if (i < L->imin) L->imin = i;
+      if (i > L->imax) L->imax = i;
+      if (j < L->jmin) L->jmin = j;
+      if (j > L->jmax) L->jmax = j;
+    }
+  }
+  L->radius = rmax > 0 ? rmax : 0.5 * spacing;
   *out = L;
   return SETAE_OK;
 }

@@ -180,12 +180,19 @@ int dproblem_init(dproblem *pb, const setae_scene *scene, double radius,
              pu.x0, pu.y0, SETAE_LATTICE_CENTRE_MAX);
     return SETAE_ERR_INVALID;
   }
-  st = around_punch
+  long rnx = 0, rny = 0;
+  int rect = setae_scene_rectangle(scene, &rnx, &rny) == SETAE_OK; /* issue 20: a finite sample */
+  st = rect ? setae_lattice_create_rect(fa->lattice, fa->spacing, rnx, rny, &pb->L)
+       : around_punch
            ? setae_lattice_create_around(fa->lattice, fa->spacing, radius, pu.x0, pu.y0, &pb->L)
            : setae_lattice_create(fa->lattice, fa->spacing, radius, &pb->L);
   if (st != SETAE_OK) {
-    snprintf(msg, msglen, "the patch of radius %.6g could not be laid out (%s)", radius,
-             setae_strerror(st));
+    if (rect)
+      snprintf(msg, msglen, "the rectangle of %ld x %ld pillars could not be laid out (%s)", rnx,
+               rny, setae_strerror(st));
+    else
+      snprintf(msg, msglen, "the patch of radius %.6g could not be laid out (%s)", radius,
+               setae_strerror(st));
     return st;
   }
   size_t n = setae_lattice_n(pb->L);
@@ -204,7 +211,8 @@ int dproblem_init(dproblem *pb, const setae_scene *scene, double radius,
     double xc = fa->lattice == SETAE_LATTICE_SQUARE ? ic * fa->spacing
                                                     : (ic + 0.5 * jc) * fa->spacing;
     double yc = jc * (fa->lattice == SETAE_LATTICE_SQUARE ? 1.0 : 0.5 * sqrt(3.0)) * fa->spacing;
-    pb->c_off = hypot(xc - pu.x0, yc - pu.y0);
+    pb->c_off = rect ? hypot(pu.x0, pu.y0) /* a rectangle's centroid is the origin */
+                     : hypot(xc - pu.x0, yc - pu.y0);
   }
   for (size_t j = 0; j < n; j++) {
     pb->f[j] = setae_punch_profile(&pu, pb->x[j], pb->y[j]);

@@ -298,10 +298,18 @@ void setae_discrete_summary_visit(const setae_scene *sc, const setae_discrete *d
   kz(f, "n_pillars", S->n_pillars);
   setae_kv(f, "radius", S->radius);
   setae_kl(f, "radius_auto", (long)(S->radius_auto ? 1 : 0));
-  setae_ks(f, "radius_rule", S->radius_auto ? radius_rule : "given ([foundation] radius)");
+  long rnx = 0, rny = 0;
+  int rect = setae_scene_rectangle(sc, &rnx, &rny) == SETAE_OK;
+  setae_ks(f, "radius_rule", S->radius_auto ? radius_rule
+                             : rect ? "a rectangle ([foundation] patch): the disc of its area"
+                                    : "given ([foundation] radius)");
   setae_kv(f, "r_touch_max", S->r_touch_max);
-  /* a given patch whose edge the contact reached: a larger one may change the result */
-  setae_kl(f, "patch_limited", (long)(S->patch_limited ? 1 : 0));
+  /* a given patch whose edge the contact reached: a larger one may change the result (a
+   * rectangle is the whole sample: its edge is the sample's, never a limit of the model) */
+  setae_kl(f, "patch_limited", (long)(S->patch_limited && !rect ? 1 : 0));
+  setae_ks(f, "patch", rect ? "rectangle" : "disc");
+  setae_kl(f, "nx", rect ? rnx : 0);
+  setae_kl(f, "ny", rect ? rny : 0);
   kz(f, "n_contact_max", S->n_contact_max);
   kz(f, "touch_events", S->touch_events);
   kz(f, "detach_events", S->detach_events);

@@ -85,6 +85,8 @@ void sr_build(load_state *st, const scene_values *v, setae_scene **out) {
     rc = v->discrete     ? setae_scene_set_discrete(scene, &v->disc)
          : v->from_c0bar ? setae_scene_set_fibrillar_c0bar(scene, v->fib.E_inf, v->c0bar)
                          : setae_scene_set_fibrillar(scene, &v->fib);
+    if (rc == SETAE_OK && v->discrete && v->rect_nx > 0)
+      rc = setae_scene_set_rectangle(scene, v->rect_nx, v->rect_ny);
     if (rc == SETAE_ERR_INVALID) {
       /* each input is in range, but k_inf = E_inf / c0bar is not (1e60 / 1e-60, ...) */
       sr_fail(st, rc, st->raw[K_E_INF].line,

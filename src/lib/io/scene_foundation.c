@@ -35,6 +35,59 @@ static int read_geometry(load_state *st, scene_values *v, const char *when) {
          sr_scalar_number(st, K_LAMBDA_S, RANGE_SCALE, &v->fib.lambda_s);
 }
 
+/* nx or ny of patch = rectangle: an integer in [1, SETAE_LATTICE_N_MAX] (2e7). */
+static int read_count(load_state *st, int k, long *out) {
+  const char *text = sr_scalar_text(st, k);
+  if (!text) return 0;
+  double x = 0;
+  num_status ns = sr_parse_number(text, &x);
+  if (ns != NUM_OK || !(x >= 1 && x <= 2e7 && x == floor(x))) {
+    sr_fail(st, ns == NUM_OK ? SETAE_ERR_INVALID : SETAE_ERR_PARSE, st->raw[k].line,
+            "[foundation] %s: expected a pillar count, an integer >= 1 and <= 2e7, got '%s'",
+            sr_key_desc[k].name, text);
+    return 0;
+  }
+  *out = (long)x;
+  return 1;
+}
+
+/* patch = disc (the default: the optional radius > 0, NaN: the engine's choice) | rectangle (nx,
+ * ny pillar counts, nx ny <= 2e7; no radius). */
+static int read_patch(load_state *st, scene_values *v) {
+  static const char *const patches[] = {"disc", "rectangle"};
+  static const int rect_keys[] = {K_NX, K_NY};
+  v->rect_nx = v->rect_ny = 0;
+  int pk = 0;
+  if (st->raw[K_PATCH].line) {
+    pk = sr_choice(st, K_PATCH, patches, 2, "'disc' or 'rectangle'");
+    if (pk < 0) return 0;
+  }
+  if (pk == 0) {
+    int k = sr_first_present(st, rect_keys, 2);
+    if (k >= 0) {
+      if (st->raw[K_PATCH].line) return sr_forbid(st, k, K_PATCH);
+      sr_fail(st, SETAE_ERR_PARSE, st->raw[k].line,
+              "[foundation] %s: key used only with patch = rectangle (the patch is a disc)",
+              sr_key_desc[k].name);
+      return 0;
+    }
+    return !st->raw[K_RADIUS].line ||
+           sr_scalar_number(st, K_RADIUS, RANGE_SCALE, &v->disc.radius);
+  }
+  if (!sr_forbid(st, K_RADIUS, K_PATCH) || !sr_require(st, K_NX, " for patch = rectangle") ||
+      !sr_require(st, K_NY, " for patch = rectangle") || !read_count(st, K_NX, &v->rect_nx) ||
+      !read_count(st, K_NY, &v->rect_ny))
+    return 0;
+  if ((double)v->rect_nx * (double)v->rect_ny > 2e7) {
+    sr_fail(st, SETAE_ERR_INVALID, st->raw[K_NY].line,
+            "[foundation] ny: expected nx ny <= 2e7 pillars (the largest patch), got %ld x %ld = "
+            "%.3g",
+            v->rect_nx, v->rect_ny, (double)v->rect_nx * (double)v->rect_ny);
+    return 0;
+  }
+  return 1;
+}
+
 /* type = discrete: the geometry, backing = none | halfspace | layer (H > 0, layer only) and the
  * optional patch radius > 0 (NaN: the engine's choice). k_inf and c0bar are not used. */
 static int read_discrete(load_state *st, scene_values *v) {
@@ -61,7 +114,7 @@ static int read_discrete(load_state *st, scene_values *v) {
   } else if (!sr_forbid(st, K_H, K_BACKING)) {
     return 0;
   }
-  return !st->raw[K_RADIUS].line || sr_scalar_number(st, K_RADIUS, RANGE_SCALE, &v->disc.radius);
+  return read_patch(st, v);
 }
 
 /* [foundation]: type = winkler (k_inf > 0) | fibrillar (E_inf > 0 and either the pillar
@@ -71,8 +124,9 @@ static int read_discrete(load_state *st, scene_values *v) {
 int sr_read_foundation(load_state *st, scene_values *v) {
   static const char *const types[] = {"winkler", "fibrillar", "discrete"};
   static const int fib_keys[] = {K_E_INF,   K_NU,      K_B,        K_L,     K_SPACING,
-                                 K_LATTICE, K_LAMBDA_S, K_C0BAR, K_BACKING, K_H, K_RADIUS};
-  static const int discrete_keys[] = {K_BACKING, K_H, K_RADIUS};
+                                 K_LATTICE, K_LAMBDA_S, K_C0BAR, K_BACKING, K_H, K_RADIUS,
+                                 K_PATCH, K_NX, K_NY};
+  static const int discrete_keys[] = {K_BACKING, K_H, K_RADIUS, K_PATCH, K_NX, K_NY};
   static const int geom_keys[] = {K_NU, K_B, K_L, K_SPACING, K_LATTICE, K_LAMBDA_S};
   const size_t n_geom = sizeof geom_keys / sizeof geom_keys[0];
   if (!sr_section_present(st, SEC_FOUNDATION) || !sr_require(st, K_FTYPE, "")) return 0;

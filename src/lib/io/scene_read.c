@@ -74,6 +74,11 @@ const sr_key_info sr_key_desc[K_COUNT] = {
     [K_N] = {SEC_OUTPUT, "n", 0},
     [K_T_STOP] = {SEC_OUTPUT, "t_stop", 0},
     [K_RTOL] = {SEC_SOLVER, "rtol", 0},
+    [K_PATCH] = {SEC_FOUNDATION, "patch", 0},
+    [K_NX] = {SEC_FOUNDATION, "nx", 0},
+    [K_NY] = {SEC_FOUNDATION, "ny", 0},
+    [K_TILT_X] = {SEC_PUNCH, "tilt_x", 0},
+    [K_TILT_Y] = {SEC_PUNCH, "tilt_y", 0},
 };
 /* See scene_reader.h. Every byte below 0x20 and 0x7F becomes \xNN; the copy stops before a
  * character (or escape) that would not fit. Returns the number of characters written. */

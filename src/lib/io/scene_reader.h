@@ -78,6 +78,11 @@ enum {
   K_N,
   K_T_STOP,
   K_RTOL,
+  K_PATCH,
+  K_NX,
+  K_NY,
+  K_TILT_X,
+  K_TILT_Y,
   K_COUNT
 };
 
@@ -159,6 +164,7 @@ typedef struct {
   double t_stop;
   int has_rtol;
   double rtol;
+  long rect_nx, rect_ny; /* discrete: [foundation] patch = rectangle (0: disc) */
 } scene_values;
 
 /* ---- shared helpers (scene_read.c) -------------------------------------------------------- */

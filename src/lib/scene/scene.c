@@ -122,6 +122,26 @@ int setae_scene_set_discrete(setae_scene *s, const setae_discrete_array *d) {
   s->disc = c;
   s->fib = fd;
   s->k_inf = fd.k_inf;
+  s->rect_nx = s->rect_ny = 0;
+  return SETAE_OK;
+}
+
+int setae_scene_set_rectangle(setae_scene *s, long nx, long ny) {
+  if (!s) return SETAE_ERR_INVALID;
+  if (s->foundation != SETAE_FOUNDATION_DISCRETE) return SETAE_ERR_STATE;
+  if (nx < 1 || ny < 1 || (double)nx * (double)ny > 2e7) return SETAE_ERR_INVALID;
+  s->rect_nx = nx;
+  s->rect_ny = ny;
+  /* the disc of the same area: pi radius^2 / A_e = nx ny */
+  s->disc.radius = sqrt((double)nx * (double)ny * s->fib.A_e / M_PI);
+  return SETAE_OK;
+}
+
+int setae_scene_rectangle(const setae_scene *s, long *nx, long *ny) {
+  if (!s || !nx || !ny) return SETAE_ERR_INVALID;
+  if (s->foundation != SETAE_FOUNDATION_DISCRETE || s->rect_nx < 1) return SETAE_ERR_STATE;
+  *nx = s->rect_nx;
+  *ny = s->rect_ny;
   return SETAE_OK;
 }
 

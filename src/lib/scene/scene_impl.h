@@ -23,6 +23,7 @@ struct setae_scene {
   size_t n_out;
   double t_stop;
   double rtol;
+  long rect_nx, rect_ny; /* discrete: a rectangular patch of nx x ny pillars (0: the disc) */
 };
 
 /* The part of a scene that setae_scene_check_fault blames, so that a reader can point at the key
