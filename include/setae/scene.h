@@ -83,6 +83,13 @@ typedef struct {
   double lambda_s; /* NaN: 2b */
 } setae_fibril_array;
 
+/* lambda_s / b of the two named choices of the pillar's own backing term (issue 20; scene files:
+ * lambda_s = punch | uniform): Sneddon's rigid flat punch, P = 2 E* b delta (the default, 2), and
+ * the mean displacement under a uniform pressure on the disc, mean w = 16 P / (3 pi^2 E* b)
+ * (3 pi^2/16 = 1.85055, Bettscheider et al., JMPS 2021). */
+#define SETAE_LAMBDA_S_PUNCH 2.0
+#define SETAE_LAMBDA_S_UNIFORM 1.8505508252042546 /* 3 pi^2 / 16 */
+
 /* The backing layer of a discrete array (setae/lattice.h gives the kernels):
  *   none      : C_jk = 0 (the paper's Section 4 assumption);
  *   halfspace : C_jk = 1/(pi d_jk), the Boussinesq point load;

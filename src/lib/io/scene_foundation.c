@@ -31,8 +31,31 @@ static int read_geometry(load_state *st, scene_values *v, const char *when) {
   if (lat < 0) return 0;
   v->fib.lattice = lat == 0 ? SETAE_LATTICE_SQUARE : SETAE_LATTICE_HEXAGONAL;
   v->fib.lambda_s = NAN;
-  return !st->raw[K_LAMBDA_S].line ||
-         sr_scalar_number(st, K_LAMBDA_S, RANGE_SCALE, &v->fib.lambda_s);
+  if (!st->raw[K_LAMBDA_S].line) return 1;
+  /* issue 20: the pillar's own backing term by name. lambda_s enters c0 = 1/lambda_f +
+   * 1/lambda_s with delta = c0 P / E_inf*, so lambda_s = P / (E_inf* delta) of a disc of radius b
+   * on the half-space: punch, Sneddon's rigid disc, P = 2 E* b delta (lambda_s = 2b); uniform,
+   * the mean displacement of a uniform pressure P/(pi b^2) on the disc, 16 P/(3 pi^2 E* b)
+   * (lambda_s = 3 pi^2 b/16, Bettscheider et al., JMPS 2021). validation/README.md derives both. */
+  const char *text = sr_scalar_text(st, K_LAMBDA_S);
+  if (!text) return 0;
+  if (strcmp(text, "punch") == 0) {
+    v->fib.lambda_s = SETAE_LAMBDA_S_PUNCH * v->fib.b;
+    return 1;
+  }
+  if (strcmp(text, "uniform") == 0) {
+    v->fib.lambda_s = SETAE_LAMBDA_S_UNIFORM * v->fib.b;
+    return 1;
+  }
+  double x = 0;
+  if (sr_parse_number(text, &x) != NUM_OK) {
+    sr_fail(st, SETAE_ERR_PARSE, st->raw[K_LAMBDA_S].line,
+            "[foundation] lambda_s: expected a length > 0, 'punch' (2b) or 'uniform' "
+            "(3 pi^2 b/16), got '%s'",
+            text);
+    return 0;
+  }
+  return sr_scalar_number(st, K_LAMBDA_S, RANGE_SCALE, &v->fib.lambda_s);
 }
 
 /* nx or ny of patch = rectangle: an integer in [1, SETAE_LATTICE_N_MAX] (2e7). */
