@@ -171,6 +171,18 @@ int setae_scene_set_sphere(setae_scene *s, double R);                 /* R > 0 [
  * used field must be finite and in range (R, radius_p > 0 in the scale range; 0 < half_angle <
  * pi/2; n > 0 and finite; x0, y0 finite, 0 or in the scale range); unused fields are ignored. */
 int setae_scene_set_punch(setae_scene *s, const setae_punch *p);
+/* Misalignment (issue 20): the punch face's slopes tilt_x, tilt_y [dimensionless]. The profile
+ * of every shape gains -(tilt_x (x - x0) + tilt_y (y - y0)): delta0 stays the approach at the punch
+ * centre, and tilt_x > 0 brings the face nearer the pillars at larger x. The pillars are vertical
+ * springs whose tips meet the face: a small-slope model (tan = sin to 0.5 %, the face's normal
+ * within 0.5 % of vertical at |tilt| = 0.1), so |tilt| <= SETAE_PUNCH_TILT_MAX. A pillar whose
+ * f_j is below delta0(0+) is pressed at 0+, as by a step. The discrete foundation only (the
+ * homogenized model refuses a tilt). Default 0, 0; setae_scene_set_punch keeps the tilt.
+ * SETAE_ERR_INVALID for NULL, a tilt not finite or above the bound. */
+#define SETAE_PUNCH_TILT_MAX 0.1
+int setae_scene_set_punch_tilt(setae_scene *s, double tilt_x, double tilt_y);
+int setae_scene_punch_tilt(const setae_scene *s, double *tilt_x, double *tilt_y);
+
 /* The discrete array: array as for setae_scene_set_fibrillar (spacing > 2b), backing.type known,
  * H > 0 in the scale range for a layer, radius NaN or > 0 in the scale range. */
 int setae_scene_set_discrete(setae_scene *s, const setae_discrete_array *d);

@@ -214,8 +214,12 @@ int dproblem_init(dproblem *pb, const setae_scene *scene, double radius,
     pb->c_off = rect ? hypot(pu.x0, pu.y0) /* a rectangle's centroid is the origin */
                      : hypot(xc - pu.x0, yc - pu.y0);
   }
+  double tx = 0, ty = 0;
+  setae_scene_punch_tilt(scene, &tx, &ty); /* issue 20: the face's slopes */
   for (size_t j = 0; j < n; j++) {
     pb->f[j] = setae_punch_profile(&pu, pb->x[j], pb->y[j]);
+    if (isfinite(pb->f[j]) && (tx != 0 || ty != 0))
+      pb->f[j] -= tx * (pb->x[j] - pu.x0) + ty * (pb->y[j] - pu.y0);
     pb->r[j] = hypot(pb->x[j] - pu.x0, pb->y[j] - pu.y0);
     if (pb->f[j] < pb->f_min) pb->f_min = pb->f[j];
   }

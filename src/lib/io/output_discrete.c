@@ -221,6 +221,10 @@ static void print_geometry(const setae_summary_visitor *f, const setae_scene *sc
     setae_kv(f, "punch_n", pu.n);
     setae_kv(f, "x0", pu.x0);
     setae_kv(f, "y0", pu.y0);
+    double tx = 0, ty = 0;
+    setae_scene_punch_tilt(sc, &tx, &ty);
+    setae_kv(f, "tilt_x", tx);
+    setae_kv(f, "tilt_y", ty);
   }
 }
 

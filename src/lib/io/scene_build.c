@@ -44,7 +44,11 @@ static void check_failed(load_state *st, const scene_values *v, int rc, setae_sc
   case SETAE_SCENE_FAULT_PUNCH: k = K_SHAPE; break;
   case SETAE_SCENE_FAULT_PUNCH_SHAPE:
     /* the shape, or the first offset that is not 0 */
-    k = v->punch.shape != SETAE_PUNCH_SPHERE ? K_SHAPE : v->punch.x0 != 0 ? K_X0 : K_Y0;
+    k = v->punch.shape != SETAE_PUNCH_SPHERE ? K_SHAPE
+        : v->punch.x0 != 0                  ? K_X0
+        : v->punch.y0 != 0                  ? K_Y0
+        : v->tilt_x != 0                    ? K_TILT_X
+                                            : K_TILT_Y;
     break;
   case SETAE_SCENE_FAULT_LAW_CONSTANT:
     k = v->force_form ? K_P_C_FORCE : v->kendall || v->gc_form ? K_GC : K_P_C;
@@ -99,6 +103,9 @@ void sr_build(load_state *st, const scene_values *v, setae_scene **out) {
     }
   }
   ok = ok && sr_setter_ok(st, setae_scene_set_punch(scene, &v->punch), K_SHAPE, "rejected");
+  if (ok && (v->tilt_x != 0 || v->tilt_y != 0))
+    ok = sr_setter_ok(st, setae_scene_set_punch_tilt(scene, v->tilt_x, v->tilt_y),
+                      v->tilt_x != 0 ? K_TILT_X : K_TILT_Y, "rejected");
   if (ok) {
     setae_control control = v->force ? SETAE_CONTROL_FORCE : SETAE_CONTROL_DISPLACEMENT;
     rc = v->table ? setae_protocol_create_table(control, v->pt.n, v->pt.v, v->pd.v, &p)

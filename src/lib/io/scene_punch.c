@@ -43,6 +43,24 @@ int sr_read_punch(load_state *st, scene_values *v) {
                                     : &v->punch.n;
     if (!sr_scalar_number(st, k, ranges[s][i], out)) return 0;
   }
-  return (!st->raw[K_X0].line || sr_scalar_number(st, K_X0, RANGE_OFFSET, &v->punch.x0)) &&
-         (!st->raw[K_Y0].line || sr_scalar_number(st, K_Y0, RANGE_OFFSET, &v->punch.y0));
+  if (!((!st->raw[K_X0].line || sr_scalar_number(st, K_X0, RANGE_OFFSET, &v->punch.x0)) &&
+        (!st->raw[K_Y0].line || sr_scalar_number(st, K_Y0, RANGE_OFFSET, &v->punch.y0))))
+    return 0;
+  /* tilt_x, tilt_y (issue 20): the face's slopes, |tilt| <= SETAE_PUNCH_TILT_MAX */
+  static const int tilts[2] = {K_TILT_X, K_TILT_Y};
+  double *outs[2] = {&v->tilt_x, &v->tilt_y};
+  for (int i = 0; i < 2; i++) {
+    *outs[i] = 0;
+    int k = tilts[i];
+    if (!st->raw[k].line) continue;
+    if (!sr_scalar_number(st, k, RANGE_ANY, outs[i])) return 0;
+    if (!(fabs(*outs[i]) <= SETAE_PUNCH_TILT_MAX)) {
+      sr_fail(st, SETAE_ERR_INVALID, st->raw[k].line,
+              "[punch] %s: expected a slope of magnitude <= %g (the small-slope model of a "
+              "vertical pillar under a tilted face), got '%s'",
+              sr_key_desc[k].name, SETAE_PUNCH_TILT_MAX, st->raw[k].seg[0].text);
+      return 0;
+    }
+  }
+  return 1;
 }

@@ -164,6 +164,7 @@ typedef struct {
   double t_stop;
   int has_rtol;
   double rtol;
+  double tilt_x, tilt_y;  /* [punch] tilt (0: aligned) */
   long rect_nx, rect_ny; /* discrete: [foundation] patch = rectangle (0: disc) */
 } scene_values;
 

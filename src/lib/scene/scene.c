@@ -207,6 +207,21 @@ int setae_scene_set_punch(setae_scene *s, const setae_punch *p) {
   return SETAE_OK;
 }
 
+int setae_scene_set_punch_tilt(setae_scene *s, double tilt_x, double tilt_y) {
+  if (!s || !(fabs(tilt_x) <= SETAE_PUNCH_TILT_MAX) || !(fabs(tilt_y) <= SETAE_PUNCH_TILT_MAX))
+    return SETAE_ERR_INVALID;
+  s->tilt_x = tilt_x;
+  s->tilt_y = tilt_y;
+  return SETAE_OK;
+}
+
+int setae_scene_punch_tilt(const setae_scene *s, double *tilt_x, double *tilt_y) {
+  if (!s || !tilt_x || !tilt_y) return SETAE_ERR_INVALID;
+  *tilt_x = s->tilt_x;
+  *tilt_y = s->tilt_y;
+  return SETAE_OK;
+}
+
 int setae_scene_punch(const setae_scene *s, setae_punch *out) {
   if (!s || !out) return SETAE_ERR_INVALID;
   if (!s->has_punch) return SETAE_ERR_STATE;
@@ -383,10 +398,11 @@ static size_t reloading_knot(const setae_protocol *p) {
  * force table, a start at Q >= 0 and delta0(0+) >= 0. NULL when the scene passes. */
 static const char *homogenized_fault(const setae_scene *s, int *st, setae_scene_fault *f,
                                      size_t *at) {
-  if (s->punch.shape != SETAE_PUNCH_SPHERE || s->punch.x0 != 0 || s->punch.y0 != 0) {
+  if (s->punch.shape != SETAE_PUNCH_SPHERE || s->punch.x0 != 0 || s->punch.y0 != 0 ||
+      s->tilt_x != 0 || s->tilt_y != 0) {
     *st = SETAE_ERR_UNSUPPORTED;
     *f = SETAE_SCENE_FAULT_PUNCH_SHAPE;
-    return "the homogenized model needs a sphere at the origin; use [foundation] type = discrete";
+    return "the homogenized model needs a sphere at the origin, not tilted; use [foundation] type = discrete";
   }
   if (!isnan(s->P_c) || !isnan(s->G_k)) {
     *f = SETAE_SCENE_FAULT_LAW_CONSTANT;

@@ -23,6 +23,7 @@ struct setae_scene {
   size_t n_out;
   double t_stop;
   double rtol;
+  double tilt_x, tilt_y; /* the punch face's slopes (0: aligned) */
   long rect_nx, rect_ny; /* discrete: a rectangular patch of nx x ny pillars (0: the disc) */
 };
 
