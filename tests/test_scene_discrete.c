@@ -549,7 +549,7 @@ static const bad_case bad_cases[] = {
     {7, 15, WINKLER "\nH = 1", SETAE_ERR_PARSE, "9: [foundation] H: key not used by type = winkler"},
     {15, 15, "Radius = 40", SETAE_ERR_PARSE,
      "15: [foundation] Radius: unknown key, expected type, k_inf, E_inf, nu, b, l, spacing, "
-     "lattice, lambda_s, c0bar, backing, H or radius"},
+     "lattice, lambda_s, c0bar, backing, H, radius, patch, nx or ny"},
     /* [punch]: shapes, ranges, keys of another shape */
     {17, 17, "shape = ellipsoid", SETAE_ERR_PARSE,
      "17: [punch] shape: expected 'sphere', 'flat', 'cone' or 'power', got 'ellipsoid'"},
@@ -595,7 +595,7 @@ static const bad_case bad_cases[] = {
     {17, 18, "shape = power\nn = 3\nR = 10\nhalf_angle = 1", SETAE_ERR_PARSE,
      "20: [punch] half_angle: key not used by shape = power"},
     {18, 18, "R = 200\nz0 = 1", SETAE_ERR_PARSE,
-     "19: [punch] z0: unknown key, expected shape, R, radius_p, half_angle, n, x0 or y0"},
+     "19: [punch] z0: unknown key, expected shape, R, radius_p, half_angle, n, x0, y0, tilt_x or tilt_y"},
     /* [adhesion] on a discrete foundation: exactly one of p_c, P_c (and Gc for schapery) */
     {24, 24, "P_c = 0.5\np_c = 0.01", SETAE_ERR_PARSE,
      "25: [adhesion] p_c: key not used when P_c is given (line 24)"},

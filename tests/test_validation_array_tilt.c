@@ -192,8 +192,7 @@ int main(void) {
              "t.ini:17: [punch] tilt_y: expected a slope of magnitude <= 0.1");
   check_file(1, "tilt_x = nan\n", SETAE_ERR_PARSE, "t.ini:17: [punch] tilt_x:");
   check_file(0, "tilt_y = 0.01\n", SETAE_ERR_UNSUPPORTED,
-             "t.ini:16: [punch] tilt_y: the homogenized model needs a sphere at the origin, not "
-             "tilted");
+             "t.ini:16: [punch] tilt_y: the homogenized model needs an aligned punch (tilt 0)");
   setae_scene *sc = NULL;
   CHECK(setae_scene_create(&sc) == SETAE_OK);
   CHECK(setae_scene_set_punch_tilt(sc, INFINITY, 0) == SETAE_ERR_INVALID);

@@ -398,11 +398,16 @@ static size_t reloading_knot(const setae_protocol *p) {
  * force table, a start at Q >= 0 and delta0(0+) >= 0. NULL when the scene passes. */
 static const char *homogenized_fault(const setae_scene *s, int *st, setae_scene_fault *f,
                                      size_t *at) {
-  if (s->punch.shape != SETAE_PUNCH_SPHERE || s->punch.x0 != 0 || s->punch.y0 != 0 ||
-      s->tilt_x != 0 || s->tilt_y != 0) {
+  if (s->punch.shape != SETAE_PUNCH_SPHERE || s->punch.x0 != 0 || s->punch.y0 != 0) {
     *st = SETAE_ERR_UNSUPPORTED;
     *f = SETAE_SCENE_FAULT_PUNCH_SHAPE;
-    return "the homogenized model needs a sphere at the origin, not tilted; use [foundation] type = discrete";
+    return "the homogenized model needs a sphere at the origin; use [foundation] type = discrete";
+  }
+  if (s->tilt_x != 0 || s->tilt_y != 0) {
+    *st = SETAE_ERR_UNSUPPORTED;
+    *f = SETAE_SCENE_FAULT_PUNCH_SHAPE;
+    return "the homogenized model needs an aligned punch (tilt 0); use [foundation] type = "
+           "discrete";
   }
   if (!isnan(s->P_c) || !isnan(s->G_k)) {
     *f = SETAE_SCENE_FAULT_LAW_CONSTANT;
