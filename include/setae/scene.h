@@ -83,6 +83,13 @@ typedef struct {
   double lambda_s; /* NaN: 2b */
 } setae_fibril_array;
 
+/* lambda_s / b of the two named choices of the pillar's own backing term (issue 20; scene files:
+ * lambda_s = punch | uniform): Sneddon's rigid flat punch, P = 2 E* b delta (the default, 2), and
+ * the mean displacement under a uniform pressure on the disc, mean w = 16 P / (3 pi^2 E* b)
+ * (3 pi^2/16 = 1.85055, Bettscheider et al., JMPS 2021). */
+#define SETAE_LAMBDA_S_PUNCH 2.0
+#define SETAE_LAMBDA_S_UNIFORM 1.8505508252042546 /* 3 pi^2 / 16 */
+
 /* The backing layer of a discrete array (setae/lattice.h gives the kernels):
  *   none      : C_jk = 0 (the paper's Section 4 assumption);
  *   halfspace : C_jk = 1/(pi d_jk), the Boussinesq point load;
@@ -164,9 +171,33 @@ int setae_scene_set_sphere(setae_scene *s, double R);                 /* R > 0 [
  * used field must be finite and in range (R, radius_p > 0 in the scale range; 0 < half_angle <
  * pi/2; n > 0 and finite; x0, y0 finite, 0 or in the scale range); unused fields are ignored. */
 int setae_scene_set_punch(setae_scene *s, const setae_punch *p);
+/* Misalignment (issue 20): the punch face's slopes tilt_x, tilt_y [dimensionless]. The profile
+ * of every shape gains -(tilt_x (x - x0) + tilt_y (y - y0)): delta0 stays the approach at the punch
+ * centre, and tilt_x > 0 brings the face nearer the pillars at larger x. The pillars are vertical
+ * springs whose tips meet the face: a small-slope model (tan = sin to 0.5 %, the face's normal
+ * within 0.5 % of vertical at |tilt| = 0.1), so |tilt| <= SETAE_PUNCH_TILT_MAX. A pillar whose
+ * f_j is below delta0(0+) is pressed at 0+, as by a step. The discrete foundation only (the
+ * homogenized model refuses a tilt). Default 0, 0; setae_scene_set_punch keeps the tilt.
+ * SETAE_ERR_INVALID for NULL, a tilt not finite or above the bound. */
+#define SETAE_PUNCH_TILT_MAX 0.1
+int setae_scene_set_punch_tilt(setae_scene *s, double tilt_x, double tilt_y);
+int setae_scene_punch_tilt(const setae_scene *s, double *tilt_x, double *tilt_y);
+
 /* The discrete array: array as for setae_scene_set_fibrillar (spacing > 2b), backing.type known,
  * H > 0 in the scale range for a layer, radius NaN or > 0 in the scale range. */
 int setae_scene_set_discrete(setae_scene *s, const setae_discrete_array *d);
+/* The patch of a discrete array (issue 20): the disc |x| <= radius of setae_discrete_array, or a
+ * rectangular sample of nx x ny pillars centred on the origin (setae/lattice.h,
+ * setae_lattice_create_rect), the finite array of an experiment. set after
+ * setae_scene_set_discrete (which makes the patch a disc again): nx, ny >= 1, nx ny <= 2e7
+ * (SETAE_LATTICE_N_MAX); SETAE_ERR_STATE unless the foundation is discrete, SETAE_ERR_INVALID
+ * otherwise. For a rectangle, setae_scene_discrete gives radius = sqrt(nx ny A_e / pi), the disc
+ * of the same area (so the engine's count estimate pi radius^2 / A_e is nx ny).
+ * setae_scene_rectangle: SETAE_OK and the counts for a rectangle, SETAE_ERR_STATE for a disc (or
+ * no discrete foundation), SETAE_ERR_INVALID for NULL. */
+int setae_scene_set_rectangle(setae_scene *s, long nx, long ny);
+int setae_scene_rectangle(const setae_scene *s, long *nx, long *ny);
+
 int setae_scene_set_protocol(setae_scene *s, const setae_protocol *p);
 int setae_scene_set_adhesion_none(setae_scene *s);
 int setae_scene_set_adhesion_slp(setae_scene *s, double dl_max);      /* dl_max >= 0 [length] */

@@ -122,6 +122,26 @@ int setae_scene_set_discrete(setae_scene *s, const setae_discrete_array *d) {
   s->disc = c;
   s->fib = fd;
   s->k_inf = fd.k_inf;
+  s->rect_nx = s->rect_ny = 0;
+  return SETAE_OK;
+}
+
+int setae_scene_set_rectangle(setae_scene *s, long nx, long ny) {
+  if (!s) return SETAE_ERR_INVALID;
+  if (s->foundation != SETAE_FOUNDATION_DISCRETE) return SETAE_ERR_STATE;
+  if (nx < 1 || ny < 1 || (double)nx * (double)ny > 2e7) return SETAE_ERR_INVALID;
+  s->rect_nx = nx;
+  s->rect_ny = ny;
+  /* the disc of the same area: pi radius^2 / A_e = nx ny */
+  s->disc.radius = sqrt((double)nx * (double)ny * s->fib.A_e / M_PI);
+  return SETAE_OK;
+}
+
+int setae_scene_rectangle(const setae_scene *s, long *nx, long *ny) {
+  if (!s || !nx || !ny) return SETAE_ERR_INVALID;
+  if (s->foundation != SETAE_FOUNDATION_DISCRETE || s->rect_nx < 1) return SETAE_ERR_STATE;
+  *nx = s->rect_nx;
+  *ny = s->rect_ny;
   return SETAE_OK;
 }
 
@@ -184,6 +204,21 @@ int setae_scene_set_punch(setae_scene *s, const setae_punch *p) {
   s->punch = c;
   s->has_punch = 1;
   s->R = c.R;
+  return SETAE_OK;
+}
+
+int setae_scene_set_punch_tilt(setae_scene *s, double tilt_x, double tilt_y) {
+  if (!s || !(fabs(tilt_x) <= SETAE_PUNCH_TILT_MAX) || !(fabs(tilt_y) <= SETAE_PUNCH_TILT_MAX))
+    return SETAE_ERR_INVALID;
+  s->tilt_x = tilt_x;
+  s->tilt_y = tilt_y;
+  return SETAE_OK;
+}
+
+int setae_scene_punch_tilt(const setae_scene *s, double *tilt_x, double *tilt_y) {
+  if (!s || !tilt_x || !tilt_y) return SETAE_ERR_INVALID;
+  *tilt_x = s->tilt_x;
+  *tilt_y = s->tilt_y;
   return SETAE_OK;
 }
 
@@ -367,6 +402,12 @@ static const char *homogenized_fault(const setae_scene *s, int *st, setae_scene_
     *st = SETAE_ERR_UNSUPPORTED;
     *f = SETAE_SCENE_FAULT_PUNCH_SHAPE;
     return "the homogenized model needs a sphere at the origin; use [foundation] type = discrete";
+  }
+  if (s->tilt_x != 0 || s->tilt_y != 0) {
+    *st = SETAE_ERR_UNSUPPORTED;
+    *f = SETAE_SCENE_FAULT_PUNCH_SHAPE;
+    return "the homogenized model needs an aligned punch (tilt 0); use [foundation] type = "
+           "discrete";
   }
   if (!isnan(s->P_c) || !isnan(s->G_k)) {
     *f = SETAE_SCENE_FAULT_LAW_CONSTANT;
