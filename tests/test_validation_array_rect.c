@@ -191,6 +191,7 @@ static void check_plate(setae_lattice lat, long nx, long ny) {
     const setae_discrete_summary *Sm = setae_discrete_get_summary(d);
     CHECK(Sm->n_pillars == (size_t)(nx * ny));
     CHECK(Sm->n_contact_max == (size_t)(nx * ny));
+    CHECK(!Sm->patch_limited); /* the plate covers the whole sample: its edge, not a patch's */
     const setae_discrete_row *rw = setae_discrete_rows(d);
     size_t nr = setae_discrete_nrows(d);
     double N = (double)(nx * ny);

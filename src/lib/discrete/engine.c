@@ -452,7 +452,11 @@ static int run_once(setae_discrete *d, const double *t_out, size_t n_out) {
   d->res.S.radius_auto = d->radius_auto;
   d->res.S.n_pillars = d->pb.n;
   /* distances from the patch centre: at most r_touch_max + c_off (the punch is c_off from it) */
-  d->res.S.patch_limited = d->res.S.r_touch_max + d->pb.c_off > d->radius - da.array.spacing;
+  /* a rectangle is the whole sample (issue 20): its edge is the array's, not a patch's */
+  long rnx = 0, rny = 0;
+  int rect = setae_scene_rectangle(d->scene, &rnx, &rny) == SETAE_OK;
+  d->res.S.patch_limited =
+      !rect && d->res.S.r_touch_max + d->pb.c_off > d->radius - da.array.spacing;
   d->res.S.t_cap = d->pb.t_cap;
   d->res.S.capped = st == SETAE_OK && !d->res.S.detached && isfinite(d->pb.t_cap) &&
                     d->res.S.t_last >= d->pb.t_cap;
