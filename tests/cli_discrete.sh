@@ -99,6 +99,16 @@ awk -v a="$dt20" -v b="$(val dt)" 'BEGIN { r = a / b; exit !(r > 3.999999 && r <
 out=$("$SETAE" run "$SCENE" --out "$T/rec.csv" --method ida 2>/dev/null) || fail "ida run"
 [ -n "$(val rtol)" ] && [ -z "$(val steps_per_scale)" ] && [ -z "$(val dt)" ] ||
   fail "ida run: rtol = '$(val rtol)', steps_per_scale = '$(val steps_per_scale)'"
+# --fft-threads 2 on the FFT path: the same events and the pull-off to the solves' accuracy
+o1=$("$SETAE" run "$SCENE" --out "$T/f1.csv" --linalg fft 2>/dev/null) || fail "fft run, 1 thread"
+o2=$("$SETAE" run "$SCENE" --out "$T/f2.csv" --linalg fft --fft-threads 2 2>/dev/null) ||
+  fail "fft run, --fft-threads 2"
+k1=$(printf '%s\n' "$o1" | sed -n 's/^Q_pulloff = //p'); k2=$(printf '%s\n' "$o2" | sed -n 's/^Q_pulloff = //p')
+e1=$(printf '%s\n' "$o1" | sed -n 's/^detach_events = //p'); e2=$(printf '%s\n' "$o2" | sed -n 's/^detach_events = //p')
+awk -v a="$k1" -v b="$k2" 'BEGIN { d = a - b; if (d < 0) d = -d; m = a < 0 ? -a : a;
+  exit !(a != "" && d <= 1e-9 * m) }' || fail "--fft-threads 2: Q_pulloff $k2 against $k1"
+[ -n "$e1" ] && [ "$e1" = "$e2" ] || fail "--fft-threads 2: detach_events $e2 against $e1"
+rm -f "$T/f1.csv" "$T/f2.csv"
 # the default history name: the scene's base name .csv in the current directory
 (cd "$T" && "$SETAE" run "$SCENE" >/dev/null 2>&1) && [ -s "$T/scene_discrete_slp.csv" ] ||
   fail "default CSV name"
@@ -138,6 +148,14 @@ refused "steps-per-scale value" "--steps-per-scale: expected one number in \[1, 
   "$SCENE" --method recurrence --steps-per-scale 0.5
 refused "steps-per-scale missing" "--steps-per-scale needs a value" "$SCENE" --method recurrence \
   --steps-per-scale
+refused "fft-threads value" "--fft-threads: expected a whole number from 1 to 64, got '2.5'" \
+  "$SCENE" --fft-threads 2.5
+refused "fft-threads range" "--fft-threads: expected a whole number from 1 to 64, got '65'" \
+  "$SCENE" --fft-threads 65
+refused "fft-threads missing" "--fft-threads: expected a whole number from 1 to 64, got '' (no value)" \
+  "$SCENE" --fft-threads
+refused "fft-threads on homogenized" "--fft-threads applies to discrete scenes only" \
+  "$SRC/models/winkler_slp.ini" --fft-threads 2
 refused "linalg value" "--linalg: expected 'dense', 'fft' or 'auto', got 'sparse'" "$SCENE" --linalg sparse
 refused "pressure on discrete" "--pressure-at applies to the homogenized engine only.*discrete" \
   "$SCENE" --pressure-at 1 --pressure-out "$T/pr.csv"

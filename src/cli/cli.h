@@ -57,6 +57,7 @@ typedef struct {
   setae_discrete_linalg linalg;
   double steps_per_scale;  /* the recurrence's step, or NaN: the engine's default */
   int json;                /* --format json: the summary as one JSON object */
+  int fft_threads;         /* --fft-threads: FFTW's threads (0: the default, one) */
 } cli_discrete_opts;
 
 /* For 'setae run --format json': a new JSON object (setae_json_free) holding the text keys

@@ -72,7 +72,7 @@ static const char *usage_run =
     "                 [--pressure-at T1,T2,... --pressure-out CSV [--pressure-points N]]\n"
     "                 [--method ida|recurrence|reduced|auto] [--linalg dense|fft|auto]\n"
     "                 [--pillars-at T1,T2,... --pillars-out CSV] [--format text|json]\n"
-    "                 [--steps-per-scale K]\n"
+    "                 [--steps-per-scale K] [--fft-threads K]\n"
     "\n"
     "Solves the scene file FILE (INI format, see README.md) and prints the summary as\n"
     "'key = value' lines on stdout (or one JSON object: --format json). The time history\n"
@@ -101,6 +101,8 @@ static const char *usage_run =
     "  --steps-per-scale K       --method recurrence only: its fixed step dt = t_s/K (t_s the\n"
     "                            shortest time scale; default 20, K in [1, 1e9]); its error is\n"
     "                            second order in dt, and --rtol does not apply to it\n"
+    "  --fft-threads K           threads of the FFT products (1 to 64, default 1; FFTW still\n"
+    "                            picks one where that is faster; see README, Speed)\n"
     "  --pillars-at T1,T2,...    times >= 0, non-decreasing, at which to write every pillar\n"
     "  --pillars-out CSV         where to write them (columns t,x,y,P,delta,state); where\n"
     "                            gnuplot is installed, a map of the pillar forces P goes\n"
@@ -318,6 +320,7 @@ typedef struct {
   const char *pressure_out, *pillars_out;
   double rtol;                    /* NaN: the scene's */
   double steps_per_scale;         /* NaN: the engine's default */
+  int fft_threads;                /* --fft-threads, 0: not given */
   double *pressure_t, *pillar_t;  /* owned (run_args_free) */
   size_t npressure_t, npillar_t;
   long pressure_points;
@@ -391,6 +394,18 @@ static int parse_run_args(int argc, char **argv, run_args *a) {
     } else if (!strcmp(o, "--method")) {
       k = parse_choice(o, val, methods, 4, "'ida', 'recurrence', 'reduced' or 'auto'");
       if (!(bad = k < 0)) a->method = method_ids[k];
+      if (!a->discrete_only) a->discrete_only = o;
+      i++;
+    } else if (!strcmp(o, "--fft-threads")) {
+      double v = 0;
+      int ns = val ? cli_number(val, &v) : SETAE_NUMBER_OK;
+      if (!val || ns != SETAE_NUMBER_OK || !(v >= 1 && v <= 64) || v != floor(v)) {
+        fprintf(stderr, "setae run: --fft-threads: expected a whole number from 1 to 64, got "
+                        "'%s'%s\n", val ? ESC(b, val) : "", val ? number_why(ns) : " (no value)");
+        bad = 1;
+      } else {
+        a->fft_threads = (int)v;
+      }
       if (!a->discrete_only) a->discrete_only = o;
       i++;
     } else if (!strcmp(o, "--steps-per-scale")) {
@@ -566,7 +581,7 @@ static int cmd_run(int argc, char **argv) {
     if (discrete) {
       cli_discrete_opts d = {a.file,     a.out,    a.pillars_out, a.pillar_t,
                              a.npillar_t, a.method, a.linalg,      a.steps_per_scale,
-                             a.json};
+                             a.json,     a.fft_threads};
       code = cli_run_discrete(scene, &d);
     } else {
       code = run_homogenized(scene, &a);

@@ -135,7 +135,13 @@ static int add_map(setae_output *o, const char *png, const char *pillars_csv, co
 static int run_engine(const setae_scene *scene, const cli_discrete_opts *opt, const char *fb,
                       setae_discrete **d) {
   char msg[1024], b[1024];
-  int st = setae_discrete_create(scene, d, msg, sizeof msg);
+  int st = opt->fft_threads > 1 ? setae_discrete_fft_threads(opt->fft_threads) : SETAE_OK;
+  if (st != SETAE_OK) {
+    fprintf(stderr, "setae run: %s: FFTW's threads could not be started (%s)\n", fb,
+            setae_strerror(st));
+    return EXIT_SOLVER;
+  }
+  st = setae_discrete_create(scene, d, msg, sizeof msg);
   if (st == SETAE_OK) {
     if ((st = setae_discrete_set_method(*d, opt->method)) ||
         (st = setae_discrete_set_linalg(*d, opt->linalg)) ||

@@ -52,8 +52,9 @@ static void box_sides(setae_lattice type, double spacing, double radius, double 
  * the index box ni x nj of the patch (table ti x tj = (2 ni - 1)(2 nj - 1)):
  *   problem.c:  the lattice (i, j, x, y) and f, r: 48 n; the kernel table 8 ti tj; while it is
  *               set up, also its two copies tl, tt (16 ti tj) and toeplitz.c's box offsets (8 n);
- *   toeplitz.c: FFT: the site offsets 8 n, the grids xg, yg (8 P Q each) and spec, ghat
- *               (16 P (Q/2 + 1) each), P x Q = tz_fft_size(ti) x tz_fft_size(tj); dense: C (8 n^2)
+ *   toeplitz.c: FFT: the site offsets 8 n, the input and output rows xg, yg (8 ni Q each: the
+ *               pruned product) and spec, ghat (16 P (Q/2 + 1) each), P x Q = tz_fft_size(ti) x
+ *               tz_fft_size(tj), and while it is set up the kernel's grid (8 P Q); dense: C (8 n^2)
  *               and its copy x (8 n); problem.c's dense C again (8 n^2);
  *   linsys.c:   the mask (n), idx, ones, work, work2 (32 n); dense: the Cholesky factor (8 n^2);
  *               FFT: xsave, the vectors x, b (24 n), PCG's 4 vectors r, p, z, Ap (32 n), the
@@ -86,7 +87,8 @@ static double run_bytes(setae_discrete_method m, setae_discrete_linalg la, doubl
     } else {
       double P = smooth_size(ti, 1), Q = smooth_size(tj, 1);
       double Pp = smooth_size(ni, 0), Qp = smooth_size(nj, 0);
-      prob += 8 * n + 16 * P * Q + 32 * P * (floor(Q / 2) + 1);
+      prob += 8 * n + 16 * ni * Q + 32 * P * (floor(Q / 2) + 1);
+      setup += 8 * P * Q; /* the kernel's grid, transformed once while the problem is set up */
       lin += 56 * n + 8 * Pp * Qp + 24 * Pp * (floor(Qp / 2) + 1);
     }
     double eng = 52 * (n * nv + 1) + 32 * nt * n * nv + 24 * nt * n + 79 * n + 96 * n * npil;
