@@ -109,6 +109,17 @@ awk -v a="$k1" -v b="$k2" 'BEGIN { d = a - b; if (d < 0) d = -d; m = a < 0 ? -a 
   exit !(a != "" && d <= 1e-9 * m) }' || fail "--fft-threads 2: Q_pulloff $k2 against $k1"
 [ -n "$e1" ] && [ "$e1" = "$e2" ] || fail "--fft-threads 2: detach_events $e2 against $e1"
 rm -f "$T/f1.csv" "$T/f2.csv"
+# --fft-wisdom FILE: written after a run (FFTW's text), read by the next; runs with the same
+# wisdom make the same plans, so their histories are byte-identical
+"$SETAE" run "$SCENE" --out "$T/w1.csv" --linalg fft --fft-wisdom "$T/w.wis" >/dev/null 2>&1 ||
+  fail "fft run writing --fft-wisdom"
+head -c 10 "$T/w.wis" | grep -q '^(fftw-3' || fail "--fft-wisdom: $T/w.wis is not FFTW wisdom"
+"$SETAE" run "$SCENE" --out "$T/w2.csv" --linalg fft --fft-wisdom "$T/w.wis" >/dev/null 2>&1 ||
+  fail "fft run reading --fft-wisdom"
+"$SETAE" run "$SCENE" --out "$T/w3.csv" --linalg fft --fft-wisdom "$T/w.wis" >/dev/null 2>&1 ||
+  fail "fft run reading --fft-wisdom again"
+cmp -s "$T/w2.csv" "$T/w3.csv" || fail "--fft-wisdom: two runs with the same wisdom differ"
+rm -f "$T/w1.csv" "$T/w2.csv" "$T/w3.csv" "$T/w.wis"
 # the default history name: the scene's base name .csv in the current directory
 (cd "$T" && "$SETAE" run "$SCENE" >/dev/null 2>&1) && [ -s "$T/scene_discrete_slp.csv" ] ||
   fail "default CSV name"
@@ -156,6 +167,12 @@ refused "fft-threads missing" "--fft-threads: expected a whole number from 1 to 
   "$SCENE" --fft-threads
 refused "fft-threads on homogenized" "--fft-threads applies to discrete scenes only" \
   "$SRC/models/winkler_slp.ini" --fft-threads 2
+echo "not wisdom" >"$T/bad.wis.ini"
+refused "fft-wisdom not wisdom" "--fft-wisdom .*bad.wis.ini: not FFTW wisdom" "$SCENE" \
+  --fft-wisdom "$T/bad.wis.ini"
+[ "$(cat "$T/bad.wis.ini")" = "not wisdom" ] || fail "a refused wisdom file was changed"
+rm -f "$T/bad.wis.ini"
+refused "fft-wisdom missing" "--fft-wisdom needs a file name" "$SCENE" --fft-wisdom
 refused "linalg value" "--linalg: expected 'dense', 'fft' or 'auto', got 'sparse'" "$SCENE" --linalg sparse
 refused "pressure on discrete" "--pressure-at applies to the homogenized engine only.*discrete" \
   "$SCENE" --pressure-at 1 --pressure-out "$T/pr.csv"

@@ -149,6 +149,17 @@ int setae_discrete_set_linalg(setae_discrete *d, setae_discrete_linalg l);
  * that is faster. Call it before setae_discrete_create, from one thread, and not while a sweep
  * runs (a sweep's workers plan with one thread each). SETAE_ERR_INVALID for k out of range. */
 int setae_discrete_fft_threads(int k);
+/* Process-wide: FFTW's wisdom (the plans FFTW_MEASURE found, fftw_import_wisdom_from_file)
+ * read from the file at path and added to what the process has, so that the plans of a patch
+ * of the same size are not measured again (at N = 1e4 the measuring is a third of a reduced
+ * run; validation/README, issue 19). With the same wisdom the same plans are made, so runs
+ * repeat bit for bit. SETAE_ERR_IO when the file cannot be read, SETAE_ERR_PARSE when it is not
+ * FFTW wisdom. From one thread, before setae_discrete_create. */
+int setae_discrete_fft_wisdom_load(const char *path);
+/* The process's FFTW wisdom as text (fftw_export_wisdom_to_string; release it with free()),
+ * for the caller to write where setae_discrete_fft_wisdom_load reads it; NULL when out of
+ * memory. */
+char *setae_discrete_fft_wisdom_text(void);
 /* Recurrence: the number of steps per unit of the shortest time scale (default 20). The cap on
  * the steps of a run, either integrator (default 2e5; exceeding it fails the run with
  * IDA_TOO_MUCH_WORK, or SETAE_ERR_SOLVER with a message for the recurrence). */

@@ -58,6 +58,7 @@ typedef struct {
   double steps_per_scale;  /* the recurrence's step, or NaN: the engine's default */
   int json;                /* --format json: the summary as one JSON object */
   int fft_threads;         /* --fft-threads: FFTW's threads (0: the default, one) */
+  const char *fft_wisdom;  /* --fft-wisdom: FFTW's wisdom read (if it exists) and written, or NULL */
 } cli_discrete_opts;
 
 /* For 'setae run --format json': a new JSON object (setae_json_free) holding the text keys

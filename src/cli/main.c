@@ -72,7 +72,7 @@ static const char *usage_run =
     "                 [--pressure-at T1,T2,... --pressure-out CSV [--pressure-points N]]\n"
     "                 [--method ida|recurrence|reduced|auto] [--linalg dense|fft|auto]\n"
     "                 [--pillars-at T1,T2,... --pillars-out CSV] [--format text|json]\n"
-    "                 [--steps-per-scale K] [--fft-threads K]\n"
+    "                 [--steps-per-scale K] [--fft-threads K] [--fft-wisdom FILE]\n"
     "\n"
     "Solves the scene file FILE (INI format, see README.md) and prints the summary as\n"
     "'key = value' lines on stdout (or one JSON object: --format json). The time history\n"
@@ -103,6 +103,10 @@ static const char *usage_run =
     "                            second order in dt, and --rtol does not apply to it\n"
     "  --fft-threads K           threads of the FFT products (1 to 64, default 1; FFTW still\n"
     "                            picks one where that is faster; see README, Speed)\n"
+    "  --fft-wisdom FILE         FFTW's measured plans: read from FILE when it exists, and\n"
+    "                            FILE written (with this run's plans added) when the run\n"
+    "                            succeeds; a run of the same patch size then does not measure\n"
+    "                            them again, and runs with the same FILE repeat bit for bit\n"
     "  --pillars-at T1,T2,...    times >= 0, non-decreasing, at which to write every pillar\n"
     "  --pillars-out CSV         where to write them (columns t,x,y,P,delta,state); where\n"
     "                            gnuplot is installed, a map of the pillar forces P goes\n"
@@ -321,6 +325,7 @@ typedef struct {
   double rtol;                    /* NaN: the scene's */
   double steps_per_scale;         /* NaN: the engine's default */
   int fft_threads;                /* --fft-threads, 0: not given */
+  const char *fft_wisdom;         /* --fft-wisdom FILE, or NULL */
   double *pressure_t, *pillar_t;  /* owned (run_args_free) */
   size_t npressure_t, npillar_t;
   long pressure_points;
@@ -394,6 +399,14 @@ static int parse_run_args(int argc, char **argv, run_args *a) {
     } else if (!strcmp(o, "--method")) {
       k = parse_choice(o, val, methods, 4, "'ida', 'recurrence', 'reduced' or 'auto'");
       if (!(bad = k < 0)) a->method = method_ids[k];
+      if (!a->discrete_only) a->discrete_only = o;
+      i++;
+    } else if (!strcmp(o, "--fft-wisdom")) {
+      if (!val) {
+        fprintf(stderr, "setae run: --fft-wisdom needs a file name\n");
+        bad = 1;
+      }
+      a->fft_wisdom = val;
       if (!a->discrete_only) a->discrete_only = o;
       i++;
     } else if (!strcmp(o, "--fft-threads")) {
@@ -581,7 +594,7 @@ static int cmd_run(int argc, char **argv) {
     if (discrete) {
       cli_discrete_opts d = {a.file,     a.out,    a.pillars_out, a.pillar_t,
                              a.npillar_t, a.method, a.linalg,      a.steps_per_scale,
-                             a.json,     a.fft_threads};
+                             a.json,     a.fft_threads, a.fft_wisdom};
       code = cli_run_discrete(scene, &d);
     } else {
       code = run_homogenized(scene, &a);

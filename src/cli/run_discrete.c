@@ -4,6 +4,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
+#include <sys/stat.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -26,6 +27,19 @@ static char *map_path(const char *pillars_csv) {
     return s;
   }
   return cli_concat3(pillars_csv, ".png", "");
+}
+
+/* --fft-wisdom: FFTW's wisdom after the run, as FFTW writes it */
+static int write_wisdom(FILE *f, const void *ctx, char *err, size_t errlen) {
+  (void)ctx;
+  char *w = setae_discrete_fft_wisdom_text();
+  if (!w) {
+    snprintf(err, errlen, "out of memory");
+    return SETAE_ERR_NOMEM;
+  }
+  fputs(w, f);
+  free(w);
+  return SETAE_OK;
 }
 
 /* Refuses bad output paths before a long run (as the homogenized run's preflight does). */
@@ -141,6 +155,16 @@ static int run_engine(const setae_scene *scene, const cli_discrete_opts *opt, co
             setae_strerror(st));
     return EXIT_SOLVER;
   }
+  struct stat ws;
+  if (opt->fft_wisdom && stat(opt->fft_wisdom, &ws) == 0) {
+    st = setae_discrete_fft_wisdom_load(opt->fft_wisdom);
+    if (st != SETAE_OK) {
+      fprintf(stderr, "setae run: --fft-wisdom %s: %s\n", ESC(b, opt->fft_wisdom),
+              st == SETAE_ERR_PARSE ? "not FFTW wisdom (fftw_import_wisdom_from_file refused it)"
+                                    : "cannot be read");
+      return EXIT_INPUT;
+    }
+  }
   st = setae_discrete_create(scene, d, msg, sizeof msg);
   if (st == SETAE_OK) {
     if ((st = setae_discrete_set_method(*d, opt->method)) ||
@@ -224,11 +248,11 @@ int cli_run_discrete(const setae_scene *scene, const cli_discrete_opts *opt) {
   setae_discrete *d = NULL;
   setae_output *o = NULL;
   int code = 0, st, figure = 0;
-  const char *paths[3] = {csv_path, opt->pillars_out, png};
+  const char *paths[4] = {csv_path, opt->pillars_out, png, opt->fft_wisdom};
   if (!csv_path || (opt->pillars_out && !png)) {
     fprintf(stderr, "setae: %s: out of memory\n", fb);
     code = EXIT_SOLVER;
-  } else if ((st = preflight(file, paths, 3, err, sizeof err)) != SETAE_OK) {
+  } else if ((st = preflight(file, paths, 4, err, sizeof err)) != SETAE_OK) {
     if (st == SETAE_ERR_NOMEM)
       fprintf(stderr, "setae: %s: out of memory\n", fb);
     else
@@ -243,6 +267,8 @@ int cli_run_discrete(const setae_scene *scene, const cli_discrete_opts *opt) {
               ((st = setae_output_add_pillar_csv(o, opt->pillars_out, d, err, sizeof err)) ||
                (st = add_map(o, png, opt->pillars_out, fb, d, scene, &figure, err,
                              sizeof err)))) ||
+             (opt->fft_wisdom &&
+              (st = setae_output_add(o, opt->fft_wisdom, write_wisdom, NULL, err, sizeof err))) ||
              (opt->json && (st = discrete_json(scene, d, opt, csv_path, png, figure, &json))) ||
              (st = setae_output_commit(o, err, sizeof err))) {
     if (st == SETAE_ERR_NOMEM)

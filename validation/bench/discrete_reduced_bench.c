@@ -5,8 +5,9 @@
  * and IDA while its projected time stays under the cap. One run each (the machine is shared:
  * cpu_s is the process CPU time, wall_s includes waiting for a core); maxrss_mb is the process's
  * peak resident set so far (a bound for the run). Progress on stderr.
- * Every run starts with FFTW's wisdom forgotten (fftw_forget_wisdom), so each pays its own FFT
- * planning, as a single 'setae run' does. FFT_THREADS (default 1) goes to
+ * Every run but "cold+wisdom" starts with FFTW's wisdom forgotten (fftw_forget_wisdom), so it
+ * pays its own FFT planning (FFTW_MEASURE), as a single 'setae run' does; "cold+wisdom" repeats
+ * the cold run with the plans it measured, as a run with --fft-wisdom FILE after the first. FFT_THREADS (default 1) goes to
  * setae_discrete_fft_threads.
  * Usage: setae_discrete_reduced_bench [CSV] [N_MAX = 1e5] [CAP_S = 120] [P_C = 0.3]
  *   [FFT_THREADS = 1]; then
@@ -43,11 +44,16 @@ int main(int argc, char **argv) {
     setae_scene *sc =
         db_make_scene(SETAE_BACKING_HALFSPACE, NAN, radius, R, SETAE_ADHESION_SCHAPERY, Pc);
     if (!sc) return 2;
-    for (int variant = 0; variant < 3; variant++) {
-      setae_discrete_method m = variant < 2 ? SETAE_DISCRETE_REDUCED : SETAE_DISCRETE_IDA;
-      const char *start = variant == 0 ? "warm" : variant == 1 ? "cold" : "-";
+    /* 0: warm PCG starts, 1: cold (the default), 2: cold again with the FFT plans of 1 kept
+     * (FFTW's wisdom in memory: what --fft-wisdom FILE gives a second run), 3: IDA */
+    for (int variant = 0; variant < 4; variant++) {
+      setae_discrete_method m = variant < 3 ? SETAE_DISCRETE_REDUCED : SETAE_DISCRETE_IDA;
+      const char *start = variant == 0   ? "warm"
+                          : variant == 1 ? "cold"
+                          : variant == 2 ? "cold+wisdom"
+                                         : "-";
       if (variant == 0 && ns[k] > 1e4) continue; /* warm only where it is quick */
-      if (variant == 2 && ida_last_n > 0 && ida_last_s * pow(ns[k] / ida_last_n, 1.3) > cap) {
+      if (variant == 3 && ida_last_n > 0 && ida_last_s * pow(ns[k] / ida_last_n, 1.3) > cap) {
         fprintf(out, "%.0f,ida,-,%d,,,,,,,,,,,,,,,,,,\"skipped: projected %.0f s > cap %.0f s\"\n",
                 ns[k], threads, ida_last_s * pow(ns[k] / ida_last_n, 1.3), cap);
         fflush(out);
@@ -60,7 +66,7 @@ int main(int argc, char **argv) {
       double w;
       char msg[400];
       fprintf(stderr, "N ~ %.0f %s %s ...", ns[k], db_method_name(m), start);
-      fftw_forget_wisdom();
+      if (variant != 2) fftw_forget_wisdom();
       clock_t c0 = clock();
       int st = db_run(sc, &o, &d, &w, msg, sizeof msg);
       double cpu = (double)(clock() - c0) / CLOCKS_PER_SEC;

@@ -2,6 +2,7 @@
  * and linear algebra, the automatic patch, the results. It dispatches to the integrators
  * (integrators.h) and calls nothing they call back: what they share is in events.h. */
 #define _POSIX_C_SOURCE 200809L /* sysconf */
+#include <fftw3.h>
 #include <float.h>
 #include <math.h>
 #include <stdio.h>
@@ -288,6 +289,22 @@ int setae_discrete_set_method(setae_discrete *d, setae_discrete_method m) {
 int setae_discrete_fft_threads(int k) {
   if (k < 1 || k > 64) return SETAE_ERR_INVALID;
   return setae_numerics_fft_threads(k) == 0 ? SETAE_OK : SETAE_ERR_NOMEM;
+}
+
+int setae_discrete_fft_wisdom_load(const char *path) {
+  if (!path) return SETAE_ERR_INVALID;
+  setae_numerics_threads_init();
+  FILE *f = fopen(path, "r");
+  if (!f) return SETAE_ERR_IO;
+  int ok = fftw_import_wisdom_from_file(f);
+  int bad = ferror(f);
+  fclose(f);
+  return bad ? SETAE_ERR_IO : ok ? SETAE_OK : SETAE_ERR_PARSE;
+}
+
+char *setae_discrete_fft_wisdom_text(void) {
+  setae_numerics_threads_init();
+  return setae_fault_fire(SETAE_FAULT_ALLOC) ? NULL : fftw_export_wisdom_to_string();
 }
 
 int setae_discrete_set_linalg(setae_discrete *d, setae_discrete_linalg l) {

@@ -26,6 +26,7 @@
 
 #include "discrete/engine_impl.h"
 #include "setae/error.h"
+#include "util/nvec.h"
 #include "util/fault.h"
 
 #define DLS_PCG_TOL 1e-12 /* relative 2-norm residual of an inner PCG solve */
@@ -159,8 +160,8 @@ int dls_init(dlinsys *ls, dproblem *pb, void *sunctx) {
     ls->fac = setae_malloc(n * n * sizeof *ls->fac);
     if (!ls->fac) goto nomem;
   } else {
-    ls->vx = N_VNew_Serial((sunindextype)n, (SUNContext)sunctx);
-    ls->vb = ls->vx ? N_VNew_Serial((sunindextype)n, (SUNContext)sunctx) : NULL;
+    ls->vx = setae_nvec_new((sunindextype)n, (SUNContext)sunctx);
+    ls->vb = ls->vx ? setae_nvec_new((sunindextype)n, (SUNContext)sunctx) : NULL;
     if (!ls->vb) goto nomem;
     if (dls_precond_init(ls) != SETAE_OK) goto nomem;
     SUNLinearSolver S = SUNLinSol_PCG((N_Vector)ls->vx, ls->precond ? SUN_PREC_LEFT : SUN_PREC_NONE,
