@@ -528,6 +528,7 @@ int setae_discrete_run(setae_discrete *d) {
   if (!d) return SETAE_ERR_INVALID;
   setae_numerics_init();
   d->ran = 0;
+  d->msg[0] = '\0'; /* a failure's message is this run's, never an earlier run's */
   int cst = clock_check(d);
   if (cst != SETAE_OK) return cst;
   setae_discrete_array da;

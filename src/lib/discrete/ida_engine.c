@@ -368,6 +368,15 @@ static void set_tolerances(irun *R, double delta) {
   R->tolw = fmax(fmax(TOL_STRICT * pb->d_s, R->tolP * pb->c0 / pb->E), 10 * mis);
 }
 
+/* A failed attached-set solve at t, named with the linear solver's own message (issue 19: a PCG
+ * solve that does not converge is reported with SUNDIALS' flag, its residual and the set size). */
+static int solve_failed(irun *R, int st, const char *what, double t) {
+  if (!R->d->msg[0])
+    snprintf(R->d->msg, sizeof R->d->msg, "%s of the %zu attached pillars at t = %.17g: %s", what,
+             R->ls.ns, t, R->ls.msg[0] ? R->ls.msg : setae_strerror(st));
+  return st;
+}
+
 /* Forces (and delta0 under force control) on the current set, from u at time t; then CW for the
  * tips. y holds u (and v); P and delta are written into y. Under force control with no pillar
  * attached it is not called. */
@@ -381,7 +390,7 @@ static int consistent(irun *R, double t, double *y) {
     st = set_forces(R, R->t2, R->pb->f, R->dpres ? delta_presc(R, t) : 0,
                     R->has_d && !R->dpres ? q_target(R, t) : 0, P, &delta);
   R->ls.refine = 0;
-  if (st != SETAE_OK) return st;
+  if (st != SETAE_OK) return solve_failed(R, st, "the forces", t);
   if (R->has_d) y[R->off_d] = delta;
   R->delta = delta;
   for (size_t k = 0; k < n; k++)
@@ -397,7 +406,6 @@ static int consistent(irun *R, double t, double *y) {
 /* yp from a consistent y: u', v' from their ODEs, P' (and delta0') from the derivative of the
  * constraints (one more solve, to the Newton tolerance: y' is IDA's predictor). */
 static int derivatives(irun *R, double t, const double *y, double *yp) {
-  (void)t;
   const dproblem *pb = R->pb;
   size_t n = R->n;
   const double *P = y + R->off_P;
@@ -418,7 +426,8 @@ static int derivatives(irun *R, double t, const double *y, double *yp) {
     st = set_forces(R, R->t2, NULL, R->dpres ? delta_rate(R) : 0,
                     R->has_d && !R->dpres ? dproblem_rate(pb, R->piece) : 0, yp + R->off_P, &dd);
   R->ls.pcg_tol = R->state_tol;
-  if (st == SETAE_OK && R->has_d) yp[R->off_d] = dd;
+  if (st != SETAE_OK) return solve_failed(R, st, "the force rates", t);
+  if (R->has_d) yp[R->off_d] = dd;
   return st;
 }
 

@@ -263,7 +263,10 @@ static int pcg_solve(dlinsys *ls, const double *b, double *x, int warm) {
   }
   ls->err_max = 0;
   SUNLinSolSetZeroGuess(S, warm ? SUNFALSE : SUNTRUE);
+  int starve = setae_fault_fire(SETAE_FAULT_KRYLOV); /* tests: PCG's own failure, one iteration */
+  if (starve) SUNLinSol_PCGSetMaxl(S, 1);
   int flag = SUNLinSolSolve(S, NULL, (N_Vector)ls->vx, (N_Vector)ls->vb, ls->pcg_tol * nb);
+  if (starve) SUNLinSol_PCGSetMaxl(S, (int)(n < 100000 ? n + 10 : 100000));
   ls->krylov_iters += SUNLinSolNumIters(S);
   if (flag == SUNLS_SUCCESS && ls->refine) {
     /* one step of iterative refinement: r = b - C_SS x0 from a fresh product, C_SS e = r to the

@@ -20,6 +20,8 @@ typedef enum {
   SETAE_FAULT_GSL,          /* GSL root solves: not converged */
   SETAE_FAULT_HISTORY,      /* edge-history lookups: NaN */
   SETAE_FAULT_ALLOC,        /* allocations (setae's own and the SUNDIALS constructors): NULL */
+  SETAE_FAULT_KRYLOV,       /* the discrete engine's PCG solves: run with one iteration allowed,
+                             * so that SUNDIALS' PCG itself reports its non-convergence */
   SETAE_FAULT_NSITES
 } setae_fault_site;
 
