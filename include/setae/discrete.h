@@ -109,7 +109,7 @@ typedef struct {
                                         * attached, so a larger patch may change the result
                                         * (only for a given radius: an automatic patch is
                                         * enlarged instead) */
-  setae_discrete_method method;        /* the one that ran (IDA or RECURRENCE) */
+  setae_discrete_method method;        /* the one that ran (IDA, RECURRENCE or REDUCED) */
   setae_discrete_linalg linalg;        /* the one that ran (DENSE or FFT) */
   long steps, residual_evals, nonlin_iters, err_test_fails, nonlin_conv_fails;
   long root_evals, restarts, lin_solves, krylov_iters, products;
@@ -130,6 +130,9 @@ typedef struct {
    * otherwise), and 1 when the run ended there with a pillar still attached */
   double t_cap;
   int capped;
+  /* issue 19: why AUTO ran the IDA engine and not the reduced one (one line; empty when the
+   * reduced engine ran or the method was chosen) */
+  char method_note[200];
 } setae_discrete_summary;
 
 typedef struct setae_discrete setae_discrete;

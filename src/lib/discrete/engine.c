@@ -465,8 +465,18 @@ static int run_once(setae_discrete *d, const double *t_out, size_t n_out) {
   }
   /* AUTO: the reduced engine, under displacement and force control (faster than IDA, equal to it
    * at rtol 1e-11 to <= 1e-9: validation/README issue 19) */
-  if (m == SETAE_DISCRETE_AUTO) m = SETAE_DISCRETE_REDUCED;
+  char note[200] = "";
+  if (m == SETAE_DISCRETE_AUTO) {
+    char why[160];
+    if (dreduced_applies(&d->pb, why, sizeof why)) {
+      m = SETAE_DISCRETE_REDUCED;
+    } else {
+      m = SETAE_DISCRETE_IDA;
+      snprintf(note, sizeof note, "IDA, not the reduced engine: %s", why);
+    }
+  }
   dsum_reset(&d->res.S);
+  memcpy(d->res.S.method_note, note, sizeof note);
   st = m == SETAE_DISCRETE_IDA       ? dsolve_ida(d, t_out, n_out)
        : m == SETAE_DISCRETE_REDUCED ? dsolve_reduced(d, t_out, n_out)
                                      : dsolve_recurrence(d, t_out, n_out);

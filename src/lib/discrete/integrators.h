@@ -14,5 +14,8 @@
 int dsolve_ida(setae_discrete *d, const double *t_out, size_t n_out);
 int dsolve_recurrence(setae_discrete *d, const double *t_out, size_t n_out);
 int dsolve_reduced(setae_discrete *d, const double *t_out, size_t n_out);
+/* 1 when the reduced engine takes the problem (at most 64 Prony terms, every h_i and theta_i
+ * positive); else 0 with the one-line reason in why. */
+int dreduced_applies(const dproblem *pb, char *why, size_t n);
 
 #endif

@@ -209,6 +209,20 @@ static void forces(rrun *R, double t, const double *y, double *P) {
   }
 }
 
+int dreduced_applies(const dproblem *pb, char *why, size_t n) {
+  if (pb->m > 64) {
+    snprintf(why, n, "the reduced engine takes at most 64 Prony terms, not %zu", pb->m);
+    return 0;
+  }
+  for (size_t i = 0; i < pb->m; i++)
+    if (!(pb->h[i] > 0) || !(pb->theta[i] > 0)) {
+      snprintf(why, n, "the reduced engine needs positive Prony terms (h_%zu = %g, theta_%zu = %g)",
+               i, pb->h[i], i, pb->theta[i]);
+      return 0;
+    }
+  return 1;
+}
+
 /* ---- the exact propagation of the pillars ---------------------------------------------------- */
 
 /* The symmetric form of A, its eigenvectors (GSL), V and Vi = V^{-1}, bb = Vi b. */

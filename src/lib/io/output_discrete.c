@@ -321,6 +321,7 @@ void setae_discrete_summary_visit(const setae_scene *sc, const setae_discrete *d
   setae_ks(f, "method", S->method == SETAE_DISCRETE_RECURRENCE ? "recurrence"
                        : S->method == SETAE_DISCRETE_REDUCED  ? "reduced"
                                                               : "ida");
+  if (S->method_note[0]) setae_ks(f, "method_note", S->method_note);
   setae_ks(f, "linalg", S->linalg == SETAE_DISCRETE_LINALG_FFT ? "fft" : "dense");
   kz(f, "unknowns", S->unknowns);
   setae_kl(f, "steps", S->steps);
