@@ -149,6 +149,28 @@ void setae_lattice_bounds(const setae_lattice_sites *L, long *imin, long *imax, 
  *   square d^2 = s^2 (di^2 + dj^2), hexagonal d^2 = s^2 (di^2 + di dj + dj^2). */
 double setae_lattice_distance(setae_lattice type, double spacing, long di, long dj);
 
+/* Issue 20: explicit sites ([foundation] sites = FILE.csv): n sites at (x[k], y[k]) [length], in
+ * that order, |x|, |y| <= SETAE_LATTICE_CENTRE_MAX spacings. *on_lattice = 1 when every site lies
+ * within tol spacings (0 <= tol < 1/2) of the lattice of the given type and spacing anchored at
+ * site 0 (any translate of the lattice: a sample is placed anywhere); the index pairs (i, j) are
+ * then the sites' lattice indices (site 0 at (0, 0)) and the compliance of two sites is that of
+ * their index difference. Off the lattice (*on_lattice = 0) the pairs are those of the nearest
+ * lattice points and may repeat. The positions are kept as given; the radius is the largest
+ * distance from the sites' centroid. Distinctness is the caller's check. SETAE_ERR_INVALID for
+ * NULL, an unknown type, spacing not finite and > 0, n = 0 or > SETAE_LATTICE_N_MAX, a
+ * coordinate out of range, tol out of range; SETAE_ERR_NOMEM. */
+int setae_lattice_create_sites(setae_lattice type, double spacing, size_t n, const double x[],
+                               const double y[], double tol, setae_lattice_sites **out,
+                               int *on_lattice);
+
+/* Issue 20: the first site closer than dmin to an earlier one. Returns 1 with *k the later site's
+ * index and *l the earlier one's (the first k in order that has one: a file's first bad line),
+ * 0 when every pair is at least dmin apart (dmin >= 0 finite), SETAE_ERR_NOMEM, or
+ * SETAE_ERR_INVALID for NULL or a non-finite coordinate. O(n) expected (a grid of cells dmin
+ * wide, each holding a bounded number of sites once they are dmin apart). */
+int setae_lattice_sites_close(size_t n, const double x[], const double y[], double dmin,
+                              size_t *k, size_t *l);
+
 /* ---- compliance coefficients (per unit E_inf*, [1/length]) ------------------------------------- */
 
 /* setae_backing and setae_backing_spec are declared in setae/scene.h. */
@@ -185,6 +207,12 @@ int setae_compliance_layer(double d, double H, double nu, double *c);
 /* The off-diagonal kernel of a backing at centre distance d > 0 [1/length]. SETAE_ERR_INVALID for
  * NULL, d not finite and > 0, an unknown type, or (layer) H not finite and > 0, nu outside [0, 1/2].*/
 int setae_compliance_offdiag(const setae_backing_spec *bk, double d, double *c);
+
+/* Issue 20: setae_compliance_offdiag at m distances d[k] > 0 into c[k] (c may equal d), for sites
+ * off a lattice; a layer kernel from the Chebyshev series of setae_lattice_compliance_table when
+ * m > 1000. The same errors as setae_compliance_offdiag (NULL arrays with m > 0 invalid). */
+int setae_compliance_offdiag_array(const setae_backing_spec *bk, size_t m, const double d[],
+                                   double c[]);
 
 /* The kernel on the index grid, what a Toeplitz (FFT) product needs:
  *   C[(dj + dj_max) (2 di_max + 1) + (di + di_max)] = C(di, dj),  |di| <= di_max, |dj| <= dj_max,

@@ -197,6 +197,23 @@ int setae_scene_set_discrete(setae_scene *s, const setae_discrete_array *d);
  * no discrete foundation), SETAE_ERR_INVALID for NULL. */
 int setae_scene_set_rectangle(setae_scene *s, long nx, long ny);
 int setae_scene_rectangle(const setae_scene *s, long *nx, long *ny);
+/* Issue 20: explicit pillar sites ([foundation] sites = FILE.csv), set after
+ * setae_scene_set_discrete (which, like setae_scene_set_rectangle, removes them): n >= 1 sites
+ * (at most SETAE_LATTICE_N_MAX) at (x[k], y[k]) [length], |x|, |y| <= SETAE_LATTICE_CENTRE_MAX
+ * spacings, no two closer than 2b (b the pillar radius). c0 (NULL: the array's c0 for every
+ * pillar) is each pillar's own compliance per unit E_inf* [1/length], the c0 of
+ * setae_compliance_c0, in the scale range; strength (NULL: the law's constant for every pillar)
+ * is each pillar's strength in the unit of the law's constant: the critical force P_c [force]
+ * (laws pc and schapery) or dl_max [length] (slp), in the scale range. The arrays are copied.
+ * The sites replace the disc or rectangle; setae_scene_discrete then gives radius =
+ * sqrt(n A_e / pi) (the count estimate is n). SETAE_ERR_STATE unless the foundation is discrete,
+ * SETAE_ERR_INVALID otherwise, SETAE_ERR_NOMEM. setae_scene_sites: SETAE_OK and the arrays
+ * (owned by the scene; any out pointer but n may be NULL), SETAE_ERR_STATE when the scene has no
+ * sites, SETAE_ERR_INVALID for NULL. */
+int setae_scene_set_sites(setae_scene *s, size_t n, const double x[], const double y[],
+                          const double c0[], const double strength[]);
+int setae_scene_sites(const setae_scene *s, size_t *n, const double **x, const double **y,
+                      const double **c0, const double **strength);
 
 int setae_scene_set_protocol(setae_scene *s, const setae_protocol *p);
 int setae_scene_set_adhesion_none(setae_scene *s);

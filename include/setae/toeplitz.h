@@ -112,6 +112,22 @@ double setae_toeplitz_kernel(const setae_toeplitz *p, long di, long dj);
  * SETAE_ERR_UNSUPPORTED for N > SETAE_TOEPLITZ_DENSE_MAX. */
 int setae_toeplitz_dense_matrix(const setae_toeplitz *p, double C[]);
 
+/* Issue 20: a per-site diagonal D added to the product, y = C x + D x (C = T + D with T the
+ * block-Toeplitz part: pillars whose own compliance c0_k differs, D_k = c0_k - c(0, 0)). d has N
+ * finite values (copied; NULL removes D). Both paths add D x after the product; the FFT's spectrum
+ * and setae_toeplitz_kernel stay those of T, and setae_toeplitz_dense_matrix gives T + D.
+ * SETAE_ERR_INVALID for a NULL plan or a non-finite value, SETAE_ERR_NOMEM. */
+int setae_toeplitz_set_diagonal(setae_toeplitz *p, const double d[]);
+/* The plan's D (N values), NULL when none. */
+const double *setae_toeplitz_diagonal(const setae_toeplitz *p);
+
+/* Issue 20: a dense plan of an explicit N x N matrix (row-major; copied), for sites that are not
+ * on a lattice. C must be finite, exactly symmetric, and its diagonal constant (that of T: a
+ * per-site part goes through setae_toeplitz_set_diagonal); setae_toeplitz_kernel(p, 0, 0) gives
+ * that diagonal, 0 for any other difference. SETAE_ERR_INVALID for NULL, n = 0 or a matrix that
+ * is not so; SETAE_ERR_UNSUPPORTED for n > SETAE_TOEPLITZ_DENSE_MAX; SETAE_ERR_NOMEM. */
+int setae_toeplitz_create_matrix(size_t n, const double C[], setae_toeplitz **out);
+
 #ifdef __cplusplus
 }
 #endif

@@ -339,3 +339,35 @@ int setae_lattice_compliance_table(const setae_lattice_sites *L, double c0,
   if (w) gsl_integration_workspace_free(w);
   return st;
 }
+
+/* Issue 20: the kernel at m arbitrary distances (off-lattice sites). The layer: direct quadratures
+ * up to CHEB_MIN values, else the Chebyshev panels of setae_lattice_compliance_table. */
+int setae_compliance_offdiag_array(const setae_backing_spec *bk, size_t m, const double d[],
+                                   double c[]) {
+  setae_numerics_init();
+  if (!backing_ok(bk) || (m > 0 && (!d || !c))) return SETAE_ERR_INVALID;
+  for (size_t k = 0; k < m; k++)
+    if (!isfinite(d[k]) || !(d[k] > 0)) return SETAE_ERR_INVALID;
+  if (bk->type != SETAE_BACKING_LAYER) {
+    for (size_t k = 0; k < m; k++) c[k] = bk->type == SETAE_BACKING_NONE ? 0 : 1 / (M_PI * d[k]);
+    return SETAE_OK;
+  }
+  gsl_integration_workspace *w = gsl_integration_workspace_alloc(QAG_LIMIT);
+  if (!w) return SETAE_ERR_NOMEM;
+  cheb_table ct;
+  for (int k = 0; k < CHEB_PANELS; k++) ct.panel[k] = NULL;
+  ct.par.nu = bk->nu;
+  ct.par.w = w;
+  ct.par.status = SETAE_OK;
+  int use_cheb = m > CHEB_MIN, st = SETAE_OK;
+  for (size_t k = 0; k < m && st == SETAE_OK; k++) {
+    double rho = d[k] / bk->H, g = 0;
+    if (!(rho > 0) || !isfinite(rho)) st = SETAE_ERR_INVALID;
+    else if (rho > SETAE_LAYER_RHO_CUT) g = 0;
+    else st = use_cheb ? cheb_g(&ct, rho, &g) : layer_scaled(rho, bk->nu, w, &g);
+    c[k] = g / bk->H;
+  }
+  cheb_free(&ct);
+  gsl_integration_workspace_free(w);
+  return st;
+}

@@ -433,6 +433,8 @@ static int run_once(setae_discrete *d, const double *t_out, size_t n_out) {
   if (la == SETAE_DISCRETE_LINALG_AUTO)
     la = est > SETAE_DISCRETE_DENSE_CROSSOVER ? SETAE_DISCRETE_LINALG_FFT
                                               : SETAE_DISCRETE_LINALG_DENSE;
+  int off = dproblem_sites_off_lattice(d->scene); /* issue 20: off-lattice sites are dense */
+  if (off == 1) la = SETAE_DISCRETE_LINALG_DENSE;
   double merge_tol = d->no_merge ? 0.0 : 0.1 * d->rtol;
   int st = memory_check(d->scene, d->radius, m, la, (double)d->n_pil, d->msg, sizeof d->msg);
   if (st != SETAE_OK) return st;
@@ -471,14 +473,14 @@ static int run_once(setae_discrete *d, const double *t_out, size_t n_out) {
        : m == SETAE_DISCRETE_REDUCED ? dsolve_reduced(d, t_out, n_out)
                                      : dsolve_recurrence(d, t_out, n_out);
   d->res.S.method = m;
-  d->res.S.linalg = la;
+  d->res.S.linalg = d->pb.dense ? SETAE_DISCRETE_LINALG_DENSE : SETAE_DISCRETE_LINALG_FFT;
   d->res.S.radius = d->radius;
   d->res.S.radius_auto = d->radius_auto;
   d->res.S.n_pillars = d->pb.n;
   /* distances from the patch centre: at most r_touch_max + c_off (the punch is c_off from it) */
   /* a rectangle is the whole sample (issue 20): its edge is the array's, not a patch's */
   long rnx = 0, rny = 0;
-  int rect = setae_scene_rectangle(d->scene, &rnx, &rny) == SETAE_OK;
+  int rect = setae_scene_rectangle(d->scene, &rnx, &rny) == SETAE_OK || d->pb.sites;
   d->res.S.patch_limited =
       !rect && d->res.S.r_touch_max + d->pb.c_off > d->radius - da.array.spacing;
   d->res.S.t_cap = d->pb.t_cap;

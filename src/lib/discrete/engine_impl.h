@@ -58,6 +58,14 @@ typedef struct {
    * 100 L_cap/V (NaN otherwise; problem.c) */
   double c_off, c_sum, t_cap, L_cap;
   int c_neg; /* 1 when a compliance entry is negative (c_sum is then the table's sum of |C|) */
+  /* issue 20: explicit sites ([foundation] sites = FILE.csv): sites = 1; off_lattice = 1 when they
+   * are not on the lattice (the dense path on the explicit matrix); c0j the per-pillar c0 (NULL:
+   * c0 for every pillar; the plan carries D = c0j - c0, setae_toeplitz_set_diagonal); strength
+   * the per-pillar multiplier of the law's scale (P_c for pc and schapery, dl_max for slp; NULL:
+   * 1 for every pillar), P_c,j = strength[j] P_c */
+  int sites, off_lattice;
+  double *c0j;
+  double *strength;
 } dproblem;
 
 /* Builds the problem of a scene on the patch of the given radius (> 0). linalg: DENSE or FFT
@@ -66,6 +74,11 @@ int dproblem_init(dproblem *pb, const setae_scene *scene, double radius,
                   setae_discrete_linalg linalg, double merge_tol, int around_punch, char *msg,
                   size_t msglen); /* around_punch: the patch around the site nearest x_p */
 void dproblem_free(dproblem *pb);
+/* Issue 20: 1 when the scene's explicit sites are not on its lattice (the dense path), 0 when they
+ * are or when the scene has none, a negative status when they cannot be laid out. */
+int dproblem_sites_off_lattice(const setae_scene *scene);
+/* Sites within this many spacings of the lattice (anchored at the first site) are on it. */
+#define DPROBLEM_SITES_TOL 1e-6
 
 /* The patch radius the engine chooses when the scene gives none: the reach of the punch at the
  * largest approach, times 1.2, plus 2 spacings; laid out around the lattice site nearest the

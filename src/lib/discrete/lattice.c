@@ -5,7 +5,9 @@
 #include <limits.h>
 #include <gsl/gsl_math.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "setae/error.h"
 #include "util/fault.h"
@@ -289,4 +291,114 @@ int setae_lattice_create_around(setae_lattice type, double spacing, double radiu
   L->jmax += j0;
   *out = L;
   return SETAE_OK;
+}
+
+/* Issue 20: explicit sites (setae/lattice.h). The lattice is anchored at site 0: site k is on it
+ * when (x_k - x_0, y_k - y_0) lies within tol spacings of a lattice vector, (i, j) the vector's
+ * indices (site 0 at (0, 0)). Off the lattice the nearest vector's indices are kept (they may
+ * repeat); only the positions matter there. */
+int setae_lattice_create_sites(setae_lattice type, double spacing, size_t n, const double x[],
+                               const double y[], double tol, setae_lattice_sites **out,
+                               int *on_lattice) {
+  if (!out || !on_lattice || !type_known(type) || !isfinite(spacing) || !(spacing > 0) || !x ||
+      !y || n == 0 || n > SETAE_LATTICE_N_MAX || !(tol >= 0 && tol < 0.5))
+    return SETAE_ERR_INVALID;
+  for (size_t k = 0; k < n; k++)
+    if (!(fabs(x[k]) <= SETAE_LATTICE_CENTRE_MAX * spacing &&
+          fabs(y[k]) <= SETAE_LATTICE_CENTRE_MAX * spacing))
+      return SETAE_ERR_INVALID;
+  setae_lattice_sites *L = setae_calloc(1, sizeof *L);
+  if (!L) return SETAE_ERR_NOMEM;
+  L->i = setae_malloc(n * sizeof *L->i);
+  L->j = setae_malloc(n * sizeof *L->j);
+  L->x = setae_malloc(n * sizeof *L->x);
+  L->y = setae_malloc(n * sizeof *L->y);
+  if (!L->i || !L->j || !L->x || !L->y) {
+    setae_lattice_free(&L);
+    return SETAE_ERR_NOMEM;
+  }
+  L->type = type;
+  L->spacing = spacing;
+  L->n = n;
+  int hex = type == SETAE_LATTICE_HEXAGONAL, on = 1;
+  double dy = hex ? SQRT3_2 * spacing : spacing, rmax = 0, xc = 0, yc = 0;
+  for (size_t k = 0; k < n; k++) {
+    xc += x[k];
+    yc += y[k];
+  }
+  xc /= (double)n;
+  yc /= (double)n;
+  L->imin = L->jmin = LONG_MAX;
+  L->imax = L->jmax = LONG_MIN;
+  for (size_t k = 0; k < n; k++) {
+    double u = x[k] - x[0], v = y[k] - y[0];
+    long j = lround(v / dy);
+    long i = lround(u / spacing - (hex ? 0.5 * (double)j : 0.0));
+    double lx = ((double)i + (hex ? 0.5 * (double)j : 0.0)) * spacing, ly = (double)j * dy;
+    if (!(hypot(u - lx, v - ly) <= tol * spacing)) on = 0;
+    L->i[k] = i;
+    L->j[k] = j;
+    L->x[k] = x[k];
+    L->y[k] = y[k];
+    rmax = fmax(rmax, hypot(x[k] - xc, y[k] - yc));
+    if (i < L->imin) L->imin = i;
+    if (i > L->imax) L->imax = i;
+    if (j < L->jmin) L->jmin = j;
+    if (j > L->jmax) L->jmax = j;
+  }
+  L->radius = rmax > 0 ? rmax : 0.5 * spacing;
+  *out = L;
+  *on_lattice = on;
+  return SETAE_OK;
+}
+
+/* A cell's hash: the two cell coordinates (doubles, floor(x/dmin)) mixed. */
+static uint64_t cell_hash(double cx, double cy) {
+  uint64_t a, b;
+  cx += 0.0; /* -0 and 0 hash alike */
+  cy += 0.0;
+  memcpy(&a, &cx, sizeof a);
+  memcpy(&b, &cy, sizeof b);
+  uint64_t h = a * 0x9E3779B97F4A7C15ull ^ (b + 0x632BE59BD9B4E019ull + (a << 6) + (a >> 2));
+  h ^= h >> 31;
+  h *= 0xBF58476D1CE4E5B9ull;
+  return h ^ (h >> 29);
+}
+
+int setae_lattice_sites_close(size_t n, const double x[], const double y[], double dmin,
+                              size_t *k, size_t *l) {
+  if (!x || !y || !k || !l || !isfinite(dmin) || !(dmin >= 0)) return SETAE_ERR_INVALID;
+  for (size_t q = 0; q < n; q++)
+    if (!isfinite(x[q]) || !isfinite(y[q])) return SETAE_ERR_INVALID;
+  if (n < 2 || dmin == 0) return 0;
+  size_t nb = 16;
+  while (nb < 2 * n) nb *= 2;
+  size_t *head = setae_malloc(nb * sizeof *head), *next = setae_malloc(n * sizeof *next);
+  if (!head || !next) {
+    free(head);
+    free(next);
+    return SETAE_ERR_NOMEM;
+  }
+  for (size_t b = 0; b < nb; b++) head[b] = SIZE_MAX;
+  int found = 0;
+  for (size_t q = 0; q < n && !found; q++) {
+    double cx = floor(x[q] / dmin), cy = floor(y[q] / dmin);
+    for (int a = -1; a <= 1 && !found; a++)
+      for (int b = -1; b <= 1 && !found; b++) {
+        size_t hb = (size_t)(cell_hash(cx + a, cy + b) & (nb - 1));
+        for (size_t r = head[hb]; r != SIZE_MAX; r = next[r])
+          if (hypot(x[q] - x[r], y[q] - y[r]) < dmin) {
+            found = 1;
+            *k = q;
+            *l = r;
+            break;
+          }
+      }
+    size_t hq = (size_t)(cell_hash(cx, cy) & (nb - 1));
+    next[q] = head[hq];
+    head[hq] = q;
+  }
+  free(head);
+  free(next);
+  return found;
 }

@@ -109,6 +109,8 @@ void dproblem_free(dproblem *pb) {
   free(pb->Cd);
   free(pb->h);
   free(pb->theta);
+  free(pb->c0j);
+  free(pb->strength);
   setae_material_free(&pb->mat_red);
   setae_protocol_free(&pb->prot);
   memset(pb, 0, sizeof *pb);
@@ -137,6 +139,71 @@ static int merge_fast(dproblem *pb, const setae_material *mat, double merge_tol)
   int st = setae_material_merge_fast(mat, b, merge_tol, 0, &pb->mat_red, &pb->n_merged,
                                      &pb->merge_bound);
   free(b);
+  return st;
+}
+
+int dproblem_sites_off_lattice(const setae_scene *scene) {
+  setae_discrete_array da;
+  size_t n;
+  const double *x, *y;
+  if (setae_scene_discrete(scene, &da) != SETAE_OK ||
+      setae_scene_sites(scene, &n, &x, &y, NULL, NULL) != SETAE_OK)
+    return 0;
+  setae_lattice_sites *L = NULL;
+  int on = 0;
+  int st = setae_lattice_create_sites(da.array.lattice, da.array.spacing, n, x, y,
+                                      DPROBLEM_SITES_TOL, &L, &on);
+  setae_lattice_free(&L);
+  return st != SETAE_OK ? st : !on;
+}
+
+/* Issue 20: the compliance of off-lattice sites as an explicit dense matrix (C_kk = c0, C_kl the
+ * backing's kernel at the centre distance), its plan, the row-sum bound c_sum and c_neg. */
+static int offlattice_plan(dproblem *pb, char *msg, size_t msglen) {
+  size_t n = pb->n;
+  if (n > SETAE_TOEPLITZ_DENSE_MAX) {
+    snprintf(msg, msglen,
+             "the %zu sites are not on the lattice (within %.0e spacings of the lattice through "
+             "the first site), so they need the dense linear algebra, which holds at most %u "
+             "pillars: put the sites on the lattice or use fewer",
+             n, DPROBLEM_SITES_TOL, SETAE_TOEPLITZ_DENSE_MAX);
+    return SETAE_ERR_UNSUPPORTED;
+  }
+  if (n > SIZE_MAX / n / sizeof(double)) return SETAE_ERR_NOMEM;
+  size_t np = n * (n - 1) / 2;
+  double *C = setae_malloc(n * n * sizeof *C), *d = setae_malloc((np ? np : 1) * sizeof *d);
+  if (!C || !d) {
+    free(C);
+    free(d);
+    return SETAE_ERR_NOMEM;
+  }
+  size_t q = 0;
+  for (size_t k = 0; k < n; k++)
+    for (size_t l = 0; l < k; l++) d[q++] = hypot(pb->x[k] - pb->x[l], pb->y[k] - pb->y[l]);
+  int st = setae_compliance_offdiag_array(&pb->bk, np, d, d);
+  if (st == SETAE_OK) {
+    q = 0;
+    for (size_t k = 0; k < n; k++) {
+      C[k * n + k] = pb->c0;
+      for (size_t l = 0; l < k; l++) C[k * n + l] = C[l * n + k] = d[q++];
+    }
+    double mx = 0;
+    for (size_t k = 0; k < n; k++) {
+      double r = 0;
+      for (size_t l = 0; l < n; l++) {
+        r += fabs(C[k * n + l]);
+        if (C[k * n + l] < 0) pb->c_neg = 1;
+      }
+      mx = fmax(mx, r);
+    }
+    pb->c_sum = mx;
+    st = setae_toeplitz_create_matrix(n, C, &pb->plan);
+  }
+  free(C);
+  free(d);
+  if (st != SETAE_OK)
+    snprintf(msg, msglen, "the compliance of %zu off-lattice sites could not be set up (%s)", n,
+             setae_strerror(st));
   return st;
 }
 
@@ -182,12 +249,20 @@ int dproblem_init(dproblem *pb, const setae_scene *scene, double radius,
   }
   long rnx = 0, rny = 0;
   int rect = setae_scene_rectangle(scene, &rnx, &rny) == SETAE_OK; /* issue 20: a finite sample */
-  st = rect ? setae_lattice_create_rect(fa->lattice, fa->spacing, rnx, rny, &pb->L)
+  size_t sn = 0;
+  const double *sx = NULL, *sy = NULL, *sc0 = NULL, *sstr = NULL;
+  pb->sites = setae_scene_sites(scene, &sn, &sx, &sy, &sc0, &sstr) == SETAE_OK;
+  int on_lattice = 1;
+  st = pb->sites ? setae_lattice_create_sites(fa->lattice, fa->spacing, sn, sx, sy,
+                                              DPROBLEM_SITES_TOL, &pb->L, &on_lattice)
+       : rect ? setae_lattice_create_rect(fa->lattice, fa->spacing, rnx, rny, &pb->L)
        : around_punch
            ? setae_lattice_create_around(fa->lattice, fa->spacing, radius, pu.x0, pu.y0, &pb->L)
            : setae_lattice_create(fa->lattice, fa->spacing, radius, &pb->L);
   if (st != SETAE_OK) {
-    if (rect)
+    if (pb->sites)
+      snprintf(msg, msglen, "the %zu sites could not be laid out (%s)", sn, setae_strerror(st));
+    else if (rect)
       snprintf(msg, msglen, "the rectangle of %ld x %ld pillars could not be laid out (%s)", rnx,
                rny, setae_strerror(st));
     else
@@ -197,6 +272,7 @@ int dproblem_init(dproblem *pb, const setae_scene *scene, double radius,
   }
   size_t n = setae_lattice_n(pb->L);
   pb->n = n;
+  pb->off_lattice = !on_lattice;
   pb->x = setae_lattice_x(pb->L);
   pb->y = setae_lattice_y(pb->L);
   pb->f = setae_malloc(n * sizeof *pb->f);
@@ -213,6 +289,14 @@ int dproblem_init(dproblem *pb, const setae_scene *scene, double radius,
     double yc = jc * (fa->lattice == SETAE_LATTICE_SQUARE ? 1.0 : 0.5 * sqrt(3.0)) * fa->spacing;
     pb->c_off = rect ? hypot(pu.x0, pu.y0) /* a rectangle's centroid is the origin */
                      : hypot(xc - pu.x0, yc - pu.y0);
+    if (pb->sites) { /* the sites' centroid */
+      double mx = 0, my = 0;
+      for (size_t j = 0; j < n; j++) {
+        mx += pb->x[j];
+        my += pb->y[j];
+      }
+      pb->c_off = hypot(mx / (double)n - pu.x0, my / (double)n - pu.y0);
+    }
   }
   double tx = 0, ty = 0;
   setae_scene_punch_tilt(scene, &tx, &ty); /* issue 20: the face's slopes */
@@ -224,6 +308,16 @@ int dproblem_init(dproblem *pb, const setae_scene *scene, double radius,
     if (pb->f[j] < pb->f_min) pb->f_min = pb->f[j];
   }
 
+  if (pb->off_lattice) {
+    pb->dense = 1; /* the only path off the lattice */
+    st = offlattice_plan(pb, msg, msglen);
+    if (st != SETAE_OK) {
+      dproblem_free(pb);
+      return st;
+    }
+    goto plan_made;
+  }
+  {
   /* the kernel table (dj-major from the lattice) transposed to the plan's di-major layout */
   long imin, imax, jmin, jmax;
   setae_lattice_bounds(pb->L, &imin, &imax, &jmin, &jmax);
@@ -266,6 +360,26 @@ int dproblem_init(dproblem *pb, const setae_scene *scene, double radius,
              setae_strerror(st));
     dproblem_free(pb);
     return st;
+  }
+  }
+plan_made:
+  if (sc0) { /* issue 20: C = T + D, D = diag(c0_j - c0), added after each product */
+    pb->c0j = setae_malloc(n * sizeof *pb->c0j);
+    double *D = setae_malloc(n * sizeof *D);
+    if (!pb->c0j || !D) {
+      free(D);
+      goto nomem;
+    }
+    double dmax = 0;
+    for (size_t j = 0; j < n; j++) {
+      pb->c0j[j] = sc0[j];
+      D[j] = sc0[j] - pb->c0;
+      dmax = fmax(dmax, D[j]);
+    }
+    st = setae_toeplitz_set_diagonal(pb->plan, D);
+    free(D);
+    if (st != SETAE_OK) goto nomem;
+    pb->c_sum += dmax; /* the bound of the row sums of |T| grows by max D (>= 0) */
   }
   if (pb->dense) {
     if (n > SIZE_MAX / n / sizeof(double)) goto nomem;
@@ -313,6 +427,21 @@ int dproblem_init(dproblem *pb, const setae_scene *scene, double radius,
   pb->law = setae_scene_adhesion(scene);
   pb->dl_max = setae_scene_dl_max(scene);
   pb->P_c = setae_scene_P_c(scene);
+  if (sstr) { /* issue 20: the per-pillar strengths, as multipliers of the law's scale */
+    double scale = pb->law == SETAE_ADHESION_SLP                                       ? pb->dl_max
+                   : pb->law == SETAE_ADHESION_PC || pb->law == SETAE_ADHESION_SCHAPERY ? pb->P_c
+                                                                                        : NAN;
+    if (!(scale > 0 && isfinite(scale))) {
+      snprintf(msg, msglen,
+               "per-pillar strengths need law pc or schapery (P_c) or slp (dl_max > 0) as their "
+               "scale");
+      dproblem_free(pb);
+      return SETAE_ERR_INVALID;
+    }
+    pb->strength = setae_malloc(n * sizeof *pb->strength);
+    if (!pb->strength) goto nomem;
+    for (size_t j = 0; j < n; j++) pb->strength[j] = sstr[j] / scale;
+  }
 
   double depth = largest_depth(scene, pb->c0, pb->A_e, pb->E);
   pb->d_s = depth > 0 ? depth : 1;

@@ -18,6 +18,7 @@ struct setae_toeplitz {
   size_t ti, tj;       /* the table: ti = 2 ni - 1 rows, tj = 2 nj - 1 columns */
   double *table;       /* c(di, dj) at [(di + ni - 1) tj + dj + nj - 1] */
   int dense;           /* 1: the dense path */
+  double *diag;        /* issue 20: the additive diagonal D (n), NULL when none: y = C x + D x */
   /* dense path */
   double *C;           /* N x N, row-major */
   double *xw;          /* copy of x, so that y may equal x */
@@ -75,6 +76,7 @@ void setae_toeplitz_free(setae_toeplitz **pp) {
   free(p->C);
   free(p->xw);
   free(p->table);
+  free(p->diag);
   free(p);
   *pp = NULL;
 }
@@ -332,6 +334,8 @@ int setae_toeplitz_apply(setae_toeplitz *p, const double x[], double y[]) {
       for (; l < n; l++) s0 += row[l] * xw[l];
       y[k] = (s0 + s1) + (s2 + s3);
     }
+    if (p->diag)
+      for (size_t k = 0; k < n; k++) y[k] += p->diag[k] * xw[k];
     return SETAE_OK;
   }
   const size_t *off = p->off;
@@ -355,7 +359,10 @@ int setae_toeplitz_apply(setae_toeplitz *p, const double x[], double y[]) {
   }
   fftw_execute(p->cols_inv);
   fftw_execute(p->rows_inv);
-  for (size_t k = 0; k < n; k++) y[k] = yg[off[k]];
+  if (p->diag) /* x[k] is read before y[k] is written: y may equal x */
+    for (size_t k = 0; k < n; k++) y[k] = yg[off[k]] + p->diag[k] * x[k];
+  else
+    for (size_t k = 0; k < n; k++) y[k] = yg[off[k]];
   return SETAE_OK;
 }
 
@@ -375,18 +382,74 @@ double setae_toeplitz_kernel(const setae_toeplitz *p, long di, long dj) {
   return tz_at(p, (size_t)(di + mi), (size_t)(dj + mj));
 }
 
+/* C += D on the diagonal (issue 20), when the plan has one */
+static void tz_add_diag(const setae_toeplitz *p, double *C) {
+  if (!p->diag) return;
+  for (size_t k = 0; k < p->n; k++) C[k * p->n + k] += p->diag[k];
+}
+
 int setae_toeplitz_dense_matrix(const setae_toeplitz *p, double C[]) {
   if (!p || !C) return SETAE_ERR_INVALID;
   if (p->n > SETAE_TOEPLITZ_DENSE_MAX) return SETAE_ERR_UNSUPPORTED;
   if (p->dense) {
     memcpy(C, p->C, p->n * p->n * sizeof *C);
+    tz_add_diag(p, C);
     return SETAE_OK;
   }
   /* the sites' box offsets from their grid offsets */
-  size_t *bo = setae_malloc(p->n * sizeof *bo);
+  size_t *bo = setae_calloc(p->n, sizeof *bo);
   if (!bo) return SETAE_ERR_NOMEM;
   for (size_t k = 0; k < p->n; k++) bo[k] = (p->off[k] / p->Q) * p->nj + p->off[k] % p->Q;
   tz_fill_dense(p, bo, C);
   free(bo);
+  tz_add_diag(p, C);
+  return SETAE_OK;
+}
+
+/* ---- issue 20: the per-site diagonal and the plan of an explicit matrix -------------------- */
+
+int setae_toeplitz_set_diagonal(setae_toeplitz *p, const double d[]) {
+  if (!p) return SETAE_ERR_INVALID;
+  if (!d) {
+    free(p->diag);
+    p->diag = NULL;
+    return SETAE_OK;
+  }
+  for (size_t k = 0; k < p->n; k++)
+    if (!isfinite(d[k])) return SETAE_ERR_INVALID;
+  double *c = p->diag ? p->diag : setae_malloc(p->n * sizeof *c);
+  if (!c) return SETAE_ERR_NOMEM;
+  memcpy(c, d, p->n * sizeof *c);
+  p->diag = c;
+  return SETAE_OK;
+}
+
+const double *setae_toeplitz_diagonal(const setae_toeplitz *p) { return p ? p->diag : NULL; }
+
+int setae_toeplitz_create_matrix(size_t n, const double C[], setae_toeplitz **out) {
+  if (!out) return SETAE_ERR_INVALID;
+  *out = NULL;
+  if (!C || n == 0) return SETAE_ERR_INVALID;
+  if (n > SETAE_TOEPLITZ_DENSE_MAX) return SETAE_ERR_UNSUPPORTED;
+  for (size_t k = 0; k < n; k++) {
+    if (C[k * n + k] != C[0]) return SETAE_ERR_INVALID;
+    for (size_t l = 0; l <= k; l++)
+      if (!isfinite(C[k * n + l]) || C[k * n + l] != C[l * n + k]) return SETAE_ERR_INVALID;
+  }
+  setae_toeplitz *p = setae_calloc(1, sizeof *p);
+  if (!p) return SETAE_ERR_NOMEM;
+  p->n = n;
+  p->ni = p->nj = p->ti = p->tj = 1; /* the table: c(0, 0), the constant diagonal */
+  p->dense = 1;
+  p->table = setae_malloc(sizeof *p->table);
+  p->C = setae_malloc(n * n * sizeof *p->C); /* n <= DENSE_MAX: no overflow */
+  p->xw = setae_malloc(n * sizeof *p->xw);
+  if (!p->table || !p->C || !p->xw) {
+    setae_toeplitz_free(&p);
+    return SETAE_ERR_NOMEM;
+  }
+  p->table[0] = C[0];
+  memcpy(p->C, C, n * n * sizeof *C);
+  *out = p;
   return SETAE_OK;
 }

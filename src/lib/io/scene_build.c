@@ -2,6 +2,7 @@
  * check failures reported at their keys. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "io/scene_reader.h"
@@ -67,6 +68,47 @@ static void check_failed(load_state *st, const scene_values *v, int rc, setae_sc
           sr_key_desc[k].name, why);
 }
 
+/* Issue 20: the explicit sites into the scene; the strength column must be the law's (P_c or p_c
+ * for pc and schapery, dl_max for slp with dl_max > 0, its scale), p_c becomes P_c = p_c A_e. */
+static int sr_sites_set(load_state *st, const scene_values *v, setae_scene *scene) {
+  static const char *const kinds[] = {"", "P_c", "dl_max", "p_c"};
+  int line = st->raw[K_SITES].line, kind = v->sites_str_kind;
+  int pc = v->law == SETAE_ADHESION_PC || v->law == SETAE_ADHESION_SCHAPERY;
+  if ((kind == 1 || kind == 3) && !pc) {
+    sr_fail(st, SETAE_ERR_INVALID, line,
+            "[foundation] sites: column %s is the pillar strength of law = pc or schapery, not "
+            "of the law given ([adhesion] law)",
+            kinds[kind]);
+    return 0;
+  }
+  if (kind == 2 && !(v->law == SETAE_ADHESION_SLP && v->dl_max > 0)) {
+    sr_fail(st, SETAE_ERR_INVALID, line,
+            "[foundation] sites: column dl_max is the pillar strength of law = slp, with "
+            "[adhesion] dl_max > 0 as its scale");
+    return 0;
+  }
+  double *str = v->sites_str;
+  if (kind == 3) { /* P_c = p_c A_e */
+    str = malloc(v->sites_n * sizeof *str);
+    if (!str) {
+      sr_fail(st, SETAE_ERR_NOMEM, line, "[foundation] sites: out of memory");
+      return 0;
+    }
+    double s = v->fib.spacing;
+    double A_e = v->fib.lattice == SETAE_LATTICE_SQUARE ? s * s : 0.5 * sqrt(3.0) * s * s;
+    for (size_t k = 0; k < v->sites_n; k++) str[k] = v->sites_str[k] * A_e;
+  }
+  int rc = setae_scene_set_sites(scene, v->sites_n, v->sites_x, v->sites_y, v->sites_c0, str);
+  if (str != v->sites_str) free(str);
+  if (rc != SETAE_OK) {
+    sr_fail(st, rc, line, "[foundation] sites: %s",
+            rc == SETAE_ERR_INVALID ? "a pillar strength p_c A_e out of range"
+                                    : setae_strerror(rc));
+    return 0;
+  }
+  return 1;
+}
+
 /* Builds the scene from validated values through the public setters and checks it. On failure
  * records the status and frees everything; on success *out owns the scene. */
 void sr_build(load_state *st, const scene_values *v, setae_scene **out) {
@@ -91,6 +133,11 @@ void sr_build(load_state *st, const scene_values *v, setae_scene **out) {
                          : setae_scene_set_fibrillar(scene, &v->fib);
     if (rc == SETAE_OK && v->discrete && v->rect_nx > 0)
       rc = setae_scene_set_rectangle(scene, v->rect_nx, v->rect_ny);
+    if (rc == SETAE_OK && v->discrete && v->sites_n > 0 && !sr_sites_set(st, v, scene)) {
+      setae_scene_free(&scene);
+      setae_material_free(&m);
+      return;
+    }
     if (rc == SETAE_ERR_INVALID) {
       /* each input is in range, but k_inf = E_inf / c0bar is not (1e60 / 1e-60, ...) */
       sr_fail(st, rc, st->raw[K_E_INF].line,

@@ -79,7 +79,10 @@ static int read_count(load_state *st, int k, long *out) {
 static int read_patch(load_state *st, scene_values *v) {
   static const char *const patches[] = {"disc", "rectangle"};
   static const int rect_keys[] = {K_NX, K_NY};
+  static const int not_sites[] = {K_PATCH, K_RADIUS, K_NX, K_NY};
   v->rect_nx = v->rect_ny = 0;
+  if (st->raw[K_SITES].line) /* issue 20: explicit sites are the whole sample */
+    return sr_forbid_any(st, not_sites, 4, K_SITES) && sr_read_sites(st, v);
   int pk = 0;
   if (st->raw[K_PATCH].line) {
     pk = sr_choice(st, K_PATCH, patches, 2, "'disc' or 'rectangle'");
@@ -148,8 +151,8 @@ int sr_read_foundation(load_state *st, scene_values *v) {
   static const char *const types[] = {"winkler", "fibrillar", "discrete"};
   static const int fib_keys[] = {K_E_INF,   K_NU,      K_B,        K_L,     K_SPACING,
                                  K_LATTICE, K_LAMBDA_S, K_C0BAR, K_BACKING, K_H, K_RADIUS,
-                                 K_PATCH, K_NX, K_NY};
-  static const int discrete_keys[] = {K_BACKING, K_H, K_RADIUS, K_PATCH, K_NX, K_NY};
+                                 K_PATCH, K_NX, K_NY, K_SITES};
+  static const int discrete_keys[] = {K_BACKING, K_H, K_RADIUS, K_PATCH, K_NX, K_NY, K_SITES};
   static const int geom_keys[] = {K_NU, K_B, K_L, K_SPACING, K_LATTICE, K_LAMBDA_S};
   const size_t n_geom = sizeof geom_keys / sizeof geom_keys[0];
   if (!sr_section_present(st, SEC_FOUNDATION) || !sr_require(st, K_FTYPE, "")) return 0;

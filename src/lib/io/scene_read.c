@@ -79,6 +79,7 @@ const sr_key_info sr_key_desc[K_COUNT] = {
     [K_NY] = {SEC_FOUNDATION, "ny", 0},
     [K_TILT_X] = {SEC_PUNCH, "tilt_x", 0},
     [K_TILT_Y] = {SEC_PUNCH, "tilt_y", 0},
+    [K_SITES] = {SEC_FOUNDATION, "sites", 0},
 };
 /* See scene_reader.h. Every byte below 0x20 and 0x7F becomes \xNN; the copy stops before a
  * character (or escape) that would not fit. Returns the number of characters written. */
@@ -567,6 +568,7 @@ static void finish(load_state *st, scene_values *v) {
   free(v->pt.v);
   free(v->pd.v);
   free(v->pline);
+  sr_sites_free(v);
 }
 
 /* The section readers and the build, on a parsed st. */

@@ -83,6 +83,7 @@ enum {
   K_NY,
   K_TILT_X,
   K_TILT_Y,
+  K_SITES,
   K_COUNT
 };
 
@@ -166,6 +167,13 @@ typedef struct {
   double rtol;
   double tilt_x, tilt_y;  /* [punch] tilt (0: aligned) */
   long rect_nx, rect_ny; /* discrete: [foundation] patch = rectangle (0: disc) */
+  /* discrete: [foundation] sites = FILE.csv (issue 20; scene_sites.c): the sites, their file
+   * lines, optional c0 and strength (NULL when absent) and the strength column's kind (0 none,
+   * 1 P_c [force], 2 dl_max [length], 3 p_c [pressure]) */
+  size_t sites_n;
+  double *sites_x, *sites_y, *sites_c0, *sites_str;
+  int *sites_line;
+  int sites_str_kind;
 } scene_values;
 
 /* ---- shared helpers (scene_read.c) -------------------------------------------------------- */
@@ -248,6 +256,10 @@ int sr_number_list(load_state *st, int k, range r, dvec *out);
 /* Fails with "missing required section" if the header of section sec was not seen (and sec is
  * required). Returns 1 if the section is present. */
 int sr_section_present(load_state *st, int sec);
+/* [foundation] sites = FILE.csv into v (scene_sites.c); 1, or 0 after a failure at the key. */
+int sr_read_sites(load_state *st, scene_values *v);
+/* Frees the sites of v. */
+void sr_sites_free(scene_values *v);
 
 /* ---- the section readers: validate one section into v; 1 on success ----------------------- */
 

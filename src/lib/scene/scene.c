@@ -5,8 +5,11 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "setae/error.h"
+#include "setae/lattice.h"
+#include "util/fault.h"
 #include "util/scale.h"
 #include "scene/scene_impl.h"
 
@@ -29,8 +32,18 @@ int setae_scene_create(setae_scene **out) {
   return SETAE_OK;
 }
 
+static void sites_free(setae_scene *s) {
+  free(s->sites_x);
+  free(s->sites_y);
+  free(s->sites_c0);
+  free(s->sites_str);
+  s->sites_x = s->sites_y = s->sites_c0 = s->sites_str = NULL;
+  s->sites_n = 0;
+}
+
 void setae_scene_free(setae_scene **s) {
   if (!s || !*s) return;
+  sites_free(*s);
   setae_material_free(&(*s)->material);
   setae_protocol_free(&(*s)->protocol);
   free(*s);
@@ -43,7 +56,11 @@ setae_scene *setae_scene_clone(const setae_scene *s) {
   *c = *s;
   c->material = s->material ? setae_material_clone(s->material) : NULL;
   c->protocol = s->protocol ? setae_protocol_clone(s->protocol) : NULL;
-  if ((s->material && !c->material) || (s->protocol && !c->protocol)) {
+  c->sites_x = c->sites_y = c->sites_c0 = c->sites_str = NULL;
+  c->sites_n = 0;
+  int sites_ok = !s->sites_n || setae_scene_set_sites(c, s->sites_n, s->sites_x, s->sites_y,
+                                                      s->sites_c0, s->sites_str) == SETAE_OK;
+  if ((s->material && !c->material) || (s->protocol && !c->protocol) || !sites_ok) {
     setae_scene_free(&c);
     return NULL;
   }
@@ -123,6 +140,7 @@ int setae_scene_set_discrete(setae_scene *s, const setae_discrete_array *d) {
   s->fib = fd;
   s->k_inf = fd.k_inf;
   s->rect_nx = s->rect_ny = 0;
+  sites_free(s);
   return SETAE_OK;
 }
 
@@ -130,6 +148,7 @@ int setae_scene_set_rectangle(setae_scene *s, long nx, long ny) {
   if (!s) return SETAE_ERR_INVALID;
   if (s->foundation != SETAE_FOUNDATION_DISCRETE) return SETAE_ERR_STATE;
   if (nx < 1 || ny < 1 || (double)nx * (double)ny > 2e7) return SETAE_ERR_INVALID;
+  sites_free(s);
   s->rect_nx = nx;
   s->rect_ny = ny;
   /* the disc of the same area: pi radius^2 / A_e = nx ny */
@@ -142,6 +161,66 @@ int setae_scene_rectangle(const setae_scene *s, long *nx, long *ny) {
   if (s->foundation != SETAE_FOUNDATION_DISCRETE || s->rect_nx < 1) return SETAE_ERR_STATE;
   *nx = s->rect_nx;
   *ny = s->rect_ny;
+  return SETAE_OK;
+}
+
+/* issue 20: explicit sites (scene.h) */
+static double *copy_or_null(const double *v, size_t n, int *fail) {
+  if (!v) return NULL;
+  double *c = setae_malloc(n * sizeof *c);
+  if (!c) {
+    *fail = 1;
+    return NULL;
+  }
+  memcpy(c, v, n * sizeof *c);
+  return c;
+}
+
+int setae_scene_set_sites(setae_scene *s, size_t n, const double x[], const double y[],
+                          const double c0[], const double strength[]) {
+  if (!s) return SETAE_ERR_INVALID;
+  if (s->foundation != SETAE_FOUNDATION_DISCRETE) return SETAE_ERR_STATE;
+  if (!x || !y || n == 0 || n > SETAE_LATTICE_N_MAX) return SETAE_ERR_INVALID;
+  double lim = SETAE_LATTICE_CENTRE_MAX * s->disc.array.spacing;
+  for (size_t k = 0; k < n; k++) {
+    if (!(fabs(x[k]) <= lim && fabs(y[k]) <= lim)) return SETAE_ERR_INVALID;
+    if (c0 && !setae_in_scale(c0[k])) return SETAE_ERR_INVALID;
+    if (strength && !setae_in_scale(strength[k])) return SETAE_ERR_INVALID;
+  }
+  size_t a = 0, b = 0;
+  int close = setae_lattice_sites_close(n, x, y, 2 * s->disc.array.b, &a, &b);
+  if (close != 0) return close < 0 ? close : SETAE_ERR_INVALID;
+  int fail = 0;
+  double *cx = copy_or_null(x, n, &fail), *cy = copy_or_null(y, n, &fail);
+  double *cc = copy_or_null(c0, n, &fail), *cs = copy_or_null(strength, n, &fail);
+  if (fail) {
+    free(cx);
+    free(cy);
+    free(cc);
+    free(cs);
+    return SETAE_ERR_NOMEM;
+  }
+  sites_free(s);
+  s->rect_nx = s->rect_ny = 0;
+  s->sites_n = n;
+  s->sites_x = cx;
+  s->sites_y = cy;
+  s->sites_c0 = cc;
+  s->sites_str = cs;
+  /* the disc of the same area, as for a rectangle: the count estimate pi radius^2 / A_e is n */
+  s->disc.radius = sqrt((double)n * s->fib.A_e / M_PI);
+  return SETAE_OK;
+}
+
+int setae_scene_sites(const setae_scene *s, size_t *n, const double **x, const double **y,
+                      const double **c0, const double **strength) {
+  if (!s || !n) return SETAE_ERR_INVALID;
+  if (s->foundation != SETAE_FOUNDATION_DISCRETE || s->sites_n == 0) return SETAE_ERR_STATE;
+  *n = s->sites_n;
+  if (x) *x = s->sites_x;
+  if (y) *y = s->sites_y;
+  if (c0) *c0 = s->sites_c0;
+  if (strength) *strength = s->sites_str;
   return SETAE_OK;
 }
 

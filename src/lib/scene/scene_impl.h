@@ -25,6 +25,9 @@ struct setae_scene {
   double rtol;
   double tilt_x, tilt_y; /* the punch face's slopes (0: aligned) */
   long rect_nx, rect_ny; /* discrete: a rectangular patch of nx x ny pillars (0: the disc) */
+  /* issue 20: discrete, explicit sites (sites_n = 0: none); c0 and strength NULL when not given */
+  size_t sites_n;
+  double *sites_x, *sites_y, *sites_c0, *sites_str;
 };
 
 /* The part of a scene that setae_scene_check_fault blames, so that a reader can point at the key
