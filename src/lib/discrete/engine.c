@@ -435,6 +435,16 @@ static int run_once(setae_discrete *d, const double *t_out, size_t n_out) {
                                               : SETAE_DISCRETE_LINALG_DENSE;
   int off = dproblem_sites_off_lattice(d->scene); /* issue 20: off-lattice sites are dense */
   if (off == 1) la = SETAE_DISCRETE_LINALG_DENSE;
+  size_t nsites = 0;
+  if (off == 1 && setae_scene_sites(d->scene, &nsites, NULL, NULL, NULL, NULL) == SETAE_OK &&
+      nsites > SETAE_TOEPLITZ_DENSE_MAX) {
+    snprintf(d->msg, sizeof d->msg,
+             "[foundation] sites: the %zu sites are not on the lattice (within %.0e spacings of "
+             "the lattice through the first site), so they need the dense linear algebra, which "
+             "holds at most %u pillars",
+             nsites, DPROBLEM_SITES_TOL, SETAE_TOEPLITZ_DENSE_MAX);
+    return SETAE_ERR_UNSUPPORTED;
+  }
   double merge_tol = d->no_merge ? 0.0 : 0.1 * d->rtol;
   int st = memory_check(d->scene, d->radius, m, la, (double)d->n_pil, d->msg, sizeof d->msg);
   if (st != SETAE_OK) return st;
