@@ -45,10 +45,16 @@ static int dls_psolve(void *data, N_Vector r, N_Vector z, realtype tol, int lr) 
   const setae_lattice_sites *L = ls->pb->L;
   const long *li = setae_lattice_i(L), *lj = setae_lattice_j(L);
   size_t P = ls->pc_P, Q = ls->pc_Q, n = ls->n;
+  /* issue 20: with per-pillar c0 (C = T + D) the circulant of T preconditions the symmetrically
+   * scaled S^-1/2 C S^-1/2, S = diag(c0_j/c0), whose diagonal is T's: z = S^-1/2 M^-1 S^-1/2 r
+   * (validation/README, "Explicit sites": PCG iterations per solve with and without) */
+  const double *c0j = ls->pb->c0j;
+  double c0 = ls->pb->c0;
   memset(ls->pc_grid, 0, P * Q * sizeof *ls->pc_grid);
   for (size_t k = 0; k < n; k++)
     if (ls->att[k])
-      ls->pc_grid[(size_t)(li[k] - ls->pc_i0) * Q + (size_t)(lj[k] - ls->pc_j0)] = rr[k];
+      ls->pc_grid[(size_t)(li[k] - ls->pc_i0) * Q + (size_t)(lj[k] - ls->pc_j0)] =
+          c0j ? rr[k] * sqrt(c0 / c0j[k]) : rr[k];
   fftw_execute((fftw_plan)ls->pc_fwd);
   fftw_complex *sp = ls->pc_spec;
   size_t Qh = Q / 2 + 1;
@@ -60,6 +66,7 @@ static int dls_psolve(void *data, N_Vector r, N_Vector z, realtype tol, int lr) 
   for (size_t k = 0; k < n; k++) {
     double v = ls->att[k] ? ls->pc_grid[(size_t)(li[k] - ls->pc_i0) * Q + (size_t)(lj[k] - ls->pc_j0)]
                           : rr[k];
+    if (c0j && ls->att[k]) v *= sqrt(c0 / c0j[k]);
     if (!isfinite(v)) return -1;
     zz[k] = v;
   }
