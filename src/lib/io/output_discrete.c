@@ -304,14 +304,18 @@ void setae_discrete_summary_visit(const setae_scene *sc, const setae_discrete *d
   setae_kl(f, "radius_auto", (long)(S->radius_auto ? 1 : 0));
   long rnx = 0, rny = 0;
   int rect = setae_scene_rectangle(sc, &rnx, &rny) == SETAE_OK;
+  size_t nsites = 0; /* issue 20: explicit sites are, like a rectangle, the whole sample */
+  int sites = setae_scene_sites(sc, &nsites, NULL, NULL, NULL, NULL) == SETAE_OK;
   setae_ks(f, "radius_rule", S->radius_auto ? radius_rule
+                             : sites ? "explicit sites ([foundation] sites): the disc of their area"
                              : rect ? "a rectangle ([foundation] patch): the disc of its area"
                                     : "given ([foundation] radius)");
+  rect = rect || sites;
   setae_kv(f, "r_touch_max", S->r_touch_max);
   /* a given patch whose edge the contact reached: a larger one may change the result (a
    * rectangle is the whole sample: its edge is the sample's, never a limit of the model) */
   setae_kl(f, "patch_limited", (long)(S->patch_limited && !rect ? 1 : 0));
-  setae_ks(f, "patch", rect ? "rectangle" : "disc");
+  setae_ks(f, "patch", sites ? "sites" : rect ? "rectangle" : "disc");
   setae_kl(f, "nx", rect ? rnx : 0);
   setae_kl(f, "ny", rect ? rny : 0);
   kz(f, "n_contact_max", S->n_contact_max);
