@@ -549,7 +549,7 @@ static const bad_case bad_cases[] = {
     {7, 15, WINKLER "\nH = 1", SETAE_ERR_PARSE, "9: [foundation] H: key not used by type = winkler"},
     {15, 15, "Radius = 40", SETAE_ERR_PARSE,
      "15: [foundation] Radius: unknown key, expected type, k_inf, E_inf, nu, b, l, spacing, "
-     "lattice, lambda_s, c0bar, backing, H, radius, patch, nx or ny"},
+     "lattice, lambda_s, c0bar, backing, H, radius, patch, nx, ny or sites"},
     /* [punch]: shapes, ranges, keys of another shape */
     {17, 17, "shape = ellipsoid", SETAE_ERR_PARSE,
      "17: [punch] shape: expected 'sphere', 'flat', 'cone' or 'power', got 'ellipsoid'"},

@@ -271,7 +271,7 @@ static const bad_case bad_cases[] = {
     {7, 8, "type = fibrillar", SETAE_ERR_PARSE, 6, "[foundation] E_inf", "missing required key"},
     {7, 8, "type = fibrillar\nE_inf = 1\nmodulus = 3", SETAE_ERR_PARSE, 9, "modulus",
      "unknown key, expected type, k_inf, E_inf, nu, b, l, spacing, lattice, lambda_s, c0bar, "
-     "backing, H, radius, patch, nx or ny"},
+     "backing, H, radius, patch, nx, ny or sites"},
     /* force control */
     {14, 14, "Q_max = 0.1", SETAE_ERR_PARSE, 14, "[protocol] Q_max",
      "key not used by control = displacement (the default"},
