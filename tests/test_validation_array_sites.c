@@ -23,6 +23,7 @@
 #include "check.h"
 #include "setae/discrete.h"
 #include "setae/error.h"
+#include "setae/fit.h"
 #include "setae/io.h"
 #include "setae/lattice.h"
 #include "setae/material.h"
@@ -450,6 +451,20 @@ static void check_bad_input(void) {
   size_t ncl = 0;
   CHECK(cl && setae_scene_sites(cl, &ncl, NULL, NULL, NULL, NULL) == SETAE_OK && ncl == 2);
   setae_scene_free(&cl);
+  /* a parameter edit of the array (sweeps, fits) keeps the sample: sites and rectangle */
+  char perr[200];
+  CHECK(sc && setae_scene_set_param(sc, "foundation.E_inf", 2, perr, sizeof perr) == SETAE_OK);
+  CHECK(sc && setae_scene_sites(sc, &ncl, NULL, NULL, NULL, NULL) == SETAE_OK && ncl == 2);
+  /* b = 2.5: the sites 4 apart would overlap; refused, and the scene keeps b and its sites */
+  CHECK(sc && setae_scene_set_param(sc, "foundation.b", 2.5, perr, sizeof perr) != SETAE_OK);
+  double bnow = 0;
+  CHECK(sc && setae_scene_get_param(sc, "foundation.b", &bnow, perr, sizeof perr) == SETAE_OK &&
+        bnow == B);
+  CHECK(sc && setae_scene_sites(sc, &ncl, NULL, NULL, NULL, NULL) == SETAE_OK && ncl == 2);
+  long rx = 0, ry = 0;
+  CHECK(sc && setae_scene_set_rectangle(sc, 3, 2) == SETAE_OK &&
+        setae_scene_set_param(sc, "foundation.spacing", 5, perr, sizeof perr) == SETAE_OK &&
+        setae_scene_rectangle(sc, &rx, &ry) == SETAE_OK && rx == 3 && ry == 2);
   CHECK(sc && setae_scene_set_rectangle(sc, 2, 2) == SETAE_OK &&
         setae_scene_sites(sc, &ncl, NULL, NULL, NULL, NULL) == SETAE_ERR_STATE);
   setae_scene_free(&sc);

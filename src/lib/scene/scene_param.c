@@ -1,6 +1,7 @@
 /* scene_param.c: a scene's scalar parameters by key ("adhesion.p_c", ...), for fitting and
  * sweeps (setae/fit.h). */
 #include <math.h>
+#include <stdlib.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -170,7 +171,39 @@ int setae_scene_set_param(setae_scene *s, const char *key, double value, char *e
   case KEY_D_SPACING: {
     setae_discrete_array d = s->disc;
     *disc_field(&d, k) = value;
+    /* the sample stays what it was (issue 20): set_discrete makes the patch a disc again, so a
+     * rectangle's counts and explicit sites are put back (sites then checked against the new b) */
+    long nx = s->rect_nx, ny = s->rect_ny;
+    size_t ns = s->sites_n;
+    double *sx = s->sites_x, *sy = s->sites_y, *sc = s->sites_c0, *ss = s->sites_str;
+    s->sites_x = s->sites_y = s->sites_c0 = s->sites_str = NULL;
+    s->sites_n = 0;
+    if (nx > 0 || ns > 0) d.radius = NAN; /* the disc of the sample's area is derived again */
+    setae_discrete_array old_disc = s->disc;
+    setae_fibrillar_derived old_fib = s->fib;
+    double old_k = s->k_inf;
     st = setae_scene_set_discrete(s, &d);
+    if (st == SETAE_OK && nx > 0) st = setae_scene_set_rectangle(s, nx, ny);
+    if (st == SETAE_OK && ns > 0) st = setae_scene_set_sites(s, ns, sx, sy, sc, ss);
+    if (st != SETAE_OK) { /* refused: the scene stays as it was */
+      s->disc = old_disc;
+      s->fib = old_fib;
+      s->k_inf = old_k;
+      s->rect_nx = nx;
+      s->rect_ny = ny;
+    }
+    if (st != SETAE_OK && ns > 0) {
+      s->sites_n = ns;
+      s->sites_x = sx;
+      s->sites_y = sy;
+      s->sites_c0 = sc;
+      s->sites_str = ss;
+    } else {
+      free(sx);
+      free(sy);
+      free(sc);
+      free(ss);
+    }
     break;
   }
   default: {
