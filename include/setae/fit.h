@@ -229,6 +229,8 @@ typedef struct {
   setae_fit_weights weights; /* (0: AUTO) */
   double rel_floor;          /* RELATIVE weights' floor (0: 0.01) */
   double edge_factor;        /* degenerate limit: see the result's degenerate[] (0: 1e3) */
+  int force;                 /* 1: run a discrete fit whose one run is estimated above a minute */
+  unsigned threads;          /* summary-curve fits: the sweep's threads (0: 1) */
 } setae_scene_fit_options;
 
 typedef struct {
@@ -255,6 +257,13 @@ typedef struct {
   int converged;                            /* 1: the driver met a tolerance, and no parameter
                                              * ran to a degenerate limit */
   char message[320];                        /* one-line status */
+  /* discrete scenes (issue 20): the estimated seconds of the longest run and of the fit
+   * (setae_discrete_estimate; 0 when no scene is discrete), and whether the pillars' strengths
+   * are random (a strength law with its seed): every run of the fit draws them with that same
+   * seed (common random numbers), so the objective is deterministic */
+  double est_run_seconds, est_fit_seconds;
+  int random_strengths;
+  double seed;
 } setae_scene_fit_result;
 
 /* One curve and the scene it was measured on (the scenes of a joint fit differ in what the
@@ -301,8 +310,10 @@ typedef struct {
  * n <= nvary, unknown / inapplicable / repeated key, a start the scene refuses, a Q(delta)
  * curve on a force-controlled scene or beyond the protocol, sigma weights without sigma:
  * message says which), SETAE_ERR_SOLVER (the run at the start failed, or GSL failed, or no
- * statistics at the end point), SETAE_ERR_UNSUPPORTED (a discrete scene: the fit runs the
- * homogenized model), SETAE_ERR_NOMEM. opt may be NULL (defaults). The fit is local:
+ * statistics at the end point), SETAE_ERR_NOMEM. A discrete scene (issue 20) runs the
+ * discrete engine (setae_discrete_run at rtol, event rows off) at the data times; a fit whose
+ * longest run is estimated above a minute (setae_discrete_estimate) is refused
+ * (SETAE_ERR_INVALID, with the fit's estimated time) unless opt->force. opt may be NULL (defaults). The fit is local:
  * a start in another basin converges there (see rms_scaled). */
 int setae_fit_scenes(size_t nsets, const setae_fit_set sets[], size_t nvary,
                      const char *const keys[], const double start[],
@@ -324,6 +335,45 @@ int setae_fit_model(const struct setae_scene *scene, const setae_curve *curve, s
  * t[0..n-1] strictly increasing; or SETAE_ERR_INVALID and one line "point K: ..." in err. */
 int setae_fit_delta_times(const struct setae_scene *scene, size_t n, const double delta[],
                           double t[], char *err, size_t errlen);
+
+/* ---- Summary curves (issue 20): each row one experiment ----
+ * The data: CSV with the header "XKEY,YKEY" (or "XKEY,YKEY,sigma"), XKEY a scene key
+ * (setae_scene_set_param, such as protocol.delta_max or protocol.V) and YKEY a key of the run's
+ * summary (such as Q_pulloff), one row per experiment; the rules of setae_fit_curve_read
+ * (FILE:LINE: column NAME: expected ...), x in any order. */
+int setae_fit_summary_read(const char *path, const char *xkey, const char *ykey,
+                           setae_curve *out, char *err, size_t errlen);
+
+typedef struct {
+  const struct setae_scene *scene;
+  const char *x_key;        /* set to each row's x */
+  const char *y_key;        /* the summary key compared with each row's y */
+  const setae_curve *data;  /* x: the rows' x, Q: their y, sigma optional */
+} setae_fit_summary_problem;
+
+/* Fits keys[0..nvary-1] (values start[]) so that the summary key y_key of the scene run with
+ * x_key = x_k matches y_k, by the least squares and statistics of setae_fit_scenes (one "curve";
+ * weights from the y column). Each evaluation runs the scene with the keys set as a sweep over
+ * x_key = the rows' x (setae/sweep.h: a fresh copy per row, the engine the foundation picks,
+ * homogenized or discrete, summary only, on opt->threads threads), at the scene's rtol set to
+ * opt->rtol (0: 1e-10). x_key must apply to the scene and not be varied; every row's x must be a
+ * value the scene takes; y_key must be a key of the summary (checked on one run at the start:
+ * SETAE_ERR_INVALID naming the summary's keys). A summary value that is not a finite number
+ * (nan: it does not apply to that run, such as t_end when the punch never detaches) fails the
+ * evaluation. A discrete scene whose longest run is estimated (setae_discrete_estimate) above a
+ * minute is refused with the fit's estimated time unless opt->force. Random pillar strengths
+ * are drawn with the scene's seed in every run (result: random_strengths, seed). Returns as
+ * setae_fit_scenes. */
+int setae_fit_summary(const setae_fit_summary_problem *pb, size_t nvary,
+                      const char *const keys[], const double start[],
+                      const setae_scene_fit_options *opt, setae_scene_fit_result *result);
+
+/* The model's y at every row with keys[] = values[] (as the fit evaluates it), into ym[]:
+ * SETAE_OK, or a status and one line in err. */
+int setae_fit_summary_model(const setae_fit_summary_problem *pb, size_t nvary,
+                            const char *const keys[], const double values[],
+                            const setae_scene_fit_options *opt, double ym[], char *err,
+                            size_t errlen);
 
 #ifdef __cplusplus
 }

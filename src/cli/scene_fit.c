@@ -13,7 +13,9 @@
 static const char *usage_fit =
     "usage: setae fit SCENE DATA.csv [SCENE2 DATA2.csv ...] --vary KEY[,KEY...]\n"
     "                 [--start V[,V...]] [--weights auto|scale|sigma|relative] [--rtol X]\n"
-    "                 [--plot FIT.png] [--out FITTED.ini[,FITTED2.ini...]]\n"
+    "                 [--plot FIT.png] [--out FITTED.ini[,FITTED2.ini...]] [--force]\n"
+    "       setae fit SCENE DATA.csv --x KEY --y SUMMARY_KEY --vary KEY[,KEY...] [--threads K]\n"
+    "                 [...the options above]\n"
     "\n"
     "Fits the parameters KEY, shared by every pair, to the force curves: each DATA.csv was\n"
     "measured on its SCENE (for example the same scene at two retraction speeds). A curve is\n"
@@ -23,7 +25,16 @@ static const char *usage_fit =
     "homogenized run per curve and evaluation, parameters in log so they stay positive).\n"
     "Keys: adhesion.p_c, adhesion.dl_max, foundation.k_inf, material.rho, material.tau\n"
     "(standard solid), protocol.t_hold, protocol.V, protocol.delta_max, protocol.Q_max\n"
-    "(step-hold-retract). Homogenized scenes only (winkler, fibrillar).\n"
+    "(step-hold-retract); adhesion.P_c, foundation.E_inf, foundation.b, foundation.l,\n"
+    "foundation.spacing (discrete). A discrete scene ([foundation] type = discrete) runs the\n"
+    "discrete engine; when one run is estimated above a minute the fit is refused with its\n"
+    "estimated time (--force to run it). Random pillar strengths are drawn with the scene's\n"
+    "seed in every run (common random numbers: the objective is deterministic).\n"
+    "\n"
+    "Summary curves (--x, --y): each row of DATA.csv (header 'KEY,SUMMARY_KEY', optional\n"
+    "'sigma') is one experiment: every evaluation runs the scene once per row with KEY set to\n"
+    "the row's x, as 'setae sweep' does, and compares the summary's SUMMARY_KEY (for example\n"
+    "Q_pulloff) with the row's y. Homogenized or discrete scenes.\n"
     "\n"
     "  --vary KEYS     the parameters to fit (comma-separated, at most 7; required)\n"
     "  --start VALUES  their start values (default: the first scene's own)\n"
@@ -34,6 +45,9 @@ static const char *usage_fit =
     "  --plot FIT.png  the data, the fitted curves and the weighted residuals (gnuplot)\n"
     "  --out FILES     the fitted scene files, one per SCENE: the scene with the estimates\n"
     "                  written in, read back and checked\n"
+    "  --x KEY, --y SUMMARY_KEY  a summary-curve fit (above)\n"
+    "  --threads K     a summary-curve fit's threads (the sweep's; default 1)\n"
+    "  --force         run a discrete fit whose one run is estimated above a minute\n"
     "\n"
     "Prints 'key = value' lines: each estimate, its standard error (KEY.se, from the\n"
     "covariance scaled by the residual variance), the correlations (corr.KEY1.KEY2), the\n"
@@ -58,8 +72,10 @@ static size_t split(char *list, char *out[], size_t max) {
 typedef struct {
   const char *scene_path[SETAE_FIT_SETS_MAX], *data_path[SETAE_FIT_SETS_MAX];
   size_t nsets;
-  const char *vary, *start, *plot, *out, *weights_s;
+  const char *vary, *start, *plot, *out, *weights_s, *xkey, *ykey;
   double rtol;
+  int force;
+  unsigned threads;
   setae_fit_weights weights;
 } fit_args;
 
@@ -75,14 +91,31 @@ static int parse_args(int argc, char **argv, fit_args *a) {
       fputs(usage_fit, stdout);
       return 1;
     }
+    if (!strcmp(o, "--force")) {
+      a->force = 1;
+      continue;
+    }
     if (!strcmp(o, "--vary") || !strcmp(o, "--start") || !strcmp(o, "--rtol") ||
-        !strcmp(o, "--plot") || !strcmp(o, "--out") || !strcmp(o, "--weights")) {
+        !strcmp(o, "--plot") || !strcmp(o, "--out") || !strcmp(o, "--weights") ||
+        !strcmp(o, "--x") || !strcmp(o, "--y") || !strcmp(o, "--threads")) {
       if (!val) {
         fprintf(stderr, "setae fit: %s needs a value (see 'setae fit --help')\n", o);
         return EXIT_INPUT;
       }
       i++;
       if (!strcmp(o, "--vary")) a->vary = val;
+      else if (!strcmp(o, "--x")) a->xkey = val;
+      else if (!strcmp(o, "--y")) a->ykey = val;
+      else if (!strcmp(o, "--threads")) {
+        double t;
+        if (setae_parse_number(val, &t) != SETAE_NUMBER_OK || !(t >= 1 && t <= 256) ||
+            t != floor(t)) {
+          fprintf(stderr, "setae fit: --threads: expected an integer 1 to 256, got '%s'\n",
+                  ESC(b, val));
+          return EXIT_INPUT;
+        }
+        a->threads = (unsigned)t;
+      }
       else if (!strcmp(o, "--start")) a->start = val;
       else if (!strcmp(o, "--plot")) a->plot = val;
       else if (!strcmp(o, "--out")) a->out = val;
@@ -114,6 +147,14 @@ static int parse_args(int argc, char **argv, fit_args *a) {
   if (npos < 2 || npos % 2 || !a->vary) {
     fprintf(stderr, "setae fit: expected SCENE DATA.csv [SCENE2 DATA2.csv ...] --vary "
                     "KEY[,KEY...] (see 'setae fit --help')\n");
+    return EXIT_INPUT;
+  }
+  if (!a->xkey != !a->ykey) {
+    fprintf(stderr, "setae fit: a summary-curve fit needs both --x KEY and --y SUMMARY_KEY\n");
+    return EXIT_INPUT;
+  }
+  if (a->xkey && npos != 2) {
+    fprintf(stderr, "setae fit: a summary-curve fit (--x, --y) takes one SCENE DATA.csv pair\n");
     return EXIT_INPUT;
   }
   a->nsets = npos / 2;
@@ -153,8 +194,12 @@ static int fit_plot_script(FILE *f, const void *ctx) {
   }
   bad |= fputs("set multiplot layout 2,1 title ", f) == EOF;
   bad |= setae_gnuplot_string(f, ESC(b, p->a->vary)) == EOF;
-  bad |= fprintf(f, "\nset grid\nset key top right\nset lmargin 12\nset rmargin 4\nset xlabel '%s'\nset ylabel 'Q'\n",
-                 mixed ? "t or delta" : ax == SETAE_CURVE_T ? "t" : "delta") < 0;
+  if (p->a->xkey)
+    bad |= fprintf(f, "\nset grid\nset key top right\nset lmargin 12\nset rmargin 4\nset xlabel '%.100s'\nset ylabel '%.100s'\n",
+                   ESC(b, p->a->xkey), p->a->ykey) < 0;
+  else
+    bad |= fprintf(f, "\nset grid\nset key top right\nset lmargin 12\nset rmargin 4\nset xlabel '%s'\nset ylabel 'Q'\n",
+                   mixed ? "t or delta" : ax == SETAE_CURVE_T ? "t" : "delta") < 0;
   for (int panel = 0; panel < 2 && !bad; panel++) {
     if (panel == 1)
       bad |= fprintf(f, "set ylabel 'residual (Q_fit - Q)/w (weights: %s)'\n",
@@ -167,8 +212,8 @@ static int fit_plot_script(FILE *f, const void *ctx) {
         bad |= fprintf(f, "%s$d%zu using 1:2 with points pt 7 ps 0.5 lc %zu title ",
                        i ? ", " : "", i, i + 1) < 0;
         bad |= setae_gnuplot_string(f, ESC(b, p->a->data_path[i])) == EOF;
-        bad |= fprintf(f, ", $d%zu using 1:3 with lines lw 2 lc %zu title '%s fit'", i, i + 1,
-                       title) < 0;
+        bad |= fprintf(f, ", $d%zu using 1:3 with %s lw 2 lc %zu title '%s fit'", i,
+                       p->a->xkey ? "linespoints pt 6" : "lines", i + 1, title) < 0;
       } else {
         bad |= fprintf(f, "%s$d%zu using 1:4 with points pt 7 ps 0.4 lc %zu title '%s'",
                        i ? ", " : "", i, i + 1, title) < 0;
@@ -212,6 +257,15 @@ static void print_result(const fit_args *a, char *const keys[], const setae_scen
            r->rms_set_scaled[i]);
   printf("rms_relative = %.4g\nruns = %zu\nfailed_runs = %zu\niterations = %zu\n",
          r->rms / r->scale, r->runs, r->failed_runs, r->iterations);
+  if (a->xkey) {
+    printf("x = %s\n", ESC(b, a->xkey));
+    printf("y = %s\n", ESC(b, a->ykey));
+  }
+  if (r->est_run_seconds > 0)
+    printf("est_run_seconds = %.3g\nest_fit_seconds = %.3g\n", r->est_run_seconds,
+           r->est_fit_seconds);
+  if (r->random_strengths)
+    printf("random_strengths = fixed seed %.17g (common random numbers)\n", r->seed);
   if (figure) printf("figure = %s\n", ESC(b, a->plot));
   for (size_t i = 0; outs && i < a->nsets; i++)
     printf("fitted_scene = %s\n", ESC(b, outs[i]));
@@ -257,7 +311,9 @@ int cli_fit(int argc, char **argv) {
   code = 0;
   for (size_t i = 0; i < a.nsets && !code; i++) {
     int st = setae_scene_load(a.scene_path[i], &sc[i], err, sizeof err);
-    if (st == SETAE_OK) st = setae_fit_curve_read(a.data_path[i], &cv[i], err, sizeof err);
+    if (st == SETAE_OK)
+      st = a.xkey ? setae_fit_summary_read(a.data_path[i], a.xkey, a.ykey, &cv[i], err, sizeof err)
+                  : setae_fit_curve_read(a.data_path[i], &cv[i], err, sizeof err);
     if (st != SETAE_OK) {
       cli_report("setae fit", err);
       code = st == SETAE_ERR_NOMEM ? EXIT_SOLVER : EXIT_INPUT;
@@ -285,7 +341,12 @@ int cli_fit(int argc, char **argv) {
     setae_scene_fit_options opt = {0};
     opt.rtol = a.rtol;
     opt.weights = a.weights;
-    int st = setae_fit_scenes(a.nsets, sets, p, (const char *const *)keys, start, &opt, &r);
+    opt.force = a.force;
+    opt.threads = a.threads ? a.threads : 1;
+    setae_fit_summary_problem sp = {sc[0], a.xkey, a.ykey, &cv[0]};
+    int st = a.xkey ? setae_fit_summary(&sp, p, (const char *const *)keys, start, &opt, &r)
+                    : setae_fit_scenes(a.nsets, sets, p, (const char *const *)keys, start, &opt,
+                                       &r);
     if (st != SETAE_OK) {
       /* the message names a curve ("curve K: ...", or the only one): name its files */
       size_t k = a.nsets == 1 ? 1 : 0;
@@ -341,8 +402,17 @@ int cli_fit(int argc, char **argv) {
         snprintf(err, sizeof err, "out of memory");
         break;
       }
-      st = setae_fit_model(sc[i], &cv[i], p, (const char *const *)keys, r.estimate, a.rtol,
-                           Qm[i], err, sizeof err);
+      if (a.xkey) {
+        setae_scene_fit_options mo = {0};
+        mo.rtol = a.rtol;
+        mo.threads = a.threads ? a.threads : 1;
+        setae_fit_summary_problem sp = {sc[0], a.xkey, a.ykey, &cv[0]};
+        st = setae_fit_summary_model(&sp, p, (const char *const *)keys, r.estimate, &mo, Qm[i],
+                                     err, sizeof err);
+      } else {
+        st = setae_fit_model(sc[i], &cv[i], p, (const char *const *)keys, r.estimate, a.rtol,
+                             Qm[i], err, sizeof err);
+      }
       if (st == SETAE_OK) st = setae_fit_curve_weights(&cv[i], r.weights, 0, wts[i]);
     }
     if (a.plot && st == SETAE_OK) {

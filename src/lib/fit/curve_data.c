@@ -68,7 +68,9 @@ static int grow(setae_curve *c, size_t *cap, int with_sigma) {
   return 1;
 }
 
-int setae_fit_curve_read(const char *file, setae_curve *out, char *err, size_t errlen) {
+/* xcol NULL: a curve (header t,Q or delta,Q); else a summary curve (header XCOL,YCOL) */
+static int read_data(const char *file, const char *xcol, const char *ycol, setae_curve *out,
+                     char *err, size_t errlen) {
   if (!err) errlen = 0;
   if (!file || !out) return SETAE_ERR_INVALID;
   char path[512]; /* the name in messages, escaped: a message stays one printable line */
@@ -111,6 +113,24 @@ int setae_fit_curve_read(const char *file, setae_curve *out, char *err, size_t e
     while (*s == ' ' || *s == '\t') s++;
     if (!*s || *s == '#') continue;
     int nf = split(s, fl);
+    if (!header && xcol) {
+      if ((nf != 2 && nf != 3) || strcmp(fl[0], xcol) || strcmp(fl[1], ycol) ||
+          (nf == 3 && strcmp(fl[2], "sigma"))) {
+        char xe[128], ye[128];
+        snprintf(err, errlen,
+                 "%s:%d: expected the header '%s,%s' (the --x key and the --y summary key, "
+                 "with an optional third column 'sigma')",
+                 path, lineno, setae_escape(xe, sizeof xe, xcol),
+                 setae_escape(ye, sizeof ye, ycol));
+        st = SETAE_ERR_PARSE;
+        break;
+      }
+      header = 1;
+      nfields = nf;
+      out->axis = SETAE_CURVE_T;
+      xname = xcol;
+      continue;
+    }
     if (!header) {
       if ((nf != 2 && nf != 3) || (strcmp(fl[0], "t") && strcmp(fl[0], "delta")) ||
           strcmp(fl[1], "Q") || (nf == 3 && strcmp(fl[2], "sigma"))) {
@@ -128,25 +148,26 @@ int setae_fit_curve_read(const char *file, setae_curve *out, char *err, size_t e
       continue;
     }
     if (nf != nfields) {
-      snprintf(err, errlen, "%s:%d: expected %d comma-separated fields (%s,Q%s)", path, lineno,
-               nfields, xname, nfields == 3 ? ",sigma" : "");
+      snprintf(err, errlen, "%s:%d: expected %d comma-separated fields (%.100s,%.100s%s)", path,
+               lineno, nfields, xname, xcol ? ycol : "Q", nfields == 3 ? ",sigma" : "");
       st = SETAE_ERR_PARSE;
       break;
     }
     double xv, qv, sv = 1;
     const size_t n = out->n;
     if (setae_parse_number(fl[0], &xv) != SETAE_NUMBER_OK) {
-      snprintf(err, errlen, "%s:%d: column %s: expected a finite number", path, lineno, xname);
+      snprintf(err, errlen, "%s:%d: column %.100s: expected a finite number", path, lineno,
+               xname);
       st = SETAE_ERR_PARSE;
       break;
     }
-    if (out->axis == SETAE_CURVE_T && (!(xv >= 0) || (n > 0 && !(xv > out->x[n - 1])))) {
+    if (!xcol && out->axis == SETAE_CURVE_T && (!(xv >= 0) || (n > 0 && !(xv > out->x[n - 1])))) {
       snprintf(err, errlen, "%s:%d: column t: expected a number >= 0 above the previous t",
                path, lineno);
       st = SETAE_ERR_PARSE;
       break;
     }
-    if (out->axis == SETAE_CURVE_DELTA && n > 0 && xv == out->x[n - 1]) {
+    if (!xcol && out->axis == SETAE_CURVE_DELTA && n > 0 && xv == out->x[n - 1]) {
       snprintf(err, errlen,
                "%s:%d: column delta: the same delta as the line before (a held displacement "
                "has no place on a Q(delta) curve: fit Q(t) instead)",
@@ -155,7 +176,8 @@ int setae_fit_curve_read(const char *file, setae_curve *out, char *err, size_t e
       break;
     }
     if (setae_parse_number(fl[1], &qv) != SETAE_NUMBER_OK) {
-      snprintf(err, errlen, "%s:%d: column Q: expected a finite number", path, lineno);
+      snprintf(err, errlen, "%s:%d: column %.100s: expected a finite number", path, lineno,
+               xcol ? ycol : "Q");
       st = SETAE_ERR_PARSE;
       break;
     }
@@ -177,7 +199,10 @@ int setae_fit_curve_read(const char *file, setae_curve *out, char *err, size_t e
   }
   free(fl);
   if (st == SETAE_OK && !header) {
-    snprintf(err, errlen, "%s:%d: no 't,Q' or 'delta,Q' header", path, lineno);
+    if (xcol)
+      snprintf(err, errlen, "%s:%d: no '%.100s,%.100s' header", path, lineno, xcol, ycol);
+    else
+      snprintf(err, errlen, "%s:%d: no 't,Q' or 'delta,Q' header", path, lineno);
     st = SETAE_ERR_PARSE;
   }
   if (st == SETAE_OK && out->n == 0) {
@@ -187,4 +212,14 @@ int setae_fit_curve_read(const char *file, setae_curve *out, char *err, size_t e
   fclose(f);
   if (st != SETAE_OK) setae_curve_free(out);
   return st;
+}
+
+int setae_fit_curve_read(const char *file, setae_curve *out, char *err, size_t errlen) {
+  return read_data(file, NULL, NULL, out, err, errlen);
+}
+
+int setae_fit_summary_read(const char *file, const char *xkey, const char *ykey,
+                           setae_curve *out, char *err, size_t errlen) {
+  if (!xkey || !ykey) return SETAE_ERR_INVALID;
+  return read_data(file, xkey, ykey, out, err, errlen);
 }

@@ -10,7 +10,9 @@
 #include <gsl/gsl_multifit_nlinear.h>
 #include <gsl/gsl_vector.h>
 
+#include "fit/fit_impl.h"
 #include "scene/scene_impl.h"
+#include "setae/discrete.h"
 #include "setae/error.h"
 #include "setae/fit.h"
 #include "setae/solver.h"
@@ -66,19 +68,29 @@ int setae_fit_curve_weights(const setae_curve *c, setae_fit_weights wk, double r
 
 typedef struct {
   size_t nsets, n, p;
-  const setae_fit_set *sets;
+  const double *y;                    /* the data, all groups one after another */
   size_t off[SETAE_FIT_SETS_MAX + 1]; /* the residuals of set i: off[i] .. off[i+1]-1 */
-  double *w;                          /* the weight of each residual */
-  double *tbuf;                       /* a Q(delta) curve's times, largest curve */
+  const double *w;                    /* the weight of each residual */
   /* the residuals of the last successful evaluation, at cache_x: the Jacobian's base point is
    * the point GSL has just evaluated (an accepted trial step), so it is not run again */
   double *cache_f, cache_x[SETAE_SCENE_FIT_MAX];
   int cache_ok;
-  const char *const *keys;
-  double rtol, h_rel;
+  setae_fit_eval_fn eval;
+  void *ctx;
+  double h_rel;
   size_t runs, failed;
   char msg[200]; /* the last failure, for the status message */
 } scene_problem;
+
+/* the curve fits' model: one run per set */
+typedef struct {
+  size_t nsets, p;
+  const setae_fit_set *sets;
+  const size_t *off;
+  const char *const *keys;
+  double rtol;
+  double *tbuf; /* a Q(delta) curve's times, largest curve */
+} curves_ctx;
 
 int setae_fit_delta_times(const setae_scene *sc, size_t n, const double delta[], double t[],
                           char *err, size_t errlen) {
@@ -132,6 +144,48 @@ int setae_fit_delta_times(const setae_scene *sc, size_t n, const double delta[],
   return SETAE_OK;
 }
 
+/* Q of the discrete scene s at the curve's times t[] (the discrete engine, event rows off, at
+ * rtol): SETAE_OK and Qm[n] (0 past full detachment), or a status (msg). */
+static int run_curve_discrete(const setae_scene *s, const setae_curve *c, const double *t,
+                              double rtol, double Qm[], char *msg, size_t msglen) {
+  setae_discrete *d = NULL;
+  char m[200] = "";
+  int st = setae_discrete_create(s, &d, m, sizeof m);
+  if (st != SETAE_OK) snprintf(msg, msglen, "discrete engine: %s", m[0] ? m : setae_strerror(st));
+  if (st == SETAE_OK) st = setae_discrete_set_rtol(d, rtol);
+  if (st == SETAE_OK) st = setae_discrete_set_event_rows(d, 0);
+  if (st == SETAE_OK) st = setae_discrete_set_output_times(d, c->n, t);
+  if (st == SETAE_OK && (st = setae_discrete_run(d)) != SETAE_OK)
+    snprintf(msg, msglen, "run: %s", setae_discrete_message(d));
+  if (st == SETAE_OK) {
+    const setae_discrete_row *rows = setae_discrete_rows(d);
+    const setae_discrete_summary *S = setae_discrete_get_summary(d);
+    size_t nr = setae_discrete_nrows(d), k = 0;
+    for (size_t i = 0; i < nr && k < c->n && st == SETAE_OK; i++) {
+      if (rows[i].is_event) continue;
+      if (rows[i].t != t[k]) {
+        snprintf(msg, msglen, "run gave a row at t = %.17g for the data time %.17g", rows[i].t,
+                 t[k]);
+        st = SETAE_ERR_SOLVER;
+        break;
+      }
+      Qm[k++] = rows[i].Q;
+    }
+    if (st == SETAE_OK && k < c->n && !S->detached) {
+      snprintf(msg, msglen, "run ended at t = %.6g before the data time %.6g", S->t_last, t[k]);
+      st = SETAE_ERR_SOLVER;
+    }
+    for (; k < c->n; k++) Qm[k] = 0.0; /* past full detachment */
+    for (k = 0; k < c->n && st == SETAE_OK; k++)
+      if (!isfinite(Qm[k])) {
+        snprintf(msg, msglen, "run gave a non-finite force at t = %.6g", t[k]);
+        st = SETAE_ERR_SOLVER;
+      }
+  }
+  setae_discrete_free(&d);
+  return st;
+}
+
 /* Q of the scene s at the curve's points (times tt[]): SETAE_OK and Qm[n], or a status (msg). */
 static int run_curve(const setae_scene *s, const setae_curve *c, double rtol, double *tt,
                      double Qm[], char *msg, size_t msglen) {
@@ -141,6 +195,8 @@ static int run_curve(const setae_scene *s, const setae_curve *c, double rtol, do
     st = setae_fit_delta_times(s, c->n, c->x, tt, msg, msglen);
     t = tt;
   }
+  if (st == SETAE_OK && setae_scene_foundation(s) == SETAE_FOUNDATION_DISCRETE)
+    return run_curve_discrete(s, c, t, rtol, Qm, msg, msglen);
   setae_solver *sv = NULL;
   if (st == SETAE_OK) {
     st = setae_solver_create(s, &sv);
@@ -183,9 +239,50 @@ static int run_curve(const setae_scene *s, const setae_curve *c, double rtol, do
   return st;
 }
 
+int setae_fit_random_strengths(const setae_scene *s, double *seed) {
+  /* the strength law's seed is a scene key when the scene draws random strengths (issue 20,
+   * [adhesion] strength = weibull ..., seed = S); every run of a fit clones the scene, so every
+   * run draws the same strengths: common random numbers */
+  double v = 0;
+  if (setae_scene_foundation(s) != SETAE_FOUNDATION_DISCRETE ||
+      setae_scene_get_param(s, "adhesion.seed", &v, NULL, 0) != SETAE_OK)
+    return 0;
+  *seed = v;
+  return 1;
+}
+
+int setae_fit_discrete_seconds(const setae_scene *s, double *seconds, char *msg,
+                               size_t msglen) {
+  setae_discrete *d = NULL;
+  setae_discrete_cost c;
+  char m[200] = "";
+  int st = setae_discrete_create(s, &d, m, sizeof m);
+  if (st == SETAE_OK) st = setae_discrete_estimate(d, &c);
+  if (st != SETAE_OK)
+    snprintf(msg, msglen, "discrete engine: %s", m[0] ? m : setae_strerror(st));
+  else
+    *seconds = c.pillar_steps / SETAE_DISCRETE_WORK_WARN * 60.0;
+  setae_discrete_free(&d);
+  return st;
+}
+
+int setae_fit_check_cost(double run_s, double total_run_s, size_t nvary, int force,
+                         setae_scene_fit_result *r) {
+  /* a fit of p parameters: (p + 1) evaluations per iteration, some 10 iterations */
+  r->est_run_seconds = run_s;
+  r->est_fit_seconds = total_run_s * (double)(nvary + 1) * 10.0;
+  if (run_s <= 60.0 || force) return SETAE_OK;
+  snprintf(r->message, sizeof r->message,
+           "one run of the discrete scene is estimated at %.3g s (more than a minute; "
+           "setae_discrete_estimate), so the fit would take some %.3g h ((%zu + 1) x 10 "
+           "evaluations); give --force to run it anyway",
+           run_s, r->est_fit_seconds / 3600.0, nvary);
+  return SETAE_ERR_INVALID;
+}
+
 /* the scene of set i with the keys at the values v[] (clone; NULL and msg on failure) */
-static setae_scene *scene_at(const setae_scene *base, size_t p, const char *const keys[],
-                             const double v[], int *st, char *msg, size_t msglen) {
+setae_scene *setae_fit_scene_at(const setae_scene *base, size_t p, const char *const keys[],
+                                const double v[], int *st, char *msg, size_t msglen) {
   setae_scene *s = setae_scene_clone(base);
   if (!s) {
     snprintf(msg, msglen, "out of memory");
@@ -210,7 +307,7 @@ int setae_fit_model(const setae_scene *scene, const setae_curve *c, size_t nvary
   }
   setae_numerics_init();
   int st;
-  setae_scene *s = scene_at(scene, nvary, keys, values, &st, msg, sizeof msg);
+  setae_scene *s = setae_fit_scene_at(scene, nvary, keys, values, &st, msg, sizeof msg);
   double *tt = s && c->axis == SETAE_CURVE_DELTA ? setae_malloc(c->n * sizeof *tt) : NULL;
   if (s && c->axis == SETAE_CURVE_DELTA && !tt) {
     st = SETAE_ERR_NOMEM;
@@ -223,28 +320,31 @@ int setae_fit_model(const setae_scene *scene, const setae_curve *c, size_t nvary
   return st;
 }
 
-/* Q_model of every set at the parameters x (log values): SETAE_OK and Qm[n], or a status (msg
- * set). */
-static int model_eval(scene_problem *pb, const double x[], double Qm[]) {
-  pb->runs++;
-  double v[SETAE_SCENE_FIT_MAX];
-  for (size_t j = 0; j < pb->p; j++) v[j] = exp(x[j]);
+/* the curve fits' model at the values v[]: one run per set */
+static int curves_eval(void *ctxp, const double v[], double Qm[], char *msg, size_t msglen) {
+  curves_ctx *cx = ctxp;
   int st = SETAE_OK;
-  for (size_t i = 0; i < pb->nsets && st == SETAE_OK; i++) {
-    setae_scene *s = scene_at(pb->sets[i].scene, pb->p, pb->keys, v, &st, pb->msg,
-                              sizeof pb->msg);
+  for (size_t i = 0; i < cx->nsets && st == SETAE_OK; i++) {
+    setae_scene *s = setae_fit_scene_at(cx->sets[i].scene, cx->p, cx->keys, v, &st, msg, msglen);
     if (st == SETAE_OK)
-      st = run_curve(s, pb->sets[i].curve, pb->rtol, pb->tbuf, Qm + pb->off[i], pb->msg,
-                     sizeof pb->msg);
-    if (st != SETAE_OK && pb->nsets > 1) {
-      char m[sizeof pb->msg];
-      memcpy(m, pb->msg, sizeof m);
+      st = run_curve(s, cx->sets[i].curve, cx->rtol, cx->tbuf, Qm + cx->off[i], msg, msglen);
+    if (st != SETAE_OK && cx->nsets > 1) {
+      char m[200];
+      snprintf(m, sizeof m, "%s", msg);
       m[sizeof m - 24] = 0; /* room for the prefix */
-      snprintf(pb->msg, sizeof pb->msg, "curve %zu: %.170s", i + 1, m);
+      snprintf(msg, msglen, "curve %zu: %.170s", i + 1, m);
     }
     setae_scene_free(&s);
   }
   return st;
+}
+
+/* the model at the parameters x (log values): SETAE_OK and Qm[n], or a status (msg set) */
+static int model_eval(scene_problem *pb, const double x[], double Qm[]) {
+  pb->runs++;
+  double v[SETAE_SCENE_FIT_MAX];
+  for (size_t j = 0; j < pb->p; j++) v[j] = exp(x[j]);
+  return pb->eval(pb->ctx, v, Qm, pb->msg, sizeof pb->msg);
 }
 
 static int resid_f(const gsl_vector *x, void *params, gsl_vector *f) {
@@ -264,11 +364,7 @@ static int resid_f(const gsl_vector *x, void *params, gsl_vector *f) {
     for (size_t k = 0; k < pb->n; k++) Qm[k] = FAILED_RESIDUAL;
     return GSL_SUCCESS;
   }
-  for (size_t i = 0; i < pb->nsets; i++) {
-    const double *Q = pb->sets[i].curve->Q;
-    for (size_t k = pb->off[i]; k < pb->off[i + 1]; k++)
-      Qm[k] = (Qm[k] - Q[k - pb->off[i]]) / pb->w[k];
-  }
+  for (size_t k = 0; k < pb->n; k++) Qm[k] = (Qm[k] - pb->y[k]) / pb->w[k];
   memcpy(pb->cache_x, xv, pb->p * sizeof *xv);
   memcpy(pb->cache_f, Qm, pb->n * sizeof *Qm);
   pb->cache_ok = 1;
@@ -329,7 +425,7 @@ static int fit_statistics(scene_problem *pb, gsl_multifit_nlinear_workspace *w, 
       for (size_t k = pb->off[i]; k < pb->off[i + 1]; k++) {
         const double d = gsl_vector_get(f, k) * pb->w[k];
         si += d * d;
-        qmax = fmax(qmax, fabs(pb->sets[i].curve->Q[k - pb->off[i]]));
+        qmax = fmax(qmax, fabs(pb->y[k]));
       }
       all += si;
       r->rms_set[i] = sqrt(si / (double)(pb->off[i + 1] - pb->off[i]));
@@ -398,12 +494,6 @@ static int check_input(size_t nsets, const setae_fit_set sets[], size_t nvary,
       snprintf(r->message, sizeof r->message, "%sno scene or no data", cn);
       return SETAE_ERR_INVALID;
     }
-    if (setae_scene_foundation(sets[i].scene) == SETAE_FOUNDATION_DISCRETE) {
-      snprintf(r->message, sizeof r->message,
-               "%sa discrete pillar array: the fit runs the homogenized model (winkler or "
-               "fibrillar scenes)", cn);
-      return SETAE_ERR_UNSUPPORTED;
-    }
     double scale = 0;
     for (size_t k = 0; k < c->n; k++) {
       const double x = c->x[k];
@@ -459,7 +549,7 @@ static int check_input(size_t nsets, const setae_fit_set sets[], size_t nvary,
       }
     }
     int st;
-    setae_scene *s0 = scene_at(sets[i].scene, nvary, keys, start, &st, err, sizeof err);
+    setae_scene *s0 = setae_fit_scene_at(sets[i].scene, nvary, keys, start, &st, err, sizeof err);
     if (st != SETAE_OK) {
       snprintf(r->message, sizeof r->message, "%sstart: %s", cn, err);
       return st;
@@ -512,36 +602,79 @@ int setae_fit_scenes(size_t nsets, const setae_fit_set sets[], size_t nvary,
   }
   int st = check_input(nsets, sets, nvary, keys, start, wk, r);
   if (st != SETAE_OK) return st;
+  /* a discrete scene: the cost of its runs (one per curve and evaluation) before any run */
+  double run_max = 0, run_all = 0;
+  int any_discrete = 0;
+  for (size_t i = 0; i < nsets && st == SETAE_OK; i++) {
+    if (setae_scene_foundation(sets[i].scene) != SETAE_FOUNDATION_DISCRETE) continue;
+    any_discrete = 1;
+    char m[200];
+    double sec = 0;
+    setae_scene *s0 = setae_fit_scene_at(sets[i].scene, nvary, keys, start, &st, m, sizeof m);
+    if (st == SETAE_OK) st = setae_fit_discrete_seconds(s0, &sec, m, sizeof m);
+    setae_scene_free(&s0);
+    if (st != SETAE_OK) {
+      char cn[32] = "";
+      if (nsets > 1) snprintf(cn, sizeof cn, "curve %zu: ", i + 1);
+      snprintf(r->message, sizeof r->message, "%s%.280s", cn, m);
+      return st;
+    }
+    run_max = fmax(run_max, sec);
+    run_all += sec;
+  }
+  if (any_discrete) {
+    st = setae_fit_check_cost(run_max, run_all, nvary, o.force, r);
+    if (st != SETAE_OK) return st;
+  }
+  for (size_t i = 0; i < nsets && !r->random_strengths; i++)
+    r->random_strengths = setae_fit_random_strengths(sets[i].scene, &r->seed);
   if (wk == SETAE_FIT_WEIGHTS_AUTO) {
     wk = SETAE_FIT_WEIGHTS_SIGMA;
     for (size_t i = 0; i < nsets; i++)
       if (!sets[i].curve->sigma) wk = SETAE_FIT_WEIGHTS_SCALE;
   }
-  scene_problem pb = {.nsets = nsets, .p = nvary, .sets = sets, .keys = keys,
-                      .rtol = opt_or(o.rtol, 1e-10), .h_rel = opt_or(o.h_rel, 1e-6)};
-  size_t nmax = 0;
+  size_t off[SETAE_FIT_SETS_MAX + 1], n = 0, nmax = 0;
   for (size_t i = 0; i < nsets; i++) {
-    pb.off[i] = pb.n;
-    pb.n += sets[i].curve->n;
+    off[i] = n;
+    n += sets[i].curve->n;
     if (sets[i].curve->n > nmax) nmax = sets[i].curve->n;
   }
-  pb.off[nsets] = pb.n;
-  const size_t n = pb.n;
-  pb.w = setae_malloc(n * sizeof *pb.w);
-  pb.tbuf = setae_malloc(nmax * sizeof *pb.tbuf);
+  off[nsets] = n;
+  double *w = setae_malloc(n * sizeof *w), *y = setae_malloc(n * sizeof *y);
+  curves_ctx cx = {nsets, nvary, sets, off, keys, opt_or(o.rtol, 1e-10),
+                   setae_malloc(nmax * sizeof(double))};
+  if (!w || !y || !cx.tbuf) {
+    st = SETAE_ERR_NOMEM;
+    snprintf(r->message, sizeof r->message, "out of memory");
+  } else {
+    for (size_t i = 0; i < nsets; i++) {
+      const setae_curve *c = sets[i].curve;
+      memcpy(y + off[i], c->Q, c->n * sizeof *y);
+      setae_fit_curve_weights(c, wk, o.rel_floor, w + off[i]);
+    }
+    st = setae_fit_core(n, y, w, nsets, off, nvary, keys, start, &o, wk, curves_eval, &cx, r);
+  }
+  free(w);
+  free(y);
+  free(cx.tbuf);
+  return st;
+}
+
+int setae_fit_core(size_t n, const double y[], const double wt[], size_t nsets,
+                   const size_t off[], size_t nvary, const char *const keys[],
+                   const double start[], const setae_scene_fit_options *opt, setae_fit_weights wk,
+                   setae_fit_eval_fn eval, void *ctx, setae_scene_fit_result *r) {
+  setae_scene_fit_options o = *opt;
+  int st = SETAE_OK;
+  scene_problem pb = {.nsets = nsets, .n = n, .p = nvary, .y = y, .w = wt, .eval = eval,
+                      .ctx = ctx, .h_rel = opt_or(o.h_rel, 1e-6)};
+  memcpy(pb.off, off, (nsets + 1) * sizeof *off);
   pb.cache_f = setae_malloc(n * sizeof *pb.cache_f);
-  if (!pb.w || !pb.tbuf || !pb.cache_f) {
-    free(pb.w);
-    free(pb.tbuf);
-    free(pb.cache_f);
+  if (!pb.cache_f) {
     snprintf(r->message, sizeof r->message, "out of memory");
     return SETAE_ERR_NOMEM;
   }
-  for (size_t i = 0; i < nsets; i++) {
-    const setae_curve *c = sets[i].curve;
-    for (size_t k = 0; k < c->n; k++) r->scale = fmax(r->scale, fabs(c->Q[k]));
-    setae_fit_curve_weights(c, wk, o.rel_floor, pb.w + pb.off[i]);
-  }
+  for (size_t k = 0; k < n; k++) r->scale = fmax(r->scale, fabs(y[k]));
   r->p = nvary;
   r->n = n;
   r->nsets = nsets;
@@ -555,8 +688,6 @@ int setae_fit_scenes(size_t nsets, const setae_fit_set sets[], size_t nvary,
   if (!w || !x0) {
     if (w) gsl_multifit_nlinear_free(w);
     gsl_vector_free(x0);
-    free(pb.w);
-    free(pb.tbuf);
     free(pb.cache_f);
     snprintf(r->message, sizeof r->message, "out of memory");
     return SETAE_ERR_NOMEM;
@@ -623,8 +754,6 @@ int setae_fit_scenes(size_t nsets, const setae_fit_set sets[], size_t nvary,
   r->failed_runs = pb.failed;
   gsl_multifit_nlinear_free(w);
   gsl_vector_free(x0);
-  free(pb.w);
-  free(pb.tbuf);
   free(pb.cache_f);
   return st;
 }
