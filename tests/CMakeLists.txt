@@ -98,3 +98,11 @@ add_test(NAME cli_signals
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_signals.sh $<TARGET_FILE:setae_cli>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_signals PROPERTIES LABELS unit TIMEOUT 120)
+
+# issue 20: 'setae fit' on discrete scenes and summary curves (--x, --y): known parameters
+# recovered from another start, the one-line refusals (unknown keys, bad rows, a run above a
+# minute).
+add_test(NAME cli_fit_arrays
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_fit_arrays.sh $<TARGET_FILE:setae_cli>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_fit_arrays PROPERTIES LABELS validation)

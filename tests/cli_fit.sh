@@ -73,7 +73,7 @@ bad 2 "far.csv (on .*schapery_standard_solid.ini): point 1: delta = 0.5 is not r
 bad 2 "far.csv (on .*schapery_standard_solid.ini): point 1: delta = 0.5 is not reached" \
   "$S" "$T/d_slow.csv" "$S" "$T/far.csv" --vary adhesion.p_c
 bad 2 "force" "$SRC/models/fibrillar_force_slp.ini" "$T/d_slow.csv" --vary adhesion.dl_max
-bad 2 "discrete" "$SRC/models/discrete_sphere_halfspace.ini" "$T/q.csv" --vary adhesion.P_c
+# (a discrete scene is fitted since issue 20: tests/cli_fit_arrays.sh)
 printf 't,Q\n1,1\n1,2\n' >"$T/dup.csv"
 bad 2 "dup.csv:3: column t" "$S" "$T/dup.csv" --vary adhesion.p_c
 # a start 3x off in the wrong corner runs off to the elastic limit: a failed fit, named

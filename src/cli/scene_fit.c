@@ -311,6 +311,25 @@ int cli_fit(int argc, char **argv) {
   code = 0;
   for (size_t i = 0; i < a.nsets && !code; i++) {
     int st = setae_scene_load(a.scene_path[i], &sc[i], err, sizeof err);
+    double xv;
+    if (st == SETAE_OK && a.xkey &&
+        setae_scene_get_param(sc[i], a.xkey, &xv, err, sizeof err) != SETAE_OK) {
+      /* the keys that apply to this scene */
+      static const char *const all[] = {
+          "adhesion.p_c", "adhesion.dl_max", "adhesion.P_c", "foundation.k_inf",
+          "foundation.E_inf", "foundation.b", "foundation.l", "foundation.spacing",
+          "material.rho", "material.tau", "protocol.t_hold", "protocol.V",
+          "protocol.delta_max", "protocol.Q_max"};
+      char e2[900], ok[400] = "";
+      size_t ol = 0;
+      for (size_t j = 0; j < sizeof all / sizeof all[0]; j++)
+        if (setae_scene_get_param(sc[i], all[j], &xv, NULL, 0) == SETAE_OK && ol < sizeof ok)
+          ol += (size_t)snprintf(ok + ol, sizeof ok - ol, "%s%s", ol ? ", " : "", all[j]);
+      snprintf(e2, sizeof e2, "--x %s (the keys of this scene: %s)", err, ok);
+      cli_report("setae fit", e2);
+      code = EXIT_INPUT;
+      break;
+    }
     if (st == SETAE_OK)
       st = a.xkey ? setae_fit_summary_read(a.data_path[i], a.xkey, a.ykey, &cv[i], err, sizeof err)
                   : setae_fit_curve_read(a.data_path[i], &cv[i], err, sizeof err);

@@ -35,8 +35,15 @@ static void summary_keys(const setae_sweep *sw, size_t i, char *out, size_t outl
   if (!sw->rows || !sw->rows[i] || sw->rows[i]->schema == SIZE_MAX) return;
   const sweep_schema *sc = &sw->schemas[sw->rows[i]->schema];
   const char *k = sc->keys;
-  size_t len = 0;
-  for (size_t j = 0; j < sc->nkeys; j++, k += strlen(k) + 1) {
+  size_t len = 0, j0 = 0;
+  /* the results first: from t_m on (the keys before it echo the scene's inputs) */
+  for (size_t j = 0; j < sc->nkeys; j++, k += strlen(k) + 1)
+    if (!strcmp(k, "t_m")) {
+      j0 = j;
+      break;
+    }
+  if (j0 == 0) k = sc->keys;
+  for (size_t j = j0; j < sc->nkeys; j++, k += strlen(k) + 1) {
     size_t kl = strlen(k);
     if (len + kl + 6 >= outlen) {
       snprintf(out + len, outlen - len, "%s...", len ? ", " : "");
@@ -76,9 +83,10 @@ static int run_chunk(summary_ctx *cx, const setae_scene *s, size_t r0, size_t r1
     }
     const char *cell = setae_sweep_cell(sw, k, pb->y_key);
     if (!cell) {
-      char keys[1024];
+      char keys[200];
       summary_keys(sw, k, keys, sizeof keys);
-      snprintf(msg, msglen, "--y %s: not a key of the summary (its keys: %s)", pb->y_key, keys);
+      snprintf(msg, msglen, "--y %s: not a key of the summary (its result keys: %s)",
+               pb->y_key, keys);
       st = SETAE_ERR_INVALID;
       break;
     }

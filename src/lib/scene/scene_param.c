@@ -170,7 +170,11 @@ int setae_scene_set_param(setae_scene *s, const char *key, double value, char *e
   case KEY_D_SPACING: {
     setae_discrete_array d = s->disc;
     *disc_field(&d, k) = value;
+    /* a rectangular sample stays one (setae_scene_set_discrete makes the patch a disc) */
+    long nx = 0, ny = 0;
+    const int rect = setae_scene_rectangle(s, &nx, &ny) == SETAE_OK;
     st = setae_scene_set_discrete(s, &d);
+    if (st == SETAE_OK && rect) st = setae_scene_set_rectangle(s, nx, ny);
     break;
   }
   default: {
