@@ -403,11 +403,14 @@ int cli_fit(int argc, char **argv) {
     if (st == SETAE_ERR_NOMEM) snprintf(err, sizeof err, "out of memory");
     for (size_t i = 0; a.out && i < a.nsets && st == SETAE_OK; i++) {
       char comment[1024];
-      int len = snprintf(comment, sizeof comment, "fitted by setae fit to %s:",
-                         ESC(b, a.data_path[i]));
+      /* the data file's base name (a scene line holds at most 199 characters) */
+      const char *base = strrchr(a.data_path[i], '/');
+      base = base ? base + 1 : a.data_path[i];
+      int len = snprintf(comment, sizeof comment, "fitted by setae fit to %.60s:", ESC(b, base));
       for (size_t j = 0; j < p && len > 0 && (size_t)len < sizeof comment; j++)
         len += snprintf(comment + len, sizeof comment - (size_t)len, " %s = %.10g (se %.3g)",
                         keys[j], r.estimate[j], r.se[j]);
+      if (strlen(comment) > 190) strcpy(comment + 187, "...");
       size_t tl;
       st = setae_scene_edit(a.scene_path[i], comment, p, (const char *const *)keys, r.estimate,
                             &texts[i], &tl, err, sizeof err);

@@ -268,7 +268,7 @@ int setae_fit_summary(const setae_fit_summary_problem *pb, size_t nvary,
     const size_t off[2] = {0, c->n};
     st = setae_fit_core(c->n, c->Q, w, 1, off, nvary, keys, start, &o, wk, summary_eval, &cx, r);
     r->est_run_seconds = est_run;
-    r->est_fit_seconds = est_fit * (double)(nvary + 1) * 10.0;
+    r->est_fit_seconds = est_fit; /* setae_fit_check_cost's: (p + 1) x 10 evaluations */
     r->random_strengths = crn;
     r->seed = seed;
   }
