@@ -52,7 +52,7 @@ done
 [ "$(val pillars_csv)" = "$T/p.csv" ] || fail "pillars_csv = $(val pillars_csv)"
 
 # the snapshots: N rows at each of the three times, in order, with the state names
-[ "$(head -1 "$T/p.csv")" = "t,x,y,P,delta,state" ] || fail "pillar header: $(head -1 "$T/p.csv")"
+[ "$(head -1 "$T/p.csv")" = "t,x,y,P,delta,state,strength" ] || fail "pillar header: $(head -1 "$T/p.csv")"
 [ "$(($(wc -l <"$T/p.csv") - 1))" -eq $((3 * N)) ] || fail "pillar rows: $(wc -l <"$T/p.csv")"
 for t in 0.5 2.5 3.5; do
   [ "$(awk -F, -v t=$t 'NR > 1 && $1 == t' "$T/p.csv" | wc -l)" -eq $N ] || fail "pillar rows at t = $t"

@@ -90,12 +90,13 @@ int main(void) {
   remove(at("keep.csv"));
 
   /* the pillar snapshots: header, the state names, and every value finite */
-  setae_pillar_row pr[3] = {{0.5, -0.02, 0, 1.5e-6, 0.001, SETAE_PILLAR_ATTACHED},
-                            {0.5, 0, 0, 0, 0, SETAE_PILLAR_FREE},
-                            {0.5, 0.02, 0, 0, -2e-4, SETAE_PILLAR_DETACHED}};
+  setae_pillar_row pr[3] = {{0.5, -0.02, 0, 1.5e-6, 0.001, SETAE_PILLAR_ATTACHED, 0.1},
+                            {0.5, 0, 0, 0, 0, SETAE_PILLAR_FREE, 2},
+                            {0.5, 0.02, 0, 0, -2e-4, SETAE_PILLAR_DETACHED, NAN}};
   CHECK(write_pillars(at("p.csv"), 3, pr, err, sizeof err) == SETAE_OK);
-  CHECK(holds(at("p.csv"), "t,x,y,P,delta,state\n0.5,-0.02,0,1.5e-06,0.001,attached\n"
-                           "0.5,0,0,0,0,free\n0.5,0.02,0,0,-0.0002,detached\n"));
+  CHECK(holds(at("p.csv"), "t,x,y,P,delta,state,strength\n"
+                           "0.5,-0.02,0,1.5e-06,0.001,attached,0.10000000000000001\n"
+                           "0.5,0,0,0,0,free,2\n0.5,0.02,0,0,-0.0002,detached,nan\n"));
   pr[1].delta = NAN;
   CHECK(write_pillars(at("bad4.csv"), 3, pr, err, sizeof err) == SETAE_ERR_INVALID);
   CHECK(strstr(err, "pillar row 2: delta = nan is not finite") != NULL);

@@ -90,6 +90,8 @@ typedef struct {
 typedef struct {
   double t, x, y, P, delta;
   setae_pillar_state state;
+  double strength; /* issue 20: its criterion constant, P_c,j (pc, schapery) or dl_max,j (slp),
+                    * the law's scale times its strength sample; NaN under law none */
 } setae_pillar_row;
 
 typedef struct {

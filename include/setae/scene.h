@@ -214,6 +214,35 @@ int setae_scene_set_adhesion_schapery_gc(setae_scene *s, double Gc, double b, do
 int setae_scene_set_adhesion_pc_force(setae_scene *s, double P_c);
 int setae_scene_set_adhesion_schapery_force(setae_scene *s, double P_c);
 int setae_scene_set_adhesion_schapery_kendall(setae_scene *s, double G_c);
+/* Strength statistics of the discrete array (issue 20): the strength of pillar j is the law's
+ * scale (P_c of laws pc and schapery, i.e. p_c A_e, the given P_c or Kendall's; dl_max of slp)
+ * times an independent sample s_j > 0 of a dimensionless law:
+ *   UNIFORM    s_j = 1 (every pillar equal; the default; no shape, no seed);
+ *   WEIBULL    P(s <= x) = 1 - exp(-x^m), scale 1 (mean Gamma(1 + 1/m)), shape = m > 0;
+ *   LOGNORMAL  mean 1, coefficient of variation shape = cv >= 0 (ln s normal, sigma^2 =
+ *              ln(1 + cv^2), mean -sigma^2/2);
+ *   NORMAL     1 + cv Z, Z standard normal, cv >= 0, truncated at s > 0 by redrawing (the mean
+ *              and cv are those of the untruncated normal: the truncation removes the mass
+ *              Phi(-1/cv), 4.3e-4 at cv = 0.3).
+ * seed <= SETAE_STRENGTH_SEED_MAX. The sample of the pillar at lattice index (i, j) comes from
+ * GSL's mt19937 seeded by a function of (seed, i, j) only (src/lib/discrete/problem.c), so the
+ * array is the same whatever the patch, the thread or the MPI rank that builds it. Needs the
+ * discrete foundation and a law with a scale (setae_scene_check). SETAE_ERR_INVALID for NULL, an
+ * unknown law, a shape out of range (m not finite or <= 0; cv not finite or < 0) or a seed
+ * above the bound. setae_scene_strength gives the law, its shape (NaN for UNIFORM) and seed. */
+typedef enum {
+  SETAE_STRENGTH_UNIFORM = 0,
+  SETAE_STRENGTH_WEIBULL = 1,
+  SETAE_STRENGTH_LOGNORMAL = 2,
+  SETAE_STRENGTH_NORMAL = 3
+} setae_strength_law;
+#define SETAE_STRENGTH_SEED_MAX 4294967295.0
+int setae_scene_set_strength(setae_scene *s, setae_strength_law law, double shape,
+                             unsigned long seed);
+setae_strength_law setae_scene_strength(const setae_scene *s, double *shape,
+                                        unsigned long *seed);
+/* The name of a strength law ("uniform", "weibull", "lognormal", "normal"; "unknown"). */
+const char *setae_strength_law_name(setae_strength_law law);
 /* The most output times a scene may ask for: a run keeps every row in memory (about 40 bytes
  * each) and writes them all, so a larger n is refused up front rather than failing late. */
 #define SETAE_OUTPUT_N_MAX 1000000

@@ -48,6 +48,12 @@ typedef struct {
   double t_run_end; /* the end of the run: table end, t_stop, or +inf (SHR: until detached) */
   setae_adhesion_law law;
   double dl_max, P_c;
+  /* issue 20, strength statistics (setae_scene_set_strength): the criterion constant of each
+   * pillar, the law's scale (P_c; dl_max under slp) times its sample s_j; NULL when the strengths
+   * are uniform (every pillar has the scale itself: dproblem_crit). crit_min, crit_max: the
+   * extremes over the patch (the scale itself when uniform). */
+  double *crit;
+  double crit_min, crit_max;
   /* scales */
   double d_s; /* length: the largest |delta0| of a displacement protocol, else from Q */
   double P_s; /* force: E d_s / c0 */
@@ -59,6 +65,12 @@ typedef struct {
   double c_off, c_sum, t_cap, L_cap;
   int c_neg; /* 1 when a compliance entry is negative (c_sum is then the table's sum of |C|) */
 } dproblem;
+
+/* The criterion constant of pillar j: its critical force P_c,j (laws pc, schapery) or its
+ * critical elongation dl_max,j (slp). The one place a criterion reads the strength. */
+static inline double dproblem_crit(const dproblem *pb, size_t j) {
+  return pb->crit ? pb->crit[j] : pb->law == SETAE_ADHESION_SLP ? pb->dl_max : pb->P_c;
+}
 
 /* Builds the problem of a scene on the patch of the given radius (> 0). linalg: DENSE or FFT
  * (AUTO resolved by the caller). msg gets a one-line reason on failure. */

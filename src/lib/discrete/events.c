@@ -15,13 +15,13 @@ double dlaw_detach(const dproblem *pb, size_t j, double P, double delta, const d
                    size_t stride, double tolP) {
   switch (pb->law) {
   case SETAE_ADHESION_NONE: return -(P + tolP) / pb->P_s;
-  case SETAE_ADHESION_SLP: return -(delta - pb->f[j] + pb->dl_max) / pb->d_s;
-  case SETAE_ADHESION_PC: return -(P + pb->P_c) / pb->P_s;
+  case SETAE_ADHESION_SLP: return -(delta - pb->f[j] + dproblem_crit(pb, j)) / pb->d_s;
+  case SETAE_ADHESION_PC: return -(P + dproblem_crit(pb, j)) / pb->P_s;
   case SETAE_ADHESION_SCHAPERY: {
     /* summed in this order (rho P-^2 first, then term by term): every integrator's rounding */
-    double pm = P < 0 ? P : 0, s = pb->rho * pm * pm;
+    double pm = P < 0 ? P : 0, s = pb->rho * pm * pm, pc = dproblem_crit(pb, j);
     for (size_t i = 0; i < pb->m; i++) s += pb->h[i] * v[i * stride];
-    return (s - pb->P_c * pb->P_c) / (pb->P_c * pb->P_c);
+    return (s - pc * pc) / (pc * pc);
   }
   }
   return -1;
@@ -32,8 +32,8 @@ int dlaw_past(const dproblem *pb, size_t j, double P, double delta, const double
   if (initial) return P < -tol->P;
   switch (pb->law) {
   case SETAE_ADHESION_NONE: return P < -tol->P;
-  case SETAE_ADHESION_SLP: return delta - pb->f[j] < -pb->dl_max - tol->w;
-  case SETAE_ADHESION_PC: return P < -pb->P_c - tol->P;
+  case SETAE_ADHESION_SLP: return delta - pb->f[j] < -dproblem_crit(pb, j) - tol->w;
+  case SETAE_ADHESION_PC: return P < -dproblem_crit(pb, j) - tol->P;
   case SETAE_ADHESION_SCHAPERY: return dlaw_detach(pb, j, P, delta, v, stride, 0) > tol->g;
   }
   return 0;
@@ -159,7 +159,8 @@ int dres_pillars(dresults *r, const dproblem *pb, double t, const double *P, con
     if (!nr) return SETAE_ERR_NOMEM;
     r->prow = nr;
     r->prow[r->nprow++] =
-        (setae_pillar_row){t, pb->x[j], pb->y[j], P[j], w[j], (setae_pillar_state)state[j]};
+        (setae_pillar_row){t, pb->x[j], pb->y[j], P[j], w[j], (setae_pillar_state)state[j],
+                           pb->law == SETAE_ADHESION_NONE ? NAN : dproblem_crit(pb, j)};
   }
   return SETAE_OK;
 }

@@ -15,7 +15,8 @@
  * crossing to positive at its detachment. P is its force [force], delta its approach delta0
  * [length] (the punch surface over it at delta - f_j); under law schapery v[i * stride] is its
  * memory v_ij, i < pb->m (term-major; v unused, may be NULL, under the other laws), and the
- * value is (rho min(P, 0)^2 + sum_i h_i v_ij - P_c^2)/P_c^2. tolP [force] shifts law none's
+ * value is (rho min(P, 0)^2 + sum_i h_i v_ij - P_c^2)/P_c^2. P_c and dl_max are pillar j's own
+ * (dproblem_crit: the law's scale times its strength sample, issue 20). tolP [force] shifts law none's
  * function by a switch tolerance, -(P + tolP)/P_s (0: none); the other laws ignore it. */
 double dlaw_detach(const dproblem *pb, size_t j, double P, double delta, const double *v,
                    size_t stride, double tolP);

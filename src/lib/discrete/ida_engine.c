@@ -479,7 +479,7 @@ static int past_criterion(const irun *R, const double *y, size_t j, double delta
   const dproblem *pb = R->pb;
   dlaw_tol tol = {R->tolP, fmax(TOL_STRICT * pb->d_s, R->tolw), TOL_STRICT};
   if (pb->law == SETAE_ADHESION_SCHAPERY)
-    tol.g = fmax(TOL_STRICT, 2 * pb->rho * R->errP / pb->P_c);
+    tol.g = fmax(TOL_STRICT, 2 * pb->rho * R->errP / dproblem_crit(pb, j)); /* its own P_c */
   const double *v = R->schap ? y + R->off_v + j : NULL;
   return dlaw_past(pb, j, y[R->off_P + j], delta, v, R->n, &tol, R->initial_phase);
 }
@@ -841,8 +841,9 @@ static void free_run(irun *R) {
  * item 3: with atol = 1e-3 rtol P_s the memory v ~ P_c^2 = 1e-20 was below IDA's resolution and
  * the Schapery root fired on noise at every step: 2e5 steps, IDA_TOO_MUCH_WORK) */
 static double crit_force_scale(const dproblem *pb) {
-  if ((pb->law == SETAE_ADHESION_PC || pb->law == SETAE_ADHESION_SCHAPERY) && pb->P_c < pb->P_s)
-    return pb->P_c;
+  /* the weakest pillar's P_c (issue 20: strengths differ; crit_min = P_c when uniform) */
+  if ((pb->law == SETAE_ADHESION_PC || pb->law == SETAE_ADHESION_SCHAPERY) && pb->crit_min < pb->P_s)
+    return pb->crit_min;
   return pb->P_s;
 }
 

@@ -8,11 +8,16 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
+
 #include "discrete/engine_impl.h"
 #include "setae/error.h"
 #include "setae/lattice.h"
 #include "setae/material.h"
+#include "setae/scene.h"
 #include "util/fault.h"
+#include "util/scale.h"
 
 /* The depth that a force Q > 0 makes on the relaxed, uncoupled array (the homogenized Winkler
  * foundation k = E_inf* / (c0 A_e)) under the punch: Q = k int (delta - f) dA over f < delta, in closed
@@ -100,6 +105,97 @@ double dproblem_value(const dproblem *pb, size_t k, double t) {
 }
 double dproblem_rate(const dproblem *pb, size_t k) { return setae_protocol_rate_on(pb->prot, k); }
 
+/* ---- strength statistics (issue 20) ---------------------------------------------------------- */
+
+/* murmur3's 32-bit finaliser: a bijection of the 32-bit words that mixes every bit. */
+static uint32_t mix32(uint32_t x) {
+  x ^= x >> 16;
+  x *= 0x85ebca6bu;
+  x ^= x >> 13;
+  x *= 0xc2b2ae35u;
+  x ^= x >> 16;
+  return x;
+}
+
+/* The generator seed of the pillar at lattice index (i, j) under the scene's seed: a function of
+ * (seed, i, j) only. The key i * 65537 + j (mod 2^32) is distinct for two sites whose index
+ * difference is shorter than 65535 (the shortest nonzero (di, dj) with di 65537 + dj = 0 mod 2^32
+ * is (65535, 1)), i.e. for any two pillars of a patch narrower than 65535 spacings; adding a hash
+ * of the seed and mixing are bijections, so those pillars get distinct seeds too (but for the one
+ * key that lands on 0, which GSL's mt19937 replaces by its default 4357). */
+static unsigned long pillar_seed(unsigned long seed, long i, long j) {
+  uint32_t key = (uint32_t)((uint64_t)i * 65537u + (uint64_t)j);
+  uint32_t sh = mix32((uint32_t)(seed & 0xffffffffu) ^ 0x9e3779b9u);
+  return (unsigned long)mix32(key + sh);
+}
+
+/* The unit sample of one pillar from its own generator r (just seeded): scene.h's laws. */
+static double strength_sample(gsl_rng *r, setae_strength_law law, double shape) {
+  switch (law) {
+  case SETAE_STRENGTH_WEIBULL: return gsl_ran_weibull(r, 1.0, shape);
+  case SETAE_STRENGTH_LOGNORMAL: {
+    double s2 = log1p(shape * shape);
+    return gsl_ran_lognormal(r, -0.5 * s2, sqrt(s2));
+  }
+  case SETAE_STRENGTH_NORMAL: {
+    double x;
+    do /* truncated at x > 0 by redrawing: at least half the draws are kept */
+      x = 1 + gsl_ran_gaussian(r, shape);
+    while (!(x > 0));
+    return x;
+  }
+  case SETAE_STRENGTH_UNIFORM: break;
+  }
+  return 1;
+}
+
+/* pb->crit from the scene's strength law: pillar j's sample from GSL's mt19937 seeded by
+ * pillar_seed(seed, i_j, j_j), one generator re-seeded per pillar, so the array does not depend
+ * on the order in which pillars are visited, on the patch, nor on the thread or rank that builds
+ * the problem. A criterion constant outside the scale range (a Weibull modulus so small that
+ * the samples span more than 120 decades) is refused, naming the pillar. */
+static int draw_strengths(dproblem *pb, const setae_scene *scene, char *msg, size_t msglen) {
+  double shape;
+  unsigned long seed;
+  setae_strength_law law = setae_scene_strength(scene, &shape, &seed);
+  double scale = pb->law == SETAE_ADHESION_SLP ? pb->dl_max : pb->P_c;
+  pb->crit_min = pb->crit_max = scale;
+  if (law == SETAE_STRENGTH_UNIFORM || pb->law == SETAE_ADHESION_NONE) return SETAE_OK;
+  pb->crit = setae_malloc(pb->n * sizeof *pb->crit);
+  gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+  if (!pb->crit || !r) {
+    if (r) gsl_rng_free(r);
+    snprintf(msg, msglen, "out of memory for the strengths of %zu pillars", pb->n);
+    return SETAE_ERR_NOMEM;
+  }
+  const long *li = setae_lattice_i(pb->L), *lj = setae_lattice_j(pb->L);
+  double lo = INFINITY, hi = -INFINITY;
+  int st = SETAE_OK;
+  for (size_t k = 0; k < pb->n; k++) {
+    gsl_rng_set(r, pillar_seed(seed, li[k], lj[k]));
+    double s = strength_sample(r, law, shape), c = scale * s;
+    if (scale > 0 && !(c >= SETAE_SCALE_MIN && c <= SETAE_SCALE_MAX)) {
+      snprintf(msg, msglen,
+               "the strength of pillar (%ld, %ld), %s sample %.3g times the scale %.6g, lies "
+               "outside [%g, %g]: the strength law spreads over too many decades (give a larger "
+               "[adhesion] m or a smaller cv)",
+               li[k], lj[k], setae_strength_law_name(law), s, scale, SETAE_SCALE_MIN,
+               SETAE_SCALE_MAX);
+      st = SETAE_ERR_INVALID;
+      break;
+    }
+    pb->crit[k] = c;
+    lo = fmin(lo, c);
+    hi = fmax(hi, c);
+  }
+  gsl_rng_free(r);
+  if (st == SETAE_OK) {
+    pb->crit_min = lo;
+    pb->crit_max = hi;
+  }
+  return st;
+}
+
 void dproblem_free(dproblem *pb) {
   if (!pb) return;
   setae_lattice_free(&pb->L);
@@ -111,6 +207,7 @@ void dproblem_free(dproblem *pb) {
   free(pb->theta);
   setae_material_free(&pb->mat_red);
   setae_protocol_free(&pb->prot);
+  free(pb->crit);
   memset(pb, 0, sizeof *pb);
 }
 
@@ -313,6 +410,11 @@ int dproblem_init(dproblem *pb, const setae_scene *scene, double radius,
   pb->law = setae_scene_adhesion(scene);
   pb->dl_max = setae_scene_dl_max(scene);
   pb->P_c = setae_scene_P_c(scene);
+  st = draw_strengths(pb, scene, msg, msglen);
+  if (st != SETAE_OK) {
+    dproblem_free(pb);
+    return st;
+  }
 
   double depth = largest_depth(scene, pb->c0, pb->A_e, pb->E);
   pb->d_s = depth > 0 ? depth : 1;
@@ -353,9 +455,9 @@ int dproblem_init(dproblem *pb, const setae_scene *scene, double radius,
   pb->t_cap = pb->L_cap = NAN;
   if (!isfinite(pb->t_run_end) && pb->shr && pb->V > 0) {
     double rho_full = setae_material_rho(setae_scene_material(scene));
-    double L = pb->d_s + (pb->law == SETAE_ADHESION_SLP && pb->dl_max > 0 ? pb->dl_max : 0.0);
+    double L = pb->d_s + (pb->law == SETAE_ADHESION_SLP && pb->dl_max > 0 ? pb->crit_max : 0.0);
     if ((pb->law == SETAE_ADHESION_PC || pb->law == SETAE_ADHESION_SCHAPERY) && pb->P_c > 0)
-      L += pb->P_c * pb->c_sum / (pb->E * rho_full);
+      L += pb->crit_max * pb->c_sum / (pb->E * rho_full); /* the strongest pillar */
     pb->L_cap = L;
     pb->t_cap = pb->t_unload + 100.0 * L / pb->V;
     if (isfinite(pb->t_cap)) pb->t_run_end = pb->t_cap;

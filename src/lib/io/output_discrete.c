@@ -40,6 +40,7 @@ static int pillar_finite(size_t k, const setae_pillar_row *r, char *err, size_t 
   else if (!isfinite(r->y)) bad = "y", v = r->y;
   else if (!isfinite(r->P)) bad = "P", v = r->P;
   else if (!isfinite(r->delta)) bad = "delta", v = r->delta;
+  else if (isinf(r->strength)) bad = "strength", v = r->strength; /* NaN: law none */
   if (!bad) return SETAE_OK;
   if (err) snprintf(err, errlen, "pillar row %zu: %s = %g is not finite", k + 1, bad, v);
   return SETAE_ERR_INVALID;
@@ -68,10 +69,10 @@ static int write_pillar_rows(FILE *f, const void *ctx, char *err, size_t errlen)
   const setae_pillar_row *r = tb->rows;
   for (size_t k = 0; k < tb->n; k++)
     if (pillar_finite(k, &r[k], err, errlen)) return SETAE_ERR_INVALID;
-  if (fputs("t,x,y,P,delta,state\n", f) == EOF) return SETAE_ERR_IO;
-  for (size_t k = 0; k < tb->n; k++)
-    if (fprintf(f, "%.12g,%.12g,%.12g,%.12g,%.12g,%s\n", r[k].t, r[k].x, r[k].y, r[k].P,
-                r[k].delta, setae_pillar_state_name(r[k].state)) < 0)
+  if (fputs("t,x,y,P,delta,state,strength\n", f) == EOF) return SETAE_ERR_IO;
+  for (size_t k = 0; k < tb->n; k++) /* strength to 17 digits: the criterion exactly */
+    if (fprintf(f, "%.12g,%.12g,%.12g,%.12g,%.12g,%s,%.17g\n", r[k].t, r[k].x, r[k].y, r[k].P,
+                r[k].delta, setae_pillar_state_name(r[k].state), r[k].strength) < 0)
       return SETAE_ERR_IO;
   return SETAE_OK;
 }
@@ -259,6 +260,16 @@ void setae_discrete_summary_visit(const setae_scene *sc, const setae_discrete *d
   setae_ks(f, "law", (unsigned)law < 4 ? law_names[law] : "?");
   setae_kv(f, "dl_max", law == SETAE_ADHESION_SLP ? setae_scene_dl_max(sc) : NAN);
   setae_kv(f, "P_c", setae_scene_P_c(sc));
+  { /* issue 20: the strength statistics (the law's scale above times a sample per pillar) */
+    double shape;
+    unsigned long seed;
+    setae_strength_law sl = setae_scene_strength(sc, &shape, &seed);
+    setae_ks(f, "strength", setae_strength_law_name(sl));
+    setae_kv(f, "strength_m", sl == SETAE_STRENGTH_WEIBULL ? shape : NAN);
+    setae_kv(f, "strength_cv",
+             sl == SETAE_STRENGTH_LOGNORMAL || sl == SETAE_STRENGTH_NORMAL ? shape : NAN);
+    setae_kl(f, "strength_seed", sl == SETAE_STRENGTH_UNIFORM ? 0 : (long)seed);
+  }
   /* eps0 = delta00/dl_max (nan for dl_max = 0: no length to compare with) */
   double dl = setae_scene_dl_max(sc);
   setae_kv(f, "eps0", law == SETAE_ADHESION_SLP && dl > 0 ? dmax / dl : NAN);

@@ -67,10 +67,10 @@ static int read_discrete_law(load_state *st, scene_values *v, int schapery) {
   return sr_scalar_number(st, K_GC, RANGE_SCALE, &v->Gc);
 }
 
-/* [adhesion]: law = none | slp (dl_max >= 0) | pc (p_c > 0) | schapery (p_c > 0, or Gc > 0,
+/* The law: law = none | slp (dl_max >= 0) | pc (p_c > 0) | schapery (p_c > 0, or Gc > 0,
  * b > 0 and chi > 0 [length^2] instead of p_c; the Gc form needs the fibrillar foundation). On a
  * discrete foundation pc and schapery take the pillar-force forms too (read_discrete_law). */
-int sr_read_adhesion(load_state *st, scene_values *v) {
+static int read_law(load_state *st, scene_values *v) {
   static const char *const laws[] = {"none", "slp", "pc", "schapery"};
   static const setae_adhesion_law law_ids[] = {SETAE_ADHESION_NONE, SETAE_ADHESION_SLP,
                                                SETAE_ADHESION_PC, SETAE_ADHESION_SCHAPERY};
@@ -135,4 +135,69 @@ int sr_read_adhesion(load_state *st, scene_values *v) {
   return sr_scalar_number(st, K_GC, RANGE_SCALE, &v->Gc) &&
          sr_scalar_number(st, K_B_ADH, RANGE_SCALE, &v->b_adh) &&
          sr_scalar_number(st, K_CHI, RANGE_SCALE, &v->chi);
+}
+
+/* [adhesion] seed: an integer in [0, SETAE_STRENGTH_SEED_MAX] (0 when absent). */
+static int read_seed(load_state *st, scene_values *v) {
+  v->strength_seed = 0;
+  if (!st->raw[K_STRENGTH_SEED].line) return 1;
+  const char *text = sr_scalar_text(st, K_STRENGTH_SEED);
+  double x = 0;
+  if (!text) return 0;
+  if (sr_parse_number(text, &x) != NUM_OK || !(x >= 0 && x <= SETAE_STRENGTH_SEED_MAX) ||
+      x != floor(x)) {
+    sr_fail(st, SETAE_ERR_PARSE, st->raw[K_STRENGTH_SEED].line,
+            "[adhesion] seed: expected an integer in [0, 4294967295], got '%s'", text);
+    return 0;
+  }
+  v->strength_seed = (unsigned long)x;
+  return 1;
+}
+
+/* [adhesion] strength = uniform | weibull (m > 0) | lognormal | normal (cv >= 0), seed: the
+ * pillars' strength statistics (scene.h, setae_scene_set_strength). The shape of the law is
+ * required, the other law's shape refused; uniform takes neither and no seed; m, cv and seed
+ * without strength are refused. Whether the foundation and the law have a strength to scatter is
+ * setae_scene_check's (reported at strength). */
+static int read_strength(load_state *st, scene_values *v) {
+  static const char *const names[] = {"uniform", "weibull", "lognormal", "normal"};
+  static const setae_strength_law ids[] = {SETAE_STRENGTH_UNIFORM, SETAE_STRENGTH_WEIBULL,
+                                           SETAE_STRENGTH_LOGNORMAL, SETAE_STRENGTH_NORMAL};
+  static const int shape_keys[] = {K_STRENGTH_M, K_STRENGTH_CV, K_STRENGTH_SEED};
+  v->strength = SETAE_STRENGTH_UNIFORM;
+  v->strength_shape = NAN;
+  if (!st->raw[K_STRENGTH].line) {
+    int k = sr_first_present(st, shape_keys, 3);
+    if (k < 0) return 1;
+    sr_fail(st, SETAE_ERR_PARSE, st->raw[k].line,
+            "[adhesion] %s: key not used without strength = weibull, lognormal or normal",
+            sr_key_desc[k].name);
+    return 0;
+  }
+  int l = sr_choice(st, K_STRENGTH, names, 4, "'uniform', 'weibull', 'lognormal' or 'normal'");
+  if (l < 0) return 0;
+  v->strength = ids[l];
+  switch (v->strength) {
+  case SETAE_STRENGTH_UNIFORM: return sr_forbid_any(st, shape_keys, 3, K_STRENGTH);
+  case SETAE_STRENGTH_WEIBULL:
+    return sr_forbid(st, K_STRENGTH_CV, K_STRENGTH) &&
+           sr_require(st, K_STRENGTH_M, " for strength = weibull (the Weibull modulus)") &&
+           sr_scalar_number(st, K_STRENGTH_M, RANGE_POSITIVE, &v->strength_shape) &&
+           read_seed(st, v);
+  case SETAE_STRENGTH_LOGNORMAL:
+  case SETAE_STRENGTH_NORMAL:
+    return sr_forbid(st, K_STRENGTH_M, K_STRENGTH) &&
+           sr_require(st, K_STRENGTH_CV,
+                      v->strength == SETAE_STRENGTH_NORMAL
+                          ? " for strength = normal (the coefficient of variation)"
+                          : " for strength = lognormal (the coefficient of variation)") &&
+           sr_scalar_number(st, K_STRENGTH_CV, RANGE_WEIGHT, &v->strength_shape) &&
+           read_seed(st, v);
+  }
+  return 0;
+}
+
+/* [adhesion]: the law and its constants, then the strength statistics. */
+int sr_read_adhesion(load_state *st, scene_values *v) {
+  return read_law(st, v) && read_strength(st, v);
 }

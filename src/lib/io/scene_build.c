@@ -60,6 +60,7 @@ static void check_failed(load_state *st, const scene_values *v, int rc, setae_sc
     }
     k = K_T_STOP;
     break;
+  case SETAE_SCENE_FAULT_STRENGTH: k = K_STRENGTH; break;
   case SETAE_SCENE_FAULT_PROTOCOL:
   case SETAE_SCENE_FAULT_NONE: k = K_PTYPE; break;
   }
@@ -169,6 +170,11 @@ void sr_build(load_state *st, const scene_values *v, setae_scene **out) {
       break;
     }
   }
+  if (ok && v->strength != SETAE_STRENGTH_UNIFORM)
+    ok = sr_setter_ok(st,
+                      setae_scene_set_strength(scene, v->strength, v->strength_shape,
+                                               v->strength_seed),
+                      K_STRENGTH, "rejected");
   ok = ok && sr_setter_ok(st, setae_scene_set_output(scene, v->n, v->t_stop), K_N, "rejected");
   if (ok && v->has_rtol)
     ok = sr_setter_ok(st, setae_scene_set_rtol(scene, v->rtol), K_RTOL, "rejected");

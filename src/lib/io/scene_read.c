@@ -79,6 +79,10 @@ const sr_key_info sr_key_desc[K_COUNT] = {
     [K_NY] = {SEC_FOUNDATION, "ny", 0},
     [K_TILT_X] = {SEC_PUNCH, "tilt_x", 0},
     [K_TILT_Y] = {SEC_PUNCH, "tilt_y", 0},
+    [K_STRENGTH] = {SEC_ADHESION, "strength", 0},
+    [K_STRENGTH_M] = {SEC_ADHESION, "m", 0},
+    [K_STRENGTH_CV] = {SEC_ADHESION, "cv", 0},
+    [K_STRENGTH_SEED] = {SEC_ADHESION, "seed", 0},
 };
 /* See scene_reader.h. Every byte below 0x20 and 0x7F becomes \xNN; the copy stops before a
  * character (or escape) that would not fit. Returns the number of characters written. */

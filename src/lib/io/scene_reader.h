@@ -83,6 +83,10 @@ enum {
   K_NY,
   K_TILT_X,
   K_TILT_Y,
+  K_STRENGTH,
+  K_STRENGTH_M,
+  K_STRENGTH_CV,
+  K_STRENGTH_SEED,
   K_COUNT
 };
 
@@ -166,6 +170,9 @@ typedef struct {
   double rtol;
   double tilt_x, tilt_y;  /* [punch] tilt (0: aligned) */
   long rect_nx, rect_ny; /* discrete: [foundation] patch = rectangle (0: disc) */
+  setae_strength_law strength; /* [adhesion] strength (UNIFORM when absent) */
+  double strength_shape;        /* its m or cv (NaN: uniform) */
+  unsigned long strength_seed;  /* [adhesion] seed (0 when absent) */
 } scene_values;
 
 /* ---- shared helpers (scene_read.c) -------------------------------------------------------- */

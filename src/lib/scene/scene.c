@@ -25,6 +25,8 @@ int setae_scene_create(setae_scene **out) {
   s->rtol = 1e-8;
   s->adhesion = SETAE_ADHESION_NONE;
   s->foundation = SETAE_FOUNDATION_WINKLER;
+  s->strength = SETAE_STRENGTH_UNIFORM;
+  s->strength_shape = NAN;
   *out = s;
   return SETAE_OK;
 }
@@ -342,6 +344,43 @@ int setae_scene_set_adhesion_slp(setae_scene *s, double dl_max) {
   return SETAE_OK;
 }
 
+int setae_scene_set_strength(setae_scene *s, setae_strength_law law, double shape,
+                             unsigned long seed) {
+  if (!s || (double)seed > SETAE_STRENGTH_SEED_MAX) return SETAE_ERR_INVALID;
+  switch (law) {
+  case SETAE_STRENGTH_UNIFORM: shape = NAN; seed = 0; break;
+  case SETAE_STRENGTH_WEIBULL:
+    if (!(isfinite(shape) && shape > 0)) return SETAE_ERR_INVALID;
+    break;
+  case SETAE_STRENGTH_LOGNORMAL:
+  case SETAE_STRENGTH_NORMAL:
+    if (!(isfinite(shape) && shape >= 0)) return SETAE_ERR_INVALID;
+    break;
+  default: return SETAE_ERR_INVALID;
+  }
+  s->strength = law;
+  s->strength_shape = shape;
+  s->strength_seed = seed;
+  return SETAE_OK;
+}
+
+setae_strength_law setae_scene_strength(const setae_scene *s, double *shape,
+                                        unsigned long *seed) {
+  if (shape) *shape = s ? s->strength_shape : NAN;
+  if (seed) *seed = s ? s->strength_seed : 0;
+  return s ? s->strength : SETAE_STRENGTH_UNIFORM;
+}
+
+const char *setae_strength_law_name(setae_strength_law law) {
+  switch (law) {
+  case SETAE_STRENGTH_UNIFORM: return "uniform";
+  case SETAE_STRENGTH_WEIBULL: return "weibull";
+  case SETAE_STRENGTH_LOGNORMAL: return "lognormal";
+  case SETAE_STRENGTH_NORMAL: return "normal";
+  }
+  return "unknown";
+}
+
 int setae_scene_set_output(setae_scene *s, size_t n, double t_stop) {
   if (!s || n < 2 || n > SETAE_OUTPUT_N_MAX) return SETAE_ERR_INVALID;
   if (!isnan(t_stop) && !setae_in_scale(t_stop)) return SETAE_ERR_INVALID;
@@ -409,6 +448,11 @@ static const char *homogenized_fault(const setae_scene *s, int *st, setae_scene_
     return "the homogenized model needs an aligned punch (tilt 0); use [foundation] type = "
            "discrete";
   }
+  if (s->strength != SETAE_STRENGTH_UNIFORM) {
+    *f = SETAE_SCENE_FAULT_STRENGTH;
+    return "strength statistics (a strength law other than uniform) need [foundation] type = "
+           "discrete: the homogenized model has one critical pressure";
+  }
   if (!isnan(s->P_c) || !isnan(s->G_k)) {
     *f = SETAE_SCENE_FAULT_LAW_CONSTANT;
     return "a critical pillar force P_c (given, or Kendall's from G_c) needs the discrete "
@@ -457,6 +501,11 @@ static const char *discrete_fault(const setae_scene *s, setae_scene_fault *f) {
     *f = SETAE_SCENE_FAULT_LAW_CONSTANT;
     return "the critical pillar force P_c (p_c A_e, or Kendall's sqrt(8 pi E_inf G_c b^3)) must "
            "lie in [1e-60, 1e60]";
+  }
+  if (s->strength != SETAE_STRENGTH_UNIFORM && s->adhesion == SETAE_ADHESION_NONE) {
+    *f = SETAE_SCENE_FAULT_STRENGTH;
+    return "a strength law other than uniform needs an adhesion law with a strength (slp, pc or "
+           "schapery): law = none has none to scatter";
   }
   if (setae_protocol_control(s->protocol) == SETAE_CONTROL_FORCE &&
       setae_protocol_knot_values(s->protocol)[0] < 0) {

@@ -25,6 +25,9 @@ struct setae_scene {
   double rtol;
   double tilt_x, tilt_y; /* the punch face's slopes (0: aligned) */
   long rect_nx, rect_ny; /* discrete: a rectangular patch of nx x ny pillars (0: the disc) */
+  setae_strength_law strength; /* issue 20: the pillars' strength law (UNIFORM: equal) */
+  double strength_shape;        /* its m or cv (NaN for UNIFORM) */
+  unsigned long strength_seed;
 };
 
 /* The part of a scene that setae_scene_check_fault blames, so that a reader can point at the key
@@ -39,7 +42,8 @@ typedef enum {
   SETAE_SCENE_FAULT_LAW,        /* the adhesion law, in combination with the protocol */
   SETAE_SCENE_FAULT_T_STOP,     /* t_stop (missing where the protocol has no end) */
   SETAE_SCENE_FAULT_PUNCH_SHAPE, /* the punch's shape or offset, for the foundation */
-  SETAE_SCENE_FAULT_LAW_CONSTANT /* the law's constant (p_c, P_c, Gc), for the foundation */
+  SETAE_SCENE_FAULT_LAW_CONSTANT, /* the law's constant (p_c, P_c, Gc), for the foundation */
+  SETAE_SCENE_FAULT_STRENGTH     /* the strength law, for the foundation or the adhesion law */
 } setae_scene_fault;
 
 /* setae_scene_check, also telling which part is at fault (*fault) and, for

@@ -23,6 +23,9 @@ typedef enum {
   KEY_D_B,
   KEY_D_L,
   KEY_D_SPACING,
+  KEY_S_M,    /* issue 20: the Weibull modulus, */
+  KEY_S_CV,   /* the coefficient of variation, */
+  KEY_S_SEED, /* the strength seed (an integer) */
   KEY_COUNT
 } param_key;
 
@@ -32,7 +35,9 @@ static const char *const key_names[KEY_COUNT] = {"adhesion.p_c",    "adhesion.dl
                                                  "protocol.V",       "protocol.delta_max",
                                                  "protocol.Q_max",   "adhesion.P_c",
                                                  "foundation.E_inf", "foundation.b",
-                                                 "foundation.l",     "foundation.spacing"};
+                                                 "foundation.l",     "foundation.spacing",
+                                                 "adhesion.m",       "adhesion.cv",
+                                                 "adhesion.seed"};
 
 static int key_lookup(const char *key) {
   if (!key) return -1;
@@ -92,6 +97,16 @@ static const char *not_applicable(const setae_scene *s, int k) {
   case KEY_D_SPACING:
     return s->foundation == SETAE_FOUNDATION_DISCRETE ? NULL
                                                       : "applies only to a discrete foundation";
+  case KEY_S_M:
+    return s->strength == SETAE_STRENGTH_WEIBULL ? NULL : "applies only to strength = weibull";
+  case KEY_S_CV:
+    return s->strength == SETAE_STRENGTH_LOGNORMAL || s->strength == SETAE_STRENGTH_NORMAL
+               ? NULL
+               : "applies only to strength = lognormal or normal";
+  case KEY_S_SEED:
+    return s->strength != SETAE_STRENGTH_UNIFORM
+               ? NULL
+               : "applies only to strength = weibull, lognormal or normal";
   default:
     return "unknown key";
   }
@@ -125,6 +140,9 @@ int setae_scene_get_param(const setae_scene *s, const char *key, double *value, 
   case KEY_DELTA_MAX:
   case KEY_Q_MAX: *value = setae_protocol_knot_values(s->protocol)[0]; break;
   case KEY_P_C_FORCE: *value = s->P_c; break;
+  case KEY_S_M:
+  case KEY_S_CV: *value = s->strength_shape; break;
+  case KEY_S_SEED: *value = (double)s->strength_seed; break;
   default: {
     setae_discrete_array d = s->disc;
     *value = *disc_field(&d, k);
@@ -173,6 +191,13 @@ int setae_scene_set_param(setae_scene *s, const char *key, double value, char *e
     st = setae_scene_set_discrete(s, &d);
     break;
   }
+  case KEY_S_M:
+  case KEY_S_CV: st = setae_scene_set_strength(s, s->strength, value, s->strength_seed); break;
+  case KEY_S_SEED: /* an integer in [0, SETAE_STRENGTH_SEED_MAX] */
+    st = value >= 0 && value <= SETAE_STRENGTH_SEED_MAX && value == floor(value)
+             ? setae_scene_set_strength(s, s->strength, s->strength_shape, (unsigned long)value)
+             : SETAE_ERR_INVALID;
+    break;
   default: {
     const setae_protocol *p = s->protocol;
     double v_max = setae_protocol_knot_values(p)[0];
