@@ -98,3 +98,10 @@ add_test(NAME cli_signals
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_signals.sh $<TARGET_FILE:setae_cli>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_signals PROPERTIES LABELS unit TIMEOUT 120)
+
+# [adhesion] strength from the command line (issue 20): summary keys, the pillars' strength
+# column, a seed sweep identical on 1 and 2 threads, bad input.
+add_test(NAME cli_strength
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_strength.sh $<TARGET_FILE:setae_cli>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_strength PROPERTIES LABELS unit)
