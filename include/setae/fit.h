@@ -158,6 +158,8 @@ struct setae_scene;
  *                     when given as a force [force];
  *   foundation.E_inf, foundation.b, foundation.l, foundation.spacing   a discrete array's
  *                     relaxed reduced modulus and pillar geometry (setae_scene_set_discrete).
+ *   adhesion.m, adhesion.cv, adhesion.seed   the strength law's Weibull modulus, coefficient of
+ *                     variation, and seed (an integer; setae_scene_set_strength).
  * An unknown key, or one that does not apply to this scene, gives SETAE_ERR_INVALID and one line
  * "KEY: reason" in err; a value the underlying setter refuses gives its status and
  * "KEY: value V refused (...)". A refused call changes nothing. */
