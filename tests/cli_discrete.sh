@@ -57,7 +57,7 @@ done
 for t in 0.5 2.5 3.5; do
   [ "$(awk -F, -v t=$t 'NR > 1 && $1 == t' "$T/p.csv" | wc -l)" -eq $N ] || fail "pillar rows at t = $t"
 done
-awk -F, 'NR > 1 && (NF != 6 || $6 !~ /^(free|attached|detached)$/) { bad = 1 } END { exit bad }' \
+awk -F, 'NR > 1 && (NF != 7 || $6 !~ /^(free|attached|detached)$/) { bad = 1 } END { exit bad }' \
   "$T/p.csv" || fail "pillar rows malformed"
 awk -F, 'NR > 1 && $1 == 0.5 && $6 == "attached" { n++ } END { exit !(n > 0) }' "$T/p.csv" ||
   fail "no attached pillar at t = 0.5"

@@ -375,7 +375,7 @@ static const bad_case bad_cases[] = {
     {18, 19, "law = none\nb = 0.5", SETAE_ERR_PARSE, 19, "[adhesion] b",
      "key not used by law = none"},
     {18, 19, "law = pc\np_c = 0.1\nG_c = 0.04", SETAE_ERR_PARSE, 20, "G_c",
-     "unknown key, expected law, dl_max, p_c, Gc, b, chi or P_c"},
+     "unknown key, expected law, dl_max, p_c, Gc, b, chi, P_c, strength, m, cv or seed"},
 };
 
 /* Loads text from a temporary file and checks status, *out == NULL and the message. */
