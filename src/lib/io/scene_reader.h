@@ -84,6 +84,10 @@ enum {
   K_TILT_X,
   K_TILT_Y,
   K_SITES,
+  K_STRENGTH,
+  K_STRENGTH_M,
+  K_STRENGTH_CV,
+  K_STRENGTH_SEED,
   K_COUNT
 };
 
@@ -174,6 +178,9 @@ typedef struct {
   double *sites_x, *sites_y, *sites_c0, *sites_str;
   int *sites_line;
   int sites_str_kind;
+  setae_strength_law strength; /* [adhesion] strength (UNIFORM when absent) */
+  double strength_shape;        /* its m or cv (NaN: uniform) */
+  unsigned long strength_seed;  /* [adhesion] seed (0 when absent) */
 } scene_values;
 
 /* ---- shared helpers (scene_read.c) -------------------------------------------------------- */

@@ -28,6 +28,9 @@ struct setae_scene {
   /* issue 20: discrete, explicit sites (sites_n = 0: none); c0 and strength NULL when not given */
   size_t sites_n;
   double *sites_x, *sites_y, *sites_c0, *sites_str;
+  setae_strength_law strength; /* issue 20: the pillars' strength law (UNIFORM: equal) */
+  double strength_shape;        /* its m or cv (NaN for UNIFORM) */
+  unsigned long strength_seed;
 };
 
 /* The part of a scene that setae_scene_check_fault blames, so that a reader can point at the key
@@ -42,7 +45,8 @@ typedef enum {
   SETAE_SCENE_FAULT_LAW,        /* the adhesion law, in combination with the protocol */
   SETAE_SCENE_FAULT_T_STOP,     /* t_stop (missing where the protocol has no end) */
   SETAE_SCENE_FAULT_PUNCH_SHAPE, /* the punch's shape or offset, for the foundation */
-  SETAE_SCENE_FAULT_LAW_CONSTANT /* the law's constant (p_c, P_c, Gc), for the foundation */
+  SETAE_SCENE_FAULT_LAW_CONSTANT, /* the law's constant (p_c, P_c, Gc), for the foundation */
+  SETAE_SCENE_FAULT_STRENGTH     /* the strength law, for the foundation or the adhesion law */
 } setae_scene_fault;
 
 /* setae_scene_check, also telling which part is at fault (*fault) and, for
