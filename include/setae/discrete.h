@@ -208,6 +208,27 @@ typedef struct {
 } setae_discrete_cost;
 int setae_discrete_estimate(const setae_discrete *d, setae_discrete_cost *est);
 
+/* One detachment event (issue 20, "avalanches as data"): an event instant at which pillars left
+ * the punch (the contact at 0+ and instants with touches only have none; the final avalanche is
+ * one). t and delta (delta0 after the instant; NaN under force control once no pillar is
+ * attached, as in the rows); Q_before / Q_after the force just before and just after it (the
+ * history's two rows at t); size the pillars attached before and free after it (net: a pillar
+ * that left and re-attached at the instant is not counted); r_min, r_max the band of their
+ * distances |x_j - x_p| from the punch centre [length]; clusters the number of connected groups
+ * they form on the lattice (nearest neighbours: the 4 of the square lattice, the 6 of the
+ * hexagonal one, by the sites' index pairs). The sizes sum to the detachments of the run, there
+ * are summary.detach_events of them, and the largest is summary.largest_avalanche. */
+typedef struct {
+  double t, delta, Q_before, Q_after;
+  size_t size;
+  double r_min, r_max;
+  size_t clusters;
+} setae_discrete_avalanche;
+
+/* The detachment events of the last run, in time order, their number in *n (NULL and 0 before a
+ * successful run). */
+const setae_discrete_avalanche *setae_discrete_avalanches(const setae_discrete *d, size_t *n);
+
 /* The patch (valid after create). */
 const setae_lattice_sites *setae_discrete_sites(const setae_discrete *d);
 

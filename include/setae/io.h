@@ -205,6 +205,16 @@ int setae_output_add_discrete_csv(setae_output *o, const char *path, const setae
                                   char *err, size_t errlen);
 int setae_output_add_pillar_csv(setae_output *o, const char *path, const setae_discrete *d,
                                 char *err, size_t errlen);
+/* The detachment events (setae_discrete_avalanches) as t,delta,Q_before,Q_after,size,r_min,
+ * r_max,clusters with a header, one row per event (%.17g: they read back as the same double);
+ * delta may be "nan" (force control with no pillar attached after the event), every other value
+ * finite (SETAE_ERR_INVALID before a byte is written: "avalanche row K: Q_after = inf is not
+ * finite"). A run without detachment writes the header alone. */
+int setae_output_add_avalanche_rows(setae_output *o, const char *path, size_t n,
+                                    const setae_discrete_avalanche rows[], char *err,
+                                    size_t errlen);
+int setae_output_add_avalanche_csv(setae_output *o, const char *path, const setae_discrete *d,
+                                   char *err, size_t errlen);
 
 /* SETAE_OK if every value of the discrete summary S of a run of SCENE is finite where it
  * applies and NaN only where it does not (t_inc, t_pulloff, t_end, t_jump and the values of

@@ -59,6 +59,8 @@ typedef struct {
   int json;                /* --format json: the summary as one JSON object */
   int fft_threads;         /* --fft-threads: FFTW's threads (0: the default, one) */
   const char *fft_wisdom;  /* --fft-wisdom: FFTW's wisdom read (if it exists) and written, or NULL */
+  const char *avalanches_out; /* --avalanches-out: the detachment events CSV (and its size
+                               * distribution's PNG beside it), or NULL */
 } cli_discrete_opts;
 
 /* For 'setae run --format json': a new JSON object (setae_json_free) holding the text keys

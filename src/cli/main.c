@@ -73,6 +73,7 @@ static const char *usage_run =
     "                 [--method ida|recurrence|reduced|auto] [--linalg dense|fft|auto]\n"
     "                 [--pillars-at T1,T2,... --pillars-out CSV] [--format text|json]\n"
     "                 [--steps-per-scale K] [--fft-threads K] [--fft-wisdom FILE]\n"
+    "                 [--avalanches-out CSV]\n"
     "\n"
     "Solves the scene file FILE (INI format, see README.md) and prints the summary as\n"
     "'key = value' lines on stdout (or one JSON object: --format json). The time history\n"
@@ -112,6 +113,12 @@ static const char *usage_run =
     "                            gnuplot is installed, a map of the pillar forces P goes\n"
     "                            beside it (CSV with .png for .csv): one panel per time (the\n"
     "                            last time only for more than 6)\n"
+    "  --avalanches-out CSV      one row per detachment event (columns t,delta,Q_before,\n"
+    "                            Q_after,size,r_min,r_max,clusters: the force just before and\n"
+    "                            after, the pillars lost, their radius band from the punch\n"
+    "                            centre and their connected groups on the lattice); where\n"
+    "                            gnuplot is installed, the size distribution on log-log axes\n"
+    "                            goes beside it (CSV with .png for .csv)\n"
     "\n"
     "Output files are written to temporary files beside them and renamed into place only when\n"
     "all of them are complete. An existing output that is not a regular file (a symbolic link,\n"
@@ -326,6 +333,7 @@ typedef struct {
   double steps_per_scale;         /* NaN: the engine's default */
   int fft_threads;                /* --fft-threads, 0: not given */
   const char *fft_wisdom;         /* --fft-wisdom FILE, or NULL */
+  const char *avalanches_out;     /* --avalanches-out CSV, or NULL */
   double *pressure_t, *pillar_t;  /* owned (run_args_free) */
   size_t npressure_t, npillar_t;
   long pressure_points;
@@ -399,6 +407,14 @@ static int parse_run_args(int argc, char **argv, run_args *a) {
     } else if (!strcmp(o, "--method")) {
       k = parse_choice(o, val, methods, 4, "'ida', 'recurrence', 'reduced' or 'auto'");
       if (!(bad = k < 0)) a->method = method_ids[k];
+      if (!a->discrete_only) a->discrete_only = o;
+      i++;
+    } else if (!strcmp(o, "--avalanches-out")) {
+      if (!val) {
+        fprintf(stderr, "setae run: --avalanches-out needs a file name\n");
+        bad = 1;
+      }
+      a->avalanches_out = val;
       if (!a->discrete_only) a->discrete_only = o;
       i++;
     } else if (!strcmp(o, "--fft-wisdom")) {
@@ -594,7 +610,7 @@ static int cmd_run(int argc, char **argv) {
     if (discrete) {
       cli_discrete_opts d = {a.file,     a.out,    a.pillars_out, a.pillar_t,
                              a.npillar_t, a.method, a.linalg,      a.steps_per_scale,
-                             a.json,     a.fft_threads, a.fft_wisdom};
+                             a.json,     a.fft_threads, a.fft_wisdom, a.avalanches_out};
       code = cli_run_discrete(scene, &d);
     } else {
       code = run_homogenized(scene, &a);

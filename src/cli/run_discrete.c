@@ -144,6 +144,82 @@ static int add_map(setae_output *o, const char *png, const char *pillars_csv, co
   return SETAE_OK;
 }
 
+/* ---- --avalanches-out: the size distribution ------------------------------------------------ */
+
+/* The number of events of each size, on log-log axes, from the avalanche CSV `data` (its header
+ * is data line 0): gnuplot's smooth frequency sums a 1 per row at its size. */
+typedef struct {
+  const char *title, *png, *data;
+  size_t n, smax, cmax; /* events, the largest size, the largest count of one size */
+} size_plot;
+
+static int size_script(FILE *f, const void *ctx) {
+  const size_plot *p = ctx;
+  char buf[1100];
+  int bad = fprintf(f, "set terminal pngcairo size 640,480 noenhanced\nset output ") < 0;
+  bad |= setae_gnuplot_path(f, p->png) == EOF;
+  bad |= fputs("\nset datafile separator ','\nset title ", f) == EOF;
+  snprintf(buf, sizeof buf, "%s: avalanche sizes (%zu events)", p->title, p->n);
+  bad |= setae_gnuplot_string(f, buf) == EOF;
+  bad |= fputs(" font ',9'", f) == EOF;
+  /* short ranges: ticks at 1, 2, 4, ... (gnuplot's decades alone would show one or two) */
+  if (p->smax < 100) bad |= fputs("\nset xtics 1,2", f) == EOF;
+  if (p->cmax < 100) bad |= fputs("\nset ytics 1,2", f) == EOF;
+  bad |= fprintf(f,
+                 "\nset logscale xy\nunset key\nset grid\n"
+                 "set xlabel 'size (pillars lost at one instant)'\nset ylabel 'events'\n"
+                 "set xrange [0.7:%.17g]\nset yrange [0.7:%.17g]\nplot ",
+                 1.5 * (double)p->smax, 1.5 * (double)p->cmax) < 0;
+  bad |= setae_gnuplot_path(f, p->data) == EOF;
+  bad |= fputs(" every ::1 using 5:(1) smooth frequency with points pt 7 ps 1.2\n", f) == EOF;
+  return bad;
+}
+
+static int size_cmp(const void *a, const void *b) {
+  size_t x = *(const size_t *)a, y = *(const size_t *)b;
+  return x < y ? -1 : x > y;
+}
+
+/* Adds the size distribution's PNG to the transaction (as add_map: no figure when there is no
+ * gnuplot or no detachment, said on stderr). */
+static int add_sizes(setae_output *o, const char *png, const char *csv, const char *title,
+                     const setae_discrete *d, int *figure, char *err, size_t errlen) {
+  *figure = 0;
+  size_t n = 0;
+  const setae_discrete_avalanche *av = setae_discrete_avalanches(d, &n);
+  const char *tmp_png = NULL;
+  int st = setae_output_reserve(o, png, &tmp_png, err, errlen);
+  if (st) return st;
+  char why[256] = "";
+  size_t *s = n ? malloc(n * sizeof *s) : NULL;
+  if (n == 0) {
+    snprintf(why, sizeof why, "no pillar detached within the run");
+  } else if (!s) {
+    snprintf(why, sizeof why, "out of memory");
+  } else {
+    size_plot p = {title, tmp_png, setae_output_temp_path(o, csv), n, 0, 0};
+    for (size_t k = 0; k < n; k++) s[k] = av[k].size;
+    qsort(s, n, sizeof *s, size_cmp);
+    for (size_t k = 0, c = 0; k < n; k++) {
+      c = k && s[k] == s[k - 1] ? c + 1 : 1;
+      if (c > p.cmax) p.cmax = c;
+    }
+    p.smax = s[n - 1];
+    if (!p.data)
+      snprintf(why, sizeof why, "out of memory");
+    else
+      cli_draw(size_script, &p, tmp_png, why, sizeof why);
+  }
+  free(s);
+  if (why[0]) {
+    char b[1024];
+    fprintf(stderr, "setae run: no avalanche size plot: %s\n", ESC(b, why));
+    return setae_output_discard(o, png);
+  }
+  *figure = 1;
+  return SETAE_OK;
+}
+
 /* The engine with the options of the command line, run. On failure prints one line and
  * returns the exit status (*d may then be set, the caller frees it). */
 static int run_engine(const setae_scene *scene, const cli_discrete_opts *opt, const char *fb,
@@ -218,11 +294,14 @@ static int run_engine(const setae_scene *scene, const cli_discrete_opts *opt, co
  * pillars_csv and pillars_map when written, then the summary's), in *json (the caller's). */
 static int discrete_json(const setae_scene *scene, const setae_discrete *d,
                          const cli_discrete_opts *opt, const char *csv, const char *png,
-                         int figure, char **json) {
-  static const char *const keys[] = {"scene", "csv", "pillars_csv", "pillars_map"};
-  const char *const values[] = {opt->file, csv, opt->pillars_out, figure ? png : NULL};
+                         const char *av_png, int figure, char **json) {
+  static const char *const keys[] = {"scene",          "csv",           "pillars_csv",
+                                     "pillars_map",    "avalanches_csv", "avalanches_plot"};
+  const char *const values[] = {opt->file,           csv,
+                                opt->pillars_out,    (figure & 1) ? png : NULL,
+                                opt->avalanches_out, (figure & 2) ? av_png : NULL};
   setae_json *j = NULL;
-  int st = cli_json_start(&j, 4, keys, values);
+  int st = cli_json_start(&j, 6, keys, values);
   if (!st) {
     setae_summary_visitor v = setae_json_visitor(j);
     setae_discrete_summary_visit(scene, d, &v);
@@ -236,7 +315,7 @@ int cli_run_discrete(const setae_scene *scene, const cli_discrete_opts *opt) {
   const char *file = opt->file;
   char err[1024], fb[1024], ob[1024];
   ESC(fb, file);
-  char *csv = NULL, *png = NULL;
+  char *csv = NULL, *png = NULL, *av_png = NULL;
   char *json = NULL; /* --format json: the summary, made before anything is written */
   if (!opt->out) {
     char *base = cli_base_name(file);
@@ -244,15 +323,17 @@ int cli_run_discrete(const setae_scene *scene, const cli_discrete_opts *opt) {
     free(base);
   }
   if (opt->pillars_out) png = map_path(opt->pillars_out);
+  if (opt->avalanches_out) av_png = map_path(opt->avalanches_out);
   const char *csv_path = opt->out ? opt->out : csv;
   setae_discrete *d = NULL;
   setae_output *o = NULL;
-  int code = 0, st, figure = 0;
-  const char *paths[4] = {csv_path, opt->pillars_out, png, opt->fft_wisdom};
-  if (!csv_path || (opt->pillars_out && !png)) {
+  int code = 0, st, figure = 0, av_figure = 0;
+  const char *paths[6] = {csv_path, opt->pillars_out, png, opt->fft_wisdom, opt->avalanches_out,
+                          av_png};
+  if (!csv_path || (opt->pillars_out && !png) || (opt->avalanches_out && !av_png)) {
     fprintf(stderr, "setae: %s: out of memory\n", fb);
     code = EXIT_SOLVER;
-  } else if ((st = preflight(file, paths, 4, err, sizeof err)) != SETAE_OK) {
+  } else if ((st = preflight(file, paths, 6, err, sizeof err)) != SETAE_OK) {
     if (st == SETAE_ERR_NOMEM)
       fprintf(stderr, "setae: %s: out of memory\n", fb);
     else
@@ -267,9 +348,14 @@ int cli_run_discrete(const setae_scene *scene, const cli_discrete_opts *opt) {
               ((st = setae_output_add_pillar_csv(o, opt->pillars_out, d, err, sizeof err)) ||
                (st = add_map(o, png, opt->pillars_out, fb, d, scene, &figure, err,
                              sizeof err)))) ||
+             (opt->avalanches_out &&
+              ((st = setae_output_add_avalanche_csv(o, opt->avalanches_out, d, err, sizeof err)) ||
+               (st = add_sizes(o, av_png, opt->avalanches_out, fb, d, &av_figure, err,
+                               sizeof err)))) ||
              (opt->fft_wisdom &&
               (st = setae_output_add(o, opt->fft_wisdom, write_wisdom, NULL, err, sizeof err))) ||
-             (opt->json && (st = discrete_json(scene, d, opt, csv_path, png, figure, &json))) ||
+             (opt->json && (st = discrete_json(scene, d, opt, csv_path, png, av_png,
+                                               figure | (av_figure << 1), &json))) ||
              (st = setae_output_commit(o, err, sizeof err))) {
     if (st == SETAE_ERR_NOMEM)
       fprintf(stderr, "setae: %s: out of memory\n", fb);
@@ -282,6 +368,8 @@ int cli_run_discrete(const setae_scene *scene, const cli_discrete_opts *opt) {
     printf("scene = %s\ncsv = %s\n", fb, ESC(ob, csv_path));
     if (opt->pillars_out) printf("pillars_csv = %s\n", ESC(ob, opt->pillars_out));
     if (figure) printf("pillars_map = %s\n", ESC(ob, png));
+    if (opt->avalanches_out) printf("avalanches_csv = %s\n", ESC(ob, opt->avalanches_out));
+    if (av_figure) printf("avalanches_plot = %s\n", ESC(ob, av_png));
     setae_print_discrete_summary(stdout, scene, d);
   }
   setae_output_abort(&o);
@@ -289,5 +377,6 @@ int cli_run_discrete(const setae_scene *scene, const cli_discrete_opts *opt) {
   free(json);
   free(csv);
   free(png);
+  free(av_png);
   return code;
 }

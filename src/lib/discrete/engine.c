@@ -388,6 +388,10 @@ static int merge_correct(setae_discrete *d, double merge_tol) {
     r->rows[k].Q *= setae_material_relaxation(full, t) / setae_material_relaxation(red, t);
   }
   double t_end = kc < r->nrows ? r->rows[kc].t : INFINITY;
+  for (size_t k = 0; k < r->nav; k++) /* the force before the first change, as its row's */
+    if (kc > 0 && r->av[k].t <= r->rows[kc - 1].t)
+      r->av[k].Q_before *= setae_material_relaxation(full, r->av[k].t) /
+                           setae_material_relaxation(red, r->av[k].t);
   for (size_t k = 0; k < r->nprow; k++)
     if (r->prow[k].t < t_end)
       r->prow[k].P *= setae_material_relaxation(full, r->prow[k].t) /
@@ -467,6 +471,7 @@ static int run_once(setae_discrete *d, const double *t_out, size_t n_out) {
    * at rtol 1e-11 to <= 1e-9: validation/README issue 19) */
   if (m == SETAE_DISCRETE_AUTO) m = SETAE_DISCRETE_REDUCED;
   dsum_reset(&d->res.S);
+  if (dres_av_alloc(&d->res, d->pb.n) != SETAE_OK) return SETAE_ERR_NOMEM;
   st = m == SETAE_DISCRETE_IDA       ? dsolve_ida(d, t_out, n_out)
        : m == SETAE_DISCRETE_REDUCED ? dsolve_reduced(d, t_out, n_out)
                                      : dsolve_recurrence(d, t_out, n_out);
@@ -599,6 +604,10 @@ size_t setae_discrete_npillar_rows(const setae_discrete *d) {
 }
 const setae_pillar_row *setae_discrete_pillar_rows(const setae_discrete *d) {
   return d && d->ran ? d->res.prow : NULL;
+}
+const setae_discrete_avalanche *setae_discrete_avalanches(const setae_discrete *d, size_t *n) {
+  if (n) *n = d && d->ran ? d->res.nav : 0;
+  return d && d->ran ? d->res.av : NULL;
 }
 const setae_lattice_sites *setae_discrete_sites(const setae_discrete *d) {
   return d && d->have_pb ? d->pb.L : NULL;

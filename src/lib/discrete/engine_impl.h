@@ -140,6 +140,14 @@ typedef struct {
   setae_pillar_row *prow;
   size_t nprow, capprow;
   setae_discrete_summary S;
+  /* the detachment events (dres_av_begin / dres_avalanche, events.c), and the event instant's
+   * force and attached set before it (av_before: n entries, events.c's scratch) */
+  setae_discrete_avalanche *av;
+  size_t nav, capav;
+  double av_Qb;
+  unsigned char *av_before;
+  size_t *av_idx, *av_par;
+  size_t av_calls; /* dres_avalanche calls since dres_av_alloc (the first: the contact at 0+) */
 } dresults;
 
 /* ---- the engine ------------------------------------------------------------------------------- */

@@ -164,8 +164,106 @@ int dres_pillars(dresults *r, const dproblem *pb, double t, const double *P, con
   return SETAE_OK;
 }
 
+/* ---- the detachment events (issue 20) ---------------------------------------------------------- */
+
+int dres_av_alloc(dresults *r, size_t n) {
+  free(r->av_before);
+  free(r->av_idx);
+  free(r->av_par);
+  r->av_before = setae_malloc(n ? n : 1);
+  r->av_idx = setae_malloc((n ? n : 1) * sizeof *r->av_idx);
+  r->av_par = setae_malloc((n ? n : 1) * sizeof *r->av_par);
+  r->av_calls = 0;
+  r->nav = 0;
+  return r->av_before && r->av_idx && r->av_par ? SETAE_OK : SETAE_ERR_NOMEM;
+}
+
+void dres_av_begin(dresults *r, const dproblem *pb, const double *P, const unsigned char *att) {
+  double q = 0;
+  for (size_t j = 0; j < pb->n; j++) q += P[j];
+  r->av_Qb = q;
+  if (r->av_before) memcpy(r->av_before, att, pb->n);
+}
+
+/* the lost pillars' index pairs, sorted by (j, i) for the neighbour search */
+typedef struct {
+  long j, i;
+} av_key;
+
+static int av_key_cmp(const void *a, const void *b) {
+  const av_key *p = a, *q = b;
+  if (p->j != q->j) return p->j < q->j ? -1 : 1;
+  return p->i < q->i ? -1 : p->i > q->i;
+}
+
+static size_t av_root(size_t *par, size_t a) {
+  while (par[a] != a) a = par[a] = par[par[a]];
+  return a;
+}
+
+/* Connected groups of the m sites key[] (sorted) under nearest-neighbour links: the square
+ * lattice's (1, 0), (0, 1); the hexagonal one's also (-1, 1) (x = (i + j/2) s). */
+static size_t av_clusters(const av_key *key, size_t m, size_t *par, int hex) {
+  static const long off[3][2] = {{1, 0}, {0, 1}, {-1, 1}}; /* (di, dj) */
+  size_t noff = hex ? 3 : 2, groups = m;
+  for (size_t a = 0; a < m; a++) par[a] = a;
+  for (size_t a = 0; a < m; a++)
+    for (size_t k = 0; k < noff; k++) {
+      av_key want = {key[a].j + off[k][1], key[a].i + off[k][0]};
+      const av_key *hit = bsearch(&want, key, m, sizeof *key, av_key_cmp);
+      if (!hit) continue;
+      size_t ra = av_root(par, a), rb = av_root(par, (size_t)(hit - key));
+      if (ra != rb) {
+        par[ra] = rb;
+        groups--;
+      }
+    }
+  return groups;
+}
+
+int dres_avalanche(dresults *r, const dproblem *pb, double t, double delta, double Q,
+                   const unsigned char *att) {
+  if (!r->av_before) return SETAE_OK; /* no scratch: dres_av_alloc was not called */
+  /* the first instant of a run is the contact at 0+, made without adhesion (a pillar of the
+   * first guess that is in tension there never bonded): the integrators' summary forgets its
+   * counts, and so do these rows */
+  if (r->av_calls++ == 0) return SETAE_OK;
+  size_t m = 0, natt = 0;
+  double rmin = INFINITY, rmax = 0;
+  for (size_t j = 0; j < pb->n; j++) {
+    natt += att[j] != 0;
+    if (r->av_before[j] && !att[j]) {
+      r->av_idx[m++] = j;
+      if (pb->r[j] < rmin) rmin = pb->r[j];
+      if (pb->r[j] > rmax) rmax = pb->r[j];
+    }
+  }
+  if (m == 0) return SETAE_OK;
+  av_key *key = setae_malloc(m * sizeof *key);
+  if (!key) return SETAE_ERR_NOMEM;
+  const long *li = setae_lattice_i(pb->L), *lj = setae_lattice_j(pb->L);
+  for (size_t k = 0; k < m; k++) key[k] = (av_key){lj[r->av_idx[k]], li[r->av_idx[k]]};
+  qsort(key, m, sizeof *key, av_key_cmp);
+  size_t groups =
+      av_clusters(key, m, r->av_par, setae_lattice_type(pb->L) == SETAE_LATTICE_HEXAGONAL);
+  free(key);
+  /* delta0 as in the rows: undefined under force control once no pillar is attached (unless
+   * the hold of a step-hold-retract run prescribes it) */
+  if (pb->control == SETAE_CONTROL_FORCE && natt == 0 && !(pb->shr && t >= pb->t_hold))
+    delta = NAN;
+  setae_discrete_avalanche *na = setae_grow(r->av, &r->capav, r->nav, sizeof *r->av);
+  if (!na) return SETAE_ERR_NOMEM;
+  r->av = na;
+  r->av[r->nav++] = (setae_discrete_avalanche){t, delta, r->av_Qb, Q, m, rmin, rmax, groups};
+  return SETAE_OK;
+}
+
 void dres_free(dresults *r) {
   free(r->rows);
   free(r->prow);
+  free(r->av);
+  free(r->av_before);
+  free(r->av_idx);
+  free(r->av_par);
   memset(r, 0, sizeof *r);
 }

@@ -74,6 +74,17 @@ void dres_row_stats(const dproblem *pb, const double *P, const unsigned char *at
 /* One pillar row per pillar at time t: force P, tip w, state (setae_pillar_state). */
 int dres_pillars(dresults *r, const dproblem *pb, double t, const double *P, const double *w,
                  const unsigned char *state);
+/* The detachment events (setae_discrete_avalanches): dres_av_alloc makes the scratch of n
+ * pillars (engine.c, before a pass); every integrator's resolve of an instant calls
+ * dres_av_begin first, with the forces P and the attached set att before the instant, and
+ * dres_avalanche last, with delta0, the force Q and the attached set att after it: a row when
+ * pillars left (net of re-attachment), with their ring r_min..r_max and clusters. The first
+ * dres_avalanche after dres_av_alloc is the contact at 0+ (every integrator's first resolve)
+ * and records nothing, as the summary forgets that instant's counts. */
+int dres_av_alloc(dresults *r, size_t n);
+void dres_av_begin(dresults *r, const dproblem *pb, const double *P, const unsigned char *att);
+int dres_avalanche(dresults *r, const dproblem *pb, double t, double delta, double Q,
+                   const unsigned char *att);
 void dres_free(dresults *r);
 
 #endif

@@ -560,6 +560,7 @@ static int resolve(irun *R, double t, double *y, const double *yp, const int *ri
   double *g = R->gv;
   memcpy(R->switched, R->att, n);
   memset(R->nsw, 0, n);
+  dres_av_begin(R->res, pb, y + R->off_P, R->att);
   /* Schapery: t0_j is the moment P_j turned tensile; a force that jumps from compressive to
    * tensile at this instant (a neighbour left) starts its memory here */
   unsigned char *pre_neg = R->pre_neg;
@@ -687,6 +688,8 @@ static int resolve(irun *R, double t, double *y, const double *yp, const int *ri
   size_t ns_before = R->ns_prev;
   dsum_reach(S, R->pb, R->att);
   dsum_event(S, t, ns, &R->ns_prev, ntouch, ndet, y_delta(R, t, y), Q);
+  int sa = dres_avalanche(R->res, pb, t, y_delta(R, t, y), Q, R->att);
+  if (sa != SETAE_OK) return sa;
   if (ns == 0 && ns_before > 0 && R->has_d && !R->dpres) {
     double Qt = q_target(R, t);
     if (Qt < 0) { /* the remaining pillars could not carry the tensile force: the jump */

@@ -301,6 +301,7 @@ static int resolve(rrun *R, int initial) {
   }
   memcpy(before, R->att, n);
   memset(nsw, 0, n);
+  dres_av_begin(R->res, pb, R->cur.P, R->att);
   if (!initial)
     for (size_t j = 0; j < n; j++) {
       if (!(R->cur.g[j] > -BAND)) continue;
@@ -352,8 +353,9 @@ static int resolve(rrun *R, int initial) {
     row_values(R, &dl, &a, &Q, &na);
     dsum_reach(S, R->pb, R->att);
     dsum_event(S, R->t, ns, &R->ns_prev, ntouch, ndet, delta_at(R, R->t), Q);
+    st = dres_avalanche(R->res, pb, R->t, delta_at(R, R->t), Q, R->att);
   }
-  return SETAE_OK;
+  return st;
 }
 
 /* Locates the first crossing in (t, t1], given the trial level at t1 with some g_j > TOL_STRICT.

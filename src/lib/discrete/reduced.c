@@ -815,6 +815,7 @@ static int resolve(rrun *R, double t, double *y, const int *rinfo, int initial) 
   if (R->have_basis) forces(R, t, y, R->P);
   else memset(R->P, 0, n * sizeof *R->P);
   for (size_t j = 0; j < n; j++) R->pre_neg[j] = R->P[j] < 0;
+  dres_av_begin(R->res, pb, R->P, R->att);
   if (!initial) {
     decays(R, t);
     double *g = R->gv;
@@ -914,6 +915,8 @@ static int resolve(rrun *R, double t, double *y, const int *rinfo, int initial) 
   size_t ns_before = R->ns_prev;
   dsum_reach(S, pb, R->att);
   dsum_event(S, t, ns, &R->ns_prev, ntouch, ndet, delta, Q);
+  int sa = dres_avalanche(R->res, pb, t, delta, Q, R->att);
+  if (sa != SETAE_OK) return sa;
   if (ns == 0 && ns_before > 0 && R->fc) {
     double Qt = dproblem_value(pb, R->piece, t);
     if (Qt < 0) { /* the remaining pillars could not carry the tensile force: the jump */
