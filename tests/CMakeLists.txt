@@ -98,3 +98,10 @@ add_test(NAME cli_signals
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_signals.sh $<TARGET_FILE:setae_cli>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_signals PROPERTIES LABELS unit TIMEOUT 120)
+
+# setae run --avalanches-out (issue 20): rows against the summary and the history, the PNG, the
+# refusals and a SIGINT while the PNG is drawn
+add_test(NAME cli_avalanches
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_avalanches.sh $<TARGET_FILE:setae_cli>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_avalanches PROPERTIES LABELS unit TIMEOUT 120)
