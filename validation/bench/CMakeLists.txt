@@ -78,3 +78,11 @@ setae_warnings(setae_throughput)
 add_executable(setae_discrete_wp_reduced discrete_wp_reduced.c)
 target_link_libraries(setae_discrete_wp_reduced PRIVATE setae_discrete_common m)
 setae_warnings(setae_discrete_wp_reduced)
+# Avalanche sizes and pull-off against N on a half-space, a flat plate on a square sample (issue 20;
+# a program, not a test): build/validation/bench/setae_discrete_avalanche validation/discrete_avalanche.csv \
+#   validation/discrete_avalanche_sizes.csv, then gnuplot -e "sum='validation/discrete_avalanche.csv'; \
+#   sizes='validation/discrete_avalanche_sizes.csv'; out='validation/fig/discrete_avalanche.png'" \
+#   validation/bench/discrete_avalanche.gp
+add_executable(setae_discrete_avalanche discrete_avalanche.c)
+target_link_libraries(setae_discrete_avalanche PRIVATE setae)
+setae_warnings(setae_discrete_avalanche)
