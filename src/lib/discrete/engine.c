@@ -471,10 +471,16 @@ static int run_once(setae_discrete *d, const double *t_out, size_t n_out) {
    * at rtol 1e-11 to <= 1e-9: validation/README issue 19) */
   if (m == SETAE_DISCRETE_AUTO) m = SETAE_DISCRETE_REDUCED;
   dsum_reset(&d->res.S);
-  if (dres_av_alloc(&d->res, d->pb.n) != SETAE_OK) return SETAE_ERR_NOMEM;
+  if (dres_av_alloc(&d->res, d->pb.n) != SETAE_OK) {
+    snprintf(d->msg, sizeof d->msg, "out of memory for the events of %zu pillars", d->pb.n);
+    return SETAE_ERR_NOMEM;
+  }
   st = m == SETAE_DISCRETE_IDA       ? dsolve_ida(d, t_out, n_out)
        : m == SETAE_DISCRETE_REDUCED ? dsolve_reduced(d, t_out, n_out)
                                      : dsolve_recurrence(d, t_out, n_out);
+  /* an allocation that failed in the events' rows (events.c) has no message of its own */
+  if (st == SETAE_ERR_NOMEM && !d->msg[0])
+    snprintf(d->msg, sizeof d->msg, "out of memory for %zu pillars", d->pb.n);
   d->res.S.method = m;
   d->res.S.linalg = la;
   d->res.S.radius = d->radius;
