@@ -81,6 +81,34 @@ static void check_history(const setae_discrete *d, const setae_discrete_avalanch
             a->Q_before, r[first].Q, a->Q_after, r[last].Q);
 }
 
+/* The connected groups of the pillars in [r0, r1] attached in p, by positions: two are
+ * neighbours when their distance is the spacing s (an independent count from the engine's,
+ * which links lattice index pairs). */
+static size_t groups_by_distance(const setae_pillar_row *p, size_t n, double r0, double r1,
+                                 double s) {
+  size_t *id = xmalloc(n * sizeof *id), m = 0;
+  for (size_t j = 0; j < n; j++) {
+    double r = hypot(p[j].x, p[j].y);
+    if (p[j].state == SETAE_PILLAR_ATTACHED && r >= r0 - 1e-9 && r <= r1 + 1e-9) id[m++] = j;
+  }
+  size_t *par = xmalloc((m ? m : 1) * sizeof *par), groups = m;
+  for (size_t a = 0; a < m; a++) par[a] = a;
+  for (size_t a = 0; a < m; a++)
+    for (size_t b = a + 1; b < m; b++) {
+      if (hypot(p[id[a]].x - p[id[b]].x, p[id[a]].y - p[id[b]].y) > 1.001 * s) continue;
+      size_t ra = a, rb = b;
+      while (par[ra] != ra) ra = par[ra];
+      while (par[rb] != rb) rb = par[rb];
+      if (ra != rb) {
+        par[ra] = rb;
+        groups--;
+      }
+    }
+  free(id);
+  free(par);
+  return groups;
+}
+
 /* ---- 1. a sphere on a half-space --------------------------------------------------------------- */
 
 static const char *HALFSPACE =
@@ -128,10 +156,11 @@ static void check_rings(setae_discrete_method m) {
                 r <= a[k].r_max + 1e-9;
     }
     int ordered = k == 0 || a[k].r_max < a[k - 1].r_min - 1e-9;
-    if (!(hit_min && hit_max && inside == a[k].size && ordered && a[k].clusters >= 1 &&
-          a[k].clusters <= a[k].size)) {
+    size_t groups = groups_by_distance(p, n, a[k].r_min, a[k].r_max, 3.0);
+    if (!(hit_min && hit_max && inside == a[k].size && ordered && a[k].clusters == groups)) {
       fprintf(stderr, "  row %zu: r %.17g..%.17g size %zu (%zu attached in the band), %zu "
-                      "clusters\n", k, a[k].r_min, a[k].r_max, a[k].size, inside, a[k].clusters);
+                      "clusters (%zu by distance)\n", k, a[k].r_min, a[k].r_max, a[k].size,
+              inside, a[k].clusters, groups);
       bands_ok = 0;
     }
   }
