@@ -73,6 +73,7 @@ static const char *usage_run =
     "                 [--method ida|recurrence|reduced|auto] [--linalg dense|fft|auto]\n"
     "                 [--pillars-at T1,T2,... --pillars-out CSV] [--format text|json]\n"
     "                 [--steps-per-scale K] [--fft-threads K] [--fft-wisdom FILE]\n"
+    "                 [--avalanches-out CSV]\n"
     "\n"
     "Solves the scene file FILE (INI format, see README.md) and prints the summary as\n"
     "'key = value' lines on stdout (or one JSON object: --format json). The time history\n"
@@ -95,6 +96,9 @@ static const char *usage_run =
     "  --summary-only            the summary alone: no time history is stored or written\n"
     "                            (no CSV; not with --out)\n"
     "\n"
+    ;
+/* the second half of usage_run (one string literal may hold at most 4095 characters in C99) */
+static const char *usage_run_discrete =
     "Discrete scenes only:\n"
     "  --method M                the time integrator: ida, recurrence, reduced or auto (default)\n"
     "  --linalg L                the attached-set solves: dense, fft or auto (default)\n"
@@ -113,6 +117,12 @@ static const char *usage_run =
     "                            installed, a map of the pillar forces P goes\n"
     "                            beside it (CSV with .png for .csv): one panel per time (the\n"
     "                            last time only for more than 6)\n"
+    "  --avalanches-out CSV      one row per detachment event (columns t,delta,Q_before,\n"
+    "                            Q_after,size,r_min,r_max,clusters: the force just before and\n"
+    "                            after, the pillars lost, their radius band from the punch\n"
+    "                            centre and their connected groups on the lattice); where\n"
+    "                            gnuplot is installed, the size distribution on log-log axes\n"
+    "                            goes beside it (CSV with .png for .csv)\n"
     "\n"
     "Output files are written to temporary files beside them and renamed into place only when\n"
     "all of them are complete. An existing output that is not a regular file (a symbolic link,\n"
@@ -327,6 +337,7 @@ typedef struct {
   double steps_per_scale;         /* NaN: the engine's default */
   int fft_threads;                /* --fft-threads, 0: not given */
   const char *fft_wisdom;         /* --fft-wisdom FILE, or NULL */
+  const char *avalanches_out;     /* --avalanches-out CSV, or NULL */
   double *pressure_t, *pillar_t;  /* owned (run_args_free) */
   size_t npressure_t, npillar_t;
   long pressure_points;
@@ -361,6 +372,7 @@ static int parse_run_args(int argc, char **argv, run_args *a) {
     int bad = 0, k;
     if (!strcmp(o, "-h") || !strcmp(o, "--help")) {
       fputs(usage_run, stdout);
+      fputs(usage_run_discrete, stdout);
       return 1;
     } else if (!strcmp(o, "--out") || !strcmp(o, "--pressure-out") ||
                !strcmp(o, "--pillars-out")) {
@@ -400,6 +412,14 @@ static int parse_run_args(int argc, char **argv, run_args *a) {
     } else if (!strcmp(o, "--method")) {
       k = parse_choice(o, val, methods, 4, "'ida', 'recurrence', 'reduced' or 'auto'");
       if (!(bad = k < 0)) a->method = method_ids[k];
+      if (!a->discrete_only) a->discrete_only = o;
+      i++;
+    } else if (!strcmp(o, "--avalanches-out")) {
+      if (!val) {
+        fprintf(stderr, "setae run: --avalanches-out needs a file name\n");
+        bad = 1;
+      }
+      a->avalanches_out = val;
       if (!a->discrete_only) a->discrete_only = o;
       i++;
     } else if (!strcmp(o, "--fft-wisdom")) {
@@ -449,6 +469,7 @@ static int parse_run_args(int argc, char **argv, run_args *a) {
   }
   if (!a->file) {
     fputs(usage_run, stderr);
+    fputs(usage_run_discrete, stderr);
     return EXIT_INPUT;
   }
   if (!a->npressure_t != !a->pressure_out) {
@@ -595,7 +616,7 @@ static int cmd_run(int argc, char **argv) {
     if (discrete) {
       cli_discrete_opts d = {a.file,     a.out,    a.pillars_out, a.pillar_t,
                              a.npillar_t, a.method, a.linalg,      a.steps_per_scale,
-                             a.json,     a.fft_threads, a.fft_wisdom};
+                             a.json,     a.fft_threads, a.fft_wisdom, a.avalanches_out};
       code = cli_run_discrete(scene, &d);
     } else {
       code = run_homogenized(scene, &a);
