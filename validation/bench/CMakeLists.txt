@@ -86,3 +86,8 @@ setae_warnings(setae_discrete_wp_reduced)
 add_executable(setae_discrete_avalanche discrete_avalanche.c)
 target_link_libraries(setae_discrete_avalanche PRIVATE setae)
 setae_warnings(setae_discrete_avalanche)
+# issue 20: the fibre-bundle burst tail at N = 1e6 from setae's own Weibull strengths (a program,
+# not a test): build/validation/bench/setae_fbm_bursts validation/fbm_bursts.csv 1000 5 1
+add_executable(setae_fbm_bursts fbm_bursts.c)
+target_link_libraries(setae_fbm_bursts PRIVATE setae)
+setae_warnings(setae_fbm_bursts)

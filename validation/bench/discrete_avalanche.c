@@ -33,12 +33,11 @@ typedef struct {
 
 static const strength STRENGTHS[] = {
     {"uniform", ""},
-    /* Weibull strengths (issue 20: [adhesion] strength = weibull, m, seed, being added by
-     * another helper): once the scene reader takes them, uncomment these three lines; nothing
-     * else changes (the CSVs and the chart already split by the strength's name). */
-    /* {"weibull_m2", "strength = weibull\nm = 2\nseed = 1\n"}, */
-    /* {"weibull_m5", "strength = weibull\nm = 5\nseed = 1\n"}, */
-    /* {"weibull_m20", "strength = weibull\nm = 20\nseed = 1\n"}, */
+    /* Weibull strengths ([adhesion] strength = weibull: P_c times a Weibull sample of scale 1
+     * and modulus m, one seed) */
+    {"weibull_m2", "strength = weibull\nm = 2\nseed = 1\n"},
+    {"weibull_m5", "strength = weibull\nm = 5\nseed = 1\n"},
+    {"weibull_m20", "strength = weibull\nm = 20\nseed = 1\n"},
 };
 
 static const char *SCENE =
