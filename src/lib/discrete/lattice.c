@@ -83,6 +83,24 @@ static void row_range(const patch *p, long j, long *ilo, long *ihi) {
   *ihi = hi;
 }
 
+/* The sites' arrays for n sites of a lattice (i, j, x, y; the rest zero), or NULL when out of
+ * memory (nothing left allocated). */
+static setae_lattice_sites *lattice_alloc(setae_lattice type, double spacing, size_t n) {
+  setae_lattice_sites *L = setae_calloc(1, sizeof *L);
+  if (!L) return NULL;
+  L->i = setae_malloc(n * sizeof *L->i);
+  L->j = setae_malloc(n * sizeof *L->j);
+  L->x = setae_malloc(n * sizeof *L->x);
+  L->y = setae_malloc(n * sizeof *L->y);
+  if (!L->i || !L->j || !L->x || !L->y) {
+    setae_lattice_free(&L);
+    return NULL;
+  }
+  L->type = type;
+  L->spacing = spacing;
+  return L;
+}
+
 int setae_lattice_create(setae_lattice type, double spacing, double radius,
                          setae_lattice_sites **out) {
   if (!out || !type_known(type) || !isfinite(spacing) || !(spacing > 0) || !isfinite(radius) ||
@@ -103,18 +121,8 @@ int setae_lattice_create(setae_lattice type, double spacing, double radius,
     if (hi >= lo) n += (size_t)(hi - lo + 1);
   }
   if (n > SETAE_LATTICE_N_MAX || n == 0) return SETAE_ERR_INVALID;
-  setae_lattice_sites *L = setae_calloc(1, sizeof *L);
+  setae_lattice_sites *L = lattice_alloc(type, spacing, n);
   if (!L) return SETAE_ERR_NOMEM;
-  L->i = setae_malloc(n * sizeof *L->i);
-  L->j = setae_malloc(n * sizeof *L->j);
-  L->x = setae_malloc(n * sizeof *L->x);
-  L->y = setae_malloc(n * sizeof *L->y);
-  if (!L->i || !L->j || !L->x || !L->y) {
-    setae_lattice_free(&L);
-    return SETAE_ERR_NOMEM;
-  }
-  L->type = type;
-  L->spacing = spacing;
   L->radius = radius;
   L->n = n;
   L->imin = L->jmin = 0;
@@ -152,18 +160,8 @@ int setae_lattice_create_rect(setae_lattice type, double spacing, long nx, long 
       (double)nx * (double)ny > (double)SETAE_LATTICE_N_MAX)
     return SETAE_ERR_INVALID;
   size_t n = (size_t)nx * (size_t)ny;
-  setae_lattice_sites *L = setae_calloc(1, sizeof *L);
+  setae_lattice_sites *L = lattice_alloc(type, spacing, n);
   if (!L) return SETAE_ERR_NOMEM;
-  L->i = setae_malloc(n * sizeof *L->i);
-  L->j = setae_malloc(n * sizeof *L->j);
-  L->x = setae_malloc(n * sizeof *L->x);
-  L->y = setae_malloc(n * sizeof *L->y);
-  if (!L->i || !L->j || !L->x || !L->y) {
-    setae_lattice_free(&L);
-    return SETAE_ERR_NOMEM;
-  }
-  L->type = type;
-  L->spacing = spacing;
   L->n = n;
   int hex = type == SETAE_LATTICE_HEXAGONAL;
   double dy = hex ? SQRT3_2 * spacing : spacing;
@@ -307,18 +305,8 @@ int setae_lattice_create_sites(setae_lattice type, double spacing, size_t n, con
     if (!(fabs(x[k]) <= SETAE_LATTICE_CENTRE_MAX * spacing &&
           fabs(y[k]) <= SETAE_LATTICE_CENTRE_MAX * spacing))
       return SETAE_ERR_INVALID;
-  setae_lattice_sites *L = setae_calloc(1, sizeof *L);
+  setae_lattice_sites *L = lattice_alloc(type, spacing, n);
   if (!L) return SETAE_ERR_NOMEM;
-  L->i = setae_malloc(n * sizeof *L->i);
-  L->j = setae_malloc(n * sizeof *L->j);
-  L->x = setae_malloc(n * sizeof *L->x);
-  L->y = setae_malloc(n * sizeof *L->y);
-  if (!L->i || !L->j || !L->x || !L->y) {
-    setae_lattice_free(&L);
-    return SETAE_ERR_NOMEM;
-  }
-  L->type = type;
-  L->spacing = spacing;
   L->n = n;
   int hex = type == SETAE_LATTICE_HEXAGONAL, on = 1;
   double dy = hex ? SQRT3_2 * spacing : spacing, rmax = 0, xc = 0, yc = 0;
