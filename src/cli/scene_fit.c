@@ -320,7 +320,7 @@ int cli_fit(int argc, char **argv) {
           "foundation.E_inf", "foundation.b", "foundation.l", "foundation.spacing",
           "material.rho", "material.tau", "protocol.t_hold", "protocol.V",
           "protocol.delta_max", "protocol.Q_max"};
-      char e2[900], ok[400] = "";
+      char e2[1100], ok[400] = "";
       size_t ol = 0;
       for (size_t j = 0; j < sizeof all / sizeof all[0]; j++)
         if (setae_scene_get_param(sc[i], all[j], &xv, NULL, 0) == SETAE_OK && ol < sizeof ok)
