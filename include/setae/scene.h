@@ -266,6 +266,15 @@ double setae_scene_rtol(const setae_scene *s);
  * critical pillar force P_c in the scale range, and no Gc, b, chi form of Schapery's law. */
 int setae_scene_check(const setae_scene *s, char *msg, size_t msglen);
 
+/* issue 21: the names of a scene's units ([units] length, force, time of a scene file), for the
+ * outputs' labels only: the engines are unit-free and every number stays as set. Each name is
+ * 1 to 15 printable ASCII characters; NULL for all three clears them (consistent, unnamed units,
+ * the default). setae_scene_units returns 1 and the names when they are set, 0 (and NULLs) when
+ * the units are unnamed. */
+int setae_scene_set_units(setae_scene *s, const char *length, const char *force, const char *time);
+int setae_scene_units(const setae_scene *s, const char **length, const char **force,
+                      const char **time);
+
 #ifdef __cplusplus
 }
 #endif

@@ -29,6 +29,7 @@ const sr_section_info sr_section_desc[SEC_COUNT] = {
     [SEC_PUNCH] = {"punch", 1},       [SEC_PROTOCOL] = {"protocol", 1},
     [SEC_ADHESION] = {"adhesion", 1}, [SEC_OUTPUT] = {"output", 1},
     [SEC_SOLVER] = {"solver", 0},
+    [SEC_UNITS] = {"units", 0},
 };
 
 /* list: the key may continue on indented lines (its value is a comma-separated list). */
@@ -79,6 +80,13 @@ const sr_key_info sr_key_desc[K_COUNT] = {
     [K_NY] = {SEC_FOUNDATION, "ny", 0},
     [K_TILT_X] = {SEC_PUNCH, "tilt_x", 0},
     [K_TILT_Y] = {SEC_PUNCH, "tilt_y", 0},
+    [K_MAT_FILE] = {SEC_MATERIAL, "file", 0},
+    [K_MAT_E_INF] = {SEC_MATERIAL, "E_inf", 0},
+    [K_MAT_E_0] = {SEC_MATERIAL, "E_0", 0},
+    [K_U_LENGTH] = {SEC_UNITS, "length", 0},
+    [K_U_FORCE] = {SEC_UNITS, "force", 0},
+    [K_U_TIME] = {SEC_UNITS, "time", 0},
+    [K_U_STRESS] = {SEC_UNITS, "stress", 0},
 };
 /* See scene_reader.h. Every byte below 0x20 and 0x7F becomes \xNN; the copy stops before a
  * character (or escape) that would not fit. Returns the number of characters written. */
@@ -172,7 +180,7 @@ static void classify(load_state *st, const char *line) {
     if (id < 0) {
       sr_fail(st, SETAE_ERR_PARSE, st->lineno,
               "[%.*s]: unknown section, expected material, foundation, punch, protocol, adhesion, "
-              "output or solver",
+              "output, solver or units",
               shown, s + 1);
       return;
     }
@@ -569,14 +577,182 @@ static void finish(load_state *st, scene_values *v) {
   free(v->pline);
 }
 
+/* ---- issue 21: [material] file = PATH ----------------------------------------------------- */
+
+/* The failure of the material file's state fs (message ferr) as the scene's: the file's own
+ * FILE:LINE message, with the scene line that named it. */
+static void material_file_failed(load_state *st, const load_state *fs, const char *ferr) {
+  if (st->status != SETAE_OK) return;
+  st->status = fs->status;
+  if (!st->err || st->errlen == 0) return;
+  char path[400];
+  sr_escape(path, sizeof path, st->path);
+  snprintf(st->err, st->errlen, "%s (the material file of %s:%d)", ferr, path,
+           st->raw[K_MAT_FILE].line);
+}
+
+/* 1 if raw values a and b hold the same text, line by line */
+static int same_text(const raw_value *a, const raw_value *b) {
+  if (a->nseg != b->nseg) return 0;
+  for (size_t i = 0; i < a->nseg; i++)
+    if (strcmp(a->seg[i].text, b->seg[i].text)) return 0;
+  return 1;
+}
+
+/* Converts the times of fv (the file's units fu) and its modulus to the scene's units; checks the
+ * combination. 0 after a failure. */
+static int convert_material(load_state *st, load_state *fs, const sr_units *fu, scene_values *fv,
+                            const sr_units *su) {
+  int line = st->raw[K_MAT_FILE].line;
+  if (fu->named != su->named) {
+    if (su->named)
+      sr_fail(st, SETAE_ERR_INVALID, line,
+              "[material] file: expected a material file with a [units] section (time, and "
+              "stress for E_inf) since the scene names its units ([units] on line %d), got '%s' "
+              "without one",
+              st->section_line[SEC_UNITS], fs->path);
+    else
+      sr_fail(st, SETAE_ERR_INVALID, line,
+              "[material] file: '%s' names its units ([units] on its line %d), so the scene must "
+              "name its own: expected a [units] section (length, force, time) in the scene",
+              fs->path, fs->section_line[SEC_UNITS]);
+    return 0;
+  }
+  if (!su->named) return 1;
+  double ct = fu->time / su->time;
+  for (size_t i = 0; i < fv->taus.n; i++) fv->taus.v[i] *= ct;
+  fv->tau *= ct;
+  int bad = 0;
+  for (size_t i = 0; i < fv->taus.n; i++) bad |= !sr_in_scale(fv->taus.v[i]);
+  if (!fv->prony) bad |= !sr_in_scale(fv->tau);
+  if (bad) {
+    sr_fail(st, SETAE_ERR_INVALID, line,
+            "[material] file: the times of '%s' (tau on its line %d) in the scene's %s leave "
+            "[" SR_MIN ", " SR_MAX "]",
+            fs->path, fs->raw[K_TAU].line, su->time_name);
+    return 0;
+  }
+  if (fv->mat_E_inf > 0) {
+    if (!(fu->stress > 0)) {
+      sr_fail(fs, SETAE_ERR_PARSE, fs->section_line[SEC_UNITS],
+              "[units] stress: missing required key for E_inf (or length and force)");
+      return 0;
+    }
+    fv->mat_E_inf *= fu->stress / su->stress;
+    if (!sr_in_scale(fv->mat_E_inf)) {
+      sr_fail(st, SETAE_ERR_INVALID, line,
+              "[material] file: E_inf of '%s' in the scene's %s is %g, outside [" SR_MIN
+              ", " SR_MAX "]",
+              fs->path, su->stress_name, fv->mat_E_inf);
+      return 0;
+    }
+  }
+  return 1;
+}
+
+/* The scene's own [material] keys beside file: each must be in the file, with the same text. */
+static int scene_keys_agree(load_state *st, const load_state *fs) {
+  for (int k = 0; k < K_COUNT; k++) {
+    if (k == K_MAT_FILE || sr_key_desc[k].section != SEC_MATERIAL || !st->raw[k].line) continue;
+    if (!fs->raw[k].line) {
+      sr_fail(st, SETAE_ERR_PARSE, st->raw[k].line,
+              "[material] %s: not set by the material file '%s' (file = on line %d): with file "
+              "= the material comes from that file; set %s there",
+              sr_key_desc[k].name, fs->path, st->raw[K_MAT_FILE].line, sr_key_desc[k].name);
+      return 0;
+    }
+    if (!same_text(&st->raw[k], &fs->raw[k])) {
+      sr_fail(st, SETAE_ERR_INVALID, st->raw[k].line,
+              "[material] %s: '%s' differs from '%s' at %s:%d (the material file, file = on "
+              "line %d): a key set in both must be identical",
+              sr_key_desc[k].name, st->raw[k].seg[0].text, fs->raw[k].seg[0].text, fs->path,
+              fs->raw[k].line, st->raw[K_MAT_FILE].line);
+      return 0;
+    }
+  }
+  return 1;
+}
+
+/* See scene_reader.h. */
+int sr_read_material_file(load_state *st, scene_values *v) {
+  const char *name = sr_scalar_text(st, K_MAT_FILE);
+  if (!name) return 0;
+  int line = st->raw[K_MAT_FILE].line;
+  if (!name[0]) {
+    sr_fail(st, SETAE_ERR_PARSE, line, "[material] file: expected a file name, got ''");
+    return 0;
+  }
+  const char *slash = strrchr(st->path, '/');
+  size_t dir = name[0] == '/' || !slash ? 0 : (size_t)(slash - st->path) + 1;
+  char *path = malloc(dir + strlen(name) + 1);
+  if (!path) {
+    sr_fail(st, SETAE_ERR_NOMEM, line, "out of memory");
+    return 0;
+  }
+  memcpy(path, st->path, dir);
+  strcpy(path + dir, name);
+  load_state fs;
+  scene_values fv;
+  memset(&fv, 0, sizeof fv);
+  char ferr[1024] = "";
+  begin(&fs, path, ferr, sizeof ferr);
+  fs.f = fopen(path, "r");
+  int ok = 0;
+  if (!fs.f) {
+    sr_fail(st, SETAE_ERR_IO, line, "[material] file: cannot open '%s': %s", path,
+            strerror(errno));
+  } else {
+    parse(&fs);
+    fclose(fs.f);
+    fs.f = NULL;
+    sr_units fu;
+    if (fs.status == SETAE_OK && fs.raw[K_MAT_FILE].line)
+      sr_fail(&fs, SETAE_ERR_PARSE, fs.raw[K_MAT_FILE].line,
+              "[material] file: expected the material itself (model, rho or g, tau, E_inf): a "
+              "material file may not name another material file");
+    if (fs.status == SETAE_OK && sr_read_units(&fs, 0, &fu) && sr_read_material(&fs, &fv)) {
+      setae_material *m = NULL;
+      int rc = fv.prony ? setae_material_create_prony(fv.g.n, fv.g.v, fv.taus.v, &m)
+                        : setae_material_create_standard_solid(fv.rho, fv.tau, &m);
+      setae_material_free(&m);
+      if (sr_material_ok(&fs, &fv, rc) && scene_keys_agree(st, &fs) &&
+          convert_material(st, &fs, &fu, &fv, &v->units)) {
+        ok = 1;
+        v->prony = fv.prony;
+        v->rho = fv.rho;
+        v->tau = fv.tau;
+        dvec t = v->g;
+        v->g = fv.g;
+        fv.g = t;
+        t = v->taus;
+        v->taus = fv.taus;
+        fv.taus = t;
+        if (fv.mat_E_inf > 0) {
+          v->mat_E_inf = fv.mat_E_inf;
+          v->mat_E_line = line;
+          memcpy(v->mat_E_where, fv.mat_E_where, sizeof v->mat_E_where);
+        }
+      }
+    }
+    if (!ok && fs.status != SETAE_OK) material_file_failed(st, &fs, ferr);
+  }
+  finish(&fs, &fv);
+  free(path);
+  return ok && st->status == SETAE_OK;
+}
+
 /* The section readers and the build, on a parsed st. */
 static void read_scene(load_state *st, setae_scene **out) {
   scene_values v;
   memset(&v, 0, sizeof v);
-  if (st->status == SETAE_OK && sr_read_material(st, &v) && sr_read_foundation(st, &v) &&
+  if (st->status == SETAE_OK && sr_read_units(st, 1, &v.units) && sr_read_material(st, &v) &&
+      sr_material_modulus(st, &v) && sr_read_foundation(st, &v) &&
       sr_read_punch(st, &v) && sr_read_protocol(st, &v) && sr_read_adhesion(st, &v) &&
       sr_read_output(st, &v) && sr_read_solver(st, &v))
     sr_build(st, &v, out);
+  if (*out && v.units.named &&
+      setae_scene_set_units(*out, v.units.length_name, v.units.force_name, v.units.time_name))
+    setae_scene_free(out); /* the names come from the tables: cannot fail */
   finish(st, &v);
 }
 
@@ -623,7 +799,9 @@ int setae_material_load(const char *path, setae_material **out, char *err, size_
   load_state st;
   scene_values v;
   memset(&v, 0, sizeof v);
-  if (parse_file(&st, path, err, errlen) == SETAE_OK && sr_read_material(&st, &v)) {
+  sr_units u;
+  if (parse_file(&st, path, err, errlen) == SETAE_OK && sr_read_units(&st, 0, &u) &&
+      (v.units = u, sr_read_material(&st, &v))) {
     int rc = v.prony ? setae_material_create_prony(v.g.n, v.g.v, v.taus.v, out)
                      : setae_material_create_standard_solid(v.rho, v.tau, out);
     sr_material_ok(&st, &v, rc);

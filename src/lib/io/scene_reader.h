@@ -27,6 +27,7 @@ enum {
   SEC_ADHESION,
   SEC_OUTPUT,
   SEC_SOLVER,
+  SEC_UNITS, /* issue 21 */
   SEC_COUNT
 };
 
@@ -83,6 +84,13 @@ enum {
   K_NY,
   K_TILT_X,
   K_TILT_Y,
+  K_MAT_FILE, /* issue 21: [material] file, E_inf, E_0; [units] */
+  K_MAT_E_INF,
+  K_MAT_E_0,
+  K_U_LENGTH,
+  K_U_FORCE,
+  K_U_TIME,
+  K_U_STRESS,
   K_COUNT
 };
 
@@ -135,6 +143,14 @@ typedef struct {
   size_t n, cap;
 } dvec;
 
+/* issue 21: the units of a scene or material file ([units]), each as its SI factor (m, N, s,
+ * Pa); a factor 0 is a unit not given. named 0: no [units] section. */
+typedef struct {
+  int named;
+  double length, force, time, stress;
+  char length_name[16], force_name[16], time_name[16], stress_name[40];
+} sr_units;
+
 /* Everything the file says, validated, before any setae object is built. */
 typedef struct {
   int prony;
@@ -166,6 +182,10 @@ typedef struct {
   double rtol;
   double tilt_x, tilt_y;  /* [punch] tilt (0: aligned) */
   long rect_nx, rect_ny; /* discrete: [foundation] patch = rectangle (0: disc) */
+  sr_units units;        /* issue 21: [units] (named 0: consistent, unnamed) */
+  double mat_E_inf;      /* [material] E_inf or E_0 (as E_inf) in the scene's units; 0: not given */
+  int mat_E_line;        /* the line that gave it (the scene's file = line for a material file) */
+  char mat_E_where[512]; /* "FILE:LINE" of the key that gave it, for messages */
 } scene_values;
 
 /* ---- shared helpers (scene_read.c) -------------------------------------------------------- */
@@ -258,6 +278,17 @@ int sr_read_protocol(load_state *st, scene_values *v);   /* scene_protocol.c */
 int sr_read_adhesion(load_state *st, scene_values *v);   /* scene_adhesion.c */
 int sr_read_output(load_state *st, scene_values *v);     /* scene_output.c */
 int sr_read_solver(load_state *st, scene_values *v);     /* scene_output.c */
+/* issue 21 (scene_units.c): [units] of a scene (scene = 1: length, force and time required) or
+ * of a material file (time, and stress or length and force, each where needed); a stress given
+ * must equal force/length^2. */
+int sr_read_units(load_state *st, int scene, sr_units *u);
+/* issue 21 (scene_read.c): [material] file = PATH, the material of the file (resolved relative
+ * to the directory of st->path) into v, converted to the scene's units (v->units, read first). */
+int sr_read_material_file(load_state *st, scene_values *v);
+/* issue 21 (scene_units.c): the material's E_inf (v->mat_E_inf) into the foundation's [foundation]
+ * E_inf when the foundation is fibrillar or discrete: the key is filled in when absent, and
+ * must be the same number (to 1e-12 relative) when present. */
+int sr_material_modulus(load_state *st, scene_values *v);
 
 /* Reports a setter's failure status rc at the line of key k. Returns 0 if rc failed. */
 int sr_setter_ok(load_state *st, int rc, int k, const char *what);

@@ -513,3 +513,37 @@ int setae_scene_check_fault(const setae_scene *s, setae_scene_fault *fault, size
 int setae_scene_check(const setae_scene *s, char *msg, size_t msglen) {
   return setae_scene_check_fault(s, NULL, NULL, msg, msglen);
 }
+
+/* 1 if u is 1 to 15 printable ASCII characters other than ',' '[' ']' '"' */
+static int unit_name_ok(const char *u) {
+  size_t n = 0;
+  for (; u[n]; n++)
+    if (u[n] < 0x21 || u[n] > 0x7e || u[n] == ',' || u[n] == '[' || u[n] == ']' || u[n] == '"')
+      return 0;
+  return n >= 1 && n <= 15;
+}
+
+int setae_scene_set_units(setae_scene *s, const char *length, const char *force,
+                          const char *time) {
+  if (!s) return SETAE_ERR_INVALID;
+  if (!length && !force && !time) {
+    s->unit_length[0] = s->unit_force[0] = s->unit_time[0] = '\0';
+    return SETAE_OK;
+  }
+  if (!length || !force || !time || !unit_name_ok(length) || !unit_name_ok(force) ||
+      !unit_name_ok(time))
+    return SETAE_ERR_INVALID;
+  snprintf(s->unit_length, sizeof s->unit_length, "%s", length);
+  snprintf(s->unit_force, sizeof s->unit_force, "%s", force);
+  snprintf(s->unit_time, sizeof s->unit_time, "%s", time);
+  return SETAE_OK;
+}
+
+int setae_scene_units(const setae_scene *s, const char **length, const char **force,
+                      const char **time) {
+  int named = s && s->unit_length[0];
+  if (length) *length = named ? s->unit_length : NULL;
+  if (force) *force = named ? s->unit_force : NULL;
+  if (time) *time = named ? s->unit_time : NULL;
+  return named;
+}

@@ -25,6 +25,7 @@ struct setae_scene {
   double rtol;
   double tilt_x, tilt_y; /* the punch face's slopes (0: aligned) */
   long rect_nx, rect_ny; /* discrete: a rectangular patch of nx x ny pillars (0: the disc) */
+  char unit_length[16], unit_force[16], unit_time[16]; /* issue 21: "" unless named */
 };
 
 /* The part of a scene that setae_scene_check_fault blames, so that a reader can point at the key
