@@ -76,6 +76,10 @@ typedef struct setae_output setae_output;
 
 /* Starts an empty transaction, owned by the caller (setae_output_abort frees it). */
 int setae_output_begin(setae_output **out);
+/* issue 21: the CSV tables added to o after this call carry the units of scene in their headers
+ * (t[s], delta[mm], Q[N], p[N/mm^2], ...) when the scene names them (setae_scene_units); with
+ * unnamed units (the default) the headers stay bare. */
+int setae_output_set_units(setae_output *o, const setae_scene *scene);
 
 /* Marks the existing file PATH (followed if it is a symbolic link) as an input: no target of
  * this transaction may be the same file. SETAE_ERR_IO if it cannot be stat'ed. */

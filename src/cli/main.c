@@ -539,7 +539,8 @@ static int run_homogenized(const setae_scene *scene, const run_args *a) {
     fprintf(stderr, "setae: %s: %s: %s\n", fb, setae_strerror(st),
             ESC(ob, setae_solver_message(sv)));
     code = cli_run_exit_code(st);
-  } else if ((st = setae_output_begin(&o)) || (st = setae_output_protect(o, file, err, sizeof err)) ||
+  } else if ((st = setae_output_begin(&o)) || (st = setae_output_set_units(o, scene)) ||
+             (st = setae_output_protect(o, file, err, sizeof err)) ||
              (csv_path && (st = setae_output_add_csv(o, csv_path, sv, err, sizeof err))) ||
              (pout && (st = setae_output_add_pressure_csv(o, pout, sv, err, sizeof err))) ||
              (a->json && (st = homogenized_json(scene, sv, file, csv_path, pout, &json))) ||
@@ -921,7 +922,7 @@ static int cmd_compare(int argc, char **argv) {
     }
   }
   int st = SETAE_OK;
-  if (!code && (st = setae_output_begin(&o)) != SETAE_OK) {
+  if (!code && ((st = setae_output_begin(&o)) || (st = setae_output_set_units(o, scene)))) {
     fprintf(stderr, "setae compare: out of memory\n");
     code = EXIT_SOLVER;
   }

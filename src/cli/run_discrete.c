@@ -260,7 +260,7 @@ int cli_run_discrete(const setae_scene *scene, const cli_discrete_opts *opt) {
     code = st == SETAE_ERR_NOMEM ? EXIT_SOLVER : EXIT_INPUT;
   } else if ((code = run_engine(scene, opt, fb, &d)) != 0) {
     /* reported */
-  } else if ((st = setae_output_begin(&o)) ||
+  } else if ((st = setae_output_begin(&o)) || (st = setae_output_set_units(o, scene)) ||
              (st = setae_output_protect(o, file, err, sizeof err)) ||
              (st = setae_output_add_discrete_csv(o, csv_path, d, err, sizeof err)) ||
              (opt->pillars_out &&

@@ -13,6 +13,7 @@
 #include "io/summary_kv.h"
 #include "setae/error.h"
 #include "setae/io.h"
+#include "io/output_units.h"
 
 /* The first value of a row that the CSV may not hold, as "row K: NAME = VALUE is not finite". */
 static int row_finite(size_t k, const setae_row *r, char *err, size_t errlen) {
@@ -40,14 +41,22 @@ static int pressure_finite(size_t k, const setae_pressure_row *r, char *err, siz
 typedef struct {
   size_t n;
   const void *rows;
+  const char *u[3]; /* issue 21: the header units (NULL: unnamed) */
 } table;
+
+static table make_table(const setae_output *o, size_t n, const void *rows) {
+  table tb = {n, rows, {NULL, NULL, NULL}};
+  for (int i = 0; i < 3; i++) tb.u[i] = setae_output_unit(o, i);
+  return tb;
+}
 
 static int write_rows(FILE *f, const void *ctx, char *err, size_t errlen) {
   const table *tb = ctx;
   const setae_row *r = tb->rows;
   for (size_t k = 0; k < tb->n; k++) /* all checked before a byte is written */
     if (row_finite(k, &r[k], err, errlen)) return SETAE_ERR_INVALID;
-  if (fputs("t,delta,a,Q,phase\n", f) == EOF) return SETAE_ERR_IO;
+  static const char *const cols[] = {"t", "delta", "a", "Q", "phase"};
+  if (setae_csv_header(f, tb->u, 5, cols, "TLLF")) return SETAE_ERR_IO;
   for (size_t k = 0; k < tb->n; k++)
     if (fprintf(f, "%.12g,%.12g,%.12g,%.12g,%s\n", r[k].t, r[k].delta, r[k].a, r[k].Q,
                 setae_phase_name(r[k].phase)) < 0)
@@ -60,7 +69,8 @@ static int write_pressure_rows(FILE *f, const void *ctx, char *err, size_t errle
   const setae_pressure_row *r = tb->rows;
   for (size_t k = 0; k < tb->n; k++)
     if (pressure_finite(k, &r[k], err, errlen)) return SETAE_ERR_INVALID;
-  if (fputs("t,r,p\n", f) == EOF) return SETAE_ERR_IO;
+  static const char *const cols[] = {"t", "r", "p"};
+  if (setae_csv_header(f, tb->u, 3, cols, "TLS")) return SETAE_ERR_IO;
   for (size_t k = 0; k < tb->n; k++)
     if (fprintf(f, "%.12g,%.12g,%.12g\n", r[k].t, r[k].r, r[k].p) < 0) return SETAE_ERR_IO;
   return SETAE_OK;
@@ -69,14 +79,14 @@ static int write_pressure_rows(FILE *f, const void *ctx, char *err, size_t errle
 int setae_output_add_rows(setae_output *o, const char *path, size_t n, const setae_row rows[],
                           char *err, size_t errlen) {
   if (n && !rows) return SETAE_ERR_INVALID;
-  table tb = {n, rows};
+  table tb = make_table(o, n, rows);
   return setae_output_add(o, path, write_rows, &tb, err, errlen);
 }
 
 int setae_output_add_pressure_rows(setae_output *o, const char *path, size_t n,
                                    const setae_pressure_row rows[], char *err, size_t errlen) {
   if (n && !rows) return SETAE_ERR_INVALID;
-  table tb = {n, rows};
+  table tb = make_table(o, n, rows);
   return setae_output_add(o, path, write_pressure_rows, &tb, err, errlen);
 }
 
@@ -188,6 +198,7 @@ void setae_summary_visit(const setae_scene *sc, const setae_solver *s, const set
   double dmax = force ? S->delta_m : vmax;
   double V = setae_protocol_retract_speed(p);
   double tauR = setae_tau_R_of(sc->material);
+  setae_kv_units(f, sc); /* issue 21: only when the scene names its units */
   setae_fibrillar_derived fd;
   if (setae_scene_fibrillar(sc, &fd) == SETAE_OK) {
     setae_ks(f, "foundation", "fibrillar");

@@ -8,6 +8,7 @@
 #include "io/summary_kv.h"
 #include "setae/error.h"
 #include "setae/io.h"
+#include "io/output_units.h"
 #include "setae/material.h"
 #include "setae/protocol.h"
 
@@ -48,14 +49,22 @@ static int pillar_finite(size_t k, const setae_pillar_row *r, char *err, size_t 
 typedef struct {
   size_t n;
   const void *rows;
+  const char *u[3]; /* issue 21: the header units (NULL: unnamed) */
 } table;
+
+static table make_table(const setae_output *o, size_t n, const void *rows) {
+  table tb = {n, rows, {NULL, NULL, NULL}};
+  for (int i = 0; i < 3; i++) tb.u[i] = setae_output_unit(o, i);
+  return tb;
+}
 
 static int write_rows(FILE *f, const void *ctx, char *err, size_t errlen) {
   const table *tb = ctx;
   const setae_discrete_row *r = tb->rows;
   for (size_t k = 0; k < tb->n; k++) /* all checked before a byte is written */
     if (row_finite(k, &r[k], err, errlen)) return SETAE_ERR_INVALID;
-  if (fputs("t,delta,a,Q,n_attached\n", f) == EOF) return SETAE_ERR_IO;
+  static const char *const cols[] = {"t", "delta", "a", "Q", "n_attached"};
+  if (setae_csv_header(f, tb->u, 5, cols, "TLLF")) return SETAE_ERR_IO;
   for (size_t k = 0; k < tb->n; k++)
     if (fprintf(f, "%.12g,%.12g,%.12g,%.12g,%zu\n", r[k].t, r[k].delta, r[k].a, r[k].Q,
                 r[k].n_attached) < 0)
@@ -68,7 +77,8 @@ static int write_pillar_rows(FILE *f, const void *ctx, char *err, size_t errlen)
   const setae_pillar_row *r = tb->rows;
   for (size_t k = 0; k < tb->n; k++)
     if (pillar_finite(k, &r[k], err, errlen)) return SETAE_ERR_INVALID;
-  if (fputs("t,x,y,P,delta,state\n", f) == EOF) return SETAE_ERR_IO;
+  static const char *const cols[] = {"t", "x", "y", "P", "delta", "state"};
+  if (setae_csv_header(f, tb->u, 6, cols, "TLLFL")) return SETAE_ERR_IO;
   for (size_t k = 0; k < tb->n; k++)
     if (fprintf(f, "%.12g,%.12g,%.12g,%.12g,%.12g,%s\n", r[k].t, r[k].x, r[k].y, r[k].P,
                 r[k].delta, setae_pillar_state_name(r[k].state)) < 0)
@@ -79,14 +89,14 @@ static int write_pillar_rows(FILE *f, const void *ctx, char *err, size_t errlen)
 int setae_output_add_discrete_rows(setae_output *o, const char *path, size_t n,
                                    const setae_discrete_row rows[], char *err, size_t errlen) {
   if (n && !rows) return SETAE_ERR_INVALID;
-  table tb = {n, rows};
+  table tb = make_table(o, n, rows);
   return setae_output_add(o, path, write_rows, &tb, err, errlen);
 }
 
 int setae_output_add_pillar_rows(setae_output *o, const char *path, size_t n,
                                  const setae_pillar_row rows[], char *err, size_t errlen) {
   if (n && !rows) return SETAE_ERR_INVALID;
-  table tb = {n, rows};
+  table tb = make_table(o, n, rows);
   return setae_output_add(o, path, write_pillar_rows, &tb, err, errlen);
 }
 
@@ -247,6 +257,7 @@ void setae_discrete_summary_visit(const setae_scene *sc, const setae_discrete *d
   setae_adhesion_law law = setae_scene_adhesion(sc);
   static const char *const law_names[] = {"none", "slp", "pc", "schapery"};
 
+  setae_kv_units(f, sc); /* issue 21: only when the scene names its units */
   print_geometry(f, sc);
   setae_kl(f, "prony_terms", (long)setae_material_nterms(mat));
   setae_kv(f, "rho", setae_material_rho(mat));

@@ -17,6 +17,7 @@
 #include "setae/io.h"
 #include "io/output_hooks.h"
 #include "io/output_signals.h"
+#include "io/output_units.h"
 #include "util/grow.h"
 
 typedef struct {
@@ -49,7 +50,21 @@ struct setae_output {
   setae_output *next; /* the open transactions (the signal handler's list) */
   char *dir;          /* a directory created for the targets (setae_output_created_dir) */
   int committed;
+  char unit[3][16]; /* issue 21: length, force, time of the CSV headers ("" : none) */
 };
+
+/* issue 21 (io/output_units.h, io.h) */
+int setae_output_set_units(setae_output *o, const setae_scene *scene) {
+  if (!o) return SETAE_ERR_INVALID;
+  const char *u[3] = {NULL, NULL, NULL};
+  setae_scene_units(scene, &u[0], &u[1], &u[2]);
+  for (int i = 0; i < 3; i++) snprintf(o->unit[i], sizeof o->unit[i], "%s", u[i] ? u[i] : "");
+  return SETAE_OK;
+}
+
+const char *setae_output_unit(const setae_output *o, int which) {
+  return o && which >= 0 && which < 3 && o->unit[which][0] ? o->unit[which] : NULL;
+}
 
 /* ---- signals (see io.h): the open transactions, their handler, the children to kill ----
  * Every change of what the handler reads (the list, a transaction's targets and their

@@ -2,6 +2,9 @@
 #include "io/summary_kv.h"
 
 #include <math.h>
+#include <stdio.h>
+
+#include "setae/scene.h"
 
 void setae_kv(const setae_summary_visitor *f, const char *key, double v) {
   if (f->number) f->number(f->ctx, key, v);
@@ -38,4 +41,15 @@ double setae_tau_R_of(const setae_material *m) {
     b += g[i];
   }
   return b > 0 ? a / b : NAN;
+}
+
+void setae_kv_units(const setae_summary_visitor *f, const struct setae_scene *sc) {
+  const char *L, *F, *T;
+  if (!setae_scene_units(sc, &L, &F, &T)) return;
+  char stress[40];
+  snprintf(stress, sizeof stress, "%s/%s^2", F, L);
+  setae_ks(f, "unit_length", L);
+  setae_ks(f, "unit_force", F);
+  setae_ks(f, "unit_time", T);
+  setae_ks(f, "unit_stress", stress);
 }

@@ -19,4 +19,9 @@ setae_summary_visitor setae_kv_file(FILE *f);
  * (equal to tau for the standard solid; NaN for an elastic material). */
 double setae_tau_R_of(const setae_material *m);
 
+/* issue 21: unit_length, unit_force, unit_time and unit_stress (force/length^2) of a scene whose
+ * units are named ([units]); nothing for consistent, unnamed units. */
+struct setae_scene;
+void setae_kv_units(const setae_summary_visitor *f, const struct setae_scene *sc);
+
 #endif
