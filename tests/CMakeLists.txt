@@ -98,3 +98,8 @@ add_test(NAME cli_signals
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_signals.sh $<TARGET_FILE:setae_cli>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_signals PROPERTIES LABELS unit TIMEOUT 120)
+# issue 21: units in the CSV headers, the summaries and compare's chart; [material] file = ...
+add_test(NAME cli_units
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_units.sh $<TARGET_FILE:setae_cli>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_units PROPERTIES LABELS unit)

@@ -87,4 +87,10 @@ int cli_sweep(int argc, char **argv);
  * Returns the exit status. */
 int cli_formulas(int argc, char **argv);
 
+/* issue 21: "NAME [UNIT]" into buf, or NAME alone when unit is NULL (unnamed units). */
+static inline void cli_axis_label(char *buf, size_t n, const char *name, const char *unit) {
+  if (unit) snprintf(buf, n, "%s [%s]", name, unit);
+  else snprintf(buf, n, "%s", name);
+}
+
 #endif

@@ -679,6 +679,7 @@ typedef struct {
   const char *const *csv;  /* the data files */
   const char *const *names;
   double t0;               /* the unloading stage starts a little before this time */
+  const char *u[3];        /* issue 21: length, force, time of the axis labels (NULL: unnamed) */
 } chart;
 
 /* The gnuplot script of the chart. Every name goes in as a gnuplot string literal
@@ -702,8 +703,12 @@ static int write_chart(FILE *f, const void *ctx, char *err, size_t errlen) {
   static const char *panels[3][3] = {{"t", "a", "1:($1 >= T0 ? $3 : 1/0)"},
                                      {"t", "Q", "1:($1 >= T0 ? $4 : 1/0)"},
                                      {"delta0", "Q", "2:($1 >= T0 ? $4 : 1/0)"}};
+  static const int unit_of[3][2] = {{2, 0}, {2, 1}, {0, 1}}; /* issue 21: t, a; t, Q; delta0, Q */
   for (int q = 0; q < 3 && !bad; q++) {
-    bad |= fprintf(f, "set xlabel '%s'\nset ylabel '%s'\nplot", panels[q][0], panels[q][1]) < 0;
+    char xl[64], yl[64];
+    cli_axis_label(xl, sizeof xl, panels[q][0], c->u[unit_of[q][0]]);
+    cli_axis_label(yl, sizeof yl, panels[q][1], c->u[unit_of[q][1]]);
+    bad |= fprintf(f, "set xlabel '%s'\nset ylabel '%s'\nplot", xl, yl) < 0;
     for (int k = 0; k < c->nm && !bad; k++) {
       bad |= fputs(k ? ", \\\n  " : " ", f) == EOF;
       bad |= setae_gnuplot_path(f, c->csv[k]) == EOF;
@@ -798,21 +803,24 @@ int cli_draw(cli_script_fn script, const void *ctx, const char *png, char *why, 
 /* Adds DIR/compare.gp (the chart's script, naming the final files) and, where gnuplot can draw
  * it from the temporary CSVs, DIR/compare.png, to the transaction o. Returns SETAE_OK (figure
  * or not: *figure says) or the status of a failed add. */
-static int add_chart(setae_output *o, const char *dir, const char *scene_path, int nm,
-                     char *const csv[], char *const stems[], double t0, int *figure, char *err,
-                     size_t errlen) {
+static int add_chart(setae_output *o, const char *dir, const char *scene_path,
+                     const setae_scene *scene, int nm, char *const csv[], char *const stems[],
+                     double t0, int *figure, char *err, size_t errlen) {
   *figure = 0;
   char *gp = cli_concat3(dir, "/", "compare.gp"), *png = cli_concat3(dir, "/", "compare.png");
   const char **tmp_csv = malloc((size_t)nm * sizeof *tmp_csv);
   int st = gp && png && tmp_csv ? SETAE_OK : SETAE_ERR_NOMEM;
-  chart c = {scene_path, png, nm, (const char *const *)csv, (const char *const *)stems, t0};
+  chart c = {scene_path, png, nm, (const char *const *)csv, (const char *const *)stems, t0,
+             {NULL, NULL, NULL}};
+  setae_scene_units(scene, &c.u[0], &c.u[1], &c.u[2]);
   if (!st) st = setae_output_add(o, gp, write_chart, &c, err, errlen);
   const char *tmp_png = NULL;
   if (!st) st = setae_output_reserve(o, png, &tmp_png, err, errlen);
   if (!st) {
     /* the same script, run on the temporary files before anything is renamed */
     for (int k = 0; k < nm; k++) tmp_csv[k] = setae_output_temp_path(o, csv[k]);
-    chart run = {scene_path, tmp_png, nm, tmp_csv, (const char *const *)stems, t0};
+    chart run = {scene_path, tmp_png, nm, tmp_csv, (const char *const *)stems, t0,
+                 {c.u[0], c.u[1], c.u[2]}};
     char why[256] = "";
     cli_draw(chart_script, &run, tmp_png, why, sizeof why);
     if (why[0]) {
@@ -952,7 +960,7 @@ static int cmd_compare(int argc, char **argv) {
       if (!st) st = setae_output_add_csv(o, csv[k], sv[k], err, sizeof err);
     }
     if (!st)
-      st = add_chart(o, dir, scene_path, nm, csv, stems, setae_solver_summary(sv[0])->t_m, &figure,
+      st = add_chart(o, dir, scene_path, scene, nm, csv, stems, setae_solver_summary(sv[0])->t_m, &figure,
                      err, sizeof err);
     if (!st) st = setae_output_commit(o, err, sizeof err);
     if (st) {

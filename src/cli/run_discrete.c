@@ -65,6 +65,7 @@ typedef struct {
   const setae_pillar_row *rows;
   size_t n_per, first, npanels, nsnap;
   double b, extent, Pmax;
+  const char *u[3]; /* issue 21: length, force, time of the labels (NULL: unnamed) */
 } force_map;
 
 static int write_map(FILE *f, const force_map *m);
@@ -83,12 +84,16 @@ static int write_map(FILE *f, const force_map *m) {
   snprintf(buf, sizeof buf, "%s: pillar force P%s", m->title,
            m->npanels < m->nsnap ? " (last time only)" : "");
   bad |= setae_gnuplot_string(f, buf) == EOF;
+  char xl[64], yl[64], pl[64];
+  cli_axis_label(xl, sizeof xl, "x", m->u[0]);
+  cli_axis_label(yl, sizeof yl, "y", m->u[0]);
+  cli_axis_label(pl, sizeof pl, "P", m->u[1]);
   bad |= fprintf(f,
-                 "\nset size ratio -1\nunset key\nset xlabel 'x'\nset ylabel 'y'\n"
+                 "\nset size ratio -1\nunset key\nset xlabel '%s'\nset ylabel '%s'\n"
                  "set palette defined (-1 '#2166ac', 0 '#e8e8e8', 1 '#b2182b')\n"
-                 "set cbrange [%.17g:%.17g]\nset cblabel 'P'\n"
+                 "set cbrange [%.17g:%.17g]\nset cblabel '%s'\n"
                  "set xrange [%.17g:%.17g]\nset yrange [%.17g:%.17g]\n",
-                 -m->Pmax, m->Pmax, -m->extent, m->extent, -m->extent, m->extent) < 0;
+                 xl, yl, -m->Pmax, m->Pmax, pl, -m->extent, m->extent, -m->extent, m->extent) < 0;
   for (size_t k = m->first; k < m->first + m->npanels && !bad; k++) {
     size_t a = 1 + k * m->n_per, z = (k + 1) * m->n_per; /* data lines, header at 0 */
     bad |= fprintf(f, "set title 't = %.6g'\nplot ", m->rows[k * m->n_per].t) < 0;
@@ -122,7 +127,8 @@ static int add_map(setae_output *o, const char *png, const char *pillars_csv, co
              S->t_last);
   } else {
     force_map m = {title, tmp_png, setae_output_temp_path(o, pillars_csv), rows, n_per, 0,
-                   nsnap, nsnap, da.array.b, S->radius + da.array.spacing, 0};
+                   nsnap, nsnap, da.array.b, S->radius + da.array.spacing, 0, {NULL, NULL, NULL}};
+    setae_scene_units(scene, &m.u[0], &m.u[1], &m.u[2]);
     if (nsnap > MAP_PANELS_MAX) {
       m.first = nsnap - 1;
       m.npanels = 1;
