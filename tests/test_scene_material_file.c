@@ -105,6 +105,22 @@ static void good(void) {
     CHECK(setae_scene_units(sc, NULL, NULL, NULL) == 0);
   }
   setae_scene_free(&sc);
+  /* compare's loader: the times in the scene's unit when both name theirs, else as written */
+  st = load("[units]\nlength = mm\nforce = N\ntime = s\n[material]\nfile = m/pa.ini\n"
+            "[foundation]\ntype = fibrillar\n" REST,
+            &sc, err, sizeof err);
+  setae_material *m1 = NULL, *m2 = NULL;
+  CHECK(st == SETAE_OK && setae_material_load_for(at("sub/m/pa.ini"), sc, &m1, err, sizeof err) ==
+                              SETAE_OK);
+  CHECK(setae_material_load(at("sub/m/pa.ini"), &m2, err, sizeof err) == SETAE_OK);
+  if (m1 && m2) {
+    const double *t1 = setae_material_tau(m1), *t2 = setae_material_tau(m2);
+    CHECK_CLOSE(t1[0] + t1[1], 2.54, 1e-15);
+    CHECK_CLOSE(t2[0] + t2[1], 2540, 1e-15);
+  }
+  setae_material_free(&m1);
+  setae_material_free(&m2);
+  setae_scene_free(&sc);
   /* the shipped example */
   char ex[600];
   const char *models = getenv("SETAE_MODELS");

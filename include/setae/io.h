@@ -54,6 +54,11 @@ int setae_scene_edit_mem(const char *path, const char *data, size_t data_len,
 /* Reads the [material] section of FILE (a material file, or a whole scene file whose other
  * sections are checked for syntax only), with the same one-line errors. *out is the caller's. */
 int setae_material_load(const char *path, setae_material **out, char *err, size_t errlen);
+/* issue 21: setae_material_load for use in scene: when both the file ([units] time) and the
+ * scene (setae_scene_units) name their time unit, the relaxation times are converted to the
+ * scene's; otherwise they are taken as they are (scene NULL: as setae_material_load). */
+int setae_material_load_for(const char *path, const setae_scene *scene, setae_material **out,
+                            char *err, size_t errlen);
 
 /* ---- Output ------------------------------------------------------------------------------
  * Every file setae writes goes through an output transaction: each target is first written to

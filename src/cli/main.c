@@ -901,7 +901,7 @@ static int cmd_compare(int argc, char **argv) {
   }
   /* every material must load before anything runs or is written */
   for (int k = 0; k < nm && !code; k++)
-    if (setae_material_load(mats[k], &mat[k], err, sizeof err)) {
+    if (setae_material_load_for(mats[k], scene, &mat[k], err, sizeof err)) {
       cli_report("setae", err);
       code = EXIT_INPUT;
     }

@@ -790,6 +790,11 @@ int setae_scene_load_mem(const char *name, const void *data, size_t len, setae_s
 }
 
 int setae_material_load(const char *path, setae_material **out, char *err, size_t errlen) {
+  return setae_material_load_for(path, NULL, out, err, errlen);
+}
+
+int setae_material_load_for(const char *path, const setae_scene *scene, setae_material **out,
+                            char *err, size_t errlen) {
   if (err && errlen) err[0] = '\0';
   if (out) *out = NULL;
   if (!path || !out) {
@@ -802,6 +807,12 @@ int setae_material_load(const char *path, setae_material **out, char *err, size_
   sr_units u;
   if (parse_file(&st, path, err, errlen) == SETAE_OK && sr_read_units(&st, 0, &u) &&
       (v.units = u, sr_read_material(&st, &v))) {
+    const char *T = NULL;
+    double ct = u.named && setae_scene_units(scene, NULL, NULL, &T) ? u.time / sr_time_si(T) : 1;
+    if (ct != 1) {
+      for (size_t i = 0; i < v.taus.n; i++) v.taus.v[i] *= ct;
+      v.tau *= ct;
+    }
     int rc = v.prony ? setae_material_create_prony(v.g.n, v.g.v, v.taus.v, out)
                      : setae_material_create_standard_solid(v.rho, v.tau, out);
     sr_material_ok(&st, &v, rc);

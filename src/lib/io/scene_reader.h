@@ -289,6 +289,8 @@ int sr_read_material_file(load_state *st, scene_values *v);
  * E_inf when the foundation is fibrillar or discrete: the key is filled in when absent, and
  * must be the same number (to 1e-12 relative) when present. */
 int sr_material_modulus(load_state *st, scene_values *v);
+/* issue 21 (scene_units.c): the SI factor of a time unit's name (s, ms, us, min, h); 0 if none. */
+double sr_time_si(const char *name);
 
 /* Reports a setter's failure status rc at the line of key k. Returns 0 if rc failed. */
 int sr_setter_ok(load_state *st, int rc, int k, const char *what);

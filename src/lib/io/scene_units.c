@@ -130,3 +130,10 @@ int sr_material_modulus(load_state *st, scene_values *v) {
   rv->line = v->mat_E_line;
   return 1;
 }
+
+/* See scene_reader.h. */
+double sr_time_si(const char *name) {
+  for (size_t i = 0; name && i < NU(times); i++)
+    if (!strcmp(name, times[i].name)) return times[i].si;
+  return 0;
+}
