@@ -59,6 +59,12 @@ typedef struct {
   char x_name[16];  /* the first column's name as in the header ("t", "f", "omega") */
   double x_scale;   /* x in the file = x / x_scale (2 pi for f in Hz, else 1) */
   double E_scale;   /* moduli in the file = E / E_scale (1e-6 for MPa, ...) */
+  /* issue 21: the columns the loader read and those it ignored by name (comma-separated), and
+   * the conversion of shear moduli (shear 1: G', G'' or G read, E = 2(1 + nu) G) */
+  char columns[128];
+  char ignored[128];
+  int shear;
+  double nu;
 } setae_fit_data;
 
 /* Reads a CSV data file. Grammar:
@@ -79,6 +85,23 @@ typedef struct {
  * holds the data in SI units (the caller's: setae_fit_data_clear). */
 int setae_fit_data_load(const char *path, const char *units, setae_fit_data *out, char *err,
                         size_t errlen);
+/* issue 21: setae_fit_data_load, extended to the files that instruments and pyvisco write:
+ *   - separators: a tab, ';' or ',' (the header's first of tab, ';' decides for the file);
+ *   - column names: the time t (or time); the frequency f (freq, frequency: Hz) or omega
+ *     (rad/s); the relaxation modulus E (E_relax); the storage modulus E' (E_storage, E_stor);
+ *     the loss modulus E'' (E_loss); the loss factor tan_delta (tan(delta), tand); the complex
+ *     modulus magnitude |E*| (E*, E_abs); the shear moduli G, G', G'', |G*| and their long
+ *     names likewise, converted with E = 2(1 + nu) G (nu in [0, 0.5], required for G, refused
+ *     for E: NaN when not given). Dynamic data: E' and E'', or E' and tan_delta (E'' = E' tan),
+ *     or |E*| and tan_delta (E' = |E*|/sqrt(1 + tan^2)). Every other column is ignored by name
+ *     (listed in d->ignored) and its fields are not read;
+ *   - an optional units row right after the header (its first field not a number), one unit
+ *     per column (Hz, rad/s, s, ms, Pa, kPa, MPa, GPa; '-', '1' or empty for tan_delta and the
+ *     ignored columns, which take anything); a [unit] suffix and the units row must agree;
+ *   - x strictly increasing or strictly decreasing (stored increasing).
+ * Errors as setae_fit_data_load's, FILE:LINE: column NAME: ... */
+int setae_fit_data_load_nu(const char *path, const char *units, double nu, setae_fit_data *out,
+                           char *err, size_t errlen);
 
 /* Frees what setae_fit_data_load allocated and zeroes d (NULL accepted). */
 void setae_fit_data_clear(setae_fit_data *d);

@@ -12,7 +12,13 @@
 
 static const char *usage_material =
     "usage: setae material fit DATA.csv --out MATERIAL.ini [--terms N|auto] [--plot FIT.png]\n"
-    "                          [--units LIST]\n"
+    "                          [--units LIST] [--nu NU]\n"
+    "\n"
+    "Also read (issue 21): tab or ';' separators; the names E', E'', E_stor, E_loss, E_relax,\n"
+    "tan_delta (with E' or |E*|), |E*|, and the shear moduli G, G', G'', G_storage, G_loss,\n"
+    "|G*| (converted with E = 2(1 + nu) G: --nu required); a units row after the header\n"
+    "(e.g. 'Hz, MPa, MPa'); frequencies or times in decreasing order; every other column is\n"
+    "ignored by name (listed as ignored_columns in the summary).\n"
     "\n"
     "Fits a Prony series (generalized Maxwell model) to measured moduli and writes it as a\n"
     "material file ([material] model = prony) that 'setae run' and 'setae compare' read.\n"
@@ -32,6 +38,7 @@ static const char *usage_material =
     "  --units LIST   the units of the columns that have no [unit] suffix: a frequency unit\n"
     "                 (Hz or rad/s) and/or a modulus unit (Pa, kPa, MPa, GPa), comma-separated,\n"
     "                 e.g. --units Hz,MPa; a suffix that disagrees is an error\n"
+    "  --nu NU        Poisson's ratio (0 to 0.5) converting shear moduli G to E = 2(1 + nu) G\n"
     "\n"
     "The fit minimizes the relative error (in E, or in E' and E'' together): non-negative\n"
     "least squares on fixed log-spaced times, then a trust-region refinement of weights and\n"
@@ -44,12 +51,14 @@ static const char *usage_material =
 typedef struct {
   const char *data, *out, *plot, *units;
   size_t terms;
+  double nu; /* issue 21: NaN unless --nu */
 } fit_args;
 
 /* 0, 1 after the help, or EXIT_INPUT after one line */
 static int parse_fit_args(int argc, char **argv, fit_args *a) {
   char b[1024];
   *a = (fit_args){0};
+  a->nu = NAN;
   for (int i = 0; i < argc; i++) {
     const char *o = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
     if (!strcmp(o, "-h") || !strcmp(o, "--help")) {
@@ -57,7 +66,7 @@ static int parse_fit_args(int argc, char **argv, fit_args *a) {
       return 1;
     }
     if (!strcmp(o, "--out") || !strcmp(o, "--plot") || !strcmp(o, "--units") ||
-        !strcmp(o, "--terms")) {
+        !strcmp(o, "--terms") || !strcmp(o, "--nu")) {
       if (!val) {
         fprintf(stderr, "setae material fit: %s needs a value (see 'setae material --help')\n", o);
         return EXIT_INPUT;
@@ -66,6 +75,13 @@ static int parse_fit_args(int argc, char **argv, fit_args *a) {
       if (!strcmp(o, "--out")) a->out = val;
       else if (!strcmp(o, "--plot")) a->plot = val;
       else if (!strcmp(o, "--units")) a->units = val;
+      else if (!strcmp(o, "--nu")) {
+        if (setae_parse_number(val, &a->nu) != SETAE_NUMBER_OK || !(a->nu >= 0 && a->nu <= 0.5)) {
+          fprintf(stderr, "setae material fit: --nu: expected a Poisson ratio from 0 to 0.5, got "
+                          "'%s'\n", ESC(b, val));
+          return EXIT_INPUT;
+        }
+      }
       else if (!strcmp(val, "auto")) a->terms = 0;
       else {
         long v = 0;
@@ -183,6 +199,9 @@ static void print_fit_summary(const fit_args *a, const setae_fit_data *d,
   printf("data = %s\n", ESC(b, a->data));
   printf("kind = %s\n", dyn ? "dynamic" : "relaxation");
   printf("points = %zu\n", d->n);
+  printf("columns = %s\n", ESC(b, d->columns));
+  if (d->ignored[0]) printf("ignored_columns = %s\n", ESC(b, d->ignored));
+  if (d->shear) printf("shear_conversion = E = 2(1 + nu) G, nu = %.10g\n", d->nu);
   printf("E_inf = %.10g\n", r->E_inf);
   printf("E_0 = %.10g\n", r->E_0);
   printf("modulus_unit = Pa\n");
@@ -207,7 +226,7 @@ static int cmd_material_fit(int argc, char **argv) {
   if (code) return code == 1 ? 0 : code;
   char err[1024] = "";
   setae_fit_data d;
-  int st = setae_fit_data_load(a.data, a.units, &d, err, sizeof err);
+  int st = setae_fit_data_load_nu(a.data, a.units, a.nu, &d, err, sizeof err);
   if (st) {
     cli_report("setae", err);
     return st == SETAE_ERR_NOMEM ? EXIT_SOLVER : EXIT_INPUT;

@@ -90,76 +90,245 @@ static int push(setae_fit_data *d, size_t *cap, const double v[], int ncol, int 
   return SETAE_OK;
 }
 
-/* The header: column names and units. Returns SETAE_OK or a failure (message written). */
-static int read_header(const loader *L, char *text, int line, const unit_def *ufreq,
-                       const unit_def *umod, setae_fit_data *d, char names[MAXCOL][64],
-                       double scale[MAXCOL], int *ncol) {
-  static const char *want = "expected the header t,E or f,E_storage,E_loss or "
-                            "omega,E_storage,E_loss (with optional [unit] suffixes)";
-  char b[512];
-  int nc = 0;
-  char *p = text;
-  for (;;) {
-    char *comma = strchr(p, ',');
-    if (comma) *comma = '\0';
+/* ---- columns (issue 21: instrument and pyvisco files) ------------------------------------ */
+
+enum { R_IGNORE, R_TIME, R_FREQ, R_RELAX, R_STORE, R_LOSS, R_TAN, R_ABS, R_COUNT };
+#define NCOL_MAX 64
+
+typedef struct {
+  int role, shear;
+  double scale;      /* SI value = file value * scale */
+  const char *unit;  /* the unit as given (suffix), NULL if none */
+  char name[64];
+} column;
+
+static const struct {
+  const char *name;
+  int role, shear;
+} names_known[] = {
+    {"t", R_TIME, 0},           {"f", R_FREQ, 0},          {"freq", R_FREQ, 0},
+    {"frequency", R_FREQ, 0},   {"omega", R_FREQ, 0},      {"E", R_RELAX, 0},
+    {"E_relax", R_RELAX, 0},    {"G", R_RELAX, 1},         {"G_relax", R_RELAX, 1},
+    {"E'", R_STORE, 0},         {"E_storage", R_STORE, 0}, {"E_stor", R_STORE, 0},
+    {"G'", R_STORE, 1},         {"G_storage", R_STORE, 1}, {"G_stor", R_STORE, 1},
+    {"E''", R_LOSS, 0},         {"E_loss", R_LOSS, 0},     {"G''", R_LOSS, 1},
+    {"G_loss", R_LOSS, 1},      {"tan_delta", R_TAN, 0},   {"tan(delta)", R_TAN, 0},
+    {"tand", R_TAN, 0},         {"|E*|", R_ABS, 0},        {"E*", R_ABS, 0},
+    {"E_abs", R_ABS, 0},        {"|G*|", R_ABS, 1},        {"G*", R_ABS, 1},
+    {"G_abs", R_ABS, 1}};
+
+static const char *const header_want =
+    "expected the header t,E or f,E_storage,E_loss or omega,E_storage,E_loss (with optional "
+    "[unit] suffixes; E', E'', G', G'', tan_delta, |E*| and other names: see 'setae material "
+    "--help')";
+
+/* the separator of the file: the header's tab, else ';', else ',' */
+static char separator_of(const char *header) {
+  return strchr(header, '\t') ? '\t' : strchr(header, ';') ? ';' : ',';
+}
+
+/* splits s in place at sep into at most max trimmed fields (surrounding double quotes removed);
+ * returns the count, or max + 1 if there are more (fields[max] then holds the first extra) */
+static int split(char *s, char sep, char *fields[], int max) {
+  int n = 0;
+  for (char *p = s;;) {
+    char *q = strchr(p, sep);
+    if (q) *q = '\0';
     char *f = trim(p);
-    if (nc == MAXCOL)
-      return lfail(L, SETAE_ERR_PARSE, line, "column %s: %s, got %d or more columns",
-                   setae_escape(b, sizeof b, f), want, nc + 1);
+    size_t len = strlen(f);
+    if (len >= 2 && f[0] == '"' && f[len - 1] == '"') {
+      f[len - 1] = '\0';
+      f = trim(f + 1);
+    }
+    if (n <= max) fields[n] = f;
+    n++;
+    if (n > max || !q) break;
+    p = q + 1;
+  }
+  return n;
+}
+
+/* the unit u for a column of role r: its scale, or 0 if u does not fit r */
+static double unit_scale(int r, const char *u) {
+  if (r == R_IGNORE) return 1;
+  if (r == R_TAN) return !*u || !strcmp(u, "-") || !strcmp(u, "1") ? 1 : 0;
+  if (r == R_TIME) return !strcmp(u, "s") ? 1 : !strcmp(u, "ms") ? 1e-3 : 0;
+  const unit_def *d = find_unit(u);
+  if (!d) return 0;
+  return (r == R_FREQ) == (d->freq != 0) ? d->scale : 0;
+}
+
+static const char *unit_want(int r) {
+  return r == R_TIME ? "[s] or [ms]" : r == R_FREQ ? "[Hz] or [rad/s]"
+         : r == R_TAN ? "[-], [1] or none" : "[Pa], [kPa], [MPa] or [GPa]";
+}
+
+typedef struct {
+  column col[NCOL_MAX];
+  int ncol;
+  int at[R_COUNT]; /* the column of each role, -1 if none */
+  char sep;
+} layout;
+
+/* The header: columns by name, their units, the kind of data. SETAE_OK or a failure. */
+static int read_header(const loader *L, char *text, int line, const unit_def *ufreq,
+                       const unit_def *umod, double nu, setae_fit_data *d, layout *lay) {
+  char b[512];
+  lay->sep = separator_of(text);
+  char *fields[NCOL_MAX + 1];
+  int nc = split(text, lay->sep, fields, NCOL_MAX);
+  if (nc > NCOL_MAX)
+    return lfail(L, SETAE_ERR_PARSE, line, "column %d: expected at most %d columns, got more",
+                 NCOL_MAX + 1, NCOL_MAX);
+  lay->ncol = nc;
+  for (int r = 0; r < R_COUNT; r++) lay->at[r] = -1;
+  for (int k = 0; k < nc; k++) {
+    column *c = &lay->col[k];
+    char *f = fields[k];
     char *br = strchr(f, '[');
-    const char *unit = NULL;
+    c->unit = NULL;
     if (br) {
       size_t n = strlen(br);
       if (n < 3 || br[n - 1] != ']')
-        return lfail(L, SETAE_ERR_PARSE, line, "column %d: expected NAME[UNIT], got '%s'",
-                     nc + 1, setae_escape(b, sizeof b, f));
+        return lfail(L, SETAE_ERR_PARSE, line, "column %d: expected NAME[UNIT], got '%s'", k + 1,
+                     setae_escape(b, sizeof b, f));
       br[n - 1] = '\0';
       *br = '\0';
-      unit = br + 1;
+      c->unit = br + 1;
       f = trim(f);
     }
-    static const char *const expect[2][MAXCOL] = {{"t", "E", ""}, {"f", "E_storage", "E_loss"}};
-    int ok = 0;
-    if (nc == 0) ok = !strcmp(f, "t") || !strcmp(f, "f") || !strcmp(f, "omega");
-    else ok = !strcmp(f, expect[names[0][0] != 't'][nc]);
-    if (!ok || strlen(f) >= 64)
-      return lfail(L, SETAE_ERR_PARSE, line, "column %s: %s, got '%s'",
-                   setae_escape(b, sizeof b, f), want, setae_escape(b, sizeof b, f));
-    strcpy(names[nc], f);
-    int is_freq = nc == 0 && f[0] != 't';
-    const unit_def *dflt = nc == 0 ? (is_freq ? ufreq : NULL) : umod;
-    double sc = 1;
-    if (unit) {
-      const unit_def *u = find_unit(unit);
-      int fits = u && (nc == 0 ? (is_freq ? u->freq : 0) : !u->freq);
-      if (nc == 0 && !is_freq && !strcmp(unit, "s")) fits = 1, u = NULL;
-      if (!fits)
-        return lfail(L, SETAE_ERR_PARSE, line, "column %s: expected the unit %s, got '%s'", f,
-                     nc == 0 ? (is_freq ? "[Hz] or [rad/s]" : "[s]")
-                             : "[Pa], [kPa], [MPa] or [GPa]",
-                     setae_escape(b, sizeof b, unit));
+    snprintf(c->name, sizeof c->name, "%s", f);
+    c->role = R_IGNORE;
+    c->shear = 0;
+    for (size_t i = 0; i < sizeof names_known / sizeof *names_known; i++)
+      if (!strcmp(f, names_known[i].name)) c->role = names_known[i].role, c->shear = names_known[i].shear;
+    if (c->role != R_IGNORE && lay->at[c->role] >= 0) {
+      int x = c->role == R_TIME || c->role == R_FREQ;
+      return lfail(L, SETAE_ERR_PARSE, line, "column %s: expected one %s column, got a second "
+                   "(column %d is %s)", setae_escape(b, sizeof b, f), x ? "time or frequency" : "such",
+                   lay->at[c->role] + 1, lay->col[lay->at[c->role]].name);
+    }
+    if (c->role != R_IGNORE) lay->at[c->role] = k;
+    if ((c->role == R_TIME && lay->at[R_FREQ] >= 0) || (c->role == R_FREQ && lay->at[R_TIME] >= 0))
+      return lfail(L, SETAE_ERR_PARSE, line, "column %s: expected one time or frequency column, "
+                   "got both t and a frequency", setae_escape(b, sizeof b, f));
+  }
+  int ix = lay->at[R_TIME] >= 0 ? lay->at[R_TIME] : lay->at[R_FREQ];
+  if (ix < 0)
+    return lfail(L, SETAE_ERR_PARSE, line, "column %s: %s, got no time or frequency column",
+                 setae_escape(b, sizeof b, lay->col[0].name), header_want);
+  int relax = lay->at[R_TIME] >= 0;
+  /* the moduli that make the data */
+  static const int dyn_roles[] = {R_STORE, R_LOSS, R_TAN, R_ABS};
+  if (relax) {
+    for (int i = 0; i < 4; i++)
+      if (lay->at[dyn_roles[i]] >= 0)
+        return lfail(L, SETAE_ERR_PARSE, line, "column %s: %s, got a dynamic modulus with t",
+                     lay->col[lay->at[dyn_roles[i]]].name, header_want);
+    if (lay->at[R_RELAX] < 0)
+      return lfail(L, SETAE_ERR_PARSE, line, "column %d: %s, got no relaxation modulus E",
+                   nc + 1, header_want);
+  } else {
+    if (lay->at[R_RELAX] >= 0)
+      return lfail(L, SETAE_ERR_PARSE, line,
+                   "column %s: %s, got a relaxation modulus with a frequency",
+                   lay->col[lay->at[R_RELAX]].name, header_want);
+    int st_ = lay->at[R_STORE] >= 0, lo = lay->at[R_LOSS] >= 0, ta = lay->at[R_TAN] >= 0,
+        ab = lay->at[R_ABS] >= 0;
+    if (st_ && lo) {
+      if (ta) lay->col[lay->at[R_TAN]].role = R_IGNORE, lay->at[R_TAN] = -1; /* E'' given */
+      if (ab) lay->col[lay->at[R_ABS]].role = R_IGNORE, lay->at[R_ABS] = -1;
+    } else if (st_ && ta) {
+      if (ab) lay->col[lay->at[R_ABS]].role = R_IGNORE, lay->at[R_ABS] = -1;
+    } else if (!(ab && ta) || st_ || lo) {
+      return lfail(L, SETAE_ERR_PARSE, line,
+                   "column %d: %s, got no complete pair (E' and E'', E' and tan_delta, or |E*| "
+                   "and tan_delta)", nc + 1, header_want);
+    }
+  }
+  /* shear or tensile, never both */
+  int shear = -1;
+  for (int k = 0; k < nc; k++) {
+    column *c = &lay->col[k];
+    if (c->role < R_RELAX || c->role == R_TAN) continue;
+    if (shear >= 0 && c->shear != shear)
+      return lfail(L, SETAE_ERR_PARSE, line, "column %s: expected moduli of one kind (all E or "
+                   "all G), got E and G", c->name);
+    shear = c->shear;
+  }
+  if (shear == 1 && isnan(nu))
+    return lfail(L, SETAE_ERR_INVALID, line, "column %s: expected --nu (shear moduli are "
+                 "converted with E = 2(1 + nu) G), got no --nu",
+                 lay->col[lay->at[relax ? R_RELAX : R_STORE] >= 0 ? lay->at[relax ? R_RELAX : R_STORE]
+                                                                  : lay->at[R_ABS]].name);
+  if (shear == 0 && !isnan(nu))
+    return lfail(L, SETAE_ERR_INVALID, line, "column %s: --nu converts shear moduli (G', G'', G), "
+                 "got tensile moduli", lay->col[lay->at[relax ? R_RELAX : R_STORE] >= 0
+                                                    ? lay->at[relax ? R_RELAX : R_STORE]
+                                                    : lay->at[R_ABS]].name);
+  d->shear = shear == 1;
+  d->nu = nu;
+  /* units: the suffix, else --units, else t s, f Hz, omega rad/s, moduli Pa */
+  d->columns[0] = d->ignored[0] = '\0';
+  for (int k = 0; k < nc; k++) {
+    column *c = &lay->col[k];
+    char *list = c->role == R_IGNORE ? d->ignored : d->columns;
+    size_t used = strlen(list);
+    snprintf(list + used, sizeof d->columns - used, "%s%s", used ? "," : "", c->name);
+    const unit_def *dflt = c->role == R_FREQ ? ufreq : c->role >= R_RELAX && c->role != R_TAN ? umod : NULL;
+    if (c->role == R_IGNORE) {
+      c->scale = 1;
+    } else if (c->unit) {
+      c->scale = unit_scale(c->role, c->unit);
+      if (!(c->scale > 0))
+        return lfail(L, SETAE_ERR_PARSE, line, "column %s: expected the unit %s, got '%s'",
+                     c->name, unit_want(c->role), setae_escape(b, sizeof b, c->unit));
+      const unit_def *u = find_unit(c->unit);
       if (u && dflt && u != dflt)
         return lfail(L, SETAE_ERR_PARSE, line,
-                     "column %s: expected the unit %s (as --units declares), got '%s'", f,
+                     "column %s: expected the unit %s (as --units declares), got '%s'", c->name,
                      dflt->name, u->name);
-      sc = u ? u->scale : 1;
     } else if (dflt) {
-      sc = dflt->scale;
-    } else if (is_freq) {
-      sc = !strcmp(f, "f") ? units_known[0].scale : 1;
+      c->scale = dflt->scale;
+    } else {
+      c->scale = c->role == R_FREQ && strcmp(c->name, "omega") ? units_known[0].scale : 1;
     }
-    scale[nc++] = sc;
-    if (!comma) break;
-    p = comma + 1;
   }
-  if (nc != (names[0][0] == 't' ? 2 : 3))
-    return lfail(L, SETAE_ERR_PARSE, line, "column %d: %s, got %d column%s", nc + 1, want, nc,
-                 nc == 1 ? "" : "s");
-  *ncol = nc;
-  d->kind = names[0][0] == 't' ? SETAE_FIT_RELAXATION : SETAE_FIT_DYNAMIC;
-  snprintf(d->x_name, sizeof d->x_name, "%.15s", names[0]);
-  d->x_scale = scale[0];
-  d->E_scale = scale[1];
+  d->kind = relax ? SETAE_FIT_RELAXATION : SETAE_FIT_DYNAMIC;
+  snprintf(d->x_name, sizeof d->x_name, "%.15s", lay->col[ix].name);
+  return SETAE_OK;
+}
+
+/* A units row (after the header): one unit per column; a column's suffix must agree. Returns
+ * SETAE_OK or a failure. */
+static int read_units_row(const loader *L, char *fields[], int n, int line, const unit_def *ufreq,
+                          const unit_def *umod, layout *lay, setae_fit_data *d) {
+  char b[512];
+  if (n != lay->ncol)
+    return lfail(L, SETAE_ERR_PARSE, line, "column %d: expected a units row of %d fields (one "
+                 "per column), got %d", n < lay->ncol ? n + 1 : lay->ncol + 1, lay->ncol, n);
+  for (int k = 0; k < n; k++) {
+    column *c = &lay->col[k];
+    char *u = fields[k];
+    size_t len = strlen(u);
+    if (len >= 2 && u[0] == '[' && u[len - 1] == ']') u[len - 1] = '\0', u++;
+    if (c->role == R_IGNORE) continue;
+    double sc = unit_scale(c->role, u);
+    if (!(sc > 0) || (!*u && c->role != R_TAN))
+      return lfail(L, SETAE_ERR_PARSE, line, "column %s: expected the unit %s in the units row, "
+                   "got '%s'", c->name, unit_want(c->role), setae_escape(b, sizeof b, u));
+    if (c->unit && strcmp(c->unit, u))
+      return lfail(L, SETAE_ERR_PARSE, line, "column %s: expected the unit [%s] of the header, "
+                   "got '%s' in the units row", c->name, c->unit, setae_escape(b, sizeof b, u));
+    const unit_def *fu = find_unit(u);
+    const unit_def *dflt = c->role == R_FREQ ? ufreq : c->role >= R_RELAX && c->role != R_TAN ? umod : NULL;
+    if (fu && dflt && fu != dflt)
+      return lfail(L, SETAE_ERR_PARSE, line,
+                   "column %s: expected the unit %s (as --units declares), got '%s'", c->name,
+                   dflt->name, fu->name);
+    c->scale = sc;
+  }
+  (void)d;
   return SETAE_OK;
 }
 
@@ -197,12 +366,33 @@ static int parse_units(const char *units, const unit_def **uf, const unit_def **
 
 int setae_fit_data_load(const char *path, const char *units, setae_fit_data *out, char *err,
                         size_t errlen) {
+  return setae_fit_data_load_nu(path, units, NAN, out, err, errlen);
+}
+
+/* reverses the points of d (read in decreasing x) */
+static void reverse(setae_fit_data *d) {
+  for (size_t i = 0, j = d->n ? d->n - 1 : 0; i < j; i++, j--) {
+    double t = d->x[i];
+    d->x[i] = d->x[j], d->x[j] = t;
+    t = d->E[i], d->E[i] = d->E[j], d->E[j] = t;
+    if (d->E2) t = d->E2[i], d->E2[i] = d->E2[j], d->E2[j] = t;
+    int l = d->line[i];
+    d->line[i] = d->line[j], d->line[j] = l;
+  }
+}
+
+int setae_fit_data_load_nu(const char *path, const char *units, double nu, setae_fit_data *out,
+                           char *err, size_t errlen) {
   char b[512];
   loader L = {path, err, errlen};
   memset(out, 0, sizeof *out);
   const unit_def *uf, *um;
   int st = parse_units(units, &uf, &um, err, errlen);
   if (st) return st;
+  if (!isnan(nu) && !(nu >= 0 && nu <= 0.5)) {
+    snprintf(err, errlen, "--nu: expected a Poisson ratio in [0, 0.5], got %g", nu);
+    return SETAE_ERR_INVALID;
+  }
   FILE *f = fopen(path, "r");
   if (!f) {
     snprintf(err, errlen, "%s: cannot open: %s", setae_escape(b, sizeof b, path), strerror(errno));
@@ -216,13 +406,14 @@ int setae_fit_data_load(const char *path, const char *units, setae_fit_data *out
     return SETAE_ERR_NOMEM;
   }
   strcpy(d.source, path);
-  char names[MAXCOL][64] = {{0}};
-  double scale[MAXCOL] = {1, 1, 1};
-  int ncol = 0, line = 0, have_header = 0, prev_line = 0;
+  layout lay;
+  memset(&lay, 0, sizeof lay);
+  int line = 0, have_header = 0, rows = 0, prev_line = 0, dir = 0; /* dir: +1 up, -1 down */
   size_t cap = 0;
   char text[FIELD_MAX];
   setae_lines rd;
   setae_lines_file(&rd, f);
+  int ncol = 0;
   while (!st) {
     /* the shared line reader (util/lines.h): a NUL or control byte, or an over-long line, is
      * refused with its line, never cut off or split into lines that fgets() would hand on */
@@ -245,59 +436,90 @@ int setae_fit_data_load(const char *path, const char *units, setae_fit_data *out
     s = trim(s);
     if (!*s || *s == '#') continue;
     if (!have_header) {
-      st = read_header(&L, s, line, uf, um, &d, names, scale, &ncol);
+      st = read_header(&L, s, line, uf, um, nu, &d, &lay);
+      ncol = d.kind == SETAE_FIT_RELAXATION ? 2 : 3;
       have_header = 1;
       continue;
     }
-    double v[MAXCOL];
-    int c = 0;
-    char *p = s;
-    for (;;) {
-      char *comma = strchr(p, ',');
-      if (comma) *comma = '\0';
-      char *fld = trim(p);
-      if (c == ncol) {
-        st = lfail(&L, SETAE_ERR_PARSE, line, "column %d: expected %d columns, got '%s'", c + 1,
-                   ncol, setae_escape(b, sizeof b, fld));
+    char *fld[NCOL_MAX + 1];
+    int n = split(s, lay.sep, fld, NCOL_MAX);
+    double probe;
+    if (rows == 0 && d.n == 0 && setae_parse_number(fld[0], &probe) != SETAE_NUMBER_OK &&
+        setae_parse_number(fld[0], &probe) != SETAE_NUMBER_NONFINITE) {
+      rows = 1; /* the units row */
+      st = read_units_row(&L, fld, n > NCOL_MAX ? NCOL_MAX + 1 : n, line, uf, um, &lay, &d);
+      continue;
+    }
+    rows = 1;
+    if (n > lay.ncol) {
+      st = lfail(&L, SETAE_ERR_PARSE, line, "column %d: expected %d columns, got '%s'",
+                 lay.ncol + 1, lay.ncol, setae_escape(b, sizeof b, fld[lay.ncol]));
+      break;
+    }
+    double raw[R_COUNT] = {0};
+    for (int k = 0; k < lay.ncol && !st; k++) {
+      const column *c = &lay.col[k];
+      if (c->role == R_IGNORE) continue;
+      const char *want = c->role == R_TIME ? "a time > 0" : c->role == R_FREQ ? "a frequency > 0"
+                         : c->role == R_TAN ? "a loss factor > 0" : "a modulus > 0";
+      if (k >= n) {
+        st = lfail(&L, SETAE_ERR_PARSE, line, "column %s: expected %s, got '' (missing)", c->name,
+                   c->role == R_TIME || c->role == R_FREQ ? "a number" : want);
         break;
       }
-      int sn = (int)setae_parse_number(fld, &v[c]);
-      const char *want = c > 0                              ? "a modulus > 0"
-                         : d.kind == SETAE_FIT_RELAXATION ? "a time > 0"
-                                                          : "a frequency > 0";
+      double v = 0;
+      int sn = (int)setae_parse_number(fld[k], &v);
       if (sn) {
-        st = lfail(&L, SETAE_ERR_PARSE, line, "column %s: expected %s, got '%s'%s", names[c],
-                   want, setae_escape(b, sizeof b, fld),
+        st = lfail(&L, SETAE_ERR_PARSE, line, "column %s: expected %s, got '%s'%s", c->name, want,
+                   setae_escape(b, sizeof b, fld[k]),
                    sn == SETAE_NUMBER_NONFINITE ? " (not a finite number)" : " (not a number)");
         break;
       }
-      if (!(v[c] > 0)) {
-        st = lfail(&L, SETAE_ERR_PARSE, line, "column %s: expected %s, got '%s'", names[c], want,
-                   setae_escape(b, sizeof b, fld));
+      if (!(v > 0)) {
+        st = lfail(&L, SETAE_ERR_PARSE, line, "column %s: expected %s, got '%s'", c->name, want,
+                   setae_escape(b, sizeof b, fld[k]));
         break;
       }
-      v[c] *= scale[c];
-      if (!isfinite(v[c]) || v[c] == 0) {
+      v *= c->scale;
+      if (c->shear) v *= 2 * (1 + nu);
+      if (!isfinite(v) || v == 0) {
         st = lfail(&L, SETAE_ERR_PARSE, line,
-                   "column %s: expected %s whose value in SI units is finite, got '%s'", names[c],
-                   want, setae_escape(b, sizeof b, fld));
+                   "column %s: expected %s whose value in SI units is finite, got '%s'", c->name,
+                   want, setae_escape(b, sizeof b, fld[k]));
         break;
       }
-      if (c == 0 && d.n && !(v[0] > d.x[d.n - 1])) {
-        st = lfail(&L, SETAE_ERR_PARSE, line,
-                   "column %s: expected a value greater than the one on line %d (%s strictly "
-                   "increasing), got '%s'",
-                   names[0], prev_line, names[0], setae_escape(b, sizeof b, fld));
-        break;
+      if ((c->role == R_TIME || c->role == R_FREQ) && d.n) {
+        double last = d.x[d.n - 1];
+        int up = v > last, down = v < last;
+        if (d.n == 1 && down) dir = -1;
+        if (d.n == 1 && up) dir = 1;
+        if (dir == 0 || (dir > 0 && !up) || (dir < 0 && !down)) {
+          st = lfail(&L, SETAE_ERR_PARSE, line,
+                     "column %s: expected a value %s than the one on line %d (%s strictly "
+                     "%s), got '%s'",
+                     c->name, dir < 0 ? "smaller" : "greater", prev_line, c->name,
+                     dir < 0 ? "decreasing" : "increasing", setae_escape(b, sizeof b, fld[k]));
+          break;
+        }
       }
-      c++;
-      if (!comma) break;
-      p = comma + 1;
+      raw[c->role] = v;
     }
     if (st) break;
-    if (c < ncol) {
-      st = lfail(&L, SETAE_ERR_PARSE, line, "column %s: expected %s, got '' (missing)",
-                 names[c], c == 0 ? "a number" : "a modulus > 0");
+    double v[MAXCOL] = {0, 0, 0};
+    v[0] = raw[R_TIME] > 0 ? raw[R_TIME] : raw[R_FREQ];
+    if (d.kind == SETAE_FIT_RELAXATION) {
+      v[1] = raw[R_RELAX];
+    } else if (lay.at[R_LOSS] >= 0) {
+      v[1] = raw[R_STORE], v[2] = raw[R_LOSS];
+    } else if (lay.at[R_STORE] >= 0) {
+      v[1] = raw[R_STORE], v[2] = raw[R_STORE] * raw[R_TAN];
+    } else {
+      v[1] = raw[R_ABS] / sqrt(1 + raw[R_TAN] * raw[R_TAN]), v[2] = v[1] * raw[R_TAN];
+    }
+    if (!(v[1] > 0 && (ncol == 2 || (v[2] > 0 && isfinite(v[2]))))) {
+      st = lfail(&L, SETAE_ERR_PARSE, line, "column %s: expected moduli whose E' and E'' are "
+                 "finite and > 0, got E' = %g, E'' = %g", lay.col[lay.at[R_TAN] >= 0 ? lay.at[R_TAN] : 0].name,
+                 v[1], ncol == 3 ? v[2] : 0);
       break;
     }
     if ((st = push(&d, &cap, v, ncol, line))) {
@@ -312,12 +534,20 @@ int setae_fit_data_load(const char *path, const char *units, setae_fit_data *out
                "column 1: expected the header t,E or f,E_storage,E_loss or "
                "omega,E_storage,E_loss, got an empty file");
   if (!st && d.n == 0)
-    st = lfail(&L, SETAE_ERR_PARSE, line,
-               "column %s: expected data rows after the header, got none", names[0]);
+    st = lfail(&L, SETAE_ERR_PARSE, line, "column %s: expected data rows after the header, got none",
+               d.x_name);
   if (st) {
     setae_fit_data_clear(&d);
     return st;
   }
+  int ix = lay.at[R_TIME] >= 0 ? lay.at[R_TIME] : lay.at[R_FREQ];
+  d.x_scale = lay.col[ix].scale;
+  for (int k = 0; k < lay.ncol; k++)
+    if (lay.col[k].role >= R_RELAX && lay.col[k].role != R_TAN) {
+      d.E_scale = lay.col[k].scale;
+      break;
+    }
+  if (dir < 0) reverse(&d);
   *out = d;
   return SETAE_OK;
 }
