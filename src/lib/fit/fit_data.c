@@ -98,7 +98,8 @@ enum { R_IGNORE, R_TIME, R_FREQ, R_RELAX, R_STORE, R_LOSS, R_TAN, R_ABS, R_COUNT
 typedef struct {
   int role, shear;
   double scale;      /* SI value = file value * scale */
-  const char *unit;  /* the unit as given (suffix), NULL if none */
+  const char *unit;  /* the unit as given (suffix; points into unit_text), NULL if none */
+  char unit_text[32];
   char name[64];
 } column;
 
@@ -194,7 +195,8 @@ static int read_header(const loader *L, char *text, int line, const unit_def *uf
                      setae_escape(b, sizeof b, f));
       br[n - 1] = '\0';
       *br = '\0';
-      c->unit = br + 1;
+      snprintf(c->unit_text, sizeof c->unit_text, "%s", br + 1);
+      c->unit = c->unit_text;
       f = trim(f);
     }
     snprintf(c->name, sizeof c->name, "%s", f);
