@@ -125,7 +125,22 @@ typedef struct {
   double worst_value;  /* that relative residual (signed) */
   size_t iterations;   /* trust-region iterations, summed over the refinements */
   int refined;         /* 1 if the refinement was kept */
+  /* issue 21: every tau_i lies in [tau_lo, tau_hi], the data's window widened by
+   * SETAE_FIT_TAU_MARGIN decades each side ([t_min, t_max] or [1/omega_max, 1/omega_min]); the
+   * standard errors of E_inf and rho = E_inf/E_0 from the covariance of the fit (GSL's
+   * gsl_multifit_nlinear_covar at the final parameters, scaled by chi^2/(m - p) of the relative
+   * residuals; NaN when m <= p); and the extrapolated limits: E_inf_extrapolated when the
+   * data's relaxed end (E' at omega_min, E at t_max) exceeds E_inf by more than
+   * SETAE_FIT_EXTRAPOLATION, E_0_extrapolated when E_0 exceeds the glassy end (E' at
+   * omega_max, E at t_min) by as much. */
+  double tau_lo, tau_hi;
+  double E_inf_se, rho_se;
+  double E_relaxed_data, E_glassy_data; /* the data at the relaxed and the glassy end [Pa] */
+  int E_inf_extrapolated, E_0_extrapolated;
 } setae_fit_result;
+
+#define SETAE_FIT_TAU_MARGIN 1.0     /* decades */
+#define SETAE_FIT_EXTRAPOLATION 1.1  /* a limit beyond the data by more than 10 % */
 
 /* Fits a Prony series to d (method above). The data must obey the loader's rules (x > 0
  * strictly increasing, moduli > 0 and finite), else SETAE_ERR_INVALID. Too few residuals for

@@ -206,6 +206,10 @@ static void print_fit_summary(const fit_args *a, const setae_fit_data *d,
   printf("E_0 = %.10g\n", r->E_0);
   printf("modulus_unit = Pa\n");
   printf("rho = %.10g\n", r->E_inf / r->E_0);
+  /* issue 21: the standard errors (covariance of the fit) and the window of the times */
+  printf("E_inf_se = %.6g\n", r->E_inf_se);
+  printf("rho_se = %.6g\n", r->rho_se);
+  printf("tau_window = %.6g..%.6g\n", r->tau_lo, r->tau_hi);
   printf("terms = %zu\n", r->n);
   printf("rms_rel = %.6g\n", r->rms);
   printf("rms_rel_nnls = %.6g\n", r->rms_nnls);
@@ -218,6 +222,14 @@ static void print_fit_summary(const fit_args *a, const setae_fit_data *d,
   printf("worst_rel = %.6g\n", r->worst_value);
   printf("material = %s\n", ESC(b, a->out));
   if (figure) printf("figure = %s\n", ESC(b, a->plot));
+  const char *xs = dyn ? "E' at the lowest frequency" : "E at the longest time";
+  const char *xg = dyn ? "E' at the highest frequency" : "E at the shortest time";
+  if (r->E_inf_extrapolated)
+    printf("warning = E_inf = %.6g Pa is extrapolated beyond the data: %s is %.6g Pa (%.3g "
+           "times E_inf)\n", r->E_inf, xs, r->E_relaxed_data, r->E_relaxed_data / r->E_inf);
+  if (r->E_0_extrapolated)
+    printf("warning = E_0 = %.6g Pa is extrapolated beyond the data: %s is %.6g Pa (E_0 is "
+           "%.3g times it)\n", r->E_0, xg, r->E_glassy_data, r->E_0 / r->E_glassy_data);
 }
 
 static int cmd_material_fit(int argc, char **argv) {

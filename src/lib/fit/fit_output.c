@@ -32,6 +32,7 @@ static int write_material(FILE *f, const void *ctx, char *err, size_t errlen) {
                  "# E_inf = %.10g Pa, E_0 = %.10g Pa (E = E_inf Psi).\n"
                  "[material]\nmodel = prony\n",
                  r->n, r->n == 1 ? "" : "s", r->rms, r->E_inf, r->E_0) < 0;
+  /* issue 21: the modulus with its units, so that a scene takes it by [material] file = */
   if (r->n) {
     bad |= write_list(f, "g", r->n, r->g);
     bad |= write_list(f, "tau", r->n, r->tau);
@@ -39,6 +40,7 @@ static int write_material(FILE *f, const void *ctx, char *err, size_t errlen) {
     /* a purely elastic fit: one term of weight 0 is dropped by the reader's material */
     bad |= fputs("g = 0\ntau = 1\n", f) == EOF;
   }
+  bad |= fprintf(f, "E_inf = %.17g\n\n[units]\ntime = s\nstress = Pa\n", r->E_inf) < 0;
   if (bad) snprintf(err, errlen, "cannot write the material file");
   return bad ? SETAE_ERR_IO : SETAE_OK;
 }

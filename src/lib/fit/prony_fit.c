@@ -30,7 +30,21 @@ typedef struct {
   double E_ref;
   size_t m;  /* residuals: n (relaxation) or 2n (dynamic: E' rows, then E'' rows) */
   size_t nt; /* terms */
+  /* issue 21: during the refinement log tau = s_c + s_h tanh(z), within the widened window */
+  int bounded;
+  double s_c, s_h;
 } fit_problem;
+
+/* log tau of parameter value v, and d(log tau)/dv */
+static double s_param(const fit_problem *p, double v, double *ds) {
+  if (!p->bounded) {
+    if (ds) *ds = 1;
+    return v;
+  }
+  double t = tanh(v);
+  if (ds) *ds = p->s_h * (1 - t * t);
+  return p->s_c + p->s_h * t;
+}
 
 /* the data value and abscissa of residual k */
 static double datum(const fit_problem *p, size_t k, double *x, int *loss) {
@@ -72,7 +86,7 @@ static int resid_f(const gsl_vector *pv, void *ctx, gsl_vector *f) {
     double v = loss ? 0 : exp(gsl_vector_get(pv, 0));
     for (size_t j = 0; j < nt; j++)
       v += exp(gsl_vector_get(pv, 1 + j)) *
-           basis(p->d->kind, loss, x, gsl_vector_get(pv, 1 + nt + j), NULL);
+           basis(p->d->kind, loss, x, s_param(p, gsl_vector_get(pv, 1 + nt + j), NULL), NULL);
     gsl_vector_set(f, k, v / y - 1);
   }
   return GSL_SUCCESS;
@@ -87,10 +101,11 @@ static int resid_df(const gsl_vector *pv, void *ctx, gsl_matrix *J) {
     double y = datum(p, k, &x, &loss);
     gsl_matrix_set(J, k, 0, loss ? 0 : exp(gsl_vector_get(pv, 0)) / y);
     for (size_t j = 0; j < nt; j++) {
-      double dphi, Ej = exp(gsl_vector_get(pv, 1 + j));
-      double phi = basis(p->d->kind, loss, x, gsl_vector_get(pv, 1 + nt + j), &dphi);
+      double dphi, ds, Ej = exp(gsl_vector_get(pv, 1 + j));
+      double sj = s_param(p, gsl_vector_get(pv, 1 + nt + j), &ds);
+      double phi = basis(p->d->kind, loss, x, sj, &dphi);
       gsl_matrix_set(J, k, 1 + j, Ej * phi / y);
-      gsl_matrix_set(J, k, 1 + nt + j, Ej * dphi / y);
+      gsl_matrix_set(J, k, 1 + nt + j, Ej * dphi * ds / y);
     }
   }
   return GSL_SUCCESS;
@@ -161,9 +176,12 @@ static int refine(fit_problem *p, double *Einf, double E[], double s[], size_t *
     return SETAE_ERR_NOMEM;
   }
   gsl_vector_set(p0, 0, log(*Einf));
+  p->bounded = 1;
   for (size_t j = 0; j < p->nt; j++) {
     gsl_vector_set(p0, 1 + j, log(E[j]));
-    gsl_vector_set(p0, 1 + p->nt + j, s[j]);
+    double u = (s[j] - p->s_c) / p->s_h; /* inside (-1, 1): every s starts in the window */
+    u = fmax(-1 + 1e-12, fmin(1 - 1e-12, u));
+    gsl_vector_set(p0, 1 + p->nt + j, atanh(u));
   }
   gsl_multifit_nlinear_fdf fdf = {.f = resid_f, .df = resid_df, .fvv = NULL, .n = p->m,
                                   .p = np, .params = p};
@@ -189,7 +207,7 @@ static int refine(fit_problem *p, double *Einf, double E[], double s[], size_t *
       finite &= isfinite(Einf1) && Einf1 > 0;
       for (size_t j = 0; j < p->nt; j++) {
         E1[j] = exp(gsl_vector_get(xv, 1 + j));
-        s1[j] = gsl_vector_get(xv, 1 + p->nt + j);
+        s1[j] = s_param(p, gsl_vector_get(xv, 1 + p->nt + j), NULL);
         finite &= isfinite(E1[j]) && isfinite(s1[j]) && fabs(s1[j]) < 138; /* 1e+-60 */
       }
       double r0 = rms_of(p, *Einf, E, s, NULL, NULL);
@@ -204,9 +222,57 @@ static int refine(fit_problem *p, double *Einf, double E[], double s[], size_t *
     free(E1);
     free(s1);
   }
+  p->bounded = 0;
   gsl_multifit_nlinear_free(w);
   gsl_vector_free(p0);
   return st;
+}
+
+/* issue 21: the standard errors of E_inf and rho = E_inf/E_0 (relative to E_inf: se/E_inf,
+ * and absolute for rho) from the covariance of the parameters (log E_inf, log E_i, log tau_i)
+ * at the final fit: C = s2 (J^T J)^-1 by gsl_multifit_nlinear_covar (dependent columns, as
+ * its QR finds them with epsrel 1e-12, get zero variance), s2 = sum r^2/(m - p) the variance
+ * of the relative residuals; then the delta method, d log E_inf = 1 and drho = rho (1 - rho)
+ * d log E_inf - rho sum_i (E_i/E_0) d log E_i. NaN when m <= p or on a failure. */
+static void fit_errors(fit_problem *p, double Einf, const double E[], const double s[],
+                       double *se_rel_Einf, double *se_rho) {
+  *se_rel_Einf = *se_rho = NAN;
+  size_t np = 2 * p->nt + 1;
+  if (p->m <= np) return;
+  gsl_matrix *J = FIT_GSL_ALLOC(gsl_matrix_alloc(p->m, np));
+  gsl_matrix *C = FIT_GSL_ALLOC(gsl_matrix_alloc(np, np));
+  gsl_vector *v = FIT_GSL_ALLOC(gsl_vector_alloc(np));
+  if (J && C && v) {
+    gsl_vector_set(v, 0, log(Einf));
+    for (size_t j = 0; j < p->nt; j++) {
+      gsl_vector_set(v, 1 + j, log(E[j]));
+      gsl_vector_set(v, 1 + p->nt + j, s[j]);
+    }
+    p->bounded = 0;
+    resid_df(v, p, J);
+    double rms = rms_of(p, Einf, E, s, NULL, NULL);
+    double s2 = rms * rms * (double)p->m / (double)(p->m - np);
+    if (gsl_multifit_nlinear_covar(J, 1e-12, C) == GSL_SUCCESS) {
+      double E0 = Einf;
+      for (size_t j = 0; j < p->nt; j++) E0 += E[j];
+      double rho = Einf / E0;
+      gsl_vector_set_zero(v);
+      gsl_vector_set(v, 0, rho * (1 - rho));
+      for (size_t j = 0; j < p->nt; j++) gsl_vector_set(v, 1 + j, -rho * E[j] / E0);
+      double q = 0;
+      for (size_t a = 0; a < np; a++)
+        for (size_t b = 0; b < np; b++)
+          q += gsl_vector_get(v, a) * gsl_matrix_get(C, a, b) * gsl_vector_get(v, b);
+      double c00 = gsl_matrix_get(C, 0, 0);
+      if (c00 >= 0 && q >= 0) {
+        *se_rel_Einf = sqrt(s2 * c00);
+        *se_rho = sqrt(s2 * q);
+      }
+    }
+  }
+  if (J) gsl_matrix_free(J);
+  if (C) gsl_matrix_free(C);
+  gsl_vector_free(v);
 }
 
 static void fail(char *err, size_t errlen, const char *fmt, ...) {
@@ -363,6 +429,10 @@ int setae_fit_prony(const setae_fit_data *d, const setae_fit_options *opt, setae
     fail(err, errlen, "out of memory");
     return SETAE_ERR_NOMEM;
   }
+  /* issue 21: the window of the relaxation times, SETAE_FIT_TAU_MARGIN decades beyond the data */
+  double margin = SETAE_FIT_TAU_MARGIN * log(10.0);
+  p.s_c = 0.5 * (lo + hi);
+  p.s_h = 0.5 * (hi - lo) + margin;
   for (size_t j = 0; j < ngrid; j++)
     s[j] = ngrid == 1 ? 0.5 * (lo + hi) : lo + (hi - lo) * (double)j / (double)(ngrid - 1);
   p.nt = ngrid;
@@ -404,6 +474,11 @@ int setae_fit_prony(const setae_fit_data *d, const setae_fit_options *opt, setae
   }
   if (!st) {
     r->rms = rms_of(&p, Einf, E, s, &r->worst, &r->worst_value);
+    double se_rel = NAN;
+    fit_errors(&p, Einf, E, s, &se_rel, &r->rho_se);
+    r->E_inf_se = se_rel * Einf * p.E_ref;
+    r->tau_lo = exp(p.s_c - p.s_h);
+    r->tau_hi = exp(p.s_c + p.s_h);
     r->worst_loss = r->worst >= d->n;
     if (r->worst_loss) r->worst -= d->n;
     /* sorted by tau descending, as setae_material stores them */
@@ -425,6 +500,12 @@ int setae_fit_prony(const setae_fit_data *d, const setae_fit_options *opt, setae
       r->g[j] = E[j] / Einf;
       r->E_0 += r->E[j];
     }
+    /* the data at the relaxed end (E' at omega_min, E at t_max) and the glassy end */
+    int relax = d->kind == SETAE_FIT_RELAXATION;
+    r->E_relaxed_data = relax ? d->E[d->n - 1] : d->E[0];
+    r->E_glassy_data = relax ? d->E[0] : d->E[d->n - 1];
+    r->E_inf_extrapolated = r->E_relaxed_data > SETAE_FIT_EXTRAPOLATION * r->E_inf;
+    r->E_0_extrapolated = r->E_0 > SETAE_FIT_EXTRAPOLATION * r->E_glassy_data;
     setae_material *m = NULL;
     int ms = isfinite(r->rms) && isfinite(r->E_0)
                  ? setae_material_create_prony(p.nt, r->g, r->tau, &m)
