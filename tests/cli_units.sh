@@ -57,5 +57,32 @@ cp -r "$SRC/models/materials" "$T/materials"
 [ "$(wc -l <"$T/err")" -eq 1 ] && grep -q "bad.ini:5: \[units\] stress" "$T/err" || fail "inconsistent units: $(cat "$T/err")"
 [ -e "$T/bad.csv" ] && fail "inconsistent units: a CSV was written"
 
+# material fit -> [material] file = -> run: the fitted E_inf (Pa) reaches the scene in N/mm^2
+mkdir -p "$T/fit"
+out=$("$SETAE" material fit "$SRC/models/materials/dma_example.csv" --out "$T/fit/dma.ini" 2>"$T/err") ||
+  fail "material fit: $(cat "$T/err")"
+Ei=$(echo "$out" | sed -n 's/^E_inf = //p')
+for k in E_inf_se rho_se tau_window columns; do echo "$out" | grep -q "^$k = " || fail "fit summary: no $k"; done
+echo "$out" | grep -q "^warning = E_0 = .* is extrapolated beyond the data" || fail "fit: no E_0 warning: $out"
+sed -e 's|^file = .*|file = fit/dma.ini|' "$SRC/models/fibrillar_pdms_file.ini" >"$T/fitted.ini"
+out=$("$SETAE" run "$T/fitted.ini" --out "$T/fitted.csv" 2>"$T/err") || fail "run on the fitted material: $(cat "$T/err")"
+got=$(echo "$out" | sed -n 's/^E_inf = //p')
+awk -v a="$got" -v b="$Ei" 'BEGIN { exit !(a > 0 && (a * 1e6 - b) ^ 2 <= (1e-9 * b) ^ 2) }' ||
+  fail "fitted E_inf $Ei Pa reached the scene as $got, want $Ei/1e6 N/mm^2"
+
+# an instrument file: ';', a units row, G' and G'' (--nu), extra columns, decreasing f
+{ printf "Temp;f;G';G'';tan_delta\nC;Hz;MPa;MPa;-\n"
+  awk 'BEGIN { for (k = 24; k >= 0; k--) { f = 10 ^ (-2 + k / 4); w = 6.283185307179586 * f;
+    s = 1e6; l = 0; split("3e7 5e6 1e6", E, " "); split("1e-4 1e-2 1", t, " ");
+    for (i = 1; i <= 3; i++) { u = w * t[i]; s += E[i] * u * u / (1 + u * u); l += E[i] * u / (1 + u * u) }
+    printf "25;%.6g;%.9g;%.9g;%.6g\n", f, s / 3e6, l / 3e6, l / s } }'; } >"$T/g.csv"
+out=$("$SETAE" material fit "$T/g.csv" --out "$T/g.ini" --nu 0.5 2>"$T/err") || fail "G' fit: $(cat "$T/err")"
+echo "$out" | grep -qx "ignored_columns = Temp,tan_delta" || fail "G' fit: ignored columns: $out"
+echo "$out" | grep -q "^shear_conversion = E = 2(1 + nu) G, nu = 0.5" || fail "G' fit: conversion: $out"
+Ei=$(echo "$out" | sed -n 's/^E_inf = //p')
+awk -v a="$Ei" 'BEGIN { exit !(a > 0.999e6 && a < 1.001e6) }' || fail "G' fit: E_inf $Ei, want 1e6 (3 G_inf)"
+"$SETAE" material fit "$T/g.csv" --out "$T/g2.ini" >/dev/null 2>"$T/err"
+[ $? -eq 2 ] && grep -q "g.csv:1: column G': expected --nu" "$T/err" || fail "G' without --nu: $(cat "$T/err")"
+
 [ "$fails" -eq 0 ] && echo "all checks passed"
 exit $((fails > 0))
