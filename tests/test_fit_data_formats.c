@@ -71,6 +71,12 @@ static void good(void) {
   } else {
     fprintf(stderr, "%s\n", err);
   }
+  /* an ignored first column holding text: its rows are data, not a units row */
+  put("sample,f,E',E''\nS1,1,2,3\nS1,2,3,4\n");
+  st = setae_fit_data_load_nu(path, NULL, NAN, &d, err, sizeof err);
+  CHECK(st == SETAE_OK && d.n == 2 && !strcmp(d.ignored, "sample"));
+  if (!st) setae_fit_data_clear(&d);
+  else fprintf(stderr, "%s\n", err);
   /* pyvisco's frequency master curve names, and its relaxation names */
   put("f,E_stor,E_loss\nHz,MPa,MPa\n1,2,1\n10,3,1\n");
   st = setae_fit_data_load_nu(path, NULL, NAN, &d, err, sizeof err);

@@ -445,9 +445,11 @@ int setae_fit_data_load_nu(const char *path, const char *units, double nu, setae
     }
     char *fld[NCOL_MAX + 1];
     int n = split(s, lay.sep, fld, NCOL_MAX);
+    /* a units row: the first row after the header whose time or frequency is not a number */
     double probe;
-    if (rows == 0 && d.n == 0 && setae_parse_number(fld[0], &probe) != SETAE_NUMBER_OK &&
-        setae_parse_number(fld[0], &probe) != SETAE_NUMBER_NONFINITE) {
+    int ix = lay.at[R_TIME] >= 0 ? lay.at[R_TIME] : lay.at[R_FREQ];
+    if (rows == 0 && d.n == 0 && ix < n && ix <= NCOL_MAX &&
+        setae_parse_number(fld[ix], &probe) == SETAE_NUMBER_MALFORMED) {
       rows = 1; /* the units row */
       st = read_units_row(&L, fld, n > NCOL_MAX ? NCOL_MAX + 1 : n, line, uf, um, &lay, &d);
       continue;

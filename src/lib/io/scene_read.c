@@ -751,8 +751,10 @@ static void read_scene(load_state *st, setae_scene **out) {
       sr_read_output(st, &v) && sr_read_solver(st, &v))
     sr_build(st, &v, out);
   if (*out && v.units.named &&
-      setae_scene_set_units(*out, v.units.length_name, v.units.force_name, v.units.time_name))
-    setae_scene_free(out); /* the names come from the tables: cannot fail */
+      setae_scene_set_units(*out, v.units.length_name, v.units.force_name, v.units.time_name)) {
+    setae_scene_free(out); /* the names come from the tables: cannot happen */
+    sr_fail(st, SETAE_ERR_INVALID, st->section_line[SEC_UNITS], "[units]: cannot name the units");
+  }
   finish(st, &v);
 }
 
