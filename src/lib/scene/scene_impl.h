@@ -31,6 +31,7 @@ struct setae_scene {
   setae_strength_law strength; /* issue 20: the pillars' strength law (UNIFORM: equal) */
   double strength_shape;        /* its m or cv (NaN for UNIFORM) */
   unsigned long strength_seed;
+  char unit_length[16], unit_force[16], unit_time[16]; /* issue 21: "" unless named */
 };
 
 /* The part of a scene that setae_scene_check_fault blames, so that a reader can point at the key
