@@ -65,6 +65,19 @@ out=$("$SETAE" fit "$A" "$T/d.csv" --x protocol.delta_max --y Q_pulloff --vary a
   --start 0.42 2>&1) || fail "array summary fit: $out"
 near adhesion.P_c 0.3 1e-6 "$out" || fail "array summary P_c: $out"
 
+# random strengths (issue 20: Weibull m = 5, seed 7): the fit says it holds the seed (common
+# random numbers), so its objective is deterministic and P_c is recovered from another start
+sed 's/^law = pc$/law = pc\nstrength = weibull\nm = 5\nseed = 7/' "$A" >"$T/w.ini"
+grep -q '^seed = 7$' "$T/w.ini" || fail "the Weibull scene was not made"
+"$SETAE" sweep "$T/w.ini" --vary protocol.delta_max=0.2,0.5,1 --rtol 1e-10 --out "$T/w2.csv" \
+  >/dev/null || fail "Weibull array sweep"
+awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "Q_pulloff") c = i; print "protocol.delta_max,Q_pulloff"; next }
+  { print $1 "," $c }' "$T/w2.csv" >"$T/wd.csv"
+out=$("$SETAE" fit "$T/w.ini" "$T/wd.csv" --x protocol.delta_max --y Q_pulloff --vary adhesion.P_c \
+  --start 0.42 2>&1) || fail "Weibull summary fit: $out"
+echo "$out" | grep -q "^random_strengths = fixed seed 7" || fail "no random_strengths line: $out"
+near adhesion.P_c 0.3 1e-6 "$out" || fail "Weibull summary P_c: $out"
+
 # 3. bad input
 bad() { # expected-exit message-pattern args...
   local want=$1 pat=$2
