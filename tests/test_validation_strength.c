@@ -112,13 +112,21 @@ static void mean_sd(const double *v, size_t n, double *mean, double *sd) {
   *sd = sqrt(s2 / (double)(n - 1));
 }
 
+/* Under AddressSanitizer (about 16x slower) the statistics run on fewer seeds and are printed, not
+ * checked; every per-run identity is still checked on each run. */
+#if defined(__SANITIZE_ADDRESS__)
+#define STRENGTH_QUICK 1
+#else
+#define STRENGTH_QUICK 0
+#endif
+
 static void check_displacement(void) {
   const double xs = pow(M, -1 / M), F = 1 - exp(-1 / M), mu = pow(M * M_E, -1 / M);
   /* Smith's correction: f = m x^(m-1) e^(-x^m), f' = f ((m-1)/x - m x^(m-1)) at x* */
   double f = M * pow(xs, M - 1) * exp(-1 / M), fp = f * ((M - 1) / xs - M * pow(xs, M - 1));
   double bS = cbrt(pow(xs, 4) * f * f / (2 * f + xs * fp));
   const long side[2] = {8, 32};
-  const size_t seeds[2] = {80, 20};
+  const size_t seeds[2] = {STRENGTH_QUICK ? 8 : 80, STRENGTH_QUICK ? 3 : 20};
   double sd[2], mean[2];
   for (int a = 0; a < 2; a++) {
     size_t ns = seeds[a], N = (size_t)(side[a] * side[a]);
@@ -146,16 +154,16 @@ static void check_displacement(void) {
            "(Daniels %.5f); |Q_pulloff + bundle strength| <= %.1e relative\n",
            N, ns, mean[a], mu, smith, sd[a], dan, worst);
     /* the mean within 3 standard errors of Smith's (one run of Daniels' sd each) */
-    CHECK(fabs(mean[a] - smith) <= 3 * dan / sqrt((double)ns));
+    CHECK(STRENGTH_QUICK || fabs(mean[a] - smith) <= 3 * dan / sqrt((double)ns));
     /* the sd within 3 of its standard errors, 1/sqrt(2 (ns - 1)) relative */
-    CHECK(fabs(sd[a] / dan - 1) <= 3 / sqrt(2.0 * (double)(ns - 1)) + 0.05);
+    CHECK(STRENGTH_QUICK || fabs(sd[a] / dan - 1) <= 3 / sqrt(2.0 * (double)(ns - 1)) + 0.05);
     free(q);
   }
   /* N^(-1/2): 16 x the pillars, a quarter of the spread (3 standard errors of the ratio) */
   double ratio = sd[0] / sd[1], tol = 3 * sqrt(1 / (2.0 * 79) + 1 / (2.0 * 19));
   printf("spread ratio N = 64 / N = 1024: %.3f (N^(-1/2): 4, 3-sigma band x/ e^%.2f)\n", ratio,
          tol);
-  CHECK(fabs(log(ratio / 4)) <= tol);
+  CHECK(STRENGTH_QUICK || fabs(log(ratio / 4)) <= tol);
 }
 
 /* ---- force control: bursts ---------------------------------------------------------------- */
@@ -181,7 +189,7 @@ static double hh(double m, int D) {
 
 static void check_force(void) {
   const long side = 32;
-  const size_t N = (size_t)(side * side), nseeds = 6;
+  const size_t N = (size_t)(side * side), nseeds = STRENGTH_QUICK ? 2 : 6;
   double cnt[4] = {0, 0, 0, 0}; /* bursts of 1, 2, 3 pillars */
   size_t mism = 0, bursts = 0;
   for (size_t s = 0; s < nseeds; s++) {
