@@ -129,6 +129,7 @@ typedef struct {
   /* the PCG preconditioner: T. Chan's optimal circulant of C on the index box (P x Q) */
   void *pc_fwd, *pc_inv; /* fftw_plan */
   double *pc_grid, *pc_lam;
+  double *pc_scale; /* sqrt(c0/c0_j) per pillar with per-pillar c0 (C = T + D), else NULL */
   void *pc_spec; /* fftw_complex */
   size_t pc_P, pc_Q;
   long pc_i0, pc_j0;

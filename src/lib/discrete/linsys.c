@@ -48,13 +48,12 @@ static int dls_psolve(void *data, N_Vector r, N_Vector z, realtype tol, int lr) 
   /* issue 20: with per-pillar c0 (C = T + D) the circulant of T preconditions the symmetrically
    * scaled S^-1/2 C S^-1/2, S = diag(c0_j/c0), whose diagonal is T's: z = S^-1/2 M^-1 S^-1/2 r
    * (validation/README, "Explicit sites": PCG iterations per solve with and without) */
-  const double *c0j = ls->pb->c0j;
-  double c0 = ls->pb->c0;
+  const double *sc = ls->pc_scale;
   memset(ls->pc_grid, 0, P * Q * sizeof *ls->pc_grid);
   for (size_t k = 0; k < n; k++)
     if (ls->att[k])
       ls->pc_grid[(size_t)(li[k] - ls->pc_i0) * Q + (size_t)(lj[k] - ls->pc_j0)] =
-          c0j ? rr[k] * sqrt(c0 / c0j[k]) : rr[k];
+          sc ? rr[k] * sc[k] : rr[k];
   fftw_execute((fftw_plan)ls->pc_fwd);
   fftw_complex *sp = ls->pc_spec;
   size_t Qh = Q / 2 + 1;
@@ -66,7 +65,7 @@ static int dls_psolve(void *data, N_Vector r, N_Vector z, realtype tol, int lr) 
   for (size_t k = 0; k < n; k++) {
     double v = ls->att[k] ? ls->pc_grid[(size_t)(li[k] - ls->pc_i0) * Q + (size_t)(lj[k] - ls->pc_j0)]
                           : rr[k];
-    if (c0j && ls->att[k]) v *= sqrt(c0 / c0j[k]);
+    if (sc && ls->att[k]) v *= sc[k];
     if (!isfinite(v)) return -1;
     zz[k] = v;
   }
@@ -105,6 +104,11 @@ static int dls_precond_init(dlinsys *ls) {
   ls->pc_spec = setae_fault_fire(SETAE_FAULT_ALLOC) ? NULL : fftw_malloc(P * Qh * sizeof(fftw_complex));
   ls->pc_lam = setae_malloc(P * Qh * sizeof *ls->pc_lam);
   if (!ls->pc_grid || !ls->pc_spec || !ls->pc_lam) return SETAE_ERR_NOMEM;
+  if (pb->c0j) { /* the scaling of the per-pillar c0, once (dls_psolve applies it twice a call) */
+    ls->pc_scale = setae_malloc(pb->n * sizeof *ls->pc_scale);
+    if (!ls->pc_scale) return SETAE_ERR_NOMEM;
+    for (size_t k = 0; k < pb->n; k++) ls->pc_scale[k] = sqrt(pb->c0 / pb->c0j[k]);
+  }
   unsigned rigor = pb->n > 4000 ? FFTW_MEASURE : FFTW_ESTIMATE; /* as the product's plan */
   ls->pc_fwd = fftw_plan_dft_r2c_2d((int)P, (int)Q, ls->pc_grid, ls->pc_spec, rigor);
   ls->pc_inv = fftw_plan_dft_c2r_2d((int)P, (int)Q, ls->pc_spec, ls->pc_grid, rigor);
@@ -130,6 +134,9 @@ static int dls_precond_init(dlinsys *ls) {
   ls->precond = 1;
   return SETAE_OK;
 }
+
+/* PCG's iteration limit for n unknowns (set at creation, restored after a starved solve) */
+static int pcg_maxl(size_t n) { return (int)(n < 100000 ? n + 10 : 100000); }
 
 static int dls_atimes(void *data, N_Vector v, N_Vector z) {
   dlinsys *ls = data;
@@ -172,7 +179,7 @@ int dls_init(dlinsys *ls, dproblem *pb, void *sunctx) {
     if (!ls->vb) goto nomem;
     if (dls_precond_init(ls) != SETAE_OK) goto nomem;
     SUNLinearSolver S = SUNLinSol_PCG((N_Vector)ls->vx, ls->precond ? SUN_PREC_LEFT : SUN_PREC_NONE,
-                                      (int)(n < 100000 ? n + 10 : 100000), (SUNContext)sunctx);
+                                      pcg_maxl(n), (SUNContext)sunctx);
     if (!S) goto nomem;
     ls->pcg = S;
     if ((ls->precond && SUNLinSolSetPreconditioner(S, ls, NULL, dls_psolve) != SUNLS_SUCCESS) ||
@@ -205,6 +212,8 @@ void dls_free(dlinsys *ls) {
   if (ls->pc_grid) fftw_free(ls->pc_grid);
   if (ls->pc_spec) fftw_free(ls->pc_spec);
   free(ls->pc_lam);
+  free(ls->pc_scale);
+  ls->pc_scale = NULL;
   ls->pc_fwd = ls->pc_inv = ls->pc_spec = NULL;
   ls->pc_grid = ls->pc_lam = NULL;
   ls->att = NULL;
@@ -273,7 +282,7 @@ static int pcg_solve(dlinsys *ls, const double *b, double *x, int warm) {
   int starve = setae_fault_fire(SETAE_FAULT_KRYLOV); /* tests: PCG's own failure, one iteration */
   if (starve) SUNLinSol_PCGSetMaxl(S, 1);
   int flag = SUNLinSolSolve(S, NULL, (N_Vector)ls->vx, (N_Vector)ls->vb, ls->pcg_tol * nb);
-  if (starve) SUNLinSol_PCGSetMaxl(S, (int)(n < 100000 ? n + 10 : 100000));
+  if (starve) SUNLinSol_PCGSetMaxl(S, pcg_maxl(n));
   ls->krylov_iters += SUNLinSolNumIters(S);
   if (flag == SUNLS_SUCCESS && ls->refine) {
     /* one step of iterative refinement: r = b - C_SS x0 from a fresh product, C_SS e = r to the
@@ -281,11 +290,7 @@ static int pcg_solve(dlinsys *ls, const double *b, double *x, int warm) {
      * in x is about pcg_tol cond(C_SS) times smaller (a correction that PCG only reduces is
      * still used: it is smaller than the one it replaces) */
     for (size_t j = 0; j < n; j++) ls->work[j] = ls->att[j] ? xx[j] : 0.0;
-    if (setae_toeplitz_apply(ls->pb->plan, ls->work, ls->work2) != SETAE_OK) {
-      snprintf(ls->msg, sizeof ls->msg, "compliance product failed");
-      return SETAE_ERR_SOLVER;
-    }
-    ls->products++;
+    if (dls_product(ls, ls->work, ls->work2) != SETAE_OK) return SETAE_ERR_SOLVER;
     double nr = 0;
     for (size_t j = 0; j < n; j++) {
       ls->xsave[j] = xx[j];
