@@ -102,10 +102,15 @@ static double run_bytes(setae_discrete_method m, setae_discrete_linalg la, doubl
   return 8.0 * (n * per + (force ? 20 : 0));
 }
 
-/* AUTO as run_once resolves it: the reduced engine, under displacement and force control. */
+/* AUTO as run_once resolves it (dreduced_applies): the reduced engine under displacement and force
+ * control where it takes the material, else IDA. */
 static setae_discrete_method method_of(setae_discrete_method m, const setae_scene *scene) {
-  (void)scene;
-  return m == SETAE_DISCRETE_AUTO ? SETAE_DISCRETE_REDUCED : m;
+  if (m != SETAE_DISCRETE_AUTO) return m;
+  const setae_material *mat = setae_scene_material(scene);
+  return dreduced_applies(setae_material_nterms(mat), setae_material_h(mat),
+                          setae_material_theta(mat), NULL, 0)
+             ? SETAE_DISCRETE_REDUCED
+             : SETAE_DISCRETE_IDA;
 }
 static setae_discrete_linalg linalg_of(setae_discrete_linalg l, double est) {
   if (l != SETAE_DISCRETE_LINALG_AUTO) return l;
@@ -484,7 +489,7 @@ static int run_once(setae_discrete *d, const double *t_out, size_t n_out) {
   char note[200] = "";
   if (m == SETAE_DISCRETE_AUTO) {
     char why[160];
-    if (dreduced_applies(&d->pb, why, sizeof why)) {
+    if (dreduced_applies(d->pb.m, d->pb.h, d->pb.theta, why, sizeof why)) {
       m = SETAE_DISCRETE_REDUCED;
     } else {
       m = SETAE_DISCRETE_IDA;

@@ -14,8 +14,10 @@
 int dsolve_ida(setae_discrete *d, const double *t_out, size_t n_out);
 int dsolve_recurrence(setae_discrete *d, const double *t_out, size_t n_out);
 int dsolve_reduced(setae_discrete *d, const double *t_out, size_t n_out);
-/* 1 when the reduced engine takes the problem (at most 64 Prony terms, every h_i and theta_i
- * positive); else 0 with the one-line reason in why. */
-int dreduced_applies(const dproblem *pb, char *why, size_t n);
+/* 1 when the reduced engine takes a material of m Prony terms h_i, theta_i (at most 64, every
+ * h_i and theta_i positive); else 0 with the one-line reason in why (n bytes; why may be NULL).
+ * AUTO's one rule: run_once asks it of the problem's (merged) terms, the estimate of the
+ * scene's. */
+int dreduced_applies(size_t m, const double *h, const double *theta, char *why, size_t n);
 
 #endif

@@ -209,15 +209,16 @@ static void forces(rrun *R, double t, const double *y, double *P) {
   }
 }
 
-int dreduced_applies(const dproblem *pb, char *why, size_t n) {
-  if (pb->m > 64) {
-    snprintf(why, n, "the reduced engine takes at most 64 Prony terms, not %zu", pb->m);
+int dreduced_applies(size_t m, const double *h, const double *theta, char *why, size_t n) {
+  if (m > 64) {
+    if (why) snprintf(why, n, "the reduced engine takes at most 64 Prony terms, not %zu", m);
     return 0;
   }
-  for (size_t i = 0; i < pb->m; i++)
-    if (!(pb->h[i] > 0) || !(pb->theta[i] > 0)) {
-      snprintf(why, n, "the reduced engine needs positive Prony terms (h_%zu = %g, theta_%zu = %g)",
-               i, pb->h[i], i, pb->theta[i]);
+  for (size_t i = 0; i < m; i++)
+    if (!(h[i] > 0) || !(theta[i] > 0)) {
+      if (why)
+        snprintf(why, n, "the reduced engine needs positive Prony terms (h_%zu = %g, theta_%zu = %g)",
+                 i, h[i], i, theta[i]);
       return 0;
     }
   return 1;
@@ -230,13 +231,7 @@ static int modes(rrun *R) {
   const dproblem *pb = R->pb;
   size_t m = R->m;
   if (!m) return SETAE_OK;
-  for (size_t i = 0; i < m; i++)
-    if (!(pb->h[i] > 0) || !(pb->theta[i] > 0)) {
-      snprintf(R->d->msg, sizeof R->d->msg,
-               "the reduced engine needs positive Prony terms (h_%zu = %g; use --method ida)", i,
-               pb->h[i]);
-      return SETAE_ERR_UNSUPPORTED;
-    }
+  /* positive terms: checked by setup() (dreduced_applies) */
   gsl_matrix *S = gsl_matrix_alloc(m, m), *Q = gsl_matrix_alloc(m, m);
   gsl_vector *ev = gsl_vector_alloc(m);
   gsl_eigen_symmv_workspace *w = gsl_eigen_symmv_alloc(m);
@@ -1185,9 +1180,9 @@ static int setup(rrun *R, setae_discrete *d, const double *t_out, size_t n_out) 
   size_t n = pb->n, m = pb->m;
   R->n = n;
   R->m = m;
-  if (m > 64) {
-    snprintf(d->msg, sizeof d->msg,
-             "the reduced engine takes at most 64 Prony terms, not %zu (use --method ida)", m);
+  char why[160];
+  if (!dreduced_applies(m, pb->h, pb->theta, why, sizeof why)) {
+    snprintf(d->msg, sizeof d->msg, "%s (use --method ida)", why);
     return SETAE_ERR_UNSUPPORTED;
   }
   R->schap = pb->law == SETAE_ADHESION_SCHAPERY;
