@@ -95,4 +95,30 @@ static inline void cli_axis_label(char *buf, size_t n, const char *name, const c
   else snprintf(buf, n, "%s", name);
 }
 
+/* ---- common.c: option values ------------------------------------------------------------ */
+
+/* Status of ARG as exactly one number in the scene files' grammar (setae_parse_number), with no
+ * blanks around it: SETAE_NUMBER_OK, _MALFORMED, _NONFINITE, or 3 for surrounding blanks. */
+int cli_number(const char *arg, double *out);
+/* " (why)" for a cli_number status that is not SETAE_NUMBER_OK */
+const char *cli_number_why(int st);
+/* --rtol: one number in [1e-14, 1e-2]. On error prints one line naming cmd and returns 1. */
+int cli_parse_rtol(const char *cmd, const char *arg, double *out);
+/* OPT "T1,T2,...": finite times >= 0 in non-decreasing order. Returns the count and the list in
+ * *out (the caller's), or 0 after printing one line naming cmd. */
+size_t cli_parse_times(const char *cmd, const char *opt, const char *arg, double **out);
+/* OPT: one of the n names; returns its index, or -1 after one line naming cmd (want: the
+ * names as the message lists them). */
+int cli_parse_choice(const char *cmd, const char *opt, const char *arg, const char *const names[],
+                     int n, const char *want);
+/* Refuses bad output paths before a long run: a transaction that protects SCENE, reserves the
+ * n paths (NULL ones skipped) and is then abandoned (the real one after the run checks again).
+ * SETAE_OK, or the status with the message in err. */
+int cli_preflight(const char *scene, const char *const paths[], size_t n, char *err,
+                  size_t errlen);
+
+/* ---- the commands (ARGV after the command's name; each returns the exit status) ---------- */
+int cli_run(int argc, char **argv);     /* run.c */
+int cli_compare(int argc, char **argv); /* compare.c */
+
 #endif

@@ -42,19 +42,6 @@ static int write_wisdom(FILE *f, const void *ctx, char *err, size_t errlen) {
   return SETAE_OK;
 }
 
-/* Refuses bad output paths before a long run (as the homogenized run's preflight does). */
-static int preflight(const char *scene, const char *const paths[], size_t n, char *err,
-                     size_t errlen) {
-  setae_output *o = NULL;
-  const char *tmp;
-  int st = setae_output_begin(&o);
-  if (!st) st = setae_output_protect(o, scene, err, errlen);
-  for (size_t k = 0; k < n && !st; k++)
-    if (paths[k]) st = setae_output_reserve(o, paths[k], &tmp, err, errlen);
-  setae_output_abort(&o);
-  return st;
-}
-
 /* The map: the snapshots [first, first + npanels) of n_per pillar rows each, in the CSV `data`
  * (its header is data line 0), drawn as discs of the pillar radius b coloured by P on the
  * symmetric range [-Pmax, Pmax] (compressive red, tensile blue, 0 light grey). */
@@ -339,7 +326,7 @@ int cli_run_discrete(const setae_scene *scene, const cli_discrete_opts *opt) {
   if (!csv_path || (opt->pillars_out && !png) || (opt->avalanches_out && !av_png)) {
     fprintf(stderr, "setae: %s: out of memory\n", fb);
     code = EXIT_SOLVER;
-  } else if ((st = preflight(file, paths, 6, err, sizeof err)) != SETAE_OK) {
+  } else if ((st = cli_preflight(file, paths, 6, err, sizeof err)) != SETAE_OK) {
     if (st == SETAE_ERR_NOMEM)
       fprintf(stderr, "setae: %s: out of memory\n", fb);
     else
