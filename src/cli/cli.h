@@ -121,4 +121,55 @@ int cli_preflight(const char *scene, const char *const paths[], size_t n, char *
 int cli_run(int argc, char **argv);     /* run.c */
 int cli_compare(int argc, char **argv); /* compare.c */
 
+/* ---- common.c: the option scanner (GNU conventions, issue 21) ----------------------------
+ * cli_opt: does argv[*i] name the option LONG (e.g. "--out") or its short alias SHORT (e.g.
+ * "-o", NULL: none)? "--out=V" and "-oV" give V; "--out V" and "-o V" take the next argument
+ * (advancing *i), or give NULL when there is none. 1 when it matched (*val set), else 0.
+ * cli_flag: the same for an option without a value ("--force"); "--force=V" is refused with
+ * one line naming cmd (then *bad = 1). */
+int cli_opt(int argc, char **argv, int *i, const char *lng, const char *shrt, const char **val);
+int cli_flag(const char *cmd, const char *arg, const char *lng, int *bad);
+/* "-h" or "--help" */
+int cli_is_help(const char *arg);
+/* the name "-": standard output */
+int cli_is_stdout(const char *path);
+
+/* ---- common.c: '-' as a transaction's target (standard output) --------------------------
+ * The target goes to a file in a private temporary directory (mkdtemp in $TMPDIR or /tmp, made
+ * part of o with setae_output_created_dir), so its writer is the one a file gets; just before the
+ * commit cli_stdout_take reads it into memory and drops it from o, and cli_stdout_put writes
+ * it to stdout after the commit succeeded: a failed run writes nothing to stdout. */
+typedef struct {
+  char *dir, *path; /* the directory and the target's name in it ("DIR/stdout") */
+  char *buf;        /* the contents, after cli_stdout_take */
+  size_t len;
+} cli_stdout;
+int cli_stdout_begin(cli_stdout *s, setae_output *o, char *err, size_t errlen);
+int cli_stdout_take(cli_stdout *s, setae_output *o, char *err, size_t errlen);
+/* writes the contents taken to stdout (0, or 1 on a write error) */
+int cli_stdout_put(cli_stdout *s);
+void cli_stdout_end(cli_stdout *s);
+
+/* ---- common.c: a summary as 'key = value' lines or one JSON object (--format json) -------
+ * One call per key in the printed order, so that the two formats can never disagree: text
+ * prints "key = value" (a number with FMT, e.g. "%.10g", nan as "nan"; text escaped) on f;
+ * JSON collects the keys (setae_json: numbers that read back as the same double, nan as null)
+ * and cli_kv_end prints the object on one line. cli_kv_end returns 0, or EXIT_SOLVER after
+ * "CMD: out of memory" on stderr. */
+typedef struct {
+  FILE *f;
+  setae_json *j; /* NULL: text */
+  setae_summary_visitor v;
+  int nomem;
+} cli_kv;
+void cli_kv_begin(cli_kv *k, FILE *f, int json);
+void cli_kv_num(cli_kv *k, const char *key, const char *fmt, double v);
+void cli_kv_int(cli_kv *k, const char *key, long v);
+void cli_kv_text(cli_kv *k, const char *key, const char *v);
+void cli_kv_textf(cli_kv *k, const char *key, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+int cli_kv_end(cli_kv *k, const char *cmd);
+/* --format text|json (OPT's value ARG): 0 text, 1 json, -1 after one line naming cmd */
+int cli_parse_format(const char *cmd, const char *arg);
+
 #endif

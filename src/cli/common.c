@@ -5,6 +5,7 @@
 #include <fcntl.h>
 #include <math.h>
 #include <signal.h>
+#include <stdarg.h>
 #include <spawn.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -195,3 +196,184 @@ int cli_preflight(const char *scene, const char *const paths[], size_t n, char *
   return st;
 }
 
+
+/* ---- the option scanner ----------------------------------------------------------------- */
+
+int cli_opt(int argc, char **argv, int *i, const char *lng, const char *shrt, const char **val) {
+  const char *a = argv[*i];
+  size_t n = strlen(lng);
+  if (!strncmp(a, lng, n) && (a[n] == '\0' || a[n] == '=')) {
+    if (a[n] == '=') {
+      *val = a + n + 1;
+    } else {
+      *val = *i + 1 < argc ? argv[*i + 1] : NULL;
+      if (*val) (*i)++;
+    }
+    return 1;
+  }
+  size_t m = shrt ? strlen(shrt) : 0;
+  if (m && !strncmp(a, shrt, m)) {
+    if (a[m]) {
+      *val = a + m;
+    } else {
+      *val = *i + 1 < argc ? argv[*i + 1] : NULL;
+      if (*val) (*i)++;
+    }
+    return 1;
+  }
+  return 0;
+}
+
+int cli_flag(const char *cmd, const char *arg, const char *lng, int *bad) {
+  size_t n = strlen(lng);
+  if (strncmp(arg, lng, n)) return 0;
+  if (arg[n] == '\0') return 1;
+  if (arg[n] != '=') return 0;
+  char b[1024];
+  fprintf(stderr, "%s: %s takes no value, got '%s'\n", cmd, lng, ESC(b, arg));
+  *bad = 1;
+  return 1;
+}
+
+int cli_is_help(const char *arg) { return !strcmp(arg, "-h") || !strcmp(arg, "--help"); }
+
+int cli_is_stdout(const char *path) { return path && !strcmp(path, "-"); }
+
+int cli_parse_format(const char *cmd, const char *arg) {
+  static const char *const formats[] = {"text", "json"};
+  return cli_parse_choice(cmd, "--format", arg, formats, 2, "'text' or 'json'");
+}
+
+/* ---- '-': standard output through a transaction ------------------------------------------ */
+
+int cli_stdout_begin(cli_stdout *s, setae_output *o, char *err, size_t errlen) {
+  *s = (cli_stdout){0};
+  const char *tmp = getenv("TMPDIR");
+  if (!tmp || !*tmp) tmp = "/tmp";
+  s->dir = cli_concat3(tmp, "/setae-stdout-", "XXXXXX");
+  if (!s->dir) return SETAE_ERR_NOMEM;
+  if (!mkdtemp(s->dir)) {
+    snprintf(err, errlen, "standard output: cannot create a temporary directory in %.400s: %s",
+             tmp, strerror(errno));
+    free(s->dir);
+    s->dir = NULL;
+    return SETAE_ERR_IO;
+  }
+  s->path = cli_concat3(s->dir, "/stdout", "");
+  if (!s->path || setae_output_created_dir(o, s->dir) != SETAE_OK) {
+    rmdir(s->dir);
+    return SETAE_ERR_NOMEM;
+  }
+  return SETAE_OK;
+}
+
+int cli_stdout_take(cli_stdout *s, setae_output *o, char *err, size_t errlen) {
+  const char *tmp = setae_output_temp_path(o, s->path);
+  FILE *f = tmp ? fopen(tmp, "rb") : NULL;
+  if (!f) {
+    snprintf(err, errlen, "standard output: cannot read back its temporary file");
+    return SETAE_ERR_IO;
+  }
+  size_t cap = 1 << 16, len = 0;
+  char *buf = malloc(cap);
+  int st = buf ? SETAE_OK : SETAE_ERR_NOMEM;
+  while (!st) {
+    if (len == cap) {
+      char *nb = cap < ((size_t)-1) / 2 ? realloc(buf, 2 * cap) : NULL;
+      if (!nb) {
+        st = SETAE_ERR_NOMEM;
+        break;
+      }
+      buf = nb;
+      cap *= 2;
+    }
+    size_t got = fread(buf + len, 1, cap - len, f);
+    len += got;
+    if (got == 0) {
+      if (ferror(f)) {
+        snprintf(err, errlen, "standard output: cannot read back its temporary file");
+        st = SETAE_ERR_IO;
+      }
+      break;
+    }
+  }
+  fclose(f);
+  if (st) {
+    free(buf);
+    return st;
+  }
+  s->buf = buf;
+  s->len = len;
+  setae_output_discard(o, s->path);
+  rmdir(s->dir);
+  return SETAE_OK;
+}
+
+int cli_stdout_put(cli_stdout *s) {
+  return s->len && fwrite(s->buf, 1, s->len, stdout) != s->len;
+}
+
+void cli_stdout_end(cli_stdout *s) {
+  if (s->dir) rmdir(s->dir); /* empty by now (abort or take removed its file) */
+  free(s->dir);
+  free(s->path);
+  free(s->buf);
+  *s = (cli_stdout){0};
+}
+
+/* ---- key = value or JSON ------------------------------------------------------------------ */
+
+void cli_kv_begin(cli_kv *k, FILE *f, int json) {
+  *k = (cli_kv){f, NULL, {0}, 0};
+  if (json) {
+    if (setae_json_create(&k->j) != SETAE_OK) k->nomem = 1;
+    else k->v = setae_json_visitor(k->j);
+  }
+}
+
+void cli_kv_num(cli_kv *k, const char *key, const char *fmt, double v) {
+  if (k->j) {
+    k->v.number(k->v.ctx, key, v);
+  } else if (!k->nomem) {
+    fprintf(k->f, "%s = ", key);
+    if (isnan(v)) fputs("nan", k->f);
+    else fprintf(k->f, fmt, v);
+    fputc('\n', k->f);
+  }
+}
+
+void cli_kv_int(cli_kv *k, const char *key, long v) {
+  if (k->j) k->v.integer(k->v.ctx, key, v);
+  else if (!k->nomem) fprintf(k->f, "%s = %ld\n", key, v);
+}
+
+void cli_kv_text(cli_kv *k, const char *key, const char *v) {
+  char b[2048];
+  if (k->j) k->v.text(k->v.ctx, key, v);
+  else if (!k->nomem) fprintf(k->f, "%s = %s\n", key, ESC(b, v));
+}
+
+void cli_kv_textf(cli_kv *k, const char *key, const char *fmt, ...) {
+  char b[2048];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(b, sizeof b, fmt, ap);
+  va_end(ap);
+  cli_kv_text(k, key, b);
+}
+
+int cli_kv_end(cli_kv *k, const char *cmd) {
+  int code = 0;
+  if (k->j || k->nomem) {
+    char *txt = NULL;
+    if (k->nomem || setae_json_print(k->j, &txt) != SETAE_OK) {
+      fprintf(stderr, "%s: out of memory\n", cmd);
+      code = EXIT_SOLVER;
+    } else {
+      fprintf(k->f, "%s\n", txt);
+    }
+    free(txt);
+  }
+  setae_json_free(&k->j);
+  return code;
+}

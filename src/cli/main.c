@@ -49,10 +49,53 @@ static const char *usage_main =
     "  formulas SCENE [--format text|json]\n"
     "                                    the paper's closed forms, the converged answer, a verdict\n"
     "\n"
+    "  help COMMAND                      the help of COMMAND (as 'setae COMMAND --help')\n"
+    "\n"
     "options:\n"
     "  -h, --help      this help; 'setae run --help' for the run command, 'setae material\n"
     "                  --help' for the material fit\n"
-    "  --version       print the version\n";
+    "  --version       print the version\n"
+    "\n"
+    "Every command takes --opt=VALUE as well as --opt VALUE, and -o FILE for its main output\n"
+    "(--out; --out-dir for compare). '-o -' writes that output to standard output where it is\n"
+    "one file (run, material fit, fit with one scene); the summary then goes to standard error.\n"
+    "'--format json' prints a summary as one JSON object on one line: the keys of the text in\n"
+    "the same order, numbers that read back as the same double, nan as null.\n";
+
+typedef int (*command_fn)(int argc, char **argv);
+static const struct {
+  const char *name;
+  command_fn fn;
+} commands[] = {{"run", cli_run},         {"compare", cli_compare}, {"material", cli_material},
+                {"fit", cli_fit},         {"sweep", cli_sweep},     {"formulas", cli_formulas}};
+#define NCOMMANDS (sizeof commands / sizeof commands[0])
+
+/* 'setae help [COMMAND]': the command's --help text on stdout, exit 0; an unknown command is
+ * one line and exit status 2. */
+static int help(int argc, char **argv) {
+  char b[1024];
+  if (argc < 1) {
+    fputs(usage_main, stdout);
+    return 0;
+  }
+  if (argc > 1) {
+    fprintf(stderr, "setae help: one command only, got '%s' too\n", ESC(b, argv[1]));
+    return EXIT_INPUT;
+  }
+  if (!strcmp(argv[0], "help")) {
+    fputs(usage_main, stdout);
+    return 0;
+  }
+  for (size_t k = 0; k < NCOMMANDS; k++)
+    if (!strcmp(argv[0], commands[k].name)) {
+      char opt[] = "--help";
+      char *av[] = {opt, NULL};
+      return commands[k].fn(1, av);
+    }
+  fprintf(stderr, "setae help: unknown command '%s' (the commands: run, compare, material, fit, "
+                  "sweep, formulas)\n", ESC(b, argv[0]));
+  return EXIT_INPUT;
+}
 
 
 int main(int argc, char **argv) {
@@ -69,20 +112,11 @@ int main(int argc, char **argv) {
     printf("setae %s\n", setae_version());
     return 0;
   }
-  int code;
-  if (!strcmp(argv[1], "run")) {
-    code = cli_run(argc - 2, argv + 2);
-  } else if (!strcmp(argv[1], "compare")) {
-    code = cli_compare(argc - 2, argv + 2);
-  } else if (!strcmp(argv[1], "material")) {
-    code = cli_material(argc - 2, argv + 2);
-  } else if (!strcmp(argv[1], "fit")) {
-    code = cli_fit(argc - 2, argv + 2);
-  } else if (!strcmp(argv[1], "sweep")) {
-    code = cli_sweep(argc - 2, argv + 2);
-  } else if (!strcmp(argv[1], "formulas")) {
-    code = cli_formulas(argc - 2, argv + 2);
-  } else {
+  int code = -1;
+  if (!strcmp(argv[1], "help")) code = help(argc - 2, argv + 2);
+  for (size_t k = 0; k < NCOMMANDS && code < 0; k++)
+    if (!strcmp(argv[1], commands[k].name)) code = commands[k].fn(argc - 2, argv + 2);
+  if (code < 0) {
     fprintf(stderr, "setae: unknown command '%s' (see 'setae --help')\n", ESC(b, argv[1]));
     return EXIT_INPUT;
   }

@@ -26,7 +26,7 @@
 extern char **environ;
 
 static const char *usage_run =
-    "usage: setae run FILE [--out CSV] [--rtol X]\n"
+    "usage: setae run FILE [-o|--out CSV] [--rtol X]\n"
     "                 [--pressure-at T1,T2,... --pressure-out CSV [--pressure-points N]]\n"
     "                 [--method ida|recurrence|reduced|auto] [--linalg dense|fft|auto]\n"
     "                 [--pillars-at T1,T2,... --pillars-out CSV] [--format text|json]\n"
@@ -39,7 +39,9 @@ static const char *usage_run =
     "the columns t,delta,a,Q,phase, or for a discrete pillar array ([foundation] type =\n"
     "discrete) t,delta,a,Q,n_attached.\n"
     "\n"
-    "  --out CSV   where to write the time history\n"
+    "  -o, --out CSV  where to write the time history; '-' is standard output (homogenized\n"
+    "              scenes; the summary then goes to standard error, and nothing is written\n"
+    "              to standard output unless the run and every output succeed)\n"
     "  --rtol X    relative tolerance of the integrator (overrides [solver] rtol), one number\n"
     "              in [1e-14, 1e-2] written as in scene files (no hex, no blanks)\n"
     "  --format F  text (default): 'key = value' lines; json: the same keys in the same order\n"
@@ -82,6 +84,7 @@ static const char *usage_run_discrete =
     "                            gnuplot is installed, the size distribution on log-log axes\n"
     "                            goes beside it (CSV with .png for .csv)\n"
     "\n"
+    "Every option that takes a value takes it as --opt=VALUE too.\n"
     "Output files are written to temporary files beside them and renamed into place only when\n"
     "all of them are complete. An existing output that is not a regular file (a symbolic link,\n"
     "FIFO, device or directory), or that is the scene file itself, is refused.\n"
@@ -170,14 +173,15 @@ static int parse_run_args(int argc, char **argv, run_args *a) {
   char b[1024];
   *a = (run_args){.rtol = NAN, .steps_per_scale = NAN, .pressure_points = 101};
   for (int i = 0; i < argc; i++) {
-    const char *o = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
+    const char *o = argv[i], *val = NULL;
     int bad = 0, k;
-    if (!strcmp(o, "-h") || !strcmp(o, "--help")) {
+#define OPT(name) cli_opt(argc, argv, &i, (o = name), NULL, &val)
+    if (cli_is_help(o)) {
       fputs(usage_run, stdout);
       fputs(usage_run_discrete, stdout);
       return 1;
-    } else if (!strcmp(o, "--out") || !strcmp(o, "--pressure-out") ||
-               !strcmp(o, "--pillars-out")) {
+    } else if (cli_opt(argc, argv, &i, (o = "--out"), "-o", &val) || OPT("--pressure-out") ||
+               OPT("--pillars-out")) {
       if (!val) {
         fprintf(stderr, "setae run: %s needs a file name\n", o);
         bad = 1;
@@ -190,49 +194,41 @@ static int parse_run_args(int argc, char **argv, run_args *a) {
         a->pillars_out = val;
         if (!a->discrete_only) a->discrete_only = o;
       }
-      i++;
-    } else if (!strcmp(o, "--rtol")) {
+    } else if (OPT("--rtol")) {
       bad = cli_parse_rtol("setae run", val, &a->rtol);
-      i++;
-    } else if (!strcmp(o, "--pressure-at")) {
+    } else if (OPT("--pressure-at")) {
       free(a->pressure_t);
       bad = !(a->npressure_t = cli_parse_times("setae run", o, val, &a->pressure_t));
       if (!a->homogenized_only) a->homogenized_only = o;
-      i++;
-    } else if (!strcmp(o, "--pressure-points")) {
+    } else if (OPT("--pressure-points")) {
       bad = !(a->pressure_points = parse_points(val));
       if (!a->homogenized_only) a->homogenized_only = o;
-      i++;
-    } else if (!strcmp(o, "--pillars-at")) {
+    } else if (OPT("--pillars-at")) {
       free(a->pillar_t);
       bad = !(a->npillar_t = cli_parse_times("setae run", o, val, &a->pillar_t));
       if (!a->discrete_only) a->discrete_only = o;
-      i++;
-    } else if (!strcmp(o, "--summary-only")) {
+    } else if (cli_flag("setae run", argv[i], (o = "--summary-only"), &bad)) {
       a->summary_only = 1;
       if (!a->homogenized_only) a->homogenized_only = o;
-    } else if (!strcmp(o, "--method")) {
+    } else if (OPT("--method")) {
       k = cli_parse_choice("setae run", o, val, methods, 4, "'ida', 'recurrence', 'reduced' or 'auto'");
       if (!(bad = k < 0)) a->method = method_ids[k];
       if (!a->discrete_only) a->discrete_only = o;
-      i++;
-    } else if (!strcmp(o, "--avalanches-out")) {
+    } else if (OPT("--avalanches-out")) {
       if (!val) {
         fprintf(stderr, "setae run: --avalanches-out needs a file name\n");
         bad = 1;
       }
       a->avalanches_out = val;
       if (!a->discrete_only) a->discrete_only = o;
-      i++;
-    } else if (!strcmp(o, "--fft-wisdom")) {
+    } else if (OPT("--fft-wisdom")) {
       if (!val) {
         fprintf(stderr, "setae run: --fft-wisdom needs a file name\n");
         bad = 1;
       }
       a->fft_wisdom = val;
       if (!a->discrete_only) a->discrete_only = o;
-      i++;
-    } else if (!strcmp(o, "--fft-threads")) {
+    } else if (OPT("--fft-threads")) {
       double v = 0;
       int ns = val ? cli_number(val, &v) : SETAE_NUMBER_OK;
       if (!val || ns != SETAE_NUMBER_OK || !(v >= 1 && v <= 64) || v != floor(v)) {
@@ -243,22 +239,17 @@ static int parse_run_args(int argc, char **argv, run_args *a) {
         a->fft_threads = (int)v;
       }
       if (!a->discrete_only) a->discrete_only = o;
-      i++;
-    } else if (!strcmp(o, "--steps-per-scale")) {
+    } else if (OPT("--steps-per-scale")) {
       bad = parse_steps_per_scale(val, &a->steps_per_scale);
       if (!a->discrete_only) a->discrete_only = o;
-      i++;
-    } else if (!strcmp(o, "--format")) {
-      static const char *const formats[] = {"text", "json"};
-      k = cli_parse_choice("setae run", o, val, formats, 2, "'text' or 'json'");
+    } else if (OPT("--format")) {
+      k = cli_parse_format("setae run", val);
       if (!(bad = k < 0)) a->json = k == 1;
-      i++;
-    } else if (!strcmp(o, "--linalg")) {
+    } else if (OPT("--linalg")) {
       k = cli_parse_choice("setae run", o, val, linalgs, 3, "'dense', 'fft' or 'auto'");
       if (!(bad = k < 0)) a->linalg = linalg_ids[k];
       if (!a->discrete_only) a->discrete_only = o;
-      i++;
-    } else if (o[0] == '-') {
+    } else if ((o = argv[i])[0] == '-' && o[1]) {
       fprintf(stderr, "setae run: unknown option '%s' (see 'setae run --help')\n", ESC(b, o));
       bad = 1;
     } else if (!a->file) {
@@ -267,6 +258,7 @@ static int parse_run_args(int argc, char **argv, run_args *a) {
       fprintf(stderr, "setae run: one scene file only, got '%s' too\n", ESC(b, o));
       bad = 1;
     }
+#undef OPT
     if (bad) return EXIT_INPUT;
   }
   if (!a->file) {
@@ -333,11 +325,17 @@ static int run_homogenized(const setae_scene *scene, const run_args *a) {
   int code = 0, st;
   char fb[1024], ob[1024];
   char *json = NULL; /* --format json: the summary, made before anything is written */
+  /* '-o -': the time history on stdout (buffered: written only when every output is), and the
+   * summary on stderr so the two never mix */
+  int to_stdout = cli_is_stdout(csv_path);
+  cli_stdout so = {0};
+  FILE *sum = to_stdout ? stderr : stdout;
   ESC(fb, file);
   if (!csv_path && !a->summary_only) {
     fprintf(stderr, "setae: %s: out of memory\n", fb);
     code = EXIT_SOLVER;
-  } else if ((st = cli_preflight(file, (const char *const[]){csv_path, pout}, 2, err, sizeof err)) != SETAE_OK) {
+  } else if ((st = cli_preflight(file, (const char *const[]){to_stdout ? NULL : csv_path, pout},
+                                 2, err, sizeof err)) != SETAE_OK) {
     if (st == SETAE_ERR_NOMEM)
       fprintf(stderr, "setae: %s: out of memory\n", fb);
     else
@@ -356,24 +354,34 @@ static int run_homogenized(const setae_scene *scene, const run_args *a) {
     code = cli_run_exit_code(st);
   } else if ((st = setae_output_begin(&o)) || (st = setae_output_set_units(o, scene)) ||
              (st = setae_output_protect(o, file, err, sizeof err)) ||
-             (csv_path && (st = setae_output_add_csv(o, csv_path, sv, err, sizeof err))) ||
+             (to_stdout && (st = cli_stdout_begin(&so, o, err, sizeof err))) ||
+             (csv_path && (st = setae_output_add_csv(o, to_stdout ? so.path : csv_path, sv, err,
+                                                     sizeof err))) ||
              (pout && (st = setae_output_add_pressure_csv(o, pout, sv, err, sizeof err))) ||
              (a->json && (st = homogenized_json(scene, sv, file, csv_path, pout, &json))) ||
+             (to_stdout && (st = cli_stdout_take(&so, o, err, sizeof err))) ||
              (st = setae_output_commit(o, err, sizeof err))) {
     if (st == SETAE_ERR_NOMEM)
       fprintf(stderr, "setae: %s: out of memory\n", fb);
     else
       cli_report("setae", err);
     code = st == SETAE_ERR_NOMEM ? EXIT_SOLVER : EXIT_INPUT;
-  } else if (json) {
-    printf("%s\n", json);
   } else {
-    fprintf(stdout, "scene = %s\n", fb);
-    if (csv_path) fprintf(stdout, "csv = %s\n", ESC(ob, csv_path));
-    if (pout) fprintf(stdout, "pressure_csv = %s\n", ESC(ob, pout));
-    setae_print_summary(stdout, scene, sv);
+    if (to_stdout && cli_stdout_put(&so)) {
+      fprintf(stderr, "setae: %s: cannot write the time history to standard output: %s\n", fb,
+              strerror(errno));
+      code = EXIT_INPUT;
+    } else if (json) {
+      fprintf(sum, "%s\n", json);
+    } else {
+      fprintf(sum, "scene = %s\n", fb);
+      if (csv_path) fprintf(sum, "csv = %s\n", ESC(ob, csv_path));
+      if (pout) fprintf(sum, "pressure_csv = %s\n", ESC(ob, pout));
+      setae_print_summary(sum, scene, sv);
+    }
   }
   setae_output_abort(&o);
+  cli_stdout_end(&so);
   free(json);
   free(csv);
   setae_solver_free(&sv);
@@ -404,6 +412,10 @@ int cli_run(int argc, char **argv) {
   } else if (!discrete && a.discrete_only) {
     fprintf(stderr, "setae run: %s applies to discrete scenes only ([foundation] type = "
                     "discrete), and %s is not one\n", a.discrete_only, ESC(fb, a.file));
+    code = EXIT_INPUT;
+  } else if (discrete && cli_is_stdout(a.out)) {
+    fprintf(stderr, "setae run: --out -: standard output is for homogenized scenes only, and %s "
+                    "is a discrete scene: name a file\n", ESC(fb, a.file));
     code = EXIT_INPUT;
   } else {
     if (!isnan(a.rtol)) setae_scene_set_rtol(scene, a.rtol);
