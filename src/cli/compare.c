@@ -15,6 +15,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cjson/cJSON.h>
+
 #include "cli.h"
 #include "setae/discrete.h"
 #include "setae/error.h"
@@ -26,7 +28,7 @@
 extern char **environ;
 
 static const char *usage_compare =
-    "usage: setae compare SCENE MATERIAL... [--out-dir DIR] [--rtol X]\n"
+    "usage: setae compare SCENE MATERIAL... [-o|--out-dir DIR] [--rtol X] [--format text|json]\n"
     "\n"
     "Runs the scene file SCENE once for each MATERIAL file (a file with a [material] section, or\n"
     "a scene file whose material is taken). Writes DIR/<material>.csv (t,delta,a,Q,phase) for\n"
@@ -36,7 +38,118 @@ static const char *usage_compare =
     "without regard to case) get <name>-2.csv, <name>-3.csv, ... in the order given, and the\n"
     "table shows those names. DIR defaults to compare_<scene name>. Progress goes to stderr.\n"
     "All files are written together at the end, or none (see 'setae run --help'); the exit\n"
-    "status is that of 'setae run'.\n";
+    "status is that of 'setae run'.\n"
+    "The table's first row is the scene's own material (named by the scene file's base name,\n"
+    "source 'scene'; the others have source 'material'), and the table is also written as\n"
+    "DIR/compare.csv (material,source,rho,t_inc,Q_pulloff,t_pulloff,t_end,kind,steps; with\n"
+    "the scene's [units] in the headers, t_inc[s], Q_pulloff[N], ...; numbers that read back\n"
+    "as the same double, nan where a value does not apply).\n"
+    "\n"
+    "  -o, --out-dir DIR  the directory of the outputs\n"
+    "  --rtol X           the integrator's relative tolerance (overrides [solver] rtol)\n"
+    "  --format F         text (default) or json: the same keys as one JSON object on one line,\n"
+    "                     the table as \"rows\", one object per row with the table's columns\n";
+
+/* one row of the table (row 0: the scene's own material) */
+typedef struct {
+  const char *name, *source;
+  double rho;
+  const setae_summary *S;
+} table_row;
+
+static const char *row_kind(const setae_summary *S) {
+  return isnan(S->Q_pulloff) ? "nan" : (S->pulloff_at_kink ? "kink" : "smooth");
+}
+
+/* a CSV field: the escaped name, in double quotes (\" doubled) when it holds ',' or '\"' */
+static int csv_field(FILE *f, const char *text) {
+  char b[1024];
+  ESC(b, text);
+  if (!strpbrk(b, ",\"")) return fputs(b, f) == EOF;
+  int bad = fputc('"', f) == EOF;
+  for (const char *p = b; *p && !bad; p++) bad = (*p == '"' && fputc('"', f) == EOF) || fputc(*p, f) == EOF;
+  return bad || fputc('"', f) == EOF;
+}
+
+static int csv_num(FILE *f, double v) {
+  return (isnan(v) ? fputs(",nan", f) : fprintf(f, ",%.17g", v)) < 0;
+}
+
+typedef struct {
+  const table_row *rows;
+  int n;
+  const char *u[3];
+} table_csv;
+
+/* DIR/compare.csv: the table with the units in its header */
+static int write_table(FILE *f, const void *ctx, char *err, size_t errlen) {
+  const table_csv *t = ctx;
+  static const char *const names[] = {"material", "source", "rho", "t_inc", "Q_pulloff",
+                                      "t_pulloff", "t_end", "kind", "steps"};
+  static const char codes[] = {0, 0, 0, 'T', 'F', 'T', 'T', 0, 0};
+  int bad = 0;
+  for (int i = 0; i < 9 && !bad; i++) {
+    bad = fprintf(f, "%s%s", i ? "," : "", names[i]) < 0;
+    const char *u = codes[i] == 'T' ? t->u[2] : codes[i] == 'F' ? t->u[1] : NULL;
+    if (!bad && u) bad = fprintf(f, "[%s]", u) < 0;
+  }
+  bad |= fputc('\n', f) == EOF;
+  for (int k = 0; k < t->n && !bad; k++) {
+    const table_row *r = &t->rows[k];
+    bad |= csv_field(f, r->name);
+    bad |= fprintf(f, ",%s", r->source) < 0;
+    bad |= csv_num(f, r->rho);
+    bad |= csv_num(f, r->S->t_inc);
+    bad |= csv_num(f, r->S->Q_pulloff);
+    bad |= csv_num(f, r->S->t_pulloff);
+    bad |= csv_num(f, r->S->t_end);
+    bad |= fprintf(f, ",%s,%ld\n", row_kind(r->S), r->S->steps) < 0;
+  }
+  if (bad) snprintf(err, errlen, "write error");
+  return bad ? SETAE_ERR_IO : SETAE_OK;
+}
+
+/* --format json: the text's keys in its order: scene, out_dir, table, rows (one object per
+ * table row, the table's columns), figure. Returns 0 or EXIT_SOLVER (out of memory). */
+static int print_json(const char *scene, const char *dir, const char *table, const table_row *rows,
+                      int n, const char *figure) {
+  char b[1024];
+  cJSON *root = cJSON_CreateObject(), *arr = NULL;
+  int ok = root && cJSON_AddStringToObject(root, "scene", ESC(b, scene)) &&
+           cJSON_AddStringToObject(root, "out_dir", ESC(b, dir)) &&
+           cJSON_AddStringToObject(root, "table", ESC(b, table)) &&
+           (arr = cJSON_AddArrayToObject(root, "rows"));
+  for (int k = 0; k < n && ok; k++) {
+    cli_kv kv;
+    char *txt = NULL;
+    cli_kv_begin(&kv, NULL, 1);
+    cli_kv_text(&kv, "material", rows[k].name);
+    cli_kv_text(&kv, "source", rows[k].source);
+    cli_kv_num(&kv, "rho", "%.9g", rows[k].rho);
+    cli_kv_num(&kv, "t_inc", "%.9g", rows[k].S->t_inc);
+    cli_kv_num(&kv, "Q_pulloff", "%.9g", rows[k].S->Q_pulloff);
+    cli_kv_num(&kv, "t_pulloff", "%.9g", rows[k].S->t_pulloff);
+    cli_kv_num(&kv, "t_end", "%.9g", rows[k].S->t_end);
+    cli_kv_text(&kv, "kind", row_kind(rows[k].S));
+    cli_kv_int(&kv, "steps", rows[k].S->steps);
+    ok = !kv.nomem && setae_json_print(kv.j, &txt) == SETAE_OK;
+    cJSON *item = ok ? cJSON_CreateRaw(txt) : NULL;
+    ok = item && cJSON_AddItemToArray(arr, item);
+    if (!ok) cJSON_Delete(item);
+    free(txt);
+    setae_json_free(&kv.j);
+  }
+  if (ok && figure) ok = cJSON_AddStringToObject(root, "figure", ESC(b, figure)) != NULL;
+  char *out = ok ? cJSON_PrintUnformatted(root) : NULL;
+  cJSON_Delete(root);
+  if (!out) {
+    fprintf(stderr, "setae compare: out of memory\n");
+    return EXIT_SOLVER;
+  }
+  printf("%s\n", out);
+  cJSON_free(out);
+  return 0;
+}
 
 
 /* ---- setae compare -------------------------------------------------------------------- */
@@ -202,25 +315,32 @@ int cli_compare(int argc, char **argv) {
     fprintf(stderr, "setae compare: out of memory\n");
     return EXIT_SOLVER;
   }
+  int json = 0;
   for (int i = 0; i < argc; i++) {
-    const char *a = argv[i];
-    if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
+    const char *a = argv[i], *val = NULL;
+    if (cli_is_help(a)) {
       fputs(usage_compare, stdout);
       free(mats);
       return 0;
-    } else if (!strcmp(a, "--out-dir")) {
-      if (++i >= argc) {
-        fprintf(stderr, "setae compare: --out-dir needs a directory\n");
+    } else if (cli_opt(argc, argv, &i, "--out-dir", "-o", &val)) {
+      if (!val || cli_is_stdout(val)) {
+        fprintf(stderr, "setae compare: --out-dir needs a directory%s\n",
+                val ? " (its outputs are several files: '-' does not apply)" : "");
         free(mats);
         return EXIT_INPUT;
       }
-      dir = argv[i];
-    } else if (!strcmp(a, "--rtol")) {
-      if (cli_parse_rtol("setae compare", ++i < argc ? argv[i] : NULL, &rtol)) {
+      dir = val;
+    } else if (cli_opt(argc, argv, &i, "--rtol", NULL, &val)) {
+      if (cli_parse_rtol("setae compare", val, &rtol)) {
         free(mats);
         return EXIT_INPUT;
       }
-    } else if (a[0] == '-') {
+    } else if (cli_opt(argc, argv, &i, "--format", NULL, &val)) {
+      if ((json = cli_parse_format("setae compare", val)) < 0) {
+        free(mats);
+        return EXIT_INPUT;
+      }
+    } else if (a[0] == '-' && a[1]) {
       fprintf(stderr, "setae compare: unknown option '%s' (see 'setae compare --help')\n",
               ESC(b, a));
       free(mats);
@@ -248,7 +368,7 @@ int cli_compare(int argc, char **argv) {
   setae_material **mat = calloc((size_t)nm, sizeof *mat);
   setae_solver **sv = calloc((size_t)nm, sizeof *sv);
   char **stems = calloc((size_t)nm, sizeof *stems), **csv = calloc((size_t)nm, sizeof *csv);
-  char *dirbuf = NULL;
+  char *dirbuf = NULL, *table = NULL;
   setae_output *o = NULL;
   if (!mat || !sv || !stems || !csv) {
     fprintf(stderr, "setae compare: out of memory\n");
@@ -263,6 +383,24 @@ int cli_compare(int argc, char **argv) {
   if (!code && material_stems(nm, mats, stems)) {
     fprintf(stderr, "setae compare: out of memory\n");
     code = EXIT_SOLVER;
+  }
+  /* the baseline: the scene with its own material, run first (before any material replaces it) */
+  setae_solver *own = NULL;
+  double own_rho = setae_material_rho(setae_scene_material(scene));
+  char *own_name = code ? NULL : cli_base_name(scene_path);
+  if (!code && !own_name) {
+    fprintf(stderr, "setae compare: out of memory\n");
+    code = EXIT_SOLVER;
+  }
+  if (!code) {
+    fprintf(stderr, "[0/%d] %s (the scene's own material)\n", nm, ESC(b, scene_path));
+    int st = setae_solver_create(scene, &own);
+    if (!st) st = setae_solver_run(own);
+    if (st) {
+      fprintf(stderr, "setae: %s: %s: %s\n", ESC(b, scene_path), setae_strerror(st),
+              own ? ESC(err, setae_solver_message(own)) : "");
+      code = cli_run_exit_code(st);
+    }
   }
   for (int k = 0; k < nm && !code; k++) {
     fprintf(stderr, "[%d/%d] %s\n", k + 1, nm, ESC(b, mats[k]));
@@ -314,10 +452,45 @@ int cli_compare(int argc, char **argv) {
       if (!(csv[k] = c)) st = SETAE_ERR_NOMEM;
       if (!st) st = setae_output_add_csv(o, csv[k], sv[k], err, sizeof err);
     }
+    table_row *rows = st ? NULL : malloc((size_t)(nm + 1) * sizeof *rows);
+    if (!st && !rows) st = SETAE_ERR_NOMEM;
+    if (!st) {
+      rows[0] = (table_row){own_name, "scene", own_rho, setae_solver_summary(own)};
+      for (int k = 0; k < nm; k++)
+        rows[k + 1] = (table_row){stems[k], "material", setae_material_rho(mat[k]),
+                                  setae_solver_summary(sv[k])};
+      table_csv tc = {rows, nm + 1, {NULL, NULL, NULL}};
+      setae_scene_units(scene, &tc.u[0], &tc.u[1], &tc.u[2]);
+      if (!(table = cli_concat3(dir, "/", "compare.csv"))) st = SETAE_ERR_NOMEM;
+      if (!st) st = setae_output_add(o, table, write_table, &tc, err, sizeof err);
+    }
     if (!st)
       st = add_chart(o, dir, scene_path, scene, nm, csv, stems, setae_solver_summary(sv[0])->t_m, &figure,
                      err, sizeof err);
     if (!st) st = setae_output_commit(o, err, sizeof err);
+    if (!st && json) {
+      char *fig = figure ? cli_concat3(dir, "/", "compare.png") : NULL;
+      code = figure && !fig ? (fprintf(stderr, "setae compare: out of memory\n"), EXIT_SOLVER)
+                            : print_json(scene_path, dir, table, rows, nm + 1, fig);
+      free(fig);
+    } else if (!st) {
+      printf("scene = %s\nout_dir = %s\n", ESC(b, scene_path), ESC(b2, dir));
+      printf("table = %s\n", ESC(b, table));
+      printf("%-28s %8s %16s %16s %16s %16s %16s %8s %8s\n", "material", "source", "rho", "t_inc",
+             "Q_pulloff", "t_pulloff", "t_end", "kind", "steps");
+      for (int k = 0; k <= nm; k++) {
+        const setae_summary *S = rows[k].S;
+        printf("%-28s %8s", ESC(b, rows[k].name), rows[k].source);
+        cell(rows[k].rho);
+        cell(S->t_inc);
+        cell(S->Q_pulloff);
+        cell(S->t_pulloff);
+        cell(S->t_end);
+        printf(" %8s %8ld\n", row_kind(S), S->steps);
+      }
+      if (figure) printf("figure = %s/compare.png\n", ESC(b, dir));
+    }
+    free(rows);
     if (st) {
       if (st == SETAE_ERR_NOMEM) snprintf(err, sizeof err, "out of memory");
       cli_report("setae compare", err);
@@ -326,23 +499,6 @@ int cli_compare(int argc, char **argv) {
   }
   setae_output_abort(&o); /* removes the temporary files of a failed commit */
   if (code && created) rmdir(dir);
-  if (!code) {
-    printf("scene = %s\nout_dir = %s\n", ESC(b, scene_path), ESC(b2, dir));
-    printf("%-28s %16s %16s %16s %16s %16s %8s %8s\n", "material", "rho", "t_inc", "Q_pulloff",
-           "t_pulloff", "t_end", "kind", "steps");
-    for (int k = 0; k < nm; k++) {
-      const setae_summary *S = setae_solver_summary(sv[k]);
-      printf("%-28s", ESC(b, stems[k]));
-      cell(setae_material_rho(mat[k]));
-      cell(S->t_inc);
-      cell(S->Q_pulloff);
-      cell(S->t_pulloff);
-      cell(S->t_end);
-      printf(" %8s %8ld\n", isnan(S->Q_pulloff) ? "nan" : (S->pulloff_at_kink ? "kink" : "smooth"),
-             S->steps);
-    }
-    if (figure) printf("figure = %s/compare.png\n", ESC(b, dir));
-  }
   for (int k = 0; k < nm; k++) {
     if (sv) setae_solver_free(&sv[k]);
     if (mat) setae_material_free(&mat[k]);
@@ -355,6 +511,9 @@ int cli_compare(int argc, char **argv) {
   free(csv);
   free(dirbuf);
   free(mats);
+  free(own_name);
+  free(table);
+  setae_solver_free(&own);
   setae_scene_free(&scene);
   return code;
 }
