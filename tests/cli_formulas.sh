@@ -50,10 +50,10 @@ if command -v jq >/dev/null; then
     fail "json: law and 10 formulas"
   jq -e '[.formulas[] | select(.verdict == "holds" or .verdict == "rough" or
           .verdict == "does not apply")] | length == 10' "$T/f.json" >/dev/null || fail "json verdicts"
-  jq -e '.formulas[] | select(.eq == "61") | .rel_diff < 1e-9' "$T/f.json" >/dev/null ||
+  jq -e '.formulas[] | select(.formula == "61") | .rel_diff < 1e-9' "$T/f.json" >/dev/null ||
     fail "json: eq. 61"
   jq -e '.params.rho == 0.25 and .params.eps1 > 0' "$T/f.json" >/dev/null || fail "json params"
-  jq -e '.formulas[] | select(.eq == "86") | .small_parameters | keys == ["dwell"]' "$T/f.json" \
+  jq -e '.formulas[] | select(.formula == "86") | .small_parameters | keys == ["dwell"]' "$T/f.json" \
     >/dev/null || fail "json: eq. 86 is controlled by the dwell only"
   "$SETAE" formulas "$SRC/models/winkler_none.ini" --format json >"$T/n.json" || fail "json none"
   jq -e '(.formulas | length) == 0 and (.none | test("law none"))' "$T/n.json" >/dev/null ||

@@ -172,4 +172,10 @@ int cli_kv_end(cli_kv *k, const char *cmd);
 /* --format text|json (OPT's value ARG): 0 text, 1 json, -1 after one line naming cmd */
 int cli_parse_format(const char *cmd, const char *arg);
 
+/* A JSON number in the style of setae_json (the shortest of %.15g..%.17g that reads back as v,
+ * with a fraction or an exponent; non-finite as null), for output that nests (compare,
+ * formulas); NULL when out of memory. The setae program runs in the C locale. */
+struct cJSON;
+struct cJSON *cli_json_number(double v);
+
 #endif

@@ -16,6 +16,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cjson/cJSON.h>
+
 #include "cli.h"
 #include "setae/discrete.h"
 #include "setae/error.h"
@@ -376,4 +378,15 @@ int cli_kv_end(cli_kv *k, const char *cmd) {
   }
   setae_json_free(&k->j);
   return code;
+}
+
+cJSON *cli_json_number(double v) {
+  if (!isfinite(v)) return cJSON_CreateNull();
+  char buf[48];
+  for (int prec = 15; prec <= 17; prec++) {
+    snprintf(buf, sizeof buf, "%.*g", prec, v);
+    if (strtod(buf, NULL) == v) break;
+  }
+  if (!strpbrk(buf, ".eE")) strcat(buf, ".0");
+  return cJSON_CreateRaw(buf);
 }

@@ -27,7 +27,10 @@ static const char *usage_formulas =
     "A scene with no formula (law none or pc, force control, a table, a discrete array) gets\n"
     "one line saying why, and exit status 0.\n"
     "\n"
-    "  --format F      text (default: key = value lines, one block per formula) or json\n"
+    "  --format F      text (default: key = value lines, one block per formula) or json: one\n"
+    "                  JSON object on one line, the text's keys in its order (the parameters\n"
+    "                  as \"params\", the blocks as \"formulas\"), numbers that read back as\n"
+    "                  the same double, nan as null\n"
     "  --rtol X        the converged run's tolerance (default 1e-10)\n"
     "  --rtol-check X  the convergence check's tolerance (default 1e-12; 0: no check)\n"
     "\n"
@@ -100,39 +103,40 @@ static int print_json(const char *scene, const setae_formulas *f) {
   } else {
     const setae_formulas_params *p = setae_formulas_get_params(f);
     ok = ok && cJSON_AddStringToObject(root, "law", law_name(p->law));
-    ok = ok && cJSON_AddNumberToObject(root, "rtol", setae_formulas_rtol(f));
-    ok = ok && cJSON_AddNumberToObject(root, "rtol_check", setae_formulas_rtol_check(f));
+    ok = ok && cJSON_AddItemToObject(root, "rtol", cli_json_number(setae_formulas_rtol(f)));
+    ok = ok && cJSON_AddItemToObject(root, "rtol_check",
+                                     cli_json_number(setae_formulas_rtol_check(f)));
     cJSON *par = ok ? cJSON_AddObjectToObject(root, "params") : NULL;
     ok = par != NULL;
     kv l[32];
     size_t np = param_list(p, l);
     for (size_t k = 0; ok && k < np; k++)
-      ok = cJSON_AddNumberToObject(par, l[k].key, l[k].v) != NULL; /* NaN comes out null */
+      ok = cJSON_AddItemToObject(par, l[k].key, cli_json_number(l[k].v)); /* NaN: null */
     cJSON *arr = ok ? cJSON_AddArrayToObject(root, "formulas") : NULL;
     ok = arr != NULL;
     const setae_formula_row *r = setae_formulas_rows(f);
     for (size_t k = 0; ok && k < setae_formulas_nrows(f); k++) {
       cJSON *o = cJSON_CreateObject();
       ok = o && cJSON_AddItemToArray(arr, o);
-      ok = ok && cJSON_AddStringToObject(o, "eq", setae_formulas_label(r[k].id));
+      /* the keys of the text's block, in its order */
+      ok = ok && cJSON_AddStringToObject(o, "formula", setae_formulas_label(r[k].id));
       ok = ok && cJSON_AddStringToObject(o, "quantity", setae_formulas_quantity(r[k].id));
       ok = ok && cJSON_AddStringToObject(o, "unit", setae_formulas_unit(r[k].id));
-      ok = ok && cJSON_AddNumberToObject(o, "value", r[k].value);
-      ok = ok && cJSON_AddNumberToObject(o, "converged", r[k].converged);
-      ok = ok && cJSON_AddNumberToObject(o, "check", r[k].check);
-      ok = ok && cJSON_AddNumberToObject(o, "rel_diff", r[k].rel_diff);
-      ok = ok && cJSON_AddNumberToObject(o, "convergence", r[k].convergence);
-      ok = ok && cJSON_AddNumberToObject(o, "predicted_error", r[k].predicted);
+      const char *nk[] = {"value", "converged", "check", "rel_diff", "convergence",
+                          "predicted_error"};
+      const double nv[] = {r[k].value,    r[k].converged,   r[k].check,
+                           r[k].rel_diff, r[k].convergence, r[k].predicted};
+      for (size_t j = 0; ok && j < 6; j++) ok = cJSON_AddItemToObject(o, nk[j], cli_json_number(nv[j]));
+      ok = ok && cJSON_AddStringToObject(o, "verdict", setae_verdict_name(r[k].verdict));
+      ok = ok && cJSON_AddStringToObject(o, "reason", r[k].reason);
       cJSON *sp = ok ? cJSON_AddObjectToObject(o, "small_parameters") : NULL;
       ok = sp != NULL;
       kv sl[6];
       size_t ns = small_list(r[k].id, p, sl);
-      for (size_t j = 0; ok && j < ns; j++) ok = cJSON_AddNumberToObject(sp, sl[j].key, sl[j].v) != NULL;
-      ok = ok && cJSON_AddStringToObject(o, "verdict", setae_verdict_name(r[k].verdict));
-      ok = ok && cJSON_AddStringToObject(o, "reason", r[k].reason);
+      for (size_t j = 0; ok && j < ns; j++) ok = cJSON_AddItemToObject(sp, sl[j].key, cli_json_number(sl[j].v));
     }
   }
-  char *txt = ok ? cJSON_Print(root) : NULL;
+  char *txt = ok ? cJSON_PrintUnformatted(root) : NULL;
   cJSON_Delete(root);
   if (!txt) {
     fprintf(stderr, "setae formulas: out of memory\n");
@@ -178,23 +182,17 @@ int cli_formulas(int argc, char **argv) {
   int json = 0;
   double rtol = 1e-10, rtol_check = 1e-12;
   for (int i = 0; i < argc; i++) {
-    const char *o = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
-    if (!strcmp(o, "-h") || !strcmp(o, "--help")) {
+    const char *o = argv[i], *val = NULL;
+    if (cli_is_help(o)) {
       fputs(usage_formulas, stdout);
       return 0;
     }
-    if (!strcmp(o, "--format")) {
-      if (!val || (strcmp(val, "text") && strcmp(val, "json"))) {
-        fprintf(stderr, "setae formulas: --format: expected text or json, got '%s'\n",
-                val ? ESC(b, val) : "");
-        return EXIT_INPUT;
-      }
-      json = !strcmp(val, "json");
-      i++;
-    } else if (!strcmp(o, "--rtol") || !strcmp(o, "--rtol-check")) {
-      int check = !strcmp(o, "--rtol-check");
-      if (parse_tol(o, val, check, check ? &rtol_check : &rtol)) return EXIT_INPUT;
-      i++;
+    if (cli_opt(argc, argv, &i, "--format", NULL, &val)) {
+      if ((json = cli_parse_format("setae formulas", val)) < 0) return EXIT_INPUT;
+    } else if (cli_opt(argc, argv, &i, "--rtol-check", NULL, &val)) {
+      if (parse_tol("--rtol-check", val, 1, &rtol_check)) return EXIT_INPUT;
+    } else if (cli_opt(argc, argv, &i, "--rtol", NULL, &val)) {
+      if (parse_tol("--rtol", val, 0, &rtol)) return EXIT_INPUT;
     } else if (o[0] == '-' && o[1]) {
       fprintf(stderr, "setae formulas: unknown option '%s' (see 'setae formulas --help')\n",
               ESC(b, o));
