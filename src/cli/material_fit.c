@@ -11,8 +11,8 @@
 #include "setae/io.h"
 
 static const char *usage_material =
-    "usage: setae material fit DATA.csv --out MATERIAL.ini [--terms N|auto] [--plot FIT.png]\n"
-    "                          [--units LIST] [--nu NU]\n"
+    "usage: setae material fit DATA.csv -o|--out MATERIAL.ini [--terms N|auto] [--plot FIT.png]\n"
+    "                          [--units LIST] [--nu NU] [--format text|json]\n"
     "\n"
     "Also read (issue 21): tab or ';' separators; the names E', E'', E_stor, E_loss, E_relax,\n"
     "tan_delta (with E' or |E*|), |E*|, and the shear moduli G, G', G'', G_storage, G_loss,\n"
@@ -30,7 +30,10 @@ static const char *usage_material =
     "omega[Hz], E[Pa], E_storage[MPa], E_loss[kPa], ... (Pa, kPa, MPa, GPa). Moduli default\n"
     "to Pa. t or the frequency must be > 0 and strictly increasing, moduli > 0.\n"
     "\n"
-    "  --out FILE     the material file to write (required)\n"
+    "  -o, --out FILE the material file to write (required); '-': standard output (the\n"
+    "                 summary then goes to standard error)\n"
+    "  --format F     the summary as text (default) or json: one JSON object on one line, the\n"
+    "                 same keys in the same order, numbers that read back as the same double\n"
     "  --terms N|auto at most N Prony terms (1 to 200), or auto (default): 2 relaxation times\n"
     "                 per decade of the data, terms that change no fitted value by 1e-6 dropped\n"
     "  --plot PNG     where gnuplot is installed, the data and the fit on log-log axes with the\n"
@@ -52,6 +55,7 @@ typedef struct {
   const char *data, *out, *plot, *units;
   size_t terms;
   double nu; /* issue 21: NaN unless --nu */
+  int json;  /* --format json */
 } fit_args;
 
 /* 0, 1 after the help, or EXIT_INPUT after one line */
@@ -60,21 +64,25 @@ static int parse_fit_args(int argc, char **argv, fit_args *a) {
   *a = (fit_args){0};
   a->nu = NAN;
   for (int i = 0; i < argc; i++) {
-    const char *o = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
-    if (!strcmp(o, "-h") || !strcmp(o, "--help")) {
+    const char *o = argv[i], *val = NULL;
+    if (cli_is_help(o)) {
       fputs(usage_material, stdout);
       return 1;
     }
-    if (!strcmp(o, "--out") || !strcmp(o, "--plot") || !strcmp(o, "--units") ||
-        !strcmp(o, "--terms") || !strcmp(o, "--nu")) {
+#define OPT(name, shrt) cli_opt(argc, argv, &i, (o = name), shrt, &val)
+    if (OPT("--out", "-o") || OPT("--plot", NULL) || OPT("--units", NULL) ||
+        OPT("--terms", NULL) || OPT("--nu", NULL) || OPT("--format", NULL)) {
+#undef OPT
       if (!val) {
         fprintf(stderr, "setae material fit: %s needs a value (see 'setae material --help')\n", o);
         return EXIT_INPUT;
       }
-      i++;
       if (!strcmp(o, "--out")) a->out = val;
       else if (!strcmp(o, "--plot")) a->plot = val;
       else if (!strcmp(o, "--units")) a->units = val;
+      else if (!strcmp(o, "--format")) {
+        if ((a->json = cli_parse_format("setae material fit", val)) < 0) return EXIT_INPUT;
+      }
       else if (!strcmp(o, "--nu")) {
         if (setae_parse_number(val, &a->nu) != SETAE_NUMBER_OK || !(a->nu >= 0 && a->nu <= 0.5)) {
           fprintf(stderr, "setae material fit: --nu: expected a Poisson ratio from 0 to 0.5, got "
@@ -94,7 +102,7 @@ static int parse_fit_args(int argc, char **argv, fit_args *a) {
         }
         a->terms = (size_t)v;
       }
-    } else if (o[0] == '-') {
+    } else if ((o = argv[i])[0] == '-' && o[1]) {
       fprintf(stderr, "setae material fit: unknown option '%s' (see 'setae material --help')\n",
               ESC(b, o));
       return EXIT_INPUT;
@@ -192,44 +200,46 @@ static int add_plot(setae_output *o, const char *png, const fit_args *a, const s
   return SETAE_OK;
 }
 
-static void print_fit_summary(const fit_args *a, const setae_fit_data *d,
+/* The summary, key by key through k (text or JSON: the same keys in the same order). */
+static void print_fit_summary(cli_kv *k, const fit_args *a, const setae_fit_data *d,
                               const setae_fit_result *r, int figure) {
-  char b[1024];
   int dyn = d->kind == SETAE_FIT_DYNAMIC;
-  printf("data = %s\n", ESC(b, a->data));
-  printf("kind = %s\n", dyn ? "dynamic" : "relaxation");
-  printf("points = %zu\n", d->n);
-  printf("columns = %s\n", ESC(b, d->columns));
-  if (d->ignored[0]) printf("ignored_columns = %s\n", ESC(b, d->ignored));
-  if (d->shear) printf("shear_conversion = E = 2(1 + nu) G, nu = %.10g\n", d->nu);
-  printf("E_inf = %.10g\n", r->E_inf);
-  printf("E_0 = %.10g\n", r->E_0);
-  printf("modulus_unit = Pa\n");
-  printf("rho = %.10g\n", r->E_inf / r->E_0);
+  char key[64];
+  cli_kv_text(k, "data", a->data);
+  cli_kv_text(k, "kind", dyn ? "dynamic" : "relaxation");
+  cli_kv_int(k, "points", (long)d->n);
+  cli_kv_text(k, "columns", d->columns);
+  if (d->ignored[0]) cli_kv_text(k, "ignored_columns", d->ignored);
+  if (d->shear) cli_kv_textf(k, "shear_conversion", "E = 2(1 + nu) G, nu = %.10g", d->nu);
+  cli_kv_num(k, "E_inf", "%.10g", r->E_inf);
+  cli_kv_num(k, "E_0", "%.10g", r->E_0);
+  cli_kv_text(k, "modulus_unit", "Pa");
+  cli_kv_num(k, "rho", "%.10g", r->E_inf / r->E_0);
   /* issue 21: the standard errors (covariance of the fit) and the window of the times */
-  printf("E_inf_se = %.6g\n", r->E_inf_se);
-  printf("rho_se = %.6g\n", r->rho_se);
-  printf("tau_window = %.6g..%.6g\n", r->tau_lo, r->tau_hi);
-  printf("terms = %zu\n", r->n);
-  printf("rms_rel = %.6g\n", r->rms);
-  printf("rms_rel_nnls = %.6g\n", r->rms_nnls);
-  printf("refined = %d\n", r->refined);
-  printf("iterations = %zu\n", r->iterations);
-  printf("worst_point = %zu\n", r->worst + 1);
-  if (d->line) printf("worst_line = %d\n", d->line[r->worst]);
-  printf("worst_column = %s\n", dyn ? (r->worst_loss ? "E_loss" : "E_storage") : "E");
-  printf("worst_%s = %.10g\n", d->x_name, d->x[r->worst] / d->x_scale);
-  printf("worst_rel = %.6g\n", r->worst_value);
-  printf("material = %s\n", ESC(b, a->out));
-  if (figure) printf("figure = %s\n", ESC(b, a->plot));
+  cli_kv_num(k, "E_inf_se", "%.6g", r->E_inf_se);
+  cli_kv_num(k, "rho_se", "%.6g", r->rho_se);
+  cli_kv_textf(k, "tau_window", "%.6g..%.6g", r->tau_lo, r->tau_hi);
+  cli_kv_int(k, "terms", (long)r->n);
+  cli_kv_num(k, "rms_rel", "%.6g", r->rms);
+  cli_kv_num(k, "rms_rel_nnls", "%.6g", r->rms_nnls);
+  cli_kv_int(k, "refined", r->refined);
+  cli_kv_int(k, "iterations", (long)r->iterations);
+  cli_kv_int(k, "worst_point", (long)r->worst + 1);
+  if (d->line) cli_kv_int(k, "worst_line", d->line[r->worst]);
+  cli_kv_text(k, "worst_column", dyn ? (r->worst_loss ? "E_loss" : "E_storage") : "E");
+  snprintf(key, sizeof key, "worst_%s", d->x_name);
+  cli_kv_num(k, key, "%.10g", d->x[r->worst] / d->x_scale);
+  cli_kv_num(k, "worst_rel", "%.6g", r->worst_value);
+  cli_kv_text(k, "material", a->out);
+  if (figure) cli_kv_text(k, "figure", a->plot);
   const char *xs = dyn ? "E' at the lowest frequency" : "E at the longest time";
   const char *xg = dyn ? "E' at the highest frequency" : "E at the shortest time";
   if (r->E_inf_extrapolated)
-    printf("warning = E_inf = %.6g Pa is extrapolated beyond the data: %s is %.6g Pa (%.3g "
-           "times E_inf)\n", r->E_inf, xs, r->E_relaxed_data, r->E_relaxed_data / r->E_inf);
+    cli_kv_textf(k, "warning", "E_inf = %.6g Pa is extrapolated beyond the data: %s is %.6g Pa "
+                 "(%.3g times E_inf)", r->E_inf, xs, r->E_relaxed_data, r->E_relaxed_data / r->E_inf);
   if (r->E_0_extrapolated)
-    printf("warning = E_0 = %.6g Pa is extrapolated beyond the data: %s is %.6g Pa (E_0 is "
-           "%.3g times it)\n", r->E_0, xg, r->E_glassy_data, r->E_0 / r->E_glassy_data);
+    cli_kv_textf(k, "warning", "E_0 = %.6g Pa is extrapolated beyond the data: %s is %.6g Pa "
+                 "(E_0 is %.3g times it)", r->E_0, xg, r->E_glassy_data, r->E_0 / r->E_glassy_data);
 }
 
 static int cmd_material_fit(int argc, char **argv) {
@@ -254,18 +264,34 @@ static int cmd_material_fit(int argc, char **argv) {
   char *comment = cli_concat3("fitted to ", a.data, "");
   setae_output *o = NULL;
   int figure = 0;
+  /* '-o -': the material file on stdout (buffered until every output is written), the summary
+   * on stderr */
+  int to_stdout = cli_is_stdout(a.out);
+  cli_stdout so = {0};
   st = comment ? setae_output_begin(&o) : SETAE_ERR_NOMEM;
   if (!st) st = setae_output_protect(o, a.data, err, sizeof err);
-  if (!st) st = setae_fit_output_add(o, a.out, &r, comment, err, sizeof err);
+  if (!st && to_stdout) st = cli_stdout_begin(&so, o, err, sizeof err);
+  if (!st) st = setae_fit_output_add(o, to_stdout ? so.path : a.out, &r, comment, err, sizeof err);
   if (!st && a.plot) st = add_plot(o, a.plot, &a, &d, &r, &figure, err, sizeof err);
+  if (!st && to_stdout) st = cli_stdout_take(&so, o, err, sizeof err);
   if (!st) st = setae_output_commit(o, err, sizeof err);
+  if (!st && to_stdout && cli_stdout_put(&so)) {
+    snprintf(err, sizeof err, "cannot write the material to standard output");
+    st = SETAE_ERR_IO;
+  }
   if (st) {
     if (st == SETAE_ERR_NOMEM) snprintf(err, sizeof err, "out of memory");
     cli_report("setae material fit", err);
     code = st == SETAE_ERR_NOMEM ? EXIT_SOLVER : EXIT_INPUT;
   }
   setae_output_abort(&o);
-  if (!code) print_fit_summary(&a, &d, &r, figure);
+  cli_stdout_end(&so);
+  if (!code) {
+    cli_kv k;
+    cli_kv_begin(&k, to_stdout ? stderr : stdout, a.json);
+    print_fit_summary(&k, &a, &d, &r, figure);
+    code = cli_kv_end(&k, "setae material fit");
+  }
   free(comment);
   setae_fit_result_clear(&r);
   setae_fit_data_clear(&d);
@@ -278,7 +304,7 @@ int cli_material(int argc, char **argv) {
     fputs(usage_material, stderr);
     return EXIT_INPUT;
   }
-  if (!strcmp(argv[0], "-h") || !strcmp(argv[0], "--help")) {
+  if (cli_is_help(argv[0])) {
     fputs(usage_material, stdout);
     return 0;
   }

@@ -13,7 +13,8 @@
 static const char *usage_fit =
     "usage: setae fit SCENE DATA.csv [SCENE2 DATA2.csv ...] --vary KEY[,KEY...]\n"
     "                 [--start V[,V...]] [--weights auto|scale|sigma|relative] [--rtol X]\n"
-    "                 [--plot FIT.png] [--out FITTED.ini[,FITTED2.ini...]] [--force]\n"
+    "                 [--plot FIT.png] [-o|--out FITTED.ini[,FITTED2.ini...]] [--force]\n"
+    "                 [--format text|json]\n"
     "       setae fit SCENE DATA.csv --x KEY --y SUMMARY_KEY --vary KEY[,KEY...] [--threads K]\n"
     "                 [...the options above]\n"
     "\n"
@@ -44,7 +45,11 @@ static const char *usage_fit =
     "  --rtol X        the solver's relative tolerance per run (default 1e-10)\n"
     "  --plot FIT.png  the data, the fitted curves and the weighted residuals (gnuplot)\n"
     "  --out FILES     the fitted scene files, one per SCENE: the scene with the estimates\n"
-    "                  written in, read back and checked\n"
+    "                  written in, read back and checked; with one SCENE, '-' is standard\n"
+    "                  output (the summary then goes to standard error)\n"
+    "  --format F      the summary as text (default) or json: one JSON object on one line,\n"
+    "                  the same keys in the same order, numbers that read back as the same\n"
+    "                  double, nan as null\n"
     "  --x KEY, --y SUMMARY_KEY  a summary-curve fit (above)\n"
     "  --threads K     a summary-curve fit's threads (the sweep's; default 1)\n"
     "  --force         run a discrete fit whose one run is estimated above a minute\n"
@@ -77,6 +82,7 @@ typedef struct {
   int force;
   unsigned threads;
   setae_fit_weights weights;
+  int json; /* --format json */
 } fit_args;
 
 /* 1: help printed; 0: parsed; else the exit status */
@@ -86,26 +92,32 @@ static int parse_args(int argc, char **argv, fit_args *a) {
   size_t npos = 0;
   memset(a, 0, sizeof *a);
   for (int i = 0; i < argc; i++) {
-    const char *o = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
-    if (!strcmp(o, "-h") || !strcmp(o, "--help")) {
+    const char *o = argv[i], *val = NULL;
+    int bad = 0;
+    if (cli_is_help(o)) {
       fputs(usage_fit, stdout);
       return 1;
     }
-    if (!strcmp(o, "--force")) {
+    if (cli_flag("setae fit", o, "--force", &bad)) {
+      if (bad) return EXIT_INPUT;
       a->force = 1;
       continue;
     }
-    if (!strcmp(o, "--vary") || !strcmp(o, "--start") || !strcmp(o, "--rtol") ||
-        !strcmp(o, "--plot") || !strcmp(o, "--out") || !strcmp(o, "--weights") ||
-        !strcmp(o, "--x") || !strcmp(o, "--y") || !strcmp(o, "--threads")) {
+#define OPT(name, shrt) cli_opt(argc, argv, &i, (o = name), shrt, &val)
+    if (OPT("--vary", NULL) || OPT("--start", NULL) || OPT("--rtol", NULL) ||
+        OPT("--plot", NULL) || OPT("--out", "-o") || OPT("--weights", NULL) ||
+        OPT("--x", NULL) || OPT("--y", NULL) || OPT("--threads", NULL) || OPT("--format", NULL)) {
+#undef OPT
       if (!val) {
         fprintf(stderr, "setae fit: %s needs a value (see 'setae fit --help')\n", o);
         return EXIT_INPUT;
       }
-      i++;
       if (!strcmp(o, "--vary")) a->vary = val;
       else if (!strcmp(o, "--x")) a->xkey = val;
       else if (!strcmp(o, "--y")) a->ykey = val;
+      else if (!strcmp(o, "--format")) {
+        if ((a->json = cli_parse_format("setae fit", val)) < 0) return EXIT_INPUT;
+      }
       else if (!strcmp(o, "--threads")) {
         double t;
         if (setae_parse_number(val, &t) != SETAE_NUMBER_OK || !(t >= 1 && t <= 256) ||
@@ -133,7 +145,7 @@ static int parse_args(int argc, char **argv, fit_args *a) {
         fprintf(stderr, "setae fit: %s\n", b);
         return EXIT_INPUT;
       }
-    } else if (o[0] == '-' && o[1]) {
+    } else if ((o = argv[i])[0] == '-' && o[1]) {
       fprintf(stderr, "setae fit: unknown option '%s' (see 'setae fit --help')\n", ESC(b, o));
       return EXIT_INPUT;
     } else if (npos < 2 * SETAE_FIT_SETS_MAX) {
@@ -235,41 +247,60 @@ static int write_text(FILE *f, const void *ctx, char *err, size_t errlen) {
   return SETAE_OK;
 }
 
-static void print_result(const fit_args *a, char *const keys[], const setae_scene_fit_result *r,
-                         int figure, char *const outs[]) {
-  char b[1024];
+/* The summary, key by key through k (text or JSON: the same keys in the same order). */
+static void print_result(cli_kv *k, const fit_args *a, char *const keys[],
+                         const setae_scene_fit_result *r, int figure, char *const outs[]) {
+  char key[256];
   size_t p = r->p;
-  for (size_t j = 0; j < p; j++) printf("%s = %.10g\n", keys[j], r->estimate[j]);
-  for (size_t j = 0; j < p; j++) printf("%s.se = %.4g\n", keys[j], r->se[j]);
-  for (size_t i = 0; i < p; i++)
-    for (size_t j = i + 1; j < p; j++)
-      printf("corr.%s.%s = %.4f\n", keys[i], keys[j], r->corr[i * p + j]);
-  for (size_t j = 0; j < p; j++)
-    if (r->singular[j]) printf("%s.identifiable = no\n", keys[j]);
-  for (size_t j = 0; j < p; j++)
-    if (r->degenerate[j]) printf("%s.degenerate = yes\n", keys[j]);
-  printf("curves = %zu\npoints = %zu\nweights = %s\nrms = %.4g\nrms_weighted = %.4g\n"
-         "chi2_dof = %.4g\n",
-         r->nsets, r->n, setae_fit_weights_name(r->weights), r->rms, r->rms_scaled,
-         r->chi2_dof);
-  for (size_t i = 0; i < r->nsets && r->nsets > 1; i++)
-    printf("curve%zu.rms = %.4g\ncurve%zu.rms_relative = %.4g\n", i + 1, r->rms_set[i], i + 1,
-           r->rms_set_scaled[i]);
-  printf("rms_relative = %.4g\nruns = %zu\nfailed_runs = %zu\niterations = %zu\n",
-         r->rms / r->scale, r->runs, r->failed_runs, r->iterations);
-  if (a->xkey) {
-    printf("x = %s\n", ESC(b, a->xkey));
-    printf("y = %s\n", ESC(b, a->ykey));
+  for (size_t j = 0; j < p; j++) cli_kv_num(k, keys[j], "%.10g", r->estimate[j]);
+  for (size_t j = 0; j < p; j++) {
+    snprintf(key, sizeof key, "%s.se", keys[j]);
+    cli_kv_num(k, key, "%.4g", r->se[j]);
   }
-  if (r->est_run_seconds > 0)
-    printf("est_run_seconds = %.3g\nest_fit_seconds = %.3g\n", r->est_run_seconds,
-           r->est_fit_seconds);
+  for (size_t i = 0; i < p; i++)
+    for (size_t j = i + 1; j < p; j++) {
+      snprintf(key, sizeof key, "corr.%s.%s", keys[i], keys[j]);
+      cli_kv_num(k, key, "%.4f", r->corr[i * p + j]);
+    }
+  for (size_t j = 0; j < p; j++)
+    if (r->singular[j]) {
+      snprintf(key, sizeof key, "%s.identifiable", keys[j]);
+      cli_kv_text(k, key, "no");
+    }
+  for (size_t j = 0; j < p; j++)
+    if (r->degenerate[j]) {
+      snprintf(key, sizeof key, "%s.degenerate", keys[j]);
+      cli_kv_text(k, key, "yes");
+    }
+  cli_kv_int(k, "curves", (long)r->nsets);
+  cli_kv_int(k, "points", (long)r->n);
+  cli_kv_text(k, "weights", setae_fit_weights_name(r->weights));
+  cli_kv_num(k, "rms", "%.4g", r->rms);
+  cli_kv_num(k, "rms_weighted", "%.4g", r->rms_scaled);
+  cli_kv_num(k, "chi2_dof", "%.4g", r->chi2_dof);
+  for (size_t i = 0; i < r->nsets && r->nsets > 1; i++) {
+    snprintf(key, sizeof key, "curve%zu.rms", i + 1);
+    cli_kv_num(k, key, "%.4g", r->rms_set[i]);
+    snprintf(key, sizeof key, "curve%zu.rms_relative", i + 1);
+    cli_kv_num(k, key, "%.4g", r->rms_set_scaled[i]);
+  }
+  cli_kv_num(k, "rms_relative", "%.4g", r->rms / r->scale);
+  cli_kv_int(k, "runs", (long)r->runs);
+  cli_kv_int(k, "failed_runs", (long)r->failed_runs);
+  cli_kv_int(k, "iterations", (long)r->iterations);
+  if (a->xkey) {
+    cli_kv_text(k, "x", a->xkey);
+    cli_kv_text(k, "y", a->ykey);
+  }
+  if (r->est_run_seconds > 0) {
+    cli_kv_num(k, "est_run_seconds", "%.3g", r->est_run_seconds);
+    cli_kv_num(k, "est_fit_seconds", "%.3g", r->est_fit_seconds);
+  }
   if (r->random_strengths)
-    printf("random_strengths = fixed seed %.17g (common random numbers)\n", r->seed);
-  if (figure) printf("figure = %s\n", ESC(b, a->plot));
-  for (size_t i = 0; outs && i < a->nsets; i++)
-    printf("fitted_scene = %s\n", ESC(b, outs[i]));
-  printf("status = %s\n", r->message);
+    cli_kv_textf(k, "random_strengths", "fixed seed %.17g (common random numbers)", r->seed);
+  if (figure) cli_kv_text(k, "figure", a->plot);
+  for (size_t i = 0; outs && i < a->nsets; i++) cli_kv_text(k, "fitted_scene", outs[i]);
+  cli_kv_text(k, "status", r->message);
 }
 
 int cli_fit(int argc, char **argv) {
@@ -298,7 +329,14 @@ int cli_fit(int argc, char **argv) {
                       "SCENE), got '%s'\n", a.nsets, ESC(b, a.out));
       return EXIT_INPUT;
     }
+    for (size_t i = 0; i < a.nsets && a.nsets > 1; i++)
+      if (cli_is_stdout(outs[i])) {
+        fprintf(stderr, "setae fit: --out: '-' (standard output) takes one fitted scene, and "
+                        "there are %zu\n", a.nsets);
+        return EXIT_INPUT;
+      }
   }
+  cli_stdout so = {0};
   setae_scene *sc[SETAE_FIT_SETS_MAX] = {NULL};
   setae_curve cv[SETAE_FIT_SETS_MAX];
   memset(cv, 0, sizeof cv);
@@ -414,7 +452,11 @@ int cli_fit(int argc, char **argv) {
       size_t tl;
       st = setae_scene_edit(a.scene_path[i], comment, p, (const char *const *)keys, r.estimate,
                             &texts[i], &tl, err, sizeof err);
-      if (st == SETAE_OK) st = setae_output_add(o, outs[i], write_text, texts[i], err, sizeof err);
+      if (st == SETAE_OK && cli_is_stdout(outs[i]))
+        st = cli_stdout_begin(&so, o, err, sizeof err);
+      if (st == SETAE_OK)
+        st = setae_output_add(o, cli_is_stdout(outs[i]) ? so.path : outs[i], write_text, texts[i],
+                              err, sizeof err);
     }
     for (size_t i = 0; a.plot && i < a.nsets && st == SETAE_OK; i++) {
       Qm[i] = malloc(cv[i].n * sizeof *Qm[i]);
@@ -453,14 +495,25 @@ int cli_fit(int argc, char **argv) {
         }
       }
     }
+    if (st == SETAE_OK && so.path) st = cli_stdout_take(&so, o, err, sizeof err);
     if (st == SETAE_OK) st = setae_output_commit(o, err, sizeof err);
+    if (st == SETAE_OK && so.path && cli_stdout_put(&so)) {
+      snprintf(err, sizeof err, "cannot write the fitted scene to standard output");
+      st = SETAE_ERR_IO;
+    }
     if (st != SETAE_OK) {
       cli_report("setae fit", err);
       code = st == SETAE_ERR_NOMEM || st == SETAE_ERR_SOLVER ? EXIT_SOLVER : EXIT_INPUT;
     }
   }
-  if (!code) print_result(&a, keys, &r, figure, a.out ? outs : NULL);
   setae_output_abort(&o);
+  if (!code) {
+    cli_kv k;
+    cli_kv_begin(&k, so.path ? stderr : stdout, a.json);
+    print_result(&k, &a, keys, &r, figure, a.out ? outs : NULL);
+    code = cli_kv_end(&k, "setae fit");
+  }
+  cli_stdout_end(&so);
   for (size_t i = 0; i < SETAE_FIT_SETS_MAX; i++) {
     setae_scene_free(&sc[i]);
     setae_curve_free(&cv[i]);
