@@ -25,7 +25,7 @@
 static const char *usage_sweep =
     "usage: setae sweep SCENE --vary KEY=SPEC [--vary KEY=SPEC ...] --out MAP.csv\n"
     "                   [--plot MAP.png] [--samples N [--seed S]] [--threads N] [--rtol X]\n"
-    "                   [--force] [--progress]\n"
+    "                   [--force] [--progress] [--format text|json]\n"
     "\n"
     "Runs SCENE once per point of a grid (or of a Latin hypercube) of scene parameters and\n"
     "writes one CSV row per point: the varied values, status, message, then every key of the\n"
@@ -39,7 +39,7 @@ static const char *usage_sweep =
     "                   foundation.l, foundation.spacing (discrete), material.rho, material.tau\n"
     "                   (standard solid), protocol.t_hold, protocol.V, protocol.delta_max,\n"
     "                   protocol.Q_max (step-hold-retract)\n"
-    "  --out MAP.csv    the map file (written whole or not at all)\n"
+    "  -o, --out MAP.csv  the map file (written whole or not at all; a file, not '-')\n"
     "  --plot MAP.png   one key: the summary's Q_pulloff, t_inc, t_pulloff, t_end against it;\n"
     "                   two keys: a heat map of Q_pulloff with contours, failed points marked\n"
     "  --samples N      a Latin hypercube of N points over the ranges instead of the grid\n"
@@ -48,6 +48,8 @@ static const char *usage_sweep =
     "  --rtol X         the integrator's relative tolerance for every point\n"
     "  --force          run a design of more than 10000000 points\n"
     "  --progress       show progress on stderr even when it is not a terminal\n"
+    "  --format F       the closing summary (map, plot, points, points_done, points_failed)\n"
+    "                   as text (default) or json: one JSON object on one line, the same keys\n"
     "\n"
     "SIGINT stops the sweep: the points running finish, and the map holds the points finished,\n"
     "with a last line '# partial: K of N points finished (stopped)' (no file when none\n"
@@ -71,6 +73,7 @@ typedef struct {
   unsigned threads;
   double rtol;
   int force, progress;
+  int json; /* --format json: the closing summary as one JSON object */
 } sweep_args;
 
 /* An integer in [lo, hi] written as a number. */
@@ -88,24 +91,42 @@ static int parse_args(int argc, char **argv, sweep_args *a, int quiet) {
   a->rtol = NAN;
   int seed_given = 0;
   for (int i = 0; i < argc; i++) {
-    const char *o = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
+    const char *o = argv[i], *val = NULL;
     double v;
-    if (!strcmp(o, "-h") || !strcmp(o, "--help")) {
+    int fbad = 0;
+#define OPT(name, shrt) cli_opt(argc, argv, &i, (o = name), shrt, &val)
+    if (cli_is_help(o)) {
       if (!quiet) fputs(usage_sweep, stdout);
       return 1;
-    } else if (!strcmp(o, "--force")) {
+    } else if (cli_flag("setae sweep", o, "--force", &fbad)) {
+      if (fbad) return EXIT_INPUT;
       a->force = 1;
-    } else if (!strcmp(o, "--progress")) {
+    } else if (cli_flag("setae sweep", o, "--progress", &fbad)) {
+      if (fbad) return EXIT_INPUT;
       a->progress = 1;
-    } else if (!strcmp(o, "--vary") || !strcmp(o, "--out") || !strcmp(o, "--plot") ||
-               !strcmp(o, "--samples") || !strcmp(o, "--seed") || !strcmp(o, "--threads") ||
-               !strcmp(o, "--rtol")) {
+    } else if (OPT("--vary", NULL) || OPT("--out", "-o") || OPT("--plot", NULL) ||
+               OPT("--samples", NULL) || OPT("--seed", NULL) || OPT("--threads", NULL) ||
+               OPT("--rtol", NULL) || OPT("--format", NULL)) {
+#undef OPT
       if (!val) {
         if (!quiet)
           fprintf(stderr, "setae sweep: %s needs a value (see 'setae sweep --help')\n", o);
         return EXIT_INPUT;
       }
-      i++;
+      if (!strcmp(o, "--format")) {
+        a->json = !strcmp(val, "json");
+        if (!a->json && strcmp(val, "text")) {
+          if (!quiet) cli_parse_format("setae sweep", val);
+          return EXIT_INPUT;
+        }
+        continue;
+      }
+      if (!strcmp(o, "--out") && cli_is_stdout(val)) {
+        if (!quiet)
+          fprintf(stderr, "setae sweep: --out -: the map's rows go to a scratch file beside it "
+                          "as they finish, so the map is a file: name one\n");
+        return EXIT_INPUT;
+      }
       const char *bad = NULL;
       char vmsg[1200];
       if (!strcmp(o, "--vary")) {
@@ -141,7 +162,7 @@ static int parse_args(int argc, char **argv, sweep_args *a, int quiet) {
         if (!quiet) fprintf(stderr, "setae sweep: %s: %s, got '%s'\n", o, bad, ESC(vb, val));
         return EXIT_INPUT;
       }
-    } else if (o[0] == '-' && o[1]) {
+    } else if ((o = argv[i])[0] == '-' && o[1]) {
       if (!quiet)
         fprintf(stderr, "setae sweep: unknown option '%s' (see 'setae sweep --help')\n", ESC(b, o));
       return EXIT_INPUT;
@@ -389,7 +410,7 @@ static int is_log(const char *arg) {
 }
 
 /* Writes the map (and its figure) through one transaction. 0 or an exit status. */
-static int write_outputs(const sweep_args *a, setae_sweep *s) {
+static int write_outputs(const sweep_args *a, setae_sweep *s, int *drawn) {
   char err[1024];
   setae_output *o = NULL;
   int st = setae_output_begin(&o);
@@ -428,10 +449,24 @@ static int write_outputs(const sweep_args *a, setae_sweep *s) {
     cli_report("setae sweep", err);
     return st == SETAE_ERR_NOMEM ? EXIT_SOLVER : EXIT_INPUT;
   }
-  char b[1024];
-  printf("map = %s\n", ESC(b, a->out));
-  if (figure) printf("plot = %s\n", ESC(b, a->plot));
+  *drawn = figure;
   return 0;
+}
+
+/* The closing summary (text or --format json, the same keys): map, plot, and the point counts
+ * when the sweep ended normally (counts 0: a map written after running out of memory). */
+static int print_summary(const sweep_args *a, int figure, int counts, size_t n, size_t done,
+                         size_t failed) {
+  cli_kv k;
+  cli_kv_begin(&k, stdout, a->json);
+  cli_kv_text(&k, "map", a->out);
+  if (figure) cli_kv_text(&k, "plot", a->plot);
+  if (counts) {
+    cli_kv_int(&k, "points", (long)n);
+    cli_kv_int(&k, "points_done", (long)done);
+    cli_kv_int(&k, "points_failed", (long)failed);
+  }
+  return cli_kv_end(&k, "setae sweep");
 }
 
 /* Loads the scene and builds the design; 0 or an exit status after one line (unless quiet). */
@@ -498,7 +533,8 @@ static int finish(const sweep_args *a, setae_sweep *s, int run_st, const char *r
   if (run_st == SETAE_ERR_NOMEM) {
     cli_report("setae sweep", run_err);
     if (done == 0) return EXIT_SOLVER;
-    int code = write_outputs(a, s);
+    int figure = 0, code = write_outputs(a, s, &figure);
+    if (!code) code = print_summary(a, figure, 0, n, done, failed);
     if (!code)
       fprintf(stderr, "setae sweep: %s holds the %zu of %zu points finished (marked partial)\n",
               ESC(b, a->out), done, n);
@@ -508,9 +544,9 @@ static int finish(const sweep_args *a, setae_sweep *s, int run_st, const char *r
     fprintf(stderr, "setae sweep: interrupted before any point finished; no map written\n");
     return EXIT_INTERRUPTED;
   }
-  int code = write_outputs(a, s);
+  int figure = 0, code = write_outputs(a, s, &figure);
+  if (!code) code = print_summary(a, figure, 1, n, done, failed);
   if (code) return code;
-  printf("points = %zu\npoints_done = %zu\npoints_failed = %zu\n", n, done, failed);
   if (failed)
     fprintf(stderr,
             "setae sweep: %zu of %zu points failed (their status and message are in the "
