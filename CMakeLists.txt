@@ -94,6 +94,24 @@ endif()
 # 'setae formulas --format json' writes its nested object with cJSON directly
 target_link_libraries(setae_cli PRIVATE PkgConfig::CJSON)
 
+# The man page setae.1, generated from the program's help text by help2man (Debian's help2man
+# package) at build time and installed as share/man/man1/setae.1; without help2man the build
+# goes on without it.
+find_program(HELP2MAN_EXECUTABLE help2man)
+if(HELP2MAN_EXECUTABLE)
+  add_custom_command(
+    OUTPUT ${PROJECT_BINARY_DIR}/setae.1
+    COMMAND ${CMAKE_COMMAND} -DSETAE=$<TARGET_FILE:setae_cli> -DHELP2MAN=${HELP2MAN_EXECUTABLE}
+            -DOUT=${PROJECT_BINARY_DIR}/setae.1 -DINC=${PROJECT_BINARY_DIR}/setae.1.inc
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/SetaeMan.cmake
+    DEPENDS setae_cli ${CMAKE_CURRENT_SOURCE_DIR}/cmake/SetaeMan.cmake
+    COMMENT "Generating the man page setae.1 (help2man)")
+  add_custom_target(setae_man ALL DEPENDS ${PROJECT_BINARY_DIR}/setae.1)
+  install(FILES ${PROJECT_BINARY_DIR}/setae.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+else()
+  message(STATUS "help2man not found: the man page setae.1 is skipped (.ci/deps.sh installs it)")
+endif()
+
 enable_testing()
 add_subdirectory(tests)
 if(SETAE_FUZZ)

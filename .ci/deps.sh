@@ -3,7 +3,7 @@
 # With --dev also what the full test run needs: clang and its runtime (libFuzzer, sanitizers),
 # and OpenMPI for the MPI build of setae sweep.
 set -euo pipefail
-pkgs=(cmake make gcc pkg-config libsundials-dev libgsl-dev libinih-dev libfftw3-dev libcjson-dev jq gnuplot-nox)
+pkgs=(cmake make gcc pkg-config libsundials-dev libgsl-dev libinih-dev libfftw3-dev libcjson-dev jq gnuplot-nox help2man)
 if [ "${1:-}" = "--dev" ]; then pkgs+=(clang-14 libclang-rt-14-dev libopenmpi-dev openmpi-bin); fi
 missing=()
 for p in "${pkgs[@]}"; do
