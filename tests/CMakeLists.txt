@@ -123,3 +123,9 @@ add_test(NAME cli_units
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_units.sh $<TARGET_FILE:setae_cli>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_units PROPERTIES LABELS unit)
+
+# issue 21: GNU conventions (--opt=VALUE, -o, '-', setae help COMMAND) and one JSON style
+add_test(NAME cli_gnu
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_gnu.sh $<TARGET_FILE:setae_cli>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_gnu PROPERTIES LABELS unit TIMEOUT 120)

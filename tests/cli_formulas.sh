@@ -87,7 +87,7 @@ grep -q "bad.ini:[0-9]*: \[material\] rho" "$T/err" || fail "invalid scene: $(ca
 [ $? = 2 ] || fail "missing scene: exit 2 expected"
 "$SETAE" formulas "$SRC/models/winkler_slp.ini" --format xml >/dev/null 2>"$T/err"
 [ $? = 2 ] || fail "--format xml: exit 2 expected"
-grep -q "expected text or json" "$T/err" || fail "--format message"
+grep -q "expected 'text' or 'json'" "$T/err" || fail "--format message"
 "$SETAE" formulas "$SRC/models/winkler_slp.ini" --rtol 1 >/dev/null 2>&1
 [ $? = 2 ] || fail "--rtol 1: exit 2 expected"
 "$SETAE" formulas >/dev/null 2>&1

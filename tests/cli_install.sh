@@ -33,6 +33,11 @@ done
 [ -f "$P/include/setae/version.h" ] || fail "setae/version.h not installed"
 grep -q "#define SETAE_VERSION_STRING \"$VERSION\"" "$P/include/setae/version.h" || fail "version.h is not $VERSION"
 [ -f "$lib/libsetae.a" ] || fail "libsetae.a not installed"
+# issue 21: the man page, generated from the help text (help2man), installed with the program
+if command -v help2man >/dev/null; then
+  [ -f "$P/share/man/man1/setae.1" ] && grep -q "^\.SS setae run" "$P/share/man/man1/setae.1" ||
+    fail "the man page share/man/man1/setae.1 is not installed (or has no COMMANDS section)"
+fi
 [ -f "$lib/libsetae.so.$VERSION" ] && [ -L "$lib/libsetae.so.${VERSION%%.*}" ] && [ -L "$lib/libsetae.so" ] ||
   fail "libsetae.so.$VERSION and its links not installed"
 soname=$(readelf -d "$lib/libsetae.so" 2>/dev/null | sed -n 's/.*SONAME.*\[\(.*\)\]/\1/p')

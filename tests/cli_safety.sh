@@ -45,7 +45,7 @@ if [ $have_gnuplot -eq 1 ]; then
     [ -s "$D/compare.png" ] || fail "inj: gnuplot cannot run the kept compare.gp"
   [ -z "$(find "$T" -name 'INJECTED*')" ] || fail "gnuplot on compare.gp ran a shell"
 fi
-only "$D" standard_solid.csv pdms_8term.csv compare.gp $([ $have_gnuplot -eq 1 ] && echo compare.png)
+only "$D" standard_solid.csv pdms_8term.csv compare.csv compare.gp $([ $have_gnuplot -eq 1 ] && echo compare.png)
 
 # material names with ", $, backquotes, a newline, and an out dir that gnuplot would take for a
 # command ('<...') if it were not written as ./<...
@@ -61,7 +61,7 @@ D="$T/names/<touch LT"
 for n in 'q"uote' 'd$HOME' 'b`touch BQ`' "new${nl}line" 'x;touch SEMI'; do
   [ -s "$D/$n.csv" ] || fail "names: no CSV for '$n'"
 done
-[ "$(wc -l <"$T/names/out")" -eq $((8 + have_gnuplot)) ] || fail "names: the table is not one line per material: $(cat "$T/names/out")"
+[ "$(wc -l <"$T/names/out")" -eq $((10 + have_gnuplot)) ] || fail "names: the table is not one line per material: $(cat "$T/names/out")"
 grep -q '^new\\nline ' "$T/names/out" || fail "names: the newline is not shown as \\n"
 grep -qF '"./\074touch LT/new\012line.csv"' "$D/compare.gp" || fail "names: newline name in the script"
 grep -qF "'./<touch LT/b\`touch BQ\`.csv'" "$D/compare.gp" || fail "names: backquote name in the script"
@@ -74,7 +74,7 @@ PATH=/nonexistent "$SETAE" compare "$M" "$SS" --out-dir "$T/nogp" >"$T/nogp.out"
   fail "no gnuplot: exit $?"
 grep -q "no figure: gnuplot not found" "$T/nogp.err" || fail "no gnuplot: $(cat "$T/nogp.err")"
 grep -q "^figure" "$T/nogp.out" && fail "no gnuplot: a figure line"
-only "$T/nogp" standard_solid.csv compare.gp
+only "$T/nogp" standard_solid.csv compare.csv compare.gp
 
 # --- item 10: all outputs of a run commit together, or none
 echo old >"$T/keep.csv"
@@ -182,7 +182,8 @@ for i in $(seq 1 260); do args+=("$SS"); done
 PATH=/nonexistent "$SETAE" compare "$M" "${args[@]}" --out-dir "$T/many" >"$T/many.out" 2>/dev/null ||
   fail "260 materials: exit $?"
 [ "$(grep -c '^standard_solid' "$T/many.out")" -eq 260 ] || fail "260 materials: $(grep -c '^standard_solid' "$T/many.out") rows"
-[ "$(ls "$T/many" | grep -c '\.csv$')" -eq 260 ] && [ -s "$T/many/standard_solid-260.csv" ] ||
+# 260 material CSVs and compare.csv (issue 21)
+[ "$(ls "$T/many" | grep -c '\.csv$')" -eq 261 ] && [ -s "$T/many/standard_solid-260.csv" ] ||
   fail "260 materials: CSVs"
 
 [ $fails -eq 0 ] && echo "cli_safety: all checks passed"
