@@ -121,4 +121,24 @@ int cli_preflight(const char *scene, const char *const paths[], size_t n, char *
 int cli_run(int argc, char **argv);     /* run.c */
 int cli_compare(int argc, char **argv); /* compare.c */
 
+
+/* ---- figures.c: the figures' format, labels and palette (issue 21) ----------------------- */
+/* The one rule from a figure file's extension (any case) to its gnuplot terminal: .png
+ * pngcairo, .pdf pdfcairo, .svg svg; NULL for any other name. cli_draw then checks the file's
+ * first bytes (the PNG signature, %PDF-, <svg or <?xml). */
+const char *cli_figure_terminal(const char *path);
+/* The check each command makes on its figure option before any run: 0 for NULL or a name
+ * cli_figure_terminal knows; else EXIT_INPUT after one line "CMD: OPT FILE: expected a figure
+ * file ending in .png, .pdf or .svg" (none when cmd is NULL). */
+int cli_figure_check(const char *cmd, const char *opt, const char *path);
+/* The script's first lines: the terminal of FINAL's format at w x h pixels (PDF: 96 pixels an
+ * inch) and "set output TMP" (the transaction's temporary file). 0, or 1 on a stream error. */
+int cli_figure_open(FILE *f, const char *final, const char *tmp, int w, int h);
+/* A perceptual palette (viridis) as explicit gnuplot palette points. 0 or 1. */
+int cli_figure_palette(FILE *f);
+/* "KEY [UNIT]" into buf for a scene key or a summary quantity of known dimension (punch.R
+ * [mm], adhesion.p_c [N/mm^2], Q_pulloff [N], material.rho [-]) when u (length, force, time)
+ * names the units; else KEY alone. Returns 1 if a unit was given. KEY is escaped. */
+int cli_key_label(char *buf, size_t n, const char *key, const char *const u[3]);
+
 #endif

@@ -165,6 +165,7 @@ static int parse_args(int argc, char **argv, sweep_args *a, int quiet) {
     if (!quiet) fprintf(stderr, "setae sweep: --seed applies to --samples N only\n");
     return EXIT_INPUT;
   }
+  if (cli_figure_check(quiet ? NULL : "setae sweep", "--plot", a->plot)) return EXIT_INPUT;
   if (a->plot && a->nvary > 2) {
     if (!quiet)
       fprintf(stderr, "setae sweep: --plot draws one or two varied keys, and %zu are given\n",
@@ -256,6 +257,7 @@ typedef struct {
   const setae_sweep *s;
   const char *png;
   int log_x, log_y; /* keys given as a:b:n:log */
+  const char *final; /* the figure's own name (its extension names the format) */
   const plot_data *d;
 } map_plot;
 
@@ -282,8 +284,29 @@ static void put_num(FILE *f, double v) {
     fputs("NaN", f);
 }
 
+/* issue 21: the scene's units for the figure's labels (set after the scene is read; NULL:
+ * unnamed) */
+static const char *plot_units[3];
+
+/* The figure's title: QTY, the points, and "partial map" with the failed and missing counts
+ * when some point has no value (as the 2-D map's key says, failed points are marked). */
+static void map_title(FILE *f, const map_plot *m, const char *what) {
+  const setae_sweep *s = m->s;
+  size_t n = setae_sweep_npoints(s), nfail = 0, nmiss = 0;
+  for (size_t i = 0; i < n; i++) {
+    if (!setae_sweep_point_done(s, i)) nmiss++;
+    else if (failed_point(m, i)) nfail++;
+  }
+  char t[512];
+  if (nfail || nmiss)
+    snprintf(t, sizeof t, "%s: partial map, %zu of %zu points without a value (%zu failed, %zu "
+                          "missing)", what, nfail + nmiss, n, nfail, nmiss);
+  else
+    snprintf(t, sizeof t, "%s: %zu points", what, n);
+  setae_gnuplot_string(f, t);
+}
+
 static int plot_1d(FILE *f, const map_plot *m) {
-  const char *const *q = plot_keys;
   const setae_sweep *s = m->s;
   size_t n = setae_sweep_npoints(s), nfail = 0;
   char b[512];
@@ -303,27 +326,107 @@ static int plot_1d(FILE *f, const map_plot *m) {
   for (size_t i = 0; i < n; i++) {
     if (!failed_point(m, i) || nfail++ >= 500) continue;
     setae_sweep_point(s, i, &x);
-    fprintf(f, "set arrow from %.10g, graph 0 to %.10g, graph 1 nohead lc rgb 'red' dt 2\n", x, x);
+    fprintf(f, "set arrow from %.10g, graph 0 to %.10g, graph 1 nohead lc rgb '#d62728' dt 2\n",
+            x, x);
   }
-  fprintf(f, "set multiplot layout 2,2 title '%zu points, %zu failed (red dashed lines)'\n", n,
-          setae_sweep_nfailed(s));
-  fputs("set grid\nset key off\nset xlabel ", f);
-  setae_gnuplot_string(f, ESC(b, setae_sweep_key(s, 0)));
+  fputs("set multiplot layout 2,2 title ", f);
+  map_title(f, m, "summary against the varied key");
+  /* margins: no curve on the frame; the key below the data */
+  fputs("\nset grid\nset key below\nset offsets graph 0.03, graph 0.03, graph 0.08, graph 0.08\n"
+        "set xlabel ",
+        f);
+  cli_key_label(b, sizeof b, setae_sweep_key(s, 0), plot_units);
+  setae_gnuplot_string(f, b);
   fputc('\n', f);
   if (m->log_x) fputs("set logscale x\n", f);
   const char *style = setae_sweep_is_lhs(s) ? "points pt 7 ps 0.7" : "linespoints pt 7 ps 0.7 lw 2";
-  for (int k = 0; k < 4; k++)
-    fprintf(f, "set ylabel '%s'\nplot $data using 1:%d with %s\n", q[k], k + 2, style);
+  for (int k = 0; k < 4; k++) {
+    cli_key_label(b, sizeof b, plot_keys[k], plot_units);
+    fputs("set ylabel ", f);
+    setae_gnuplot_string(f, b);
+    fprintf(f, "\nplot $data using 1:%d with %s lc rgb '#3b528b' title '%s'", k + 2, style,
+            plot_keys[k]);
+    if (nfail) fputs(", 1/0 with lines lc rgb '#d62728' dt 2 title 'failed point'", f);
+    fputc('\n', f);
+  }
   fputs("unset multiplot\n", f);
   return ferror(f) ? 1 : 0;
+}
+
+/* The edges of the cells centred on the n values v (in any order: a list need not be sorted):
+ * the midpoints between neighbours in value, geometric on a log axis; the outer edges mirror
+ * the inner ones; a single value gets +-10 % (+-0.5 at 0). ord: n indices of scratch. */
+static void cell_edges(const double *v, size_t n, int log_axis, double *lo, double *hi,
+                       size_t *ord) {
+  for (size_t k = 0; k < n; k++) ord[k] = k;
+  for (size_t k = 1; k < n; k++) /* insertion sort: the axes are short */
+    for (size_t j = k; j > 0 && v[ord[j - 1]] > v[ord[j]]; j--) {
+      size_t t = ord[j];
+      ord[j] = ord[j - 1];
+      ord[j - 1] = t;
+    }
+  for (size_t r = 0; r < n; r++) {
+    size_t k = ord[r];
+    double left, right;
+    if (n == 1) {
+      double h = v[0] != 0 ? 0.1 * fabs(v[0]) : 0.5;
+      left = log_axis ? v[0] / 1.25 : v[0] - h;
+      right = log_axis ? v[0] * 1.25 : v[0] + h;
+    } else {
+      double ml = NAN, mr = NAN;
+      if (r > 0) {
+        double w = v[ord[r - 1]];
+        ml = log_axis ? sqrt(w * v[k]) : 0.5 * (w + v[k]);
+      }
+      if (r + 1 < n) {
+        double w = v[ord[r + 1]];
+        mr = log_axis ? sqrt(w * v[k]) : 0.5 * (w + v[k]);
+      }
+      if (isnan(ml)) ml = log_axis ? v[k] * v[k] / mr : 2 * v[k] - mr;
+      if (isnan(mr)) mr = log_axis ? v[k] * v[k] / ml : 2 * v[k] - ml;
+      left = ml;
+      right = mr;
+    }
+    lo[k] = left;
+    hi[k] = right;
+  }
+}
+
+/* ticks at the grid's values when there are few (a short log axis has no decade inside) */
+static void grid_tics(FILE *f, const char *axis, const double *v, size_t n) {
+  if (n > 12) return;
+  fprintf(f, "set %stics (", axis);
+  for (size_t k = 0; k < n; k++) fprintf(f, "%s'%.4g' %.10g", k ? ", " : "", v[k], v[k]);
+  fputs(")\n", f);
 }
 
 static int plot_2d(FILE *f, const map_plot *m) {
   const setae_sweep *s = m->s;
   size_t n = setae_sweep_npoints(s), n1 = setae_sweep_dim(s, 1), nfail = 0;
+  size_t n0 = n1 ? n / n1 : 0;
   int lhs = setae_sweep_is_lhs(s);
   char b[512];
   double x[2];
+  double *v0 = NULL, *v1 = NULL, *e = NULL;
+  size_t *ord = NULL;
+  if (!lhs) {
+    v0 = malloc((n0 + n1) * sizeof *v0);
+    e = malloc(2 * (n0 + n1) * sizeof *e);
+    ord = malloc((n0 + n1) * sizeof *ord);
+    if (!v0 || !e || !ord) {
+      free(v0);
+      free(e);
+      free(ord);
+      return 1;
+    }
+    v1 = v0 + n0;
+    for (size_t i = 0; i < n0; i++) setae_sweep_point(s, i * n1, x), v0[i] = x[0];
+    for (size_t j = 0; j < n1; j++) setae_sweep_point(s, j, x), v1[j] = x[1];
+    cell_edges(v0, n0, m->log_x, e, e + n0, ord);
+    cell_edges(v1, n1, m->log_y, e + 2 * n0, e + 2 * n0 + n1, ord);
+  }
+  /* $grid: x y Q (the grid's rows for the contours); $cells: x y xlo xhi ylo yhi Q of the points
+   * with a value */
   fputs("$grid << EOD\n", f);
   for (size_t i = 0; i < n; i++) {
     if (!lhs && i > 0 && i % n1 == 0) fputc('\n', f);
@@ -334,51 +437,87 @@ static int plot_2d(FILE *f, const map_plot *m) {
     put_num(f, qv);
     fputc('\n', f);
   }
-  fputs("EOD\n$failed << EOD\n", f);
+  fputs("EOD\n", f);
+  if (!lhs) {
+    fputs("$cells << EOD\n", f);
+    for (size_t i = 0; i < n; i++) {
+      double qv = setae_sweep_point_done(s, i) ? cell_number(m, i, 0) : NAN;
+      if (!isfinite(qv)) continue;
+      size_t r = i / n1, c = i % n1;
+      fprintf(f, "%.10g %.10g %.10g %.10g %.10g %.10g %.10g\n", v0[r], v1[c], e[r], e[n0 + r],
+              e[2 * n0 + c], e[2 * n0 + n1 + c], qv);
+    }
+    fputs("EOD\n", f);
+  }
+  fputs("$failed << EOD\n", f);
   for (size_t i = 0; i < n; i++) {
     if (!failed_point(m, i)) continue;
     setae_sweep_point(s, i, x);
-    fprintf(f, "%.10g %.10g 0\n", x[0], x[1]);
+    fprintf(f, "%.10g %.10g", x[0], x[1]);
+    if (!lhs) {
+      size_t r = i / n1, c = i % n1;
+      fprintf(f, " %.10g %.10g %.10g %.10g", e[r], e[n0 + r], e[2 * n0 + c], e[2 * n0 + n1 + c]);
+    }
+    fputc('\n', f);
     nfail++;
   }
   fputs("EOD\nset xlabel ", f);
-  setae_gnuplot_string(f, ESC(b, setae_sweep_key(s, 0)));
+  cli_key_label(b, sizeof b, setae_sweep_key(s, 0), plot_units);
+  setae_gnuplot_string(f, b);
   fputs("\nset ylabel ", f);
-  setae_gnuplot_string(f, ESC(b, setae_sweep_key(s, 1)));
+  cli_key_label(b, sizeof b, setae_sweep_key(s, 1), plot_units);
+  setae_gnuplot_string(f, b);
+  fputs("\nset title ", f);
+  map_title(f, m, "Q_pulloff");
+  cli_key_label(b, sizeof b, "Q_pulloff", plot_units);
+  fputs("\nset cblabel ", f);
+  setae_gnuplot_string(f, b);
   fputc('\n', f);
-  if (m->log_x) fputs("set logscale x\n", f);
-  if (m->log_y) fputs("set logscale y\n", f);
-  fprintf(f, "set title 'Q_pulloff: %zu points, %zu failed (red crosses); black lines: contours'\n",
-          n, nfail);
-  fputs("unset key\nset autoscale fix\nset palette rgbformulae 33,13,10\n"
-        "set cblabel 'Q_pulloff'\n",
-        f);
-  const char *failed = nfail ? ", $failed using 1:2:3 with points pt 2 ps 2 lw 2 lc rgb 'red' "
-                               "title 'failed'"
-                             : "";
+  cli_figure_palette(f);
+  fputs("set key below horizontal height 1\nset grid front\n", f);
   if (lhs) {
-    fprintf(f,
-            "set view map\nsplot $grid using 1:2:3 with points pt 7 ps 1.5 palette "
-            "title 'Q_pulloff'%s\n",
-            failed);
+    /* samples scattered over the box: one disc per point, margins round them */
+    if (m->log_x) fputs("set logscale x\n", f);
+    if (m->log_y) fputs("set logscale y\n", f);
+    fputs("set offsets graph 0.05, graph 0.05, graph 0.05, graph 0.05\n", f);
+    fprintf(f, "plot $grid using 1:2:3 with points pt 7 ps 1.5 lc palette title 'Q_pulloff (one "
+               "sample)'%s\n",
+            nfail ? ", $failed using 1:2 with points pt 2 ps 2 lw 2 lc rgb '#d62728' "
+                    "title 'failed point'"
+                  : "");
   } else {
-    fputs("set contour base\nset cntrparam levels auto 10\nunset surface\nset table $cont\n"
-          "splot $grid using 1:2:3 with lines notitle\nunset table\nunset contour\nset surface\n"
-          "set pm3d map\n",
+    /* the contours of the grid as a table (in the data's coordinates), then one box per point
+     * from the midpoints to its neighbours, the failed cells grey with a cross, the contours
+     * labelled with their level */
+    fputs("set contour base\nset cntrparam levels auto 8\nunset surface\nset table $cont\n"
+          "splot $grid using 1:2:3 with lines notitle\nunset table\nunset contour\n",
           f);
-    fprintf(f,
-            "splot $grid using 1:2:3 with pm3d notitle, $cont using 1:2:3 with lines "
-            "lc rgb 'black' title 'contours'%s\n",
-            failed);
+    if (m->log_x) fputs("set logscale x\n", f);
+    if (m->log_y) fputs("set logscale y\n", f);
+    fputs("set autoscale fix\nset style fill solid 1.0 noborder\n", f);
+    grid_tics(f, "x", v0, n0);
+    grid_tics(f, "y", v1, n1);
+    fputs("plot $cells using 1:2:3:4:5:6:7 with boxxyerror lc palette notitle, \\\n"
+          "  $cont using 1:2 with lines lc rgb 'black' lw 1 title 'contours of Q_pulloff', \\\n"
+          "  $cont every 1000::1 using 1:2:(sprintf('%.3g', $3)) with labels font ',8' "
+          "textcolor rgb 'black' boxed notitle",
+          f);
+    if (nfail)
+      fputs(", \\\n  $failed using 1:2:3:4:5:6 with boxxyerror fs solid 1.0 lc rgb 'gray70' "
+            "title 'failed point', \\\n  $failed using 1:2 with points pt 2 ps 2 lw 2 "
+            "lc rgb '#d62728' notitle",
+            f);
+    fputc('\n', f);
   }
+  free(v0);
+  free(e);
+  free(ord);
   return ferror(f) ? 1 : 0;
 }
 
 static int map_script(FILE *f, const void *ctx) {
   const map_plot *m = ctx;
-  fputs("set terminal pngcairo size 1000,800 noenhanced\nset output ", f);
-  setae_gnuplot_path(f, m->png);
-  fputc('\n', f);
+  if (cli_figure_open(f, m->final, m->png, 1000, 860)) return 1;
   return setae_sweep_nkeys(m->s) == 1 ? plot_1d(f, m) : plot_2d(f, m);
 }
 
@@ -403,7 +542,7 @@ static int write_outputs(const sweep_args *a, setae_sweep *s) {
       char why[256] = "";
       size_t n = setae_sweep_npoints(s);
       plot_data d = {calloc(4 * n, sizeof *d.q), calloc(n, 1)};
-      map_plot m = {s, tmp, is_log(a->vary[0]), a->nvary > 1 && is_log(a->vary[1]), &d};
+      map_plot m = {s, tmp, is_log(a->vary[0]), a->nvary > 1 && is_log(a->vary[1]), a->plot, &d};
       if (!d.q || !d.failed)
         snprintf(why, sizeof why, "out of memory");
       else if (setae_sweep_foreach(s, gather, &d) != SETAE_OK)
@@ -664,6 +803,7 @@ int cli_sweep(int argc, char **argv) {
   setae_scene *scene = NULL;
   setae_sweep *s = NULL;
   if (!code) code = build(&a, &scene, &s, rank != 0);
+  if (!code) setae_scene_units(scene, &plot_units[0], &plot_units[1], &plot_units[2]);
   if (!code && rank == 0) code = preflight(&a);
   if (!code && rank == 0) {
     /* the rows go to a scratch file beside the map as they finish in grid order (memory holds
