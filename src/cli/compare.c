@@ -113,6 +113,7 @@ typedef struct {
   const char *const *names;
   double t0;               /* the unloading stage starts a little before this time */
   const char *u[3];        /* issue 21: length, force, time of the axis labels (NULL: unnamed) */
+  const char *final;       /* the chart's own name (its extension names the format) */
 } chart;
 
 /* The gnuplot script of the chart. Every name goes in as a gnuplot string literal
@@ -125,11 +126,12 @@ static int write_chart(FILE *f, const void *ctx, char *err, size_t errlen) {
   const chart *c = ctx;
   char b[1024];
   int bad = 0;
-  bad |= fputs("set terminal pngcairo size 1500,500 noenhanced\nset output ", f) == EOF;
-  bad |= setae_gnuplot_path(f, c->png) == EOF;
-  bad |= fputs("\nset datafile separator ','\nset multiplot layout 1,3 title ", f) == EOF;
+  bad |= cli_figure_open(f, c->final ? c->final : c->png, c->png, 1500, 560);
+  bad |= fputs("set datafile separator ','\nset multiplot layout 1,3 title ", f) == EOF;
   bad |= setae_gnuplot_string(f, ESC(b, c->title)) == EOF;
-  bad |= fputs("\nset key top right\nset grid\n", f) == EOF;
+  /* the legend below the panels, margins round the curves (none on the frame) */
+  bad |= fputs("\nset key below\nset grid\n"
+               "set offsets graph 0.02, graph 0.02, graph 0.06, graph 0.06\n", f) == EOF;
   /* the unloading stage, where the materials differ (the glassy spike at 0+ would flatten it) */
   double t0 = isfinite(c->t0) ? c->t0 - 0.05 * fabs(c->t0) : 0; /* no t_m: the whole run */
   bad |= fprintf(f, "T0 = %.17g\n", t0) < 0;
@@ -166,7 +168,7 @@ static int add_chart(setae_output *o, const char *dir, const char *scene_path,
   const char **tmp_csv = malloc((size_t)nm * sizeof *tmp_csv);
   int st = gp && png && tmp_csv ? SETAE_OK : SETAE_ERR_NOMEM;
   chart c = {scene_path, png, nm, (const char *const *)csv, (const char *const *)stems, t0,
-             {NULL, NULL, NULL}};
+             {NULL, NULL, NULL}, png};
   setae_scene_units(scene, &c.u[0], &c.u[1], &c.u[2]);
   if (!st) st = setae_output_add(o, gp, write_chart, &c, err, errlen);
   const char *tmp_png = NULL;
@@ -175,7 +177,7 @@ static int add_chart(setae_output *o, const char *dir, const char *scene_path,
     /* the same script, run on the temporary files before anything is renamed */
     for (int k = 0; k < nm; k++) tmp_csv[k] = setae_output_temp_path(o, csv[k]);
     chart run = {scene_path, tmp_png, nm, tmp_csv, (const char *const *)stems, t0,
-                 {c.u[0], c.u[1], c.u[2]}};
+                 {c.u[0], c.u[1], c.u[2]}, png};
     char why[256] = "";
     cli_draw(chart_script, &run, tmp_png, why, sizeof why);
     if (why[0]) {

@@ -110,19 +110,19 @@ static int parse_fit_args(int argc, char **argv, fit_args *a) {
     else fputs(usage_material, stderr);
     return EXIT_INPUT;
   }
+  if (cli_figure_check("setae material fit", "--plot", a->plot)) return EXIT_INPUT;
   return 0;
 }
 
 /* The gnuplot script of the figure: the data and the fit (a smooth curve of 400 points over
  * the data's span) as inline data blocks, so no data file name reaches gnuplot; the png's
  * name goes in through setae_gnuplot_path. Returns 0 or 1 (stream error). */
-static int write_fit_plot(FILE *f, const char *png, const char *title, const setae_fit_data *d,
-                          const setae_fit_result *r) {
+static int write_fit_plot(FILE *f, const char *final, const char *png, const char *title,
+                          const setae_fit_data *d, const setae_fit_result *r) {
   char b[1024];
   int dyn = d->kind == SETAE_FIT_DYNAMIC, bad = 0;
-  bad |= fputs("set terminal pngcairo size 900,800 noenhanced\nset output ", f) == EOF;
-  bad |= setae_gnuplot_path(f, png) == EOF;
-  bad |= fputs("\n$data << EOD\n", f) == EOF;
+  bad |= cli_figure_open(f, final ? final : png, png, 1000, 860);
+  bad |= fputs("$data << EOD\n", f) == EOF;
   for (size_t i = 0; i < d->n && !bad; i++) {
     double f1, f2;
     setae_fit_eval(r, d->x[i], &f1, &f2);
@@ -137,9 +137,18 @@ static int write_fit_plot(FILE *f, const char *png, const char *title, const set
     bad |= fprintf(f, "%.10g %.10g %.10g\n", x, f1, dyn ? f2 : 1) < 0;
   }
   bad |= fputs("EOD\nset multiplot layout 2,1 title ", f) == EOF;
-  bad |= setae_gnuplot_string(f, ESC(b, title)) == EOF;
+  {
+    /* issue 21: the estimates +- their standard errors (NaN: too few points) */
+    double E0 = r->E_0, rho = E0 > 0 ? r->E_inf / E0 : NAN;
+    char t[1400];
+    snprintf(t, sizeof t, "%s: %zu terms, E_inf = %.4g +- %.2g Pa, rho = E_inf/E_0 = %.4g +- %.2g",
+             ESC(b, title), r->n, r->E_inf, r->E_inf_se, rho, r->rho_se);
+    bad |= setae_gnuplot_string(f, t) == EOF;
+  }
+  /* the key right of the data, margins round the curves */
   bad |= fprintf(f,
-                 "\nset grid\nset key top left\nset logscale xy\nset format y '%%g'\n"
+                 "\nset grid\nset key outside right top\nset logscale xy\nset format y '%%g'\n"
+                 "set offsets graph 0.02, graph 0.02, graph 0.06, graph 0.06\n"
                  "set xlabel '%s'\nset ylabel 'modulus [Pa]'\n",
                  dyn ? "omega [rad/s]" : "t [s]") < 0;
   if (dyn)
@@ -150,7 +159,7 @@ static int write_fit_plot(FILE *f, const char *png, const char *title, const set
   else
     bad |= fputs("plot $data using 1:2 with points pt 7 ps 0.6 title 'E data', "
                  "$curve using 1:2 with lines lw 2 title 'E fit'\n", f) == EOF;
-  bad |= fputs("unset logscale y\nset format y '%.1e'\nset ylabel 'relative residual'\n", f) ==
+  bad |= fputs("unset logscale y\nset format y '%.1e'\nset ylabel 'relative residual [-]'\n", f) ==
          EOF;
   if (dyn)
     bad |= fputs("plot $data using 1:4 with linespoints pt 7 ps 0.5 title \"E'\", "
@@ -166,10 +175,11 @@ typedef struct {
   const char *png, *title;
   const setae_fit_data *d;
   const setae_fit_result *r;
+  const char *final; /* the figure's own name (its extension names the format) */
 } fit_plot;
 static int fit_plot_script(FILE *f, const void *ctx) {
   const fit_plot *p = ctx;
-  return write_fit_plot(f, p->png, p->title, p->d, p->r) != 0;
+  return write_fit_plot(f, p->final, p->png, p->title, p->d, p->r) != 0;
 }
 
 /* Reserves PNG in o and draws it with gnuplot; when gnuplot cannot, says why on stderr and
@@ -181,7 +191,7 @@ static int add_plot(setae_output *o, const char *png, const fit_args *a, const s
   int st = setae_output_reserve(o, png, &tmp, err, errlen);
   if (st) return st;
   char why[256] = "";
-  fit_plot fp = {tmp, a->data, d, r};
+  fit_plot fp = {tmp, a->data, d, r, png};
   cli_draw(fit_plot_script, &fp, tmp, why, sizeof why);
   if (why[0]) {
     char b[1024];

@@ -14,7 +14,8 @@
 #include "setae/io.h"
 #include "setae/scene.h"
 
-/* At most this many snapshots get a panel each; beyond it the map shows the last one only. */
+/* At most this many snapshots get a panel each on one page; more go to pages of this many:
+ * NAME-1.png, NAME-2.png, ... beside the pillar CSV (issue 21), in place of NAME.png. */
 #define MAP_PANELS_MAX 6
 
 /* The force map beside the pillar CSV: NAME.csv -> NAME.png, any other name -> name.png. The
@@ -53,6 +54,8 @@ typedef struct {
   size_t n_per, first, npanels, nsnap;
   double b, extent, Pmax;
   const char *u[3]; /* issue 21: length, force, time of the labels (NULL: unnamed) */
+  const char *final; /* the figure's own name (its extension names the format) */
+  size_t page, npages; /* this page (1-based) of npages */
 } force_map;
 
 static int write_map(FILE *f, const force_map *m);
@@ -63,13 +66,15 @@ static int write_map(FILE *f, const force_map *m) {
   char buf[1100]; /* the title (escaped, < 1024) and the words after it */
   size_t cols = m->npanels < 3 ? m->npanels : 3, nrow = (m->npanels + cols - 1) / cols;
   int bad = 0;
-  bad |= fprintf(f, "set terminal pngcairo size %zu,%zu noenhanced\nset output ", 560 * cols,
-                 520 * nrow) < 0;
-  bad |= setae_gnuplot_path(f, m->png) == EOF;
-  bad |= fprintf(f, "\nset datafile separator ','\nset multiplot layout %zu,%zu title ", nrow,
+  bad |= cli_figure_open(f, m->final ? m->final : m->png, m->png, (int)(560 * cols),
+                         (int)(520 * nrow));
+  bad |= fprintf(f, "set datafile separator ','\nset multiplot layout %zu,%zu title ", nrow,
                  cols) < 0;
-  snprintf(buf, sizeof buf, "%s: pillar force P%s", m->title,
-           m->npanels < m->nsnap ? " (last time only)" : "");
+  if (m->npages > 1)
+    snprintf(buf, sizeof buf, "%s: pillar force P, page %zu of %zu (snapshots %zu-%zu of %zu)",
+             m->title, m->page, m->npages, m->first + 1, m->first + m->npanels, m->nsnap);
+  else
+    snprintf(buf, sizeof buf, "%s: pillar force P", m->title);
   bad |= setae_gnuplot_string(f, buf) == EOF;
   char xl[64], yl[64], pl[64];
   cli_axis_label(xl, sizeof xl, "x", m->u[0]);
@@ -83,7 +88,8 @@ static int write_map(FILE *f, const force_map *m) {
                  xl, yl, -m->Pmax, m->Pmax, pl, -m->extent, m->extent, -m->extent, m->extent) < 0;
   for (size_t k = m->first; k < m->first + m->npanels && !bad; k++) {
     size_t a = 1 + k * m->n_per, z = (k + 1) * m->n_per; /* data lines, header at 0 */
-    bad |= fprintf(f, "set title 't = %.6g'\nplot ", m->rows[k * m->n_per].t) < 0;
+    bad |= fprintf(f, "set title 't = %.6g%s%s'\nplot ", m->rows[k * m->n_per].t,
+                   m->u[2] ? " " : "", m->u[2] ? m->u[2] : "") < 0;
     bad |= setae_gnuplot_path(f, m->data) == EOF;
     bad |= fprintf(f, " every ::%zu::%zu using 2:3:(%.17g):4 with circles lc palette "
                       "fs solid 1.0 border lc rgb 'gray50'\n", a, z, m->b) < 0;
@@ -97,9 +103,10 @@ static int write_map(FILE *f, const force_map *m) {
  * stderr and drops the PNG. Returns SETAE_OK (figure or not: *figure says) or the status of a
  * failed reserve. */
 static int add_map(setae_output *o, const char *png, const char *pillars_csv, const char *title,
-                   const setae_discrete *d, const setae_scene *scene, int *figure, char *err,
-                   size_t errlen) {
+                   const setae_discrete *d, const setae_scene *scene, int *figure, char **pages,
+                   char *err, size_t errlen) {
   *figure = 0;
+  *pages = NULL;
   const setae_discrete_summary *S = setae_discrete_get_summary(d);
   const setae_pillar_row *rows = setae_discrete_pillar_rows(d);
   size_t nrows = setae_discrete_npillar_rows(d), n_per = S->n_pillars;
@@ -114,19 +121,67 @@ static int add_map(setae_output *o, const char *png, const char *pillars_csv, co
              S->t_last);
   } else {
     force_map m = {title, tmp_png, setae_output_temp_path(o, pillars_csv), rows, n_per, 0,
-                   nsnap, nsnap, da.array.b, S->radius + da.array.spacing, 0, {NULL, NULL, NULL}};
+                   nsnap, nsnap, da.array.b, S->radius + da.array.spacing, 0, {NULL, NULL, NULL},
+                   png, 1, 1};
     setae_scene_units(scene, &m.u[0], &m.u[1], &m.u[2]);
-    if (nsnap > MAP_PANELS_MAX) {
-      m.first = nsnap - 1;
-      m.npanels = 1;
-    }
-    for (size_t j = m.first * n_per; j < (m.first + m.npanels) * n_per; j++)
+    /* one colour scale for every page */
+    for (size_t j = 0; j < nsnap * n_per; j++)
       if (fabs(rows[j].P) > m.Pmax) m.Pmax = fabs(rows[j].P);
     if (!(m.Pmax > 0)) m.Pmax = 1;
-    if (!m.data)
+    if (!m.data) {
       snprintf(why, sizeof why, "out of memory");
-    else
+    } else if (nsnap <= MAP_PANELS_MAX) {
       cli_draw(map_script, &m, tmp_png, why, sizeof why);
+    } else {
+      /* pages NAME-1.png, ... of MAP_PANELS_MAX panels, in place of NAME.png */
+      st = setae_output_discard(o, png);
+      if (st) return st;
+      m.npages = (nsnap + MAP_PANELS_MAX - 1) / MAP_PANELS_MAX;
+      size_t stem = strlen(png) - 4; /* map_path: NAME.png */
+      size_t cap = m.npages * (strlen(png) + 24) + 1, used = 0;
+      *pages = malloc(cap);
+      if (!*pages) return SETAE_ERR_NOMEM;
+      (*pages)[0] = '\0';
+      for (size_t g = 0; g < m.npages && !why[0]; g++) {
+        char *page = malloc(stem + 24);
+        if (!page) return SETAE_ERR_NOMEM;
+        snprintf(page, stem + 24, "%.*s-%zu%s", (int)stem, png, g + 1, png + stem);
+        st = setae_output_reserve(o, page, &tmp_png, err, errlen);
+        if (st) {
+          free(page);
+          return st;
+        }
+        m.png = tmp_png;
+        m.final = page;
+        m.page = g + 1;
+        m.first = g * MAP_PANELS_MAX;
+        m.npanels = nsnap - m.first < MAP_PANELS_MAX ? nsnap - m.first : MAP_PANELS_MAX;
+        cli_draw(map_script, &m, tmp_png, why, sizeof why);
+        if (why[0]) {
+          /* no map at all: every page reserved so far dropped */
+          for (size_t h = 0; h <= g; h++) {
+            snprintf(page, stem + 24, "%.*s-%zu%s", (int)stem, png, h + 1, png + stem);
+            setae_output_discard(o, page);
+          }
+        } else {
+          used += (size_t)snprintf(*pages + used, cap - used, "%s%s", g ? "," : "", page);
+        }
+        free(page);
+      }
+      if (why[0]) {
+        free(*pages);
+        *pages = NULL;
+        char b[1024];
+        fprintf(stderr, "setae run: no pillar force map: %s\n", ESC(b, why));
+        return SETAE_OK;
+      }
+      char b[1024];
+      fprintf(stderr, "setae run: --pillars-at: %zu snapshots: the pillar force map is in %zu "
+                      "pages of at most %d panels: %s\n", nsnap, m.npages, MAP_PANELS_MAX,
+              ESC(b, *pages));
+      *figure = 1;
+      return SETAE_OK;
+    }
   }
   if (why[0]) {
     char b[1024];
@@ -144,14 +199,14 @@ static int add_map(setae_output *o, const char *png, const char *pillars_csv, co
 typedef struct {
   const char *title, *png, *data;
   size_t n, smax, cmax; /* events, the largest size, the largest count of one size */
+  const char *final;    /* the figure's own name (its extension names the format) */
 } size_plot;
 
 static int size_script(FILE *f, const void *ctx) {
   const size_plot *p = ctx;
   char buf[1100];
-  int bad = fprintf(f, "set terminal pngcairo size 640,480 noenhanced\nset output ") < 0;
-  bad |= setae_gnuplot_path(f, p->png) == EOF;
-  bad |= fputs("\nset datafile separator ','\nset title ", f) == EOF;
+  int bad = cli_figure_open(f, p->final ? p->final : p->png, p->png, 640, 480);
+  bad |= fputs("set datafile separator ','\nset title ", f) == EOF;
   snprintf(buf, sizeof buf, "%s: avalanche sizes (%zu events)", p->title, p->n);
   bad |= setae_gnuplot_string(f, buf) == EOF;
   bad |= fputs(" font ',9'", f) == EOF;
@@ -160,7 +215,7 @@ static int size_script(FILE *f, const void *ctx) {
   if (p->cmax < 100) bad |= fputs("\nset ytics 1,2", f) == EOF;
   bad |= fprintf(f,
                  "\nset logscale xy\nunset key\nset grid\n"
-                 "set xlabel 'size (pillars lost at one instant)'\nset ylabel 'events'\n"
+                 "set xlabel 'size [pillars lost at one instant]'\nset ylabel 'events [count]'\n"
                  "set xrange [0.7:%.17g]\nset yrange [0.7:%.17g]\nplot ",
                  1.5 * (double)p->smax, 1.5 * (double)p->cmax) < 0;
   bad |= setae_gnuplot_path(f, p->data) == EOF;
@@ -190,7 +245,7 @@ static int add_sizes(setae_output *o, const char *png, const char *csv, const ch
   } else if (!s) {
     snprintf(why, sizeof why, "out of memory");
   } else {
-    size_plot p = {title, tmp_png, setae_output_temp_path(o, csv), n, 0, 0};
+    size_plot p = {title, tmp_png, setae_output_temp_path(o, csv), n, 0, 0, png};
     for (size_t k = 0; k < n; k++) s[k] = av[k].size;
     qsort(s, n, sizeof *s, size_cmp);
     for (size_t k = 0, c = 0; k < n; k++) {
@@ -310,6 +365,8 @@ int cli_run_discrete(const setae_scene *scene, const cli_discrete_opts *opt) {
   ESC(fb, file);
   char *csv = NULL, *png = NULL, *av_png = NULL;
   char *json = NULL; /* --format json: the summary, made before anything is written */
+  char *pages = NULL; /* issue 21: the map's pages (comma-separated) when there are more than
+                       * MAP_PANELS_MAX snapshots, in place of png */
   if (!opt->out) {
     char *base = cli_base_name(file);
     csv = base ? cli_concat3(base, ".csv", "") : NULL;
@@ -339,7 +396,7 @@ int cli_run_discrete(const setae_scene *scene, const cli_discrete_opts *opt) {
              (st = setae_output_add_discrete_csv(o, csv_path, d, err, sizeof err)) ||
              (opt->pillars_out &&
               ((st = setae_output_add_pillar_csv(o, opt->pillars_out, d, err, sizeof err)) ||
-               (st = add_map(o, png, opt->pillars_out, fb, d, scene, &figure, err,
+               (st = add_map(o, png, opt->pillars_out, fb, d, scene, &figure, &pages, err,
                              sizeof err)))) ||
              (opt->avalanches_out &&
               ((st = setae_output_add_avalanche_csv(o, opt->avalanches_out, d, err, sizeof err)) ||
@@ -347,7 +404,7 @@ int cli_run_discrete(const setae_scene *scene, const cli_discrete_opts *opt) {
                                sizeof err)))) ||
              (opt->fft_wisdom &&
               (st = setae_output_add(o, opt->fft_wisdom, write_wisdom, NULL, err, sizeof err))) ||
-             (opt->json && (st = discrete_json(scene, d, opt, csv_path, png, av_png,
+             (opt->json && (st = discrete_json(scene, d, opt, csv_path, pages ? pages : png, av_png,
                                                figure | (av_figure << 1), &json))) ||
              (st = setae_output_commit(o, err, sizeof err))) {
     if (st == SETAE_ERR_NOMEM)
@@ -360,7 +417,7 @@ int cli_run_discrete(const setae_scene *scene, const cli_discrete_opts *opt) {
   } else {
     printf("scene = %s\ncsv = %s\n", fb, ESC(ob, csv_path));
     if (opt->pillars_out) printf("pillars_csv = %s\n", ESC(ob, opt->pillars_out));
-    if (figure) printf("pillars_map = %s\n", ESC(ob, png));
+    if (figure) printf("pillars_map = %s\n", ESC(ob, pages ? pages : png));
     if (opt->avalanches_out) printf("avalanches_csv = %s\n", ESC(ob, opt->avalanches_out));
     if (av_figure) printf("avalanches_plot = %s\n", ESC(ob, av_png));
     setae_print_discrete_summary(stdout, scene, d);
@@ -368,6 +425,7 @@ int cli_run_discrete(const setae_scene *scene, const cli_discrete_opts *opt) {
   setae_output_abort(&o);
   setae_discrete_free(&d);
   free(json);
+  free(pages);
   free(csv);
   free(png);
   free(av_png);

@@ -157,6 +157,7 @@ static int parse_args(int argc, char **argv, fit_args *a) {
     fprintf(stderr, "setae fit: a summary-curve fit (--x, --y) takes one SCENE DATA.csv pair\n");
     return EXIT_INPUT;
   }
+  if (cli_figure_check("setae fit", "--plot", a->plot)) return EXIT_INPUT;
   a->nsets = npos / 2;
   for (size_t i = 0; i < a->nsets; i++) {
     a->scene_path[i] = pos[2 * i];
@@ -172,7 +173,25 @@ typedef struct {
   const setae_curve *curves;
   double *const *Qm;
   const double *const *w;
+  const char *final;                  /* the figure's own name (its extension: the format) */
+  const setae_scene_fit_result *r;    /* issue 21: the estimates +- se in the title */
+  char *const *keys;
+  const char *u[3];                   /* the scene's units (NULL: unnamed) */
 } fit_plot;
+
+/* "KEY = EST +- SE, ..." of the fit (its status when it did not converge), the title */
+static void fit_title(char *t, size_t n, const fit_plot *p) {
+  size_t used = 0;
+  t[0] = '\0';
+  for (size_t j = 0; p->r && j < p->r->p && used < n; j++) {
+    char lb[256];
+    cli_key_label(lb, sizeof lb, p->keys[j], p->u);
+    used += (size_t)snprintf(t + used, n - used, "%s%s = %.6g +- %.2g", j ? ", " : "", lb,
+                             p->r->estimate[j], p->r->se[j]);
+  }
+  if (p->r && !p->r->converged && used < n)
+    snprintf(t + used, n - used, " (not converged)");
+}
 
 static int fit_plot_script(FILE *f, const void *ctx) {
   const fit_plot *p = ctx;
@@ -181,9 +200,7 @@ static int fit_plot_script(FILE *f, const void *ctx) {
   setae_curve_axis ax = p->curves[0].axis;
   int mixed = 0;
   for (size_t i = 0; i < p->a->nsets; i++) mixed |= p->curves[i].axis != ax;
-  bad |= fputs("set terminal pngcairo size 900,800 noenhanced\nset output ", f) == EOF;
-  bad |= setae_gnuplot_path(f, p->png) == EOF;
-  bad |= fputs("\n", f) == EOF;
+  bad |= cli_figure_open(f, p->final ? p->final : p->png, p->png, 1000, 860);
   for (size_t i = 0; i < p->a->nsets && !bad; i++) {
     const setae_curve *c = &p->curves[i];
     bad |= fprintf(f, "$d%zu << EOD\n", i) < 0;
@@ -192,17 +209,33 @@ static int fit_plot_script(FILE *f, const void *ctx) {
                      (p->Qm[i][k] - c->Q[k]) / p->w[i][k]) < 0;
     bad |= fputs("EOD\n", f) == EOF;
   }
+  char ftitle[1200];
+  fit_title(ftitle, sizeof ftitle, p);
   bad |= fputs("set multiplot layout 2,1 title ", f) == EOF;
-  bad |= setae_gnuplot_string(f, ESC(b, p->a->vary)) == EOF;
-  if (p->a->xkey)
-    bad |= fprintf(f, "\nset grid\nset key top right\nset lmargin 12\nset rmargin 4\nset xlabel '%.100s'\nset ylabel '%.100s'\n",
-                   ESC(b, p->a->xkey), p->a->ykey) < 0;
-  else
-    bad |= fprintf(f, "\nset grid\nset key top right\nset lmargin 12\nset rmargin 4\nset xlabel '%s'\nset ylabel 'Q'\n",
-                   mixed ? "t or delta" : ax == SETAE_CURVE_T ? "t" : "delta") < 0;
+  bad |= setae_gnuplot_string(f, ftitle[0] ? ftitle : ESC(b, p->a->vary)) == EOF;
+  /* the key right of the data, margins round the curves */
+  bad |= fputs("\nset grid\nset key outside right top\nset lmargin 12\n"
+               "set offsets graph 0.02, graph 0.02, graph 0.06, graph 0.06\n", f) == EOF;
+  {
+    char xl[256], yl[256];
+    const char *xk = p->a->xkey ? p->a->xkey : mixed ? NULL : ax == SETAE_CURVE_T ? "t" : "delta";
+    if (xk) cli_key_label(xl, sizeof xl, xk, p->u);
+    else {
+      char tl[64], dl[64];
+      cli_key_label(tl, sizeof tl, "t", p->u);
+      cli_key_label(dl, sizeof dl, "delta", p->u);
+      snprintf(xl, sizeof xl, "%s or %s", tl, dl);
+    }
+    cli_key_label(yl, sizeof yl, p->a->ykey ? p->a->ykey : "Q", p->u);
+    bad |= fputs("set xlabel ", f) == EOF;
+    bad |= setae_gnuplot_string(f, xl) == EOF;
+    bad |= fputs("\nset ylabel ", f) == EOF;
+    bad |= setae_gnuplot_string(f, yl) == EOF;
+    bad |= fputs("\n", f) == EOF;
+  }
   for (int panel = 0; panel < 2 && !bad; panel++) {
     if (panel == 1)
-      bad |= fprintf(f, "set ylabel 'residual (Q_fit - Q)/w (weights: %s)'\n",
+      bad |= fprintf(f, "set ylabel 'residual (Q_fit - Q)/w [-] (weights: %s)'\n",
                      setae_fit_weights_name(p->a->weights)) < 0;
     bad |= fputs("plot ", f) == EOF;
     for (size_t i = 0; i < p->a->nsets && !bad; i++) {
@@ -443,7 +476,9 @@ int cli_fit(int argc, char **argv) {
       if (st == SETAE_OK) {
         char why[256] = "";
         a.weights = r.weights;
-        fit_plot fp = {tmp, &a, cv, Qm, (const double *const *)wts};
+        fit_plot fp = {tmp, &a, cv, Qm, (const double *const *)wts, a.plot, &r, keys,
+                       {NULL, NULL, NULL}};
+        setae_scene_units(sc[0], &fp.u[0], &fp.u[1], &fp.u[2]);
         cli_draw(fit_plot_script, &fp, tmp, why, sizeof why);
         if (why[0]) {
           fprintf(stderr, "setae fit: no figure: %s\n", ESC(b, why));
