@@ -123,3 +123,9 @@ add_test(NAME cli_units
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_units.sh $<TARGET_FILE:setae_cli>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_units PROPERTIES LABELS unit)
+# issue 21 (figures): --plot's format by extension, bad extensions refused, the partial sweep map,
+# units on the axes, the fit's estimates +- se, pages of the pillar map
+add_test(NAME cli_figures
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_figures.sh $<TARGET_FILE:setae_cli>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_figures PROPERTIES LABELS unit TIMEOUT 120)
