@@ -74,7 +74,8 @@ bad 2 "far.csv (on .*schapery_standard_solid.ini): point 1: delta = 0.5 is not r
   "$S" "$T/d_slow.csv" "$S" "$T/far.csv" --vary adhesion.p_c
 bad 2 "force" "$SRC/models/fibrillar_force_slp.ini" "$T/d_slow.csv" --vary adhesion.dl_max
 # (a discrete scene is fitted since issue 20: tests/cli_fit_arrays.sh)
-printf 't,Q\n1,1\n1,2\n' >"$T/dup.csv"
+# issue 21: equal t with another Q is a jump, kept; a t that goes back is refused
+printf 't,Q\n1,1\n0.5,2\n' >"$T/dup.csv"
 bad 2 "dup.csv:3: column t" "$S" "$T/dup.csv" --vary adhesion.p_c
 # a start 3x off in the wrong corner runs off to the elastic limit: a failed fit, named
 "$SETAE" fit "$S" "$T/q.csv" --vary adhesion.p_c,material.rho,material.tau \

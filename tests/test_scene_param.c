@@ -82,14 +82,16 @@ static void curve_reader_should_read_and_refuse(void) {
   CHECK(c.axis == SETAE_CURVE_DELTA && c.n == 4 && c.sigma && c.sigma[2] == 0.05 &&
         c.x[2] == -0.001 && c.x[3] == 0.005);
   setae_curve_free(&c);
-  const char *bad[] = {"t,E\n0,1\n",          "t,Q\n0,1\n0,2\n",    "t,Q\n0,nan\n",
+  /* issue 21: equal t with another Q is a jump (kept), extra columns are ignored by name: the
+   * refusals are a t that goes back and a second Q column */
+  const char *bad[] = {"t,E\n0,1\n",          "t,Q\n1,1\n0,2\n",    "t,Q\n0,nan\n",
                        "t,Q\n0,1,2\n",        "t,Q\n-1,1\n",        "",
                        "delta,Q\n1,1\n1,2\n", "t,Q,sigma\n0,1,0\n", "t,Q,sigma\n0,1\n",
-                       "t,Q,w\n0,1,1\n",      "t,Q\n"};
+                       "t,Q,Q\n0,1,1\n",      "t,Q\n"};
   const char *want[] = {":1: expected the header", ":3: column t",         ":2: column Q",
                         ":2: expected 2",          ":2: column t",         "no 't,Q' or",
                         ":3: column delta",        ":2: column sigma",     ":2: expected 3",
-                        ":1: expected the header", ":1: no data rows"};
+                        ":1: column 3",            ":1: no data rows"};
   for (int i = 0; i < 11; i++) {
     f = fopen(path, "w");
     CHECK(f != NULL);

@@ -218,8 +218,9 @@ typedef enum { SETAE_CURVE_T = 0, SETAE_CURVE_DELTA = 1 } setae_curve_axis;
 const char *setae_curve_axis_name(setae_curve_axis axis); /* "t" or "delta" */
 
 /* A measured curve: n points (x_k, Q_k) in the scene's units, with an optional standard
- * deviation sigma_k > 0 per point (NULL when the data gave none). t strictly increasing and
- * >= 0; delta finite with no two consecutive values equal (it may fall and rise again). */
+ * deviation sigma_k > 0 per point (NULL when the data gave none). t non-decreasing and >= 0
+ * (two points at one t are a jump: the force before and after it); delta finite with no two
+ * consecutive values equal (it may fall and rise again). */
 typedef struct {
   setae_curve_axis axis;
   size_t n;
@@ -231,7 +232,13 @@ typedef struct {
  * mark and a CR at a line end ignored, blanks around fields ignored, numbers as
  * setae_parse_number reads them. On success the caller owns *out (setae_curve_free); on failure
  * SETAE_ERR_IO, SETAE_ERR_PARSE or SETAE_ERR_NOMEM, *out empty, and one line
- * "FILE:LINE: column NAME: expected ..." in err. */
+ * "FILE:LINE: column NAME: expected ..." in err.
+ * Issue 21: the columns are found by name, in any order (t, delta, Q, sigma; t is the abscissa
+ * when both t and delta are there), each with an optional unit suffix "[UNIT]" (as `setae run`
+ * writes under [units]; the unit is not converted), and any other column (a, phase,
+ * n_attached, ...) is ignored by name, unparsed: `setae run`'s CSV reads back in. A row equal
+ * to the one before in x, Q (and sigma) is dropped (an event row written at a grid time); a row
+ * at the same t with another Q is kept (a jump). */
 int setae_fit_curve_read(const char *path, setae_curve *out, char *err, size_t errlen);
 /* Frees the arrays of c and empties it (c may be NULL). */
 void setae_curve_free(setae_curve *c);

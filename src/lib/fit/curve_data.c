@@ -1,5 +1,7 @@
 /* curve_data.c: reading a measured force curve ("t,Q" or "delta,Q" CSV, optional sigma column)
- * for setae_fit_scenes (setae/fit.h). */
+ * for setae_fit_scenes (setae/fit.h). Issue 21: the columns are found by name, so `setae run`'s
+ * own CSV (t,delta,a,Q,phase or t,delta,a,Q,n_attached, with [unit] suffixes under [units])
+ * reads back in; exact duplicate rows are one point, and a jump (equal t, another Q) two. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -12,7 +14,7 @@
 #include "util/lines.h"
 
 #define CURVE_LINE_MAX 512
-#define CURVE_FIELDS_MAX 3
+#define CURVE_FIELDS_MAX 64
 
 /* the field [b, e) without blanks, copied into out (NUL-terminated); 0 if too long */
 static int field(const char *b, const char *e, char *out, size_t outlen) {
@@ -68,6 +70,60 @@ static int grow(setae_curve *c, size_t *cap, int with_sigma) {
   return 1;
 }
 
+typedef struct {
+  int t, delta, q, sigma; /* the column of each name, -1 if none */
+  int x;                  /* the abscissa: t if there is one, else delta */
+} curve_cols;
+
+/* The header of a curve: columns by name (t, delta, Q, sigma), each with an optional unit
+ * suffix "[UNIT]" (blanks before it allowed), any other column ignored by name. SETAE_OK and
+ * the columns, or SETAE_ERR_PARSE and one line in err. The field texts lose their suffix. */
+static int curve_header(char fl[][CURVE_LINE_MAX], int nf, const char *path, int lineno,
+                        curve_cols *c, char *err, size_t errlen) {
+  static const char *const want =
+      "expected the header 't,Q' or 'delta,Q' (with an optional third column 'sigma'; columns "
+      "found by name, in any order, with optional [unit] suffixes, others ignored)";
+  if (nf == 0) {
+    snprintf(err, errlen, "%s:%d: %s", path, lineno, want);
+    return SETAE_ERR_PARSE;
+  }
+  *c = (curve_cols){-1, -1, -1, -1, -1};
+  for (int k = 0; k < nf; k++) {
+    char *f = fl[k], *br = strchr(f, '[');
+    if (br) {
+      size_t n = strlen(br);
+      char *e = br;
+      while (e > f && (e[-1] == ' ' || e[-1] == '\t')) e--;
+      if (n < 3 || br[n - 1] != ']' || memchr(br + 1, '[', n - 2) || memchr(br + 1, ']', n - 2) ||
+          e == f) {
+        char b[128];
+        snprintf(err, errlen, "%s:%d: column %d: expected NAME or NAME[UNIT], got '%s'", path,
+                 lineno, k + 1, setae_escape(b, sizeof b, f));
+        return SETAE_ERR_PARSE;
+      }
+      *e = 0;
+    }
+    int *slot = !strcmp(f, "t")       ? &c->t
+                : !strcmp(f, "delta") ? &c->delta
+                : !strcmp(f, "Q")     ? &c->q
+                : !strcmp(f, "sigma") ? &c->sigma
+                                      : NULL;
+    if (!slot) continue;
+    if (*slot >= 0) {
+      snprintf(err, errlen, "%s:%d: column %d: expected one column named %s, got a second "
+               "(column %d is the first)", path, lineno, k + 1, f, *slot + 1);
+      return SETAE_ERR_PARSE;
+    }
+    *slot = k;
+  }
+  c->x = c->t >= 0 ? c->t : c->delta;
+  if (c->x < 0 || c->q < 0) {
+    snprintf(err, errlen, "%s:%d: %s", path, lineno, want);
+    return SETAE_ERR_PARSE;
+  }
+  return SETAE_OK;
+}
+
 /* xcol NULL: a curve (header t,Q or delta,Q); else a summary curve (header XCOL,YCOL) */
 static int read_data(const char *file, const char *xcol, const char *ycol, setae_curve *out,
                      char *err, size_t errlen) {
@@ -86,6 +142,7 @@ static int read_data(const char *file, const char *xcol, const char *ycol, setae
   int lineno = 0, header = 0, nfields = 0, st = SETAE_OK;
   size_t cap = 0;
   const char *xname = "t";
+  curve_cols cols = {-1, -1, -1, -1, -1};
   if (!fl) {
     snprintf(err, errlen, "%s: out of memory", path);
     st = SETAE_ERR_NOMEM;
@@ -132,41 +189,60 @@ static int read_data(const char *file, const char *xcol, const char *ycol, setae
       continue;
     }
     if (!header) {
-      if ((nf != 2 && nf != 3) || (strcmp(fl[0], "t") && strcmp(fl[0], "delta")) ||
-          strcmp(fl[1], "Q") || (nf == 3 && strcmp(fl[2], "sigma"))) {
-        snprintf(err, errlen,
-                 "%s:%d: expected the header 't,Q' or 'delta,Q' (with an optional third column "
-                 "'sigma')",
-                 path, lineno);
-        st = SETAE_ERR_PARSE;
-        break;
+      if (!(st = curve_header(fl, nf, path, lineno, &cols, err, errlen))) {
+        header = 1;
+        nfields = nf;
+        out->axis = cols.x == cols.t ? SETAE_CURVE_T : SETAE_CURVE_DELTA;
+        xname = setae_curve_axis_name(out->axis);
       }
-      header = 1;
-      nfields = nf;
-      out->axis = strcmp(fl[0], "t") ? SETAE_CURVE_DELTA : SETAE_CURVE_T;
-      xname = setae_curve_axis_name(out->axis);
       continue;
     }
+    if (xcol) {
+      cols.x = 0, cols.q = 1, cols.sigma = nfields == 3 ? 2 : -1;
+    }
+    const int with_sigma = cols.sigma >= 0;
     if (nf != nfields) {
-      snprintf(err, errlen, "%s:%d: expected %d comma-separated fields (%.100s,%.100s%s)", path,
-               lineno, nfields, xname, xcol ? ycol : "Q", nfields == 3 ? ",sigma" : "");
+      if (xcol)
+        snprintf(err, errlen, "%s:%d: expected %d comma-separated fields (%.100s,%.100s%s)", path,
+                 lineno, nfields, xname, ycol, nfields == 3 ? ",sigma" : "");
+      else
+        snprintf(err, errlen, "%s:%d: expected %d comma-separated fields, as in the header, got %d",
+                 path, lineno, nfields, nf);
       st = SETAE_ERR_PARSE;
       break;
     }
     double xv, qv, sv = 1;
     const size_t n = out->n;
-    if (setae_parse_number(fl[0], &xv) != SETAE_NUMBER_OK) {
+    if (setae_parse_number(fl[cols.x], &xv) != SETAE_NUMBER_OK) {
       snprintf(err, errlen, "%s:%d: column %.100s: expected a finite number", path, lineno,
                xname);
       st = SETAE_ERR_PARSE;
       break;
     }
-    if (!xcol && out->axis == SETAE_CURVE_T && (!(xv >= 0) || (n > 0 && !(xv > out->x[n - 1])))) {
-      snprintf(err, errlen, "%s:%d: column t: expected a number >= 0 above the previous t",
+    if (!xcol && out->axis == SETAE_CURVE_T && (!(xv >= 0) || (n > 0 && !(xv >= out->x[n - 1])))) {
+      snprintf(err, errlen,
+               "%s:%d: column t: expected a number >= 0, not below the previous t (an equal t "
+               "with another Q is a jump)",
                path, lineno);
       st = SETAE_ERR_PARSE;
       break;
     }
+    if (setae_parse_number(fl[cols.q], &qv) != SETAE_NUMBER_OK) {
+      snprintf(err, errlen, "%s:%d: column %.100s: expected a finite number", path, lineno,
+               xcol ? ycol : "Q");
+      st = SETAE_ERR_PARSE;
+      break;
+    }
+    if (with_sigma &&
+        (setae_parse_number(fl[cols.sigma], &sv) != SETAE_NUMBER_OK || !(sv > 0) || !isfinite(sv))) {
+      snprintf(err, errlen, "%s:%d: column sigma: expected a finite number > 0", path, lineno);
+      st = SETAE_ERR_PARSE;
+      break;
+    }
+    /* an exact duplicate of the point before (an event row written at a grid time): one point */
+    if (!xcol && n > 0 && xv == out->x[n - 1] && qv == out->Q[n - 1] &&
+        (!with_sigma || sv == out->sigma[n - 1]))
+      continue;
     if (!xcol && out->axis == SETAE_CURVE_DELTA && n > 0 && xv == out->x[n - 1]) {
       snprintf(err, errlen,
                "%s:%d: column delta: the same delta as the line before (a held displacement "
@@ -175,26 +251,14 @@ static int read_data(const char *file, const char *xcol, const char *ycol, setae
       st = SETAE_ERR_PARSE;
       break;
     }
-    if (setae_parse_number(fl[1], &qv) != SETAE_NUMBER_OK) {
-      snprintf(err, errlen, "%s:%d: column %.100s: expected a finite number", path, lineno,
-               xcol ? ycol : "Q");
-      st = SETAE_ERR_PARSE;
-      break;
-    }
-    if (nfields == 3 &&
-        (setae_parse_number(fl[2], &sv) != SETAE_NUMBER_OK || !(sv > 0) || !isfinite(sv))) {
-      snprintf(err, errlen, "%s:%d: column sigma: expected a finite number > 0", path, lineno);
-      st = SETAE_ERR_PARSE;
-      break;
-    }
-    if (!grow(out, &cap, nfields == 3)) {
+    if (!grow(out, &cap, with_sigma)) {
       snprintf(err, errlen, "%s:%d: out of memory", path, lineno);
       st = SETAE_ERR_NOMEM;
       break;
     }
     out->x[n] = xv;
     out->Q[n] = qv;
-    if (nfields == 3) out->sigma[n] = sv;
+    if (with_sigma) out->sigma[n] = sv;
     out->n = n + 1;
   }
   free(fl);

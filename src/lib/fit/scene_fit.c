@@ -499,13 +499,13 @@ static int check_input(size_t nsets, const setae_fit_set sets[], size_t nvary,
       const double x = c->x[k];
       int ok = isfinite(x) && isfinite(c->Q[k]) && (!c->sigma || (c->sigma[k] > 0 &&
                                                                   isfinite(c->sigma[k])));
-      if (c->axis == SETAE_CURVE_T) ok = ok && x >= 0 && (k == 0 || x > c->x[k - 1]);
+      if (c->axis == SETAE_CURVE_T) ok = ok && x >= 0 && (k == 0 || x >= c->x[k - 1]); /* = : a jump */
       else ok = ok && (k == 0 || x != c->x[k - 1]);
       if (!ok) {
         snprintf(r->message, sizeof r->message,
                  "%sdata point %zu: %s must be finite%s, Q finite, sigma > 0", cn, k + 1,
                  setae_curve_axis_name(c->axis),
-                 c->axis == SETAE_CURVE_T ? ", >= 0 and increasing" : " and change");
+                 c->axis == SETAE_CURVE_T ? ", >= 0 and non-decreasing" : " and change");
         return SETAE_ERR_INVALID;
       }
       scale = fmax(scale, fabs(c->Q[k]));
