@@ -28,8 +28,9 @@ big=$(awk -F, 'NR > 1 && $5 + 0 > m { m = $5 + 0 } END { print m }' "$T/a.csv")
 # largest contact
 sum=$(awk -F, 'NR > 1 { s += $5 } END { print s }' "$T/a.csv")
 [ "$sum" = "$(val n_contact_max)" ] || fail "sizes sum to $sum, n_contact_max = $(val n_contact_max)"
-# Q_before / Q_after are the history's first and last rows at the event's time (%.12g there)
-awk -F, 'NR == FNR { if (FNR > 1) { if (!($1 in first)) first[$1] = $4; last[$1] = $4 } next }
+# Q_before / Q_after are the history's first and last rows at the event's time (compared to 12
+# digits: the history is written in shortest round-trip form since issue 21)
+awk -F, 'NR == FNR { if (FNR > 1) { k = sprintf("%.12g", $1); if (!(k in first)) first[k] = $4; last[k] = $4 } next }
   FNR > 1 { t = sprintf("%.12g", $1); qb = sprintf("%.12g", $3); qa = sprintf("%.12g", $4)
             if (!(t in first) || sprintf("%.12g", first[t]) != qb || sprintf("%.12g", last[t]) != qa) {
               print "row " FNR ": t " t " Q " qb " -> " qa " not in the history" > "/dev/stderr"; bad = 1 } }

@@ -152,7 +152,8 @@ echo "$out" | grep -q "^adhesion.p_c = 0.02802495608$" || fail "fit: p_c: $out"
 echo "$out" | grep -q "^status = converged" || fail "fit: status: $out"
 "$SETAE" fit "$M" "$T/curve.csv" --vary foundation.k_inf 2>"$T/fit.err" >/dev/null
 [ $? -eq 2 ] && grep -q "foundation.k_inf" "$T/fit.err" || fail "fit: inapplicable key"
-printf 't,Q\n1,2\n1,3\n' >"$T/badcurve.csv"
+# issue 21: equal t with another Q is a jump (kept); a t that goes back is refused
+printf 't,Q\n1,2\n0.5,3\n' >"$T/badcurve.csv"
 "$SETAE" fit "$M" "$T/badcurve.csv" --vary material.rho 2>"$T/fit.err" >/dev/null
 [ $? -eq 2 ] && grep -q "badcurve.csv:3: column t" "$T/fit.err" || fail "fit: bad data: $(cat "$T/fit.err")"
 

@@ -95,7 +95,7 @@ int main(void) {
                             {0.5, 0.02, 0, 0, -2e-4, SETAE_PILLAR_DETACHED, NAN}};
   CHECK(write_pillars(at("p.csv"), 3, pr, err, sizeof err) == SETAE_OK);
   CHECK(holds(at("p.csv"), "t,x,y,P,delta,state,strength\n"
-                           "0.5,-0.02,0,1.5e-06,0.001,attached,0.10000000000000001\n"
+                           "0.5,-0.02,0,1.5e-06,0.001,attached,0.1\n" /* issue 21: shortest round trip */
                            "0.5,0,0,0,0,free,2\n0.5,0.02,0,0,-0.0002,detached,nan\n"));
   pr[1].delta = NAN;
   CHECK(write_pillars(at("bad4.csv"), 3, pr, err, sizeof err) == SETAE_ERR_INVALID);

@@ -14,6 +14,7 @@
 #include "setae/error.h"
 #include "setae/io.h"
 #include "io/output_units.h"
+#include "io/output_number.h"
 
 /* The first value of a row that the CSV may not hold, as "row K: NAME = VALUE is not finite". */
 static int row_finite(size_t k, const setae_row *r, char *err, size_t errlen) {
@@ -50,6 +51,22 @@ static table make_table(const setae_output *o, size_t n, const void *rows) {
   return tb;
 }
 
+/* one row, every number in its shortest round-trip form (output_number.h) */
+static int put_row(FILE *f, const setae_row *r) {
+  char b[4][SETAE_NUM_CHARS];
+  return fprintf(f, "%s,%s,%s,%s,%s\n", setae_num(b[0], r->t), setae_num(b[1], r->delta),
+                 setae_num(b[2], r->a), setae_num(b[3], r->Q), setae_phase_name(r->phase)) < 0;
+}
+
+static int same_row(const setae_row *x, const setae_row *y) {
+  return x->t == y->t && x->a == y->a && x->Q == y->Q && x->phase == y->phase &&
+         (x->delta == y->delta || (isnan(x->delta) && isnan(y->delta)));
+}
+
+/* Issue 21: no duplicate rows. The rows at one time t are one row when an event or breakpoint
+ * is among them (an event at a grid time: the event's values, located by the integrator's stop
+ * or root, and its phase); rows at one t without an event are written each, an exact duplicate
+ * of the row before dropped. */
 static int write_rows(FILE *f, const void *ctx, char *err, size_t errlen) {
   const table *tb = ctx;
   const setae_row *r = tb->rows;
@@ -57,10 +74,18 @@ static int write_rows(FILE *f, const void *ctx, char *err, size_t errlen) {
     if (row_finite(k, &r[k], err, errlen)) return SETAE_ERR_INVALID;
   static const char *const cols[] = {"t", "delta", "a", "Q", "phase"};
   if (setae_csv_header(f, tb->u, 5, cols, "TLLF")) return SETAE_ERR_IO;
-  for (size_t k = 0; k < tb->n; k++)
-    if (fprintf(f, "%.12g,%.12g,%.12g,%.12g,%s\n", r[k].t, r[k].delta, r[k].a, r[k].Q,
-                setae_phase_name(r[k].phase)) < 0)
-      return SETAE_ERR_IO;
+  const setae_row *last = NULL;
+  for (size_t k = 0; k < tb->n;) {
+    size_t j = k, ev = tb->n;
+    for (; j < tb->n && r[j].t == r[k].t; j++)
+      if (r[j].is_event) ev = j;
+    for (size_t i = ev < tb->n ? ev : k; i < (ev < tb->n ? ev + 1 : j); i++) {
+      if (last && same_row(last, &r[i])) continue;
+      if (put_row(f, &r[i])) return SETAE_ERR_IO;
+      last = &r[i];
+    }
+    k = j;
+  }
   return SETAE_OK;
 }
 
@@ -71,8 +96,11 @@ static int write_pressure_rows(FILE *f, const void *ctx, char *err, size_t errle
     if (pressure_finite(k, &r[k], err, errlen)) return SETAE_ERR_INVALID;
   static const char *const cols[] = {"t", "r", "p"};
   if (setae_csv_header(f, tb->u, 3, cols, "TLS")) return SETAE_ERR_IO;
+  char b[3][SETAE_NUM_CHARS];
   for (size_t k = 0; k < tb->n; k++)
-    if (fprintf(f, "%.12g,%.12g,%.12g\n", r[k].t, r[k].r, r[k].p) < 0) return SETAE_ERR_IO;
+    if (fprintf(f, "%s,%s,%s\n", setae_num(b[0], r[k].t), setae_num(b[1], r[k].r),
+                setae_num(b[2], r[k].p)) < 0)
+      return SETAE_ERR_IO;
   return SETAE_OK;
 }
 

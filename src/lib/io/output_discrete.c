@@ -9,6 +9,7 @@
 #include "setae/error.h"
 #include "setae/io.h"
 #include "io/output_units.h"
+#include "io/output_number.h"
 #include "setae/material.h"
 #include "setae/protocol.h"
 
@@ -66,10 +67,19 @@ static int write_rows(FILE *f, const void *ctx, char *err, size_t errlen) {
     if (row_finite(k, &r[k], err, errlen)) return SETAE_ERR_INVALID;
   static const char *const cols[] = {"t", "delta", "a", "Q", "n_attached"};
   if (setae_csv_header(f, tb->u, 5, cols, "TLLF")) return SETAE_ERR_IO;
-  for (size_t k = 0; k < tb->n; k++)
-    if (fprintf(f, "%.12g,%.12g,%.12g,%.12g,%zu\n", r[k].t, r[k].delta, r[k].a, r[k].Q,
-                r[k].n_attached) < 0)
+  /* issue 21: every number in its shortest round-trip form; an exact duplicate of the row before
+   * (an event row at a grid time) dropped; two rows at one t with other values are a jump (an
+   * avalanche: the force before and after it), both kept */
+  char b[4][SETAE_NUM_CHARS];
+  for (size_t k = 0; k < tb->n; k++) {
+    const setae_discrete_row *x = &r[k], *y = k ? &r[k - 1] : NULL;
+    if (y && x->t == y->t && x->a == y->a && x->Q == y->Q && x->n_attached == y->n_attached &&
+        (x->delta == y->delta || (isnan(x->delta) && isnan(y->delta))))
+      continue;
+    if (fprintf(f, "%s,%s,%s,%s,%zu\n", setae_num(b[0], x->t), setae_num(b[1], x->delta),
+                setae_num(b[2], x->a), setae_num(b[3], x->Q), x->n_attached) < 0)
       return SETAE_ERR_IO;
+  }
   return SETAE_OK;
 }
 
@@ -82,9 +92,11 @@ static int write_pillar_rows(FILE *f, const void *ctx, char *err, size_t errlen)
   static const char *const cols[] = {"t", "x", "y", "P", "delta", "state", "strength"};
   static const char codes[7] = {'T', 'L', 'L', 'F', 'L', 0, 0};
   if (setae_csv_header(f, tb->u, 7, cols, codes)) return SETAE_ERR_IO;
-  for (size_t k = 0; k < tb->n; k++) /* strength to 17 digits: the criterion exactly */
-    if (fprintf(f, "%.12g,%.12g,%.12g,%.12g,%.12g,%s,%.17g\n", r[k].t, r[k].x, r[k].y, r[k].P,
-                r[k].delta, setae_pillar_state_name(r[k].state), r[k].strength) < 0)
+  char b[6][SETAE_NUM_CHARS];
+  for (size_t k = 0; k < tb->n; k++) /* every number exactly (shortest round trip), issue 21 */
+    if (fprintf(f, "%s,%s,%s,%s,%s,%s,%s\n", setae_num(b[0], r[k].t), setae_num(b[1], r[k].x),
+                setae_num(b[2], r[k].y), setae_num(b[3], r[k].P), setae_num(b[4], r[k].delta),
+                setae_pillar_state_name(r[k].state), setae_num(b[5], r[k].strength)) < 0)
       return SETAE_ERR_IO;
   return SETAE_OK;
 }
