@@ -123,3 +123,9 @@ add_test(NAME cli_units
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_units.sh $<TARGET_FILE:setae_cli>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_units PROPERTIES LABELS unit)
+# issue 21: 'setae fit' on 'setae run''s own CSV (units in the header, every column), recovering
+# the scene's own inputs; no duplicate rows, detached and hold phases.
+add_test(NAME cli_roundtrip
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_roundtrip.sh $<TARGET_FILE:setae_cli>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_roundtrip PROPERTIES LABELS unit)

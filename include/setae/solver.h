@@ -34,10 +34,14 @@ typedef enum {
   SETAE_PHASE_LOADING = 0,
   SETAE_PHASE_PINNED = 1,
   SETAE_PHASE_RECEDING = 2,
-  SETAE_PHASE_DETACHED = 3
+  SETAE_PHASE_DETACHED = 3,
+  SETAE_PHASE_HOLD = 4 /* issue 21: a row of a hold (constant delta0 or Q), the edge not moving;
+                        * a row label only (setae_solver_rows), never a phase of the model */
 } setae_phase;
 
-/* Static name of a phase: "loading", "pinned", "receding", "detached". */
+/* Static name of a phase: "loading", "pinned", "receding", "detached", "hold". Rows from full
+ * detachment on (t >= t_end) are detached; rows on a hold of the protocol whose phase would be
+ * loading or pinned are hold. */
 const char *setae_phase_name(setae_phase ph);
 
 typedef struct {

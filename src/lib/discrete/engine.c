@@ -16,6 +16,7 @@
 #include "scene/scene_impl.h"
 #include "setae/error.h"
 #include "util/fault.h"
+#include "util/grid.h"
 #include "util/numerics.h"
 #include "setae/lattice.h"
 
@@ -597,7 +598,7 @@ int setae_discrete_run(setae_discrete *d) {
         st = SETAE_ERR_NOMEM;
         break;
       }
-      for (size_t k = 0; k < n; k++) grid[k] = n > 1 ? t_last * (double)k / (double)(n - 1) : 0;
+      for (size_t k = 0; k < n; k++) grid[k] = setae_grid_time(0, t_last, k, n); /* issue 21 */
     }
     st = d->explicit_out ? run_once(d, d->t_out, d->n_out) : run_once(d, grid, grid ? n : 0);
     if (st != SETAE_OK) break;

@@ -20,6 +20,7 @@
 #include "setae/error.h"
 #include "util/nvec.h"
 #include "util/fault.h"
+#include "util/grid.h"
 #include "util/numerics.h"
 
 struct setae_solver {
@@ -54,6 +55,7 @@ const char *setae_phase_name(setae_phase ph) {
   case SETAE_PHASE_PINNED: return "pinned";
   case SETAE_PHASE_RECEDING: return "receding";
   case SETAE_PHASE_DETACHED: return "detached";
+  case SETAE_PHASE_HOLD: return "hold";
   }
   return "unknown";
 }
@@ -1830,7 +1832,7 @@ static int replay_items(pass_t *P, double t_last) {
   const size_t nout = sv->scene->n_out;
   double *tout = P->tout_own = setae_malloc(nout * sizeof *tout);
   if (!tout) return SETAE_ERR_NOMEM;
-  for (size_t k = 0; k < nout; k++) tout[k] = t_last * (double)k / (double)(nout - 1);
+  for (size_t k = 0; k < nout; k++) tout[k] = setae_grid_time(0, t_last, k, nout); /* issue 21 */
   tout[nout - 1] = t_last;
   P->tout = tout;
   P->nout = nout;
@@ -2055,6 +2057,33 @@ static int check_finite(setae_solver *sv) {
   return SETAE_OK;
 }
 
+/* 1 if the protocol holds its value (delta0 or Q) at t > 0: t inside or at the end of a piece
+ * between two knots of equal value */
+static int protocol_holds(const setae_protocol *p, double t) {
+  const size_t nk = setae_protocol_nknots(p);
+  const double *kt = setae_protocol_knot_times(p), *kv = setae_protocol_knot_values(p);
+  if (!(t > 0) || nk < 2) return 0;
+  size_t k = setae_protocol_segment(p, t);
+  if (k + 1 < nk && kv[k + 1] == kv[k] && t > kt[k]) return 1;
+  return k > 0 && k < nk && t == kt[k] && kv[k - 1] == kv[k];
+}
+
+/* Issue 21, the rows' phases as the CSV tells them: from full detachment on (t >= t_end) the
+ * rows are detached (the row at t_end has a = 0: the detachment root, before it was labelled
+ * receding); a row on a hold of the protocol (constant delta0 or Q) whose contact edge does
+ * not move, loading or pinned, is hold (a receding edge on a hold stays receding: delayed
+ * detachment). The model's own phase drives the equations and is not changed. */
+static void label_rows(setae_solver *sv) {
+  const setae_summary *S = &sv->sum;
+  for (size_t k = 0; k < sv->nrows; k++) {
+    setae_row *r = &sv->rows[k];
+    if (S->detached && r->t >= S->t_end) r->phase = SETAE_PHASE_DETACHED;
+    else if ((r->phase == SETAE_PHASE_LOADING || r->phase == SETAE_PHASE_PINNED) &&
+             protocol_holds(sv->scene->protocol, r->t))
+      r->phase = SETAE_PHASE_HOLD;
+  }
+}
+
 static int run_all(setae_solver *sv) {
   const setae_scene *sc = sv->scene;
   const setae_protocol *prot = sc->protocol;
@@ -2077,11 +2106,12 @@ static int run_all(setae_solver *sv) {
     nout = sc->n_out;
     tout = setae_malloc(nout * sizeof *tout);
     if (!tout) return SETAE_ERR_NOMEM;
-    for (size_t k = 0; k < nout; k++) tout[k] = t_last * (double)k / (double)(nout - 1);
+    for (size_t k = 0; k < nout; k++) tout[k] = setae_grid_time(0, t_last, k, nout); /* issue 21 */
     tout[nout - 1] = t_last;
   }
   st = run_pass(sv, t_run_end, tout, nout, 1, defer);
   if (tout != sv->t_req) free(tout);
+  if (st == SETAE_OK) label_rows(sv);
   if (st == SETAE_OK) st = check_finite(sv);
   return st;
 }
