@@ -16,6 +16,7 @@
 #include "setae/scene.h"
 #include "setae/solver.h"
 #include "testkit.h"
+#include "util/grid.h"
 
 /* variants of the integration, applied to every solver of a case */
 typedef struct {
@@ -88,10 +89,10 @@ static void one_case(const char *dir, const char *file, const variant *v) {
   const size_t na = setae_solver_nrows(a);
   const setae_row *ra = setae_solver_rows(a);
   CHECK(Sa->detached);
-  /* the same times, given explicitly: t_last k/(n-1) as the solver spaces them */
+  /* the same times, given explicitly: t_last k/(n-1) as the solver spaces them (issue 21: the
+   * double nearest to it, util/grid.h; test_roundtrip_output checks that rule itself) */
   double *t = xmalloc(n_out * sizeof *t);
-  for (size_t k = 0; k < n_out; k++) t[k] = Sa->t_last * (double)k / (double)(n_out - 1);
-  t[n_out - 1] = Sa->t_last;
+  for (size_t k = 0; k < n_out; k++) t[k] = setae_grid_time(0, Sa->t_last, k, n_out);
   CHECK(setae_solver_set_output_times(b, n_out, t) == SETAE_OK);
   free(t);
   CHECK(setae_solver_set_summary_only(c, 1) == SETAE_OK);

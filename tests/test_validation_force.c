@@ -64,7 +64,7 @@ static void test_creep(const setae_material *m, const char *name, double (*phi)(
     ed = fmax(ed, fabs(r[k].delta - d) / d);
     ea = fmax(ea, fabs(r[k].a - a) / a);
     eq = fmax(eq, fabs(r[k].Q - Q0) / Q0);
-    CHECK(r[k].phase == SETAE_PHASE_LOADING);
+    CHECK(r[k].phase == SETAE_PHASE_HOLD); /* issue 21: Q held at Q0 on (0, t_hold) */
     nchk++;
   }
   /* a(0+) and the growth towards a(inf) */
