@@ -43,8 +43,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     for (size_t k = 0; k < cq.n; k++)
       must(isfinite(cq.x[k]) && isfinite(cq.Q[k]) && (!cq.sigma || cq.sigma[k] > 0),
            "curve value");
+    /* issue 21: t non-decreasing (an equal t is a jump, with another Q: duplicates dropped) */
     for (size_t k = 1; k < cq.n; k++)
-      must(cq.axis == SETAE_CURVE_T ? cq.x[k] > cq.x[k - 1] : cq.x[k] != cq.x[k - 1],
+      must(cq.axis == SETAE_CURVE_T
+               ? cq.x[k] > cq.x[k - 1] ||
+                     (cq.x[k] == cq.x[k - 1] &&
+                      (cq.Q[k] != cq.Q[k - 1] || (cq.sigma && cq.sigma[k] != cq.sigma[k - 1])))
+               : cq.x[k] != cq.x[k - 1],
            "curve abscissa not increasing / repeated");
   } else {
     must(err[0] != '\0' && strchr(err, '\n') == NULL, "curve error is not one line");

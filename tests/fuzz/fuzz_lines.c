@@ -180,7 +180,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   }
   const size_t rows = visible_rows(data, size);
   if (rc[L_DATA] == SETAE_OK) must(pts[0] == rows, "material data: points != visible rows");
-  if (rc[L_CURVE] == SETAE_OK) must(pts[1] == rows, "curve: points != visible rows");
+  /* issue 21: an exact duplicate row of a curve is one point, so a curve may hold fewer */
+  if (rc[L_CURVE] == SETAE_OK) must(pts[1] >= 1 && pts[1] <= rows, "curve: points > visible rows");
   if (rc[L_SCENE] != SETAE_OK && rc[L_DATA] != SETAE_OK && rc[L_CURVE] != SETAE_OK) return 0;
 
   /* 3. one refused byte inserted into an accepted input */
