@@ -137,6 +137,13 @@ typedef struct {
   double E_inf_se, rho_se;
   double E_relaxed_data, E_glassy_data; /* the data at the relaxed and the glassy end [Pa] */
   int E_inf_extrapolated, E_0_extrapolated;
+  /* issue 21: the residual tests of the relative residuals (setae_fit_residual_test; the E'
+   * and the E'' residuals each in frequency order, two series): misfit = 1 when they are
+   * systematic (then the fit is the best Prony series of its terms, but not a description of
+   * the data) */
+  int misfit;
+  int resid_tested;            /* 1: enough residuals for the tests */
+  double runs_z, lag1_autocorr, lag1_z;
 } setae_fit_result;
 
 #define SETAE_FIT_TAU_MARGIN 1.0     /* decades */
@@ -304,7 +311,59 @@ typedef struct {
   double est_run_seconds, est_fit_seconds;
   int random_strengths;
   double seed;
+  /* issue 21: systematic residuals (setae_fit_residual_test on the weighted residuals, each
+   * curve in data order): misfit = 1 when a fit that converged numerically left systematic
+   * residuals (the message then starts with "misfit:"; converged stays 1, since the driver
+   * did converge). runs_z, lag1_autocorr and lag1_z as in setae_fit_residual_test (NaN when
+   * not tested: resid_tested = 0). sign_flipped: the curve (1-based; 0: none) whose data
+   * are anti-correlated with the model at the start (cosine of the angle between the two
+   * vectors, sign_cosine, below SETAE_FIT_FLIP_COSINE) on a fit that failed or misfit: the
+   * data's Q most likely has the opposite sign convention (setae: Q > 0 in compression);
+   * sign_message is then one line that says so. */
+  int misfit;
+  int resid_tested;
+  double runs_z, lag1_autocorr, lag1_z;
+  size_t sign_flipped;
+  double sign_cosine;
+  char sign_message[240];
 } setae_scene_fit_result;
+
+/* ---- Systematic residuals (issue 21) ----
+ * Two tests of independence on a fit's weighted residuals e_k, in data order, over nsets
+ * series (series i: off[i] .. off[i+1]-1, off[nsets] = n); residuals with
+ * |e_k| <= 1e-9 max|e| (exact zeros, such as Q = 0 = Q_model past detachment) are left out.
+ *  - Wald-Wolfowitz runs test on the signs: R the number of runs (maximal blocks of one sign)
+ *    summed over the series; under independence, given n1 positive and n2 negative residuals
+ *    of a series (n = n1 + n2), E[R] = 1 + 2 n1 n2 / n and Var[R] = 2 n1 n2 (2 n1 n2 - n) /
+ *    (n^2 (n - 1)) (Wald and Wolfowitz 1940); summed over the series, runs_z = (R - E[R]) / sqrt(Var[R])
+ *    (no continuity correction: with it the lower tail at -3 is 0.0008 on 100 residuals, not
+ *    the nominal 0.00135; without it 0.0013, tests/test_fit_resid_stats.c). Too few runs (long
+ *    blocks of one sign: the model misses a trend) give runs_z << 0. A residual set of one
+ *    sign throughout (Var = 0) gives runs_z = -inf.
+ *  - the lag-1 autocorrelation r1 = sum_k e_k e_{k+1} / sum_k e_k^2 (pairs within a series,
+ *    not centred, so that a constant offset counts too); under independence with mean 0,
+ *    E[r1] = 0 and Var[r1] = (n - nsets) / n^2 to first order: lag1_z = r1 n / sqrt(n - nsets).
+ * Systematic: at least SETAE_FIT_RESID_MIN residuals tested and runs_z < SETAE_FIT_RUNS_Z_MIN
+ * or lag1_z > SETAE_FIT_LAG1_Z_MAX (each a one-sided 3-sigma test: a false alarm rate of
+ * Phi(-3) = 0.00135 each, at most 0.0027 together, on independent residuals). Returns 1 if
+ * systematic, 0 if not, -1 if not tested (fewer residuals; runs_z and the rest NaN). */
+#define SETAE_FIT_RUNS_Z_MIN (-3.0)
+#define SETAE_FIT_LAG1_Z_MAX 3.0
+#define SETAE_FIT_RESID_MIN 10
+/* a fit whose residual RMS is below this fraction of the data's scale (max |Q|, or 1 for the
+ * relative residuals of a Prony fit) is at the numerical resolution of the model (the solver's
+ * rtol, the data's digits): its residuals are not tested for a misfit */
+#define SETAE_FIT_MISFIT_FLOOR 1e-6
+/* a curve whose cosine with the model at the start is below this is named sign-flipped */
+#define SETAE_FIT_FLIP_COSINE (-0.5)
+typedef struct {
+  size_t n;      /* residuals tested */
+  size_t runs;   /* R */
+  double runs_mean, runs_var, runs_z;
+  double lag1, lag1_z;
+} setae_fit_resid_stats;
+int setae_fit_residual_test(size_t nsets, const size_t off[], const double e[],
+                            setae_fit_resid_stats *out);
 
 /* One curve and the scene it was measured on (the scenes of a joint fit differ in what the
  * experiments changed, for example protocol.V; the varied keys are shared by all). */

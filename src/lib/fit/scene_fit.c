@@ -38,6 +38,54 @@ static const char *setae_fit_driver_info_name(int info) {
   }
 }
 
+int setae_fit_residual_test(size_t nsets, const size_t off[], const double e[],
+                            setae_fit_resid_stats *out) {
+  setae_fit_resid_stats z = {0, 0, NAN, NAN, NAN, NAN, NAN};
+  if (!out) return -1;
+  *out = z;
+  if (!off || !e || nsets == 0) return -1;
+  double emax = 0;
+  for (size_t k = off[0]; k < off[nsets]; k++)
+    if (isfinite(e[k])) emax = fmax(emax, fabs(e[k]));
+  const double zero = 1e-9 * emax;
+  double mean = 0, var = 0, ss = 0, lag = 0;
+  size_t n = 0, runs = 0, pairs = 0;
+  for (size_t i = 0; i < nsets; i++) {
+    size_t n1 = 0, n2 = 0;
+    int last = 0; /* the sign of the previous tested residual of this series */
+    double prev = 0;
+    for (size_t k = off[i]; k < off[i + 1]; k++) {
+      if (!isfinite(e[k])) return -1;
+      if (!(fabs(e[k]) > zero)) continue;
+      const int sg = e[k] > 0 ? 1 : -1;
+      if (sg != last) runs++;
+      if (last) {
+        lag += prev * e[k];
+        pairs++;
+      }
+      last = sg;
+      prev = e[k];
+      ss += e[k] * e[k];
+      if (sg > 0) n1++;
+      else n2++;
+    }
+    const double a = (double)n1, b = (double)n2, m = a + b;
+    if (m > 0) mean += 1 + 2 * a * b / m;
+    if (m > 1) var += 2 * a * b * (2 * a * b - m) / (m * m * (m - 1));
+    n += n1 + n2;
+  }
+  out->n = n;
+  if (n < SETAE_FIT_RESID_MIN) return -1;
+  out->runs = runs;
+  out->runs_mean = mean;
+  out->runs_var = var;
+  /* the normal approximation without continuity correction (its rates: setae/fit.h) */
+  out->runs_z = var > 0 ? ((double)runs - mean) / sqrt(var) : -INFINITY;
+  out->lag1 = ss > 0 ? lag / ss : 0.0;
+  out->lag1_z = pairs > 0 ? out->lag1 * (double)n / sqrt((double)pairs) : 0.0;
+  return out->runs_z < SETAE_FIT_RUNS_Z_MIN || out->lag1_z > SETAE_FIT_LAG1_Z_MAX;
+}
+
 #define FAILED_RESIDUAL 1e3 /* each residual of a failed run: cost n 1e6/2, far above any fit */
 
 const char *setae_fit_weights_name(setae_fit_weights w) {
