@@ -325,7 +325,7 @@ typedef struct {
   double runs_z, lag1_autocorr, lag1_z;
   size_t sign_flipped;
   double sign_cosine;
-  char sign_message[240];
+  char sign_message[320];
 } setae_scene_fit_result;
 
 /* ---- Systematic residuals (issue 21) ----

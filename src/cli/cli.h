@@ -12,6 +12,7 @@
 
 #define EXIT_INPUT 2  /* bad command line, scene file or output path */
 #define EXIT_SOLVER 3 /* the integrator failed, or gave no finite answer */
+#define EXIT_MISFIT 4 /* issue 21: a fit converged on systematic residuals (fit, material fit) */
 
 /* Every message and every line of stdout that echoes input goes through ESC (setae_escape):
  * control bytes are shown as \n, \x1b, ..., so one message stays one line. */

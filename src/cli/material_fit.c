@@ -46,7 +46,15 @@ static const char *usage_material =
     "gives E_inf and E_0 in Pa, the terms, the RMS relative error and the worst point. The\n"
     "material is normalized by E_inf: Psi(t) = E(t)/E_inf = 1 + sum g_i exp(-t/tau_i).\n"
     "Outputs are written all together or not at all; exit status 2 for bad input, 3 if no\n"
-    "fit was found.\n";
+    "fit was found.\n"
+    "\n"
+    "The relative residuals (E, or E' and E'' each in frequency order) are tested for\n"
+    "independence: the runs test on their signs (runs_z, Wald-Wolfowitz) and their lag-1\n"
+    "autocorrelation (lag1_autocorr, lag1_z). runs_z < -3 or lag1_z > 3 (each a 0.13 %%\n"
+    "false alarm on independent noise), with a residual RMS above 1e-6, is a misfit: the\n"
+    "series of these terms does not describe the data (try more --terms). A misfit prints\n"
+    "'status = misfit: ...', writes the material file (its header says misfit) and the\n"
+    "figure, and exits with status 4.\n";
 
 typedef struct {
   const char *data, *out, *plot, *units;
@@ -181,7 +189,11 @@ static int add_plot(setae_output *o, const char *png, const fit_args *a, const s
   int st = setae_output_reserve(o, png, &tmp, err, errlen);
   if (st) return st;
   char why[256] = "";
-  fit_plot fp = {tmp, a->data, d, r};
+  /* issue 21: the status in the title */
+  char title[1200];
+  snprintf(title, sizeof title, "%.1000s: %s", a->data, r->misfit ? "MISFIT (systematic residuals)"
+                                                                  : "fitted");
+  fit_plot fp = {tmp, title, d, r};
   cli_draw(fit_plot_script, &fp, tmp, why, sizeof why);
   if (why[0]) {
     char b[1024];
@@ -227,6 +239,19 @@ static void print_fit_summary(const fit_args *a, const setae_fit_data *d,
   if (r->E_inf_extrapolated)
     printf("warning = E_inf = %.6g Pa is extrapolated beyond the data: %s is %.6g Pa (%.3g "
            "times E_inf)\n", r->E_inf, xs, r->E_relaxed_data, r->E_relaxed_data / r->E_inf);
+  /* issue 21: the residual tests, and the status */
+  if (r->resid_tested)
+    printf("runs_z = %.4g\nlag1_autocorr = %.4g\nlag1_z = %.4g\n", r->runs_z,
+           r->lag1_autocorr, r->lag1_z);
+  else
+    printf("residual_tests = not applied (fewer than %d residuals)\n", SETAE_FIT_RESID_MIN);
+  if (r->misfit)
+    printf("status = misfit: systematic residuals (runs test z = %.3g, threshold %.3g; lag-1 "
+           "autocorrelation %.3g, z = %.3g, threshold %.3g): %zu term%s not describe the "
+           "data\n", r->runs_z, SETAE_FIT_RUNS_Z_MIN, r->lag1_autocorr, r->lag1_z,
+           SETAE_FIT_LAG1_Z_MAX, r->n, r->n == 1 ? " does" : "s do");
+  else
+    printf("status = fitted (RMS relative error %.3g)\n", r->rms);
   if (r->E_0_extrapolated)
     printf("warning = E_0 = %.6g Pa is extrapolated beyond the data: %s is %.6g Pa (E_0 is "
            "%.3g times it)\n", r->E_0, xg, r->E_glassy_data, r->E_0 / r->E_glassy_data);
@@ -266,6 +291,7 @@ static int cmd_material_fit(int argc, char **argv) {
   }
   setae_output_abort(&o);
   if (!code) print_fit_summary(&a, &d, &r, figure);
+  if (!code && r.misfit) code = EXIT_MISFIT;
   free(comment);
   setae_fit_result_clear(&r);
   setae_fit_data_clear(&d);

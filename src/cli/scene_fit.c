@@ -51,10 +51,28 @@ static const char *usage_fit =
     "\n"
     "Prints 'key = value' lines: each estimate, its standard error (KEY.se, from the\n"
     "covariance scaled by the residual variance), the correlations (corr.KEY1.KEY2), the\n"
-    "residual RMS (all curves and each), chi2_dof, the runs used and the status. A parameter\n"
-    "that the data cannot determine is named (KEY.identifiable = no); one that ran off to a\n"
-    "limit of the model fails the fit. Exit status 2 for bad input, 3 if the fit failed or\n"
-    "did not converge (then only its status, on stderr: no key = value lines, no file).\n";
+    "residual RMS (all curves and each) in the unit of Q (rms_unit), chi2_dof (only with\n"
+    "sigma weights: without measured sigma it would be a number with no meaning), the runs\n"
+    "used and the status. A parameter that the data cannot determine is named\n"
+    "(KEY.identifiable = no); one that ran off to a limit of the model fails the fit.\n";
+
+/* issue 21 (a second literal: one string of the help would pass C99's 4095 characters) */
+static const char *usage_fit_status =
+    "\n"
+    "The weighted residuals, each curve in data order, are tested for independence: the\n"
+    "runs test on their signs (runs_z, Wald-Wolfowitz: too few sign changes) and their lag-1\n"
+    "autocorrelation (lag1_autocorr, lag1_z = lag1_autocorr n / sqrt(n - curves)). With at\n"
+    "least 10 residuals, runs_z < -3 or lag1_z > 3 (each a 0.13 %% false alarm on independent\n"
+    "noise) is a misfit, unless the residual RMS is below 1e-6 max|Q| (the model's numerical\n"
+    "resolution): the fit converged, but the model does not describe the data. A failed fit\n"
+    "or a misfit whose data are anti-correlated with the model at the start is named\n"
+    "('data Q looks sign-flipped': setae's Q > 0 is compression).\n"
+    "\n"
+    "Exit status: 0 for a converged fit; 2 for bad input; 3 if the fit failed or did not\n"
+    "converge (its status on stderr, no key = value lines, no fitted scene; the figure is\n"
+    "still drawn, at the last estimate, with the status in its title); 4 for a misfit (the\n"
+    "key = value lines with 'status = misfit: ...', the figure, and the fitted scenes, whose\n"
+    "comment says misfit).\n";
 
 /* Splits list at commas into at most max pieces (list is modified); the count, or 0 */
 static size_t split(char *list, char *out[], size_t max) {
@@ -89,6 +107,7 @@ static int parse_args(int argc, char **argv, fit_args *a) {
     const char *o = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
     if (!strcmp(o, "-h") || !strcmp(o, "--help")) {
       fputs(usage_fit, stdout);
+      fputs(usage_fit_status, stdout);
       return 1;
     }
     if (!strcmp(o, "--force")) {
@@ -168,6 +187,7 @@ static int parse_args(int argc, char **argv, fit_args *a) {
 /* the figure: data and fit above, weighted residuals below, one colour per curve */
 typedef struct {
   const char *png;
+  const char *title; /* issue 21: the varied keys and the fit's status */
   const fit_args *a;
   const setae_curve *curves;
   double *const *Qm;
@@ -193,7 +213,7 @@ static int fit_plot_script(FILE *f, const void *ctx) {
     bad |= fputs("EOD\n", f) == EOF;
   }
   bad |= fputs("set multiplot layout 2,1 title ", f) == EOF;
-  bad |= setae_gnuplot_string(f, ESC(b, p->a->vary)) == EOF;
+  bad |= setae_gnuplot_string(f, ESC(b, p->title)) == EOF;
   if (p->a->xkey)
     bad |= fprintf(f, "\nset grid\nset key top right\nset lmargin 12\nset rmargin 4\nset xlabel '%.100s'\nset ylabel '%.100s'\n",
                    ESC(b, p->a->xkey), p->a->ykey) < 0;
@@ -236,7 +256,7 @@ static int write_text(FILE *f, const void *ctx, char *err, size_t errlen) {
 }
 
 static void print_result(const fit_args *a, char *const keys[], const setae_scene_fit_result *r,
-                         int figure, char *const outs[]) {
+                         int figure, char *const outs[], const char *unit) {
   char b[1024];
   size_t p = r->p;
   for (size_t j = 0; j < p; j++) printf("%s = %.10g\n", keys[j], r->estimate[j]);
@@ -248,10 +268,17 @@ static void print_result(const fit_args *a, char *const keys[], const setae_scen
     if (r->singular[j]) printf("%s.identifiable = no\n", keys[j]);
   for (size_t j = 0; j < p; j++)
     if (r->degenerate[j]) printf("%s.degenerate = yes\n", keys[j]);
-  printf("curves = %zu\npoints = %zu\nweights = %s\nrms = %.4g\nrms_weighted = %.4g\n"
-         "chi2_dof = %.4g\n",
-         r->nsets, r->n, setae_fit_weights_name(r->weights), r->rms, r->rms_scaled,
-         r->chi2_dof);
+  printf("curves = %zu\npoints = %zu\nweights = %s\nrms = %.4g\nrms_unit = %s\n"
+         "rms_weighted = %.4g\n",
+         r->nsets, r->n, setae_fit_weights_name(r->weights), r->rms, unit, r->rms_scaled);
+  /* issue 21: chi^2 per degree of freedom only when the weights are measured sigma */
+  if (r->weights == SETAE_FIT_WEIGHTS_SIGMA) printf("chi2_dof = %.4g\n", r->chi2_dof);
+  if (r->resid_tested)
+    printf("runs_z = %.4g\nlag1_autocorr = %.4g\nlag1_z = %.4g\n", r->runs_z,
+           r->lag1_autocorr, r->lag1_z);
+  else
+    printf("residual_tests = not applied (fewer than %d nonzero residuals)\n",
+           SETAE_FIT_RESID_MIN);
   for (size_t i = 0; i < r->nsets && r->nsets > 1; i++)
     printf("curve%zu.rms = %.4g\ncurve%zu.rms_relative = %.4g\n", i + 1, r->rms_set[i], i + 1,
            r->rms_set_scaled[i]);
@@ -269,7 +296,27 @@ static void print_result(const fit_args *a, char *const keys[], const setae_scen
   if (figure) printf("figure = %s\n", ESC(b, a->plot));
   for (size_t i = 0; outs && i < a->nsets; i++)
     printf("fitted_scene = %s\n", ESC(b, outs[i]));
+  if (r->sign_flipped) printf("warning = %s\n", r->sign_message);
   printf("status = %s\n", r->message);
+}
+
+/* issue 21: the unit of the residuals: Q's (the scene's force unit), or a summary key's */
+static void rms_unit(const setae_scene *sc, const char *ykey, char *out, size_t outlen) {
+  const char *L = NULL, *F = NULL, *T = NULL;
+  const int named = setae_scene_units(sc, &L, &F, &T);
+  const char *dim = "force", *u = F;
+  if (ykey) {
+    if (strstr(ykey, "bar")) dim = "1";
+    else if (ykey[0] == 'Q') dim = "force";
+    else if (!strncmp(ykey, "t_", 2) || !strncmp(ykey, "dt_", 3)) dim = "time", u = T;
+    else if (!strncmp(ykey, "delta", 5) || !strncmp(ykey, "a_", 2)) dim = "length", u = L;
+    else dim = NULL;
+  }
+  char b[256];
+  if (!dim) snprintf(out, outlen, "that of %s", ESC(b, ykey));
+  else if (!strcmp(dim, "1")) snprintf(out, outlen, "1 (dimensionless)");
+  else if (named && u) snprintf(out, outlen, "%s", ESC(b, u));
+  else snprintf(out, outlen, "%s (the scene's unit; no [units])", dim);
 }
 
 int cli_fit(int argc, char **argv) {
@@ -308,6 +355,7 @@ int cli_fit(int argc, char **argv) {
   setae_output *o = NULL;
   double start[SETAE_SCENE_FIT_MAX];
   setae_scene_fit_result r;
+  int failed = 0; /* issue 21: a fit that did not converge, with its last estimate */
   code = 0;
   for (size_t i = 0; i < a.nsets && !code; i++) {
     int st = setae_scene_load(a.scene_path[i], &sc[i], err, sizeof err);
@@ -387,26 +435,27 @@ int cli_fit(int argc, char **argv) {
       }
       code = st == SETAE_ERR_INVALID || st == SETAE_ERR_UNSUPPORTED ? EXIT_INPUT : EXIT_SOLVER;
     } else if (!r.converged) {
-      /* a fit that failed is not a result: no files and no key = value lines, only the
-       * status (which names a parameter that ran off, with its value) */
-      cli_report("setae fit", r.message);
+      /* a fit that failed is not a result: no fitted scene and no key = value lines, only the
+       * status (which names a parameter that ran off, with its value), after the figure */
+      failed = 1;
       code = EXIT_SOLVER;
     }
   }
   int figure = 0;
-  if (!code && (a.plot || a.out)) {
+  if ((!code || failed) && (a.plot || (a.out && !failed))) {
     int st = setae_output_begin(&o);
     for (size_t i = 0; i < a.nsets && st == SETAE_OK; i++) {
       st = setae_output_protect(o, a.data_path[i], err, sizeof err);
       if (st == SETAE_OK) st = setae_output_protect(o, a.scene_path[i], err, sizeof err);
     }
     if (st == SETAE_ERR_NOMEM) snprintf(err, sizeof err, "out of memory");
-    for (size_t i = 0; a.out && i < a.nsets && st == SETAE_OK; i++) {
+    for (size_t i = 0; a.out && !failed && i < a.nsets && st == SETAE_OK; i++) {
       char comment[1024];
       /* the data file's base name (a scene line holds at most 199 characters) */
       const char *base = strrchr(a.data_path[i], '/');
       base = base ? base + 1 : a.data_path[i];
-      int len = snprintf(comment, sizeof comment, "fitted by setae fit to %.60s:", ESC(b, base));
+      int len = snprintf(comment, sizeof comment, "%sfitted by setae fit to %.60s:",
+                         r.misfit ? "MISFIT (systematic residuals): " : "", ESC(b, base));
       for (size_t j = 0; j < p && len > 0 && (size_t)len < sizeof comment; j++)
         len += snprintf(comment + len, sizeof comment - (size_t)len, " %s = %.10g (se %.3g)",
                         keys[j], r.estimate[j], r.se[j]);
@@ -443,7 +492,17 @@ int cli_fit(int argc, char **argv) {
       if (st == SETAE_OK) {
         char why[256] = "";
         a.weights = r.weights;
-        fit_plot fp = {tmp, &a, cv, Qm, (const double *const *)wts};
+        char title[700];
+        int ran_off = 0;
+        for (size_t j = 0; j < p; j++) ran_off |= r.degenerate[j];
+        const char *word = failed ? (ran_off ? "FAILED (a parameter ran off)" : "NOT CONVERGED")
+                           : r.misfit ? "MISFIT" : "converged";
+        if (r.resid_tested)
+          snprintf(title, sizeof title, "%.400s: %s (runs z = %.3g, lag-1 autocorrelation %.3g)",
+                   ESC(b, a.vary), word, r.runs_z, r.lag1_autocorr);
+        else
+          snprintf(title, sizeof title, "%.400s: %s", ESC(b, a.vary), word);
+        fit_plot fp = {tmp, title, &a, cv, Qm, (const double *const *)wts};
         cli_draw(fit_plot_script, &fp, tmp, why, sizeof why);
         if (why[0]) {
           fprintf(stderr, "setae fit: no figure: %s\n", ESC(b, why));
@@ -454,12 +513,30 @@ int cli_fit(int argc, char **argv) {
       }
     }
     if (st == SETAE_OK) st = setae_output_commit(o, err, sizeof err);
-    if (st != SETAE_OK) {
+    if (st != SETAE_OK && failed) {
+      /* the figure of a failed fit could not be drawn (its model run fails, say): said, and
+       * the fit's own failure stays the exit status */
+      char m[700];
+      snprintf(m, sizeof m, "no figure of the failed fit: %.600s", err);
+      cli_report("setae fit", m);
+    } else if (st != SETAE_OK) {
       cli_report("setae fit", err);
       code = st == SETAE_ERR_NOMEM || st == SETAE_ERR_SOLVER ? EXIT_SOLVER : EXIT_INPUT;
     }
   }
-  if (!code) print_result(&a, keys, &r, figure, a.out ? outs : NULL);
+  if (failed) {
+    if (r.sign_flipped) cli_report("setae fit", r.sign_message);
+    char m[sizeof r.message + 1100];
+    snprintf(m, sizeof m, "%s%s%s", r.message, figure ? "; figure = " : "",
+             figure ? ESC(b, a.plot) : "");
+    cli_report("setae fit", m);
+  }
+  if (!code || (code == 0 && r.misfit)) {
+    char unit[300];
+    rms_unit(sc[0], a.xkey ? a.ykey : NULL, unit, sizeof unit);
+    print_result(&a, keys, &r, figure, a.out ? outs : NULL, unit);
+    if (r.misfit) code = EXIT_MISFIT;
+  }
   setae_output_abort(&o);
   for (size_t i = 0; i < SETAE_FIT_SETS_MAX; i++) {
     setae_scene_free(&sc[i]);

@@ -25,6 +25,10 @@ static int write_material(FILE *f, const void *ctx, char *err, size_t errlen) {
   char b[1024];
   int bad = 0;
   if (mf->comment) bad |= fprintf(f, "# %s\n", setae_escape(b, sizeof b, mf->comment)) < 0;
+  if (r->misfit)
+    bad |= fprintf(f, "# misfit: the residuals are systematic (runs test z = %.3g, lag-1 "
+                      "autocorrelation %.3g): these terms do not describe the data\n",
+                   r->runs_z, r->lag1_autocorr) < 0;
   bad |= fprintf(f,
                  "# Prony series fitted by 'setae material fit' (NNLS on log-spaced times, then a\n"
                  "# trust-region refinement): %zu term%s, RMS relative error %.3g.\n"

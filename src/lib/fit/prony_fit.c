@@ -131,6 +131,32 @@ static double rms_of(const fit_problem *p, double Einf, const double E[], const 
   return sqrt(sum / (double)p->m);
 }
 
+/* issue 21: the residual tests (setae_fit_residual_test) on the relative residuals, E (or
+ * E') in x order and E'' in x order as a second series; misfit when systematic and the RMS
+ * is above SETAE_FIT_MISFIT_FLOOR (below it the fit is exact to the data's digits) */
+static void resid_tests(const fit_problem *p, double Einf, const double E[], const double s[],
+                        setae_fit_result *r) {
+  r->runs_z = r->lag1_autocorr = r->lag1_z = NAN;
+  double *e = setae_malloc(p->m * sizeof *e);
+  if (!e) return; /* the tests are then not run (resid_tested = 0) */
+  for (size_t k = 0; k < p->m; k++) {
+    double x;
+    int loss;
+    double y = datum(p, k, &x, &loss), v = loss ? 0 : Einf;
+    for (size_t j = 0; j < p->nt; j++) v += E[j] * basis(p->d->kind, loss, x, s[j], NULL);
+    e[k] = v / y - 1;
+  }
+  const size_t off[3] = {0, p->d->n, p->m};
+  setae_fit_resid_stats rs;
+  const int sys = setae_fit_residual_test(p->m > p->d->n ? 2 : 1, off, e, &rs);
+  free(e);
+  r->resid_tested = sys >= 0;
+  r->runs_z = rs.runs_z;
+  r->lag1_autocorr = rs.lag1;
+  r->lag1_z = rs.lag1_z;
+  r->misfit = sys == 1 && r->rms >= SETAE_FIT_MISFIT_FLOOR;
+}
+
 /* Step 2: NNLS weights on the fixed log-times s[nt]: Einf and E[nt] (units of E_ref). */
 static int nnls_weights(const fit_problem *p, const double s[], double *Einf, double E[]) {
   size_t nc = p->nt + 1;
@@ -474,6 +500,7 @@ int setae_fit_prony(const setae_fit_data *d, const setae_fit_options *opt, setae
   }
   if (!st) {
     r->rms = rms_of(&p, Einf, E, s, &r->worst, &r->worst_value);
+    resid_tests(&p, Einf, E, s, r);
     double se_rel = NAN;
     fit_errors(&p, Einf, E, s, &se_rel, &r->rho_se);
     r->E_inf_se = se_rel * Einf * p.E_ref;

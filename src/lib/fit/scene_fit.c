@@ -128,6 +128,7 @@ typedef struct {
   double h_rel;
   size_t runs, failed;
   char msg[200]; /* the last failure, for the status message */
+  double *fit_model; /* issue 21: the model at the solution (fit_statistics) */
 } scene_problem;
 
 /* the curve fits' model: one run per set */
@@ -480,6 +481,15 @@ static int fit_statistics(scene_problem *pb, gsl_multifit_nlinear_workspace *w, 
       r->rms_set_scaled[i] = r->rms_set[i] / qmax;
     }
     r->rms = sqrt(all / (double)n);
+    /* issue 21: systematic residuals, each curve in data order (setae_fit_residual_test) */
+    setae_fit_resid_stats rs;
+    const int sys = setae_fit_residual_test(pb->nsets, pb->off, f->data, &rs);
+    r->resid_tested = sys >= 0;
+    r->runs_z = rs.runs_z;
+    r->lag1_autocorr = rs.lag1;
+    r->lag1_z = rs.lag1_z;
+    r->misfit = sys == 1 && r->rms >= SETAE_FIT_MISFIT_FLOOR * r->scale;
+    for (size_t k = 0; k < n; k++) pb->fit_model[k] = gsl_vector_get(f, k) * pb->w[k] + pb->y[k];
     if (gsl_multifit_nlinear_covar(J, 0.0, cov) != GSL_SUCCESS) st = SETAE_ERR_SOLVER;
   }
   if (st == SETAE_OK) {
@@ -718,10 +728,17 @@ int setae_fit_core(size_t n, const double y[], const double wt[], size_t nsets,
                       .ctx = ctx, .h_rel = opt_or(o.h_rel, 1e-6)};
   memcpy(pb.off, off, (nsets + 1) * sizeof *off);
   pb.cache_f = setae_malloc(n * sizeof *pb.cache_f);
-  if (!pb.cache_f) {
+  pb.fit_model = setae_malloc(n * sizeof *pb.fit_model);
+  double *start_model = setae_malloc(n * sizeof *start_model);
+  if (!pb.cache_f || !pb.fit_model || !start_model) {
+    free(pb.cache_f);
+    free(pb.fit_model);
+    free(start_model);
     snprintf(r->message, sizeof r->message, "out of memory");
     return SETAE_ERR_NOMEM;
   }
+  r->runs_z = r->lag1_autocorr = r->lag1_z = NAN;
+  int have_start = 0;
   for (size_t k = 0; k < n; k++) r->scale = fmax(r->scale, fabs(y[k]));
   r->p = nvary;
   r->n = n;
@@ -737,6 +754,8 @@ int setae_fit_core(size_t n, const double y[], const double wt[], size_t nsets,
     if (w) gsl_multifit_nlinear_free(w);
     gsl_vector_free(x0);
     free(pb.cache_f);
+    free(pb.fit_model);
+    free(start_model);
     snprintf(r->message, sizeof r->message, "out of memory");
     return SETAE_ERR_NOMEM;
   }
@@ -750,6 +769,10 @@ int setae_fit_core(size_t n, const double y[], const double wt[], size_t nsets,
     snprintf(r->message, sizeof r->message, "the run at the start failed: %s",
              pb.msg[0] ? pb.msg : gsl_strerror(gs));
   } else {
+    /* the model at the start (for the sign check): the residuals init evaluated there */
+    const gsl_vector *f0 = gsl_multifit_nlinear_residual(w);
+    for (size_t k = 0; k < n; k++) start_model[k] = gsl_vector_get(f0, k) * wt[k] + y[k];
+    have_start = 1;
     int info = 0;
     size_t max_iter = o.max_iter ? o.max_iter : 100;
     gs = gsl_multifit_nlinear_driver(max_iter, opt_or(o.xtol, 1e-10), opt_or(o.gtol, 1e-12),
@@ -791,6 +814,17 @@ int setae_fit_core(size_t n, const double y[], const double wt[], size_t nsets,
       if (degenerate(r, nvary, keys, start, opt_or(o.edge_factor, 1e3), &len)) {
         r->converged = 0;
       } else {
+        if (r->converged && r->misfit) {
+          /* the driver converged, but on residuals that are systematic: a misfit */
+          char m[sizeof r->message];
+          snprintf(m, sizeof m, "%s", r->message);
+          snprintf(r->message, sizeof r->message,
+                   "misfit: systematic residuals (runs test z = %.3g, threshold %.3g; lag-1 "
+                   "autocorrelation %.3g, z = %.3g, threshold %.3g); %.120s",
+                   r->runs_z, SETAE_FIT_RUNS_Z_MIN, r->lag1_autocorr, r->lag1_z,
+                   SETAE_FIT_LAG1_Z_MAX, m);
+          len = (int)strlen(r->message);
+        }
         for (size_t j = 0; j < nvary && len > 0 && (size_t)len < sizeof r->message; j++)
           if (r->singular[j])
             len += snprintf(r->message + len, sizeof r->message - (size_t)len,
@@ -800,10 +834,47 @@ int setae_fit_core(size_t n, const double y[], const double wt[], size_t nsets,
   }
   r->runs = pb.runs;
   r->failed_runs = pb.failed;
+  if (!r->converged || r->misfit) {
+    r->misfit = r->misfit && r->converged;
+    if (have_start) setae_fit_sign_check(r, nsets, off, y, start_model);
+  }
   gsl_multifit_nlinear_free(w);
   gsl_vector_free(x0);
   free(pb.cache_f);
+  free(pb.fit_model);
+  free(start_model);
   return st;
+}
+
+void setae_fit_sign_check(setae_scene_fit_result *r, size_t nsets, const size_t off[],
+                          const double y[], const double model[]) {
+  r->sign_flipped = 0;
+  r->sign_cosine = NAN;
+  r->sign_message[0] = 0;
+  for (size_t i = 0; i < nsets; i++) {
+    double dm = 0, mm = 0, yy = 0;
+    for (size_t k = off[i]; k < off[i + 1]; k++) {
+      dm += y[k] * model[k];
+      mm += model[k] * model[k];
+      yy += y[k] * y[k];
+    }
+    const double c = mm > 0 && yy > 0 ? dm / sqrt(mm * yy) : NAN;
+    if (c < SETAE_FIT_FLIP_COSINE && !(r->sign_cosine <= c)) {
+      r->sign_flipped = i + 1;
+      r->sign_cosine = c;
+    }
+  }
+  if (r->sign_flipped) setae_fit_sign_note(r, nsets, "Q");
+}
+
+void setae_fit_sign_note(setae_scene_fit_result *r, size_t nsets, const char *yname) {
+  char cn[32] = "";
+  if (nsets > 1) snprintf(cn, sizeof cn, "curve %zu's ", r->sign_flipped);
+  snprintf(r->sign_message, sizeof r->sign_message,
+           "data %.32s looks sign-flipped: %s%.32s is anti-correlated with the model at the "
+           "start (cosine %.3f); setae's convention is Q > 0 in compression and Q < 0 in "
+           "tension (pull-off): negate the data",
+           yname, cn, yname, r->sign_cosine);
 }
 
 int setae_fit_scene(const setae_scene *base, size_t n, const double t[], const double Q[],

@@ -271,6 +271,7 @@ int setae_fit_summary(const setae_fit_summary_problem *pb, size_t nvary,
     r->est_fit_seconds = est_fit; /* setae_fit_check_cost's: (p + 1) x 10 evaluations */
     r->random_strengths = crn;
     r->seed = seed;
+    if (r->sign_flipped) setae_fit_sign_note(r, 1, pb->y_key); /* the data by their name */
   }
   free(w);
   free(y0);
