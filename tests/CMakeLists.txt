@@ -123,3 +123,10 @@ add_test(NAME cli_units
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_units.sh $<TARGET_FILE:setae_cli>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_units PROPERTIES LABELS unit)
+
+# issue 21: a fit on systematic residuals is a misfit (status, runs_z, lag1_autocorr, exit 4),
+# the sign-flipped curve named, chi2_dof only with sigma, the figure of a failed fit drawn.
+add_test(NAME cli_fit_misfit
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_fit_misfit.sh $<TARGET_FILE:setae_cli>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_fit_misfit PROPERTIES LABELS unit)

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # cli_fit.sh: 'setae fit': a fit to a Q(t) curve made by 'setae run' (estimates, the figure, the
 # fitted scene file that 'setae run' reads back with the estimate), a joint fit of two Q(delta)
-# curves, and bad input (one line, exit 2, no file) and a failed fit (exit 3, no file).
+# curves, and bad input (one line, exit 2, no file) and a failed fit (exit 3, no fitted scene;
+# its figure is drawn since issue 21).
 # Usage: cli_fit.sh SETAE SRCDIR
 set -u
 SETAE=$1
@@ -21,9 +22,11 @@ awk -F, 'NR > 1 && $1 > 20.0001 && $1 > last { print $1 "," $4; last = $1 }
   BEGIN { print "t,Q" }' "$T/run.csv" >"$T/q.csv"
 out=$("$SETAE" fit "$S" "$T/q.csv" --vary adhesion.p_c --start 0.08 --plot "$T/fit.png" \
   --out "$T/fitted.ini") || fail "fit exit code: $out"
-for k in adhesion.p_c adhesion.p_c.se rms chi2_dof weights runs status fitted_scene; do
+for k in adhesion.p_c adhesion.p_c.se rms rms_unit weights runs status fitted_scene; do
   echo "$out" | grep -q "^$k = " || fail "summary key $k missing"
 done
+# issue 21: no chi2_dof without sigma (these were scale weights: it was printed before)
+echo "$out" | grep -q "^chi2_dof = " && fail "chi2_dof without sigma"
 awk -F' = ' '$1 == "adhesion.p_c" { exit !($2 > 0.0280249 && $2 < 0.0280250) }' <<<"$out" ||
   fail "p_c estimate: $out"
 grep -q "^# replaced by the fitted p_c: Gc" "$T/fitted.ini" || fail "Gc not replaced"
@@ -87,11 +90,13 @@ if [ $rc -eq 0 ]; then
 else
   [ $rc -eq 3 ] || fail "failed fit exit $rc"
   grep -q "ran off" "$T/se" || fail "no 'ran off' message: $(cat "$T/se")"
-  [ ! -e "$T/o.ini" ] && [ ! -e "$T/o.png" ] || fail "file left by a failed fit"
+  [ ! -e "$T/o.ini" ] || fail "fitted scene left by a failed fit"
+  # issue 21: the figure of a failed fit is drawn
+  if command -v gnuplot >/dev/null; then [ -s "$T/o.png" ] || fail "no figure of a failed fit"; fi
 fi
 
 # a fit that runs off (SLP on the fast Schapery experiment): exit 3, the status on one stderr
-# line, nothing on stdout, no file
+# line, nothing on stdout, no fitted scene (the figure: issue 21)
 C="$SRC/models/curves"
 rm -f "$T/o.ini" "$T/o.png"
 "$SETAE" fit "$C/slp_fast.ini" "$C/schapery_fast.csv" --vary adhesion.dl_max --start 0.004 \
@@ -101,7 +106,11 @@ rc=$?
 [ ! -s "$T/so" ] || fail "run-off fit printed a result: $(cat "$T/so")"
 [ "$(wc -l <"$T/se")" -eq 1 ] && grep -q "adhesion.dl_max ran off" "$T/se" ||
   fail "run-off fit message: $(cat "$T/se")"
-[ ! -e "$T/o.ini" ] && [ ! -e "$T/o.png" ] || fail "file left by the run-off fit"
+[ ! -e "$T/o.ini" ] || fail "fitted scene left by the run-off fit"
+# issue 21: its figure is drawn, with the status in the title (and named in the status line)
+if command -v gnuplot >/dev/null; then
+  [ -s "$T/o.png" ] && grep -q "; figure = .*o.png" "$T/se" || fail "no figure of the run-off fit"
+fi
 
 [ $fails -eq 0 ] && echo "cli_fit: all checks passed"
 exit $((fails > 0))

@@ -38,8 +38,14 @@ awk -F, 'BEGIN { OFS = "," } /^#/ { next } NR > 0 && $1 ~ /^f/ { print "omega,E_
 out2=$("$SETAE" material fit "$T/omega_mpa.csv" --out "$T/fit2.ini" --units rad/s,MPa) ||
   fail "units fit"
 awk -F' = ' '$1 == "E_inf" { exit !($2 > 0.999e6 && $2 < 1.001e6) }' <<<"$out2" || fail "--units MPa"
+# three terms for data made from five: a misfit (issue 21; this check expected exit 0 before,
+# though the residuals are systematic: rms_rel 0.35, runs_z -6.4): exit 4, the file written
+# and marked
 "$SETAE" material fit "$T/omega_mpa.csv" --out "$T/fit3.ini" --units rad/s,GPa --terms 3 \
-  >/dev/null || fail "--terms 3"
+  >"$T/fit3.out"
+[ $? -eq 4 ] || fail "--terms 3: a misfit must exit 4"
+grep -q "^status = misfit: systematic residuals" "$T/fit3.out" || fail "--terms 3 status"
+grep -q "^# misfit:" "$T/fit3.ini" || fail "--terms 3 file not marked misfit"
 grep -c "," "$T/fit3.ini" | grep -q . || fail "terms 3 file"
 
 # a relaxation modulus: the standard solid E(t) = 1 + 9 exp(-t/2) kPa, 41 points over 1e-2..1e2 s
