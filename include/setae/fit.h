@@ -317,8 +317,9 @@ typedef struct {
    * did converge). runs_z, lag1_autocorr and lag1_z as in setae_fit_residual_test (NaN when
    * not tested: resid_tested = 0). sign_flipped: the curve (1-based; 0: none) whose data
    * are anti-correlated with the model at the start (cosine of the angle between the two
-   * vectors, sign_cosine, below SETAE_FIT_FLIP_COSINE) on a fit that failed or misfit: the
-   * data's Q most likely has the opposite sign convention (setae: Q > 0 in compression);
+   * vectors, sign_cosine, below SETAE_FIT_FLIP_COSINE) on a fit that failed or misfit, or
+   * whose fitted model does not follow the data either (cosine below 0.9: a summary fit of
+   * fewer than SETAE_FIT_RESID_MIN rows cannot be tested into a misfit): the data's Q most likely has the opposite sign convention (setae: Q > 0 in compression);
    * sign_message is then one line that says so. */
   int misfit;
   int resid_tested;

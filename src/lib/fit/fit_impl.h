@@ -42,12 +42,14 @@ int setae_fit_discrete_seconds(const struct setae_scene *s, double *seconds, cha
 int setae_fit_check_cost(double run_s, double total_run_s, size_t nvary, int force,
                          setae_scene_fit_result *r);
 
-/* issue 21: the sign check of a failed fit or a misfit: the cosine of each set's data y with
- * the model at the start; the most negative below SETAE_FIT_FLIP_COSINE names the set
- * (r->sign_flipped, sign_cosine) and writes r->sign_message (setae_fit_sign_note, the data
- * named "Q"). */
+/* issue 21: the sign check: the cosine of each set's data y with the model at the start; the
+ * most negative below SETAE_FIT_FLIP_COSINE names the set (r->sign_flipped, sign_cosine) and
+ * writes r->sign_message (setae_fit_sign_note, the data named "Q"), unless the fit converged
+ * with no misfit and its model at the solution (fit_model, NaN when none) has a cosine of at
+ * least 0.9 with the set's data. */
 void setae_fit_sign_check(setae_scene_fit_result *r, size_t nsets, const size_t off[],
-                          const double y[], const double model[]);
+                          const double y[], const double start_model[],
+                          const double fit_model[]);
 /* r->sign_message for the data named yname (set r->sign_flipped and sign_cosine first) */
 void setae_fit_sign_note(setae_scene_fit_result *r, size_t nsets, const char *yname);
 

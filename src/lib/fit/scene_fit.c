@@ -738,6 +738,7 @@ int setae_fit_core(size_t n, const double y[], const double wt[], size_t nsets,
     return SETAE_ERR_NOMEM;
   }
   r->runs_z = r->lag1_autocorr = r->lag1_z = NAN;
+  for (size_t k = 0; k < n; k++) pb.fit_model[k] = NAN; /* until fit_statistics fills it */
   int have_start = 0;
   for (size_t k = 0; k < n; k++) r->scale = fmax(r->scale, fabs(y[k]));
   r->p = nvary;
@@ -834,10 +835,8 @@ int setae_fit_core(size_t n, const double y[], const double wt[], size_t nsets,
   }
   r->runs = pb.runs;
   r->failed_runs = pb.failed;
-  if (!r->converged || r->misfit) {
-    r->misfit = r->misfit && r->converged;
-    if (have_start) setae_fit_sign_check(r, nsets, off, y, start_model);
-  }
+  r->misfit = r->misfit && r->converged;
+  if (have_start) setae_fit_sign_check(r, nsets, off, y, start_model, pb.fit_model);
   gsl_multifit_nlinear_free(w);
   gsl_vector_free(x0);
   free(pb.cache_f);
@@ -846,19 +845,29 @@ int setae_fit_core(size_t n, const double y[], const double wt[], size_t nsets,
   return st;
 }
 
+/* the cosine of the angle between y and m over [a, b) (NaN for a zero vector) */
+static double cosine(const double y[], const double m[], size_t a, size_t b) {
+  double dm = 0, mm = 0, yy = 0;
+  for (size_t k = a; k < b; k++) {
+    dm += y[k] * m[k];
+    mm += m[k] * m[k];
+    yy += y[k] * y[k];
+  }
+  return mm > 0 && yy > 0 ? dm / sqrt(mm * yy) : NAN;
+}
+
 void setae_fit_sign_check(setae_scene_fit_result *r, size_t nsets, const size_t off[],
-                          const double y[], const double model[]) {
+                          const double y[], const double start_model[],
+                          const double fit_model[]) {
   r->sign_flipped = 0;
   r->sign_cosine = NAN;
   r->sign_message[0] = 0;
+  /* a fit that converged with no misfit and follows the data (cosine >= 0.9) is not named,
+   * whatever its start */
+  const int good = r->converged && !r->misfit;
   for (size_t i = 0; i < nsets; i++) {
-    double dm = 0, mm = 0, yy = 0;
-    for (size_t k = off[i]; k < off[i + 1]; k++) {
-      dm += y[k] * model[k];
-      mm += model[k] * model[k];
-      yy += y[k] * y[k];
-    }
-    const double c = mm > 0 && yy > 0 ? dm / sqrt(mm * yy) : NAN;
+    const double c = cosine(y, start_model, off[i], off[i + 1]);
+    if (good && cosine(y, fit_model, off[i], off[i + 1]) >= 0.9) continue;
     if (c < SETAE_FIT_FLIP_COSINE && !(r->sign_cosine <= c)) {
       r->sign_flipped = i + 1;
       r->sign_cosine = c;
