@@ -356,6 +356,7 @@ int cli_fit(int argc, char **argv) {
   double start[SETAE_SCENE_FIT_MAX];
   setae_scene_fit_result r;
   int failed = 0; /* issue 21: a fit that did not converge, with its last estimate */
+  char nofig[300] = "";
   code = 0;
   for (size_t i = 0; i < a.nsets && !code; i++) {
     int st = setae_scene_load(a.scene_path[i], &sc[i], err, sizeof err);
@@ -505,7 +506,9 @@ int cli_fit(int argc, char **argv) {
         fit_plot fp = {tmp, title, &a, cv, Qm, (const double *const *)wts};
         cli_draw(fit_plot_script, &fp, tmp, why, sizeof why);
         if (why[0]) {
-          fprintf(stderr, "setae fit: no figure: %s\n", ESC(b, why));
+          /* a failed fit says it in its one status line */
+          if (failed) snprintf(nofig, sizeof nofig, "; no figure: %.250s", why);
+          else fprintf(stderr, "setae fit: no figure: %s\n", ESC(b, why));
           st = setae_output_discard(o, a.plot);
         } else {
           figure = 1;
@@ -514,11 +517,9 @@ int cli_fit(int argc, char **argv) {
     }
     if (st == SETAE_OK) st = setae_output_commit(o, err, sizeof err);
     if (st != SETAE_OK && failed) {
-      /* the figure of a failed fit could not be drawn (its model run fails, say): said, and
-       * the fit's own failure stays the exit status */
-      char m[700];
-      snprintf(m, sizeof m, "no figure of the failed fit: %.600s", err);
-      cli_report("setae fit", m);
+      /* the figure of a failed fit could not be drawn (its model run fails, say): said in the
+       * status line, and the fit's own failure stays the exit status */
+      snprintf(nofig, sizeof nofig, "; no figure: %.250s", err);
     } else if (st != SETAE_OK) {
       cli_report("setae fit", err);
       code = st == SETAE_ERR_NOMEM || st == SETAE_ERR_SOLVER ? EXIT_SOLVER : EXIT_INPUT;
@@ -527,11 +528,11 @@ int cli_fit(int argc, char **argv) {
   if (failed) {
     if (r.sign_flipped) cli_report("setae fit", r.sign_message);
     char m[sizeof r.message + 1100];
-    snprintf(m, sizeof m, "%s%s%s", r.message, figure ? "; figure = " : "",
-             figure ? ESC(b, a.plot) : "");
+    snprintf(m, sizeof m, "%s%s%.700s%s", r.message, figure ? "; figure = " : "",
+             figure ? a.plot : "", nofig); /* cli_report escapes it */
     cli_report("setae fit", m);
   }
-  if (!code || (code == 0 && r.misfit)) {
+  if (!code) {
     char unit[300];
     rms_unit(sc[0], a.xkey ? a.ykey : NULL, unit, sizeof unit);
     print_result(&a, keys, &r, figure, a.out ? outs : NULL, unit);
