@@ -50,7 +50,7 @@ static const char *usage_material =
     "\n"
     "The relative residuals (E, or E' and E'' each in frequency order) are tested for\n"
     "independence: the runs test on their signs (runs_z, Wald-Wolfowitz) and their lag-1\n"
-    "autocorrelation (lag1_autocorr, lag1_z). runs_z < -3 or lag1_z > 3 (each a 0.13 %%\n"
+    "autocorrelation (lag1_autocorr, lag1_z). runs_z < -3 or lag1_z > 3 (each a 0.13 %\n"
     "false alarm on independent noise), with a residual RMS above 1e-6, is a misfit: the\n"
     "series of these terms does not describe the data (try more --terms). A misfit prints\n"
     "'status = misfit: ...', writes the material file (its header says misfit) and the\n"

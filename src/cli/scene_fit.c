@@ -62,7 +62,7 @@ static const char *usage_fit_status =
     "The weighted residuals, each curve in data order, are tested for independence: the\n"
     "runs test on their signs (runs_z, Wald-Wolfowitz: too few sign changes) and their lag-1\n"
     "autocorrelation (lag1_autocorr, lag1_z = lag1_autocorr n / sqrt(n - curves)). With at\n"
-    "least 10 residuals, runs_z < -3 or lag1_z > 3 (each a 0.13 %% false alarm on independent\n"
+    "least 10 residuals, runs_z < -3 or lag1_z > 3 (each a 0.13 % false alarm on independent\n"
     "noise) is a misfit, unless the residual RMS is below 1e-6 max|Q| (the model's numerical\n"
     "resolution): the fit converged, but the model does not describe the data. A failed fit\n"
     "or a misfit whose data are anti-correlated with the model at the start is named\n"
