@@ -107,7 +107,7 @@ grep -q "^set offsets graph" "$T/one.gp" || fail "1-D: no margins"
 SETAE_FIGURE_SCRIPT=$T/fit.gp "$SETAE" fit "$T/f.ini" "$T/q.csv" --vary adhesion.p_c --start 0.08 \
   --plot "$T/fit.svg" >"$T/fit.out" 2>"$T/err" || fail "fit: $(cat "$T/err")"
 magic "$T/fit.svg" svg || fail "fit --plot fit.svg: not an SVG"
-grep -q "title 'adhesion.p_c \[N/mm^2\] = 0.0280[0-9]* +- [0-9.e+-]*'" "$T/fit.gp" ||
+grep -q "title 'adhesion.p_c \[N/mm^2\] = 0.0280[0-9]* +- [0-9.e+-]*[;']" "$T/fit.gp" ||
   fail "fit title: $(grep 'multiplot' "$T/fit.gp")"
 grep -q "^set xlabel 't \[s\]'" "$T/fit.gp" && grep -q "^set ylabel 'Q \[N\]'" "$T/fit.gp" ||
   fail "fit labels: $(grep label "$T/fit.gp" | tr '\n' ' ')"
