@@ -123,3 +123,9 @@ add_test(NAME cli_units
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_units.sh $<TARGET_FILE:setae_cli>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_units PROPERTIES LABELS unit)
+# issue 21: every key that run (both engines, every method), fit, material fit, sweep, compare and
+# formulas print is in docs/summary-keys.md, and every documented key still exists
+add_test(NAME cli_summary_keys
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_summary_keys.sh $<TARGET_FILE:setae_cli>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_summary_keys PROPERTIES LABELS unit TIMEOUT 300)
