@@ -5,7 +5,7 @@
 # hold (E_inf = 0.642, rho = 0.512, tau = 33 s), then the pillar strength P_c fitted to the
 # measured pull-off forces at 10, 20, 30 N (validation/data/filippov2024/s361_pulloff.csv), a
 # summary-curve fit (--x protocol.delta_max --y Q_pulloff). Checked: the fit converges, P_c is
-# within one standard error of the 6.2e-4 N of validation/README.md, chi2/dof is large (the
+# within one standard error of the 6.2e-4 N of validation/README.md (se 1.8e-4), chi2/dof is large (the
 # model misses the preload trend: the pull-off under a flat plate does not depend on the
 # preload), and a sweep at the fitted P_c over the measured preloads gives the same Q_pulloff at
 # every one to 1e-9. About 10 s.
@@ -30,7 +30,7 @@ cat fit.txt
 val() { sed -n "s/^$1 = //p" "$2"; }
 case $(val status fit.txt) in converged*) ;; *) echo "the fit did not converge" >&2; exit 1 ;; esac
 awk -v p="$(val adhesion.P_c fit.txt)" -v s="$(val adhesion.P_c.se fit.txt)" -v c="$(val chi2_dof fit.txt)" \
-  'BEGIN { e = p - 6.2e-4; if (e < 0) e = -e; exit !(s > 0 && e <= s && c > 5) }' ||
+  'BEGIN { e = p - 6.2e-4; if (e < 0) e = -e; exit !(s > 1e-4 && s < 3e-4 && e <= s && c > 5) }' ||
   { echo "P_c, se or chi2/dof not those of validation/README.md" >&2; exit 1; }
 dl=$(awk -F, '/^#/ || /^protocol/ { next } { printf "%s%s", s, $1; s = "," }' "$D/s361_pulloff.csv")
 "$SETAE" sweep pc.ini --vary "protocol.delta_max=$dl" --rtol 1e-8 --threads 2 --out map.csv >/dev/null

@@ -129,3 +129,11 @@ add_test(NAME cli_summary_keys
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_summary_keys.sh $<TARGET_FILE:setae_cli>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_summary_keys PROPERTIES LABELS unit TIMEOUT 300)
+# issue 21: the scripts of examples/, each with the build's program in SETAE
+foreach(ex 01_first_run 02_material_file_units 03_material_fit 04_fit_curve 05_sweep_heatmap
+           06_compare 07_formulas 08_discrete_pillars 09_filippov2024)
+  add_test(NAME example_${ex}
+           COMMAND ${CMAKE_COMMAND} -E env SETAE=$<TARGET_FILE:setae_cli>
+                   bash ${PROJECT_SOURCE_DIR}/examples/${ex}.sh)
+  set_tests_properties(example_${ex} PROPERTIES LABELS unit TIMEOUT 120)
+endforeach()
