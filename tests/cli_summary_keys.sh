@@ -35,18 +35,24 @@ for s in run-homogenized run-discrete fit material-fit sweep compare formulas; d
   [ -s "$T/doc.$s" ] || fail "docs/summary-keys.md has no section '$s'"
 done
 
-# the keys of a text summary (key = value lines) and of a JSON object (top level, and for
-# formulas its params and each block)
+# the keys of a text summary (key = value lines) and of a JSON object (top level, and one level
+# down: the keys of an object value and of the objects of an array value, e.g. formulas' params
+# and its blocks)
 text_keys() { sed -n 's/^\([A-Za-z_][A-Za-z0-9_.]*\) = .*/\1/p'; }
 json_keys() {
   [ $have_jq = 1 ] || return 0
-  jq -r 'keys_unsorted[], ((.params // {}) | keys_unsorted[]), ((.formulas // [])[] | keys_unsorted[])'
+  jq -r 'keys_unsorted[], (.[] | objects | keys_unsorted[]), (.[] | arrays | .[] | objects | keys_unsorted[])'
 }
 # collect SECTION LABEL -- ARGS...: runs setae ARGS, adds the printed keys to SECTION's list
 collect() {
   local sec=$1 label=$2
   shift 3
   if ! "$SETAE" "$@" >"$T/out" 2>"$T/err"; then
+    # TRY=1: a command that has no --format json yet is skipped (it has one after issue 21)
+    if [ "${TRY:-0}" = 1 ] && grep -q -- "--format\|format" "$T/err"; then
+      echo "note: $label: no --format json: $(head -1 "$T/err")" >&2
+      return
+    fi
     fail "$label: setae $*: $(head -3 "$T/err")"
     return
   fi
@@ -101,6 +107,8 @@ collect run-discrete "run weibull" -- run "$T/weibull.ini" --out "$T/w.csv"
 C=$SRC/models/curves
 VARY=adhesion.p_c collect fit "fit Q(t)" -- fit "$C/schapery_fast.ini" "$C/schapery_fast.csv" \
   --vary adhesion.p_c --start 0.05 --plot "$T/fit.png" --out "$T/fitted.ini"
+VARY=adhesion.p_c JSON=1 TRY=1 collect fit "fit Q(t) (json)" -- fit "$C/schapery_fast.ini" "$C/schapery_fast.csv" \
+  --vary adhesion.p_c --start 0.05 --format json
 VARY=adhesion.p_c,material.rho collect fit "fit two keys" -- fit "$C/schapery_fast.ini" \
   "$C/schapery_fast.csv" --vary adhesion.p_c,material.rho --start 0.05,0.1
 VARY=adhesion.p_c collect fit "fit two curves" -- fit "$C/schapery_slow.ini" "$C/schapery_slow.csv" \
@@ -129,6 +137,8 @@ VARY=adhesion.P_c collect fit "fit random strengths" -- fit "$T/weibull.ini" "$T
 # ---- setae material fit ----
 collect material-fit "material fit DMA" -- material fit "$SRC/models/materials/dma_example.csv" \
   --out "$T/mat.ini" --plot "$T/mat.png"
+JSON=1 TRY=1 collect material-fit "material fit DMA (json)" -- material fit \
+  "$SRC/models/materials/dma_example.csv" --out "$T/mat.ini" --format json
 # shear moduli with a units row, extra columns (the data of a 3-term spectrum)
 { printf "Temp;f;G';G'';tan_delta\nC;Hz;MPa;MPa;-\n"
   awk 'BEGIN { for (k = 24; k >= 0; k--) { f = 10 ^ (-2 + k / 4); w = 6.283185307179586 * f;
@@ -145,6 +155,8 @@ collect material-fit "material fit E(t)" -- material fit "$T/e.csv" --out "$T/e.
 # ---- setae sweep ----
 collect sweep "sweep 1-D" -- sweep "$SRC/models/sweep_slp.ini" --vary protocol.V=0.002:0.2:3:log \
   --threads 1 --out "$T/map1.csv" --plot "$T/map1.png"
+JSON=1 TRY=1 collect sweep "sweep 1-D (json)" -- sweep "$SRC/models/sweep_slp.ini" \
+  --vary protocol.V=0.002:0.2:3:log --threads 1 --out "$T/map1.csv" --format json
 collect sweep "sweep 2-D" -- sweep "$SRC/models/sweep_slp.ini" --vary protocol.V=0.002:0.2:3:log \
   --vary protocol.t_hold=0.1:100:3:log --threads 1 --out "$T/map2.csv"
 # the map's columns are the varied keys, status, message and the run summary's keys
@@ -154,7 +166,11 @@ head -1 "$T/map2.csv" | tr ',' '\n' | sed -e '/^protocol\./d' -e '/^status$/d' -
 # ---- setae compare ----
 collect compare "compare" -- compare "$SRC/models/fibrillar_pdms_file.ini" \
   "$SRC/models/materials/standard_solid.ini" "$SRC/models/materials/broad_20term.ini" --out-dir "$T/cmp"
-# its table's header line
+# its table's header line (first: the JSON, where compare has one)
+cp "$T/out" "$T/compare.out"
+JSON=1 TRY=1 collect compare "compare (json)" -- compare "$SRC/models/fibrillar_pdms_file.ini" \
+  "$SRC/models/materials/standard_solid.ini" --out-dir "$T/cmpj" --format json
+cp "$T/compare.out" "$T/out"
 grep -m1 '^material ' "$T/out" | tr -s ' ' '\n' | sed '/^$/d' | sed 's/^/compare\tcompare table\t/' >>"$T/seen"
 
 # ---- setae formulas ----
