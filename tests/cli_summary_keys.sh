@@ -163,6 +163,12 @@ collect sweep "sweep 2-D" -- sweep "$SRC/models/sweep_slp.ini" --vary protocol.V
 head -1 "$T/map2.csv" | tr ',' '\n' | sed -e '/^protocol\./d' -e '/^status$/d' -e '/^message$/d' |
   sed 's/^/run-homogenized\tsweep map columns\t/' >>"$T/seen"
 
+# the map of a scene with [units] has the unit columns
+"$SETAE" sweep "$SRC/models/fibrillar_pdms_file.ini" --vary protocol.V=0.001,0.002 --threads 1 \
+  --out "$T/mapu.csv" >/dev/null 2>&1 || fail "sweep of a scene with [units]"
+head -1 "$T/mapu.csv" | tr ',' '\n' | sed -e '/^protocol\./d' -e '/^status$/d' -e '/^message$/d' |
+  sed 's/^/run-homogenized\tsweep map columns ([units])\t/' >>"$T/seen"
+
 # ---- setae compare ----
 collect compare "compare" -- compare "$SRC/models/fibrillar_pdms_file.ini" \
   "$SRC/models/materials/standard_solid.ini" "$SRC/models/materials/broad_20term.ini" --out-dir "$T/cmp"
