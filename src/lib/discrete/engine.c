@@ -302,15 +302,20 @@ int setae_discrete_fft_wisdom_load(const char *path) {
   setae_numerics_threads_init();
   FILE *f = fopen(path, "r");
   if (!f) return SETAE_ERR_IO;
+  setae_fftw_lock();
   int ok = fftw_import_wisdom_from_file(f);
+  setae_fftw_unlock();
   int bad = ferror(f);
   fclose(f);
   return bad ? SETAE_ERR_IO : ok ? SETAE_OK : SETAE_ERR_PARSE;
 }
 
 char *setae_discrete_fft_wisdom_text(void) {
-  setae_numerics_threads_init();
-  return setae_fault_fire(SETAE_FAULT_ALLOC) ? NULL : fftw_export_wisdom_to_string();
+  if (setae_fault_fire(SETAE_FAULT_ALLOC)) return NULL;
+  setae_fftw_lock();
+  char *w = fftw_export_wisdom_to_string();
+  setae_fftw_unlock();
+  return w;
 }
 
 int setae_discrete_set_linalg(setae_discrete *d, setae_discrete_linalg l) {

@@ -28,6 +28,7 @@
 #include "setae/error.h"
 #include "util/nvec.h"
 #include "util/fault.h"
+#include "util/numerics.h"
 
 #define DLS_PCG_TOL 1e-12 /* relative 2-norm residual of an inner PCG solve */
 /* the refinement's correction is solved to pcg_tol of its own residual, but not below
@@ -110,8 +111,10 @@ static int dls_precond_init(dlinsys *ls) {
     for (size_t k = 0; k < pb->n; k++) ls->pc_scale[k] = sqrt(pb->c0 / pb->c0j[k]);
   }
   unsigned rigor = pb->n > 4000 ? FFTW_MEASURE : FFTW_ESTIMATE; /* as the product's plan */
+  setae_fftw_lock(); /* FFTW's planner is process-wide (util/numerics.h) */
   ls->pc_fwd = fftw_plan_dft_r2c_2d((int)P, (int)Q, ls->pc_grid, ls->pc_spec, rigor);
   ls->pc_inv = fftw_plan_dft_c2r_2d((int)P, (int)Q, ls->pc_spec, ls->pc_grid, rigor);
+  setae_fftw_unlock();
   if (!ls->pc_fwd || !ls->pc_inv) return SETAE_ERR_NOMEM;
   /* the weighted kernel folded onto the P x Q torus */
   memset(ls->pc_grid, 0, P * Q * sizeof *ls->pc_grid);
@@ -207,8 +210,10 @@ void dls_free(dlinsys *ls) {
   if (ls->pcg) SUNLinSolFree((SUNLinearSolver)ls->pcg);
   if (ls->vx) N_VDestroy((N_Vector)ls->vx);
   if (ls->vb) N_VDestroy((N_Vector)ls->vb);
+  setae_fftw_lock();
   if (ls->pc_fwd) fftw_destroy_plan((fftw_plan)ls->pc_fwd);
   if (ls->pc_inv) fftw_destroy_plan((fftw_plan)ls->pc_inv);
+  setae_fftw_unlock();
   if (ls->pc_grid) fftw_free(ls->pc_grid);
   if (ls->pc_spec) fftw_free(ls->pc_spec);
   free(ls->pc_lam);

@@ -1,6 +1,7 @@
 /* toeplitz.c: y = C x for the block-Toeplitz compliance matrix of a lattice patch (setae/toeplitz.h):
  * zero-padded 2-D FFT (FFTW3) or the dense matrix. */
 #include "setae/toeplitz.h"
+#include "util/numerics.h"
 
 #include <fftw3.h>
 #include <limits.h>
@@ -64,10 +65,12 @@ static size_t tz_fft_size(size_t n) {
 void setae_toeplitz_free(setae_toeplitz **pp) {
   if (!pp || !*pp) return;
   setae_toeplitz *p = *pp;
+  setae_fftw_lock();
   if (p->rows_fwd) fftw_destroy_plan(p->rows_fwd);
   if (p->cols_fwd) fftw_destroy_plan(p->cols_fwd);
   if (p->cols_inv) fftw_destroy_plan(p->cols_inv);
   if (p->rows_inv) fftw_destroy_plan(p->rows_inv);
+  setae_fftw_unlock();
   fftw_free(p->xg);
   fftw_free(p->yg);
   fftw_free(p->spec);
@@ -177,7 +180,7 @@ static int tz_setup_dense(setae_toeplitz *p, const size_t *boxoff) {
 }
 
 /* The FFT path: grid sizes, buffers, FFTW plans, and the kernel spectrum g^. */
-static int tz_setup_fft(setae_toeplitz *p, const size_t *boxoff, unsigned flags) {
+static int tz_setup_fft_locked(setae_toeplitz *p, const size_t *boxoff, unsigned flags) {
   size_t P = tz_fft_size(p->ti), Q = tz_fft_size(p->tj), Qh = Q / 2 + 1, ni = p->ni;
   if (P > INT_MAX || Q > INT_MAX) return SETAE_ERR_INVALID;
   size_t M = tz_mul(P, Q, sizeof(double)), Mh = tz_mul(P, Qh, sizeof(fftw_complex));
@@ -248,6 +251,15 @@ static int tz_setup_fft(setae_toeplitz *p, const size_t *boxoff, unsigned flags)
   for (size_t m = 0; m < P * Qh; m++) p->ghat[m] = p->spec[m][0] * scale;
   memset(p->xg, 0, Mr * sizeof *p->xg); /* the input rows stay zero off the sites */
   return SETAE_OK;
+}
+
+/* tz_setup_fft_locked under FFTW's process-wide mutex (util/numerics.h): its plans are made and
+ * destroyed there, safe on threads of the caller's own */
+static int tz_setup_fft(setae_toeplitz *p, const size_t *boxoff, unsigned flags) {
+  setae_fftw_lock();
+  int st = tz_setup_fft_locked(p, boxoff, flags);
+  setae_fftw_unlock();
+  return st;
 }
 
 static int tz_finish(setae_toeplitz *p, size_t *boxoff, unsigned flags, setae_toeplitz **out) {
