@@ -55,5 +55,23 @@ out=$("$SETAE" fit "$S" "$T/reordered.csv" --vary adhesion.dl_max --start 0.1 2>
 got2=$(echo "$out" | sed -n 's/^adhesion.dl_max = //p')
 close "$got2" "$(ini "$S" adhesion dl_max)" 1e-6 || fail "reordered dl_max: $got2"
 
+# a unit in the data's header must be the scene's: nothing is converted, so t[ms] against a scene
+# in s, or Q[mN] against N, is refused (exit 2) with the column and the [units] key; a header
+# unit on a scene that names none is refused too
+S="$SRC/models/fibrillar_pdms_file.ini"
+sed '1s/^t\[s\]/t[ms]/' "$T/pdms.csv" >"$T/ms.csv"
+out=$("$SETAE" fit "$S" "$T/ms.csv" --vary protocol.V --start 0.003 2>&1); rc=$?
+[ "$rc" -eq 2 ] && echo "$out" | grep -q "column t\[ms\] is not in the scene's time unit: expected \[s\] (\[units\] time = s" ||
+  fail "t[ms] on a scene in s: exit $rc: $out"
+sed '1s/Q\[N\]/Q[mN]/' "$T/pdms.csv" >"$T/mN.csv"
+out=$("$SETAE" fit "$S" "$T/mN.csv" --vary protocol.V --start 0.003 2>&1); rc=$?
+[ "$rc" -eq 2 ] && echo "$out" | grep -q "column Q\[mN\] is not in the scene's force unit: expected \[N\]" ||
+  fail "Q[mN] on a scene in N: exit $rc: $out"
+S="$SRC/models/winkler_slp.ini"
+sed '1s/^t,/t[s],/' "$T/run.csv" >"$T/named.csv"
+out=$("$SETAE" fit "$S" "$T/named.csv" --vary adhesion.dl_max --start 0.1 2>&1); rc=$?
+[ "$rc" -eq 2 ] && echo "$out" | grep -q "column t\[s\] names a unit and the scene names none" ||
+  fail "t[s] on a scene without [units]: exit $rc: $out"
+
 [ "$fails" -eq 0 ] && echo "all checks passed"
 exit "$fails"

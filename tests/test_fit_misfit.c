@@ -87,7 +87,7 @@ static void curve(const setae_scene *sc, unsigned long seed, double bias, double
 }
 
 static int fit_pc(const setae_scene *sc, double Q[], double sg[], setae_scene_fit_result *r) {
-  setae_curve c = {SETAE_CURVE_T, NDATA, t_, Q, sg};
+  setae_curve c = {SETAE_CURVE_T, NDATA, t_, Q, sg, "", ""};
   setae_fit_set set = {sc, &c};
   const char *const keys[1] = {"adhesion.p_c"};
   const double start[1] = {0.05};
@@ -139,7 +139,7 @@ static void scene_fits(const char *dir) {
   CHECK(strstr(r.sign_message, "setae's convention is Q > 0 in compression") != NULL);
   /* (d) exact data (no noise, no sigma: scale weights): the residuals are the solver's error,
    * below the floor, so not a misfit whatever their pattern */
-  setae_curve c = {SETAE_CURVE_T, NDATA, t_, Q0_, NULL};
+  setae_curve c = {SETAE_CURVE_T, NDATA, t_, Q0_, NULL, "", ""};
   setae_fit_set set = {sc, &c};
   const char *const keys[1] = {"adhesion.p_c"};
   const double start[1] = {0.05};

@@ -32,7 +32,7 @@ static void unused_parameter_should_not_get_se_zero(const char *dir) {
   enum { N = 9 };
   double t[N], Q[N];
   for (int k = 0; k < N; k++) t[k] = 1.0 + k;
-  setae_curve c = {SETAE_CURVE_T, N, t, Q, NULL};
+  setae_curve c = {SETAE_CURVE_T, N, t, Q, NULL, "", ""};
   const char *const k1[1] = {"foundation.k_inf"};
   const double v1[1] = {0.012};
   char err[300];
@@ -83,7 +83,7 @@ static void delta_times_at_knots(void) {
     for (int k = 0; st == SETAE_OK && k < 7; k++) CHECK_CLOSE(t[k], want[k], 1e-14);
     /* and the model runs to the point at the end of the table */
     double Qm[7];
-    setae_curve c = {SETAE_CURVE_DELTA, 7, (double *)d, Qm, NULL};
+    setae_curve c = {SETAE_CURVE_DELTA, 7, (double *)d, Qm, NULL, "", ""};
     st = setae_fit_model(sc, &c, 0, NULL, NULL, 1e-8, Qm, err, sizeof err);
     if (st != SETAE_OK) fprintf(stderr, "model: %s\n", err);
     CHECK(st == SETAE_OK);
@@ -214,7 +214,7 @@ static void tiny_sigma_should_not_print_inf(const char *dir) {
     t[k] = 1.0 + k;
     sg[k] = 1e-310;
   }
-  setae_curve c = {SETAE_CURVE_T, N, t, Q, sg};
+  setae_curve c = {SETAE_CURVE_T, N, t, Q, sg, "", ""};
   const char *const k1[1] = {"foundation.k_inf"};
   const double v1[1] = {0.012};
   char err[300];

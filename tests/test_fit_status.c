@@ -26,7 +26,7 @@ int main(int argc, char **argv) {
   enum { N = 9 };
   double t[N], Q[N];
   for (int k = 0; k < N; k++) t[k] = 1.0 + k;
-  setae_curve c = {SETAE_CURVE_T, N, t, Q, NULL};
+  setae_curve c = {SETAE_CURVE_T, N, t, Q, NULL, "", ""};
   const char *const k1[1] = {"foundation.k_inf"};
   const double v1[1] = {0.012};
   CHECK(setae_fit_model(sc, &c, 1, k1, v1, 1e-10, Q, err, sizeof err) == SETAE_OK);

@@ -122,7 +122,7 @@ static void delta_curve_fit_should_recover_p_c_and_V(const char *dir) {
     d[k] = dmax - V * (t[k] - t_m);
   }
   CHECK(synth(sc, NDATA, t, Q) == SETAE_OK);
-  setae_curve c = {SETAE_CURVE_DELTA, NDATA, d, Q, NULL};
+  setae_curve c = {SETAE_CURVE_DELTA, NDATA, d, Q, NULL, "", ""};
   CHECK(setae_fit_model(sc, &c, 0, NULL, NULL, 1e-11, Qm, err, sizeof err) == SETAE_OK);
   double e = 0;
   for (int k = 0; k < NDATA; k++) e = fmax(e, fabs(Qm[k] - Q[k]));
@@ -166,7 +166,7 @@ static void sigma_weights_should_give_unit_chi2(const char *dir) {
     Qn[k] = Q[k] + gsl_ran_gaussian(rng, sg[k]);
   }
   gsl_rng_free(rng);
-  setae_curve c = {SETAE_CURVE_T, NDATA, t, Qn, sg};
+  setae_curve c = {SETAE_CURVE_T, NDATA, t, Qn, sg, "", ""};
   setae_fit_set set = {sc, &c};
   const char *const keys[2] = {"adhesion.p_c", "material.tau"};
   const double start[2] = {2 * pc, 1.0};
@@ -184,7 +184,7 @@ static void sigma_weights_should_give_unit_chi2(const char *dir) {
   st = setae_fit_scenes(1, &set, 2, keys, start, &o, &r);
   CHECK(st == SETAE_OK && r.converged && r.weights == SETAE_FIT_WEIGHTS_RELATIVE);
   CHECK(fabs(r.estimate[0] - pc) < 0.05 * pc);
-  setae_curve c0 = {SETAE_CURVE_T, NDATA, t, Qn, NULL};
+  setae_curve c0 = {SETAE_CURVE_T, NDATA, t, Qn, NULL, "", ""};
   setae_fit_set set0 = {sc, &c0};
   o.weights = SETAE_FIT_WEIGHTS_SIGMA;
   CHECK(setae_fit_scenes(1, &set0, 2, keys, start, &o, &r) == SETAE_ERR_INVALID);
@@ -211,7 +211,8 @@ static void joint_fit_should_recover_three_parameters(const char *dir) {
   span(s2, &tm, &te);
   for (int k = 0; k < NDATA; k++) t2[k] = tm + (te - tm) * (k + 1.0) / NDATA;
   CHECK(synth(s1, NDATA, t1, Q1) == SETAE_OK && synth(s2, NDATA, t2, Q2) == SETAE_OK);
-  setae_curve c1 = {SETAE_CURVE_T, NDATA, t1, Q1, NULL}, c2 = {SETAE_CURVE_T, NDATA, t2, Q2, NULL};
+  setae_curve c1 = {SETAE_CURVE_T, NDATA, t1, Q1, NULL, "", ""},
+              c2 = {SETAE_CURVE_T, NDATA, t2, Q2, NULL, "", ""};
   setae_fit_set sets[2] = {{s1, &c1}, {s2, &c2}};
   const double start[3] = {3 * truth[0], truth[1] / 2, 3 * truth[2]};
   setae_scene_fit_result r;
@@ -223,7 +224,7 @@ static void joint_fit_should_recover_three_parameters(const char *dir) {
   CHECK(r.rms_set_scaled[0] < 1e-6 && r.rms_set_scaled[1] < 1e-6);
   /* a key one scene lacks: named with its curve */
   setae_scene *w = load(dir, "winkler_slp.ini");
-  setae_curve cw = {SETAE_CURVE_T, NDATA, t1, Q1, NULL};
+  setae_curve cw = {SETAE_CURVE_T, NDATA, t1, Q1, NULL, "", ""};
   setae_fit_set mix[2] = {{s1, &c1}, {w, &cw}};
   CHECK(w && setae_fit_scenes(2, mix, 3, keys, start, NULL, &r) == SETAE_ERR_INVALID);
   CHECK(strstr(r.message, "curve 2") != NULL);

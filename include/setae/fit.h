@@ -232,6 +232,9 @@ typedef struct {
   setae_curve_axis axis;
   size_t n;
   double *x, *Q, *sigma;
+  /* issue 21: the units the header names for the abscissa and Q ("t[s]", "Q [N]"), "" when it
+   * names none; setae_fit_scenes refuses a unit that differs from the scene's [units] */
+  char x_unit[32], Q_unit[32];
 } setae_curve;
 
 /* Reads a curve: CSV with the header "t,Q" or "delta,Q", optionally with a third column

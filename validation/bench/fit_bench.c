@@ -73,7 +73,7 @@ int main(int argc, char **argv) {
       int conv = 0;
       if (!t || !Q || !Qn) return 1;
       for (size_t k = 0; k < n; k++) t[k] = t_m + (t_end - t_m) * ((double)k + 1.0) / ((double)n + 1.0);
-      setae_curve c0 = {SETAE_CURVE_T, n, t, Q, NULL};
+      setae_curve c0 = {SETAE_CURVE_T, n, t, Q, NULL, "", ""};
       if (setae_fit_model(sc, &c0, 0, NULL, NULL, 1e-11, Q, err, sizeof err)) return 1;
       double qmax = 0;
       for (size_t k = 0; k < n; k++) qmax = fmax(qmax, fabs(Q[k]));
@@ -82,7 +82,7 @@ int main(int argc, char **argv) {
       for (int rep = 0; rep < reps; rep++) {
         gsl_rng_set(rng, 100 + (unsigned long)rep);
         for (size_t k = 0; k < n; k++) Qn[k] = Q[k] + gsl_ran_gaussian(rng, 0.01 * qmax);
-        setae_curve c = {SETAE_CURVE_T, n, t, Qn, NULL};
+        setae_curve c = {SETAE_CURVE_T, n, t, Qn, NULL, "", ""};
         setae_fit_set set = {sc, &c};
         setae_scene_fit_options o = {0};
         o.rtol = rtols[ir];

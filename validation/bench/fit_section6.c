@@ -126,7 +126,7 @@ int main(int argc, char **argv) {
       ex[i].sigma[k] = NOISE * qmax;
       ex[i].Q[k] = ex[i].Q0[k] + gsl_ran_gaussian(rng, ex[i].sigma[k]);
     }
-    ex[i].c = (setae_curve){SETAE_CURVE_T, NPT, ex[i].t, ex[i].Q, ex[i].sigma};
+    ex[i].c = (setae_curve){SETAE_CURVE_T, NPT, ex[i].t, ex[i].Q, ex[i].sigma, "", ""};
     fprintf(stderr, "experiment %s: V = %g, eps1 = %g, t_m = %g, t_end = %g, max|Q| = %.4g\n",
             speed_name[i], speeds[i], 0.02 / (speeds[i] * tau), t_m, t_end, qmax);
   }

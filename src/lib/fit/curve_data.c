@@ -73,6 +73,7 @@ static int grow(setae_curve *c, size_t *cap, int with_sigma) {
 typedef struct {
   int t, delta, q, sigma; /* the column of each name, -1 if none */
   int x;                  /* the abscissa: t if there is one, else delta */
+  char x_unit[32], q_unit[32]; /* their [UNIT] suffixes, "" for none */
 } curve_cols;
 
 /* The header of a curve: columns by name (t, delta, Q, sigma), each with an optional unit
@@ -87,9 +88,11 @@ static int curve_header(char fl[][CURVE_LINE_MAX], int nf, const char *path, int
     snprintf(err, errlen, "%s:%d: %s", path, lineno, want);
     return SETAE_ERR_PARSE;
   }
-  *c = (curve_cols){-1, -1, -1, -1, -1};
+  *c = (curve_cols){-1, -1, -1, -1, -1, "", ""};
+  char unit[CURVE_FIELDS_MAX + 1][32];
   for (int k = 0; k < nf; k++) {
     char *f = fl[k], *br = strchr(f, '[');
+    unit[k][0] = '\0';
     if (br) {
       size_t n = strlen(br);
       char *e = br;
@@ -101,6 +104,7 @@ static int curve_header(char fl[][CURVE_LINE_MAX], int nf, const char *path, int
                  lineno, k + 1, setae_escape(b, sizeof b, f));
         return SETAE_ERR_PARSE;
       }
+      snprintf(unit[k], sizeof unit[k], "%.*s", (int)(n - 2), br + 1);
       *e = 0;
     }
     int *slot = !strcmp(f, "t")       ? &c->t
@@ -121,6 +125,8 @@ static int curve_header(char fl[][CURVE_LINE_MAX], int nf, const char *path, int
     snprintf(err, errlen, "%s:%d: %s", path, lineno, want);
     return SETAE_ERR_PARSE;
   }
+  snprintf(c->x_unit, sizeof c->x_unit, "%s", unit[c->x]);
+  snprintf(c->q_unit, sizeof c->q_unit, "%s", unit[c->q]);
   return SETAE_OK;
 }
 
@@ -142,7 +148,7 @@ static int read_data(const char *file, const char *xcol, const char *ycol, setae
   int lineno = 0, header = 0, nfields = 0, st = SETAE_OK;
   size_t cap = 0;
   const char *xname = "t";
-  curve_cols cols = {-1, -1, -1, -1, -1};
+  curve_cols cols = {-1, -1, -1, -1, -1, "", ""};
   if (!fl) {
     snprintf(err, errlen, "%s: out of memory", path);
     st = SETAE_ERR_NOMEM;
@@ -194,6 +200,8 @@ static int read_data(const char *file, const char *xcol, const char *ycol, setae
         nfields = nf;
         out->axis = cols.x == cols.t ? SETAE_CURVE_T : SETAE_CURVE_DELTA;
         xname = setae_curve_axis_name(out->axis);
+        memcpy(out->x_unit, cols.x_unit, sizeof out->x_unit);
+        memcpy(out->Q_unit, cols.q_unit, sizeof out->Q_unit);
       }
       continue;
     }

@@ -568,6 +568,30 @@ static int check_input(size_t nsets, const setae_fit_set sets[], size_t nvary,
       }
       scale = fmax(scale, fabs(c->Q[k]));
     }
+    /* issue 21: a unit the data's header names must be the scene's ([units]); nothing is
+     * converted, so a curve in ms fitted to a scene in s would fit the wrong numbers */
+    for (int q = 0; q < 2; q++) {
+      const char *du = q ? c->Q_unit : c->x_unit;
+      if (!du[0]) continue;
+      const char *L = NULL, *F = NULL, *T = NULL;
+      int named = setae_scene_units(sets[i].scene, &L, &F, &T);
+      const char *col = q ? "Q" : setae_curve_axis_name(c->axis);
+      const char *dim = q ? "force" : c->axis == SETAE_CURVE_T ? "time" : "length";
+      const char *su = q ? F : c->axis == SETAE_CURVE_T ? T : L;
+      if (!named) {
+        snprintf(r->message, sizeof r->message,
+                 "%sthe data's column %s[%.31s] names a unit and the scene names none: expected "
+                 "a [units] section with %s = %.31s in the scene (nothing is converted)", cn, col,
+                 du, dim, du);
+        return SETAE_ERR_INVALID;
+      }
+      if (strcmp(du, su)) {
+        snprintf(r->message, sizeof r->message,
+                 "%sthe data's column %s[%.31s] is not in the scene's %s unit: expected [%s] "
+                 "([units] %s = %s; nothing is converted)", cn, col, du, dim, su, dim, su);
+        return SETAE_ERR_INVALID;
+      }
+    }
     if (!(scale > 0)) {
       snprintf(r->message, sizeof r->message, "%sthe data force is zero everywhere", cn);
       return SETAE_ERR_INVALID;
@@ -889,7 +913,7 @@ void setae_fit_sign_note(setae_scene_fit_result *r, size_t nsets, const char *yn
 int setae_fit_scene(const setae_scene *base, size_t n, const double t[], const double Q[],
                     size_t nvary, const char *const keys[], const double start[],
                     const setae_scene_fit_options *opt, setae_scene_fit_result *r) {
-  setae_curve c = {SETAE_CURVE_T, n, (double *)t, (double *)Q, NULL};
+  setae_curve c = {SETAE_CURVE_T, n, (double *)t, (double *)Q, NULL, "", ""};
   setae_fit_set set = {base, &c};
   if (!base || !t || !Q) {
     if (r) {
