@@ -34,6 +34,20 @@ static int no_pillar_force(load_state *st) {
   return 0;
 }
 
+/* issue 21: the Gc form's b is the pillar radius; when the foundation gives the pillar geometry
+ * its b is the same quantity, so the two must agree (to 1e-12 relative, as a material file's
+ * E_inf must agree with [foundation] E_inf). Returns 1 if they do or the foundation has no b. */
+static int same_pillar_radius(load_state *st, const scene_values *v) {
+  if (!st->raw[K_B].line || !(v->fib.b > 0)) return 1; /* c0bar: no pillar radius given */
+  double a = v->b_adh, b = v->fib.b;
+  if (fabs(a - b) <= 1e-12 * fmax(fabs(a), fabs(b))) return 1;
+  sr_fail(st, SETAE_ERR_INVALID, st->raw[K_B_ADH].line,
+          "[adhesion] b: expected the pillar radius of [foundation] b = %s (line %d), got '%s' "
+          "(the same quantity: give it once in [foundation], or the same number here)",
+          st->raw[K_B].seg[0].text, st->raw[K_B].line, st->raw[K_B_ADH].seg[0].text);
+  return 0;
+}
+
 /* law = pc or schapery on a discrete array: exactly one of p_c [pressure; P_c = p_c A_e], P_c
  * [force] and, for schapery only, Gc [energy/area; Kendall's P_c = sqrt(8 pi E_inf Gc b^3) with
  * the pillar radius b of the foundation]. The homogenized Gc form's b and chi are refused. */
@@ -120,7 +134,10 @@ static int read_law(load_state *st, scene_values *v) {
     return 0;
   }
   const char *when = " for law = schapery (unless p_c is given)";
-  if (!sr_require(st, K_GC, when) || !sr_require(st, K_B_ADH, when) || !sr_require(st, K_CHI, when))
+  /* b may be left to the foundation's pillar geometry (the same radius, same_pillar_radius) */
+  int b_given = st->raw[K_B_ADH].line != 0;
+  if (!sr_require(st, K_GC, when) || (!st->raw[K_B].line && !sr_require(st, K_B_ADH, when)) ||
+      !sr_require(st, K_CHI, when))
     return 0;
   if (!v->fibrillar) {
     const char *text = sr_scalar_text(st, K_GC);
@@ -132,9 +149,10 @@ static int read_law(load_state *st, scene_values *v) {
     return 0;
   }
   v->gc_form = 1;
+  if (!b_given) v->b_adh = v->fib.b;
   return sr_scalar_number(st, K_GC, RANGE_SCALE, &v->Gc) &&
-         sr_scalar_number(st, K_B_ADH, RANGE_SCALE, &v->b_adh) &&
-         sr_scalar_number(st, K_CHI, RANGE_SCALE, &v->chi);
+         (!b_given || sr_scalar_number(st, K_B_ADH, RANGE_SCALE, &v->b_adh)) &&
+         sr_scalar_number(st, K_CHI, RANGE_SCALE, &v->chi) && (!b_given || same_pillar_radius(st, v));
 }
 
 /* [adhesion] seed: an integer in [0, SETAE_STRENGTH_SEED_MAX] (0 when absent). */
