@@ -338,7 +338,8 @@ static const bad_case bad_cases[] = {
     {7, 19, FIB_ADH("Gc = 0.04\nb = 0.5\nchi = inf"), SETAE_ERR_PARSE, 26, "[adhesion] chi",
      "expected a finite number in [1e-60, 1e60]"},
     /* numbers in the scale range whose p_c = sqrt(b E_inf Gc / chi) is not */
-    {7, 19, FIB_ADH("Gc = 1e60\nb = 1e60\nchi = 1e-60"), SETAE_ERR_INVALID, 24,
+    /* (b is the foundation's 0.5: [adhesion] b may not contradict it, issue 21) */
+    {7, 19, FIB_ADH("Gc = 1e-60\nb = 0.5\nchi = 1e60"), SETAE_ERR_INVALID, 24,
      "[adhesion] Gc", "critical pressure p_c = sqrt(b E_inf Gc / chi) in [1e-60, 1e60]"},
     /* adhesion laws pc and schapery: choices, conflicts, missing keys */
     {18, 18, "law = griffith", SETAE_ERR_PARSE, 18, "[adhesion] law",
