@@ -289,6 +289,7 @@ void setae_summary_visit(const setae_scene *sc, const setae_solver *s, const set
   setae_kl(f, "root_evals", S->root_evals);
   setae_kl(f, "events", S->events);
   setae_kl(f, "restarts", S->restarts);
+  setae_kv_validity(f, sc, S->a_m); /* issue 21: the model's own conditions, when broken */
 }
 
 void setae_print_summary(FILE *f, const setae_scene *sc, const setae_solver *s) {

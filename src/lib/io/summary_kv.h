@@ -24,4 +24,21 @@ double setae_tau_R_of(const setae_material *m);
 struct setae_scene;
 void setae_kv_units(const setae_summary_visitor *f, const struct setae_scene *sc);
 
+/* issue 21: the homogenized model's own conditions (paper Section 6: an apparent contact much
+ * larger than the periodic cell, with many pillars in it, and a shallow punch, R >> the cell's
+ * size sqrt(A_e/pi), so that the pillars do not bend; Section 3, eq. 11: relatively long
+ * cylindrical pillars, lambda_f = pi b^2 (1 - nu^2)/l) checked on a fibrillar foundation given by
+ * its geometry, with these thresholds (validation/README.md, "Issue 21: validity notes"):
+ *   a_m/spacing >= SETAE_VALID_A_SPACING, l/b >= SETAE_VALID_L_B,
+ *   R/sqrt(A_e/pi) >= SETAE_VALID_R_CELL.
+ * Each broken one is a clause "a_m/spacing = 3.2 < 10 (...)"; the clauses joined by "; " into
+ * buf (len bytes). Returns the number of broken conditions (0: buf ""). a_m: the contact radius at
+ * t_m (the largest of the run), NaN to skip that condition. */
+#define SETAE_VALID_A_SPACING 10.0
+#define SETAE_VALID_L_B 4.0
+#define SETAE_VALID_R_CELL 10.0
+int setae_validity_notes(const struct setae_scene *sc, double a_m, char *buf, size_t len);
+/* The "warning" key of the summary when setae_validity_notes finds a broken condition. */
+void setae_kv_validity(const setae_summary_visitor *f, const struct setae_scene *sc, double a_m);
+
 #endif

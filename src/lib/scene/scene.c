@@ -82,6 +82,7 @@ int setae_scene_set_winkler(setae_scene *s, double k_inf) {
   if (!s || !setae_in_scale(k_inf)) return SETAE_ERR_INVALID;
   s->foundation = SETAE_FOUNDATION_WINKLER;
   s->k_inf = k_inf;
+  s->fib_geom_set = 0;
   return SETAE_OK;
 }
 
@@ -116,6 +117,8 @@ int setae_scene_set_fibrillar(setae_scene *s, const setae_fibril_array *f) {
   s->foundation = SETAE_FOUNDATION_FIBRILLAR;
   s->fib = d;
   s->k_inf = d.k_inf;
+  s->fib_geom = *f; /* issue 21 */
+  s->fib_geom_set = 1;
   return SETAE_OK;
 }
 
@@ -138,6 +141,8 @@ int setae_scene_set_discrete(setae_scene *s, const setae_discrete_array *d) {
   }
   if (!isnan(d->radius) && !setae_in_scale(d->radius)) return SETAE_ERR_INVALID;
   s->foundation = SETAE_FOUNDATION_DISCRETE;
+  s->fib_geom = d->array; /* issue 21 */
+  s->fib_geom_set = 1;
   s->disc = c;
   s->fib = fd;
   s->k_inf = fd.k_inf;
@@ -239,6 +244,7 @@ int setae_scene_set_fibrillar_c0bar(setae_scene *s, double E_inf, double c0bar) 
   s->foundation = SETAE_FOUNDATION_FIBRILLAR;
   s->fib = d;
   s->k_inf = d.k_inf;
+  s->fib_geom_set = 0;
   return SETAE_OK;
 }
 

@@ -32,6 +32,11 @@ struct setae_scene {
   double strength_shape;        /* its m or cv (NaN for UNIFORM) */
   unsigned long strength_seed;
   char unit_length[16], unit_force[16], unit_time[16]; /* issue 21: "" unless named */
+  /* issue 21: the pillar geometry as given, for the fibrillar foundation by its geometry (and the
+   * discrete one): the validity notes and the keys foundation.b, l, spacing, E_inf (fib_geom_set
+   * 0: none, as for c0bar or Winkler) */
+  setae_fibril_array fib_geom;
+  int fib_geom_set;
 };
 
 /* The part of a scene that setae_scene_check_fault blames, so that a reader can point at the key
