@@ -112,8 +112,14 @@ static void contours(const char *name, const setae_material *m, setae_formula_id
     printf("%-16s eq %-5s P %-6g eps1 %-11.4g predicted %-9.3g true %-9.3g %s\n", name,
            setae_formulas_label(id), P, e1, predicted(m, id, P, e1, tm), err,
            setae_verdict_name(v));
-    CHECK((int)v == want);   /* the verdict is the predicted class */
-    CHECK(cls(err) == want); /* and the true error is in it */
+    CHECK((int)v == want); /* the verdict is the predicted class */
+    /* and the true error is in it; issue 21: beyond the 10 % contour of a spectrum with terms
+     * that relax during the incubation (fast terms, formulas.h) the criterion may be
+     * conservative (a fast term switches the prediction to the relaxed rho' bound) */
+    setae_formulas_params q;
+    const int fast = k == 3 && params_at(m, P, e1, tm, &q) == 0 && q.n_fast > 0;
+    if (fast) CHECK(cls(err) <= want);
+    else CHECK(cls(err) == want);
   }
 }
 

@@ -125,7 +125,24 @@ typedef struct {
   double eps1, D0, T, etaD0;     /* eq. 10; sqrt(rho) pbar_c/V; rho delta00/V; eta D0 */
   double mu_inc, mu_end, dwell;  /* see the header comment */
   double a_m, Q_s;               /* sqrt(2 R delta00), pi k_inf R delta00^2 */
+  /* issue 21, law schapery: the terms that relax before t_inc (the fast terms: tau_i <
+   * D0_r/SETAE_FORMULAS_FAST, with D0_r = sqrt(rho_r) pbar_c/V of the relaxed rho_r below, found
+   * by iterating from no fast term), their weight g_fast = sum g_i, and the relaxed problem the
+   * unloading then sees: rho_r = 1/(1/rho - g_fast), D0_r, T_r = rho_r delta00/V, and the slow
+   * terms' mu_inc_r, mu_end_r and eta_r (with rho_r). lag_fast = rho_r sum_fast g_i tau_i/D0_r
+   * bounds what the fast terms have not yet relaxed, averaged over the incubation. With
+   * n_fast > 0 the predicted error of a Section 5 formula is (setae_formulas_judge)
+   *   E = (|f(rho) - f(rho_r)|/s + E_r + lag_fast)/(1 - E_r - lag_fast),
+   * f the formula (eq. 79: f(rho_r) is the relaxed a at the formula's own t_h), s its scale
+   * (|f(rho_r)|, a_m for eq. 79, delta00 for eq. 87), E_r the
+   * criterion of the header comment on the relaxed problem. n_fast = 0: rho_r = rho and the
+   * criterion as it was. */
+  size_t n_fast;
+  double g_fast, rho_r, D0_r, T_r, mu_inc_r, mu_end_r, eta_r, lag_fast;
 } setae_formulas_params;
+
+/* A Prony term is fast when tau_i < (its incubation D0_r)/SETAE_FORMULAS_FAST. */
+#define SETAE_FORMULAS_FAST 1.0
 
 /* The parameters of a step-hold-retract, displacement-controlled Schapery (p_c [pressure]) or
  * SLP (dl_max [length]) problem with material m; out is filled (derived fields included).

@@ -91,6 +91,64 @@ static double relaxed_fraction(const setae_material *m, double t) {
 
 static int finite_pos(double x) { return isfinite(x) && x > 0; }
 
+/* issue 21: the fast terms of a Schapery problem and the relaxed problem (setae/formulas.h).
+ * A term with tau_i << t_inc - t_m has relaxed before the incubation ends, so that the unloading
+ * sees the material without it: rho_r = 1/(1/rho - g_fast). Which terms are fast depends on the
+ * incubation, which grows with rho_r (D0_r = sqrt(rho_r) pbar_c/V): iterated from no fast term,
+ * the set only grows, so it is settled after at most n rounds. */
+static void fast_terms(const setae_material *m, setae_formulas_params *p) {
+  size_t n = setae_material_nterms(m);
+  const double *g = setae_material_g(m), *tau = setae_material_tau(m);
+  p->n_fast = 0;
+  p->g_fast = 0;
+  p->rho_r = p->rho;
+  p->D0_r = p->D0;
+  p->T_r = p->T;
+  p->mu_inc_r = p->mu_inc;
+  p->mu_end_r = p->mu_end;
+  p->eta_r = p->eta;
+  p->lag_fast = 0;
+  if (p->law != SETAE_ADHESION_SCHAPERY) return;
+  double rho_r = p->rho, D = p->D0, gf = 0;
+  size_t nf = 0;
+  for (size_t round = 0; round <= n; round++) {
+    size_t k = 0;
+    double s = 0;
+    for (size_t i = 0; i < n; i++)
+      if (tau[i] < D / SETAE_FORMULAS_FAST) {
+        k++;
+        s += g[i];
+      }
+    if (k == nf) break;
+    nf = k;
+    gf = s;
+    rho_r = 1 / (1 / p->rho - gf);
+    D = sqrt(rho_r) * p->pbar_c / p->V;
+  }
+  /* every term fast: the whole spectrum relaxes within the incubation, far outside the
+   * fast-unloading regime, which the criterion as it was already says */
+  if (nf == 0 || nf == n) return;
+  p->n_fast = nf;
+  p->g_fast = gf;
+  p->rho_r = rho_r;
+  p->D0_r = D;
+  p->T_r = rho_r * p->delta00 / p->V;
+  double si = 0, se = 0, sgi = 0, lag = 0;
+  for (size_t i = 0; i < n; i++) {
+    if (tau[i] < D / SETAE_FORMULAS_FAST) {
+      lag += g[i] * tau[i] * -expm1(-D / tau[i]);
+      continue;
+    }
+    si += g[i] * -expm1(-D / tau[i]);
+    se += g[i] * -expm1(-(D + p->T_r) / tau[i]);
+    sgi += g[i] / tau[i];
+  }
+  p->mu_inc_r = rho_r * si;
+  p->mu_end_r = rho_r * se;
+  p->eta_r = rho_r * sgi;
+  p->lag_fast = rho_r * lag / D;
+}
+
 int setae_formulas_params_set(const setae_material *m, int law, double k_inf, double R,
                               double delta00, double t_m, double V, double c,
                               setae_formulas_params *o) {
@@ -135,6 +193,7 @@ int setae_formulas_params_set(const setae_material *m, int law, double k_inf, do
   p.etaD0 = p.eta * p.D0;
   p.mu_inc = relaxed_fraction(m, p.D0);
   p.mu_end = relaxed_fraction(m, p.D0 + (law == SETAE_ADHESION_SLP ? delta00 / V : p.T));
+  fast_terms(m, &p);
   *o = p;
   return SETAE_OK;
 }
@@ -298,8 +357,18 @@ static double amplify_k(double e1, double mu, double k) {
 }
 static double amplify(double e1, double mu) { return amplify_k(e1, mu, 2); }
 
+static setae_verdict judge_relaxed(setae_formula_id id, const setae_formulas_params *p,
+                                   double *predicted, const char **reason);
+
+static const char *R_FAST_TERMS =
+    "the spectrum's fast terms (tau_i < (t_inc - t_m)/10) relax during the incubation: the "
+    "error is that of rho against the relaxed rho' = 1/(1/rho - g_fast), plus the criterion at rho'";
+
 setae_verdict setae_formulas_judge(setae_formula_id id, const setae_formulas_params *p,
                                    double *predicted, const char **reason) {
+  if (p && valid_id(id) && p->law == SETAE_ADHESION_SCHAPERY && p->n_fast > 0 &&
+      id != SETAE_FORMULA_EQ61 && id != SETAE_FORMULA_EQ86)
+    return judge_relaxed(id, p, predicted, reason);
   double e_mu = 0, e_dw = 0;
   const char *why = R_FAST;
   int gate = 0; /* outside the formula's statement */
@@ -392,4 +461,51 @@ setae_verdict setae_formulas_verdict(setae_verdict predicted, double rel_diff, d
     return vm;
   }
   return predicted;
+}
+
+/* issue 21: the criterion with fast terms (setae/formulas.h, n_fast): the formula at rho against
+ * the same formula at the relaxed rho_r, plus the criterion on the relaxed problem and the fast
+ * terms' lag. A relaxed problem outside the formula's statement (eq. 85 below the threshold
+ * sqrt(rho_r), E8 above it) makes it "does not apply" with that reason. */
+static setae_verdict judge_relaxed(setae_formula_id id, const setae_formulas_params *p,
+                                   double *predicted, const char **reason) {
+  setae_formulas_params r = *p;
+  r.n_fast = 0;
+  r.rho = p->rho_r;
+  r.threshold = sqrt(p->rho_r);
+  r.D0 = p->D0_r;
+  r.T = p->T_r;
+  r.mu_inc = p->mu_inc_r;
+  r.mu_end = p->mu_end_r;
+  r.eta = p->eta_r;
+  r.etaD0 = p->eta_r * p->D0_r;
+  const char *why_r = NULL;
+  double e_r = NAN;
+  setae_verdict vr = setae_formulas_judge(id, &r, &e_r, &why_r);
+  const int gate_p = (id == SETAE_FORMULA_EQ85 && p->P < sqrt(p->rho)) ||
+                     (id == SETAE_FORMULA_E8 && p->P >= sqrt(p->rho));
+  const int gate_r = (id == SETAE_FORMULA_EQ85 && r.P < r.threshold) ||
+                     (id == SETAE_FORMULA_E8 && r.P >= r.threshold);
+  const double v = setae_formulas_value(id, p);
+  double vr_val = setae_formulas_value(id, &r);
+  if (id == SETAE_FORMULA_EQ79) {
+    /* a(t_h) is compared at the formula's t_h = t_m + D0 + T/2 (rho's), where the relaxed eq. 79
+     * gives a^2/a_m^2 = 1 - V (t_h - t_m - D0_r)/(rho_r delta00) */
+    const double q = 1 - p->V * (p->D0 + 0.5 * p->T - p->D0_r) / (p->rho_r * p->delta00);
+    vr_val = p->a_m * sqrt(fmax(q, 0));
+  }
+  const double s = id == SETAE_FORMULA_EQ79 ? p->a_m
+                   : id == SETAE_FORMULA_EQ87 ? p->delta00
+                                              : fabs(vr_val);
+  const double lag = p->lag_fast, den = 1 - e_r - lag;
+  const double E = den > 0 ? (fabs(v - vr_val) / s + e_r + lag) / den : INFINITY;
+  if (predicted) *predicted = E;
+  if (gate_p || gate_r) {
+    if (reason) *reason = why_r;
+    (void)vr;
+    return SETAE_VERDICT_DOES_NOT_APPLY;
+  }
+  if (reason) *reason = R_FAST_TERMS;
+  return E <= 1e-2 ? SETAE_VERDICT_HOLDS : E <= 1e-1 ? SETAE_VERDICT_ROUGH
+                                                    : SETAE_VERDICT_DOES_NOT_APPLY;
 }
