@@ -129,19 +129,26 @@ typedef struct {
    * D0_r/SETAE_FORMULAS_FAST, with D0_r = sqrt(rho_r) pbar_c/V of the relaxed rho_r below, found
    * by iterating from no fast term), their weight g_fast = sum g_i, and the relaxed problem the
    * unloading then sees: rho_r = 1/(1/rho - g_fast), D0_r, T_r = rho_r delta00/V, and the slow
-   * terms' mu_inc_r, mu_end_r and eta_r (with rho_r). lag_fast = rho_r sum_fast g_i tau_i/D0_r
-   * bounds what the fast terms have not yet relaxed, averaged over the incubation. With
+   * terms' mu_inc_r, mu_end_r and eta_r (with rho_r). lag_fast = rho_r sum_fast g_i (tau_i/D0_r)
+   * (1 - exp(-D0_r/tau_i)) is what the fast terms have not yet relaxed, averaged over the
+   * incubation. With
    * n_fast > 0 the predicted error of a Section 5 formula is (setae_formulas_judge)
-   *   E = (|f(rho) - f(rho_r)|/s + E_r + lag_fast)/(1 - E_r - lag_fast),
+   *   E = (|f(rho) - f(rho_r)|/s + E_r)/(1 - E_r),
    * f the formula (eq. 79: f(rho_r) is the relaxed a at the formula's own t_h), s its scale
    * (|f(rho_r)|, a_m for eq. 79, delta00 for eq. 87), E_r the
-   * criterion of the header comment on the relaxed problem. n_fast = 0: rho_r = rho and the
+   * criterion of the header comment on the relaxed problem, its mu_inc and mu_end raised by
+   * lag_fast (what the fast terms have not relaxed acts as relaxation). n_fast = 0: rho_r = rho and the
    * criterion as it was. */
   size_t n_fast;
   double g_fast, rho_r, D0_r, T_r, mu_inc_r, mu_end_r, eta_r, lag_fast;
 } setae_formulas_params;
 
-/* A Prony term is fast when tau_i < (its incubation D0_r)/SETAE_FORMULAS_FAST. */
+/* A Prony term is fast when tau_i < (the incubation D0_r)/SETAE_FORMULAS_FAST, and only while a
+ * slow term remains (a spectrum all of whose terms are fast is left to the criterion as it was:
+ * far outside the fast-unloading regime). Factor 1, not 10: on the bimodal family of
+ * tests/test_formulas_fast_terms.c the first-order criterion is optimistic already for
+ * D0/tau_i = 2..7 (eq. 69 at tau_f = 1e-3: predicted 0.88 %, true 1.02 %), where the relaxed
+ * problem with the lag bounds it (validation/README.md, "Issue 21: fast terms"). */
 #define SETAE_FORMULAS_FAST 1.0
 
 /* The parameters of a step-hold-retract, displacement-controlled Schapery (p_c [pressure]) or

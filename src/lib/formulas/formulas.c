@@ -475,8 +475,9 @@ static setae_verdict judge_relaxed(setae_formula_id id, const setae_formulas_par
   r.threshold = sqrt(p->rho_r);
   r.D0 = p->D0_r;
   r.T = p->T_r;
-  r.mu_inc = p->mu_inc_r;
-  r.mu_end = p->mu_end_r;
+  /* what the fast terms have not relaxed yet acts as relaxation during the unloading */
+  r.mu_inc = p->mu_inc_r + p->lag_fast;
+  r.mu_end = p->mu_end_r + p->lag_fast;
   r.eta = p->eta_r;
   r.etaD0 = p->eta_r * p->D0_r;
   const char *why_r = NULL;
@@ -497,8 +498,8 @@ static setae_verdict judge_relaxed(setae_formula_id id, const setae_formulas_par
   const double s = id == SETAE_FORMULA_EQ79 ? p->a_m
                    : id == SETAE_FORMULA_EQ87 ? p->delta00
                                               : fabs(vr_val);
-  const double lag = p->lag_fast, den = 1 - e_r - lag;
-  const double E = den > 0 ? (fabs(v - vr_val) / s + e_r + lag) / den : INFINITY;
+  const double den = 1 - e_r;
+  const double E = den > 0 ? (fabs(v - vr_val) / s + e_r) / den : INFINITY;
   if (predicted) *predicted = E;
   if (gate_p || gate_r) {
     if (reason) *reason = why_r;
