@@ -123,3 +123,9 @@ add_test(NAME cli_units
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_units.sh $<TARGET_FILE:setae_cli>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_units PROPERTIES LABELS unit)
+
+# issue 21: 'setae sweep' over foundation.spacing, punch.R and foundation.E_inf (material file)
+add_test(NAME cli_sweep_keys
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_sweep_keys.sh $<TARGET_FILE:setae_cli>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_sweep_keys PROPERTIES LABELS unit)

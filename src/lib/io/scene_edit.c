@@ -9,6 +9,8 @@
 #include "setae/error.h"
 #include "setae/fit.h"
 #include "setae/io.h"
+#include "setae/material.h"
+#include "setae/scene.h"
 #include "util/fault.h"
 #include "util/lines.h"
 
@@ -95,17 +97,44 @@ typedef struct {
   char sec[32], key[32];
   double v;
   int done;
+  int replace_only; /* issue 21: a companion edit that replaces a key present, never adds it */
 } edit;
 
 /* "key = %.17g" for the edits of section sec not yet written */
 static void put_pending(sbuf *b, edit *ed, size_t ne, const char *sec) {
   char line[128];
   for (size_t i = 0; i < ne; i++)
-    if (!ed[i].done && !strcmp(ed[i].sec, sec)) {
+    if (!ed[i].done && !ed[i].replace_only && !strcmp(ed[i].sec, sec)) {
       snprintf(line, sizeof line, "%s = %.17g\n", ed[i].key, ed[i].v);
       puts_(b, line);
       ed[i].done = 1;
     }
+}
+
+/* issue 21: the material of scene sc as [material] keys (model, then rho and tau, or g and tau
+ * three to a line), each number %.17g so that it reads back exactly */
+static void put_material(sbuf *b, const setae_scene *sc) {
+  const setae_material *m = setae_scene_material(sc);
+  size_t n = setae_material_nterms(m);
+  const double *g = setae_material_g(m), *tau = setae_material_tau(m);
+  char line[96];
+  if (n == 1) {
+    snprintf(line, sizeof line, "model = standard-solid\nrho = %.17g\n", setae_material_rho(m));
+    puts_(b, line);
+    snprintf(line, sizeof line, "tau = %.17g\n", tau[0]);
+    puts_(b, line);
+    return;
+  }
+  puts_(b, "model = prony\n");
+  for (int pass = 0; pass < 2; pass++) {
+    const double *x = pass ? tau : g;
+    puts_(b, pass ? "tau =" : "g =");
+    for (size_t i = 0; i < n; i++) {
+      snprintf(line, sizeof line, "%s %.17g%s", i % 3 == 0 && i ? "\n   " : "", x[i],
+               i + 1 < n ? "," : "\n");
+      puts_(b, line);
+    }
+  }
 }
 
 int setae_scene_edit_mem(const char *path, const char *data, size_t data_len,
@@ -132,7 +161,9 @@ int setae_scene_edit_mem(const char *path, const char *data, size_t data_len,
     snprintf(ed[i].key, sizeof ed[i].key, "%s", dot + 1);
     ed[i].v = values[i];
     ed[i].done = 0;
+    ed[i].replace_only = 0;
   }
+  size_t ne = nkeys; /* the edits asked for, then their companions (issue 21) */
   /* p_c replaces Schapery's fracture form Gc, b, chi (eq. 63) */
   int pc_edit = 0;
   for (size_t i = 0; i < nkeys; i++)
@@ -164,6 +195,69 @@ int setae_scene_edit_mem(const char *path, const char *data, size_t data_len,
   if (!in.ok) {
     snprintf(err, errlen, "%s: out of memory", path);
     return SETAE_ERR_NOMEM;
+  }
+  /* issue 21: what the edits change beyond their own keys, from the scene as it loads now:
+   * - foundation.b moves [adhesion] b too where it is given (the same pillar radius);
+   * - foundation.E_inf or a material.* key on a scene whose material comes from a file
+   *   ([material] file =): the edited value overrides the file's, so the material is written
+   *   out in the scene (its spectrum in the scene's units, with material.* edits applied) and
+   *   the file = line is kept as a comment; the foundation's E_inf is then written too. */
+  setae_scene *sc_in = NULL;
+  int inline_material = 0;
+  {
+    int e_inf = 0, mat = 0, b_found = 0, b_adh = 0;
+    for (size_t i = 0; i < nkeys; i++) {
+      e_inf |= !strcmp(keys[i], "foundation.E_inf");
+      mat |= !strcmp(ed[i].sec, "material");
+      b_found |= !strcmp(keys[i], "foundation.b");
+      b_adh |= !strcmp(keys[i], "adhesion.b");
+    }
+    if (b_found && !b_adh && ne < EDIT_MAX_KEYS) {
+      for (size_t i = 0; i < nkeys; i++)
+        if (!strcmp(keys[i], "foundation.b")) {
+          ed[ne] = ed[i];
+          snprintf(ed[ne].sec, sizeof ed[ne].sec, "adhesion");
+          ed[ne].replace_only = 1;
+          ne++;
+          break;
+        }
+    }
+    if ((e_inf || mat) && setae_scene_load_mem(path, in.s ? in.s : "", in.len, &sc_in, NULL, 0) ==
+                              SETAE_OK) {
+      /* does the text name a material file? */
+      char sec0[64] = "", key0[64], name0[64];
+      int open0 = 0;
+      for (const char *q = in.s ? in.s : ""; *q;) {
+        const char *e = strchr(q, '\n');
+        size_t n = e ? (size_t)(e - q) : strlen(q);
+        if (section_of(q, n, name0, sizeof name0)) {
+          snprintf(sec0, sizeof sec0, "%s", name0);
+          open0 = 0;
+        } else if (!(open0 && continuation(q, n)) && key_of(q, n, open0, key0, sizeof key0)) {
+          open0 = 1;
+          if (!strcmp(sec0, "material") && !strcmp(key0, "file")) inline_material = 1;
+        }
+        q += n + (e ? 1 : 0);
+      }
+      double E = 0;
+      if (inline_material) {
+        for (size_t i = 0; i < nkeys && inline_material; i++)
+          if (!strcmp(ed[i].sec, "material") &&
+              setae_scene_set_param(sc_in, keys[i], values[i], NULL, 0) != SETAE_OK)
+            inline_material = 0; /* the read-back below says why */
+        for (size_t i = 0; i < nkeys; i++)
+          if (!strcmp(ed[i].sec, "material")) ed[i].done = 1;
+      }
+      if (inline_material && !e_inf && ne < EDIT_MAX_KEYS &&
+          setae_scene_get_param(sc_in, "foundation.E_inf", &E, NULL, 0) == SETAE_OK) {
+        snprintf(ed[ne].sec, sizeof ed[ne].sec, "foundation");
+        snprintf(ed[ne].key, sizeof ed[ne].key, "E_inf");
+        ed[ne].v = E;
+        ed[ne].done = 0;
+        ed[ne].replace_only = 0;
+        ne++;
+      }
+    }
   }
   int ncomment = 0;
   if (comment) {
@@ -198,15 +292,27 @@ int setae_scene_edit_mem(const char *path, const char *data, size_t data_len,
       puts_(&out, "\n");
     } else if (section_of(p, n, name, sizeof name)) {
       key_open = 0;
-      put_pending(&out, ed, nkeys, sec); /* keys the old section did not have */
+      put_pending(&out, ed, ne, sec); /* keys the old section did not have */
       snprintf(sec, sizeof sec, "%s", name);
       put(&out, p, n);
       puts_(&out, "\n");
+      if (inline_material && !strcmp(sec, "material")) {
+        puts_(&out, "# the material of the file below, written out with the edited values "
+                    "(they override the file's)\n");
+        put_material(&out, sc_in);
+      }
+    } else if (inline_material && !strcmp(sec, "material") &&
+               key_of(p, n, key_open, key, sizeof key)) {
+      key_open = 1;
+      puts_(&out, "# ");
+      put(&out, p, n);
+      puts_(&out, "\n");
+      skipping = 1;
     } else if (key_of(p, n, key_open, key, sizeof key)) {
       key_open = 1;
       int hit = 0;
       char line[160];
-      for (size_t i = 0; i < nkeys && !hit; i++)
+      for (size_t i = 0; i < ne && !hit; i++)
         if (!strcmp(ed[i].sec, sec) && !strcmp(ed[i].key, key)) {
           snprintf(line, sizeof line, "%s = %.17g\n", key, ed[i].v);
           puts_(&out, line);
@@ -231,14 +337,15 @@ int setae_scene_edit_mem(const char *path, const char *data, size_t data_len,
     }
     p += nn;
   }
-  put_pending(&out, ed, nkeys, sec);
-  for (size_t i = 0; i < nkeys; i++) /* a section the file does not have */
-    if (!ed[i].done) {
+  put_pending(&out, ed, ne, sec);
+  for (size_t i = 0; i < ne; i++) /* a section the file does not have */
+    if (!ed[i].done && !ed[i].replace_only) {
       puts_(&out, "\n[");
       puts_(&out, ed[i].sec);
       puts_(&out, "]\n");
-      put_pending(&out, ed, nkeys, ed[i].sec);
+      put_pending(&out, ed, ne, ed[i].sec);
     }
+  setae_scene_free(&sc_in);
   if (!out.ok) {
     free(in.s);
     free(out.s);

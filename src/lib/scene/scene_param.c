@@ -27,6 +27,28 @@ typedef enum {
   KEY_S_M,    /* issue 20: the Weibull modulus, */
   KEY_S_CV,   /* the coefficient of variation, */
   KEY_S_SEED, /* the strength seed (an integer) */
+  /* issue 21: every numeric scene key */
+  KEY_NU,
+  KEY_LAMBDA_S,
+  KEY_C0BAR,
+  KEY_H,
+  KEY_RADIUS,
+  KEY_NX,
+  KEY_NY,
+  KEY_R,
+  KEY_RADIUS_P,
+  KEY_HALF_ANGLE,
+  KEY_N_POWER,
+  KEY_X0,
+  KEY_Y0,
+  KEY_TILT_X,
+  KEY_TILT_Y,
+  KEY_GC,
+  KEY_B_ADH,
+  KEY_CHI,
+  KEY_N_OUT,
+  KEY_T_STOP,
+  KEY_RTOL,
   KEY_COUNT
 } param_key;
 
@@ -38,7 +60,18 @@ static const char *const key_names[KEY_COUNT] = {"adhesion.p_c",    "adhesion.dl
                                                  "foundation.E_inf", "foundation.b",
                                                  "foundation.l",     "foundation.spacing",
                                                  "adhesion.m",       "adhesion.cv",
-                                                 "adhesion.seed"};
+                                                 "adhesion.seed",
+                                                 "foundation.nu",    "foundation.lambda_s",
+                                                 "foundation.c0bar", "foundation.H",
+                                                 "foundation.radius", "foundation.nx",
+                                                 "foundation.ny",    "punch.R",
+                                                 "punch.radius_p",   "punch.half_angle",
+                                                 "punch.n",          "punch.x0",
+                                                 "punch.y0",         "punch.tilt_x",
+                                                 "punch.tilt_y",     "adhesion.Gc",
+                                                 "adhesion.b",       "adhesion.chi",
+                                                 "output.n",         "output.t_stop",
+                                                 "solver.rtol"};
 
 static int key_lookup(const char *key) {
   if (!key) return -1;
@@ -93,11 +126,74 @@ static const char *not_applicable(const setae_scene *s, int k) {
                ? NULL
                : "applies only to the pc and schapery laws given by the pillar force P_c";
   case KEY_D_E_INF:
+    return s->foundation != SETAE_FOUNDATION_WINKLER
+               ? NULL
+               : "applies only to a fibrillar or discrete foundation (a winkler one has k_inf)";
   case KEY_D_B:
   case KEY_D_L:
   case KEY_D_SPACING:
-    return s->foundation == SETAE_FOUNDATION_DISCRETE ? NULL
-                                                      : "applies only to a discrete foundation";
+  case KEY_NU:
+  case KEY_LAMBDA_S:
+    return s->foundation == SETAE_FOUNDATION_DISCRETE ||
+                   (s->foundation == SETAE_FOUNDATION_FIBRILLAR && s->fib_geom_set)
+               ? NULL
+               : "applies only to a fibrillar or discrete foundation given by its pillar geometry";
+  case KEY_C0BAR:
+    return s->foundation == SETAE_FOUNDATION_FIBRILLAR && !s->fib_geom_set
+               ? NULL
+               : "applies only to a fibrillar foundation given by c0bar";
+  case KEY_H:
+    return s->foundation == SETAE_FOUNDATION_DISCRETE && s->disc.backing.type == SETAE_BACKING_LAYER
+               ? NULL
+               : "applies only to a discrete foundation with backing = layer";
+  case KEY_RADIUS:
+    return s->foundation == SETAE_FOUNDATION_DISCRETE && s->rect_nx == 0 && s->sites_n == 0 &&
+                   !isnan(s->disc.radius)
+               ? NULL
+               : "applies only to a discrete disc patch whose radius is given";
+  case KEY_NX:
+  case KEY_NY:
+    return s->foundation == SETAE_FOUNDATION_DISCRETE && s->rect_nx > 0
+               ? NULL
+               : "applies only to a discrete patch = rectangle";
+  case KEY_R:
+    return s->has_punch &&
+                   (s->punch.shape == SETAE_PUNCH_SPHERE || s->punch.shape == SETAE_PUNCH_POWER)
+               ? NULL
+               : "applies only to a sphere or power punch";
+  case KEY_RADIUS_P:
+    return s->has_punch && s->punch.shape == SETAE_PUNCH_FLAT ? NULL
+                                                               : "applies only to a flat punch";
+  case KEY_HALF_ANGLE:
+    return s->has_punch && s->punch.shape == SETAE_PUNCH_CONE ? NULL
+                                                               : "applies only to a cone punch";
+  case KEY_N_POWER:
+    return s->has_punch && s->punch.shape == SETAE_PUNCH_POWER ? NULL
+                                                                : "applies only to a power punch";
+  case KEY_X0:
+  case KEY_Y0:
+  case KEY_TILT_X:
+  case KEY_TILT_Y:
+    return s->has_punch && s->foundation == SETAE_FOUNDATION_DISCRETE
+               ? NULL
+               : "applies only to a discrete foundation (the homogenized model needs an aligned "
+                 "punch at the origin)";
+  case KEY_GC:
+    return s->adhesion == SETAE_ADHESION_SCHAPERY && (isfinite(s->Gc) || isfinite(s->G_k))
+               ? NULL
+               : "applies only to the schapery law given by Gc";
+  case KEY_B_ADH:
+    return s->adhesion == SETAE_ADHESION_SCHAPERY && isfinite(s->Gc) && !s->fib_geom_set
+               ? NULL
+               : "applies only to the schapery law given by Gc, b and chi on a foundation "
+                 "without the pillar geometry (otherwise b is the pillar radius: foundation.b)";
+  case KEY_CHI:
+    return s->adhesion == SETAE_ADHESION_SCHAPERY && isfinite(s->Gc)
+               ? NULL
+               : "applies only to the schapery law given by Gc, b and chi";
+  case KEY_N_OUT:
+  case KEY_T_STOP:
+  case KEY_RTOL: return NULL;
   case KEY_S_M:
     return s->strength == SETAE_STRENGTH_WEIBULL ? NULL : "applies only to strength = weibull";
   case KEY_S_CV:
@@ -119,8 +215,63 @@ static double *disc_field(setae_discrete_array *d, int k) {
   case KEY_D_E_INF: return &d->array.E_inf;
   case KEY_D_B: return &d->array.b;
   case KEY_D_L: return &d->array.l;
+  case KEY_NU: return &d->array.nu;
+  case KEY_LAMBDA_S: return &d->array.lambda_s;
+  case KEY_H: return &d->backing.H;
+  case KEY_RADIUS: return &d->radius;
   default: return &d->array.spacing;
   }
+}
+
+/* The field of the punch that key k names. */
+static double *punch_field(setae_punch *p, int k) {
+  switch (k) {
+  case KEY_R: return &p->R;
+  case KEY_RADIUS_P: return &p->radius_p;
+  case KEY_HALF_ANGLE: return &p->half_angle;
+  case KEY_N_POWER: return &p->n;
+  case KEY_X0: return &p->x0;
+  default: return &p->y0;
+  }
+}
+
+/* issue 21: key k of a fibrillar foundation (its geometry, or E_inf and c0bar) set to value; the
+ * Gc form's p_c = sqrt(b E_inf Gc/chi) (eq. 63) follows E_inf and the pillar radius b (the Gc
+ * form's b is the foundation's when they are the same). A refusal leaves the scene as it was. */
+static int set_fibrillar_key(setae_scene *s, int k, double value) {
+  setae_scene saved = *s; /* no pointer of s is replaced below */
+  int st;
+  if (!s->fib_geom_set) {
+    double E = s->fib.E_inf, c0bar = s->fib.c0bar;
+    if (k == KEY_D_E_INF) E = value;
+    else c0bar = value;
+    st = setae_scene_set_fibrillar_c0bar(s, E, c0bar);
+  } else {
+    setae_fibril_array g = s->fib_geom;
+    switch (k) {
+    case KEY_D_E_INF: g.E_inf = value; break;
+    case KEY_D_B: g.b = value; break;
+    case KEY_D_L: g.l = value; break;
+    case KEY_NU: g.nu = value; break;
+    case KEY_LAMBDA_S: g.lambda_s = value; break;
+    default: g.spacing = value; break;
+    }
+    st = setae_scene_set_fibrillar(s, &g);
+  }
+  if (st == SETAE_OK && saved.adhesion == SETAE_ADHESION_SCHAPERY && isfinite(saved.Gc)) {
+    double b = saved.b_adh;
+    if (k == KEY_D_B && saved.fib_geom_set && b == saved.fib_geom.b) b = value;
+    st = setae_scene_set_adhesion_schapery_gc(s, saved.Gc, b, saved.chi);
+  }
+  if (st != SETAE_OK) *s = saved;
+  return st;
+}
+
+/* issue 21: the field of the punch (R, radius, half_angle, n, x0, y0) */
+static int set_punch_key(setae_scene *s, int k, double value) {
+  setae_punch p = s->punch;
+  *punch_field(&p, k) = value;
+  return setae_scene_set_punch(s, &p);
 }
 
 int setae_scene_get_param(const setae_scene *s, const char *key, double *value, char *err,
@@ -144,7 +295,36 @@ int setae_scene_get_param(const setae_scene *s, const char *key, double *value, 
   case KEY_S_M:
   case KEY_S_CV: *value = s->strength_shape; break;
   case KEY_S_SEED: *value = (double)s->strength_seed; break;
+  case KEY_C0BAR: *value = s->fib.c0bar; break;
+  case KEY_NX: *value = (double)s->rect_nx; break;
+  case KEY_NY: *value = (double)s->rect_ny; break;
+  case KEY_R:
+  case KEY_RADIUS_P:
+  case KEY_HALF_ANGLE:
+  case KEY_N_POWER:
+  case KEY_X0:
+  case KEY_Y0: {
+    setae_punch p = s->punch;
+    *value = *punch_field(&p, k);
+    break;
+  }
+  case KEY_TILT_X: *value = s->tilt_x; break;
+  case KEY_TILT_Y: *value = s->tilt_y; break;
+  case KEY_GC: *value = isfinite(s->Gc) ? s->Gc : s->G_k; break;
+  case KEY_B_ADH: *value = s->b_adh; break;
+  case KEY_CHI: *value = s->chi; break;
+  case KEY_N_OUT: *value = (double)s->n_out; break;
+  case KEY_T_STOP: *value = s->t_stop; break;
+  case KEY_RTOL: *value = s->rtol; break;
+  case KEY_D_E_INF: *value = s->fib.E_inf; break;
+  case KEY_LAMBDA_S: *value = s->fib.lambda_s; break; /* as used: 2b unless given */
   default: {
+    if (s->foundation == SETAE_FOUNDATION_FIBRILLAR) {
+      setae_discrete_array d = s->disc;
+      d.array = s->fib_geom;
+      *value = *disc_field(&d, k);
+      break;
+    }
     setae_discrete_array d = s->disc;
     *value = *disc_field(&d, k);
     break;
@@ -183,10 +363,47 @@ int setae_scene_set_param(setae_scene *s, const char *key, double value, char *e
     st = s->adhesion == SETAE_ADHESION_PC ? setae_scene_set_adhesion_pc_force(s, value)
                                           : setae_scene_set_adhesion_schapery_force(s, value);
     break;
+  case KEY_C0BAR: st = set_fibrillar_key(s, k, value); break;
+  case KEY_NX:
+  case KEY_NY: /* a pillar count */
+    st = value >= 1 && value <= 2e7 && value == floor(value)
+             ? setae_scene_set_rectangle(s, k == KEY_NX ? (long)value : s->rect_nx,
+                                         k == KEY_NY ? (long)value : s->rect_ny)
+             : SETAE_ERR_INVALID;
+    break;
+  case KEY_R:
+  case KEY_RADIUS_P:
+  case KEY_HALF_ANGLE:
+  case KEY_N_POWER:
+  case KEY_X0:
+  case KEY_Y0: st = set_punch_key(s, k, value); break;
+  case KEY_TILT_X: st = setae_scene_set_punch_tilt(s, value, s->tilt_y); break;
+  case KEY_TILT_Y: st = setae_scene_set_punch_tilt(s, s->tilt_x, value); break;
+  case KEY_GC:
+    st = isfinite(s->Gc) ? setae_scene_set_adhesion_schapery_gc(s, value, s->b_adh, s->chi)
+                         : setae_scene_set_adhesion_schapery_kendall(s, value);
+    break;
+  case KEY_B_ADH: st = setae_scene_set_adhesion_schapery_gc(s, s->Gc, value, s->chi); break;
+  case KEY_CHI: st = setae_scene_set_adhesion_schapery_gc(s, s->Gc, s->b_adh, value); break;
+  case KEY_N_OUT: /* an integer */
+    st = value >= 2 && value <= (double)SETAE_OUTPUT_N_MAX && value == floor(value)
+             ? setae_scene_set_output(s, (size_t)value, s->t_stop)
+             : SETAE_ERR_INVALID;
+    break;
+  case KEY_T_STOP: st = setae_scene_set_output(s, s->n_out, value); break;
+  case KEY_RTOL: st = setae_scene_set_rtol(s, value); break;
   case KEY_D_E_INF:
   case KEY_D_B:
   case KEY_D_L:
-  case KEY_D_SPACING: {
+  case KEY_D_SPACING:
+  case KEY_NU:
+  case KEY_LAMBDA_S:
+  case KEY_H:
+  case KEY_RADIUS: {
+    if (s->foundation == SETAE_FOUNDATION_FIBRILLAR) {
+      st = set_fibrillar_key(s, k, value);
+      break;
+    }
     setae_discrete_array d = s->disc;
     *disc_field(&d, k) = value;
     /* the sample stays what it was (issue 20): set_discrete makes the patch a disc again, so a
