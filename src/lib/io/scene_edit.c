@@ -212,7 +212,7 @@ int setae_scene_edit_mem(const char *path, const char *data, size_t data_len,
       b_found |= !strcmp(keys[i], "foundation.b");
       b_adh |= !strcmp(keys[i], "adhesion.b");
     }
-    if (b_found && !b_adh && ne < EDIT_MAX_KEYS) {
+    if (b_found && !b_adh && !pc_edit && ne < EDIT_MAX_KEYS) { /* p_c: b is commented out */
       for (size_t i = 0; i < nkeys; i++)
         if (!strcmp(keys[i], "foundation.b")) {
           ed[ne] = ed[i];
