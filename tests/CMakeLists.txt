@@ -165,3 +165,9 @@ foreach(ex 01_first_run 02_material_file_units 03_material_fit 04_fit_curve 05_s
                    bash ${PROJECT_SOURCE_DIR}/examples/${ex}.sh)
   set_tests_properties(example_${ex} PROPERTIES LABELS unit TIMEOUT 120)
 endforeach()
+
+# issue 21: 'setae sweep' over foundation.spacing, punch.R and foundation.E_inf (material file)
+add_test(NAME cli_sweep_keys
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_sweep_keys.sh $<TARGET_FILE:setae_cli>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_sweep_keys PROPERTIES LABELS unit)
