@@ -260,7 +260,34 @@ static void summaries_should_match_the_visitor(const char *dir) {
   setae_scene_free(&sc);
 }
 
+/* issue 21: a key given twice (two warnings, one fitted_scene per scene) becomes one array of its
+ * values in order, at the place of the first: a JSON object never holds a key twice (most
+ * readers would keep only the last) */
+static void repeated_keys_should_become_arrays(void) {
+  setae_json *j = NULL;
+  char *out = NULL;
+  if (setae_json_create(&j) != SETAE_OK) {
+    check_failures++;
+    return;
+  }
+  setae_summary_visitor v = setae_json_visitor(j);
+  v.text(v.ctx, "a", "x");
+  v.text(v.ctx, "warning", "first");
+  v.number(v.ctx, "b", 1.5);
+  v.text(v.ctx, "warning", "second");
+  v.text(v.ctx, "warning", "third");
+  v.integer(v.ctx, "c", 3);
+  if (setae_json_print(j, &out) != SETAE_OK || !out ||
+      strcmp(out, "{\"a\":\"x\",\"warning\":[\"first\",\"second\",\"third\"],\"b\":1.5,\"c\":3}")) {
+    fprintf(stderr, "repeated keys: got %s\n", out ? out : "(null)");
+    check_failures++;
+  }
+  free(out);
+  setae_json_free(&j);
+}
+
 int main(int argc, char **argv) {
+  repeated_keys_should_become_arrays();
   every_kind_of_value_should_print_exactly();
   numbers_should_read_back_exactly();
   summaries_should_match_the_visitor(argc > 1 ? argv[1] : "models");

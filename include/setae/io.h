@@ -260,7 +260,9 @@ typedef struct setae_json setae_json;
 /* An empty object, owned by the caller (setae_json_free). SETAE_ERR_NOMEM. */
 int setae_json_create(setae_json **out);
 /* The visitor that appends each key it is given to j (ctx is j, valid while j is). An
- * allocation failure on the way is remembered and reported by setae_json_print. */
+ * allocation failure on the way is remembered and reported by setae_json_print. A key given
+ * again (a second warning line, one fitted_scene per scene) becomes one array of its values in
+ * the order given, at the place of the first: the object never holds a key twice. */
 setae_summary_visitor setae_json_visitor(setae_json *j);
 /* The object as text, without a newline, in *out (from malloc: the caller frees it with free).
  * SETAE_ERR_NOMEM if an append or the printing ran out of memory; *out is then NULL. */

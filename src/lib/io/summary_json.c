@@ -38,8 +38,35 @@ void setae_json_free(setae_json **j) {
   *j = NULL;
 }
 
-/* Appends ITEM (NULL: its creation failed) as KEY; an allocation failure is remembered. */
+/* Appends ITEM (NULL: its creation failed) as KEY; an allocation failure is remembered. A key
+ * given again (a second warning, one fitted_scene per scene) becomes one array of its values in
+ * the order given, at the place of its first: an object never holds a key twice. */
 static void add(setae_json *j, const char *key, cJSON *item) {
+  cJSON *old = item ? cJSON_GetObjectItemCaseSensitive(j->root, key) : NULL;
+  if (old && !cJSON_IsArray(old)) {
+    /* [first value], in the first's place (the replacement frees old, so a copy goes in) */
+    cJSON *arr = setae_fault_fire(SETAE_FAULT_ALLOC) ? NULL : cJSON_CreateArray();
+    cJSON *first = arr ? cJSON_Duplicate(old, 1) : NULL;
+    int ok = first != NULL;
+    if (ok && !cJSON_AddItemToArray(arr, first)) {
+      cJSON_Delete(first);
+      ok = 0;
+    }
+    if (ok && !cJSON_ReplaceItemInObjectCaseSensitive(j->root, key, arr)) ok = 0;
+    if (!ok) {
+      cJSON_Delete(arr); /* with first in it, when it went in */
+      cJSON_Delete(item);
+      j->nomem = 1;
+      return;
+    }
+  }
+  if (item && (old = cJSON_GetObjectItemCaseSensitive(j->root, key)) && cJSON_IsArray(old)) {
+    if (!cJSON_AddItemToArray(old, item)) {
+      cJSON_Delete(item);
+      j->nomem = 1;
+    }
+    return;
+  }
   if (!item || setae_fault_fire(SETAE_FAULT_ALLOC) || !cJSON_AddItemToObject(j->root, key, item)) {
     cJSON_Delete(item);
     j->nomem = 1;
