@@ -196,5 +196,17 @@ for t, j, c in zip(rows, o["rows"], tab[1:]):
 assert o["rows"][0]["rho"] != o["rows"][1]["rho"]
 PY
 
+# setae help keys: every key sweep and fit vary (the issue-21 keys among them), one a line, and
+# each one a key the editor knows (a sweep over it is refused only as "does not apply", never as
+# an unknown key)
+"$SETAE" help keys >"$T/keys" 2>"$T/e" || fail "help keys: exit $?"
+for k in punch.R adhesion.Gc foundation.spacing foundation.b foundation.l foundation.E_inf protocol.V; do
+  grep -qx "  $k" "$T/keys" || fail "help keys: no $k"
+done
+while read -r k; do
+  out=$("$SETAE" sweep "$SRC/models/winkler_slp.ini" --vary "$k=1,2" --out "$T/k.csv" 2>&1)
+  echo "$out" | grep -q "unknown key" && fail "help keys lists $k, which sweep calls unknown: $out"
+done < <(sed -n 's/^  \([a-z_]*\.[A-Za-z_]*\)$/\1/p' "$T/keys")
+
 [ $fails -eq 0 ] && echo "cli_gnu: all checks passed"
 exit $fails

@@ -210,6 +210,9 @@ struct setae_scene;
  * "KEY: value V refused (...)". A refused call changes nothing. */
 int setae_scene_set_param(struct setae_scene *s, const char *key, double value, char *err,
                           size_t errlen);
+/* issue 21: the i-th key setae_scene_set_param knows (i = 0, 1, ...), NULL past the last: every
+ * numeric key of a scene file as "section.key" (whether it applies depends on the scene). */
+const char *setae_scene_param_name(size_t i);
 int setae_scene_get_param(const struct setae_scene *s, const char *key, double *value, char *err,
                           size_t errlen);
 

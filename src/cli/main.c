@@ -20,6 +20,7 @@
 #include "cli.h"
 #include "setae/discrete.h"
 #include "setae/error.h"
+#include "setae/fit.h"
 #include "setae/io.h"
 #include "setae/scene.h"
 #include "setae/solver.h"
@@ -50,6 +51,7 @@ static const char *usage_main =
     "                                    the paper's closed forms, the converged answer, a verdict\n"
     "\n"
     "  help COMMAND                      the help of COMMAND (as 'setae COMMAND --help')\n"
+    "  help keys                         the scene keys that sweep and fit vary\n"
     "\n"
     "options:\n"
     "  -h, --help      this help; 'setae run --help' for the run command, 'setae material\n"
@@ -84,6 +86,14 @@ static int help(int argc, char **argv) {
   }
   if (!strcmp(argv[0], "help")) {
     fputs(usage_main, stdout);
+    return 0;
+  }
+  if (!strcmp(argv[0], "keys")) { /* the keys of sweep --vary and fit --vary / --x */
+    const char *kn;
+    fputs("The scene keys that 'setae sweep --vary' and 'setae fit --vary' (and --x) take, as\n"
+          "SECTION.KEY; whether one applies depends on the scene (a refused key says why):\n",
+          stdout);
+    for (size_t k = 0; (kn = setae_scene_param_name(k)) != NULL; k++) printf("  %s\n", kn);
     return 0;
   }
   for (size_t k = 0; k < NCOMMANDS; k++)

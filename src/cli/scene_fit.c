@@ -24,10 +24,8 @@ static const char *usage_fit =
     "a third column 'sigma' (the standard deviation of each Q). Nonlinear least squares on\n"
     "the weighted residuals (Q_model - Q)/w (trust region, finite-difference Jacobian, one\n"
     "homogenized run per curve and evaluation, parameters in log so they stay positive).\n"
-    "Keys: adhesion.p_c, adhesion.dl_max, foundation.k_inf, material.rho, material.tau\n"
-    "(standard solid), protocol.t_hold, protocol.V, protocol.delta_max, protocol.Q_max\n"
-    "(step-hold-retract); adhesion.P_c, foundation.E_inf, foundation.b, foundation.l,\n"
-    "foundation.spacing (discrete). A discrete scene ([foundation] type = discrete) runs the\n"
+    "Keys: every numeric key of a scene file as SECTION.KEY (protocol.V, punch.R, adhesion.Gc,\n"
+    "foundation.spacing, ...; 'setae help keys' lists them all). A discrete scene ([foundation] type = discrete) runs the\n"
     "discrete engine; when one run is estimated above a minute the fit is refused with its\n"
     "estimated time (--force to run it). Random pillar strengths are drawn with the scene's\n"
     "seed in every run (common random numbers: the objective is deterministic).\n"
@@ -446,16 +444,12 @@ int cli_fit(int argc, char **argv) {
     if (st == SETAE_OK && a.xkey &&
         setae_scene_get_param(sc[i], a.xkey, &xv, err, sizeof err) != SETAE_OK) {
       /* the keys that apply to this scene */
-      static const char *const all[] = {
-          "adhesion.p_c", "adhesion.dl_max", "adhesion.P_c", "foundation.k_inf",
-          "foundation.E_inf", "foundation.b", "foundation.l", "foundation.spacing",
-          "material.rho", "material.tau", "protocol.t_hold", "protocol.V",
-          "protocol.delta_max", "protocol.Q_max"};
-      char e2[1100], ok[400] = "";
+      char e2[1900], ok[800] = "";
       size_t ol = 0;
-      for (size_t j = 0; j < sizeof all / sizeof all[0]; j++)
-        if (setae_scene_get_param(sc[i], all[j], &xv, NULL, 0) == SETAE_OK && ol < sizeof ok)
-          ol += (size_t)snprintf(ok + ol, sizeof ok - ol, "%s%s", ol ? ", " : "", all[j]);
+      const char *kn;
+      for (size_t j = 0; (kn = setae_scene_param_name(j)) != NULL; j++)
+        if (setae_scene_get_param(sc[i], kn, &xv, NULL, 0) == SETAE_OK && ol < sizeof ok)
+          ol += (size_t)snprintf(ok + ol, sizeof ok - ol, "%s%s", ol ? ", " : "", kn);
       snprintf(e2, sizeof e2, "--x %s (the keys of this scene: %s)", err, ok);
       cli_report("setae fit", e2);
       code = EXIT_INPUT;

@@ -73,6 +73,8 @@ static const char *const key_names[KEY_COUNT] = {"adhesion.p_c",    "adhesion.dl
                                                  "output.n",         "output.t_stop",
                                                  "solver.rtol"};
 
+const char *setae_scene_param_name(size_t i) { return i < KEY_COUNT ? key_names[i] : NULL; }
+
 static int key_lookup(const char *key) {
   if (!key) return -1;
   for (int i = 0; i < KEY_COUNT; i++)
