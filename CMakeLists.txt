@@ -51,7 +51,8 @@ configure_file(${CMAKE_CURRENT_SOURCE_DIR}/cmake/version.h.in
 # library `setae` (the CLI, the tests, the fuzz targets and the benchmarks link it, and may use
 # its private symbols such as the fault hooks of src/lib/util/fault.h) and the shared library
 # `setae_shared`; both are installed as libsetae (cmake/SetaeInstall.cmake).
-set(SETAE_SUNDIALS_COMPONENTS ida cvode nvecserial sunmatrixdense sunlinsoldense sunlinsolpcg)
+set(SETAE_SUNDIALS_COMPONENTS ida cvode kinsol nvecserial sunmatrixdense sunlinsoldense sunlinsolpcg
+                               sunlinsolspgmr)
 list(TRANSFORM SETAE_SUNDIALS_COMPONENTS PREPEND SUNDIALS:: OUTPUT_VARIABLE SETAE_SUNDIALS_TARGETS)
 list(TRANSFORM SETAE_SUNDIALS_TARGETS APPEND _shared)
 set(SETAE_DEPENDENCIES ${SETAE_SUNDIALS_TARGETS} GSL::gsl PkgConfig::INIH PkgConfig::FFTW3

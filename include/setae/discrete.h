@@ -237,6 +237,77 @@ const setae_discrete_avalanche *setae_discrete_avalanches(const setae_discrete *
 /* The patch (valid after create). */
 const setae_lattice_sites *setae_discrete_sites(const setae_discrete *d);
 
+
+/* ---- issue 22: cyclic protocols (setae/protocol.h, setae_protocol_create_cyclic) -------------
+ * A scene whose protocol is cyclic runs its cycles one after another on the reduced integrator
+ * (AUTO or REDUCED; IDA and the recurrence refuse it with a message), each cycle one run of the
+ * one-cycle protocol from the state the cycle before left: every pillar's internal variables,
+ * Schapery's memories and the attached set. A cycle that retracts to full detachment ends at the
+ * last pillar's detachment and then rests t_rest in free recovery (closed form: each u_ij decays
+ * by e^{-t_rest/theta_i}); with delta_min the rest is part of the cycle's table. Fast Prony terms
+ * are not merged (their state carries over). The rows, pillar snapshots (at times on the train's
+ * clock; none during a rest without contact) and detachment events are those of every cycle on
+ * the train's clock; the summary is the last cycle's, its times on the train's clock, its counts
+ * (touch_events, detach_events, steps, solves, ...) summed over the cycles and its maxima
+ * (largest_avalanche, n_contact_max, r_touch_max) over them. */
+typedef struct {
+  size_t cycle;          /* 1, 2, ... */
+  double t_start;        /* its start on the train's clock */
+  double t_length;       /* its run and its rest: the next cycle starts at t_start + t_length */
+  double Q_m;            /* Q at the end of its hold */
+  double Q_pulloff;      /* the minimum of Q on its retraction and rest (summary Q_pulloff) */
+  double t_pulloff;      /* when, from the cycle's start */
+  size_t detach_events, largest_avalanche;
+  int detached;          /* 1 when no pillar is attached at its end */
+} setae_discrete_cycle;
+
+/* The cycles of the last run of a cyclic scene, their number in *n (NULL and 0 otherwise). */
+const setae_discrete_cycle *setae_discrete_cycles(const setae_discrete *d, size_t *n);
+
+/* The cyclic steady state: the state x at the start of a cycle (every pillar's internal
+ * variables and Schapery memories; the attached set carried from one evaluation to the next)
+ * that one cycle Pi maps onto itself, x = Pi(x), from the virgin state. Solvers:
+ *   ANDERSON  KINSOL's fixed-point iteration (KIN_FP) with Anderson acceleration (KINSetMAA,
+ *             depth maa);
+ *   PLAIN     plain cycling x_{k+1} = Pi(x_k);
+ *   NEWTON    KINSOL's Newton-Krylov (KIN_LINESEARCH, SPGMR, difference-quotient J v) on
+ *             F(x) = Pi(x) - x (for a Pi that is smooth).
+ * The residual is max_j |Pi(x) - x|_j / P_s (P_s the engine's force scale, E_inf* d_s / c0);
+ * after the solve Pi(x*) is evaluated once more and x* is reported only when that residual is
+ * within tol and the attached set repeats. */
+typedef enum {
+  SETAE_STEADY_ANDERSON = 0,
+  SETAE_STEADY_PLAIN = 1,
+  SETAE_STEADY_NEWTON = 2
+} setae_steady_method;
+
+typedef struct {
+  setae_steady_method method;
+  long max_cycles; /* evaluations of Pi allowed (default 200) */
+  double tol;      /* on the residual (default 1e-12) */
+  long maa;        /* Anderson's depth (default 5) */
+} setae_steady_opts;
+
+void setae_steady_opts_default(setae_steady_opts *o);
+
+typedef struct {
+  int converged;        /* 1: x* repeats (residual <= tol, the same attached set) */
+  char status[48];      /* KIN_SUCCESS, KINSOL's flag name of a failure, "PLAIN_MAXITER", or
+                         * "ATTACHED_SET_CHANGES" when the attached set does not repeat */
+  long cycles;          /* evaluations of Pi by the solver (the check's one more not counted) */
+  long iterations;      /* the solver's iterations */
+  double residual;      /* of the check, max_j |Pi(x*) - x*|_j / P_s (the last one on failure) */
+  double seconds;       /* wall time of the solve and its check */
+  setae_discrete_cycle cycle; /* the steady cycle (t_start 0) */
+  size_t n;             /* the state: n_pillars * m u's (then as many v's under schapery) */
+  const double *x;      /* x* (valid until the next run or free; NULL unless converged) */
+} setae_steady_result;
+
+/* Runs the solve on a cyclic scene (SETAE_ERR_INVALID with a message otherwise); SETAE_OK when
+ * it ran (converged or not: out->converged says), else a run's failure. */
+int setae_discrete_steady_state(setae_discrete *d, const setae_steady_opts *o,
+                                setae_steady_result *out);
+
 #ifdef __cplusplus
 }
 #endif

@@ -79,6 +79,34 @@ double setae_protocol_t_unload(const setae_protocol *p);
 /* 1 if v is non-decreasing on (0, t_m] and non-increasing after t_m (load, then unload). */
 int setae_protocol_is_load_unload(const setae_protocol *p);
 
+
+/* ---- issue 22: cyclic protocols -------------------------------------------------------------
+ * `cycles` repetitions (1 to SETAE_CYCLES_MAX) of one cycle: an approach from delta_min (0 when
+ * delta_min is not given) to v_max (delta_max, or Q_max from 0 under force control) lasting
+ * t_approach, a hold t_hold, a retraction, a rest t_rest. With delta_min (displacement control
+ * only) the retraction goes to delta_min in t_retract and the rest holds delta_min: one cycle is
+ * the table (0, delta_min), (t_a, v_max), (t_a + t_h, v_max), (t_a + t_h + t_r, delta_min),
+ * (t_a + t_h + t_r + t_rest, delta_min). Without it (delta_min NaN, t_retract NaN) the punch
+ * retracts at speed V under displacement control until the last pillar has left, and the rest
+ * t_rest is free recovery (no contact): the knots are (0, 0), (t_a, v_max), (t_a + t_h, v_max)
+ * with the tail -V and no end. The knots, times and values are those of ONE cycle, every cycle
+ * starting at t = 0 of its own clock (the discrete engine runs each cycle from the end state of
+ * the one before; setae/discrete.h). Every duration in the scale range (no phase of zero length),
+ * delta_min < v_max, delta_min 0 or of magnitude in the scale range. SETAE_ERR_INVALID else. */
+#define SETAE_CYCLES_MAX 1000000
+int setae_protocol_create_cyclic(setae_control control, size_t cycles, double v_max,
+                                 double delta_min, double t_approach, double t_hold,
+                                 double t_retract, double V, double t_rest, setae_protocol **out);
+/* 1 for a cyclic protocol, 0 otherwise. */
+int setae_protocol_is_cyclic(const setae_protocol *p);
+/* Its cycles (0 for other protocols), rest (NaN), delta_min (NaN: retraction to detachment, and
+ * for other protocols). setae_protocol_retract_speed is V without delta_min. */
+size_t setae_protocol_cycles(const setae_protocol *p);
+double setae_protocol_t_rest(const setae_protocol *p);
+double setae_protocol_delta_min(const setae_protocol *p);
+/* 1 when a cycle retracts until full detachment (cyclic without delta_min). */
+int setae_protocol_cyclic_to_detachment(const setae_protocol *p);
+
 #ifdef __cplusplus
 }
 #endif

@@ -61,6 +61,9 @@ typedef struct {
   const char *fft_wisdom;  /* --fft-wisdom: FFTW's wisdom read (if it exists) and written, or NULL */
   const char *avalanches_out; /* --avalanches-out: the detachment events CSV (and its size
                                * distribution's PNG beside it), or NULL */
+  const char *cycles_out;  /* --cycles-out: the per-cycle CSV (and its PNG), or NULL (issue 22) */
+  int steady;              /* --steady-state */
+  long max_cycles;         /* --max-cycles (0: the default) */
 } cli_discrete_opts;
 
 /* For 'setae run --format json': a new JSON object (setae_json_free) holding the text keys

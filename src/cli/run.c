@@ -31,7 +31,8 @@ static const char *usage_run =
     "                 [--method ida|recurrence|reduced|auto] [--linalg dense|fft|auto]\n"
     "                 [--pillars-at T1,T2,... --pillars-out CSV] [--format text|json]\n"
     "                 [--steps-per-scale K] [--fft-threads K] [--fft-wisdom FILE]\n"
-    "                 [--avalanches-out CSV]\n"
+    "                 [--avalanches-out CSV] [--cycles-out CSV]\n"
+    "                 [--steady-state [--max-cycles K]]\n"
     "\n"
     "Solves the scene file FILE (INI format, see README.md) and prints the summary as\n"
     "'key = value' lines on stdout (or one JSON object: --format json). The time history\n"
@@ -81,6 +82,16 @@ static const char *usage_run_discrete =
     "                            centre and their connected groups on the lattice); where\n"
     "                            gnuplot is installed, the size distribution on log-log axes\n"
     "                            goes beside it (CSV with .png for .csv)\n"
+    "  --cycles-out CSV          [protocol] type = cyclic: one row per cycle (columns cycle,\n"
+    "                            t_start,Q_m,Q_pulloff,t_pulloff,detach_events,\n"
+    "                            largest_avalanche,detached; t_pulloff from the cycle's start);\n"
+    "                            where gnuplot is installed, Q_pulloff against the cycle goes\n"
+    "                            beside it (CSV with .png for .csv)\n"
+    "  --steady-state            type = cyclic: the state a cycle maps onto itself, by KINSOL's\n"
+    "                            fixed point with Anderson acceleration from the virgin state;\n"
+    "                            prints its cycle's summary, the cycles it took and the\n"
+    "                            residual (no file is written); exit 3 when it does not converge\n"
+    "  --max-cycles K            the cycles the steady-state solve may take (default 200)\n"
     "\n"
     "Output files are written to temporary files beside them and renamed into place only when\n"
     "all of them are complete. An existing output that is not a regular file (a symbolic link,\n"
@@ -140,6 +151,9 @@ typedef struct {
   int fft_threads;                /* --fft-threads, 0: not given */
   const char *fft_wisdom;         /* --fft-wisdom FILE, or NULL */
   const char *avalanches_out;     /* --avalanches-out CSV, or NULL */
+  const char *cycles_out;         /* --cycles-out CSV, or NULL (issue 22) */
+  int steady;                     /* --steady-state */
+  long max_cycles;                /* --max-cycles K (0: not given) */
   double *pressure_t, *pillar_t;  /* owned (run_args_free) */
   size_t npressure_t, npillar_t;
   long pressure_points;
@@ -222,6 +236,29 @@ static int parse_run_args(int argc, char **argv, run_args *a) {
         bad = 1;
       }
       a->avalanches_out = val;
+      if (!a->discrete_only) a->discrete_only = o;
+      i++;
+    } else if (!strcmp(o, "--cycles-out")) {
+      if (!val) {
+        fprintf(stderr, "setae run: --cycles-out needs a file name\n");
+        bad = 1;
+      }
+      a->cycles_out = val;
+      if (!a->discrete_only) a->discrete_only = o;
+      i++;
+    } else if (!strcmp(o, "--steady-state")) {
+      a->steady = 1;
+      if (!a->discrete_only) a->discrete_only = o;
+    } else if (!strcmp(o, "--max-cycles")) {
+      double v = 0;
+      int ns = val ? cli_number(val, &v) : SETAE_NUMBER_OK;
+      if (!val || ns != SETAE_NUMBER_OK || !(v >= 1 && v <= 1e6) || v != floor(v)) {
+        fprintf(stderr, "setae run: --max-cycles: expected a whole number from 1 to 1000000, "
+                        "got '%s'%s\n", val ? ESC(b, val) : "", val ? cli_number_why(ns) : " (no value)");
+        bad = 1;
+      } else {
+        a->max_cycles = (long)v;
+      }
       if (!a->discrete_only) a->discrete_only = o;
       i++;
     } else if (!strcmp(o, "--fft-wisdom")) {
@@ -410,7 +447,8 @@ int cli_run(int argc, char **argv) {
     if (discrete) {
       cli_discrete_opts d = {a.file,     a.out,    a.pillars_out, a.pillar_t,
                              a.npillar_t, a.method, a.linalg,      a.steps_per_scale,
-                             a.json,     a.fft_threads, a.fft_wisdom, a.avalanches_out};
+                             a.json,     a.fft_threads, a.fft_wisdom, a.avalanches_out,
+                             a.cycles_out, a.steady, a.max_cycles};
       code = cli_run_discrete(scene, &d);
     } else {
       code = run_homogenized(scene, &a);

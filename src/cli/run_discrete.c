@@ -12,6 +12,7 @@
 #include "setae/discrete.h"
 #include "setae/error.h"
 #include "setae/io.h"
+#include "setae/protocol.h"
 #include "setae/scene.h"
 
 /* At most this many snapshots get a panel each; beyond it the map shows the last one only. */
@@ -304,11 +305,139 @@ static int discrete_json(const setae_scene *scene, const setae_discrete *d,
   return st;
 }
 
+/* ---- --cycles-out: one row per cycle and the pull-off against the cycle (issue 22) ----------- */
+
+static int write_cycles(FILE *f, const void *ctx, char *err, size_t errlen) {
+  const setae_discrete *d = ctx;
+  size_t n = 0;
+  const setae_discrete_cycle *c = setae_discrete_cycles(d, &n);
+  (void)err;
+  (void)errlen;
+  fputs("cycle,t_start,Q_m,Q_pulloff,t_pulloff,detach_events,largest_avalanche,detached\n", f);
+  for (size_t k = 0; k < n; k++)
+    fprintf(f, "%zu,%.15g,%.15g,%.15g,%.15g,%zu,%zu,%d\n", c[k].cycle, c[k].t_start, c[k].Q_m,
+            c[k].Q_pulloff, c[k].t_pulloff, c[k].detach_events, c[k].largest_avalanche,
+            c[k].detached);
+  return SETAE_OK;
+}
+
+typedef struct {
+  const char *title, *png, *data, *uf;
+  size_t n;
+} cycle_plot;
+
+static int cycle_script(FILE *f, const void *ctx) {
+  const cycle_plot *p = ctx;
+  char buf[1100], yl[64];
+  int bad = fprintf(f, "set terminal pngcairo size 640,480 noenhanced\nset output ") < 0;
+  bad |= setae_gnuplot_path(f, p->png) == EOF;
+  bad |= fputs("\nset datafile separator ','\nset title ", f) == EOF;
+  snprintf(buf, sizeof buf, "%s: pull-off force by cycle (%zu cycles)", p->title, p->n);
+  bad |= setae_gnuplot_string(f, buf) == EOF;
+  cli_axis_label(yl, sizeof yl, "Q_pulloff", p->uf);
+  bad |= fprintf(f, " font ',9'\nunset key\nset grid\nset xlabel 'cycle'\nset ylabel '%s'\n"
+                    "set xrange [0.5:%.17g]\nplot ", yl, (double)p->n + 0.5) < 0;
+  bad |= setae_gnuplot_path(f, p->data) == EOF;
+  bad |= fputs(" every ::1 using 1:4 with linespoints pt 7 ps 0.8\n", f) == EOF;
+  return bad;
+}
+
+/* Adds the per-cycle CSV and its PNG (as add_sizes: no figure without gnuplot, said on stderr). */
+static int add_cycles(setae_output *o, const char *csv, const char *png, const char *title,
+                      const setae_discrete *d, const setae_scene *scene, int *figure, char *err,
+                      size_t errlen) {
+  *figure = 0;
+  int st = setae_output_add(o, csv, write_cycles, d, err, errlen);
+  if (st) return st;
+  const char *tmp_png = NULL;
+  st = setae_output_reserve(o, png, &tmp_png, err, errlen);
+  if (st) return st;
+  char why[256] = "";
+  size_t n = 0;
+  setae_discrete_cycles(d, &n);
+  cycle_plot p = {title, tmp_png, setae_output_temp_path(o, csv), NULL, n};
+  setae_scene_units(scene, NULL, &p.uf, NULL);
+  if (!p.data)
+    snprintf(why, sizeof why, "out of memory");
+  else
+    cli_draw(cycle_script, &p, tmp_png, why, sizeof why);
+  if (why[0]) {
+    char b[1024];
+    fprintf(stderr, "setae run: no pull-off plot: %s\n", ESC(b, why));
+    return setae_output_discard(o, png);
+  }
+  *figure = 1;
+  return SETAE_OK;
+}
+
+/* --steady-state: the solve, its cycle's summary on stdout (nothing is written). */
+static int run_steady(const setae_scene *scene, const cli_discrete_opts *opt, const char *fb) {
+  char msg[1024], b[1024];
+  setae_discrete *d = NULL;
+  int st = setae_discrete_create(scene, &d, msg, sizeof msg);
+  if (st == SETAE_OK && (st = setae_discrete_set_method(d, opt->method)) == SETAE_OK)
+    st = setae_discrete_set_linalg(d, opt->linalg);
+  if (st != SETAE_OK) {
+    fprintf(stderr, "setae: %s: %s\n", fb, d ? setae_strerror(st) : ESC(b, msg));
+    setae_discrete_free(&d);
+    return st == SETAE_ERR_NOMEM ? EXIT_SOLVER : EXIT_INPUT;
+  }
+  setae_steady_opts so;
+  setae_steady_opts_default(&so);
+  if (opt->max_cycles > 0) so.max_cycles = opt->max_cycles;
+  setae_steady_result r;
+  st = setae_discrete_steady_state(d, &so, &r);
+  int code = 0;
+  if (st != SETAE_OK) {
+    fprintf(stderr, "setae: %s: %s: %s\n", fb, setae_strerror(st),
+            ESC(b, setae_discrete_message(d)));
+    code = cli_run_exit_code(st);
+  } else if (!r.converged) {
+    fprintf(stderr,
+            "setae: %s: the steady state was not found: %s after %ld cycles, last residual "
+            "%.3g (tol %.3g)\n",
+            fb, r.status, r.cycles, r.residual, so.tol);
+    code = EXIT_SOLVER;
+  } else {
+    const setae_discrete_cycle *c = &r.cycle;
+    printf("scene = %s\nsteady_state = converged\nstatus = %s\nsolver = KIN_FP (Anderson, "
+           "depth %ld)\ncycles = %ld\niterations = %ld\nresidual = %.6g\ntol = %.6g\n"
+           "seconds = %.6g\nstate_size = %zu\nQ_m = %.10g\nQ_pulloff = %.10g\n"
+           "t_pulloff = %.10g\nt_cycle = %.10g\ndetach_events = %zu\nlargest_avalanche = %zu\n"
+           "detached = %s\n",
+           fb, r.status, so.maa, r.cycles, r.iterations, r.residual, so.tol, r.seconds, r.n,
+           c->Q_m, c->Q_pulloff, c->t_pulloff, c->t_length, c->detach_events,
+           c->largest_avalanche, c->detached ? "yes" : "no");
+  }
+  setae_discrete_free(&d);
+  return code;
+}
+
 int cli_run_discrete(const setae_scene *scene, const cli_discrete_opts *opt) {
   const char *file = opt->file;
   char err[1024], fb[1024], ob[1024];
   ESC(fb, file);
-  char *csv = NULL, *png = NULL, *av_png = NULL;
+  { /* issue 22: the cycles' options need a cyclic protocol */
+    int cyclic = setae_protocol_is_cyclic(setae_scene_protocol(scene));
+    const char *need = opt->cycles_out ? "--cycles-out" : opt->steady ? "--steady-state" : NULL;
+    if (need && !cyclic) {
+      fprintf(stderr, "setae run: %s needs [protocol] type = cyclic, and %s has another protocol\n",
+              need, fb);
+      return EXIT_INPUT;
+    }
+    if (opt->max_cycles && !opt->steady) {
+      fprintf(stderr, "setae run: --max-cycles applies to --steady-state only\n");
+      return EXIT_INPUT;
+    }
+    if (opt->steady && (opt->out || opt->pillars_out || opt->avalanches_out || opt->cycles_out ||
+                        opt->fft_wisdom || opt->json)) {
+      fprintf(stderr, "setae run: --steady-state writes no file and prints text: not with --out, "
+                      "--pillars-out, --avalanches-out, --cycles-out, --fft-wisdom or --format json\n");
+      return EXIT_INPUT;
+    }
+    if (opt->steady) return run_steady(scene, opt, fb);
+  }
+  char *csv = NULL, *png = NULL, *av_png = NULL, *cy_png = NULL;
   char *json = NULL; /* --format json: the summary, made before anything is written */
   if (!opt->out) {
     char *base = cli_base_name(file);
@@ -317,16 +446,18 @@ int cli_run_discrete(const setae_scene *scene, const cli_discrete_opts *opt) {
   }
   if (opt->pillars_out) png = map_path(opt->pillars_out);
   if (opt->avalanches_out) av_png = map_path(opt->avalanches_out);
+  if (opt->cycles_out) cy_png = map_path(opt->cycles_out);
   const char *csv_path = opt->out ? opt->out : csv;
   setae_discrete *d = NULL;
   setae_output *o = NULL;
-  int code = 0, st, figure = 0, av_figure = 0;
-  const char *paths[6] = {csv_path, opt->pillars_out, png, opt->fft_wisdom, opt->avalanches_out,
-                          av_png};
-  if (!csv_path || (opt->pillars_out && !png) || (opt->avalanches_out && !av_png)) {
+  int code = 0, st, figure = 0, av_figure = 0, cy_figure = 0;
+  const char *paths[8] = {csv_path, opt->pillars_out, png,          opt->fft_wisdom,
+                          opt->avalanches_out, av_png, opt->cycles_out, cy_png};
+  if (!csv_path || (opt->pillars_out && !png) || (opt->avalanches_out && !av_png) ||
+      (opt->cycles_out && !cy_png)) {
     fprintf(stderr, "setae: %s: out of memory\n", fb);
     code = EXIT_SOLVER;
-  } else if ((st = cli_preflight(file, paths, 6, err, sizeof err)) != SETAE_OK) {
+  } else if ((st = cli_preflight(file, paths, 8, err, sizeof err)) != SETAE_OK) {
     if (st == SETAE_ERR_NOMEM)
       fprintf(stderr, "setae: %s: out of memory\n", fb);
     else
@@ -345,6 +476,8 @@ int cli_run_discrete(const setae_scene *scene, const cli_discrete_opts *opt) {
               ((st = setae_output_add_avalanche_csv(o, opt->avalanches_out, d, err, sizeof err)) ||
                (st = add_sizes(o, av_png, opt->avalanches_out, fb, d, &av_figure, err,
                                sizeof err)))) ||
+             (opt->cycles_out && (st = add_cycles(o, opt->cycles_out, cy_png, fb, d, scene,
+                                                  &cy_figure, err, sizeof err))) ||
              (opt->fft_wisdom &&
               (st = setae_output_add(o, opt->fft_wisdom, write_wisdom, NULL, err, sizeof err))) ||
              (opt->json && (st = discrete_json(scene, d, opt, csv_path, png, av_png,
@@ -363,6 +496,8 @@ int cli_run_discrete(const setae_scene *scene, const cli_discrete_opts *opt) {
     if (figure) printf("pillars_map = %s\n", ESC(ob, png));
     if (opt->avalanches_out) printf("avalanches_csv = %s\n", ESC(ob, opt->avalanches_out));
     if (av_figure) printf("avalanches_plot = %s\n", ESC(ob, av_png));
+    if (opt->cycles_out) printf("cycles_csv = %s\n", ESC(ob, opt->cycles_out));
+    if (cy_figure) printf("cycles_plot = %s\n", ESC(ob, cy_png));
     setae_print_discrete_summary(stdout, scene, d);
   }
   setae_output_abort(&o);
@@ -371,5 +506,6 @@ int cli_run_discrete(const setae_scene *scene, const cli_discrete_opts *opt) {
   free(csv);
   free(png);
   free(av_png);
+  free(cy_png);
   return code;
 }

@@ -275,6 +275,8 @@ void setae_discrete_free(setae_discrete **pd) {
   free(d->t_pil);
   if (d->have_pb) dproblem_free(&d->pb);
   dres_free(&d->res);
+  free(d->cyc);
+  free(d->steady_x);
   free(d);
   *pd = NULL;
 }
@@ -430,8 +432,9 @@ static int cap_check(setae_discrete *d) {
 
 /* One pass on the patch of radius d->radius. */
 static int run_once(setae_discrete *d, const double *t_out, size_t n_out) {
-  if (d->have_pb) dproblem_free(&d->pb);
-  d->have_pb = 0;
+  int keep = d->keep_pb && d->have_pb; /* issue 22: the next cycle on the same problem */
+  if (d->have_pb && !keep) dproblem_free(&d->pb);
+  if (!keep) d->have_pb = 0;
   dres_free(&d->res);
   setae_discrete_array da;
   setae_scene_discrete(d->scene, &da);
@@ -455,12 +458,15 @@ static int run_once(setae_discrete *d, const double *t_out, size_t n_out) {
     return SETAE_ERR_UNSUPPORTED;
   }
   double merge_tol = d->no_merge ? 0.0 : 0.1 * d->rtol;
-  int st = memory_check(d->scene, d->radius, m, la, (double)d->n_pil, d->msg, sizeof d->msg);
-  if (st != SETAE_OK) return st;
-  st = dproblem_init(&d->pb, d->scene, d->radius, la, merge_tol, d->radius_auto, d->msg,
-                     sizeof d->msg);
-  if (st != SETAE_OK) return st;
-  d->have_pb = 1;
+  int st = SETAE_OK;
+  if (!keep) {
+    st = memory_check(d->scene, d->radius, m, la, (double)d->n_pil, d->msg, sizeof d->msg);
+    if (st != SETAE_OK) return st;
+    st = dproblem_init(&d->pb, d->scene, d->radius, la, merge_tol, d->radius_auto, d->msg,
+                       sizeof d->msg);
+    if (st != SETAE_OK) return st;
+    d->have_pb = 1;
+  }
   st = cap_check(d);
   if (st != SETAE_OK) return st;
   if (d->pb.control == SETAE_CONTROL_DISPLACEMENT && isfinite(d->pb.f_min)) {
@@ -562,6 +568,10 @@ static int clock_check(setae_discrete *d) {
   return SETAE_OK;
 }
 
+int dengine_run_once(setae_discrete *d, const double *t_out, size_t n_out) {
+  return run_once(d, t_out, n_out);
+}
+
 int setae_discrete_run(setae_discrete *d) {
   if (!d) return SETAE_ERR_INVALID;
   setae_numerics_init();
@@ -569,6 +579,14 @@ int setae_discrete_run(setae_discrete *d) {
   d->msg[0] = '\0'; /* a failure's message is this run's, never an earlier run's */
   int cst = clock_check(d);
   if (cst != SETAE_OK) return cst;
+  free(d->cyc);
+  d->cyc = NULL;
+  d->ncyc = 0;
+  if (setae_protocol_is_cyclic(setae_scene_protocol(d->scene))) { /* issue 22: cycles.c */
+    int cs = dcycles_run(d);
+    d->ran = cs == SETAE_OK;
+    return cs;
+  }
   setae_discrete_array da;
   setae_scene_discrete(d->scene, &da);
   double s = da.array.spacing;
@@ -645,4 +663,9 @@ const setae_discrete_avalanche *setae_discrete_avalanches(const setae_discrete *
 }
 const setae_lattice_sites *setae_discrete_sites(const setae_discrete *d) {
   return d && d->have_pb ? d->pb.L : NULL;
+}
+
+const setae_discrete_cycle *setae_discrete_cycles(const setae_discrete *d, size_t *n) {
+  if (n) *n = d && d->ran ? d->ncyc : 0;
+  return d && d->ran ? d->cyc : NULL;
 }

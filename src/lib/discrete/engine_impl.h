@@ -180,6 +180,18 @@ typedef struct {
 
 struct dstate_view;
 
+/* Issue 22: the state of the array between two runs (a cycle's start or end): every pillar's
+ * internal variables u (m n, term-major u[i n + j]), Schapery's memories v (m n; NULL unless the
+ * law is schapery) and its state (setae_pillar_state; ATTACHED ones are on the punch). */
+typedef struct {
+  size_t n, m;
+  double *u, *v;
+  unsigned char *state;
+} dcstate;
+int dcstate_alloc(dcstate *s, size_t n, size_t m, int schap);
+void dcstate_free(dcstate *s);
+int dcstate_copy(dcstate *dst, const dcstate *src);
+
 struct setae_discrete {
   setae_scene *scene;
   double rtol;
@@ -206,7 +218,21 @@ struct setae_discrete {
    * consistent state */
   void (*state_hook)(void *ud, const struct dstate_view *s);
   void *state_hook_data;
+  /* issue 22 (cycles.c): the reduced integrator starts from cyc_start (NULL: the virgin state)
+   * and leaves its end state in cyc_end (NULL: not kept); keep_pb: run_once keeps the problem of
+   * the previous pass (the same patch and protocol); the per-cycle summaries of the last run */
+  const dcstate *cyc_start;
+  dcstate *cyc_end;
+  int keep_pb;
+  setae_discrete_cycle *cyc;
+  size_t ncyc;
+  double *steady_x; /* the last converged steady state (setae_discrete_steady_state) */
 };
+
+/* One pass of the engine on the patch of radius d->radius (engine.c), for cycles.c. */
+int dengine_run_once(setae_discrete *d, const double *t_out, size_t n_out);
+/* The run of a cyclic protocol (cycles.c), called by setae_discrete_run. */
+int dcycles_run(setae_discrete *d);
 
 /* The consistent state the hook sees. P, w (tip displacements C W / E_inf*) and att have n
  * entries; the punch surface over pillar j is at delta - pb->f[j]. tol_P [force] and tol_w

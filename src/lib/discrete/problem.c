@@ -96,7 +96,8 @@ void dproblem_scales(const setae_scene *scene, double *d_s, double *reach, doubl
   size_t nk = setae_protocol_nknots(p);
   const double *tk = setae_protocol_knot_times(p);
   for (size_t k = 1; k < nk; k++) ts = fmin(ts, tk[k] - tk[k - 1]);
-  if (setae_protocol_is_step_hold_retract(p)) ts = fmin(ts, *d_s / setae_protocol_retract_speed(p));
+  if (setae_protocol_is_step_hold_retract(p) || setae_protocol_cyclic_to_detachment(p))
+    ts = fmin(ts, *d_s / setae_protocol_retract_speed(p));
   *t_s = isfinite(ts) && ts > 0 ? ts : 1;
 }
 
@@ -509,10 +510,13 @@ plan_made:
   pb->prot = setae_protocol_clone(setae_scene_protocol(scene));
   if (!pb->prot) goto nomem;
   pb->control = setae_protocol_control(pb->prot);
-  pb->shr = setae_protocol_is_step_hold_retract(pb->prot);
+  /* issue 22: a cycle that retracts to full detachment runs as a step-hold-retract does (from
+   * its last knot at V until the last pillar leaves) */
+  pb->shr = setae_protocol_is_step_hold_retract(pb->prot) ||
+            setae_protocol_cyclic_to_detachment(pb->prot);
   pb->t_unload = setae_protocol_t_unload(pb->prot);
   if (pb->shr) {
-    pb->t_hold = setae_protocol_knot_times(pb->prot)[1];
+    pb->t_hold = setae_protocol_knot_times(pb->prot)[setae_protocol_nknots(pb->prot) - 1];
     pb->V = setae_protocol_retract_speed(pb->prot);
   } else {
     pb->t_hold = NAN;

@@ -1304,6 +1304,75 @@ static int initial(rrun *R) {
   return SETAE_OK;
 }
 
+/* Issue 22: the start from a given state (a cycle after the first): u, v and the attached set
+ * as given, the basis of that set, then the contact at 0+ resolved by the law's own criteria
+ * (a free tip the punch has passed attaches, an attached pillar past its criterion leaves; a
+ * free tip level with the punch attaches when the punch is approaching). Under force control
+ * with no pillar attached the punch comes down on the highest tip, as at a virgin start. */
+static int initial_from(rrun *R, const dcstate *s0) {
+  dproblem *pb = R->pb;
+  double *y = R->y;
+  size_t n = R->n, m = R->m;
+  if (s0->n != n || s0->m != m) {
+    snprintf(R->d->msg, sizeof R->d->msg,
+             "the start state has %zu pillars and %zu terms, the problem %zu and %zu", s0->n,
+             s0->m, n, m);
+    return SETAE_ERR_INVALID;
+  }
+  R->piece = 0;
+  memcpy(y, s0->u, m * n * sizeof *y);
+  if (R->schap) {
+    if (s0->v) memcpy(y + R->off_v, s0->v, m * n * sizeof *y);
+    else memset(y + R->off_v, 0, m * n * sizeof *y);
+  }
+  size_t na = 0;
+  for (size_t j = 0; j < n; j++) {
+    R->state[j] = s0->state[j];
+    R->att[j] = s0->state[j] == SETAE_PILLAR_ATTACHED;
+    na += R->att[j];
+  }
+  double v0 = dproblem_value(pb, 0, 0), r0 = dproblem_rate(pb, 0);
+  int st = build_basis(R, 0, y);
+  if (st != SETAE_OK) return st;
+  if (R->fc) {
+    if (na == 0 && (v0 > 0 || r0 > 0)) {
+      st = free_tips(R, y);
+      if (st != SETAE_OK) return st;
+      attach_nearest(R, y);
+    }
+  } else if (r0 > 0) {
+    st = consistent(R, 0, y); /* the tips R->W of the given set */
+    if (st != SETAE_OK) return st;
+    for (size_t j = 0; j < n; j++)
+      if (!R->att[j] && isfinite(pb->f[j]) && fabs(v0 - pb->f[j] - R->W[j]) <= TOL_STRICT * pb->d_s)
+        attach(R, y, j);
+  }
+  st = resolve(R, 0, y, NULL, 0);
+  if (st != SETAE_OK) return st;
+  if (!R->have_basis) {
+    st = build_basis(R, 0, y);
+    if (st != SETAE_OK) return st;
+  }
+  setae_discrete_summary *S = &R->res->S;
+  S->touch_events = S->detach_events = S->largest_avalanche = 0;
+  S->t_inc = S->delta_inc = S->Q_inc = S->t_end = S->delta_end = NAN;
+  return SETAE_OK;
+}
+
+/* The end state into d->cyc_end (allocated on first use). */
+static int export_state(rrun *R) {
+  dcstate *e = R->d->cyc_end;
+  size_t n = R->n, m = R->m;
+  if (!e->u || e->n != n || e->m != m || (R->schap && !e->v)) {
+    dcstate_free(e);
+    if (dcstate_alloc(e, n, m, R->schap) != SETAE_OK) return SETAE_ERR_NOMEM;
+  }
+  memcpy(e->u, R->y, m * n * sizeof *e->u);
+  if (R->schap) memcpy(e->v, R->y + R->off_v, m * n * sizeof *e->v);
+  memcpy(e->state, R->state, n);
+  return SETAE_OK;
+}
+
 static void mark_end_of_loading(rrun *R, double t, const double *y) {
   setae_discrete_summary *S = &R->res->S;
   double dl, a, Q;
@@ -1326,7 +1395,7 @@ int dsolve_reduced(setae_discrete *d, const double *t_out, size_t n_out) {
   dproblem *pb = R.pb;
   setae_discrete_summary *S = &R.res->S;
   double t = 0;
-  st = initial(&R);
+  st = d->cyc_start ? initial_from(&R, d->cyc_start) : initial(&R);
   if (st == SETAE_OK) st = emit_until(&R, 0, R.y);
   if (st == SETAE_OK && R.fc && R.ls.ns == 0) R.done = 1; /* force control, no contact at 0+ */
   if (st == SETAE_OK && !R.done) refresh_roots(&R, t);
@@ -1418,6 +1487,7 @@ int dsolve_reduced(setae_discrete *d, const double *t_out, size_t n_out) {
     S->unknowns = R.neq;
     S->set_changes = R.set_changes;
     S->avalanche_rounds = R.rounds;
+    if (d->cyc_end) st = export_state(&R);
   }
   free_run(&R);
   return st;

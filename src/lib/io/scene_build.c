@@ -156,8 +156,11 @@ void sr_build(load_state *st, const scene_values *v, setae_scene **out) {
                       v->tilt_x != 0 ? K_TILT_X : K_TILT_Y, "rejected");
   if (ok) {
     setae_control control = v->force ? SETAE_CONTROL_FORCE : SETAE_CONTROL_DISPLACEMENT;
-    rc = v->table ? setae_protocol_create_table(control, v->pt.n, v->pt.v, v->pd.v, &p)
-                  : setae_protocol_create_step_hold_retract(control, v->v_max, v->t_hold, v->V, &p);
+    rc = v->cyclic ? setae_protocol_create_cyclic(control, v->cycles, v->v_max, v->delta_min,
+                                                  v->t_approach, v->t_hold, v->t_retract, v->V,
+                                                  v->t_rest, &p)
+         : v->table ? setae_protocol_create_table(control, v->pt.n, v->pt.v, v->pd.v, &p)
+                    : setae_protocol_create_step_hold_retract(control, v->v_max, v->t_hold, v->V, &p);
     ok = sr_setter_ok(st, rc, v->table ? K_POINTS : K_PTYPE, "cannot create the protocol");
   }
   ok = ok &&

@@ -83,14 +83,145 @@ static int read_points(load_state *st, scene_values *v) {
   return 1;
 }
 
+/* The number of cycles: an integer from 1 to SETAE_CYCLES_MAX. */
+static int read_cycles(load_state *st, scene_values *v) {
+  const char *text = sr_scalar_text(st, K_CYCLES);
+  if (!text) return 0;
+  double c = NAN;
+  num_status a = sr_parse_number(text, &c);
+  if (a != NUM_OK || !(c >= 1 && c <= SETAE_CYCLES_MAX) || c != floor(c)) {
+    sr_fail(st, a == NUM_OK ? SETAE_ERR_INVALID : SETAE_ERR_PARSE, st->raw[K_CYCLES].line,
+            "[protocol] cycles: expected an integer from 1 to " SR_XSTR(SETAE_CYCLES_MAX)
+            ", got '%s'",
+            text);
+    return 0;
+  }
+  v->cycles = (size_t)c;
+  return 1;
+}
+
+/* A phase's duration (key k): of magnitude in the scale range, so no phase has zero length. */
+static int read_phase(load_state *st, int k, double *out) {
+  const char *text = sr_scalar_text(st, k);
+  if (!text) return 0;
+  double x = NAN;
+  if (sr_parse_number(text, &x) == NUM_OK && x == 0) {
+    sr_fail(st, SETAE_ERR_INVALID, st->raw[k].line,
+            "[protocol] %s: expected a phase of nonzero length (a duration in [" SR_MIN ", " SR_MAX
+            "]), got '%s'",
+            sr_key_desc[k].name, text);
+    return 0;
+  }
+  return sr_scalar_number(st, k, RANGE_SCALE, out);
+}
+
+/* type = cyclic (issue 22): cycles, delta_max (Q_max), and either V, t_hold, t_rest (force
+ * control: also t_approach) or frequency and shares = approach, hold, retract, rest (fractions of
+ * the period 1/frequency, each > 0, summing to 1; displacement control with delta_min only);
+ * delta_min optional under displacement control (retraction to it, else to full detachment). */
+static int read_cyclic(load_state *st, scene_values *v) {
+  int k_max = v->force ? K_Q_MAX : K_DELTA_MAX;
+  int k_other = v->force ? K_DELTA_MAX : K_Q_MAX;
+  const char *when = v->force ? " for type = cyclic with control = force" : " for type = cyclic";
+  v->cyclic = 1;
+  v->delta_min = v->t_retract = v->t_approach = v->V = NAN;
+  if (!sr_forbid(st, K_POINTS, K_PTYPE) || !sr_require(st, K_CYCLES, when) ||
+      !read_cycles(st, v))
+    return 0;
+  if (st->raw[k_other].line) {
+    if (st->raw[K_CONTROL].line) return sr_forbid(st, k_other, K_CONTROL);
+    sr_fail(st, SETAE_ERR_PARSE, st->raw[k_other].line,
+            "[protocol] %s: key not used by control = displacement (the default; Q_max needs "
+            "control = force)",
+            sr_key_desc[k_other].name);
+    return 0;
+  }
+  if (!sr_require(st, k_max, when) || !sr_scalar_number(st, k_max, RANGE_SCALE, &v->v_max))
+    return 0;
+  if (st->raw[K_DELTA_MIN].line) {
+    if (v->force) return sr_forbid(st, K_DELTA_MIN, K_CONTROL);
+    if (!sr_scalar_number(st, K_DELTA_MIN, RANGE_OFFSET, &v->delta_min)) return 0;
+    if (!(v->delta_min < v->v_max)) {
+      sr_fail(st, SETAE_ERR_INVALID, st->raw[K_DELTA_MIN].line,
+              "[protocol] delta_min: expected a value below delta_max = %.17g, got %.17g",
+              v->v_max, v->delta_min);
+      return 0;
+    }
+  }
+  double d0 = isnan(v->delta_min) ? 0.0 : v->delta_min;
+  if (st->raw[K_FREQUENCY].line) {
+    static const int per_keys[] = {K_V, K_T_HOLD, K_T_REST, K_T_APPROACH};
+    if (!sr_forbid_any(st, per_keys, sizeof per_keys / sizeof per_keys[0], K_FREQUENCY))
+      return 0;
+    if (v->force) return sr_forbid(st, K_FREQUENCY, K_CONTROL);
+    if (isnan(v->delta_min)) {
+      sr_fail(st, SETAE_ERR_PARSE, st->raw[K_FREQUENCY].line,
+              "[protocol] frequency: expected delta_min too (a cycle of fixed period retracts to "
+              "delta_min; without it give V, t_hold and t_rest)");
+      return 0;
+    }
+    double f = NAN;
+    dvec sh = {0};
+    int ok = sr_scalar_number(st, K_FREQUENCY, RANGE_SCALE, &f) &&
+             sr_require(st, K_SHARES, " with frequency") &&
+             sr_number_list(st, K_SHARES, RANGE_ANY, &sh);
+    double sum = 0;
+    int pos = 1;
+    for (size_t k = 0; ok && k < sh.n; k++) {
+      sum += sh.v[k];
+      pos &= sh.v[k] > 0;
+    }
+    if (ok && (sh.n != 4 || !pos || !(fabs(sum - 1) <= 1e-9))) {
+      sr_fail(st, SETAE_ERR_INVALID, st->raw[K_SHARES].line,
+              "[protocol] shares: expected 4 fractions approach, hold, retract, rest of the period, "
+              "each > 0, summing to 1, got %zu summing to %.17g",
+              sh.n, sum);
+      ok = 0;
+    }
+    if (ok) {
+      double T = 1 / f;
+      v->t_approach = sh.v[0] * T;
+      v->t_hold = sh.v[1] * T;
+      v->t_retract = sh.v[2] * T;
+      v->t_rest = sh.v[3] * T;
+    }
+    free(sh.v);
+    return ok;
+  }
+  if (!sr_forbid(st, K_SHARES, K_PTYPE)) return 0;
+  if (!sr_require(st, K_V, when) || !sr_require(st, K_T_HOLD, when) ||
+      !sr_require(st, K_T_REST, when) || !sr_scalar_number(st, K_V, RANGE_SCALE, &v->V) ||
+      !read_phase(st, K_T_HOLD, &v->t_hold) || !read_phase(st, K_T_REST, &v->t_rest))
+    return 0;
+  if (v->force) {
+    if (!sr_require(st, K_T_APPROACH, when) || !read_phase(st, K_T_APPROACH, &v->t_approach))
+      return 0;
+  } else {
+    if (st->raw[K_T_APPROACH].line) {
+      sr_fail(st, SETAE_ERR_PARSE, st->raw[K_T_APPROACH].line,
+              "[protocol] t_approach: key not used by control = displacement (the approach runs "
+              "at V; t_approach is the force ramp's duration under control = force)");
+      return 0;
+    }
+    v->t_approach = (v->v_max - d0) / v->V;
+    if (!isnan(v->delta_min)) {
+      v->t_retract = (v->v_max - v->delta_min) / v->V;
+      v->V = NAN;
+    }
+  }
+  return 1;
+}
+
 /* [protocol]: type = step-hold-retract (delta_max, or Q_max under force control, t_hold, V > 0)
  * | table (points); control = displacement (default) | force. */
 int sr_read_protocol(load_state *st, scene_values *v) {
-  static const char *const types[] = {"step-hold-retract", "table"};
+  static const char *const types[] = {"step-hold-retract", "table", "cyclic"};
+  static const int cyc_keys[] = {K_CYCLES, K_DELTA_MIN, K_T_REST, K_T_APPROACH, K_FREQUENCY,
+                                 K_SHARES};
   static const char *const controls[] = {"displacement", "force"};
   static const int shr_keys[] = {K_DELTA_MAX, K_Q_MAX, K_T_HOLD, K_V};
   if (!sr_section_present(st, SEC_PROTOCOL) || !sr_require(st, K_PTYPE, "")) return 0;
-  int t = sr_choice(st, K_PTYPE, types, 2, "'step-hold-retract' or 'table'");
+  int t = sr_choice(st, K_PTYPE, types, 3, "'step-hold-retract', 'table' or 'cyclic'");
   if (t < 0) return 0;
   v->table = t == 1;
   if (st->raw[K_CONTROL].line) {
@@ -98,6 +229,8 @@ int sr_read_protocol(load_state *st, scene_values *v) {
     if (c < 0) return 0;
     v->force = c == 1;
   }
+  if (t == 2) return read_cyclic(st, v);
+  if (!sr_forbid_any(st, cyc_keys, sizeof cyc_keys / sizeof cyc_keys[0], K_PTYPE)) return 0;
   if (v->table)
     return sr_forbid_any(st, shr_keys, sizeof shr_keys / sizeof shr_keys[0], K_PTYPE) &&
            sr_require(st, K_POINTS, " for type = table") && read_points(st, v);

@@ -92,6 +92,12 @@ const sr_key_info sr_key_desc[K_COUNT] = {
     [K_U_FORCE] = {SEC_UNITS, "force", 0},
     [K_U_TIME] = {SEC_UNITS, "time", 0},
     [K_U_STRESS] = {SEC_UNITS, "stress", 0},
+    [K_CYCLES] = {SEC_PROTOCOL, "cycles", 0},
+    [K_DELTA_MIN] = {SEC_PROTOCOL, "delta_min", 0},
+    [K_T_REST] = {SEC_PROTOCOL, "t_rest", 0},
+    [K_T_APPROACH] = {SEC_PROTOCOL, "t_approach", 0},
+    [K_FREQUENCY] = {SEC_PROTOCOL, "frequency", 0},
+    [K_SHARES] = {SEC_PROTOCOL, "shares", 1},
 };
 /* See scene_reader.h. Every byte below 0x20 and 0x7F becomes \xNN; the copy stops before a
  * character (or escape) that would not fit. Returns the number of characters written. */

@@ -96,6 +96,12 @@ enum {
   K_U_FORCE,
   K_U_TIME,
   K_U_STRESS,
+  K_CYCLES, /* issue 22: [protocol] type = cyclic */
+  K_DELTA_MIN,
+  K_T_REST,
+  K_T_APPROACH,
+  K_FREQUENCY,
+  K_SHARES,
   K_COUNT
 };
 
@@ -201,6 +207,11 @@ typedef struct {
   double mat_E_inf;      /* [material] E_inf or E_0 (as E_inf) in the scene's units; 0: not given */
   int mat_E_line;        /* the line that gave it (the scene's file = line for a material file) */
   char mat_E_where[512]; /* "FILE:LINE" of the key that gave it, for messages */
+  /* issue 22: type = cyclic (scene_protocol.c): cycles, delta_min (NaN: to detachment), the
+   * durations of the approach, retraction (NaN: to detachment) and rest; V, t_hold above */
+  int cyclic;
+  size_t cycles;
+  double delta_min, t_approach, t_retract, t_rest;
 } scene_values;
 
 /* ---- shared helpers (scene_read.c) -------------------------------------------------------- */

@@ -25,6 +25,10 @@ struct setae_protocol {
   double *t, *v;    /* knots */
   double tail_rate; /* slope after the last knot */
   double t_final;   /* end of the domain */
+  /* issue 22: cyclic (setae_protocol_create_cyclic) */
+  int cyclic;
+  size_t cycles;
+  double t_rest, delta_min;
 };
 
 static int protocol_alloc(setae_control control, size_t n, setae_protocol **out) {
@@ -62,8 +66,59 @@ int setae_protocol_create_step_hold_retract(setae_control control, double v_max,
   p->v[1] = v_max;
   p->tail_rate = -V;
   p->t_final = INFINITY;
+  p->t_rest = p->delta_min = NAN;
   *out = p;
   return SETAE_OK;
+}
+
+int setae_protocol_create_cyclic(setae_control control, size_t cycles, double v_max,
+                                 double delta_min, double t_approach, double t_hold,
+                                 double t_retract, double V, double t_rest, setae_protocol **out) {
+  if (!out) return SETAE_ERR_INVALID;
+  *out = NULL;
+  if (control != SETAE_CONTROL_DISPLACEMENT && control != SETAE_CONTROL_FORCE)
+    return SETAE_ERR_INVALID;
+  if (cycles < 1 || cycles > SETAE_CYCLES_MAX) return SETAE_ERR_INVALID;
+  if (!(setae_in_scale(v_max) && setae_in_scale(t_approach) && setae_in_scale(t_hold) &&
+        setae_in_scale(t_rest)))
+    return SETAE_ERR_INVALID;
+  int to_det = isnan(delta_min);
+  if (to_det ? !setae_in_scale(V) || !isnan(t_retract)
+             : control != SETAE_CONTROL_DISPLACEMENT || !setae_in_scale0(delta_min) ||
+                   !(delta_min < v_max) || !setae_in_scale(t_retract))
+    return SETAE_ERR_INVALID;
+  double t[5] = {0, t_approach, t_approach + t_hold, 0, 0};
+  t[3] = t[2] + (to_det ? 0 : t_retract);
+  t[4] = t[3] + t_rest;
+  double d0 = to_det ? 0.0 : delta_min, v[5] = {d0, v_max, v_max, d0, d0};
+  size_t n = to_det ? 3 : 5;
+  for (size_t k = 1; k < n; k++)
+    if (!(t[k] <= SETAE_SCALE_MAX) || !(t[k] - t[k - 1] >= setae_protocol_min_step(t[k])))
+      return SETAE_ERR_INVALID;
+  setae_protocol *p;
+  int st = protocol_alloc(control, n, &p);
+  if (st) return st;
+  memcpy(p->t, t, n * sizeof *t);
+  memcpy(p->v, v, n * sizeof *v);
+  p->cyclic = 1;
+  p->cycles = cycles;
+  p->t_rest = t_rest;
+  p->delta_min = delta_min;
+  p->V = to_det ? V : NAN;
+  p->tail_rate = to_det ? -V : 0.0;
+  p->t_final = to_det ? INFINITY : t[n - 1];
+  *out = p;
+  return SETAE_OK;
+}
+
+int setae_protocol_is_cyclic(const setae_protocol *p) { return p && p->cyclic; }
+size_t setae_protocol_cycles(const setae_protocol *p) { return p && p->cyclic ? p->cycles : 0; }
+double setae_protocol_t_rest(const setae_protocol *p) { return p && p->cyclic ? p->t_rest : NAN; }
+double setae_protocol_delta_min(const setae_protocol *p) {
+  return p && p->cyclic ? p->delta_min : NAN;
+}
+int setae_protocol_cyclic_to_detachment(const setae_protocol *p) {
+  return p && p->cyclic && isnan(p->delta_min);
 }
 
 int setae_protocol_create_table(setae_control control, size_t n, const double t[],
@@ -86,6 +141,7 @@ int setae_protocol_create_table(setae_control control, size_t n, const double t[
   p->V = NAN;
   p->tail_rate = 0.0;
   p->t_final = t[n - 1];
+  p->t_rest = p->delta_min = NAN;
   *out = p;
   return SETAE_OK;
 }

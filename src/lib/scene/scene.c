@@ -516,6 +516,12 @@ static size_t reloading_knot(const setae_protocol *p) {
  * force table, a start at Q >= 0 and delta0(0+) >= 0. NULL when the scene passes. */
 static const char *homogenized_fault(const setae_scene *s, int *st, setae_scene_fault *f,
                                      size_t *at) {
+  if (setae_protocol_is_cyclic(s->protocol)) { /* issue 22 */
+    *st = SETAE_ERR_UNSUPPORTED;
+    *f = SETAE_SCENE_FAULT_PROTOCOL;
+    return "type = cyclic needs [foundation] type = discrete (the homogenized model loads once "
+           "and unloads once; it has no re-loading)";
+  }
   if (s->punch.shape != SETAE_PUNCH_SPHERE || s->punch.x0 != 0 || s->punch.y0 != 0) {
     *st = SETAE_ERR_UNSUPPORTED;
     *f = SETAE_SCENE_FAULT_PUNCH_SHAPE;
@@ -591,7 +597,8 @@ static const char *discrete_fault(const setae_scene *s, setae_scene_fault *f) {
     *f = SETAE_SCENE_FAULT_KNOT;
     return "a force table must start at Q >= 0 (no pillar is attached at t = 0)";
   }
-  if (setae_protocol_knot_values(s->protocol)[0] < 0) {
+  if (setae_protocol_knot_values(s->protocol)[0] < 0 &&
+      !setae_protocol_is_cyclic(s->protocol)) { /* a cycle may start at delta_min < 0 */
     *f = SETAE_SCENE_FAULT_KNOT;
     return "delta0(0+) must be >= 0 (the punch starts in contact or above the surface)";
   }
@@ -624,7 +631,8 @@ int setae_scene_check_fault(const setae_scene *s, setae_scene_fault *fault, size
     why = homogenized_fault(s, &st, &f, &at);
   }
   if (!why && s && !isfinite(setae_protocol_t_final(s->protocol)) && isnan(s->t_stop) &&
-      !setae_protocol_is_step_hold_retract(s->protocol)) {
+      !setae_protocol_is_step_hold_retract(s->protocol) &&
+      !setae_protocol_cyclic_to_detachment(s->protocol)) {
     why = "the protocol has no end and no t_stop is given";
     f = SETAE_SCENE_FAULT_T_STOP;
   }
