@@ -83,15 +83,16 @@ static int cyc_method(setae_discrete *d) {
   return SETAE_OK;
 }
 
-/* One cycle from start (NULL: the virgin state) into end, its record in rec (t_start 0). */
-static int one_cycle(setae_discrete *d, const dcstate *start, dcstate *end,
-                     setae_discrete_cycle *rec) {
+/* One cycle from start (NULL: the virgin state) into end, its record in rec (t_start 0); rows at
+ * the output times t_out (on the cycle's clock). */
+static int one_cycle_out(setae_discrete *d, const dcstate *start, dcstate *end,
+                         setae_discrete_cycle *rec, const double *t_out, size_t n_out) {
   const setae_protocol *p = setae_scene_protocol(d->scene);
   int to_det = setae_protocol_cyclic_to_detachment(p);
   double t_rest = setae_protocol_t_rest(p);
   d->cyc_start = start;
   d->cyc_end = end;
-  int st = dengine_run_once(d, NULL, 0);
+  int st = dengine_run_once(d, t_out, n_out);
   d->cyc_start = NULL;
   d->cyc_end = NULL;
   if (st != SETAE_OK) return st;
@@ -123,6 +124,11 @@ static int one_cycle(setae_discrete *d, const dcstate *start, dcstate *end,
   rec->largest_avalanche = S->largest_avalanche;
   rec->detached = S->detached;
   return SETAE_OK;
+}
+
+static int one_cycle(setae_discrete *d, const dcstate *start, dcstate *end,
+                     setae_discrete_cycle *rec) {
+  return one_cycle_out(d, start, end, rec, NULL, 0);
 }
 
 /* The train's summary: the last cycle's with its times shifted by T, counts summed, maxima. */
@@ -205,11 +211,14 @@ int dcycles_run(setae_discrete *d) {
   if (st != SETAE_OK) return st;
   int saved_merge = d->no_merge;
   d->no_merge = 1;
-  double *t_pil = d->t_pil, *tp = NULL;
-  size_t n_pil = d->n_pil;
+  double *t_pil = d->t_pil, *tp = NULL, *to = NULL;
+  size_t n_pil = d->n_pil, n_to = d->explicit_out ? d->n_out : 0;
   d->cyc = setae_calloc(ncyc, sizeof *d->cyc);
   if (n_pil) tp = setae_malloc(n_pil * sizeof *tp);
-  if (!d->cyc || (n_pil && !tp)) {
+  if (n_to) to = setae_malloc(n_to * sizeof *to);
+  if (!d->cyc || (n_pil && !tp) || (n_to && !to)) {
+    free(tp);
+    free(to);
     free(d->cyc);
     d->cyc = NULL;
     d->method = saved;
@@ -225,14 +234,16 @@ int dcycles_run(setae_discrete *d) {
     memset(&SA, 0, sizeof SA);
     d->keep_pb = 0;
     double T = 0, rmax = 0;
-    size_t k0 = 0; /* the first snapshot time not yet passed */
+    size_t k0 = 0, o0 = 0; /* the first snapshot and output times not yet passed */
     for (size_t k = 0; k < ncyc && st == SETAE_OK; k++) {
       while (k0 < n_pil && t_pil[k0] < T) k0++;
       for (size_t q = k0; q < n_pil; q++) tp[q - k0] = t_pil[q] - T;
+      while (o0 < n_to && d->t_out[o0] < T) o0++;
+      for (size_t q = o0; q < n_to; q++) to[q - o0] = d->t_out[q] - T;
       d->t_pil = tp;
       d->n_pil = n_pil - k0;
       setae_discrete_cycle rec;
-      st = one_cycle(d, k ? &A : NULL, &B, &rec);
+      st = one_cycle_out(d, k ? &A : NULL, &B, &rec, to, n_to - o0);
       d->t_pil = t_pil;
       d->n_pil = n_pil;
       if (st != SETAE_OK) {
@@ -267,6 +278,7 @@ int dcycles_run(setae_discrete *d) {
   dcstate_free(&A);
   dcstate_free(&B);
   free(tp);
+  free(to);
   d->keep_pb = 0;
   d->method = saved;
   d->no_merge = saved_merge;
