@@ -118,7 +118,7 @@ static void independent(void) {
   setae_steady_opts_default(&o);
   setae_steady_result r;
   CHECK(setae_discrete_steady_state(d, &o, &r) == SETAE_OK);
-  CHECK(r.converged && !strcmp(r.status, "KIN_SUCCESS"));
+  CHECK(r.converged && (!strcmp(r.status, "KIN_SUCCESS") || !strcmp(r.status, "REPEATS")));
   CHECK(r.residual <= o.tol);
   CHECK(r.n == d->pb.n && r.x != NULL);
   for (size_t j = 0; j < r.n && r.x; j++)

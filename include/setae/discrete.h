@@ -292,10 +292,14 @@ void setae_steady_opts_default(setae_steady_opts *o);
 
 typedef struct {
   int converged;        /* 1: x* repeats (residual <= tol, the same attached set) */
-  char status[48];      /* KIN_SUCCESS, KINSOL's flag name of a failure, "PLAIN_MAXITER", or
-                         * "ATTACHED_SET_CHANGES" when the attached set does not repeat */
+  char status[48];      /* REPEATS (an evaluated state repeated, the solve stopped there),
+                         * KIN_SUCCESS (KINSOL's own test), KINSOL's flag name of a failure
+                         * (with " (max cycles)" when the evaluations reached max_cycles),
+                         * PLAIN_MAXITER, ATTACHED_SET_CHANGES (the attached set does not
+                         * repeat) or RESIDUAL_ABOVE_TOL (KINSOL stopped, its x does not) */
   long cycles;          /* evaluations of Pi by the solver (the check's one more not counted) */
   long iterations;      /* the solver's iterations */
+  long restarts;        /* Anderson's restarts from its best state (its residual grew tenfold) */
   double residual;      /* of the check, max_j |Pi(x*) - x*|_j / P_s (the last one on failure) */
   double seconds;       /* wall time of the solve and its check */
   setae_discrete_cycle cycle; /* the steady cycle (t_start 0) */

@@ -401,11 +401,13 @@ static int run_steady(const setae_scene *scene, const cli_discrete_opts *opt, co
   } else {
     const setae_discrete_cycle *c = &r.cycle;
     printf("scene = %s\nsteady_state = converged\nstatus = %s\nsolver = KIN_FP (Anderson, "
-           "depth %ld)\ncycles = %ld\niterations = %ld\nresidual = %.6g\ntol = %.6g\n"
+           "depth %ld)\ncycles = %ld\niterations = %ld\nrestarts = %ld\nresidual = %.6g\n"
+           "tol = %.6g\n"
            "seconds = %.6g\nstate_size = %zu\nQ_m = %.10g\nQ_pulloff = %.10g\n"
            "t_pulloff = %.10g\nt_cycle = %.10g\ndetach_events = %zu\nlargest_avalanche = %zu\n"
            "detached = %s\n",
-           fb, r.status, so.maa, r.cycles, r.iterations, r.residual, so.tol, r.seconds, r.n,
+           fb, r.status, so.maa, r.cycles, r.iterations, r.restarts, r.residual, so.tol,
+           r.seconds, r.n,
            c->Q_m, c->Q_pulloff, c->t_pulloff, c->t_length, c->detach_events,
            c->largest_avalanche, c->detached ? "yes" : "no");
   }

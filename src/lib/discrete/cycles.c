@@ -316,9 +316,17 @@ typedef struct {
   long evals, max_evals;
   double scale;  /* P_s */
   double last_res;
+  /* the evaluated state of smallest residual: x, whether its attached set repeated, its cycle */
+  double *best_x, best_res;
+  int best_same;
+  setae_discrete_cycle best_rec;
   int failed;    /* a run failed (its status) */
   int newton;    /* F(x) = Pi(x) - x, else G(x) = Pi(x) */
   int capped;    /* the evaluations reached max_cycles */
+  int restart;   /* Anderson's residual grew tenfold: restart from the best state */
+  int done, last_same; /* an evaluated state repeated (the last evaluation's attached set did) */
+  double tol;
+  unsigned char *best_mask; /* the attached set best_x started from */
   setae_discrete_cycle rec;
 } steady_ctx;
 
@@ -333,9 +341,24 @@ static int pi_eval(steady_ctx *c, const double *x, double *gx) {
   for (size_t k = 0; k < c->nx; k++) {
     double g = k < c->nu ? c->out.u[k] : c->out.v[k - c->nu];
     if (gx) gx[k] = g;
-    r = fmax(r, fabs(g - x[k]) / c->scale);
+    r = isnan(r) ? r : fabs(g - x[k]) / c->scale > r ? fabs(g - x[k]) / c->scale
+                     : isnan(g - x[k]) ? NAN : r;
   }
   c->last_res = r;
+  if (getenv("SETAE_STEADY_TRACE")) fprintf(stderr, "Pi eval %ld: x0 %.17g g0 %.17g res %.3g\n", c->evals, x[0], c->nx ? (c->nu ? c->out.u[0] : 0) : 0, r);
+  int same = 1;
+  for (size_t j = 0; j < c->in.n; j++)
+    same &= (c->in.state[j] == SETAE_PILLAR_ATTACHED) == (c->out.state[j] == SETAE_PILLAR_ATTACHED);
+  c->last_same = same;
+  /* the best: a repeating attached set first, then the smaller residual */
+  if (!isnan(r) && (!(c->best_res >= 0) || (same && !c->best_same) ||
+                    (same == c->best_same && r < c->best_res))) {
+    c->best_res = r;
+    c->best_same = same;
+    c->best_rec = c->rec;
+    memcpy(c->best_x, x, c->nx * sizeof *x);
+    memcpy(c->best_mask, c->in.state, c->in.n);
+  }
   return SETAE_OK;
 }
 
@@ -348,9 +371,18 @@ static int kin_fn(N_Vector x, N_Vector g, void *ud) {
   }
   double *xv = N_VGetArrayPointer(x), *gv = N_VGetArrayPointer(g);
   /* the next evaluation keeps the attached set this one started from unless the cycle moved it */
+  double best = c->best_res;
   int st = pi_eval(c, xv, gv);
   if (st != SETAE_OK) {
     c->failed = st;
+    return -1;
+  }
+  if (c->last_res <= c->tol && c->last_same) {
+    c->done = 1; /* an evaluated state repeats: no need for KINSOL's own test */
+    return -1;
+  }
+  if (!c->newton && best >= 0 && !(c->last_res <= 10 * best)) {
+    c->restart = 1; /* cycles.c's restart from the best state */
     return -1;
   }
   if (c->newton)
@@ -435,6 +467,7 @@ int setae_discrete_steady_state(setae_discrete *d, const setae_steady_opts *o,
   memset(&c, 0, sizeof c);
   c.d = d;
   c.max_evals = o->max_cycles;
+  c.tol = o->tol;
   SUNContext ctx = NULL;
   N_Vector x = NULL, us = NULL, fs = NULL;
   void *kmem = NULL;
@@ -444,7 +477,10 @@ int setae_discrete_steady_state(setae_discrete *d, const setae_steady_opts *o,
   if (st == SETAE_OK) {
     xv = setae_calloc(c.nx ? c.nx : 1, sizeof *xv);
     gx = setae_calloc(c.nx ? c.nx : 1, sizeof *gx);
-    if (!xv || !gx) st = SETAE_ERR_NOMEM;
+    c.best_x = setae_calloc(c.nx ? c.nx : 1, sizeof *c.best_x);
+    c.best_mask = setae_calloc(c.in.n ? c.in.n : 1, 1);
+    c.best_res = -1;
+    if (!xv || !gx || !c.best_x || !c.best_mask) st = SETAE_ERR_NOMEM;
   }
   snprintf(out->status, sizeof out->status, "KIN_SUCCESS");
   if (st == SETAE_OK && o->method == SETAE_STEADY_PLAIN) {
@@ -464,19 +500,27 @@ int setae_discrete_steady_state(setae_discrete *d, const setae_steady_opts *o,
     }
     out->iterations = it;
   } else if (st == SETAE_OK) {
-    long flag = 0;
+    /* KINSOL; Anderson restarted from the best state when its residual grew tenfold (the least
+     * squares of a history that has lost rank: identical pillars make the state few-dimensional,
+     * and near the fixed point the differences are round-off) */
     if (SUNContext_Create(NULL, &ctx) != 0) st = SETAE_ERR_NOMEM;
     if (st == SETAE_OK) {
       x = N_VMake_Serial((sunindextype)c.nx, xv, ctx);
       us = N_VNew_Serial((sunindextype)c.nx, ctx);
       fs = N_VNew_Serial((sunindextype)c.nx, ctx);
-      kmem = KINCreate(ctx);
-      if (!x || !us || !fs || !kmem) st = SETAE_ERR_NOMEM;
+      if (!x || !us || !fs) st = SETAE_ERR_NOMEM;
     }
-    if (st == SETAE_OK) {
+    c.newton = o->method == SETAE_STEADY_NEWTON;
+    for (int pass = 0; st == SETAE_OK; pass++) {
+      long flag = 0;
+      kmem = KINCreate(ctx);
+      if (!kmem) {
+        st = SETAE_ERR_NOMEM;
+        break;
+      }
       N_VConst(1 / c.scale, us);
       N_VConst(1 / c.scale, fs);
-      c.newton = o->method == SETAE_STEADY_NEWTON;
+      c.restart = 0;
       if (!c.newton) flag = KINSetMAA(kmem, o->maa);
       if (flag == 0) flag = KINInit(kmem, kin_fn, x);
       if (flag == 0) flag = KINSetUserData(kmem, &c);
@@ -485,56 +529,67 @@ int setae_discrete_steady_state(setae_discrete *d, const setae_steady_opts *o,
       if (flag == 0) flag = KINSetScaledStepTol(kmem, o->tol * 1e-3);
       if (flag == 0) flag = KINSetErrHandlerFn(kmem, kin_quiet, NULL);
       if (flag == 0 && c.newton) {
-        LS = SUNLinSol_SPGMR(x, SUN_PREC_NONE, 20, ctx);
+        if (!LS) LS = SUNLinSol_SPGMR(x, SUN_PREC_NONE, 20, ctx);
         flag = LS ? KINSetLinearSolver(kmem, LS, NULL) : -1;
         if (flag == 0) flag = KINSetMaxSetupCalls(kmem, 1);
       }
       if (flag != 0) {
-        snprintf(d->msg, sizeof d->msg, "KINSOL could not be set up (%s)",
-                 KINGetReturnFlagName(flag));
+        char *name = KINGetReturnFlagName(flag);
+        snprintf(d->msg, sizeof d->msg, "KINSOL could not be set up (%s)", name ? name : "?");
+        free(name);
         st = SETAE_ERR_SOLVER;
+        break;
       }
-    }
-    if (st == SETAE_OK) {
       flag = KINSol(kmem, x, c.newton ? KIN_LINESEARCH : KIN_FP, us, fs);
       long nni = 0;
       KINGetNumNonlinSolvIters(kmem, &nni);
-      out->iterations = nni;
+      out->iterations += nni;
+      KINFree(&kmem);
       if (c.failed) {
         st = c.failed;
         cycle_msg(d, (size_t)c.evals - 1);
-      } else {
-        char *name = KINGetReturnFlagName(flag);
-        snprintf(out->status, sizeof out->status, "%s%s", name ? name : "KIN_UNKNOWN",
-                 c.capped ? " (max cycles)" : "");
-        free(name);
-        if (flag < 0) out->converged = -1; /* not converged: no check */
+        break;
       }
+      if (c.done) { /* stopped at an evaluated state that repeats (checked below) */
+        snprintf(out->status, sizeof out->status, "REPEATS");
+        break;
+      }
+      if (c.restart && !c.capped && c.evals < c.max_evals) {
+        out->restarts++;
+        memcpy(xv, c.best_x, c.nx * sizeof *xv);
+        memcpy(c.in.state, c.best_mask, c.in.n);
+        continue;
+      }
+      char *name = KINGetReturnFlagName(flag);
+      snprintf(out->status, sizeof out->status, "%s%s", name ? name : "KIN_UNKNOWN",
+               c.capped || (c.restart && c.evals >= c.max_evals) ? " (max cycles)" : "");
+      free(name);
+      if (flag < 0) out->converged = -1; /* not converged: no check */
+      break;
     }
   }
   out->cycles = c.evals;
-  if (st == SETAE_OK && out->converged == 0 && strcmp(out->status, "PLAIN_MAXITER") != 0) {
-    /* the check: Pi(x*) once more, from the attached set the solve ended on */
-    unsigned char *mask = setae_malloc(c.in.n ? c.in.n : 1);
-    if (!mask) st = SETAE_ERR_NOMEM;
-    if (st == SETAE_OK) {
-      memcpy(mask, c.in.state, c.in.n);
+  int solved = st == SETAE_OK && out->converged == 0 && strcmp(out->status, "PLAIN_MAXITER") != 0;
+  if (solved && !(c.best_res <= o->tol && c.best_same)) {
+    /* the solver's own iterate, when no evaluated state repeats yet (Anderson's last mixing
+     * step is not evaluated by KINSOL): one more cycle, the check's, not the solver's */
+    int finite = 1;
+    for (size_t k = 0; k < c.nx; k++) finite &= isfinite(xv[k]);
+    if (finite) {
       st = pi_eval(&c, xv, gx);
-      c.evals--; /* the check is not the solver's */
+      c.evals--;
     }
-    if (st == SETAE_OK) {
-      int same = 1;
-      for (size_t j = 0; j < c.in.n; j++)
-        same &= (mask[j] == SETAE_PILLAR_ATTACHED) == (c.out.state[j] == SETAE_PILLAR_ATTACHED);
-      out->residual = c.last_res;
-      if (!same)
-        snprintf(out->status, sizeof out->status, "ATTACHED_SET_CHANGES");
-      out->converged = same && c.last_res <= o->tol;
-      if (same && !out->converged && !strcmp(out->status, "KIN_SUCCESS"))
-        snprintf(out->status, sizeof out->status, "RESIDUAL_ABOVE_TOL");
-      out->cycle = c.rec;
-    }
-    free(mask);
+  }
+  if (solved && st == SETAE_OK) {
+    /* x* is the evaluated state of smallest residual: Pi(x*) is known, so x* is reported only
+     * when it repeats (residual within tol, the same attached set) */
+    out->converged = c.best_res <= o->tol && c.best_same;
+    if (!out->converged)
+      snprintf(out->status, sizeof out->status, "%s",
+               c.best_same ? "RESIDUAL_ABOVE_TOL" : "ATTACHED_SET_CHANGES");
+    out->residual = out->converged ? c.best_res : c.last_res;
+    out->cycle = c.best_rec;
+    if (out->converged) memcpy(xv, c.best_x, c.nx * sizeof *xv);
   } else {
     out->residual = c.last_res;
     out->converged = 0;
@@ -557,6 +612,8 @@ int setae_discrete_steady_state(setae_discrete *d, const setae_steady_opts *o,
   if (ctx) SUNContext_Free(&ctx);
   free(xv);
   free(gx);
+  free(c.best_x);
+  free(c.best_mask);
   dcstate_free(&c.in);
   dcstate_free(&c.out);
   d->keep_pb = 0;
