@@ -123,3 +123,8 @@ add_test(NAME cli_units
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_units.sh $<TARGET_FILE:setae_cli>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_units PROPERTIES LABELS unit)
+# issue 22: cyclic protocols: --cycles-out and its PNG, --steady-state, the refusals of bad input
+add_test(NAME cli_cycles
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_cycles.sh $<TARGET_FILE:setae_cli>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_cycles PROPERTIES LABELS unit TIMEOUT 120)
