@@ -91,3 +91,10 @@ setae_warnings(setae_discrete_avalanche)
 add_executable(setae_fbm_bursts fbm_bursts.c)
 target_link_libraries(setae_fbm_bursts PRIVATE setae)
 setae_warnings(setae_fbm_bursts)
+# The cyclic steady state (issue 22): Anderson against plain cycling and Newton-Krylov, for
+# t_rest/theta from 0.01 to 10 (a program, not a test):
+#   build/validation/bench/setae_cycles_bench validation/cycles.csv, then
+#   gnuplot -e "csv='validation/cycles.csv'; out='validation/fig/cycles.png'" validation/bench/cycles.gp
+add_executable(setae_cycles_bench cycles_bench.c)
+target_link_libraries(setae_cycles_bench PRIVATE setae)
+setae_warnings(setae_cycles_bench)
