@@ -325,6 +325,7 @@ typedef struct {
   int capped;    /* the evaluations reached max_cycles */
   int restart;   /* Anderson's residual grew tenfold: restart from the best state */
   int done, last_same; /* an evaluated state repeated (the last evaluation's attached set did) */
+  long bad_states;      /* proposed states a cycle could not run from */
   double tol;
   unsigned char *best_mask; /* the attached set best_x started from */
   setae_discrete_cycle rec;
@@ -373,6 +374,14 @@ static int kin_fn(N_Vector x, N_Vector g, void *ud) {
   /* the next evaluation keeps the attached set this one started from unless the cycle moved it */
   double best = c->best_res;
   int st = pi_eval(c, xv, gv);
+  if (st != SETAE_OK && st != SETAE_ERR_NOMEM && best >= 0) {
+    /* a state the solver proposed that one cycle cannot run from (an extrapolation far from the
+     * physical states: no detachment by the retraction cap, say): restart from the best state */
+    c->restart = 1;
+    c->bad_states++;
+    c->d->msg[0] = '\0';
+    return -1;
+  }
   if (st != SETAE_OK) {
     c->failed = st;
     return -1;
@@ -496,7 +505,10 @@ int setae_discrete_steady_state(setae_discrete *d, const setae_steady_opts *o,
       it++;
       memcpy(c.in.state, c.out.state, c.in.n);
       memcpy(xv, gx, c.nx * sizeof *xv);
-      if (c.last_res <= o->tol) break;
+      if (c.last_res <= o->tol) {
+        snprintf(out->status, sizeof out->status, "REPEATS");
+        break;
+      }
     }
     out->iterations = it;
   } else if (st == SETAE_OK) {
