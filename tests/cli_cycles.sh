@@ -29,6 +29,12 @@ if command -v gnuplot >/dev/null; then
   [ -s "$T/c.png" ] || fail "no pull-off PNG"
   [ "$(val cycles_plot)" = "$T/c.png" ] || fail "cycles_plot = $(val cycles_plot)"
 fi
+# --format json: the same keys
+out=$("$SETAE" run "$SCENE" --out "$T/h2.csv" --cycles-out "$T/c2.csv" --format json 2>/dev/null)
+echo "$out" | grep -q "\"cycles_csv\":\"$T/c2.csv\"" || fail "json lacks cycles_csv"
+cmp -s "$T/c.csv" "$T/c2.csv" || fail "the cycles CSV of the json run differs"
+rm -f "$T/h2.csv" "$T/c2.csv" "$T/c2.png"
+out=$("$SETAE" run "$SCENE" --out "$T/h.csv" --cycles-out "$T/c.csv" 2>"$T/good.err")
 # the last cycle's pull-off is the steady state's (20 cycles of a fast contraction)
 last=$(awk -F, 'END { printf "%.8g", $4 }' "$T/c.csv")
 out=$("$SETAE" run "$SCENE" --steady-state 2>"$T/ss.err")

@@ -307,9 +307,52 @@ static void against_ida(void) {
   setae_scene_free(&s);
 }
 
+/* A train whose attached-set sequence changes from cycle to cycle (delta_min = 0.17: the first
+ * two cycles end with a pillar still attached, the later ones do not, and the detachment events
+ * a cycle go 2, 3, 3, ...): Pi is not smooth across that change. Anderson must still converge
+ * to the state plain cycling reaches, which the train's last cycle shows. */
+static void nonsmooth(void) {
+  char text[4096];
+  snprintf(text, sizeof text,
+           "%s[protocol]\ntype = cyclic\ncycles = 14\ndelta_max = 0.5\ndelta_min = 0.17\n"
+           "V = 0.4\nt_hold = 0.8\nt_rest = 0.6\n",
+           dmin_head);
+  setae_scene *s = load(text);
+  CHECK(s != NULL);
+  if (!s) return;
+  setae_discrete *d = run(s, SETAE_DISCRETE_AUTO);
+  CHECK(d != NULL);
+  if (d) {
+    size_t nc = 0;
+    const setae_discrete_cycle *c = setae_discrete_cycles(d, &nc);
+    CHECK(nc == 14);
+    if (c && nc == 14) {
+      CHECK(!c[0].detached && c[13].detached);
+      CHECK(c[0].detach_events != c[13].detach_events);
+    }
+    setae_steady_opts o;
+    setae_steady_opts_default(&o);
+    setae_steady_result ra, rp;
+    CHECK(setae_discrete_steady_state(d, &o, &ra) == SETAE_OK);
+    double qa = ra.cycle.Q_pulloff;
+    CHECK(ra.converged);
+    o.method = SETAE_STEADY_PLAIN;
+    CHECK(setae_discrete_steady_state(d, &o, &rp) == SETAE_OK);
+    CHECK(rp.converged);
+    CHECK_CLOSE(rp.cycle.Q_pulloff, qa, 1e-10);
+    if (c && nc == 14) CHECK_CLOSE(c[13].Q_pulloff, qa, 1e-9);
+    CHECK(ra.cycle.detached && ra.cycle.detach_events == 3);
+    printf("changing attached sets: Anderson %ld cycles, plain %ld, steady Q_pulloff %.12g\n",
+           ra.cycles, rp.cycles, qa);
+    setae_discrete_free(&d);
+  }
+  setae_scene_free(&s);
+}
+
 int main(void) {
   independent();
   full_relaxation();
   against_ida();
+  nonsmooth();
   CHECK_DONE();
 }

@@ -288,14 +288,16 @@ static int run_engine(const setae_scene *scene, const cli_discrete_opts *opt, co
  * pillars_csv and pillars_map when written, then the summary's), in *json (the caller's). */
 static int discrete_json(const setae_scene *scene, const setae_discrete *d,
                          const cli_discrete_opts *opt, const char *csv, const char *png,
-                         const char *av_png, int figure, char **json) {
-  static const char *const keys[] = {"scene",          "csv",           "pillars_csv",
-                                     "pillars_map",    "avalanches_csv", "avalanches_plot"};
+                         const char *av_png, const char *cy_png, int figure, char **json) {
+  static const char *const keys[] = {"scene",          "csv",            "pillars_csv",
+                                     "pillars_map",    "avalanches_csv", "avalanches_plot",
+                                     "cycles_csv",     "cycles_plot"};
   const char *const values[] = {opt->file,           csv,
                                 opt->pillars_out,    (figure & 1) ? png : NULL,
-                                opt->avalanches_out, (figure & 2) ? av_png : NULL};
+                                opt->avalanches_out, (figure & 2) ? av_png : NULL,
+                                opt->cycles_out,     (figure & 4) ? cy_png : NULL};
   setae_json *j = NULL;
-  int st = cli_json_start(&j, 6, keys, values);
+  int st = cli_json_start(&j, 8, keys, values);
   if (!st) {
     setae_summary_visitor v = setae_json_visitor(j);
     setae_discrete_summary_visit(scene, d, &v);
@@ -482,8 +484,9 @@ int cli_run_discrete(const setae_scene *scene, const cli_discrete_opts *opt) {
                                                   &cy_figure, err, sizeof err))) ||
              (opt->fft_wisdom &&
               (st = setae_output_add(o, opt->fft_wisdom, write_wisdom, NULL, err, sizeof err))) ||
-             (opt->json && (st = discrete_json(scene, d, opt, csv_path, png, av_png,
-                                               figure | (av_figure << 1), &json))) ||
+             (opt->json && (st = discrete_json(scene, d, opt, csv_path, png, av_png, cy_png,
+                                               figure | (av_figure << 1) | (cy_figure << 2),
+                                               &json))) ||
              (st = setae_output_commit(o, err, sizeof err))) {
     if (st == SETAE_ERR_NOMEM)
       fprintf(stderr, "setae: %s: out of memory\n", fb);
