@@ -94,7 +94,10 @@ refused "points on a cyclic protocol" "points: key not used by type = cyclic" "$
 sed -e 's/^type = cyclic/type = table\npoints = 0:0, 1:0.5, 2:0/' -e '/^V = /d' -e '/^t_hold/d' \
   -e '/^t_rest/d' -e '/^delta_max/d' "$SCENE" >"$T/s.ini"
 refused "cycles on a table" "cycles: key not used by type = table" "$T/s.ini"
-sed -i -e '/^cycles/d' "$T/s.ini"
+sed -e 's/^n = 2/n = 2\nt_stop = 5/' "$SCENE" >"$T/s.ini"
+refused "t_stop on a cyclic protocol" "\[output\] t_stop: key not used by type = cyclic" "$T/s.ini"
+sed -e 's/^type = cyclic/type = table\npoints = 0:0, 1:0.5, 2:0/' -e '/^V = /d' -e '/^t_hold/d' \
+  -e '/^t_rest/d' -e '/^delta_max/d' -e '/^cycles/d' "$SCENE" >"$T/s.ini"
 refused "--cycles-out on a table" "--cycles-out needs \[protocol\] type = cyclic" "$T/s.ini" --cycles-out "$T/c.csv"
 refused "--steady-state on a table" "--steady-state needs \[protocol\] type = cyclic" "$T/s.ini" --steady-state
 refused "--max-cycles alone" "--max-cycles applies to --steady-state only" "$SCENE" --max-cycles 5

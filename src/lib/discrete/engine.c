@@ -259,6 +259,11 @@ int setae_discrete_estimate(const setae_discrete *d, setae_discrete_cost *c) {
     double knots = (double)setae_protocol_nknots(p);
     c->steps = (knots + 2 * rings + log10(1 + T / t_s)) * 10 * (1 + 0.5 * log10(1 / d->rtol));
   }
+  if (setae_protocol_is_cyclic(p)) { /* issue 22: every cycle costs about as much as one */
+    double nc = (double)setae_protocol_cycles(p);
+    c->steps *= nc;
+    c->t_end *= nc;
+  }
   c->pillar_steps = c->pillars * c->steps;
   c->over_work = !(c->pillar_steps <= SETAE_DISCRETE_WORK_WARN);
   c->over_memory = !(c->bytes <= SETAE_DISCRETE_MEMORY_WARN);

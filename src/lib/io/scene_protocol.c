@@ -125,8 +125,9 @@ static int read_cyclic(load_state *st, scene_values *v) {
   const char *when = v->force ? " for type = cyclic with control = force" : " for type = cyclic";
   v->cyclic = 1;
   v->delta_min = v->t_retract = v->t_approach = v->V = NAN;
-  if (!sr_forbid(st, K_POINTS, K_PTYPE) || !sr_require(st, K_CYCLES, when) ||
-      !read_cycles(st, v))
+  /* t_stop would end each cycle, not the train */
+  if (!sr_forbid(st, K_POINTS, K_PTYPE) || !sr_forbid(st, K_T_STOP, K_PTYPE) ||
+      !sr_require(st, K_CYCLES, when) || !read_cycles(st, v))
     return 0;
   if (st->raw[k_other].line) {
     if (st->raw[K_CONTROL].line) return sr_forbid(st, k_other, K_CONTROL);
