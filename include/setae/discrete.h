@@ -297,7 +297,8 @@ typedef struct {
                          * (with " (max cycles)" when the evaluations reached max_cycles),
                          * PLAIN_MAXITER, ATTACHED_SET_CHANGES (the attached set does not
                          * repeat) or RESIDUAL_ABOVE_TOL (KINSOL stopped, its x does not) */
-  long cycles;          /* evaluations of Pi by the solver (the check's one more not counted) */
+  long cycles;          /* evaluations of Pi by the solver (not counted: the virgin cycle that
+                         * sets the patch up first, and a check of KINSOL's own iterate) */
   long iterations;      /* the solver's iterations */
   long restarts;        /* Anderson's restarts from its best state (its residual grew tenfold) */
   double residual;      /* of the check, max_j |Pi(x*) - x*|_j / P_s (the last one on failure) */
