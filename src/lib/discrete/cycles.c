@@ -342,11 +342,11 @@ static int pi_eval(steady_ctx *c, const double *x, double *gx) {
   for (size_t k = 0; k < c->nx; k++) {
     double g = k < c->nu ? c->out.u[k] : c->out.v[k - c->nu];
     if (gx) gx[k] = g;
-    r = isnan(r) ? r : fabs(g - x[k]) / c->scale > r ? fabs(g - x[k]) / c->scale
-                     : isnan(g - x[k]) ? NAN : r;
+    double e = fabs(g - x[k]) / c->scale;
+    if (isnan(e)) r = NAN; /* a NaN residual stays NaN: never the best */
+    else if (e > r) r = e;
   }
   c->last_res = r;
-  if (getenv("SETAE_STEADY_TRACE")) fprintf(stderr, "Pi eval %ld: x0 %.17g g0 %.17g res %.3g\n", c->evals, x[0], c->nx ? (c->nu ? c->out.u[0] : 0) : 0, r);
   int same = 1;
   for (size_t j = 0; j < c->in.n; j++)
     same &= (c->in.state[j] == SETAE_PILLAR_ATTACHED) == (c->out.state[j] == SETAE_PILLAR_ATTACHED);
