@@ -171,3 +171,9 @@ add_test(NAME cli_sweep_keys
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_sweep_keys.sh $<TARGET_FILE:setae_cli>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_sweep_keys PROPERTIES LABELS unit)
+
+# issue 22: cyclic protocols: --cycles-out and its PNG, --steady-state, the refusals of bad input
+add_test(NAME cli_cycles
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_cycles.sh $<TARGET_FILE:setae_cli>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_cycles PROPERTIES LABELS unit TIMEOUT 120)

@@ -40,6 +40,8 @@ static const struct {
     {"protocol.type", "a choice"},
     {"protocol.control", "a choice"},
     {"protocol.points", "a list (a table protocol)"},
+    {"protocol.shares", "a list (the phases' shares of a cyclic protocol's period; "
+                        "protocol.frequency scales it)"},
     {"adhesion.law", "a choice"},
     {"adhesion.strength", "a choice"},
     {"units.length", "a unit name"},
@@ -81,12 +83,26 @@ static const char *const scenes[] = {
     /* 6: discrete, a power punch */
     MAT DISC("radius = 0.1\n") "[punch]\nshape = power\nR = 5\nn = 4\n" SHR
         "[adhesion]\nlaw = pc\np_c = 0.01\n" OUT,
+    /* issue 22, cyclic protocols (no t_stop: it would end a cycle): 7: to delta_min at V */
+    MAT DISC("radius = 0.1\n") "[punch]\nshape = flat\nradius_p = 0.05\n"
+        "[protocol]\ntype = cyclic\ncycles = 3\ndelta_max = 0.02\ndelta_min = 0.001\nV = 0.002\n"
+        "t_hold = 5\nt_rest = 5\n[adhesion]\nlaw = pc\np_c = 0.01\n[output]\nn = 11\n",
+    /* 8: by frequency and shares */
+    MAT DISC("radius = 0.1\n") "[punch]\nshape = flat\nradius_p = 0.05\n"
+        "[protocol]\ntype = cyclic\ncycles = 3\ndelta_max = 0.02\ndelta_min = 0.001\n"
+        "frequency = 0.05\nshares = 0.2, 0.3, 0.2, 0.3\n[adhesion]\nlaw = pc\np_c = 0.01\n"
+        "[output]\nn = 11\n",
+    /* 9: to full detachment under force control */
+    MAT DISC("radius = 0.1\n") "[punch]\nshape = flat\nradius_p = 0.05\n"
+        "[protocol]\ntype = cyclic\ncontrol = force\ncycles = 2\nQ_max = 1e-4\n"
+        "t_approach = 5\nt_hold = 5\nV = 0.002\nt_rest = 5\n[adhesion]\nlaw = pc\np_c = 0.01\n"
+        "[output]\nn = 11\n",
 };
 enum { NSCENES = sizeof scenes / sizeof scenes[0] };
 
 static int is_integer_key(const char *k) {
   return !strcmp(k, "foundation.nx") || !strcmp(k, "foundation.ny") || !strcmp(k, "output.n") ||
-         !strcmp(k, "adhesion.seed");
+         !strcmp(k, "adhesion.seed") || !strcmp(k, "protocol.cycles");
 }
 
 /* the value to set: a different one in range */
@@ -119,7 +135,14 @@ static int try_key(const char *key, int i) {
   int st = setae_scene_set_param(sc, key, v1, err, sizeof err);
   if (st) printf("%s on scene %d: %s\n", key, i, err);
   CHECK(st == SETAE_OK);
-  CHECK(setae_scene_get_param(sc, key, &got, NULL, 0) == SETAE_OK && got == v1);
+  CHECK(setae_scene_get_param(sc, key, &got, NULL, 0) == SETAE_OK);
+  /* exact, but a cyclic protocol's V and frequency are read back from its phases' lengths
+   * ((delta_max - delta_min)/t_approach, 1/period): to a few ulps */
+  int derived_back = !strcmp(key, "protocol.V") || !strcmp(key, "protocol.frequency");
+  if (!(derived_back ? fabs(got - v1) <= 4e-16 * fabs(v1) : got == v1)) {
+    printf("%s on scene %d: set %.17g, read back %.17g\n", key, i, v1, got);
+    CHECK(0);
+  }
   setae_scene_free(&sc);
   /* the editor: the edited text loads and gives v1 */
   char *out = NULL;

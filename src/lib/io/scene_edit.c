@@ -7,6 +7,7 @@
 
 #include "io/scene_load.h"
 #include "setae/error.h"
+#include "setae/protocol.h"
 #include "setae/fit.h"
 #include "setae/io.h"
 #include "setae/material.h"
@@ -137,6 +138,50 @@ static void put_material(sbuf *b, const setae_scene *sc) {
   }
 }
 
+/* issue 22: the numbers of scene sc's cyclic protocol as [protocol] keys, each %.17g: with
+ * delta_min as frequency and shares (the phases' lengths need not follow one speed), to full
+ * detachment as V, t_hold, t_rest, under force control with t_approach too */
+static int cyclic_key(const char *key) {
+  static const char *const keys[] = {"cycles", "delta_max", "Q_max", "delta_min", "V", "t_hold",
+                                     "t_rest", "t_approach", "frequency", "shares"};
+  for (size_t i = 0; i < sizeof keys / sizeof keys[0]; i++)
+    if (!strcmp(key, keys[i])) return 1;
+  return 0;
+}
+
+static void put_cyclic(sbuf *b, const setae_scene *sc) {
+  double c = 0, vmax = 0, dmin = 0, th = 0, tr = 0, V = 0, f = 0, ta = 0;
+  int force = setae_scene_get_param(sc, "protocol.Q_max", &vmax, NULL, 0) == SETAE_OK;
+  if (!force) setae_scene_get_param(sc, "protocol.delta_max", &vmax, NULL, 0);
+  setae_scene_get_param(sc, "protocol.cycles", &c, NULL, 0);
+  setae_scene_get_param(sc, "protocol.t_hold", &th, NULL, 0);
+  setae_scene_get_param(sc, "protocol.t_rest", &tr, NULL, 0);
+  char line[200];
+  snprintf(line, sizeof line, "cycles = %.17g\n%s = %.17g\n", c, force ? "Q_max" : "delta_max",
+           vmax);
+  puts_(b, line);
+  if (setae_scene_get_param(sc, "protocol.delta_min", &dmin, NULL, 0) == SETAE_OK &&
+      setae_scene_get_param(sc, "protocol.frequency", &f, NULL, 0) == SETAE_OK) {
+    const setae_protocol *p = setae_scene_protocol(sc);
+    const double *t = setae_protocol_knot_times(p);
+    double T = t[4]; /* one cycle: approach, hold, retraction, rest */
+    snprintf(line, sizeof line, "delta_min = %.17g\nfrequency = %.17g\n", dmin, 1 / T);
+    puts_(b, line);
+    snprintf(line, sizeof line, "shares = %.17g, %.17g, %.17g, %.17g\n", t[1] / T,
+             (t[2] - t[1]) / T, (t[3] - t[2]) / T, (t[4] - t[3]) / T);
+    puts_(b, line);
+    return;
+  }
+  setae_scene_get_param(sc, "protocol.V", &V, NULL, 0);
+  if (force) {
+    setae_scene_get_param(sc, "protocol.t_approach", &ta, NULL, 0);
+    snprintf(line, sizeof line, "t_approach = %.17g\n", ta);
+    puts_(b, line);
+  }
+  snprintf(line, sizeof line, "V = %.17g\nt_hold = %.17g\nt_rest = %.17g\n", V, th, tr);
+  puts_(b, line);
+}
+
 int setae_scene_edit_mem(const char *path, const char *data, size_t data_len,
                          const char *comment, size_t nkeys, const char *const keys[],
                          const double values[], char **text, size_t *len, char *err,
@@ -259,6 +304,24 @@ int setae_scene_edit_mem(const char *path, const char *data, size_t data_len,
       }
     }
   }
+  /* issue 22: a protocol.* edit on a cyclic scene: the whole protocol written out from the
+   * edited scene (a frequency edit changes every phase; a speed edit two of them) */
+  int inline_protocol = 0;
+  setae_scene *sc_pr = NULL;
+  {
+    int pr = 0;
+    for (size_t i = 0; i < nkeys; i++) pr |= !strncmp(keys[i], "protocol.", 9);
+    if (pr && setae_scene_load_mem(path, in.s ? in.s : "", in.len, &sc_pr, NULL, 0) == SETAE_OK &&
+        setae_protocol_is_cyclic(setae_scene_protocol(sc_pr))) {
+      inline_protocol = 1;
+      for (size_t i = 0; i < nkeys && inline_protocol; i++)
+        if (!strncmp(keys[i], "protocol.", 9) &&
+            setae_scene_set_param(sc_pr, keys[i], values[i], NULL, 0) != SETAE_OK)
+          inline_protocol = 0; /* the read-back below says why */
+      for (size_t i = 0; i < nkeys && i < EDIT_MAX_KEYS && inline_protocol; i++)
+        if (!strncmp(keys[i], "protocol.", 9)) ed[i].done = 1;
+    }
+  }
   int ncomment = 0;
   if (comment) {
     /* each line of the comment as a '#' line */
@@ -301,6 +364,18 @@ int setae_scene_edit_mem(const char *path, const char *data, size_t data_len,
                     "(they override the file's)\n");
         put_material(&out, sc_in);
       }
+      if (inline_protocol && !strcmp(sec, "protocol")) {
+        puts_(&out, "# the cycle with the edited values (the keys it had are kept below as "
+                    "comments)\n");
+        put_cyclic(&out, sc_pr);
+      }
+    } else if (inline_protocol && !strcmp(sec, "protocol") &&
+               key_of(p, n, key_open, key, sizeof key) && cyclic_key(key)) {
+      key_open = 1;
+      puts_(&out, "# ");
+      put(&out, p, n);
+      puts_(&out, "\n");
+      skipping = 1;
     } else if (inline_material && !strcmp(sec, "material") &&
                key_of(p, n, key_open, key, sizeof key)) {
       key_open = 1;
@@ -346,6 +421,7 @@ int setae_scene_edit_mem(const char *path, const char *data, size_t data_len,
       put_pending(&out, ed, ne, ed[i].sec);
     }
   setae_scene_free(&sc_in);
+  setae_scene_free(&sc_pr);
   if (!out.ok) {
     free(in.s);
     free(out.s);
@@ -375,7 +451,7 @@ int setae_scene_edit_mem(const char *path, const char *data, size_t data_len,
       if (st != SETAE_OK)
         snprintf(err, errlen, "the edited scene: %s", lerr);
       else if (!(fabs(v - values[i]) <= 1e-14 * fabs(values[i]))) { /* rho: via g, to an ulp */
-        snprintf(err, errlen, "the edited scene gives %s = %.17g, not %.17g", keys[i], v,
+      snprintf(err, errlen, "the edited scene gives %s = %.17g, not %.17g", keys[i], v,
                  values[i]);
         st = SETAE_ERR_INVALID;
       }

@@ -49,6 +49,12 @@ typedef enum {
   KEY_N_OUT,
   KEY_T_STOP,
   KEY_RTOL,
+  /* issue 22: a cyclic protocol's numbers (protocol.shares is a list: not a key) */
+  KEY_CYCLES,
+  KEY_DELTA_MIN,
+  KEY_T_REST,
+  KEY_T_APPROACH,
+  KEY_FREQUENCY,
   KEY_COUNT
 } param_key;
 
@@ -71,7 +77,10 @@ static const char *const key_names[KEY_COUNT] = {"adhesion.p_c",    "adhesion.dl
                                                  "punch.tilt_y",     "adhesion.Gc",
                                                  "adhesion.b",       "adhesion.chi",
                                                  "output.n",         "output.t_stop",
-                                                 "solver.rtol"};
+                                                 "solver.rtol",
+                                                 "protocol.cycles",  "protocol.delta_min",
+                                                 "protocol.t_rest",  "protocol.t_approach",
+                                                 "protocol.frequency"};
 
 const char *setae_scene_param_name(size_t i) { return i < KEY_COUNT ? key_names[i] : NULL; }
 
@@ -86,6 +95,24 @@ static int fail(char *err, size_t errlen, int status, const char *key, const cha
   if (err && errlen) snprintf(err, errlen, "%s: %s", key ? key : "(null)", why);
   return status;
 }
+
+/* issue 22: a cyclic protocol's parameters, as setae_protocol_create_cyclic takes them, from
+ * its knots (one cycle's): t_retract NaN and V the retraction speed when a cycle retracts to
+ * full detachment; delta_min NaN then. */
+typedef struct {
+  size_t cycles;
+  double v_max, delta_min, t_approach, t_hold, t_retract, V, t_rest;
+} cyc_params;
+
+static cyc_params cyc_of(const setae_protocol *p) {
+  const double *t = setae_protocol_knot_times(p), *v = setae_protocol_knot_values(p);
+  cyc_params c = {setae_protocol_cycles(p), v[1], setae_protocol_delta_min(p), t[1], t[2] - t[1],
+                  NAN, setae_protocol_retract_speed(p), setae_protocol_t_rest(p)};
+  if (!isnan(c.delta_min)) c.t_retract = t[3] - t[2];
+  return c;
+}
+
+static int cyclic(const setae_scene *s) { return s->protocol && setae_protocol_is_cyclic(s->protocol); }
 
 /* Whether key k applies to s; if not, the reason. */
 static const char *not_applicable(const setae_scene *s, int k) {
@@ -106,15 +133,34 @@ static const char *not_applicable(const setae_scene *s, int k) {
                ? NULL
                : "applies only to a standard-solid material (one Prony term)";
   case KEY_T_HOLD:
-  case KEY_V:
-    return (s->protocol && setae_protocol_is_step_hold_retract(s->protocol))
+    return (s->protocol && (setae_protocol_is_step_hold_retract(s->protocol) || cyclic(s)))
                ? NULL
-               : "applies only to a step-hold-retract protocol";
+               : "applies only to a step-hold-retract or cyclic protocol";
+  case KEY_V:
+    if (cyclic(s) && setae_protocol_control(s->protocol) == SETAE_CONTROL_FORCE &&
+        !setae_protocol_cyclic_to_detachment(s->protocol))
+      return "does not apply to this cyclic protocol";
+    return (s->protocol && (setae_protocol_is_step_hold_retract(s->protocol) || cyclic(s)))
+               ? NULL
+               : "applies only to a step-hold-retract or cyclic protocol";
+  case KEY_CYCLES:
+  case KEY_T_REST:
+    return cyclic(s) ? NULL : "applies only to a cyclic protocol";
+  case KEY_DELTA_MIN:
+  case KEY_FREQUENCY:
+    return cyclic(s) && !setae_protocol_cyclic_to_detachment(s->protocol)
+               ? NULL
+               : "applies only to a cyclic protocol with delta_min";
+  case KEY_T_APPROACH:
+    return cyclic(s) && setae_protocol_control(s->protocol) == SETAE_CONTROL_FORCE
+               ? NULL
+               : "applies only to a cyclic protocol under force control (under displacement "
+                 "control the approach runs at protocol.V)";
   case KEY_DELTA_MAX:
   case KEY_Q_MAX: {
     int force = k == KEY_Q_MAX;
-    if (!s->protocol || !setae_protocol_is_step_hold_retract(s->protocol))
-      return "applies only to a step-hold-retract protocol";
+    if (!s->protocol || !(setae_protocol_is_step_hold_retract(s->protocol) || cyclic(s)))
+      return "applies only to a step-hold-retract or cyclic protocol";
     if ((setae_protocol_control(s->protocol) == SETAE_CONTROL_FORCE) != force)
       return force ? "applies only under force control (protocol.delta_max under displacement "
                      "control)"
@@ -193,8 +239,10 @@ static const char *not_applicable(const setae_scene *s, int k) {
     return s->adhesion == SETAE_ADHESION_SCHAPERY && isfinite(s->Gc)
                ? NULL
                : "applies only to the schapery law given by Gc, b and chi";
-  case KEY_N_OUT:
   case KEY_T_STOP:
+    return cyclic(s) ? "does not apply to a cyclic protocol (it would end a cycle, not the train)"
+                     : NULL;
+  case KEY_N_OUT:
   case KEY_RTOL: return NULL;
   case KEY_S_M:
     return s->strength == SETAE_STRENGTH_WEIBULL ? NULL : "applies only to strength = weibull";
@@ -289,10 +337,32 @@ int setae_scene_get_param(const setae_scene *s, const char *key, double *value, 
   case KEY_K_INF: *value = s->k_inf; break;
   case KEY_RHO: *value = setae_material_rho(s->material); break;
   case KEY_TAU: *value = setae_material_tau(s->material)[0]; break;
-  case KEY_T_HOLD: *value = setae_protocol_knot_times(s->protocol)[1]; break;
-  case KEY_V: *value = setae_protocol_retract_speed(s->protocol); break;
+  case KEY_T_HOLD:
+    *value = cyclic(s) ? cyc_of(s->protocol).t_hold : setae_protocol_knot_times(s->protocol)[1];
+    break;
+  case KEY_V:
+    if (cyclic(s)) { /* the speed of the approach (and of the retraction to delta_min) */
+      cyc_params c = cyc_of(s->protocol);
+      *value = setae_protocol_control(s->protocol) == SETAE_CONTROL_FORCE || isnan(c.delta_min)
+                   ? c.V
+                   : (c.v_max - c.delta_min) / c.t_approach;
+    } else {
+      *value = setae_protocol_retract_speed(s->protocol);
+    }
+    break;
   case KEY_DELTA_MAX:
-  case KEY_Q_MAX: *value = setae_protocol_knot_values(s->protocol)[0]; break;
+  case KEY_Q_MAX:
+    *value = cyclic(s) ? cyc_of(s->protocol).v_max : setae_protocol_knot_values(s->protocol)[0];
+    break;
+  case KEY_CYCLES: *value = (double)cyc_of(s->protocol).cycles; break;
+  case KEY_DELTA_MIN: *value = cyc_of(s->protocol).delta_min; break;
+  case KEY_T_REST: *value = cyc_of(s->protocol).t_rest; break;
+  case KEY_T_APPROACH: *value = cyc_of(s->protocol).t_approach; break;
+  case KEY_FREQUENCY: {
+    cyc_params c = cyc_of(s->protocol);
+    *value = 1 / (c.t_approach + c.t_hold + c.t_retract + c.t_rest);
+    break;
+  }
   case KEY_P_C_FORCE: *value = s->P_c; break;
   case KEY_S_M:
   case KEY_S_CV: *value = s->strength_shape; break;
@@ -452,6 +522,51 @@ int setae_scene_set_param(setae_scene *s, const char *key, double value, char *e
     break;
   default: {
     const setae_protocol *p = s->protocol;
+    if (cyclic(s)) {
+      /* issue 22: one number of the cycle changed, the rest kept. delta_max and delta_min keep
+       * the speeds of the approach and the retraction (under displacement control), V sets
+       * them, frequency scales every phase to the period 1/f (their shares kept). */
+      cyc_params c = cyc_of(p);
+      int disp = setae_protocol_control(p) == SETAE_CONTROL_DISPLACEMENT;
+      double d0 = isnan(c.delta_min) ? 0 : c.delta_min;
+      double va = disp ? (c.v_max - d0) / c.t_approach : NAN; /* approach speed */
+      double vr = isnan(c.t_retract) ? NAN : (c.v_max - d0) / c.t_retract;
+      int ok = 1;
+      switch (k) {
+      case KEY_CYCLES:
+        ok = value >= 1 && value <= SETAE_CYCLES_MAX && value == floor(value);
+        if (ok) c.cycles = (size_t)value;
+        break;
+      case KEY_T_HOLD: c.t_hold = value; break;
+      case KEY_T_REST: c.t_rest = value; break;
+      case KEY_T_APPROACH: c.t_approach = value; break;
+      case KEY_FREQUENCY: {
+        double T = c.t_approach + c.t_hold + c.t_retract + c.t_rest, r = 1 / (value * T);
+        ok = value > 0 && isfinite(r);
+        c.t_approach *= r, c.t_hold *= r, c.t_retract *= r, c.t_rest *= r;
+        break;
+      }
+      case KEY_V:
+        if (disp) va = value;
+        if (isnan(c.delta_min)) c.V = value;
+        else vr = value;
+        break;
+      case KEY_DELTA_MIN: c.delta_min = d0 = value; break;
+      default: c.v_max = value; break;
+      }
+      if (k == KEY_V || k == KEY_DELTA_MAX || k == KEY_DELTA_MIN) { /* the speeds kept (or set) */
+        if (disp) c.t_approach = (c.v_max - d0) / va;
+        if (!isnan(c.delta_min)) c.t_retract = (c.v_max - d0) / vr;
+      }
+      setae_protocol *q = NULL;
+      st = ok ? setae_protocol_create_cyclic(setae_protocol_control(p), c.cycles, c.v_max,
+                                             c.delta_min, c.t_approach, c.t_hold, c.t_retract,
+                                             c.V, c.t_rest, &q)
+              : SETAE_ERR_INVALID;
+      if (st == SETAE_OK) st = setae_scene_set_protocol(s, q);
+      setae_protocol_free(&q);
+      break;
+    }
     double v_max = setae_protocol_knot_values(p)[0];
     double t_hold = setae_protocol_knot_times(p)[1], V = setae_protocol_retract_speed(p);
     if (k == KEY_T_HOLD) t_hold = value;
