@@ -171,3 +171,9 @@ add_test(NAME cli_sweep_keys
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_sweep_keys.sh $<TARGET_FILE:setae_cli>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_sweep_keys PROPERTIES LABELS unit)
+
+# issue 21: every relative link (file and #anchor) of README.md, docs/*.md, examples/README.md and
+# validation/README.md resolves
+add_test(NAME docs_links
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs_links.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs_links PROPERTIES LABELS unit)
