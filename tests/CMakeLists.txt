@@ -177,3 +177,9 @@ add_test(NAME cli_cycles
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_cycles.sh $<TARGET_FILE:setae_cli>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_cycles PROPERTIES LABELS unit TIMEOUT 120)
+
+# issue 21: every relative link (file and #anchor) of README.md, docs/*.md, examples/README.md and
+# validation/README.md resolves
+add_test(NAME docs_links
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs_links.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs_links PROPERTIES LABELS unit)
