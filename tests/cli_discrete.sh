@@ -19,12 +19,22 @@ out=$("$SETAE" run "$SCENE" --out "$T/h.csv" --pillars-at 0.5,2.5,3.5 --pillars-
   2>"$T/good.err")
 rc=$?
 [ $rc -eq 0 ] || fail "good run: exit $rc: $(cat "$T/good.err")"
-[ "$(head -1 "$T/h.csv")" = "t,delta,a,Q,n_attached" ] || fail "history header: $(head -1 "$T/h.csv")"
+[ "$(head -1 "$T/h.csv")" = "t,delta,a,Q,n_attached,phase" ] || fail "history header: $(head -1 "$T/h.csv")"
 rows=$(($(wc -l <"$T/h.csv") - 1))
-# 51 output times plus the event rows; every row has 5 fields, t never decreases, and the last
+# 51 output times plus the event rows; every row has 6 fields (the phase last), t never decreases, and the last
 # row is at t_last
 [ "$rows" -ge 51 ] || fail "history rows: $rows, want >= 51"
-awk -F, 'NR > 1 && (NF != 5 || $1 + 0 < prev) { bad = 1 } NR > 1 { prev = $1 + 0 }
+# issue 21: the phase column: a step and a hold ("hold"), the retraction ("unloading"), and the row
+# at full detachment "detached" (the last); a cyclic train repeats loading, hold, unloading
+"$SETAE" run "$SRC/models/discrete_sphere_halfspace.ini" -o "$T/ph.csv" >/dev/null || fail "run for phases"
+[ "$(tail -1 "$T/ph.csv" | cut -d, -f6)" = detached ] || fail "last row: $(tail -1 "$T/ph.csv")"
+[ "$(cut -d, -f6 "$T/ph.csv" | sed 1d | uniq | tr '\n' ' ')" = "hold unloading detached " ] ||
+  fail "phases: $(cut -d, -f6 "$T/ph.csv" | sed 1d | uniq | tr '\n' ' ')"
+"$SETAE" run "$SRC/models/discrete_cyclic.ini" -o "$T/cy.csv" >/dev/null || fail "run cyclic"
+[ "$(cut -d, -f6 "$T/cy.csv" | sed 1d | uniq | head -4 | tr '\n' ' ')" = "loading hold unloading detached " ] ||
+  fail "cyclic phases: $(cut -d, -f6 "$T/cy.csv" | sed 1d | uniq | head -6 | tr '\n' ' ')"
+
+awk -F, 'NR > 1 && (NF != 6 || $1 + 0 < prev) { bad = 1 } NR > 1 { prev = $1 + 0 }
          END { exit bad }' "$T/h.csv" || fail "history rows malformed or out of order"
 last_t=$(tail -1 "$T/h.csv" | cut -d, -f1)
 awk -v a="$last_t" -v b="$(val t_last)" 'BEGIN { exit !(a == b && a > 0) }' ||

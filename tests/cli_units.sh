@@ -44,7 +44,7 @@ grep -q "set ylabel 'Q \[N\]'" "$T/cmp/compare.gp" || fail "compare chart: no 'Q
 { printf '[units]\nlength = um\nforce = uN\ntime = s\n'; cat "$SRC/models/discrete_flat_layer.ini"; } >"$T/d.ini"
 "$SETAE" run "$T/d.ini" --out "$T/d.csv" --pillars-at 5 --pillars-out "$T/pil.csv" >/dev/null 2>"$T/err" ||
   fail "discrete run with units: $(cat "$T/err")"
-[ "$(head -1 "$T/d.csv")" = "t[s],delta[um],a[um],Q[uN],n_attached" ] || fail "discrete header: $(head -1 "$T/d.csv")"
+[ "$(head -1 "$T/d.csv")" = "t[s],delta[um],a[um],Q[uN],n_attached,phase" ] || fail "discrete header: $(head -1 "$T/d.csv")"
 [ "$(head -1 "$T/pil.csv")" = "t[s],x[um],y[um],P[uN],delta[um],state,strength" ] ||
   fail "pillar header: $(head -1 "$T/pil.csv")"
 

@@ -71,7 +71,31 @@ int main(void) {
   setae_discrete_row rows[3] = {{0, 0.1, 0.5, 2, 7, 0}, {1, 0.05, 0.25, -1, 3, 1},
                                 {2, NAN, 0, 0, 0, 1}};
   CHECK(write_rows(at("h.csv"), 3, rows, err, sizeof err) == SETAE_OK);
-  CHECK(holds(at("h.csv"), "t,delta,a,Q,n_attached\n0,0.1,0.5,2,7\n1,0.05,0.25,-1,3\n2,nan,0,0,0\n"));
+  /* issue 21: the phase from delta0 between a row and the next (falling: unloading), and
+   * detached once nothing is attached after contact */
+  CHECK(holds(at("h.csv"), "t,delta,a,Q,n_attached,phase\n0,0.1,0.5,2,7,unloading\n"
+                           "1,0.05,0.25,-1,3,unloading\n2,nan,0,0,0,detached\n"));
+  /* the phase rule alone, by hand: rising, constant, a jump at one time (both rows take the
+   * change to the next later time), falling, no contact before any and after contact */
+  {
+    setae_discrete_row h[7] = {{0, 0, 0, 0, 0, 0},      {1, 0.1, 0.2, 1, 5, 1},
+                               {2, 0.1, 0.2, 0.5, 5, 1}, {2, 0.1, 0.2, 0.4, 4, 1},
+                               {3, 0.1, 0.2, 0.3, 4, 1}, {4, 0.05, 0.1, -0.1, 2, 1},
+                               {5, 0, 0, 0, 0, 1}};
+    static const char *const want[7] = {"loading", "hold", "hold", "hold",
+                                        "unloading", "unloading", "detached"};
+    for (size_t k = 0; k < 7; k++) {
+      const char *ph = setae_discrete_rows_phase(h, 7, 0, k);
+      CHECK(ph && !strcmp(ph, want[k]));
+    }
+    CHECK(setae_discrete_rows_phase(h, 7, 0, 7) == NULL);
+    /* force control: the phase follows Q (delta creeps on a force hold) */
+    setae_discrete_row fq[3] = {{0, 0.1, 0.2, 1, 5, 0}, {1, 0.12, 0.2, 1, 5, 1},
+                                {2, 0.13, 0.2, 0.5, 5, 1}};
+    CHECK(!strcmp(setae_discrete_rows_phase(fq, 3, 1, 0), "hold"));
+    CHECK(!strcmp(setae_discrete_rows_phase(fq, 3, 1, 1), "unloading"));
+    CHECK(!strcmp(setae_discrete_rows_phase(fq, 3, 0, 0), "loading"));
+  }
   /* NaN delta where a pillar is attached, and any infinite value, are refused before writing */
   rows[2].n_attached = 1;
   err[0] = '\0';

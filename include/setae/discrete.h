@@ -184,6 +184,15 @@ const char *setae_discrete_message(const setae_discrete *d);
 const setae_discrete_summary *setae_discrete_get_summary(const setae_discrete *d);
 size_t setae_discrete_nrows(const setae_discrete *d);
 const setae_discrete_row *setae_discrete_rows(const setae_discrete *d);
+/* issue 21: the phase of row k of a history (the CSV's phase column): "detached" when no pillar is
+ * attached after one was (to the end of a run, or through a cycle's rest), else from the
+ * prescribed value (delta0, or Q under force control, force != 0) between this row's time and
+ * the next later one (the last row: the one before it): "loading" where it rises, "hold" where
+ * it is constant, "unloading" where it falls. NULL for k >= n. */
+const char *setae_discrete_rows_phase(const setae_discrete_row rows[], size_t n, int force,
+                                      size_t k);
+/* The same for row k of d's run, under its scene's control; NULL before a run or past the end. */
+const char *setae_discrete_row_phase(const setae_discrete *d, size_t k);
 size_t setae_discrete_npillar_rows(const setae_discrete *d);
 const setae_pillar_row *setae_discrete_pillar_rows(const setae_discrete *d);
 /* The estimated cost of a run (issue 18), before it: from the patch radius, the material, the

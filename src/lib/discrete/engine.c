@@ -662,6 +662,39 @@ size_t setae_discrete_nrows(const setae_discrete *d) { return d && d->ran ? d->r
 const setae_discrete_row *setae_discrete_rows(const setae_discrete *d) {
   return d && d->ran ? d->res.rows : NULL;
 }
+
+const char *setae_discrete_rows_phase(const setae_discrete_row rows[], size_t n, int force,
+                                      size_t k) {
+  if (!rows || k >= n) return NULL;
+  if (rows[k].n_attached == 0) {
+    int was = 0; /* a pillar attached at an earlier row */
+    for (size_t i = 0; i < k && !was; i++) was = rows[i].n_attached > 0;
+    if (was) return "detached";
+  }
+  size_t j = k + 1, i = k; /* the prescribed value's change from row i to row j */
+  while (j < n && !(rows[j].t > rows[k].t)) j++;
+  if (j == n) { /* the last time: from the row before it */
+    j = k;
+    i = k;
+    while (i > 0 && !(rows[i].t < rows[k].t)) i--;
+    if (!(rows[i].t < rows[k].t)) return "hold"; /* one time only */
+  }
+  double a = force ? rows[i].Q : rows[i].delta, b = force ? rows[j].Q : rows[j].delta;
+  if ((isnan(a) || isnan(b)) && i == k) { /* no delta0 ahead (nothing attached under force
+                                           * control): from the row before */
+    j = k;
+    while (i > 0 && !(rows[i].t < rows[k].t)) i--;
+    a = force ? rows[i].Q : rows[i].delta;
+    b = force ? rows[j].Q : rows[j].delta;
+  }
+  return b > a ? "loading" : b < a ? "unloading" : "hold";
+}
+
+const char *setae_discrete_row_phase(const setae_discrete *d, size_t k) {
+  if (!d || !d->ran) return NULL;
+  int force = setae_protocol_control(setae_scene_protocol(d->scene)) == SETAE_CONTROL_FORCE;
+  return setae_discrete_rows_phase(d->res.rows, d->res.nrows, force, k);
+}
 size_t setae_discrete_npillar_rows(const setae_discrete *d) {
   return d && d->ran ? d->res.nprow : 0;
 }

@@ -52,10 +52,12 @@ typedef struct {
   size_t n;
   const void *rows;
   const char *u[3]; /* issue 21: the header units (NULL: unnamed) */
+  const setae_discrete *d; /* the run whose history this is (its control names the phases), or
+                            * NULL: rows alone, displacement control */
 } table;
 
 static table make_table(const setae_output *o, size_t n, const void *rows) {
-  table tb = {n, rows, {NULL, NULL, NULL}};
+  table tb = {n, rows, {NULL, NULL, NULL}, NULL};
   for (int i = 0; i < 3; i++) tb.u[i] = setae_output_unit(o, i);
   return tb;
 }
@@ -65,8 +67,8 @@ static int write_rows(FILE *f, const void *ctx, char *err, size_t errlen) {
   const setae_discrete_row *r = tb->rows;
   for (size_t k = 0; k < tb->n; k++) /* all checked before a byte is written */
     if (row_finite(k, &r[k], err, errlen)) return SETAE_ERR_INVALID;
-  static const char *const cols[] = {"t", "delta", "a", "Q", "n_attached"};
-  if (setae_csv_header(f, tb->u, 5, cols, "TLLF")) return SETAE_ERR_IO;
+  static const char *const cols[] = {"t", "delta", "a", "Q", "n_attached", "phase"};
+  if (setae_csv_header(f, tb->u, 6, cols, "TLLF")) return SETAE_ERR_IO;
   /* issue 21: every number in its shortest round-trip form; an exact duplicate of the row before
    * (an event row at a grid time) dropped; two rows at one t with other values are a jump (an
    * avalanche: the force before and after it), both kept */
@@ -76,8 +78,10 @@ static int write_rows(FILE *f, const void *ctx, char *err, size_t errlen) {
     if (y && x->t == y->t && x->a == y->a && x->Q == y->Q && x->n_attached == y->n_attached &&
         (x->delta == y->delta || (isnan(x->delta) && isnan(y->delta))))
       continue;
-    if (fprintf(f, "%s,%s,%s,%s,%zu\n", setae_num(b[0], x->t), setae_num(b[1], x->delta),
-                setae_num(b[2], x->a), setae_num(b[3], x->Q), x->n_attached) < 0)
+    const char *ph = tb->d ? setae_discrete_row_phase(tb->d, k)
+                           : setae_discrete_rows_phase(r, tb->n, 0, k);
+    if (fprintf(f, "%s,%s,%s,%s,%zu,%s\n", setae_num(b[0], x->t), setae_num(b[1], x->delta),
+                setae_num(b[2], x->a), setae_num(b[3], x->Q), x->n_attached, ph ? ph : "") < 0)
       return SETAE_ERR_IO;
   }
   return SETAE_OK;
@@ -130,8 +134,12 @@ int setae_output_add_discrete_csv(setae_output *o, const char *path, const setae
                                   char *err, size_t errlen) {
   int st = have_results(d, path, err, errlen);
   if (st) return st;
-  return setae_output_add_discrete_rows(o, path, setae_discrete_nrows(d), setae_discrete_rows(d),
-                                        err, errlen);
+  size_t n = setae_discrete_nrows(d);
+  const setae_discrete_row *rows = setae_discrete_rows(d);
+  if (n && !rows) return SETAE_ERR_INVALID;
+  table tb = make_table(o, n, rows);
+  tb.d = d;
+  return setae_output_add(o, path, write_rows, &tb, err, errlen);
 }
 
 int setae_output_add_pillar_csv(setae_output *o, const char *path, const setae_discrete *d,
