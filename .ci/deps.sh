@@ -4,6 +4,8 @@
 # and OpenMPI for the MPI build of setae sweep.
 set -euo pipefail
 pkgs=(cmake make gcc pkg-config libsundials-dev libgsl-dev libinih-dev libfftw3-dev libcjson-dev jq gnuplot-nox help2man)
+# the Python binding (python/setae, cffi in ABI mode) and its tests (pytest)
+pkgs+=(python3 python3-cffi python3-numpy python3-pytest)
 if [ "${1:-}" = "--dev" ]; then pkgs+=(clang-14 libclang-rt-14-dev libopenmpi-dev openmpi-bin); fi
 missing=()
 for p in "${pkgs[@]}"; do

@@ -294,6 +294,13 @@ int setae_gnuplot_string(FILE *f, const char *text);
  * for one of its special files ('<command', '|command', '-', '+', '~/...'). */
 int setae_gnuplot_path(FILE *f, const char *path);
 
+/* issue 23: setae_scene_load on the len bytes at data (need not be NUL-terminated; a NUL byte is
+ * refused like any control byte), reported under the file name `name` in the messages; relative
+ * file names in the text (material = FILE, sites = FILE) are taken from the directory of name.
+ * Same statuses and one-line messages as setae_scene_load; *out is the caller's. */
+int setae_scene_load_mem(const char *name, const void *data, size_t len, setae_scene **out,
+                         char *err, size_t errlen);
+
 #ifdef __cplusplus
 }
 #endif

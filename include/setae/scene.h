@@ -321,6 +321,11 @@ int setae_scene_set_units(setae_scene *s, const char *length, const char *force,
 int setae_scene_units(const setae_scene *s, const char **length, const char **force,
                       const char **time);
 
+/* issue 23: a deep copy of s (the Python binding copies a scene per run and per sweep point);
+ * NULL for NULL or on allocation failure. The caller frees it (setae_scene_free). Copying one
+ * scene from several threads at once is safe (it is only read). */
+setae_scene *setae_scene_clone(const setae_scene *s);
+
 #ifdef __cplusplus
 }
 #endif

@@ -1,0 +1,163 @@
+"""The shared library libsetae.so, loaded with cffi in ABI mode (no compiled extension).
+
+The declarations below are copied from the public headers include/setae/*.h (only what the
+package calls; enums are passed as int, opaque handles as pointers, the summary structs as
+void *). Which library is loaded, in this order:
+
+  1. the file named by the environment variable SETAE_LIBRARY (a path), if set;
+  2. the library recorded at install time in setae/_config.py (cmake --install writes it, as a
+     path relative to the package, so the installed prefix may be moved);
+  3. libsetae.so.<ABI_MAJOR> by the dynamic linker's search (LD_LIBRARY_PATH, ld.so.cache).
+
+The library must have the soname major version this package was written for (ABI_MAJOR):
+another one, a file that is not libsetae, or no library at all is one ImportError that says
+what was looked for and what was found.
+"""
+
+import os
+
+import cffi
+
+# The soname major version of libsetae whose ABI the declarations below describe.
+ABI_MAJOR = 0
+
+CDEF = r"""
+typedef struct setae_scene setae_scene;
+typedef struct setae_solver setae_solver;
+typedef struct setae_discrete setae_discrete;
+typedef struct setae_formulas setae_formulas;
+typedef struct setae_sweep setae_sweep;
+
+const char *setae_version(void);
+int setae_version_number(void);
+const char *setae_strerror(int status);
+const char *setae_sweep_status_name(int status);
+
+int setae_scene_load(const char *path, setae_scene **out, char *err, size_t errlen);
+int setae_scene_load_mem(const char *name, const void *data, size_t len, setae_scene **out,
+                         char *err, size_t errlen);
+void setae_scene_free(setae_scene **s);
+setae_scene *setae_scene_clone(const setae_scene *s);
+int setae_scene_set_param(setae_scene *s, const char *key, double value, char *err,
+                          size_t errlen);
+int setae_scene_get_param(const setae_scene *s, const char *key, double *value, char *err,
+                          size_t errlen);
+int setae_scene_check(const setae_scene *s, char *msg, size_t msglen);
+int setae_scene_foundation(const setae_scene *s);
+int setae_scene_set_rtol(setae_scene *s, double rtol);
+
+typedef struct { double t, delta, a, Q; int phase; int is_event; } setae_row;
+typedef struct { double t, r, p; } setae_pressure_row;
+const char *setae_phase_name(int ph);
+
+int setae_solver_create(const setae_scene *scene, setae_solver **out);
+void setae_solver_free(setae_solver **s);
+int setae_solver_set_output_times(setae_solver *s, size_t n, const double t[]);
+int setae_solver_set_pressure_times(setae_solver *s, size_t n, const double t[], size_t nr);
+size_t setae_solver_npressure(const setae_solver *s);
+const setae_pressure_row *setae_solver_pressure(const setae_solver *s);
+int setae_solver_set_summary_only(setae_solver *s, int on);
+int setae_solver_run(setae_solver *s);
+const char *setae_solver_message(const setae_solver *s);
+const void *setae_solver_summary(const setae_solver *s);
+size_t setae_solver_nrows(const setae_solver *s);
+const setae_row *setae_solver_rows(const setae_solver *s);
+int setae_summary_check_finite(const void *S, char *err, size_t errlen);
+int setae_output_check_finite(const setae_solver *s, char *err, size_t errlen);
+int setae_summary_json(const setae_scene *scene, const setae_solver *s, char **out);
+
+typedef struct { double t, delta, a, Q; size_t n_attached; int is_event; } setae_discrete_row;
+typedef struct { double t, x, y, P, delta; int state; double strength; } setae_pillar_row;
+const char *setae_pillar_state_name(int s);
+int setae_discrete_create(const setae_scene *scene, setae_discrete **out, char *msg,
+                          size_t msglen);
+void setae_discrete_free(setae_discrete **d);
+int setae_discrete_set_output_times(setae_discrete *d, size_t n, const double t[]);
+int setae_discrete_set_event_rows(setae_discrete *d, int on);
+int setae_discrete_set_pillar_times(setae_discrete *d, size_t n, const double t[]);
+int setae_discrete_run(setae_discrete *d);
+const char *setae_discrete_message(const setae_discrete *d);
+const void *setae_discrete_get_summary(const setae_discrete *d);
+size_t setae_discrete_nrows(const setae_discrete *d);
+const setae_discrete_row *setae_discrete_rows(const setae_discrete *d);
+size_t setae_discrete_npillar_rows(const setae_discrete *d);
+const setae_pillar_row *setae_discrete_pillar_rows(const setae_discrete *d);
+int setae_discrete_summary_check_finite(const void *S, const setae_scene *scene, char *err,
+                                        size_t errlen);
+int setae_discrete_check_finite(const setae_discrete *d, const setae_scene *scene, char *err,
+                                size_t errlen);
+int setae_discrete_summary_json(const setae_scene *scene, const setae_discrete *d, char **out);
+
+typedef struct {
+  int id;
+  double value, converged, check, rel_diff, convergence, predicted;
+  int verdict;
+  const char *reason;
+} setae_formula_row;
+const char *setae_verdict_name(int v);
+const char *setae_formulas_label(int id);
+const char *setae_formulas_quantity(int id);
+const char *setae_formulas_unit(int id);
+int setae_formulas_create(const setae_scene *scene, setae_formulas **out);
+void setae_formulas_free(setae_formulas **f);
+int setae_formulas_set_rtol(setae_formulas *f, double rtol, double rtol_check);
+int setae_formulas_run(setae_formulas *f);
+const char *setae_formulas_message(const setae_formulas *f);
+const char *setae_formulas_why_none(const setae_formulas *f);
+size_t setae_formulas_nrows(const setae_formulas *f);
+const setae_formula_row *setae_formulas_rows(const setae_formulas *f);
+
+void free(void *p);
+"""
+
+ffi = cffi.FFI()
+ffi.cdef(CDEF)
+
+# Symbols whose absence means the file is not a libsetae this package can use.
+_REQUIRED = ("setae_version", "setae_scene_load_mem", "setae_scene_clone", "setae_summary_json",
+             "setae_discrete_summary_json", "setae_scene_set_param")
+
+
+def _candidates():
+    """(description, path or soname) in the order of the module docstring."""
+    env = os.environ.get("SETAE_LIBRARY")
+    if env:
+        return [("SETAE_LIBRARY=" + env, env)]
+    out = []
+    try:
+        from . import _config  # written by cmake --install
+        path = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                                             _config.LIBRARY))
+        out.append(("the installed library " + path + " (setae/_config.py)", path))
+    except ImportError:
+        pass
+    soname = "libsetae.so.%d" % ABI_MAJOR
+    out.append((soname + " on the dynamic linker's search path", soname))
+    return out
+
+
+def _load():
+    tried = []
+    for what, name in _candidates():
+        try:
+            lib = ffi.dlopen(name)
+        except OSError as e:
+            tried.append("%s: %s" % (what, str(e).strip()))
+            continue
+        missing = [s for s in _REQUIRED if not hasattr(lib, s)]
+        if missing:
+            raise ImportError("setae: %s is not a libsetae of ABI %d: it has no %s"
+                              % (what, ABI_MAJOR, ", ".join(missing)))
+        version = ffi.string(lib.setae_version()).decode()
+        major = lib.setae_version_number() // 10000
+        if major != ABI_MAJOR:
+            raise ImportError("setae: found libsetae %s (soname major %d) at %s; this package "
+                              "needs libsetae.so.%d (set SETAE_LIBRARY to its path)"
+                              % (version, major, what, ABI_MAJOR))
+        return lib, name, version
+    raise ImportError("setae: libsetae.so.%d not found; looked for %s (set SETAE_LIBRARY to "
+                      "the library's path)" % (ABI_MAJOR, "; ".join(tried)))
+
+
+lib, LIBRARY, LIBRARY_VERSION = _load()
+libc = ffi.dlopen(None)
