@@ -94,6 +94,25 @@ def _take_string(pp):
             libc.free(pp[0])
 
 
+def _visit_json(visit, scene, engine):
+    """The summary keys of a finished run as a dict, through the library's JSON visitor (the
+    one 'setae run --format json' and the sweep's rows are built from)."""
+    pj = ffi.new("setae_json **")
+    if lib.setae_json_create(pj) != 0:
+        raise MemoryError("setae: out of memory (summary)")
+    try:
+        v = ffi.new("setae_summary_visitor *", lib.setae_json_visitor(pj[0]))
+        visit(scene, engine, v)
+        out = ffi.new("char **")
+        st = lib.setae_json_print(pj[0], out)
+        text = _take_string(out)
+        if st != 0:
+            raise MemoryError("setae: out of memory (summary)")
+        return json.loads(text)
+    finally:
+        lib.setae_json_free(pj)
+
+
 def _scene_ptr(p):
     return ffi.gc(p, lambda q: lib.setae_scene_free(ffi.new("setae_scene **", q)))
 
@@ -385,14 +404,14 @@ def _run_homogenized(sc, ot, pt, npts, summary_only=False):
               if summary_only else lib.setae_output_check_finite(sv, err, _ERRLEN))
         if st != 0:
             raise SolverError("%s: %s" % (sc.path, _str(err)), "invalid")
+        if summary_only:
+            return _visit_json(lib.setae_summary_visit, sc._p, sv)
         js = ffi.new("char **")
         st = lib.setae_summary_json(sc._p, sv, js)
         text = _take_string(js)
         if st != 0:
             raise _run_failed(sc, st, _str(lib.setae_strerror(st)))
         summary = json.loads(text)
-        if summary_only:
-            return summary
         rows = _homogenized_rows(_copy_rows(lib.setae_solver_rows(sv), lib.setae_solver_nrows(sv),
                                             _ROW))
         prs = None
@@ -430,14 +449,14 @@ def _run_discrete(sc, ot, lt, summary_only=False):
               if summary_only else lib.setae_discrete_check_finite(d, sc._p, msg, _ERRLEN))
         if st != 0:
             raise SolverError("%s: %s" % (sc.path, _str(msg)), "invalid")
+        if summary_only:
+            return _visit_json(lib.setae_discrete_summary_visit, sc._p, d)
         js = ffi.new("char **")
         st = lib.setae_discrete_summary_json(sc._p, d, js)
         text = _take_string(js)
         if st != 0:
             raise _run_failed(sc, st, _str(lib.setae_strerror(st)))
         summary = json.loads(text)
-        if summary_only:
-            return summary
         rows = _discrete_rows(_copy_rows(lib.setae_discrete_rows(d), lib.setae_discrete_nrows(d),
                                          _DROW))
         pil = None

@@ -107,6 +107,22 @@ const char *setae_formulas_why_none(const setae_formulas *f);
 size_t setae_formulas_nrows(const setae_formulas *f);
 const setae_formula_row *setae_formulas_rows(const setae_formulas *f);
 
+typedef struct setae_json setae_json;
+typedef struct {
+  void (*number)(void *ctx, const char *key, double v);
+  void (*integer)(void *ctx, const char *key, long v);
+  void (*text)(void *ctx, const char *key, const char *v);
+  void *ctx;
+} setae_summary_visitor;
+int setae_json_create(setae_json **out);
+setae_summary_visitor setae_json_visitor(setae_json *j);
+int setae_json_print(const setae_json *j, char **out);
+void setae_json_free(setae_json **j);
+void setae_summary_visit(const setae_scene *scene, const setae_solver *s,
+                         const setae_summary_visitor *v);
+void setae_discrete_summary_visit(const setae_scene *scene, const setae_discrete *d,
+                                  const setae_summary_visitor *v);
+
 void free(void *p);
 """
 
