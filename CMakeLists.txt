@@ -126,3 +126,26 @@ add_subdirectory(validation/bench)
 
 # Installation: headers, libsetae (shared and static), the CLI, setaeConfig.cmake, setae.pc.
 include(cmake/SetaeInstall.cmake)
+
+# issue 23: the Python package python/setae (cffi in ABI mode over libsetae.so, no compiled
+# extension), installed into PREFIX/${SETAE_PYTHON_DIR}/setae (default lib/python3/dist-packages,
+# which Debian's python3 searches for the prefix /usr; for another prefix set
+# PYTHONPATH=PREFIX/lib/python3/dist-packages). setae/_config.py records the installed
+# libsetae.so.MAJOR relative to the package, so a moved prefix keeps working.
+if(NOT SETAE_FUZZ)
+  set(SETAE_PYTHON_DIR "lib/python3/dist-packages" CACHE STRING
+      "where cmake --install puts the Python package setae (relative to the prefix, or absolute)")
+  set(_setae_py_lib "${CMAKE_INSTALL_LIBDIR}/libsetae.so.${PROJECT_VERSION_MAJOR}")
+  if(IS_ABSOLUTE "${SETAE_PYTHON_DIR}" OR IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}")
+    set(SETAE_PYTHON_LIBRARY "${CMAKE_INSTALL_FULL_LIBDIR}/libsetae.so.${PROJECT_VERSION_MAJOR}")
+  else()
+    file(RELATIVE_PATH SETAE_PYTHON_LIBRARY "/prefix/${SETAE_PYTHON_DIR}/setae"
+         "/prefix/${_setae_py_lib}")
+  endif()
+  configure_file(${PROJECT_SOURCE_DIR}/python/setae/_config.py.in
+                 ${PROJECT_BINARY_DIR}/python/setae/_config.py @ONLY)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/python/setae DESTINATION ${SETAE_PYTHON_DIR}
+          FILES_MATCHING PATTERN "*.py" PATTERN "__pycache__" EXCLUDE)
+  install(FILES ${PROJECT_BINARY_DIR}/python/setae/_config.py
+          DESTINATION ${SETAE_PYTHON_DIR}/setae)
+endif()

@@ -171,3 +171,52 @@ add_test(NAME cli_sweep_keys
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_sweep_keys.sh $<TARGET_FILE:setae_cli>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_sweep_keys PROPERTIES LABELS unit)
+
+# issue 23: the Python binding (python/setae) by pytest (tests/python/run_pytest.py; skipped with
+# a message, exit 77, when pytest, cffi or numpy is missing). The interpreter: SETAE_PYTHON, or
+# the first of Python3's and /usr/bin/python3 that has cffi and numpy (Debian's packages).
+if(NOT SETAE_FUZZ)
+  set(SETAE_PYTHON "" CACHE FILEPATH "python3 for the binding's tests (empty: found)")
+  set(SETAE_PYTHON_EXE "${SETAE_PYTHON}")
+  if(NOT SETAE_PYTHON_EXE)
+    find_package(Python3 COMPONENTS Interpreter QUIET)
+    foreach(_py ${Python3_EXECUTABLE} /usr/bin/python3)
+      execute_process(COMMAND ${_py} -c "import cffi, numpy" RESULT_VARIABLE _rc
+                      OUTPUT_QUIET ERROR_QUIET)
+      if(_rc EQUAL 0)
+        set(SETAE_PYTHON_EXE ${_py})
+        break()
+      endif()
+    endforeach()
+  endif()
+  # a stand-in libsetae.so.1 (another soname major) for the ImportError test
+  add_library(setae_fake_abi SHARED ${CMAKE_CURRENT_SOURCE_DIR}/python/fake_libsetae.c)
+  set_target_properties(setae_fake_abi PROPERTIES OUTPUT_NAME setae VERSION 1.0.0 SOVERSION 1
+                        LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fake_abi)
+  set(_py_env SETAE_LIBRARY=$<TARGET_FILE:setae_shared> SETAE_CLI=$<TARGET_FILE:setae_cli>
+              SETAE_FAKE_LIBRARY=$<TARGET_FILE:setae_fake_abi> SETAE_SRC=${PROJECT_SOURCE_DIR}
+              SETAE_EXPECT_VERSION=${PROJECT_VERSION} PYTHONDONTWRITEBYTECODE=1
+              MPLBACKEND=Agg)
+  if(SETAE_SANITIZE)
+    # the instrumented library needs the sanitizer runtimes first in a python3 that has none;
+    # Python's own allocations are not the library's, so no leak check there
+    execute_process(COMMAND ${CMAKE_C_COMPILER} -print-file-name=libasan.so
+                    OUTPUT_VARIABLE _asan OUTPUT_STRIP_TRAILING_WHITESPACE)
+    execute_process(COMMAND ${CMAKE_C_COMPILER} -print-file-name=libubsan.so
+                    OUTPUT_VARIABLE _ubsan OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND _py_env "LD_PRELOAD=${_asan}:${_ubsan}" SETAE_SANITIZED=1
+         ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1)
+  endif()
+  if(SETAE_PYTHON_EXE)
+    add_test(NAME python_binding
+             COMMAND ${CMAKE_COMMAND} -E env ${_py_env}
+                     ${SETAE_PYTHON_EXE} ${CMAKE_CURRENT_SOURCE_DIR}/python/run_pytest.py)
+  else()
+    add_test(NAME python_binding
+             COMMAND sh -c "echo 'SKIPPED: no python3 with cffi and numpy (python3-cffi, python3-numpy; .ci/deps.sh installs them); set SETAE_PYTHON'; exit 77")
+  endif()
+  set_tests_properties(python_binding PROPERTIES LABELS unit TIMEOUT 300 SKIP_RETURN_CODE 77)
+  # the installed package: cli_install.sh imports setae from the installed prefix with it
+  set_tests_properties(cli_install PROPERTIES ENVIRONMENT
+                       "SETAE_TEST_PYTHON=${SETAE_PYTHON_EXE}")
+endif()

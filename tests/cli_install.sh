@@ -114,6 +114,30 @@ else
   fail "pkg-config --static: the consumer did not build: $(cat "$T/pc-static.log")"
 fi
 
+# issue 23: the Python package, installed beside the library: a plain 'python3 -c "import setae"'
+# with PYTHONPATH=PREFIX/lib/python3/dist-packages (the README's line) finds the installed
+# libsetae.so through setae/_config.py, not the build's, and runs the scene. SETAE_TEST_PYTHON
+# (tests/CMakeLists.txt) is a python3 with cffi and numpy; without one the check is skipped.
+pkg=$(find "$P" -path '*/setae/__init__.py' | head -1)
+if [ -z "$pkg" ]; then
+  fail "the Python package setae is not installed"
+elif [ -n "${SETAE_TEST_PYTHON:-}" ]; then
+  pydir=$(dirname "$(dirname "$pkg")")
+  [ "$pydir" = "$P/lib/python3/dist-packages" ] || fail "setae installed in $pydir, want $P/lib/python3/dist-packages"
+  [ -f "$pydir/setae/_config.py" ] || fail "setae/_config.py not installed"
+  step "PYTHONPATH=$pydir python3 -c 'import setae'"
+  if out=$(cd "$T" && env -u SETAE_LIBRARY PYTHONPATH="$pydir" PYTHONDONTWRITEBYTECODE=1 \
+      "$SETAE_TEST_PYTHON" -c "import setae; print(setae.LIBRARY, setae.LIBRARY_VERSION, setae.Scene.load('$SCENE').run().summary['Q_pulloff'])" 2>&1); then
+    echo "python: $out"
+    case "$out" in
+      "$lib/libsetae.so.${VERSION%%.*} $VERSION "*) ;;
+      *) fail "python: setae did not load the installed library: $out" ;;
+    esac
+  else
+    fail "python: import setae from the installed prefix failed: $out"
+  fi
+fi
+
 if [ $fails -ne 0 ]; then
   echo "$fails check(s) failed" >&2
   exit 1
