@@ -5,7 +5,7 @@
 set -euo pipefail
 pkgs=(cmake make gcc pkg-config libsundials-dev libgsl-dev libinih-dev libfftw3-dev libcjson-dev jq gnuplot-nox help2man)
 # the Python binding (python/setae, cffi in ABI mode) and its tests (pytest)
-pkgs+=(python3 python3-cffi python3-numpy python3-pytest)
+pkgs+=(python3 python3-cffi python3-numpy python3-pytest python3-matplotlib)
 if [ "${1:-}" = "--dev" ]; then pkgs+=(clang-14 libclang-rt-14-dev libopenmpi-dev openmpi-bin); fi
 missing=()
 for p in "${pkgs[@]}"; do

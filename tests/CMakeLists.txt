@@ -193,7 +193,12 @@ if(NOT SETAE_FUZZ)
   add_library(setae_fake_abi SHARED ${CMAKE_CURRENT_SOURCE_DIR}/python/fake_libsetae.c)
   set_target_properties(setae_fake_abi PROPERTIES OUTPUT_NAME setae VERSION 1.0.0 SOVERSION 1
                         LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fake_abi)
+  # the compiler's struct layouts, against the binding's cdef
+  add_executable(setae_abi_layout ${CMAKE_CURRENT_SOURCE_DIR}/python/abi_layout.c)
+  target_link_libraries(setae_abi_layout PRIVATE setae)
+  setae_warnings(setae_abi_layout)
   set(_py_env SETAE_LIBRARY=$<TARGET_FILE:setae_shared> SETAE_CLI=$<TARGET_FILE:setae_cli>
+              SETAE_ABI_LAYOUT=$<TARGET_FILE:setae_abi_layout>
               SETAE_FAKE_LIBRARY=$<TARGET_FILE:setae_fake_abi> SETAE_SRC=${PROJECT_SOURCE_DIR}
               SETAE_EXPECT_VERSION=${PROJECT_VERSION} PYTHONDONTWRITEBYTECODE=1
               MPLBACKEND=Agg)
@@ -216,6 +221,15 @@ if(NOT SETAE_FUZZ)
              COMMAND sh -c "echo 'SKIPPED: no python3 with cffi and numpy (python3-cffi, python3-numpy; .ci/deps.sh installs them); set SETAE_PYTHON'; exit 77")
   endif()
   set_tests_properties(python_binding PROPERTIES LABELS unit TIMEOUT 300 SKIP_RETURN_CODE 77)
+  # examples/python/param_study.py: a sweep and a figure (Agg); skipped (77) without matplotlib
+  if(SETAE_PYTHON_EXE)
+    add_test(NAME example_python_param_study
+             COMMAND ${CMAKE_COMMAND} -E env ${_py_env} PYTHONPATH=${PROJECT_SOURCE_DIR}/python
+                     ${SETAE_PYTHON_EXE} ${PROJECT_SOURCE_DIR}/examples/python/param_study.py
+                     ${CMAKE_CURRENT_BINARY_DIR}/param_study.png)
+    set_tests_properties(example_python_param_study PROPERTIES LABELS unit TIMEOUT 120
+                         SKIP_RETURN_CODE 77)
+  endif()
   # the installed package: cli_install.sh imports setae from the installed prefix with it
   set_tests_properties(cli_install PROPERTIES ENVIRONMENT
                        "SETAE_TEST_PYTHON=${SETAE_PYTHON_EXE}")

@@ -35,6 +35,7 @@ from ._lib import ABI_MAJOR, LIBRARY, LIBRARY_VERSION, ffi, lib, libc
 
 __version__ = LIBRARY_VERSION
 __all__ = ["Scene", "Result", "SceneError", "SolverError", "SetaeError", "sweep", "formulas",
+           "fit", "material_fit",
            "ABI_MAJOR", "LIBRARY", "LIBRARY_VERSION"]
 
 _ERRLEN = 2048
@@ -691,3 +692,155 @@ def formulas(scene, rtol=None, rtol_check=None):
                                      ("predicted", "f8"), ("verdict", "U16"), ("reason", "U80")])
     finally:
         lib.setae_formulas_free(pf)
+
+
+# ---- fits ------------------------------------------------------------------------------------
+
+_WEIGHTS = {"auto": 0, "scale": 1, "sigma": 2, "relative": 3}
+
+
+def _column(name, a, n=None):
+    a = np.asarray(a)
+    if a.dtype == object or a.dtype == np.bool_ or not (np.issubdtype(a.dtype, np.floating) or
+                                                        np.issubdtype(a.dtype, np.integer)):
+        raise TypeError("%s: expected real numbers, got an array of dtype %s" % (name, a.dtype))
+    if a.ndim != 1:
+        raise ValueError("%s: expected a 1-D array, got shape %s" % (name, a.shape))
+    if a.size == 0:
+        raise ValueError("%s: no points" % name)
+    if n is not None and a.size != n:
+        raise ValueError("%s: expected %d values (one per point), got %d" % (name, n, a.size))
+    a = np.ascontiguousarray(a, dtype=np.float64)
+    if not np.all(np.isfinite(a)):
+        raise ValueError("%s: every value must be finite" % name)
+    return a
+
+
+def fit(scene, x, Q, start, sigma=None, axis="t", weights="auto", rtol=None):
+    """Fits scene keys to a measured force curve, as 'setae fit' (setae_fit_scenes, one curve):
+    x the times t (axis="t") or punch displacements delta (axis="delta"), Q the forces, sigma
+    their standard deviations (optional), start {key: initial value} (the keys of
+    scene[key]; at most 7). Returns a dict: estimate and se ({key: value}), corr (p x p array),
+    converged, message, rms, rms_scaled, chi2_dof, iterations, runs, failed_runs, weights,
+    misfit. SceneError for bad data or keys (the library's message), SolverError when the run at
+    the start or the least squares failed."""
+    if not isinstance(scene, Scene):
+        raise TypeError("fit: expected a setae.Scene, got %s" % type(scene).__name__)
+    if not isinstance(start, dict) or not start:
+        raise ValueError("fit: start must be a non-empty dict {key: initial value}")
+    if axis not in ("t", "delta"):
+        raise ValueError("fit: axis must be 't' or 'delta', got %r" % (axis,))
+    if weights not in _WEIGHTS:
+        raise ValueError("fit: weights must be one of %s, got %r" % (", ".join(_WEIGHTS), weights))
+    xs = _column("fit: x", x)
+    qs = _column("fit: Q", Q, len(xs))
+    sg = None if sigma is None else _column("fit: sigma", sigma, len(xs))
+    keys = list(start)
+    for k in keys:
+        if not isinstance(k, str):
+            raise TypeError("fit: keys are str ('section.key'), got %s" % type(k).__name__)
+    vals = [_real(k, start[k]) for k in keys]
+    curve = ffi.new("setae_curve *")
+    curve.axis = 0 if axis == "t" else 1
+    curve.n = len(xs)
+    curve.x = ffi.from_buffer("double[]", xs)
+    curve.Q = ffi.from_buffer("double[]", qs)
+    curve.sigma = ffi.NULL if sg is None else ffi.from_buffer("double[]", sg)
+    sets = ffi.new("setae_fit_set[1]")
+    sets[0].scene = scene._p
+    sets[0].curve = curve
+    ckeys = [ffi.new("char[]", k.encode()) for k in keys]
+    kp = ffi.new("const char *[]", ckeys)
+    st0 = ffi.new("double[]", vals)
+    opt = ffi.new("setae_scene_fit_options *")
+    opt.weights = _WEIGHTS[weights]
+    if rtol is not None:
+        opt.rtol = _real("rtol", rtol)
+    res = ffi.new("setae_scene_fit_result *")
+    st = lib.setae_fit_scenes(1, sets, len(keys), kp, st0, opt, res)
+    msg = _str(res.message)
+    if st != 0:
+        text = "%s: %s" % (scene.path, msg or _str(lib.setae_strerror(st)))
+        if st == _SETAE_ERR_SOLVER:
+            raise SolverError(text, "solver")
+        raise SceneError(text, _status_name(st), file=scene.path)
+    p = res.p
+    return {"estimate": {k: res.estimate[i] for i, k in enumerate(keys)},
+            "se": {k: res.se[i] for i, k in enumerate(keys)},
+            "corr": np.array([[res.corr[i * p + j] for j in range(p)] for i in range(p)]),
+            "converged": bool(res.converged), "message": msg, "rms": res.rms,
+            "rms_scaled": res.rms_scaled,
+            "chi2_dof": res.chi2_dof if res.weights == _WEIGHTS["sigma"] else None,
+            "iterations": int(res.iterations), "runs": int(res.runs),
+            "failed_runs": int(res.failed_runs),
+            "weights": _str(lib.setae_fit_weights_name(res.weights)),
+            "misfit": bool(res.misfit), "n": int(res.n)}
+
+
+def material_fit(x=None, E=None, E_loss=None, path=None, units=None, nu=None, terms=0):
+    """A Prony series fitted to measured moduli, as 'setae material fit' (setae_fit_prony):
+    either arrays x (t [s] for a relaxation E(t); omega [rad/s] with E_loss for dynamic data
+    E'(omega), E''(omega)) and E in Pa, or path= a data file (the CLI's formats; units and nu as
+    its --units and --nu). terms: at most this many terms (0: auto). Returns a dict: E_inf,
+    E_0, rho, E, tau, g (arrays, tau descending), rms, rms_nnls, iterations, refined, misfit.
+    SceneError for bad data (the loader's FILE:LINE message), SolverError when no fit."""
+    if isinstance(terms, bool) or not isinstance(terms, numbers.Integral) or not \
+            0 <= terms <= 200:
+        raise ValueError("material_fit: terms must be an integer from 0 (auto) to 200, got %r"
+                         % (terms,))
+    opts = ffi.new("setae_fit_options *")
+    opts.terms = int(terms)
+    err = ffi.new("char[]", _ERRLEN)
+    data = ffi.new("setae_fit_data *")
+    keep = []
+    loaded = False
+    if path is not None:
+        if x is not None or E is not None or E_loss is not None:
+            raise ValueError("material_fit: give either path or the arrays x, E (, E_loss)")
+        nuv = math.nan if nu is None else _real("nu", nu)
+        st = lib.setae_fit_data_load_nu(os.fspath(path).encode(),
+                                        ffi.NULL if units is None else units.encode(), nuv, data,
+                                        err, _ERRLEN)
+        if st != 0:
+            raise SceneError(_str(err) or _str(lib.setae_strerror(st)), _status_name(st),
+                             file=os.fspath(path))
+        loaded = True
+        name = os.fspath(path)
+    else:
+        if x is None or E is None:
+            raise ValueError("material_fit: give the arrays x and E (or path)")
+        xs = _column("material_fit: x", x)
+        es = _column("material_fit: E", E, len(xs))
+        e2 = None if E_loss is None else _column("material_fit: E_loss", E_loss, len(xs))
+        keep = [xs, es, e2]
+        data.kind = 0 if e2 is None else 1
+        data.n = len(xs)
+        data.x = ffi.from_buffer("double[]", xs)
+        data.E = ffi.from_buffer("double[]", es)
+        data.E2 = ffi.NULL if e2 is None else ffi.from_buffer("double[]", e2)
+        data.x_scale = 1.0
+        data.E_scale = 1.0
+        data.nu = math.nan
+        name = "<arrays>"
+    r = ffi.new("setae_fit_result *")
+    try:
+        st = lib.setae_fit_prony(data, opts, r, err, _ERRLEN)
+        if st != 0:
+            text = "%s: %s" % (name, _str(err) or _str(lib.setae_strerror(st)))
+            if st == _SETAE_ERR_SOLVER:
+                raise SolverError(text, "solver")
+            raise SceneError(_str(err) or text, _status_name(st), file=name)
+        n = r.n
+        out = {"E_inf": r.E_inf, "E_0": r.E_0, "rho": r.E_inf / r.E_0,
+               "E": np.array([r.E[i] for i in range(n)]),
+               "tau": np.array([r.tau[i] for i in range(n)]),
+               "g": np.array([r.g[i] for i in range(n)]),
+               "rms": r.rms, "rms_nnls": r.rms_nnls, "iterations": int(r.iterations),
+               "refined": bool(r.refined), "misfit": bool(r.misfit),
+               "E_inf_se": r.E_inf_se, "rho_se": r.rho_se}
+        lib.setae_fit_result_clear(r)
+        return out
+    finally:
+        if loaded:
+            lib.setae_fit_data_clear(data)
+        del keep

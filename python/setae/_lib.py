@@ -123,6 +123,119 @@ void setae_summary_visit(const setae_scene *scene, const setae_solver *s,
 void setae_discrete_summary_visit(const setae_scene *scene, const setae_discrete *d,
                                   const setae_summary_visitor *v);
 
+/* setae/fit.h (SETAE_SCENE_FIT_MAX = 7, SETAE_FIT_SETS_MAX = 16) */
+typedef struct {
+  int axis;
+  size_t n;
+  double *x, *Q, *sigma;
+  char x_unit[32], Q_unit[32];
+} setae_curve;
+typedef struct {
+  const setae_scene *scene;
+  const setae_curve *curve;
+} setae_fit_set;
+typedef struct {
+  size_t max_iter;
+  double rtol;
+  double h_rel;
+  double xtol;
+  double gtol;
+  double ftol;
+  double sv_tol;
+  int weights;
+  double rel_floor;
+  double edge_factor;
+  int force;
+  unsigned threads;
+} setae_scene_fit_options;
+typedef struct {
+  size_t p;
+  double estimate[7];
+  double se[7];
+  double corr[49];
+  int singular[7];
+  int degenerate[7];
+  double sv_ratio;
+  size_t n;
+  size_t nsets;
+  double rms;
+  double rms_scaled;
+  double chi2_dof;
+  double rms_set[16];
+  double rms_set_scaled[16];
+  double scale;
+  int weights;
+  size_t runs;
+  size_t failed_runs;
+  size_t iterations;
+  int converged;
+  char message[320];
+  double est_run_seconds, est_fit_seconds;
+  int random_strengths;
+  double seed;
+  int misfit;
+  int resid_tested;
+  double runs_z, lag1_autocorr, lag1_z;
+  size_t sign_flipped;
+  double sign_cosine;
+  char sign_message[320];
+} setae_scene_fit_result;
+const char *setae_fit_weights_name(int w);
+int setae_fit_scenes(size_t nsets, const setae_fit_set sets[], size_t nvary,
+                     const char *const keys[], const double start[],
+                     const setae_scene_fit_options *opt, setae_scene_fit_result *result);
+
+typedef struct {
+  int kind;
+  size_t n;
+  double *x;
+  double *E;
+  double *E2;
+  char *source;
+  int *line;
+  char x_name[16];
+  double x_scale;
+  double E_scale;
+  char columns[128];
+  char ignored[128];
+  int shear;
+  double nu;
+} setae_fit_data;
+typedef struct {
+  size_t terms;
+} setae_fit_options;
+typedef struct {
+  int kind;
+  double E_inf;
+  double E_0;
+  size_t n;
+  double *E;
+  double *tau;
+  double *g;
+  double rms;
+  double rms_nnls;
+  size_t worst;
+  int worst_loss;
+  double worst_value;
+  size_t iterations;
+  int refined;
+  double tau_lo, tau_hi;
+  double E_inf_se, rho_se;
+  double E_relaxed_data, E_glassy_data;
+  int E_inf_extrapolated, E_0_extrapolated;
+  int misfit;
+  int resid_tested;
+  double runs_z, lag1_autocorr, lag1_z;
+} setae_fit_result;
+int setae_fit_data_load(const char *path, const char *units, setae_fit_data *out, char *err,
+                        size_t errlen);
+int setae_fit_data_load_nu(const char *path, const char *units, double nu, setae_fit_data *out,
+                           char *err, size_t errlen);
+void setae_fit_data_clear(setae_fit_data *d);
+int setae_fit_prony(const setae_fit_data *d, const setae_fit_options *opt, setae_fit_result *r,
+                    char *err, size_t errlen);
+void setae_fit_result_clear(setae_fit_result *r);
+
 void free(void *p);
 """
 

@@ -347,3 +347,53 @@ def test_import_errors(tmp_path):
     if fake:
         p = import_with(fake)
         assert p.returncode != 0 and "found libsetae 1.0.0 (soname major 1)" in p.stderr, p.stderr
+
+
+# ---- fits ----
+
+def test_fit_recovers_the_scene_value():
+    """A curve of the scene with dl_max = 1/15 (the shipped value), fitted from 0.1."""
+    s = setae.Scene.load(SLP)
+    r = s.run(output_times=np.linspace(0, 30, 61))
+    start = s.copy()
+    start["adhesion.dl_max"] = 0.1
+    f = setae.fit(start, r.rows["t"], r.rows["Q"], {"adhesion.dl_max": 0.1})
+    assert f["converged"], f["message"]
+    assert abs(f["estimate"]["adhesion.dl_max"] / 0.06666666667 - 1) < 1e-8
+    with pytest.raises(ValueError):
+        setae.fit(start, r.rows["t"], r.rows["Q"][:-1], {"adhesion.dl_max": 0.1})
+    with pytest.raises(ValueError):
+        setae.fit(start, r.rows["t"], r.rows["Q"], {})
+    with pytest.raises(setae.SceneError):
+        setae.fit(start, r.rows["t"], r.rows["Q"], {"protocol.nope": 0.1})
+    with pytest.raises(TypeError):
+        setae.fit(start, r.rows["t"].astype(str), r.rows["Q"], {"adhesion.dl_max": 0.1})
+
+
+def test_material_fit_one_term():
+    """E(t) = E_inf (1 + 9 exp(-t/tau)), E_inf = 1 MPa, tau = 1 s: one term, E_0 = 10 MPa."""
+    t = np.logspace(-2, 2, 30)
+    m = setae.material_fit(t, 1e6 * (1 + 9 * np.exp(-t)))
+    assert abs(m["E_inf"] / 1e6 - 1) < 1e-9 and abs(m["E_0"] / 1e7 - 1) < 1e-9
+    assert len(m["tau"]) == 1 and abs(m["tau"][0] - 1) < 1e-9
+    with pytest.raises(ValueError):
+        setae.material_fit(t, np.ones(3))
+    with pytest.raises(setae.SceneError):
+        setae.material_fit(t[::-1], 1e6 * (1 + 9 * np.exp(-t[::-1])))  # x not increasing
+
+
+# ---- the cdef's struct layouts are the compiler's ----
+
+def test_abi_layout():
+    exe = os.environ.get("SETAE_ABI_LAYOUT")
+    if not exe:
+        pytest.skip("SETAE_ABI_LAYOUT (tests/python/abi_layout.c) not given")
+    from setae._lib import ffi
+    out = subprocess.run([exe], capture_output=True, text=True, check=True).stdout
+    n = 0
+    for line in out.splitlines():
+        struct, field, value = line.split()
+        got = ffi.sizeof(struct) if field == "sizeof" else ffi.offsetof(struct, field)
+        assert got == int(value), line
+        n += 1
+    assert n > 50
