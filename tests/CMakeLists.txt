@@ -231,6 +231,9 @@ if(NOT SETAE_FUZZ)
                          SKIP_RETURN_CODE 77)
   endif()
   # the installed package: cli_install.sh imports setae from the installed prefix with it
-  set_tests_properties(cli_install PROPERTIES ENVIRONMENT
-                       "SETAE_TEST_PYTHON=${SETAE_PYTHON_EXE}")
+  set(_install_env "SETAE_TEST_PYTHON=${SETAE_PYTHON_EXE}")
+  if(SETAE_SANITIZE)
+    list(APPEND _install_env "SETAE_TEST_PYTHON_PRELOAD=${_asan}:${_ubsan}")
+  endif()
+  set_tests_properties(cli_install PROPERTIES ENVIRONMENT "${_install_env}")
 endif()

@@ -126,7 +126,11 @@ elif [ -n "${SETAE_TEST_PYTHON:-}" ]; then
   [ "$pydir" = "$P/lib/python3/dist-packages" ] || fail "setae installed in $pydir, want $P/lib/python3/dist-packages"
   [ -f "$pydir/setae/_config.py" ] || fail "setae/_config.py not installed"
   step "PYTHONPATH=$pydir python3 -c 'import setae'"
-  if out=$(cd "$T" && env -u SETAE_LIBRARY PYTHONPATH="$pydir" PYTHONDONTWRITEBYTECODE=1 \
+  # a sanitizer build's library needs its runtimes preloaded into python3 (not Python's leaks)
+  pre=()
+  [ -z "${SETAE_TEST_PYTHON_PRELOAD:-}" ] ||
+    pre=(LD_PRELOAD="$SETAE_TEST_PYTHON_PRELOAD" ASAN_OPTIONS=detect_leaks=0)
+  if out=$(cd "$T" && env -u SETAE_LIBRARY "${pre[@]}" PYTHONPATH="$pydir" PYTHONDONTWRITEBYTECODE=1 \
       "$SETAE_TEST_PYTHON" -c "import setae; print(setae.LIBRARY, setae.LIBRARY_VERSION, setae.Scene.load('$SCENE').run().summary['Q_pulloff'])" 2>&1); then
     echo "python: $out"
     case "$out" in
