@@ -47,10 +47,11 @@ _FOUNDATION_DISCRETE = 2
 class SetaeError(Exception):
     """Base class of the errors of setae; .status is the library's status name."""
 
-    def __init__(self, message, status=None):
+    def __init__(self, message, status=None, detail=None):
         super().__init__(message)
         self.message = message
         self.status = status
+        self.detail = message if detail is None else detail  # the library's own line
 
 
 # "FILE:LINE: [section] key: what was expected" (the scene reader's one-line message)
@@ -292,17 +293,21 @@ def _check_scene(sc):
     msg = ffi.new("char[]", _ERRLEN)
     st = lib.setae_scene_check(sc._p, msg, _ERRLEN)
     if st != 0:
-        raise SceneError("%s: %s" % (sc.path, _str(msg) or _str(lib.setae_strerror(st))),
-                         _status_name(st), file=sc.path)
+        m = _str(msg) or _str(lib.setae_strerror(st))
+        e = SceneError("%s: %s" % (sc.path, m), _status_name(st), file=sc.path)
+        e.detail = m
+        raise e
 
 
 def _run_failed(sc, st, message):
     text = "%s: %s: %s" % (sc.path, _str(lib.setae_strerror(st)), message)
     if st == _SETAE_ERR_SOLVER:
-        return SolverError(text, "solver")
+        return SolverError(text, "solver", detail=message)
     if st == _SETAE_ERR_NOMEM:
         return MemoryError(text)
-    return SceneError(text, _status_name(st), file=sc.path)
+    e = SceneError(text, _status_name(st), file=sc.path)
+    e.detail = message
+    return e
 
 
 def _struct_dtype(ctype, fields):
@@ -404,7 +409,7 @@ def _run_homogenized(sc, ot, pt, npts, summary_only=False):
         st = (lib.setae_summary_check_finite(lib.setae_solver_summary(sv), err, _ERRLEN)
               if summary_only else lib.setae_output_check_finite(sv, err, _ERRLEN))
         if st != 0:
-            raise SolverError("%s: %s" % (sc.path, _str(err)), "invalid")
+            raise SolverError("%s: %s" % (sc.path, _str(err)), "invalid", detail=_str(err))
         if summary_only:
             return _visit_json(lib.setae_summary_visit, sc._p, sv)
         js = ffi.new("char **")
@@ -449,7 +454,7 @@ def _run_discrete(sc, ot, lt, summary_only=False):
                                                       msg, _ERRLEN)
               if summary_only else lib.setae_discrete_check_finite(d, sc._p, msg, _ERRLEN))
         if st != 0:
-            raise SolverError("%s: %s" % (sc.path, _str(msg)), "invalid")
+            raise SolverError("%s: %s" % (sc.path, _str(msg)), "invalid", detail=_str(msg))
         if summary_only:
             return _visit_json(lib.setae_discrete_summary_visit, sc._p, d)
         js = ffi.new("char **")
@@ -572,16 +577,9 @@ def _sweep_point(scene, keys, x, rtol):
             s = _run_homogenized(sc, None, None, 101, summary_only=True)
         return "ok", "", s
     except SetaeError as e:
-        # the message without the "FILE: status: " prefix of a run's error, as the sweep has it
-        m = e.message
-        p = "%s: " % scene.path
-        if m.startswith(p):
-            m = m[len(p):]
-        for name in ("numerical solve failed: ", "invalid argument: ",
-                     "combination of options is not supported: "):
-            if m.startswith(name):
-                m = m[len(name):]
-        return e.status or "invalid", m, None
+        # the library's line without the "FILE: status: " prefix of a run's error, as the
+        # sweep's row has it
+        return e.status or "invalid", e.detail, None
 
 
 def sweep(scene, vary, threads=None, rtol=None):

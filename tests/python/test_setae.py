@@ -158,15 +158,29 @@ def test_bad_keys_and_values():
         s.run(rtol=1.0)
 
 
-def test_solver_error_names_the_flag():
-    # a step-hold-retract run capped at 3 integrator steps fails with IDA_TOO_MUCH_WORK? The
-    # library's cap is not a scene key, so use a schapery scene at the tightest rtol instead and
-    # only require that any failure is a SolverError naming a SUNDIALS flag.
-    s = setae.Scene.load(os.path.join(SRC, "models", "schapery_winkler.ini"))
-    try:
-        s.run(rtol=1e-14)
-    except setae.SolverError as e:
-        assert "IDA" in str(e) or "KIN" in str(e) or "CV" in str(e)
+@need_cli
+def test_solver_error_names_the_flag(tmp_path):
+    """p_c = 1e20: an incubation beyond what IDA can follow (tests/cli_test.sh): the CLI exits 3
+    with IDA's flag; the binding raises SolverError with the same line, and no result."""
+    bad = tmp_path / "huge_pc.ini"
+    text = open(os.path.join(SRC, "models", "schapery_winkler.ini")).read()
+    text = "\n".join("p_c = 1e20" if line.startswith("p_c =") else line
+                     for line in text.splitlines()) + "\n"
+    bad.write_text(text)
+    p = cli("run", str(bad), "-o", str(tmp_path / "x.csv"))
+    assert p.returncode == 3 and "IDA_" in p.stderr
+    with pytest.raises(setae.SolverError) as e:
+        setae.Scene.load(str(bad)).run()
+    assert "IDA_" in str(e.value) and e.value.status == "solver"
+    assert p.stderr.strip() == "setae: " + str(e.value)
+    # in a sweep the point fails with the solver's message and shows no number
+    out = setae.sweep(setae.Scene.load(str(bad)), {"adhesion.p_c": [1e20]}, threads=1)
+    assert out["status"][0] == "solver" and "IDA_" in out["message"][0]
+    assert out.dtype.names == ("adhesion.p_c", "status", "message")  # no cell has a number
+    m = tmp_path / "map.csv"
+    p = cli("sweep", str(bad), "--vary", "adhesion.p_c=1e20", "--out", str(m))
+    head, body = read_csv(m)
+    assert head == list(out.dtype.names) and body[0][1:] == ["solver", out["message"][0]]
 
 
 def test_bad_arrays():
@@ -273,7 +287,7 @@ def test_threaded_sweep_equals_serial():
 @need_cli
 def test_sweep_equals_cli_sweep(tmp_path):
     scene = os.path.join(SRC, "models", "sweep_slp.ini")
-    vals = [0.001, 0.005, 0.02, 0.1]
+    vals = [0.001, 0.005, 0.02, 0.1, -1.0]  # -1: a point the key editor refuses
     m = tmp_path / "map.csv"
     p = cli("sweep", scene, "--vary", "protocol.V=" + ",".join(map(repr, vals)), "--out", str(m),
             "--threads", "2")
