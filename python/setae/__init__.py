@@ -55,8 +55,8 @@ class SetaeError(Exception):
 
 
 # "FILE:LINE: [section] key: what was expected" (the scene reader's one-line message)
-_READER_MSG = re.compile(r"^(?P<file>.*?):(?P<line>\d+): \[(?P<section>[^\]]*)\]"
-                         r"(?: (?P<key>[^:]+))?:")
+_READER_MSG = re.compile(r"^(?P<file>.*?):(?P<line>\d+): (?:\[(?P<section>[^\]]*)\]"
+                         r"(?: (?P<key>[^:]+))?:)?")
 
 
 class SceneError(SetaeError, ValueError):
@@ -69,7 +69,7 @@ class SceneError(SetaeError, ValueError):
         if m:
             file = file or m.group("file")
             line = line if line is not None else int(m.group("line"))
-            if key is None:
+            if key is None and m.group("section") is not None:
                 key = m.group("section") + ("." + m.group("key") if m.group("key") else "")
         self.file, self.line, self.key = file, line, key
 
@@ -142,6 +142,19 @@ def _times(name, t, allow_none=True):
     return a
 
 
+def _cstr(what, text):
+    """text as bytes for the library: a NUL or a character UTF-8 cannot encode is refused here
+    (C would see the text cut at the NUL)."""
+    try:
+        b = text.encode("utf-8")
+    except UnicodeEncodeError:
+        b = None
+    if b is None or b"\0" in b:
+        raise SceneError("%s %r: expected text without NUL bytes or unpaired surrogates"
+                         % (what, text), "invalid", key=text if what == "key" else None)
+    return b
+
+
 def _real(key, value):
     """value as a float for the key editor (bool, str and non-finite values refused)."""
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
@@ -167,7 +180,7 @@ class Scene:
         path = os.fspath(path)
         out = ffi.new("setae_scene **")
         err = ffi.new("char[]", _ERRLEN)
-        st = lib.setae_scene_load(path.encode(), out, err, _ERRLEN)
+        st = lib.setae_scene_load(_cstr("file name", path), out, err, _ERRLEN)
         if st != 0:
             raise SceneError(_str(err) or _str(lib.setae_strerror(st)), _status_name(st),
                              file=path)
@@ -184,10 +197,10 @@ class Scene:
         messages, and relative file names in the text are taken from its directory."""
         if not isinstance(text, str):
             raise TypeError("Scene.from_text: expected str, got %s" % type(text).__name__)
-        data = text.encode("utf-8")
+        data = text.encode("utf-8", "surrogateescape")
         out = ffi.new("setae_scene **")
         err = ffi.new("char[]", _ERRLEN)
-        st = lib.setae_scene_load_mem(os.fspath(name).encode(), data, len(data), out, err,
+        st = lib.setae_scene_load_mem(_cstr("name", os.fspath(name)), data, len(data), out, err,
                                       _ERRLEN)
         if st != 0:
             raise SceneError(_str(err) or _str(lib.setae_strerror(st)), _status_name(st),
@@ -230,7 +243,7 @@ class Scene:
             raise TypeError("scene keys are str ('section.key'), got %s" % type(key).__name__)
         v = ffi.new("double *")
         err = ffi.new("char[]", _ERRLEN)
-        st = lib.setae_scene_get_param(self._p, key.encode(), v, err, _ERRLEN)
+        st = lib.setae_scene_get_param(self._p, _cstr("key", key), v, err, _ERRLEN)
         if st != 0:
             raise self._fail(key, _str(err), st)
         return v[0]
@@ -240,7 +253,7 @@ class Scene:
             raise TypeError("scene keys are str ('section.key'), got %s" % type(key).__name__)
         v = _real(key, value)
         err = ffi.new("char[]", _ERRLEN)
-        st = lib.setae_scene_set_param(self._p, key.encode(), v, err, _ERRLEN)
+        st = lib.setae_scene_set_param(self._p, _cstr("key", key), v, err, _ERRLEN)
         if st != 0:
             raise self._fail(key, _str(err), st)
 
@@ -568,7 +581,7 @@ def _sweep_point(scene, keys, x, rtol):
         sc = scene._with_rtol(rtol)
         err = ffi.new("char[]", _ERRLEN)
         for k, v in zip(keys, x):
-            st = lib.setae_scene_set_param(sc._p, k.encode(), float(v), err, _ERRLEN)
+            st = lib.setae_scene_set_param(sc._p, _cstr("key", k), float(v), err, _ERRLEN)
             if st != 0:
                 return _status_name(st), _str(err), None
         if sc.discrete:
@@ -747,7 +760,7 @@ def fit(scene, x, Q, start, sigma=None, axis="t", weights="auto", rtol=None):
     sets = ffi.new("setae_fit_set[1]")
     sets[0].scene = scene._p
     sets[0].curve = curve
-    ckeys = [ffi.new("char[]", k.encode()) for k in keys]
+    ckeys = [ffi.new("char[]", _cstr("key", k)) for k in keys]
     kp = ffi.new("const char *[]", ckeys)
     st0 = ffi.new("double[]", vals)
     opt = ffi.new("setae_scene_fit_options *")
@@ -796,8 +809,9 @@ def material_fit(x=None, E=None, E_loss=None, path=None, units=None, nu=None, te
         if x is not None or E is not None or E_loss is not None:
             raise ValueError("material_fit: give either path or the arrays x, E (, E_loss)")
         nuv = math.nan if nu is None else _real("nu", nu)
-        st = lib.setae_fit_data_load_nu(os.fspath(path).encode(),
-                                        ffi.NULL if units is None else units.encode(), nuv, data,
+        st = lib.setae_fit_data_load_nu(_cstr("file name", os.fspath(path)),
+                                        ffi.NULL if units is None else _cstr("units", units), nuv,
+                                        data,
                                         err, _ERRLEN)
         if st != 0:
             raise SceneError(_str(err) or _str(lib.setae_strerror(st)), _status_name(st),

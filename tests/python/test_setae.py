@@ -148,6 +148,14 @@ def test_bad_keys_and_values():
         s["protocol.V"] = True
     with pytest.raises(TypeError):
         s[3] = 1.0
+    for k in ("protocol.V\0x", "\udcff"):  # not cut at the NUL, no encoding error
+        with pytest.raises(setae.SceneError):
+            s[k] = 0.1
+    with pytest.raises(setae.SceneError):
+        setae.Scene.load(SLP + "\0x")
+    with pytest.raises(setae.SceneError) as e:
+        setae.Scene.from_text("[material]\n\0")
+    assert e.value.line == 2
     with pytest.raises(setae.SceneError):
         setae.Scene.load(os.path.join(SRC, "no such file.ini"))
     with pytest.raises(TypeError):
@@ -285,15 +293,18 @@ def test_threaded_sweep_equals_serial():
 
 
 @need_cli
-def test_sweep_equals_cli_sweep(tmp_path):
-    scene = os.path.join(SRC, "models", "sweep_slp.ini")
-    vals = [0.001, 0.005, 0.02, 0.1, -1.0]  # -1: a point the key editor refuses
+@pytest.mark.parametrize("model,key,vals", [
+    ("sweep_slp.ini", "protocol.V", [0.001, 0.005, 0.02, 0.1, -1.0]),  # -1: refused
+    ("discrete_sphere_halfspace.ini", "foundation.spacing", [2.5, 4.0, 6.0, 1.0])])  # 1 < 2b
+def test_sweep_equals_cli_sweep(tmp_path, model, key, vals):
+    scene = os.path.join(SRC, "models", model)
     m = tmp_path / "map.csv"
-    p = cli("sweep", scene, "--vary", "protocol.V=" + ",".join(map(repr, vals)), "--out", str(m),
+    p = cli("sweep", scene, "--vary", key + "=" + ",".join(map(repr, vals)), "--out", str(m),
             "--threads", "2")
     assert p.returncode == 0, p.stderr
     head, body = read_csv(m)
-    got = setae.sweep(setae.Scene.load(scene), {"protocol.V": vals}, threads=2)
+    got = setae.sweep(setae.Scene.load(scene), {key: vals}, threads=2)
+    assert list(got["status"][:-1]) == ["ok"] * (len(vals) - 1) and got["status"][-1] != "ok"
     assert len(body) == len(got)
     for j, name in enumerate(head):
         for i, line in enumerate(body):
