@@ -239,29 +239,39 @@ def test_output_times():
 
 # ---- threads ----
 
-def test_gil_released():
-    """While one thread is inside a long library call, the main thread keeps running."""
-    s = setae.Scene.load(os.path.join(SRC, "models", "array_rect_361.ini"))
+def gil_trial(scene):
+    """(the run's seconds, the longest pause of the main thread's loop meanwhile)"""
     done = threading.Event()
     took = []
 
     def work():
         t0 = time.monotonic()
-        s.run()
+        scene.run()
         took.append(time.monotonic() - t0)
         done.set()
 
     th = threading.Thread(target=work)
-    gaps, last = [], time.monotonic()
+    gaps, last = [0.0], time.monotonic()
     th.start()
     while not done.is_set():
         now = time.monotonic()
         gaps.append(now - last)
         last = now
     th.join()
-    # the run takes several switch intervals; with the GIL held the loop would stall for all of it
-    assert took[0] > 10 * sys.getswitchinterval()
-    assert max(gaps) < 0.5 * took[0], (max(gaps), took[0])
+    return took[0], max(gaps)
+
+
+def test_gil_released():
+    """While one thread is inside a long library call, the main thread keeps running: with the
+    GIL held through the call its loop would pause for the whole run. (Up to 3 trials, against
+    a loaded machine's scheduling.)"""
+    s = setae.Scene.load(os.path.join(SRC, "models", "array_rect_361.ini"))
+    for _ in range(3):
+        took, gap = gil_trial(s)
+        assert took > 10 * sys.getswitchinterval()
+        if gap < 0.5 * took:
+            break
+    assert gap < 0.5 * took, (gap, took)
 
 
 def test_threaded_sweep_equals_serial():
