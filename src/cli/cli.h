@@ -111,6 +111,10 @@ int cli_parse_rtol(const char *cmd, const char *arg, double *out);
 /* OPT "T1,T2,...": finite times >= 0 in non-decreasing order. Returns the count and the list in
  * *out (the caller's), or 0 after printing one line naming cmd. */
 size_t cli_parse_times(const char *cmd, const char *opt, const char *arg, double **out);
+/* OPT: a whole number in [lo, hi] in the scene files' grammar (1e3 too) into *out: 0, or 1 after
+ * one line naming cmd */
+int cli_parse_whole(const char *cmd, const char *opt, const char *arg, double lo, double hi,
+                    long *out);
 /* OPT: one of the n names; returns its index, or -1 after one line naming cmd (want: the
  * names as the message lists them). */
 int cli_parse_choice(const char *cmd, const char *opt, const char *arg, const char *const names[],

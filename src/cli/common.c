@@ -390,3 +390,17 @@ cJSON *cli_json_number(double v) {
   if (!strpbrk(buf, ".eE")) strcat(buf, ".0");
   return cJSON_CreateRaw(buf);
 }
+
+int cli_parse_whole(const char *cmd, const char *opt, const char *arg, double lo, double hi,
+                    long *out) {
+  char b[1024];
+  double v = 0;
+  int ns = arg ? cli_number(arg, &v) : SETAE_NUMBER_OK;
+  if (!arg || ns != SETAE_NUMBER_OK || !(v >= lo && v <= hi) || v != floor(v)) {
+    fprintf(stderr, "%s: %s: expected a whole number from %.0f to %.0f, got '%s'%s\n", cmd, opt,
+            lo, hi, arg ? ESC(b, arg) : "", arg ? cli_number_why(ns) : " (no value)");
+    return 1;
+  }
+  *out = (long)v;
+  return 0;
+}

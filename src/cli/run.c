@@ -246,15 +246,7 @@ static int parse_run_args(int argc, char **argv, run_args *a) {
       a->steady = 1;
       if (!a->discrete_only) a->discrete_only = o;
     } else if (OPT("--max-cycles")) {
-      double v = 0;
-      int ns = val ? cli_number(val, &v) : SETAE_NUMBER_OK;
-      if (!val || ns != SETAE_NUMBER_OK || !(v >= 1 && v <= 1e6) || v != floor(v)) {
-        fprintf(stderr, "setae run: --max-cycles: expected a whole number from 1 to 1000000, "
-                        "got '%s'%s\n", val ? ESC(b, val) : "", val ? cli_number_why(ns) : " (no value)");
-        bad = 1;
-      } else {
-        a->max_cycles = (long)v;
-      }
+      bad = cli_parse_whole("setae run", o, val, 1, 1e6, &a->max_cycles);
       if (!a->discrete_only) a->discrete_only = o;
     } else if (OPT("--fft-wisdom")) {
       if (!val) {
@@ -264,15 +256,8 @@ static int parse_run_args(int argc, char **argv, run_args *a) {
       a->fft_wisdom = val;
       if (!a->discrete_only) a->discrete_only = o;
     } else if (OPT("--fft-threads")) {
-      double v = 0;
-      int ns = val ? cli_number(val, &v) : SETAE_NUMBER_OK;
-      if (!val || ns != SETAE_NUMBER_OK || !(v >= 1 && v <= 64) || v != floor(v)) {
-        fprintf(stderr, "setae run: --fft-threads: expected a whole number from 1 to 64, got "
-                        "'%s'%s\n", val ? ESC(b, val) : "", val ? cli_number_why(ns) : " (no value)");
-        bad = 1;
-      } else {
-        a->fft_threads = (int)v;
-      }
+      long nth = 0;
+      if (!(bad = cli_parse_whole("setae run", o, val, 1, 64, &nth))) a->fft_threads = (int)nth;
       if (!a->discrete_only) a->discrete_only = o;
     } else if (OPT("--steps-per-scale")) {
       bad = parse_steps_per_scale(val, &a->steps_per_scale);
