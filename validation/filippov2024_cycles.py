@@ -20,6 +20,7 @@ Per cycle (the conventions of filippov2024_convert.py: Q > 0 compression, g_c th
 approach force first exceeds CONTACT_N):
   delta_max  g_c - (gap at the end of the second hold) [mm]
   Q_max      the largest force on the approach [N] (the preload)
+  Q_hold     the force at the end of the second hold [N] (just before the retraction)
   t_hold     from the end of the approach to the start of the retraction [s] (10 + D + 10)
   t_rest     from the retraction passing g_c to the next cycle's first contact [s] (empty for the
              last cycle)
@@ -59,20 +60,21 @@ def rows_of(path):
         if i_c is None:
             sys.exit("%s: cycle %d: no contact on the approach" % (path, c + 1))
         gc, t_c = app[i_c][1], app[i_c][2]
-        g_hold = iv[k[3]][-1][1] if iv[k[3]] else hold[-1][1]
+        g_hold = hold[-1][1]
         # the retraction passes g_c: the first point at or above it
         t_out = next((t for F, g, t in ret if g >= gc), ret[-1][2])
         gaps = [g for F, g, t in app + hold + ret]
         cyc.append({"gc": gc, "t_c": t_c, "t_out": t_out,
                     "delta_max": gc - g_hold,
                     "Q_max": max(F for F, g, t in app + iv[k[1]]),
+                    "Q_hold": hold[-1][0],
                     "t_hold": ret[0][2] - app[-1][2],
                     "stroke": max(gaps) - min(gaps),
                     "Q_pulloff": min(F for F, g, t in ret)})
     out = []
     for i, c in enumerate(cyc):
         rest = cyc[i + 1]["t_c"] - c["t_out"] if i + 1 < len(cyc) else None
-        out.append((f, D, f * D, i + 1, c["delta_max"], c["Q_max"], c["t_hold"],
+        out.append((f, D, f * D, i + 1, c["delta_max"], c["Q_max"], c["Q_hold"], c["t_hold"],
                     rest, c["stroke"], c["Q_pulloff"]))
     return out
 
@@ -95,15 +97,15 @@ def main(argv):
                 " %s)\n" % (len(srcs), " ".join(srcs)))
         f.write("# 361-pillar array, preload 15 N; per loading cycle. frequency_Hz, osc_s: the"
                 " torsional oscillation (10 deg) during the hold (not the normal loading);"
-                " osc_cycles = their product\n# units: delta_max, stroke [mm]; Q_max, Q_pulloff"
+                " osc_cycles = their product\n# units: delta_max, stroke [mm]; Q_max, Q_hold, Q_pulloff"
                 " [N] (Q > 0 compression); t_hold, t_rest [s]; derived by"
                 " validation/filippov2024_cycles.py\n")
-        f.write("frequency_Hz,osc_s,osc_cycles,cycle,delta_max,Q_max,t_hold,t_rest,stroke,"
+        f.write("frequency_Hz,osc_s,osc_cycles,cycle,delta_max,Q_max,Q_hold,t_hold,t_rest,stroke,"
                 "Q_pulloff\n")
         for r in rows:
-            f.write("%g,%g,%g,%d,%.5g,%.5g,%.4g,%s,%.5g,%.6g\n" % (
-                r[0], r[1], r[2], r[3], r[4], r[5], r[6],
-                "" if r[7] is None else "%.4g" % r[7], r[8], r[9]))
+            f.write("%g,%g,%g,%d,%.5g,%.5g,%.5g,%.4g,%s,%.5g,%.6g\n" % (
+                r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7],
+                "" if r[8] is None else "%.4g" % r[8], r[9], r[10]))
 
 
 if __name__ == "__main__":
