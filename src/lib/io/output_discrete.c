@@ -68,7 +68,8 @@ static int write_rows(FILE *f, const void *ctx, char *err, size_t errlen) {
   for (size_t k = 0; k < tb->n; k++) /* all checked before a byte is written */
     if (row_finite(k, &r[k], err, errlen)) return SETAE_ERR_INVALID;
   static const char *const cols[] = {"t", "delta", "a", "Q", "n_attached", "phase"};
-  if (setae_csv_header(f, tb->u, 6, cols, "TLLF")) return SETAE_ERR_IO;
+  static const char codes[6] = {'T', 'L', 'L', 'F', 0, 0}; /* n_attached, phase: no unit */
+  if (setae_csv_header(f, tb->u, 6, cols, codes)) return SETAE_ERR_IO;
   /* issue 21: every number in its shortest round-trip form; an exact duplicate of the row before
    * (an event row at a grid time) dropped; two rows at one t with other values are a jump (an
    * avalanche: the force before and after it), both kept */
