@@ -30,7 +30,9 @@ rows=$(($(wc -l <"$T/h.csv") - 1))
 [ "$(tail -1 "$T/ph.csv" | cut -d, -f6)" = detached ] || fail "last row: $(tail -1 "$T/ph.csv")"
 [ "$(cut -d, -f6 "$T/ph.csv" | sed 1d | uniq | tr '\n' ' ')" = "hold unloading detached " ] ||
   fail "phases: $(cut -d, -f6 "$T/ph.csv" | sed 1d | uniq | tr '\n' ' ')"
-"$SETAE" run "$SRC/models/discrete_cyclic.ini" -o "$T/cy.csv" >/dev/null || fail "run cyclic"
+"$SETAE" run "$SRC/models/discrete_cyclic.ini" -o "$T/cy.csv" >"$T/cy.out" || fail "run cyclic"
+grep -qx "protocol = cyclic" "$T/cy.out" || fail "cyclic summary: $(grep '^protocol' "$T/cy.out")"
+rm -f "$T/cy.out"
 [ "$(cut -d, -f6 "$T/cy.csv" | sed 1d | uniq | head -4 | tr '\n' ' ')" = "loading hold unloading detached " ] ||
   fail "cyclic phases: $(cut -d, -f6 "$T/cy.csv" | sed 1d | uniq | head -6 | tr '\n' ' ')"
 

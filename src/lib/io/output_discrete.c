@@ -287,7 +287,9 @@ void setae_discrete_summary_visit(const setae_scene *sc, const setae_discrete *d
   setae_kv(f, "rho", setae_material_rho(mat));
   setae_kv(f, "tau_R", tauR);
   setae_ks(f, "control", force ? "force" : "displacement");
-  setae_ks(f, "protocol", shr ? "step-hold-retract" : "table");
+  setae_ks(f, "protocol", shr ? "step-hold-retract"
+                         : setae_protocol_is_cyclic(setae_scene_protocol(sc)) ? "cyclic"
+                                                                              : "table");
   setae_kv(f, "Q_max", force ? vmax : NAN);
   setae_kv(f, "delta_max", dmax);
   setae_kv(f, "V", V);
