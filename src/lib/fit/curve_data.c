@@ -16,16 +16,6 @@
 #define CURVE_LINE_MAX 512
 #define CURVE_FIELDS_MAX 64
 
-/* the field [b, e) without blanks, copied into out (NUL-terminated); 0 if too long */
-static int field(const char *b, const char *e, char *out, size_t outlen) {
-  while (b < e && (*b == ' ' || *b == '\t')) b++;
-  while (e > b && (e[-1] == ' ' || e[-1] == '\t')) e--;
-  if ((size_t)(e - b) >= outlen) return 0;
-  memcpy(out, b, (size_t)(e - b));
-  out[e - b] = 0;
-  return 1;
-}
-
 /* splits s at commas into at most CURVE_FIELDS_MAX + 1 fields; the count, 0 on a too long one */
 static int split(const char *s, char out[][CURVE_LINE_MAX]) {
   int nf = 0;
@@ -33,7 +23,7 @@ static int split(const char *s, char out[][CURVE_LINE_MAX]) {
   for (;;) {
     const char *c = strchr(b, ',');
     const char *e = c ? c : b + strlen(b);
-    if (nf == CURVE_FIELDS_MAX + 1 || !field(b, e, out[nf], CURVE_LINE_MAX)) return 0;
+    if (nf == CURVE_FIELDS_MAX + 1 || !setae_lines_field(b, e, out[nf], CURVE_LINE_MAX)) return 0;
     nf++;
     if (!c) return nf;
     b = c + 1;

@@ -64,16 +64,6 @@ static void sfail(sites_ctx *c, int status, int fline, size_t col, const char *f
   sr_fail(c->st, status, c->line, "[foundation] sites: %.300s%s: %s", c->name, where, what);
 }
 
-/* The field [b, e) trimmed into out; 0 when longer than outlen - 1. */
-static int field(const char *b, const char *e, char *out, size_t outlen) {
-  while (b < e && (*b == ' ' || *b == '\t')) b++;
-  while (e > b && (e[-1] == ' ' || e[-1] == '\t')) e--;
-  if ((size_t)(e - b) >= outlen) return 0;
-  memcpy(out, b, (size_t)(e - b));
-  out[e - b] = 0;
-  return 1;
-}
-
 /* The path of the site file: name itself when absolute or when the scene's path has no
  * directory, else the scene's directory joined with name. NULL when out of memory. */
 static char *resolve(const char *scene_path, const char *name) {
@@ -148,7 +138,7 @@ int sr_read_sites(load_state *st, scene_values *v) {
     for (;;) {
       const char *cm = strchr(b, ',');
       const char *e = cm ? cm : b + strlen(b);
-      if (nf == SITES_COLS || !field(b, e, fl[nf], SITES_LINE_MAX + 1)) {
+      if (nf == SITES_COLS || !setae_lines_field(b, e, fl[nf], SITES_LINE_MAX + 1)) {
         nf = -1;
         break;
       }

@@ -106,3 +106,12 @@ const char *setae_lines_message(const setae_lines *r, setae_lines_status s, cons
   }
   return msg;
 }
+
+int setae_lines_field(const char *b, const char *e, char *out, size_t outlen) {
+  while (b < e && (*b == ' ' || *b == '\t')) b++;
+  while (e > b && (e[-1] == ' ' || e[-1] == '\t')) e--;
+  if ((size_t)(e - b) >= outlen) return 0;
+  memcpy(out, b, (size_t)(e - b));
+  out[e - b] = 0;
+  return 1;
+}

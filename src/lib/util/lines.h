@@ -43,4 +43,8 @@ setae_lines_status setae_lines_next(setae_lines *r, char *buf, size_t max, size_
 const char *setae_lines_message(const setae_lines *r, setae_lines_status s, const char *buf,
                                 size_t max, char *msg, size_t n);
 
+/* The field [b, e) of a line with the blanks (spaces, tabs) around it trimmed, copied into out
+ * (NUL-terminated): 1, or 0 when it is longer than outlen - 1. For the CSV readers' fields. */
+int setae_lines_field(const char *b, const char *e, char *out, size_t outlen);
+
 #endif
