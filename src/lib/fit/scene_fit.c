@@ -193,6 +193,24 @@ int setae_fit_delta_times(const setae_scene *sc, size_t n, const double delta[],
   return SETAE_OK;
 }
 
+/* Both engines' end of a model curve: k of the n data times t[] have their Q in Qm. A run that
+ * ended before the rest without full detachment is a failure; past full detachment Q is 0; every
+ * Q must be finite. SETAE_OK, or SETAE_ERR_SOLVER and the reason in msg. */
+static int curve_tail(size_t n, const double t[], size_t k, int detached, double t_last,
+                      double Qm[], char *msg, size_t msglen) {
+  if (k < n && !detached) {
+    snprintf(msg, msglen, "run ended at t = %.6g before the data time %.6g", t_last, t[k]);
+    return SETAE_ERR_SOLVER;
+  }
+  for (; k < n; k++) Qm[k] = 0.0; /* past full detachment */
+  for (k = 0; k < n; k++)
+    if (!isfinite(Qm[k])) {
+      snprintf(msg, msglen, "run gave a non-finite force at t = %.6g", t[k]);
+      return SETAE_ERR_SOLVER;
+    }
+  return SETAE_OK;
+}
+
 /* Q of the discrete scene s at the curve's times t[] (the discrete engine, event rows off, at
  * rtol): SETAE_OK and Qm[n] (0 past full detachment), or a status (msg). */
 static int run_curve_discrete(const setae_scene *s, const setae_curve *c, const double *t,
@@ -220,16 +238,7 @@ static int run_curve_discrete(const setae_scene *s, const setae_curve *c, const 
       }
       Qm[k++] = rows[i].Q;
     }
-    if (st == SETAE_OK && k < c->n && !S->detached) {
-      snprintf(msg, msglen, "run ended at t = %.6g before the data time %.6g", S->t_last, t[k]);
-      st = SETAE_ERR_SOLVER;
-    }
-    for (; k < c->n; k++) Qm[k] = 0.0; /* past full detachment */
-    for (k = 0; k < c->n && st == SETAE_OK; k++)
-      if (!isfinite(Qm[k])) {
-        snprintf(msg, msglen, "run gave a non-finite force at t = %.6g", t[k]);
-        st = SETAE_ERR_SOLVER;
-      }
+    if (st == SETAE_OK) st = curve_tail(c->n, t, k, S->detached, S->t_last, Qm, msg, msglen);
   }
   setae_discrete_free(&d);
   return st;
@@ -272,17 +281,8 @@ static int run_curve(const setae_scene *s, const setae_curve *c, double rtol, do
       }
       Qm[k++] = rows[i].Q;
     }
-    if (st == SETAE_OK && k < c->n && !detached) {
-      snprintf(msg, msglen, "run ended at t = %.6g before the data time %.6g",
-               setae_solver_summary(sv)->t_last, t[k]);
-      st = SETAE_ERR_SOLVER;
-    }
-    for (; k < c->n; k++) Qm[k] = 0.0; /* past full detachment */
-    for (k = 0; k < c->n && st == SETAE_OK; k++)
-      if (!isfinite(Qm[k])) {
-        snprintf(msg, msglen, "run gave a non-finite force at t = %.6g", t[k]);
-        st = SETAE_ERR_SOLVER;
-      }
+    if (st == SETAE_OK)
+      st = curve_tail(c->n, t, k, detached, setae_solver_summary(sv)->t_last, Qm, msg, msglen);
   }
   setae_solver_free(&sv);
   return st;
