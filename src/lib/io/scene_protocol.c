@@ -115,6 +115,19 @@ static int read_phase(load_state *st, int k, double *out) {
   return sr_scalar_number(st, k, RANGE_SCALE, out);
 }
 
+/* The peak key of the other control (Q_max under displacement control, delta_max under force
+ * control) is refused: naming the control line when there is one, else the default. 1 when
+ * absent. */
+static int forbid_other_max(load_state *st, int k_other) {
+  if (!st->raw[k_other].line) return 1;
+  if (st->raw[K_CONTROL].line) return sr_forbid(st, k_other, K_CONTROL);
+  sr_fail(st, SETAE_ERR_PARSE, st->raw[k_other].line,
+          "[protocol] %s: key not used by control = displacement (the default; Q_max needs "
+          "control = force)",
+          sr_key_desc[k_other].name);
+  return 0;
+}
+
 /* type = cyclic (issue 22): cycles, delta_max (Q_max), and either V, t_hold, t_rest (force
  * control: also t_approach) or frequency and shares = approach, hold, retract, rest (fractions of
  * the period 1/frequency, each > 0, summing to 1; displacement control with delta_min only);
@@ -129,14 +142,7 @@ static int read_cyclic(load_state *st, scene_values *v) {
   if (!sr_forbid(st, K_POINTS, K_PTYPE) || !sr_forbid(st, K_T_STOP, K_PTYPE) ||
       !sr_require(st, K_CYCLES, when) || !read_cycles(st, v))
     return 0;
-  if (st->raw[k_other].line) {
-    if (st->raw[K_CONTROL].line) return sr_forbid(st, k_other, K_CONTROL);
-    sr_fail(st, SETAE_ERR_PARSE, st->raw[k_other].line,
-            "[protocol] %s: key not used by control = displacement (the default; Q_max needs "
-            "control = force)",
-            sr_key_desc[k_other].name);
-    return 0;
-  }
+  if (!forbid_other_max(st, k_other)) return 0;
   if (!sr_require(st, k_max, when) || !sr_scalar_number(st, k_max, RANGE_SCALE, &v->v_max))
     return 0;
   if (st->raw[K_DELTA_MIN].line) {
@@ -238,14 +244,7 @@ int sr_read_protocol(load_state *st, scene_values *v) {
   if (!sr_forbid(st, K_POINTS, K_PTYPE)) return 0;
   int k_max = v->force ? K_Q_MAX : K_DELTA_MAX;
   int k_other = v->force ? K_DELTA_MAX : K_Q_MAX;
-  if (st->raw[k_other].line) {
-    if (st->raw[K_CONTROL].line) return sr_forbid(st, k_other, K_CONTROL);
-    sr_fail(st, SETAE_ERR_PARSE, st->raw[k_other].line,
-            "[protocol] %s: key not used by control = displacement (the default; Q_max needs "
-            "control = force)",
-            sr_key_desc[k_other].name);
-    return 0;
-  }
+  if (!forbid_other_max(st, k_other)) return 0;
   const char *when = v->force ? " for type = step-hold-retract with control = force"
                               : " for type = step-hold-retract";
   return sr_require(st, k_max, when) && sr_require(st, K_T_HOLD, when) &&
