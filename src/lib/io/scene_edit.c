@@ -247,8 +247,14 @@ int setae_scene_edit_mem(const char *path, const char *data, size_t data_len,
    *   ([material] file =): the edited value overrides the file's, so the material is written
    *   out in the scene (its spectrum in the scene's units, with material.* edits applied) and
    *   the file = line is kept as a comment; the foundation's E_inf is then written too. */
-  setae_scene *sc_in = NULL;
+  setae_scene *sc_in = NULL; /* the input as it loads, with the edits that rewrite a section
+                              * (material, a cyclic protocol) applied */
   int inline_material = 0;
+  for (size_t i = 0; i < nkeys && !sc_in; i++)
+    if (!strcmp(keys[i], "foundation.E_inf") || !strncmp(keys[i], "material.", 9) ||
+        !strncmp(keys[i], "protocol.", 9))
+      if (setae_scene_load_mem(path, in.s ? in.s : "", in.len, &sc_in, NULL, 0) != SETAE_OK)
+        break;
   {
     int e_inf = 0, mat = 0, b_found = 0, b_adh = 0;
     for (size_t i = 0; i < nkeys; i++) {
@@ -267,8 +273,7 @@ int setae_scene_edit_mem(const char *path, const char *data, size_t data_len,
           break;
         }
     }
-    if ((e_inf || mat) && setae_scene_load_mem(path, in.s ? in.s : "", in.len, &sc_in, NULL, 0) ==
-                              SETAE_OK) {
+    if ((e_inf || mat) && sc_in) {
       /* does the text name a material file? */
       char sec0[64] = "", key0[64], name0[64];
       int open0 = 0;
@@ -307,16 +312,14 @@ int setae_scene_edit_mem(const char *path, const char *data, size_t data_len,
   /* issue 22: a protocol.* edit on a cyclic scene: the whole protocol written out from the
    * edited scene (a frequency edit changes every phase; a speed edit two of them) */
   int inline_protocol = 0;
-  setae_scene *sc_pr = NULL;
   {
     int pr = 0;
     for (size_t i = 0; i < nkeys; i++) pr |= !strncmp(keys[i], "protocol.", 9);
-    if (pr && setae_scene_load_mem(path, in.s ? in.s : "", in.len, &sc_pr, NULL, 0) == SETAE_OK &&
-        setae_protocol_is_cyclic(setae_scene_protocol(sc_pr))) {
+    if (pr && sc_in && setae_protocol_is_cyclic(setae_scene_protocol(sc_in))) {
       inline_protocol = 1;
       for (size_t i = 0; i < nkeys && inline_protocol; i++)
         if (!strncmp(keys[i], "protocol.", 9) &&
-            setae_scene_set_param(sc_pr, keys[i], values[i], NULL, 0) != SETAE_OK)
+            setae_scene_set_param(sc_in, keys[i], values[i], NULL, 0) != SETAE_OK)
           inline_protocol = 0; /* the read-back below says why */
       for (size_t i = 0; i < nkeys && i < EDIT_MAX_KEYS && inline_protocol; i++)
         if (!strncmp(keys[i], "protocol.", 9)) ed[i].done = 1;
@@ -367,7 +370,7 @@ int setae_scene_edit_mem(const char *path, const char *data, size_t data_len,
       if (inline_protocol && !strcmp(sec, "protocol")) {
         puts_(&out, "# the cycle with the edited values (the keys it had are kept below as "
                     "comments)\n");
-        put_cyclic(&out, sc_pr);
+        put_cyclic(&out, sc_in);
       }
     } else if (inline_protocol && !strcmp(sec, "protocol") &&
                key_of(p, n, key_open, key, sizeof key) && cyclic_key(key)) {
@@ -421,7 +424,6 @@ int setae_scene_edit_mem(const char *path, const char *data, size_t data_len,
       put_pending(&out, ed, ne, ed[i].sec);
     }
   setae_scene_free(&sc_in);
-  setae_scene_free(&sc_pr);
   if (!out.ok) {
     free(in.s);
     free(out.s);
